@@ -1,0 +1,148 @@
+//! Errors. Bad input ([`Error::Input`]) carries diagnostics that name the
+//! file, line and column, the rule in the stack and what would be valid;
+//! the binary maps it to exit code 2. Internal faults are a separate variant.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// One step of a path into the pattern file: a key or an array index.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Key {
+    Field(String),
+    Index(usize),
+}
+
+/// Build a key path: `path!["rules", 2, "count"]`.
+#[macro_export]
+macro_rules! path {
+    ($($k:expr),* $(,)?) => { vec![$($crate::error::Key::from($k)),*] };
+}
+
+impl From<&str> for Key {
+    fn from(s: &str) -> Key {
+        Key::Field(s.to_string())
+    }
+}
+impl From<String> for Key {
+    fn from(s: String) -> Key {
+        Key::Field(s)
+    }
+}
+impl From<usize> for Key {
+    fn from(i: usize) -> Key {
+        Key::Index(i)
+    }
+}
+
+/// Render a key path as `rules[2].count`.
+pub fn path_string(p: &[Key]) -> String {
+    let mut s = String::new();
+    for k in p {
+        match k {
+            Key::Field(f) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(f);
+            }
+            Key::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+/// A fault in the input found after parsing, located by key path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    pub path: Vec<Key>,
+    pub message: String,
+    /// What would be valid.
+    pub help: Option<String>,
+}
+
+impl Problem {
+    pub fn new(path: Vec<Key>, message: impl Into<String>) -> Problem {
+        Problem {
+            path,
+            message: message.into(),
+            help: None,
+        }
+    }
+
+    pub fn help(mut self, h: impl Into<String>) -> Problem {
+        self.help = Some(h.into());
+        self
+    }
+
+    /// The rule index (0-based) this problem is in, if any.
+    pub fn rule_index(&self) -> Option<usize> {
+        match self.path.as_slice() {
+            [Key::Field(f), Key::Index(i), ..] if f == "rules" => Some(*i),
+            _ => None,
+        }
+    }
+}
+
+/// A located message about bad input.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+    /// Rule number in the stack (1-based, as shown to users) and its name.
+    pub rule: Option<(usize, String)>,
+    /// Key path such as `rules[2].count`, when known.
+    pub key: Option<String>,
+    pub message: String,
+    pub help: Option<String>,
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}: ", self.file, self.line, self.column)?;
+        if let Some((n, name)) = &self.rule {
+            write!(f, "rule {n} ({name}): ")?;
+        }
+        write!(f, "{}", self.message)?;
+        if let Some(k) = &self.key {
+            write!(f, " [at {k}]")?;
+        }
+        if let Some(h) = &self.help {
+            write!(f, "\n  help: {h}")?;
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The input is wrong; every diagnostic says where and why.
+    #[error("{}", .0.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("\n"))]
+    Input(Vec<Diagnostic>),
+    /// A file that is not there or not readable (bad input too).
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// An output that could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A fault of tessera's own, not of the input.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl Error {
+    /// True when the fault lies in what the user gave (exit code 2).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, Error::Input(_) | Error::Read { .. })
+    }
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,194 @@
+//! The clipper2 boundary. Everything that crosses it is integer micrometres
+//! ([`crate::units::Micro`]); offsets are given in millimetres.
+//!
+//! Clipper2 rounds offset arcs with a tolerance of 1/500 of the offset, which
+//! is about 50 segments per full turn whatever the radius.
+
+use clipper2::{Clipper, EndType, FillRule, JoinType, Path, Paths, Point, inflate};
+use glam::DVec2;
+
+use super::poly::{BBox, Inside, Polygon, Ring, point_in_ring, ring_area2, ring_bbox};
+use crate::units::{IPoint, Micro};
+
+/// How stroke corners are joined.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Join {
+    Round,
+    Miter,
+}
+
+/// Clipper2's miter limit (a ratio of the offset) is scaled like a length by
+/// the crate, so it is handed over pre-divided. 2.0 is Clipper2's default.
+const MITER_LIMIT: f64 = 2.0 / crate::units::UM_PER_MM;
+
+fn to_paths<'a>(rings: impl IntoIterator<Item = &'a Ring>) -> Paths<Micro> {
+    Paths::new(
+        rings
+            .into_iter()
+            .map(|r| Path::new(r.iter().map(|p| Point::from_scaled(p.x, p.y)).collect()))
+            .collect(),
+    )
+}
+
+fn from_paths(p: Paths<Micro>) -> Vec<Ring> {
+    p.iter()
+        .map(|path| path.iter().map(|q| IPoint::new(q.x_scaled(), q.y_scaled())).collect::<Ring>())
+        .filter(|r: &Ring| r.len() >= 3)
+        .collect()
+}
+
+fn polygon_rings(polys: &[Polygon]) -> impl Iterator<Item = &Ring> {
+    polys.iter().flat_map(|p| p.rings())
+}
+
+/// Union of rings under the non-zero rule, nested into polygons.
+pub fn union_rings(rings: &[Ring]) -> Vec<Polygon> {
+    if rings.is_empty() {
+        return Vec::new();
+    }
+    let out = Clipper::<_, Micro>::new()
+        .add_subject(to_paths(rings))
+        .add_clip(Paths::<Micro>::new(Vec::new()))
+        .union(FillRule::NonZero)
+        .unwrap_or_else(|_| Paths::new(Vec::new()));
+    nest(from_paths(out))
+}
+
+/// Union of polygons with holes (outers counter-clockwise, holes clockwise).
+pub fn union_polygons(polys: &[Polygon]) -> Vec<Polygon> {
+    if polys.is_empty() {
+        return Vec::new();
+    }
+    let out = Clipper::<_, Micro>::new()
+        .add_subject(to_paths(polygon_rings(polys)))
+        .add_clip(Paths::<Micro>::new(Vec::new()))
+        .union(FillRule::Positive)
+        .unwrap_or_else(|_| Paths::new(Vec::new()));
+    nest(from_paths(out))
+}
+
+/// Intersection of polygons with a region given as polygons.
+pub fn intersect(polys: &[Polygon], region: &[Polygon]) -> Vec<Polygon> {
+    if polys.is_empty() || region.is_empty() {
+        return Vec::new();
+    }
+    let out = Clipper::<_, Micro>::new()
+        .add_subject(to_paths(polygon_rings(polys)))
+        .add_clip(to_paths(polygon_rings(region)))
+        .intersect(FillRule::Positive)
+        .unwrap_or_else(|_| Paths::new(Vec::new()));
+    nest(from_paths(out))
+}
+
+/// Area in mm² of `polys` outside `region`.
+pub fn area_outside(polys: &[Polygon], region: &[Polygon]) -> f64 {
+    if polys.is_empty() {
+        return 0.0;
+    }
+    let out = Clipper::<_, Micro>::new()
+        .add_subject(to_paths(polygon_rings(polys)))
+        .add_clip(to_paths(polygon_rings(region)))
+        .difference(FillRule::Positive)
+        .unwrap_or_else(|_| Paths::new(Vec::new()));
+    from_paths(out).iter().map(|r| super::poly::ring_area_mm2(r)).sum()
+}
+
+/// The area covered by a stroke of `width` mm along a polyline in mm.
+/// Closed polylines give a band (outer ring and hole); open ones get round
+/// or butt ends to match the join.
+pub fn stroke(pts: &[DVec2], closed: bool, width: f64, join: Join) -> Vec<Ring> {
+    if pts.len() < 2 || width <= 0.0 {
+        return Vec::new();
+    }
+    let path: Paths<Micro> = Paths::new(vec![Path::new(pts.iter().map(|p| Point::new(p.x, p.y)).collect())]);
+    let (jt, et) = match (join, closed) {
+        (Join::Round, true) => (JoinType::Round, EndType::Joined),
+        (Join::Miter, true) => (JoinType::Miter, EndType::Joined),
+        (Join::Round, false) => (JoinType::Round, EndType::Round),
+        (Join::Miter, false) => (JoinType::Miter, EndType::Butt),
+    };
+    from_paths(inflate(path, width * 0.5, jt, et, MITER_LIMIT))
+}
+
+/// Sort rings from a clipper result into polygons: counter-clockwise rings
+/// are outers, clockwise ones holes, each hole given to the smallest outer
+/// that contains it.
+pub fn nest(rings: Vec<Ring>) -> Vec<Polygon> {
+    let mut outers: Vec<(Ring, i128, BBox)> = Vec::new();
+    let mut holes: Vec<Ring> = Vec::new();
+    for r in rings {
+        let a = ring_area2(&r);
+        if a > 0 {
+            let b = ring_bbox(&r);
+            outers.push((r, a, b));
+        } else if a < 0 {
+            holes.push(r);
+        }
+    }
+    // smallest first, so the first container found is the innermost
+    outers.sort_by_key(|o| o.1);
+    let mut polys: Vec<Polygon> = outers
+        .iter()
+        .map(|(r, _, _)| Polygon {
+            outer: r.clone(),
+            holes: Vec::new(),
+        })
+        .collect();
+    for h in holes {
+        let hb = ring_bbox(&h);
+        let owner = outers.iter().position(|(r, _, b)| {
+            b.contains_box(&hb)
+                && h.iter()
+                    .map(|p| point_in_ring(*p, r))
+                    .find(|s| *s != Inside::On)
+                    .is_none_or(|s| s == Inside::In)
+        });
+        if let Some(i) = owner {
+            polys[i].holes.push(h);
+        }
+    }
+    polys
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sq(x: f64, y: f64, s: f64) -> Vec<DVec2> {
+        vec![
+            DVec2::new(x, y),
+            DVec2::new(x + s, y),
+            DVec2::new(x + s, y + s),
+            DVec2::new(x, y + s),
+        ]
+    }
+
+    #[test]
+    fn miter_stroke_of_square_is_exact_band() {
+        let rings = stroke(&sq(0.0, 0.0, 10.0), true, 2.0, Join::Miter);
+        let polys = nest(rings);
+        assert_eq!(polys.len(), 1);
+        assert_eq!(polys[0].holes.len(), 1);
+        // (s+w)^2 - (s-w)^2 = 4 s w
+        assert!((polys[0].area_mm2() - 80.0).abs() < 1e-6, "{}", polys[0].area_mm2());
+    }
+
+    #[test]
+    fn round_stroke_area_matches_minkowski_formula() {
+        let polys = nest(stroke(&sq(0.0, 0.0, 10.0), true, 2.0, Join::Round));
+        // 4 s w + (pi/4 - 1) w^2, minus the chord loss of ~50 segments/turn
+        let exact = 80.0 + (std::f64::consts::FRAC_PI_4 - 1.0) * 4.0;
+        let got = polys[0].area_mm2();
+        assert!(got < exact && got > exact - 0.01, "{got} vs {exact}");
+    }
+
+    #[test]
+    fn union_merges_overlaps_and_nesting_finds_holes() {
+        let a = crate::geom::poly::ring_from_mm(&sq(0.0, 0.0, 10.0));
+        let b = crate::geom::poly::ring_from_mm(&sq(5.0, 5.0, 10.0));
+        let u = union_rings(&[a, b]);
+        assert_eq!(u.len(), 1);
+        assert!((u[0].area_mm2() - 175.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,15 @@
+//! Plain 2-D geometry.
+//!
+//! - [`outline`]: shape outlines in millimetres (lines and cubic Béziers),
+//!   their affine transforms and flattening with corner fillets.
+//! - [`poly`]: polygons with holes in integer micrometres, the currency of
+//!   every stage after the grammar.
+//! - [`clip`]: the clipper2 boundary: union, intersection, strokes, nesting.
+
+pub mod clip;
+pub mod outline;
+pub mod poly;
+pub mod region;
+
+pub use outline::{Outline, Seg};
+pub use poly::{BBox, Polygon, Ring};

@@ -1,0 +1,284 @@
+//! Shape outlines in millimetres: a start point followed by line and cubic
+//! Bézier segments, open or closed. Outlines are transformed exactly (a
+//! Bézier's image under an affine map is the Bézier of the mapped control
+//! points) and flattened only at the end, when fillets are cut.
+
+use glam::{DAffine2, DVec2};
+
+/// One segment, given by the points after the current one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Seg {
+    Line(DVec2),
+    /// Control points P1, P2 and end point P3 (P0 is the current point).
+    Cubic(DVec2, DVec2, DVec2),
+}
+
+impl Seg {
+    pub fn end(&self) -> DVec2 {
+        match *self {
+            Seg::Line(p) | Seg::Cubic(_, _, p) => p,
+        }
+    }
+
+    fn map(&mut self, m: &DAffine2) {
+        match self {
+            Seg::Line(p) => *p = m.transform_point2(*p),
+            Seg::Cubic(a, b, c) => {
+                *a = m.transform_point2(*a);
+                *b = m.transform_point2(*b);
+                *c = m.transform_point2(*c);
+            }
+        }
+    }
+}
+
+/// A cubic Bézier B(t) = P0(1-t)³ + 3P1(1-t)²t + 3P2(1-t)t² + P3t³ (Table 1, R9).
+pub fn cubic_point(p0: DVec2, p1: DVec2, p2: DVec2, p3: DVec2, t: f64) -> DVec2 {
+    let u = 1.0 - t;
+    p0 * (u * u * u) + p1 * (3.0 * u * u * t) + p2 * (3.0 * u * t * t) + p3 * (t * t * t)
+}
+
+/// Number of uniform steps that keep a cubic within `tol` of its chords:
+/// the error of n chords is at most max|B''| / (8 n²), and
+/// max|B''| = 6 max(|P0 - 2P1 + P2|, |P1 - 2P2 + P3|).
+pub fn cubic_steps(p0: DVec2, p1: DVec2, p2: DVec2, p3: DVec2, tol: f64) -> usize {
+    let m = (p0 - 2.0 * p1 + p2).length().max((p1 - 2.0 * p2 + p3).length());
+    ((0.75 * m / tol).sqrt().ceil() as usize).clamp(1, 1000)
+}
+
+/// Number of chords for an arc of `angle` radians and radius `r` within `tol`.
+pub fn arc_steps(r: f64, angle: f64, tol: f64) -> usize {
+    if r <= tol {
+        return 1;
+    }
+    let step = 2.0 * (1.0 - tol / r).acos();
+    ((angle.abs() / step).ceil() as usize).clamp(1, 1000)
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    pub start: DVec2,
+    pub segs: Vec<Seg>,
+    /// Closed outlines end where they start.
+    pub closed: bool,
+}
+
+impl Outline {
+    /// A closed polygon through the vertices.
+    pub fn polygon(verts: &[DVec2]) -> Outline {
+        let mut segs: Vec<Seg> = verts[1..].iter().map(|p| Seg::Line(*p)).collect();
+        segs.push(Seg::Line(verts[0]));
+        Outline {
+            start: verts[0],
+            segs,
+            closed: true,
+        }
+    }
+
+    /// An open cubic Bézier.
+    pub fn cubic(p0: DVec2, p1: DVec2, p2: DVec2, p3: DVec2) -> Outline {
+        Outline {
+            start: p0,
+            segs: vec![Seg::Cubic(p1, p2, p3)],
+            closed: false,
+        }
+    }
+
+    pub fn transform(&mut self, m: &DAffine2) {
+        self.start = m.transform_point2(self.start);
+        for s in &mut self.segs {
+            s.map(m);
+        }
+    }
+
+    pub fn transformed(&self, m: &DAffine2) -> Outline {
+        let mut o = self.clone();
+        o.transform(m);
+        o
+    }
+
+    /// Anchor points (segment ends), without repeating the start of a
+    /// closed outline.
+    pub fn anchors(&self) -> Vec<DVec2> {
+        let mut v = vec![self.start];
+        let n = if self.closed { self.segs.len().saturating_sub(1) } else { self.segs.len() };
+        v.extend(self.segs[..n].iter().map(Seg::end));
+        v
+    }
+
+    /// Every control point, for bounds that hold before flattening.
+    pub fn control_points(&self) -> Vec<DVec2> {
+        let mut v = vec![self.start];
+        for s in &self.segs {
+            match *s {
+                Seg::Line(p) => v.push(p),
+                Seg::Cubic(a, b, c) => v.extend([a, b, c]),
+            }
+        }
+        v
+    }
+
+    /// The outline as a polyline (closed outlines omit the repeated start),
+    /// with corners between two straight segments rounded to `fillet` mm,
+    /// arcs and curves within `tol` mm.
+    pub fn flatten(&self, fillet: f64, tol: f64) -> Vec<DVec2> {
+        // each point with whether it is a corner between two straight segments
+        let mut pts: Vec<(DVec2, bool)> = vec![(self.start, false)];
+        let mut cur = self.start;
+        for s in &self.segs {
+            match *s {
+                Seg::Line(p) => pts.push((p, true)),
+                Seg::Cubic(a, b, c) => {
+                    pts.last_mut().unwrap().1 = false;
+                    let n = cubic_steps(cur, a, b, c, tol);
+                    pts.extend((1..=n).map(|k| (cubic_point(cur, a, b, c, k as f64 / n as f64), false)));
+                }
+            }
+            cur = s.end();
+        }
+        if self.closed {
+            pts.pop();
+            let first_line = matches!(self.segs.first(), Some(Seg::Line(_)));
+            let last_line = matches!(self.segs.last(), Some(Seg::Line(_)));
+            pts[0].1 = first_line && last_line;
+        } else if let Some(l) = pts.last_mut() {
+            l.1 = false;
+        }
+        pts.dedup_by(|a, b| a.0.distance_squared(b.0) < 1e-18);
+        if self.closed && pts.len() > 1 && pts[0].0.distance_squared(pts.last().unwrap().0) < 1e-18 {
+            pts.pop();
+        }
+        if fillet <= 0.0 || pts.len() < 3 {
+            return pts.into_iter().map(|p| p.0).collect();
+        }
+        fillet_corners(&pts, self.closed, fillet, tol)
+    }
+
+    /// Area centroid of a closed outline's polyline, or the mean of an open
+    /// one's points.
+    pub fn centroid(&self, tol: f64) -> DVec2 {
+        let pts = self.flatten(0.0, tol);
+        centroid(&pts, self.closed)
+    }
+}
+
+/// Area centroid of a closed polyline (mean point if degenerate or open).
+pub fn centroid(pts: &[DVec2], closed: bool) -> DVec2 {
+    let mean = pts.iter().copied().sum::<DVec2>() / pts.len().max(1) as f64;
+    if !closed || pts.len() < 3 {
+        return mean;
+    }
+    let (mut a, mut c) = (0.0, DVec2::ZERO);
+    for i in 0..pts.len() {
+        let p = pts[i] - mean;
+        let q = pts[(i + 1) % pts.len()] - mean;
+        let cr = p.perp_dot(q);
+        a += cr;
+        c += (p + q) * cr;
+    }
+    if a.abs() < 1e-12 { mean } else { mean + c / (3.0 * a) }
+}
+
+/// Signed area of a closed polyline in mm² (positive counter-clockwise).
+pub fn signed_area(pts: &[DVec2]) -> f64 {
+    let n = pts.len();
+    (0..n).map(|i| pts[i].perp_dot(pts[(i + 1) % n])).sum::<f64>() * 0.5
+}
+
+/// Round each marked corner with an arc of radius `r`, shrunk where the
+/// adjacent edges are too short to hold the tangent points.
+fn fillet_corners(pts: &[(DVec2, bool)], closed: bool, r: f64, tol: f64) -> Vec<DVec2> {
+    let n = pts.len();
+    let mut out = Vec::with_capacity(n * 4);
+    for i in 0..n {
+        let (p, ok) = pts[i];
+        let has_prev = closed || i > 0;
+        let has_next = closed || i + 1 < n;
+        if !ok || !has_prev || !has_next {
+            out.push(p);
+            continue;
+        }
+        let a = pts[(i + n - 1) % n].0;
+        let b = pts[(i + 1) % n].0;
+        let (la, lb) = ((p - a).length(), (b - p).length());
+        if la < 1e-9 || lb < 1e-9 {
+            out.push(p);
+            continue;
+        }
+        let u1 = (p - a) / la;
+        let u2 = (b - p) / lb;
+        let turn = u1.perp_dot(u2).atan2(u1.dot(u2)); // signed turning angle
+        if turn.abs() < 1e-6 || (std::f64::consts::PI - turn.abs()) < 1e-6 {
+            out.push(p);
+            continue;
+        }
+        let half_tan = (turn.abs() * 0.5).tan();
+        // tangent length d = r tan(turn/2), at most half of each edge
+        let d = (r * half_tan).min(0.5 * la).min(0.5 * lb);
+        let rr = d / half_tan;
+        let t1 = p - u1 * d;
+        let normal = if turn > 0.0 { u1.perp() } else { -u1.perp() };
+        let c = t1 + normal * rr;
+        let steps = arc_steps(rr, turn, tol);
+        let a0 = (t1 - c).to_angle();
+        for k in 0..=steps {
+            let ang = a0 + turn * k as f64 / steps as f64;
+            out.push(c + DVec2::from_angle(ang) * rr);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit_square() -> Outline {
+        Outline::polygon(&[
+            DVec2::new(0.0, 0.0),
+            DVec2::new(10.0, 0.0),
+            DVec2::new(10.0, 10.0),
+            DVec2::new(0.0, 10.0),
+        ])
+    }
+
+    #[test]
+    fn flatten_square_without_fillet_gives_its_corners() {
+        let p = unit_square().flatten(0.0, 0.01);
+        assert_eq!(p.len(), 4);
+        assert!((signed_area(&p) - 100.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fillet_area_matches_rounded_square() {
+        let r = 2.0;
+        let p = unit_square().flatten(r, 0.001);
+        let exact = 100.0 - (4.0 - std::f64::consts::PI) * r * r;
+        assert!((signed_area(&p) - exact).abs() < 0.01, "{}", signed_area(&p));
+        // every point stays inside the square
+        assert!(p.iter().all(|q| q.x >= -1e-9 && q.x <= 10.0 + 1e-9));
+    }
+
+    #[test]
+    fn cubic_endpoints_and_flattening_tolerance() {
+        let (p0, p1, p2, p3) = (DVec2::ZERO, DVec2::new(0.0, 10.0), DVec2::new(10.0, 10.0), DVec2::new(10.0, 0.0));
+        assert_eq!(cubic_point(p0, p1, p2, p3, 0.0), p0);
+        assert_eq!(cubic_point(p0, p1, p2, p3, 1.0), p3);
+        assert_eq!(cubic_point(p0, p1, p2, p3, 0.5), DVec2::new(5.0, 7.5));
+        let pts = Outline::cubic(p0, p1, p2, p3).flatten(0.0, 0.01);
+        // chord midpoints stay within tolerance of the curve
+        for w in pts.windows(2) {
+            let mid = (w[0] + w[1]) * 0.5;
+            let best = (0..=2000)
+                .map(|k| cubic_point(p0, p1, p2, p3, k as f64 / 2000.0).distance(mid))
+                .fold(f64::MAX, f64::min);
+            assert!(best < 0.011, "{best}");
+        }
+    }
+
+    #[test]
+    fn centroid_of_square() {
+        let c = unit_square().centroid(0.01);
+        assert!((c - DVec2::new(5.0, 5.0)).length() < 1e-12);
+    }
+}

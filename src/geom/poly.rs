@@ -1,0 +1,287 @@
+//! Polygons with holes in integer micrometres.
+
+use glam::{DAffine2, DVec2};
+
+use crate::units::{IPoint, um2_to_mm2};
+
+/// A closed ring of micrometre points; the closing edge is implicit.
+pub type Ring = Vec<IPoint>;
+
+/// An outer ring (counter-clockwise) with its holes (clockwise).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Polygon {
+    pub outer: Ring,
+    pub holes: Vec<Ring>,
+}
+
+/// An axis-aligned box in millimetres. An empty box has `min > max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BBox {
+    pub min: DVec2,
+    pub max: DVec2,
+}
+
+impl Default for BBox {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl BBox {
+    pub const EMPTY: BBox = BBox {
+        min: DVec2::splat(f64::INFINITY),
+        max: DVec2::splat(f64::NEG_INFINITY),
+    };
+
+    pub fn from_points<'a>(pts: impl IntoIterator<Item = &'a DVec2>) -> Self {
+        let mut b = Self::EMPTY;
+        for p in pts {
+            b.add(*p);
+        }
+        b
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x || self.min.y > self.max.y
+    }
+
+    pub fn add(&mut self, p: DVec2) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    pub fn union(&self, o: &BBox) -> BBox {
+        BBox {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
+    }
+
+    pub fn size(&self) -> DVec2 {
+        if self.is_empty() {
+            DVec2::ZERO
+        } else {
+            self.max - self.min
+        }
+    }
+
+    pub fn center(&self) -> DVec2 {
+        (self.min + self.max) * 0.5
+    }
+
+    /// True when the interiors of the two boxes overlap.
+    pub fn overlaps(&self, o: &BBox) -> bool {
+        self.min.x < o.max.x && o.min.x < self.max.x && self.min.y < o.max.y && o.min.y < self.max.y
+    }
+
+    pub fn contains_box(&self, o: &BBox) -> bool {
+        o.min.x >= self.min.x && o.max.x <= self.max.x && o.min.y >= self.min.y && o.max.y <= self.max.y
+    }
+
+    pub fn corners(&self) -> [DVec2; 4] {
+        [
+            self.min,
+            DVec2::new(self.max.x, self.min.y),
+            self.max,
+            DVec2::new(self.min.x, self.max.y),
+        ]
+    }
+}
+
+/// Twice the signed area of a ring in µm² (positive when counter-clockwise).
+pub fn ring_area2(r: &[IPoint]) -> i128 {
+    let n = r.len();
+    let mut s: i128 = 0;
+    for i in 0..n {
+        let a = r[i];
+        let b = r[(i + 1) % n];
+        s += a.x as i128 * b.y as i128 - b.x as i128 * a.y as i128;
+    }
+    s
+}
+
+/// Signed area of a ring in mm².
+pub fn ring_area_mm2(r: &[IPoint]) -> f64 {
+    um2_to_mm2(ring_area2(r) as f64 * 0.5)
+}
+
+/// Perimeter of a closed ring in mm.
+pub fn ring_perimeter_mm(r: &[IPoint]) -> f64 {
+    let n = r.len();
+    (0..n)
+        .map(|i| {
+            let a = r[i];
+            let b = r[(i + 1) % n];
+            ((b.x - a.x) as f64).hypot((b.y - a.y) as f64)
+        })
+        .sum::<f64>()
+        / 1000.0
+}
+
+/// Bounding box of a ring in mm.
+pub fn ring_bbox(r: &[IPoint]) -> BBox {
+    let mut b = BBox::EMPTY;
+    for p in r {
+        b.add(p.to_mm());
+    }
+    b
+}
+
+/// Where a point lies relative to a ring.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Inside {
+    In,
+    On,
+    Out,
+}
+
+/// Point-in-ring by winding crossing, exact in integers.
+pub fn point_in_ring(p: IPoint, r: &[IPoint]) -> Inside {
+    let n = r.len();
+    let mut inside = false;
+    for i in 0..n {
+        let a = r[i];
+        let b = r[(i + 1) % n];
+        // on-segment test
+        let cross = (b.x - a.x) as i128 * (p.y - a.y) as i128 - (b.y - a.y) as i128 * (p.x - a.x) as i128;
+        if cross == 0
+            && p.x >= a.x.min(b.x)
+            && p.x <= a.x.max(b.x)
+            && p.y >= a.y.min(b.y)
+            && p.y <= a.y.max(b.y)
+        {
+            return Inside::On;
+        }
+        if (a.y > p.y) != (b.y > p.y) {
+            // x of the edge at p.y compared with p.x, without division
+            let lhs = (p.x - a.x) as i128 * (b.y - a.y) as i128;
+            let rhs = (b.x - a.x) as i128 * (p.y - a.y) as i128;
+            let right = if b.y > a.y { lhs < rhs } else { lhs > rhs };
+            if right {
+                inside = !inside;
+            }
+        }
+    }
+    if inside { Inside::In } else { Inside::Out }
+}
+
+impl Polygon {
+    /// Area in mm² (outer minus holes).
+    pub fn area_mm2(&self) -> f64 {
+        ring_area_mm2(&self.outer) + self.holes.iter().map(|h| ring_area_mm2(h)).sum::<f64>()
+    }
+
+    /// Total boundary length (outer and holes) in mm.
+    pub fn perimeter_mm(&self) -> f64 {
+        ring_perimeter_mm(&self.outer) + self.holes.iter().map(|h| ring_perimeter_mm(h)).sum::<f64>()
+    }
+
+    pub fn bbox(&self) -> BBox {
+        ring_bbox(&self.outer)
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.outer.len() + self.holes.iter().map(Vec::len).sum::<usize>()
+    }
+
+    /// All rings, outer first.
+    pub fn rings(&self) -> impl Iterator<Item = &Ring> {
+        std::iter::once(&self.outer).chain(self.holes.iter())
+    }
+
+    /// True when the point is inside the polygon (on the boundary counts).
+    pub fn contains(&self, p: IPoint) -> bool {
+        match point_in_ring(p, &self.outer) {
+            Inside::Out => false,
+            Inside::On => true,
+            Inside::In => self.holes.iter().all(|h| point_in_ring(p, h) != Inside::In),
+        }
+    }
+
+    /// The polygon moved by an exact micrometre offset.
+    pub fn translated(&self, d: IPoint) -> Polygon {
+        let mv = |r: &Ring| r.iter().map(|p| IPoint::new(p.x + d.x, p.y + d.y)).collect();
+        Polygon {
+            outer: mv(&self.outer),
+            holes: self.holes.iter().map(mv).collect(),
+        }
+    }
+
+    /// The polygon under an affine map given in millimetres. A reflection
+    /// reverses the rings so that outers stay counter-clockwise.
+    pub fn transformed(&self, m: &DAffine2) -> Polygon {
+        let flip = m.matrix2.determinant() < 0.0;
+        let mv = |r: &Ring| -> Ring {
+            let mut out: Ring = r.iter().map(|p| IPoint::from_mm(m.transform_point2(p.to_mm()))).collect();
+            if flip {
+                out.reverse();
+            }
+            out
+        };
+        Polygon {
+            outer: mv(&self.outer),
+            holes: self.holes.iter().map(mv).collect(),
+        }
+    }
+}
+
+/// Bounding box of a set of polygons in mm.
+pub fn polygons_bbox(polys: &[Polygon]) -> BBox {
+    polys.iter().fold(BBox::EMPTY, |b, p| b.union(&p.bbox()))
+}
+
+/// Convert a millimetre polyline to a ring.
+pub fn ring_from_mm(pts: &[DVec2]) -> Ring {
+    let mut r: Ring = Vec::with_capacity(pts.len());
+    for p in pts {
+        let q = IPoint::from_mm(*p);
+        if r.last() != Some(&q) {
+            r.push(q);
+        }
+    }
+    if r.len() > 1 && r.first() == r.last() {
+        r.pop();
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(x0: i64, y0: i64, s: i64) -> Ring {
+        vec![
+            IPoint::new(x0, y0),
+            IPoint::new(x0 + s, y0),
+            IPoint::new(x0 + s, y0 + s),
+            IPoint::new(x0, y0 + s),
+        ]
+    }
+
+    #[test]
+    fn area_and_perimeter_of_square_with_hole() {
+        let mut hole = square(2000, 2000, 6000);
+        hole.reverse();
+        let p = Polygon {
+            outer: square(0, 0, 10000),
+            holes: vec![hole],
+        };
+        assert!((p.area_mm2() - 64.0).abs() < 1e-9);
+        assert!((p.perimeter_mm() - 64.0).abs() < 1e-9);
+        assert!(p.contains(IPoint::new(1000, 1000)));
+        assert!(!p.contains(IPoint::new(5000, 5000)));
+        assert!(p.contains(IPoint::new(0, 5000)));
+        assert!(!p.contains(IPoint::new(-1, 5000)));
+    }
+
+    #[test]
+    fn reflection_keeps_outer_ccw() {
+        let p = Polygon {
+            outer: square(0, 0, 1000),
+            holes: vec![],
+        };
+        let m = DAffine2::from_cols_array(&[-1.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        let q = p.transformed(&m);
+        assert!(ring_area2(&q.outer) > 0);
+    }
+}

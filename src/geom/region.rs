@@ -1,0 +1,147 @@
+//! Regions Ω (rule R8) and fabric regions as geometry.
+
+use glam::DVec2;
+
+use super::outline::arc_steps;
+use super::poly::{BBox, Polygon, ring_from_mm};
+use crate::pattern::rule::{Region, RegionShape};
+
+impl Region {
+    fn rect_corners(&self) -> (DVec2, DVec2) {
+        let o = DVec2::from(self.origin.unwrap_or([0.0, 0.0]));
+        let s = DVec2::from(self.size.unwrap_or([0.0, 0.0]));
+        (o, o + s)
+    }
+
+    fn circle(&self) -> (DVec2, f64) {
+        (DVec2::from(self.center.unwrap_or([0.0, 0.0])), self.radius.unwrap_or(0.0))
+    }
+
+    /// True when a point in mm lies inside (or on) the region.
+    pub fn contains(&self, p: DVec2) -> bool {
+        match self.shape {
+            RegionShape::Rect => {
+                let (a, b) = self.rect_corners();
+                p.x >= a.x && p.x <= b.x && p.y >= a.y && p.y <= b.y
+            }
+            RegionShape::Circle => {
+                let (c, r) = self.circle();
+                p.distance_squared(c) <= r * r
+            }
+            RegionShape::Polygon => {
+                let v = self.vertices.as_deref().unwrap_or(&[]);
+                point_in_polygon_mm(p, v)
+            }
+        }
+    }
+
+    pub fn bbox(&self) -> BBox {
+        match self.shape {
+            RegionShape::Rect => {
+                let (a, b) = self.rect_corners();
+                BBox { min: a, max: b }
+            }
+            RegionShape::Circle => {
+                let (c, r) = self.circle();
+                BBox {
+                    min: c - DVec2::splat(r),
+                    max: c + DVec2::splat(r),
+                }
+            }
+            RegionShape::Polygon => BBox::from_points(self.outline_mm(0.01).iter()),
+        }
+    }
+
+    /// The boundary as a counter-clockwise polyline in mm; circles are
+    /// inscribed polygons within `tol`.
+    pub fn outline_mm(&self, tol: f64) -> Vec<DVec2> {
+        let mut pts: Vec<DVec2> = match self.shape {
+            RegionShape::Rect => {
+                let (a, b) = self.rect_corners();
+                vec![a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y)]
+            }
+            RegionShape::Circle => {
+                let (c, r) = self.circle();
+                let n = arc_steps(r, std::f64::consts::TAU, tol).max(8);
+                (0..n).map(|k| c + DVec2::from_angle(std::f64::consts::TAU * k as f64 / n as f64) * r).collect()
+            }
+            RegionShape::Polygon => self.vertices.as_deref().unwrap_or(&[]).iter().map(|p| DVec2::from(*p)).collect(),
+        };
+        if super::outline::signed_area(&pts) < 0.0 {
+            pts.reverse();
+        }
+        pts
+    }
+
+    /// The region as a micrometre polygon.
+    pub fn polygon(&self, tol: f64) -> Polygon {
+        Polygon {
+            outer: ring_from_mm(&self.outline_mm(tol)),
+            holes: Vec::new(),
+        }
+    }
+
+    /// Area in mm² (exact for rectangles and polygons, the true disc for circles).
+    pub fn area_mm2(&self) -> f64 {
+        match self.shape {
+            RegionShape::Circle => {
+                let (_, r) = self.circle();
+                std::f64::consts::PI * r * r
+            }
+            _ => super::outline::signed_area(&self.outline_mm(0.01)).abs(),
+        }
+    }
+}
+
+/// Even-odd point-in-polygon in mm; points on an edge count as inside.
+pub fn point_in_polygon_mm(p: DVec2, v: &[[f64; 2]]) -> bool {
+    let n = v.len();
+    let mut inside = false;
+    for i in 0..n {
+        let a = DVec2::from(v[i]);
+        let b = DVec2::from(v[(i + 1) % n]);
+        let ab = b - a;
+        let ap = p - a;
+        if ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0) && ap.dot(ab) >= 0.0 && ap.dot(ab) <= ab.length_squared() {
+            return true;
+        }
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn containment_of_each_shape() {
+        let r = Region::rect([0.0, 0.0], [10.0, 5.0]);
+        assert!(r.contains(DVec2::new(10.0, 5.0)));
+        assert!(!r.contains(DVec2::new(10.1, 1.0)));
+        let c = Region {
+            shape: RegionShape::Circle,
+            origin: None,
+            size: None,
+            center: Some([1.0, 1.0]),
+            radius: Some(2.0),
+            vertices: None,
+        };
+        assert!(c.contains(DVec2::new(2.9, 1.0)));
+        assert!(!c.contains(DVec2::new(2.5, 2.5)));
+        let t = Region {
+            shape: RegionShape::Polygon,
+            vertices: Some(vec![[0.0, 0.0], [4.0, 0.0], [0.0, 4.0]]),
+            ..c.clone()
+        };
+        assert!(t.contains(DVec2::new(1.0, 1.0)));
+        assert!(t.contains(DVec2::new(2.0, 2.0)));
+        assert!(!t.contains(DVec2::new(2.5, 2.5)));
+        assert!((t.area_mm2() - 8.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,162 @@
+//! Evaluation of the shape grammar: the primitive S placed by I, then the
+//! rule stack R applied top to bottom, gives a [`Motif`].
+//!
+//! - [`matrix`]: the Table 1 matrices;
+//! - [`build`]: primitives as shapes;
+//! - [`rules`]: R1..R9, one file each.
+
+pub mod build;
+pub mod matrix;
+pub mod rules;
+
+use glam::{DAffine2, DVec2};
+
+use crate::error::{Key, Problem};
+use crate::geom::clip::Join;
+use crate::geom::{BBox, Outline};
+use crate::pattern::rule::{Pivot, Select};
+use crate::pattern::{PaintMode, Pattern, Rule, ShapeKind};
+
+/// Most shapes a motif may hold.
+pub const MAX_SHAPES: usize = 20_000;
+
+/// How a shape is turned into printable area.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Paint {
+    pub mode: PaintMode,
+    /// Stroke width in mm.
+    pub width: f64,
+    pub join: Join,
+}
+
+/// One labelled element of a motif.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shape {
+    pub kind: ShapeKind,
+    pub labels: Vec<String>,
+    pub outline: Outline,
+    /// Maps the primitive's unit-size canonical form onto this shape; R1
+    /// builds replacements in it.
+    pub frame: DAffine2,
+    pub paint: Paint,
+    /// Corner fillet radius in mm, cut when the outline is flattened.
+    pub fillet: f64,
+}
+
+impl Shape {
+    pub fn is_selected(&self, sel: &Select) -> bool {
+        sel.target.is_none_or(|t| self.labels.iter().any(|l| l == t)) && sel.of_kind.is_none_or(|k| k == self.kind)
+    }
+
+    /// Apply an affine map to the outline and the frame.
+    pub fn transform(&mut self, m: &DAffine2) {
+        self.outline.transform(m);
+        self.frame = *m * self.frame;
+    }
+
+    pub fn transformed(&self, m: &DAffine2) -> Shape {
+        let mut s = self.clone();
+        s.transform(m);
+        s
+    }
+
+    pub fn centroid(&self, tol: f64) -> DVec2 {
+        self.outline.centroid(tol)
+    }
+
+    /// Bounds of the outline's centre line (strokes not included).
+    pub fn bbox(&self, tol: f64) -> BBox {
+        BBox::from_points(self.outline.flatten(self.fillet, tol).iter())
+    }
+}
+
+/// The evaluated motif: a tile's worth of shapes, in mm.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Motif {
+    pub shapes: Vec<Shape>,
+}
+
+impl Motif {
+    pub fn bbox(&self, tol: f64) -> BBox {
+        self.shapes.iter().fold(BBox::EMPTY, |b, s| b.union(&s.bbox(tol)))
+    }
+}
+
+/// What a rule needs besides the motif.
+pub struct Ctx<'a> {
+    pub pattern: &'a Pattern,
+    /// Flattening tolerance in mm.
+    pub tol: f64,
+}
+
+/// Resolve a pivot for the selected shapes: `None` means each shape's own
+/// centroid.
+pub fn pivot_point(p: &Pivot, shapes: &[Shape], sel: &Select, tol: f64) -> Option<DVec2> {
+    match p {
+        Pivot::Origin => Some(DVec2::ZERO),
+        Pivot::Point(q) => Some(DVec2::from(*q)),
+        Pivot::Each => None,
+        Pivot::Center => {
+            let b = shapes
+                .iter()
+                .filter(|s| s.is_selected(sel))
+                .fold(BBox::EMPTY, |b, s| b.union(&s.bbox(tol)));
+            Some(if b.is_empty() { DVec2::ZERO } else { b.center() })
+        }
+    }
+}
+
+/// Apply `m` about the pivot to every selected shape, in place.
+pub fn transform_selected(motif: &mut Motif, sel: &Select, pivot: &Pivot, m: DAffine2, tol: f64) {
+    let c = pivot_point(pivot, &motif.shapes, sel, tol);
+    for s in motif.shapes.iter_mut().filter(|s| s.is_selected(sel)) {
+        let p = c.unwrap_or_else(|| s.centroid(tol));
+        s.transform(&matrix::about(p, m));
+    }
+}
+
+/// Evaluate the primitive and the first `upto` rules (all when `None`).
+pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem> {
+    let ctx = Ctx {
+        pattern: p,
+        tol: p.quality.tolerance,
+    };
+    let mut motif = Motif {
+        shapes: vec![build::primitive(&p.primitive, ctx.tol, None)],
+    };
+    let n = upto.unwrap_or(p.rules.len()).min(p.rules.len());
+    for (i, rule) in p.rules[..n].iter().enumerate() {
+        if !rule.enabled() {
+            continue;
+        }
+        apply(rule, &mut motif, &ctx);
+        if motif.shapes.len() > MAX_SHAPES {
+            return Err(Problem::new(
+                vec![Key::Field("rules".into()), Key::Index(i)],
+                format!("the motif has {} shapes after this rule, more than the limit of {MAX_SHAPES}", motif.shapes.len()),
+            )
+            .help("lower the repetition counts, or keep fewer copies with mirror keep = false"));
+        }
+    }
+    Ok(motif)
+}
+
+/// Evaluate the whole rule stack.
+pub fn evaluate(p: &Pattern) -> Result<Motif, Problem> {
+    evaluate_upto(p, None)
+}
+
+/// Apply one rule.
+pub fn apply(rule: &Rule, motif: &mut Motif, ctx: &Ctx) {
+    match rule {
+        Rule::Replace(r) => rules::replace::apply(r, motif, ctx),
+        Rule::Add(r) => rules::add::apply(r, motif, ctx),
+        Rule::Scale(r) => rules::scale::apply(r, motif, ctx),
+        Rule::Mirror(r) => rules::mirror::apply(r, motif, ctx),
+        Rule::Repeat(r) => rules::repeat::apply(r, motif, ctx),
+        Rule::Rotate(r) => rules::rotate::apply(r, motif, ctx),
+        Rule::Skew(r) => rules::skew::apply(r, motif, ctx),
+        Rule::Screen(r) => rules::screen::apply(r, motif, ctx),
+        Rule::Bezier(r) => rules::bezier::apply(r, motif, ctx),
+    }
+}

@@ -1,0 +1,34 @@
+//! # tessera
+//!
+//! Tessellated relief textures for 3-D printing onto fabric, after the
+//! rule-based workflow of the seed paper (shape grammar → tessellation →
+//! relief → printability → G-code). Each stage is a function from one plain
+//! value to the next:
+//!
+//! ```text
+//! pattern file (TOML) ── pattern::load ──▶ Pattern   S, L, R, I + tiling, relief, print
+//!        │ grammar::evaluate   the rule stack, top to bottom (R1..R9, Table 1)
+//!        ▼
+//!      Motif                   labelled outlines (lines + cubic Béziers), in mm
+//!        │ paint::motif_region fillets, strokes or fills, union (clipper2, µm)
+//!        ▼
+//!   MotifRegion                polygons with holes, integer µm
+//!        │ tiling::tile        lattice Δ = bbox + g, alternation, variation, trim
+//!        ▼
+//!     Layout                   placed tiles + overall region, integer µm
+//!        ├── preview           braille / ASCII raster
+//!        ├── svg               SVG export
+//!        └── stats             tile count, area, coverage, path length
+//! ```
+//!
+//! Units: millimetres at every interface, integer micrometres at the
+//! clipper boundary ([`units`]). Angles are degrees in files and on screen.
+
+pub mod error;
+pub mod geom;
+pub mod grammar;
+pub mod pattern;
+pub mod units;
+
+pub use error::{Error, Result};
+pub use pattern::Pattern;

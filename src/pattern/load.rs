@@ -1,0 +1,218 @@
+//! Reading a pattern file with located errors, and writing it back.
+
+use std::path::Path;
+
+use toml::de::{DeTable, DeValue};
+
+use super::validate::validate;
+use super::{DEFAULT_NAME, DEFAULT_SOURCE, Pattern};
+use crate::error::{Diagnostic, Error, Key, Problem, Result, path_string};
+
+/// The text a pattern came from, for locating problems found later.
+#[derive(Clone, Debug)]
+pub struct Source {
+    /// File name as shown in messages.
+    pub file: String,
+    pub text: String,
+}
+
+/// A pattern together with its source.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    pub pattern: Pattern,
+    pub source: Source,
+}
+
+impl Source {
+    pub fn new(file: impl Into<String>, text: impl Into<String>) -> Source {
+        Source {
+            file: file.into(),
+            text: text.into(),
+        }
+    }
+
+    /// 1-based line and column (in characters) of a byte offset.
+    pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let before = &self.text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        (line, before[line_start..].chars().count() + 1)
+    }
+
+    /// Byte span of the deepest existing part of a key path.
+    fn span_of(&self, path: &[Key]) -> Option<std::ops::Range<usize>> {
+        let doc = DeTable::parse(&self.text).ok()?;
+        let mut span = None;
+        let mut cur: Option<&DeValue> = None;
+        let root = doc.get_ref();
+        for (depth, k) in path.iter().enumerate() {
+            let next = match (k, cur) {
+                (Key::Field(f), None) if depth == 0 => find_key(root, f),
+                (Key::Field(f), Some(DeValue::Table(t))) => find_key(t, f),
+                (Key::Index(i), Some(DeValue::Array(a))) => a.get(*i).map(|v| (v.span(), v.get_ref())),
+                _ => None,
+            };
+            match next {
+                Some((s, v)) => {
+                    span = Some(s);
+                    cur = Some(v);
+                }
+                None => break,
+            }
+        }
+        span
+    }
+
+    /// Rule index (0-based) whose table contains a byte offset.
+    fn rule_at(&self, offset: usize) -> Option<usize> {
+        // Tables of `[[rules]]` are found by their headers: the spans that
+        // the parser gives array-of-table entries cover the keys only.
+        let mut idx: Option<usize> = None;
+        let mut count = 0usize;
+        let mut pos = 0usize;
+        for line in self.text.split_inclusive('\n') {
+            let t = line.trim_start();
+            if t.starts_with('[') {
+                let header: String = t.chars().filter(|c| !c.is_whitespace()).collect();
+                let in_rules = header.starts_with("[[rules]]") || header.starts_with("[rules.");
+                if pos > offset {
+                    break;
+                }
+                if header.starts_with("[[rules]]") {
+                    idx = Some(count);
+                    count += 1;
+                } else if !in_rules {
+                    idx = None;
+                }
+            }
+            pos += line.len();
+            if pos > offset {
+                break;
+            }
+        }
+        idx
+    }
+
+    fn diagnostic(&self, offset: usize, message: String, help: Option<String>, key: Option<String>, pattern: Option<&Pattern>, rule: Option<usize>) -> Diagnostic {
+        let (line, column) = self.line_col(offset);
+        let rule = rule.or_else(|| self.rule_at(offset)).map(|i| {
+            let name = pattern
+                .and_then(|p| p.rules.get(i))
+                .map(|r| r.name().to_string())
+                .or_else(|| self.rule_name_from_text(i))
+                .unwrap_or_else(|| "?".into());
+            (i + 1, name)
+        });
+        Diagnostic {
+            file: self.file.clone(),
+            line,
+            column,
+            rule,
+            key,
+            message,
+            help,
+        }
+    }
+
+    fn rule_name_from_text(&self, i: usize) -> Option<String> {
+        let doc = DeTable::parse(&self.text).ok()?;
+        let (_, rules) = find_key(doc.get_ref(), "rules")?;
+        let DeValue::Array(a) = rules else { return None };
+        let DeValue::Table(t) = a.get(i)?.get_ref() else { return None };
+        let (_, v) = find_key(t, "rule")?;
+        v.as_str().map(str::to_string)
+    }
+
+    /// Locate a problem found after parsing.
+    pub fn locate(&self, p: &Problem, pattern: Option<&Pattern>) -> Diagnostic {
+        let offset = self.span_of(&p.path).map_or(0, |s| s.start);
+        let key = if p.path.is_empty() { None } else { Some(path_string(&p.path)) };
+        self.diagnostic(offset, p.message.clone(), p.help.clone(), key, pattern, p.rule_index())
+    }
+
+    /// Locate a list of problems as one input error.
+    pub fn error(&self, problems: &[Problem], pattern: Option<&Pattern>) -> Error {
+        Error::Input(problems.iter().map(|p| self.locate(p, pattern)).collect())
+    }
+}
+
+fn find_key<'a, 'i>(t: &'a DeTable<'i>, name: &str) -> Option<(std::ops::Range<usize>, &'a DeValue<'i>)> {
+    t.iter()
+        .find(|(k, _)| k.get_ref().as_ref() == name)
+        .map(|(k, v)| (k.span().start..v.span().end, v.get_ref()))
+}
+
+/// A short hint for common serde messages.
+fn hint_for(message: &str) -> Option<String> {
+    if message.contains("unknown variant") && message.contains("replace") {
+        return Some(format!("valid rules: {}", super::rule::RULE_NAMES.join(", ")));
+    }
+    if message.contains("missing field `rule`") {
+        return Some(format!("every [[rules]] entry needs rule = one of: {}", super::rule::RULE_NAMES.join(", ")));
+    }
+    None
+}
+
+/// Parse and validate a pattern from text.
+pub fn parse(file: &str, text: &str) -> Result<Loaded> {
+    let source = Source::new(file, text);
+    let pattern: Pattern = match toml::from_str(text) {
+        Ok(p) => p,
+        Err(e) => {
+            let offset = e.span().map_or(0, |s| s.start);
+            let message = e.message().trim().to_string();
+            let help = hint_for(&message);
+            return Err(Error::Input(vec![source.diagnostic(offset, message, help, None, None, None)]));
+        }
+    };
+    let problems = validate(&pattern);
+    if !problems.is_empty() {
+        return Err(source.error(&problems, Some(&pattern)));
+    }
+    Ok(Loaded { pattern, source })
+}
+
+/// Load a pattern file, or the embedded default when `path` is `None`.
+pub fn load(path: Option<&Path>) -> Result<Loaded> {
+    match path {
+        None => parse(DEFAULT_NAME, DEFAULT_SOURCE),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|source| Error::Read {
+                path: p.to_path_buf(),
+                source,
+            })?;
+            parse(&p.display().to_string(), &text)
+        }
+    }
+}
+
+/// The pattern as TOML, as the editor saves it. Loading it back gives an
+/// equal pattern.
+pub fn to_toml(p: &Pattern) -> Result<String> {
+    toml::to_string(p).map_err(|e| Error::Internal(format!("cannot write pattern as TOML: {e}")))
+}
+
+/// Write `bytes` to `path` through a temporary file in the same folder and
+/// a rename, so a failure never leaves a half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let werr = |source| Error::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tessera-{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(werr(e));
+    }
+    Ok(())
+}

@@ -1,0 +1,52 @@
+//! The pattern file: a shape grammar SG = ⟨S, L, R, I⟩ (section 2.2 of the
+//! paper) plus the tiling, relief and print settings of the later stages.
+//!
+//! - [`primitive`]: S and its initial configuration I;
+//! - [`rule`]: the rule stack R (Table 1, R1..R9);
+//! - [`sections`]: tiling, relief, print, quality;
+//! - [`load`]: reading with located errors, writing back;
+//! - [`validate`]: the checks serde cannot express.
+
+pub mod load;
+pub mod primitive;
+pub mod rule;
+pub mod sections;
+pub mod validate;
+
+use serde::{Deserialize, Serialize};
+
+pub use primitive::{PaintMode, Primitive, ShapeKind};
+pub use rule::Rule;
+pub use sections::{Print, Quality, Relief, Tiling};
+
+/// A whole pattern file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pattern {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// L: the labels that shapes may carry and rules may target.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub labels: Vec<String>,
+    /// S with I.
+    pub primitive: Primitive,
+    /// R, applied top to bottom.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rules: Vec<Rule>,
+    #[serde(default)]
+    pub tiling: Tiling,
+    #[serde(default)]
+    pub relief: Relief,
+    #[serde(default)]
+    pub print: Print,
+    #[serde(default)]
+    pub quality: Quality,
+}
+
+/// The embedded default pattern's source: the paper's exemplar.
+pub const DEFAULT_SOURCE: &str = include_str!("../../fixtures/default.toml");
+
+/// The name under which the embedded default is reported.
+pub const DEFAULT_NAME: &str = "<default pattern>";

@@ -1,0 +1,465 @@
+//! The rule stack R: the nine rules of Table 1, applied in order.
+//!
+//! Every rule has `enabled` (default true: a switched-off rule stays in the
+//! stack and is skipped), `target` (a label: only shapes carrying it are
+//! affected) and `of_kind` (only shapes of that kind are affected).
+
+use serde::de::{self, Visitor};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use super::primitive::{Primitive, ShapeKind};
+use crate::geom::clip::Join;
+
+fn yes() -> bool {
+    true
+}
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+/// One entry of the rule stack, tagged by `rule = "..."`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "rule", rename_all = "snake_case")]
+pub enum Rule {
+    /// R1: replace the selected shapes by another primitive, built in each
+    /// shape's own frame (same place, size and orientation).
+    Replace(Replace),
+    /// R2: add a new element placed relative to each selected shape.
+    Add(Add),
+    /// R3: scale by λx, λy about a pivot.
+    Scale(Scale),
+    /// R4: mirror about the X or Y axis through the pivot, or any line.
+    Mirror(Mirror),
+    /// R5: `count` units, each displaced, rotated and scaled from the last.
+    Repeat(Repeat),
+    /// R6: rotate by θ about a pivot.
+    Rotate(Rotate),
+    /// R7: shear by Hx, Hy about a pivot.
+    Skew(Skew),
+    /// R8: keep only the shapes inside a region Ω.
+    Screen(Screen),
+    /// R9: add a cubic Bézier element, or bend the straight edges of shapes.
+    Bezier(Bezier),
+}
+
+/// The rule names, in Table 1 order.
+pub const RULE_NAMES: [&str; 9] = [
+    "replace", "add", "scale", "mirror", "repeat", "rotate", "skew", "screen", "bezier",
+];
+
+/// Which shapes a rule touches.
+#[derive(Clone, Copy, Debug)]
+pub struct Select<'a> {
+    pub target: Option<&'a str>,
+    pub of_kind: Option<ShapeKind>,
+}
+
+macro_rules! common {
+    ($($ty:ident),*) => {
+        $(impl $ty {
+            pub fn select(&self) -> Select<'_> {
+                Select { target: self.target.as_deref(), of_kind: self.of_kind }
+            }
+        })*
+    };
+}
+common!(Replace, Add, Scale, Mirror, Repeat, Rotate, Skew, Screen, Bezier);
+
+impl Rule {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Rule::Replace(_) => "replace",
+            Rule::Add(_) => "add",
+            Rule::Scale(_) => "scale",
+            Rule::Mirror(_) => "mirror",
+            Rule::Repeat(_) => "repeat",
+            Rule::Rotate(_) => "rotate",
+            Rule::Skew(_) => "skew",
+            Rule::Screen(_) => "screen",
+            Rule::Bezier(_) => "bezier",
+        }
+    }
+
+    /// Table 1 number, R1..R9.
+    pub fn number(&self) -> usize {
+        RULE_NAMES.iter().position(|n| *n == self.name()).unwrap() + 1
+    }
+
+    pub fn enabled(&self) -> bool {
+        match self {
+            Rule::Replace(r) => r.enabled,
+            Rule::Add(r) => r.enabled,
+            Rule::Scale(r) => r.enabled,
+            Rule::Mirror(r) => r.enabled,
+            Rule::Repeat(r) => r.enabled,
+            Rule::Rotate(r) => r.enabled,
+            Rule::Skew(r) => r.enabled,
+            Rule::Screen(r) => r.enabled,
+            Rule::Bezier(r) => r.enabled,
+        }
+    }
+
+    pub fn set_enabled(&mut self, on: bool) {
+        match self {
+            Rule::Replace(r) => r.enabled = on,
+            Rule::Add(r) => r.enabled = on,
+            Rule::Scale(r) => r.enabled = on,
+            Rule::Mirror(r) => r.enabled = on,
+            Rule::Repeat(r) => r.enabled = on,
+            Rule::Rotate(r) => r.enabled = on,
+            Rule::Skew(r) => r.enabled = on,
+            Rule::Screen(r) => r.enabled = on,
+            Rule::Bezier(r) => r.enabled = on,
+        }
+    }
+
+    pub fn select(&self) -> Select<'_> {
+        match self {
+            Rule::Replace(r) => r.select(),
+            Rule::Add(r) => r.select(),
+            Rule::Scale(r) => r.select(),
+            Rule::Mirror(r) => r.select(),
+            Rule::Repeat(r) => r.select(),
+            Rule::Rotate(r) => r.select(),
+            Rule::Skew(r) => r.select(),
+            Rule::Screen(r) => r.select(),
+            Rule::Bezier(r) => r.select(),
+        }
+    }
+}
+
+/// Where a transformation is centred.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Pivot {
+    /// The world origin: the matrices of Table 1 exactly.
+    Origin,
+    /// The centre of the bounding box of the selected shapes (default).
+    #[default]
+    Center,
+    /// Each shape about its own centroid.
+    Each,
+    /// A point in mm.
+    Point([f64; 2]),
+}
+
+impl Serialize for Pivot {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Pivot::Origin => s.serialize_str("origin"),
+            Pivot::Center => s.serialize_str("center"),
+            Pivot::Each => s.serialize_str("each"),
+            Pivot::Point(p) => p.serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Pivot {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Pivot;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(r#""origin", "center", "each" or a point [x, y] in mm"#)
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Pivot, E> {
+                match v {
+                    "origin" => Ok(Pivot::Origin),
+                    "center" | "centre" => Ok(Pivot::Center),
+                    "each" => Ok(Pivot::Each),
+                    _ => Err(E::custom(format!(
+                        r#"unknown pivot `{v}`, expected "origin", "center", "each" or a point [x, y]"#
+                    ))),
+                }
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut a: A) -> Result<Pivot, A::Error> {
+                let x: f64 = a.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let y: f64 = a.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                if a.next_element::<f64>()?.is_some() {
+                    return Err(de::Error::invalid_length(3, &self));
+                }
+                Ok(Pivot::Point([x, y]))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+fn is_default_pivot(p: &Pivot) -> bool {
+    *p == Pivot::Center
+}
+
+/// A region Ω in mm: a rectangle (`origin` = lower-left corner, `size`), a
+/// circle (`center`, `radius`) or a polygon (`vertices`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    pub shape: RegionShape,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RegionShape {
+    Rect,
+    Circle,
+    Polygon,
+}
+
+impl Region {
+    pub fn rect(origin: [f64; 2], size: [f64; 2]) -> Region {
+        Region {
+            shape: RegionShape::Rect,
+            origin: Some(origin),
+            size: Some(size),
+            center: None,
+            radius: None,
+            vertices: None,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Replace {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    /// The new primitive. Its size is relative: 1 means the replaced shape's size.
+    pub with: Primitive,
+    /// Extra scale of the replacement, default 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
+    /// Extra rotation of the replacement in degrees, default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<f64>,
+}
+
+/// Where on an existing shape an added element is anchored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Anchor {
+    /// The shape's centroid.
+    #[default]
+    Center,
+    /// Vertex `index` of the shape.
+    Vertex,
+    /// The midpoint of edge `index`.
+    Edge,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Add {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    /// The new element; its `center` is an offset from the anchor point.
+    pub shape: Primitive,
+    #[serde(default)]
+    pub at: Anchor,
+    /// Vertex or edge number for `at = "vertex"` / `"edge"`, default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub index: Option<usize>,
+    /// Turn the new element with the anchor (the edge direction, or the
+    /// shape's own rotation). Default false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub align: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scale {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    /// Uniform λ (sets both λx and λy).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub factor: Option<f64>,
+    /// λx, default 1 (or `factor`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sx: Option<f64>,
+    /// λy, default 1 (or `factor`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sy: Option<f64>,
+    #[serde(default, skip_serializing_if = "is_default_pivot")]
+    pub pivot: Pivot,
+}
+
+/// `x`: over the X axis (Kx = 1, Ky = -1); `y`: over the Y axis
+/// (Kx = -1, Ky = 1); `both`: through the pivot point (Kx = Ky = -1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MirrorAxis {
+    X,
+    Y,
+    Both,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mirror {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    /// Axis through the pivot; give either this or `line`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<MirrorAxis>,
+    /// Any line, as two points in mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<[[f64; 2]; 2]>,
+    /// Keep the original next to its mirror image (default true).
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub keep: bool,
+    #[serde(default, skip_serializing_if = "is_default_pivot")]
+    pub pivot: Pivot,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Repeat {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    /// Units in the result, the original included (the paper's N + 1).
+    pub count: u32,
+    /// Displacement (Mx, My) in mm from each unit to the next.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<[f64; 2]>,
+    /// Degrees each unit turns from the last, about the pivot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotate: Option<f64>,
+    /// Scale of each unit relative to the last, about the pivot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
+    #[serde(default, skip_serializing_if = "is_default_pivot")]
+    pub pivot: Pivot,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rotate {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    /// θ in degrees, counter-clockwise.
+    pub angle: f64,
+    #[serde(default, skip_serializing_if = "is_default_pivot")]
+    pub pivot: Pivot,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Skew {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    /// Horizontal skew coefficient: x' = x + Hx·y.
+    #[serde(default)]
+    pub hx: f64,
+    /// Vertical skew coefficient: y' = y + Hy·x.
+    #[serde(default)]
+    pub hy: f64,
+    #[serde(default, skip_serializing_if = "is_default_pivot")]
+    pub pivot: Pivot,
+}
+
+/// How R8 decides that a shape is inside Ω.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ScreenTest {
+    /// The shape's centroid is inside.
+    #[default]
+    Centroid,
+    /// Every point of the shape is inside.
+    All,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Screen {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    pub region: Region,
+    #[serde(default)]
+    pub test: ScreenTest,
+    /// Keep the shapes outside Ω instead.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub invert: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BezierMode {
+    /// Add the curve P0..P3 as an open, stroked element.
+    Curve,
+    /// Bend every straight edge of the selected shapes: P0 and P3 are the
+    /// edge ends, P1 and P2 are given as [u, v] in edge-local fractions
+    /// (u along the edge, v to its left, both times the edge length).
+    Bend,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bezier {
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub of_kind: Option<ShapeKind>,
+    pub mode: BezierMode,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p0: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p1: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p2: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p3: Option<[f64; 2]>,
+    /// Bend: only these edge numbers (default every edge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edges: Option<Vec<usize>>,
+    /// Curve: label from `labels` for the new element.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+    /// Curve: stroke width in mm (default: the primitive's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stroke_width: Option<f64>,
+    /// Curve: stroke joins and ends (default: the primitive's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub join: Option<Join>,
+}

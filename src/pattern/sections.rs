@@ -1,0 +1,314 @@
+//! The `tiling`, `relief`, `print` and `quality` sections.
+
+use serde::{Deserialize, Serialize};
+
+use super::rule::Region;
+
+fn d_gap() -> f64 {
+    2.0
+}
+fn d_fabric() -> Region {
+    Region::rect([0.0, 0.0], [150.0, 150.0])
+}
+fn d_half() -> f64 {
+    0.5
+}
+fn d_180() -> f64 {
+    180.0
+}
+
+/// Lattice translation (section 2.4): Δx, Δy are the motif's bounding box
+/// plus the gap g.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tiling {
+    /// square (default), brick, hexagonal or triangular.
+    #[serde(default)]
+    pub lattice: Lattice,
+    /// Inter-unit gap g in mm (the paper uses 1 to 5), default 2.
+    #[serde(default = "d_gap")]
+    pub gap: f64,
+    /// Exactly [columns, rows] tiles; without it the fabric is filled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<[u32; 2]>,
+    /// Brick: shift of every other row, as a fraction of Δx (default 0.5).
+    #[serde(default = "d_half")]
+    pub row_offset: f64,
+    /// Mirror or rotate every other row, column or tile.
+    #[serde(default)]
+    pub alternate: Alternate,
+    /// Degrees for the rotating alternations (default 180).
+    #[serde(default = "d_180")]
+    pub alternate_angle: f64,
+    /// At the fabric boundary: clip the tiles (default) or keep whole tiles only.
+    #[serde(default)]
+    pub trim: Trim,
+    /// The fabric region, default a 150 × 150 mm rectangle at the origin.
+    #[serde(default = "d_fabric")]
+    pub fabric: Region,
+    /// Controlled variation fields.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub vary: Vec<Variation>,
+}
+
+impl Default for Tiling {
+    fn default() -> Self {
+        Tiling {
+            lattice: Lattice::default(),
+            gap: d_gap(),
+            count: None,
+            row_offset: d_half(),
+            alternate: Alternate::default(),
+            alternate_angle: d_180(),
+            trim: Trim::default(),
+            fabric: d_fabric(),
+            vary: Vec::new(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Lattice {
+    #[default]
+    Square,
+    /// Offset rows.
+    Brick,
+    /// Hexagonal packing: spacing is the motif's circumscribed diameter + g.
+    Hexagonal,
+    /// Rows of alternately upright and inverted tiles, packed as close as
+    /// the gap allows.
+    Triangular,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Alternate {
+    #[default]
+    None,
+    MirrorRows,
+    MirrorColumns,
+    MirrorChecker,
+    RotateRows,
+    RotateColumns,
+    RotateChecker,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Trim {
+    #[default]
+    Clip,
+    Whole,
+}
+
+/// What a variation field drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VaryParam {
+    /// Tile rotation in degrees.
+    Rotation,
+    /// Tile scale factor.
+    Scale,
+    /// Relief height in mm (used by the relief stage).
+    Height,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Field {
+    /// Independent seeded random value per tile.
+    Random,
+    /// Perlin gradient noise sampled at the tile centre.
+    Perlin,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MapperKind {
+    #[default]
+    Linear,
+    /// Smoothstep 3t² - 2t³.
+    Ease,
+    /// One period of a sine, 0.5 + 0.5 sin(2πt).
+    Sine,
+    /// Gaussian bell centred at 0.5.
+    Bell,
+    /// Piecewise linear through `points`.
+    Custom,
+}
+
+/// A field in [0, 1] at each tile, mapped through a graph mapper onto
+/// `range` of the driven parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variation {
+    pub param: VaryParam,
+    pub field: Field,
+    #[serde(default)]
+    pub seed: u64,
+    /// Perlin: features per mm (default 0.02, one every 50 mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+    /// Perlin: octaves (1 to 8, default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub octaves: Option<u32>,
+    #[serde(default)]
+    pub mapper: MapperKind,
+    /// Custom mapper: [x, y] points with x in [0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<[f64; 2]>>,
+    /// [min, max] of the parameter: degrees, a factor, or mm.
+    pub range: [f64; 2],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReliefKind {
+    /// Straight extrusion to `height`.
+    #[default]
+    Extrude,
+    /// Lofted or faceted: taper to `top_scale`, `chamfer`, or a pyramid `roof`.
+    Loft,
+    /// Hollow shell with walls `wall` thick, open top or perforated.
+    Hollow,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BaseMode {
+    #[default]
+    None,
+    /// One plate under the whole fabric region.
+    Region,
+    /// A plate under each tile.
+    Tile,
+}
+
+fn d_height() -> f64 {
+    2.0
+}
+
+/// How the 2-D layout becomes a solid (section 2.3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Relief {
+    #[serde(default)]
+    pub kind: ReliefKind,
+    /// Relief height h in mm, default 2.
+    #[serde(default = "d_height")]
+    pub height: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_scale: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chamfer: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roof: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub open_top: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub perforation: Option<f64>,
+    #[serde(default)]
+    pub base: BaseMode,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_thickness: Option<f64>,
+}
+
+impl Default for Relief {
+    fn default() -> Self {
+        Relief {
+            kind: ReliefKind::Extrude,
+            height: d_height(),
+            top_scale: None,
+            chamfer: None,
+            roof: None,
+            wall: None,
+            open_top: None,
+            perforation: None,
+            base: BaseMode::None,
+            base_thickness: None,
+        }
+    }
+}
+
+fn d_adhesion() -> f64 {
+    1.0
+}
+fn d_fabric_t() -> f64 {
+    0.5
+}
+fn d_t() -> f64 {
+    2.0
+}
+fn d_g() -> f64 {
+    1.0
+}
+fn d_r() -> f64 {
+    1.0
+}
+
+/// Fabrication settings (section 2.5). The `min_*` limits default to the
+/// paper's: t ≥ 2 mm, g ≥ 1 mm, r ≥ 1 mm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Print {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub printer: Option<String>,
+    /// Height of the adhesion layer printed before the fabric goes down.
+    #[serde(default = "d_adhesion")]
+    pub adhesion_height: f64,
+    /// Thickness of the fabric; every layer after the pause is raised by it.
+    #[serde(default = "d_fabric_t")]
+    pub fabric_thickness: f64,
+    /// Extra pause heights in mm.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pause_at: Vec<f64>,
+    #[serde(default = "d_t")]
+    pub min_thickness: f64,
+    #[serde(default = "d_g")]
+    pub min_gap: f64,
+    #[serde(default = "d_r")]
+    pub min_radius: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_island_area: Option<f64>,
+}
+
+impl Default for Print {
+    fn default() -> Self {
+        Print {
+            material: None,
+            printer: None,
+            adhesion_height: d_adhesion(),
+            fabric_thickness: d_fabric_t(),
+            pause_at: Vec::new(),
+            min_thickness: d_t(),
+            min_gap: d_g(),
+            min_radius: d_r(),
+            min_island_area: None,
+        }
+    }
+}
+
+fn d_tol() -> f64 {
+    0.02
+}
+
+/// Flattening accuracy.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Quality {
+    /// Largest chord error in mm for fillets, Bézier curves and
+    /// tolerance-given circles (default 0.02).
+    #[serde(default = "d_tol")]
+    pub tolerance: f64,
+}
+
+impl Default for Quality {
+    fn default() -> Self {
+        Quality { tolerance: d_tol() }
+    }
+}
