@@ -27,7 +27,13 @@
 pub mod error;
 pub mod geom;
 pub mod grammar;
+pub mod paint;
 pub mod pattern;
+pub mod pipeline;
+pub mod preview;
+pub mod stats;
+pub mod svg;
+pub mod tiling;
 pub mod units;
 
 pub use error::{Error, Result};

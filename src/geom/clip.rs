@@ -111,6 +111,13 @@ pub fn stroke(pts: &[DVec2], closed: bool, width: f64, join: Join) -> Vec<Ring> 
     from_paths(inflate(path, width * 0.5, jt, et, MITER_LIMIT))
 }
 
+/// A closed polyline in mm grown (delta > 0) or shrunk by `delta` mm with
+/// round joins.
+pub fn offset_polygon(pts: &[DVec2], delta: f64) -> Vec<Ring> {
+    let path: Paths<Micro> = Paths::new(vec![Path::new(pts.iter().map(|p| Point::new(p.x, p.y)).collect())]);
+    from_paths(inflate(path, delta, JoinType::Round, EndType::Polygon, MITER_LIMIT))
+}
+
 /// Sort rings from a clipper result into polygons: counter-clockwise rings
 /// are outers, clockwise ones holes, each hole given to the smallest outer
 /// that contains it.

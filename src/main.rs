@@ -1,0 +1,226 @@
+//! The `tessera` command: a thin layer over the library.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use tessera::error::Error;
+use tessera::pattern::load::{self, Loaded, write_atomic};
+use tessera::pipeline::{Built, build};
+use tessera::preview::{self, Style};
+use tessera::{stats, svg};
+
+#[derive(Parser)]
+#[command(name = "tessera", version, about = "Tessellated relief textures for 3-D printing onto fabric")]
+#[command(after_help = "Without a command, tessera previews the embedded default pattern.\nPATTERN is a TOML pattern file; when it is left out, the embedded default is used.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Cmd>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Print the tiled pattern as braille (or ASCII).
+    Preview {
+        pattern: Option<PathBuf>,
+        /// ASCII shades instead of braille.
+        #[arg(long)]
+        ascii: bool,
+        /// Largest width in columns (default: the terminal's, or 80).
+        #[arg(long)]
+        width: Option<usize>,
+        /// Largest height in rows (default: the terminal's, or 24).
+        #[arg(long)]
+        height: Option<usize>,
+        /// Show one motif instead of the tiled layout.
+        #[arg(long)]
+        motif: bool,
+    },
+    /// Write the tiled pattern to a file.
+    Export {
+        pattern: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Svg)]
+        format: Format,
+        /// Output file ("-" for standard output).
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Print tile count, bounding box, covered area, coverage and path length.
+    Info {
+        pattern: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write the pattern back as canonical TOML (as the editor saves it).
+    Fmt {
+        pattern: Option<PathBuf>,
+        /// Output file (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Start a new pattern file from the embedded default.
+    New {
+        file: PathBuf,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Svg,
+}
+
+fn terminal_size() -> (usize, usize) {
+    if std::io::stdout().is_terminal()
+        && let Ok((w, h)) = crossterm::terminal::size()
+        && w > 0
+        && h > 0
+    {
+        return (w as usize, h as usize);
+    }
+    (80, 24)
+}
+
+fn loaded(p: Option<&Path>) -> Result<Loaded, Error> {
+    load::load(p)
+}
+
+fn caption(l: &Loaded, b: &Built) -> String {
+    let s = stats::stats(&b.layout, b.motif.shapes.len());
+    let name = l.pattern.name.clone().unwrap_or_else(|| l.source.file.clone());
+    let fs = b.layout.fabric.bbox().size();
+    format!(
+        "{name} · {} tiles · fabric {:.0}×{:.0} mm · coverage {:.1} %",
+        s.tiles,
+        fs.x,
+        fs.y,
+        s.coverage * 100.0
+    )
+}
+
+fn preview_lines(b: &Built, motif: bool, style: Style, cols: usize, rows: usize) -> Vec<String> {
+    let o = preview::Options { style, cols, rows };
+    if motif {
+        let mut view = b.region.bbox;
+        let pad = view.size().max_element() * 0.05;
+        view.min -= glam::DVec2::splat(pad);
+        view.max += glam::DVec2::splat(pad);
+        preview::render(b.region.polygons.iter(), view, None, o)
+    } else {
+        let view = b.layout.fabric.bbox();
+        preview::render(b.layout.polygons(), view, Some(&b.layout.fabric_polygon), o)
+    }
+}
+
+fn write_out(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    if path == Path::new("-") {
+        std::io::stdout().write_all(bytes).map_err(|source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+    } else {
+        write_atomic(path, bytes)
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Error> {
+    let mut out = String::new();
+    match cli.command {
+        None => {
+            let l = loaded(None)?;
+            let b = build(&l)?;
+            let (w, h) = terminal_size();
+            for line in preview_lines(&b, false, Style::Braille, w, h.saturating_sub(2).max(4)) {
+                out.push_str(&line);
+                out.push('\n');
+            }
+            out.push_str(&caption(&l, &b));
+            out.push('\n');
+            out.push_str("hint: `tessera new my.toml` starts your own pattern; `tessera --help` lists every command\n");
+        }
+        Some(Cmd::Preview {
+            pattern,
+            ascii,
+            width,
+            height,
+            motif,
+        }) => {
+            let l = loaded(pattern.as_deref())?;
+            let b = build(&l)?;
+            let (tw, th) = terminal_size();
+            let cols = width.unwrap_or(tw);
+            let rows = height.unwrap_or(th).saturating_sub(1).max(1);
+            let style = if ascii { Style::Ascii } else { Style::Braille };
+            for line in preview_lines(&b, motif, style, cols, rows) {
+                out.push_str(&line);
+                out.push('\n');
+            }
+            out.push_str(&caption(&l, &b));
+            out.push('\n');
+        }
+        Some(Cmd::Export { pattern, format, output }) => {
+            let l = loaded(pattern.as_deref())?;
+            let b = build(&l)?;
+            let doc = match format {
+                Format::Svg => svg::to_svg(&b.layout, l.pattern.name.as_deref().unwrap_or(&l.source.file)),
+            };
+            write_out(&output, doc.as_bytes())?;
+            if output != Path::new("-") {
+                eprintln!("wrote {}", output.display());
+            }
+        }
+        Some(Cmd::Info { pattern, json }) => {
+            let l = loaded(pattern.as_deref())?;
+            let b = build(&l)?;
+            let s = stats::stats(&b.layout, b.motif.shapes.len());
+            if json {
+                out = serde_json::to_string_pretty(&s).map_err(|e| Error::Internal(e.to_string()))?;
+                out.push('\n');
+            } else {
+                out = format!("{}\n{s}\n", l.source.file);
+            }
+        }
+        Some(Cmd::Fmt { pattern, output }) => {
+            let l = loaded(pattern.as_deref())?;
+            let text = load::to_toml(&l.pattern)?;
+            match output {
+                Some(o) => write_out(&o, text.as_bytes())?,
+                None => out = text,
+            }
+        }
+        Some(Cmd::New { file, force }) => {
+            if file.exists() && !force {
+                return Err(Error::Input(vec![tessera::error::Diagnostic {
+                    file: file.display().to_string(),
+                    line: 1,
+                    column: 1,
+                    rule: None,
+                    key: None,
+                    message: "the file exists already".into(),
+                    help: Some("pick another name, or pass --force to overwrite it".into()),
+                }]));
+            }
+            write_atomic(&file, tessera::pattern::DEFAULT_SOURCE.as_bytes())?;
+            eprintln!("wrote {} (the paper's exemplar); edit it and run `tessera preview {}`", file.display(), file.display());
+        }
+    }
+    let mut stdout = std::io::stdout().lock();
+    // a closed pipe (e.g. `| head`) is not an error worth reporting
+    let _ = stdout.write_all(out.as_bytes());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            if e.is_bad_input() { ExitCode::from(2) } else { ExitCode::from(1) }
+        }
+    }
+}

@@ -1,0 +1,25 @@
+//! The stages run in order on a loaded pattern, with every problem located
+//! in the pattern's source.
+
+use crate::error::Result;
+use crate::grammar::{self, Motif};
+use crate::paint::{self, MotifRegion};
+use crate::pattern::load::Loaded;
+use crate::tiling::{self, Layout};
+
+/// The outputs of the 2-D stages.
+#[derive(Clone, Debug)]
+pub struct Built {
+    pub motif: Motif,
+    pub region: MotifRegion,
+    pub layout: Layout,
+}
+
+/// Evaluate the rule stack, paint the motif and tile it.
+pub fn build(l: &Loaded) -> Result<Built> {
+    let p = &l.pattern;
+    let motif = grammar::evaluate(p).map_err(|e| l.source.error(&[e], Some(p)))?;
+    let region = paint::motif_region(&motif, p.quality.tolerance);
+    let layout = tiling::tile(p, &region).map_err(|e| l.source.error(&[e], Some(p)))?;
+    Ok(Built { motif, region, layout })
+}

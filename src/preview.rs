@@ -1,0 +1,228 @@
+//! Terminal previews: a polygon raster shown as braille (2 × 4 dots a
+//! cell) or ASCII shades. Terminal cells are about twice as tall as wide,
+//! so a braille dot is about square and an ASCII cell is two units tall.
+
+use glam::DVec2;
+
+use crate::geom::poly::{BBox, Polygon};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    Braille,
+    Ascii,
+}
+
+/// Samples per dot along each axis; a dot is lit when at least a third of
+/// its samples are inside.
+const SS: usize = 3;
+
+/// A coverage raster in samples, row 0 at the top.
+struct Raster {
+    w: usize,
+    h: usize,
+    bits: Vec<bool>,
+}
+
+impl Raster {
+    fn new(w: usize, h: usize) -> Raster {
+        Raster {
+            w,
+            h,
+            bits: vec![false; w * h],
+        }
+    }
+
+    /// Even-odd scanline fill of every ring, sampled at sample centres.
+    fn fill<'a>(&mut self, rings: impl Iterator<Item = &'a [crate::units::IPoint]>, map: &dyn Fn(DVec2) -> DVec2) {
+        let mut edges: Vec<(f64, f64, f64, f64)> = Vec::new();
+        for r in rings {
+            let n = r.len();
+            for i in 0..n {
+                let a = map(r[i].to_mm());
+                let b = map(r[(i + 1) % n].to_mm());
+                if a.y != b.y {
+                    edges.push((a.x, a.y, b.x, b.y));
+                }
+            }
+        }
+        // bucket edges by the first sample row they reach
+        let mut buckets: Vec<Vec<usize>> = vec![Vec::new(); self.h];
+        for (k, e) in edges.iter().enumerate() {
+            let ymin = e.1.min(e.3);
+            let row = (ymin - 0.5).ceil().max(0.0) as usize;
+            if row < self.h {
+                buckets[row].push(k);
+            }
+        }
+        let mut active: Vec<usize> = Vec::new();
+        let mut xs: Vec<f64> = Vec::new();
+        for y in 0..self.h {
+            let yc = y as f64 + 0.5;
+            active.extend(buckets[y].iter().copied());
+            active.retain(|&k| edges[k].1.max(edges[k].3) > yc);
+            xs.clear();
+            for &k in &active {
+                let (x0, y0, x1, y1) = edges[k];
+                if (y0 <= yc) != (y1 <= yc) {
+                    xs.push(x0 + (yc - y0) / (y1 - y0) * (x1 - x0));
+                }
+            }
+            xs.sort_by(f64::total_cmp);
+            for pair in xs.chunks_exact(2) {
+                let a = (pair[0] - 0.5).ceil().max(0.0) as usize;
+                let b = ((pair[1] - 0.5).floor() + 1.0).min(self.w as f64).max(0.0) as usize;
+                for x in a..b.max(a) {
+                    let i = y * self.w + x;
+                    self.bits[i] = !self.bits[i];
+                }
+            }
+        }
+    }
+
+    /// Mark the samples along a closed polyline.
+    fn stroke(&mut self, pts: &[DVec2]) {
+        let n = pts.len();
+        for i in 0..n {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            let steps = ((b - a).abs().max_element() * 2.0).ceil().max(1.0) as usize;
+            for k in 0..=steps {
+                let p = a + (b - a) * (k as f64 / steps as f64);
+                // the far edges of the view fall on the last sample
+                let x = p.x.floor().clamp(0.0, (self.w - 1) as f64) as usize;
+                let y = p.y.floor().clamp(0.0, (self.h - 1) as f64) as usize;
+                if p.x >= -1.0 && p.y >= -1.0 && p.x <= self.w as f64 + 1.0 && p.y <= self.h as f64 + 1.0 {
+                    self.bits[y * self.w + x] = true;
+                }
+            }
+        }
+    }
+
+    fn coverage(&self, x0: usize, y0: usize, w: usize, h: usize) -> f64 {
+        let mut n = 0;
+        for y in y0..(y0 + h).min(self.h) {
+            for x in x0..(x0 + w).min(self.w) {
+                n += self.bits[y * self.w + x] as usize;
+            }
+        }
+        n as f64 / (w * h) as f64
+    }
+}
+
+/// Options for one preview.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    pub style: Style,
+    /// Largest size in terminal cells.
+    pub cols: usize,
+    pub rows: usize,
+}
+
+/// Render polygons seen through `view` (mm) into at most `cols × rows`
+/// cells, keeping the aspect ratio; `frame` is drawn as an outline.
+pub fn render<'a>(polys: impl Iterator<Item = &'a Polygon>, view: BBox, frame: Option<&Polygon>, o: Options) -> Vec<String> {
+    let (dots_x, dots_y) = match o.style {
+        Style::Braille => (2, 4),
+        Style::Ascii => (1, 2),
+    };
+    let size = view.size().max(DVec2::splat(1e-6));
+    let (cols, rows) = (o.cols.max(1), o.rows.max(1));
+    // dots per mm so the view fits both ways
+    let k = ((cols * dots_x) as f64 / size.x).min((rows * dots_y) as f64 / size.y);
+    let used_cols = ((size.x * k / dots_x as f64).round() as usize).clamp(1, cols);
+    let used_rows = ((size.y * k / dots_y as f64).round() as usize).clamp(1, rows);
+    let (cw, ch) = (used_cols * dots_x * SS, used_rows * dots_y * SS);
+    let scale = k * SS as f64;
+    let off = DVec2::new(cw as f64, ch as f64) * 0.5 - DVec2::new(size.x, size.y) * scale * 0.5;
+    let map = move |p: DVec2| -> DVec2 {
+        let q = (p - view.min) * scale + off;
+        DVec2::new(q.x, ch as f64 - q.y)
+    };
+    let mut r = Raster::new(cw, ch);
+    let polys: Vec<&Polygon> = polys.collect();
+    r.fill(polys.iter().flat_map(|p| p.rings().map(|x| x.as_slice())), &map);
+    if let Some(f) = frame {
+        let pts: Vec<DVec2> = f.outer.iter().map(|v| map(v.to_mm())).collect();
+        r.stroke(&pts);
+    }
+    let mut out = Vec::with_capacity(used_rows);
+    for cy in 0..used_rows {
+        let mut line = String::with_capacity(used_cols * 3);
+        for cx in 0..used_cols {
+            match o.style {
+                Style::Braille => {
+                    const BIT: [[u32; 4]; 2] = [[0x01, 0x02, 0x04, 0x40], [0x08, 0x10, 0x20, 0x80]];
+                    let mut bits = 0u32;
+                    for dx in 0..2 {
+                        for dy in 0..4 {
+                            let (x0, y0) = ((cx * 2 + dx) * SS, (cy * 4 + dy) * SS);
+                            if r.coverage(x0, y0, SS, SS) >= 1.0 / 3.0 {
+                                bits |= BIT[dx][dy];
+                            }
+                        }
+                    }
+                    line.push(char::from_u32(0x2800 + bits).unwrap_or(' '));
+                }
+                Style::Ascii => {
+                    const RAMP: &[u8] = b" .:-=+*#%@";
+                    let c = r.coverage(cx * SS, cy * 2 * SS, SS, 2 * SS);
+                    let i = (c * (RAMP.len() - 1) as f64).round() as usize;
+                    line.push(RAMP[i.min(RAMP.len() - 1)] as char);
+                }
+            }
+        }
+        out.push(line);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::poly::ring_from_mm;
+
+    fn square(x: f64, y: f64, s: f64) -> Polygon {
+        Polygon {
+            outer: ring_from_mm(&[DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]),
+            holes: vec![],
+        }
+    }
+
+    fn view(w: f64, h: f64) -> BBox {
+        BBox {
+            min: DVec2::ZERO,
+            max: DVec2::new(w, h),
+        }
+    }
+
+    #[test]
+    fn full_square_is_all_dots() {
+        let p = square(0.0, 0.0, 10.0);
+        let lines = render([&p].into_iter(), view(10.0, 8.0), None, Options { style: Style::Braille, cols: 5, rows: 5 });
+        // 10 × 8 mm at one dot a mm: 5 columns of 2 dots, 2 rows of 4 dots
+        assert_eq!(lines.len(), 2);
+        assert!(lines.iter().all(|l| l.chars().all(|c| c == '⣿')), "{lines:?}");
+        assert_eq!(lines[0].chars().count(), 5);
+    }
+
+    #[test]
+    fn left_half_lit_in_ascii() {
+        let p = square(0.0, 0.0, 10.0);
+        let lines = render([&p].into_iter(), view(20.0, 10.0), None, Options { style: Style::Ascii, cols: 20, rows: 10 });
+        assert_eq!(lines.len(), 5);
+        for l in &lines {
+            assert_eq!(&l[..10], "@@@@@@@@@@");
+            assert_eq!(&l[10..], "          ");
+        }
+    }
+
+    #[test]
+    fn holes_are_empty() {
+        // 12 × 24 mm in 3 × 3 ASCII cells of 4 × 8 mm; the hole is the middle cell
+        let mut hole = ring_from_mm(&[DVec2::new(4.0, 8.0), DVec2::new(8.0, 8.0), DVec2::new(8.0, 16.0), DVec2::new(4.0, 16.0)]);
+        hole.reverse();
+        let outer = ring_from_mm(&[DVec2::ZERO, DVec2::new(12.0, 0.0), DVec2::new(12.0, 24.0), DVec2::new(0.0, 24.0)]);
+        let p = Polygon { outer, holes: vec![hole] };
+        let lines = render([&p].into_iter(), view(12.0, 24.0), None, Options { style: Style::Ascii, cols: 3, rows: 3 });
+        assert_eq!(lines, vec!["@@@".to_string(), "@ @".into(), "@@@".into()]);
+    }
+}

@@ -1,0 +1,84 @@
+//! Numbers about a layout, as `tessera info` prints them.
+
+use serde::Serialize;
+
+use crate::geom::poly::{BBox, Polygon};
+use crate::tiling::Layout;
+
+/// Summary figures of a tiled pattern. Lengths in mm, areas in mm².
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Stats {
+    pub tiles: usize,
+    /// Tiles cut by the fabric boundary.
+    pub clipped_tiles: usize,
+    /// Shapes in one motif.
+    pub motif_shapes: usize,
+    /// Separate pieces (polygons) in the whole layout.
+    pub polygons: usize,
+    pub holes: usize,
+    pub vertices: usize,
+    /// [min x, min y, max x, max y] of the printed area.
+    pub bbox: [f64; 4],
+    pub width: f64,
+    pub height: f64,
+    /// Printed area.
+    pub covered_area: f64,
+    pub fabric_area: f64,
+    /// covered_area / fabric_area.
+    pub coverage: f64,
+    /// Total boundary length of the printed area (outer and hole outlines):
+    /// the length of one wall loop around everything printed.
+    pub path_length: f64,
+    /// [Δx, Δy] of the lattice.
+    pub lattice_step: [f64; 2],
+}
+
+pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
+    let mut bbox = BBox::EMPTY;
+    let (mut polygons, mut holes, mut vertices) = (0, 0, 0);
+    let (mut area, mut length) = (0.0, 0.0);
+    for p in layout.polygons() {
+        polygons += 1;
+        holes += p.holes.len();
+        vertices += p.vertex_count();
+        area += p.area_mm2();
+        length += p.perimeter_mm();
+        bbox = bbox.union(&Polygon::bbox(p));
+    }
+    let fabric_area = layout.fabric.area_mm2();
+    let r6 = |v: f64| (v * 1e6).round() / 1e6;
+    let b = if bbox.is_empty() { [0.0; 4] } else { [bbox.min.x, bbox.min.y, bbox.max.x, bbox.max.y] };
+    Stats {
+        tiles: layout.tiles.len(),
+        clipped_tiles: layout.tiles.iter().filter(|t| t.clipped).count(),
+        motif_shapes,
+        polygons,
+        holes,
+        vertices,
+        bbox: b.map(r6),
+        width: r6(bbox.size().x),
+        height: r6(bbox.size().y),
+        covered_area: r6(area),
+        fabric_area: r6(fabric_area),
+        coverage: r6(if fabric_area > 0.0 { area / fabric_area } else { 0.0 }),
+        path_length: r6(length),
+        lattice_step: [r6(layout.step.0.x), r6(layout.step.1.y)],
+    }
+}
+
+impl std::fmt::Display for Stats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "tiles            {} ({} clipped at the fabric edge)", self.tiles, self.clipped_tiles)?;
+        writeln!(f, "motif shapes     {}", self.motif_shapes)?;
+        writeln!(f, "polygons         {} ({} holes, {} vertices)", self.polygons, self.holes, self.vertices)?;
+        writeln!(
+            f,
+            "bounding box     {:.3} × {:.3} mm, from ({:.3}, {:.3}) to ({:.3}, {:.3})",
+            self.width, self.height, self.bbox[0], self.bbox[1], self.bbox[2], self.bbox[3]
+        )?;
+        writeln!(f, "lattice step     Δx {:.3} mm, Δy {:.3} mm", self.lattice_step[0], self.lattice_step[1])?;
+        writeln!(f, "covered area     {:.3} mm² of {:.3} mm² fabric", self.covered_area, self.fabric_area)?;
+        writeln!(f, "coverage         {:.2} %", self.coverage * 100.0)?;
+        write!(f, "path length      {:.3} mm", self.path_length)
+    }
+}

@@ -1,0 +1,387 @@
+//! Tessellation (section 2.4): the motif region is placed on a lattice
+//! with Δx, Δy = its bounding box + g, turned or mirrored on alternate
+//! rows, columns or tiles, varied per tile by seeded fields, and trimmed to
+//! the fabric region. The result is plain 2-D geometry in integer µm.
+//!
+//! - [`lattice`]: lattice kinds and the box that holds every tile variant;
+//! - [`variation`]: random and Perlin fields, graph mappers.
+
+pub mod lattice;
+pub mod variation;
+
+use glam::{DAffine2, DVec2};
+
+use crate::error::{Key, Problem};
+use crate::geom::clip;
+use crate::geom::poly::{BBox, Polygon, polygons_bbox};
+use crate::paint::MotifRegion;
+use crate::pattern::Pattern;
+use crate::pattern::rule::{Region, RegionShape};
+use crate::pattern::sections::{Alternate, Lattice, Trim, VaryParam};
+use crate::units::IPoint;
+use lattice::Spec;
+use variation::Sampler;
+
+/// Most tiles a layout may hold.
+pub const MAX_TILES: usize = 20_000;
+/// Most polygons (tiles × motif polygons) a layout may hold.
+pub const MAX_POLYGONS: usize = 200_000;
+
+/// One placed tile.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tile {
+    /// Column and row from the lower left, from 0.
+    pub col: i64,
+    pub row: i64,
+    /// Centre of the tile's bounding box before trimming, mm.
+    pub center: DVec2,
+    /// Degrees, from alternation and variation.
+    pub rotation: f64,
+    pub scale: f64,
+    pub mirrored: bool,
+    /// Relief height from a height variation, mm.
+    pub height: Option<f64>,
+    /// True when the fabric boundary cut this tile.
+    pub clipped: bool,
+    pub polygons: Vec<Polygon>,
+    pub bbox: BBox,
+}
+
+/// The tiled pattern.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    pub tiles: Vec<Tile>,
+    /// The union of all tiles where tiles touch or overlap; `None` when
+    /// they are apart, and the tiles' own polygons are the union.
+    merged: Option<Vec<Polygon>>,
+    pub fabric: Region,
+    pub fabric_polygon: Polygon,
+    /// Lattice steps (column, row) in mm.
+    pub step: (DVec2, DVec2),
+    pub motif: MotifRegion,
+}
+
+impl Layout {
+    /// The overall region: polygons with holes that do not overlap.
+    pub fn polygons(&self) -> Box<dyn Iterator<Item = &Polygon> + '_> {
+        match &self.merged {
+            Some(m) => Box::new(m.iter()),
+            None => Box::new(self.tiles.iter().flat_map(|t| t.polygons.iter())),
+        }
+    }
+
+    pub fn is_merged(&self) -> bool {
+        self.merged.is_some()
+    }
+}
+
+/// The variants a tile may take: (rotation in radians, mirrored).
+fn variants(p: &Pattern) -> (Vec<(f64, bool)>, f64, f64) {
+    let t = &p.tiling;
+    let mut rot_lo = 0.0f64;
+    let mut rot_hi = 0.0f64;
+    let mut smax = 1.0f64;
+    for v in &t.vary {
+        let (lo, hi) = Sampler::new(v).bounds();
+        match v.param {
+            VaryParam::Rotation => {
+                rot_lo += lo;
+                rot_hi += hi;
+            }
+            VaryParam::Scale => smax *= hi.max(lo),
+            VaryParam::Height => {}
+        }
+    }
+    let mut extra = vec![(0.0, false)];
+    match t.alternate {
+        Alternate::MirrorRows | Alternate::MirrorColumns | Alternate::MirrorChecker => extra.push((0.0, true)),
+        Alternate::RotateRows | Alternate::RotateColumns | Alternate::RotateChecker => extra.push((t.alternate_angle.to_radians(), false)),
+        Alternate::None => {}
+    }
+    if t.lattice == Lattice::Triangular {
+        let more: Vec<_> = extra.iter().map(|(a, m)| (a + std::f64::consts::PI, *m)).collect();
+        extra.extend(more);
+    }
+    let step = 1f64.to_radians();
+    let span = (rot_hi - rot_lo).to_radians();
+    let n = (span / step).ceil().max(0.0) as usize;
+    let mut out = Vec::new();
+    for k in 0..=n {
+        let a = rot_lo.to_radians() + if n == 0 { 0.0 } else { span * k as f64 / n as f64 };
+        for (b, m) in &extra {
+            out.push((a + b, *m));
+        }
+    }
+    let used_step = if n == 0 { 0.0 } else { span / n as f64 };
+    (out, smax, used_step)
+}
+
+/// Is tile (col, row) an alternate one, and how?
+fn alternation(t: &crate::pattern::Tiling, col: i64, row: i64) -> (f64, bool) {
+    let odd = |v: i64| v.rem_euclid(2) == 1;
+    let ang = t.alternate_angle;
+    match t.alternate {
+        Alternate::None => (0.0, false),
+        Alternate::MirrorRows => (0.0, odd(row)),
+        Alternate::MirrorColumns => (0.0, odd(col)),
+        Alternate::MirrorChecker => (0.0, odd(col + row)),
+        Alternate::RotateRows => (if odd(row) { ang } else { 0.0 }, false),
+        Alternate::RotateColumns => (if odd(col) { ang } else { 0.0 }, false),
+        Alternate::RotateChecker => (if odd(col + row) { ang } else { 0.0 }, false),
+    }
+}
+
+/// The closest spacing of a row of alternately upright and half-turned
+/// tiles that keeps them `gap` apart, between (W + g)/2 and W + g.
+fn triangular_step(base: &[Polygon], width: f64, gap: f64) -> f64 {
+    let half = DAffine2::from_angle(std::f64::consts::PI);
+    let turned: Vec<Polygon> = base.iter().map(|p| p.transformed(&half)).collect();
+    let grow = |ps: &[Polygon]| -> Vec<Polygon> {
+        let rings: Vec<_> = ps.iter().map(|p| p.outer.clone()).collect();
+        clip::union_rings(&rings)
+            .into_iter()
+            .flat_map(|p| {
+                let pts: Vec<DVec2> = p.outer.iter().map(|q| q.to_mm()).collect();
+                clip::nest(clip::offset_polygon(&pts, gap * 0.5))
+            })
+            .collect()
+    };
+    let (a, b) = (grow(base), grow(&turned));
+    let clear = |dx: f64| -> bool {
+        let moved: Vec<Polygon> = b.iter().map(|p| p.translated(IPoint::from_mm(DVec2::new(dx, 0.0)))).collect();
+        clip::intersect(&a, &moved).iter().map(Polygon::area_mm2).sum::<f64>() < 1e-6
+    };
+    let (mut lo, mut hi) = ((width + gap) * 0.5, width + gap);
+    if clear(lo) {
+        return lo;
+    }
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if clear(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo < 1e-4 {
+            break;
+        }
+    }
+    hi
+}
+
+fn tiling_problem(key: &str, msg: String, help: &str) -> Problem {
+    let mut path = vec![Key::Field("tiling".into())];
+    if !key.is_empty() {
+        path.push(Key::Field(key.into()));
+    }
+    Problem::new(path, msg).help(help)
+}
+
+/// Place the motif region over the fabric.
+pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
+    let t = &p.tiling;
+    let tol = p.quality.tolerance;
+    if motif.polygons.is_empty() {
+        return Err(Problem::new(vec![Key::Field("rules".into())], "the motif is empty: the rule stack leaves no printable area")
+            .help("check the screen regions and the targets of the rules"));
+    }
+    // the motif centred on its bounding box
+    let c = IPoint::from_mm(motif.bbox.center());
+    let base: Vec<Polygon> = motif.polygons.iter().map(|q| q.translated(IPoint::new(-c.x, -c.y))).collect();
+    let pts: Vec<DVec2> = base.iter().flat_map(|q| q.outer.iter().map(|v| v.to_mm())).collect();
+    let hull = lattice::convex_hull(pts);
+    let (vars, smax, step) = variants(p);
+    let env = lattice::envelope(&hull, &vars, smax, step) * 2.0;
+    let radius = hull.iter().map(|v| v.length()).fold(0.0, f64::max) * smax;
+    let tri_dx = if t.lattice == Lattice::Triangular {
+        triangular_step(&base, env.x, t.gap)
+    } else {
+        0.0
+    };
+    let spec = Spec::new(t.lattice, env, t.gap, t.row_offset, radius, tri_dx);
+    let fabric_box = t.fabric.bbox();
+    let half = env * 0.5;
+    let tile_box = |pos: DVec2| BBox {
+        min: pos - half,
+        max: pos + half,
+    };
+
+    // candidate sites
+    let mut sites: Vec<(i64, i64, DVec2)> = Vec::new();
+    let eps = 1e-9;
+    let fits = |b: &BBox| {
+        b.min.x >= fabric_box.min.x - eps && b.min.y >= fabric_box.min.y - eps && b.max.x <= fabric_box.max.x + eps && b.max.y <= fabric_box.max.y + eps
+    };
+    if let Some([nx, ny]) = t.count {
+        for j in 0..ny as i64 {
+            for i in 0..nx as i64 {
+                sites.push((i, j, spec.site(i, j)));
+            }
+        }
+    } else {
+        let fs = fabric_box.size();
+        let (ax, by) = (spec.a.x.max(1e-3), spec.b.y.max(1e-3));
+        let ni = (fs.x / ax).ceil() as i64 + 2;
+        let nj = (fs.y / by).ceil() as i64 + 2;
+        if (ni + 3) as u128 * (nj + 3) as u128 > (MAX_TILES as u128) * 4 {
+            return Err(tiling_problem(
+                "",
+                format!("the fabric would hold about {} tiles, more than the limit of {MAX_TILES}", ni * nj),
+                "make the motif larger, raise the gap or use a smaller fabric",
+            ));
+        }
+        let origin = fabric_box.min + half;
+        for j in -1..=nj {
+            for i in -2..=ni {
+                sites.push((i, j, origin + spec.site(i, j)));
+            }
+        }
+    }
+    // centre the block of whole tiles on the fabric
+    let block = sites
+        .iter()
+        .map(|s| tile_box(s.2))
+        .filter(|b| t.count.is_some() || fits(b))
+        .fold(BBox::EMPTY, |a, b| a.union(&b));
+    if !block.is_empty() {
+        let d = fabric_box.center() - block.center();
+        for s in &mut sites {
+            s.2 += d;
+        }
+    }
+    let whole_rect = t.trim == Trim::Whole && t.fabric.shape == RegionShape::Rect;
+    sites.retain(|s| {
+        let b = tile_box(s.2);
+        if whole_rect { fits(&b) } else { b.overlaps(&fabric_box) }
+    });
+    if sites.len() > MAX_TILES || sites.len() * base.len() > MAX_POLYGONS {
+        return Err(tiling_problem(
+            "",
+            format!(
+                "this tiling would make {} tiles × {} polygons = {} polygons, more than the limit of {MAX_POLYGONS}",
+                sites.len(),
+                base.len(),
+                sites.len() * base.len()
+            ),
+            "raise the gap, make the motif larger, use a smaller fabric or fewer tiles in tiling.count",
+        ));
+    }
+    let (imin, jmin) = sites.iter().fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
+
+    let fabric_polygon = t.fabric.polygon(tol);
+    let fabric_polys = std::slice::from_ref(&fabric_polygon);
+    let samplers: Vec<Sampler> = t.vary.iter().map(Sampler::new).collect();
+    let mut tiles = Vec::with_capacity(sites.len());
+    for (i, j, pos) in sites {
+        let (col, row) = (i - imin, j - jmin);
+        let (mut rot, mirrored) = alternation(t, col, row);
+        if spec.alternate_half_turn && (i + j).rem_euclid(2) == 1 {
+            rot += 180.0;
+        }
+        let (mut scale, mut height) = (1.0, None::<f64>);
+        for s in &samplers {
+            let v = s.value(col, row, pos);
+            match s.v.param {
+                VaryParam::Rotation => rot += v,
+                VaryParam::Scale => scale *= v,
+                VaryParam::Height => height = Some(height.unwrap_or(0.0) + v),
+            }
+        }
+        let site = IPoint::from_mm(pos);
+        let polygons: Vec<Polygon> = if rot.rem_euclid(360.0) == 0.0 && scale == 1.0 && !mirrored {
+            base.iter().map(|q| q.translated(site)).collect()
+        } else {
+            let m = DAffine2::from_translation(site.to_mm())
+                * DAffine2::from_angle(rot.to_radians())
+                * DAffine2::from_scale(DVec2::new(if mirrored { -scale } else { scale }, scale));
+            base.iter().map(|q| q.transformed(&m)).collect()
+        };
+        let bbox = polygons_bbox(&polygons);
+        let mut tile = Tile {
+            col,
+            row,
+            center: site.to_mm(),
+            rotation: rot,
+            scale,
+            mirrored,
+            height,
+            clipped: false,
+            polygons,
+            bbox,
+        };
+        if !inside_region(&t.fabric, &fabric_polygon, &bbox) {
+            if !bbox.overlaps(&fabric_box) {
+                continue;
+            }
+            match t.trim {
+                Trim::Whole => {
+                    if clip::area_outside(&tile.polygons, fabric_polys) > 1e-6 {
+                        continue;
+                    }
+                }
+                Trim::Clip => {
+                    let cut = clip::intersect(&tile.polygons, fabric_polys);
+                    if cut.is_empty() {
+                        continue;
+                    }
+                    tile.bbox = polygons_bbox(&cut);
+                    tile.polygons = cut;
+                    tile.clipped = true;
+                }
+            }
+        }
+        tiles.push(tile);
+    }
+    let merged = if any_touch(&tiles) {
+        let all: Vec<Polygon> = tiles.iter().flat_map(|t| t.polygons.iter().cloned()).collect();
+        Some(clip::union_polygons(&all))
+    } else {
+        None
+    };
+    Ok(Layout {
+        tiles,
+        merged,
+        fabric: t.fabric.clone(),
+        fabric_polygon,
+        step: (spec.a, spec.b),
+        motif: motif.clone(),
+    })
+}
+
+/// True when the box lies inside the region (so no trim is needed).
+fn inside_region(r: &Region, poly: &Polygon, b: &BBox) -> bool {
+    if !r.bbox().contains_box(b) {
+        return false;
+    }
+    match r.shape {
+        RegionShape::Rect => true,
+        RegionShape::Circle => b.corners().iter().all(|c| r.contains(*c)),
+        RegionShape::Polygon => {
+            b.corners().iter().all(|c| r.contains(*c))
+                && poly.outer.iter().all(|v| {
+                    let q = v.to_mm();
+                    !(q.x > b.min.x && q.x < b.max.x && q.y > b.min.y && q.y < b.max.y)
+                })
+        }
+    }
+}
+
+/// Do any two tiles' boxes touch or overlap (within 1 µm)?
+fn any_touch(tiles: &[Tile]) -> bool {
+    let mut idx: Vec<usize> = (0..tiles.len()).collect();
+    idx.sort_by(|&a, &b| tiles[a].bbox.min.x.total_cmp(&tiles[b].bbox.min.x));
+    let e = 0.001;
+    for (k, &a) in idx.iter().enumerate() {
+        let ba = &tiles[a].bbox;
+        for &b in &idx[k + 1..] {
+            let bb = &tiles[b].bbox;
+            if bb.min.x > ba.max.x + e {
+                break;
+            }
+            if bb.min.y <= ba.max.y + e && ba.min.y <= bb.max.y + e {
+                return true;
+            }
+        }
+    }
+    false
+}
