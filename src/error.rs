@@ -139,9 +139,13 @@ pub enum Error {
 }
 
 impl Error {
-    /// True when the fault lies in what the user gave (exit code 2).
+    /// True when the fault lies in what the user gave: the input, or an
+    /// output path that cannot be written (exit code 2).
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, Error::Input(_) | Error::Read { .. })
+        matches!(
+            self,
+            Error::Input(_) | Error::Read { .. } | Error::Write { .. }
+        )
     }
 }
 

@@ -13,8 +13,14 @@ use tessera::preview::{self, Style};
 use tessera::{stats, svg};
 
 #[derive(Parser)]
-#[command(name = "tessera", version, about = "Tessellated relief textures for 3-D printing onto fabric")]
-#[command(after_help = "Without a command, tessera previews the embedded default pattern.\nPATTERN is a TOML pattern file; when it is left out, the embedded default is used.")]
+#[command(
+    name = "tessera",
+    version,
+    about = "Tessellated relief textures for 3-D printing onto fabric"
+)]
+#[command(
+    after_help = "Without a command, tessera previews the embedded default pattern.\nPATTERN is a TOML pattern file; when it is left out, the embedded default is used."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Cmd>,
@@ -91,7 +97,11 @@ fn loaded(p: Option<&Path>) -> Result<Loaded, Error> {
 
 fn caption(l: &Loaded, b: &Built) -> String {
     let s = stats::stats(&b.layout, b.motif.shapes.len());
-    let name = l.pattern.name.clone().unwrap_or_else(|| l.source.file.clone());
+    let name = l
+        .pattern
+        .name
+        .clone()
+        .unwrap_or_else(|| l.source.file.clone());
     let fs = b.layout.fabric.bbox().size();
     format!(
         "{name} · {} tiles · fabric {:.0}×{:.0} mm · coverage {:.1} %",
@@ -118,10 +128,12 @@ fn preview_lines(b: &Built, motif: bool, style: Style, cols: usize, rows: usize)
 
 fn write_out(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     if path == Path::new("-") {
-        std::io::stdout().write_all(bytes).map_err(|source| Error::Write {
-            path: path.to_path_buf(),
-            source,
-        })
+        std::io::stdout()
+            .write_all(bytes)
+            .map_err(|source| Error::Write {
+                path: path.to_path_buf(),
+                source,
+            })
     } else {
         write_atomic(path, bytes)
     }
@@ -162,11 +174,18 @@ fn run(cli: Cli) -> Result<(), Error> {
             out.push_str(&caption(&l, &b));
             out.push('\n');
         }
-        Some(Cmd::Export { pattern, format, output }) => {
+        Some(Cmd::Export {
+            pattern,
+            format,
+            output,
+        }) => {
             let l = loaded(pattern.as_deref())?;
             let b = build(&l)?;
             let doc = match format {
-                Format::Svg => svg::to_svg(&b.layout, l.pattern.name.as_deref().unwrap_or(&l.source.file)),
+                Format::Svg => svg::to_svg(
+                    &b.layout,
+                    l.pattern.name.as_deref().unwrap_or(&l.source.file),
+                ),
             };
             write_out(&output, doc.as_bytes())?;
             if output != Path::new("-") {
@@ -178,7 +197,8 @@ fn run(cli: Cli) -> Result<(), Error> {
             let b = build(&l)?;
             let s = stats::stats(&b.layout, b.motif.shapes.len());
             if json {
-                out = serde_json::to_string_pretty(&s).map_err(|e| Error::Internal(e.to_string()))?;
+                out =
+                    serde_json::to_string_pretty(&s).map_err(|e| Error::Internal(e.to_string()))?;
                 out.push('\n');
             } else {
                 out = format!("{}\n{s}\n", l.source.file);
@@ -205,7 +225,11 @@ fn run(cli: Cli) -> Result<(), Error> {
                 }]));
             }
             write_atomic(&file, tessera::pattern::DEFAULT_SOURCE.as_bytes())?;
-            eprintln!("wrote {} (the paper's exemplar); edit it and run `tessera preview {}`", file.display(), file.display());
+            eprintln!(
+                "wrote {} (the paper's exemplar); edit it and run `tessera preview {}`",
+                file.display(),
+                file.display()
+            );
         }
     }
     let mut stdout = std::io::stdout().lock();
@@ -220,7 +244,11 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            if e.is_bad_input() { ExitCode::from(2) } else { ExitCode::from(1) }
+            if e.is_bad_input() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
         }
     }
 }

@@ -50,7 +50,12 @@ mod tests {
     fn filled_and_stroked_squares() {
         let mut s = square_at([0.0, 0.0], "a");
         s.paint.mode = PaintMode::Fill;
-        let r = motif_region(&Motif { shapes: vec![s.clone()] }, 0.01);
+        let r = motif_region(
+            &Motif {
+                shapes: vec![s.clone()],
+            },
+            0.01,
+        );
         assert!((r.polygons.iter().map(Polygon::area_mm2).sum::<f64>() - 100.0).abs() < 1e-9);
         s.paint.mode = PaintMode::Stroke;
         s.paint.join = Join::Miter;

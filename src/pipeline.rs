@@ -21,5 +21,9 @@ pub fn build(l: &Loaded) -> Result<Built> {
     let motif = grammar::evaluate(p).map_err(|e| l.source.error(&[e], Some(p)))?;
     let region = paint::motif_region(&motif, p.quality.tolerance);
     let layout = tiling::tile(p, &region).map_err(|e| l.source.error(&[e], Some(p)))?;
-    Ok(Built { motif, region, layout })
+    Ok(Built {
+        motif,
+        region,
+        layout,
+    })
 }

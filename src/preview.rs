@@ -33,7 +33,11 @@ impl Raster {
     }
 
     /// Even-odd scanline fill of every ring, sampled at sample centres.
-    fn fill<'a>(&mut self, rings: impl Iterator<Item = &'a [crate::units::IPoint]>, map: &dyn Fn(DVec2) -> DVec2) {
+    fn fill<'a>(
+        &mut self,
+        rings: impl Iterator<Item = &'a [crate::units::IPoint]>,
+        map: &dyn Fn(DVec2) -> DVec2,
+    ) {
         let mut edges: Vec<(f64, f64, f64, f64)> = Vec::new();
         for r in rings {
             let n = r.len();
@@ -56,9 +60,9 @@ impl Raster {
         }
         let mut active: Vec<usize> = Vec::new();
         let mut xs: Vec<f64> = Vec::new();
-        for y in 0..self.h {
+        for (y, bucket) in buckets.iter().enumerate() {
             let yc = y as f64 + 0.5;
-            active.extend(buckets[y].iter().copied());
+            active.extend(bucket.iter().copied());
             active.retain(|&k| edges[k].1.max(edges[k].3) > yc);
             xs.clear();
             for &k in &active {
@@ -90,7 +94,11 @@ impl Raster {
                 // the far edges of the view fall on the last sample
                 let x = p.x.floor().clamp(0.0, (self.w - 1) as f64) as usize;
                 let y = p.y.floor().clamp(0.0, (self.h - 1) as f64) as usize;
-                if p.x >= -1.0 && p.y >= -1.0 && p.x <= self.w as f64 + 1.0 && p.y <= self.h as f64 + 1.0 {
+                if p.x >= -1.0
+                    && p.y >= -1.0
+                    && p.x <= self.w as f64 + 1.0
+                    && p.y <= self.h as f64 + 1.0
+                {
                     self.bits[y * self.w + x] = true;
                 }
             }
@@ -119,7 +127,12 @@ pub struct Options {
 
 /// Render polygons seen through `view` (mm) into at most `cols × rows`
 /// cells, keeping the aspect ratio; `frame` is drawn as an outline.
-pub fn render<'a>(polys: impl Iterator<Item = &'a Polygon>, view: BBox, frame: Option<&Polygon>, o: Options) -> Vec<String> {
+pub fn render<'a>(
+    polys: impl Iterator<Item = &'a Polygon>,
+    view: BBox,
+    frame: Option<&Polygon>,
+    o: Options,
+) -> Vec<String> {
     let (dots_x, dots_y) = match o.style {
         Style::Braille => (2, 4),
         Style::Ascii => (1, 2),
@@ -139,7 +152,10 @@ pub fn render<'a>(polys: impl Iterator<Item = &'a Polygon>, view: BBox, frame: O
     };
     let mut r = Raster::new(cw, ch);
     let polys: Vec<&Polygon> = polys.collect();
-    r.fill(polys.iter().flat_map(|p| p.rings().map(|x| x.as_slice())), &map);
+    r.fill(
+        polys.iter().flat_map(|p| p.rings().map(|x| x.as_slice())),
+        &map,
+    );
     if let Some(f) = frame {
         let pts: Vec<DVec2> = f.outer.iter().map(|v| map(v.to_mm())).collect();
         r.stroke(&pts);
@@ -152,11 +168,11 @@ pub fn render<'a>(polys: impl Iterator<Item = &'a Polygon>, view: BBox, frame: O
                 Style::Braille => {
                     const BIT: [[u32; 4]; 2] = [[0x01, 0x02, 0x04, 0x40], [0x08, 0x10, 0x20, 0x80]];
                     let mut bits = 0u32;
-                    for dx in 0..2 {
-                        for dy in 0..4 {
+                    for (dx, column) in BIT.iter().enumerate() {
+                        for (dy, bit) in column.iter().enumerate() {
                             let (x0, y0) = ((cx * 2 + dx) * SS, (cy * 4 + dy) * SS);
                             if r.coverage(x0, y0, SS, SS) >= 1.0 / 3.0 {
-                                bits |= BIT[dx][dy];
+                                bits |= bit;
                             }
                         }
                     }
@@ -182,7 +198,12 @@ mod tests {
 
     fn square(x: f64, y: f64, s: f64) -> Polygon {
         Polygon {
-            outer: ring_from_mm(&[DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]),
+            outer: ring_from_mm(&[
+                DVec2::new(x, y),
+                DVec2::new(x + s, y),
+                DVec2::new(x + s, y + s),
+                DVec2::new(x, y + s),
+            ]),
             holes: vec![],
         }
     }
@@ -197,17 +218,38 @@ mod tests {
     #[test]
     fn full_square_is_all_dots() {
         let p = square(0.0, 0.0, 10.0);
-        let lines = render([&p].into_iter(), view(10.0, 8.0), None, Options { style: Style::Braille, cols: 5, rows: 5 });
+        let lines = render(
+            [&p].into_iter(),
+            view(10.0, 8.0),
+            None,
+            Options {
+                style: Style::Braille,
+                cols: 5,
+                rows: 5,
+            },
+        );
         // 10 × 8 mm at one dot a mm: 5 columns of 2 dots, 2 rows of 4 dots
         assert_eq!(lines.len(), 2);
-        assert!(lines.iter().all(|l| l.chars().all(|c| c == '⣿')), "{lines:?}");
+        assert!(
+            lines.iter().all(|l| l.chars().all(|c| c == '⣿')),
+            "{lines:?}"
+        );
         assert_eq!(lines[0].chars().count(), 5);
     }
 
     #[test]
     fn left_half_lit_in_ascii() {
         let p = square(0.0, 0.0, 10.0);
-        let lines = render([&p].into_iter(), view(20.0, 10.0), None, Options { style: Style::Ascii, cols: 20, rows: 10 });
+        let lines = render(
+            [&p].into_iter(),
+            view(20.0, 10.0),
+            None,
+            Options {
+                style: Style::Ascii,
+                cols: 20,
+                rows: 10,
+            },
+        );
         assert_eq!(lines.len(), 5);
         for l in &lines {
             assert_eq!(&l[..10], "@@@@@@@@@@");
@@ -218,11 +260,33 @@ mod tests {
     #[test]
     fn holes_are_empty() {
         // 12 × 24 mm in 3 × 3 ASCII cells of 4 × 8 mm; the hole is the middle cell
-        let mut hole = ring_from_mm(&[DVec2::new(4.0, 8.0), DVec2::new(8.0, 8.0), DVec2::new(8.0, 16.0), DVec2::new(4.0, 16.0)]);
+        let mut hole = ring_from_mm(&[
+            DVec2::new(4.0, 8.0),
+            DVec2::new(8.0, 8.0),
+            DVec2::new(8.0, 16.0),
+            DVec2::new(4.0, 16.0),
+        ]);
         hole.reverse();
-        let outer = ring_from_mm(&[DVec2::ZERO, DVec2::new(12.0, 0.0), DVec2::new(12.0, 24.0), DVec2::new(0.0, 24.0)]);
-        let p = Polygon { outer, holes: vec![hole] };
-        let lines = render([&p].into_iter(), view(12.0, 24.0), None, Options { style: Style::Ascii, cols: 3, rows: 3 });
+        let outer = ring_from_mm(&[
+            DVec2::ZERO,
+            DVec2::new(12.0, 0.0),
+            DVec2::new(12.0, 24.0),
+            DVec2::new(0.0, 24.0),
+        ]);
+        let p = Polygon {
+            outer,
+            holes: vec![hole],
+        };
+        let lines = render(
+            [&p].into_iter(),
+            view(12.0, 24.0),
+            None,
+            Options {
+                style: Style::Ascii,
+                cols: 3,
+                rows: 3,
+            },
+        );
         assert_eq!(lines, vec!["@@@".to_string(), "@ @".into(), "@@@".into()]);
     }
 }

@@ -47,7 +47,11 @@ pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
     }
     let fabric_area = layout.fabric.area_mm2();
     let r6 = |v: f64| (v * 1e6).round() / 1e6;
-    let b = if bbox.is_empty() { [0.0; 4] } else { [bbox.min.x, bbox.min.y, bbox.max.x, bbox.max.y] };
+    let b = if bbox.is_empty() {
+        [0.0; 4]
+    } else {
+        [bbox.min.x, bbox.min.y, bbox.max.x, bbox.max.y]
+    };
     Stats {
         tiles: layout.tiles.len(),
         clipped_tiles: layout.tiles.iter().filter(|t| t.clipped).count(),
@@ -60,7 +64,11 @@ pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
         height: r6(bbox.size().y),
         covered_area: r6(area),
         fabric_area: r6(fabric_area),
-        coverage: r6(if fabric_area > 0.0 { area / fabric_area } else { 0.0 }),
+        coverage: r6(if fabric_area > 0.0 {
+            area / fabric_area
+        } else {
+            0.0
+        }),
         path_length: r6(length),
         lattice_step: [r6(layout.step.0.x), r6(layout.step.1.y)],
     }
@@ -68,16 +76,32 @@ pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
 
 impl std::fmt::Display for Stats {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(f, "tiles            {} ({} clipped at the fabric edge)", self.tiles, self.clipped_tiles)?;
+        writeln!(
+            f,
+            "tiles            {} ({} clipped at the fabric edge)",
+            self.tiles, self.clipped_tiles
+        )?;
         writeln!(f, "motif shapes     {}", self.motif_shapes)?;
-        writeln!(f, "polygons         {} ({} holes, {} vertices)", self.polygons, self.holes, self.vertices)?;
+        writeln!(
+            f,
+            "polygons         {} ({} holes, {} vertices)",
+            self.polygons, self.holes, self.vertices
+        )?;
         writeln!(
             f,
             "bounding box     {:.3} × {:.3} mm, from ({:.3}, {:.3}) to ({:.3}, {:.3})",
             self.width, self.height, self.bbox[0], self.bbox[1], self.bbox[2], self.bbox[3]
         )?;
-        writeln!(f, "lattice step     Δx {:.3} mm, Δy {:.3} mm", self.lattice_step[0], self.lattice_step[1])?;
-        writeln!(f, "covered area     {:.3} mm² of {:.3} mm² fabric", self.covered_area, self.fabric_area)?;
+        writeln!(
+            f,
+            "lattice step     Δx {:.3} mm, Δy {:.3} mm",
+            self.lattice_step[0], self.lattice_step[1]
+        )?;
+        writeln!(
+            f,
+            "covered area     {:.3} mm² of {:.3} mm² fabric",
+            self.covered_area, self.fabric_area
+        )?;
         writeln!(f, "coverage         {:.2} %", self.coverage * 100.0)?;
         write!(f, "path length      {:.3} mm", self.path_length)
     }

@@ -9,7 +9,13 @@ use crate::tiling::Layout;
 fn ring_d(out: &mut String, r: &Ring, ymax: f64) {
     for (i, p) in r.iter().enumerate() {
         let q = p.to_mm();
-        let _ = write!(out, "{}{:.3} {:.3}", if i == 0 { "M" } else { "L" }, q.x, ymax - q.y);
+        let _ = write!(
+            out,
+            "{}{:.3} {:.3}",
+            if i == 0 { "M" } else { "L" },
+            q.x,
+            ymax - q.y
+        );
         out.push(' ');
     }
     out.push_str("Z ");
@@ -28,7 +34,11 @@ fn path(polys: &[&Polygon], ymax: f64) -> String {
 /// The layout as an SVG document.
 pub fn to_svg(layout: &Layout, title: &str) -> String {
     let fb = layout.fabric.bbox();
-    let view = fb.union(&layout.polygons().fold(crate::geom::poly::BBox::EMPTY, |b, p| b.union(&p.bbox())));
+    let view = fb.union(
+        &layout
+            .polygons()
+            .fold(crate::geom::poly::BBox::EMPTY, |b, p| b.union(&p.bbox())),
+    );
     let (w, h) = (view.size().x, view.size().y);
     let ymax = view.max.y;
     let mut s = String::new();
@@ -41,15 +51,27 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
     );
     let _ = writeln!(s, "  <title>{}</title>", xml_escape(title));
     let fabric = path(&[&layout.fabric_polygon], ymax);
-    let _ = writeln!(s, r##"  <path id="fabric" d="{fabric}" fill="none" stroke="#999" stroke-width="0.2"/>"##);
-    let _ = writeln!(s, r##"  <g id="tiles" fill="#222" fill-rule="evenodd" stroke="none">"##);
+    let _ = writeln!(
+        s,
+        r##"  <path id="fabric" d="{fabric}" fill="none" stroke="#999" stroke-width="0.2"/>"##
+    );
+    let _ = writeln!(
+        s,
+        r##"  <g id="tiles" fill="#222" fill-rule="evenodd" stroke="none">"##
+    );
     if layout.is_merged() {
         let all: Vec<&Polygon> = layout.polygons().collect();
         let _ = writeln!(s, r#"    <path id="union" d="{}"/>"#, path(&all, ymax));
     } else {
         for t in &layout.tiles {
             let ps: Vec<&Polygon> = t.polygons.iter().collect();
-            let _ = writeln!(s, r#"    <path id="tile-{}-{}" d="{}"/>"#, t.col, t.row, path(&ps, ymax));
+            let _ = writeln!(
+                s,
+                r#"    <path id="tile-{}-{}" d="{}"/>"#,
+                t.col,
+                t.row,
+                path(&ps, ymax)
+            );
         }
     }
     let _ = writeln!(s, "  </g>");
@@ -58,5 +80,8 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
 }
 
 fn xml_escape(t: &str) -> String {
-    t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    t.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }

@@ -68,6 +68,9 @@ mod tests {
             assert!((um_to_mm(um) - v).abs() <= 0.0005 + 1e-12);
         }
         assert_eq!(mm_to_um(1.2345), 1235);
-        assert_eq!(IPoint::from_mm(DVec2::new(2.0, -3.5)), IPoint::new(2000, -3500));
+        assert_eq!(
+            IPoint::from_mm(DVec2::new(2.0, -3.5)),
+            IPoint::new(2000, -3500)
+        );
     }
 }

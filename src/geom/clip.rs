@@ -33,7 +33,11 @@ fn to_paths<'a>(rings: impl IntoIterator<Item = &'a Ring>) -> Paths<Micro> {
 
 fn from_paths(p: Paths<Micro>) -> Vec<Ring> {
     p.iter()
-        .map(|path| path.iter().map(|q| IPoint::new(q.x_scaled(), q.y_scaled())).collect::<Ring>())
+        .map(|path| {
+            path.iter()
+                .map(|q| IPoint::new(q.x_scaled(), q.y_scaled()))
+                .collect::<Ring>()
+        })
         .filter(|r: &Ring| r.len() >= 3)
         .collect()
 }
@@ -91,7 +95,10 @@ pub fn area_outside(polys: &[Polygon], region: &[Polygon]) -> f64 {
         .add_clip(to_paths(polygon_rings(region)))
         .difference(FillRule::Positive)
         .unwrap_or_else(|_| Paths::new(Vec::new()));
-    from_paths(out).iter().map(|r| super::poly::ring_area_mm2(r)).sum()
+    from_paths(out)
+        .iter()
+        .map(|r| super::poly::ring_area_mm2(r))
+        .sum()
 }
 
 /// The area covered by a stroke of `width` mm along a polyline in mm.
@@ -101,7 +108,9 @@ pub fn stroke(pts: &[DVec2], closed: bool, width: f64, join: Join) -> Vec<Ring> 
     if pts.len() < 2 || width <= 0.0 {
         return Vec::new();
     }
-    let path: Paths<Micro> = Paths::new(vec![Path::new(pts.iter().map(|p| Point::new(p.x, p.y)).collect())]);
+    let path: Paths<Micro> = Paths::new(vec![Path::new(
+        pts.iter().map(|p| Point::new(p.x, p.y)).collect(),
+    )]);
     let (jt, et) = match (join, closed) {
         (Join::Round, true) => (JoinType::Round, EndType::Joined),
         (Join::Miter, true) => (JoinType::Miter, EndType::Joined),
@@ -114,8 +123,16 @@ pub fn stroke(pts: &[DVec2], closed: bool, width: f64, join: Join) -> Vec<Ring> 
 /// A closed polyline in mm grown (delta > 0) or shrunk by `delta` mm with
 /// round joins.
 pub fn offset_polygon(pts: &[DVec2], delta: f64) -> Vec<Ring> {
-    let path: Paths<Micro> = Paths::new(vec![Path::new(pts.iter().map(|p| Point::new(p.x, p.y)).collect())]);
-    from_paths(inflate(path, delta, JoinType::Round, EndType::Polygon, MITER_LIMIT))
+    let path: Paths<Micro> = Paths::new(vec![Path::new(
+        pts.iter().map(|p| Point::new(p.x, p.y)).collect(),
+    )]);
+    from_paths(inflate(
+        path,
+        delta,
+        JoinType::Round,
+        EndType::Polygon,
+        MITER_LIMIT,
+    ))
 }
 
 /// Sort rings from a clipper result into polygons: counter-clockwise rings
@@ -178,7 +195,11 @@ mod tests {
         assert_eq!(polys.len(), 1);
         assert_eq!(polys[0].holes.len(), 1);
         // (s+w)^2 - (s-w)^2 = 4 s w
-        assert!((polys[0].area_mm2() - 80.0).abs() < 1e-6, "{}", polys[0].area_mm2());
+        assert!(
+            (polys[0].area_mm2() - 80.0).abs() < 1e-6,
+            "{}",
+            polys[0].area_mm2()
+        );
     }
 
     #[test]

@@ -42,7 +42,9 @@ pub fn cubic_point(p0: DVec2, p1: DVec2, p2: DVec2, p3: DVec2, t: f64) -> DVec2 
 /// the error of n chords is at most max|B''| / (8 n²), and
 /// max|B''| = 6 max(|P0 - 2P1 + P2|, |P1 - 2P2 + P3|).
 pub fn cubic_steps(p0: DVec2, p1: DVec2, p2: DVec2, p3: DVec2, tol: f64) -> usize {
-    let m = (p0 - 2.0 * p1 + p2).length().max((p1 - 2.0 * p2 + p3).length());
+    let m = (p0 - 2.0 * p1 + p2)
+        .length()
+        .max((p1 - 2.0 * p2 + p3).length());
     ((0.75 * m / tol).sqrt().ceil() as usize).clamp(1, 1000)
 }
 
@@ -101,7 +103,11 @@ impl Outline {
     /// closed outline.
     pub fn anchors(&self) -> Vec<DVec2> {
         let mut v = vec![self.start];
-        let n = if self.closed { self.segs.len().saturating_sub(1) } else { self.segs.len() };
+        let n = if self.closed {
+            self.segs.len().saturating_sub(1)
+        } else {
+            self.segs.len()
+        };
         v.extend(self.segs[..n].iter().map(Seg::end));
         v
     }
@@ -131,7 +137,9 @@ impl Outline {
                 Seg::Cubic(a, b, c) => {
                     pts.last_mut().unwrap().1 = false;
                     let n = cubic_steps(cur, a, b, c, tol);
-                    pts.extend((1..=n).map(|k| (cubic_point(cur, a, b, c, k as f64 / n as f64), false)));
+                    pts.extend(
+                        (1..=n).map(|k| (cubic_point(cur, a, b, c, k as f64 / n as f64), false)),
+                    );
                 }
             }
             cur = s.end();
@@ -145,7 +153,8 @@ impl Outline {
             l.1 = false;
         }
         pts.dedup_by(|a, b| a.0.distance_squared(b.0) < 1e-18);
-        if self.closed && pts.len() > 1 && pts[0].0.distance_squared(pts.last().unwrap().0) < 1e-18 {
+        if self.closed && pts.len() > 1 && pts[0].0.distance_squared(pts.last().unwrap().0) < 1e-18
+        {
             pts.pop();
         }
         if fillet <= 0.0 || pts.len() < 3 {
@@ -176,13 +185,20 @@ pub fn centroid(pts: &[DVec2], closed: bool) -> DVec2 {
         a += cr;
         c += (p + q) * cr;
     }
-    if a.abs() < 1e-12 { mean } else { mean + c / (3.0 * a) }
+    if a.abs() < 1e-12 {
+        mean
+    } else {
+        mean + c / (3.0 * a)
+    }
 }
 
 /// Signed area of a closed polyline in mm² (positive counter-clockwise).
 pub fn signed_area(pts: &[DVec2]) -> f64 {
     let n = pts.len();
-    (0..n).map(|i| pts[i].perp_dot(pts[(i + 1) % n])).sum::<f64>() * 0.5
+    (0..n)
+        .map(|i| pts[i].perp_dot(pts[(i + 1) % n]))
+        .sum::<f64>()
+        * 0.5
 }
 
 /// Round each marked corner with an arc of radius `r`, shrunk where the
@@ -254,14 +270,23 @@ mod tests {
         let r = 2.0;
         let p = unit_square().flatten(r, 0.001);
         let exact = 100.0 - (4.0 - std::f64::consts::PI) * r * r;
-        assert!((signed_area(&p) - exact).abs() < 0.01, "{}", signed_area(&p));
+        assert!(
+            (signed_area(&p) - exact).abs() < 0.01,
+            "{}",
+            signed_area(&p)
+        );
         // every point stays inside the square
         assert!(p.iter().all(|q| q.x >= -1e-9 && q.x <= 10.0 + 1e-9));
     }
 
     #[test]
     fn cubic_endpoints_and_flattening_tolerance() {
-        let (p0, p1, p2, p3) = (DVec2::ZERO, DVec2::new(0.0, 10.0), DVec2::new(10.0, 10.0), DVec2::new(10.0, 0.0));
+        let (p0, p1, p2, p3) = (
+            DVec2::ZERO,
+            DVec2::new(0.0, 10.0),
+            DVec2::new(10.0, 10.0),
+            DVec2::new(10.0, 0.0),
+        );
         assert_eq!(cubic_point(p0, p1, p2, p3, 0.0), p0);
         assert_eq!(cubic_point(p0, p1, p2, p3, 1.0), p3);
         assert_eq!(cubic_point(p0, p1, p2, p3, 0.5), DVec2::new(5.0, 7.5));

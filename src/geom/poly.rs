@@ -75,7 +75,10 @@ impl BBox {
     }
 
     pub fn contains_box(&self, o: &BBox) -> bool {
-        o.min.x >= self.min.x && o.max.x <= self.max.x && o.min.y >= self.min.y && o.max.y <= self.max.y
+        o.min.x >= self.min.x
+            && o.max.x <= self.max.x
+            && o.min.y >= self.min.y
+            && o.max.y <= self.max.y
     }
 
     pub fn corners(&self) -> [DVec2; 4] {
@@ -143,7 +146,8 @@ pub fn point_in_ring(p: IPoint, r: &[IPoint]) -> Inside {
         let a = r[i];
         let b = r[(i + 1) % n];
         // on-segment test
-        let cross = (b.x - a.x) as i128 * (p.y - a.y) as i128 - (b.y - a.y) as i128 * (p.x - a.x) as i128;
+        let cross =
+            (b.x - a.x) as i128 * (p.y - a.y) as i128 - (b.y - a.y) as i128 * (p.x - a.x) as i128;
         if cross == 0
             && p.x >= a.x.min(b.x)
             && p.x <= a.x.max(b.x)
@@ -173,7 +177,8 @@ impl Polygon {
 
     /// Total boundary length (outer and holes) in mm.
     pub fn perimeter_mm(&self) -> f64 {
-        ring_perimeter_mm(&self.outer) + self.holes.iter().map(|h| ring_perimeter_mm(h)).sum::<f64>()
+        ring_perimeter_mm(&self.outer)
+            + self.holes.iter().map(|h| ring_perimeter_mm(h)).sum::<f64>()
     }
 
     pub fn bbox(&self) -> BBox {
@@ -200,7 +205,11 @@ impl Polygon {
 
     /// The polygon moved by an exact micrometre offset.
     pub fn translated(&self, d: IPoint) -> Polygon {
-        let mv = |r: &Ring| r.iter().map(|p| IPoint::new(p.x + d.x, p.y + d.y)).collect();
+        let mv = |r: &Ring| {
+            r.iter()
+                .map(|p| IPoint::new(p.x + d.x, p.y + d.y))
+                .collect()
+        };
         Polygon {
             outer: mv(&self.outer),
             holes: self.holes.iter().map(mv).collect(),
@@ -212,7 +221,10 @@ impl Polygon {
     pub fn transformed(&self, m: &DAffine2) -> Polygon {
         let flip = m.matrix2.determinant() < 0.0;
         let mv = |r: &Ring| -> Ring {
-            let mut out: Ring = r.iter().map(|p| IPoint::from_mm(m.transform_point2(p.to_mm()))).collect();
+            let mut out: Ring = r
+                .iter()
+                .map(|p| IPoint::from_mm(m.transform_point2(p.to_mm())))
+                .collect();
             if flip {
                 out.reverse();
             }

@@ -14,7 +14,10 @@ impl Region {
     }
 
     fn circle(&self) -> (DVec2, f64) {
-        (DVec2::from(self.center.unwrap_or([0.0, 0.0])), self.radius.unwrap_or(0.0))
+        (
+            DVec2::from(self.center.unwrap_or([0.0, 0.0])),
+            self.radius.unwrap_or(0.0),
+        )
     }
 
     /// True when a point in mm lies inside (or on) the region.
@@ -63,9 +66,17 @@ impl Region {
             RegionShape::Circle => {
                 let (c, r) = self.circle();
                 let n = arc_steps(r, std::f64::consts::TAU, tol).max(8);
-                (0..n).map(|k| c + DVec2::from_angle(std::f64::consts::TAU * k as f64 / n as f64) * r).collect()
+                (0..n)
+                    .map(|k| c + DVec2::from_angle(std::f64::consts::TAU * k as f64 / n as f64) * r)
+                    .collect()
             }
-            RegionShape::Polygon => self.vertices.as_deref().unwrap_or(&[]).iter().map(|p| DVec2::from(*p)).collect(),
+            RegionShape::Polygon => self
+                .vertices
+                .as_deref()
+                .unwrap_or(&[])
+                .iter()
+                .map(|p| DVec2::from(*p))
+                .collect(),
         };
         if super::outline::signed_area(&pts) < 0.0 {
             pts.reverse();
@@ -102,7 +113,10 @@ pub fn point_in_polygon_mm(p: DVec2, v: &[[f64; 2]]) -> bool {
         let b = DVec2::from(v[(i + 1) % n]);
         let ab = b - a;
         let ap = p - a;
-        if ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0) && ap.dot(ab) >= 0.0 && ap.dot(ab) <= ab.length_squared() {
+        if ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0)
+            && ap.dot(ab) >= 0.0
+            && ap.dot(ab) <= ab.length_squared()
+        {
             return true;
         }
         if (a.y > p.y) != (b.y > p.y) {

@@ -22,7 +22,11 @@ use crate::pattern::{PaintMode, Primitive, ShapeKind};
 
 /// Side count of a regular polygon primitive.
 pub fn sides(p: &Primitive) -> Option<u32> {
-    p.shape.fixed_sides().or(if p.shape == ShapeKind::Ngon { p.sides } else { None })
+    p.shape.fixed_sides().or(if p.shape == ShapeKind::Ngon {
+        p.sides
+    } else {
+        None
+    })
 }
 
 /// Vertices of an n-gon with unit edge: the first edge runs from
@@ -30,12 +34,16 @@ pub fn sides(p: &Primitive) -> Option<u32> {
 pub fn unit_ngon(n: u32) -> Vec<DVec2> {
     let r = 0.5 / (PI / n as f64).sin();
     let a0 = -PI / 2.0 - PI / n as f64;
-    (0..n).map(|k| DVec2::from_angle(a0 + TAU * k as f64 / n as f64) * r).collect()
+    (0..n)
+        .map(|k| DVec2::from_angle(a0 + TAU * k as f64 / n as f64) * r)
+        .collect()
 }
 
 /// Circle of unit diameter with `n` vertices.
 pub fn unit_circle(n: u32) -> Vec<DVec2> {
-    (0..n).map(|k| DVec2::from_angle(TAU * k as f64 / n as f64) * 0.5).collect()
+    (0..n)
+        .map(|k| DVec2::from_angle(TAU * k as f64 / n as f64) * 0.5)
+        .collect()
 }
 
 /// Star of unit outer diameter.
@@ -65,25 +73,40 @@ fn placement(p: &Primitive) -> DAffine2 {
         let len = d.length();
         let ang = d.to_angle();
         return match p.shape {
-            ShapeKind::Circle => DAffine2::from_scale_angle_translation(DVec2::splat(2.0 * len), ang, a),
-            ShapeKind::Star => DAffine2::from_scale_angle_translation(DVec2::splat(2.0 * len), ang - PI / 2.0, a),
+            ShapeKind::Circle => {
+                DAffine2::from_scale_angle_translation(DVec2::splat(2.0 * len), ang, a)
+            }
+            ShapeKind::Star => {
+                DAffine2::from_scale_angle_translation(DVec2::splat(2.0 * len), ang - PI / 2.0, a)
+            }
             _ => {
                 let v0 = unit_ngon(sides(p).unwrap_or(4))[0];
-                DAffine2::from_scale_angle_translation(DVec2::splat(len), ang, a) * DAffine2::from_translation(-v0)
+                DAffine2::from_scale_angle_translation(DVec2::splat(len), ang, a)
+                    * DAffine2::from_translation(-v0)
             }
         };
     }
     let size = p.size.unwrap_or(1.0);
     let c = DVec2::from(p.center.unwrap_or([0.0, 0.0]));
-    DAffine2::from_scale_angle_translation(DVec2::splat(size), p.rotation.unwrap_or(0.0).to_radians(), c)
+    DAffine2::from_scale_angle_translation(
+        DVec2::splat(size),
+        p.rotation.unwrap_or(0.0).to_radians(),
+        c,
+    )
 }
 
 /// The paint of a primitive, its unset fields taken from `inherit` (or the
 /// defaults: stroke, 2 mm, round joins).
 pub fn paint(p: &Primitive, inherit: Option<&Paint>) -> Paint {
     Paint {
-        mode: p.paint.or(inherit.map(|i| i.mode)).unwrap_or(PaintMode::Stroke),
-        width: p.stroke_width.or(inherit.map(|i| i.width)).unwrap_or(DEFAULT_STROKE_WIDTH),
+        mode: p
+            .paint
+            .or(inherit.map(|i| i.mode))
+            .unwrap_or(PaintMode::Stroke),
+        width: p
+            .stroke_width
+            .or(inherit.map(|i| i.width))
+            .unwrap_or(DEFAULT_STROKE_WIDTH),
         join: p.join.or(inherit.map(|i| i.join)).unwrap_or(Join::Round),
     }
 }
@@ -98,7 +121,13 @@ fn geometry(p: &Primitive, tol: f64, within: Option<DAffine2>) -> (Vec<DVec2>, D
         ShapeKind::Circle => unit_circle(circle_segments(p, 0.5 * scale, tol)),
         ShapeKind::Star => unit_star(p.points.unwrap_or(5), p.inner_ratio.unwrap_or(0.5)),
         ShapeKind::Polygon => {
-            let v: Vec<DVec2> = p.vertices.as_deref().unwrap_or(&[]).iter().map(|q| DVec2::from(*q)).collect();
+            let v: Vec<DVec2> = p
+                .vertices
+                .as_deref()
+                .unwrap_or(&[])
+                .iter()
+                .map(|q| DVec2::from(*q))
+                .collect();
             if within.is_some() {
                 // a replacement polygon's vertices are in units of the replaced shape
                 v
@@ -110,7 +139,11 @@ fn geometry(p: &Primitive, tol: f64, within: Option<DAffine2>) -> (Vec<DVec2>, D
                 let placed: Vec<DVec2> = v.iter().map(|q| m.transform_point2(*q)).collect();
                 let c = centroid(&placed, true);
                 let s = signed_area(&placed).abs().sqrt().max(1e-9);
-                let f = DAffine2::from_scale_angle_translation(DVec2::splat(s), p.rotation.unwrap_or(0.0).to_radians(), c);
+                let f = DAffine2::from_scale_angle_translation(
+                    DVec2::splat(s),
+                    p.rotation.unwrap_or(0.0).to_radians(),
+                    c,
+                );
                 let inv = f.inverse();
                 return (placed.iter().map(|q| inv.transform_point2(*q)).collect(), f);
             }
@@ -157,7 +190,12 @@ mod tests {
 
     #[test]
     fn regular_polygons_have_the_given_edge_length() {
-        for (kind, n) in [(ShapeKind::Triangle, 3), (ShapeKind::Square, 4), (ShapeKind::Pentagon, 5), (ShapeKind::Hexagon, 6)] {
+        for (kind, n) in [
+            (ShapeKind::Triangle, 3),
+            (ShapeKind::Square, 4),
+            (ShapeKind::Pentagon, 5),
+            (ShapeKind::Hexagon, 6),
+        ] {
             let s = primitive(&prim(kind), 0.01, None);
             let v = s.outline.anchors();
             assert_eq!(v.len(), n);
@@ -174,7 +212,10 @@ mod tests {
     fn square_is_axis_aligned_and_centred() {
         let s = primitive(&prim(ShapeKind::Square), 0.01, None);
         let b = s.bbox(0.01);
-        assert!((b.min - DVec2::splat(-5.0)).length() < 1e-9 && (b.max - DVec2::splat(5.0)).length() < 1e-9);
+        assert!(
+            (b.min - DVec2::splat(-5.0)).length() < 1e-9
+                && (b.max - DVec2::splat(5.0)).length() < 1e-9
+        );
     }
 
     #[test]
@@ -193,7 +234,12 @@ mod tests {
         c.to = Some([3.0, 4.0]);
         c.segments = Some(36);
         let s = primitive(&c, 0.01, None);
-        assert!(s.outline.anchors().iter().all(|q| (q.length() - 5.0).abs() < 1e-9));
+        assert!(
+            s.outline
+                .anchors()
+                .iter()
+                .all(|q| (q.length() - 5.0).abs() < 1e-9)
+        );
         assert!((s.outline.anchors()[0] - DVec2::new(3.0, 4.0)).length() < 1e-9);
     }
 

@@ -51,7 +51,11 @@ pub fn skewing(hx: f64, hy: f64) -> DAffine2 {
 /// (N copies displaced by Mx, My) is what is built, one matrix per copy.
 pub fn repetition(k: u32, m: DVec2, deg: f64, s: f64, pivot: DVec2) -> DAffine2 {
     let k = k as f64;
-    DAffine2::from_translation(m * k) * about(pivot, rotation(deg * k) * DAffine2::from_scale(DVec2::splat(s.powf(k))))
+    DAffine2::from_translation(m * k)
+        * about(
+            pivot,
+            rotation(deg * k) * DAffine2::from_scale(DVec2::splat(s.powf(k))),
+        )
 }
 
 /// `m` applied about the point `p`: T(p) · m · T(-p).
@@ -74,23 +78,34 @@ mod tests {
     use super::*;
 
     fn rows(a: &DAffine2) -> [[f64; 3]; 3] {
-        let m = to_mat3(a).transpose().to_cols_array_2d();
-        m
+        to_mat3(a).transpose().to_cols_array_2d()
     }
 
     fn close(a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> bool {
-        a.iter().flatten().zip(b.iter().flatten()).all(|(x, y)| (x - y).abs() < 1e-12)
+        a.iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .all(|(x, y)| (x - y).abs() < 1e-12)
     }
 
     #[test]
     fn r3_scaling_matrix() {
-        assert!(close(rows(&scaling(2.0, 0.5)), [[2.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.0]]));
-        assert_eq!(scaling(2.0, 0.5).transform_point2(DVec2::new(3.0, 4.0)), DVec2::new(6.0, 2.0));
+        assert!(close(
+            rows(&scaling(2.0, 0.5)),
+            [[2.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.0]]
+        ));
+        assert_eq!(
+            scaling(2.0, 0.5).transform_point2(DVec2::new(3.0, 4.0)),
+            DVec2::new(6.0, 2.0)
+        );
     }
 
     #[test]
     fn r4_mirroring_matrix_and_involution() {
-        assert!(close(rows(&mirroring(-1.0, 1.0)), [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]));
+        assert!(close(
+            rows(&mirroring(-1.0, 1.0)),
+            [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+        ));
         let m = mirror_line(DVec2::new(1.0, 0.0), DVec2::new(2.0, 1.0));
         let twice = m * m;
         assert!(close(rows(&twice), rows(&DAffine2::IDENTITY)));
@@ -104,15 +119,27 @@ mod tests {
     fn r6_rotation_matrix() {
         let r = rotation(30.0);
         let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
-        assert!(close(rows(&r), [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]));
+        assert!(close(
+            rows(&r),
+            [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+        ));
         assert!((rotation(90.0).transform_point2(DVec2::X) - DVec2::Y).length() < 1e-12);
     }
 
     #[test]
     fn r7_skew_is_the_standard_shear() {
-        assert!(close(rows(&skewing(0.5, 0.25)), [[1.0, 0.5, 0.0], [0.25, 1.0, 0.0], [0.0, 0.0, 1.0]]));
-        assert_eq!(skewing(0.5, 0.0).transform_point2(DVec2::new(0.0, 2.0)), DVec2::new(1.0, 2.0));
-        assert_eq!(skewing(0.0, 0.5).transform_point2(DVec2::new(2.0, 0.0)), DVec2::new(2.0, 1.0));
+        assert!(close(
+            rows(&skewing(0.5, 0.25)),
+            [[1.0, 0.5, 0.0], [0.25, 1.0, 0.0], [0.0, 0.0, 1.0]]
+        ));
+        assert_eq!(
+            skewing(0.5, 0.0).transform_point2(DVec2::new(0.0, 2.0)),
+            DVec2::new(1.0, 2.0)
+        );
+        assert_eq!(
+            skewing(0.0, 0.5).transform_point2(DVec2::new(2.0, 0.0)),
+            DVec2::new(2.0, 1.0)
+        );
     }
 
     #[test]
@@ -121,7 +148,10 @@ mod tests {
         let p = m.transform_point2(DVec2::new(8.0, 0.0));
         let want = DVec2::from_angle(90f64.to_radians()) * 1.0 + DVec2::new(30.0, 0.0);
         assert!((p - want).length() < 1e-12, "{p}");
-        assert!(close(rows(&repetition(0, DVec2::new(5.0, 5.0), 30.0, 0.5, DVec2::ONE)), rows(&DAffine2::IDENTITY)));
+        assert!(close(
+            rows(&repetition(0, DVec2::new(5.0, 5.0), 30.0, 0.5, DVec2::ONE)),
+            rows(&DAffine2::IDENTITY)
+        ));
     }
 
     #[test]

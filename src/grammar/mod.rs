@@ -45,7 +45,9 @@ pub struct Shape {
 
 impl Shape {
     pub fn is_selected(&self, sel: &Select) -> bool {
-        sel.target.is_none_or(|t| self.labels.iter().any(|l| l == t)) && sel.of_kind.is_none_or(|k| k == self.kind)
+        sel.target
+            .is_none_or(|t| self.labels.iter().any(|l| l == t))
+            && sel.of_kind.is_none_or(|k| k == self.kind)
     }
 
     /// Apply an affine map to the outline and the frame.
@@ -78,7 +80,9 @@ pub struct Motif {
 
 impl Motif {
     pub fn bbox(&self, tol: f64) -> BBox {
-        self.shapes.iter().fold(BBox::EMPTY, |b, s| b.union(&s.bbox(tol)))
+        self.shapes
+            .iter()
+            .fold(BBox::EMPTY, |b, s| b.union(&s.bbox(tol)))
     }
 }
 
@@ -101,7 +105,11 @@ pub fn pivot_point(p: &Pivot, shapes: &[Shape], sel: &Select, tol: f64) -> Optio
                 .iter()
                 .filter(|s| s.is_selected(sel))
                 .fold(BBox::EMPTY, |b, s| b.union(&s.bbox(tol)));
-            Some(if b.is_empty() { DVec2::ZERO } else { b.center() })
+            Some(if b.is_empty() {
+                DVec2::ZERO
+            } else {
+                b.center()
+            })
         }
     }
 }
@@ -133,7 +141,10 @@ pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem>
         if motif.shapes.len() > MAX_SHAPES {
             return Err(Problem::new(
                 vec![Key::Field("rules".into()), Key::Index(i)],
-                format!("the motif has {} shapes after this rule, more than the limit of {MAX_SHAPES}", motif.shapes.len()),
+                format!(
+                    "the motif has {} shapes after this rule, more than the limit of {MAX_SHAPES}",
+                    motif.shapes.len()
+                ),
             )
             .help("lower the repetition counts, or keep fewer copies with mirror keep = false"));
         }

@@ -50,7 +50,9 @@ impl Source {
             let next = match (k, cur) {
                 (Key::Field(f), None) if depth == 0 => find_key(root, f),
                 (Key::Field(f), Some(DeValue::Table(t))) => find_key(t, f),
-                (Key::Index(i), Some(DeValue::Array(a))) => a.get(*i).map(|v| (v.span(), v.get_ref())),
+                (Key::Index(i), Some(DeValue::Array(a))) => {
+                    a.get(*i).map(|v| (v.span(), v.get_ref()))
+                }
                 _ => None,
             };
             match next {
@@ -94,7 +96,15 @@ impl Source {
         idx
     }
 
-    fn diagnostic(&self, offset: usize, message: String, help: Option<String>, key: Option<String>, pattern: Option<&Pattern>, rule: Option<usize>) -> Diagnostic {
+    fn diagnostic(
+        &self,
+        offset: usize,
+        message: String,
+        help: Option<String>,
+        key: Option<String>,
+        pattern: Option<&Pattern>,
+        rule: Option<usize>,
+    ) -> Diagnostic {
         let (line, column) = self.line_col(offset);
         let rule = rule.or_else(|| self.rule_at(offset)).map(|i| {
             let name = pattern
@@ -118,8 +128,12 @@ impl Source {
     fn rule_name_from_text(&self, i: usize) -> Option<String> {
         let doc = DeTable::parse(&self.text).ok()?;
         let (_, rules) = find_key(doc.get_ref(), "rules")?;
-        let DeValue::Array(a) = rules else { return None };
-        let DeValue::Table(t) = a.get(i)?.get_ref() else { return None };
+        let DeValue::Array(a) = rules else {
+            return None;
+        };
+        let DeValue::Table(t) = a.get(i)?.get_ref() else {
+            return None;
+        };
         let (_, v) = find_key(t, "rule")?;
         v.as_str().map(str::to_string)
     }
@@ -127,8 +141,19 @@ impl Source {
     /// Locate a problem found after parsing.
     pub fn locate(&self, p: &Problem, pattern: Option<&Pattern>) -> Diagnostic {
         let offset = self.span_of(&p.path).map_or(0, |s| s.start);
-        let key = if p.path.is_empty() { None } else { Some(path_string(&p.path)) };
-        self.diagnostic(offset, p.message.clone(), p.help.clone(), key, pattern, p.rule_index())
+        let key = if p.path.is_empty() {
+            None
+        } else {
+            Some(path_string(&p.path))
+        };
+        self.diagnostic(
+            offset,
+            p.message.clone(),
+            p.help.clone(),
+            key,
+            pattern,
+            p.rule_index(),
+        )
     }
 
     /// Locate a list of problems as one input error.
@@ -137,19 +162,63 @@ impl Source {
     }
 }
 
-fn find_key<'a, 'i>(t: &'a DeTable<'i>, name: &str) -> Option<(std::ops::Range<usize>, &'a DeValue<'i>)> {
+fn find_key<'a, 'i>(
+    t: &'a DeTable<'i>,
+    name: &str,
+) -> Option<(std::ops::Range<usize>, &'a DeValue<'i>)> {
     t.iter()
         .find(|(k, _)| k.get_ref().as_ref() == name)
         .map(|(k, v)| (k.span().start..v.span().end, v.get_ref()))
 }
 
+/// For "unknown field `x`", the offset of the key `x` inside the span the
+/// parser reported (the whole table), so the message points at the typo.
+fn key_offset(text: &str, span: &std::ops::Range<usize>, message: &str) -> Option<usize> {
+    let name = message.strip_prefix("unknown field `")?.split('`').next()?;
+    // the parser's span may be just the table's header: search on to the
+    // next header
+    let mut pos = span.start.min(text.len());
+    for (n, line) in text[pos..].split_inclusive('\n').enumerate() {
+        let t = line.trim_start();
+        if n > 0 && t.starts_with('[') && pos >= span.end {
+            break;
+        }
+        if let Some(rest) = t.strip_prefix(name)
+            && rest.trim_start().starts_with('=')
+        {
+            return Some(pos + (line.len() - t.len()));
+        }
+        // inline tables: `{ ..., name = ... }`
+        if let Some(i) = line
+            .find(&format!(" {name} ="))
+            .or_else(|| line.find(&format!("{{{name} =")))
+        {
+            return Some(pos + i + 1);
+        }
+        pos += line.len();
+    }
+    None
+}
+
 /// A short hint for common serde messages.
 fn hint_for(message: &str) -> Option<String> {
+    if let Some(rest) = message.strip_prefix("missing field `") {
+        let name = rest.split('`').next().unwrap_or("");
+        return Some(format!(
+            "add `{name} = ...` to this table (see the file format in the README)"
+        ));
+    }
     if message.contains("unknown variant") && message.contains("replace") {
-        return Some(format!("valid rules: {}", super::rule::RULE_NAMES.join(", ")));
+        return Some(format!(
+            "valid rules: {}",
+            super::rule::RULE_NAMES.join(", ")
+        ));
     }
     if message.contains("missing field `rule`") {
-        return Some(format!("every [[rules]] entry needs rule = one of: {}", super::rule::RULE_NAMES.join(", ")));
+        return Some(format!(
+            "every [[rules]] entry needs rule = one of: {}",
+            super::rule::RULE_NAMES.join(", ")
+        ));
     }
     None
 }
@@ -160,10 +229,13 @@ pub fn parse(file: &str, text: &str) -> Result<Loaded> {
     let pattern: Pattern = match toml::from_str(text) {
         Ok(p) => p,
         Err(e) => {
-            let offset = e.span().map_or(0, |s| s.start);
+            let span = e.span().unwrap_or(0..0);
             let message = e.message().trim().to_string();
+            let offset = key_offset(text, &span, &message).unwrap_or(span.start);
             let help = hint_for(&message);
-            return Err(Error::Input(vec![source.diagnostic(offset, message, help, None, None, None)]));
+            return Err(Error::Input(vec![
+                source.diagnostic(offset, message, help, None, None, None),
+            ]));
         }
     };
     let problems = validate(&pattern);
@@ -201,8 +273,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         path: path.to_path_buf(),
         source,
     };
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tessera-{}.tmp", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;

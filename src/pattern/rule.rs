@@ -63,7 +63,9 @@ macro_rules! common {
         })*
     };
 }
-common!(Replace, Add, Scale, Mirror, Repeat, Rotate, Skew, Screen, Bezier);
+common!(
+    Replace, Add, Scale, Mirror, Repeat, Rotate, Skew, Screen, Bezier
+);
 
 impl Rule {
     pub fn name(&self) -> &'static str {
@@ -172,8 +174,12 @@ impl<'de> Deserialize<'de> for Pivot {
                 }
             }
             fn visit_seq<A: de::SeqAccess<'de>>(self, mut a: A) -> Result<Pivot, A::Error> {
-                let x: f64 = a.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
-                let y: f64 = a.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                let x: f64 = a
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let y: f64 = a
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(1, &self))?;
                 if a.next_element::<f64>()?.is_some() {
                     return Err(de::Error::invalid_length(3, &self));
                 }

@@ -45,7 +45,11 @@ impl Checker<'_> {
 
     fn finite(&mut self, path: Vec<Key>, v: f64) -> bool {
         if !v.is_finite() || v.abs() > MAX_MM * 100.0 {
-            self.err(path, format!("{v} is not a usable number"), "give a finite number");
+            self.err(
+                path,
+                format!("{v} is not a usable number"),
+                "give a finite number",
+            );
             return false;
         }
         true
@@ -53,7 +57,11 @@ impl Checker<'_> {
 
     fn positive(&mut self, path: Vec<Key>, what: &str, v: f64, max: f64) {
         if self.finite(path.clone(), v) && (v <= 0.0 || v > max) {
-            self.err(path, format!("{what} must be greater than 0 and at most {max}, got {v}"), format!("0 < {what} ≤ {max}"));
+            self.err(
+                path,
+                format!("{what} must be greater than 0 and at most {max}, got {v}"),
+                format!("0 < {what} ≤ {max}"),
+            );
         }
     }
 
@@ -62,7 +70,11 @@ impl Checker<'_> {
             let mut q = path.clone();
             q.push(Key::Index(i));
             if self.finite(q.clone(), *v) && v.abs() > MAX_MM {
-                self.err(q, format!("coordinate {v} mm is outside ±{MAX_MM} mm"), format!("|coordinate| ≤ {MAX_MM}"));
+                self.err(
+                    q,
+                    format!("coordinate {v} mm is outside ±{MAX_MM} mm"),
+                    format!("|coordinate| ≤ {MAX_MM}"),
+                );
             }
         }
     }
@@ -74,13 +86,21 @@ impl Checker<'_> {
             } else {
                 format!("declared labels: {}", self.labels.join(", "))
             };
-            self.err(path, format!("unknown label `{l}`"), format!("{declared}; add it to `labels = [...]` at the top of the file"));
+            self.err(
+                path,
+                format!("unknown label `{l}`"),
+                format!("{declared}; add it to `labels = [...]` at the top of the file"),
+            );
         }
     }
 
     fn not_for(&mut self, base: &[Key], key: &str, present: bool, shape: &str, applies: &str) {
         if present {
-            self.err(p(base, key), format!("`{key}` does not apply to a {shape}"), format!("`{key}` applies to {applies}; remove it"));
+            self.err(
+                p(base, key),
+                format!("`{key}` does not apply to a {shape}"),
+                format!("`{key}` applies to {applies}; remove it"),
+            );
         }
     }
 
@@ -91,28 +111,68 @@ impl Checker<'_> {
             self.err(p(base, "shape"), "`curve` is not a primitive", "curves are added by the bezier rule; primitives: triangle, square, pentagon, hexagon, ngon, circle, star, polygon");
             return;
         }
-        self.not_for(base, "sides", s.sides.is_some() && kind != ShapeKind::Ngon, name, "shape = \"ngon\"");
+        self.not_for(
+            base,
+            "sides",
+            s.sides.is_some() && kind != ShapeKind::Ngon,
+            name,
+            "shape = \"ngon\"",
+        );
         if kind == ShapeKind::Ngon {
             match s.sides {
-                None => self.err(p(base, "sides"), "an ngon needs `sides`", format!("sides = 3 to {MAX_SIDES}")),
-                Some(n) if !(3..=MAX_SIDES).contains(&n) => {
-                    self.err(p(base, "sides"), format!("sides = {n} is out of range"), format!("sides = 3 to {MAX_SIDES}"))
-                }
+                None => self.err(
+                    p(base, "sides"),
+                    "an ngon needs `sides`",
+                    format!("sides = 3 to {MAX_SIDES}"),
+                ),
+                Some(n) if !(3..=MAX_SIDES).contains(&n) => self.err(
+                    p(base, "sides"),
+                    format!("sides = {n} is out of range"),
+                    format!("sides = 3 to {MAX_SIDES}"),
+                ),
                 _ => {}
             }
         }
         let circle = kind == ShapeKind::Circle;
         let star = kind == ShapeKind::Star;
         let poly = kind == ShapeKind::Polygon;
-        self.not_for(base, "segments", s.segments.is_some() && !circle, name, "circles");
-        self.not_for(base, "tolerance", s.tolerance.is_some() && !circle, name, "circles");
+        self.not_for(
+            base,
+            "segments",
+            s.segments.is_some() && !circle,
+            name,
+            "circles",
+        );
+        self.not_for(
+            base,
+            "tolerance",
+            s.tolerance.is_some() && !circle,
+            name,
+            "circles",
+        );
         self.not_for(base, "points", s.points.is_some() && !star, name, "stars");
-        self.not_for(base, "inner_ratio", s.inner_ratio.is_some() && !star, name, "stars");
-        self.not_for(base, "vertices", s.vertices.is_some() && !poly, name, "shape = \"polygon\"");
+        self.not_for(
+            base,
+            "inner_ratio",
+            s.inner_ratio.is_some() && !star,
+            name,
+            "stars",
+        );
+        self.not_for(
+            base,
+            "vertices",
+            s.vertices.is_some() && !poly,
+            name,
+            "shape = \"polygon\"",
+        );
         if let Some(n) = s.segments
             && !(3..=MAX_SIDES).contains(&n)
         {
-            self.err(p(base, "segments"), format!("segments = {n} is out of range"), format!("segments = 3 to {MAX_SIDES}"));
+            self.err(
+                p(base, "segments"),
+                format!("segments = {n} is out of range"),
+                format!("segments = 3 to {MAX_SIDES}"),
+            );
         }
         if let Some(t) = s.tolerance {
             self.positive(p(base, "tolerance"), "tolerance", t, 10.0);
@@ -120,24 +180,47 @@ impl Checker<'_> {
         if let Some(n) = s.points
             && !(3..=MAX_STAR_POINTS).contains(&n)
         {
-            self.err(p(base, "points"), format!("points = {n} is out of range"), format!("points = 3 to {MAX_STAR_POINTS}"));
+            self.err(
+                p(base, "points"),
+                format!("points = {n} is out of range"),
+                format!("points = 3 to {MAX_STAR_POINTS}"),
+            );
         }
         if let Some(r) = s.inner_ratio
             && self.finite(p(base, "inner_ratio"), r)
             && !(r > 0.0 && r < 1.0)
         {
-            self.err(p(base, "inner_ratio"), format!("inner_ratio = {r} is out of range"), "0 < inner_ratio < 1");
+            self.err(
+                p(base, "inner_ratio"),
+                format!("inner_ratio = {r} is out of range"),
+                "0 < inner_ratio < 1",
+            );
         }
         let two_points = s.from.is_some() || s.to.is_some();
         if use_ == Use::Replacement {
-            for (k, present) in [("size", s.size.is_some()), ("center", s.center.is_some()), ("from", s.from.is_some()), ("to", s.to.is_some())] {
+            for (k, present) in [
+                ("size", s.size.is_some()),
+                ("center", s.center.is_some()),
+                ("from", s.from.is_some()),
+                ("to", s.to.is_some()),
+            ] {
                 if present {
                     self.err(p(base, k), format!("`{k}` cannot be set on a replacement"), "a replacement takes the place, size and turn of the shape it replaces; use the rule's `scale` and `rotation`");
                 }
             }
         } else if poly {
-            for (k, present) in [("size", s.size.is_some()), ("from", s.from.is_some()), ("to", s.to.is_some())] {
-                self.not_for(base, k, present, name, "regular shapes; a polygon is given by `vertices`");
+            for (k, present) in [
+                ("size", s.size.is_some()),
+                ("from", s.from.is_some()),
+                ("to", s.to.is_some()),
+            ] {
+                self.not_for(
+                    base,
+                    k,
+                    present,
+                    name,
+                    "regular shapes; a polygon is given by `vertices`",
+                );
             }
         } else if two_points {
             match (s.from, s.to) {
@@ -145,15 +228,35 @@ impl Checker<'_> {
                     self.point(p(base, "from"), &a);
                     self.point(p(base, "to"), &b);
                     if (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-6 {
-                        self.err(p(base, "to"), "`from` and `to` are the same point", "the two reference points must differ");
+                        self.err(
+                            p(base, "to"),
+                            "`from` and `to` are the same point",
+                            "the two reference points must differ",
+                        );
                     }
                 }
-                (Some(_), None) => self.err(p(base, "from"), "`from` needs `to`", "give both reference points, or `size`"),
-                _ => self.err(p(base, "to"), "`to` needs `from`", "give both reference points, or `size`"),
+                (Some(_), None) => self.err(
+                    p(base, "from"),
+                    "`from` needs `to`",
+                    "give both reference points, or `size`",
+                ),
+                _ => self.err(
+                    p(base, "to"),
+                    "`to` needs `from`",
+                    "give both reference points, or `size`",
+                ),
             }
-            for (k, present) in [("size", s.size.is_some()), ("center", s.center.is_some()), ("rotation", s.rotation.is_some())] {
+            for (k, present) in [
+                ("size", s.size.is_some()),
+                ("center", s.center.is_some()),
+                ("rotation", s.rotation.is_some()),
+            ] {
                 if present {
-                    self.err(p(base, k), format!("`{k}` conflicts with the reference points `from`/`to`"), "place a primitive either by size, center and rotation, or by from and to");
+                    self.err(
+                        p(base, k),
+                        format!("`{k}` conflicts with the reference points `from`/`to`"),
+                        "place a primitive either by size, center and rotation, or by from and to",
+                    );
                 }
             }
         } else {
@@ -170,7 +273,11 @@ impl Checker<'_> {
         }
         if poly {
             match &s.vertices {
-                None => self.err(base.to_vec(), "a polygon needs `vertices`", "vertices = [[x, y], ...] with at least 3 points"),
+                None => self.err(
+                    base.to_vec(),
+                    "a polygon needs `vertices`",
+                    "vertices = [[x, y], ...] with at least 3 points",
+                ),
                 Some(v) => {
                     for (i, pt) in v.iter().enumerate() {
                         let mut q = p(base, "vertices");
@@ -185,7 +292,14 @@ impl Checker<'_> {
                         .sum::<f64>()
                         * 0.5;
                     if v.len() < 3 || area.abs() < 1e-6 {
-                        self.err(p(base, "vertices"), format!("{} vertices enclosing {area:.3} mm² make no polygon", v.len()), "at least 3 points enclosing some area");
+                        self.err(
+                            p(base, "vertices"),
+                            format!(
+                                "{} vertices enclosing {area:.3} mm² make no polygon",
+                                v.len()
+                            ),
+                            "at least 3 points enclosing some area",
+                        );
                     }
                 }
             }
@@ -194,7 +308,11 @@ impl Checker<'_> {
             && self.finite(p(base, "fillet"), f)
             && !(0.0..=MAX_MM).contains(&f)
         {
-            self.err(p(base, "fillet"), format!("fillet = {f} is negative"), "fillet ≥ 0 mm (0 = sharp corners; the paper asks for r ≥ 1 mm)");
+            self.err(
+                p(base, "fillet"),
+                format!("fillet = {f} is negative"),
+                "fillet ≥ 0 mm (0 = sharp corners; the paper asks for r ≥ 1 mm)",
+            );
         }
         if let Some(w) = s.stroke_width {
             self.positive(p(base, "stroke_width"), "stroke_width", w, 1000.0);
@@ -213,11 +331,41 @@ impl Checker<'_> {
         let rect = r.shape == RegionShape::Rect;
         let circle = r.shape == RegionShape::Circle;
         let poly = r.shape == RegionShape::Polygon;
-        self.not_for(base, "origin", r.origin.is_some() && !rect, name, "shape = \"rect\"");
-        self.not_for(base, "size", r.size.is_some() && !rect, name, "shape = \"rect\"");
-        self.not_for(base, "center", r.center.is_some() && !circle, name, "shape = \"circle\"");
-        self.not_for(base, "radius", r.radius.is_some() && !circle, name, "shape = \"circle\"");
-        self.not_for(base, "vertices", r.vertices.is_some() && !poly, name, "shape = \"polygon\"");
+        self.not_for(
+            base,
+            "origin",
+            r.origin.is_some() && !rect,
+            name,
+            "shape = \"rect\"",
+        );
+        self.not_for(
+            base,
+            "size",
+            r.size.is_some() && !rect,
+            name,
+            "shape = \"rect\"",
+        );
+        self.not_for(
+            base,
+            "center",
+            r.center.is_some() && !circle,
+            name,
+            "shape = \"circle\"",
+        );
+        self.not_for(
+            base,
+            "radius",
+            r.radius.is_some() && !circle,
+            name,
+            "shape = \"circle\"",
+        );
+        self.not_for(
+            base,
+            "vertices",
+            r.vertices.is_some() && !poly,
+            name,
+            "shape = \"polygon\"",
+        );
         if let Some(o) = &r.origin {
             self.point(p(base, "origin"), o);
         }
@@ -226,14 +374,22 @@ impl Checker<'_> {
         }
         match r.shape {
             RegionShape::Rect => match r.size {
-                None => self.err(base.to_vec(), "a rect region needs `size`", "size = [width, height] in mm; origin = [x, y] (lower-left, default [0, 0])"),
+                None => self.err(
+                    base.to_vec(),
+                    "a rect region needs `size`",
+                    "size = [width, height] in mm; origin = [x, y] (lower-left, default [0, 0])",
+                ),
                 Some([w, h]) => {
                     self.positive(p(base, "size"), "width", w, MAX_MM);
                     self.positive(p(base, "size"), "height", h, MAX_MM);
                 }
             },
             RegionShape::Circle => match r.radius {
-                None => self.err(base.to_vec(), "a circle region needs `radius`", "radius = <mm>; center = [x, y] (default [0, 0])"),
+                None => self.err(
+                    base.to_vec(),
+                    "a circle region needs `radius`",
+                    "radius = <mm>; center = [x, y] (default [0, 0])",
+                ),
                 Some(v) => self.positive(p(base, "radius"), "radius", v, MAX_MM),
             },
             RegionShape::Polygon => match &r.vertices {
@@ -244,7 +400,11 @@ impl Checker<'_> {
                         self.point(q, pt);
                     }
                 }
-                _ => self.err(p(base, "vertices"), "a polygon region needs at least 3 vertices", "vertices = [[x, y], ...]"),
+                _ => self.err(
+                    p(base, "vertices"),
+                    "a polygon region needs at least 3 vertices",
+                    "vertices = [[x, y], ...]",
+                ),
             },
         }
     }
@@ -268,22 +428,38 @@ impl Checker<'_> {
             Rule::Add(x) => {
                 self.primitive(&p(&base, "shape"), &x.shape, Use::Added);
                 if x.index.is_some() && x.at == super::rule::Anchor::Center {
-                    self.err(p(&base, "index"), "`index` needs at = \"vertex\" or \"edge\"", "remove `index`, or anchor at a vertex or an edge");
+                    self.err(
+                        p(&base, "index"),
+                        "`index` needs at = \"vertex\" or \"edge\"",
+                        "remove `index`, or anchor at a vertex or an edge",
+                    );
                 }
             }
             Rule::Scale(x) => {
                 if x.factor.is_none() && x.sx.is_none() && x.sy.is_none() {
-                    self.err(base.clone(), "a scale rule needs `factor`, or `sx` and/or `sy`", "factor = 0.8, or sx = 1.2, sy = 0.9");
+                    self.err(
+                        base.clone(),
+                        "a scale rule needs `factor`, or `sx` and/or `sy`",
+                        "factor = 0.8, or sx = 1.2, sy = 0.9",
+                    );
                 }
                 if x.factor.is_some() && (x.sx.is_some() || x.sy.is_some()) {
-                    self.err(p(&base, "factor"), "`factor` conflicts with `sx`/`sy`", "give either a uniform factor or sx/sy");
+                    self.err(
+                        p(&base, "factor"),
+                        "`factor` conflicts with `sx`/`sy`",
+                        "give either a uniform factor or sx/sy",
+                    );
                 }
                 for (k, v) in [("factor", x.factor), ("sx", x.sx), ("sy", x.sy)] {
                     if let Some(v) = v
                         && self.finite(p(&base, k), v)
                         && (v.abs() < 1e-6 || v.abs() > 1000.0)
                     {
-                        self.err(p(&base, k), format!("{k} = {v} would collapse or explode the shapes"), format!("1e-6 < |{k}| ≤ 1000 (negative values mirror)"));
+                        self.err(
+                            p(&base, k),
+                            format!("{k} = {v} would collapse or explode the shapes"),
+                            format!("1e-6 < |{k}| ≤ 1000 (negative values mirror)"),
+                        );
                     }
                 }
                 self.pivot(&base, &x.pivot);
@@ -305,7 +481,13 @@ impl Checker<'_> {
             }
             Rule::Repeat(x) => {
                 if x.count == 0 || x.count > MAX_REPEAT {
-                    self.err(p(&base, "count"), format!("count = {} is out of range", x.count), format!("count = 1 to {MAX_REPEAT} (units in the result, the original included)"));
+                    self.err(
+                        p(&base, "count"),
+                        format!("count = {} is out of range", x.count),
+                        format!(
+                            "count = 1 to {MAX_REPEAT} (units in the result, the original included)"
+                        ),
+                    );
                 }
                 if let Some(o) = &x.offset {
                     self.point(p(&base, "offset"), o);
@@ -325,11 +507,19 @@ impl Checker<'_> {
             Rule::Skew(x) => {
                 for (k, v) in [("hx", x.hx), ("hy", x.hy)] {
                     if self.finite(p(&base, k), v) && v.abs() > 10.0 {
-                        self.err(p(&base, k), format!("{k} = {v} is out of range"), format!("-10 ≤ {k} ≤ 10"));
+                        self.err(
+                            p(&base, k),
+                            format!("{k} = {v} is out of range"),
+                            format!("-10 ≤ {k} ≤ 10"),
+                        );
                     }
                 }
                 if (1.0 - x.hx * x.hy).abs() < 1e-6 {
-                    self.err(p(&base, "hy"), "hx · hy = 1 flattens every shape onto a line", "choose hx and hy with hx · hy ≠ 1");
+                    self.err(
+                        p(&base, "hy"),
+                        "hx · hy = 1 flattens every shape onto a line",
+                        "choose hx and hy with hx · hy ≠ 1",
+                    );
                 }
                 self.pivot(&base, &x.pivot);
             }
@@ -338,12 +528,20 @@ impl Checker<'_> {
                 BezierMode::Curve => {
                     for (k, v) in [("p0", x.p0), ("p1", x.p1), ("p2", x.p2), ("p3", x.p3)] {
                         match v {
-                            None => self.err(p(&base, k), format!("a bezier curve needs `{k}`"), "p0, p1, p2, p3 = [x, y] in mm"),
+                            None => self.err(
+                                p(&base, k),
+                                format!("a bezier curve needs `{k}`"),
+                                "p0, p1, p2, p3 = [x, y] in mm",
+                            ),
                             Some(pt) => self.point(p(&base, k), &pt),
                         }
                     }
                     if x.edges.is_some() {
-                        self.err(p(&base, "edges"), "`edges` applies to mode = \"bend\"", "remove `edges`");
+                        self.err(
+                            p(&base, "edges"),
+                            "`edges` applies to mode = \"bend\"",
+                            "remove `edges`",
+                        );
                     }
                     if let Some(l) = &x.label {
                         self.label(p(&base, "label"), l);
@@ -359,13 +557,25 @@ impl Checker<'_> {
                             Some(pt) => self.point(p(&base, k), &pt),
                         }
                     }
-                    for (k, present) in [("p0", x.p0.is_some()), ("p3", x.p3.is_some()), ("stroke_width", x.stroke_width.is_some())] {
+                    for (k, present) in [
+                        ("p0", x.p0.is_some()),
+                        ("p3", x.p3.is_some()),
+                        ("stroke_width", x.stroke_width.is_some()),
+                    ] {
                         if present {
-                            self.err(p(&base, k), format!("`{k}` does not apply to mode = \"bend\""), "the edge ends are P0 and P3; remove it");
+                            self.err(
+                                p(&base, k),
+                                format!("`{k}` does not apply to mode = \"bend\""),
+                                "the edge ends are P0 and P3; remove it",
+                            );
                         }
                     }
                     if x.label.is_some() {
-                        self.err(p(&base, "label"), "`label` does not apply to mode = \"bend\"", "bending keeps the shapes' labels");
+                        self.err(
+                            p(&base, "label"),
+                            "`label` does not apply to mode = \"bend\"",
+                            "bending keeps the shapes' labels",
+                        );
                     }
                 }
             },
@@ -387,29 +597,49 @@ pub fn validate(pat: &Pattern) -> Vec<Problem> {
     };
     for (i, l) in pat.labels.iter().enumerate() {
         if l.is_empty() || pat.labels[..i].contains(l) {
-            c.err(vec![Key::Field("labels".into()), Key::Index(i)], format!("label `{l}` is empty or declared twice"), "labels must be distinct, non-empty names");
+            c.err(
+                vec![Key::Field("labels".into()), Key::Index(i)],
+                format!("label `{l}` is empty or declared twice"),
+                "labels must be distinct, non-empty names",
+            );
         }
     }
-    c.primitive(&[Key::Field("primitive".into())], &pat.primitive, Use::Primary);
+    c.primitive(
+        &[Key::Field("primitive".into())],
+        &pat.primitive,
+        Use::Primary,
+    );
     for (i, r) in pat.rules.iter().enumerate() {
         c.rule(i, r);
     }
     let t = &pat.tiling;
     let tb = [Key::Field("tiling".into())];
     if c.finite(p(&tb, "gap"), t.gap) && !(0.0..=100.0).contains(&t.gap) {
-        c.err(p(&tb, "gap"), format!("gap = {} mm is out of range", t.gap), "0 ≤ gap ≤ 100 mm (the paper uses 1 to 5)");
+        c.err(
+            p(&tb, "gap"),
+            format!("gap = {} mm is out of range", t.gap),
+            "0 ≤ gap ≤ 100 mm (the paper uses 1 to 5)",
+        );
     }
     if let Some([nx, ny]) = t.count {
         for (v, i) in [(nx, 0usize), (ny, 1)] {
             if v == 0 || v > MAX_COUNT_AXIS {
                 let mut q = p(&tb, "count");
                 q.push(Key::Index(i));
-                c.err(q, format!("tile count {v} is out of range"), format!("count = [columns, rows], each 1 to {MAX_COUNT_AXIS}"));
+                c.err(
+                    q,
+                    format!("tile count {v} is out of range"),
+                    format!("count = [columns, rows], each 1 to {MAX_COUNT_AXIS}"),
+                );
             }
         }
     }
     if c.finite(p(&tb, "row_offset"), t.row_offset) && !(0.0..=1.0).contains(&t.row_offset) {
-        c.err(p(&tb, "row_offset"), format!("row_offset = {} is out of range", t.row_offset), "0 ≤ row_offset ≤ 1 (a fraction of Δx)");
+        c.err(
+            p(&tb, "row_offset"),
+            format!("row_offset = {} is out of range", t.row_offset),
+            "0 ≤ row_offset ≤ 1 (a fraction of Δx)",
+        );
     }
     c.finite(p(&tb, "alternate_angle"), t.alternate_angle);
     c.region(&p(&tb, "fabric"), &t.fabric);
@@ -417,11 +647,23 @@ pub fn validate(pat: &Pattern) -> Vec<Problem> {
         let mut vb = p(&tb, "vary");
         vb.push(Key::Index(i));
         let [lo, hi] = v.range;
-        if c.finite(p(&vb, "range"), lo) && c.finite(p(&vb, "range"), hi) && v.param == VaryParam::Scale && (lo <= 0.0 || hi <= 0.0) {
-            c.err(p(&vb, "range"), format!("scale range [{lo}, {hi}] must be positive"), "range = [min, max] with 0 < min, max");
+        if c.finite(p(&vb, "range"), lo)
+            && c.finite(p(&vb, "range"), hi)
+            && v.param == VaryParam::Scale
+            && (lo <= 0.0 || hi <= 0.0)
+        {
+            c.err(
+                p(&vb, "range"),
+                format!("scale range [{lo}, {hi}] must be positive"),
+                "range = [min, max] with 0 < min, max",
+            );
         }
         if v.param == VaryParam::Height && (lo < 0.0 || hi < 0.0) {
-            c.err(p(&vb, "range"), format!("height range [{lo}, {hi}] must not be negative"), "range = [min, max] in mm, ≥ 0");
+            c.err(
+                p(&vb, "range"),
+                format!("height range [{lo}, {hi}] must not be negative"),
+                "range = [min, max] in mm, ≥ 0",
+            );
         }
         if let Some(f) = v.frequency {
             c.positive(p(&vb, "frequency"), "frequency", f, 10.0);
@@ -429,18 +671,36 @@ pub fn validate(pat: &Pattern) -> Vec<Problem> {
         if let Some(o) = v.octaves
             && !(1..=8).contains(&o)
         {
-            c.err(p(&vb, "octaves"), format!("octaves = {o} is out of range"), "octaves = 1 to 8");
+            c.err(
+                p(&vb, "octaves"),
+                format!("octaves = {o} is out of range"),
+                "octaves = 1 to 8",
+            );
         }
         match (&v.mapper, &v.points) {
-            (MapperKind::Custom, None) => c.err(p(&vb, "points"), "a custom mapper needs `points`", "points = [[0, 0], [0.5, 1], [1, 0]] with x from 0 to 1"),
+            (MapperKind::Custom, None) => c.err(
+                p(&vb, "points"),
+                "a custom mapper needs `points`",
+                "points = [[0, 0], [0.5, 1], [1, 0]] with x from 0 to 1",
+            ),
             (MapperKind::Custom, Some(pts)) => {
                 let sorted = pts.windows(2).all(|w| w[0][0] <= w[1][0]);
-                let in_range = pts.iter().all(|q| (0.0..=1.0).contains(&q[0]) && q[1].is_finite());
+                let in_range = pts
+                    .iter()
+                    .all(|q| (0.0..=1.0).contains(&q[0]) && q[1].is_finite());
                 if pts.len() < 2 || !sorted || !in_range {
-                    c.err(p(&vb, "points"), "mapper points must be at least 2, with x rising from 0 to 1", "points = [[0, 0], [0.5, 1], [1, 0]]");
+                    c.err(
+                        p(&vb, "points"),
+                        "mapper points must be at least 2, with x rising from 0 to 1",
+                        "points = [[0, 0], [0.5, 1], [1, 0]]",
+                    );
                 }
             }
-            (_, Some(_)) => c.err(p(&vb, "points"), "`points` applies to mapper = \"custom\"", "remove `points`, or set mapper = \"custom\""),
+            (_, Some(_)) => c.err(
+                p(&vb, "points"),
+                "`points` applies to mapper = \"custom\"",
+                "remove `points`, or set mapper = \"custom\"",
+            ),
             _ => {}
         }
     }
@@ -460,27 +720,50 @@ pub fn validate(pat: &Pattern) -> Vec<Problem> {
     }
     let pb = [Key::Field("print".into())];
     let pr = &pat.print;
-    for (k, v) in [("adhesion_height", pr.adhesion_height), ("fabric_thickness", pr.fabric_thickness)] {
+    for (k, v) in [
+        ("adhesion_height", pr.adhesion_height),
+        ("fabric_thickness", pr.fabric_thickness),
+    ] {
         if c.finite(p(&pb, k), v) && !(0.0..=100.0).contains(&v) {
-            c.err(p(&pb, k), format!("{k} = {v} is out of range"), format!("0 ≤ {k} ≤ 100 mm"));
+            c.err(
+                p(&pb, k),
+                format!("{k} = {v} is out of range"),
+                format!("0 ≤ {k} ≤ 100 mm"),
+            );
         }
     }
     for (i, z) in pr.pause_at.iter().enumerate() {
         let mut q = p(&pb, "pause_at");
         q.push(Key::Index(i));
         if c.finite(q.clone(), *z) && *z <= 0.0 {
-            c.err(q, format!("pause height {z} mm is not above the bed"), "pause_at = [heights in mm, > 0]");
+            c.err(
+                q,
+                format!("pause height {z} mm is not above the bed"),
+                "pause_at = [heights in mm, > 0]",
+            );
         }
     }
-    for (k, v) in [("min_thickness", pr.min_thickness), ("min_gap", pr.min_gap), ("min_radius", pr.min_radius)] {
+    for (k, v) in [
+        ("min_thickness", pr.min_thickness),
+        ("min_gap", pr.min_gap),
+        ("min_radius", pr.min_radius),
+    ] {
         c.positive(p(&pb, k), k, v, 100.0);
     }
     if let Some(a) = pr.min_island_area {
         c.positive(p(&pb, "min_island_area"), "min_island_area", a, 1e6);
     }
     let tol = pat.quality.tolerance;
-    if c.finite(vec![Key::Field("quality".into()), Key::Field("tolerance".into())], tol) && !(0.001..=1.0).contains(&tol) {
-        c.err(vec![Key::Field("quality".into()), Key::Field("tolerance".into())], format!("tolerance = {tol} mm is out of range"), "0.001 ≤ tolerance ≤ 1 mm");
+    if c.finite(
+        vec![Key::Field("quality".into()), Key::Field("tolerance".into())],
+        tol,
+    ) && !(0.001..=1.0).contains(&tol)
+    {
+        c.err(
+            vec![Key::Field("quality".into()), Key::Field("tolerance".into())],
+            format!("tolerance = {tol} mm is out of range"),
+            "0.001 ≤ tolerance ≤ 1 mm",
+        );
     }
     c.out
 }

@@ -20,7 +20,14 @@ impl Spec {
     /// `env` is the size of the box that holds every variant of a tile,
     /// `radius` the largest distance from the tile centre to its area,
     /// `tri_dx` the packed spacing of a triangular row.
-    pub fn new(kind: Lattice, env: DVec2, gap: f64, row_offset: f64, radius: f64, tri_dx: f64) -> Spec {
+    pub fn new(
+        kind: Lattice,
+        env: DVec2,
+        gap: f64,
+        row_offset: f64,
+        radius: f64,
+        tri_dx: f64,
+    ) -> Spec {
         let (dx, dy) = (env.x + gap, env.y + gap);
         match kind {
             Lattice::Square => Spec {
@@ -102,7 +109,11 @@ pub fn envelope(hull: &[DVec2], variants: &[(f64, bool)], smax: f64, step: f64) 
     }
     // between two samples a point at distance r moves off the sampled
     // extent by at most r (1 - cos(step / 2))
-    let pad = if step > 0.0 { r * (1.0 - (step * 0.5).cos()) } else { 0.0 };
+    let pad = if step > 0.0 {
+        r * (1.0 - (step * 0.5).cos())
+    } else {
+        0.0
+    };
     (h + DVec2::splat(pad)) * smax
 }
 
@@ -120,14 +131,23 @@ mod tests {
         let h = Spec::new(Lattice::Hexagonal, DVec2::ZERO, 1.0, 0.5, 4.5, 0.0);
         // every neighbour is 2R + g away
         for (i, j) in [(1, 0), (0, 1), (-1, 1)] {
-            assert!((h.site(i, j).distance(h.site(0, 0)) - 10.0).abs() < 1e-9 || (h.site(i, j).distance(h.site(1, 0)) - 10.0).abs() < 1e-9);
+            assert!(
+                (h.site(i, j).distance(h.site(0, 0)) - 10.0).abs() < 1e-9
+                    || (h.site(i, j).distance(h.site(1, 0)) - 10.0).abs() < 1e-9
+            );
         }
         assert!((h.site(0, 1).length() - 10.0).abs() < 1e-9);
     }
 
     #[test]
     fn hull_and_envelope_of_a_square() {
-        let sq = vec![DVec2::new(-1.0, -1.0), DVec2::new(1.0, -1.0), DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0), DVec2::ZERO];
+        let sq = vec![
+            DVec2::new(-1.0, -1.0),
+            DVec2::new(1.0, -1.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(-1.0, 1.0),
+            DVec2::ZERO,
+        ];
         let h = convex_hull(sq);
         assert_eq!(h.len(), 4);
         assert_eq!(envelope(&h, &[(0.0, false)], 1.0, 0.0), DVec2::ONE);

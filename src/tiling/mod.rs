@@ -94,12 +94,19 @@ fn variants(p: &Pattern) -> (Vec<(f64, bool)>, f64, f64) {
     }
     let mut extra = vec![(0.0, false)];
     match t.alternate {
-        Alternate::MirrorRows | Alternate::MirrorColumns | Alternate::MirrorChecker => extra.push((0.0, true)),
-        Alternate::RotateRows | Alternate::RotateColumns | Alternate::RotateChecker => extra.push((t.alternate_angle.to_radians(), false)),
+        Alternate::MirrorRows | Alternate::MirrorColumns | Alternate::MirrorChecker => {
+            extra.push((0.0, true))
+        }
+        Alternate::RotateRows | Alternate::RotateColumns | Alternate::RotateChecker => {
+            extra.push((t.alternate_angle.to_radians(), false))
+        }
         Alternate::None => {}
     }
     if t.lattice == Lattice::Triangular {
-        let more: Vec<_> = extra.iter().map(|(a, m)| (a + std::f64::consts::PI, *m)).collect();
+        let more: Vec<_> = extra
+            .iter()
+            .map(|(a, m)| (a + std::f64::consts::PI, *m))
+            .collect();
         extra.extend(more);
     }
     let step = 1f64.to_radians();
@@ -107,7 +114,12 @@ fn variants(p: &Pattern) -> (Vec<(f64, bool)>, f64, f64) {
     let n = (span / step).ceil().max(0.0) as usize;
     let mut out = Vec::new();
     for k in 0..=n {
-        let a = rot_lo.to_radians() + if n == 0 { 0.0 } else { span * k as f64 / n as f64 };
+        let a = rot_lo.to_radians()
+            + if n == 0 {
+                0.0
+            } else {
+                span * k as f64 / n as f64
+            };
         for (b, m) in &extra {
             out.push((a + b, *m));
         }
@@ -132,12 +144,27 @@ fn alternation(t: &crate::pattern::Tiling, col: i64, row: i64) -> (f64, bool) {
 }
 
 /// The closest spacing of a row of alternately upright and half-turned
-/// tiles that keeps them `gap` apart, between (W + g)/2 and W + g.
-fn triangular_step(base: &[Polygon], width: f64, gap: f64) -> f64 {
-    let half = DAffine2::from_angle(std::f64::consts::PI);
-    let turned: Vec<Polygon> = base.iter().map(|p| p.transformed(&half)).collect();
-    let grow = |ps: &[Polygon]| -> Vec<Polygon> {
-        let rings: Vec<_> = ps.iter().map(|p| p.outer.clone()).collect();
+/// tiles that keeps every pair of neighbours `gap` apart, between
+/// (W + g)/2 and W + g. Neighbours in a row always differ by the half turn;
+/// mirror alternation adds mirrored variants of both. Where rotation or
+/// scale varies per tile, or alternation turns tiles, packing cannot be
+/// proved from the motif alone and the row falls back to W + g.
+fn triangular_step(base: &[Polygon], width: f64, t: &crate::pattern::Tiling) -> f64 {
+    let gap = t.gap;
+    let varies = t.vary.iter().any(|v| v.param != VaryParam::Height);
+    let turns = matches!(
+        t.alternate,
+        Alternate::RotateRows | Alternate::RotateColumns | Alternate::RotateChecker
+    );
+    if varies || turns {
+        return width + gap;
+    }
+    let mirrors = matches!(
+        t.alternate,
+        Alternate::MirrorRows | Alternate::MirrorColumns | Alternate::MirrorChecker
+    );
+    let grow = |m: DAffine2| -> Vec<Polygon> {
+        let rings: Vec<_> = base.iter().map(|p| p.transformed(&m).outer).collect();
         clip::union_rings(&rings)
             .into_iter()
             .flat_map(|p| {
@@ -146,10 +173,34 @@ fn triangular_step(base: &[Polygon], width: f64, gap: f64) -> f64 {
             })
             .collect()
     };
-    let (a, b) = (grow(base), grow(&turned));
+    let mut variants: Vec<(bool, Vec<Polygon>)> = Vec::new();
+    for mirrored in if mirrors {
+        vec![false, true]
+    } else {
+        vec![false]
+    } {
+        let m = DAffine2::from_scale(DVec2::new(if mirrored { -1.0 } else { 1.0 }, 1.0));
+        variants.push((false, grow(m)));
+        variants.push((true, grow(DAffine2::from_angle(std::f64::consts::PI) * m)));
+    }
+    let meets = |left: &[Polygon], right: &[Polygon], dx: f64| -> bool {
+        let moved: Vec<Polygon> = right
+            .iter()
+            .map(|p| p.translated(IPoint::from_mm(DVec2::new(dx, 0.0))))
+            .collect();
+        clip::intersect(left, &moved)
+            .iter()
+            .map(Polygon::area_mm2)
+            .sum::<f64>()
+            > 0.0
+    };
     let clear = |dx: f64| -> bool {
-        let moved: Vec<Polygon> = b.iter().map(|p| p.translated(IPoint::from_mm(DVec2::new(dx, 0.0)))).collect();
-        clip::intersect(&a, &moved).iter().map(Polygon::area_mm2).sum::<f64>() < 1e-6
+        variants.iter().all(|(tl, l)| {
+            variants
+                .iter()
+                .filter(|(tr, _)| tr != tl)
+                .all(|(_, r)| !meets(l, r, dx))
+        })
     };
     let (mut lo, mut hi) = ((width + gap) * 0.5, width + gap);
     if clear(lo) {
@@ -182,19 +233,29 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     let t = &p.tiling;
     let tol = p.quality.tolerance;
     if motif.polygons.is_empty() {
-        return Err(Problem::new(vec![Key::Field("rules".into())], "the motif is empty: the rule stack leaves no printable area")
-            .help("check the screen regions and the targets of the rules"));
+        return Err(Problem::new(
+            vec![Key::Field("rules".into())],
+            "the motif is empty: the rule stack leaves no printable area",
+        )
+        .help("check the screen regions and the targets of the rules"));
     }
     // the motif centred on its bounding box
     let c = IPoint::from_mm(motif.bbox.center());
-    let base: Vec<Polygon> = motif.polygons.iter().map(|q| q.translated(IPoint::new(-c.x, -c.y))).collect();
-    let pts: Vec<DVec2> = base.iter().flat_map(|q| q.outer.iter().map(|v| v.to_mm())).collect();
+    let base: Vec<Polygon> = motif
+        .polygons
+        .iter()
+        .map(|q| q.translated(IPoint::new(-c.x, -c.y)))
+        .collect();
+    let pts: Vec<DVec2> = base
+        .iter()
+        .flat_map(|q| q.outer.iter().map(|v| v.to_mm()))
+        .collect();
     let hull = lattice::convex_hull(pts);
     let (vars, smax, step) = variants(p);
     let env = lattice::envelope(&hull, &vars, smax, step) * 2.0;
     let radius = hull.iter().map(|v| v.length()).fold(0.0, f64::max) * smax;
     let tri_dx = if t.lattice == Lattice::Triangular {
-        triangular_step(&base, env.x, t.gap)
+        triangular_step(&base, env.x, t)
     } else {
         0.0
     };
@@ -210,7 +271,10 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     let mut sites: Vec<(i64, i64, DVec2)> = Vec::new();
     let eps = 1e-9;
     let fits = |b: &BBox| {
-        b.min.x >= fabric_box.min.x - eps && b.min.y >= fabric_box.min.y - eps && b.max.x <= fabric_box.max.x + eps && b.max.y <= fabric_box.max.y + eps
+        b.min.x >= fabric_box.min.x - eps
+            && b.min.y >= fabric_box.min.y - eps
+            && b.max.x <= fabric_box.max.x + eps
+            && b.max.y <= fabric_box.max.y + eps
     };
     if let Some([nx, ny]) = t.count {
         for j in 0..ny as i64 {
@@ -226,7 +290,10 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         if (ni + 3) as u128 * (nj + 3) as u128 > (MAX_TILES as u128) * 4 {
             return Err(tiling_problem(
                 "",
-                format!("the fabric would hold about {} tiles, more than the limit of {MAX_TILES}", ni * nj),
+                format!(
+                    "the fabric would hold about {} tiles, more than the limit of {MAX_TILES}",
+                    ni * nj
+                ),
                 "make the motif larger, raise the gap or use a smaller fabric",
             ));
         }
@@ -252,7 +319,11 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     let whole_rect = t.trim == Trim::Whole && t.fabric.shape == RegionShape::Rect;
     sites.retain(|s| {
         let b = tile_box(s.2);
-        if whole_rect { fits(&b) } else { b.overlaps(&fabric_box) }
+        if whole_rect {
+            fits(&b)
+        } else {
+            b.overlaps(&fabric_box)
+        }
     });
     if sites.len() > MAX_TILES || sites.len() * base.len() > MAX_POLYGONS {
         return Err(tiling_problem(
@@ -266,7 +337,9 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
             "raise the gap, make the motif larger, use a smaller fabric or fewer tiles in tiling.count",
         ));
     }
-    let (imin, jmin) = sites.iter().fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
+    let (imin, jmin) = sites
+        .iter()
+        .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
 
     let fabric_polygon = t.fabric.polygon(tol);
     let fabric_polys = std::slice::from_ref(&fabric_polygon);
@@ -333,7 +406,10 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         tiles.push(tile);
     }
     let merged = if any_touch(&tiles) {
-        let all: Vec<Polygon> = tiles.iter().flat_map(|t| t.polygons.iter().cloned()).collect();
+        let all: Vec<Polygon> = tiles
+            .iter()
+            .flat_map(|t| t.polygons.iter().cloned())
+            .collect();
         Some(clip::union_polygons(&all))
     } else {
         None
@@ -357,13 +433,40 @@ fn inside_region(r: &Region, poly: &Polygon, b: &BBox) -> bool {
         RegionShape::Rect => true,
         RegionShape::Circle => b.corners().iter().all(|c| r.contains(*c)),
         RegionShape::Polygon => {
+            let ring = &poly.outer;
             b.corners().iter().all(|c| r.contains(*c))
-                && poly.outer.iter().all(|v| {
-                    let q = v.to_mm();
-                    !(q.x > b.min.x && q.x < b.max.x && q.y > b.min.y && q.y < b.max.y)
+                && (0..ring.len()).all(|i| {
+                    !segment_enters_box(ring[i].to_mm(), ring[(i + 1) % ring.len()].to_mm(), b)
                 })
         }
     }
+}
+
+/// Does the segment a–b pass through the open interior of the box?
+/// (Liang–Barsky clipping of the segment's parameter range.)
+pub fn segment_enters_box(a: DVec2, b: DVec2, bx: &BBox) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x - bx.min.x),
+        (d.x, bx.max.x - a.x),
+        (-d.y, a.y - bx.min.y),
+        (d.y, bx.max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q <= 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    t1 - t0 > 1e-12
 }
 
 /// Do any two tiles' boxes touch or overlap (within 1 µm)?
@@ -384,4 +487,49 @@ fn any_touch(tiles: &[Tile]) -> bool {
         }
     }
     false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segments_through_a_box() {
+        let b = BBox {
+            min: DVec2::ZERO,
+            max: DVec2::new(10.0, 10.0),
+        };
+        assert!(segment_enters_box(
+            DVec2::new(5.0, -5.0),
+            DVec2::new(5.0, 15.0),
+            &b
+        ));
+        assert!(segment_enters_box(
+            DVec2::new(-1.0, 8.0),
+            DVec2::new(2.0, 11.0),
+            &b
+        ));
+        // touching only the corner (0, 10) does not enter
+        assert!(!segment_enters_box(
+            DVec2::new(-1.0, 9.0),
+            DVec2::new(2.0, 12.0),
+            &b
+        ));
+        assert!(!segment_enters_box(
+            DVec2::new(-1.0, 11.0),
+            DVec2::new(11.0, 11.0),
+            &b
+        ));
+        // along an edge is not through the interior
+        assert!(!segment_enters_box(
+            DVec2::new(0.0, -5.0),
+            DVec2::new(0.0, 15.0),
+            &b
+        ));
+        assert!(!segment_enters_box(
+            DVec2::new(20.0, 0.0),
+            DVec2::new(30.0, 10.0),
+            &b
+        ));
+    }
 }

@@ -18,7 +18,9 @@ pub fn splitmix64(mut z: u64) -> u64 {
 
 /// A uniform value in [0, 1) for tile (i, j) under a seed.
 pub fn random01(seed: u64, i: i64, j: i64) -> f64 {
-    let h = splitmix64(seed ^ splitmix64((i as u64).wrapping_mul(0x1000_0000_01B3) ^ splitmix64(j as u64)));
+    let h = splitmix64(
+        seed ^ splitmix64((i as u64).wrapping_mul(0x1000_0000_01B3) ^ splitmix64(j as u64)),
+    );
     (h >> 11) as f64 / (1u64 << 53) as f64
 }
 
@@ -29,13 +31,25 @@ pub struct Perlin {
 
 const GRAD: [DVec2; 8] = [
     DVec2::new(1.0, 0.0),
-    DVec2::new(std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2),
+    DVec2::new(
+        std::f64::consts::FRAC_1_SQRT_2,
+        std::f64::consts::FRAC_1_SQRT_2,
+    ),
     DVec2::new(0.0, 1.0),
-    DVec2::new(-std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2),
+    DVec2::new(
+        -std::f64::consts::FRAC_1_SQRT_2,
+        std::f64::consts::FRAC_1_SQRT_2,
+    ),
     DVec2::new(-1.0, 0.0),
-    DVec2::new(-std::f64::consts::FRAC_1_SQRT_2, -std::f64::consts::FRAC_1_SQRT_2),
+    DVec2::new(
+        -std::f64::consts::FRAC_1_SQRT_2,
+        -std::f64::consts::FRAC_1_SQRT_2,
+    ),
     DVec2::new(0.0, -1.0),
-    DVec2::new(std::f64::consts::FRAC_1_SQRT_2, -std::f64::consts::FRAC_1_SQRT_2),
+    DVec2::new(
+        std::f64::consts::FRAC_1_SQRT_2,
+        -std::f64::consts::FRAC_1_SQRT_2,
+    ),
 ];
 
 impl Perlin {
@@ -66,7 +80,9 @@ impl Perlin {
         let (fx, fy) = (p.x - x0, p.y - y0);
         let fade = |t: f64| t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
         let (u, v) = (fade(fx), fade(fy));
-        let dot = |gx: i64, gy: i64, dx: f64, dy: f64| self.grad(ix + gx, iy + gy).dot(DVec2::new(dx, dy));
+        let dot = |gx: i64, gy: i64, dx: f64, dy: f64| {
+            self.grad(ix + gx, iy + gy).dot(DVec2::new(dx, dy))
+        };
         let n00 = dot(0, 0, fx, fy);
         let n10 = dot(1, 0, fx - 1.0, fy);
         let n01 = dot(0, 1, fx, fy - 1.0);
@@ -146,7 +162,10 @@ impl<'a> Sampler<'a> {
     pub fn value(&self, i: i64, j: i64, p: DVec2) -> f64 {
         let t = match &self.perlin {
             None => random01(self.v.seed, i, j),
-            Some(n) => n.field01(p * self.v.frequency.unwrap_or(DEFAULT_FREQUENCY), self.v.octaves.unwrap_or(1)),
+            Some(n) => n.field01(
+                p * self.v.frequency.unwrap_or(DEFAULT_FREQUENCY),
+                self.v.octaves.unwrap_or(1),
+            ),
         };
         let m = map(self.v.mapper, self.v.points.as_deref(), t);
         self.v.range[0] + (self.v.range[1] - self.v.range[0]) * m
@@ -156,7 +175,13 @@ impl<'a> Sampler<'a> {
     pub fn bounds(&self) -> (f64, f64) {
         let [a, b] = self.v.range;
         if self.v.mapper == MapperKind::Custom {
-            let ys = self.v.points.as_deref().unwrap_or(&[]).iter().map(|p| a + (b - a) * p[1]);
+            let ys = self
+                .v
+                .points
+                .as_deref()
+                .unwrap_or(&[])
+                .iter()
+                .map(|p| a + (b - a) * p[1]);
             let (lo, hi) = ys.fold((a.min(b), a.max(b)), |(lo, hi), y| (lo.min(y), hi.max(y)));
             return (lo, hi);
         }

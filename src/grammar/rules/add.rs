@@ -36,7 +36,8 @@ pub fn apply(r: &Add, motif: &mut Motif, ctx: &Ctx) {
     let mut added = Vec::new();
     for s in motif.shapes.iter().filter(|s| s.is_selected(&sel)) {
         let (p, dir) = anchor(s, r.at, r.index.unwrap_or(0), ctx.tol);
-        let place = DAffine2::from_translation(p) * DAffine2::from_angle(if r.align { dir } else { 0.0 });
+        let place =
+            DAffine2::from_translation(p) * DAffine2::from_angle(if r.align { dir } else { 0.0 });
         let mut new = build::primitive(&r.shape, ctx.tol, None);
         // unset paint and fillet follow the anchor shape
         new.paint = build::paint(&r.shape, Some(&s.paint));
@@ -83,7 +84,11 @@ mod tests {
             assert_eq!(m.shapes.len(), 2);
             let new = &m.shapes[1];
             assert_eq!(new.kind, ShapeKind::Circle);
-            assert!(close(new.centroid(0.01), want), "{at:?}: {}", new.centroid(0.01));
+            assert!(
+                close(new.centroid(0.01), want),
+                "{at:?}: {}",
+                new.centroid(0.01)
+            );
             assert_eq!(new.labels, vec!["b".to_string()]);
             // inherited stroke from the anchor
             assert_eq!(new.paint, m.shapes[0].paint);

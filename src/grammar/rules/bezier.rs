@@ -52,11 +52,21 @@ pub fn apply(r: &Bezier, motif: &mut Motif, ctx: &Ctx) {
                 kind: ShapeKind::Curve,
                 labels: r.label.iter().cloned().collect(),
                 outline: Outline::cubic(p0, v2(r.p1), v2(r.p2), p3),
-                frame: DAffine2::from_scale_angle_translation(DVec2::splat(d.length().max(1e-9)), d.to_angle(), (p0 + p3) * 0.5),
+                frame: DAffine2::from_scale_angle_translation(
+                    DVec2::splat(d.length().max(1e-9)),
+                    d.to_angle(),
+                    (p0 + p3) * 0.5,
+                ),
                 paint: Paint {
                     mode: PaintMode::Stroke,
-                    width: r.stroke_width.or(prim.stroke_width).unwrap_or(crate::pattern::primitive::DEFAULT_STROKE_WIDTH),
-                    join: r.join.or(prim.join).unwrap_or(crate::geom::clip::Join::Round),
+                    width: r
+                        .stroke_width
+                        .or(prim.stroke_width)
+                        .unwrap_or(crate::pattern::primitive::DEFAULT_STROKE_WIDTH),
+                    join: r
+                        .join
+                        .or(prim.join)
+                        .unwrap_or(crate::geom::clip::Join::Round),
                 },
                 fillet: 0.0,
             });

@@ -24,7 +24,10 @@ pub fn apply(r: &Mirror, motif: &mut Motif, ctx: &Ctx) {
             (Some([a, b]), _) => matrix::mirror_line(DVec2::from(*a), DVec2::from(*b)),
             (None, Some(axis)) => {
                 let (kx, ky) = k(axis);
-                matrix::about(c.unwrap_or_else(|| s.centroid(ctx.tol)), matrix::mirroring(kx, ky))
+                matrix::about(
+                    c.unwrap_or_else(|| s.centroid(ctx.tol)),
+                    matrix::mirroring(kx, ky),
+                )
             }
             (None, None) => continue,
         };
@@ -83,7 +86,12 @@ mod tests {
         apply(&r, &mut m, &ctx(&p));
         assert!(close(m.shapes[0].centroid(0.01), DVec2::new(3.0, 10.0)));
         apply(&r, &mut m, &ctx(&p));
-        for (a, b) in m.shapes[0].outline.anchors().iter().zip(orig.shapes[0].outline.anchors()) {
+        for (a, b) in m.shapes[0]
+            .outline
+            .anchors()
+            .iter()
+            .zip(orig.shapes[0].outline.anchors())
+        {
             assert!(close(*a, b));
         }
     }

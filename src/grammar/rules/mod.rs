@@ -18,13 +18,17 @@ pub(crate) mod testutil {
     use crate::pattern::{Pattern, Primitive, ShapeKind};
 
     pub fn pattern() -> Pattern {
-        let mut p: Pattern = toml::from_str("[primitive]\nshape = \"square\"\nsize = 10.0\n").unwrap();
+        let mut p: Pattern =
+            toml::from_str("[primitive]\nshape = \"square\"\nsize = 10.0\n").unwrap();
         p.labels = vec!["a".into(), "b".into()];
         p
     }
 
     pub fn ctx(p: &Pattern) -> Ctx<'_> {
-        Ctx { pattern: p, tol: 0.01 }
+        Ctx {
+            pattern: p,
+            tol: 0.01,
+        }
     }
 
     /// A 10 mm square at `c`, labelled.

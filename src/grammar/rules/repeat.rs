@@ -13,11 +13,18 @@ pub fn apply(r: &Repeat, motif: &mut Motif, ctx: &Ctx) {
     let c = pivot_point(&r.pivot, &motif.shapes, &sel, ctx.tol);
     let m = DVec2::from(r.offset.unwrap_or([0.0, 0.0]));
     let (deg, s) = (r.rotate.unwrap_or(0.0), r.scale.unwrap_or(1.0));
-    let originals: Vec<_> = motif.shapes.iter().filter(|x| x.is_selected(&sel)).cloned().collect();
+    let originals: Vec<_> = motif
+        .shapes
+        .iter()
+        .filter(|x| x.is_selected(&sel))
+        .cloned()
+        .collect();
     for k in 1..r.count {
         for o in &originals {
             let p = c.unwrap_or_else(|| o.centroid(ctx.tol));
-            motif.shapes.push(o.transformed(&matrix::repetition(k, m, deg, s, p)));
+            motif
+                .shapes
+                .push(o.transformed(&matrix::repetition(k, m, deg, s, p)));
         }
     }
 }
@@ -48,7 +55,10 @@ mod tests {
         apply(&rule(4, [12.0, 1.0], 0.0, 1.0), &mut m, &ctx(&p));
         assert_eq!(m.shapes.len(), 4);
         for (k, s) in m.shapes.iter().enumerate() {
-            assert!(close(s.centroid(0.01), DVec2::new(12.0 * k as f64, k as f64)));
+            assert!(close(
+                s.centroid(0.01),
+                DVec2::new(12.0 * k as f64, k as f64)
+            ));
         }
     }
 
@@ -63,7 +73,10 @@ mod tests {
             let e = v[1] - v[0];
             assert!((e.length() - 10.0 * 0.9f64.powi(k as i32)).abs() < 1e-9);
             let ang = (e.to_angle().to_degrees() - 36.0 * k as f64).rem_euclid(360.0);
-            assert!(ang < 1e-6 || ang > 360.0 - 1e-6, "copy {k} turned {ang}");
+            assert!(
+                !(1e-6..=360.0 - 1e-6).contains(&ang),
+                "copy {k} turned {ang}"
+            );
             assert!(close(s.centroid(0.01), DVec2::ZERO));
         }
     }

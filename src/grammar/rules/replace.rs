@@ -44,14 +44,22 @@ mod tests {
     #[test]
     fn replaces_only_the_target_label_in_place() {
         let p = pattern();
-        let mut m = motif(vec![square_at([0.0, 0.0], "a"), square_at([20.0, 0.0], "b")]);
+        let mut m = motif(vec![
+            square_at([0.0, 0.0], "a"),
+            square_at([20.0, 0.0], "b"),
+        ]);
         apply(&rule(ShapeKind::Circle, Some("b")), &mut m, &ctx(&p));
         assert_eq!(m.shapes[0].kind, ShapeKind::Square);
         assert_eq!(m.shapes[1].kind, ShapeKind::Circle);
         // same centre; diameter = the square's edge length (same size number)
         let c = &m.shapes[1];
         assert!(close(c.centroid(0.01), DVec2::new(20.0, 0.0)));
-        assert!(c.outline.anchors().iter().all(|q| (q.distance(DVec2::new(20.0, 0.0)) - 5.0).abs() < 1e-9));
+        assert!(
+            c.outline
+                .anchors()
+                .iter()
+                .all(|q| (q.distance(DVec2::new(20.0, 0.0)) - 5.0).abs() < 1e-9)
+        );
         assert_eq!(c.labels, vec!["b".to_string()]);
     }
 
@@ -64,7 +72,11 @@ mod tests {
         let mut r = rule(ShapeKind::Triangle, None);
         r.of_kind = Some(ShapeKind::Circle);
         apply(&r, &mut m, &ctx(&p));
-        assert_eq!(m.shapes[0].kind, ShapeKind::Square, "kind filter leaves squares alone");
+        assert_eq!(
+            m.shapes[0].kind,
+            ShapeKind::Square,
+            "kind filter leaves squares alone"
+        );
         r.of_kind = Some(ShapeKind::Square);
         apply(&r, &mut m, &ctx(&p));
         let v = m.shapes[0].outline.anchors();

@@ -4,7 +4,13 @@ use crate::grammar::{Ctx, Motif, matrix, transform_selected};
 use crate::pattern::rule::Rotate;
 
 pub fn apply(r: &Rotate, motif: &mut Motif, ctx: &Ctx) {
-    transform_selected(motif, &r.select(), &r.pivot, matrix::rotation(r.angle), ctx.tol);
+    transform_selected(
+        motif,
+        &r.select(),
+        &r.pivot,
+        matrix::rotation(r.angle),
+        ctx.tol,
+    );
 }
 
 #[cfg(test)]

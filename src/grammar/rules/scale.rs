@@ -11,7 +11,13 @@ pub fn factors(r: &Scale) -> (f64, f64) {
 
 pub fn apply(r: &Scale, motif: &mut Motif, ctx: &Ctx) {
     let (sx, sy) = factors(r);
-    transform_selected(motif, &r.select(), &r.pivot, matrix::scaling(sx, sy), ctx.tol);
+    transform_selected(
+        motif,
+        &r.select(),
+        &r.pivot,
+        matrix::scaling(sx, sy),
+        ctx.tol,
+    );
 }
 
 #[cfg(test)]
@@ -46,7 +52,10 @@ mod tests {
     #[test]
     fn about_each_centre_keeps_centres() {
         let p = pattern();
-        let mut m = motif(vec![square_at([10.0, 0.0], "a"), square_at([-10.0, 0.0], "a")]);
+        let mut m = motif(vec![
+            square_at([10.0, 0.0], "a"),
+            square_at([-10.0, 0.0], "a"),
+        ]);
         apply(&rule(0.5, 0.5, Pivot::Each), &mut m, &ctx(&p));
         for (s, c) in m.shapes.iter().zip([10.0, -10.0]) {
             assert!(close(s.centroid(0.01), DVec2::new(c, 0.0)));
@@ -57,12 +66,18 @@ mod tests {
     #[test]
     fn about_the_selection_centre_by_default() {
         let p = pattern();
-        let mut m = motif(vec![square_at([10.0, 0.0], "a"), square_at([-10.0, 0.0], "b")]);
+        let mut m = motif(vec![
+            square_at([10.0, 0.0], "a"),
+            square_at([-10.0, 0.0], "b"),
+        ]);
         let mut r = rule(2.0, 2.0, Pivot::Center);
         r.target = Some("a".into());
         apply(&r, &mut m, &ctx(&p));
         assert!(close(m.shapes[0].centroid(0.01), DVec2::new(10.0, 0.0)));
         assert!((m.shapes[0].bbox(0.01).size().x - 20.0).abs() < 1e-9);
-        assert!((m.shapes[1].bbox(0.01).size().x - 10.0).abs() < 1e-9, "untargeted shape unchanged");
+        assert!(
+            (m.shapes[1].bbox(0.01).size().x - 10.0).abs() < 1e-9,
+            "untargeted shape unchanged"
+        );
     }
 }

@@ -8,13 +8,19 @@ use crate::pattern::rule::{Screen, ScreenTest};
 pub fn inside(r: &Screen, s: &Shape, tol: f64) -> bool {
     match r.test {
         ScreenTest::Centroid => r.region.contains(s.centroid(tol)),
-        ScreenTest::All => s.outline.flatten(s.fillet, tol).iter().all(|p| r.region.contains(*p)),
+        ScreenTest::All => s
+            .outline
+            .flatten(s.fillet, tol)
+            .iter()
+            .all(|p| r.region.contains(*p)),
     }
 }
 
 pub fn apply(r: &Screen, motif: &mut Motif, ctx: &Ctx) {
     let sel = r.select();
-    motif.shapes.retain(|s| !s.is_selected(&sel) || inside(r, s, ctx.tol) != r.invert);
+    motif
+        .shapes
+        .retain(|s| !s.is_selected(&sel) || inside(r, s, ctx.tol) != r.invert);
 }
 
 #[cfg(test)]
@@ -35,7 +41,11 @@ mod tests {
     }
 
     fn row() -> Motif {
-        motif((0..5).map(|i| square_at([i as f64 * 10.0, 0.0], "a")).collect())
+        motif(
+            (0..5)
+                .map(|i| square_at([i as f64 * 10.0, 0.0], "a"))
+                .collect(),
+        )
     }
 
     #[test]
@@ -43,10 +53,26 @@ mod tests {
         let p = pattern();
         let mut m = row();
         // centroids at 0, 10, 20, 30, 40: keep 10 and 20
-        apply(&rule(Region::rect([5.0, -1.0], [20.0, 2.0]), ScreenTest::Centroid, false), &mut m, &ctx(&p));
+        apply(
+            &rule(
+                Region::rect([5.0, -1.0], [20.0, 2.0]),
+                ScreenTest::Centroid,
+                false,
+            ),
+            &mut m,
+            &ctx(&p),
+        );
         assert_eq!(m.shapes.len(), 2);
         let mut m = row();
-        apply(&rule(Region::rect([5.0, -1.0], [20.0, 2.0]), ScreenTest::Centroid, true), &mut m, &ctx(&p));
+        apply(
+            &rule(
+                Region::rect([5.0, -1.0], [20.0, 2.0]),
+                ScreenTest::Centroid,
+                true,
+            ),
+            &mut m,
+            &ctx(&p),
+        );
         assert_eq!(m.shapes.len(), 3);
     }
 

@@ -6,7 +6,13 @@ use crate::grammar::{Ctx, Motif, matrix, transform_selected};
 use crate::pattern::rule::Skew;
 
 pub fn apply(r: &Skew, motif: &mut Motif, ctx: &Ctx) {
-    transform_selected(motif, &r.select(), &r.pivot, matrix::skewing(r.hx, r.hy), ctx.tol);
+    transform_selected(
+        motif,
+        &r.select(),
+        &r.pivot,
+        matrix::skewing(r.hx, r.hy),
+        ctx.tol,
+    );
 }
 
 #[cfg(test)]

@@ -1,0 +1,46 @@
+//! evaluate + paint + tile + union, on the default pattern and on a
+//! 20 × 20-tile version of it. Target: the 20 × 20 version under 10 ms.
+
+use std::path::PathBuf;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use tessera::pattern::load;
+use tessera::{grammar, paint, pipeline, tiling};
+
+fn pattern(name: Option<&str>) -> load::Loaded {
+    let path = name.map(|n| {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("fixtures")
+            .join(n)
+    });
+    load::load(path.as_deref()).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    for (label, file) in [
+        ("default", None),
+        ("default-20x20", Some("default-20x20.toml")),
+    ] {
+        let l = pattern(file);
+        let p = &l.pattern;
+        let mut g = c.benchmark_group(label);
+        g.bench_function("evaluate+tile+union", |b| {
+            b.iter(|| pipeline::build(std::hint::black_box(&l)).unwrap())
+        });
+        g.bench_function("evaluate", |b| {
+            b.iter(|| grammar::evaluate(std::hint::black_box(p)).unwrap())
+        });
+        let motif = grammar::evaluate(p).unwrap();
+        g.bench_function("paint", |b| {
+            b.iter(|| paint::motif_region(std::hint::black_box(&motif), p.quality.tolerance))
+        });
+        let region = paint::motif_region(&motif, p.quality.tolerance);
+        g.bench_function("tile", |b| {
+            b.iter(|| tiling::tile(p, std::hint::black_box(&region)).unwrap())
+        });
+        g.finish();
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,353 @@
+//! The `tessera` binary end to end, bad input included.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn tessera() -> Command {
+    Command::cargo_bin("tessera").unwrap()
+}
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name)
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn no_arguments_previews_the_default_with_a_hint() {
+    let out = tessera().assert().success().get_output().stdout.clone();
+    let text = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines.len() >= 5);
+    assert!(text.contains('⣿'), "braille preview expected");
+    assert!(lines.last().unwrap().starts_with("hint:"));
+    assert!(text.contains("9 tiles"));
+}
+
+#[test]
+fn preview_respects_width_and_height() {
+    for (w, h) in [(40usize, 12usize), (80, 24), (120, 40)] {
+        let out = tessera()
+            .args([
+                "preview",
+                "--width",
+                &w.to_string(),
+                "--height",
+                &h.to_string(),
+            ])
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines.len() <= h, "{} lines for height {h}", lines.len());
+        for l in &lines[..lines.len() - 1] {
+            assert!(
+                l.chars().count() <= w,
+                "line of {} for width {w}",
+                l.chars().count()
+            );
+        }
+    }
+}
+
+#[test]
+fn ascii_preview_uses_only_ascii() {
+    let out = tessera()
+        .args(["preview", "--ascii", "--width", "60", "--height", "20"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    let image: String = text.lines().take(text.lines().count() - 1).collect();
+    assert!(image.is_ascii());
+    assert!(image.contains('@'));
+}
+
+#[test]
+fn motif_preview() {
+    tessera()
+        .args(["preview", "--motif", "--width", "30", "--height", "15"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains('⣿'));
+}
+
+#[test]
+fn export_svg_has_one_path_per_tile() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.svg");
+    tessera()
+        .args(["export", "--format", "svg", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<?xml"));
+    assert!(svg.contains("width=\"150.000mm\""));
+    assert_eq!(svg.matches("<path id=\"tile-").count(), 9);
+    assert!(svg.trim_end().ends_with("</svg>"));
+    // nothing left behind but the output
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn info_json_reports_the_numbers() {
+    let out = tessera()
+        .args(["info", "--json"])
+        .arg(fixture("rule-r5-repeat.toml"))
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(v["tiles"], 10);
+    assert!((v["covered_area"].as_f64().unwrap() - 4000.0).abs() < 1e-6);
+    assert!((v["coverage"].as_f64().unwrap() - 4000.0 / 22500.0).abs() < 1e-6);
+    // 40 squares of perimeter 40
+    assert!((v["path_length"].as_f64().unwrap() - 1600.0).abs() < 1e-6);
+    tessera()
+        .arg("info")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("tiles            9"));
+}
+
+#[test]
+fn fmt_round_trips() {
+    let dir = tempfile::tempdir().unwrap();
+    for f in std::fs::read_dir(fixture("")).unwrap() {
+        let f = f.unwrap().path();
+        if f.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let once = dir.path().join("once.toml");
+        tessera()
+            .arg("fmt")
+            .arg(&f)
+            .arg("-o")
+            .arg(&once)
+            .assert()
+            .success();
+        let a = tessera()
+            .arg("fmt")
+            .arg(&once)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let b = std::fs::read(&once).unwrap();
+        assert_eq!(a, b, "{}: fmt is not stable", f.display());
+        let i1 = tessera()
+            .args(["info", "--json"])
+            .arg(&f)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let i2 = tessera()
+            .args(["info", "--json"])
+            .arg(&once)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        assert_eq!(i1, i2, "{}: saved pattern differs", f.display());
+    }
+}
+
+#[test]
+fn new_writes_the_default_and_refuses_to_overwrite() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("mine.toml");
+    tessera().arg("new").arg(&p).assert().success();
+    tessera().arg("info").arg(&p).assert().success();
+    std::fs::write(&p, "keep me").unwrap();
+    tessera()
+        .arg("new")
+        .arg(&p)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--force"));
+    assert_eq!(std::fs::read_to_string(&p).unwrap(), "keep me");
+    tessera()
+        .arg("new")
+        .arg(&p)
+        .arg("--force")
+        .assert()
+        .success();
+}
+
+/// (file text, what stderr must contain)
+const BAD: &[(&str, &str, &[&str])] = &[
+    (
+        "malformed TOML",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n[[rules]\nrule = \"x\"\n",
+        &["bad.toml:4:"],
+    ),
+    (
+        "unknown rule",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n\n[[rules]]\nrule = \"repeat\"\ncount = 3\n\n[[rules]]\nrule = \"twist\"\n",
+        &[
+            "bad.toml:10:8",
+            "rule 2",
+            "twist",
+            "replace, add, scale, mirror, repeat, rotate, skew, screen, bezier",
+        ],
+    ),
+    (
+        "unknown primitive",
+        "[primitive]\nshape = \"squre\"\nsize = 10.0\n",
+        &["bad.toml:2:9", "squre", "`hexagon`"],
+    ),
+    (
+        "unknown key",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n\n[[rules]]\nrule = \"repeat\"\ncout = 3\n",
+        &["bad.toml:7:1", "rule 1 (repeat)", "cout", "`count`"],
+    ),
+    (
+        "unknown top-level key",
+        "naem = \"x\"\n[primitive]\nshape = \"square\"\nsize = 10.0\n",
+        &["bad.toml:1:1", "naem", "`name`"],
+    ),
+    (
+        "missing field",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n\n[[rules]]\nrule = \"rotate\"\n",
+        &[
+            "bad.toml:5:1",
+            "rule 1 (rotate)",
+            "missing field `angle`",
+            "help:",
+        ],
+    ),
+    (
+        "missing size",
+        "[primitive]\nshape = \"hexagon\"\n",
+        &["bad.toml:1:2", "no `size`", "help:"],
+    ),
+    (
+        "zero size",
+        "[primitive]\nshape = \"square\"\nsize = 0.0\n",
+        &["bad.toml:3:1", "size must be greater than 0", "0 < size"],
+    ),
+    (
+        "negative size",
+        "[primitive]\nshape = \"circle\"\nsize = -3.0\n",
+        &["bad.toml:3:1", "got -3"],
+    ),
+    (
+        "count beyond the limit",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n\n[[rules]]\nrule = \"rotate\"\nangle = 5.0\n\n[[rules]]\nrule = \"repeat\"\ncount = 100000\n",
+        &[
+            "bad.toml:11:1",
+            "rule 2 (repeat)",
+            "count = 100000",
+            "1 to 500",
+        ],
+    ),
+    (
+        "too many polygons",
+        "[primitive]\nshape = \"square\"\nsize = 0.5\npaint = \"fill\"\n[tiling]\ngap = 0.1\ncount = [1000, 1000]\n",
+        &["bad.toml:5:", "tiling", "more than the limit", "help:"],
+    ),
+    (
+        "motif too large",
+        "[primitive]\nshape = \"square\"\nsize = 1.0\n[[rules]]\nrule = \"repeat\"\ncount = 500\n[[rules]]\nrule = \"repeat\"\ncount = 500\n",
+        &["bad.toml:7:", "rule 2 (repeat)", "limit"],
+    ),
+    (
+        "undeclared label",
+        "labels = [\"petal\"]\n[primitive]\nshape = \"square\"\nsize = 10.0\n[[rules]]\nrule = \"rotate\"\nangle = 3.0\ntarget = \"petl\"\n",
+        &["bad.toml:8:1", "rule 1 (rotate)", "petl", "petal"],
+    ),
+    (
+        "key for another shape",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\npoints = 5\n",
+        &["bad.toml:4:1", "`points` does not apply to a square"],
+    ),
+    (
+        "wrong type",
+        "[primitive]\nshape = \"square\"\nsize = \"big\"\n",
+        &["bad.toml:3:8", "invalid type"],
+    ),
+];
+
+#[test]
+fn bad_input_is_located_with_exit_code_2_and_no_output_file() {
+    let dir = tempfile::tempdir().unwrap();
+    for (what, text, needles) in BAD {
+        let p = write(dir.path(), "bad.toml", text);
+        let out = dir.path().join("out.svg");
+        let assert = tessera()
+            .args(["export", "--format", "svg"])
+            .arg(&p)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .code(2);
+        let err = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+        assert!(!err.contains("panicked"), "{what}: {err}");
+        for n in *needles {
+            assert!(err.contains(n), "{what}: expected {n:?} in:\n{err}");
+        }
+        assert!(!out.exists(), "{what}: an output file was written");
+        // nothing but the input in the folder
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "{what}: temporary files left"
+        );
+    }
+}
+
+#[test]
+fn a_failed_export_leaves_an_existing_file_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "bad.toml",
+        "[primitive]\nshape = \"square\"\nsize = 0.0\n",
+    );
+    let out = write(dir.path(), "out.svg", "previous");
+    tessera()
+        .args(["export", "--format", "svg"])
+        .arg(&p)
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .code(2);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous");
+}
+
+#[test]
+fn missing_files_and_unwritable_outputs_are_exit_2() {
+    tessera()
+        .args(["info", "/nonexistent/pattern.toml"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "cannot read /nonexistent/pattern.toml",
+        ));
+    tessera()
+        .args(["export", "-o", "/nonexistent/dir/out.svg"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("cannot write"));
+    tessera().args(["preview", "--bogus"]).assert().code(2);
+}

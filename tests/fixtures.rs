@@ -1,0 +1,347 @@
+//! Every fixture against properties worked out from its geometry by hand
+//! (not from the program's output): tile count, covered area, bounding box.
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+use tessera::pattern::load;
+use tessera::pipeline::build;
+use tessera::stats::{Stats, stats};
+
+fn fixture(name: &str) -> (tessera::pipeline::Built, Stats) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name);
+    let l = load::load(Some(&path)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let b = build(&l).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let s = stats(&b.layout, b.motif.shapes.len());
+    (b, s)
+}
+
+#[track_caller]
+fn near(what: &str, got: f64, want: f64, tol: f64) {
+    assert!(
+        (got - want).abs() <= tol,
+        "{what}: expected {want}, got {got} (tolerance {tol})"
+    );
+}
+
+/// Vertices are rounded to whole micrometres, which moves each by at most
+/// √2/2 µm; the area of a polygon moves by at most its perimeter times that.
+fn rounding(perimeter_mm: f64) -> f64 {
+    perimeter_mm * 0.000_708
+}
+
+/// Area of a regular n-gon inscribed in a circle of radius r.
+fn ngon_area(n: f64, r: f64) -> f64 {
+    0.5 * n * r * r * (2.0 * PI / n).sin()
+}
+
+/// Tiles that fit along a fabric side: n·w + (n-1)·g ≤ side.
+fn fit(side: f64, w: f64, g: f64) -> usize {
+    ((side + g) / (w + g)).floor() as usize
+}
+
+/// Layout bounding box of `count` tiles of w × h with gap g centred on a 150 mm fabric.
+fn centred_box(nx: usize, ny: usize, w: f64, h: f64, g: f64) -> [f64; 4] {
+    let (lw, lh) = (
+        nx as f64 * w + (nx - 1) as f64 * g,
+        ny as f64 * h + (ny - 1) as f64 * g,
+    );
+    [
+        75.0 - lw / 2.0,
+        75.0 - lh / 2.0,
+        75.0 + lw / 2.0,
+        75.0 + lh / 2.0,
+    ]
+}
+
+#[track_caller]
+fn boxes(s: &Stats, want: [f64; 4], tol: f64) {
+    for (k, (g, w)) in s.bbox.iter().zip(want).enumerate() {
+        near(&format!("bbox[{k}]"), *g, w, tol);
+    }
+}
+
+// ---- Figure 5: swirls of n-gon units, each turned θ and scaled by λ ----
+
+/// The swirl's motif: unit k is a regular n-gon of edge s·λᵏ turned k·θ
+/// about the origin, its corners filleted with r on the centre line and
+/// stroked with w. Each is an inset n-gon (apothem minus r) grown by
+/// r + w/2, so its extent along an axis is the inset polygon's plus r + w/2.
+struct Swirl {
+    n: usize,
+    s: f64,
+    count: usize,
+    theta: f64,
+    lambda: f64,
+    r: f64,
+    w: f64,
+}
+
+impl Swirl {
+    fn paper(n: usize, count: usize, theta: f64) -> Swirl {
+        Swirl {
+            n,
+            s: 44.0,
+            count,
+            theta,
+            lambda: 0.85,
+            r: 2.5,
+            w: 2.0,
+        }
+    }
+
+    /// [min x, min y, max x, max y] of the motif.
+    fn bbox(&self) -> [f64; 4] {
+        let nf = self.n as f64;
+        let mut b = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
+        for k in 0..self.count {
+            let s = self.s * self.lambda.powi(k as i32);
+            let apothem = s / (2.0 * (PI / nf).tan());
+            let inset_r = (apothem - self.r) / (PI / nf).cos();
+            for j in 0..self.n {
+                let a = -PI / 2.0 - PI / nf
+                    + 2.0 * PI * j as f64 / nf
+                    + (self.theta * k as f64).to_radians();
+                let (x, y) = (inset_r * a.cos(), inset_r * a.sin());
+                let grow = self.r + self.w / 2.0;
+                b = [
+                    b[0].min(x - grow),
+                    b[1].min(y - grow),
+                    b[2].max(x + grow),
+                    b[3].max(y + grow),
+                ];
+            }
+        }
+        b
+    }
+
+    /// Stroke area of unit k: centre-line length × w, exact for a band
+    /// along a smooth convex curve whose inner offset stays smooth (r > w/2).
+    fn band_area(&self, k: usize) -> f64 {
+        let nf = self.n as f64;
+        let s = self.s * self.lambda.powi(k as i32);
+        let len = nf * (s - 2.0 * self.r * (PI / nf).tan()) + 2.0 * PI * self.r;
+        len * self.w
+    }
+}
+
+fn check_swirl(file: &str, sw: Swirl) {
+    let (_, st) = fixture(file);
+    let [x0, y0, x1, y1] = sw.bbox();
+    let (w, h) = (x1 - x0, y1 - y0);
+    let (nx, ny) = (fit(150.0, w, 2.0), fit(150.0, h, 2.0));
+    assert_eq!(st.tiles, nx * ny, "{file}: tiles");
+    assert_eq!(st.motif_shapes, sw.count, "{file}: units");
+    // arcs are flattened inside the true curve: at most 0.02 mm (tolerance) + clipper's 2 µm
+    boxes(&st, centred_box(nx, ny, w, h, 2.0), 0.05);
+    near(&format!("{file}: Δx"), st.lattice_step[0], w + 2.0, 0.05);
+    // the union is at most the sum of the bands, at least the largest band
+    let bands: f64 = (0..sw.count).map(|k| sw.band_area(k)).sum();
+    let per_tile = st.covered_area / st.tiles as f64;
+    assert!(
+        per_tile <= bands * 1.001,
+        "{file}: {per_tile} > sum of bands {bands}"
+    );
+    assert!(
+        per_tile >= sw.band_area(0) * 0.999,
+        "{file}: {per_tile} < outer band"
+    );
+    assert!(per_tile <= w * h, "{file}: more area than the bounding box");
+    near(
+        &format!("{file}: coverage"),
+        st.coverage,
+        st.covered_area / 22500.0,
+        1e-6,
+    );
+}
+
+#[test]
+fn fig5a_unit_counts() {
+    for n in [6, 8, 10] {
+        check_swirl(&format!("fig5a-units-{n}.toml"), Swirl::paper(4, n, 18.0));
+    }
+}
+
+#[test]
+fn fig5b_rotation_angles() {
+    for a in [82, 72, 36, 48, 7] {
+        check_swirl(
+            &format!("fig5b-rotate-{a}.toml"),
+            Swirl::paper(4, 8, a as f64),
+        );
+    }
+}
+
+#[test]
+fn fig5c_monomers() {
+    for (shape, n) in [("triangle", 3), ("square", 4), ("hexagon", 6)] {
+        check_swirl(&format!("fig5c-{shape}.toml"), Swirl::paper(n, 8, 18.0));
+    }
+}
+
+#[test]
+fn default_pattern_is_the_swirl_of_figure_5() {
+    let l = load::load(None).unwrap();
+    let b = build(&l).unwrap();
+    let st = stats(&b.layout, b.motif.shapes.len());
+    let sw = Swirl::paper(4, 8, 18.0);
+    let [x0, _, x1, _] = sw.bbox();
+    let w = x1 - x0;
+    assert_eq!(st.tiles, fit(150.0, w, 2.0).pow(2));
+    assert_eq!(st.tiles, 9);
+    assert_eq!(st.clipped_tiles, 0);
+}
+
+// ---- one fixture per rule: filled shapes with exact areas ----
+
+#[test]
+fn r1_replacement() {
+    let (_, s) = fixture("rule-r1-replace.toml");
+    // two circles of diameter 10 (64 segments) 15 apart: motif 25 × 10
+    assert_eq!(s.tiles, 6);
+    near(
+        "area",
+        s.covered_area,
+        6.0 * 2.0 * ngon_area(64.0, 5.0),
+        rounding(s.path_length),
+    );
+    boxes(&s, centred_box(3, 2, 25.0, 10.0, 2.0), 1e-3);
+}
+
+#[test]
+fn r2_addition() {
+    let (_, s) = fixture("rule-r2-add.toml");
+    // a 10 mm square with a 4 mm circle at its corner (5, 5): a quarter of
+    // the circle lies on the square, three quarters stick out
+    let motif = 100.0 + 0.75 * ngon_area(32.0, 2.0);
+    assert_eq!(s.tiles, 4);
+    near("area", s.covered_area, 4.0 * motif, rounding(s.path_length));
+    boxes(&s, centred_box(2, 2, 12.0, 12.0, 2.0), 1e-3);
+}
+
+#[test]
+fn r3_scaling() {
+    let (_, s) = fixture("rule-r3-scale.toml");
+    assert_eq!(s.tiles, 16);
+    near("area", s.covered_area, 16.0 * 100.0, 1e-6);
+    boxes(&s, centred_box(4, 4, 20.0, 5.0, 2.0), 1e-3);
+}
+
+#[test]
+fn r4_mirroring() {
+    let (_, s) = fixture("rule-r4-mirror.toml");
+    // the triangle and its image share the edge on the Y axis: one polygon
+    assert_eq!(s.tiles, 9);
+    assert_eq!(s.polygons, 9);
+    near("area", s.covered_area, 9.0 * 100.0, 1e-6);
+    boxes(&s, centred_box(3, 3, 20.0, 10.0, 2.0), 1e-3);
+}
+
+#[test]
+fn r5_repetition() {
+    let (_, s) = fixture("rule-r5-repeat.toml");
+    assert_eq!(s.tiles, 10);
+    assert_eq!(s.polygons, 40);
+    near("area", s.covered_area, 10.0 * 400.0, 1e-6);
+    boxes(&s, centred_box(2, 5, 46.0, 10.0, 2.0), 1e-3);
+}
+
+#[test]
+fn r6_rotation() {
+    let (_, s) = fixture("rule-r6-rotate.toml");
+    let d = 10.0 * 2f64.sqrt();
+    assert_eq!(s.tiles, 16);
+    near("area", s.covered_area, 1600.0, rounding(s.path_length));
+    boxes(&s, centred_box(4, 4, d, d, 2.0), 2e-3);
+}
+
+#[test]
+fn r7_skewing() {
+    let (_, s) = fixture("rule-r7-skew.toml");
+    // x' = x + 0.5 y: the square's corners move ±2.5 mm, width 10 + 10·0.5
+    assert_eq!(s.tiles, 9);
+    near("area", s.covered_area, 900.0, 1e-6);
+    boxes(&s, centred_box(3, 3, 15.0, 10.0, 2.0), 1e-3);
+}
+
+#[test]
+fn r8_screening() {
+    let (_, s) = fixture("rule-r8-screen.toml");
+    // centroids at 0, 12, 24, 36, 48; Ω spans x 10..40: three are kept
+    assert_eq!(s.motif_shapes, 3);
+    assert_eq!(s.tiles, 4);
+    near("area", s.covered_area, 4.0 * 300.0, 1e-6);
+    boxes(&s, centred_box(2, 2, 34.0, 10.0, 2.0), 1e-3);
+}
+
+#[test]
+fn r9_bend() {
+    let (_, s) = fixture("rule-r9-bend.toml");
+    // P1, P2 at thirds, 3 mm out: x(t) is linear, y(t) = 3·h·t(1-t), so the
+    // bulge adds h·L/2 = 3·10/2 = 15 mm² and reaches 0.75·h = 2.25 mm below
+    assert_eq!(s.tiles, 9);
+    // chords of the convex bulge lie inside it: at most tolerance (0.02) × its length (< 11) lost
+    near(
+        "area",
+        s.covered_area,
+        9.0 * 115.0,
+        9.0 * 0.02 * 11.0 + rounding(s.path_length),
+    );
+    // the flattened bulge may stop 0.02 mm short of its lowest point; three
+    // rows, centred, carry that 1.5 times to the layout's edge
+    boxes(&s, centred_box(3, 3, 10.0, 12.25, 2.0), 1.5 * 0.02 + 0.001);
+}
+
+#[test]
+fn r9_curve_element() {
+    let (b, s) = fixture("rule-r9-curve.toml");
+    assert_eq!(
+        b.motif.shapes.len(),
+        1,
+        "only the curve survives the screen"
+    );
+    // x(t) = 30t² - 20t³ runs 0..10, y(t) = 30t(1-t) peaks at 7.5; ends are
+    // vertical, so round caps add w/2 sideways and below
+    let (w, h) = (12.0, 7.5 + 2.0);
+    assert_eq!(s.tiles, 4);
+    boxes(&s, centred_box(2, 2, w, h, 2.0), 0.03);
+}
+
+#[test]
+fn noise_variation_is_bounded_and_seeded() {
+    let (b, s) = fixture("variation-noise.toml");
+    assert_eq!(s.tiles, 25);
+    // each tile is a 10 mm square scaled by 0.8..1.0
+    let areas: Vec<f64> = b
+        .layout
+        .tiles
+        .iter()
+        .map(|t| t.polygons.iter().map(|p| p.area_mm2()).sum())
+        .collect();
+    for (t, a) in b.layout.tiles.iter().zip(&areas) {
+        assert!((0.8..=1.0).contains(&t.scale), "scale {}", t.scale);
+        assert!(
+            (0.0..=45.0).contains(&t.rotation),
+            "rotation {}",
+            t.rotation
+        );
+        near(
+            "tile area",
+            *a,
+            100.0 * t.scale * t.scale,
+            rounding(40.0 * t.scale),
+        );
+        let h = t.height.expect("height field");
+        assert!((1.0..=3.0).contains(&h));
+    }
+    // spacing holds the square at any angle up to 45°: 10·√2 + g
+    near("Δx", s.lattice_step[0], 10.0 * 2f64.sqrt() + 2.0, 0.01);
+    // not all alike
+    let rots: Vec<f64> = b.layout.tiles.iter().map(|t| t.rotation).collect();
+    assert!(rots.iter().any(|r| (r - rots[0]).abs() > 1.0));
+    // same seed, same layout
+    let (b2, _) = fixture("variation-noise.toml");
+    assert_eq!(b.layout, b2.layout);
+}

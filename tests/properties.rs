@@ -1,0 +1,176 @@
+//! Invariants under random patterns: tiles never overlap and keep the gap,
+//! trimmed output stays inside the fabric, mirroring twice is the identity,
+//! and a saved pattern loads back equal.
+
+use proptest::prelude::*;
+
+use tessera::geom::clip;
+use tessera::geom::poly::Polygon;
+use tessera::grammar::{self, rules};
+use tessera::pattern::load::{parse, to_toml};
+use tessera::pipeline::build;
+
+fn shape_name(i: usize) -> &'static str {
+    [
+        "square", "triangle", "hexagon", "pentagon", "circle", "star",
+    ][i]
+}
+
+fn lattice_name(i: usize) -> &'static str {
+    ["square", "brick", "hexagonal", "triangular"][i]
+}
+
+fn alternate_name(i: usize) -> &'static str {
+    [
+        "none",
+        "mirror_rows",
+        "mirror_checker",
+        "rotate_columns",
+        "rotate_checker",
+    ][i]
+}
+
+#[allow(clippy::too_many_arguments)]
+fn pattern(
+    shape: usize,
+    size: f64,
+    count: u32,
+    rot: f64,
+    scale: f64,
+    lattice: usize,
+    alt: usize,
+    alt_angle: f64,
+    gap: f64,
+    vary: Option<(f64, f64, u64)>,
+    fill: bool,
+) -> String {
+    let mut s = format!(
+        "[primitive]\nshape = \"{}\"\nsize = {size:.3}\nfillet = 0.5\npaint = \"{}\"\nstroke_width = 1.0\n\n[[rules]]\nrule = \"repeat\"\ncount = {count}\nrotate = {rot:.3}\nscale = {scale:.3}\noffset = [1.5, 0.0]\n\n[tiling]\nlattice = \"{}\"\ngap = {gap:.3}\ncount = [3, 3]\nalternate = \"{}\"\nalternate_angle = {alt_angle:.3}\n",
+        shape_name(shape),
+        if fill { "fill" } else { "stroke" },
+        lattice_name(lattice),
+        alternate_name(alt)
+    );
+    if let Some((lo, hi, seed)) = vary {
+        s += &format!(
+            "\n[[tiling.vary]]\nparam = \"rotation\"\nfield = \"perlin\"\nseed = {seed}\nrange = [{lo:.3}, {hi:.3}]\n\n[[tiling.vary]]\nparam = \"scale\"\nfield = \"random\"\nseed = {seed}\nrange = [0.7, 1.0]\n"
+        );
+    }
+    s
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48), .. ProptestConfig::default() })]
+
+    #[test]
+    fn tiles_never_overlap_and_keep_the_gap(
+        shape in 0usize..6, size in 4.0f64..15.0, count in 1u32..4, rot in 0.0f64..90.0, scale in 0.7f64..1.0,
+        lattice in 0usize..4, alt in 0usize..5, alt_angle in 0.0f64..180.0, gap in 0.5f64..4.0,
+        vary in proptest::option::of((0.0f64..30.0, 30.0f64..90.0, 0u64..1000)), fill in any::<bool>(),
+    ) {
+        let text = pattern(shape, size, count, rot, scale, lattice, alt, alt_angle, gap, vary, fill);
+        let l = parse("prop.toml", &text).unwrap();
+        let b = build(&l).unwrap();
+        let tiles = &b.layout.tiles;
+        prop_assert_eq!(tiles.len(), 9);
+        // grow every tile by just under half the gap: still no two may meet
+        let grown: Vec<Vec<Polygon>> = tiles
+            .iter()
+            .map(|t| {
+                t.polygons
+                    .iter()
+                    .flat_map(|p| {
+                        let pts: Vec<_> = p.outer.iter().map(|v| v.to_mm()).collect();
+                        clip::nest(clip::offset_polygon(&pts, gap * 0.5 - 0.01))
+                    })
+                    .collect()
+            })
+            .collect();
+        for i in 0..tiles.len() {
+            for j in i + 1..tiles.len() {
+                let a = clip::intersect(&grown[i], &grown[j]).iter().map(Polygon::area_mm2).sum::<f64>();
+                prop_assert!(a < 1e-9, "tiles {} and {} come closer than g = {}: {} mm² in\n{}", i, j, gap, a, text);
+            }
+        }
+    }
+
+    #[test]
+    fn trimmed_output_lies_inside_the_fabric(
+        shape in 0usize..6, size in 4.0f64..25.0, fabric in 0usize..3, w in 30.0f64..120.0, h in 30.0f64..120.0,
+        clip_mode in any::<bool>(), lattice in 0usize..3, gap in 0.0f64..3.0,
+    ) {
+        let region = match fabric {
+            0 => format!("shape = \"rect\"\norigin = [-10.0, 5.0]\nsize = [{w:.3}, {h:.3}]"),
+            1 => format!("shape = \"circle\"\ncenter = [20.0, 20.0]\nradius = {:.3}", w / 2.0),
+            _ => format!("shape = \"polygon\"\nvertices = [[0.0, 0.0], [{w:.3}, 0.0], [{w:.3}, {h:.3}], [{:.3}, {:.3}], [0.0, {h:.3}]]", w / 2.0, h / 3.0),
+        };
+        let text = format!(
+            "[primitive]\nshape = \"{}\"\nsize = {size:.3}\nstroke_width = 1.5\n\n[tiling]\nlattice = \"{}\"\ngap = {gap:.3}\ntrim = \"{}\"\n\n[tiling.fabric]\n{region}\n",
+            shape_name(shape), lattice_name(lattice), if clip_mode { "clip" } else { "whole" }
+        );
+        let l = parse("prop.toml", &text).unwrap();
+        let b = build(&l).unwrap();
+        let all: Vec<Polygon> = b.layout.polygons().cloned().collect();
+        let outside = clip::area_outside(&all, std::slice::from_ref(&b.layout.fabric_polygon));
+        // clipping rounds each cut point to a whole micrometre (≤ 0.71 µm off),
+        // so at most the fabric's boundary length times that may poke out
+        let boundary = b.layout.fabric_polygon.perimeter_mm();
+        prop_assert!(outside <= boundary * 0.000_708, "{} mm² outside the fabric in\n{}", outside, text);
+        for p in &all {
+            for v in &p.outer {
+                let q = v.to_mm();
+                // µm rounding may put a clipped vertex a micrometre outside a curved edge
+                let inside = b.layout.fabric.contains(q)
+                    || [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)].iter().any(|(dx, dy)| b.layout.fabric.contains(q + glam::DVec2::new(dx * 0.002, dy * 0.002)));
+                prop_assert!(inside, "vertex {} outside in\n{}", q, text);
+            }
+        }
+        if !clip_mode {
+            prop_assert!(b.layout.tiles.iter().all(|t| !t.clipped));
+        }
+    }
+
+    #[test]
+    fn mirroring_twice_is_the_identity(
+        shape in 0usize..6, cx in -20.0f64..20.0, cy in -20.0f64..20.0, rot in 0.0f64..360.0,
+        axis in 0usize..4, pivot in 0usize..3, a in (-10.0f64..10.0, -10.0f64..10.0), d in (0.1f64..10.0, -10.0f64..10.0),
+    ) {
+        let spec = match axis {
+            0 => "axis = \"x\"".to_string(),
+            1 => "axis = \"y\"".to_string(),
+            2 => "axis = \"both\"".to_string(),
+            _ => format!("line = [[{:.3}, {:.3}], [{:.3}, {:.3}]]", a.0, a.1, a.0 + d.0, a.1 + d.1),
+        };
+        let pv = ["\"origin\"", "\"center\"", "[3.0, -2.0]"][pivot];
+        let text = format!(
+            "[primitive]\nshape = \"{}\"\nsize = 10.0\ncenter = [{cx:.3}, {cy:.3}]\nrotation = {rot:.3}\n\n[[rules]]\nrule = \"mirror\"\n{spec}\nkeep = false\npivot = {pv}\n",
+            shape_name(shape)
+        );
+        let l = parse("prop.toml", &text).unwrap();
+        let p = &l.pattern;
+        let before = grammar::evaluate_upto(p, Some(0)).unwrap();
+        let mut m = grammar::evaluate(p).unwrap();
+        let tessera::pattern::Rule::Mirror(r) = &p.rules[0] else { unreachable!() };
+        let ctx = grammar::Ctx { pattern: p, tol: 0.02 };
+        rules::mirror::apply(r, &mut m, &ctx);
+        for (x, y) in m.shapes[0].outline.anchors().iter().zip(before.shapes[0].outline.anchors()) {
+            prop_assert!((*x - y).length() < 1e-9, "{} vs {}", x, y);
+        }
+        // and once is not (the shape moved or turned) unless it is symmetric about the axis
+        prop_assert_eq!(m.shapes.len(), 1);
+    }
+
+    #[test]
+    fn saved_patterns_load_back_equal(
+        shape in 0usize..6, size in 1.0f64..50.0, count in 1u32..10, rot in -360.0f64..360.0, scale in 0.1f64..2.0,
+        lattice in 0usize..4, alt in 0usize..5, alt_angle in 0.0f64..360.0, gap in 0.0f64..5.0,
+        vary in proptest::option::of((0.0f64..30.0, 30.0f64..90.0, 0u64..u64::MAX)), fill in any::<bool>(),
+    ) {
+        let text = pattern(shape, size, count, rot, scale, lattice, alt, alt_angle, gap, vary, fill);
+        let once = parse("a.toml", &text).unwrap().pattern;
+        let saved = to_toml(&once).unwrap();
+        let twice = parse("b.toml", &saved).unwrap().pattern;
+        prop_assert_eq!(&once, &twice);
+        prop_assert_eq!(saved, to_toml(&twice).unwrap());
+    }
+}
