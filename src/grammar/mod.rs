@@ -171,3 +171,50 @@ pub fn apply(rule: &Rule, motif: &mut Motif, ctx: &Ctx) {
         Rule::Bezier(r) => rules::bezier::apply(r, motif, ctx),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pattern(extra: &str) -> Pattern {
+        let text = format!(
+            "labels = [\"a\"]\n[primitive]\nshape = \"square\"\nsize = 10.0\nlabel = \"a\"\n\n[[rules]]\nrule = \"repeat\"\ncount = 3\noffset = [20.0, 0.0]\n{extra}\n[[rules]]\nrule = \"rotate\"\nangle = 45.0\n"
+        );
+        crate::pattern::load::parse("t.toml", &text)
+            .unwrap()
+            .pattern
+    }
+
+    #[test]
+    fn a_switched_off_rule_is_skipped_but_kept() {
+        let on = evaluate(&pattern("")).unwrap();
+        assert_eq!(on.shapes.len(), 3);
+        let p = pattern("enabled = false\n");
+        assert_eq!(p.rules.len(), 2, "still in the stack");
+        let off = evaluate(&p).unwrap();
+        assert_eq!(off.shapes.len(), 1);
+        // the rotation after it still runs
+        let e = off.shapes[0].outline.anchors()[1] - off.shapes[0].outline.anchors()[0];
+        assert!((e.to_angle().to_degrees() - 45.0).abs() < 1e-9);
+        // and switching it back on restores it
+        let mut q = p.clone();
+        q.rules[0].set_enabled(true);
+        assert_eq!(evaluate(&q).unwrap(), on);
+    }
+
+    #[test]
+    fn evaluate_upto_stops_early() {
+        let p = pattern("");
+        assert_eq!(evaluate_upto(&p, Some(0)).unwrap().shapes.len(), 1);
+        assert_eq!(evaluate_upto(&p, Some(1)).unwrap().shapes.len(), 3);
+    }
+
+    #[test]
+    fn untargeted_shapes_pass_through() {
+        let mut p = pattern("target = \"a\"\n");
+        p.labels.push("b".into());
+        p.primitive.label = Some("b".into());
+        // the repeat targets "a": nothing carries it now
+        assert_eq!(evaluate(&p).unwrap().shapes.len(), 1);
+    }
+}
