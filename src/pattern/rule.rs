@@ -67,6 +67,23 @@ common!(
     Replace, Add, Scale, Mirror, Repeat, Rotate, Skew, Screen, Bezier
 );
 
+/// Run the same expression on whichever rule struct `$rule` holds.
+macro_rules! each_rule {
+    ($rule:expr, $r:ident => $e:expr) => {
+        match $rule {
+            Rule::Replace($r) => $e,
+            Rule::Add($r) => $e,
+            Rule::Scale($r) => $e,
+            Rule::Mirror($r) => $e,
+            Rule::Repeat($r) => $e,
+            Rule::Rotate($r) => $e,
+            Rule::Skew($r) => $e,
+            Rule::Screen($r) => $e,
+            Rule::Bezier($r) => $e,
+        }
+    };
+}
+
 impl Rule {
     pub fn name(&self) -> &'static str {
         match self {
@@ -88,45 +105,15 @@ impl Rule {
     }
 
     pub fn enabled(&self) -> bool {
-        match self {
-            Rule::Replace(r) => r.enabled,
-            Rule::Add(r) => r.enabled,
-            Rule::Scale(r) => r.enabled,
-            Rule::Mirror(r) => r.enabled,
-            Rule::Repeat(r) => r.enabled,
-            Rule::Rotate(r) => r.enabled,
-            Rule::Skew(r) => r.enabled,
-            Rule::Screen(r) => r.enabled,
-            Rule::Bezier(r) => r.enabled,
-        }
+        each_rule!(self, r => r.enabled)
     }
 
     pub fn set_enabled(&mut self, on: bool) {
-        match self {
-            Rule::Replace(r) => r.enabled = on,
-            Rule::Add(r) => r.enabled = on,
-            Rule::Scale(r) => r.enabled = on,
-            Rule::Mirror(r) => r.enabled = on,
-            Rule::Repeat(r) => r.enabled = on,
-            Rule::Rotate(r) => r.enabled = on,
-            Rule::Skew(r) => r.enabled = on,
-            Rule::Screen(r) => r.enabled = on,
-            Rule::Bezier(r) => r.enabled = on,
-        }
+        each_rule!(self, r => r.enabled = on)
     }
 
     pub fn select(&self) -> Select<'_> {
-        match self {
-            Rule::Replace(r) => r.select(),
-            Rule::Add(r) => r.select(),
-            Rule::Scale(r) => r.select(),
-            Rule::Mirror(r) => r.select(),
-            Rule::Repeat(r) => r.select(),
-            Rule::Rotate(r) => r.select(),
-            Rule::Skew(r) => r.select(),
-            Rule::Screen(r) => r.select(),
-            Rule::Bezier(r) => r.select(),
-        }
+        each_rule!(self, r => r.select())
     }
 }
 
