@@ -3,7 +3,7 @@
 # both times and their ratio. The machine is noisy: compare ratios, not
 # absolute times.
 #
-#   bench/peers.sh            # 2-D: the default layout, 20 × 20 tiles, to SVG
+#   bench/peers.sh            # 2-D layout to SVG, and the 4 × 4 swirl relief to STL
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
@@ -32,4 +32,13 @@ fi
 step=$("$bin" info "$pattern" --json | sed -n 's/.*"lattice_step": \[\([0-9.]*\),.*/\1/p; /"lattice_step"/{n;s/^ *\([0-9.]*\),*/\1/p}' | head -1)
 t_scad=$(best_of 1 openscad -D "n=20" -D "step=$step" -o "$tmp/openscad.svg" bench/default-2d.scad)
 printf 'openscad export svg, 20 × 20 tiles: %8.3f s (%s)\n' "$t_scad" "$(openscad --version 2>&1 | head -1)"
+printf 'ratio    openscad / tessera: %.0f×\n' "$(echo "$t_scad / $t_tessera" | bc -l)"
+
+# 3-D: the swirl relief, tessera's extrusion against CGAL's 3-D union
+pattern=fixtures/swirl-4x4.toml
+t_tessera=$(best_of 5 "$bin" render "$pattern" -o "$tmp/tessera.stl")
+printf 'tessera  render stl, 4 × 4 swirl:    %8.3f s (best of 5, whole process)\n' "$t_tessera"
+step=$("$bin" info "$pattern" --json | sed -n '/"lattice_step"/{n;s/^ *\([0-9.]*\),*/\1/p}' | head -1)
+t_scad=$(best_of 1 openscad -D "n=4" -D "step=$step" -o "$tmp/openscad.stl" bench/swirl.scad)
+printf 'openscad render stl, 4 × 4 swirl:    %8.3f s (CGAL union)\n' "$t_scad"
 printf 'ratio    openscad / tessera: %.0f×\n' "$(echo "$t_scad / $t_tessera" | bc -l)"

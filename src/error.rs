@@ -126,6 +126,13 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A file that is not a usable mesh.
+    #[error("{}: {message}{}", path.display(), help.as_ref().map(|h| format!("\n  help: {h}")).unwrap_or_default())]
+    BadMesh {
+        path: PathBuf,
+        message: String,
+        help: Option<String>,
+    },
     /// An output that could not be written.
     #[error("cannot write {}: {source}", path.display())]
     Write {
@@ -144,7 +151,7 @@ impl Error {
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self,
-            Error::Input(_) | Error::Read { .. } | Error::Write { .. }
+            Error::Input(_) | Error::Read { .. } | Error::BadMesh { .. } | Error::Write { .. }
         )
     }
 }

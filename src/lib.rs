@@ -25,12 +25,15 @@
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
 pub mod error;
+pub mod fasthash;
 pub mod geom;
 pub mod grammar;
+pub mod mesh;
 pub mod paint;
 pub mod pattern;
 pub mod pipeline;
 pub mod preview;
+pub mod relief;
 pub mod stats;
 pub mod svg;
 pub mod tiling;

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use tessera::error::Error;
+use tessera::mesh;
 use tessera::pattern::load::{self, Loaded, write_atomic};
-use tessera::pipeline::{Built, build};
+use tessera::pipeline::{self, Built, build};
 use tessera::preview::{self, Style};
 use tessera::{stats, svg};
 
@@ -53,8 +54,21 @@ enum Cmd {
         #[arg(short, long)]
         output: PathBuf,
     },
-    /// Print tile count, bounding box, covered area, coverage and path length.
+    /// Build the relief mesh and write it as STL (binary, or --ascii) or OBJ.
+    Render {
+        pattern: Option<PathBuf>,
+        /// Output file: .stl or .obj.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// ASCII STL instead of binary.
+        #[arg(long)]
+        ascii: bool,
+    },
+    /// Print the numbers of a pattern (tiles, area, coverage, path length
+    /// and its relief mesh) or of a mesh file (.stl, .obj): triangles,
+    /// volume, area, bounding box and the manifold check.
     Info {
+        /// A pattern (.toml) or a mesh (.stl, .obj).
         pattern: Option<PathBuf>,
         #[arg(long)]
         json: bool,
@@ -78,6 +92,21 @@ enum Cmd {
 #[derive(Clone, Copy, ValueEnum)]
 enum Format {
     Svg,
+}
+
+mod erased {
+    /// Pretty JSON with a trailing newline.
+    pub trait Json {
+        fn json(&self) -> Result<String, tessera::Error>;
+    }
+    impl<T: serde::Serialize> Json for T {
+        fn json(&self) -> Result<String, tessera::Error> {
+            let mut s = serde_json::to_string_pretty(self)
+                .map_err(|e| tessera::Error::Internal(e.to_string()))?;
+            s.push('\n');
+            Ok(s)
+        }
+    }
 }
 
 fn terminal_size() -> (usize, usize) {
@@ -192,16 +221,53 @@ fn run(cli: Cli) -> Result<(), Error> {
                 eprintln!("wrote {}", output.display());
             }
         }
-        Some(Cmd::Info { pattern, json }) => {
+        Some(Cmd::Render {
+            pattern,
+            output,
+            ascii,
+        }) => {
             let l = loaded(pattern.as_deref())?;
             let b = build(&l)?;
-            let s = stats::stats(&b.layout, b.motif.shapes.len());
-            if json {
-                out =
-                    serde_json::to_string_pretty(&s).map_err(|e| Error::Internal(e.to_string()))?;
-                out.push('\n');
+            let m = pipeline::mesh(&l, &b)?;
+            let name = l.pattern.name.clone().unwrap_or_else(|| "tessera".into());
+            mesh::io::write(&m, &output, ascii, &name)?;
+            let s = m.stats();
+            eprintln!(
+                "wrote {} ({} triangles, {:.3} mm³, {})",
+                output.display(),
+                s.triangles,
+                s.volume,
+                s.check
+            );
+        }
+        Some(Cmd::Info { pattern, json }) => {
+            use erased::Json;
+            if let Some(p) = pattern
+                .as_deref()
+                .filter(|p| mesh::io::kind_of(p).is_some())
+            {
+                let (m, imp) = mesh::io::import(p)?;
+                let s = m.stats();
+                if json {
+                    out = serde_json::json!({ "file": p.display().to_string(), "mesh": s, "import": imp }).json()?;
+                } else {
+                    out = format!(
+                        "{}\nas read          {}\nrepairs          {}\n{s}\n",
+                        p.display(),
+                        imp.as_read,
+                        imp.repairs
+                    );
+                }
             } else {
-                out = format!("{}\n{s}\n", l.source.file);
+                let l = loaded(pattern.as_deref())?;
+                let b = build(&l)?;
+                let s = stats::stats(&b.layout, b.motif.shapes.len());
+                let m = pipeline::mesh(&l, &b)?.stats();
+                if json {
+                    out = serde_json::json!({ "layout": s, "mesh": m }).json()?;
+                } else {
+                    out = format!("{}\n{s}\nrelief mesh\n{m}\n", l.source.file);
+                }
             }
         }
         Some(Cmd::Fmt { pattern, output }) => {

@@ -27,3 +27,9 @@ pub fn build(l: &Loaded) -> Result<Built> {
         layout,
     })
 }
+
+/// The relief mesh of a built layout.
+pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
+    crate::relief::build(&b.layout, &l.pattern.relief)
+        .map_err(|e| l.source.error(&[e], Some(&l.pattern)))
+}

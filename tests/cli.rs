@@ -114,6 +114,7 @@ fn info_json_reports_the_numbers() {
         .stdout
         .clone();
     let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let v = &v["layout"];
     assert_eq!(v["tiles"], 10);
     assert!((v["covered_area"].as_f64().unwrap() - 4000.0).abs() < 1e-6);
     assert!((v["coverage"].as_f64().unwrap() - 4000.0 / 22500.0).abs() < 1e-6);
@@ -350,4 +351,110 @@ fn missing_files_and_unwritable_outputs_are_exit_2() {
         .code(2)
         .stderr(predicate::str::contains("cannot write"));
     tessera().args(["preview", "--bogus"]).assert().code(2);
+}
+
+#[test]
+fn render_writes_stl_and_obj_that_info_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let stl = dir.path().join("out.stl");
+    tessera()
+        .arg("render")
+        .arg("-o")
+        .arg(&stl)
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("watertight"));
+    let bytes = std::fs::read(&stl).unwrap();
+    let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+    assert_eq!(bytes.len(), 84 + 50 * n, "binary STL size");
+    let out = tessera()
+        .args(["info", "--json"])
+        .arg(&stl)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(v["mesh"]["triangles"], n);
+    assert_eq!(v["mesh"]["check"]["watertight"], true);
+    assert_eq!(v["import"]["as_read"]["watertight"], true);
+    let ascii = dir.path().join("out-ascii.stl");
+    tessera()
+        .args(["render", "--ascii", "-o"])
+        .arg(&ascii)
+        .assert()
+        .success();
+    assert!(
+        std::fs::read_to_string(&ascii)
+            .unwrap()
+            .starts_with("solid ")
+    );
+    let obj = dir.path().join("out.obj");
+    tessera()
+        .arg("render")
+        .arg(fixture("rule-r5-repeat.toml"))
+        .arg("-o")
+        .arg(&obj)
+        .assert()
+        .success();
+    tessera()
+        .arg("info")
+        .arg(&obj)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("volume           8000.000 mm³"));
+}
+
+#[test]
+fn pattern_info_includes_the_relief_mesh() {
+    let out = tessera()
+        .args(["info", "--json"])
+        .arg(fixture("rule-r3-scale.toml"))
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(v["layout"]["tiles"], 16);
+    // 16 bars of 100 mm² × 2 mm
+    assert!((v["mesh"]["volume"].as_f64().unwrap() - 3200.0).abs() < 1e-6);
+    assert_eq!(v["mesh"]["check"]["watertight"], true);
+}
+
+#[test]
+fn bad_meshes_and_mesh_outputs_are_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "junk.stl", "this is not a mesh");
+    tessera()
+        .arg("info")
+        .arg(&p)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("junk.stl").and(predicate::str::contains("help:")));
+    let out = dir.path().join("out.ply");
+    tessera()
+        .arg("render")
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(".stl or .obj"));
+    assert!(!out.exists());
+    let bad = write(
+        dir.path(),
+        "bad.toml",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n[relief]\nkind = \"hollow\"\n",
+    );
+    let stl = dir.path().join("x.stl");
+    tessera()
+        .arg("render")
+        .arg(&bad)
+        .arg("-o")
+        .arg(&stl)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("relief.wall"));
+    assert!(!stl.exists());
 }

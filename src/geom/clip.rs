@@ -135,6 +135,18 @@ pub fn offset_polygon(pts: &[DVec2], delta: f64) -> Vec<Ring> {
     ))
 }
 
+/// Rings (outers counter-clockwise, holes clockwise) grown or shrunk
+/// together by `delta` mm with round joins.
+pub fn offset_rings(rings: &[Ring], delta: f64) -> Vec<Ring> {
+    from_paths(inflate(
+        to_paths(rings),
+        delta,
+        JoinType::Round,
+        EndType::Polygon,
+        MITER_LIMIT,
+    ))
+}
+
 /// Sort rings from a clipper result into polygons: counter-clockwise rings
 /// are outers, clockwise ones holes, each hole given to the smallest outer
 /// that contains it.

@@ -257,6 +257,152 @@ pub fn ring_from_mm(pts: &[DVec2]) -> Ring {
     r
 }
 
+fn gcd(mut a: i64, mut b: i64) -> i64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a.abs()
+}
+
+/// Split triangles (indices into `pts`, integer µm) whose edges pass
+/// exactly through another of the points, fanning from the opposite corner.
+/// Triangulators may bridge holes along collinear edges; without this the
+/// cap would meet the walls in T-junctions.
+///
+/// The integer points of a segment are A + k·(dx, dy)/gcd(dx, dy): when the
+/// gcd is small they are looked up one by one; otherwise the points on
+/// the segment's line are found in an index of lines by direction.
+pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3]> {
+    use crate::fasthash::FastMap as HashMap;
+    let mut at: HashMap<IPoint, usize> = HashMap::default();
+    for (i, p) in pts.iter().enumerate() {
+        at.entry(*p).or_insert(i);
+    }
+    // points by line, for each reduced direction asked for: (a, b) →
+    // (b·x - a·y) → points sorted along the direction
+    // for one direction: line key (b·x - a·y) → (position along it, point)
+    type Lines = HashMap<i128, Vec<(i128, usize)>>;
+    let mut lines: HashMap<(i64, i64), Lines> = HashMap::default();
+    let mut on_edge = |a: usize, b: usize| -> Vec<usize> {
+        let (pa, pb) = (pts[a], pts[b]);
+        let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
+        let g = gcd(dx, dy);
+        if g <= 1 {
+            return Vec::new();
+        }
+        let (sx, sy) = (dx / g, dy / g);
+        if g <= 64 {
+            return (1..g)
+                .filter_map(|k| at.get(&IPoint::new(pa.x + k * sx, pa.y + k * sy)).copied())
+                .collect();
+        }
+        // canonical direction: first non-zero component positive
+        let (ca, cb) = if sx > 0 || (sx == 0 && sy > 0) {
+            (sx, sy)
+        } else {
+            (-sx, -sy)
+        };
+        let index = lines.entry((ca, cb)).or_insert_with(|| {
+            let mut m: Lines = HashMap::default();
+            for (i, p) in pts.iter().enumerate() {
+                let key = cb as i128 * p.x as i128 - ca as i128 * p.y as i128;
+                m.entry(key)
+                    .or_default()
+                    .push((ca as i128 * p.x as i128 + cb as i128 * p.y as i128, i));
+            }
+            for v in m.values_mut() {
+                v.sort_unstable();
+            }
+            m
+        });
+        let key = cb as i128 * pa.x as i128 - ca as i128 * pa.y as i128;
+        let Some(list) = index.get(&key) else {
+            return Vec::new();
+        };
+        let (ta, tb) = (
+            ca as i128 * pa.x as i128 + cb as i128 * pa.y as i128,
+            ca as i128 * pb.x as i128 + cb as i128 * pb.y as i128,
+        );
+        let (lo, hi) = (ta.min(tb), ta.max(tb));
+        let from = list.partition_point(|e| e.0 <= lo);
+        let mut hits: Vec<(i128, usize)> = list[from..]
+            .iter()
+            .take_while(|e| e.0 < hi)
+            .copied()
+            .collect();
+        hits.dedup_by_key(|h| h.0);
+        if ta > tb {
+            hits.reverse();
+        }
+        hits.into_iter().map(|h| h.1).collect()
+    };
+    let mut work = tris;
+    let mut out = Vec::with_capacity(work.len());
+    while let Some(t) = work.pop() {
+        let mut split = false;
+        for e in 0..3 {
+            let (a, b, c) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
+            let mid: Vec<usize> = on_edge(a, b)
+                .into_iter()
+                .filter(|&m| pts[m] != pts[a] && pts[m] != pts[b])
+                .collect();
+            if !mid.is_empty() {
+                let mut prev = a;
+                for m in mid.into_iter().chain(std::iter::once(b)) {
+                    work.push([prev, m, c]);
+                    prev = m;
+                }
+                split = true;
+                break;
+            }
+        }
+        if !split {
+            out.push(t);
+        }
+    }
+    out
+}
+
+/// Drop repeated points and points exactly in line with their neighbours
+/// (integer test), so every stage that walks a ring sees the same
+/// vertices. Rings that collapse below three points are emptied.
+pub fn clean_ring(r: &Ring) -> Ring {
+    let mut v: Ring = r.clone();
+    loop {
+        let n = v.len();
+        if n < 3 {
+            return Vec::new();
+        }
+        let mut out: Ring = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+            let cross = (p.x - a.x) as i128 * (b.y - p.y) as i128
+                - (p.y - a.y) as i128 * (b.x - p.x) as i128;
+            if p != a && cross != 0 {
+                out.push(p);
+            }
+        }
+        if out.len() == n {
+            return out;
+        }
+        v = out;
+    }
+}
+
+/// [`clean_ring`] on every ring; polygons whose outer collapses are dropped.
+pub fn clean_polygons(polys: &mut Vec<Polygon>) {
+    for p in polys.iter_mut() {
+        p.outer = clean_ring(&p.outer);
+        p.holes = p
+            .holes
+            .iter()
+            .map(clean_ring)
+            .filter(|h| !h.is_empty())
+            .collect();
+    }
+    polys.retain(|p| !p.outer.is_empty());
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

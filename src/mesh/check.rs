@@ -1,0 +1,204 @@
+//! Is a mesh a closed, consistently oriented 2-manifold?
+
+use serde::Serialize;
+
+use super::Mesh;
+
+/// What the check found. A watertight mesh has every count at zero and a
+/// positive volume.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Report {
+    /// Edges used by one face only (holes in the surface).
+    pub open_edges: usize,
+    /// Edges used by more than two faces.
+    pub non_manifold_edges: usize,
+    /// Edges whose two faces run the same way along them (a flipped face).
+    pub misoriented_edges: usize,
+    /// Faces with (near) zero area or a repeated corner.
+    pub degenerate_faces: usize,
+    /// Faces with the same three corners as another.
+    pub duplicate_faces: usize,
+    /// Connected pieces.
+    pub components: usize,
+    /// True when the faces point inward (negative volume).
+    pub inside_out: bool,
+    pub watertight: bool,
+}
+
+impl std::fmt::Display for Report {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.watertight {
+            return write!(
+                f,
+                "watertight 2-manifold, outward normals, {} component(s)",
+                self.components
+            );
+        }
+        let mut parts = Vec::new();
+        for (n, what) in [
+            (self.open_edges, "open edges"),
+            (self.non_manifold_edges, "non-manifold edges"),
+            (self.misoriented_edges, "flipped-face edges"),
+            (self.degenerate_faces, "degenerate faces"),
+            (self.duplicate_faces, "duplicate faces"),
+        ] {
+            if n > 0 {
+                parts.push(format!("{n} {what}"));
+            }
+        }
+        if self.inside_out {
+            parts.push("normals point inward".into());
+        }
+        write!(f, "NOT watertight: {}", parts.join(", "))
+    }
+}
+
+/// Faces smaller than this (mm²) count as degenerate.
+pub const MIN_FACE_AREA: f64 = 1e-10;
+
+pub fn check(m: &Mesh) -> Report {
+    let mut r = Report::default();
+    // directed edge counts
+    let mut edges: crate::fasthash::FastMap<(u32, u32), u32> = Default::default();
+    edges.reserve(m.triangles.len() * 3);
+    let mut seen: crate::fasthash::FastMap<[u32; 3], ()> = Default::default();
+    for t in &m.triangles {
+        let [a, b, c] = m.triangle(t);
+        if t[0] == t[1]
+            || t[1] == t[2]
+            || t[0] == t[2]
+            || (b - a).cross(c - a).length() * 0.5 < MIN_FACE_AREA
+        {
+            r.degenerate_faces += 1;
+        }
+        let mut key = *t;
+        key.sort_unstable();
+        if seen.insert(key, ()).is_some() {
+            r.duplicate_faces += 1;
+        }
+        for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *edges.entry((u, v)).or_insert(0) += 1;
+        }
+    }
+    for (&(u, v), &n) in &edges {
+        if u > v && edges.contains_key(&(v, u)) {
+            continue; // counted from the other side
+        }
+        let back = edges.get(&(v, u)).copied().unwrap_or(0);
+        let total = n + back;
+        match total {
+            1 => r.open_edges += 1,
+            2 if n == 1 && back == 1 => {}
+            2 => r.misoriented_edges += 1,
+            _ => r.non_manifold_edges += 1,
+        }
+    }
+    r.components = components(m);
+    r.inside_out = m.volume() < 0.0;
+    r.watertight = r.open_edges == 0
+        && r.non_manifold_edges == 0
+        && r.misoriented_edges == 0
+        && r.degenerate_faces == 0
+        && r.duplicate_faces == 0
+        && !r.inside_out
+        && !m.triangles.is_empty();
+    r
+}
+
+/// Connected components through shared vertices.
+pub fn components(m: &Mesh) -> usize {
+    let mut parent: Vec<u32> = (0..m.vertices.len() as u32).collect();
+    fn find(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+    for t in &m.triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2])] {
+            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+            if ra != rb {
+                parent[ra as usize] = rb;
+            }
+        }
+    }
+    let mut used = vec![false; m.vertices.len()];
+    for t in &m.triangles {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
+    let mut roots = std::collections::HashSet::new();
+    for v in 0..m.vertices.len() as u32 {
+        if used[v as usize] {
+            roots.insert(find(&mut parent, v));
+        }
+    }
+    roots.len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// A unit cube, outward.
+    pub fn cube() -> Mesh {
+        let v = (0..8)
+            .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
+            .collect();
+        let triangles = vec![
+            [0, 2, 1],
+            [1, 2, 3], // bottom z=0
+            [4, 5, 6],
+            [5, 7, 6], // top z=1
+            [0, 1, 4],
+            [1, 5, 4], // y=0
+            [2, 6, 3],
+            [3, 6, 7], // y=1
+            [0, 4, 2],
+            [2, 4, 6], // x=0
+            [1, 3, 5],
+            [3, 7, 5], // x=1
+        ];
+        Mesh {
+            vertices: v,
+            triangles,
+        }
+    }
+
+    #[test]
+    fn cube_is_watertight() {
+        let m = cube();
+        let r = check(&m);
+        assert!(r.watertight, "{r:?}");
+        assert!((m.volume() - 1.0).abs() < 1e-12);
+        assert!((m.area() - 6.0).abs() < 1e-12);
+        assert_eq!(r.components, 1);
+    }
+
+    #[test]
+    fn broken_cubes_are_caught() {
+        let mut open = cube();
+        open.triangles.pop();
+        let r = check(&open);
+        assert_eq!(r.open_edges, 3);
+        assert!(!r.watertight);
+        let mut flipped = cube();
+        flipped.triangles[0].swap(1, 2);
+        let r = check(&flipped);
+        assert_eq!(r.misoriented_edges, 3);
+        let mut inverted = cube();
+        for t in &mut inverted.triangles {
+            t.swap(1, 2);
+        }
+        let r = check(&inverted);
+        assert!(r.inside_out && !r.watertight);
+        let mut dup = cube();
+        dup.triangles.push([4, 5, 6]);
+        let r = check(&dup);
+        assert_eq!(r.duplicate_faces, 1);
+        assert!(r.non_manifold_edges > 0);
+    }
+}

@@ -1,0 +1,256 @@
+//! Mesh files: binary STL (through stl_io), ASCII STL and OBJ written here;
+//! STL (either kind, through stl_io) and OBJ (through tobj) read back.
+
+use std::io::Write;
+use std::path::Path;
+
+use glam::DVec3;
+
+use super::Mesh;
+use crate::error::{Error, Result};
+use crate::pattern::load::write_atomic;
+
+/// Mesh file kinds, by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Stl,
+    Obj,
+}
+
+pub fn kind_of(path: &Path) -> Option<Kind> {
+    match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+        "stl" => Some(Kind::Stl),
+        "obj" => Some(Kind::Obj),
+        _ => None,
+    }
+}
+
+fn normal(m: &Mesh, t: &[u32; 3]) -> DVec3 {
+    let [a, b, c] = m.triangle(t);
+    (b - a).cross(c - a).normalize_or_zero()
+}
+
+fn v32(p: DVec3) -> stl_io::Vector<f32> {
+    stl_io::Vector::new([p.x as f32, p.y as f32, p.z as f32])
+}
+
+/// Binary STL bytes.
+pub fn stl_binary(m: &Mesh) -> Vec<u8> {
+    let tris: Vec<stl_io::Triangle> = m
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = m.triangle(t);
+            stl_io::Triangle {
+                normal: v32(normal(m, t)),
+                vertices: [v32(a), v32(b), v32(c)],
+            }
+        })
+        .collect();
+    let mut out = Vec::with_capacity(84 + 50 * tris.len());
+    stl_io::write_stl(&mut out, tris.iter()).expect("writing to memory");
+    out
+}
+
+/// ASCII STL bytes.
+pub fn stl_ascii(m: &Mesh, name: &str) -> Vec<u8> {
+    let mut s = Vec::with_capacity(m.triangles.len() * 260);
+    let _ = writeln!(s, "solid {name}");
+    for t in &m.triangles {
+        let n = normal(m, t);
+        let _ = writeln!(
+            s,
+            "  facet normal {:e} {:e} {:e}\n    outer loop",
+            n.x as f32, n.y as f32, n.z as f32
+        );
+        for p in m.triangle(t) {
+            let _ = writeln!(
+                s,
+                "      vertex {:e} {:e} {:e}",
+                p.x as f32, p.y as f32, p.z as f32
+            );
+        }
+        let _ = writeln!(s, "    endloop\n  endfacet");
+    }
+    let _ = writeln!(s, "endsolid {name}");
+    s
+}
+
+/// OBJ bytes: shared vertices, 1-based faces.
+pub fn obj(m: &Mesh, name: &str) -> Vec<u8> {
+    let mut s = Vec::with_capacity(m.vertices.len() * 40 + m.triangles.len() * 24);
+    let _ = writeln!(s, "# tessera mesh, units mm\no {name}");
+    for p in &m.vertices {
+        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for t in &m.triangles {
+        let _ = writeln!(s, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    s
+}
+
+/// Write a mesh, the format chosen by the extension.
+pub fn write(m: &Mesh, path: &Path, ascii: bool, name: &str) -> Result<()> {
+    let bytes = match kind_of(path) {
+        Some(Kind::Stl) if ascii => stl_ascii(m, name),
+        Some(Kind::Stl) => stl_binary(m),
+        Some(Kind::Obj) => obj(m, name),
+        None => {
+            return Err(Error::BadMesh {
+                path: path.to_path_buf(),
+                message: "unknown mesh format".into(),
+                help: Some("name the output .stl or .obj".into()),
+            });
+        }
+    };
+    write_atomic(path, &bytes)
+}
+
+fn bad(path: &Path, message: impl Into<String>, help: &str) -> Error {
+    Error::BadMesh {
+        path: path.to_path_buf(),
+        message: message.into(),
+        help: Some(help.into()),
+    }
+}
+
+/// Read an STL (binary or ASCII) or OBJ file.
+pub fn read(path: &Path) -> Result<Mesh> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    match kind_of(path) {
+        Some(Kind::Stl) => read_stl(path, &bytes),
+        Some(Kind::Obj) => read_obj(path),
+        None => Err(bad(
+            path,
+            "not a mesh file",
+            "tessera reads .stl (binary or ASCII) and .obj meshes",
+        )),
+    }
+}
+
+fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
+    let help = "an STL file is either ASCII (`solid … facet … endsolid`) or binary (80-byte header, triangle count, 50 bytes a triangle)";
+    // a binary STL's size must match its triangle count; an ASCII one starts with "solid"
+    let looks_ascii = bytes.len() >= 5
+        && bytes[..5].eq_ignore_ascii_case(b"solid")
+        && bytes.iter().take(1024).all(|b| b.is_ascii());
+    if !looks_ascii {
+        if bytes.len() < 84 {
+            return Err(bad(
+                path,
+                format!("{} bytes is too short for a binary STL", bytes.len()),
+                help,
+            ));
+        }
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+        let want = 84 + 50 * n;
+        if want != bytes.len() as u64 {
+            return Err(bad(
+                path,
+                format!(
+                    "a binary STL of {n} triangles is {want} bytes, this file is {}",
+                    bytes.len()
+                ),
+                help,
+            ));
+        }
+    }
+    let mut cur = std::io::Cursor::new(bytes);
+    let im =
+        stl_io::read_stl(&mut cur).map_err(|e| bad(path, format!("cannot read STL: {e}"), help))?;
+    let vertices = im
+        .vertices
+        .iter()
+        .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
+        .collect();
+    let triangles = im
+        .faces
+        .iter()
+        .map(|f| {
+            [
+                f.vertices[0] as u32,
+                f.vertices[1] as u32,
+                f.vertices[2] as u32,
+            ]
+        })
+        .collect();
+    let m = Mesh {
+        vertices,
+        triangles,
+    };
+    if m.triangles.is_empty() {
+        return Err(bad(path, "the STL holds no triangles", help));
+    }
+    Ok(m)
+}
+
+fn read_obj(path: &Path) -> Result<Mesh> {
+    let help = "an OBJ mesh needs `v x y z` vertex lines and `f a b c` faces";
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let (models, _) = tobj::load_obj(path, &opts)
+        .map_err(|e| bad(path, format!("cannot read OBJ: {e}"), help))?;
+    let mut m = Mesh::default();
+    for model in models {
+        let base = m.vertices.len() as u32;
+        let p = &model.mesh.positions;
+        m.vertices.extend(
+            p.chunks_exact(3)
+                .map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)),
+        );
+        m.triangles.extend(
+            model
+                .mesh
+                .indices
+                .chunks_exact(3)
+                .map(|c| [base + c[0], base + c[1], base + c[2]]),
+        );
+    }
+    if m.triangles.is_empty() {
+        return Err(bad(path, "the OBJ holds no faces", help));
+    }
+    if m.triangles
+        .iter()
+        .flatten()
+        .any(|&i| i as usize >= m.vertices.len())
+    {
+        return Err(bad(
+            path,
+            "a face refers to a vertex that is not there",
+            help,
+        ));
+    }
+    Ok(m)
+}
+
+/// What importing a foreign mesh found and did.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Import {
+    /// The check of the file as read.
+    pub as_read: super::check::Report,
+    pub repairs: super::repair::Repairs,
+    /// The check after the repairs.
+    pub repaired: super::check::Report,
+}
+
+/// Read a mesh and repair what is safe to repair.
+pub fn import(path: &Path) -> Result<(Mesh, Import)> {
+    let mut m = read(path)?;
+    let as_read = super::check::check(&m);
+    let repairs = super::repair::repair(&mut m);
+    let repaired = super::check::check(&m);
+    Ok((
+        m,
+        Import {
+            as_read,
+            repairs,
+            repaired,
+        },
+    ))
+}

@@ -1,0 +1,155 @@
+//! Triangle meshes: the relief stage's output and the slicer's input.
+//!
+//! - [`check`]: watertightness, manifold edges, orientation, degenerate faces;
+//! - [`repair`]: what is safe to fix in an imported mesh;
+//! - [`io`]: STL (binary and ASCII) and OBJ, out and in.
+
+pub mod check;
+pub mod io;
+pub mod repair;
+
+use glam::DVec3;
+use serde::Serialize;
+
+/// An indexed triangle mesh in mm. Triangles wind counter-clockwise seen
+/// from outside.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    pub vertices: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// A builder that shares vertices at equal positions (to 0.1 µm), so
+/// faces built separately meet edge to edge.
+#[derive(Default)]
+pub struct Builder {
+    pub mesh: Mesh,
+    index: crate::fasthash::FastMap<[i64; 3], u32>,
+}
+
+impl Builder {
+    pub fn vertex(&mut self, p: DVec3) -> u32 {
+        let key = [
+            (p.x * 1e4).round() as i64,
+            (p.y * 1e4).round() as i64,
+            (p.z * 1e4).round() as i64,
+        ];
+        *self.index.entry(key).or_insert_with(|| {
+            self.mesh.vertices.push(p);
+            (self.mesh.vertices.len() - 1) as u32
+        })
+    }
+
+    /// Add a triangle unless two of its corners are the same vertex.
+    pub fn triangle(&mut self, a: u32, b: u32, c: u32) {
+        if a != b && b != c && a != c {
+            self.mesh.triangles.push([a, b, c]);
+        }
+    }
+
+    /// The quad a-b-c-d (counter-clockwise from outside) as two triangles.
+    pub fn quad(&mut self, a: u32, b: u32, c: u32, d: u32) {
+        self.triangle(a, b, c);
+        self.triangle(a, c, d);
+    }
+
+    pub fn finish(self) -> Mesh {
+        self.mesh
+    }
+}
+
+/// Summary numbers of a mesh.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MeshStats {
+    pub triangles: usize,
+    pub vertices: usize,
+    /// mm³ (signed: negative when the faces point inward).
+    pub volume: f64,
+    /// mm².
+    pub area: f64,
+    /// [min x, min y, min z, max x, max y, max z] in mm.
+    pub bbox: [f64; 6],
+    pub check: check::Report,
+}
+
+impl Mesh {
+    pub fn triangle(&self, t: &[u32; 3]) -> [DVec3; 3] {
+        [
+            self.vertices[t[0] as usize],
+            self.vertices[t[1] as usize],
+            self.vertices[t[2] as usize],
+        ]
+    }
+
+    /// Enclosed volume by the divergence theorem.
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = self.triangle(t);
+                a.dot(b.cross(c))
+            })
+            .sum::<f64>()
+            / 6.0
+    }
+
+    pub fn area(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = self.triangle(t);
+                (b - a).cross(c - a).length() * 0.5
+            })
+            .sum()
+    }
+
+    pub fn bbox(&self) -> (DVec3, DVec3) {
+        if self.vertices.is_empty() {
+            return (DVec3::ZERO, DVec3::ZERO);
+        }
+        self.vertices.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        )
+    }
+
+    pub fn stats(&self) -> MeshStats {
+        let (lo, hi) = self.bbox();
+        let r6 = |v: f64| (v * 1e6).round() / 1e6;
+        MeshStats {
+            triangles: self.triangles.len(),
+            vertices: self.vertices.len(),
+            volume: r6(self.volume()),
+            area: r6(self.area()),
+            bbox: [lo.x, lo.y, lo.z, hi.x, hi.y, hi.z].map(r6),
+            check: check::check(self),
+        }
+    }
+}
+
+impl std::fmt::Display for MeshStats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let b = &self.bbox;
+        writeln!(
+            f,
+            "triangles        {} ({} vertices)",
+            self.triangles, self.vertices
+        )?;
+        writeln!(f, "volume           {:.3} mm³", self.volume)?;
+        writeln!(f, "surface area     {:.3} mm²", self.area)?;
+        writeln!(
+            f,
+            "bounding box     {:.3} × {:.3} × {:.3} mm, from ({:.3}, {:.3}, {:.3}) to ({:.3}, {:.3}, {:.3})",
+            b[3] - b[0],
+            b[4] - b[1],
+            b[5] - b[2],
+            b[0],
+            b[1],
+            b[2],
+            b[3],
+            b[4],
+            b[5]
+        )?;
+        write!(f, "manifold check   {}", self.check)
+    }
+}

@@ -1,0 +1,185 @@
+//! Safe repairs for imported meshes: merge near-coincident vertices, drop
+//! degenerate and duplicate faces, make the winding consistent and
+//! outward. Holes and non-manifold edges are reported, not patched.
+
+use std::collections::{HashMap, VecDeque};
+
+use serde::Serialize;
+
+use super::Mesh;
+use super::check::MIN_FACE_AREA;
+
+/// What [`repair`] changed.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Repairs {
+    pub merged_vertices: usize,
+    pub dropped_degenerate: usize,
+    pub dropped_duplicates: usize,
+    pub flipped_faces: usize,
+}
+
+impl Repairs {
+    pub fn any(&self) -> bool {
+        self.merged_vertices
+            + self.dropped_degenerate
+            + self.dropped_duplicates
+            + self.flipped_faces
+            > 0
+    }
+}
+
+impl std::fmt::Display for Repairs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "merged {} near-coincident vertices, dropped {} degenerate and {} duplicate faces, flipped {} faces",
+            self.merged_vertices,
+            self.dropped_degenerate,
+            self.dropped_duplicates,
+            self.flipped_faces
+        )
+    }
+}
+
+/// Vertices closer than this (mm) are merged.
+pub const MERGE_DISTANCE: f64 = 1e-4;
+
+pub fn repair(m: &mut Mesh) -> Repairs {
+    let mut r = Repairs::default();
+    // merge on a grid of MERGE_DISTANCE, looking at neighbouring cells too
+    let cell = |p: glam::DVec3| -> [i64; 3] {
+        [
+            (p.x / MERGE_DISTANCE).floor() as i64,
+            (p.y / MERGE_DISTANCE).floor() as i64,
+            (p.z / MERGE_DISTANCE).floor() as i64,
+        ]
+    };
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut remap: Vec<u32> = Vec::with_capacity(m.vertices.len());
+    let mut kept: Vec<glam::DVec3> = Vec::new();
+    for p in &m.vertices {
+        let c = cell(*p);
+        let mut found = None;
+        'search: for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(list) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
+                        for &k in list {
+                            if kept[k as usize].distance(*p) < MERGE_DISTANCE {
+                                found = Some(k);
+                                break 'search;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let id = match found {
+            Some(k) => {
+                r.merged_vertices += 1;
+                k
+            }
+            None => {
+                kept.push(*p);
+                let k = (kept.len() - 1) as u32;
+                grid.entry(c).or_default().push(k);
+                k
+            }
+        };
+        remap.push(id);
+    }
+    let mut seen = std::collections::HashSet::new();
+    let mut tris = Vec::with_capacity(m.triangles.len());
+    for t in &m.triangles {
+        let t = [
+            remap[t[0] as usize],
+            remap[t[1] as usize],
+            remap[t[2] as usize],
+        ];
+        let (a, b, c) = (
+            kept[t[0] as usize],
+            kept[t[1] as usize],
+            kept[t[2] as usize],
+        );
+        if t[0] == t[1]
+            || t[1] == t[2]
+            || t[0] == t[2]
+            || (b - a).cross(c - a).length() * 0.5 < MIN_FACE_AREA
+        {
+            r.dropped_degenerate += 1;
+            continue;
+        }
+        let mut key = t;
+        key.sort_unstable();
+        if !seen.insert(key) {
+            r.dropped_duplicates += 1;
+            continue;
+        }
+        tris.push(t);
+    }
+    m.vertices = kept;
+    m.triangles = tris;
+    r.flipped_faces = orient(m);
+    r
+}
+
+/// Make neighbouring faces agree (walking across edges shared by exactly
+/// two faces), then turn each closed component outward. Returns the number
+/// of faces flipped.
+pub fn orient(m: &mut Mesh) -> usize {
+    let n = m.triangles.len();
+    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    for (i, t) in m.triangles.iter().enumerate() {
+        for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            by_edge.entry((u.min(v), u.max(v))).or_default().push(i);
+        }
+    }
+    let has = |t: &[u32; 3], u: u32, v: u32| {
+        (t[0] == u && t[1] == v) || (t[1] == u && t[2] == v) || (t[2] == u && t[0] == v)
+    };
+    let mut done = vec![false; n];
+    let mut flipped = 0;
+    for start in 0..n {
+        if done[start] {
+            continue;
+        }
+        let mut comp = vec![start];
+        done[start] = true;
+        let mut q = VecDeque::from([start]);
+        while let Some(i) = q.pop_front() {
+            let t = m.triangles[i];
+            for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                let list = &by_edge[&(u.min(v), u.max(v))];
+                if list.len() != 2 {
+                    continue;
+                }
+                let j = if list[0] == i { list[1] } else { list[0] };
+                if done[j] {
+                    continue;
+                }
+                // a consistent neighbour runs the shared edge the other way
+                if has(&m.triangles[j], u, v) {
+                    m.triangles[j].swap(1, 2);
+                    flipped += 1;
+                }
+                done[j] = true;
+                comp.push(j);
+                q.push_back(j);
+            }
+        }
+        let vol: f64 = comp
+            .iter()
+            .map(|&i| {
+                let [a, b, c] = m.triangle(&m.triangles[i]);
+                a.dot(b.cross(c))
+            })
+            .sum();
+        if vol < 0.0 {
+            for &i in &comp {
+                m.triangles[i].swap(1, 2);
+            }
+            flipped += comp.len();
+        }
+    }
+    flipped
+}

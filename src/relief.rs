@@ -1,0 +1,451 @@
+//! Relief (section 2.3): the 2-D layout becomes a closed solid.
+//!
+//! - `extrude`: straight walls to the height h;
+//! - `loft`: a taper to a top scaled by `top_scale` about each piece's
+//!   centroid, a chamfer of `chamfer` mm along the top edge, or a faceted
+//!   pyramid `roof` of that height over hole-free, star-shaped pieces;
+//! - `hollow`: walls `wall` mm thick around a cavity with a floor of the
+//!   same thickness, open at the top (`open_top`, default) or closed.
+//!
+//! Heights come per tile from a height variation, else `height`. An
+//! optional base plate (`base` = region or tile, `base_thickness`, default
+//! 1 mm) runs [`BASE_MARGIN`] past the fabric or each tile, so the texture
+//! stands on it wholly inside its top face. Faces built here share their
+//! vertices exactly, so the mesh is closed by construction; the tests
+//! check every fixture anyway.
+
+use glam::{DVec2, DVec3};
+
+use crate::error::{Key, Problem};
+use crate::geom::clip;
+use crate::geom::outline::signed_area;
+use crate::geom::poly::{Polygon, Ring, clean_polygons, split_t_junctions};
+use crate::mesh::{Builder, Mesh};
+use crate::pattern::sections::{BaseMode, Relief, ReliefKind};
+use crate::tiling::Layout;
+use crate::units::IPoint;
+
+/// How far a base plate runs past the fabric or the tile, mm.
+pub const BASE_MARGIN: f64 = 1.0;
+/// Default base plate thickness, mm.
+pub const DEFAULT_BASE: f64 = 1.0;
+
+fn problem(key: &str, msg: impl Into<String>, help: &str) -> Problem {
+    Problem::new(
+        vec![Key::Field("relief".into()), Key::Field(key.into())],
+        msg,
+    )
+    .help(help)
+}
+
+fn mm(r: &Ring) -> Vec<DVec2> {
+    r.iter().map(|p| p.to_mm()).collect()
+}
+
+fn rev(r: &Ring) -> Ring {
+    r.iter().rev().copied().collect()
+}
+
+/// Triangles of a polygon with holes, as indices into its rings laid end
+/// to end (outer first), each counter-clockwise seen from above.
+pub fn triangulate(p: &Polygon) -> (Vec<DVec2>, Vec<[usize; 3]>) {
+    let mut pts = mm(&p.outer);
+    let mut holes: Vec<u32> = Vec::with_capacity(p.holes.len());
+    for h in &p.holes {
+        holes.push(pts.len() as u32);
+        pts.extend(mm(h));
+    }
+    let mut out: Vec<u32> = Vec::new();
+    // whole micrometres as f64 are exact, so earcut's collinearity tests
+    // agree with the integer geometry
+    let um = p
+        .rings()
+        .flat_map(|r| r.iter().map(|q| [q.x as f64, q.y as f64]));
+    earcut::Earcut::new().earcut(um, &holes, &mut out);
+    let ipts: Vec<IPoint> = p.rings().flat_map(|r| r.iter().copied()).collect();
+    let tris = out
+        .chunks_exact(3)
+        .map(|c| [c[0] as usize, c[1] as usize, c[2] as usize])
+        .collect();
+    let tris = split_t_junctions(&ipts, tris)
+        .into_iter()
+        .map(|[a, b, c]| {
+            if (pts[b] - pts[a]).perp_dot(pts[c] - pts[a]) < 0.0 {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
+        })
+        .collect();
+    (pts, tris)
+}
+
+/// Triangulations of pieces that are translated copies of each other
+/// (every tile of an unvaried layout) are worked out once.
+#[derive(Default)]
+struct Triangulations {
+    /// Rings relative to the first outer vertex → triangles.
+    cache: std::collections::HashMap<Vec<(i64, i64)>, Shared>,
+}
+
+type Shared = std::rc::Rc<Vec<[usize; 3]>>;
+
+impl Triangulations {
+    fn get(&mut self, p: &Polygon) -> (Vec<DVec2>, Shared) {
+        let o = p.outer[0];
+        let mut key: Vec<(i64, i64)> = Vec::with_capacity(p.vertex_count() + p.holes.len());
+        for r in p.rings() {
+            key.push((i64::MIN, r.len() as i64));
+            key.extend(r.iter().map(|q| (q.x - o.x, q.y - o.y)));
+        }
+        let pts: Vec<DVec2> = p
+            .rings()
+            .flat_map(|r| r.iter().map(|q| q.to_mm()))
+            .collect();
+        if let Some(t) = self.cache.get(&key) {
+            return (pts, t.clone());
+        }
+        let (_, tris) = triangulate(p);
+        let tris = std::rc::Rc::new(tris);
+        self.cache.insert(key, tris.clone());
+        (pts, tris)
+    }
+}
+
+/// A horizontal face over a polygon at height z, facing up or down.
+fn cap(b: &mut Builder, p: &Polygon, z: f64, up: bool) {
+    let (pts, tris) = triangulate(p);
+    cap_with(b, &pts, &tris, z, up);
+}
+
+fn cap_with(b: &mut Builder, pts: &[DVec2], tris: &[[usize; 3]], z: f64, up: bool) {
+    let ids: Vec<u32> = pts.iter().map(|q| b.vertex(q.extend(z))).collect();
+    for &[i, j, k] in tris {
+        if up {
+            b.triangle(ids[i], ids[j], ids[k]);
+        } else {
+            b.triangle(ids[i], ids[k], ids[j]);
+        }
+    }
+}
+
+/// Walls joining a ring at z0 to a ring of the same length at z1, facing
+/// to the right of the ring's direction (outward for counter-clockwise
+/// outers and clockwise holes).
+fn band(b: &mut Builder, lo: &[DVec3], hi: &[DVec3]) {
+    let n = lo.len();
+    let l: Vec<u32> = lo.iter().map(|p| b.vertex(*p)).collect();
+    let h: Vec<u32> = hi.iter().map(|p| b.vertex(*p)).collect();
+    for i in 0..n {
+        let j = (i + 1) % n;
+        b.quad(l[i], l[j], h[j], h[i]);
+    }
+}
+
+fn at(r: &[DVec2], z: f64) -> Vec<DVec3> {
+    r.iter().map(|p| p.extend(z)).collect()
+}
+
+/// Straight walls of every ring of a polygon.
+fn walls(b: &mut Builder, p: &Polygon, z0: f64, z1: f64) {
+    for r in p.rings() {
+        let r = mm(r);
+        band(b, &at(&r, z0), &at(&r, z1));
+    }
+}
+
+/// Area centroid of a polygon with holes, mm.
+fn centroid(p: &Polygon) -> DVec2 {
+    let (mut a, mut c) = (0.0, DVec2::ZERO);
+    for r in p.rings() {
+        let r = mm(r);
+        let ar = signed_area(&r);
+        if ar.abs() > 0.0 {
+            a += ar;
+            c += crate::geom::outline::centroid(&r, true) * ar;
+        }
+    }
+    if a.abs() < 1e-12 {
+        mm(&p.outer)[0]
+    } else {
+        c / a
+    }
+}
+
+/// Each vertex moved `d` mm into the material along the bisector of its
+/// edges' inward normals (a mitred inset with the same vertices). `None`
+/// where a corner is too sharp for it.
+fn inset_ring(r: &[DVec2], d: f64) -> Option<Vec<DVec2>> {
+    let n = r.len();
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let (a, p, c) = (r[(i + n - 1) % n], r[i], r[(i + 1) % n]);
+        let n1 = (p - a).normalize_or_zero().perp();
+        let n2 = (c - p).normalize_or_zero().perp();
+        let bis = (n1 + n2).normalize_or_zero();
+        let cos = bis.dot(n1);
+        if cos < 0.25 {
+            return None;
+        }
+        out.push(p + bis * (d / cos));
+    }
+    Some(out)
+}
+
+/// One piece of texture from z0 to z1. `bottom` says whether it needs its
+/// own bottom face (false when it stands on a base plate).
+fn piece(
+    b: &mut Builder,
+    tc: &mut Triangulations,
+    p: &Polygon,
+    z0: f64,
+    z1: f64,
+    bottom: bool,
+    r: &Relief,
+) -> Result<(), Problem> {
+    let h = z1 - z0;
+    let (pts, tris) = tc.get(p);
+    match r.kind {
+        ReliefKind::Extrude => {
+            if bottom {
+                cap_with(b, &pts, &tris, z0, false);
+            }
+            walls(b, p, z0, z1);
+            cap_with(b, &pts, &tris, z1, true);
+        }
+        ReliefKind::Loft => {
+            if bottom {
+                cap_with(b, &pts, &tris, z0, false);
+            }
+            if let Some(roof) = r.roof {
+                if !p.holes.is_empty() {
+                    return Err(problem(
+                        "roof",
+                        "a pyramid roof needs pieces without holes; this layout has pieces with holes",
+                        "use top_scale or chamfer for stroked shapes, or paint = \"fill\"",
+                    ));
+                }
+                let ring = mm(&p.outer);
+                let c = centroid(p);
+                if (0..ring.len())
+                    .any(|i| (ring[i] - c).perp_dot(ring[(i + 1) % ring.len()] - c) <= 0.0)
+                {
+                    return Err(problem(
+                        "roof",
+                        "a pyramid roof needs pieces that are star-shaped about their centroid",
+                        "use top_scale or chamfer for this shape",
+                    ));
+                }
+                let zr = z1 - roof.min(h);
+                if zr > z0 {
+                    walls(b, p, z0, zr);
+                }
+                let apex = b.vertex(c.extend(z1));
+                let ids: Vec<u32> = ring.iter().map(|q| b.vertex(q.extend(zr))).collect();
+                for i in 0..ids.len() {
+                    b.triangle(ids[i], ids[(i + 1) % ids.len()], apex);
+                }
+            } else if let Some(ch) = r.chamfer {
+                if ch >= h {
+                    return Err(problem(
+                        "chamfer",
+                        format!("a chamfer of {ch} mm does not fit a relief {h} mm high"),
+                        "chamfer < height",
+                    ));
+                }
+                let zc = z1 - ch;
+                let mut tops: Vec<DVec2> = Vec::with_capacity(pts.len());
+                for ring in p.rings() {
+                    let ring = mm(ring);
+                    let inner = inset_ring(&ring, ch).ok_or_else(|| {
+                        problem(
+                            "chamfer",
+                            "a corner is too sharp to chamfer",
+                            "lower the chamfer, or round the corners with a fillet",
+                        )
+                    })?;
+                    band(b, &at(&ring, z0), &at(&ring, zc));
+                    band(b, &at(&ring, zc), &at(&inner, z1));
+                    tops.extend(inner);
+                }
+                for t in tris.iter() {
+                    if (tops[t[1]] - tops[t[0]]).perp_dot(tops[t[2]] - tops[t[0]]) <= 0.0 {
+                        return Err(problem(
+                            "chamfer",
+                            format!(
+                                "a chamfer of {ch} mm is wider than the narrowest part of the pattern"
+                            ),
+                            "lower the chamfer (less than half the stroke width)",
+                        ));
+                    }
+                }
+                cap_with(b, &tops, &tris, z1, true);
+            } else {
+                let s = r.top_scale.unwrap_or(1.0);
+                let c = centroid(p);
+                let mut tops = Vec::with_capacity(pts.len());
+                for ring in p.rings() {
+                    let ring = mm(ring);
+                    let top: Vec<DVec2> = ring.iter().map(|q| c + (*q - c) * s).collect();
+                    band(b, &at(&ring, z0), &at(&top, z1));
+                    tops.extend(top);
+                }
+                cap_with(b, &tops, &tris, z1, true);
+            }
+        }
+        ReliefKind::Hollow => {
+            let t = r.wall.unwrap_or(0.0);
+            let open = r.open_top.unwrap_or(true);
+            let need = if open { 2.0 * t } else { 3.0 * t };
+            if need >= h {
+                return Err(problem(
+                    "wall",
+                    format!("walls of {t} mm leave no cavity in a relief {h} mm high"),
+                    "wall thickness × 2 (× 3 with a closed top) must stay below the height",
+                ));
+            }
+            // the cavity: the piece shrunk by the wall thickness
+            let rings: Vec<Ring> = p.rings().cloned().collect();
+            let cavity = clip::nest(clip::offset_rings(&rings, -t));
+            if bottom {
+                cap_with(b, &pts, &tris, z0, false);
+            }
+            walls(b, p, z0, z1);
+            if cavity.is_empty() {
+                // too thin to hollow: solid
+                cap_with(b, &pts, &tris, z1, true);
+                return Ok(());
+            }
+            let zf = z0 + t;
+            let zt = if open { z1 } else { z1 - t };
+            for c in &cavity {
+                // cavity walls face into the cavity: the rings reversed
+                for ring in c.rings() {
+                    let r = mm(&rev(ring));
+                    band(b, &at(&r, zf), &at(&r, zt));
+                }
+                cap(b, c, zf, true);
+                if !open {
+                    cap(b, c, zt, false);
+                }
+            }
+            if open {
+                // the top of the walls: the piece minus the cavity
+                let mut rs: Vec<Ring> = p.rings().cloned().collect();
+                rs.extend(cavity.iter().flat_map(|c| c.rings().map(rev)));
+                for top in clip::nest(rs) {
+                    cap(b, &top, z1, true);
+                }
+            } else {
+                cap_with(b, &pts, &tris, z1, true);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Convex hull of a set of polygons as a ring.
+fn hull(polys: &[Polygon]) -> Ring {
+    let pts: Vec<DVec2> = polys.iter().flat_map(|p| mm(&p.outer)).collect();
+    let h = crate::tiling::lattice::convex_hull(pts);
+    h.iter().map(|q| IPoint::from_mm(*q)).collect()
+}
+
+/// Build the relief mesh of a layout.
+pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
+    let mut b = Builder::default();
+    let base_t = if r.base == BaseMode::None {
+        0.0
+    } else {
+        r.base_thickness.unwrap_or(DEFAULT_BASE)
+    };
+    if r.perforation.is_some() {
+        return Err(problem(
+            "perforation",
+            "perforated shells are not built yet",
+            "remove `perforation`; hollow shells with an open or closed top are available",
+        ));
+    }
+    if r.kind == ReliefKind::Hollow && r.wall.is_none() {
+        return Err(problem(
+            "wall",
+            "a hollow relief needs `wall`",
+            "wall = <mm>, the shell thickness",
+        ));
+    }
+    if r.kind == ReliefKind::Loft
+        && [r.top_scale.is_some(), r.chamfer.is_some(), r.roof.is_some()]
+            .iter()
+            .filter(|x| **x)
+            .count()
+            > 1
+    {
+        return Err(problem(
+            "kind",
+            "a loft takes one of top_scale, chamfer or roof",
+            "keep one of them",
+        ));
+    }
+    // texture pieces with their heights
+    let mut polys: Vec<Polygon> = Vec::new();
+    let mut heights: Vec<f64> = Vec::new();
+    if layout.is_merged() {
+        if layout.tiles.iter().any(|t| t.height.is_some()) {
+            return Err(Problem::new(
+                vec![Key::Field("tiling".into()), Key::Field("gap".into())],
+                "per-tile heights need tiles that stand apart, but these touch",
+            )
+            .help("raise the gap above 0"));
+        }
+        polys.extend(layout.polygons().cloned());
+        heights.resize(polys.len(), r.height);
+    } else {
+        for t in &layout.tiles {
+            polys.extend(t.polygons.iter().cloned());
+            heights.resize(polys.len(), t.height.unwrap_or(r.height));
+        }
+    }
+    // walls and caps must see the same vertices on every ring
+    clean_polygons(&mut polys);
+    let pieces: Vec<(&Polygon, f64)> = polys.iter().zip(heights).collect();
+    for (_, h) in &pieces {
+        if *h <= 0.0 {
+            return Err(problem(
+                "height",
+                format!("a tile is {h} mm high"),
+                "heights must be above 0",
+            ));
+        }
+    }
+    if base_t > 0.0 {
+        let plate: Vec<Polygon> = match r.base {
+            BaseMode::Region => clip::nest(clip::offset_rings(
+                std::slice::from_ref(&layout.fabric_polygon.outer),
+                BASE_MARGIN,
+            )),
+            _ => {
+                let hulls: Vec<Ring> = layout
+                    .tiles
+                    .iter()
+                    .map(|t| hull(&t.polygons))
+                    .filter(|h| h.len() >= 3)
+                    .collect();
+                clip::union_polygons(&clip::nest(clip::offset_rings(&hulls, BASE_MARGIN)))
+            }
+        };
+        let mut top: Vec<Ring> = plate.iter().flat_map(|p| p.rings().cloned()).collect();
+        top.extend(pieces.iter().flat_map(|(p, _)| p.rings().map(rev)));
+        for p in &plate {
+            cap(&mut b, p, 0.0, false);
+            walls(&mut b, p, 0.0, base_t);
+        }
+        for t in clip::nest(top) {
+            cap(&mut b, &t, base_t, true);
+        }
+    }
+    let mut tc = Triangulations::default();
+    for (p, h) in pieces {
+        piece(&mut b, &mut tc, p, base_t, base_t + h, base_t == 0.0, r)?;
+    }
+    Ok(b.finish())
+}
