@@ -5,7 +5,9 @@
 //!   centroid, a chamfer of `chamfer` mm along the top edge, or a faceted
 //!   pyramid `roof` of that height over hole-free, star-shaped pieces;
 //! - `hollow`: walls `wall` mm thick around a cavity with a floor of the
-//!   same thickness, open at the top (`open_top`, default) or closed.
+//!   same thickness, open at the top (`open_top`, default) or closed; with
+//!   `perforation = d` the closed top is pierced by round holes of diameter
+//!   d on a 2d grid, each clearing the walls by the wall thickness.
 //!
 //! Heights come per tile from a height variation, else `height`. An
 //! optional base plate (`base` = region or tile, `base_thickness`, default
@@ -295,7 +297,7 @@ fn piece(
         }
         ReliefKind::Hollow => {
             let t = r.wall.unwrap_or(0.0);
-            let open = r.open_top.unwrap_or(true);
+            let open = r.open_top.unwrap_or(r.perforation.is_none());
             let need = if open { 2.0 * t } else { 3.0 * t };
             if need >= h {
                 return Err(problem(
@@ -318,6 +320,11 @@ fn piece(
             }
             let zf = z0 + t;
             let zt = if open { z1 } else { z1 - t };
+            // perforations: round holes through the top skin into the cavity
+            let holes: Vec<Ring> = match r.perforation {
+                Some(d) if !open => perforations(&cavity, d, t),
+                _ => Vec::new(),
+            };
             for c in &cavity {
                 // cavity walls face into the cavity: the rings reversed
                 for ring in c.rings() {
@@ -325,9 +332,26 @@ fn piece(
                     band(b, &at(&r, zf), &at(&r, zt));
                 }
                 cap(b, c, zf, true);
-                if !open {
-                    cap(b, c, zt, false);
+            }
+            if !open {
+                // the cavity's ceiling and the top, both pierced by the holes
+                let mut ceiling: Vec<Ring> =
+                    cavity.iter().flat_map(|c| c.rings().cloned()).collect();
+                ceiling.extend(holes.iter().map(rev));
+                for c in clip::nest(ceiling) {
+                    cap(b, &c, zt, false);
                 }
+                let mut top: Vec<Ring> = p.rings().cloned().collect();
+                top.extend(holes.iter().map(rev));
+                for c in clip::nest(top) {
+                    cap(b, &c, z1, true);
+                }
+                for hole in &holes {
+                    // the hole's wall faces into the hole
+                    let r = mm(&rev(hole));
+                    band(b, &at(&r, zt), &at(&r, z1));
+                }
+                return Ok(());
             }
             if open {
                 // the top of the walls: the piece minus the cavity
@@ -336,12 +360,45 @@ fn piece(
                 for top in clip::nest(rs) {
                     cap(b, &top, z1, true);
                 }
-            } else {
-                cap_with(b, &pts, &tris, z1, true);
             }
         }
     }
     Ok(())
+}
+
+/// Round holes of diameter `d` on a square grid of pitch 2d, kept where
+/// they clear the cavity's edge by the wall thickness `t`. Counter-clockwise
+/// rings, 24 segments each.
+fn perforations(cavity: &[Polygon], d: f64, t: f64) -> Vec<Ring> {
+    let mut out = Vec::new();
+    let b = cavity
+        .iter()
+        .fold(crate::geom::poly::BBox::EMPTY, |b, p| b.union(&p.bbox()));
+    let pitch = 2.0 * d;
+    // a grid through the centre of the cavity's box, reaching its edges
+    let (nx, ny) = (
+        (b.size().x / pitch * 0.5).ceil() as i64,
+        (b.size().y / pitch * 0.5).ceil() as i64,
+    );
+    let circle = |c: DVec2, r: f64| -> Vec<DVec2> {
+        (0..24)
+            .map(|k| c + DVec2::from_angle(std::f64::consts::TAU * k as f64 / 24.0) * r)
+            .collect()
+    };
+    for i in -nx..=nx {
+        for j in -ny..=ny {
+            let c = b.center() + DVec2::new(i as f64, j as f64) * pitch;
+            // the hole grown by the wall must lie inside the cavity
+            let probe = Polygon {
+                outer: crate::geom::poly::ring_from_mm(&circle(c, d * 0.5 + t)),
+                holes: Vec::new(),
+            };
+            if clip::area_outside(std::slice::from_ref(&probe), cavity) <= 0.0 {
+                out.push(crate::geom::poly::ring_from_mm(&circle(c, d * 0.5)));
+            }
+        }
+    }
+    out
 }
 
 /// Convex hull of a set of polygons as a ring.
@@ -359,11 +416,18 @@ pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
     } else {
         r.base_thickness.unwrap_or(DEFAULT_BASE)
     };
-    if r.perforation.is_some() {
+    if r.perforation.is_some() && r.kind != ReliefKind::Hollow {
         return Err(problem(
             "perforation",
-            "perforated shells are not built yet",
-            "remove `perforation`; hollow shells with an open or closed top are available",
+            "perforations need kind = \"hollow\"",
+            "set kind = \"hollow\" and wall, or remove `perforation`",
+        ));
+    }
+    if r.perforation.is_some() && r.open_top == Some(true) {
+        return Err(problem(
+            "perforation",
+            "a perforated shell has a closed top with holes in it; open_top = true conflicts",
+            "remove open_top, or remove perforation",
         ));
     }
     if r.kind == ReliefKind::Hollow && r.wall.is_none() {

@@ -195,6 +195,29 @@ fn hollow_shells() {
         32,
         "outer shell and cavity per tile"
     );
+    // perforated: a closed top pierced by round holes into the cavity
+    let l = with_relief(
+        "rule-r3-scale.toml",
+        &format!("kind = \"hollow\"\nheight = {h}\nwall = {t}\nperforation = 1.0"),
+    );
+    let (m, _) = solid(&l);
+    closed(&m, "perforated");
+    assert_eq!(
+        check::check(&m).components,
+        16,
+        "the holes join cavity and outside into one shell per tile"
+    );
+    let holes = (100.0 * h - cav * (h - 2.0 * t) - m.volume() / 16.0) / t;
+    let one = 0.5 * 24.0 * 0.25 * (std::f64::consts::TAU / 24.0).sin();
+    // the cavity is 18.8 × 3.8: holes of 1 mm on a 2 mm grid, clearing the
+    // walls by 0.6, fit at x = 0, ±2, … ±8 on the middle row: nine. Each
+    // 24-gon's vertices are rounded to µm: ≤ its perimeter × 0.71 µm of area.
+    let rounding = 9.0 * std::f64::consts::PI * 0.000_708 / one;
+    assert!(
+        (holes / one - 9.0).abs() < rounding,
+        "the top lost {} holes' worth of area",
+        holes / one
+    );
     // the default swirl's bands hollowed: still closed
     let l = with_relief("default.toml", "kind = \"hollow\"\nwall = 0.4");
     closed(&solid(&l).0, "hollow swirl");
