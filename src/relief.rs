@@ -21,11 +21,15 @@ use glam::{DVec2, DVec3};
 use crate::error::{Key, Problem};
 use crate::geom::clip;
 use crate::geom::outline::signed_area;
-use crate::geom::poly::{Polygon, Ring, clean_polygons, split_t_junctions};
+use crate::geom::poly::{Polygon, Ring, split_t_junctions};
 use crate::mesh::{Builder, Mesh};
 use crate::pattern::sections::{BaseMode, Relief, ReliefKind};
 use crate::tiling::Layout;
 use crate::units::IPoint;
+
+/// Cavity offsets lose slivers within this many µm (see
+/// [`clip::offset_rings_clean`]).
+const SLIVER: i64 = 2;
 
 /// How far a base plate runs past the fabric or the tile, mm.
 pub const BASE_MARGIN: f64 = 1.0;
@@ -92,14 +96,93 @@ struct Triangulations {
 
 type Shared = std::rc::Rc<Vec<[usize; 3]>>;
 
+/// A ring's identity, the same whichever way round it runs or where it
+/// starts: its lowest vertex, its length and its area. Vertices are shared
+/// only within a ring (see [`Builder`]).
+fn ring_tag(r: &Ring) -> u64 {
+    let lo = r.iter().min().copied().unwrap_or(IPoint::new(0, 0));
+    let a = crate::geom::poly::ring_area2(r).unsigned_abs() as u64;
+    crate::tiling::variation::splitmix64(
+        lo.x as u64 ^ splitmix(lo.y as u64 ^ splitmix(r.len() as u64 ^ splitmix(a))),
+    ) | 1
+}
+
+fn splitmix(v: u64) -> u64 {
+    crate::tiling::variation::splitmix64(v)
+}
+
+/// The tag of each vertex of a ring. A ring that passes through the same
+/// point twice (clipper keeps such touching rings) gets a different tag at
+/// each pass, told apart by the unordered pair of neighbours, which is the
+/// same whichever way the ring is walked.
+fn vertex_tags(r: &Ring) -> Vec<u64> {
+    let base = ring_tag(r);
+    let n = r.len();
+    let mut seen: crate::fasthash::FastMap<IPoint, u32> = Default::default();
+    for p in r {
+        *seen.entry(*p).or_default() += 1;
+    }
+    (0..n)
+        .map(|i| {
+            if seen[&r[i]] < 2 {
+                return base;
+            }
+            let (a, b) = (r[(i + n - 1) % n], r[(i + 1) % n]);
+            let (a, b) = (a.min(b), a.max(b));
+            splitmix(
+                base ^ splitmix(
+                    a.x as u64 ^ splitmix(a.y as u64 ^ splitmix(b.x as u64 ^ splitmix(b.y as u64))),
+                ),
+            )
+        })
+        .collect()
+}
+
+/// The tag of every vertex of a polygon, rings laid end to end.
+fn tags(p: &Polygon) -> Vec<u64> {
+    p.rings().flat_map(vertex_tags).collect()
+}
+
+/// A polygon's shape up to translation: its rings relative to the first
+/// outer vertex.
+fn shape_key(p: &Polygon) -> Vec<(i64, i64)> {
+    let o = p.outer[0];
+    let mut key: Vec<(i64, i64)> = Vec::with_capacity(p.vertex_count() + p.holes.len());
+    for r in p.rings() {
+        key.push((i64::MIN, r.len() as i64));
+        key.extend(r.iter().map(|q| (q.x - o.x, q.y - o.y)));
+    }
+    key
+}
+
+/// [`clip::tidy`] once per shape: tiles that are translated copies share it.
+#[derive(Default)]
+struct Tidied {
+    cache: std::collections::HashMap<Vec<(i64, i64)>, Vec<Polygon>>,
+}
+
+impl Tidied {
+    fn get(&mut self, polys: &[Polygon]) -> Vec<Polygon> {
+        let mut out = Vec::with_capacity(polys.len());
+        for p in polys {
+            if p.outer.is_empty() {
+                continue;
+            }
+            let o = p.outer[0];
+            let key = shape_key(p);
+            let at_origin = self
+                .cache
+                .entry(key)
+                .or_insert_with(|| clip::tidy(vec![p.translated(IPoint::new(-o.x, -o.y))]));
+            out.extend(at_origin.iter().map(|q| q.translated(o)));
+        }
+        out
+    }
+}
+
 impl Triangulations {
     fn get(&mut self, p: &Polygon) -> (Vec<DVec2>, Shared) {
-        let o = p.outer[0];
-        let mut key: Vec<(i64, i64)> = Vec::with_capacity(p.vertex_count() + p.holes.len());
-        for r in p.rings() {
-            key.push((i64::MIN, r.len() as i64));
-            key.extend(r.iter().map(|q| (q.x - o.x, q.y - o.y)));
-        }
+        let key = shape_key(p);
         let pts: Vec<DVec2> = p
             .rings()
             .flat_map(|r| r.iter().map(|q| q.to_mm()))
@@ -117,11 +200,15 @@ impl Triangulations {
 /// A horizontal face over a polygon at height z, facing up or down.
 fn cap(b: &mut Builder, p: &Polygon, z: f64, up: bool) {
     let (pts, tris) = triangulate(p);
-    cap_with(b, &pts, &tris, z, up);
+    cap_with(b, &pts, &tags(p), &tris, z, up);
 }
 
-fn cap_with(b: &mut Builder, pts: &[DVec2], tris: &[[usize; 3]], z: f64, up: bool) {
-    let ids: Vec<u32> = pts.iter().map(|q| b.vertex(q.extend(z))).collect();
+fn cap_with(b: &mut Builder, pts: &[DVec2], tags: &[u64], tris: &[[usize; 3]], z: f64, up: bool) {
+    let ids: Vec<u32> = pts
+        .iter()
+        .zip(tags)
+        .map(|(q, t)| b.tagged(q.extend(z), *t))
+        .collect();
     for &[i, j, k] in tris {
         if up {
             b.triangle(ids[i], ids[j], ids[k]);
@@ -134,10 +221,10 @@ fn cap_with(b: &mut Builder, pts: &[DVec2], tris: &[[usize; 3]], z: f64, up: boo
 /// Walls joining a ring at z0 to a ring of the same length at z1, facing
 /// to the right of the ring's direction (outward for counter-clockwise
 /// outers and clockwise holes).
-fn band(b: &mut Builder, lo: &[DVec3], hi: &[DVec3]) {
+fn band(b: &mut Builder, lo: &[DVec3], hi: &[DVec3], tags: &[u64]) {
     let n = lo.len();
-    let l: Vec<u32> = lo.iter().map(|p| b.vertex(*p)).collect();
-    let h: Vec<u32> = hi.iter().map(|p| b.vertex(*p)).collect();
+    let l: Vec<u32> = lo.iter().zip(tags).map(|(p, t)| b.tagged(*p, *t)).collect();
+    let h: Vec<u32> = hi.iter().zip(tags).map(|(p, t)| b.tagged(*p, *t)).collect();
     for i in 0..n {
         let j = (i + 1) % n;
         b.quad(l[i], l[j], h[j], h[i]);
@@ -151,8 +238,9 @@ fn at(r: &[DVec2], z: f64) -> Vec<DVec3> {
 /// Straight walls of every ring of a polygon.
 fn walls(b: &mut Builder, p: &Polygon, z0: f64, z1: f64) {
     for r in p.rings() {
+        let t = vertex_tags(r);
         let r = mm(r);
-        band(b, &at(&r, z0), &at(&r, z1));
+        band(b, &at(&r, z0), &at(&r, z1), &t);
     }
 }
 
@@ -207,17 +295,18 @@ fn piece(
 ) -> Result<(), Problem> {
     let h = z1 - z0;
     let (pts, tris) = tc.get(p);
+    let tg = tags(p);
     match r.kind {
         ReliefKind::Extrude => {
             if bottom {
-                cap_with(b, &pts, &tris, z0, false);
+                cap_with(b, &pts, &tg, &tris, z0, false);
             }
             walls(b, p, z0, z1);
-            cap_with(b, &pts, &tris, z1, true);
+            cap_with(b, &pts, &tg, &tris, z1, true);
         }
         ReliefKind::Loft => {
             if bottom {
-                cap_with(b, &pts, &tris, z0, false);
+                cap_with(b, &pts, &tg, &tris, z0, false);
             }
             if let Some(roof) = r.roof {
                 if !p.holes.is_empty() {
@@ -243,7 +332,12 @@ fn piece(
                     walls(b, p, z0, zr);
                 }
                 let apex = b.vertex(c.extend(z1));
-                let ids: Vec<u32> = ring.iter().map(|q| b.vertex(q.extend(zr))).collect();
+                let t = vertex_tags(&p.outer);
+                let ids: Vec<u32> = ring
+                    .iter()
+                    .zip(&t)
+                    .map(|(q, t)| b.tagged(q.extend(zr), *t))
+                    .collect();
                 for i in 0..ids.len() {
                     b.triangle(ids[i], ids[(i + 1) % ids.len()], apex);
                 }
@@ -258,6 +352,7 @@ fn piece(
                 let zc = z1 - ch;
                 let mut tops: Vec<DVec2> = Vec::with_capacity(pts.len());
                 for ring in p.rings() {
+                    let t = vertex_tags(ring);
                     let ring = mm(ring);
                     let inner = inset_ring(&ring, ch).ok_or_else(|| {
                         problem(
@@ -266,8 +361,8 @@ fn piece(
                             "lower the chamfer, or round the corners with a fillet",
                         )
                     })?;
-                    band(b, &at(&ring, z0), &at(&ring, zc));
-                    band(b, &at(&ring, zc), &at(&inner, z1));
+                    band(b, &at(&ring, z0), &at(&ring, zc), &t);
+                    band(b, &at(&ring, zc), &at(&inner, z1), &t);
                     tops.extend(inner);
                 }
                 for t in tris.iter() {
@@ -281,18 +376,19 @@ fn piece(
                         ));
                     }
                 }
-                cap_with(b, &tops, &tris, z1, true);
+                cap_with(b, &tops, &tg, &tris, z1, true);
             } else {
                 let s = r.top_scale.unwrap_or(1.0);
                 let c = centroid(p);
                 let mut tops = Vec::with_capacity(pts.len());
                 for ring in p.rings() {
+                    let t = vertex_tags(ring);
                     let ring = mm(ring);
                     let top: Vec<DVec2> = ring.iter().map(|q| c + (*q - c) * s).collect();
-                    band(b, &at(&ring, z0), &at(&top, z1));
+                    band(b, &at(&ring, z0), &at(&top, z1), &t);
                     tops.extend(top);
                 }
-                cap_with(b, &tops, &tris, z1, true);
+                cap_with(b, &tops, &tg, &tris, z1, true);
             }
         }
         ReliefKind::Hollow => {
@@ -308,14 +404,14 @@ fn piece(
             }
             // the cavity: the piece shrunk by the wall thickness
             let rings: Vec<Ring> = p.rings().cloned().collect();
-            let cavity = clip::nest(clip::offset_rings(&rings, -t));
+            let cavity = clip::tidy(clip::offset_rings_clean(&rings, -t, SLIVER));
             if bottom {
-                cap_with(b, &pts, &tris, z0, false);
+                cap_with(b, &pts, &tg, &tris, z0, false);
             }
             walls(b, p, z0, z1);
             if cavity.is_empty() {
                 // too thin to hollow: solid
-                cap_with(b, &pts, &tris, z1, true);
+                cap_with(b, &pts, &tg, &tris, z1, true);
                 return Ok(());
             }
             let zf = z0 + t;
@@ -328,8 +424,13 @@ fn piece(
             for c in &cavity {
                 // cavity walls face into the cavity: the rings reversed
                 for ring in c.rings() {
-                    let r = mm(&rev(ring));
-                    band(b, &at(&r, zf), &at(&r, zt));
+                    let ring = rev(ring);
+                    band(
+                        b,
+                        &at(&mm(&ring), zf),
+                        &at(&mm(&ring), zt),
+                        &vertex_tags(&ring),
+                    );
                 }
                 cap(b, c, zf, true);
             }
@@ -348,8 +449,13 @@ fn piece(
                 }
                 for hole in &holes {
                     // the hole's wall faces into the hole
-                    let r = mm(&rev(hole));
-                    band(b, &at(&r, zt), &at(&r, z1));
+                    let hole = rev(hole);
+                    band(
+                        b,
+                        &at(&mm(&hole), zt),
+                        &at(&mm(&hole), z1),
+                        &vertex_tags(&hole),
+                    );
                 }
                 return Ok(());
             }
@@ -394,7 +500,9 @@ fn perforations(cavity: &[Polygon], d: f64, t: f64) -> Vec<Ring> {
                 holes: Vec::new(),
             };
             if clip::area_outside(std::slice::from_ref(&probe), cavity) <= 0.0 {
-                out.push(crate::geom::poly::ring_from_mm(&circle(c, d * 0.5)));
+                out.push(crate::geom::poly::clean_ring(
+                    &crate::geom::poly::ring_from_mm(&circle(c, d * 0.5)),
+                ));
             }
         }
     }
@@ -461,16 +569,16 @@ pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
             )
             .help("raise the gap above 0"));
         }
-        polys.extend(layout.polygons().cloned());
+        // walls and caps must see the same vertices on every ring
+        polys.extend(clip::tidy(layout.polygons().cloned().collect()));
         heights.resize(polys.len(), r.height);
     } else {
+        let mut tidied = Tidied::default();
         for t in &layout.tiles {
-            polys.extend(t.polygons.iter().cloned());
+            polys.extend(tidied.get(&t.polygons));
             heights.resize(polys.len(), t.height.unwrap_or(r.height));
         }
     }
-    // walls and caps must see the same vertices on every ring
-    clean_polygons(&mut polys);
     let pieces: Vec<(&Polygon, f64)> = polys.iter().zip(heights).collect();
     for (_, h) in &pieces {
         if *h <= 0.0 {
@@ -497,6 +605,7 @@ pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
                 clip::union_polygons(&clip::nest(clip::offset_rings(&hulls, BASE_MARGIN)))
             }
         };
+        let plate = clip::tidy(plate);
         let mut top: Vec<Ring> = plate.iter().flat_map(|p| p.rings().cloned()).collect();
         top.extend(pieces.iter().flat_map(|(p, _)| p.rings().map(rev)));
         for p in &plate {

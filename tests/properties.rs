@@ -174,3 +174,34 @@ proptest! {
         prop_assert_eq!(saved, to_toml(&twice).unwrap());
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(32), .. ProptestConfig::default() })]
+
+    #[test]
+    fn relief_meshes_are_always_closed(
+        shape in 0usize..6, size in 4.0f64..15.0, count in 1u32..4, rot in 0.0f64..90.0, scale in 0.7f64..1.0,
+        lattice in 0usize..4, alt in 0usize..5, gap in 0.0f64..3.0, fill in any::<bool>(),
+        kind in 0usize..4, base in 0usize..3, trim_clip in any::<bool>(),
+    ) {
+        let mut text = pattern(shape, size, count, rot, scale, lattice, alt, 180.0, gap, None, fill);
+        text = text.replace("count = [3, 3]\n", &format!("trim = \"{}\"\n", if trim_clip { "clip" } else { "whole" }));
+        text += "\n[tiling.fabric]\nshape = \"rect\"\nsize = [60.0, 45.0]\n";
+        let relief = ["kind = \"extrude\"", "kind = \"loft\"\ntop_scale = 0.8", "kind = \"hollow\"\nwall = 0.3", "kind = \"hollow\"\nwall = 0.3\nopen_top = false"][kind];
+        let base = ["", "\nbase = \"region\"\nbase_thickness = 0.6", "\nbase = \"tile\""][base];
+        text += &format!("\n[relief]\nheight = 2.0\n{relief}{base}\n");
+        let l = parse("prop.toml", &text).unwrap();
+        let b = build(&l).unwrap();
+        let m = tessera::pipeline::mesh(&l, &b).unwrap();
+        let r = tessera::mesh::check::check(&m);
+        prop_assert!(r.watertight || m.triangles.is_empty(), "{} in\n{}", r, text);
+        if kind == 0 && base.is_empty() {
+            // exact, but where rings touch at a point: then that piece is
+            // pulled in by 1 µm (at most its outline length × 1 µm of area)
+            let area: f64 = b.layout.polygons().map(Polygon::area_mm2).sum();
+            let outline: f64 = b.layout.polygons().map(Polygon::perimeter_mm).sum();
+            let tol = 1e-6 * area.max(1.0) + 2.0 * outline * clip::UNTOUCH;
+            prop_assert!((m.volume() - 2.0 * area).abs() <= tol, "volume {} vs {}", m.volume(), 2.0 * area);
+        }
+    }
+}

@@ -147,6 +147,90 @@ pub fn offset_rings(rings: &[Ring], delta: f64) -> Vec<Ring> {
     ))
 }
 
+/// Drop the micrometre slivers that offsetting leaves: a vertex goes when
+/// it lies within `eps` µm of the line through its neighbours and one of
+/// its edges is shorter than ten times that. Long edges and arcs are left
+/// alone (unlike Clipper2's simplify, which erodes arcs next to long edges).
+fn drop_slivers(r: &Ring, eps: i64) -> Ring {
+    let mut v = r.clone();
+    loop {
+        let n = v.len();
+        if n < 4 {
+            return v;
+        }
+        let short = (10 * eps) as f64;
+        let mut keep = vec![true; n];
+        let mut changed = false;
+        for i in 0..n {
+            let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+            if !keep[(i + n - 1) % n] {
+                continue;
+            }
+            let (ab, ap) = (
+                ((b.x - a.x) as f64, (b.y - a.y) as f64),
+                ((p.x - a.x) as f64, (p.y - a.y) as f64),
+            );
+            let len = ab.0.hypot(ab.1);
+            let dist = if len > 0.0 {
+                (ab.0 * ap.1 - ab.1 * ap.0).abs() / len
+            } else {
+                ap.0.hypot(ap.1)
+            };
+            let e1 = ap.0.hypot(ap.1);
+            let e2 = ((b.x - p.x) as f64).hypot((b.y - p.y) as f64);
+            if dist <= eps as f64 && e1.min(e2) < short {
+                keep[i] = false;
+                changed = true;
+            }
+        }
+        if !changed {
+            return v;
+        }
+        v = v
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(q, _)| *q)
+            .collect();
+    }
+}
+
+/// [`offset_rings`] with offsetting's micrometre slivers removed and the
+/// result unioned, so it is simple again. For rings that only the relief
+/// stage sees (cavities).
+pub fn offset_rings_clean(rings: &[Ring], delta: f64, eps_um: i64) -> Vec<Polygon> {
+    let grown: Vec<Ring> = offset_rings(rings, delta)
+        .iter()
+        .map(|r| drop_slivers(r, eps_um))
+        .filter(|r| r.len() >= 3)
+        .collect();
+    union_rings(&grown)
+}
+
+/// How far apart rings that touch at a point are pulled by [`tidy`], mm.
+pub const UNTOUCH: f64 = 0.001;
+
+/// Polygons made fit for triangulating and walling. Where a polygon's
+/// rings meet at a point (a hole touching the outer or another hole, or a
+/// ring touching itself, at a vertex or on an edge), the material around that point is two wedges
+/// joined at a point, which no manifold mesh can share: such a polygon is
+/// shrunk by [`UNTOUCH`] (1 µm), which parts the wedges. Repeated and
+/// collinear points are then dropped. Polygons without contacts are
+/// returned exactly.
+pub fn tidy(polys: Vec<Polygon>) -> Vec<Polygon> {
+    let mut out = Vec::with_capacity(polys.len());
+    for p in polys {
+        if super::poly::rings_touch(&p) {
+            let rings: Vec<Ring> = p.rings().cloned().collect();
+            out.extend(nest(offset_rings(&rings, -UNTOUCH)));
+        } else {
+            out.push(p);
+        }
+    }
+    super::poly::clean_polygons(&mut out);
+    out
+}
+
 /// Sort rings from a clipper result into polygons: counter-clockwise rings
 /// are outers, clockwise ones holes, each hole given to the smallest outer
 /// that contains it.

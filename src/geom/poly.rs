@@ -264,27 +264,36 @@ fn gcd(mut a: i64, mut b: i64) -> i64 {
     a.abs()
 }
 
-/// Split triangles (indices into `pts`, integer µm) whose edges pass
-/// exactly through another of the points, fanning from the opposite corner.
-/// Triangulators may bridge holes along collinear edges; without this the
-/// cap would meet the walls in T-junctions.
-///
-/// The integer points of a segment are A + k·(dx, dy)/gcd(dx, dy): when the
-/// gcd is small they are looked up one by one; otherwise the points on
-/// the segment's line are found in an index of lines by direction.
-pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3]> {
-    use crate::fasthash::FastMap as HashMap;
-    let mut at: HashMap<IPoint, usize> = HashMap::default();
-    for (i, p) in pts.iter().enumerate() {
-        at.entry(*p).or_insert(i);
+/// Exact "which of these points lie on this segment" queries over a point
+/// set in integer µm. The integer points of a segment are
+/// A + k·(dx, dy)/gcd(dx, dy): when the gcd is small they are looked up one
+/// by one; otherwise the points on the segment's line are found in an
+/// index of lines, built once per direction.
+pub struct PointIndex<'a> {
+    pts: &'a [IPoint],
+    at: crate::fasthash::FastMap<IPoint, usize>,
+    /// direction (a, b) → line key (b·x - a·y) → (position along, point)
+    lines: crate::fasthash::FastMap<(i64, i64), Lines>,
+}
+
+type Lines = crate::fasthash::FastMap<i128, Vec<(i128, usize)>>;
+
+impl<'a> PointIndex<'a> {
+    pub fn new(pts: &'a [IPoint]) -> Self {
+        let mut at: crate::fasthash::FastMap<IPoint, usize> = Default::default();
+        for (i, p) in pts.iter().enumerate() {
+            at.entry(*p).or_insert(i);
+        }
+        PointIndex {
+            pts,
+            at,
+            lines: Default::default(),
+        }
     }
-    // points by line, for each reduced direction asked for: (a, b) →
-    // (b·x - a·y) → points sorted along the direction
-    // for one direction: line key (b·x - a·y) → (position along it, point)
-    type Lines = HashMap<i128, Vec<(i128, usize)>>;
-    let mut lines: HashMap<(i64, i64), Lines> = HashMap::default();
-    let mut on_edge = |a: usize, b: usize| -> Vec<usize> {
-        let (pa, pb) = (pts[a], pts[b]);
+
+    /// Indices of the points strictly inside segment a–b (not at a or b),
+    /// ordered from a.
+    pub fn on_segment(&mut self, pa: IPoint, pb: IPoint) -> Vec<usize> {
         let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
         let g = gcd(dx, dy);
         if g <= 1 {
@@ -293,7 +302,11 @@ pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3
         let (sx, sy) = (dx / g, dy / g);
         if g <= 64 {
             return (1..g)
-                .filter_map(|k| at.get(&IPoint::new(pa.x + k * sx, pa.y + k * sy)).copied())
+                .filter_map(|k| {
+                    self.at
+                        .get(&IPoint::new(pa.x + k * sx, pa.y + k * sy))
+                        .copied()
+                })
                 .collect();
         }
         // canonical direction: first non-zero component positive
@@ -302,8 +315,9 @@ pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3
         } else {
             (-sx, -sy)
         };
-        let index = lines.entry((ca, cb)).or_insert_with(|| {
-            let mut m: Lines = HashMap::default();
+        let pts = self.pts;
+        let index = self.lines.entry((ca, cb)).or_insert_with(|| {
+            let mut m: Lines = Default::default();
             for (i, p) in pts.iter().enumerate() {
                 let key = cb as i128 * p.x as i128 - ca as i128 * p.y as i128;
                 m.entry(key)
@@ -335,14 +349,23 @@ pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3
             hits.reverse();
         }
         hits.into_iter().map(|h| h.1).collect()
-    };
+    }
+}
+
+/// Split triangles (indices into `pts`, integer µm) whose edges pass
+/// exactly through another of the points, fanning from the opposite corner.
+/// Triangulators may bridge holes along collinear edges; without this the
+/// cap would meet the walls in T-junctions.
+pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3]> {
+    let mut index = PointIndex::new(pts);
     let mut work = tris;
     let mut out = Vec::with_capacity(work.len());
     while let Some(t) = work.pop() {
         let mut split = false;
         for e in 0..3 {
             let (a, b, c) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
-            let mid: Vec<usize> = on_edge(a, b)
+            let mid: Vec<usize> = index
+                .on_segment(pts[a], pts[b])
                 .into_iter()
                 .filter(|&m| pts[m] != pts[a] && pts[m] != pts[b])
                 .collect();
@@ -361,6 +384,19 @@ pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3
         }
     }
     out
+}
+
+/// True when the polygon's rings meet: a point repeated (in one ring or
+/// two) or a vertex lying on an edge.
+pub fn rings_touch(p: &Polygon) -> bool {
+    let pts: Vec<IPoint> = p.rings().flatten().copied().collect();
+    let mut seen = std::collections::HashSet::with_capacity(pts.len());
+    if !pts.iter().all(|q| seen.insert(*q)) {
+        return true;
+    }
+    let mut index = PointIndex::new(&pts);
+    p.rings()
+        .any(|r| (0..r.len()).any(|i| !index.on_segment(r[i], r[(i + 1) % r.len()]).is_empty()))
 }
 
 /// Drop repeated points and points exactly in line with their neighbours

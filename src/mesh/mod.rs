@@ -19,20 +19,27 @@ pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
-/// A builder that shares vertices at equal positions (to 0.1 µm), so
-/// faces built separately meet edge to edge.
+/// A builder that shares vertices at equal positions (to 0.1 µm) and with
+/// equal tags, so faces built separately meet edge to edge. Tags keep
+/// apart what only touches: two pieces meeting at a point stay two
+/// manifold pieces instead of one pinched, non-manifold one.
 #[derive(Default)]
 pub struct Builder {
     pub mesh: Mesh,
-    index: crate::fasthash::FastMap<[i64; 3], u32>,
+    index: crate::fasthash::FastMap<[i64; 4], u32>,
 }
 
 impl Builder {
     pub fn vertex(&mut self, p: DVec3) -> u32 {
+        self.tagged(p, 0)
+    }
+
+    pub fn tagged(&mut self, p: DVec3, tag: u64) -> u32 {
         let key = [
             (p.x * 1e4).round() as i64,
             (p.y * 1e4).round() as i64,
             (p.z * 1e4).round() as i64,
+            tag as i64,
         ];
         *self.index.entry(key).or_insert_with(|| {
             self.mesh.vertices.push(p);
