@@ -46,17 +46,37 @@ fn polygon_rings(polys: &[Polygon]) -> impl Iterator<Item = &Ring> {
     polys.iter().flat_map(|p| p.rings())
 }
 
+#[derive(Clone, Copy)]
+enum Op {
+    Union,
+    Intersect,
+    Difference,
+}
+
+/// One clipper2 boolean on rings; a failed operation gives nothing.
+fn boolean<'a>(
+    subject: impl IntoIterator<Item = &'a Ring>,
+    clip: impl IntoIterator<Item = &'a Ring>,
+    op: Op,
+    fill: FillRule,
+) -> Vec<Ring> {
+    let c = Clipper::<_, Micro>::new()
+        .add_subject(to_paths(subject))
+        .add_clip(to_paths(clip));
+    let out = match op {
+        Op::Union => c.union(fill),
+        Op::Intersect => c.intersect(fill),
+        Op::Difference => c.difference(fill),
+    };
+    from_paths(out.unwrap_or_else(|_| Paths::new(Vec::new())))
+}
+
 /// Union of rings under the non-zero rule, nested into polygons.
 pub fn union_rings(rings: &[Ring]) -> Vec<Polygon> {
     if rings.is_empty() {
         return Vec::new();
     }
-    let out = Clipper::<_, Micro>::new()
-        .add_subject(to_paths(rings))
-        .add_clip(Paths::<Micro>::new(Vec::new()))
-        .union(FillRule::NonZero)
-        .unwrap_or_else(|_| Paths::new(Vec::new()));
-    nest(from_paths(out))
+    nest(boolean(rings, [], Op::Union, FillRule::NonZero))
 }
 
 /// Union of polygons with holes (outers counter-clockwise, holes clockwise).
@@ -64,12 +84,12 @@ pub fn union_polygons(polys: &[Polygon]) -> Vec<Polygon> {
     if polys.is_empty() {
         return Vec::new();
     }
-    let out = Clipper::<_, Micro>::new()
-        .add_subject(to_paths(polygon_rings(polys)))
-        .add_clip(Paths::<Micro>::new(Vec::new()))
-        .union(FillRule::Positive)
-        .unwrap_or_else(|_| Paths::new(Vec::new()));
-    nest(from_paths(out))
+    nest(boolean(
+        polygon_rings(polys),
+        [],
+        Op::Union,
+        FillRule::Positive,
+    ))
 }
 
 /// Intersection of polygons with a region given as polygons.
@@ -77,12 +97,12 @@ pub fn intersect(polys: &[Polygon], region: &[Polygon]) -> Vec<Polygon> {
     if polys.is_empty() || region.is_empty() {
         return Vec::new();
     }
-    let out = Clipper::<_, Micro>::new()
-        .add_subject(to_paths(polygon_rings(polys)))
-        .add_clip(to_paths(polygon_rings(region)))
-        .intersect(FillRule::Positive)
-        .unwrap_or_else(|_| Paths::new(Vec::new()));
-    nest(from_paths(out))
+    nest(boolean(
+        polygon_rings(polys),
+        polygon_rings(region),
+        Op::Intersect,
+        FillRule::Positive,
+    ))
 }
 
 /// Area in mm² of `polys` outside `region`.
@@ -90,15 +110,15 @@ pub fn area_outside(polys: &[Polygon], region: &[Polygon]) -> f64 {
     if polys.is_empty() {
         return 0.0;
     }
-    let out = Clipper::<_, Micro>::new()
-        .add_subject(to_paths(polygon_rings(polys)))
-        .add_clip(to_paths(polygon_rings(region)))
-        .difference(FillRule::Positive)
-        .unwrap_or_else(|_| Paths::new(Vec::new()));
-    from_paths(out)
-        .iter()
-        .map(|r| super::poly::ring_area_mm2(r))
-        .sum()
+    boolean(
+        polygon_rings(polys),
+        polygon_rings(region),
+        Op::Difference,
+        FillRule::Positive,
+    )
+    .iter()
+    .map(|r| super::poly::ring_area_mm2(r))
+    .sum()
 }
 
 /// The area covered by a stroke of `width` mm along a polyline in mm.
