@@ -155,6 +155,25 @@ fn preview_lines(b: &Built, motif: bool, style: Style, cols: usize, rows: usize)
     }
 }
 
+/// The preview lines and the caption under them.
+fn preview_text(
+    l: &Loaded,
+    b: &Built,
+    motif: bool,
+    style: Style,
+    cols: usize,
+    rows: usize,
+) -> String {
+    let mut out = String::new();
+    for line in preview_lines(b, motif, style, cols, rows) {
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out.push_str(&caption(l, b));
+    out.push('\n');
+    out
+}
+
 fn write_out(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     if path == Path::new("-") {
         std::io::stdout()
@@ -175,12 +194,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let l = loaded(None)?;
             let b = build(&l)?;
             let (w, h) = terminal_size();
-            for line in preview_lines(&b, false, Style::Braille, w, h.saturating_sub(2).max(4)) {
-                out.push_str(&line);
-                out.push('\n');
-            }
-            out.push_str(&caption(&l, &b));
-            out.push('\n');
+            out = preview_text(&l, &b, false, Style::Braille, w, h.saturating_sub(2).max(4));
             out.push_str("hint: `tessera new my.toml` starts your own pattern; `tessera --help` lists every command\n");
         }
         Some(Cmd::Preview {
@@ -196,12 +210,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let cols = width.unwrap_or(tw);
             let rows = height.unwrap_or(th).saturating_sub(1).max(1);
             let style = if ascii { Style::Ascii } else { Style::Braille };
-            for line in preview_lines(&b, motif, style, cols, rows) {
-                out.push_str(&line);
-                out.push('\n');
-            }
-            out.push_str(&caption(&l, &b));
-            out.push('\n');
+            out = preview_text(&l, &b, motif, style, cols, rows);
         }
         Some(Cmd::Export {
             pattern,
