@@ -112,18 +112,6 @@ impl Outline {
         v
     }
 
-    /// Every control point, for bounds that hold before flattening.
-    pub fn control_points(&self) -> Vec<DVec2> {
-        let mut v = vec![self.start];
-        for s in &self.segs {
-            match *s {
-                Seg::Line(p) => v.push(p),
-                Seg::Cubic(a, b, c) => v.extend([a, b, c]),
-            }
-        }
-        v
-    }
-
     /// The outline as a polyline (closed outlines omit the repeated start),
     /// with corners between two straight segments rounded to `fillet` mm,
     /// arcs and curves within `tol` mm.

@@ -78,14 +78,6 @@ pub struct Motif {
     pub shapes: Vec<Shape>,
 }
 
-impl Motif {
-    pub fn bbox(&self, tol: f64) -> BBox {
-        self.shapes
-            .iter()
-            .fold(BBox::EMPTY, |b, s| b.union(&s.bbox(tol)))
-    }
-}
-
 /// What a rule needs besides the motif.
 pub struct Ctx<'a> {
     pub pattern: &'a Pattern,

@@ -99,11 +99,6 @@ impl Rule {
         }
     }
 
-    /// Table 1 number, R1..R9.
-    pub fn number(&self) -> usize {
-        RULE_NAMES.iter().position(|n| *n == self.name()).unwrap() + 1
-    }
-
     pub fn enabled(&self) -> bool {
         each_rule!(self, r => r.enabled)
     }
