@@ -151,7 +151,7 @@ proptest! {
         let before = grammar::evaluate_upto(p, Some(0)).unwrap();
         let mut m = grammar::evaluate(p).unwrap();
         let tessera::pattern::Rule::Mirror(r) = &p.rules[0] else { unreachable!() };
-        let ctx = grammar::Ctx { pattern: p, tol: 0.02 };
+        let ctx = grammar::Ctx { pattern: p, tol: 0.02, rule: 0 };
         rules::mirror::apply(r, &mut m, &ctx);
         for (x, y) in m.shapes[0].outline.anchors().iter().zip(before.shapes[0].outline.anchors()) {
             prop_assert!((*x - y).length() < 1e-9, "{} vs {}", x, y);
@@ -202,6 +202,74 @@ proptest! {
             let outline: f64 = b.layout.polygons().map(Polygon::perimeter_mm).sum();
             let tol = 1e-6 * area.max(1.0) + 2.0 * outline * clip::UNTOUCH;
             prop_assert!((m.volume() - 2.0 * area).abs() <= tol, "volume {} vs {}", m.volume(), 2.0 * area);
+        }
+    }
+}
+
+/// One random transform rule as TOML.
+fn transform_rule(kind: usize, a: f64, b: f64, pivot: usize) -> String {
+    let pv = ["\"center\"", "\"origin\"", "\"each\"", "[3.0, -2.0]"][pivot % 4];
+    match kind % 5 {
+        0 => format!("rule = \"rotate\"\nangle = {:.3}\npivot = {pv}\n", a * 90.0),
+        1 => format!(
+            "rule = \"scale\"\nsx = {:.3}\nsy = {:.3}\npivot = {pv}\n",
+            0.5 + a.abs(),
+            0.5 + b.abs()
+        ),
+        2 => format!(
+            "rule = \"skew\"\nhx = {:.3}\nhy = {:.3}\npivot = {pv}\n",
+            a * 0.5,
+            b * 0.5
+        ),
+        3 => format!(
+            "rule = \"mirror\"\naxis = \"{}\"\npivot = {pv}\n",
+            if a > 0.0 { "x" } else { "y" }
+        ),
+        _ => format!(
+            "rule = \"repeat\"\ncount = 3\noffset = [{:.3}, {:.3}]\nrotate = {:.3}\nscale = {:.3}\npivot = {pv}\n",
+            a * 10.0,
+            b * 10.0,
+            a * 40.0,
+            0.8 + 0.1 * b
+        ),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64), .. ProptestConfig::default() })]
+
+    /// Every transform a rule makes is in the shape's trace: the steps'
+    /// matrices times the base placement give the frame, and the unit
+    /// primitive mapped by the frame is the outline (what the SCAD export
+    /// relies on).
+    #[test]
+    fn traces_replay_every_transform(
+        shape in 0usize..4,
+        rules in proptest::collection::vec((0usize..5, -1.0f64..1.0, -1.0f64..1.0, 0usize..4), 0..5),
+    ) {
+        let mut text = format!(
+            "[primitive]\nshape = \"{}\"\nsize = 10.0\ncenter = [1.0, 2.0]\nrotation = 10.0\n",
+            shape_name(shape)
+        );
+        for (k, a, b, p) in &rules {
+            text.push_str("\n[[rules]]\n");
+            text.push_str(&transform_rule(*k, *a, *b, *p));
+        }
+        let l = parse("trace.toml", &text).unwrap();
+        let m = grammar::evaluate(&l.pattern).unwrap();
+        for s in &m.shapes {
+            let tessera::grammar::trace::Base::Primitive { place, .. } = s.trace.base else {
+                panic!("a primitive's base")
+            };
+            let f = s.trace.steps_matrix() * place;
+            let d = (f.matrix2 - s.frame.matrix2).abs().to_cols_array().into_iter().fold(0.0, f64::max)
+                .max((f.translation - s.frame.translation).abs().max_element());
+            prop_assert!(d < 1e-9, "frame {:?} vs trace {:?}", s.frame, f);
+            let n = [4, 3, 6, 5][shape];
+            for (q, u) in s.outline.anchors().iter().zip(tessera::grammar::build::unit_ngon(n)) {
+                prop_assert!((*q - f.transform_point2(u)).length() < 1e-9);
+            }
+            prop_assert_eq!(s.trace.steps.len(), s.trace.steps.iter().filter(|st| st.rule < rules.len()).count());
         }
     }
 }

@@ -13,6 +13,7 @@ use std::f64::consts::{PI, TAU};
 
 use glam::{DAffine2, DVec2};
 
+use super::trace::{Source, Trace};
 use super::{Paint, Shape};
 use crate::geom::Outline;
 use crate::geom::clip::Join;
@@ -154,6 +155,20 @@ fn geometry(p: &Primitive, tol: f64, within: Option<DAffine2>) -> (Vec<DVec2>, D
     (verts, frame)
 }
 
+/// The trace of a primitive built from `source`: its unit form (for a
+/// primary `polygon`, its vertices as given) and the placement onto it.
+pub fn trace(p: &Primitive, source: Source, within: Option<DAffine2>) -> Trace {
+    let place = match (within, p.shape) {
+        (Some(f), _) => f,
+        (None, ShapeKind::Polygon) => {
+            DAffine2::from_translation(DVec2::from(p.center.unwrap_or([0.0, 0.0])))
+                * DAffine2::from_angle(p.rotation.unwrap_or(0.0).to_radians())
+        }
+        (None, _) => placement(p),
+    };
+    Trace::primitive(source, place)
+}
+
 /// Build a primitive as a shape. With `within`, it is built in that frame
 /// (a replacement), inheriting the paint, fillet and labels of `like`.
 pub fn primitive(p: &Primitive, tol: f64, like: Option<(&Shape, DAffine2)>) -> Shape {
@@ -175,6 +190,7 @@ pub fn primitive(p: &Primitive, tol: f64, like: Option<(&Shape, DAffine2)>) -> S
         frame,
         paint: paint(p, inherit),
         fillet: p.fillet.or(like.map(|l| l.0.fillet)).unwrap_or(0.0),
+        trace: trace(p, Source::Main, like.map(|l| l.1)),
     }
 }
 

@@ -8,6 +8,7 @@
 pub mod build;
 pub mod matrix;
 pub mod rules;
+pub mod trace;
 
 use glam::{DAffine2, DVec2};
 
@@ -16,6 +17,7 @@ use crate::geom::clip::Join;
 use crate::geom::{BBox, Outline};
 use crate::pattern::rule::{Pivot, Select};
 use crate::pattern::{PaintMode, Pattern, Rule, ShapeKind};
+use trace::{Step, Trace, Xf};
 
 /// Most shapes a motif may hold.
 pub const MAX_SHAPES: usize = 20_000;
@@ -41,6 +43,8 @@ pub struct Shape {
     pub paint: Paint,
     /// Corner fillet radius in mm, cut when the outline is flattened.
     pub fillet: f64,
+    /// How the shape was made, for rebuilding it (SCAD export).
+    pub trace: Trace,
 }
 
 impl Shape {
@@ -59,6 +63,18 @@ impl Shape {
     pub fn transformed(&self, m: &DAffine2) -> Shape {
         let mut s = self.clone();
         s.transform(m);
+        s
+    }
+
+    /// Apply one rule's transform and record it.
+    pub fn step(&mut self, rule: usize, xf: Xf) {
+        self.transform(&xf.matrix());
+        self.trace.steps.push(Step { rule, xf });
+    }
+
+    pub fn stepped(&self, rule: usize, xf: Xf) -> Shape {
+        let mut s = self.clone();
+        s.step(rule, xf);
         s
     }
 
@@ -83,6 +99,8 @@ pub struct Ctx<'a> {
     pub pattern: &'a Pattern,
     /// Flattening tolerance in mm.
     pub tol: f64,
+    /// Index of the rule being applied, from 0.
+    pub rule: usize,
 }
 
 /// Resolve a pivot for the selected shapes: `None` means each shape's own
@@ -106,20 +124,27 @@ pub fn pivot_point(p: &Pivot, shapes: &[Shape], sel: &Select, tol: f64) -> Optio
     }
 }
 
-/// Apply `m` about the pivot to every selected shape, in place.
-pub fn transform_selected(motif: &mut Motif, sel: &Select, pivot: &Pivot, m: DAffine2, tol: f64) {
-    let c = pivot_point(pivot, &motif.shapes, sel, tol);
+/// Apply the transform `xf(pivot)` to every selected shape, in place.
+pub fn transform_selected(
+    motif: &mut Motif,
+    sel: &Select,
+    pivot: &Pivot,
+    xf: impl Fn(DVec2) -> Xf,
+    ctx: &Ctx,
+) {
+    let c = pivot_point(pivot, &motif.shapes, sel, ctx.tol);
     for s in motif.shapes.iter_mut().filter(|s| s.is_selected(sel)) {
-        let p = c.unwrap_or_else(|| s.centroid(tol));
-        s.transform(&matrix::about(p, m));
+        let p = c.unwrap_or_else(|| s.centroid(ctx.tol));
+        s.step(ctx.rule, xf(p));
     }
 }
 
 /// Evaluate the primitive and the first `upto` rules (all when `None`).
 pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem> {
-    let ctx = Ctx {
+    let mut ctx = Ctx {
         pattern: p,
         tol: p.quality.tolerance,
+        rule: 0,
     };
     let mut motif = Motif {
         shapes: vec![build::primitive(&p.primitive, ctx.tol, None)],
@@ -129,6 +154,7 @@ pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem>
         if !rule.enabled() {
             continue;
         }
+        ctx.rule = i;
         apply(rule, &mut motif, &ctx);
         if motif.shapes.len() > MAX_SHAPES {
             return Err(Problem::new(

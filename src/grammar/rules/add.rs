@@ -7,6 +7,7 @@ use glam::{DAffine2, DVec2};
 use crate::geom::outline::cubic_point;
 use crate::geom::{Outline, Seg};
 use crate::grammar::matrix::frame_angle;
+use crate::grammar::trace::{Source, Xf};
 use crate::grammar::{Ctx, Motif, Shape, build};
 use crate::pattern::rule::{Add, Anchor};
 
@@ -39,10 +40,11 @@ pub fn apply(r: &Add, motif: &mut Motif, ctx: &Ctx) {
         let place =
             DAffine2::from_translation(p) * DAffine2::from_angle(if r.align { dir } else { 0.0 });
         let mut new = build::primitive(&r.shape, ctx.tol, None);
+        new.trace = build::trace(&r.shape, Source::Rule(ctx.rule), None);
         // unset paint and fillet follow the anchor shape
         new.paint = build::paint(&r.shape, Some(&s.paint));
         new.fillet = r.shape.fillet.unwrap_or(s.fillet);
-        new.transform(&place);
+        new.step(ctx.rule, Xf::Place(place));
         added.push(new);
     }
     motif.shapes.extend(added);

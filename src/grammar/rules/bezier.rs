@@ -11,6 +11,7 @@ use glam::{DAffine2, DVec2};
 
 use crate::geom::outline::signed_area;
 use crate::geom::{Outline, Seg};
+use crate::grammar::trace::{Base, Trace};
 use crate::grammar::{Ctx, Motif, Paint, Shape};
 use crate::pattern::rule::{Bezier, BezierMode};
 use crate::pattern::{PaintMode, ShapeKind};
@@ -48,10 +49,18 @@ pub fn apply(r: &Bezier, motif: &mut Motif, ctx: &Ctx) {
             let (p0, p3) = (v2(r.p0), v2(r.p3));
             let prim = &ctx.pattern.primitive;
             let d = p3 - p0;
+            let outline = Outline::cubic(p0, v2(r.p1), v2(r.p2), p3);
             motif.shapes.push(Shape {
                 kind: ShapeKind::Curve,
                 labels: r.label.iter().cloned().collect(),
-                outline: Outline::cubic(p0, v2(r.p1), v2(r.p2), p3),
+                trace: Trace {
+                    base: Base::Outline {
+                        rule: ctx.rule,
+                        outline: outline.clone(),
+                    },
+                    steps: Vec::new(),
+                },
+                outline,
                 frame: DAffine2::from_scale_angle_translation(
                     DVec2::splat(d.length().max(1e-9)),
                     d.to_angle(),
@@ -75,6 +84,13 @@ pub fn apply(r: &Bezier, motif: &mut Motif, ctx: &Ctx) {
             let sel = r.select();
             for s in motif.shapes.iter_mut().filter(|s| s.is_selected(&sel)) {
                 bend(&mut s.outline, v2(r.p1), v2(r.p2), r.edges.as_deref());
+                s.trace = Trace {
+                    base: Base::Outline {
+                        rule: ctx.rule,
+                        outline: s.outline.clone(),
+                    },
+                    steps: Vec::new(),
+                };
             }
         }
     }

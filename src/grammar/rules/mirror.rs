@@ -3,7 +3,8 @@
 
 use glam::DVec2;
 
-use crate::grammar::{Ctx, Motif, matrix, pivot_point};
+use crate::grammar::trace::Xf;
+use crate::grammar::{Ctx, Motif, pivot_point};
 use crate::pattern::rule::{Mirror, MirrorAxis};
 
 /// Kx and Ky of an axis.
@@ -20,21 +21,24 @@ pub fn apply(r: &Mirror, motif: &mut Motif, ctx: &Ctx) {
     let c = pivot_point(&r.pivot, &motif.shapes, &sel, ctx.tol);
     let mut images = Vec::new();
     for s in motif.shapes.iter_mut().filter(|s| s.is_selected(&sel)) {
-        let m = match (&r.line, r.axis) {
-            (Some([a, b]), _) => matrix::mirror_line(DVec2::from(*a), DVec2::from(*b)),
+        let xf = match (&r.line, r.axis) {
+            (Some([a, b]), _) => Xf::MirrorLine {
+                a: DVec2::from(*a),
+                b: DVec2::from(*b),
+            },
             (None, Some(axis)) => {
                 let (kx, ky) = k(axis);
-                matrix::about(
-                    c.unwrap_or_else(|| s.centroid(ctx.tol)),
-                    matrix::mirroring(kx, ky),
-                )
+                Xf::Mirror {
+                    k: DVec2::new(kx, ky),
+                    pivot: c.unwrap_or_else(|| s.centroid(ctx.tol)),
+                }
             }
             (None, None) => continue,
         };
         if r.keep {
-            images.push(s.transformed(&m));
+            images.push(s.stepped(ctx.rule, xf));
         } else {
-            s.transform(&m);
+            s.step(ctx.rule, xf);
         }
     }
     motif.shapes.extend(images);

@@ -28,6 +28,7 @@ pub(crate) mod testutil {
         Ctx {
             pattern: p,
             tol: 0.01,
+            rule: 0,
         }
     }
 

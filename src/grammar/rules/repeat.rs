@@ -5,7 +5,8 @@
 
 use glam::DVec2;
 
-use crate::grammar::{Ctx, Motif, matrix, pivot_point};
+use crate::grammar::trace::Xf;
+use crate::grammar::{Ctx, Motif, pivot_point};
 use crate::pattern::rule::Repeat;
 
 pub fn apply(r: &Repeat, motif: &mut Motif, ctx: &Ctx) {
@@ -22,9 +23,16 @@ pub fn apply(r: &Repeat, motif: &mut Motif, ctx: &Ctx) {
     for k in 1..r.count {
         for o in &originals {
             let p = c.unwrap_or_else(|| o.centroid(ctx.tol));
-            motif
-                .shapes
-                .push(o.transformed(&matrix::repetition(k, m, deg, s, p)));
+            motif.shapes.push(o.stepped(
+                ctx.rule,
+                Xf::Repeat {
+                    k,
+                    offset: m,
+                    deg,
+                    s,
+                    pivot: p,
+                },
+            ));
         }
     }
 }

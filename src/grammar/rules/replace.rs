@@ -4,6 +4,7 @@
 
 use glam::{DAffine2, DVec2};
 
+use crate::grammar::trace::Source;
 use crate::grammar::{Ctx, Motif, build};
 use crate::pattern::rule::Replace;
 
@@ -17,7 +18,13 @@ pub fn apply(r: &Replace, motif: &mut Motif, ctx: &Ctx) {
     for s in motif.shapes.iter_mut() {
         if s.is_selected(&sel) {
             let frame = s.frame * extra;
-            *s = build::primitive(&r.with, ctx.tol, Some((s, frame)));
+            let mut new = build::primitive(&r.with, ctx.tol, Some((s, frame)));
+            // the replacement keeps the steps that placed the shape, and
+            // starts from the old base placement turned and scaled by `extra`
+            let place = s.trace.steps_matrix().inverse() * frame;
+            new.trace = build::trace(&r.with, Source::Rule(ctx.rule), Some(place));
+            new.trace.steps = std::mem::take(&mut s.trace.steps);
+            *s = new;
         }
     }
 }

@@ -1,6 +1,7 @@
 //! R6 rotation: TS = RS, θ counter-clockwise about the pivot.
 
-use crate::grammar::{Ctx, Motif, matrix, transform_selected};
+use crate::grammar::trace::Xf;
+use crate::grammar::{Ctx, Motif, transform_selected};
 use crate::pattern::rule::Rotate;
 
 pub fn apply(r: &Rotate, motif: &mut Motif, ctx: &Ctx) {
@@ -8,8 +9,11 @@ pub fn apply(r: &Rotate, motif: &mut Motif, ctx: &Ctx) {
         motif,
         &r.select(),
         &r.pivot,
-        matrix::rotation(r.angle),
-        ctx.tol,
+        |pivot| Xf::Rotate {
+            deg: r.angle,
+            pivot,
+        },
+        ctx,
     );
 }
 

@@ -1,7 +1,9 @@
 //! R3 scaling: TS = λS with diag(λx, λy, 1), about the pivot.
 
-use crate::grammar::{Ctx, Motif, matrix, transform_selected};
+use crate::grammar::trace::Xf;
+use crate::grammar::{Ctx, Motif, transform_selected};
 use crate::pattern::rule::Scale;
+use glam::DVec2;
 
 /// λx and λy of a scale rule.
 pub fn factors(r: &Scale) -> (f64, f64) {
@@ -15,8 +17,11 @@ pub fn apply(r: &Scale, motif: &mut Motif, ctx: &Ctx) {
         motif,
         &r.select(),
         &r.pivot,
-        matrix::scaling(sx, sy),
-        ctx.tol,
+        |pivot| Xf::Scale {
+            l: DVec2::new(sx, sy),
+            pivot,
+        },
+        ctx,
     );
 }
 
@@ -25,7 +30,6 @@ mod tests {
     use super::*;
     use crate::grammar::rules::testutil::*;
     use crate::pattern::rule::Pivot;
-    use glam::DVec2;
 
     fn rule(sx: f64, sy: f64, pivot: Pivot) -> Scale {
         Scale {

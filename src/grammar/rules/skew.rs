@@ -2,7 +2,10 @@
 //! y' = Hy·x + y about the pivot (see [`crate::grammar::matrix::skewing`]
 //! for the typo in Table 1).
 
-use crate::grammar::{Ctx, Motif, matrix, transform_selected};
+use glam::DVec2;
+
+use crate::grammar::trace::Xf;
+use crate::grammar::{Ctx, Motif, transform_selected};
 use crate::pattern::rule::Skew;
 
 pub fn apply(r: &Skew, motif: &mut Motif, ctx: &Ctx) {
@@ -10,8 +13,11 @@ pub fn apply(r: &Skew, motif: &mut Motif, ctx: &Ctx) {
         motif,
         &r.select(),
         &r.pivot,
-        matrix::skewing(r.hx, r.hy),
-        ctx.tol,
+        |pivot| Xf::Skew {
+            h: DVec2::new(r.hx, r.hy),
+            pivot,
+        },
+        ctx,
     );
 }
 
@@ -21,7 +27,6 @@ mod tests {
     use crate::geom::outline::signed_area;
     use crate::grammar::rules::testutil::*;
     use crate::pattern::rule::Pivot;
-    use glam::DVec2;
 
     #[test]
     fn horizontal_shear_makes_a_parallelogram_of_equal_area() {
