@@ -139,7 +139,7 @@ pub fn components(m: &Mesh) -> usize {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use glam::DVec3;
 

@@ -7,6 +7,7 @@
 pub mod check;
 pub mod io;
 pub mod repair;
+pub mod section;
 
 use glam::DVec3;
 use serde::Serialize;
