@@ -140,6 +140,13 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// An outside program (OpenSCAD) that is missing or failed.
+    #[error("{tool}: {message}{}", help.as_ref().map(|h| format!("\n  help: {h}")).unwrap_or_default())]
+    Tool {
+        tool: String,
+        message: String,
+        help: Option<String>,
+    },
     /// A fault of tessera's own, not of the input.
     #[error("internal error: {0}")]
     Internal(String),
@@ -153,6 +160,20 @@ impl Error {
             self,
             Error::Input(_) | Error::Read { .. } | Error::BadMesh { .. } | Error::Write { .. }
         )
+    }
+}
+
+impl Error {
+    /// The exit code of the binary: 2 for bad input, 3 when an outside
+    /// program is missing or failed, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        if self.is_bad_input() {
+            2
+        } else if matches!(self, Error::Tool { .. }) {
+            3
+        } else {
+            1
+        }
     }
 }
 

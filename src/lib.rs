@@ -24,16 +24,19 @@
 //! Units: millimetres at every interface, integer micrometres at the
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
+pub mod compare;
 pub mod error;
 pub mod fasthash;
 pub mod geom;
 pub mod grammar;
 pub mod mesh;
+pub mod openscad;
 pub mod paint;
 pub mod pattern;
 pub mod pipeline;
 pub mod preview;
 pub mod relief;
+pub mod scad;
 pub mod stats;
 pub mod svg;
 pub mod tiling;

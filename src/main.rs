@@ -45,7 +45,7 @@ enum Cmd {
         #[arg(long)]
         motif: bool,
     },
-    /// Write the tiled pattern to a file.
+    /// Write the tiled pattern as SVG, or as an OpenSCAD program (--format scad).
     Export {
         pattern: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = Format::Svg)]
@@ -73,6 +73,22 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Check tessera's relief mesh against OpenSCAD/CGAL: export the design
+    /// as SCAD, render it with OpenSCAD, and compare volume, area, bounding
+    /// box, cross-sections and surface distance. Exit code 0 when they
+    /// agree, 1 when they do not, 3 when OpenSCAD is missing or fails.
+    Crosscheck {
+        pattern: Option<PathBuf>,
+        /// Compare with this mesh (.stl, .obj) instead of rendering.
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Keep the SCAD program and OpenSCAD's STL in this directory.
+        #[arg(long)]
+        keep: Option<PathBuf>,
+        /// The table as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Write the pattern back as canonical TOML (as the editor saves it).
     Fmt {
         pattern: Option<PathBuf>,
@@ -91,7 +107,10 @@ enum Cmd {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Format {
+    /// The tiled layout as SVG paths.
     Svg,
+    /// An OpenSCAD program that rebuilds the design from its rule stack.
+    Scad,
 }
 
 mod erased {
@@ -187,8 +206,60 @@ fn write_out(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     }
 }
 
-fn run(cli: Cli) -> Result<(), Error> {
+/// A scratch directory, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new() -> Result<Scratch, Error> {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0);
+        let dir = std::env::temp_dir().join(format!("tessera-{}-{nanos}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|source| Error::Write {
+            path: dir.clone(),
+            source,
+        })?;
+        Ok(Scratch(dir))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Render a SCAD program with OpenSCAD, showing progress on stderr.
+fn render_scad(scad: &Path, stl: &Path) -> Result<(), Error> {
+    let exe = tessera::openscad::require()?;
+    let tty = std::io::stderr().is_terminal();
+    if !tty {
+        eprintln!("rendering with OpenSCAD/CGAL (this can take minutes) ...");
+    }
+    const SPIN: [char; 8] = ['⠋', '⠙', '⠹', '⠸', '⠼', '⠴', '⠦', '⠧'];
+    let mut frame = 0;
+    let took = tessera::openscad::render(&exe, scad, stl, |t| {
+        if tty {
+            frame = (frame + 1) % SPIN.len();
+            eprint!(
+                "\r{} rendering with OpenSCAD/CGAL ... {:.1} s ",
+                SPIN[frame],
+                t.as_secs_f64()
+            );
+        }
+    });
+    if tty {
+        eprint!("\r\x1b[2K");
+    }
+    let took = took?;
+    eprintln!("OpenSCAD rendered in {:.1} s", took.as_secs_f64());
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<u8, Error> {
     let mut out = String::new();
+    let mut code = 0;
     match cli.command {
         None => {
             let l = loaded(None)?;
@@ -224,6 +295,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                     &b.layout,
                     l.pattern.name.as_deref().unwrap_or(&l.source.file),
                 ),
+                Format::Scad => pipeline::scad(&l, &b)?,
             };
             write_out(&output, doc.as_bytes())?;
             if output != Path::new("-") {
@@ -279,6 +351,59 @@ fn run(cli: Cli) -> Result<(), Error> {
                 }
             }
         }
+        Some(Cmd::Crosscheck {
+            pattern,
+            reference,
+            keep,
+            json,
+        }) => {
+            use erased::Json;
+            let l = loaded(pattern.as_deref())?;
+            let b = build(&l)?;
+            let ours = pipeline::mesh(&l, &b)?;
+            let scad = pipeline::scad(&l, &b)?;
+            let scratch = Scratch::new()?;
+            let dir = keep.clone().unwrap_or_else(|| scratch.0.clone());
+            let reference = match reference {
+                Some(r) => r,
+                None => {
+                    std::fs::create_dir_all(&dir).map_err(|source| Error::Write {
+                        path: dir.clone(),
+                        source,
+                    })?;
+                    let (sp, rp) = (dir.join("design.scad"), dir.join("openscad.stl"));
+                    write_atomic(&sp, scad.as_bytes())?;
+                    render_scad(&sp, &rp)?;
+                    if keep.is_some() {
+                        mesh::io::write(&ours, &dir.join("tessera.stl"), false, "tessera")?;
+                        eprintln!("kept {}", dir.display());
+                    }
+                    rp
+                }
+            };
+            let theirs = mesh::io::read(&reference)?;
+            let chord = tessera::scad::chord_tolerance(&l.pattern, &b);
+            let c = tessera::compare::compare(&ours, &theirs, chord, &tessera::compare::TOLERANCES);
+            if json {
+                out = serde_json::json!({
+                    "pattern": l.source.file,
+                    "reference": reference.display().to_string(),
+                    "chord_tolerance": chord,
+                    "agree": c.ok(),
+                    "comparison": c,
+                })
+                .json()?;
+            } else {
+                out = format!(
+                    "{} against {} (chord tolerance {chord:.4} mm)\n{c}\n",
+                    l.source.file,
+                    reference.display()
+                );
+            }
+            if !c.ok() {
+                code = 1;
+            }
+        }
         Some(Cmd::Fmt { pattern, output }) => {
             let l = loaded(pattern.as_deref())?;
             let text = load::to_toml(&l.pattern)?;
@@ -310,20 +435,16 @@ fn run(cli: Cli) -> Result<(), Error> {
     let mut stdout = std::io::stdout().lock();
     // a closed pipe (e.g. `| head`) is not an error worth reporting
     let _ = stdout.write_all(out.as_bytes());
-    Ok(())
+    Ok(code)
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => ExitCode::from(code),
         Err(e) => {
             eprintln!("error: {e}");
-            if e.is_bad_input() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
-            }
+            ExitCode::from(e.exit_code())
         }
     }
 }

@@ -33,3 +33,11 @@ pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
     crate::relief::build(&b.layout, &l.pattern.relief)
         .map_err(|e| l.source.error(&[e], Some(&l.pattern)))
 }
+
+/// The OpenSCAD program that rebuilds a built design from its rules (see
+/// [`crate::scad`]). The relief is checked first, as `render` would.
+pub fn scad(l: &Loaded, b: &Built) -> Result<String> {
+    mesh(l, b)?;
+    let name = l.pattern.name.as_deref().unwrap_or(&l.source.file);
+    crate::scad::export(&l.pattern, b, name).map_err(|e| l.source.error(&[e], Some(&l.pattern)))
+}

@@ -245,7 +245,7 @@ fn walls(b: &mut Builder, p: &Polygon, z0: f64, z1: f64) {
 }
 
 /// Area centroid of a polygon with holes, mm.
-fn centroid(p: &Polygon) -> DVec2 {
+pub fn centroid(p: &Polygon) -> DVec2 {
     let (mut a, mut c) = (0.0, DVec2::ZERO);
     for r in p.rings() {
         let r = mm(r);
@@ -475,7 +475,7 @@ fn piece(
 /// Round holes of diameter `d` on a square grid of pitch 2d, kept where
 /// they clear the cavity's edge by the wall thickness `t`. Counter-clockwise
 /// rings, 24 segments each.
-fn perforations(cavity: &[Polygon], d: f64, t: f64) -> Vec<Ring> {
+pub fn perforations(cavity: &[Polygon], d: f64, t: f64) -> Vec<Ring> {
     let mut out = Vec::new();
     let b = cavity
         .iter()

@@ -7,13 +7,13 @@ use super::poly::{BBox, Polygon, ring_from_mm};
 use crate::pattern::rule::{Region, RegionShape};
 
 impl Region {
-    fn rect_corners(&self) -> (DVec2, DVec2) {
+    pub fn rect_corners(&self) -> (DVec2, DVec2) {
         let o = DVec2::from(self.origin.unwrap_or([0.0, 0.0]));
         let s = DVec2::from(self.size.unwrap_or([0.0, 0.0]));
         (o, o + s)
     }
 
-    fn circle(&self) -> (DVec2, f64) {
+    pub fn circle(&self) -> (DVec2, f64) {
         (
             DVec2::from(self.center.unwrap_or([0.0, 0.0])),
             self.radius.unwrap_or(0.0),
