@@ -206,13 +206,7 @@ fn unit(prim: &Primitive, shape: &Shape) -> String {
             n(prim.inner_ratio.unwrap_or(0.5))
         ),
         ShapeKind::Polygon => {
-            let vs: Vec<DVec2> = prim
-                .vertices
-                .as_deref()
-                .unwrap_or(&[])
-                .iter()
-                .map(|q| DVec2::from(*q))
-                .collect();
+            let vs: Vec<DVec2> = crate::geom::points(prim.vertices.as_deref());
             format!("polygon({})", pts(&vs))
         }
         _ => format!("polygon(ngon({}))", build::sides(prim).unwrap_or(4)),
@@ -325,13 +319,7 @@ fn fabric(out: &mut String, p: &Pattern) {
             format!("translate({}) circle(r = {}, $fn = {count})", v(c), n(r))
         }
         RegionShape::Polygon => {
-            let vs: Vec<DVec2> = f
-                .vertices
-                .as_deref()
-                .unwrap_or(&[])
-                .iter()
-                .map(|q| DVec2::from(*q))
-                .collect();
+            let vs: Vec<DVec2> = crate::geom::points(f.vertices.as_deref());
             format!("polygon({})", pts(&vs))
         }
     };

@@ -13,3 +13,11 @@ pub mod region;
 
 pub use outline::{Outline, Seg};
 pub use poly::{BBox, Polygon, Ring};
+
+/// Points given in a file (`[x, y]` pairs, possibly absent) as vectors.
+pub fn points(v: Option<&[[f64; 2]]>) -> Vec<glam::DVec2> {
+    v.unwrap_or(&[])
+        .iter()
+        .map(|p| glam::DVec2::from(*p))
+        .collect()
+}

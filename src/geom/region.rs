@@ -70,13 +70,7 @@ impl Region {
                     .map(|k| c + DVec2::from_angle(std::f64::consts::TAU * k as f64 / n as f64) * r)
                     .collect()
             }
-            RegionShape::Polygon => self
-                .vertices
-                .as_deref()
-                .unwrap_or(&[])
-                .iter()
-                .map(|p| DVec2::from(*p))
-                .collect(),
+            RegionShape::Polygon => crate::geom::points(self.vertices.as_deref()),
         };
         if super::outline::signed_area(&pts) < 0.0 {
             pts.reverse();

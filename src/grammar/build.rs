@@ -122,13 +122,7 @@ fn geometry(p: &Primitive, tol: f64, within: Option<DAffine2>) -> (Vec<DVec2>, D
         ShapeKind::Circle => unit_circle(circle_segments(p, 0.5 * scale, tol)),
         ShapeKind::Star => unit_star(p.points.unwrap_or(5), p.inner_ratio.unwrap_or(0.5)),
         ShapeKind::Polygon => {
-            let v: Vec<DVec2> = p
-                .vertices
-                .as_deref()
-                .unwrap_or(&[])
-                .iter()
-                .map(|q| DVec2::from(*q))
-                .collect();
+            let v: Vec<DVec2> = crate::geom::points(p.vertices.as_deref());
             if within.is_some() {
                 // a replacement polygon's vertices are in units of the replaced shape
                 v
