@@ -133,6 +133,23 @@ pub fn render<'a>(
     frame: Option<&Polygon>,
     o: Options,
 ) -> Vec<String> {
+    render_marked(polys, view, frame, &[], o)
+}
+
+/// The character that marks a place (a printability violation).
+pub const MARK: char = '×';
+/// The same in ASCII.
+pub const MARK_ASCII: char = 'X';
+
+/// [`render`] with the cells holding each of `marks` (mm) drawn as
+/// [`MARK`] (or [`MARK_ASCII`]).
+pub fn render_marked<'a>(
+    polys: impl Iterator<Item = &'a Polygon>,
+    view: BBox,
+    frame: Option<&Polygon>,
+    marks: &[DVec2],
+    o: Options,
+) -> Vec<String> {
     let (dots_x, dots_y) = match o.style {
         Style::Braille => (2, 4),
         Style::Ascii => (1, 2),
@@ -187,6 +204,25 @@ pub fn render<'a>(
             }
         }
         out.push(line);
+    }
+    if !marks.is_empty() {
+        let mut grid: Vec<Vec<char>> = out.iter().map(|l| l.chars().collect()).collect();
+        let mark = if o.style == Style::Braille {
+            MARK
+        } else {
+            MARK_ASCII
+        };
+        for m in marks {
+            let q = map(*m);
+            let (cx, cy) = (
+                (q.x / (dots_x * SS) as f64).floor(),
+                (q.y / (dots_y * SS) as f64).floor(),
+            );
+            if cx >= 0.0 && cy >= 0.0 && (cx as usize) < used_cols && (cy as usize) < used_rows {
+                grid[cy as usize][cx as usize] = mark;
+            }
+        }
+        out = grid.into_iter().map(|l| l.into_iter().collect()).collect();
     }
     out
 }

@@ -105,6 +105,26 @@ pub fn intersect(polys: &[Polygon], region: &[Polygon]) -> Vec<Polygon> {
     ))
 }
 
+/// `polys` minus `region`, as polygons.
+pub fn difference(polys: &[Polygon], region: &[Polygon]) -> Vec<Polygon> {
+    if polys.is_empty() {
+        return Vec::new();
+    }
+    nest(boolean(
+        polygon_rings(polys),
+        polygon_rings(region),
+        Op::Difference,
+        FillRule::Positive,
+    ))
+}
+
+/// Polygons grown (delta > 0) or shrunk by `delta` mm with round joins,
+/// unioned again.
+pub fn offset_polygons(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
+    let rings: Vec<Ring> = polygon_rings(polys).cloned().collect();
+    union_rings(&offset_rings(&rings, delta))
+}
+
 /// Area in mm² of `polys` outside `region`.
 pub fn area_outside(polys: &[Polygon], region: &[Polygon]) -> f64 {
     if polys.is_empty() {
