@@ -1,5 +1,6 @@
 //! evaluate + paint + tile + union, on the default pattern and on a
 //! 20 × 20-tile version of it. Target: the 20 × 20 version under 10 ms.
+//! Also the printability check and the texture metrics of both.
 
 use std::path::PathBuf;
 
@@ -37,6 +38,16 @@ fn bench(c: &mut Criterion) {
         let region = paint::motif_region(&motif, p.quality.tolerance);
         g.bench_function("tile", |b| {
             b.iter(|| tiling::tile(p, std::hint::black_box(&region)).unwrap())
+        });
+        // printability and metrics, as the editor's status line needs them
+        let built = pipeline::build(&l).unwrap();
+        let mesh = pipeline::mesh(&l, &built).unwrap();
+        let limits = tessera::check::Limits::of(p).unwrap();
+        g.bench_function("check", |b| {
+            b.iter(|| tessera::check::check(p, std::hint::black_box(&built), Some(&mesh), &limits))
+        });
+        g.bench_function("metrics", |b| {
+            b.iter(|| tessera::metrics::metrics(p, std::hint::black_box(&built), &mesh))
         });
         g.finish();
     }

@@ -24,12 +24,14 @@
 //! Units: millimetres at every interface, integer micrometres at the
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
+pub mod check;
 pub mod compare;
 pub mod error;
 pub mod fasthash;
 pub mod geom;
 pub mod grammar;
 pub mod mesh;
+pub mod metrics;
 pub mod openscad;
 pub mod paint;
 pub mod pattern;
@@ -39,6 +41,7 @@ pub mod relief;
 pub mod scad;
 pub mod stats;
 pub mod svg;
+pub mod sweep;
 pub mod tiling;
 pub mod units;
 

@@ -44,6 +44,24 @@ enum Cmd {
         /// Show one motif instead of the tiled layout.
         #[arg(long)]
         motif: bool,
+        /// Mark printability violations (as `tessera check` finds them) with ×.
+        #[arg(long)]
+        violations: bool,
+    },
+    /// Check printability: thickness, gap and curvature radius against the
+    /// pattern's print limits, plus bed fit, island size, relief height and
+    /// overhang. Exit code 0 when clean, 1 with violations, 2 on bad input.
+    Check {
+        pattern: Option<PathBuf>,
+        /// The report as JSON.
+        #[arg(long)]
+        json: bool,
+        /// List every violation (the table shows the first 20).
+        #[arg(long)]
+        all: bool,
+        /// Layer height in mm for the height check (default 0.2).
+        #[arg(long)]
+        layer_height: Option<f64>,
     },
     /// Write the tiled pattern as SVG, or as an OpenSCAD program (--format scad).
     Export {
@@ -72,6 +90,10 @@ enum Cmd {
         pattern: Option<PathBuf>,
         #[arg(long)]
         json: bool,
+        /// Texture metrics: coverage, period, frequency, element-to-gap
+        /// ratio, protrusion, edge density, islands, Sa, Sq, Sdr.
+        #[arg(long)]
+        metrics: bool,
     },
     /// Check tessera's relief mesh against OpenSCAD/CGAL: export the design
     /// as SCAD, render it with OpenSCAD, and compare volume, area, bounding
@@ -88,6 +110,21 @@ enum Cmd {
         /// The table as JSON.
         #[arg(long)]
         json: bool,
+    },
+    /// Run a parameter grid: every combination of the --set values is
+    /// built, measured and checked, one CSV row each. Uses all cores.
+    Sweep {
+        pattern: PathBuf,
+        /// KEY=VALUES: KEY as tiling.gap, repeat.count or rules.2.angle;
+        /// VALUES as 6,8,10 or START:STOP:STEP (7:82:5). Repeatable.
+        #[arg(long = "set", required = true, value_name = "KEY=VALUES")]
+        settings: Vec<String>,
+        /// The CSV file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Also write each variant's pattern, SVG and STL into this folder.
+        #[arg(long, value_name = "DIR")]
+        each: Option<PathBuf>,
     },
     /// Write the pattern back as canonical TOML (as the editor saves it).
     Fmt {
@@ -160,7 +197,14 @@ fn caption(l: &Loaded, b: &Built) -> String {
     )
 }
 
-fn preview_lines(b: &Built, motif: bool, style: Style, cols: usize, rows: usize) -> Vec<String> {
+fn preview_lines(
+    b: &Built,
+    motif: bool,
+    marks: &[glam::DVec2],
+    style: Style,
+    cols: usize,
+    rows: usize,
+) -> Vec<String> {
     let o = preview::Options { style, cols, rows };
     if motif {
         let mut view = b.region.bbox;
@@ -170,8 +214,45 @@ fn preview_lines(b: &Built, motif: bool, style: Style, cols: usize, rows: usize)
         preview::render(b.region.polygons.iter(), view, None, o)
     } else {
         let view = b.layout.fabric.bbox();
-        preview::render(b.layout.polygons(), view, Some(&b.layout.fabric_polygon), o)
+        preview::render_marked(
+            b.layout.polygons(),
+            view,
+            Some(&b.layout.fabric_polygon),
+            marks,
+            o,
+        )
     }
+}
+
+/// The printability report of a loaded, built pattern.
+fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<tessera::check::Report, Error> {
+    let mut limits = tessera::check::Limits::of(&l.pattern)
+        .map_err(|e| l.source.error(&[e], Some(&l.pattern)))?;
+    if let Some(h) = layer {
+        if !(h > 0.0 && h <= 1.0) {
+            return Err(usage(
+                "--layer-height",
+                format!("--layer-height {h} is out of range"),
+                "a layer height between 0 and 1 mm, e.g. 0.2",
+            ));
+        }
+        limits.layer_height = h;
+    }
+    let m = pipeline::mesh(l, b)?;
+    Ok(tessera::check::check(&l.pattern, b, Some(&m), &limits))
+}
+
+/// A bad command-line value, as a located diagnostic.
+fn usage(what: &str, message: String, help: &str) -> Error {
+    Error::Input(vec![tessera::error::Diagnostic {
+        file: what.into(),
+        line: 1,
+        column: 1,
+        rule: None,
+        key: None,
+        message,
+        help: Some(help.into()),
+    }])
 }
 
 /// The preview lines and the caption under them.
@@ -179,12 +260,13 @@ fn preview_text(
     l: &Loaded,
     b: &Built,
     motif: bool,
+    marks: &[glam::DVec2],
     style: Style,
     cols: usize,
     rows: usize,
 ) -> String {
     let mut out = String::new();
-    for line in preview_lines(b, motif, style, cols, rows) {
+    for line in preview_lines(b, motif, marks, style, cols, rows) {
         out.push_str(&line);
         out.push('\n');
     }
@@ -265,7 +347,15 @@ fn run(cli: Cli) -> Result<u8, Error> {
             let l = loaded(None)?;
             let b = build(&l)?;
             let (w, h) = terminal_size();
-            out = preview_text(&l, &b, false, Style::Braille, w, h.saturating_sub(2).max(4));
+            out = preview_text(
+                &l,
+                &b,
+                false,
+                &[],
+                Style::Braille,
+                w,
+                h.saturating_sub(2).max(4),
+            );
             out.push_str("hint: `tessera new my.toml` starts your own pattern; `tessera --help` lists every command\n");
         }
         Some(Cmd::Preview {
@@ -274,14 +364,63 @@ fn run(cli: Cli) -> Result<u8, Error> {
             width,
             height,
             motif,
+            violations,
         }) => {
             let l = loaded(pattern.as_deref())?;
             let b = build(&l)?;
             let (tw, th) = terminal_size();
             let cols = width.unwrap_or(tw);
-            let rows = height.unwrap_or(th).saturating_sub(1).max(1);
+            let mut rows = height.unwrap_or(th).saturating_sub(1).max(1);
             let style = if ascii { Style::Ascii } else { Style::Braille };
-            out = preview_text(&l, &b, motif, style, cols, rows);
+            let rep = if violations {
+                rows = rows.saturating_sub(1).max(1);
+                Some(report(&l, &b, None)?)
+            } else {
+                None
+            };
+            let marks = rep.as_ref().map(|r| r.marks()).unwrap_or_default();
+            out = preview_text(&l, &b, motif, &marks, style, cols, rows);
+            if let Some(r) = rep {
+                out.push_str(&match r.violations.first() {
+                    None => "printable: no violations\n".to_string(),
+                    Some(v) => format!(
+                        "{} {} violations (marked {}); first: {}\n",
+                        r.violations.len(),
+                        "printability",
+                        if ascii {
+                            tessera::preview::MARK_ASCII
+                        } else {
+                            tessera::preview::MARK
+                        },
+                        v.message
+                    ),
+                });
+            }
+        }
+        Some(Cmd::Check {
+            pattern,
+            json,
+            all,
+            layer_height,
+        }) => {
+            use erased::Json;
+            let l = loaded(pattern.as_deref())?;
+            let b = build(&l)?;
+            let r = report(&l, &b, layer_height)?;
+            out = if json {
+                serde_json::json!({
+                    "pattern": l.source.file,
+                    "printable": r.is_clean(),
+                    "limits": r.limits,
+                    "violations": r.violations,
+                })
+                .json()?
+            } else {
+                format!("{}\n{}", l.source.file, r.table(if all { 0 } else { 20 }))
+            };
+            if !r.is_clean() {
+                code = 1;
+            }
         }
         Some(Cmd::Export {
             pattern,
@@ -321,7 +460,11 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 s.check
             );
         }
-        Some(Cmd::Info { pattern, json }) => {
+        Some(Cmd::Info {
+            pattern,
+            json,
+            metrics,
+        }) => {
             use erased::Json;
             if let Some(p) = pattern
                 .as_deref()
@@ -343,9 +486,18 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 let l = loaded(pattern.as_deref())?;
                 let b = build(&l)?;
                 let s = stats::stats(&b.layout, b.motif.shapes.len());
-                let m = pipeline::mesh(&l, &b)?.stats();
+                let mesh = pipeline::mesh(&l, &b)?;
+                let m = mesh.stats();
+                let mt = metrics.then(|| tessera::metrics::metrics(&l.pattern, &b, &mesh));
                 if json {
-                    out = serde_json::json!({ "layout": s, "mesh": m }).json()?;
+                    let mut v = serde_json::json!({ "layout": s, "mesh": m });
+                    if let Some(mt) = &mt {
+                        v["metrics"] =
+                            serde_json::to_value(mt).map_err(|e| Error::Internal(e.to_string()))?;
+                    }
+                    out = v.json()?;
+                } else if let Some(mt) = mt {
+                    out = format!("{}\n{mt}\n", l.source.file);
                 } else {
                     out = format!("{}\n{s}\nrelief mesh\n{m}\n", l.source.file);
                 }
@@ -403,6 +555,78 @@ fn run(cli: Cli) -> Result<u8, Error> {
             if !c.ok() {
                 code = 1;
             }
+        }
+        Some(Cmd::Sweep {
+            pattern,
+            settings,
+            output,
+            each,
+        }) => {
+            use tessera::sweep;
+            let base = loaded(Some(&pattern))?;
+            let doc: toml::Table =
+                toml::from_str(&base.source.text).map_err(|e| Error::Internal(e.to_string()))?;
+            let settings: Vec<sweep::Setting> = settings
+                .iter()
+                .map(|a| sweep::parse_setting(a, &doc))
+                .collect::<Result<_, _>>()?;
+            let grid = sweep::grid(&settings)?;
+            // every variant is validated before any work starts
+            let variants: Vec<Loaded> = grid
+                .iter()
+                .enumerate()
+                .map(|(i, v)| sweep::variant(&base, &settings, v, i))
+                .collect::<Result<_, _>>()?;
+            let total = variants.len();
+            let tty = std::io::stderr().is_terminal();
+            eprintln!(
+                "sweeping {total} variants on {} threads",
+                rayon::current_num_threads()
+            );
+            let tick = |n: usize| {
+                if tty {
+                    let w = 30;
+                    let f = n * w / total.max(1);
+                    eprint!("\r[{}{}] {n}/{total}", "#".repeat(f), "-".repeat(w - f));
+                }
+            };
+            let rows = sweep::run(&variants, &grid, &tick);
+            if tty {
+                eprintln!();
+            }
+            if let Some(dir) = &each {
+                std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+                    path: dir.clone(),
+                    source,
+                })?;
+                let stem = pattern
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().to_string())
+                    .unwrap_or_else(|| "variant".into());
+                for (i, l) in variants.iter().enumerate() {
+                    let name = dir.join(format!("{stem}-{i:04}"));
+                    write_atomic(
+                        &name.with_extension("toml"),
+                        load::to_toml(&l.pattern)?.as_bytes(),
+                    )?;
+                    if rows[i].error.is_none() {
+                        let b = build(l)?;
+                        let doc = svg::to_svg(&b.layout, &format!("{stem} variant {i}"));
+                        write_atomic(&name.with_extension("svg"), doc.as_bytes())?;
+                        let m = pipeline::mesh(l, &b)?;
+                        mesh::io::write(&m, &name.with_extension("stl"), false, &stem)?;
+                    }
+                }
+                eprintln!("wrote {total} variants into {}", dir.display());
+            }
+            write_out(&output, sweep::csv(&settings, &rows).as_bytes())?;
+            let ok = rows.iter().filter(|r| r.printable() == Some(true)).count();
+            let failed = rows.iter().filter(|r| r.error.is_some()).count();
+            eprintln!(
+                "wrote {}: {total} variants, {ok} printable, {} with violations, {failed} failed to build",
+                output.display(),
+                total - ok - failed
+            );
         }
         Some(Cmd::Fmt { pattern, output }) => {
             let l = loaded(pattern.as_deref())?;
