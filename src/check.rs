@@ -42,13 +42,6 @@ pub const DEFAULT_LAYER: f64 = 0.2;
 /// mm² (a 2 × 2 mm footprint).
 pub const DEFAULT_ISLAND: f64 = 4.0;
 
-/// Beds of the known printers, mm; the first is the default.
-pub const PRINTERS: &[(&str, [f64; 2])] = &[
-    ("generic-marlin", [220.0, 220.0]),
-    ("prusa-mk3s", [250.0, 210.0]),
-    ("klipper", [235.0, 235.0]),
-];
-
 /// Largest overhang from vertical, degrees, by material; the first is the
 /// default.
 pub const MATERIALS: &[(&str, f64)] = &[("pla", 50.0), ("abs", 45.0), ("tpu", 35.0)];
@@ -125,13 +118,25 @@ impl Limits {
     pub fn of(p: &Pattern) -> Result<Limits, Problem> {
         let pr = &p.print;
         let key = |k: &str| vec![Key::Field("print".into()), Key::Field(k.into())];
-        let printer = pr.printer.as_deref().unwrap_or(PRINTERS[0].0);
-        let bed = PRINTERS
+        let printer = pr
+            .printer
+            .as_deref()
+            .unwrap_or(crate::profile::DEFAULT_PRINTER);
+        // the printer profiles (embedded, and the user's) give the bed
+        let profiles = crate::profile::Profiles::discover()
+            .or_else(|_| crate::profile::Profiles::load(&[]))
+            .unwrap_or_default();
+        let bed = profiles
+            .printers
             .iter()
-            .find(|(n, _)| *n == printer)
-            .map(|x| x.1)
+            .find(|x| x.profile.name == printer)
+            .map(|x| x.profile.bed)
             .ok_or_else(|| {
-                let names: Vec<&str> = PRINTERS.iter().map(|x| x.0).collect();
+                let names: Vec<&str> = profiles
+                    .printers
+                    .iter()
+                    .map(|x| x.profile.name.as_str())
+                    .collect();
                 Problem::new(key("printer"), format!("unknown printer {printer:?}"))
                     .help(format!("printer = one of {}", names.join(", ")))
             })?;

@@ -126,6 +126,39 @@ enum Cmd {
         #[arg(long, value_name = "DIR")]
         each: Option<PathBuf>,
     },
+    /// Slice a pattern's relief (or a mesh) into G-code with the textile
+    /// pause: adhesion layer, pause for the fabric, the texture onto it.
+    Slice {
+        /// A pattern (.toml) or a mesh (.stl, .obj).
+        input: Option<PathBuf>,
+        #[command(flatten)]
+        opts: SliceOpts,
+        /// The G-code file.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Show one layer's toolpaths as braille: of a G-code file, or of a
+    /// pattern sliced with the same options as `slice`.
+    Layers {
+        /// A .gcode file, a pattern (.toml) or a mesh (.stl, .obj).
+        input: Option<PathBuf>,
+        /// The layer, from 0 (default: the first after the fabric pause).
+        #[arg(long)]
+        layer: Option<usize>,
+        #[arg(long)]
+        ascii: bool,
+        #[arg(long)]
+        width: Option<usize>,
+        #[arg(long)]
+        height: Option<usize>,
+        #[command(flatten)]
+        opts: SliceOpts,
+    },
+    /// List the material and printer profiles and where each comes from.
+    Profiles {
+        #[arg(long)]
+        json: bool,
+    },
     /// Write the pattern back as canonical TOML (as the editor saves it).
     Fmt {
         pattern: Option<PathBuf>,
@@ -140,6 +173,57 @@ enum Cmd {
         #[arg(long)]
         force: bool,
     },
+}
+
+/// The slicing options shared by `slice` and `layers`.
+#[derive(clap::Args, Clone)]
+struct SliceOpts {
+    /// Material profile (default: the pattern's print.material, else pla).
+    #[arg(long)]
+    material: Option<String>,
+    /// Printer profile (default: the pattern's print.printer, else generic-marlin).
+    #[arg(long)]
+    printer: Option<String>,
+    /// Fabric thickness, mm (default: print.fabric_thickness).
+    #[arg(long)]
+    fabric_thickness: Option<f64>,
+    /// Top of the adhesion layer, mm (default: print.adhesion_height).
+    #[arg(long)]
+    adhesion_height: Option<f64>,
+    /// More pause heights, mm (repeatable).
+    #[arg(long = "pause-at", value_name = "MM")]
+    pause_at: Vec<f64>,
+    #[arg(long)]
+    layer_height: Option<f64>,
+    /// Sparse infill: rectilinear, grid or triangles.
+    #[arg(long, value_enum)]
+    infill: Option<InfillArg>,
+    /// Sparse infill density, %.
+    #[arg(long)]
+    density: Option<f64>,
+    /// Wall count.
+    #[arg(long)]
+    perimeters: Option<u32>,
+    /// Seam placement: aligned, nearest or rear.
+    #[arg(long, value_enum)]
+    seam: Option<SeamArg>,
+    /// Relative E (M83) instead of absolute (M82).
+    #[arg(long)]
+    relative_e: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum InfillArg {
+    Rectilinear,
+    Grid,
+    Triangles,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SeamArg {
+    Aligned,
+    Nearest,
+    Rear,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -337,6 +421,140 @@ fn render_scad(scad: &Path, stl: &Path) -> Result<(), Error> {
     let took = took?;
     eprintln!("OpenSCAD rendered in {:.1} s", took.as_secs_f64());
     Ok(())
+}
+
+/// Slice a pattern or mesh with the command-line options.
+fn run_slice(
+    input: Option<&Path>,
+    opts: &SliceOpts,
+) -> Result<(tessera::slice::gcode::Output, String, String), Error> {
+    let SliceOpts {
+        material,
+        printer,
+        fabric_thickness,
+        adhesion_height,
+        pause_at,
+        layer_height,
+        infill,
+        density,
+        perimeters,
+        seam,
+        relative_e,
+    } = opts.clone();
+    use tessera::slice::{self, Settings};
+    let profiles = tessera::profile::Profiles::discover()?;
+    let mut st = Settings::default();
+    let (m, title, from, print) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
+        Some(p) => {
+            let (m, imp) = mesh::io::import(p)?;
+            if !imp.repaired.watertight {
+                return Err(Error::BadMesh {
+                    path: p.to_path_buf(),
+                    message: format!("cannot be sliced: {} (after repairs: {})", imp.repaired, imp.repairs),
+                    help: Some("slice a closed mesh: fix the holes in a mesh editor, or export it watertight".into()),
+                });
+            }
+            let name = p.display().to_string();
+            (m, name.clone(), name, None)
+        }
+        None => {
+            let l = loaded(input)?;
+            let b = build(&l)?;
+            let m = pipeline::mesh(&l, &b)?;
+            (
+                m,
+                l.source.file.clone(),
+                l.source.file.clone(),
+                Some(l.pattern.print.clone()),
+            )
+        }
+    };
+    if let Some(pr) = &print {
+        st.adhesion_height = pr.adhesion_height;
+        st.fabric_thickness = pr.fabric_thickness;
+        st.pause_at = pr.pause_at.clone();
+    }
+    let mat_name = material
+        .or_else(|| print.as_ref().and_then(|p| p.material.clone()))
+        .unwrap_or_else(|| tessera::profile::DEFAULT_MATERIAL.into());
+    let prn_name = printer
+        .or_else(|| print.as_ref().and_then(|p| p.printer.clone()))
+        .unwrap_or_else(|| tessera::profile::DEFAULT_PRINTER.into());
+    let mat = profiles.material(&mat_name, &from)?;
+    let prn = profiles.printer(&prn_name, &from)?;
+    let check = |what: &str, v: f64, lo: f64, hi: f64| -> Result<f64, Error> {
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(v)
+        } else {
+            Err(usage(
+                &format!("--{what}"),
+                format!("--{what} {v} is out of range"),
+                &format!("{lo} to {hi}"),
+            ))
+        }
+    };
+    if let Some(v) = fabric_thickness {
+        st.fabric_thickness = check("fabric-thickness", v, 0.0, 20.0)?;
+    }
+    if let Some(v) = adhesion_height {
+        st.adhesion_height = check("adhesion-height", v, 0.0, 1000.0)?;
+    }
+    for v in pause_at {
+        st.pause_at.push(check("pause-at", v, 0.0, 1000.0)?);
+    }
+    if let Some(v) = layer_height {
+        st.layer_height = check("layer-height", v, 0.04, prn.nozzle_diameter * 0.8)?;
+        st.first_layer_height = st.layer_height.max(0.2).min(prn.nozzle_diameter * 0.8);
+    }
+    if let Some(v) = density {
+        st.density = check("density", v, 0.0, 100.0)? / 100.0;
+    }
+    if let Some(v) = perimeters {
+        st.perimeters = check("perimeters", v as f64, 0.0, 20.0)? as u32;
+    }
+    st.width = prn.nozzle_diameter * 1.125;
+    st.relative_e = relative_e;
+    if let Some(i) = infill {
+        st.infill = match i {
+            InfillArg::Rectilinear => slice::Infill::Rectilinear,
+            InfillArg::Grid => slice::Infill::Grid,
+            InfillArg::Triangles => slice::Infill::Triangles,
+        };
+    }
+    if let Some(x) = seam {
+        st.seam = match x {
+            SeamArg::Aligned => slice::Seam::Aligned,
+            SeamArg::Nearest => slice::Seam::Nearest,
+            SeamArg::Rear => slice::Seam::Rear,
+        };
+    }
+    let tty = std::io::stderr().is_terminal();
+    let tick = |k: usize, n: usize| {
+        if tty && n >= 20 {
+            let w = 30;
+            let f = k * w / n.max(1);
+            eprint!(
+                "\rslicing [{}{}] {k}/{n} layers",
+                "#".repeat(f),
+                "-".repeat(w - f)
+            );
+        }
+    };
+    let o = slice::gcode::slice(&m, &st, mat, prn, &title, &tick).map_err(|e| match &print {
+        Some(_) => {
+            let l = loaded(input);
+            match l {
+                Ok(l) => l.source.error(&[e], Some(&l.pattern)),
+                Err(x) => x,
+            }
+        }
+        None => usage(&from, e.message.clone(), e.help.as_deref().unwrap_or("")),
+    });
+    if tty {
+        eprint!("\r\x1b[2K");
+    }
+    let o = o?;
+    Ok((o, mat.name.clone(), prn.name.clone()))
 }
 
 fn run(cli: Cli) -> Result<u8, Error> {
@@ -627,6 +845,146 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 output.display(),
                 total - ok - failed
             );
+        }
+        Some(Cmd::Slice {
+            input,
+            opts,
+            output,
+        }) => {
+            let (o, mat, prn) = run_slice(input.as_deref(), &opts)?;
+            write_out(&output, o.gcode.as_bytes())?;
+            out = format!(
+                "wrote {}: {} layers, {} pause(s), {mat} on {prn}, estimated {}, {:.2} m of filament ({:.1} g)\n",
+                output.display(),
+                o.layers,
+                o.pauses.len(),
+                tessera::slice::gcode::duration(o.time),
+                o.filament / 1000.0,
+                o.mass
+            );
+        }
+        Some(Cmd::Layers {
+            input,
+            layer,
+            ascii,
+            width,
+            height,
+            opts,
+        }) => {
+            let text = match input.as_deref().filter(|p| {
+                p.extension()
+                    .is_some_and(|e| e == "gcode" || e == "gco" || e == "g")
+            }) {
+                Some(p) => std::fs::read_to_string(p).map_err(|source| Error::Read {
+                    path: p.to_path_buf(),
+                    source,
+                })?,
+                None => run_slice(input.as_deref(), &opts)?.0.gcode,
+            };
+            let t = tessera::slice::read::read(&text);
+            if t.layers.is_empty() {
+                return Err(usage(
+                    "layers",
+                    "no ;LAYER: comments in this G-code".into(),
+                    "tessera reads G-code with ;LAYER:n markers (tessera's, Cura's, PrusaSlicer's with labels)",
+                ));
+            }
+            let n = layer.unwrap_or_else(|| {
+                t.pauses_after
+                    .first()
+                    .map_or(0, |p| (p + 1).min(t.layers.len() - 1))
+            });
+            if n >= t.layers.len() {
+                return Err(usage(
+                    "--layer",
+                    format!("there is no layer {n}"),
+                    &format!("--layer 0 to {}", t.layers.len() - 1),
+                ));
+            }
+            let l = &t.layers[n];
+            let mut view = tessera::geom::BBox::EMPTY;
+            for layer in &t.layers {
+                for p in &layer.paths {
+                    for q in p {
+                        view.add(*q);
+                    }
+                }
+            }
+            let pad = view.size().max_element().max(1.0) * 0.03;
+            view.min -= glam::DVec2::splat(pad);
+            view.max += glam::DVec2::splat(pad);
+            let (tw, th) = terminal_size();
+            let o = preview::Options {
+                style: if ascii { Style::Ascii } else { Style::Braille },
+                cols: width.unwrap_or(tw),
+                rows: height.unwrap_or(th).saturating_sub(2).max(1),
+            };
+            for line in preview::render_paths(&l.paths, view, &[], o) {
+                out.push_str(&line);
+                out.push('\n');
+            }
+            let pause = if t.pauses_after.contains(&n) {
+                " · the print pauses after this layer (lay the fabric)"
+            } else if n > 0 && t.pauses_after.contains(&(n - 1)) {
+                " · first layer on the fabric"
+            } else {
+                ""
+            };
+            out.push_str(&format!(
+                "layer {n} of {} · z {:.2} mm · {} paths, {:.0} mm extruded{pause}\n",
+                t.layers.len(),
+                l.z,
+                l.paths.len(),
+                l.extruded
+            ));
+        }
+        Some(Cmd::Profiles { json }) => {
+            use erased::Json;
+            let p = tessera::profile::Profiles::discover()?;
+            if json {
+                out = serde_json::json!({
+                    "search": tessera::profile::search_dirs().iter().map(|d| d.display().to_string()).collect::<Vec<_>>(),
+                    "materials": p.materials.iter().map(|m| serde_json::json!({"name": m.profile.name, "origin": m.origin, "profile": m.profile})).collect::<Vec<_>>(),
+                    "printers": p.printers.iter().map(|m| serde_json::json!({"name": m.profile.name, "origin": m.origin, "profile": m.profile})).collect::<Vec<_>>(),
+                })
+                .json()?;
+            } else {
+                out.push_str("materials\n");
+                for m in &p.materials {
+                    let x = &m.profile;
+                    out.push_str(&format!(
+                        "  {:<10} {:>3.0} °C / bed {:>3.0} °C, ≤ {} mm³/s, retract {} mm   [{}]\n",
+                        x.name,
+                        x.nozzle_temperature,
+                        x.bed_temperature,
+                        x.max_volumetric_speed,
+                        x.retract_length,
+                        m.origin
+                    ));
+                }
+                out.push_str("printers\n");
+                for m in &p.printers {
+                    let x = &m.profile;
+                    out.push_str(&format!(
+                        "  {:<16} {}×{} mm, nozzle {} mm, {:?}, pause {}   [{}]\n",
+                        x.name,
+                        x.bed[0],
+                        x.bed[1],
+                        x.nozzle_diameter,
+                        x.flavour,
+                        x.pause_command(),
+                        m.origin
+                    ));
+                }
+                out.push_str(&format!(
+                    "searched: {}\n",
+                    tessera::profile::search_dirs()
+                        .iter()
+                        .map(|d| d.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
         }
         Some(Cmd::Fmt { pattern, output }) => {
             let l = loaded(pattern.as_deref())?;

@@ -150,6 +150,22 @@ pub fn render_marked<'a>(
     marks: &[DVec2],
     o: Options,
 ) -> Vec<String> {
+    render_all(polys, view, frame, &[], marks, o)
+}
+
+/// Open polylines (toolpaths, mm) drawn one dot wide, with `marks`.
+pub fn render_paths(paths: &[Vec<DVec2>], view: BBox, marks: &[DVec2], o: Options) -> Vec<String> {
+    render_all(std::iter::empty(), view, None, paths, marks, o)
+}
+
+fn render_all<'a>(
+    polys: impl Iterator<Item = &'a Polygon>,
+    view: BBox,
+    frame: Option<&Polygon>,
+    paths: &[Vec<DVec2>],
+    marks: &[DVec2],
+    o: Options,
+) -> Vec<String> {
     let (dots_x, dots_y) = match o.style {
         Style::Braille => (2, 4),
         Style::Ascii => (1, 2),
@@ -176,6 +192,12 @@ pub fn render_marked<'a>(
     if let Some(f) = frame {
         let pts: Vec<DVec2> = f.outer.iter().map(|v| map(v.to_mm())).collect();
         r.stroke(&pts);
+    }
+    for path in paths {
+        for w in path.windows(2) {
+            // a two-point closed stroke is the segment drawn twice
+            r.stroke(&[map(w[0]), map(w[1])]);
+        }
     }
     let mut out = Vec::with_capacity(used_rows);
     for cy in 0..used_rows {

@@ -56,8 +56,17 @@ fn cut(a: DVec3, b: DVec3, h: f64) -> DVec2 {
 
 /// The oriented segments (material on the left) where z = h cuts `m`.
 pub fn segments(m: &Mesh, h: f64) -> Vec<(DVec2, DVec2)> {
+    segments_of(m, m.triangles.iter(), h)
+}
+
+/// [`segments`] over some of the mesh's triangles (a slicer's active set).
+pub fn segments_of<'a>(
+    m: &Mesh,
+    tris: impl Iterator<Item = &'a [u32; 3]>,
+    h: f64,
+) -> Vec<(DVec2, DVec2)> {
     let mut out = Vec::new();
-    for t in &m.triangles {
+    for t in tris {
         let p = m.triangle(t);
         let above = [p[0].z >= h, p[1].z >= h, p[2].z >= h];
         let n_above = above.iter().filter(|x| **x).count();
@@ -88,7 +97,11 @@ fn key(p: DVec2) -> IPoint {
 
 /// Section of a closed mesh at z = h.
 pub fn section(m: &Mesh, h: f64) -> Section {
-    let segs = segments(m, h);
+    chain(&segments(m, h))
+}
+
+/// Join cut segments into loops and union them (see the module notes).
+pub fn chain(segs: &[(DVec2, DVec2)]) -> Section {
     let mut starts: FastMap<IPoint, Vec<usize>> = FastMap::default();
     for (i, s) in segs.iter().enumerate() {
         starts.entry(key(s.0)).or_default().push(i);

@@ -223,6 +223,20 @@ fn hint_for(message: &str) -> Option<String> {
     None
 }
 
+/// Parse any TOML document into `T`, with serde's errors located to the
+/// file, line and column (used for profiles too).
+pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        let message = e.message().trim().to_string();
+        let offset = key_offset(text, &span, &message).unwrap_or(span.start);
+        let help = hint_for(&message);
+        Error::Input(vec![
+            Source::new(file, text).diagnostic(offset, message, help, None, None, None),
+        ])
+    })
+}
+
 /// Parse and validate a pattern from text.
 pub fn parse(file: &str, text: &str) -> Result<Loaded> {
     let source = Source::new(file, text);

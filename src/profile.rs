@@ -1,0 +1,296 @@
+//! Material and printer profiles (`profiles/materials/*.toml`,
+//! `profiles/printers/*.toml`). Copies of the bundled ones are embedded,
+//! so a fresh install works; files in these folders add to them or replace
+//! them by name, later ones winning:
+//!
+//! 1. `profiles/` in the working directory;
+//! 2. `$XDG_CONFIG_HOME/tessera/profiles` (or `~/.config/tessera/profiles`);
+//! 3. `$TESSERA_PROFILES`.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Diagnostic, Error, Result};
+use crate::pattern::load::parse_toml;
+
+/// A filament and how to print it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// °C.
+    pub nozzle_temperature: f64,
+    pub first_layer_nozzle_temperature: f64,
+    pub bed_temperature: f64,
+    pub first_layer_bed_temperature: f64,
+    /// Nozzle temperature while paused for the fabric, °C; none keeps the
+    /// printing temperature.
+    #[serde(default)]
+    pub standby_temperature: Option<f64>,
+    /// Fan, % of full.
+    pub fan: f64,
+    pub first_layer_fan: f64,
+    /// mm/s.
+    pub perimeter_speed: f64,
+    pub infill_speed: f64,
+    pub first_layer_speed: f64,
+    pub travel_speed: f64,
+    /// mm and mm/s.
+    pub retract_length: f64,
+    pub retract_speed: f64,
+    /// Lift on retracted travels, mm.
+    pub z_hop: f64,
+    /// mm³/s.
+    pub max_volumetric_speed: f64,
+    /// Extrusion multiplier.
+    pub flow: f64,
+    /// g/cm³.
+    pub density: f64,
+    /// The first layer printed onto the fabric: speed (mm/s) and flow
+    /// multiplier, so that the melt works into the fibres.
+    pub fabric_layer_speed: f64,
+    pub fabric_layer_flow: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Flavour {
+    Marlin,
+    Klipper,
+    Rrf,
+}
+
+impl Flavour {
+    /// The firmware's pause command.
+    pub fn pause(self) -> &'static str {
+        match self {
+            Flavour::Marlin => "M0",
+            Flavour::Klipper => "PAUSE",
+            Flavour::Rrf => "M226",
+        }
+    }
+}
+
+/// A printer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Printer {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub flavour: Flavour,
+    /// Overrides the flavour's pause command (e.g. M601, M600).
+    #[serde(default)]
+    pub pause_command: Option<String>,
+    /// Bed size, mm.
+    pub bed: [f64; 2],
+    pub max_height: f64,
+    pub nozzle_diameter: f64,
+    pub filament_diameter: f64,
+    /// mm/s², for the time estimate.
+    pub max_acceleration: f64,
+    /// Where the head waits while the fabric goes down, mm.
+    pub park: [f64; 2],
+    /// How far above the print the nozzle lifts for the pause, mm.
+    pub pause_lift: f64,
+    /// Templates: {first_layer_nozzle_temperature}, {nozzle_temperature},
+    /// {first_layer_bed_temperature}, {bed_temperature}, {bed_x}, {bed_y},
+    /// {max_height}.
+    pub start_gcode: String,
+    pub end_gcode: String,
+}
+
+impl Printer {
+    pub fn pause_command(&self) -> &str {
+        self.pause_command
+            .as_deref()
+            .unwrap_or(self.flavour.pause())
+    }
+}
+
+const EMBEDDED_MATERIALS: &[(&str, &str)] = &[
+    ("pla.toml", include_str!("../profiles/materials/pla.toml")),
+    ("abs.toml", include_str!("../profiles/materials/abs.toml")),
+    ("tpu.toml", include_str!("../profiles/materials/tpu.toml")),
+];
+const EMBEDDED_PRINTERS: &[(&str, &str)] = &[
+    (
+        "generic-marlin.toml",
+        include_str!("../profiles/printers/generic-marlin.toml"),
+    ),
+    (
+        "prusa-mk3s.toml",
+        include_str!("../profiles/printers/prusa-mk3s.toml"),
+    ),
+    (
+        "klipper.toml",
+        include_str!("../profiles/printers/klipper.toml"),
+    ),
+];
+
+/// The default printer's name.
+pub const DEFAULT_PRINTER: &str = "generic-marlin";
+/// The default material's name.
+pub const DEFAULT_MATERIAL: &str = "pla";
+
+/// Where a profile came from.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Found<T> {
+    pub profile: T,
+    /// "embedded" or the file's path.
+    pub origin: String,
+}
+
+/// Every known profile of both kinds.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Profiles {
+    pub materials: Vec<Found<Material>>,
+    pub printers: Vec<Found<Printer>>,
+}
+
+/// The folders searched for profiles, in order.
+pub fn search_dirs() -> Vec<PathBuf> {
+    let mut v = vec![PathBuf::from("profiles")];
+    if let Some(x) = std::env::var_os("XDG_CONFIG_HOME") {
+        v.push(PathBuf::from(x).join("tessera/profiles"));
+    } else if let Some(h) = std::env::var_os("HOME") {
+        v.push(PathBuf::from(h).join(".config/tessera/profiles"));
+    }
+    if let Some(x) = std::env::var_os("TESSERA_PROFILES") {
+        v.push(PathBuf::from(x));
+    }
+    v
+}
+
+fn add<T>(list: &mut Vec<Found<T>>, f: Found<T>, name: impl Fn(&T) -> &str) {
+    let n = name(&f.profile).to_string();
+    list.retain(|x| name(&x.profile) != n);
+    list.push(f);
+}
+
+fn files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+impl Profiles {
+    /// The embedded profiles, then those in `dirs`.
+    pub fn load(dirs: &[PathBuf]) -> Result<Profiles> {
+        let mut p = Profiles::default();
+        for (f, text) in EMBEDDED_MATERIALS {
+            let m: Material = parse_toml(&format!("<embedded>/materials/{f}"), text)?;
+            add(
+                &mut p.materials,
+                Found {
+                    profile: m,
+                    origin: "embedded".into(),
+                },
+                |m| &m.name,
+            );
+        }
+        for (f, text) in EMBEDDED_PRINTERS {
+            let m: Printer = parse_toml(&format!("<embedded>/printers/{f}"), text)?;
+            add(
+                &mut p.printers,
+                Found {
+                    profile: m,
+                    origin: "embedded".into(),
+                },
+                |m| &m.name,
+            );
+        }
+        for d in dirs {
+            for f in files(&d.join("materials")) {
+                let m: Material = parse_toml(&f.display().to_string(), &read(&f)?)?;
+                add(
+                    &mut p.materials,
+                    Found {
+                        profile: m,
+                        origin: f.display().to_string(),
+                    },
+                    |m| &m.name,
+                );
+            }
+            for f in files(&d.join("printers")) {
+                let m: Printer = parse_toml(&f.display().to_string(), &read(&f)?)?;
+                add(
+                    &mut p.printers,
+                    Found {
+                        profile: m,
+                        origin: f.display().to_string(),
+                    },
+                    |m| &m.name,
+                );
+            }
+        }
+        Ok(p)
+    }
+
+    /// The embedded profiles and those in the usual folders.
+    pub fn discover() -> Result<Profiles> {
+        Profiles::load(&search_dirs())
+    }
+
+    pub fn material(&self, name: &str, from: &str) -> Result<&Material> {
+        self.materials
+            .iter()
+            .find(|m| m.profile.name == name)
+            .map(|m| &m.profile)
+            .ok_or_else(|| {
+                unknown(
+                    "material",
+                    name,
+                    from,
+                    self.materials.iter().map(|m| m.profile.name.as_str()),
+                )
+            })
+    }
+
+    pub fn printer(&self, name: &str, from: &str) -> Result<&Printer> {
+        self.printers
+            .iter()
+            .find(|m| m.profile.name == name)
+            .map(|m| &m.profile)
+            .ok_or_else(|| {
+                unknown(
+                    "printer",
+                    name,
+                    from,
+                    self.printers.iter().map(|m| m.profile.name.as_str()),
+                )
+            })
+    }
+}
+
+fn unknown<'a>(kind: &str, name: &str, from: &str, names: impl Iterator<Item = &'a str>) -> Error {
+    let names: Vec<&str> = names.collect();
+    Error::Input(vec![Diagnostic {
+        file: from.into(),
+        line: 1,
+        column: 1,
+        rule: None,
+        key: None,
+        message: format!("unknown {kind} profile {name:?}"),
+        help: Some(format!(
+            "{kind} = one of {} (tessera profiles lists them and where they come from)",
+            names.join(", ")
+        )),
+    }])
+}

@@ -1,0 +1,749 @@
+//! G-code: paths in order, travels, extrusion amounts, the textile pauses
+//! and the estimates.
+//!
+//! - Extrusion: a bead of height h and width w has the cross-section of
+//!   Slic3r's rounded rectangle, h·(w − h·(1 − π/4)); E per mm of path is
+//!   that over the filament's cross-section, times the flow multiplier.
+//! - Travel: retract and z-hop when a travel is longer than
+//!   `retract_distance` or crosses an outline of the layer (on fabric a
+//!   dragging nozzle snags).
+//! - Pauses (section 2.5 of the paper): after the last layer at or below
+//!   each pause height, finish, retract, lift by the printer's
+//!   `pause_lift`, park at its `park` X/Y, drop the nozzle to the
+//!   material's standby temperature if it has one (the bed stays hot),
+//!   show a message and send the flavour's pause command. On resume:
+//!   reheat and wait, prime at the park position (away from the fabric),
+//!   retract, move XY to the next start at the safe height and only then
+//!   lower Z to the next layer plus the fabric thickness. Every layer
+//!   after a pause is raised by the fabric thickness, and the first layer
+//!   on the fabric prints at the material's fabric speed and flow.
+//! - Estimates: every move as a trapezoid from rest to rest at the
+//!   printer's acceleration; filament length and mass from E.
+
+use std::fmt::Write as _;
+
+use glam::{DVec2, DVec3};
+use rayon::prelude::*;
+
+use super::paths::{Path, Role, layer_paths};
+use super::{Layer, Seam, Settings, layers};
+use crate::error::{Key, Problem};
+use crate::geom::poly::Polygon;
+use crate::mesh::Mesh;
+use crate::profile::{Material, Printer};
+
+/// Safe travel height change speed, mm/s.
+const Z_SPEED: f64 = 10.0;
+/// Filament primed after a pause, mm (beyond undoing the retraction).
+const PRIME: f64 = 3.0;
+
+/// What was made, with the numbers for the header and the terminal.
+#[derive(Clone, Debug)]
+pub struct Output {
+    pub gcode: String,
+    pub layers: usize,
+    /// (layer index after which the print pauses, pause height asked for).
+    pub pauses: Vec<(usize, f64)>,
+    /// Seconds.
+    pub time: f64,
+    /// mm of filament and grams.
+    pub filament: f64,
+    pub mass: f64,
+    /// Where the model was moved to sit centred on the bed, mm.
+    pub offset: DVec2,
+}
+
+fn problem(key: &str, msg: String, help: &str) -> Problem {
+    Problem::new(
+        vec![Key::Field("print".into()), Key::Field(key.into())],
+        msg,
+    )
+    .help(help)
+}
+
+/// Time of a move of `d` mm at `v` mm/s with acceleration `a`, from rest
+/// to rest.
+pub fn move_time(d: f64, v: f64, a: f64) -> f64 {
+    if d <= 0.0 || v <= 0.0 {
+        return 0.0;
+    }
+    if d >= v * v / a {
+        d / v + v / a
+    } else {
+        2.0 * (d / a).sqrt()
+    }
+}
+
+/// Bead cross-section, mm² (Slic3r's rounded rectangle).
+pub fn bead_area(h: f64, w: f64) -> f64 {
+    h * (w - h * (1.0 - std::f64::consts::FRAC_PI_4))
+}
+
+struct Writer<'a> {
+    s: &'a Settings,
+    m: &'a Material,
+    p: &'a Printer,
+    out: String,
+    pos: DVec3,
+    e: f64,
+    retracted: bool,
+    time: f64,
+    filament: f64,
+    last_seam: Option<DVec2>,
+}
+
+/// A layer's outline edges bucketed on a grid, for travel checks.
+struct EdgeGrid {
+    cell: f64,
+    cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>>,
+}
+
+impl EdgeGrid {
+    fn new(region: &[Polygon], cell: f64) -> EdgeGrid {
+        let mut cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>> =
+            Default::default();
+        for r in region.iter().flat_map(|p| p.rings()) {
+            for i in 0..r.len() {
+                let (a, b) = (r[i].to_mm(), r[(i + 1) % r.len()].to_mm());
+                let (lo, hi) = (a.min(b), b.max(a));
+                for x in (lo.x / cell).floor() as i64..=(hi.x / cell).floor() as i64 {
+                    for y in (lo.y / cell).floor() as i64..=(hi.y / cell).floor() as i64 {
+                        cells.entry((x, y)).or_default().push((a, b));
+                    }
+                }
+            }
+        }
+        EdgeGrid { cell, cells }
+    }
+
+    fn crosses(&self, a: DVec2, b: DVec2) -> bool {
+        let (lo, hi) = (a.min(b), a.max(b));
+        for x in (lo.x / self.cell).floor() as i64..=(hi.x / self.cell).floor() as i64 {
+            for y in (lo.y / self.cell).floor() as i64..=(hi.y / self.cell).floor() as i64 {
+                if let Some(v) = self.cells.get(&(x, y))
+                    && v.iter().any(|(c, d)| segment_cross(a, b, *c, *d))
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+fn segment_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    let o = |p: DVec2, q: DVec2, r: DVec2| (q - p).perp_dot(r - p);
+    let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
+    (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
+}
+
+impl Writer<'_> {
+    fn line(&mut self, s: &str) {
+        self.out.push_str(s);
+        self.out.push('\n');
+    }
+
+    fn e_word(&mut self, de: f64) -> String {
+        self.e += de;
+        if self.s.relative_e {
+            format!("E{de:.5}")
+        } else {
+            format!("E{:.5}", self.e)
+        }
+    }
+
+    fn retract(&mut self) {
+        if self.retracted || self.m.retract_length <= 0.0 {
+            self.retracted = true;
+            return;
+        }
+        let e = self.e_word(-self.m.retract_length);
+        let f = self.m.retract_speed * 60.0;
+        self.line(&format!("G1 {e} F{f:.0} ; retract"));
+        self.time += self.m.retract_length / self.m.retract_speed;
+        self.retracted = true;
+    }
+
+    fn unretract(&mut self) {
+        if !self.retracted {
+            return;
+        }
+        self.retracted = false;
+        if self.m.retract_length <= 0.0 {
+            return;
+        }
+        let e = self.e_word(self.m.retract_length);
+        let f = self.m.retract_speed * 60.0;
+        self.line(&format!("G1 {e} F{f:.0} ; unretract"));
+        self.time += self.m.retract_length / self.m.retract_speed;
+    }
+
+    fn z_to(&mut self, z: f64) {
+        if (z - self.pos.z).abs() > 1e-9 {
+            self.line(&format!("G1 Z{z:.3} F{:.0}", Z_SPEED * 60.0));
+            self.time += (z - self.pos.z).abs() / Z_SPEED;
+            self.pos.z = z;
+        }
+    }
+
+    fn xy_to(&mut self, q: DVec2, speed: f64) {
+        let d = q.distance(self.pos.truncate());
+        if d > 1e-9 {
+            self.line(&format!("G0 X{:.3} Y{:.3} F{:.0}", q.x, q.y, speed * 60.0));
+            self.time += move_time(d, speed, self.p.max_acceleration);
+            self.pos.x = q.x;
+            self.pos.y = q.y;
+        }
+    }
+
+    /// Travel to `q` on the current layer at height `z`.
+    fn travel(&mut self, q: DVec2, z: f64, edges: &EdgeGrid, offset: DVec2) {
+        let from = self.pos.truncate();
+        let d = from.distance(q);
+        if d < 1e-6 {
+            return;
+        }
+        // long travels retract anyway; short ones when they cross an outline
+        if d > self.s.retract_distance || edges.crosses(from - offset, q - offset) {
+            self.retract();
+            // up (never down before the XY move: after a pause the nozzle
+            // is high above the fabric and comes down only over the start)
+            let hop = (z + self.m.z_hop).max(self.pos.z);
+            self.z_to(hop);
+            self.xy_to(q, self.m.travel_speed);
+            self.z_to(z);
+        } else {
+            self.xy_to(q, self.m.travel_speed);
+        }
+    }
+
+    /// One extrusion move; returns its length (the time is counted per
+    /// path, see [`Writer::path_time`]).
+    fn extrude(&mut self, q: DVec2, e_per_mm: f64, speed: f64) -> f64 {
+        let d = q.distance(self.pos.truncate());
+        if d < 1e-6 {
+            return 0.0;
+        }
+        let e = self.e_word(d * e_per_mm);
+        self.filament += d * e_per_mm;
+        self.line(&format!(
+            "G1 X{:.3} Y{:.3} {e} F{:.0}",
+            q.x,
+            q.y,
+            speed * 60.0
+        ));
+        self.pos.x = q.x;
+        self.pos.y = q.y;
+        d
+    }
+
+    /// A path's time: one trapezoid over its length, slowed at each corner
+    /// to a stop in proportion to how sharply it turns.
+    fn path_time(&mut self, pts: &[DVec2], speed: f64) {
+        let a = self.p.max_acceleration;
+        let mut run = 0.0;
+        for k in 1..pts.len() {
+            run += pts[k].distance(pts[k - 1]);
+            let sharp = k + 1 < pts.len() && {
+                let (u, v) = (pts[k] - pts[k - 1], pts[k + 1] - pts[k]);
+                u.length_squared() > 0.0
+                    && v.length_squared() > 0.0
+                    && u.normalize().dot(v.normalize()) < 0.5
+            };
+            if sharp || k + 1 == pts.len() {
+                self.time += move_time(run, speed, a);
+                run = 0.0;
+            }
+        }
+    }
+}
+
+/// Order paths nearest-neighbour from `start`, choosing each loop's seam
+/// and each line's direction.
+fn order(
+    mut paths: Vec<Path>,
+    start: DVec2,
+    seam: Seam,
+    last_seam: &mut Option<DVec2>,
+) -> Vec<Path> {
+    let mut out = Vec::with_capacity(paths.len());
+    let mut cur = start;
+    // walls before infill, and outer walls of a depth first
+    let rank = |r: Role| match r {
+        Role::InnerWall => 0,
+        Role::OuterWall => 1,
+        Role::GapFill => 2,
+        Role::Solid => 3,
+        Role::Sparse => 4,
+    };
+    paths.sort_by_key(|p| rank(p.role));
+    let mut groups: Vec<Vec<Path>> = Vec::new();
+    for p in paths {
+        match groups.last_mut() {
+            Some(g) if rank(g[0].role) == rank(p.role) => g.push(p),
+            _ => groups.push(vec![p]),
+        }
+    }
+    for g in groups {
+        if g[0].closed {
+            order_loops(g, &mut cur, seam, last_seam, &mut out);
+        } else {
+            order_lines(g, &mut cur, &mut out);
+        }
+    }
+    out
+}
+
+/// Loops nearest-neighbour by their bounds, each started at its seam.
+fn order_loops(
+    mut g: Vec<Path>,
+    cur: &mut DVec2,
+    seam: Seam,
+    last_seam: &mut Option<DVec2>,
+    out: &mut Vec<Path>,
+) {
+    let boxes: Vec<crate::geom::poly::BBox> = g
+        .iter()
+        .map(|p| crate::geom::poly::BBox::from_points(p.pts.iter()))
+        .collect();
+    let mut left: Vec<usize> = (0..g.len()).collect();
+    while !left.is_empty() {
+        let dist = |k: usize| {
+            let b = &boxes[k];
+            let c = cur.clamp(b.min, b.max);
+            c.distance_squared(*cur)
+        };
+        let (pos, _) = left
+            .iter()
+            .enumerate()
+            .map(|(pos, &k)| (pos, dist(k)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let k = left.swap_remove(pos);
+        let mut p = std::mem::replace(
+            &mut g[k],
+            Path {
+                role: Role::OuterWall,
+                pts: Vec::new(),
+                closed: true,
+            },
+        );
+        let target = match seam {
+            Seam::Nearest => *cur,
+            Seam::Aligned => last_seam.unwrap_or(*cur),
+            Seam::Rear => DVec2::new(boxes[k].center().x, boxes[k].max.y + 1e6),
+        };
+        let j = p
+            .pts
+            .iter()
+            .enumerate()
+            .map(|(j, q)| (j, q.distance_squared(target)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map_or(0, |x| x.0);
+        p.pts.rotate_left(j);
+        *last_seam = Some(p.pts[0]);
+        let first = p.pts[0];
+        p.pts.push(first);
+        *cur = first;
+        out.push(p);
+    }
+}
+
+/// Lines nearest-neighbour by either end, through a grid of their ends.
+fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
+    const CELL: f64 = 2.0;
+    let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
+    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
+    for (i, p) in g.iter().enumerate() {
+        grid.entry(key(p.pts[0])).or_default().push((i, false));
+        grid.entry(key(p.pts[p.pts.len() - 1]))
+            .or_default()
+            .push((i, true));
+    }
+    let mut used = vec![false; g.len()];
+    let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
+    let mut remaining = g.len();
+    while remaining > 0 {
+        let (cx, cy) = key(*cur);
+        let mut best: Option<(f64, usize, bool)> = None;
+        let mut r = 0i64;
+        loop {
+            for x in cx - r..=cx + r {
+                for y in cy - r..=cy + r {
+                    if (x - cx).abs() != r && (y - cy).abs() != r {
+                        continue; // the ring only
+                    }
+                    if let Some(v) = grid.get(&(x, y)) {
+                        for &(i, end) in v {
+                            if used[i] {
+                                continue;
+                            }
+                            let p = g[i].as_ref().unwrap();
+                            let q = if end {
+                                p.pts[p.pts.len() - 1]
+                            } else {
+                                p.pts[0]
+                            };
+                            let d = q.distance_squared(*cur);
+                            if best.is_none_or(|b| d < b.0) {
+                                best = Some((d, i, end));
+                            }
+                        }
+                    }
+                }
+            }
+            // anything in a farther ring is at least r cells away
+            if let Some(b) = best
+                && b.0.sqrt() <= r as f64 * CELL
+            {
+                break;
+            }
+            r += 1;
+            if r > 100_000 {
+                break;
+            }
+        }
+        let Some((_, i, end)) = best else { break };
+        used[i] = true;
+        remaining -= 1;
+        let mut p = g[i].take().unwrap();
+        if end {
+            p.pts.reverse();
+        }
+        *cur = p.pts[p.pts.len() - 1];
+        out.push(p);
+    }
+}
+
+fn fill_template(t: &str, m: &Material, p: &Printer) -> String {
+    t.replace(
+        "{first_layer_nozzle_temperature}",
+        &format!("{}", m.first_layer_nozzle_temperature),
+    )
+    .replace("{nozzle_temperature}", &format!("{}", m.nozzle_temperature))
+    .replace(
+        "{first_layer_bed_temperature}",
+        &format!("{}", m.first_layer_bed_temperature),
+    )
+    .replace("{bed_temperature}", &format!("{}", m.bed_temperature))
+    .replace("{bed_x}", &format!("{}", p.bed[0]))
+    .replace("{bed_y}", &format!("{}", p.bed[1]))
+    .replace("{max_height}", &format!("{}", p.max_height))
+}
+
+/// Slice `mesh` and write G-code. `tick(done, total)` reports layers.
+pub fn slice(
+    mesh: &Mesh,
+    s: &Settings,
+    m: &Material,
+    p: &Printer,
+    title: &str,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Output, Problem> {
+    let (lo, hi) = mesh.bbox();
+    let size = hi - lo;
+    if size.x > p.bed[0] || size.y > p.bed[1] {
+        return Err(problem(
+            "printer",
+            format!(
+                "the model is {:.1} × {:.1} mm, larger than the {} × {} mm bed of {}",
+                size.x, size.y, p.bed[0], p.bed[1], p.name
+            ),
+            "use a smaller fabric or design, or a printer with a larger bed",
+        ));
+    }
+    if size.z + s.fabric_thickness > p.max_height {
+        return Err(problem(
+            "printer",
+            format!(
+                "the model is {:.1} mm high, more than the printer's {} mm",
+                size.z, p.max_height
+            ),
+            "a lower relief or a taller printer",
+        ));
+    }
+    let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
+    let sliced: Vec<Layer> = layers(mesh, s);
+    let n = sliced.len();
+    if n == 0 {
+        return Err(problem(
+            "printer",
+            "the model has no layers".into(),
+            "slice a closed mesh with volume",
+        ));
+    }
+    // pauses
+    let top = sliced[n - 1].z;
+    let mut heights: Vec<f64> = std::iter::once(s.adhesion_height)
+        .chain(s.pause_at.iter().copied())
+        .collect();
+    heights.sort_by(|a, b| a.total_cmp(b));
+    heights.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut pauses: Vec<(usize, f64)> = Vec::new();
+    for &h in &heights {
+        if h >= top - 1e-9 {
+            return Err(problem(
+                if h == s.adhesion_height {
+                    "adhesion_height"
+                } else {
+                    "pause_at"
+                },
+                format!(
+                    "a pause at {h} mm is at or above the top of the model ({top:.2} mm): nothing would print onto the fabric"
+                ),
+                &format!("pause below {top:.2} mm"),
+            ));
+        }
+        match sliced.iter().rposition(|l| l.z <= h + 1e-6) {
+            Some(i) => pauses.push((i, h)),
+            None => {
+                return Err(problem(
+                    if h == s.adhesion_height {
+                        "adhesion_height"
+                    } else {
+                        "pause_at"
+                    },
+                    format!(
+                        "a pause at {h} mm is below the first layer ({} mm)",
+                        s.first_layer_height
+                    ),
+                    "pause at or above the first layer height",
+                ));
+            }
+        }
+    }
+    // toolpaths, in parallel
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let paths: Vec<Vec<Path>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let v = layer_paths(&sliced, i, s);
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            tick(k, n);
+            v
+        })
+        .collect();
+
+    let mut w = Writer {
+        s,
+        m,
+        p,
+        out: String::new(),
+        pos: DVec3::new(0.0, 0.0, 0.0),
+        e: 0.0,
+        retracted: false,
+        time: 0.0,
+        filament: 0.0,
+        last_seam: None,
+    };
+    w.line(fill_template(&p.start_gcode, m, p).trim_end());
+    w.line("G21 ; millimetres");
+    w.line("G90 ; absolute XYZ");
+    w.line(if s.relative_e {
+        "M83 ; relative E"
+    } else {
+        "M82 ; absolute E"
+    });
+    w.line("G92 E0");
+    let fil_area = std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2);
+    let mut raise = 0.0;
+    let mut fabric_layer = false;
+    w.pos = DVec3::new(0.0, 0.0, 0.0);
+    for (i, layer_paths) in paths.into_iter().enumerate() {
+        let z = sliced[i].z + raise;
+        let _ = writeln!(w.out, ";LAYER:{i}");
+        let _ = writeln!(w.out, ";Z:{z:.3}");
+        if i == 1 {
+            if m.nozzle_temperature != m.first_layer_nozzle_temperature {
+                w.line(&format!("M104 S{}", m.nozzle_temperature));
+            }
+            if m.bed_temperature != m.first_layer_bed_temperature {
+                w.line(&format!("M140 S{}", m.bed_temperature));
+            }
+        }
+        let fan = if i == 0 { m.first_layer_fan } else { m.fan };
+        if i <= 1 {
+            w.line(&format!("M106 S{:.0}", fan / 100.0 * 255.0));
+        }
+        let h = sliced[i].height;
+        let bead = bead_area(h, s.width);
+        let flow = m.flow
+            * if fabric_layer {
+                m.fabric_layer_flow
+            } else {
+                1.0
+            };
+        let e_per_mm = bead / fil_area * flow;
+        let cap = m.max_volumetric_speed / (bead * flow);
+        let edges = EdgeGrid::new(&sliced[i].region, 2.0);
+        let ordered = order(
+            layer_paths,
+            w.pos.truncate() - offset,
+            s.seam,
+            &mut w.last_seam,
+        );
+        let mut role = None;
+        // the layer's first move: up to z (never down onto the print)
+        if z > w.pos.z {
+            w.z_to(z);
+        }
+        for path in &ordered {
+            if role != Some(path.role) {
+                let _ = writeln!(w.out, ";TYPE:{}", path.role.tag());
+                role = Some(path.role);
+            }
+            let speed = if fabric_layer {
+                m.fabric_layer_speed
+            } else if i == 0 {
+                m.first_layer_speed
+            } else if path.role.is_wall() {
+                m.perimeter_speed
+            } else {
+                m.infill_speed
+            }
+            .min(cap);
+            let start = path.pts[0] + offset;
+            w.travel(start, z, &edges, offset);
+            w.z_to(z);
+            w.unretract();
+            for q in &path.pts[1..] {
+                w.extrude(*q + offset, e_per_mm, speed);
+            }
+            w.path_time(&path.pts, speed);
+        }
+        fabric_layer = false;
+        if let Some(k) = pauses.iter().position(|(li, _)| *li == i) {
+            let hz = pauses[k].1;
+            let _ = writeln!(
+                w.out,
+                ";PAUSE {} of {}: the adhesion layer is done at {hz} mm; lay the fabric ({} mm)",
+                k + 1,
+                pauses.len(),
+                s.fabric_thickness
+            );
+            w.retract();
+            let safe = z + p.pause_lift;
+            w.z_to(safe);
+            w.xy_to(DVec2::from(p.park), m.travel_speed);
+            if let Some(t) = m.standby_temperature {
+                w.line(&format!("M104 S{t} ; standby while the fabric goes down"));
+            }
+            w.line("M117 Lay the fabric, then resume");
+            let cmd = p.pause_command();
+            if cmd == "M0" {
+                w.line("M0 Lay the fabric and press to resume");
+            } else {
+                w.line(cmd);
+            }
+            w.line(";RESUME");
+            if m.standby_temperature.is_some() {
+                w.line(&format!("M109 S{} ; reheat and wait", m.nozzle_temperature));
+            }
+            // prime at the park position, away from the fabric
+            w.unretract();
+            let e = w.e_word(PRIME);
+            w.filament += PRIME;
+            w.line(&format!(
+                "G1 {e} F{:.0} ; prime away from the fabric",
+                m.retract_speed.min(5.0) * 60.0
+            ));
+            w.time += PRIME / m.retract_speed.min(5.0);
+            w.retract();
+            raise += s.fabric_thickness;
+            fabric_layer = true;
+            // the next layer's first point: XY first at the safe height, then Z
+            w.pos.z = safe;
+        }
+    }
+    w.retract();
+    w.line(fill_template(&p.end_gcode, m, p).trim_end());
+    let mass = w.filament * std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2) * m.density
+        / 1000.0;
+    let out = Output {
+        gcode: String::new(),
+        layers: n,
+        pauses,
+        time: w.time,
+        filament: w.filament,
+        mass,
+        offset,
+    };
+    let header = header(&out, s, m, p, title);
+    Ok(Output {
+        gcode: header + &w.out,
+        ..out
+    })
+}
+
+/// "1 h 02 m 03 s".
+pub fn duration(t: f64) -> String {
+    let t = t.round() as u64;
+    let (h, m, s) = (t / 3600, (t / 60) % 60, t % 60);
+    if h > 0 {
+        format!("{h} h {m:02} m {s:02} s")
+    } else {
+        format!("{m} m {s:02} s")
+    }
+}
+
+fn header(o: &Output, s: &Settings, m: &Material, p: &Printer, title: &str) -> String {
+    let mut h = String::new();
+    let _ = writeln!(
+        h,
+        "; generated by tessera {} from {title}",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(h, "; estimated printing time = {}", duration(o.time));
+    let _ = writeln!(h, "; estimated printing time (s) = {:.0}", o.time);
+    let _ = writeln!(h, "; filament used [mm] = {:.1}", o.filament);
+    let _ = writeln!(h, "; filament used [g] = {:.2}", o.mass);
+    let _ = writeln!(h, ";LAYER_COUNT:{}", o.layers);
+    for (i, z) in &o.pauses {
+        let _ = writeln!(h, "; pause after layer {i} (adhesion/pause height {z} mm)");
+    }
+    let _ = writeln!(
+        h,
+        "; model offset on the bed = {:.3}, {:.3}",
+        o.offset.x, o.offset.y
+    );
+    let _ = writeln!(h, "; --- settings ---");
+    if let Ok(t) = toml::to_string(s) {
+        for l in t.lines() {
+            let _ = writeln!(h, "; {l}");
+        }
+    }
+    let _ = writeln!(h, "; --- material ---");
+    if let Ok(t) = toml::to_string(m) {
+        for l in t.lines() {
+            let _ = writeln!(h, "; {l}");
+        }
+    }
+    let _ = writeln!(h, "; --- printer ---");
+    if let Ok(t) = toml::to_string(&PrinterHeader(p)) {
+        for l in t.lines() {
+            let _ = writeln!(h, "; {l}");
+        }
+    }
+    h
+}
+
+/// The printer without its multi-line templates, for the header.
+struct PrinterHeader<'a>(&'a Printer);
+
+impl serde::Serialize for PrinterHeader<'_> {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let p = self.0;
+        let mut st = ser.serialize_struct("printer", 9)?;
+        st.serialize_field("name", &p.name)?;
+        st.serialize_field("flavour", &p.flavour)?;
+        st.serialize_field("pause_command", p.pause_command())?;
+        st.serialize_field("bed", &p.bed)?;
+        st.serialize_field("max_height", &p.max_height)?;
+        st.serialize_field("nozzle_diameter", &p.nozzle_diameter)?;
+        st.serialize_field("filament_diameter", &p.filament_diameter)?;
+        st.serialize_field("park", &p.park)?;
+        st.serialize_field("pause_lift", &p.pause_lift)?;
+        st.end()
+    }
+}

@@ -1,0 +1,182 @@
+//! tessera's planar slicer: a closed mesh to layers of toolpaths.
+//!
+//! - [`layers`]: layer heights (a separate first layer), each cut at its
+//!   mid-height. One sweep over the triangles sorted by their lowest z
+//!   keeps the set that spans the current plane, so the work is
+//!   O(n log n + layers + cuts); the cuts of the layers run in parallel.
+//!   Cutting and loop closing are [`crate::mesh::section`]'s.
+//! - [`paths`]: per layer, walls by inward offsets, gap fill where a part
+//!   is too narrow for a wall, solid top and bottom skins, sparse infill.
+//! - [`gcode`]: ordering, travel with retraction and z-hop, extrusion
+//!   amounts, the layer–textile–layer pauses, time and filament estimates.
+
+pub mod gcode;
+pub mod paths;
+pub mod read;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::geom::poly::Polygon;
+use crate::mesh::Mesh;
+use crate::mesh::section::{chain, segments_of};
+
+/// Sparse infill patterns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Infill {
+    /// Parallel lines, the angle alternating ±45° by layer.
+    #[default]
+    Rectilinear,
+    /// Lines both ways on every layer.
+    Grid,
+    /// Lines three ways (0°, 60°, 120°): a stiff triangular lattice.
+    Triangles,
+}
+
+/// Where a wall loop starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Seam {
+    /// Nearest the previous layer's seam, so seams line up.
+    #[default]
+    Aligned,
+    /// Nearest the nozzle.
+    Nearest,
+    /// At the back (largest y).
+    Rear,
+}
+
+/// Slicing settings.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Settings {
+    pub layer_height: f64,
+    pub first_layer_height: f64,
+    /// Extrusion width, mm.
+    pub width: f64,
+    pub perimeters: u32,
+    pub top_layers: u32,
+    pub bottom_layers: u32,
+    pub infill: Infill,
+    /// Sparse infill density, 0..1.
+    pub density: f64,
+    /// How far infill reaches into the innermost wall, as a fraction of the
+    /// width.
+    pub infill_overlap: f64,
+    pub seam: Seam,
+    /// Travels longer than this (mm) retract and hop.
+    pub retract_distance: f64,
+    /// M83 relative E instead of M82 absolute.
+    pub relative_e: bool,
+    /// Top of the adhesion layer, mm: the print pauses there for the fabric.
+    pub adhesion_height: f64,
+    pub fabric_thickness: f64,
+    /// More pause heights, mm (each also inserts a fabric layer).
+    pub pause_at: Vec<f64>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            layer_height: 0.2,
+            first_layer_height: 0.2,
+            width: 0.45,
+            perimeters: 2,
+            top_layers: 4,
+            bottom_layers: 3,
+            infill: Infill::Rectilinear,
+            density: 0.2,
+            infill_overlap: 0.25,
+            seam: Seam::Aligned,
+            retract_distance: 2.0,
+            relative_e: false,
+            adhesion_height: 1.0,
+            fabric_thickness: 0.5,
+            pause_at: Vec::new(),
+        }
+    }
+}
+
+/// One sliced layer, in model coordinates.
+#[derive(Clone, Debug)]
+pub struct Layer {
+    /// Top of the layer, mm.
+    pub z: f64,
+    pub height: f64,
+    /// The region the layer prints, µm.
+    pub region: Vec<Polygon>,
+}
+
+/// The top of each layer for a mesh `top` mm high.
+pub fn layer_tops(top: f64, s: &Settings) -> Vec<f64> {
+    let mut z = vec![s.first_layer_height];
+    // a last layer thinner than half a layer is dropped
+    while z.last().copied().unwrap_or(0.0) + s.layer_height * 0.5 < top - 1e-9 {
+        let next = z.last().copied().unwrap_or(0.0) + s.layer_height;
+        z.push(next);
+    }
+    z
+}
+
+/// Slice a mesh into layers (the mesh's z starts at its lowest point).
+pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
+    if m.triangles.is_empty() {
+        return Vec::new();
+    }
+    let (lo, hi) = m.bbox();
+    let tops = layer_tops(hi.z - lo.z, s);
+    let cuts: Vec<f64> = tops
+        .iter()
+        .enumerate()
+        .map(|(i, z)| {
+            let h = if i == 0 {
+                s.first_layer_height
+            } else {
+                s.layer_height
+            };
+            lo.z + z - h * 0.5
+        })
+        .collect();
+    // the sweep: triangles by their lowest z; the active set spans the cut
+    let zr: Vec<(f64, f64)> = m
+        .triangles
+        .iter()
+        .map(|t| {
+            let p = m.triangle(t);
+            (
+                p[0].z.min(p[1].z).min(p[2].z),
+                p[0].z.max(p[1].z).max(p[2].z),
+            )
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..m.triangles.len()).collect();
+    order.sort_by(|a, b| zr[*a].0.total_cmp(&zr[*b].0));
+    let mut next = 0;
+    let mut active: Vec<usize> = Vec::new();
+    let mut sets: Vec<Vec<usize>> = Vec::with_capacity(cuts.len());
+    for &h in &cuts {
+        while next < order.len() && zr[order[next]].0 < h {
+            active.push(order[next]);
+            next += 1;
+        }
+        // a face is cut when one vertex is below the plane and one on or above
+        active.retain(|&t| zr[t].1 >= h);
+        sets.push(active.clone());
+    }
+    cuts.par_iter()
+        .zip(sets.par_iter())
+        .zip(tops.par_iter().enumerate())
+        .map(|((&h, set), (i, &z))| {
+            let segs = segments_of(m, set.iter().map(|&t| &m.triangles[t]), h);
+            Layer {
+                z,
+                height: if i == 0 {
+                    s.first_layer_height
+                } else {
+                    s.layer_height
+                },
+                region: chain(&segs).polygons,
+            }
+        })
+        .collect()
+}

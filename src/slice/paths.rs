@@ -1,0 +1,231 @@
+//! The toolpaths of one layer: walls, gap fill, solid skin, sparse infill.
+
+use glam::DVec2;
+
+use super::{Infill, Layer, Settings};
+use crate::geom::clip;
+use crate::geom::poly::Polygon;
+
+/// What a path prints (the `;TYPE:` of the G-code).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    OuterWall,
+    InnerWall,
+    GapFill,
+    Solid,
+    Sparse,
+}
+
+impl Role {
+    pub fn tag(self) -> &'static str {
+        match self {
+            Role::OuterWall => "WALL-OUTER",
+            Role::InnerWall => "WALL-INNER",
+            Role::GapFill => "GAP-FILL",
+            Role::Solid => "SKIN",
+            Role::Sparse => "FILL",
+        }
+    }
+
+    pub fn is_wall(self) -> bool {
+        matches!(self, Role::OuterWall | Role::InnerWall)
+    }
+}
+
+/// One extrusion path, mm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Path {
+    pub role: Role,
+    pub pts: Vec<DVec2>,
+    /// A loop: it ends where it starts.
+    pub closed: bool,
+}
+
+impl Path {
+    pub fn length(&self) -> f64 {
+        let mut l: f64 = self.pts.windows(2).map(|w| w[0].distance(w[1])).sum();
+        if self.closed && self.pts.len() > 2 {
+            l += self.pts[self.pts.len() - 1].distance(self.pts[0]);
+        }
+        l
+    }
+}
+
+fn area(p: &[Polygon]) -> f64 {
+    p.iter().map(Polygon::area_mm2).sum()
+}
+
+/// Parallel lines `spacing` apart at `angle` degrees, clipped to
+/// `region` (even-odd over all rings). The lines sit on a grid fixed in
+/// space, so they line up from layer to layer.
+pub fn lines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<(DVec2, DVec2)> {
+    if region.is_empty() || spacing <= 0.0 {
+        return Vec::new();
+    }
+    let rot = DVec2::from_angle(-angle.to_radians());
+    let back = DVec2::from_angle(angle.to_radians());
+    let rings: Vec<Vec<DVec2>> = region
+        .iter()
+        .flat_map(|p| p.rings())
+        .map(|r| r.iter().map(|q| rot.rotate(q.to_mm())).collect())
+        .collect();
+    // edges by their lowest y; a sweep keeps those the scanline crosses
+    let mut edges: Vec<(f64, f64, DVec2, DVec2)> = Vec::new();
+    for r in &rings {
+        for i in 0..r.len() {
+            let (a, b) = (r[i], r[(i + 1) % r.len()]);
+            if a.y != b.y {
+                edges.push((a.y.min(b.y), a.y.max(b.y), a, b));
+            }
+        }
+    }
+    if edges.is_empty() {
+        return Vec::new();
+    }
+    edges.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let y1 = edges.iter().map(|e| e.1).fold(f64::NEG_INFINITY, f64::max);
+    let mut out = Vec::new();
+    let mut k = (edges[0].0 / spacing - 0.5).ceil() as i64;
+    let mut xs: Vec<f64> = Vec::new();
+    let mut active: Vec<usize> = Vec::new();
+    let mut next = 0;
+    loop {
+        let y = (k as f64 + 0.5) * spacing;
+        if y > y1 {
+            break;
+        }
+        while next < edges.len() && edges[next].0 <= y {
+            active.push(next);
+            next += 1;
+        }
+        active.retain(|&e| edges[e].1 > y);
+        xs.clear();
+        for &e in &active {
+            let (_, _, a, b) = edges[e];
+            // half-open, so a line through a vertex counts it once
+            if (a.y <= y) != (b.y <= y) {
+                xs.push(a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x));
+            }
+        }
+        xs.sort_by(|a, b| a.total_cmp(b));
+        for pair in xs.chunks_exact(2) {
+            if pair[1] - pair[0] > 1e-3 {
+                out.push((
+                    back.rotate(DVec2::new(pair[0], y)),
+                    back.rotate(DVec2::new(pair[1], y)),
+                ));
+            }
+        }
+        k += 1;
+    }
+    out
+}
+
+fn line_paths(segs: Vec<(DVec2, DVec2)>, role: Role) -> impl Iterator<Item = Path> {
+    segs.into_iter().map(move |(a, b)| Path {
+        role,
+        pts: vec![a, b],
+        closed: false,
+    })
+}
+
+/// The region of layer `i` that the layers within `n` above (or below)
+/// all cover; empty past the ends of the stack.
+fn covered(layers: &[Layer], i: usize, n: u32, up: bool) -> Vec<Polygon> {
+    let mut acc: Option<Vec<Polygon>> = None;
+    for k in 1..=n as usize {
+        let j = if up { i + k } else { i.wrapping_sub(k) };
+        if j >= layers.len() {
+            return Vec::new();
+        }
+        acc = Some(match acc {
+            None => layers[j].region.clone(),
+            Some(a) => clip::intersect(&a, &layers[j].region),
+        });
+    }
+    acc.unwrap_or_else(|| layers[i].region.clone())
+}
+
+/// The paths of layer `i`, unordered: walls (outer first within each
+/// depth), gap fill, solid skin, sparse infill.
+pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
+    let region = &layers[i].region;
+    let w = s.width;
+    // beads overlap so the rounded rectangles tile the area (Slic3r's
+    // spacing): lines and loops sit this far apart
+    let sp = w - layers[i].height * (1.0 - std::f64::consts::FRAC_PI_4);
+    let mut out = Vec::new();
+    // walls
+    let mut innermost = region.clone();
+    for k in 0..s.perimeters {
+        let inset = w * 0.5 + sp * k as f64;
+        let loops = clip::offset_polygons(region, -inset);
+        if loops.is_empty() {
+            break;
+        }
+        let role = if k == 0 {
+            Role::OuterWall
+        } else {
+            Role::InnerWall
+        };
+        for p in &loops {
+            for r in p.rings() {
+                out.push(Path {
+                    role,
+                    pts: r.iter().map(|q| q.to_mm()).collect(),
+                    closed: true,
+                });
+            }
+        }
+        innermost = loops;
+    }
+    // parts too narrow for a wall: gap fill, never dropped
+    let opened = clip::offset_polygons(&clip::offset_polygons(region, -w * 0.5), w * 0.5);
+    let thin: Vec<Polygon> = clip::difference(region, &opened)
+        .into_iter()
+        .filter(|p| p.area_mm2() > w * w * 0.25)
+        .collect();
+    if !thin.is_empty() {
+        let mut segs = lines(&thin, 45.0, w);
+        if segs.is_empty() {
+            segs = lines(&thin, -45.0, w * 0.5);
+        }
+        out.extend(line_paths(segs, Role::GapFill));
+    }
+    // infill inside the innermost wall, reaching into it by the overlap
+    let infill = if s.perimeters == 0 {
+        region.clone()
+    } else {
+        clip::offset_polygons(&innermost, -sp * 0.5 + w * s.infill_overlap)
+    };
+    if area(&infill) <= 0.0 {
+        return out;
+    }
+    let above = covered(layers, i, s.top_layers, true);
+    let below = covered(layers, i, s.bottom_layers, false);
+    let inside = clip::intersect(&above, &below);
+    let sparse = clip::intersect(&infill, &inside);
+    let solid = clip::difference(&infill, &inside);
+    let turn = if i.is_multiple_of(2) { 45.0 } else { -45.0 };
+    out.extend(line_paths(lines(&solid, turn, sp), Role::Solid));
+    if s.density > 0.0 && !sparse.is_empty() {
+        let d = s.density.min(1.0);
+        let segs = match s.infill {
+            Infill::Rectilinear => lines(&sparse, turn, sp / d),
+            Infill::Grid => {
+                let mut v = lines(&sparse, 45.0, 2.0 * sp / d);
+                v.extend(lines(&sparse, -45.0, 2.0 * sp / d));
+                v
+            }
+            Infill::Triangles => {
+                let mut v = Vec::new();
+                for a in [0.0, 60.0, 120.0] {
+                    v.extend(lines(&sparse, a, 3.0 * sp / d));
+                }
+                v
+            }
+        };
+        out.extend(line_paths(segs, Role::Sparse));
+    }
+    out
+}

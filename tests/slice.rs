@@ -1,0 +1,477 @@
+//! The slicer and its G-code, read back with the gcode crate.
+
+use glam::DVec3;
+use tessera::mesh::Mesh;
+use tessera::profile::Profiles;
+use tessera::slice::{Settings, gcode, layers};
+
+/// An axis-aligned box, outward.
+fn cuboid(lo: DVec3, hi: DVec3) -> Mesh {
+    let v: Vec<DVec3> = (0..8)
+        .map(|i| {
+            DVec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+        .collect();
+    let t = vec![
+        [0, 2, 1],
+        [1, 2, 3], // bottom
+        [4, 5, 6],
+        [5, 7, 6], // top
+        [0, 1, 4],
+        [1, 5, 4], // front
+        [2, 6, 3],
+        [3, 6, 7], // back
+        [0, 4, 2],
+        [2, 4, 6], // left
+        [1, 3, 5],
+        [3, 7, 5], // right
+    ];
+    Mesh {
+        vertices: v,
+        triangles: t,
+    }
+}
+
+#[test]
+fn a_20mm_cube_slices_into_20mm_squares_on_every_layer() {
+    let m = cuboid(DVec3::ZERO, DVec3::splat(20.0));
+    let s = Settings::default();
+    let ls = layers(&m, &s);
+    assert_eq!(ls.len(), 100);
+    for l in &ls {
+        let a: f64 = l.region.iter().map(|p| p.area_mm2()).sum();
+        assert!((a - 400.0).abs() < 1e-6, "layer at {}: {a}", l.z);
+        assert_eq!(l.region.len(), 1);
+    }
+    assert!((ls[99].z - 20.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_relief_turned_by_90_degrees_has_the_same_area_on_every_layer() {
+    let l = tessera::pattern::load::load(Some(
+        &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scad-reference/swirl-2x2.toml"),
+    ))
+    .unwrap();
+    let b = tessera::pipeline::build(&l).unwrap();
+    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    let mut r = m.clone();
+    for v in &mut r.vertices {
+        *v = DVec3::new(-v.y, v.x, v.z);
+    }
+    let s = Settings::default();
+    let (a, b) = (layers(&m, &s), layers(&r, &s));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        let (ax, ay): (f64, f64) = (
+            x.region.iter().map(|p| p.area_mm2()).sum(),
+            y.region.iter().map(|p| p.area_mm2()).sum(),
+        );
+        // the cut points round to micrometres differently once turned
+        assert!(ax > 0.0 && ((ax - ay) / ax).abs() < 1e-5, "{ax} vs {ay}");
+    }
+}
+
+/// A G-code program as moves and commands; lines the gcode crate cannot
+/// read must be one of the firmware's text commands.
+#[derive(Debug, Default)]
+struct Machine {
+    x: f64,
+    y: f64,
+    z: f64,
+    e: f64,
+    /// (line, x, y, z, e, retract?) after every G0/G1.
+    moves: Vec<(usize, f64, f64, f64, f64, bool)>,
+    /// Lines that extrude while moving in XY.
+    extrusions: Vec<(usize, f64)>,
+    /// (line, M number, S value).
+    temps: Vec<(usize, u32, f64)>,
+    text: Vec<(usize, String)>,
+    layers: Vec<usize>,
+}
+
+fn run(src: &str) -> Machine {
+    use ::gcode::{Code, Value};
+    let mut m = Machine::default();
+    for (i, raw) in src.lines().enumerate() {
+        if raw.starts_with(";LAYER:") {
+            m.layers.push(i);
+        }
+        let line = raw.split(';').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let prog = match ::gcode::parse(line) {
+            Ok(p) => p,
+            Err(_) => {
+                assert!(
+                    ["M117 ", "M0 ", "PAUSE", "M862.3", "G28 W"]
+                        .iter()
+                        .any(|p| line.starts_with(p)),
+                    "line {}: {line:?} is not G-code",
+                    i + 1
+                );
+                m.text.push((i, line.to_string()));
+                continue;
+            }
+        };
+        for block in &prog.blocks {
+            for code in &block.codes {
+                let arg = |args: &[::gcode::Argument], c: char| {
+                    args.iter()
+                        .find(|a| a.letter == c)
+                        .and_then(|a| match a.value {
+                            Value::Literal(v) => Some(v as f64),
+                            _ => None,
+                        })
+                };
+                match code {
+                    Code::General(g) if g.number.major() <= 1 => {
+                        let (x0, y0, e0) = (m.x, m.y, m.e);
+                        if let Some(v) = arg(&g.args, 'X') {
+                            m.x = v;
+                        }
+                        if let Some(v) = arg(&g.args, 'Y') {
+                            m.y = v;
+                        }
+                        if let Some(v) = arg(&g.args, 'Z') {
+                            m.z = v;
+                        }
+                        let retract = raw.contains("; retract");
+                        if let Some(v) = arg(&g.args, 'E') {
+                            m.e = v;
+                        }
+                        if m.e > e0 && (m.x, m.y) != (x0, y0) {
+                            m.extrusions.push((i, m.z));
+                        }
+                        m.moves.push((i, m.x, m.y, m.z, m.e, retract));
+                    }
+                    Code::General(g) if g.number.major() == 92 => {
+                        if let Some(v) = arg(&g.args, 'E') {
+                            m.e = v;
+                        }
+                    }
+                    Code::Miscellaneous(c) if [104, 109, 140, 190].contains(&c.number.major()) => {
+                        if let Some(s) = arg(&c.args, 'S') {
+                            m.temps.push((i, c.number.major(), s));
+                        }
+                    }
+                    Code::Miscellaneous(c)
+                        if c.number.major() == 0
+                            || c.number.major() == 601
+                            || c.number.major() == 226 =>
+                    {
+                        m.text.push((i, line.to_string()));
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    m
+}
+
+fn slice_pattern(name: &str, material: &str, printer: &str, s: &Settings) -> gcode::Output {
+    let l = tessera::pattern::load::load(Some(
+        &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
+    ))
+    .unwrap();
+    let b = tessera::pipeline::build(&l).unwrap();
+    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    let p = Profiles::load(&[]).unwrap();
+    gcode::slice(
+        &m,
+        s,
+        p.material(material, "t").unwrap(),
+        p.printer(printer, "t").unwrap(),
+        name,
+        &|_, _| {},
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_gcode_keeps_to_the_bed_rises_and_pauses_as_the_paper_does() {
+    let s = Settings {
+        pause_at: vec![1.6],
+        ..Settings::default()
+    };
+    let prof = Profiles::load(&[]).unwrap();
+    let mat = prof.material("pla", "t").unwrap();
+    let prn = prof.printer("generic-marlin", "t").unwrap();
+    let o = slice_pattern(
+        "scad-reference/mirror-skew-loft.toml",
+        "pla",
+        "generic-marlin",
+        &s,
+    );
+    let m = run(&o.gcode);
+    // inside the bed
+    for &(i, x, y, z, _, _) in &m.moves {
+        assert!(
+            x >= 0.0 && x <= prn.bed[0] && y >= 0.0 && y <= prn.bed[1],
+            "line {i}: {x}, {y}"
+        );
+        assert!(z >= 0.0 && z <= prn.max_height);
+    }
+    // two pauses: after the adhesion layer (1.0 mm) and at 1.6 mm
+    assert_eq!(o.pauses.len(), 2);
+    let pauses: Vec<usize> = m
+        .text
+        .iter()
+        .filter(|(_, t)| t.starts_with("M0"))
+        .map(|t| t.0)
+        .collect();
+    assert_eq!(pauses.len(), 2, "{:?}", m.text);
+    // the layers before each pause end at or below its height
+    for (k, &(layer, h)) in o.pauses.iter().enumerate() {
+        let z_top = 0.2 + 0.2 * layer as f64;
+        assert!(
+            z_top <= h + 1e-6 && z_top + 0.2 > h + 1e-6,
+            "pause {k} after layer {layer} for {h}"
+        );
+    }
+    for &p in &pauses {
+        // before: retracted, lifted by pause_lift, parked
+        let before: Vec<_> = m.moves.iter().filter(|mv| mv.0 < p).collect();
+        let last = before.last().unwrap();
+        assert_eq!((last.1, last.2), (prn.park[0], prn.park[1]), "parked");
+        let printing_z = m.extrusions.iter().rev().find(|x| x.0 < p).unwrap().1;
+        assert!(
+            last.3 >= printing_z + prn.pause_lift - 1e-3,
+            "lifted: {} vs {}",
+            last.3,
+            printing_z
+        );
+        // after: the first move that changes Z comes after one that changes XY
+        let after: Vec<_> = m.moves.iter().filter(|mv| mv.0 > p).collect();
+        let first_xy = after
+            .iter()
+            .position(|mv| (mv.1, mv.2) != (last.1, last.2))
+            .unwrap();
+        let first_down = after.iter().position(|mv| mv.3 < last.3 - 1e-6).unwrap();
+        assert!(first_xy < first_down, "XY before Z after the pause");
+        // standby and reheat from the profile
+        assert!(m.temps.iter().any(|t| t.0 < p
+            && t.0 > p - 10
+            && t.1 == 104
+            && t.2 == mat.standby_temperature.unwrap()));
+        assert!(
+            m.temps
+                .iter()
+                .any(|t| t.0 > p && t.1 == 109 && t.2 == mat.nozzle_temperature)
+        );
+    }
+    // Z rises layer by layer (hops and the pause lifts come back down)
+    let mut layer_z = Vec::new();
+    for w in m.layers.windows(2) {
+        let zs: Vec<f64> = m
+            .moves
+            .iter()
+            .filter(|mv| mv.0 > w[0] && mv.0 < w[1] && !mv.5)
+            .map(|mv| mv.3)
+            .collect();
+        layer_z.push(zs.iter().copied().fold(f64::INFINITY, f64::min));
+    }
+    assert!(layer_z.windows(2).all(|w| w[1] > w[0]), "{layer_z:?}");
+    // every layer after a pause is raised by the fabric thickness
+    let first_after = o.pauses[0].0 + 1;
+    let nominal = 0.2 + 0.2 * first_after as f64;
+    assert!(
+        (layer_z[first_after] - (nominal + s.fabric_thickness)).abs() < 1e-3,
+        "{} vs {}",
+        layer_z[first_after],
+        nominal
+    );
+    // temperatures from the profile
+    assert!(
+        m.temps
+            .iter()
+            .any(|t| t.1 == 190 && t.2 == mat.first_layer_bed_temperature)
+    );
+    assert!(
+        m.temps
+            .iter()
+            .any(|t| t.1 == 109 && t.2 == mat.first_layer_nozzle_temperature)
+    );
+    // absolute E falls only in retractions
+    let mut e = 0.0;
+    for &(i, _, _, _, ee, retract) in &m.moves {
+        if ee < e - 1e-4 {
+            assert!(retract, "E fell at line {i} outside a retraction");
+        }
+        e = ee;
+    }
+    // header numbers
+    assert!(
+        o.gcode.contains("; estimated printing time") && o.gcode.contains("; filament used [g]")
+    );
+    assert!(o.time > 0.0 && o.filament > 0.0);
+}
+
+#[test]
+fn a_solid_cube_extrudes_its_volume() {
+    let m = cuboid(DVec3::ZERO, DVec3::splat(10.0));
+    let s = Settings {
+        density: 1.0,
+        adhesion_height: 0.2,
+        fabric_thickness: 0.0,
+        ..Settings::default()
+    };
+    let p = Profiles::load(&[]).unwrap();
+    let (mat, prn) = (
+        p.material("pla", "t").unwrap(),
+        p.printer("generic-marlin", "t").unwrap(),
+    );
+    let o = gcode::slice(&m, &s, mat, prn, "cube", &|_, _| {}).unwrap();
+    // extruded filament minus the prime after the pause, as plastic volume
+    let area = std::f64::consts::PI * (prn.filament_diameter * 0.5).powi(2);
+    let volume = (o.filament - 3.0) * area / mat.flow;
+    assert!(
+        (volume / 1000.0 - 1.0).abs() < 0.05,
+        "{volume} mm³ for a 1000 mm³ cube"
+    );
+}
+
+fn tessera() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("tessera").unwrap()
+}
+
+#[test]
+fn bad_slicing_input_is_exit_2_with_no_gcode() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out.gcode");
+    let fixture = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("scad-reference/mirror-skew-loft.toml");
+    // a pause above the top
+    let o = tessera()
+        .arg("slice")
+        .arg(&fixture)
+        .args(["--pause-at", "50", "-o"])
+        .arg(&out)
+        .assert()
+        .code(2);
+    assert!(String::from_utf8_lossy(&o.get_output().stderr).contains("above the top of the model"));
+    // an unknown profile
+    let o = tessera()
+        .arg("slice")
+        .arg(&fixture)
+        .args(["--material", "wood", "-o"])
+        .arg(&out)
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&o.get_output().stderr).to_string();
+    assert!(
+        err.contains("unknown material profile") && err.contains("pla, "),
+        "{err}"
+    );
+    // a profile with a missing field, in a user folder
+    let dir = tmp.path().join("profiles/materials");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("petg.toml"),
+        "name = \"petg\"\nnozzle_temperature = 240\n",
+    )
+    .unwrap();
+    let o = tessera()
+        .arg("slice")
+        .arg(&fixture)
+        .args(["--material", "petg", "-o"])
+        .arg(&out)
+        .env("TESSERA_PROFILES", tmp.path().join("profiles"))
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&o.get_output().stderr).to_string();
+    assert!(
+        err.contains("petg.toml:") && err.contains("missing field"),
+        "{err}"
+    );
+    // a mesh larger than the bed
+    let big = tmp.path().join("big.stl");
+    tessera::mesh::io::write(
+        &cuboid(DVec3::ZERO, DVec3::new(300.0, 10.0, 5.0)),
+        &big,
+        false,
+        "big",
+    )
+    .unwrap();
+    let o = tessera()
+        .arg("slice")
+        .arg(&big)
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .code(2);
+    assert!(String::from_utf8_lossy(&o.get_output().stderr).contains("larger than the"));
+    // an open mesh
+    let mut open = cuboid(DVec3::ZERO, DVec3::splat(10.0));
+    open.triangles.pop();
+    let f = tmp.path().join("open.stl");
+    tessera::mesh::io::write(&open, &f, false, "open").unwrap();
+    let o = tessera()
+        .arg("slice")
+        .arg(&f)
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .code(2);
+    assert!(String::from_utf8_lossy(&o.get_output().stderr).contains("cannot be sliced"));
+    assert!(!out.exists(), "no partial G-code");
+    // and a good run writes it, with a summary
+    let o = tessera()
+        .arg("slice")
+        .arg(&fixture)
+        .args(["--material", "tpu", "--printer", "klipper", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(String::from_utf8_lossy(&o.get_output().stdout).contains("1 pause(s)"));
+    let g = std::fs::read_to_string(&out).unwrap();
+    assert!(g.lines().any(|l| l == "PAUSE"), "Klipper pauses with PAUSE");
+}
+
+#[test]
+fn the_layer_view_reads_the_gcode_back() {
+    let s = Settings::default();
+    let o = slice_pattern(
+        "scad-reference/mirror-skew-loft.toml",
+        "pla",
+        "prusa-mk3s",
+        &s,
+    );
+    let t = tessera::slice::read::read(&o.gcode);
+    assert_eq!(t.layers.len(), o.layers);
+    assert_eq!(
+        t.pauses_after,
+        o.pauses.iter().map(|p| p.0).collect::<Vec<_>>()
+    );
+    assert!(
+        t.layers
+            .iter()
+            .all(|l| !l.paths.is_empty() && l.extruded > 0.0)
+    );
+    // the prusa profile pauses with M601
+    assert!(o.gcode.lines().any(|l| l.starts_with("M601")));
+    // layer z: the layer after the pause is raised by the fabric
+    let k = o.pauses[0].0;
+    assert!((t.layers[k + 1].z - t.layers[k].z - 0.2 - s.fabric_thickness).abs() < 1e-3);
+    let fixture = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("scad-reference/mirror-skew-loft.toml");
+    let out = tessera()
+        .arg("layers")
+        .arg(&fixture)
+        .args(["--width", "40", "--height", "12"])
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
+    assert!(text.contains("first layer on the fabric"), "{text}");
+    tessera()
+        .arg("layers")
+        .arg(&fixture)
+        .args(["--layer", "999"])
+        .assert()
+        .code(2);
+}
