@@ -125,6 +125,19 @@ pub fn offset_polygons(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
     union_rings(&offset_rings(&rings, delta))
 }
 
+/// [`offset_polygons`] with mitred joins (limit 2): straight wall loops for
+/// the slicer, without the arc points round joins add at every corner.
+pub fn offset_polygons_miter(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
+    let rings: Vec<Ring> = polygon_rings(polys).cloned().collect();
+    union_rings(&from_paths(inflate(
+        to_paths(&rings),
+        delta,
+        JoinType::Miter,
+        EndType::Polygon,
+        MITER_LIMIT,
+    )))
+}
+
 /// Area in mm² of `polys` outside `region`.
 pub fn area_outside(polys: &[Polygon], region: &[Polygon]) -> f64 {
     if polys.is_empty() {

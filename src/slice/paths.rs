@@ -157,9 +157,10 @@ pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
     let mut out = Vec::new();
     // walls
     let mut innermost = region.clone();
+    let mut first_loops: Vec<Polygon> = Vec::new();
     for k in 0..s.perimeters {
         let inset = w * 0.5 + sp * k as f64;
-        let loops = clip::offset_polygons(region, -inset);
+        let loops = clip::offset_polygons_miter(region, -inset);
         if loops.is_empty() {
             break;
         }
@@ -177,10 +178,20 @@ pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
                 });
             }
         }
+        if k == 0 {
+            first_loops = loops.clone();
+        }
         innermost = loops;
     }
-    // parts too narrow for a wall: gap fill, never dropped
-    let opened = clip::offset_polygons(&clip::offset_polygons(region, -w * 0.5), w * 0.5);
+    // parts too narrow for a wall: gap fill, never dropped (what the
+    // first wall's bead, grown back, does not cover)
+    let first = if s.perimeters > 0 {
+        None
+    } else {
+        Some(clip::offset_polygons_miter(region, -w * 0.5))
+    };
+    let first = first.as_ref().unwrap_or(&first_loops);
+    let opened = clip::offset_polygons_miter(first, w * 0.5);
     let thin: Vec<Polygon> = clip::difference(region, &opened)
         .into_iter()
         .filter(|p| p.area_mm2() > w * w * 0.25)
@@ -196,7 +207,7 @@ pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
     let infill = if s.perimeters == 0 {
         region.clone()
     } else {
-        clip::offset_polygons(&innermost, -sp * 0.5 + w * s.infill_overlap)
+        clip::offset_polygons_miter(&innermost, -sp * 0.5 + w * s.infill_overlap)
     };
     if area(&infill) <= 0.0 {
         return out;
