@@ -164,6 +164,24 @@ impl Error {
 }
 
 impl Error {
+    /// Bad input that is not in a file (a command-line value, a profile
+    /// name): `what` stands where the file name would.
+    pub fn usage(
+        what: impl Into<String>,
+        message: impl Into<String>,
+        help: impl Into<String>,
+    ) -> Error {
+        Error::Input(vec![Diagnostic {
+            file: what.into(),
+            line: 1,
+            column: 1,
+            rule: None,
+            key: None,
+            message: message.into(),
+            help: Some(help.into()),
+        }])
+    }
+
     /// The exit code of the binary: 2 for bad input, 3 when an outside
     /// program is missing or failed, 1 otherwise.
     pub fn exit_code(&self) -> u8 {

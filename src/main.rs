@@ -326,17 +326,9 @@ fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<tessera::check::R
     Ok(tessera::check::check(&l.pattern, b, Some(&m), &limits))
 }
 
-/// A bad command-line value, as a located diagnostic.
+/// A bad command-line value.
 fn usage(what: &str, message: String, help: &str) -> Error {
-    Error::Input(vec![tessera::error::Diagnostic {
-        file: what.into(),
-        line: 1,
-        column: 1,
-        rule: None,
-        key: None,
-        message,
-        help: Some(help.into()),
-    }])
+    Error::usage(what, message, help)
 }
 
 /// The preview lines and the caption under them.
@@ -602,9 +594,8 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 out.push_str(&match r.violations.first() {
                     None => "printable: no violations\n".to_string(),
                     Some(v) => format!(
-                        "{} {} violations (marked {}); first: {}\n",
+                        "{} printability violations (marked {}); first: {}\n",
                         r.violations.len(),
-                        "printability",
                         if ascii {
                             tessera::preview::MARK_ASCII
                         } else {
@@ -996,15 +987,11 @@ fn run(cli: Cli) -> Result<u8, Error> {
         }
         Some(Cmd::New { file, force }) => {
             if file.exists() && !force {
-                return Err(Error::Input(vec![tessera::error::Diagnostic {
-                    file: file.display().to_string(),
-                    line: 1,
-                    column: 1,
-                    rule: None,
-                    key: None,
-                    message: "the file exists already".into(),
-                    help: Some("pick another name, or pass --force to overwrite it".into()),
-                }]));
+                return Err(Error::usage(
+                    file.display().to_string(),
+                    "the file exists already",
+                    "pick another name, or pass --force to overwrite it",
+                ));
             }
             write_atomic(&file, tessera::pattern::DEFAULT_SOURCE.as_bytes())?;
             eprintln!(

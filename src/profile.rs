@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Diagnostic, Error, Result};
+use crate::error::{Error, Result};
 use crate::pattern::load::parse_toml;
 
 /// A filament and how to print it.
@@ -281,16 +281,12 @@ impl Profiles {
 
 fn unknown<'a>(kind: &str, name: &str, from: &str, names: impl Iterator<Item = &'a str>) -> Error {
     let names: Vec<&str> = names.collect();
-    Error::Input(vec![Diagnostic {
-        file: from.into(),
-        line: 1,
-        column: 1,
-        rule: None,
-        key: None,
-        message: format!("unknown {kind} profile {name:?}"),
-        help: Some(format!(
+    Error::usage(
+        from,
+        format!("unknown {kind} profile {name:?}"),
+        format!(
             "{kind} = one of {} (tessera profiles lists them and where they come from)",
             names.join(", ")
-        )),
-    }])
+        ),
+    )
 }

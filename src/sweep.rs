@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::check::{self, Kind, Report};
-use crate::error::{Diagnostic, Error, Result};
+use crate::error::{Error, Result};
 use crate::metrics::{self, Metrics};
 use crate::pattern::load::{self, Loaded};
 use crate::pipeline;
@@ -44,15 +44,7 @@ pub enum PathStep {
 }
 
 fn bad(setting: &str, message: String, help: &str) -> Error {
-    Error::Input(vec![Diagnostic {
-        file: format!("--set {setting}"),
-        line: 1,
-        column: 1,
-        rule: None,
-        key: None,
-        message,
-        help: Some(help.into()),
-    }])
+    Error::usage(format!("--set {setting}"), message, help)
 }
 
 const KEY_HELP: &str = "KEY is SECTION.FIELD (tiling.gap, relief.height, primitive.size), RULE.FIELD (repeat.count) or rules.N.FIELD (N from 1)";

@@ -481,13 +481,14 @@ pub fn slice(
     heights.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
     let mut pauses: Vec<(usize, f64)> = Vec::new();
     for &h in &heights {
+        let key = if h == s.adhesion_height {
+            "adhesion_height"
+        } else {
+            "pause_at"
+        };
         if h >= top - 1e-9 {
             return Err(problem(
-                if h == s.adhesion_height {
-                    "adhesion_height"
-                } else {
-                    "pause_at"
-                },
+                key,
                 format!(
                     "a pause at {h} mm is at or above the top of the model ({top:.2} mm): nothing would print onto the fabric"
                 ),
@@ -498,11 +499,7 @@ pub fn slice(
             Some(i) => pauses.push((i, h)),
             None => {
                 return Err(problem(
-                    if h == s.adhesion_height {
-                        "adhesion_height"
-                    } else {
-                        "pause_at"
-                    },
+                    key,
                     format!(
                         "a pause at {h} mm is below the first layer ({} mm)",
                         s.first_layer_height
