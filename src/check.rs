@@ -123,9 +123,7 @@ impl Limits {
             .as_deref()
             .unwrap_or(crate::profile::DEFAULT_PRINTER);
         // the printer profiles (embedded, and the user's) give the bed
-        let profiles = crate::profile::Profiles::discover()
-            .or_else(|_| crate::profile::Profiles::load(&[]))
-            .unwrap_or_default();
+        let profiles = crate::profile::Profiles::cached();
         let bed = profiles
             .printers
             .iter()

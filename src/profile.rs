@@ -248,6 +248,19 @@ impl Profiles {
         Profiles::load(&search_dirs())
     }
 
+    /// [`Profiles::discover`] once per process (a check or a sweep asks
+    /// for the bed many times), falling back to the embedded profiles when
+    /// a user file is broken; `slice` reports such files through
+    /// `discover`.
+    pub fn cached() -> &'static Profiles {
+        static ONCE: std::sync::OnceLock<Profiles> = std::sync::OnceLock::new();
+        ONCE.get_or_init(|| {
+            Profiles::discover()
+                .or_else(|_| Profiles::load(&[]))
+                .unwrap_or_default()
+        })
+    }
+
     pub fn material(&self, name: &str, from: &str) -> Result<&Material> {
         self.materials
             .iter()
