@@ -643,7 +643,11 @@ fn run(cli: Cli) -> Result<u8, Error> {
                     &b.layout,
                     l.pattern.name.as_deref().unwrap_or(&l.source.file),
                 ),
-                Format::Scad => pipeline::scad(&l, &b)?,
+                Format::Scad => {
+                    // the relief settings are checked as `render` would
+                    pipeline::mesh(&l, &b)?;
+                    pipeline::scad(&l, &b)?
+                }
             };
             write_out(&output, doc.as_bytes())?;
             if output != Path::new("-") {
