@@ -20,7 +20,7 @@ use tessera::{stats, svg};
     about = "Tessellated relief textures for 3-D printing onto fabric"
 )]
 #[command(
-    after_help = "Without a command, tessera previews the embedded default pattern.\nPATTERN is a TOML pattern file; when it is left out, the embedded default is used."
+    after_help = "Without a command, tessera opens the editor on the embedded default pattern (in a terminal; piped, it prints the preview).\nPATTERN is a TOML pattern file; when it is left out, the embedded default is used."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -166,6 +166,10 @@ enum Cmd {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// The terminal editor: the rule stack, parameters, a live braille
+    /// preview, the checks and slicing. `?` in the editor lists the keys.
+    /// A file that does not exist yet starts from the default pattern.
+    Edit { pattern: Option<PathBuf> },
     /// Start a new pattern file from the embedded default.
     New {
         file: PathBuf,
@@ -290,22 +294,7 @@ fn preview_lines(
     rows: usize,
 ) -> Vec<String> {
     let o = preview::Options { style, cols, rows };
-    if motif {
-        let mut view = b.region.bbox;
-        let pad = view.size().max_element() * 0.05;
-        view.min -= glam::DVec2::splat(pad);
-        view.max += glam::DVec2::splat(pad);
-        preview::render(b.region.polygons.iter(), view, None, o)
-    } else {
-        let view = b.layout.fabric.bbox();
-        preview::render_marked(
-            b.layout.polygons(),
-            view,
-            Some(&b.layout.fabric_polygon),
-            marks,
-            o,
-        )
-    }
+    preview::of_built(b, motif, None, marks, o)
 }
 
 /// The printability report of a loaded, built pattern.
@@ -435,7 +424,6 @@ fn run_slice(
     } = opts.clone();
     use tessera::slice::{self, Settings};
     let profiles = tessera::profile::Profiles::discover()?;
-    let mut st = Settings::default();
     let (m, title, from, print) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
         Some(p) => {
             let (m, imp) = mesh::io::import(p)?;
@@ -461,11 +449,6 @@ fn run_slice(
             )
         }
     };
-    if let Some(pr) = &print {
-        st.adhesion_height = pr.adhesion_height;
-        st.fabric_thickness = pr.fabric_thickness;
-        st.pause_at = pr.pause_at.clone();
-    }
     let mat_name = material
         .or_else(|| print.as_ref().and_then(|p| p.material.clone()))
         .unwrap_or_else(|| tessera::profile::DEFAULT_MATERIAL.into());
@@ -474,6 +457,7 @@ fn run_slice(
         .unwrap_or_else(|| tessera::profile::DEFAULT_PRINTER.into());
     let mat = profiles.material(&mat_name, &from)?;
     let prn = profiles.printer(&prn_name, &from)?;
+    let mut st = Settings::for_print(print.as_ref(), prn);
     let check = |what: &str, v: f64, lo: f64, hi: f64| -> Result<f64, Error> {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(v)
@@ -504,7 +488,6 @@ fn run_slice(
     if let Some(v) = perimeters {
         st.perimeters = check("perimeters", v as f64, 0.0, 20.0)? as u32;
     }
-    st.width = prn.nozzle_diameter * 1.125;
     st.relative_e = relative_e;
     if let Some(i) = infill {
         st.infill = match i {
@@ -553,6 +536,19 @@ fn run(cli: Cli) -> Result<u8, Error> {
     let mut out = String::new();
     let mut code = 0;
     match cli.command {
+        None if std::io::stdin().is_terminal() && std::io::stdout().is_terminal() => {
+            tessera::edit::term::run(tessera::edit::term::open(None)?)?;
+        }
+        Some(Cmd::Edit { pattern }) => {
+            if !(std::io::stdin().is_terminal() && std::io::stdout().is_terminal()) {
+                return Err(Error::usage(
+                    "edit",
+                    "the editor needs a terminal (standard input and output are not one)",
+                    "run it in a terminal, or use `tessera preview` for a printed preview",
+                ));
+            }
+            tessera::edit::term::run(tessera::edit::term::open(pattern)?)?;
+        }
         None => {
             let l = loaded(None)?;
             let b = build(&l)?;

@@ -17,10 +17,16 @@ pub struct Built {
 
 /// Evaluate the rule stack, paint the motif and tile it.
 pub fn build(l: &Loaded) -> Result<Built> {
-    let p = &l.pattern;
-    let motif = grammar::evaluate(p).map_err(|e| l.source.error(&[e], Some(p)))?;
+    build_pattern(&l.pattern).map_err(|e| l.source.error(&[e], Some(&l.pattern)))
+}
+
+/// [`build`] with the problem unlocated.
+pub fn build_pattern(
+    p: &crate::pattern::Pattern,
+) -> std::result::Result<Built, crate::error::Problem> {
+    let motif = grammar::evaluate(p)?;
     let region = paint::motif_region(&motif, p.quality.tolerance);
-    let layout = tiling::tile(p, &region).map_err(|e| l.source.error(&[e], Some(p)))?;
+    let layout = tiling::tile(p, &region)?;
     Ok(Built {
         motif,
         region,
@@ -40,4 +46,51 @@ pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
 pub fn scad(l: &Loaded, b: &Built) -> Result<String> {
     let name = l.pattern.name.as_deref().unwrap_or(&l.source.file);
     crate::scad::export(&l.pattern, b, name).map_err(|e| l.source.error(&[e], Some(&l.pattern)))
+}
+
+/// The first stage an edit reaches, so the stages before it are reused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Stage {
+    /// The rule stack, the primitive, labels or tolerance: everything.
+    Grammar,
+    /// Only the tiling: the motif is reused.
+    Tiling,
+    /// Nothing 2-D (relief or print settings): the layout is reused.
+    None,
+}
+
+/// Which stage an edit from `old` to `new` reaches.
+pub fn stage_of(old: &crate::pattern::Pattern, new: &crate::pattern::Pattern) -> Stage {
+    if old.primitive != new.primitive
+        || old.rules != new.rules
+        || old.labels != new.labels
+        || old.quality != new.quality
+    {
+        Stage::Grammar
+    } else if old.tiling != new.tiling {
+        Stage::Tiling
+    } else {
+        Stage::None
+    }
+}
+
+/// Build `new` after an edit from `old`, whose build is `prev`, redoing
+/// only the stages the edit reached. Problems are unlocated (the editor
+/// has no file text for the edited pattern).
+pub fn rebuild(
+    old: &crate::pattern::Pattern,
+    new: &crate::pattern::Pattern,
+    prev: &std::sync::Arc<Built>,
+) -> std::result::Result<(std::sync::Arc<Built>, Stage), crate::error::Problem> {
+    let stage = stage_of(old, new);
+    let built = match stage {
+        Stage::None => return Ok((prev.clone(), stage)),
+        Stage::Tiling => Built {
+            motif: prev.motif.clone(),
+            region: prev.region.clone(),
+            layout: tiling::tile(new, &prev.region)?,
+        },
+        Stage::Grammar => build_pattern(new)?,
+    };
+    Ok((std::sync::Arc::new(built), stage))
 }

@@ -33,45 +33,45 @@ impl Raster {
     }
 
     /// Even-odd scanline fill of every ring, sampled at sample centres.
+    /// `(k, tx, ty)` maps a point in µm to samples: x = k·x + tx,
+    /// y = ty − k·y (rows run down).
     fn fill<'a>(
         &mut self,
         rings: impl Iterator<Item = &'a [crate::units::IPoint]>,
-        map: &dyn Fn(DVec2) -> DVec2,
+        (k, tx, ty): (f64, f64, f64),
     ) {
-        let mut edges: Vec<(f64, f64, f64, f64)> = Vec::new();
+        // the crossings of each sample row's centre, in one pass over the
+        // edges (no active-edge list to walk per row)
+        let mut rows: Vec<Vec<f64>> = vec![Vec::new(); self.h];
+        let h = self.h as f64;
+        let at = |p: crate::units::IPoint| (p.x as f64 * k + tx, ty - p.y as f64 * k);
         for r in rings {
-            let n = r.len();
-            for i in 0..n {
-                let a = map(r[i].to_mm());
-                let b = map(r[(i + 1) % n].to_mm());
-                if a.y != b.y {
-                    edges.push((a.x, a.y, b.x, b.y));
+            let Some(&last) = r.last() else {
+                continue;
+            };
+            let (mut ax, mut ay) = at(last);
+            let mut ra = row_of(ay);
+            for &p in r {
+                let (bx, by) = at(p);
+                let rb = row_of(by);
+                // rows whose centre lies in [min y, max y); most edges of a
+                // large design cross none
+                if ra != rb {
+                    let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
+                    let (lo, hi) = (lo.max(0.0), hi.min(h));
+                    let slope = (bx - ax) / (by - ay);
+                    let mut row = lo;
+                    while row < hi {
+                        let yc = row + 0.5;
+                        rows[row as usize].push(ax + (yc - ay) * slope);
+                        row += 1.0;
+                    }
                 }
+                (ax, ay, ra) = (bx, by, rb);
             }
         }
-        // bucket edges by the first sample row they reach
-        let mut buckets: Vec<Vec<usize>> = vec![Vec::new(); self.h];
-        for (k, e) in edges.iter().enumerate() {
-            let ymin = e.1.min(e.3);
-            let row = (ymin - 0.5).ceil().max(0.0) as usize;
-            if row < self.h {
-                buckets[row].push(k);
-            }
-        }
-        let mut active: Vec<usize> = Vec::new();
-        let mut xs: Vec<f64> = Vec::new();
-        for (y, bucket) in buckets.iter().enumerate() {
-            let yc = y as f64 + 0.5;
-            active.extend(bucket.iter().copied());
-            active.retain(|&k| edges[k].1.max(edges[k].3) > yc);
-            xs.clear();
-            for &k in &active {
-                let (x0, y0, x1, y1) = edges[k];
-                if (y0 <= yc) != (y1 <= yc) {
-                    xs.push(x0 + (yc - y0) / (y1 - y0) * (x1 - x0));
-                }
-            }
-            xs.sort_by(f64::total_cmp);
+        for (y, xs) in rows.iter_mut().enumerate() {
+            xs.sort_unstable_by(f64::total_cmp);
             for pair in xs.chunks_exact(2) {
                 let a = (pair[0] - 0.5).ceil().max(0.0) as usize;
                 let b = ((pair[1] - 0.5).floor() + 1.0).min(self.w as f64).max(0.0) as usize;
@@ -87,7 +87,9 @@ impl Raster {
     fn stroke(&mut self, pts: &[DVec2]) {
         let n = pts.len();
         for i in 0..n {
-            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            let Some((a, b)) = self.clip_segment(pts[i], pts[(i + 1) % n]) else {
+                continue;
+            };
             let steps = ((b - a).abs().max_element() * 2.0).ceil().max(1.0) as usize;
             for k in 0..=steps {
                 let p = a + (b - a) * (k as f64 / steps as f64);
@@ -105,6 +107,37 @@ impl Raster {
         }
     }
 
+    /// The part of segment a–b inside the raster (with a sample's margin),
+    /// so a zoomed-in view does not walk millions of samples off-screen.
+    fn clip_segment(&self, a: DVec2, b: DVec2) -> Option<(DVec2, DVec2)> {
+        let (lo, hi) = (
+            DVec2::splat(-1.0),
+            DVec2::new(self.w as f64 + 1.0, self.h as f64 + 1.0),
+        );
+        let d = b - a;
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (p, q) in [
+            (-d.x, a.x - lo.x),
+            (d.x, hi.x - a.x),
+            (-d.y, a.y - lo.y),
+            (d.y, hi.y - a.y),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+        (t0 <= t1).then(|| (a + d * t0, a + d * t1))
+    }
+
     fn coverage(&self, x0: usize, y0: usize, w: usize, h: usize) -> f64 {
         let mut n = 0;
         for y in y0..(y0 + h).min(self.h) {
@@ -115,6 +148,18 @@ impl Raster {
         n as f64 / (w * h) as f64
     }
 }
+
+/// The first sample row whose centre lies at or below `y` (in samples):
+/// ⌈y − ½⌉, without a libm call per vertex.
+fn row_of(y: f64) -> f64 {
+    let t = y - 0.5;
+    let i = t as i64 as f64;
+    if i < t { i + 1.0 } else { i }
+}
+
+/// Largest preview in cells; a larger request is drawn at this size.
+pub const MAX_COLS: usize = 400;
+pub const MAX_ROWS: usize = 200;
 
 /// Options for one preview.
 #[derive(Clone, Copy, Debug)]
@@ -153,6 +198,43 @@ pub fn render_marked<'a>(
     render_all(polys, view, frame, &[], marks, o)
 }
 
+/// The view that shows a built design whole: the motif with a margin, or
+/// the fabric.
+pub fn home_view(b: &crate::pipeline::Built, motif: bool) -> BBox {
+    if motif {
+        let mut view = b.region.bbox;
+        let pad = view.size().max_element() * 0.05;
+        view.min -= DVec2::splat(pad);
+        view.max += DVec2::splat(pad);
+        view
+    } else {
+        b.layout.fabric.bbox()
+    }
+}
+
+/// A built design: one motif or the tiled layout (with the fabric's
+/// outline and `marks`), through `view` or else its [`home_view`].
+pub fn of_built(
+    b: &crate::pipeline::Built,
+    motif: bool,
+    view: Option<BBox>,
+    marks: &[DVec2],
+    o: Options,
+) -> Vec<String> {
+    let view = view.unwrap_or_else(|| home_view(b, motif));
+    if motif {
+        render_marked(b.region.polygons.iter(), view, None, &[], o)
+    } else {
+        render_marked(
+            b.layout.polygons(),
+            view,
+            Some(&b.layout.fabric_polygon),
+            marks,
+            o,
+        )
+    }
+}
+
 /// Open polylines (toolpaths, mm) drawn one dot wide, with `marks`.
 pub fn render_paths(paths: &[Vec<DVec2>], view: BBox, marks: &[DVec2], o: Options) -> Vec<String> {
     render_all(std::iter::empty(), view, None, paths, marks, o)
@@ -171,7 +253,8 @@ fn render_all<'a>(
         Style::Ascii => (1, 2),
     };
     let size = view.size().max(DVec2::splat(1e-6));
-    let (cols, rows) = (o.cols.max(1), o.rows.max(1));
+    // a cap on the raster, whatever size the terminal claims
+    let (cols, rows) = (o.cols.clamp(1, MAX_COLS), o.rows.clamp(1, MAX_ROWS));
     // dots per mm so the view fits both ways
     let k = ((cols * dots_x) as f64 / size.x).min((rows * dots_y) as f64 / size.y);
     let used_cols = ((size.x * k / dots_x as f64).round() as usize).clamp(1, cols);
@@ -185,9 +268,15 @@ fn render_all<'a>(
     };
     let mut r = Raster::new(cw, ch);
     let polys: Vec<&Polygon> = polys.collect();
+    let k_um = scale / 1000.0;
+    let affine = (
+        k_um,
+        off.x - view.min.x * scale,
+        ch as f64 - (off.y - view.min.y * scale),
+    );
     r.fill(
         polys.iter().flat_map(|p| p.rings().map(|x| x.as_slice())),
-        &map,
+        affine,
     );
     if let Some(f) = frame {
         let pts: Vec<DVec2> = f.outer.iter().map(|v| map(v.to_mm())).collect();

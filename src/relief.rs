@@ -516,14 +516,10 @@ fn hull(polys: &[Polygon]) -> Ring {
     h.iter().map(|q| IPoint::from_mm(*q)).collect()
 }
 
-/// Build the relief mesh of a layout.
-pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
-    let mut b = Builder::default();
-    let base_t = if r.base == BaseMode::None {
-        0.0
-    } else {
-        r.base_thickness.unwrap_or(DEFAULT_BASE)
-    };
+/// The relief settings' own problems (conflicting keys, per-tile heights
+/// on touching tiles, heights not above 0), found without building the
+/// mesh: the editor asks this on every relief edit.
+pub fn check_settings(layout: &Layout, r: &Relief) -> Result<(), Problem> {
     if r.perforation.is_some() && r.kind != ReliefKind::Hollow {
         return Err(problem(
             "perforation",
@@ -558,17 +554,39 @@ pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
             "keep one of them",
         ));
     }
+    if layout.is_merged() && layout.tiles.iter().any(|t| t.height.is_some()) {
+        return Err(Problem::new(
+            vec![Key::Field("tiling".into()), Key::Field("gap".into())],
+            "per-tile heights need tiles that stand apart, but these touch",
+        )
+        .help("raise the gap above 0"));
+    }
+    for t in &layout.tiles {
+        let h = t.height.unwrap_or(r.height);
+        if h <= 0.0 {
+            return Err(problem(
+                "height",
+                format!("a tile is {h} mm high"),
+                "heights must be above 0",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Build the relief mesh of a layout.
+pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
+    check_settings(layout, r)?;
+    let mut b = Builder::default();
+    let base_t = if r.base == BaseMode::None {
+        0.0
+    } else {
+        r.base_thickness.unwrap_or(DEFAULT_BASE)
+    };
     // texture pieces with their heights
     let mut polys: Vec<Polygon> = Vec::new();
     let mut heights: Vec<f64> = Vec::new();
     if layout.is_merged() {
-        if layout.tiles.iter().any(|t| t.height.is_some()) {
-            return Err(Problem::new(
-                vec![Key::Field("tiling".into()), Key::Field("gap".into())],
-                "per-tile heights need tiles that stand apart, but these touch",
-            )
-            .help("raise the gap above 0"));
-        }
         // walls and caps must see the same vertices on every ring
         polys.extend(clip::tidy(layout.polygons().cloned().collect()));
         heights.resize(polys.len(), r.height);
@@ -580,15 +598,6 @@ pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
         }
     }
     let pieces: Vec<(&Polygon, f64)> = polys.iter().zip(heights).collect();
-    for (_, h) in &pieces {
-        if *h <= 0.0 {
-            return Err(problem(
-                "height",
-                format!("a tile is {h} mm high"),
-                "heights must be above 0",
-            ));
-        }
-    }
     if base_t > 0.0 {
         let plate: Vec<Polygon> = match r.base {
             BaseMode::Region => clip::nest(clip::offset_rings(

@@ -97,6 +97,27 @@ impl Default for Settings {
     }
 }
 
+impl Settings {
+    /// The defaults, with the pattern's fabric settings (adhesion height,
+    /// fabric thickness, pauses) and the extrusion width for the printer's
+    /// nozzle.
+    pub fn for_print(
+        print: Option<&crate::pattern::Print>,
+        printer: &crate::profile::Printer,
+    ) -> Settings {
+        let mut st = Settings {
+            width: printer.nozzle_diameter * 1.125,
+            ..Settings::default()
+        };
+        if let Some(pr) = print {
+            st.adhesion_height = pr.adhesion_height;
+            st.fabric_thickness = pr.fabric_thickness;
+            st.pause_at = pr.pause_at.clone();
+        }
+        st
+    }
+}
+
 /// One sliced layer, in model coordinates.
 #[derive(Clone, Debug)]
 pub struct Layer {
