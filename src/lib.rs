@@ -21,11 +21,17 @@
 //!        └── stats             tile count, area, coverage, path length
 //! ```
 //!
+//! The later stages (relief mesh, check, slice, SCAD export) are drawn in
+//! the README's architecture section. [`edit`] is the terminal editor on
+//! top of them all: plain state, an update function from keys, and
+//! [`pipeline::rebuild`] so an edit recomputes only the stages after it.
+//!
 //! Units: millimetres at every interface, integer micrometres at the
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
 pub mod check;
 pub mod compare;
+pub mod edit;
 pub mod error;
 pub mod fasthash;
 pub mod geom;

@@ -1,0 +1,83 @@
+//! Key press to redrawn frame in the editor, on the 20 × 20-tile default:
+//! the update function (validate, rebuild the stages the edit reaches) and
+//! a full draw on a ratatui TestBackend. Target: under 16 ms (one frame).
+//!
+//! - `rule`: nudge the repetition's angle (every stage rebuilt);
+//! - `tiling`: nudge the gap (the motif reused);
+//! - `relief`: nudge the height (the 2-D stages reused);
+//! - `preview`: the braille preview alone;
+//! - `draw`: a redraw with no change.
+//!
+//! The checks run on the editor's worker thread meanwhile, as they do in
+//! use, so they share the machine with the measured thread.
+
+use std::path::PathBuf;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use tessera::edit::App;
+use tessera::edit::app::Focus;
+use tessera::edit::view::{Theme, draw};
+
+fn app() -> App {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/default-20x20.toml");
+    let l = tessera::pattern::load::load(Some(&path)).unwrap();
+    App::new(l.pattern, None, None).unwrap()
+}
+
+fn key(a: &mut App, c: char) {
+    a.key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE));
+}
+
+fn bench(c: &mut Criterion) {
+    for (w, h) in [(80u16, 24u16), (160, 48)] {
+        let mut g = c.benchmark_group(format!("edit-20x20-{w}x{h}"));
+        let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
+        let theme = Theme { color: true };
+        for (name, sel, path) in [
+            ("rule", 1usize, "rotate"),
+            ("tiling", 2, "gap"),
+            ("relief", 3, "height"),
+        ] {
+            let mut a = app();
+            a.sel = sel;
+            a.focus = Focus::Params;
+            a.field = a.fields().iter().position(|f| f.path == path).unwrap();
+            let mut up = true;
+            g.bench_function(format!("key+frame/{name}"), |b| {
+                b.iter(|| {
+                    // alternate so the value stays in range
+                    key(&mut a, if up { 'l' } else { 'h' });
+                    up = !up;
+                    a.poll();
+                    term.draw(|f| draw(f, &a, theme)).unwrap();
+                });
+            });
+            assert!(
+                a.status
+                    .as_ref()
+                    .is_none_or(|s| s.1 == tessera::edit::app::Level::Info)
+            );
+        }
+        let a = app();
+        let o = tessera::preview::Options {
+            style: tessera::preview::Style::Braille,
+            cols: (w - w / 3 - 2) as usize,
+            rows: (h - 5) as usize,
+        };
+        g.bench_function("preview", |b| {
+            b.iter(|| tessera::preview::of_built(&a.built, false, None, &[], o))
+        });
+        g.bench_function("draw", |b| {
+            b.iter(|| {
+                term.draw(|f| draw(f, &a, theme)).unwrap();
+            })
+        });
+        g.finish();
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

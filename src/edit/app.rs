@@ -1,0 +1,1325 @@
+//! The editor's state and its update function: a key in, a state change
+//! out. Nothing here draws; [`super::view`] renders the state.
+//!
+//! The pattern in the state is always valid: an edit that the validator or
+//! a pipeline stage refuses leaves the pattern as it was and says why (the
+//! rule, what would be valid). Every accepted change is undoable, marks the
+//! file dirty and is written to the recovery file at once.
+//!
+//! The checks (tens of ms on a large design) run on a worker thread that
+//! always takes the newest design, and slicing on a thread of its own, so
+//! no key waits for them.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, mpsc};
+use std::time::{Duration, Instant};
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use glam::DVec2;
+
+use super::fields::{self, Change, Entry, Field};
+use super::recovery;
+use crate::check::{self, Report};
+use crate::pattern::load::{Source, to_toml, write_atomic};
+use crate::pattern::rule::{self as r, Rule};
+use crate::pattern::{Pattern, Primitive, ShapeKind};
+use crate::pipeline::{self, Built, Stage};
+use crate::profile::Profiles;
+use crate::slice::read::Toolpaths;
+
+/// Which panel the movement keys act on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Focus {
+    Stack,
+    Params,
+    Preview,
+}
+
+/// What a typed line is for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Purpose {
+    /// The selected parameter's exact value.
+    Value,
+    /// A file name to save the pattern as.
+    SaveAs,
+    /// A file name for the G-code.
+    Gcode,
+}
+
+/// The editor's modes; all but `Normal` take the keys first.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Mode {
+    Normal,
+    Help,
+    /// The menu of the nine rules, with the highlighted one.
+    AddRule(usize),
+    /// A line being typed. A refused line stays, with the reason.
+    Input {
+        purpose: Purpose,
+        buf: String,
+        error: Option<String>,
+    },
+    /// Unsaved changes and a quit key: save, discard or stay.
+    ConfirmQuit,
+    /// A recovery file was found at start.
+    Recover,
+    /// Slicing and the layer browser.
+    Slice,
+}
+
+/// How the preview looks at the design.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// One motif instead of the tiled layout.
+    pub motif: bool,
+    /// 1 = the whole design; 2 = twice as close.
+    pub zoom: f64,
+    /// Centre offset, as a fraction of the whole view's size.
+    pub pan: DVec2,
+    /// Mark check violations.
+    pub marks: bool,
+}
+
+impl Default for View {
+    fn default() -> Self {
+        View {
+            motif: false,
+            zoom: 1.0,
+            pan: DVec2::ZERO,
+            marks: false,
+        }
+    }
+}
+
+/// How long the keys must pause before the check of the new design starts.
+pub const CHECK_DELAY: Duration = Duration::from_millis(150);
+
+/// The zoom range.
+pub const ZOOM: (f64, f64) = (1.0, 64.0);
+
+/// The newest check results.
+#[derive(Clone, Debug, Default)]
+pub struct Checked {
+    /// The design generation it belongs to.
+    pub generation: u64,
+    pub report: Option<Result<Report, String>>,
+}
+
+/// A finished slice.
+#[derive(Clone, Debug)]
+pub struct Sliced {
+    pub output: crate::slice::gcode::Output,
+    pub paths: Toolpaths,
+    pub material: String,
+    pub printer: String,
+    /// The design it was sliced from (to tell when it is out of date).
+    pub generation: u64,
+    pub seconds: f64,
+}
+
+/// A slice in progress.
+pub struct Running {
+    pub done: Arc<AtomicUsize>,
+    pub total: Arc<AtomicUsize>,
+    pub started: Instant,
+    rx: mpsc::Receiver<Result<Sliced, String>>,
+}
+
+/// The slicing screen.
+#[derive(Default)]
+pub struct SliceState {
+    pub running: Option<Running>,
+    pub result: Option<Sliced>,
+    pub error: Option<String>,
+    /// The layer shown.
+    pub layer: usize,
+}
+
+/// A state to return to with undo.
+#[derive(Clone, Debug)]
+struct Snapshot {
+    pattern: Pattern,
+    sel: usize,
+    field: usize,
+    what: String,
+}
+
+struct CheckJob {
+    generation: u64,
+    pattern: Pattern,
+    built: Arc<Built>,
+}
+
+/// The check worker: one thread, always the newest job.
+struct Worker {
+    jobs: mpsc::Sender<CheckJob>,
+    done: mpsc::Receiver<(u64, Result<Report, String>)>,
+}
+
+impl Worker {
+    fn start() -> Worker {
+        let (jobs, rx) = mpsc::channel::<CheckJob>();
+        let (tx, done) = mpsc::channel();
+        std::thread::spawn(move || {
+            // one thread for the checks, so the keys keep the other cores
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().ok();
+            while let Ok(mut job) = rx.recv() {
+                while let Ok(newer) = rx.try_recv() {
+                    job = newer;
+                }
+                let run = || {
+                    check::Limits::of(&job.pattern)
+                        .map(|l| check::check(&job.pattern, &job.built, None, &l))
+                        .map_err(|p| p.message)
+                };
+                let r = match &pool {
+                    Some(p) => p.install(run),
+                    None => run(),
+                };
+                if tx.send((job.generation, r)).is_err() {
+                    break;
+                }
+            }
+        });
+        Worker { jobs, done }
+    }
+}
+
+/// Severity of the status message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    Info,
+    Error,
+}
+
+/// The whole editor.
+pub struct App {
+    pub pattern: Pattern,
+    pub built: Arc<Built>,
+    /// Bumped on every accepted change.
+    pub generation: u64,
+    /// The stage the last change reached.
+    pub last_stage: Stage,
+    /// The file, or `None` for the untitled default.
+    pub path: Option<PathBuf>,
+    /// The pattern as last saved (or opened).
+    saved: Pattern,
+    undo: Vec<Snapshot>,
+    redo: Vec<Snapshot>,
+    /// Index into [`Entry::all`].
+    pub sel: usize,
+    /// Index into the selected entry's fields.
+    pub field: usize,
+    pub focus: Focus,
+    pub mode: Mode,
+    pub view: View,
+    pub status: Option<(String, Level)>,
+    pub checked: Checked,
+    pub slice: SliceState,
+    pub quit: bool,
+    /// Where unsaved changes are kept; `None` turns recovery off (tests).
+    pub recovery: Option<PathBuf>,
+    /// A recovery file's pattern, offered in [`Mode::Recover`].
+    pub recovered: Option<Pattern>,
+    worker: Worker,
+    /// When the pending check is to start.
+    check_due: Option<Instant>,
+}
+
+impl App {
+    /// An editor on a pattern (a file's, or the default when `path` is
+    /// `None`). `recovery` is where unsaved changes go; a file already
+    /// there that differs from the pattern is offered back.
+    pub fn new(
+        pattern: Pattern,
+        path: Option<PathBuf>,
+        recovery: Option<PathBuf>,
+    ) -> Result<App, String> {
+        let built = Arc::new(pipeline::build_pattern(&pattern).map_err(|p| p.message)?);
+        let mut app = App {
+            saved: pattern.clone(),
+            pattern,
+            built,
+            generation: 0,
+            last_stage: Stage::Grammar,
+            path,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            sel: 0,
+            field: 0,
+            focus: Focus::Stack,
+            mode: Mode::Normal,
+            view: View::default(),
+            status: None,
+            checked: Checked::default(),
+            slice: SliceState::default(),
+            quit: false,
+            recovery,
+            recovered: None,
+            worker: Worker::start(),
+            check_due: None,
+        };
+        if let Some(rp) = app.recovery.clone() {
+            match recovery::read(&rp) {
+                Some(Ok(p)) if p != app.pattern && pipeline::build_pattern(&p).is_ok() => {
+                    app.recovered = Some(p);
+                    app.mode = Mode::Recover;
+                }
+                Some(Ok(_)) => recovery::remove(&rp),
+                Some(Err(e)) => {
+                    app.say_error(format!("recovery file {} is unreadable: {e}", rp.display()))
+                }
+                None => {}
+            }
+        }
+        app.send_check();
+        Ok(app)
+    }
+
+    /// The file name shown in the title and in messages.
+    pub fn file_name(&self) -> String {
+        match &self.path {
+            Some(p) => p.display().to_string(),
+            None => crate::pattern::DEFAULT_NAME.to_string(),
+        }
+    }
+
+    pub fn dirty(&self) -> bool {
+        self.pattern != self.saved
+    }
+
+    pub fn entries(&self) -> Vec<Entry> {
+        Entry::all(&self.pattern)
+    }
+
+    pub fn entry(&self) -> Entry {
+        let e = self.entries();
+        e[self.sel.min(e.len() - 1)]
+    }
+
+    pub fn fields(&self) -> Vec<Field> {
+        fields::fields(self.entry(), &self.pattern)
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    fn say(&mut self, s: impl Into<String>) {
+        self.status = Some((s.into(), Level::Info));
+    }
+
+    fn say_error(&mut self, s: impl Into<String>) {
+        self.status = Some((s.into(), Level::Error));
+    }
+
+    /// Take finished background work. True when something changed.
+    pub fn poll(&mut self) -> bool {
+        let mut changed = false;
+        if self.check_due.is_some_and(|t| Instant::now() >= t) {
+            self.send_check();
+        }
+        while let Ok((generation, r)) = self.worker.done.try_recv() {
+            if generation == self.generation {
+                self.checked = Checked {
+                    generation,
+                    report: Some(r),
+                };
+                changed = true;
+            }
+        }
+        if let Some(run) = &self.slice.running {
+            match run.rx.try_recv() {
+                Ok(r) => {
+                    self.slice.running = None;
+                    match r {
+                        Ok(s) => {
+                            self.slice.layer = s.paths.pauses_after.first().copied().unwrap_or(0);
+                            self.say(format!(
+                                "sliced: {} layers, {} , {:.2} m of filament, in {:.1} s",
+                                s.output.layers,
+                                crate::slice::gcode::duration(s.output.time),
+                                s.output.filament / 1000.0,
+                                s.seconds
+                            ));
+                            self.slice.result = Some(s);
+                            self.slice.error = None;
+                        }
+                        Err(e) => {
+                            self.slice.error = Some(e.clone());
+                            self.say_error(e);
+                        }
+                    }
+                    changed = true;
+                }
+                Err(mpsc::TryRecvError::Empty) => changed = true, // progress moves
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    self.slice.running = None;
+                    self.say_error("slicing stopped unexpectedly");
+                    changed = true;
+                }
+            }
+        }
+        changed
+    }
+
+    /// Wait (up to `timeout`) until the check of the current design and any
+    /// running slice have finished. For tests and scripts.
+    pub fn settle(&mut self, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        loop {
+            self.poll();
+            let checked =
+                self.checked.generation == self.generation && self.checked.report.is_some();
+            if checked && self.slice.running.is_none() {
+                return true;
+            }
+            if Instant::now() > end {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+
+    /// Ask for the current design's check. It starts once the keys have
+    /// paused for [`CHECK_DELAY`], so a run of nudges is not slowed by
+    /// checks of designs that are already gone.
+    fn request_check(&mut self) {
+        self.check_due = Some(Instant::now() + CHECK_DELAY);
+    }
+
+    fn send_check(&mut self) {
+        self.check_due = None;
+        let _ = self.worker.jobs.send(CheckJob {
+            generation: self.generation,
+            pattern: self.pattern.clone(),
+            built: self.built.clone(),
+        });
+    }
+
+    /// The check results for the current design, if they are in.
+    pub fn report(&self) -> Option<&Result<Report, String>> {
+        (self.checked.generation == self.generation)
+            .then_some(self.checked.report.as_ref())
+            .flatten()
+    }
+
+    /// Install a new pattern: validate it, rebuild the stages it
+    /// reaches, write the recovery file and start its check. Returns the
+    /// pattern it replaced.
+    fn accept(&mut self, new: Pattern, sel: usize) -> Result<Pattern, String> {
+        let problems = crate::pattern::validate::validate(&new);
+        if let Some(p) = problems.first() {
+            return Err(describe(p, &new));
+        }
+        let (built, stage) =
+            pipeline::rebuild(&self.pattern, &new, &self.built).map_err(|p| describe(&p, &new))?;
+        // the relief's own checks, without building the mesh
+        crate::relief::check_settings(&built.layout, &new.relief)
+            .map_err(|p| describe(&p, &new))?;
+        let old = std::mem::replace(&mut self.pattern, new);
+        self.built = built;
+        self.last_stage = stage;
+        self.generation += 1;
+        self.sel = sel.min(self.entries().len() - 1);
+        self.field = self.field.min(self.fields().len().saturating_sub(1));
+        self.write_recovery();
+        self.request_check();
+        Ok(old)
+    }
+
+    fn write_recovery(&mut self) {
+        let Some(rp) = self.recovery.clone() else {
+            return;
+        };
+        if !self.dirty() {
+            recovery::remove(&rp);
+        } else if let Err(e) = recovery::write(&rp, &self.pattern) {
+            self.say_error(format!("cannot write the recovery file: {e}"));
+        }
+    }
+
+    /// Try a new pattern and keep it undoably, or say why not.
+    fn commit(&mut self, new: Pattern, what: &str, sel: usize) -> bool {
+        if new == self.pattern {
+            return false;
+        }
+        let (s, f) = (self.sel, self.field);
+        match self.accept(new, sel) {
+            Ok(old) => {
+                self.undo.push(Snapshot {
+                    pattern: old,
+                    sel: s,
+                    field: f,
+                    what: what.to_string(),
+                });
+                self.redo.clear();
+                if !matches!(self.status, Some((_, Level::Error))) {
+                    self.say(what.to_string());
+                }
+                true
+            }
+            Err(e) => {
+                self.say_error(e);
+                false
+            }
+        }
+    }
+
+    pub fn undo(&mut self) {
+        self.step_history(true);
+    }
+
+    pub fn redo(&mut self) {
+        self.step_history(false);
+    }
+
+    fn step_history(&mut self, back: bool) {
+        let from = if back { &mut self.undo } else { &mut self.redo };
+        let Some(snap) = from.pop() else {
+            self.say(if back {
+                "nothing to undo"
+            } else {
+                "nothing to redo"
+            });
+            return;
+        };
+        let (s, f) = (self.sel, self.field);
+        let what = snap.what.clone();
+        match self.accept(snap.pattern, snap.sel) {
+            Ok(old) => {
+                self.field = snap.field.min(self.fields().len().saturating_sub(1));
+                let back_snap = Snapshot {
+                    pattern: old,
+                    sel: s,
+                    field: f,
+                    what: what.clone(),
+                };
+                if back {
+                    self.redo.push(back_snap);
+                    self.say(format!("undid: {what}"));
+                } else {
+                    self.undo.push(back_snap);
+                    self.say(format!("redid: {what}"));
+                }
+            }
+            Err(e) => self.say_error(e),
+        }
+    }
+
+    // ---- actions ----------------------------------------------------
+
+    /// The rule index at or after which a new rule goes.
+    fn insert_at(&self) -> usize {
+        match self.entry() {
+            Entry::Primitive => 0,
+            Entry::Rule(i) => i + 1,
+            _ => self.pattern.rules.len(),
+        }
+    }
+
+    /// Add a rule of Table 1 (by its index in [`r::RULE_NAMES`]) below the
+    /// selected entry.
+    pub fn add_rule(&mut self, which: usize) {
+        let rule = new_rule(which, &self.pattern);
+        let at = self.insert_at();
+        let mut p = self.pattern.clone();
+        let name = rule.name();
+        p.rules.insert(at, rule);
+        self.field = 0;
+        self.commit(p, &format!("added rule {} ({name})", at + 1), at + 1);
+    }
+
+    pub fn delete_rule(&mut self) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error(
+                "only rules can be deleted (the primitive, tiling, relief and print stay)",
+            );
+            return;
+        };
+        let mut p = self.pattern.clone();
+        let rule = p.rules.remove(i);
+        // the next rule takes its place, or the one above when it was last
+        let sel = self.sel.min(p.rules.len()).max(1.min(p.rules.len()));
+        self.commit(p, &format!("deleted rule {} ({})", i + 1, rule.name()), sel);
+    }
+
+    pub fn duplicate_rule(&mut self) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error("select a rule to duplicate");
+            return;
+        };
+        let mut p = self.pattern.clone();
+        let rule = p.rules[i].clone();
+        let name = rule.name();
+        p.rules.insert(i + 1, rule);
+        self.commit(
+            p,
+            &format!("duplicated rule {} ({name})", i + 1),
+            self.sel + 1,
+        );
+    }
+
+    /// Move the selected rule up (`-1`) or down (`1`).
+    pub fn move_rule(&mut self, d: i32) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error("select a rule to move");
+            return;
+        };
+        let j = i as i64 + d as i64;
+        if j < 0 || j >= self.pattern.rules.len() as i64 {
+            self.say("the rule is already at that end of the stack");
+            return;
+        }
+        let j = j as usize;
+        let mut p = self.pattern.clone();
+        p.rules.swap(i, j);
+        let name = p.rules[j].name();
+        self.commit(p, &format!("moved rule {name} to {}", j + 1), j + 1);
+    }
+
+    pub fn toggle_rule(&mut self) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error("only rules switch on and off");
+            return;
+        };
+        let mut p = self.pattern.clone();
+        let on = !p.rules[i].enabled();
+        p.rules[i].set_enabled(on);
+        let name = p.rules[i].name();
+        let state = if on { "on" } else { "off" };
+        self.commit(p, &format!("rule {} ({name}) {state}", i + 1), self.sel);
+    }
+
+    /// Change the selected field.
+    pub fn change_field(&mut self, c: Change) -> Result<(), String> {
+        let e = self.entry();
+        let all = self.fields();
+        let Some(f) = all.get(self.field).copied() else {
+            return Err("this entry has no parameters".into());
+        };
+        let mut t = e.table(&self.pattern);
+        fields::change(&mut t, &f, &all, &c)?;
+        if f.path.ends_with("shape")
+            && let Some(k) = fields::get(&t, f.path)
+                .and_then(|v| v.as_str())
+                .map(str::to_owned)
+        {
+            let prefix = f
+                .path
+                .strip_suffix("shape")
+                .unwrap_or("")
+                .trim_end_matches('.');
+            fields::reshape(&mut t, prefix, &k);
+        }
+        let mut p = self.pattern.clone();
+        e.store(&mut p, t)
+            .map_err(|m| format!("{}: {m}", self.entry_title(e)))?;
+        let shown = fields::current(&e.table(&p), &f)
+            .map(|v| fields::show(&v))
+            .unwrap_or("—".into());
+        let what = format!("{}: {} = {shown}", self.entry_title(e), f.path);
+        if p == self.pattern {
+            return Ok(());
+        }
+        let sel = self.sel;
+        if self.commit(p, &what, sel) {
+            Ok(())
+        } else {
+            Err(self.status.clone().map(|s| s.0).unwrap_or_default())
+        }
+    }
+
+    /// "rule 2 (repeat)", "primitive", "tiling" ...
+    pub fn entry_title(&self, e: Entry) -> String {
+        match e {
+            Entry::Primitive => format!("primitive ({})", self.pattern.primitive.shape.name()),
+            Entry::Rule(i) => format!("rule {} ({})", i + 1, self.pattern.rules[i].name()),
+            Entry::Tiling => "tiling".into(),
+            Entry::Relief => "relief".into(),
+            Entry::Print => "print".into(),
+        }
+    }
+
+    /// Save to the file (`Some` path saves as).
+    pub fn save(&mut self, to: Option<PathBuf>) -> bool {
+        let path = match to.or_else(|| self.path.clone()) {
+            Some(p) => p,
+            None => {
+                self.mode = Mode::Input {
+                    purpose: Purpose::SaveAs,
+                    buf: "pattern.toml".into(),
+                    error: None,
+                };
+                return false;
+            }
+        };
+        let r = to_toml(&self.pattern).and_then(|t| write_atomic(&path, t.as_bytes()));
+        match r {
+            Ok(()) => {
+                if let Some(rp) = &self.recovery {
+                    recovery::remove(rp);
+                }
+                if self.path.as_ref() != Some(&path) {
+                    self.recovery = self
+                        .recovery
+                        .as_ref()
+                        .map(|_| recovery::path_for(Some(&path)));
+                    self.path = Some(path.clone());
+                }
+                self.saved = self.pattern.clone();
+                self.say(format!("saved {}", path.display()));
+                true
+            }
+            Err(e) => {
+                self.say_error(format!("not saved: {e}"));
+                false
+            }
+        }
+    }
+
+    /// Start slicing the current design in the background.
+    pub fn start_slice(&mut self) {
+        if self.slice.running.is_some() {
+            self.say("already slicing");
+            return;
+        }
+        let done = Arc::new(AtomicUsize::new(0));
+        let total = Arc::new(AtomicUsize::new(0));
+        let (tx, rx) = mpsc::channel();
+        let (pattern, built, generation) =
+            (self.pattern.clone(), self.built.clone(), self.generation);
+        let (d, t) = (done.clone(), total.clone());
+        let file = self.file_name();
+        std::thread::spawn(move || {
+            let started = Instant::now();
+            let r = slice_design(&pattern, &built, &file, &d, &t).map(
+                |(output, paths, material, printer)| Sliced {
+                    output,
+                    paths,
+                    material,
+                    printer,
+                    generation,
+                    seconds: started.elapsed().as_secs_f64(),
+                },
+            );
+            let _ = tx.send(r);
+        });
+        self.slice.running = Some(Running {
+            done,
+            total,
+            started: Instant::now(),
+            rx,
+        });
+        self.slice.error = None;
+        self.say("slicing ...");
+    }
+
+    /// Write the sliced G-code.
+    pub fn write_gcode(&mut self, path: &Path) -> bool {
+        let Some(s) = &self.slice.result else {
+            self.say_error("nothing sliced yet: press Enter to slice");
+            return false;
+        };
+        match write_atomic(path, s.output.gcode.as_bytes()) {
+            Ok(()) => {
+                self.say(format!("wrote {}", path.display()));
+                true
+            }
+            Err(e) => {
+                self.say_error(format!("not written: {e}"));
+                false
+            }
+        }
+    }
+
+    /// The G-code file name offered by default.
+    pub fn gcode_name(&self) -> String {
+        match &self.path {
+            Some(p) => p.with_extension("gcode").display().to_string(),
+            None => "pattern.gcode".into(),
+        }
+    }
+
+    /// Cycle the print section's material or printer through the known
+    /// profiles.
+    pub fn cycle_profile(&mut self, printer: bool) {
+        let prof = Profiles::cached();
+        let names: Vec<String> = if printer {
+            prof.printers
+                .iter()
+                .map(|x| x.profile.name.clone())
+                .collect()
+        } else {
+            prof.materials
+                .iter()
+                .map(|x| x.profile.name.clone())
+                .collect()
+        };
+        if names.is_empty() {
+            return;
+        }
+        let mut p = self.pattern.clone();
+        let slot = if printer {
+            &mut p.print.printer
+        } else {
+            &mut p.print.material
+        };
+        let dflt = if printer {
+            crate::profile::DEFAULT_PRINTER
+        } else {
+            crate::profile::DEFAULT_MATERIAL
+        };
+        let cur = slot.clone().unwrap_or_else(|| dflt.to_string());
+        let i = names
+            .iter()
+            .position(|n| *n == cur)
+            .map_or(0, |i| (i + 1) % names.len());
+        *slot = Some(names[i].clone());
+        let what = format!(
+            "print: {} = {}",
+            if printer { "printer" } else { "material" },
+            names[i]
+        );
+        let sel = self.sel;
+        self.commit(p, &what, sel);
+    }
+
+    /// Take a recovery file's pattern (true) or throw it away (false).
+    pub fn resolve_recovery(&mut self, take: bool) {
+        self.mode = Mode::Normal;
+        let Some(p) = self.recovered.take() else {
+            return;
+        };
+        if take {
+            if self.commit(p, "recovered unsaved changes", 0) {
+                self.say("recovered the unsaved changes (save with s)");
+            }
+        } else if let Some(rp) = &self.recovery {
+            recovery::remove(rp);
+            self.say("discarded the recovery file");
+        }
+    }
+
+    /// Quit now, throwing away unsaved changes (and their recovery file).
+    pub fn discard_and_quit(&mut self) {
+        if let Some(rp) = &self.recovery {
+            recovery::remove(rp);
+        }
+        self.quit = true;
+    }
+
+    // ---- keys ---------------------------------------------------------
+
+    /// The update function: one key, one state change.
+    pub fn key(&mut self, k: KeyEvent) {
+        let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
+        if ctrl && k.code == KeyCode::Char('c') && self.mode != Mode::ConfirmQuit {
+            self.ask_quit();
+            return;
+        }
+        match self.mode.clone() {
+            Mode::Help => self.mode = Mode::Normal,
+            Mode::AddRule(i) => self.key_menu(k, i),
+            Mode::Input { purpose, buf, .. } => self.key_input(k, purpose, buf),
+            Mode::ConfirmQuit => match k.code {
+                KeyCode::Char('s') | KeyCode::Char('y') => {
+                    self.mode = Mode::Normal;
+                    if self.save(None) {
+                        self.quit = true;
+                    }
+                }
+                KeyCode::Char('d') | KeyCode::Char('n') => self.discard_and_quit(),
+                _ => {
+                    self.mode = Mode::Normal;
+                    self.say("not quitting");
+                }
+            },
+            Mode::Recover => match k.code {
+                KeyCode::Char('r') | KeyCode::Char('y') | KeyCode::Enter => {
+                    self.resolve_recovery(true)
+                }
+                KeyCode::Char('d') | KeyCode::Char('n') => self.resolve_recovery(false),
+                _ => {}
+            },
+            Mode::Slice => self.key_slice(k),
+            Mode::Normal => self.key_normal(k),
+        }
+    }
+
+    fn ask_quit(&mut self) {
+        if self.dirty() {
+            self.mode = Mode::ConfirmQuit;
+        } else {
+            self.quit = true;
+        }
+    }
+
+    fn key_global(&mut self, k: KeyEvent) -> bool {
+        let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
+        match k.code {
+            KeyCode::Char('u') if !ctrl => self.undo(),
+            KeyCode::Char('r') if ctrl => self.redo(),
+            KeyCode::Char('U') => self.redo(),
+            KeyCode::Char('s') if !ctrl => {
+                self.save(None);
+            }
+            KeyCode::Char('S') => {
+                let buf = self
+                    .path
+                    .as_ref()
+                    .map_or("pattern.toml".into(), |p| p.display().to_string());
+                self.mode = Mode::Input {
+                    purpose: Purpose::SaveAs,
+                    buf,
+                    error: None,
+                };
+            }
+            KeyCode::Char('q') => self.ask_quit(),
+            KeyCode::Char('?') | KeyCode::F(1) => self.mode = Mode::Help,
+            KeyCode::Char('v') => {
+                self.view.motif = !self.view.motif;
+                self.view.zoom = 1.0;
+                self.view.pan = DVec2::ZERO;
+            }
+            KeyCode::Char('m') => self.view.marks = !self.view.marks,
+            KeyCode::Char('+') | KeyCode::Char('=') => self.zoom(2.0f64.sqrt()),
+            KeyCode::Char('-') | KeyCode::Char('_') => self.zoom(1.0 / 2.0f64.sqrt()),
+            KeyCode::Char('0') => {
+                self.view.zoom = 1.0;
+                self.view.pan = DVec2::ZERO;
+            }
+            KeyCode::Char('p') => self.mode = Mode::Slice,
+            KeyCode::Tab => {
+                self.focus = match self.focus {
+                    Focus::Stack => Focus::Params,
+                    Focus::Params => Focus::Preview,
+                    Focus::Preview => Focus::Stack,
+                }
+            }
+            KeyCode::BackTab => {
+                self.focus = match self.focus {
+                    Focus::Stack => Focus::Preview,
+                    Focus::Params => Focus::Stack,
+                    Focus::Preview => Focus::Params,
+                }
+            }
+            _ => return false,
+        }
+        true
+    }
+
+    fn zoom(&mut self, f: f64) {
+        self.view.zoom = (self.view.zoom * f).clamp(ZOOM.0, ZOOM.1);
+        if (self.view.zoom - 1.0).abs() < 1e-9 {
+            self.view.pan = DVec2::ZERO;
+        }
+    }
+
+    fn key_normal(&mut self, k: KeyEvent) {
+        if self.status.as_ref().is_some_and(|s| s.1 == Level::Info) {
+            self.status = None;
+        }
+        match self.focus {
+            Focus::Stack => self.key_stack(k),
+            Focus::Params => self.key_params(k),
+            Focus::Preview => self.key_preview(k),
+        }
+    }
+
+    fn key_stack(&mut self, k: KeyEvent) {
+        let shift = k.modifiers.contains(KeyModifiers::SHIFT);
+        let n = self.entries().len();
+        match k.code {
+            KeyCode::Up if shift => self.move_rule(-1),
+            KeyCode::Down if shift => self.move_rule(1),
+            KeyCode::Char('K') => self.move_rule(-1),
+            KeyCode::Char('J') => self.move_rule(1),
+            KeyCode::Up | KeyCode::Char('k') => self.select(self.sel.saturating_sub(1)),
+            KeyCode::Down | KeyCode::Char('j') => self.select((self.sel + 1).min(n - 1)),
+            KeyCode::Home | KeyCode::Char('g') => self.select(0),
+            KeyCode::End | KeyCode::Char('G') => self.select(n - 1),
+            KeyCode::Enter | KeyCode::Right | KeyCode::Char('l') => self.focus = Focus::Params,
+            KeyCode::Char('a') | KeyCode::Insert => self.mode = Mode::AddRule(0),
+            KeyCode::Char('x') | KeyCode::Delete => self.delete_rule(),
+            KeyCode::Char('c') => self.duplicate_rule(),
+            KeyCode::Char(' ') => self.toggle_rule(),
+            _ => {
+                self.key_global(k);
+            }
+        }
+    }
+
+    fn select(&mut self, i: usize) {
+        if i != self.sel {
+            self.sel = i;
+            self.field = 0;
+        }
+    }
+
+    fn key_params(&mut self, k: KeyEvent) {
+        let shift = k.modifiers.contains(KeyModifiers::SHIFT);
+        let n = self.fields().len();
+        let nudge = |steps: i32, fine: bool| Change::Nudge { steps, fine };
+        let r = match k.code {
+            KeyCode::Up | KeyCode::Char('k') => {
+                self.field = self.field.saturating_sub(1);
+                Ok(())
+            }
+            KeyCode::Down | KeyCode::Char('j') => {
+                self.field = (self.field + 1).min(n.saturating_sub(1));
+                Ok(())
+            }
+            KeyCode::Left if shift => self.change_field(nudge(-1, true)),
+            KeyCode::Right if shift => self.change_field(nudge(1, true)),
+            KeyCode::Left | KeyCode::Char('h') => self.change_field(nudge(-1, false)),
+            KeyCode::Right | KeyCode::Char('l') => self.change_field(nudge(1, false)),
+            KeyCode::Char('H') => self.change_field(nudge(-1, true)),
+            KeyCode::Char('L') => self.change_field(nudge(1, true)),
+            KeyCode::Char(' ') => self.change_field(nudge(1, false)),
+            KeyCode::Char('x') | KeyCode::Delete | KeyCode::Backspace => {
+                self.change_field(Change::Clear)
+            }
+            KeyCode::Enter | KeyCode::Char('e') => {
+                let buf = self
+                    .fields()
+                    .get(self.field)
+                    .and_then(|f| fields::current(&self.entry().table(&self.pattern), f))
+                    .map(|v| match v {
+                        toml::Value::Boolean(b) => if b { "on" } else { "off" }.to_string(),
+                        v => fields::show(&v),
+                    })
+                    .unwrap_or_default();
+                self.mode = Mode::Input {
+                    purpose: Purpose::Value,
+                    buf,
+                    error: None,
+                };
+                Ok(())
+            }
+            KeyCode::Esc => {
+                self.focus = Focus::Stack;
+                Ok(())
+            }
+            _ => {
+                self.key_global(k);
+                Ok(())
+            }
+        };
+        if let Err(e) = r {
+            self.say_error(e);
+        }
+    }
+
+    fn key_preview(&mut self, k: KeyEvent) {
+        let step = 0.1 / self.view.zoom;
+        let pan = match k.code {
+            KeyCode::Left | KeyCode::Char('h') => DVec2::new(-step, 0.0),
+            KeyCode::Right | KeyCode::Char('l') => DVec2::new(step, 0.0),
+            KeyCode::Up | KeyCode::Char('k') => DVec2::new(0.0, step),
+            KeyCode::Down | KeyCode::Char('j') => DVec2::new(0.0, -step),
+            KeyCode::Esc => {
+                self.focus = Focus::Stack;
+                return;
+            }
+            _ => {
+                self.key_global(k);
+                return;
+            }
+        };
+        self.view.pan = (self.view.pan + pan).clamp(DVec2::splat(-0.5), DVec2::splat(0.5));
+    }
+
+    fn key_menu(&mut self, k: KeyEvent, i: usize) {
+        let n = r::RULE_NAMES.len();
+        match k.code {
+            KeyCode::Up | KeyCode::Char('k') => self.mode = Mode::AddRule((i + n - 1) % n),
+            KeyCode::Down | KeyCode::Char('j') => self.mode = Mode::AddRule((i + 1) % n),
+            KeyCode::Enter | KeyCode::Char('l') | KeyCode::Right => {
+                self.mode = Mode::Normal;
+                self.add_rule(i);
+            }
+            KeyCode::Char(c @ '1'..='9') => {
+                self.mode = Mode::Normal;
+                self.add_rule(c as usize - '1' as usize);
+            }
+            KeyCode::Esc | KeyCode::Char('q') | KeyCode::Char('h') | KeyCode::Left => {
+                self.mode = Mode::Normal
+            }
+            _ => {}
+        }
+    }
+
+    fn key_input(&mut self, k: KeyEvent, purpose: Purpose, mut buf: String) {
+        match k.code {
+            KeyCode::Esc => {
+                self.mode = Mode::Normal;
+                self.say("cancelled");
+                return;
+            }
+            KeyCode::Enter => {
+                let r: Result<(), String> = match purpose {
+                    Purpose::Value => self.change_field(Change::Typed(buf.clone())),
+                    Purpose::SaveAs => {
+                        if buf.trim().is_empty() {
+                            Err("type a file name".into())
+                        } else {
+                            self.mode = Mode::Normal;
+                            if self.save(Some(PathBuf::from(buf.trim()))) {
+                                Ok(())
+                            } else {
+                                Err(self.status.clone().map(|s| s.0).unwrap_or_default())
+                            }
+                        }
+                    }
+                    Purpose::Gcode => {
+                        self.mode = Mode::Slice;
+                        if self.write_gcode(Path::new(buf.trim())) {
+                            return;
+                        }
+                        Err(self.status.clone().map(|s| s.0).unwrap_or_default())
+                    }
+                };
+                match r {
+                    Ok(()) => {
+                        if matches!(self.mode, Mode::Input { .. }) {
+                            self.mode = Mode::Normal;
+                        }
+                    }
+                    Err(e) => {
+                        // the line stays, with the reason
+                        self.mode = Mode::Input {
+                            purpose,
+                            buf,
+                            error: Some(e),
+                        };
+                    }
+                }
+                return;
+            }
+            KeyCode::Backspace => {
+                buf.pop();
+            }
+            KeyCode::Char('u') if k.modifiers.contains(KeyModifiers::CONTROL) => buf.clear(),
+            KeyCode::Char(c) => buf.push(c),
+            _ => {}
+        }
+        self.mode = Mode::Input {
+            purpose,
+            buf,
+            error: None,
+        };
+    }
+
+    fn key_slice(&mut self, k: KeyEvent) {
+        let n = self
+            .slice
+            .result
+            .as_ref()
+            .map_or(0, |s| s.paths.layers.len());
+        let last = n.saturating_sub(1);
+        match k.code {
+            KeyCode::Esc | KeyCode::Char('q') => self.mode = Mode::Normal,
+            KeyCode::Enter | KeyCode::Char('r') => self.start_slice(),
+            KeyCode::Char('m') => self.cycle_profile(false),
+            KeyCode::Char('n') => self.cycle_profile(true),
+            KeyCode::Up | KeyCode::Char('k') | KeyCode::Right | KeyCode::Char('l') => {
+                self.slice.layer = (self.slice.layer + 1).min(last)
+            }
+            KeyCode::Down | KeyCode::Char('j') | KeyCode::Left | KeyCode::Char('h') => {
+                self.slice.layer = self.slice.layer.saturating_sub(1)
+            }
+            KeyCode::PageUp => self.slice.layer = (self.slice.layer + 10).min(last),
+            KeyCode::PageDown => self.slice.layer = self.slice.layer.saturating_sub(10),
+            KeyCode::Char('g') | KeyCode::Home => self.slice.layer = 0,
+            KeyCode::Char('G') | KeyCode::End => self.slice.layer = last,
+            KeyCode::Char('P') => {
+                if let Some(s) = &self.slice.result {
+                    let pauses = &s.paths.pauses_after;
+                    if let Some(&next) = pauses
+                        .iter()
+                        .find(|&&p| p > self.slice.layer)
+                        .or(pauses.first())
+                    {
+                        self.slice.layer = next;
+                    }
+                }
+            }
+            KeyCode::Char('w') => {
+                if self.slice.result.is_some() {
+                    self.mode = Mode::Input {
+                        purpose: Purpose::Gcode,
+                        buf: self.gcode_name(),
+                        error: None,
+                    };
+                } else {
+                    self.say_error("nothing sliced yet: press Enter to slice");
+                }
+            }
+            KeyCode::Char('?') => self.mode = Mode::Help,
+            KeyCode::Char('u') => self.undo(),
+            _ => {}
+        }
+    }
+
+    /// Stop when asked to by a signal: the recovery file already holds every
+    /// change, so only the terminal needs restoring.
+    pub fn interrupted(flag: &AtomicBool) -> bool {
+        flag.load(Ordering::Relaxed)
+    }
+}
+
+/// A problem of an edited pattern in one line, naming the rule.
+pub fn describe(p: &crate::error::Problem, pat: &Pattern) -> String {
+    let d = Source::new("", "").locate(p, Some(pat));
+    let mut s = String::new();
+    if let Some((n, name)) = &d.rule {
+        s.push_str(&format!("rule {n} ({name}): "));
+    } else if let Some(crate::error::Key::Field(f)) = p.path.first() {
+        s.push_str(&format!("{f}: "));
+    }
+    s.push_str(&d.message);
+    if let Some(h) = &d.help {
+        s.push_str(&format!(" — {h}"));
+    }
+    s
+}
+
+/// A new rule of Table 1 with parameters that show at once what it does.
+pub fn new_rule(which: usize, p: &Pattern) -> Rule {
+    let target = p.primitive.label.clone();
+    let size = p.primitive.size.unwrap_or(10.0);
+    match which {
+        0 => Rule::Replace(r::Replace {
+            enabled: true,
+            target,
+            of_kind: None,
+            with: Primitive::of(ShapeKind::Hexagon),
+            scale: None,
+            rotation: None,
+        }),
+        1 => Rule::Add(r::Add {
+            enabled: true,
+            target,
+            of_kind: None,
+            shape: Primitive {
+                size: Some((size * 0.25).max(1.0)),
+                ..Primitive::of(ShapeKind::Circle)
+            },
+            at: r::Anchor::Vertex,
+            index: None,
+            align: false,
+        }),
+        2 => Rule::Scale(r::Scale {
+            enabled: true,
+            target: None,
+            of_kind: None,
+            factor: Some(0.9),
+            sx: None,
+            sy: None,
+            pivot: r::Pivot::Center,
+        }),
+        3 => Rule::Mirror(r::Mirror {
+            enabled: true,
+            target: None,
+            of_kind: None,
+            axis: Some(r::MirrorAxis::Y),
+            line: None,
+            keep: true,
+            pivot: r::Pivot::Center,
+        }),
+        4 => Rule::Repeat(r::Repeat {
+            enabled: true,
+            target: None,
+            of_kind: None,
+            count: 4,
+            offset: None,
+            rotate: Some(15.0),
+            scale: Some(0.9),
+            pivot: r::Pivot::Center,
+        }),
+        5 => Rule::Rotate(r::Rotate {
+            enabled: true,
+            target: None,
+            of_kind: None,
+            angle: 15.0,
+            pivot: r::Pivot::Center,
+        }),
+        6 => Rule::Skew(r::Skew {
+            enabled: true,
+            target: None,
+            of_kind: None,
+            hx: 0.2,
+            hy: 0.0,
+            pivot: r::Pivot::Center,
+        }),
+        7 => Rule::Screen(r::Screen {
+            enabled: true,
+            target: None,
+            of_kind: None,
+            region: r::Region {
+                shape: r::RegionShape::Circle,
+                origin: None,
+                size: None,
+                center: Some(p.primitive.center.unwrap_or([0.0, 0.0])),
+                radius: Some(size * 0.5),
+                vertices: None,
+            },
+            test: r::ScreenTest::Centroid,
+            invert: false,
+        }),
+        _ => Rule::Bezier(r::Bezier {
+            enabled: true,
+            target,
+            of_kind: None,
+            mode: r::BezierMode::Bend,
+            p0: None,
+            p1: Some([0.33, 0.15]),
+            p2: Some([0.67, -0.15]),
+            p3: None,
+            edges: None,
+            label: None,
+            stroke_width: None,
+            join: None,
+        }),
+    }
+}
+
+/// Relief, settings from the pattern and its profiles, slice, and the
+/// toolpaths read back (as the layer view of `tessera layers` reads them).
+fn slice_design(
+    p: &Pattern,
+    b: &Built,
+    file: &str,
+    done: &Arc<AtomicUsize>,
+    total: &Arc<AtomicUsize>,
+) -> Result<(crate::slice::gcode::Output, Toolpaths, String, String), String> {
+    let mesh = crate::relief::build(&b.layout, &p.relief).map_err(|e| describe(&e, p))?;
+    let profiles = Profiles::discover().map_err(|e| e.to_string())?;
+    let mat = p
+        .print
+        .material
+        .as_deref()
+        .unwrap_or(crate::profile::DEFAULT_MATERIAL);
+    let prn = p
+        .print
+        .printer
+        .as_deref()
+        .unwrap_or(crate::profile::DEFAULT_PRINTER);
+    let mat = profiles.material(mat, file).map_err(|e| e.to_string())?;
+    let prn = profiles.printer(prn, file).map_err(|e| e.to_string())?;
+    let st = crate::slice::Settings::for_print(Some(&p.print), prn);
+    let tick = |k: usize, n: usize| {
+        done.store(k, Ordering::Relaxed);
+        total.store(n, Ordering::Relaxed);
+    };
+    let o = crate::slice::gcode::slice(&mesh, &st, mat, prn, file, &tick)
+        .map_err(|e| describe(&e, p))?;
+    let paths = crate::slice::read::read(&o.gcode);
+    Ok((o, paths, mat.name.clone(), prn.name.clone()))
+}

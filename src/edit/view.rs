@@ -1,0 +1,800 @@
+//! Drawing the editor's state. Everything here reads [`App`] and writes a
+//! ratatui frame; no state changes.
+//!
+//! The previews are tessera's own braille rasters ([`crate::preview`]),
+//! capped at [`crate::preview::MAX_COLS`] × [`crate::preview::MAX_ROWS`],
+//! so a huge terminal cannot blow up a canvas. Colour is the 16 basic
+//! colours only, and none at all under `NO_COLOR`: selection and focus are
+//! also shown by reverse video and bold, so nothing depends on colour.
+
+use glam::DVec2;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Wrap};
+
+use super::app::{App, Focus, Level, Mode, Purpose};
+use super::fields::{self, Entry, Kind};
+use crate::geom::poly::BBox;
+use crate::pattern::Rule;
+use crate::pattern::rule::RULE_NAMES;
+use crate::preview::{self, Options, Style as PStyle};
+
+/// Colours on or off (off for `NO_COLOR`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Theme {
+    pub color: bool,
+}
+
+impl Theme {
+    /// From the environment: `NO_COLOR` set and not empty turns colour off.
+    pub fn from_env() -> Theme {
+        Theme {
+            color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
+        }
+    }
+
+    fn fg(self, c: Color) -> Style {
+        if self.color {
+            Style::default().fg(c)
+        } else {
+            Style::default()
+        }
+    }
+
+    fn selected(self, focused: bool) -> Style {
+        if focused {
+            Style::default().add_modifier(Modifier::REVERSED)
+        } else {
+            Style::default().add_modifier(Modifier::BOLD | Modifier::UNDERLINED)
+        }
+    }
+
+    fn dim(self) -> Style {
+        if self.color {
+            Style::default().fg(Color::DarkGray)
+        } else {
+            Style::default()
+        }
+    }
+
+    fn block(self, title: String, focused: bool) -> Block<'static> {
+        let b = Block::bordered().title(title);
+        if focused {
+            b.border_style(self.fg(Color::Cyan).add_modifier(Modifier::BOLD))
+        } else {
+            b
+        }
+    }
+}
+
+/// The single keybinding table: where, keys, what. `?` shows it.
+pub const KEYS: &[(&str, &str, &str)] = &[
+    ("anywhere", "?  F1", "this help"),
+    ("anywhere", "Tab  S-Tab", "cycle the focus"),
+    ("anywhere", "u  U  C-r", "undo, redo"),
+    ("anywhere", "s  S", "save, save as"),
+    ("anywhere", "v", "motif / tiled layout"),
+    ("anywhere", "+  -  0", "zoom in, out, reset"),
+    ("anywhere", "m", "violation marks on/off"),
+    ("anywhere", "p", "slice, browse layers"),
+    ("anywhere", "q  C-c", "quit (asks if unsaved)"),
+    ("rule stack", "j k  ↓ ↑  g G", "select an entry"),
+    ("rule stack", "a", "add a rule (the nine)"),
+    ("rule stack", "x  Del", "delete the rule"),
+    ("rule stack", "c", "duplicate the rule"),
+    ("rule stack", "J K  S-↓ S-↑", "move the rule down, up"),
+    ("rule stack", "Space", "rule on / off"),
+    ("rule stack", "Enter  l  →", "edit its parameters"),
+    ("parameters", "j k  ↓ ↑", "select a parameter"),
+    ("parameters", "h l  ← →", "nudge; cycle a choice"),
+    ("parameters", "H L  S-← S-→", "nudge in fine steps"),
+    ("parameters", "Enter  e", "type an exact value"),
+    ("parameters", "x  Del", "back to the default"),
+    ("parameters", "Space", "flip, or next choice"),
+    ("parameters", "Esc", "back to the stack"),
+    ("preview", "hjkl  arrows", "pan"),
+    ("slicing", "Enter  r", "slice the design"),
+    ("slicing", "m  n", "next material, printer"),
+    ("slicing", "j k  PgUp PgDn", "layer down, up, by 10"),
+    ("slicing", "g  G  P", "first, last, pause"),
+    ("slicing", "w", "write the G-code"),
+    ("slicing", "Esc  q", "back to the editor"),
+];
+
+/// The help as lines: a heading for each place, then its keys.
+fn help_lines(keys: &[(&str, &str, &str)], w: usize) -> Vec<Line<'static>> {
+    let kw = 15.min(w / 2);
+    let mut out = Vec::new();
+    let mut ctx = "";
+    for (c, k, what) in keys {
+        if *c != ctx {
+            ctx = c;
+            out.push(Line::styled(
+                c.to_string(),
+                Style::default().add_modifier(Modifier::BOLD | Modifier::UNDERLINED),
+            ));
+        }
+        out.push(Line::from(vec![
+            Span::styled(fit(k, kw), Style::default().add_modifier(Modifier::BOLD)),
+            Span::raw(fit(what, w.saturating_sub(kw))),
+        ]));
+    }
+    out
+}
+
+/// What Table 1 calls each rule, for the add menu.
+const RULE_HELP: [&str; 9] = [
+    "R1 replace: another primitive in each shape's frame",
+    "R2 add: a new element at a centre, vertex or edge",
+    "R3 scale: by λx, λy about a pivot",
+    "R4 mirror: about X, Y or a line",
+    "R5 repeat: N units, each moved, turned, scaled",
+    "R6 rotate: by θ about a pivot",
+    "R7 skew: shear by Hx, Hy",
+    "R8 screen: keep the shapes inside Ω",
+    "R9 bezier: a curve, or bend straight edges",
+];
+
+/// Draw the whole editor.
+pub fn draw(f: &mut Frame, app: &App, theme: Theme) {
+    let area = f.area();
+    if area.width < 40 || area.height < 12 {
+        let p = Paragraph::new("tessera needs at least 40 × 12 cells: make the terminal larger")
+            .wrap(Wrap { trim: true });
+        f.render_widget(p, area);
+        return;
+    }
+    let [title, main, status, hints] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(8),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    draw_title(f, title, app, theme);
+    let side = (area.width / 3).clamp(30, 44);
+    let [left, right] =
+        Layout::horizontal([Constraint::Length(side), Constraint::Min(10)]).areas(main);
+    if app.mode == Mode::Slice {
+        draw_slice_info(f, left, app, theme);
+        draw_layers(f, right, app, theme);
+    } else {
+        let n = app.entries().len() as u16 + 2;
+        let [stack, params] = Layout::vertical([
+            Constraint::Length(n.min(left.height / 2).max(5)),
+            Constraint::Min(4),
+        ])
+        .areas(left);
+        draw_stack(f, stack, app, theme);
+        draw_params(f, params, app, theme);
+        draw_preview(f, right, app, theme);
+    }
+    draw_status(f, status, app, theme);
+    draw_hints(f, hints, app, theme);
+    match &app.mode {
+        Mode::Help => draw_help(f, main, theme),
+        Mode::AddRule(i) => draw_menu(f, main, *i, theme),
+        Mode::Recover => draw_recover(f, main, app, theme),
+        _ => {}
+    }
+}
+
+fn draw_title(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let name = app.pattern.name.clone().unwrap_or_default();
+    let mut spans = vec![
+        Span::styled(
+            " tessera ",
+            theme.fg(Color::Cyan).add_modifier(Modifier::BOLD),
+        ),
+        Span::raw(app.file_name()),
+    ];
+    if app.dirty() {
+        spans.push(Span::styled(" [modified]", theme.fg(Color::Yellow)));
+    }
+    if !name.is_empty() {
+        spans.push(Span::styled(format!(" · {name}"), theme.dim()));
+    }
+    f.render_widget(Paragraph::new(Line::from(spans)), r);
+}
+
+/// A rule's main numbers, for the stack list.
+pub fn summary(r: &Rule) -> String {
+    let n = fields::fmt_num;
+    match r {
+        Rule::Replace(x) => format!("→ {}", x.with.shape.name()),
+        Rule::Add(x) => format!("{} at {:?}", x.shape.shape.name(), x.at).to_lowercase(),
+        Rule::Scale(x) => match x.factor {
+            Some(k) => format!("×{}", n(k)),
+            None => format!("×{} ×{}", n(x.sx.unwrap_or(1.0)), n(x.sy.unwrap_or(1.0))),
+        },
+        Rule::Mirror(x) => match x.axis {
+            Some(a) => format!("axis {a:?}").to_lowercase(),
+            None => "line".into(),
+        },
+        Rule::Repeat(x) => {
+            let mut s = format!("×{}", x.count);
+            if let Some(a) = x.rotate {
+                s.push_str(&format!(" {}°", n(a)));
+            }
+            if let Some(k) = x.scale {
+                s.push_str(&format!(" ×{}", n(k)));
+            }
+            s
+        }
+        Rule::Rotate(x) => format!("{}°", n(x.angle)),
+        Rule::Skew(x) => format!("{} {}", n(x.hx), n(x.hy)),
+        Rule::Screen(x) => format!("{:?}", x.region.shape).to_lowercase(),
+        Rule::Bezier(x) => format!("{:?}", x.mode).to_lowercase(),
+    }
+}
+
+fn entry_line(app: &App, e: Entry) -> (String, bool) {
+    let p = &app.pattern;
+    match e {
+        Entry::Primitive => (
+            format!(
+                "S  {} {} mm",
+                p.primitive.shape.name(),
+                fields::fmt_num(p.primitive.size.unwrap_or(10.0))
+            ),
+            true,
+        ),
+        Entry::Rule(i) => {
+            let r = &p.rules[i];
+            (
+                format!("{:<2} {:<8}{}", i + 1, r.name(), summary(r)),
+                r.enabled(),
+            )
+        }
+        Entry::Tiling => {
+            let t = &p.tiling;
+            let lat = format!("{:?}", t.lattice).to_lowercase();
+            (
+                format!("·  tiling  {lat} g {}", fields::fmt_num(t.gap)),
+                true,
+            )
+        }
+        Entry::Relief => {
+            let k = format!("{:?}", p.relief.kind).to_lowercase();
+            (
+                format!("·  relief  {k} {} mm", fields::fmt_num(p.relief.height)),
+                true,
+            )
+        }
+        Entry::Print => (
+            format!(
+                "·  print   {}",
+                p.print.material.as_deref().unwrap_or("pla")
+            ),
+            true,
+        ),
+    }
+}
+
+fn draw_stack(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let focused = app.focus == Focus::Stack && app.mode == Mode::Normal;
+    let block = theme.block(format!("rule stack ({})", app.pattern.rules.len()), focused);
+    let inner = block.inner(r);
+    f.render_widget(block, r);
+    let entries = app.entries();
+    let h = inner.height as usize;
+    let first = app.sel.saturating_sub(h.saturating_sub(1));
+    let w = inner.width as usize;
+    let lines: Vec<Line> = entries
+        .iter()
+        .enumerate()
+        .skip(first)
+        .take(h)
+        .map(|(i, e)| {
+            let (text, on) = entry_line(app, *e);
+            let text = if on { text } else { format!("{text} (off)") };
+            let text = fit(&text, w);
+            let mut st = if on {
+                Style::default()
+            } else {
+                theme.dim().add_modifier(Modifier::CROSSED_OUT)
+            };
+            if i == app.sel {
+                st = st.patch(theme.selected(focused));
+            }
+            Line::styled(text, st)
+        })
+        .collect();
+    f.render_widget(Paragraph::new(lines), inner);
+}
+
+/// Pad or cut to exactly `w` characters.
+fn fit(s: &str, w: usize) -> String {
+    let n = s.chars().count();
+    if n > w {
+        let mut t: String = s.chars().take(w.saturating_sub(1)).collect();
+        t.push('…');
+        t
+    } else {
+        format!("{s}{}", " ".repeat(w - n))
+    }
+}
+
+fn draw_params(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let focused = app.focus == Focus::Params && app.mode == Mode::Normal
+        || matches!(
+            app.mode,
+            Mode::Input {
+                purpose: Purpose::Value,
+                ..
+            }
+        );
+    let e = app.entry();
+    let block = theme.block(app.entry_title(e), focused);
+    let inner = block.inner(r);
+    f.render_widget(block, r);
+    let t = e.table(&app.pattern);
+    let all = app.fields();
+    let h = inner.height as usize;
+    let first = app.field.saturating_sub(h.saturating_sub(1));
+    let w = inner.width as usize;
+    let key_w = all
+        .iter()
+        .map(|x| x.path.len())
+        .max()
+        .unwrap_or(8)
+        .min(w / 2);
+    let lines: Vec<Line> = all
+        .iter()
+        .enumerate()
+        .skip(first)
+        .take(h)
+        .map(|(i, fd)| {
+            let set = fields::get(&t, fd.path).is_some();
+            let val = match fields::current(&t, fd) {
+                Some(v) => fields::show(&v),
+                None => "—".into(),
+            };
+            let unit = match fd.kind {
+                Kind::Num { int: false, .. }
+                    if fd.path.contains("angle") || fd.path.contains("rotat") =>
+                {
+                    "°"
+                }
+                _ => "",
+            };
+            let text = fit(&format!("{:<key_w$} {val}{unit}", fd.path), w);
+            let mut st = if set { Style::default() } else { theme.dim() };
+            if i == app.field {
+                st = st.patch(theme.selected(focused));
+            }
+            Line::styled(text, st)
+        })
+        .collect();
+    f.render_widget(Paragraph::new(lines), inner);
+}
+
+/// The part of `home` that the view's zoom and pan show.
+pub fn view_box(home: BBox, zoom: f64, pan: DVec2) -> BBox {
+    let size = home.size();
+    let c = (home.min + home.max) * 0.5 + pan * size;
+    let half = size * 0.5 / zoom;
+    BBox {
+        min: c - half,
+        max: c + half,
+    }
+}
+
+fn draw_preview(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let b = &app.built;
+    let v = app.view;
+    let tiles = b.layout.tiles.len();
+    let what = if v.motif {
+        format!("motif · {} shapes", b.motif.shapes.len())
+    } else {
+        format!("tiled · {tiles} tiles")
+    };
+    let zoom = if v.zoom > 1.0 + 1e-9 {
+        format!(
+            " · zoom {}×",
+            fields::fmt_num((v.zoom * 10.0).round() / 10.0)
+        )
+    } else {
+        String::new()
+    };
+    let focused = app.focus == Focus::Preview && app.mode == Mode::Normal;
+    let block = theme.block(format!("preview · {what}{zoom}"), focused);
+    let inner = block.inner(r);
+    f.render_widget(block, r);
+    let marks: Vec<DVec2> = match app.report() {
+        Some(Ok(rep)) if v.marks && !v.motif => rep.marks(),
+        _ => Vec::new(),
+    };
+    let view = view_box(preview::home_view(b, v.motif), v.zoom, v.pan);
+    let o = Options {
+        style: PStyle::Braille,
+        cols: inner.width as usize,
+        rows: inner.height as usize,
+    };
+    let lines = preview::of_built(b, v.motif, Some(view), &marks, o);
+    draw_raster(f, inner, lines, theme);
+}
+
+/// Centre braille lines in an area; marks stand out in colour.
+fn draw_raster(f: &mut Frame, inner: Rect, lines: Vec<String>, theme: Theme) {
+    let top = (inner.height as usize).saturating_sub(lines.len()) / 2;
+    let mut out: Vec<Line> = vec![Line::raw(""); top];
+    for l in lines {
+        let w = l.chars().count();
+        let pad = (inner.width as usize).saturating_sub(w) / 2;
+        if l.contains(preview::MARK) {
+            let mut spans = vec![Span::raw(" ".repeat(pad))];
+            let mut cur = String::new();
+            for c in l.chars() {
+                if c == preview::MARK {
+                    if !cur.is_empty() {
+                        spans.push(Span::raw(std::mem::take(&mut cur)));
+                    }
+                    spans.push(Span::styled(
+                        c.to_string(),
+                        theme.fg(Color::Red).add_modifier(Modifier::BOLD),
+                    ));
+                } else {
+                    cur.push(c);
+                }
+            }
+            spans.push(Span::raw(cur));
+            out.push(Line::from(spans));
+        } else {
+            out.push(Line::raw(format!("{}{l}", " ".repeat(pad))));
+        }
+    }
+    f.render_widget(Paragraph::new(out), inner);
+}
+
+/// The printability summary: the count and the first violation.
+pub fn check_line(app: &App) -> (String, Option<Color>) {
+    match app.report() {
+        None => ("checking …".into(), None),
+        Some(Err(e)) => (format!("check: {e}"), Some(Color::Red)),
+        Some(Ok(rep)) if rep.is_clean() => ("printable: no violations".into(), Some(Color::Green)),
+        Some(Ok(rep)) => {
+            let v = &rep.violations[0];
+            (
+                format!(
+                    "{} violations · {} {} {} < {} {} at ({:.1}, {:.1}) · m marks them · {}",
+                    rep.violations.len(),
+                    v.kind.name(),
+                    fields::fmt_num((v.measured * 100.0).round() / 100.0),
+                    v.unit,
+                    fields::fmt_num(v.limit),
+                    v.unit,
+                    v.at[0],
+                    v.at[1],
+                    v.message
+                ),
+                Some(Color::Yellow),
+            )
+        }
+    }
+}
+
+fn draw_status(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let line = match &app.mode {
+        Mode::Input { purpose, buf, .. } => {
+            let what = match purpose {
+                Purpose::Value => {
+                    let fd = app.fields().get(app.field).copied();
+                    match fd {
+                        Some(fd) => match fd.kind {
+                            Kind::Num { min, max, .. } => {
+                                format!(
+                                    "{} ({} to {})",
+                                    fd.path,
+                                    fields::fmt_num(min),
+                                    fields::fmt_num(max)
+                                )
+                            }
+                            Kind::Choice(o) => format!("{} ({})", fd.path, o.join(" ")),
+                            Kind::Bool => format!("{} (on off)", fd.path),
+                            Kind::Text => fd.path.to_string(),
+                        },
+                        None => "value".into(),
+                    }
+                }
+                Purpose::SaveAs => "save as".into(),
+                Purpose::Gcode => "write G-code to".into(),
+            };
+            Line::from(vec![
+                Span::styled(
+                    format!("{what}: "),
+                    Style::default().add_modifier(Modifier::BOLD),
+                ),
+                Span::raw(buf.clone()),
+                Span::styled("█", Style::default().add_modifier(Modifier::SLOW_BLINK)),
+            ])
+        }
+        Mode::ConfirmQuit => Line::styled(
+            "unsaved changes: s save and quit · d discard and quit · any other key stays",
+            theme.fg(Color::Yellow).add_modifier(Modifier::BOLD),
+        ),
+        _ => match &app.status {
+            Some((s, Level::Error)) => {
+                Line::styled(s.clone(), theme.fg(Color::Red).add_modifier(Modifier::BOLD))
+            }
+            Some((s, Level::Info)) => Line::raw(s.clone()),
+            None => {
+                let (s, c) = check_line(app);
+                Line::styled(s, c.map_or(Style::default(), |c| theme.fg(c)))
+            }
+        },
+    };
+    f.render_widget(Paragraph::new(line), r);
+}
+
+fn draw_hints(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let text: String = match &app.mode {
+        Mode::Input { error: Some(e), .. } => {
+            f.render_widget(
+                Paragraph::new(Line::styled(e.clone(), theme.fg(Color::Red).add_modifier(Modifier::BOLD))),
+                r,
+            );
+            return;
+        }
+        Mode::Input { .. } => "Enter accept · Esc cancel · Backspace delete · Ctrl-u clear".into(),
+        Mode::Help => "any key closes the help".into(),
+        Mode::AddRule(_) => "j k choose · Enter or 1-9 add · Esc cancel".into(),
+        Mode::Recover => "r recover the changes · d discard them".into(),
+        Mode::ConfirmQuit => String::new(),
+        Mode::Slice => "Enter slice · m material · n printer · j k layer · P pause · w write · Esc back".into(),
+        Mode::Normal => match app.focus {
+            Focus::Stack => "? help · a add · x del · c dup · J K move · Space on/off · Enter params · u undo · s save · p slice · q quit",
+            Focus::Params => "? help · h l nudge · H L fine · Enter type · x default · Esc stack · u undo · s save",
+            Focus::Preview => "? help · h j k l pan · + - zoom · 0 whole · v motif/tiled · m marks · Esc stack",
+        }
+        .into(),
+    };
+    f.render_widget(Paragraph::new(Line::styled(text, theme.dim())), r);
+}
+
+/// A box in the middle of `r`.
+fn centered(r: Rect, w: u16, h: u16) -> Rect {
+    let w = w.min(r.width);
+    let h = h.min(r.height);
+    Rect {
+        x: r.x + (r.width - w) / 2,
+        y: r.y + (r.height - h) / 2,
+        width: w,
+        height: h,
+    }
+}
+
+fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
+    let box_ = centered(r, 84, r.height);
+    f.render_widget(Clear, box_);
+    let block = theme.block("keys (any key closes)".into(), true);
+    let inner = block.inner(box_);
+    f.render_widget(block, box_);
+    let places = KEYS
+        .iter()
+        .map(|k| k.0)
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    let one = help_lines(KEYS, inner.width as usize);
+    if one.len() <= inner.height as usize || inner.width < 60 {
+        f.render_widget(Paragraph::new(one), inner);
+        return;
+    }
+    // two columns, split where a place starts, near the middle
+    let half = (KEYS.len() + places) / 2;
+    let mut split = 0;
+    let mut rows = 0;
+    for (i, k) in KEYS.iter().enumerate() {
+        if i == 0 || KEYS[i - 1].0 != k.0 {
+            if rows >= half {
+                split = i;
+                break;
+            }
+            rows += 1;
+        }
+        rows += 1;
+    }
+    let [a, _, b] = Layout::horizontal([
+        Constraint::Fill(1),
+        Constraint::Length(2),
+        Constraint::Fill(1),
+    ])
+    .areas(inner);
+    f.render_widget(
+        Paragraph::new(help_lines(&KEYS[..split], a.width as usize)),
+        a,
+    );
+    f.render_widget(
+        Paragraph::new(help_lines(&KEYS[split..], b.width as usize)),
+        b,
+    );
+}
+
+fn draw_menu(f: &mut Frame, r: Rect, sel: usize, theme: Theme) {
+    let box_ = centered(r, 58, RULE_NAMES.len() as u16 + 2);
+    f.render_widget(Clear, box_);
+    let block = theme.block("add a rule".into(), true);
+    let inner = block.inner(box_);
+    f.render_widget(block, box_);
+    let lines: Vec<Line> = RULE_HELP
+        .iter()
+        .enumerate()
+        .map(|(i, h)| {
+            let t = fit(&format!("{} {h}", i + 1), inner.width as usize);
+            if i == sel {
+                Line::styled(t, theme.selected(true))
+            } else {
+                Line::raw(t)
+            }
+        })
+        .collect();
+    f.render_widget(Paragraph::new(lines), inner);
+}
+
+fn draw_recover(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let box_ = centered(r, 60, 7);
+    f.render_widget(Clear, box_);
+    let block = theme.block("recover unsaved changes?".into(), true);
+    let inner = block.inner(box_);
+    f.render_widget(block, box_);
+    let file = app
+        .recovery
+        .as_ref()
+        .map_or(String::new(), |p| p.display().to_string());
+    let text = vec![
+        Line::raw(format!(
+            "A previous session of {} ended with",
+            app.file_name()
+        )),
+        Line::raw("unsaved changes. They are kept in"),
+        Line::styled(file, theme.dim()),
+        Line::styled(
+            "r recover them · d discard them",
+            Style::default().add_modifier(Modifier::BOLD),
+        ),
+    ];
+    f.render_widget(Paragraph::new(text).wrap(Wrap { trim: false }), inner);
+}
+
+fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let block = theme.block("slice".into(), true);
+    let inner = block.inner(r);
+    f.render_widget(block, r);
+    let p = &app.pattern.print;
+    let mut lines = vec![
+        Line::raw(format!(
+            "material  {}",
+            p.material
+                .as_deref()
+                .unwrap_or(crate::profile::DEFAULT_MATERIAL)
+        )),
+        Line::raw(format!(
+            "printer   {}",
+            p.printer
+                .as_deref()
+                .unwrap_or(crate::profile::DEFAULT_PRINTER)
+        )),
+        Line::raw(format!(
+            "adhesion  {} mm",
+            fields::fmt_num(p.adhesion_height)
+        )),
+        Line::raw(format!(
+            "fabric    {} mm",
+            fields::fmt_num(p.fabric_thickness)
+        )),
+        Line::raw(""),
+    ];
+    if let Some(s) = &app.slice.result {
+        let o = &s.output;
+        let stale = s.generation != app.generation;
+        lines.extend([
+            Line::raw(format!("layers    {}", o.layers)),
+            Line::raw(format!(
+                "time      {}",
+                crate::slice::gcode::duration(o.time)
+            )),
+            Line::raw(format!(
+                "filament  {:.2} m, {:.1} g",
+                o.filament / 1000.0,
+                o.mass
+            )),
+            Line::raw(format!(
+                "pauses    after layer {}",
+                s.paths
+                    .pauses_after
+                    .iter()
+                    .map(|i| (i + 1).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
+            Line::raw(format!("sliced in {:.1} s", s.seconds)),
+        ]);
+        if stale {
+            lines.push(Line::styled(
+                "design changed: Enter slices again",
+                theme.fg(Color::Yellow),
+            ));
+        }
+    } else if let Some(e) = &app.slice.error {
+        lines.push(Line::styled(e.clone(), theme.fg(Color::Red)));
+    } else if app.slice.running.is_none() {
+        lines.push(Line::raw("Enter slices the design"));
+    }
+    let n = lines.len() as u16;
+    f.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+    if let Some(run) = &app.slice.running {
+        let done = run.done.load(std::sync::atomic::Ordering::Relaxed);
+        let total = run.total.load(std::sync::atomic::Ordering::Relaxed);
+        let ratio = if total == 0 {
+            0.0
+        } else {
+            done as f64 / total as f64
+        };
+        let g = Rect {
+            y: inner.y + n.min(inner.height.saturating_sub(1)),
+            height: 1,
+            ..inner
+        };
+        let gauge = Gauge::default()
+            .gauge_style(theme.fg(Color::Cyan))
+            .ratio(ratio.clamp(0.0, 1.0))
+            .label(format!(
+                "{done}/{total} layers · {:.1} s",
+                run.started.elapsed().as_secs_f64()
+            ));
+        f.render_widget(gauge, g);
+    }
+}
+
+fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let Some(s) = &app.slice.result else {
+        let block = theme.block("layers".into(), false);
+        f.render_widget(block, r);
+        return;
+    };
+    let layers = &s.paths.layers;
+    let i = app.slice.layer.min(layers.len().saturating_sub(1));
+    let Some(l) = layers.get(i) else {
+        f.render_widget(theme.block("layers: none".into(), false), r);
+        return;
+    };
+    let pause = s.paths.pauses_after.contains(&i);
+    let title = format!(
+        "layer {}/{} · z {} mm{}",
+        i + 1,
+        layers.len(),
+        fields::fmt_num(l.z),
+        if pause {
+            " · PAUSE after this layer: lay the fabric"
+        } else {
+            ""
+        }
+    );
+    let block = if pause {
+        Block::bordered()
+            .title(title)
+            .border_style(theme.fg(Color::Yellow).add_modifier(Modifier::BOLD))
+    } else {
+        theme.block(title, false)
+    };
+    let inner = block.inner(r);
+    f.render_widget(block, r);
+    // one view for every layer, so layers line up as they are browsed
+    let mut bb = BBox::EMPTY;
+    for l in layers {
+        for p in &l.paths {
+            for q in p {
+                bb.add(*q);
+            }
+        }
+    }
+    let o = Options {
+        style: PStyle::Braille,
+        cols: inner.width as usize,
+        rows: inner.height as usize,
+    };
+    let lines = preview::render_paths(&l.paths, bb, &[], o);
+    draw_raster(f, inner, lines, theme);
+}

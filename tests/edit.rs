@@ -1,0 +1,874 @@
+//! The editor's update function, key by key, and its screens drawn on a
+//! ratatui TestBackend (held as insta snapshots at 80 × 24 and 160 × 48).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use tessera::edit::app::{Focus, Level, Mode, Purpose};
+use tessera::edit::fields::Entry;
+use tessera::edit::view::{Theme, draw};
+use tessera::edit::{App, recovery};
+use tessera::pattern::load::{load, parse};
+use tessera::pattern::{Pattern, Rule};
+use tessera::pipeline::Stage;
+
+const WAIT: Duration = Duration::from_secs(120);
+
+fn default_pattern() -> Pattern {
+    load(None).unwrap().pattern
+}
+
+/// The default pattern with one tile, so slicing is quick.
+fn one_tile() -> Pattern {
+    let mut p = default_pattern();
+    p.tiling.count = Some([1, 1]);
+    p.tiling.fabric = tessera::pattern::rule::Region::rect([0.0, 0.0], [60.0, 60.0]);
+    p
+}
+
+fn app() -> App {
+    App::new(default_pattern(), None, None).unwrap()
+}
+
+fn press(a: &mut App, code: KeyCode) {
+    a.key(KeyEvent::new(code, KeyModifiers::NONE));
+}
+
+fn press_mod(a: &mut App, code: KeyCode, m: KeyModifiers) {
+    a.key(KeyEvent::new(code, m));
+}
+
+/// Type characters as keys (each one a key press).
+fn typ(a: &mut App, s: &str) {
+    for c in s.chars() {
+        let m = if c.is_ascii_uppercase() {
+            KeyModifiers::SHIFT
+        } else {
+            KeyModifiers::NONE
+        };
+        a.key(KeyEvent::new(KeyCode::Char(c), m));
+    }
+}
+
+fn status(a: &App) -> String {
+    a.status.clone().map(|s| s.0).unwrap_or_default()
+}
+
+fn screen(a: &App, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| draw(f, a, Theme { color: false })).unwrap();
+    t.backend().to_string()
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+#[test]
+fn stack_navigation_and_focus() {
+    let mut a = app();
+    // primitive, one rule, tiling, relief, print
+    assert_eq!(a.entries().len(), 5);
+    assert_eq!(a.entry(), Entry::Primitive);
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.entry(), Entry::Rule(0));
+    press(&mut a, KeyCode::Down);
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Char('k'));
+    press(&mut a, KeyCode::Up);
+    assert_eq!(a.entry(), Entry::Primitive);
+    press(&mut a, KeyCode::Up);
+    assert_eq!(a.sel, 0, "stays at the top");
+    press(&mut a, KeyCode::Char('G'));
+    assert_eq!(a.entry(), Entry::Print);
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.entry(), Entry::Print, "stays at the bottom");
+    press(&mut a, KeyCode::Char('g'));
+    assert_eq!(a.sel, 0);
+    press(&mut a, KeyCode::End);
+    assert_eq!(a.entry(), Entry::Print);
+    press(&mut a, KeyCode::Home);
+    assert_eq!(a.sel, 0);
+    // focus: Enter / l / → go to the parameters, Esc comes back, Tab cycles
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.focus, Focus::Params);
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.focus, Focus::Stack);
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.focus, Focus::Params);
+    press(&mut a, KeyCode::Esc);
+    press(&mut a, KeyCode::Right);
+    assert_eq!(a.focus, Focus::Params);
+    press(&mut a, KeyCode::Tab);
+    assert_eq!(a.focus, Focus::Preview);
+    press(&mut a, KeyCode::Tab);
+    assert_eq!(a.focus, Focus::Stack);
+    press(&mut a, KeyCode::BackTab);
+    assert_eq!(a.focus, Focus::Preview);
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.focus, Focus::Stack);
+    assert!(!a.dirty(), "moving around changes nothing");
+}
+
+#[test]
+fn add_rule_menu_adds_below_the_selection() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j')); // rule 1 (repeat)
+    press(&mut a, KeyCode::Char('a'));
+    assert_eq!(a.mode, Mode::AddRule(0));
+    for _ in 0..5 {
+        press(&mut a, KeyCode::Char('j'));
+    }
+    assert_eq!(a.mode, Mode::AddRule(5));
+    press(&mut a, KeyCode::Up);
+    press(&mut a, KeyCode::Down);
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.mode, Mode::Normal);
+    assert_eq!(a.pattern.rules.len(), 2);
+    assert!(matches!(a.pattern.rules[1], Rule::Rotate(_)));
+    assert_eq!(a.entry(), Entry::Rule(1), "the new rule is selected");
+    assert!(a.dirty());
+    // the menu wraps, digits pick directly, Esc cancels
+    press(&mut a, KeyCode::Char('a'));
+    press(&mut a, KeyCode::Char('k'));
+    assert_eq!(a.mode, Mode::AddRule(8));
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.mode, Mode::Normal);
+    assert_eq!(a.pattern.rules.len(), 2);
+    press(&mut a, KeyCode::Insert);
+    press(&mut a, KeyCode::Char('3'));
+    assert!(matches!(a.pattern.rules[2], Rule::Scale(_)));
+    // on the primitive, a new rule goes first
+    press(&mut a, KeyCode::Char('g'));
+    typ(&mut a, "a7");
+    assert!(matches!(a.pattern.rules[0], Rule::Skew(_)));
+}
+
+#[test]
+fn every_rule_of_table_1_can_be_added_and_builds() {
+    for i in 0..9 {
+        let mut a = app();
+        press(&mut a, KeyCode::Char('j'));
+        press(&mut a, KeyCode::Char('a'));
+        press(&mut a, KeyCode::Char(char::from(b'1' + i as u8)));
+        assert_eq!(
+            a.pattern.rules.len(),
+            2,
+            "rule {} was refused: {}",
+            i + 1,
+            status(&a)
+        );
+        assert_eq!(
+            a.pattern.rules[1].name(),
+            tessera::pattern::rule::RULE_NAMES[i]
+        );
+        assert_eq!(a.last_stage, Stage::Grammar);
+        // what the editor holds is a valid file
+        let text = tessera::pattern::load::to_toml(&a.pattern).unwrap();
+        parse("x.toml", &text).unwrap();
+    }
+}
+
+#[test]
+fn delete_duplicate_move_and_switch_rules() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    typ(&mut a, "a6"); // rule 2: rotate
+    press(&mut a, KeyCode::Char('c')); // duplicate it
+    assert_eq!(a.pattern.rules.len(), 3);
+    assert_eq!(a.entry(), Entry::Rule(2));
+    assert_eq!(a.pattern.rules[1], a.pattern.rules[2]);
+    press(&mut a, KeyCode::Char('x'));
+    assert_eq!(a.pattern.rules.len(), 2);
+    // move the rotation above the repetition, and back
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Char('k'));
+    assert_eq!(a.entry(), Entry::Rule(1));
+    press(&mut a, KeyCode::Char('K'));
+    assert!(matches!(a.pattern.rules[0], Rule::Rotate(_)));
+    assert_eq!(a.entry(), Entry::Rule(0), "the selection follows the rule");
+    press(&mut a, KeyCode::Char('K'));
+    assert!(status(&a).contains("already"), "{}", status(&a));
+    press_mod(&mut a, KeyCode::Down, KeyModifiers::SHIFT);
+    assert!(matches!(a.pattern.rules[1], Rule::Rotate(_)));
+    press_mod(&mut a, KeyCode::Up, KeyModifiers::SHIFT);
+    press(&mut a, KeyCode::Char('J'));
+    assert!(matches!(a.pattern.rules[1], Rule::Rotate(_)));
+    // switch off: the rule stays, the motif loses it
+    let before = a.built.motif.shapes.len();
+    press(&mut a, KeyCode::Char('k')); // repeat
+    press(&mut a, KeyCode::Char(' '));
+    assert!(!a.pattern.rules[0].enabled());
+    assert_eq!(a.pattern.rules.len(), 2);
+    assert!(a.built.motif.shapes.len() < before);
+    press(&mut a, KeyCode::Char(' '));
+    assert!(a.pattern.rules[0].enabled());
+    assert_eq!(a.built.motif.shapes.len(), before);
+    // the primitive cannot be deleted
+    press(&mut a, KeyCode::Char('g'));
+    press(&mut a, KeyCode::Delete);
+    assert_eq!(a.status.as_ref().unwrap().1, Level::Error);
+    assert_eq!(a.pattern.rules.len(), 2);
+}
+
+fn select_field(a: &mut App, path: &str) {
+    let i = a
+        .fields()
+        .iter()
+        .position(|f| f.path == path)
+        .unwrap_or_else(|| panic!("no field {path}"));
+    a.field = i;
+}
+
+#[test]
+fn nudges_coarse_and_fine_and_choices() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    // j/k move among the fields
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.fields()[a.field].path, "count");
+    press(&mut a, KeyCode::Char('l'));
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 9);
+    press(&mut a, KeyCode::Left);
+    press(&mut a, KeyCode::Char('h'));
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 7);
+    select_field(&mut a, "rotate");
+    press(&mut a, KeyCode::Right); // +5
+    press(&mut a, KeyCode::Char('L')); // +1
+    press_mod(&mut a, KeyCode::Right, KeyModifiers::SHIFT); // +1
+    press(&mut a, KeyCode::Char('H')); // -1
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.rotate, Some(24.0));
+    press_mod(&mut a, KeyCode::Left, KeyModifiers::SHIFT);
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.rotate, Some(23.0));
+    // a choice cycles; `x` goes back to the default
+    select_field(&mut a, "pivot");
+    press(&mut a, KeyCode::Char('l'));
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.pivot, tessera::pattern::rule::Pivot::Origin);
+    press(&mut a, KeyCode::Char('x'));
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.pivot, tessera::pattern::rule::Pivot::Center);
+    // a switch flips with Space
+    select_field(&mut a, "enabled");
+    press(&mut a, KeyCode::Char(' '));
+    assert!(!a.pattern.rules[0].enabled());
+    // the k key moves up; at the top it stays
+    press(&mut a, KeyCode::Char('k'));
+    assert_eq!(a.field, 0);
+}
+
+#[test]
+fn typed_values_and_refusals_keep_what_was_typed() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "count");
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(
+        a.mode,
+        Mode::Input {
+            purpose: Purpose::Value,
+            buf: "8".into(),
+            error: None
+        },
+        "the line starts with the current value"
+    );
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, "12");
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.mode, Mode::Normal);
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 12);
+    // out of range: refused, the line stays with the reason
+    press(&mut a, KeyCode::Char('e'));
+    press(&mut a, KeyCode::Backspace);
+    press(&mut a, KeyCode::Backspace);
+    typ(&mut a, "100000");
+    press(&mut a, KeyCode::Enter);
+    match &a.mode {
+        Mode::Input {
+            buf,
+            error: Some(e),
+            ..
+        } => {
+            assert_eq!(buf, "100000");
+            assert!(e.contains("1 to 500"), "{e}");
+        }
+        m => panic!("expected the line to stay: {m:?}"),
+    }
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 12, "the pattern is unchanged");
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.mode, Mode::Normal);
+    // not a number
+    press(&mut a, KeyCode::Enter);
+    typ(&mut a, "x");
+    press(&mut a, KeyCode::Enter);
+    assert!(matches!(&a.mode, Mode::Input { error: Some(e), .. } if e.contains("not a number")));
+    press(&mut a, KeyCode::Esc);
+    // a value only the validator refuses names the rule: a target label
+    // that `labels` does not declare
+    select_field(&mut a, "target");
+    press(&mut a, KeyCode::Enter);
+    typ(&mut a, "nolabel");
+    press(&mut a, KeyCode::Enter);
+    match &a.mode {
+        Mode::Input {
+            buf,
+            error: Some(e),
+            ..
+        } => {
+            assert_eq!(buf, "unitnolabel", "the line starts from the current value");
+            assert!(e.starts_with("rule 1 (repeat):"), "{e}");
+        }
+        m => panic!("expected a refusal: {m:?}"),
+    }
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.target.as_deref(), Some("unit"));
+    // a pivot point can be typed
+    press(&mut a, KeyCode::Esc);
+    select_field(&mut a, "pivot");
+    press(&mut a, KeyCode::Enter);
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, "[1, 2]");
+    press(&mut a, KeyCode::Enter);
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.pivot, tessera::pattern::rule::Pivot::Point([1.0, 2.0]));
+}
+
+#[test]
+fn primitive_shape_switch_drops_and_adds_keys() {
+    let mut a = app();
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "shape");
+    // square → pentagon → hexagon → ngon (gets sides) → circle → star (points)
+    for _ in 0..3 {
+        press(&mut a, KeyCode::Char('l'));
+    }
+    assert_eq!(a.pattern.primitive.shape.name(), "ngon");
+    assert_eq!(a.pattern.primitive.sides, Some(7));
+    assert!(a.fields().iter().any(|f| f.path == "sides"));
+    press(&mut a, KeyCode::Char('l'));
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.pattern.primitive.shape.name(), "star");
+    assert_eq!(a.pattern.primitive.sides, None);
+    assert_eq!(a.pattern.primitive.points, Some(5));
+    // tiling and relief are entries too
+    press(&mut a, KeyCode::Esc);
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "gap");
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.pattern.tiling.gap, 2.5);
+    assert_eq!(a.last_stage, Stage::Tiling);
+    select_field(&mut a, "count.0");
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(
+        a.pattern.tiling.count,
+        Some([4, 3]),
+        "a missing pair is made from the defaults"
+    );
+    select_field(&mut a, "lattice");
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(format!("{:?}", a.pattern.tiling.lattice), "Brick");
+    press(&mut a, KeyCode::Esc);
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.entry(), Entry::Relief);
+    select_field(&mut a, "kind");
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(format!("{:?}", a.pattern.relief.kind), "Loft");
+    assert!(a.fields().iter().any(|f| f.path == "top_scale"));
+}
+
+#[test]
+fn only_the_stages_after_an_edit_are_recomputed() {
+    let mut a = app();
+    let b0 = a.built.clone();
+    // relief: the 2-D stages are all reused
+    a.sel = 3;
+    a.focus = Focus::Params;
+    select_field(&mut a, "height");
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.pattern.relief.height, 2.5);
+    assert_eq!(a.last_stage, Stage::None);
+    assert!(Arc::ptr_eq(&a.built, &b0));
+    // tiling: the motif is reused, the layout is new
+    a.sel = 2;
+    select_field(&mut a, "gap");
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.last_stage, Stage::Tiling);
+    assert!(!Arc::ptr_eq(&a.built, &b0));
+    assert_eq!(a.built.motif.shapes.len(), b0.motif.shapes.len());
+    // a rule: everything
+    a.sel = 1;
+    a.field = 1;
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.last_stage, Stage::Grammar);
+    assert_eq!(a.built.motif.shapes.len(), 9);
+    // the result equals a build from scratch
+    let fresh = tessera::pipeline::build_pattern(&a.pattern).unwrap();
+    assert_eq!(a.built.layout.tiles.len(), fresh.layout.tiles.len());
+    let area =
+        |b: &tessera::pipeline::Built| b.layout.polygons().map(|p| p.area_mm2()).sum::<f64>();
+    assert!((area(&a.built) - area(&fresh)).abs() < 1e-6);
+}
+
+#[test]
+fn undo_and_redo_every_change() {
+    let mut a = app();
+    let p0 = a.pattern.clone();
+    press(&mut a, KeyCode::Char('j'));
+    typ(&mut a, "a6");
+    let p1 = a.pattern.clone();
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "angle");
+    press(&mut a, KeyCode::Char('l'));
+    let p2 = a.pattern.clone();
+    assert!(a.can_undo() && !a.can_redo());
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern, p1);
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern, p0);
+    assert!(!a.dirty(), "back to the file as opened");
+    assert_eq!(a.entry(), Entry::Rule(0), "the selection comes back too");
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(status(&a), "nothing to undo");
+    press(&mut a, KeyCode::Char('U'));
+    assert_eq!(a.pattern, p1);
+    press_mod(&mut a, KeyCode::Char('r'), KeyModifiers::CONTROL);
+    assert_eq!(a.pattern, p2);
+    press(&mut a, KeyCode::Char('U'));
+    assert_eq!(status(&a), "nothing to redo");
+    // a new change after an undo drops the redo history
+    press(&mut a, KeyCode::Char('u'));
+    press(&mut a, KeyCode::Esc);
+    press(&mut a, KeyCode::Char('c'));
+    assert!(!a.can_redo());
+    // the built design follows undo
+    press(&mut a, KeyCode::Char('u'));
+    press(&mut a, KeyCode::Char('u'));
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern, p0);
+    assert_eq!(a.built.motif.shapes.len(), 8);
+}
+
+#[test]
+fn view_keys_motif_zoom_pan_marks() {
+    let mut a = app();
+    assert!(!a.view.motif);
+    press(&mut a, KeyCode::Char('v'));
+    assert!(a.view.motif);
+    press(&mut a, KeyCode::Char('v'));
+    assert!(!a.view.motif);
+    press(&mut a, KeyCode::Char('+'));
+    press(&mut a, KeyCode::Char('='));
+    assert!((a.view.zoom - 2.0).abs() < 1e-9);
+    for _ in 0..40 {
+        press(&mut a, KeyCode::Char('+'));
+    }
+    assert_eq!(a.view.zoom, 64.0, "zoom is capped");
+    press(&mut a, KeyCode::Char('0'));
+    assert_eq!(a.view.zoom, 1.0);
+    press(&mut a, KeyCode::Char('-'));
+    assert_eq!(a.view.zoom, 1.0, "cannot zoom out past the whole view");
+    press(&mut a, KeyCode::Char('+'));
+    a.focus = Focus::Preview;
+    press(&mut a, KeyCode::Char('l'));
+    press(&mut a, KeyCode::Up);
+    assert!(a.view.pan.x > 0.0 && a.view.pan.y > 0.0);
+    press(&mut a, KeyCode::Char('h'));
+    press(&mut a, KeyCode::Char('j'));
+    assert!(a.view.pan.length() < 1e-9);
+    for _ in 0..100 {
+        press(&mut a, KeyCode::Left);
+    }
+    assert!(a.view.pan.x >= -0.5, "pan stays near the design");
+    press(&mut a, KeyCode::Down);
+    assert!(a.view.pan.y < 0.0);
+    let m = a.view.marks;
+    press(&mut a, KeyCode::Char('m'));
+    assert_eq!(a.view.marks, !m);
+    press(&mut a, KeyCode::Char('0'));
+    assert_eq!(a.view.pan, glam::DVec2::ZERO);
+    // help opens and any key closes it
+    press(&mut a, KeyCode::Char('?'));
+    assert_eq!(a.mode, Mode::Help);
+    press(&mut a, KeyCode::Char('z'));
+    assert_eq!(a.mode, Mode::Normal);
+    press(&mut a, KeyCode::F(1));
+    assert_eq!(a.mode, Mode::Help);
+    assert!(!a.dirty());
+}
+
+#[test]
+fn checks_run_in_the_background_and_match_tessera_check() {
+    let mut a = app();
+    assert!(a.settle(WAIT), "the check did not finish");
+    let rep = a.report().unwrap().as_ref().unwrap().clone();
+    let l = load(None).unwrap();
+    let b = tessera::pipeline::build(&l).unwrap();
+    let lim = tessera::check::Limits::of(&l.pattern).unwrap();
+    let direct = tessera::check::check(&l.pattern, &b, None, &lim);
+    assert_eq!(rep.violations.len(), direct.violations.len());
+    assert!(!rep.is_clean());
+    let (line, _) = tessera::edit::view::check_line(&a);
+    assert!(
+        line.starts_with(&format!("{} violations", rep.violations.len())),
+        "{line}"
+    );
+    // an edit makes the old result stale until the new one is in
+    a.sel = 2;
+    a.focus = Focus::Params;
+    select_field(&mut a, "gap");
+    press(&mut a, KeyCode::Char('l'));
+    assert!(a.settle(WAIT));
+    assert_eq!(a.checked.generation, a.generation);
+}
+
+#[test]
+fn save_save_as_and_untitled() {
+    let d = tmp();
+    let file = d.path().join("mine.toml");
+    let mut a = app();
+    // untitled: s asks for a name
+    press(&mut a, KeyCode::Char('j'));
+    typ(&mut a, "a6");
+    press(&mut a, KeyCode::Char('s'));
+    assert!(matches!(
+        &a.mode,
+        Mode::Input {
+            purpose: Purpose::SaveAs,
+            ..
+        }
+    ));
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, &file.display().to_string());
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.mode, Mode::Normal);
+    assert!(!a.dirty());
+    assert_eq!(a.path.as_deref(), Some(file.as_path()));
+    let back = load(Some(&file)).unwrap().pattern;
+    assert_eq!(back, a.pattern);
+    // s saves to the same file
+    press(&mut a, KeyCode::Char('c'));
+    assert!(a.dirty());
+    press(&mut a, KeyCode::Char('s'));
+    assert!(!a.dirty());
+    assert_eq!(load(Some(&file)).unwrap().pattern.rules.len(), 3);
+    // S saves elsewhere, starting from the current name
+    let other = d.path().join("other.toml");
+    press(&mut a, KeyCode::Char('S'));
+    match &a.mode {
+        Mode::Input { buf, .. } => assert_eq!(buf, &file.display().to_string()),
+        m => panic!("{m:?}"),
+    }
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, &other.display().to_string());
+    press(&mut a, KeyCode::Enter);
+    assert!(other.exists());
+    assert_eq!(a.path.as_deref(), Some(other.as_path()));
+    // a save that fails keeps the changes and the line
+    press(&mut a, KeyCode::Char('c'));
+    press(&mut a, KeyCode::Char('S'));
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, "/nonexistent-dir/x.toml");
+    press(&mut a, KeyCode::Enter);
+    assert!(
+        matches!(&a.mode, Mode::Input { error: Some(_), buf, .. } if buf == "/nonexistent-dir/x.toml")
+    );
+    assert!(a.dirty());
+    // no temporary file is left beside the saved ones
+    let names: Vec<String> = std::fs::read_dir(d.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(names.is_empty(), "{names:?}");
+}
+
+#[test]
+fn quit_asks_when_there_are_unsaved_changes() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('q'));
+    assert!(a.quit, "nothing to lose: quits at once");
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char(' '));
+    press(&mut a, KeyCode::Char('q'));
+    assert_eq!(a.mode, Mode::ConfirmQuit);
+    assert!(!a.quit);
+    press(&mut a, KeyCode::Char('z'));
+    assert_eq!(a.mode, Mode::Normal, "any other key stays");
+    assert!(!a.quit);
+    press_mod(&mut a, KeyCode::Char('c'), KeyModifiers::CONTROL);
+    assert_eq!(a.mode, Mode::ConfirmQuit);
+    press(&mut a, KeyCode::Char('d'));
+    assert!(a.quit);
+    // s saves, then quits
+    let d = tmp();
+    let file = d.path().join("q.toml");
+    std::fs::write(&file, tessera::pattern::DEFAULT_SOURCE).unwrap();
+    let mut a = App::new(default_pattern(), Some(file.clone()), None).unwrap();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char(' '));
+    press(&mut a, KeyCode::Char('q'));
+    press(&mut a, KeyCode::Char('s'));
+    assert!(a.quit);
+    assert!(!load(Some(&file)).unwrap().pattern.rules[0].enabled());
+}
+
+#[test]
+fn recovery_file_after_every_change_offered_on_next_start() {
+    let d = tmp();
+    let file = d.path().join("r.toml");
+    std::fs::write(&file, tessera::pattern::DEFAULT_SOURCE).unwrap();
+    let rec = recovery::path_for(Some(&file));
+    assert_eq!(rec, d.path().join(".r.toml.recover"));
+    let mut a = App::new(default_pattern(), Some(file.clone()), Some(rec.clone())).unwrap();
+    assert!(!rec.exists());
+    press(&mut a, KeyCode::Char('j'));
+    typ(&mut a, "a6");
+    let edited = a.pattern.clone();
+    let kept = recovery::read(&rec).unwrap().unwrap();
+    assert_eq!(kept, edited, "the recovery file holds the change at once");
+    // undo back to the file: nothing left to recover
+    press(&mut a, KeyCode::Char('u'));
+    assert!(!rec.exists());
+    press(&mut a, KeyCode::Char('U'));
+    assert!(rec.exists());
+    drop(a); // as if killed: no save, no clean quit
+    // the next start offers it
+    let mut b = App::new(default_pattern(), Some(file.clone()), Some(rec.clone())).unwrap();
+    assert_eq!(b.mode, Mode::Recover);
+    assert!(screen(&b, 80, 24).contains("recover"));
+    press(&mut b, KeyCode::Char('r'));
+    assert_eq!(b.mode, Mode::Normal);
+    assert_eq!(b.pattern, edited);
+    assert!(b.dirty(), "recovered changes are not saved yet");
+    press(&mut b, KeyCode::Char('s'));
+    assert!(!rec.exists(), "saving removes the recovery file");
+    // declining removes it
+    let mut c = App::new(default_pattern(), Some(file.clone()), Some(rec.clone())).unwrap();
+    press(&mut c, KeyCode::Char(' '));
+    assert!(c.mode == Mode::Normal);
+    press(&mut c, KeyCode::Char('g'));
+    press(&mut c, KeyCode::Char('a'));
+    press(&mut c, KeyCode::Char('3'));
+    assert!(rec.exists());
+    let mut e = App::new(
+        load(Some(&file)).unwrap().pattern,
+        Some(file.clone()),
+        Some(rec.clone()),
+    )
+    .unwrap();
+    assert_eq!(e.mode, Mode::Recover);
+    press(&mut e, KeyCode::Char('d'));
+    assert!(!rec.exists());
+    assert_eq!(e.pattern, load(Some(&file)).unwrap().pattern);
+    // untitled patterns keep theirs in the state folder
+    assert!(recovery::path_for(None).ends_with("untitled.toml.recover"));
+}
+
+#[test]
+fn slice_browse_layers_and_write_gcode() {
+    let d = tmp();
+    let file = d.path().join("s.toml");
+    let mut a = App::new(one_tile(), Some(file.clone()), None).unwrap();
+    press(&mut a, KeyCode::Char('p'));
+    assert_eq!(a.mode, Mode::Slice);
+    press(&mut a, KeyCode::Char('w'));
+    assert_eq!(
+        a.status.as_ref().unwrap().1,
+        Level::Error,
+        "nothing to write yet"
+    );
+    // material and printer cycle through the profiles
+    let m0 = a.pattern.print.material.clone();
+    press(&mut a, KeyCode::Char('m'));
+    assert_ne!(a.pattern.print.material, m0);
+    press(&mut a, KeyCode::Char('n'));
+    assert!(a.pattern.print.printer.is_some());
+    press(&mut a, KeyCode::Char('u'));
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern.print.material, m0);
+    press(&mut a, KeyCode::Enter);
+    assert!(a.slice.running.is_some());
+    assert!(screen(&a, 80, 24).contains("layers"), "progress is shown");
+    assert!(a.settle(WAIT), "slicing did not finish");
+    let s = a.slice.result.as_ref().unwrap_or_else(|| panic!("{}", status(&a)));
+    let n = s.paths.layers.len();
+    assert!(n > 5);
+    assert_eq!(s.paths.pauses_after.len(), 1);
+    let pause = s.paths.pauses_after[0];
+    assert_eq!(a.slice.layer, pause, "the browser opens at the pause");
+    assert!(screen(&a, 80, 24).contains("PAUSE"));
+    press(&mut a, KeyCode::Char('k'));
+    assert_eq!(a.slice.layer, pause + 1);
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Down);
+    assert_eq!(a.slice.layer, pause - 1);
+    press(&mut a, KeyCode::Char('G'));
+    assert_eq!(a.slice.layer, n - 1);
+    press(&mut a, KeyCode::Up);
+    assert_eq!(a.slice.layer, n - 1);
+    press(&mut a, KeyCode::PageDown);
+    assert_eq!(a.slice.layer, (n - 1).saturating_sub(10));
+    press(&mut a, KeyCode::Char('g'));
+    assert_eq!(a.slice.layer, 0);
+    press(&mut a, KeyCode::PageUp);
+    assert_eq!(a.slice.layer, 10.min(n - 1));
+    press(&mut a, KeyCode::Char('P'));
+    assert_eq!(a.slice.layer, pause);
+    // write: the name is offered, the file is G-code the reader takes
+    press(&mut a, KeyCode::Char('w'));
+    match &a.mode {
+        Mode::Input {
+            purpose: Purpose::Gcode,
+            buf,
+            ..
+        } => {
+            assert_eq!(buf, &file.with_extension("gcode").display().to_string())
+        }
+        m => panic!("{m:?}"),
+    }
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.mode, Mode::Slice);
+    let g = std::fs::read_to_string(file.with_extension("gcode")).unwrap();
+    let t = tessera::slice::read::read(&g);
+    assert_eq!(t.layers.len(), n);
+    assert_eq!(t.pauses_after, vec![pause]);
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.mode, Mode::Normal);
+}
+
+#[test]
+fn frames_draw_at_any_size() {
+    let a = app();
+    for (w, h) in [(20, 5), (40, 12), (80, 24), (160, 48), (1000, 400)] {
+        let s = screen(&a, w, h);
+        assert_eq!(s.lines().count(), h as usize, "{w}×{h}");
+    }
+    // a huge terminal: the preview is capped, the frame still draws
+    let mut a = app();
+    for _ in 0..12 {
+        press(&mut a, KeyCode::Char('+'));
+    }
+    a.focus = Focus::Preview;
+    press(&mut a, KeyCode::Char('l'));
+    let _ = screen(&a, 2000, 1000);
+}
+
+#[test]
+fn the_preview_changes_when_a_rule_is_added() {
+    let mut a = app();
+    let before = screen(&a, 80, 24);
+    press(&mut a, KeyCode::Char('j'));
+    typ(&mut a, "a6");
+    let after = screen(&a, 80, 24);
+    let braille = |s: &str| -> String {
+        s.chars()
+            .filter(|c| ('\u{2801}'..='\u{28ff}').contains(c))
+            .collect()
+    };
+    assert_ne!(braille(&before), braille(&after));
+}
+
+/// The main screens as text (styles are not part of the snapshot).
+fn settled(mut a: App) -> App {
+    assert!(a.settle(WAIT));
+    a
+}
+
+#[test]
+fn snapshot_main_80x24() {
+    let a = settled(app());
+    insta::assert_snapshot!(screen(&a, 80, 24));
+}
+
+#[test]
+fn snapshot_main_160x48() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    let a = settled(a);
+    insta::assert_snapshot!(screen(&a, 160, 48));
+}
+
+#[test]
+fn snapshot_help_80x24() {
+    let mut a = settled(app());
+    press(&mut a, KeyCode::Char('?'));
+    insta::assert_snapshot!(screen(&a, 80, 24));
+}
+
+#[test]
+fn snapshot_help_160x48() {
+    let mut a = settled(app());
+    press(&mut a, KeyCode::Char('?'));
+    insta::assert_snapshot!(screen(&a, 160, 48));
+}
+
+#[test]
+fn snapshot_add_menu_80x24() {
+    let mut a = settled(app());
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char('a'));
+    insta::assert_snapshot!(screen(&a, 80, 24));
+}
+
+#[test]
+fn snapshot_motif_with_marks_160x48() {
+    let mut a = settled(app());
+    press(&mut a, KeyCode::Char('m'));
+    let tiled = screen(&a, 160, 48);
+    assert!(tiled.contains(tessera::preview::MARK), "marks are drawn");
+    press(&mut a, KeyCode::Char('v'));
+    insta::assert_snapshot!(screen(&a, 160, 48));
+}
+
+#[test]
+fn snapshot_slice_80x24() {
+    let mut a = App::new(one_tile(), Some(PathBuf::from("one.toml")), None).unwrap();
+    press(&mut a, KeyCode::Char('p'));
+    press(&mut a, KeyCode::Enter);
+    let mut a = settled(a);
+    // the timing varies from run to run
+    a.status = None;
+    if let Some(s) = a.slice.result.as_mut() {
+        s.seconds = 0.0;
+    }
+    insta::assert_snapshot!(screen(&a, 80, 24));
+}

@@ -1,0 +1,237 @@
+//! The real editor binary driven through tmux (send-keys, capture-pane):
+//! open, add a rotation rule, see the preview change, save, quit; and
+//! kill -9 after an edit, then find the edit in the recovery file and the
+//! offer on the next start.
+//!
+//! Needs tmux. Without it these tests say so and pass, unless
+//! `TESSERA_REQUIRE_TMUX=1` (set by `.ci/run`, which installs tmux).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn have_tmux() -> bool {
+    let ok = Command::new("tmux")
+        .arg("-V")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !ok {
+        if std::env::var("TESSERA_REQUIRE_TMUX").is_ok_and(|v| v == "1") {
+            panic!("tmux is required (TESSERA_REQUIRE_TMUX=1) but was not found");
+        }
+        eprintln!("SKIPPED: tmux not found; install it to run the editor end-to-end tests");
+    }
+    ok
+}
+
+/// A tmux server of our own (its own socket), killed when dropped.
+struct Tmux {
+    socket: String,
+    dir: tempfile::TempDir,
+}
+
+impl Tmux {
+    fn new(tag: &str) -> Tmux {
+        Tmux {
+            socket: format!("tessera-test-{tag}-{}", std::process::id()),
+            dir: tempfile::tempdir().unwrap(),
+        }
+    }
+
+    fn cmd(&self, args: &[&str]) -> std::process::Output {
+        Command::new("tmux")
+            .args(["-L", &self.socket, "-f", "/dev/null"])
+            .args(args)
+            .output()
+            .expect("tmux runs")
+    }
+
+    /// Start the editor on `file` in an 80 × 24 window.
+    fn start(&self, file: &Path) {
+        let exe = env!("CARGO_BIN_EXE_tessera");
+        let line = format!(
+            "exec env TERM=xterm-256color NO_COLOR=1 TESSERA_STATE_DIR='{}' '{exe}' edit '{}'",
+            self.dir.path().display(),
+            file.display()
+        );
+        let o = self.cmd(&[
+            "new-session",
+            "-d",
+            "-s",
+            "e",
+            "-x",
+            "80",
+            "-y",
+            "24",
+            &line,
+        ]);
+        assert!(
+            o.status.success(),
+            "tmux: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+
+    fn keys(&self, keys: &[&str]) {
+        let mut args = vec!["send-keys", "-t", "e"];
+        args.extend_from_slice(keys);
+        assert!(self.cmd(&args).status.success());
+    }
+
+    fn screen(&self) -> String {
+        String::from_utf8_lossy(&self.cmd(&["capture-pane", "-p", "-t", "e"]).stdout).into_owned()
+    }
+
+    fn alive(&self) -> bool {
+        self.cmd(&["has-session", "-t", "e"]).status.success()
+    }
+
+    /// Wait until the screen satisfies `f`; the screen on failure.
+    fn wait_for(&self, what: &str, f: impl Fn(&str) -> bool) -> String {
+        let end = Instant::now() + Duration::from_secs(60);
+        loop {
+            let s = self.screen();
+            if f(&s) {
+                return s;
+            }
+            if Instant::now() > end {
+                panic!("timed out waiting for {what}; the screen:\n{s}");
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    fn wait_gone(&self) {
+        let end = Instant::now() + Duration::from_secs(20);
+        while self.alive() {
+            if Instant::now() > end {
+                panic!("the editor did not exit; the screen:\n{}", self.screen());
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    fn pane_pid(&self) -> i32 {
+        let o = self.cmd(&["display-message", "-p", "-t", "e", "#{pane_pid}"]);
+        String::from_utf8_lossy(&o.stdout)
+            .trim()
+            .parse()
+            .expect("a pid")
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = self.cmd(&["kill-server"]);
+    }
+}
+
+/// The braille cells of a screen (the preview).
+fn braille(s: &str) -> String {
+    s.chars()
+        .filter(|c| ('\u{2801}'..='\u{28ff}').contains(c))
+        .collect()
+}
+
+fn pattern_file(dir: &Path) -> PathBuf {
+    let f = dir.join("mine.toml");
+    std::fs::write(&f, tessera::pattern::DEFAULT_SOURCE).unwrap();
+    f
+}
+
+#[test]
+fn open_add_rotation_see_preview_change_save_quit() {
+    if !have_tmux() {
+        return;
+    }
+    let t = Tmux::new("e2e");
+    let file = pattern_file(t.dir.path());
+    t.start(&file);
+    let before = t.wait_for("the editor", |s| {
+        s.contains("rule stack") && s.contains("violations")
+    });
+    assert!(before.contains("repeat"), "{before}");
+    // select rule 1, open the menu, pick R6 rotate
+    t.keys(&["j", "a"]);
+    t.wait_for("the add menu", |s| s.contains("add a rule"));
+    t.keys(&["6"]);
+    let after = t.wait_for("the new rule", |s| {
+        s.contains("2  rotate") && !s.contains("add a rule")
+    });
+    assert_ne!(
+        braille(&before),
+        braille(&after),
+        "the preview did not change"
+    );
+    assert!(after.contains("[modified]"));
+    // nudge the angle: Enter to the parameters, down to angle, l
+    t.keys(&["Enter", "j", "l"]);
+    t.wait_for("the nudged angle", |s| s.contains("angle = 20"));
+    t.keys(&["s"]);
+    t.wait_for("the save", |s| s.contains("saved"));
+    t.keys(&["q"]);
+    t.wait_gone();
+    let saved = tessera::pattern::load::load(Some(&file)).unwrap().pattern;
+    assert_eq!(saved.rules.len(), 2);
+    match &saved.rules[1] {
+        tessera::pattern::Rule::Rotate(r) => assert_eq!(r.angle, 20.0),
+        r => panic!("rule 2 is {r:?}"),
+    }
+    assert!(
+        !tessera::edit::recovery::path_for(Some(&file)).exists(),
+        "a clean quit leaves no recovery file"
+    );
+}
+
+#[test]
+fn kill_9_after_an_edit_loses_nothing() {
+    if !have_tmux() {
+        return;
+    }
+    let t = Tmux::new("crash");
+    let file = pattern_file(t.dir.path());
+    let original = std::fs::read_to_string(&file).unwrap();
+    t.start(&file);
+    t.wait_for("the editor", |s| s.contains("rule stack"));
+    // rule 1 (repeat): count 8 → 9
+    t.keys(&["j", "Enter", "j", "l"]);
+    t.wait_for("the edit", |s| s.contains("count = 9"));
+    let pid = t.pane_pid();
+    let killed = Command::new("kill")
+        .args(["-9", &pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    t.wait_gone();
+    // the file is untouched, the recovery file holds the edit
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), original);
+    let rec = tessera::edit::recovery::path_for(Some(&file));
+    let kept = tessera::edit::recovery::read(&rec)
+        .expect("a recovery file")
+        .expect("a readable recovery file");
+    match &kept.rules[0] {
+        tessera::pattern::Rule::Repeat(r) => assert_eq!(r.count, 9),
+        r => panic!("{r:?}"),
+    }
+    // the next start offers it; taking it brings the edit back
+    t.start(&file);
+    t.wait_for("the offer", |s| s.contains("recover unsaved changes?"));
+    t.keys(&["r"]);
+    let s = t.wait_for("the recovered stack", |s| {
+        s.contains("×9") && s.contains("[modified]")
+    });
+    assert!(s.contains("recovered"), "{s}");
+    // SIGTERM (as from a closing SSH session): a clean exit, the edit kept
+    let pid = t.pane_pid();
+    let term = Command::new("kill")
+        .args(["-TERM", &pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(term.success());
+    t.wait_gone();
+    assert!(
+        rec.exists(),
+        "unsaved changes stay recoverable after SIGTERM"
+    );
+}
