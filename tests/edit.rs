@@ -728,7 +728,11 @@ fn slice_browse_layers_and_write_gcode() {
     assert!(a.slice.running.is_some());
     assert!(screen(&a, 80, 24).contains("layers"), "progress is shown");
     assert!(a.settle(WAIT), "slicing did not finish");
-    let s = a.slice.result.as_ref().unwrap_or_else(|| panic!("{}", status(&a)));
+    let s = a
+        .slice
+        .result
+        .as_ref()
+        .unwrap_or_else(|| panic!("{}", status(&a)));
     let n = s.paths.layers.len();
     assert!(n > 5);
     assert_eq!(s.paths.pauses_after.len(), 1);
