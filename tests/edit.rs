@@ -324,6 +324,10 @@ fn typed_values_and_refusals_keep_what_was_typed() {
         panic!()
     };
     assert_eq!(r.count, 12, "the pattern is unchanged");
+    // Ctrl-c while typing does not throw the line away
+    press_mod(&mut a, KeyCode::Char('c'), KeyModifiers::CONTROL);
+    assert!(matches!(&a.mode, Mode::Input { buf, .. } if buf == "100000"));
+    assert!(!a.quit);
     press(&mut a, KeyCode::Esc);
     assert_eq!(a.mode, Mode::Normal);
     // not a number

@@ -819,7 +819,11 @@ impl App {
     /// The update function: one key, one state change.
     pub fn key(&mut self, k: KeyEvent) {
         let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
-        if ctrl && k.code == KeyCode::Char('c') && self.mode != Mode::ConfirmQuit {
+        // not while a line is being typed: Ctrl-c must not throw it away
+        if ctrl
+            && k.code == KeyCode::Char('c')
+            && !matches!(self.mode, Mode::ConfirmQuit | Mode::Input { .. })
+        {
             self.ask_quit();
             return;
         }
@@ -1106,7 +1110,7 @@ impl App {
                 buf.pop();
             }
             KeyCode::Char('u') if k.modifiers.contains(KeyModifiers::CONTROL) => buf.clear(),
-            KeyCode::Char(c) => buf.push(c),
+            KeyCode::Char(c) if !k.modifiers.contains(KeyModifiers::CONTROL) => buf.push(c),
             _ => {}
         }
         self.mode = Mode::Input {
