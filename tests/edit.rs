@@ -702,6 +702,17 @@ fn recovery_file_after_every_change_offered_on_next_start() {
     press(&mut e, KeyCode::Char('d'));
     assert!(!rec.exists());
     assert_eq!(e.pattern, load(Some(&file)).unwrap().pattern);
+    // a recovery file that cannot be read is kept, and said so
+    std::fs::write(&rec, "not = [valid").unwrap();
+    let f = App::new(default_pattern(), Some(file.clone()), Some(rec.clone())).unwrap();
+    assert_eq!(f.mode, Mode::Normal);
+    assert!(status(&f).contains("it is kept as"), "{}", status(&f));
+    let old = PathBuf::from(format!("{}.old", rec.display()));
+    assert_eq!(std::fs::read_to_string(&old).unwrap(), "not = [valid");
+    assert!(
+        !rec.exists(),
+        "set aside, so the next change cannot overwrite it"
+    );
     // untitled patterns keep theirs in the state folder
     assert!(recovery::path_for(None).ends_with("untitled.toml.recover"));
 }

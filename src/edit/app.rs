@@ -261,14 +261,29 @@ impl App {
             check_due: None,
         };
         if let Some(rp) = app.recovery.clone() {
+            // a recovery file is only removed when it holds nothing new
             match recovery::read(&rp) {
-                Some(Ok(p)) if p != app.pattern && pipeline::build_pattern(&p).is_ok() => {
-                    app.recovered = Some(p);
-                    app.mode = Mode::Recover;
-                }
-                Some(Ok(_)) => recovery::remove(&rp),
+                Some(Ok(p)) if p == app.pattern => recovery::remove(&rp),
+                Some(Ok(p)) => match pipeline::build_pattern(&p) {
+                    Ok(_) => {
+                        app.recovered = Some(p);
+                        app.mode = Mode::Recover;
+                    }
+                    Err(e) => {
+                        let kept = recovery::set_aside(&rp);
+                        app.say_error(format!(
+                            "the recovery file does not build ({}); it is kept as {}",
+                            describe(&e, &p),
+                            kept.display()
+                        ))
+                    }
+                },
                 Some(Err(e)) => {
-                    app.say_error(format!("recovery file {} is unreadable: {e}", rp.display()))
+                    let kept = recovery::set_aside(&rp);
+                    app.say_error(format!(
+                        "the recovery file is unreadable; it is kept as {}: {e}",
+                        kept.display()
+                    ))
                 }
                 None => {}
             }

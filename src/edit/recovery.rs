@@ -65,6 +65,17 @@ pub fn read(path: &Path) -> Option<std::result::Result<Pattern, String>> {
     )
 }
 
+/// Move a recovery file that cannot be offered out of the way (to
+/// `NAME.old`), so the next change does not overwrite it. Returns where it
+/// went.
+pub fn set_aside(path: &Path) -> PathBuf {
+    let to = PathBuf::from(format!("{}.old", path.display()));
+    match std::fs::rename(path, &to) {
+        Ok(()) => to,
+        Err(_) => path.to_path_buf(),
+    }
+}
+
 /// Remove the recovery file (nothing to do when there is none).
 pub fn remove(path: &Path) {
     let _ = std::fs::remove_file(path);
