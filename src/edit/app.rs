@@ -111,6 +111,9 @@ pub struct Checked {
 pub struct Sliced {
     pub output: crate::slice::gcode::Output,
     pub paths: Toolpaths,
+    /// The bounds of every layer's toolpaths, mm: the layer view's frame,
+    /// so layers line up as they are browsed.
+    pub bounds: crate::geom::poly::BBox,
     pub material: String,
     pub printer: String,
     /// The design it was sliced from (to tell when it is out of date).
@@ -716,6 +719,9 @@ impl App {
             let r = slice_design(&pattern, &built, &file, &d, &t).map(
                 |(output, paths, material, printer)| Sliced {
                     output,
+                    bounds: crate::geom::poly::BBox::from_points(
+                        paths.layers.iter().flat_map(|l| l.paths.iter().flatten()),
+                    ),
                     paths,
                     material,
                     printer,

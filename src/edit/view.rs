@@ -781,20 +781,11 @@ fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     };
     let inner = block.inner(r);
     f.render_widget(block, r);
-    // one view for every layer, so layers line up as they are browsed
-    let mut bb = BBox::EMPTY;
-    for l in layers {
-        for p in &l.paths {
-            for q in p {
-                bb.add(*q);
-            }
-        }
-    }
     let o = Options {
         style: PStyle::Braille,
         cols: inner.width as usize,
         rows: inner.height as usize,
     };
-    let lines = preview::render_paths(&l.paths, bb, &[], o);
+    let lines = preview::render_paths(&l.paths, s.bounds, &[], o);
     draw_raster(f, inner, lines, theme);
 }
