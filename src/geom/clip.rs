@@ -7,7 +7,7 @@
 use clipper2::{Clipper, EndType, FillRule, JoinType, Path, Paths, Point, inflate};
 use glam::DVec2;
 
-use super::poly::{BBox, Inside, Polygon, Ring, point_in_ring, ring_area2, ring_bbox};
+use super::poly::{BBox, Inside, Polygon, Ring, point_in_ring, ring_area2, ring_bbox, same_within};
 use crate::units::{IPoint, Micro};
 
 /// How stroke corners are joined.
@@ -136,6 +136,126 @@ pub fn offset_polygons_miter(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
         EndType::Polygon,
         MITER_LIMIT,
     )))
+}
+
+/// The polygons of `a` in groups that meet the same polygons of `b` (by
+/// overlapping boxes), each group with the indices of those: a sweep over
+/// `b` sorted by the left edge of its boxes. Groups come in the order of
+/// their first polygon.
+fn partners(a: &[Polygon], b: &[Polygon]) -> Vec<(Vec<usize>, Vec<usize>)> {
+    let mut bb: Vec<(BBox, usize)> = b.iter().enumerate().map(|(i, p)| (p.bbox(), i)).collect();
+    bb.sort_by(|x, y| x.0.min.x.total_cmp(&y.0.min.x));
+    let widest = bb
+        .iter()
+        .map(|(x, _)| x.max.x - x.min.x)
+        .fold(0.0, f64::max);
+    let mut groups: Vec<(Vec<usize>, Vec<usize>)> = Vec::new();
+    let mut by_key: std::collections::HashMap<Vec<usize>, usize> = Default::default();
+    for (i, p) in a.iter().enumerate() {
+        let pb = p.bbox();
+        let from = bb.partition_point(|(x, _)| x.min.x < pb.min.x - widest);
+        let mut near: Vec<usize> = bb[from..]
+            .iter()
+            .take_while(|(x, _)| x.min.x <= pb.max.x)
+            .filter(|(x, _)| x.overlaps(&pb))
+            .map(|(_, k)| *k)
+            .collect();
+        near.sort_unstable();
+        let g = *by_key.entry(near.clone()).or_insert_with(|| {
+            groups.push((Vec::new(), near));
+            groups.len() - 1
+        });
+        groups[g].0.push(i);
+    }
+    groups
+}
+
+/// Polygons that agree within this many µm are taken as equal by
+/// [`intersect_each`] and [`difference_each`]: more than twice the
+/// slicer's thinning tolerance, since two thinnings of one outline may
+/// each move it that far.
+pub const SAME_UM: i64 = 5;
+
+/// One boolean per group of [`partners`]: `polys` against `region` a part
+/// at a time. `gone` is what a polygon that meets nothing gives, `equal`
+/// what one equal to a polygon it meets gives.
+fn each(polys: &[Polygon], region: &[Polygon], op: Op, alone: bool, equal: bool) -> Vec<Polygon> {
+    let mut out = Vec::new();
+    for (group, near) in partners(polys, region) {
+        let mut rest: Vec<&Polygon> = Vec::with_capacity(group.len());
+        for &i in &group {
+            let p = &polys[i];
+            if near.is_empty() {
+                if alone {
+                    out.push(p.clone());
+                }
+            } else if near.iter().any(|&k| same_within(p, &region[k], SAME_UM)) {
+                if equal {
+                    out.push(p.clone());
+                }
+            } else {
+                rest.push(p);
+            }
+        }
+        if !rest.is_empty() {
+            out.extend(nest(boolean(
+                rest.into_iter().flat_map(|p| p.rings()),
+                near.iter().flat_map(|&k| region[k].rings()),
+                op,
+                FillRule::Positive,
+            )));
+        }
+    }
+    out
+}
+
+/// [`intersect`] a part at a time: each group of polygons of `polys` that
+/// meet the same polygons of `region` (by their boxes) against only those.
+/// The polygons of each argument must not overlap one another, as no
+/// clipper result's do; then the answer is the same, and much quicker for
+/// many separate parts, since each sweep holds the edges of one part, not
+/// of a whole row of them. A polygon that equals one of `region` within
+/// [`SAME_UM`] is kept as it is, without a boolean.
+pub fn intersect_each(polys: &[Polygon], region: &[Polygon]) -> Vec<Polygon> {
+    each(polys, region, Op::Intersect, false, true)
+}
+
+/// [`difference`] a part at a time, as [`intersect_each`] does; a polygon
+/// that meets nothing in `region` is kept as it is, and one equal to a
+/// polygon of `region` within [`SAME_UM`] goes.
+pub fn difference_each(polys: &[Polygon], region: &[Polygon]) -> Vec<Polygon> {
+    each(polys, region, Op::Difference, true, false)
+}
+
+/// Whether two regions (each of polygons that do not overlap) agree
+/// polygon by polygon within [`SAME_UM`].
+pub fn same_region(a: &[Polygon], b: &[Polygon]) -> bool {
+    a.len() == b.len()
+        && partners(a, b).iter().all(|(group, near)| {
+            group
+                .iter()
+                .all(|&i| near.iter().any(|&k| same_within(&a[i], &b[k], SAME_UM)))
+        })
+}
+
+/// Each polygon offset on its own with mitred joins (limit 2), by `delta`
+/// mm. The polygons must not overlap. Shrunk (delta < 0), the results are
+/// disjoint and equal [`offset_polygons_miter`]'s; grown, neighbours' results
+/// may overlap, which is harmless where they only serve as the clip of a
+/// boolean (non-zero and positive fills count overlaps once).
+pub fn offset_each_miter(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
+    polys
+        .iter()
+        .flat_map(|p| {
+            nest(from_paths(inflate(
+                to_paths(p.rings()),
+                delta,
+                JoinType::Miter,
+                EndType::Polygon,
+                MITER_LIMIT,
+            )))
+        })
+        .collect()
 }
 
 /// Area in mm² of `polys` outside `region`.
@@ -367,5 +487,71 @@ mod tests {
         let u = union_rings(&[a, b]);
         assert_eq!(u.len(), 1);
         assert!((u[0].area_mm2() - 175.0).abs() < 1e-9);
+    }
+
+    /// 4 × 3 square frames, each with two holes, in a row-major grid: the
+    /// kind of region the slicer sees, many separate parts.
+    fn frames(dx: f64, dy: f64) -> Vec<Polygon> {
+        let mut rings = Vec::new();
+        for i in 0..4 {
+            for j in 0..3 {
+                let (x, y) = (i as f64 * 12.0 + dx, j as f64 * 12.0 + dy);
+                rings.push(crate::geom::poly::ring_from_mm(&sq(x, y, 10.0)));
+                for k in 0..2 {
+                    let mut h = crate::geom::poly::ring_from_mm(&sq(
+                        x + 1.0 + k as f64 * 4.5,
+                        y + 1.0,
+                        3.5,
+                    ));
+                    h.reverse();
+                    rings.push(h);
+                }
+            }
+        }
+        union_rings(&rings)
+    }
+
+    fn total(p: &[Polygon]) -> f64 {
+        p.iter().map(Polygon::area_mm2).sum()
+    }
+
+    #[test]
+    fn booleans_a_part_at_a_time_equal_the_whole_ones() {
+        let a = frames(0.0, 0.0);
+        assert_eq!(a.len(), 12);
+        // overlapping its neighbours' boxes, so parts have several partners
+        let b = frames(7.3, 5.1);
+        let (whole, each) = (intersect(&a, &b), intersect_each(&a, &b));
+        assert!(total(&whole) > 10.0);
+        assert!((total(&whole) - total(&each)).abs() < 1e-6);
+        assert_eq!(whole.len(), each.len());
+        let (whole, each) = (difference(&a, &b), difference_each(&a, &b));
+        assert!((total(&whole) - total(&each)).abs() < 1e-6);
+        assert_eq!(whole.len(), each.len());
+        // far apart: nothing in common, all kept
+        let far = frames(500.0, 0.0);
+        assert!(intersect_each(&a, &far).is_empty());
+        assert_eq!(difference_each(&a, &far), a);
+        // shrunk part by part: the same as shrunk together
+        let (whole, each) = (offset_polygons_miter(&a, -0.3), offset_each_miter(&a, -0.3));
+        assert!((total(&whole) - total(&each)).abs() < 1e-6);
+        assert_eq!(whole.len(), each.len());
+    }
+
+    #[test]
+    fn nearly_equal_parts_skip_the_boolean() {
+        let a = frames(0.0, 0.0);
+        // 2 µm off: taken as equal, so kept exactly or removed exactly
+        let near = frames(0.002, -0.002);
+        assert_eq!(intersect_each(&a, &near), a);
+        assert!(difference_each(&a, &near).is_empty());
+        assert!(same_region(&a, &near));
+        // 20 µm off: a real boolean, with slivers left over
+        let off = frames(0.02, 0.0);
+        assert!(!same_region(&a, &off));
+        assert!(total(&intersect_each(&a, &off)) < total(&a) - 1e-3);
+        assert!(!difference_each(&a, &off).is_empty());
+        // a part missing: not the same region
+        assert!(!same_region(&a, &a[1..]));
     }
 }

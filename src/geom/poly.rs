@@ -425,6 +425,125 @@ pub fn clean_ring(r: &Ring) -> Ring {
     }
 }
 
+/// Squared distance, µm², from `p` to the segment `a`–`b`.
+fn seg_dist2(p: IPoint, a: IPoint, b: IPoint) -> f64 {
+    let (dx, dy) = ((b.x - a.x) as f64, (b.y - a.y) as f64);
+    let (px, py) = ((p.x - a.x) as f64, (p.y - a.y) as f64);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 {
+        ((px * dx + py * dy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (ex, ey) = (px - t * dx, py - t * dy);
+    ex * ex + ey * ey
+}
+
+/// Douglas–Peucker on a closed ring: every dropped point lies within
+/// `eps` µm of the ring that is left. The ring is split at its first point
+/// and the point farthest from it. A ring that would fall below three
+/// points is returned whole.
+pub fn simplify_ring(r: &[IPoint], eps: i64) -> Ring {
+    let n = r.len();
+    if n < 4 || eps <= 0 {
+        return r.to_vec();
+    }
+    let far = (1..n)
+        .max_by_key(|&i| {
+            let (dx, dy) = (r[i].x - r[0].x, r[i].y - r[0].y);
+            dx as i128 * dx as i128 + dy as i128 * dy as i128
+        })
+        .unwrap_or(1);
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[far] = true;
+    let e2 = (eps * eps) as f64;
+    // spans of ring indices, the second running through the closing edge
+    let mut stack = vec![(0, far), (far, n)];
+    while let Some((i, j)) = stack.pop() {
+        let (a, b) = (r[i], r[j % n]);
+        let mut best = (0.0, 0);
+        for (k, &p) in r.iter().enumerate().take(j).skip(i + 1) {
+            let d = seg_dist2(p, a, b);
+            if d > best.0 {
+                best = (d, k);
+            }
+        }
+        if best.0 > e2 {
+            keep[best.1] = true;
+            stack.push((i, best.1));
+            stack.push((best.1, j));
+        }
+    }
+    let out: Ring = r
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect();
+    if out.len() < 3 { r.to_vec() } else { out }
+}
+
+/// Whether every vertex of `r` lies within `eps` µm of the ring `q`. One
+/// walk along both, for rings that trace the same curve the same way
+/// round: O(len r + len q). A `false` may be wrong for rings that double
+/// back on themselves; a `true` never is.
+fn ring_follows(r: &[IPoint], q: &[IPoint], eps: i64) -> bool {
+    let (n, m) = (r.len(), q.len());
+    if n == 0 || m < 2 {
+        return false;
+    }
+    let e2 = (eps * eps) as f64;
+    let seg = |j: usize| (q[j % m], q[(j + 1) % m]);
+    let near = |p: IPoint, j: usize| {
+        let (a, b) = seg(j);
+        seg_dist2(p, a, b) <= e2
+    };
+    let Some(mut j) = (0..m).find(|&j| near(r[0], j)) else {
+        return false;
+    };
+    let mut walked = 0;
+    for &p in &r[1..] {
+        while !near(p, j) {
+            j += 1;
+            walked += 1;
+            if walked > m + 2 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether two polygons agree within `eps` µm: as many holes, and each
+/// ring's vertices within `eps` of its partner ring and the other way
+/// round. Cheap next to a boolean of two nearly equal polygons, whose
+/// almost coincident edges cross each other everywhere.
+pub fn same_within(p: &Polygon, q: &Polygon, eps: i64) -> bool {
+    if p.holes.len() != q.holes.len() {
+        return false;
+    }
+    let tol = eps as f64 / crate::units::UM_PER_MM;
+    let close = |a: &BBox, b: &BBox| {
+        (a.min - b.min).abs().max_element() <= tol && (a.max - b.max).abs().max_element() <= tol
+    };
+    let rings_agree = |a: &Ring, b: &Ring| ring_follows(a, b, eps) && ring_follows(b, a, eps);
+    if !close(&p.bbox(), &q.bbox()) || !rings_agree(&p.outer, &q.outer) {
+        return false;
+    }
+    let qb: Vec<BBox> = q.holes.iter().map(|h| ring_bbox(h)).collect();
+    let mut taken = vec![false; q.holes.len()];
+    p.holes.iter().all(|h| {
+        let hb = ring_bbox(h);
+        let found = (0..q.holes.len())
+            .find(|&k| !taken[k] && close(&hb, &qb[k]) && rings_agree(h, &q.holes[k]));
+        if let Some(k) = found {
+            taken[k] = true;
+        }
+        found.is_some()
+    })
+}
+
 /// [`clean_ring`] on every ring; polygons whose outer collapses are dropped.
 pub fn clean_polygons(polys: &mut Vec<Polygon>) {
     for p in polys.iter_mut() {
@@ -477,5 +596,100 @@ mod tests {
         let m = DAffine2::from_cols_array(&[-1.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
         let q = p.transformed(&m);
         assert!(ring_area2(&q.outer) > 0);
+    }
+
+    fn circle(c: (i64, i64), r: f64, n: usize, start: usize) -> Ring {
+        (0..n)
+            .map(|k| {
+                let a = ((k + start) % n) as f64 / n as f64 * std::f64::consts::TAU;
+                IPoint::new(
+                    c.0 + (r * a.cos()).round() as i64,
+                    c.1 + (r * a.sin()).round() as i64,
+                )
+            })
+            .collect()
+    }
+
+    fn dist_to_ring(p: IPoint, r: &Ring) -> f64 {
+        (0..r.len())
+            .map(|j| seg_dist2(p, r[j], r[(j + 1) % r.len()]).sqrt())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn thinning_drops_points_in_line_and_keeps_the_outline_within_tolerance() {
+        // a square with a point a micrometre off the middle of every side
+        let r: Ring = vec![
+            IPoint::new(0, 0),
+            IPoint::new(5000, 1),
+            IPoint::new(10000, 0),
+            IPoint::new(9999, 5000),
+            IPoint::new(10000, 10000),
+            IPoint::new(5000, 10001),
+            IPoint::new(0, 10000),
+            IPoint::new(1, 5000),
+        ];
+        let t = simplify_ring(&r, 2);
+        assert_eq!(t.len(), 4, "{t:?}");
+        assert_eq!(simplify_ring(&r, 0), r);
+        // a fine circle: fewer points, none dropped farther than 2 µm off
+        let c = circle((0, 0), 10_000.0, 2000, 0);
+        let t = simplify_ring(&c, 2);
+        assert!(t.len() < c.len() / 2 && t.len() > 20, "{}", t.len());
+        let worst = c.iter().map(|p| dist_to_ring(*p, &t)).fold(0.0, f64::max);
+        assert!(worst <= 2.0, "{worst}");
+        // a triangle cannot thin
+        assert_eq!(simplify_ring(&c[..3], 1000), c[..3].to_vec());
+    }
+
+    #[test]
+    fn polygons_agree_within_a_tolerance_whatever_their_start_and_extra_points() {
+        let ring = |start: usize, dx: i64| circle((dx, 0), 5000.0, 60, start);
+        let hole = |start: usize, dx: i64| {
+            let mut h = circle((dx + 1000, 0), 1000.0, 24, start);
+            h.reverse();
+            h
+        };
+        let p = Polygon {
+            outer: ring(0, 0),
+            holes: vec![hole(0, 0), {
+                let mut h = square(-3000, -500, 800);
+                h.reverse();
+                h
+            }],
+        };
+        // the same outline from other starting points, with a point added
+        // midway along an edge (as a cut through a wall's diagonal gives)
+        let mut outer = ring(17, 0);
+        let (a, b) = (outer[3], outer[4]);
+        outer.insert(4, IPoint::new((a.x + b.x) / 2, (a.y + b.y) / 2));
+        let q = Polygon {
+            outer,
+            holes: vec![
+                {
+                    let mut h = square(-3000, -500, 800);
+                    h.reverse();
+                    h.rotate_left(2);
+                    h
+                },
+                hole(5, 0),
+            ],
+        };
+        assert!(same_within(&p, &q, 2));
+        assert!(same_within(&q, &p, 2));
+        // moved by 6 µm: not within 5
+        let moved = p.translated(IPoint::new(6, 0));
+        assert!(!same_within(&p, &moved, 5));
+        assert!(same_within(&p, &moved, 7));
+        // a hole fewer
+        let fewer = Polygon {
+            outer: p.outer.clone(),
+            holes: vec![p.holes[0].clone()],
+        };
+        assert!(!same_within(&p, &fewer, 5));
+        // a dent of 50 µm in one hole
+        let mut dented = p.clone();
+        dented.holes[0][3].x += 50;
+        assert!(!same_within(&p, &dented, 5));
     }
 }
