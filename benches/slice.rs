@@ -24,27 +24,20 @@ fn bench(c: &mut Criterion) {
     );
     let mut g = c.benchmark_group("slice");
     g.sample_size(10);
-    let swirl = mesh("fixtures/swirl-4x4.toml");
-    g.bench_function("swirl-4x4 layers", |b| {
-        b.iter(|| layers(std::hint::black_box(&swirl), &s))
-    });
-    let loft = mesh("scad-reference/mirror-skew-loft.toml");
-    g.bench_function("loft layers", |b| {
-        b.iter(|| layers(std::hint::black_box(&loft), &s))
-    });
-    g.bench_function("loft plan+gcode", |b| {
-        b.iter(|| {
-            gcode::slice(
-                std::hint::black_box(&loft),
-                &s,
-                mat,
-                prn,
-                "bench",
-                &|_, _| {},
-            )
-            .unwrap()
-        })
-    });
+    for (name, file) in [
+        ("swirl-4x4", "fixtures/swirl-4x4.toml"),
+        ("loft", "scad-reference/mirror-skew-loft.toml"),
+    ] {
+        let m = mesh(file);
+        g.bench_function(format!("{name} layers"), |b| {
+            b.iter(|| layers(std::hint::black_box(&m), &s))
+        });
+        g.bench_function(format!("{name} plan+gcode"), |b| {
+            b.iter(|| {
+                gcode::slice(std::hint::black_box(&m), &s, mat, prn, "bench", &|_, _| {}).unwrap()
+            })
+        });
+    }
     g.finish();
 }
 

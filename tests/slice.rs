@@ -312,11 +312,16 @@ fn the_gcode_keeps_to_the_bed_rises_and_pauses_as_the_paper_does() {
     assert!(o.time > 0.0 && o.filament > 0.0);
 }
 
-#[test]
-fn a_solid_cube_extrudes_its_volume() {
-    let m = cuboid(DVec3::ZERO, DVec3::splat(10.0));
+/// A cube `size` mm on a side in PLA on the generic printer, pausing after
+/// the first layer under no fabric: the output, the PLA profile, and the
+/// plastic extruded (the filament less the prime after the pause), mm³.
+fn slice_cube(
+    size: f64,
+    density: f64,
+) -> (gcode::Output, Settings, tessera::profile::Material, f64) {
+    let m = cuboid(DVec3::ZERO, DVec3::splat(size));
     let s = Settings {
-        density: 1.0,
+        density,
         adhesion_height: 0.2,
         fabric_thickness: 0.0,
         ..Settings::default()
@@ -327,13 +332,116 @@ fn a_solid_cube_extrudes_its_volume() {
         p.printer("generic-marlin", "t").unwrap(),
     );
     let o = gcode::slice(&m, &s, mat, prn, "cube", &|_, _| {}).unwrap();
-    // extruded filament minus the prime after the pause, as plastic volume
     let area = std::f64::consts::PI * (prn.filament_diameter * 0.5).powi(2);
     let volume = (o.filament - 3.0) * area / mat.flow;
+    (o, s, mat.clone(), volume)
+}
+
+#[test]
+fn a_solid_cube_extrudes_its_volume() {
+    let (_, _, _, volume) = slice_cube(10.0, 1.0);
     assert!(
         (volume / 1000.0 - 1.0).abs() < 0.05,
         "{volume} mm³ for a 1000 mm³ cube"
     );
+}
+
+#[test]
+fn a_sparse_cube_extrudes_its_walls_skins_and_infill() {
+    // the known answer, worked out from the settings: two wall loops, solid
+    // skins on the bottom 3 and top 4 layers, 20 % lines between
+    let (o, s, mat, volume) = slice_cube(20.0, Settings::default().density);
+    let (h, w) = (s.layer_height, s.width);
+    let sp = w - h * (1.0 - std::f64::consts::FRAC_PI_4);
+    let bead = h * sp;
+    let walls: f64 = (0..s.perimeters)
+        .map(|k| 4.0 * (20.0 - 2.0 * (w * 0.5 + sp * k as f64)) * bead)
+        .sum();
+    let inset = w * 0.5 + sp * (s.perimeters - 1) as f64 + sp * 0.5 - w * s.infill_overlap;
+    let core = (20.0 - 2.0 * inset).powi(2) * h;
+    let n = 100;
+    let solid = (s.bottom_layers + s.top_layers) as usize;
+    let layer = |i: usize, skin: bool| {
+        let v = walls + core * if skin { 1.0 } else { s.density };
+        // the first layer on the fabric (after the pause) has more flow
+        if i == 1 { v * mat.fabric_layer_flow } else { v }
+    };
+    let expected: f64 = (0..n)
+        .map(|i| {
+            layer(
+                i,
+                i < s.bottom_layers as usize || i >= n - s.top_layers as usize,
+            )
+        })
+        .sum();
+    assert_eq!(o.layers, n);
+    assert!(solid < n);
+    // well below the solid cube's 8000 mm³
+    assert!(volume < 0.5 * 8000.0, "{volume}");
+    assert!(
+        (volume / expected - 1.0).abs() < 0.05,
+        "{volume:.1} mm³ extruded, {expected:.1} mm³ expected"
+    );
+}
+
+/// Total length, mm, of each kind of path.
+fn lengths(paths: &[tessera::slice::paths::Path]) -> Vec<(&'static str, f64, usize)> {
+    let mut out: Vec<(&'static str, f64, usize)> = Vec::new();
+    for p in paths {
+        match out.iter_mut().find(|x| x.0 == p.role.tag()) {
+            Some(x) => {
+                x.1 += p.length();
+                x.2 += 1;
+            }
+            None => out.push((p.role.tag(), p.length(), 1)),
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(b.0));
+    out
+}
+
+fn pattern_mesh(name: &str) -> Mesh {
+    let l = tessera::pattern::load::load(Some(
+        &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
+    ))
+    .unwrap();
+    let b = tessera::pipeline::build(&l).unwrap();
+    tessera::pipeline::mesh(&l, &b).unwrap()
+}
+
+#[test]
+fn layers_that_agree_share_walls_and_print_as_if_each_had_its_own() {
+    use tessera::slice::paths::{all_paths, layer_paths, runs};
+    let s = Settings::default();
+    // an extruded relief: every layer but the first (thinner or not) is one run
+    let swirl = layers(&pattern_mesh("scad-reference/swirl-2x2.toml"), &s);
+    let r = runs(&swirl);
+    let distinct = r.iter().enumerate().filter(|(i, f)| i == *f).count();
+    assert!(distinct <= 2, "{r:?}");
+    let shared = all_paths(&swirl, &s, &|_, _| {});
+    for (i, got) in shared.iter().enumerate() {
+        let own = layer_paths(&swirl, i, &s);
+        let (a, b) = (lengths(got), lengths(&own));
+        assert_eq!(a.len(), b.len(), "layer {i}: {a:?} vs {b:?}");
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x.0, y.0, "layer {i}");
+            // the same loops to 0.5 % (an inset pinches where a part
+            // narrows, so µm move it more there); a short line of fill may come or
+            // go where it grazes an edge a few µm away
+            let tol = if x.0.starts_with("WALL") {
+                assert_eq!(x.2, y.2, "layer {i}: {x:?} vs {y:?}");
+                5e-3
+            } else {
+                1e-2
+            };
+            assert!((x.1 / y.1 - 1.0).abs() < tol, "layer {i}: {x:?} vs {y:?}");
+        }
+    }
+    // a tapered loft changes on every layer: no layer shares
+    let loft = layers(&pattern_mesh("scad-reference/mirror-skew-loft.toml"), &s);
+    let r = runs(&loft);
+    assert!(loft.len() > 5);
+    assert!(r.iter().enumerate().all(|(i, f)| i == *f), "{r:?}");
 }
 
 fn tessera() -> assert_cmd::Command {

@@ -97,11 +97,13 @@ fn key(p: DVec2) -> IPoint {
 
 /// Section of a closed mesh at z = h.
 pub fn section(m: &Mesh, h: f64) -> Section {
-    chain(&segments(m, h))
+    chain(&segments(m, h), 0)
 }
 
 /// Join cut segments into loops and union them (see the module notes).
-pub fn chain(segs: &[(DVec2, DVec2)]) -> Section {
+/// With `simplify_um` > 0 each loop is first thinned by Douglas–Peucker
+/// to that tolerance ([`crate::geom::poly::simplify_ring`]).
+pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
     let mut starts: FastMap<IPoint, Vec<usize>> = FastMap::default();
     for (i, s) in segs.iter().enumerate() {
         starts.entry(key(s.0)).or_default().push(i);
@@ -174,7 +176,11 @@ pub fn chain(segs: &[(DVec2, DVec2)]) -> Section {
             }
         }
         if ring.len() >= 3 {
-            rings.push(ring);
+            rings.push(if simplify_um > 0 {
+                crate::geom::poly::simplify_ring(&ring, simplify_um)
+            } else {
+                ring
+            });
         }
     }
     out.polygons = clip::union_rings(&rings);

@@ -23,9 +23,8 @@
 use std::fmt::Write as _;
 
 use glam::{DVec2, DVec3};
-use rayon::prelude::*;
 
-use super::paths::{Path, Role, layer_paths};
+use super::paths::{Path, Role, all_paths};
 use super::{Layer, Seam, Settings, layers};
 use crate::error::{Key, Problem};
 use crate::geom::poly::Polygon;
@@ -137,6 +136,28 @@ fn segment_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
     (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
 }
 
+/// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
+/// never `-0.000`), without the float formatter: this is the G-code
+/// writer's inner loop.
+fn push_fixed(out: &mut String, v: f64, places: usize) {
+    const POW: [u64; 7] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000];
+    let p = POW[places.min(6)];
+    let scaled = (v * p as f64).round();
+    if !scaled.is_finite() || scaled.abs() >= 9e15 {
+        let _ = write!(out, "{v:.places$}");
+        return;
+    }
+    let n = scaled as i64;
+    if n < 0 {
+        out.push('-');
+    }
+    let u = n.unsigned_abs();
+    let _ = write!(out, "{}", u / p);
+    if places > 0 {
+        let _ = write!(out, ".{:0w$}", u % p, w = places.min(6));
+    }
+}
+
 impl Writer<'_> {
     fn line(&mut self, s: &str) {
         self.out.push_str(s);
@@ -144,12 +165,16 @@ impl Writer<'_> {
     }
 
     fn e_word(&mut self, de: f64) -> String {
+        let mut w = String::with_capacity(12);
+        self.push_e(&mut w, de);
+        w
+    }
+
+    /// Append ` E…` for `de` more filament to `out`, counting it.
+    fn push_e(&mut self, out: &mut String, de: f64) {
         self.e += de;
-        if self.s.relative_e {
-            format!("E{de:.5}")
-        } else {
-            format!("E{:.5}", self.e)
-        }
+        out.push('E');
+        push_fixed(out, if self.s.relative_e { de } else { self.e }, 5);
     }
 
     fn retract(&mut self) {
@@ -189,7 +214,14 @@ impl Writer<'_> {
     fn xy_to(&mut self, q: DVec2, speed: f64) {
         let d = q.distance(self.pos.truncate());
         if d > 1e-9 {
-            self.line(&format!("G0 X{:.3} Y{:.3} F{:.0}", q.x, q.y, speed * 60.0));
+            let o = &mut self.out;
+            o.push_str("G0 X");
+            push_fixed(o, q.x, 3);
+            o.push_str(" Y");
+            push_fixed(o, q.y, 3);
+            o.push_str(" F");
+            push_fixed(o, speed * 60.0, 0);
+            o.push('\n');
             self.time += move_time(d, speed, self.p.max_acceleration);
             self.pos.x = q.x;
             self.pos.y = q.y;
@@ -224,14 +256,18 @@ impl Writer<'_> {
         if d < 1e-6 {
             return 0.0;
         }
-        let e = self.e_word(d * e_per_mm);
         self.filament += d * e_per_mm;
-        self.line(&format!(
-            "G1 X{:.3} Y{:.3} {e} F{:.0}",
-            q.x,
-            q.y,
-            speed * 60.0
-        ));
+        let mut o = std::mem::take(&mut self.out);
+        o.push_str("G1 X");
+        push_fixed(&mut o, q.x, 3);
+        o.push_str(" Y");
+        push_fixed(&mut o, q.y, 3);
+        o.push(' ');
+        self.push_e(&mut o, d * e_per_mm);
+        o.push_str(" F");
+        push_fixed(&mut o, speed * 60.0, 0);
+        o.push('\n');
+        self.out = o;
         self.pos.x = q.x;
         self.pos.y = q.y;
         d
@@ -510,16 +546,7 @@ pub fn slice(
         }
     }
     // toolpaths, in parallel
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let paths: Vec<Vec<Path>> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let v = layer_paths(&sliced, i, s);
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            tick(k, n);
-            v
-        })
-        .collect();
+    let paths: Vec<Vec<Path>> = all_paths(&sliced, s, tick);
 
     let mut w = Writer {
         s,
@@ -742,5 +769,52 @@ impl serde::Serialize for PrinterHeader<'_> {
         st.serialize_field("park", &p.park)?;
         st.serialize_field("pause_lift", &p.pause_lift)?;
         st.end()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_fixed;
+
+    #[test]
+    fn fixed_point_numbers_read_as_the_float_formatter_writes_them() {
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        for k in 0..20_000 {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            let v = ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k % 7);
+            for places in [0, 3, 5] {
+                let mut mine = String::new();
+                push_fixed(&mut mine, v, places);
+                let theirs = format!("{v:.places$}");
+                // the same number to the last place (half-way cases may
+                // round the other way), and never "-0"
+                let (a, b): (f64, f64) = (mine.parse().unwrap(), theirs.parse().unwrap());
+                assert!(
+                    (a - b).abs() <= 1.01 * 10f64.powi(-(places as i32)),
+                    "{v}: {mine} vs {theirs}"
+                );
+                assert_eq!(mine.matches('.').count(), usize::from(places > 0));
+                assert_eq!(mine.split('.').nth(1).map_or(0, str::len), places, "{mine}");
+                assert!(
+                    !mine
+                        .trim_start_matches('-')
+                        .chars()
+                        .all(|c| c == '0' || c == '.')
+                        || !mine.starts_with('-'),
+                    "{mine}"
+                );
+            }
+        }
+        let mut s = String::new();
+        push_fixed(&mut s, -0.0001, 3);
+        assert_eq!(s, "0.000");
+        s.clear();
+        push_fixed(&mut s, 123.4567, 3);
+        assert_eq!(s, "123.457");
+        s.clear();
+        push_fixed(&mut s, -2.5, 0);
+        assert_eq!(s, "-3");
     }
 }

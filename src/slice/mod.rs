@@ -118,6 +118,14 @@ impl Settings {
     }
 }
 
+/// How far, µm, a layer's outline may move when its loops are thinned.
+/// A cut through a wall of two triangles per quad puts a point on the
+/// diagonal, in line with its neighbours to within rounding; thinning
+/// drops it, halving such a layer's points and making equal layers agree
+/// (PrusaSlicer's G-code resolution is 12.5 µm).
+pub const RESOLUTION_UM: i64 = 2;
+const _: () = assert!(2 * RESOLUTION_UM < crate::geom::clip::SAME_UM);
+
 /// One sliced layer, in model coordinates.
 #[derive(Clone, Debug)]
 pub struct Layer {
@@ -196,7 +204,7 @@ pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
                 } else {
                     s.layer_height
                 },
-                region: chain(&segs).polygons,
+                region: chain(&segs, RESOLUTION_UM).polygons,
             }
         })
         .collect()

@@ -1,6 +1,7 @@
 //! The toolpaths of one layer: walls, gap fill, solid skin, sparse infill.
 
 use glam::DVec2;
+use rayon::prelude::*;
 
 use super::{Infill, Layer, Settings};
 use crate::geom::clip;
@@ -140,27 +141,43 @@ fn covered(layers: &[Layer], i: usize, n: u32, up: bool) -> Vec<Polygon> {
         }
         acc = Some(match acc {
             None => layers[j].region.clone(),
-            Some(a) => clip::intersect(&a, &layers[j].region),
+            Some(a) => clip::intersect_each(&a, &layers[j].region),
         });
     }
     acc.unwrap_or_else(|| layers[i].region.clone())
 }
 
-/// The paths of layer `i`, unordered: walls (outer first within each
-/// depth), gap fill, solid skin, sparse infill.
-pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
-    let region = &layers[i].region;
+/// What a layer's walls leave, from its region alone: the wall loops and
+/// gap fill, and the area inside the walls for the skins and infill.
+/// Layers whose regions agree (within [`clip::SAME_UM`]) and whose heights
+/// are equal share one, as the layers of an extruded relief do.
+#[derive(Clone, Debug, Default)]
+pub struct Shell {
+    /// Walls (outer first within each depth), then gap fill.
+    pub paths: Vec<Path>,
+    /// Inside the innermost wall, reaching into it by the overlap.
+    pub infill: Vec<Polygon>,
+}
+
+/// Slightly more than a bead grown back from its centre line, so that the
+/// grown loops' edges pass a few µm outside the region's own edges rather
+/// than on them: the difference then finds only the truly thin parts, and
+/// quickly (nearly coincident edges cross each other everywhere).
+const OPEN_MARGIN: f64 = 0.005;
+
+/// The [`Shell`] of a region printed in layers `height` mm high.
+pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     let w = s.width;
     // beads overlap so the rounded rectangles tile the area (Slic3r's
     // spacing): lines and loops sit this far apart
-    let sp = w - layers[i].height * (1.0 - std::f64::consts::FRAC_PI_4);
+    let sp = spacing(height, s);
     let mut out = Vec::new();
     // walls
-    let mut innermost = region.clone();
+    let mut innermost = region.to_vec();
     let mut first_loops: Vec<Polygon> = Vec::new();
     for k in 0..s.perimeters {
         let inset = w * 0.5 + sp * k as f64;
-        let loops = clip::offset_polygons_miter(region, -inset);
+        let loops = clip::offset_each_miter(region, -inset);
         if loops.is_empty() {
             break;
         }
@@ -188,11 +205,11 @@ pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
     let first = if s.perimeters > 0 {
         None
     } else {
-        Some(clip::offset_polygons_miter(region, -w * 0.5))
+        Some(clip::offset_each_miter(region, -w * 0.5))
     };
     let first = first.as_ref().unwrap_or(&first_loops);
-    let opened = clip::offset_polygons_miter(first, w * 0.5);
-    let thin: Vec<Polygon> = clip::difference(region, &opened)
+    let opened = clip::offset_each_miter(first, w * 0.5 + OPEN_MARGIN);
+    let thin: Vec<Polygon> = clip::difference_each(region, &opened)
         .into_iter()
         .filter(|p| p.area_mm2() > w * w * 0.25)
         .collect();
@@ -203,20 +220,39 @@ pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
         }
         out.extend(line_paths(segs, Role::GapFill));
     }
-    // infill inside the innermost wall, reaching into it by the overlap
     let infill = if s.perimeters == 0 {
-        region.clone()
+        region.to_vec()
     } else {
-        clip::offset_polygons_miter(&innermost, -sp * 0.5 + w * s.infill_overlap)
+        clip::offset_each_miter(&innermost, -sp * 0.5 + w * s.infill_overlap)
     };
-    if area(&infill) <= 0.0 {
+    Shell { paths: out, infill }
+}
+
+/// Centre-to-centre distance of neighbouring beads `height` mm high.
+fn spacing(height: f64, s: &Settings) -> f64 {
+    s.width - height * (1.0 - std::f64::consts::FRAC_PI_4)
+}
+
+/// Layer `i`'s solid skin and sparse infill inside its shell.
+pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path> {
+    let infill = &shell.infill;
+    let mut out = Vec::new();
+    if area(infill) <= 0.0 {
         return out;
     }
+    let sp = spacing(layers[i].height, s);
     let above = covered(layers, i, s.top_layers, true);
     let below = covered(layers, i, s.bottom_layers, false);
-    let inside = clip::intersect(&above, &below);
-    let sparse = clip::intersect(&infill, &inside);
-    let solid = clip::difference(&infill, &inside);
+    let inside = clip::intersect_each(&above, &below);
+    let (sparse, solid) = if clip::same_region(&inside, &layers[i].region) {
+        // covered above and below: no skin (the infill lies inside the region)
+        (infill.clone(), Vec::new())
+    } else {
+        (
+            clip::intersect_each(infill, &inside),
+            clip::difference_each(infill, &inside),
+        )
+    };
     let turn = if i.is_multiple_of(2) { 45.0 } else { -45.0 };
     out.extend(line_paths(lines(&solid, turn, sp), Role::Solid));
     if s.density > 0.0 && !sparse.is_empty() {
@@ -239,4 +275,58 @@ pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
         out.extend(line_paths(segs, Role::Sparse));
     }
     out
+}
+
+/// The paths of layer `i` alone, unordered: walls (outer first within each
+/// depth), gap fill, solid skin, sparse infill.
+pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
+    let sh = shell(&layers[i].region, layers[i].height, s);
+    let mut v = sh.paths.clone();
+    v.extend(fill(layers, i, &sh, s));
+    v
+}
+
+/// For each layer, the first layer of its run: the layers that share a
+/// [`Shell`] because their heights are equal and their regions agree with
+/// the run's first within [`clip::SAME_UM`] (so a slow drift, as of a
+/// taper, starts a new run).
+pub fn runs(layers: &[Layer]) -> Vec<usize> {
+    let mut first_of: Vec<usize> = Vec::with_capacity(layers.len());
+    for (i, l) in layers.iter().enumerate() {
+        let same = first_of.last().is_some_and(|&f| {
+            let r: &Layer = &layers[f];
+            r.height == l.height && clip::same_region(&r.region, &l.region)
+        });
+        first_of.push(if same { first_of[i - 1] } else { i });
+    }
+    first_of
+}
+
+/// Every layer's paths, as [`layer_paths`] gives them, but with one
+/// [`Shell`] per run of layers ([`runs`]). Shells and fills
+/// are computed in parallel; `tick(done, total)` counts layers filled.
+pub fn all_paths(
+    layers: &[Layer],
+    s: &Settings,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<Vec<Path>> {
+    let n = layers.len();
+    let first_of = runs(layers);
+    let firsts: Vec<usize> = (0..n).filter(|&i| first_of[i] == i).collect();
+    let shells: Vec<Shell> = firsts
+        .par_iter()
+        .map(|&f| shell(&layers[f].region, layers[f].height, s))
+        .collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let sh = &shells[firsts.partition_point(|&f| f < first_of[i])];
+            let mut v = sh.paths.clone();
+            v.extend(fill(layers, i, sh, s));
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            tick(k, n);
+            v
+        })
+        .collect()
 }
