@@ -151,11 +151,23 @@ fn push_fixed(out: &mut String, v: f64, places: usize) {
     if n < 0 {
         out.push('-');
     }
-    let u = n.unsigned_abs();
-    let _ = write!(out, "{}", u / p);
-    if places > 0 {
-        let _ = write!(out, ".{:0w$}", u % p, w = places.min(6));
+    // the digits, last first, with the point after `places` of them
+    let places = places.min(6);
+    let mut u = n.unsigned_abs();
+    let mut buf = [0u8; 24];
+    let mut k = buf.len();
+    let mut written = 0;
+    while u > 0 || written <= places {
+        if written == places && places > 0 {
+            k -= 1;
+            buf[k] = b'.';
+        }
+        k -= 1;
+        buf[k] = b'0' + (u % 10) as u8;
+        u /= 10;
+        written += 1;
     }
+    out.push_str(std::str::from_utf8(&buf[k..]).unwrap_or("0"));
 }
 
 impl Writer<'_> {
@@ -342,20 +354,65 @@ fn order_loops(
         .iter()
         .map(|p| crate::geom::poly::BBox::from_points(p.pts.iter()))
         .collect();
-    let mut left: Vec<usize> = (0..g.len()).collect();
-    while !left.is_empty() {
+    // boxes bucketed on a grid by every cell they cover: the nearest box
+    // is found by searching rings of cells outwards, and by a scan of all
+    // that are left only when none is within a few rings
+    const CELL: f64 = 2.0;
+    const RINGS: i64 = 6;
+    let cell_of = |v: f64| (v / CELL).floor() as i64;
+    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<usize>> = Default::default();
+    for (k, b) in boxes.iter().enumerate() {
+        for x in cell_of(b.min.x)..=cell_of(b.max.x) {
+            for y in cell_of(b.min.y)..=cell_of(b.max.y) {
+                grid.entry((x, y)).or_default().push(k);
+            }
+        }
+    }
+    let mut used = vec![false; g.len()];
+    for _ in 0..g.len() {
         let dist = |k: usize| {
             let b = &boxes[k];
             let c = cur.clamp(b.min, b.max);
             c.distance_squared(*cur)
         };
-        let (pos, _) = left
-            .iter()
-            .enumerate()
-            .map(|(pos, &k)| (pos, dist(k)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap();
-        let k = left.swap_remove(pos);
+        // the nearest, the lowest index among equals (a point inside
+        // nested loops' boxes is at distance 0 from all of them)
+        let better = |best: Option<(f64, usize)>, k: usize, d: f64| {
+            best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk))
+        };
+        let (cx, cy) = (cell_of(cur.x), cell_of(cur.y));
+        let mut best: Option<(f64, usize)> = None;
+        let mut found = false;
+        for r in 0..=RINGS {
+            for x in cx - r..=cx + r {
+                for y in cy - r..=cy + r {
+                    if (x - cx).abs() != r && (y - cy).abs() != r {
+                        continue; // the ring only
+                    }
+                    for &k in grid.get(&(x, y)).into_iter().flatten() {
+                        let d = dist(k);
+                        if !used[k] && better(best, k, d) {
+                            best = Some((d, k));
+                        }
+                    }
+                }
+            }
+            // a box in no cell searched yet is at least r cells away
+            if best.is_some_and(|(d, _)| d.sqrt() <= r as f64 * CELL) {
+                found = true;
+                break;
+            }
+        }
+        if !found {
+            for k in (0..g.len()).filter(|&k| !used[k]) {
+                let d = dist(k);
+                if better(best, k, d) {
+                    best = Some((d, k));
+                }
+            }
+        }
+        let Some((_, k)) = best else { break };
+        used[k] = true;
         let mut p = std::mem::replace(
             &mut g[k],
             Path {
