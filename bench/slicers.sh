@@ -3,8 +3,9 @@
 # on the same STL in the same run: the 4 x 4 swirl speed fixture at 0.2 mm.
 # Prints each time and the ratios. Peers that are not installed are
 # skipped with a hint (Debian: apt-get install prusa-slicer cura-engine;
-# CuraEngine also needs Cura's printer definitions, fdmprinter.def.json,
-# from the cura package, found through CURA_DEFINITIONS or the usual paths).
+# CuraEngine also needs Cura's printer definitions, fdmprinter.def.json:
+# from CURA_DEFINITIONS, an installed cura package, or the cura package
+# unpacked by this script into ~/.cache/tessera/cura).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
@@ -15,8 +16,14 @@ trap 'rm -rf "$work"' EXIT
 
 ms() { local s; s=$(date +%s%N); "$@" >"$work/log" 2>&1 || { echo "failed: $*" >&2; tail -5 "$work/log" >&2; return 1; }; echo $(( ($(date +%s%N) - s) / 1000000 )); }
 
-t=$(ms "$tessera" slice "$work/swirl.stl" --material pla -o "$work/tessera.gcode")
-echo "tessera slice           ${t} ms"
+# tessera takes well under a second, where one run is noisy: the median
+# of three (the peers take seconds and run once)
+runs=()
+for _ in 1 2 3; do
+  runs+=("$(ms "$tessera" slice "$work/swirl.stl" --material pla -o "$work/tessera.gcode")")
+done
+t=$(printf '%s\n' "${runs[@]}" | sort -n | sed -n 2p)
+echo "tessera slice           ${t} ms   (median of ${runs[*]} ms)"
 if command -v prusa-slicer >/dev/null; then
   p=$(ms prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
       --perimeter-generator classic -o "$work/prusa.gcode" "$work/swirl.stl")
@@ -25,13 +32,23 @@ else
   echo "PrusaSlicer: not installed (apt-get install prusa-slicer)"
 fi
 def="${CURA_DEFINITIONS:-}"
-for d in /usr/share/cura/resources/definitions /usr/share/cura-engine/definitions; do
+cache="${XDG_CACHE_HOME:-$HOME/.cache}/tessera/cura"
+for d in /usr/share/cura/resources/definitions "$cache/usr/share/cura/resources/definitions"; do
   [ -z "$def" ] && [ -f "$d/fdmprinter.def.json" ] && def="$d"
 done
-if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
+# Cura's definitions come with the cura package, whose desktop dependencies
+# (Qt, Python) CuraEngine does not need: unpack the package alone
+if [ -z "$def" ] && command -v CuraEngine >/dev/null && command -v apt-get >/dev/null; then
+  mkdir -p "$cache"
+  if (cd "$cache" && apt-get download cura >/dev/null 2>&1 && dpkg-deb -x cura_*.deb . && rm -f cura_*.deb); then
+    def="$cache/usr/share/cura/resources/definitions"
+  fi
+fi
+if command -v CuraEngine >/dev/null && [ -n "$def" ] && [ -f "$def/fdmprinter.def.json" ]; then
   c=$(ms CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 \
+      -s machine_width=250 -s machine_depth=250 -s machine_height=200 \
       -l "$work/swirl.stl" -o "$work/cura.gcode")
   echo "CuraEngine              ${c} ms   tessera is $(( c / (t > 0 ? t : 1) ))x faster"
 else
-  echo "CuraEngine: not installed, or no fdmprinter.def.json (apt-get install cura-engine cura)"
+  echo "CuraEngine: not installed, or no fdmprinter.def.json (apt-get install cura-engine; the script unpacks the cura package's definitions itself, or set CURA_DEFINITIONS)"
 fi
