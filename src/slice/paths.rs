@@ -303,8 +303,8 @@ pub fn runs(layers: &[Layer]) -> Vec<usize> {
 }
 
 /// Every layer's paths, as [`layer_paths`] gives them, but with one
-/// [`Shell`] per run of layers ([`runs`]). Shells and fills
-/// are computed in parallel; `tick(done, total)` counts layers filled.
+/// [`Shell`] per run of layers ([`runs`]). Layers are done in parallel;
+/// `tick(done, total)` counts them.
 pub fn all_paths(
     layers: &[Layer],
     s: &Settings,
@@ -312,16 +312,17 @@ pub fn all_paths(
 ) -> Vec<Vec<Path>> {
     let n = layers.len();
     let first_of = runs(layers);
-    let firsts: Vec<usize> = (0..n).filter(|&i| first_of[i] == i).collect();
-    let shells: Vec<Shell> = firsts
-        .par_iter()
-        .map(|&f| shell(&layers[f].region, layers[f].height, s))
-        .collect();
+    // each run's shell is made by the first layer that needs it (the
+    // others of the run wait for it), so progress is counted evenly.
+    // `shell` must not use rayon itself: a worker inside `get_or_init`
+    // could then steal a layer of the same run and wait on itself.
+    let shells: Vec<std::sync::OnceLock<Shell>> = (0..n).map(|_| Default::default()).collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
     (0..n)
         .into_par_iter()
         .map(|i| {
-            let sh = &shells[firsts.partition_point(|&f| f < first_of[i])];
+            let f = first_of[i];
+            let sh = shells[f].get_or_init(|| shell(&layers[f].region, layers[f].height, s));
             let mut v = sh.paths.clone();
             v.extend(fill(layers, i, sh, s));
             let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
