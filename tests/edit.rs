@@ -489,6 +489,64 @@ fn undo_and_redo_every_change() {
     assert_eq!(a.built.motif.shapes.len(), 8);
 }
 
+/// The preview panel's rows of a drawn screen (right of the stack).
+fn preview_part(screen: &str) -> String {
+    screen
+        .lines()
+        .map(|l| l.chars().skip(40).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
+    let mut a = app();
+    let first = screen(&a, 100, 30);
+    // moving through the stack reuses the preview: the same braille
+    press(&mut a, KeyCode::Char('j'));
+    let moved = screen(&a, 100, 30);
+    assert_ne!(first, moved, "the selection moved");
+    assert_eq!(preview_part(&first), preview_part(&moved));
+    // a zoom, a resize and an edit each draw it again
+    press(&mut a, KeyCode::Char('+'));
+    let zoomed = screen(&a, 100, 30);
+    assert_ne!(preview_part(&moved), preview_part(&zoomed));
+    press(&mut a, KeyCode::Char('0'));
+    assert_eq!(preview_part(&screen(&a, 100, 30)), preview_part(&first));
+    assert_ne!(screen(&a, 120, 30), first);
+    let view = a.view;
+    let before = a.preview_lines(false, home(&a), &[], opts(60, 20));
+    assert_eq!(
+        before,
+        tessera::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+    );
+    // the first rule's count, one more
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "count");
+    let g = a.generation;
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.generation, g + 1);
+    assert_eq!(a.view, view);
+    let after = a.preview_lines(false, home(&a), &[], opts(60, 20));
+    assert_ne!(before, after, "the edit shows");
+    assert_eq!(
+        after,
+        tessera::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+    );
+}
+
+fn home(a: &App) -> tessera::geom::poly::BBox {
+    tessera::preview::home_view(&a.built, false)
+}
+
+fn opts(cols: usize, rows: usize) -> tessera::preview::Options {
+    tessera::preview::Options {
+        style: tessera::preview::Style::Braille,
+        cols,
+        rows,
+    }
+}
+
 #[test]
 fn view_keys_motif_zoom_pan_marks() {
     let mut a = app();

@@ -228,9 +228,57 @@ pub struct App {
     worker: Worker,
     /// When the pending check is to start.
     check_due: Option<Instant>,
+    /// The last preview drawn, with what it was drawn from: a frame that
+    /// changes none of that (moving through the stack, typing) reuses it.
+    preview: std::cell::RefCell<Option<PreviewCache>>,
+}
+
+/// A braille preview and the inputs it was drawn from.
+struct PreviewCache {
+    built: Arc<Built>,
+    motif: bool,
+    view: crate::geom::poly::BBox,
+    marks: Vec<DVec2>,
+    cols: usize,
+    rows: usize,
+    style: crate::preview::Style,
+    lines: Vec<String>,
 }
 
 impl App {
+    /// The braille preview of the current design through `view`, drawn
+    /// again only when the design, the view, the marks or the size changed.
+    pub fn preview_lines(
+        &self,
+        motif: bool,
+        view: crate::geom::poly::BBox,
+        marks: &[DVec2],
+        o: crate::preview::Options,
+    ) -> Vec<String> {
+        let mut cache = self.preview.borrow_mut();
+        if let Some(c) = cache.as_ref()
+            && Arc::ptr_eq(&c.built, &self.built)
+            && c.motif == motif
+            && c.view == view
+            && c.marks == marks
+            && (c.cols, c.rows, c.style) == (o.cols, o.rows, o.style)
+        {
+            return c.lines.clone();
+        }
+        let lines = crate::preview::of_built(&self.built, motif, Some(view), marks, o);
+        *cache = Some(PreviewCache {
+            built: self.built.clone(),
+            motif,
+            view,
+            marks: marks.to_vec(),
+            cols: o.cols,
+            rows: o.rows,
+            style: o.style,
+            lines: lines.clone(),
+        });
+        lines
+    }
+
     /// An editor on a pattern (a file's, or the default when `path` is
     /// `None`). `recovery` is where unsaved changes go; a file already
     /// there that differs from the pattern is offered back.
@@ -262,6 +310,7 @@ impl App {
             recovered: None,
             worker: Worker::start(),
             check_due: None,
+            preview: Default::default(),
         };
         if let Some(rp) = app.recovery.clone() {
             // a recovery file is only removed when it holds nothing new

@@ -413,7 +413,7 @@ fn draw_preview(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         cols: inner.width as usize,
         rows: inner.height as usize,
     };
-    let lines = preview::of_built(b, v.motif, Some(view), &marks, o);
+    let lines = app.preview_lines(v.motif, view, &marks, o);
     draw_raster(f, inner, lines, theme);
 }
 
