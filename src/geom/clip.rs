@@ -125,17 +125,17 @@ pub fn offset_polygons(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
     union_rings(&offset_rings(&rings, delta))
 }
 
-/// [`offset_polygons`] with mitred joins (limit 2): straight wall loops for
-/// the slicer, without the arc points round joins add at every corner.
-pub fn offset_polygons_miter(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
-    let rings: Vec<Ring> = polygon_rings(polys).cloned().collect();
-    union_rings(&from_paths(inflate(
-        to_paths(&rings),
+/// Rings offset together by `delta` mm with mitred joins (limit 2):
+/// straight wall loops for the slicer, without the arc points round joins
+/// add at every corner. Clipper's offset unions its result itself.
+fn inflate_miter<'a>(rings: impl IntoIterator<Item = &'a Ring>, delta: f64) -> Vec<Ring> {
+    from_paths(inflate(
+        to_paths(rings),
         delta,
         JoinType::Miter,
         EndType::Polygon,
         MITER_LIMIT,
-    )))
+    ))
 }
 
 /// The polygons of `a` in groups that meet the same polygons of `b` (by
@@ -161,10 +161,14 @@ fn partners(a: &[Polygon], b: &[Polygon]) -> Vec<(Vec<usize>, Vec<usize>)> {
             .map(|(_, k)| *k)
             .collect();
         near.sort_unstable();
-        let g = *by_key.entry(near.clone()).or_insert_with(|| {
-            groups.push((Vec::new(), near));
-            groups.len() - 1
-        });
+        let g = match by_key.get(&near) {
+            Some(&g) => g,
+            None => {
+                by_key.insert(near.clone(), groups.len());
+                groups.push((Vec::new(), near));
+                groups.len() - 1
+            }
+        };
         groups[g].0.push(i);
     }
     groups
@@ -177,8 +181,8 @@ fn partners(a: &[Polygon], b: &[Polygon]) -> Vec<(Vec<usize>, Vec<usize>)> {
 pub const SAME_UM: i64 = 5;
 
 /// One boolean per group of [`partners`]: `polys` against `region` a part
-/// at a time. `gone` is what a polygon that meets nothing gives, `equal`
-/// what one equal to a polygon it meets gives.
+/// at a time. `alone` keeps a polygon that meets nothing, `equal` one
+/// that equals a polygon it meets (else each goes).
 fn each(polys: &[Polygon], region: &[Polygon], op: Op, alone: bool, equal: bool) -> Vec<Polygon> {
     let mut out = Vec::new();
     for (group, near) in partners(polys, region) {
@@ -238,23 +242,16 @@ pub fn same_region(a: &[Polygon], b: &[Polygon]) -> bool {
         })
 }
 
-/// Each polygon offset on its own with mitred joins (limit 2), by `delta`
-/// mm. The polygons must not overlap. Shrunk (delta < 0), the results are
-/// disjoint and equal [`offset_polygons_miter`]'s; grown, neighbours' results
-/// may overlap, which is harmless where they only serve as the clip of a
-/// boolean (non-zero and positive fills count overlaps once).
+/// Each polygon offset on its own with mitred joins ([`inflate_miter`]),
+/// by `delta` mm. The polygons must not overlap. Shrunk (delta < 0), the
+/// results are disjoint and equal those of offsetting all together;
+/// grown, neighbours' results may overlap, which is harmless where they
+/// only serve as the clip of a boolean (non-zero and positive fills count
+/// overlaps once).
 pub fn offset_each_miter(polys: &[Polygon], delta: f64) -> Vec<Polygon> {
     polys
         .iter()
-        .flat_map(|p| {
-            nest(from_paths(inflate(
-                to_paths(p.rings()),
-                delta,
-                JoinType::Miter,
-                EndType::Polygon,
-                MITER_LIMIT,
-            )))
-        })
+        .flat_map(|p| nest(inflate_miter(p.rings(), delta)))
         .collect()
 }
 
@@ -533,7 +530,8 @@ mod tests {
         assert!(intersect_each(&a, &far).is_empty());
         assert_eq!(difference_each(&a, &far), a);
         // shrunk part by part: the same as shrunk together
-        let (whole, each) = (offset_polygons_miter(&a, -0.3), offset_each_miter(&a, -0.3));
+        let whole = nest(inflate_miter(polygon_rings(&a), -0.3));
+        let each = offset_each_miter(&a, -0.3);
         assert!((total(&whole) - total(&each)).abs() < 1e-6);
         assert_eq!(whole.len(), each.len());
     }

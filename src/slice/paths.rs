@@ -281,8 +281,9 @@ pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path
 /// depth), gap fill, solid skin, sparse infill.
 pub fn layer_paths(layers: &[Layer], i: usize, s: &Settings) -> Vec<Path> {
     let sh = shell(&layers[i].region, layers[i].height, s);
-    let mut v = sh.paths.clone();
-    v.extend(fill(layers, i, &sh, s));
+    let rest = fill(layers, i, &sh, s);
+    let mut v = sh.paths;
+    v.extend(rest);
     v
 }
 
