@@ -64,6 +64,19 @@ fn screen(a: &App, w: u16, h: u16) -> String {
     t.backend().to_string()
 }
 
+/// The typed line and the reason, when a typed value was refused and the
+/// line stays in the box.
+fn refused(a: &App) -> (&str, &str) {
+    match &a.mode {
+        Mode::Input {
+            buf,
+            error: Some(e),
+            ..
+        } => (buf, e),
+        m => panic!("expected a refused line that stays: {m:?}"),
+    }
+}
+
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
 }
@@ -309,17 +322,9 @@ fn typed_values_and_refusals_keep_what_was_typed() {
     press(&mut a, KeyCode::Backspace);
     typ(&mut a, "100000");
     press(&mut a, KeyCode::Enter);
-    match &a.mode {
-        Mode::Input {
-            buf,
-            error: Some(e),
-            ..
-        } => {
-            assert_eq!(buf, "100000");
-            assert!(e.contains("1 to 500"), "{e}");
-        }
-        m => panic!("expected the line to stay: {m:?}"),
-    }
+    let (buf, e) = refused(&a);
+    assert_eq!(buf, "100000");
+    assert!(e.contains("1 to 500"), "{e}");
     let Rule::Repeat(r) = &a.pattern.rules[0] else {
         panic!()
     };
@@ -342,17 +347,9 @@ fn typed_values_and_refusals_keep_what_was_typed() {
     press(&mut a, KeyCode::Enter);
     typ(&mut a, "nolabel");
     press(&mut a, KeyCode::Enter);
-    match &a.mode {
-        Mode::Input {
-            buf,
-            error: Some(e),
-            ..
-        } => {
-            assert_eq!(buf, "unitnolabel", "the line starts from the current value");
-            assert!(e.starts_with("rule 1 (repeat):"), "{e}");
-        }
-        m => panic!("expected a refusal: {m:?}"),
-    }
+    let (buf, e) = refused(&a);
+    assert_eq!(buf, "unitnolabel", "the line starts from the current value");
+    assert!(e.starts_with("rule 1 (repeat):"), "{e}");
     let Rule::Repeat(r) = &a.pattern.rules[0] else {
         panic!()
     };
