@@ -39,6 +39,7 @@ pub mod grammar;
 pub mod mesh;
 pub mod metrics;
 pub mod openscad;
+pub mod output;
 pub mod paint;
 pub mod pattern;
 pub mod pipeline;

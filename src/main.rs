@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use tessera::error::Error;
 use tessera::mesh;
+use tessera::output::{Kind, guard};
 use tessera::pattern::load::{self, Loaded, write_atomic};
 use tessera::pipeline::{self, Built, build};
 use tessera::preview::{self, Style};
@@ -71,6 +72,9 @@ enum Cmd {
         /// Output file ("-" for standard output).
         #[arg(short, long)]
         output: PathBuf,
+        /// Replace an existing file of another kind (never an input).
+        #[arg(long)]
+        force: bool,
     },
     /// Build the relief mesh and write it as STL (binary, or --ascii) or OBJ.
     Render {
@@ -81,6 +85,9 @@ enum Cmd {
         /// ASCII STL instead of binary.
         #[arg(long)]
         ascii: bool,
+        /// Replace an existing file of another kind (never an input).
+        #[arg(long)]
+        force: bool,
     },
     /// Print the numbers of a pattern (tiles, area, coverage, path length
     /// and its relief mesh) or of a mesh file (.stl, .obj): triangles,
@@ -125,6 +132,9 @@ enum Cmd {
         /// Also write each variant's pattern, SVG and STL into this folder.
         #[arg(long, value_name = "DIR")]
         each: Option<PathBuf>,
+        /// Replace an existing file of another kind (never an input).
+        #[arg(long)]
+        force: bool,
     },
     /// Slice a pattern's relief (or a mesh) into G-code with the textile
     /// pause: adhesion layer, pause for the fabric, the texture onto it.
@@ -136,6 +146,9 @@ enum Cmd {
         /// The G-code file.
         #[arg(short, long)]
         output: PathBuf,
+        /// Replace an existing file of another kind (never an input).
+        #[arg(long)]
+        force: bool,
     },
     /// Show one layer's toolpaths as braille: of a G-code file, or of a
     /// pattern sliced with the same options as `slice`.
@@ -162,9 +175,14 @@ enum Cmd {
     /// Write the pattern back as canonical TOML (as the editor saves it).
     Fmt {
         pattern: Option<PathBuf>,
-        /// Output file (default: standard output).
+        /// Output file (default: standard output). It may be the pattern
+        /// itself; one with comments is rewritten only with --force.
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Rewrite a file even though its comments are dropped, or replace
+        /// a file of another kind.
+        #[arg(long)]
+        force: bool,
     },
     /// The terminal editor: the rule stack, parameters, a live braille
     /// preview, the checks and slicing. `?` in the editor lists the keys.
@@ -262,6 +280,11 @@ fn terminal_size() -> (usize, usize) {
         return (w as usize, h as usize);
     }
     (80, 24)
+}
+
+/// The input files of a command, for [`guard`].
+fn inputs(p: &Option<PathBuf>) -> Vec<&Path> {
+    p.as_deref().into_iter().collect()
 }
 
 fn loaded(p: Option<&Path>) -> Result<Loaded, Error> {
@@ -631,7 +654,13 @@ fn run(cli: Cli) -> Result<u8, Error> {
             pattern,
             format,
             output,
+            force,
         }) => {
+            let kind = match format {
+                Format::Svg => Kind::Svg,
+                Format::Scad => Kind::Scad,
+            };
+            guard(&output, &inputs(&pattern), kind, force)?;
             let l = loaded(pattern.as_deref())?;
             let b = build(&l)?;
             let doc = match format {
@@ -654,7 +683,9 @@ fn run(cli: Cli) -> Result<u8, Error> {
             pattern,
             output,
             ascii,
+            force,
         }) => {
+            guard(&output, &inputs(&pattern), Kind::Mesh, force)?;
             let l = loaded(pattern.as_deref())?;
             let b = build(&l)?;
             let m = pipeline::mesh(&l, &b)?;
@@ -770,8 +801,10 @@ fn run(cli: Cli) -> Result<u8, Error> {
             settings,
             output,
             each,
+            force,
         }) => {
             use tessera::sweep;
+            guard(&output, &[&pattern], Kind::Csv, force)?;
             let base = loaded(Some(&pattern))?;
             let doc: toml::Table =
                 toml::from_str(&base.source.text).map_err(|e| Error::Internal(e.to_string()))?;
@@ -812,8 +845,21 @@ fn run(cli: Cli) -> Result<u8, Error> {
                     .file_stem()
                     .map(|s| s.to_string_lossy().to_string())
                     .unwrap_or_else(|| "variant".into());
+                // every file the folder will get is checked before any is written
+                let names: Vec<PathBuf> = (0..total)
+                    .map(|i| dir.join(format!("{stem}-{i:04}")))
+                    .collect();
+                for name in &names {
+                    for (ext, kind) in [
+                        ("toml", Kind::Pattern),
+                        ("svg", Kind::Svg),
+                        ("stl", Kind::Mesh),
+                    ] {
+                        guard(&name.with_extension(ext), &[&pattern, &output], kind, force)?;
+                    }
+                }
                 for (i, l) in variants.iter().enumerate() {
-                    let name = dir.join(format!("{stem}-{i:04}"));
+                    let name = &names[i];
                     write_atomic(
                         &name.with_extension("toml"),
                         load::to_toml(&l.pattern)?.as_bytes(),
@@ -841,7 +887,9 @@ fn run(cli: Cli) -> Result<u8, Error> {
             input,
             opts,
             output,
+            force,
         }) => {
+            guard(&output, &inputs(&input), Kind::Gcode, force)?;
             let (o, mat, prn) = run_slice(input.as_deref(), &opts)?;
             write_out(&output, o.gcode.as_bytes())?;
             out = format!(
@@ -977,12 +1025,45 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 ));
             }
         }
-        Some(Cmd::Fmt { pattern, output }) => {
+        Some(Cmd::Fmt {
+            pattern,
+            output,
+            force,
+        }) => {
             let l = loaded(pattern.as_deref())?;
             let text = load::to_toml(&l.pattern)?;
+            let comments = tessera::pattern::load::comment_lines(&l.source.text);
             match output {
-                Some(o) => write_out(&o, text.as_bytes())?,
+                Some(o) => {
+                    // rewriting the pattern in place is what fmt is for, but
+                    // never at the cost of the user's comments unasked
+                    let in_place = pattern
+                        .as_deref()
+                        .is_some_and(|p| tessera::output::same_file(&o, p));
+                    if in_place && !comments.is_empty() && !force {
+                        return Err(Error::usage(
+                            o.display().to_string(),
+                            format!(
+                                "fmt writes canonical TOML, which drops the file's {} comment line(s) (the first is line {})",
+                                comments.len(),
+                                comments[0]
+                            ),
+                            "write to another file (-o formatted.toml), or pass --force to drop the comments",
+                        ));
+                    }
+                    if !in_place {
+                        guard(&o, &inputs(&pattern), Kind::Pattern, force)?;
+                    }
+                    write_out(&o, text.as_bytes())?;
+                }
                 None => out = text,
+            }
+            if !comments.is_empty() {
+                eprintln!(
+                    "note: fmt writes canonical TOML: the {} comment line(s) of {} are not kept",
+                    comments.len(),
+                    l.source.file
+                );
             }
         }
         Some(Cmd::New { file, force }) => {

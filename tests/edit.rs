@@ -844,6 +844,30 @@ fn slice_browse_layers_and_write_gcode() {
     let t = tessera::slice::read::read(&g);
     assert_eq!(t.layers.len(), n);
     assert_eq!(t.pauses_after, vec![pause]);
+    // the G-code never replaces the pattern it came from, nor another
+    // kind of file; the pattern is not saved over a mesh either
+    assert!(a.save(None));
+    let saved = std::fs::read_to_string(&file).unwrap();
+    assert!(!a.write_gcode(&file));
+    assert!(
+        status(&a).contains("the output is the input file"),
+        "{}",
+        status(&a)
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), saved);
+    let mesh = d.path().join("m.stl");
+    std::fs::write(
+        &mesh,
+        "solid m\n facet normal 0 0 1\n endfacet\nendsolid m\n",
+    )
+    .unwrap();
+    assert!(!a.write_gcode(&mesh));
+    assert!(!a.save(Some(mesh.clone())));
+    assert!(
+        std::fs::read_to_string(&mesh)
+            .unwrap()
+            .starts_with("solid m")
+    );
     press(&mut a, KeyCode::Esc);
     assert_eq!(a.mode, Mode::Normal);
 }

@@ -726,7 +726,10 @@ impl App {
                 return false;
             }
         };
-        let r = to_toml(&self.pattern).and_then(|t| write_atomic(&path, t.as_bytes()));
+        // a pattern may replace a pattern, never a mesh or G-code
+        let r = crate::output::guard(&path, &[], crate::output::Kind::Pattern, false)
+            .and_then(|()| to_toml(&self.pattern))
+            .and_then(|t| write_atomic(&path, t.as_bytes()));
         match r {
             Ok(()) => {
                 if let Some(rp) = &self.recovery {
@@ -796,7 +799,10 @@ impl App {
             self.say_error("nothing sliced yet: press Enter to slice");
             return false;
         };
-        match write_atomic(path, s.output.gcode.as_bytes()) {
+        let inputs: Vec<&Path> = self.path.as_deref().into_iter().collect();
+        let r = crate::output::guard(path, &inputs, crate::output::Kind::Gcode, false)
+            .and_then(|()| write_atomic(path, s.output.gcode.as_bytes()));
+        match r {
             Ok(()) => {
                 self.say(format!("wrote {}", path.display()));
                 true

@@ -308,3 +308,92 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     }
     Ok(())
 }
+
+/// The 1-based numbers of the lines of a TOML text that hold a comment: a
+/// `#` outside a string. Multi-line strings are followed across lines.
+pub fn comment_lines(text: &str) -> Vec<usize> {
+    #[derive(PartialEq)]
+    enum In {
+        Code,
+        Basic,
+        Literal,
+        MultiBasic,
+        MultiLiteral,
+    }
+    let mut state = In::Code;
+    let mut found = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let b = line.as_bytes();
+        let mut i = 0;
+        while i < b.len() {
+            let rest = &b[i..];
+            match state {
+                In::Code => {
+                    if rest.starts_with(b"\"\"\"") {
+                        state = In::MultiBasic;
+                        i += 3;
+                        continue;
+                    } else if rest.starts_with(b"'''") {
+                        state = In::MultiLiteral;
+                        i += 3;
+                        continue;
+                    }
+                    match b[i] {
+                        b'#' => {
+                            found.push(n + 1);
+                            break;
+                        }
+                        b'"' => state = In::Basic,
+                        b'\'' => state = In::Literal,
+                        _ => {}
+                    }
+                }
+                In::Basic => match b[i] {
+                    b'\\' => i += 1,
+                    b'"' => state = In::Code,
+                    _ => {}
+                },
+                In::Literal => {
+                    if b[i] == b'\'' {
+                        state = In::Code;
+                    }
+                }
+                In::MultiBasic => {
+                    if b[i] == b'\\' {
+                        i += 1;
+                    } else if rest.starts_with(b"\"\"\"") {
+                        state = In::Code;
+                        i += 3;
+                        continue;
+                    }
+                }
+                In::MultiLiteral => {
+                    if rest.starts_with(b"'''") {
+                        state = In::Code;
+                        i += 3;
+                        continue;
+                    }
+                }
+            }
+            i += 1;
+        }
+        // single-line strings end with their line
+        if matches!(state, In::Basic | In::Literal) {
+            state = In::Code;
+        }
+    }
+    found
+}
+
+#[cfg(test)]
+mod comment_tests {
+    use super::comment_lines;
+
+    #[test]
+    fn finds_comments_outside_strings_only() {
+        let t = "# top\nname = \"a # b\" # tail\nx = 'c # d'\ns = \"\"\"\n# in a string\n\"\"\"\ny = 1\n  # indented\n";
+        assert_eq!(comment_lines(t), vec![1, 2, 8]);
+        assert!(comment_lines("name = \"x\"\n").is_empty());
+        assert_eq!(comment_lines("a = \"q\\\"#\" # c\n"), vec![1]);
+    }
+}
