@@ -285,25 +285,32 @@ impl Writer<'_> {
         d
     }
 
-    /// A path's time: one trapezoid over its length, slowed at each corner
-    /// to a stop in proportion to how sharply it turns.
+    /// Count a path's time, see [`path_time`].
     fn path_time(&mut self, pts: &[DVec2], speed: f64) {
-        let a = self.p.max_acceleration;
-        let mut run = 0.0;
-        for k in 1..pts.len() {
-            run += pts[k].distance(pts[k - 1]);
-            let sharp = k + 1 < pts.len() && {
-                let (u, v) = (pts[k] - pts[k - 1], pts[k + 1] - pts[k]);
-                u.length_squared() > 0.0
-                    && v.length_squared() > 0.0
-                    && u.normalize().dot(v.normalize()) < 0.5
-            };
-            if sharp || k + 1 == pts.len() {
-                self.time += move_time(run, speed, a);
-                run = 0.0;
-            }
+        self.time += path_time(pts, speed, self.p.max_acceleration);
+    }
+}
+
+/// A path's time at `speed` with acceleration `a`: one trapezoid from rest
+/// to rest over each run between sharp corners (turns of 60° or more),
+/// gentler turns taken at speed.
+pub fn path_time(pts: &[DVec2], speed: f64, a: f64) -> f64 {
+    let mut time = 0.0;
+    let mut run = 0.0;
+    for k in 1..pts.len() {
+        run += pts[k].distance(pts[k - 1]);
+        let sharp = k + 1 < pts.len() && {
+            let (u, v) = (pts[k] - pts[k - 1], pts[k + 1] - pts[k]);
+            u.length_squared() > 0.0
+                && v.length_squared() > 0.0
+                && u.normalize().dot(v.normalize()) < 0.5
+        };
+        if sharp || k + 1 == pts.len() {
+            time += move_time(run, speed, a);
+            run = 0.0;
         }
     }
+    time
 }
 
 /// Order paths nearest-neighbour from `start`, choosing each loop's seam

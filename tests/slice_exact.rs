@@ -1,0 +1,629 @@
+//! The slicer's G-code held to values worked out by hand: the pause
+//! sequence of each flavour in order, extrusion per move, the fabric offset
+//! on every layer, travel, and the time estimate.
+//!
+//! The G-code is read here by a reader of the test's own (words and their
+//! numbers, and the comment), not by the slicer's.
+
+use glam::{DVec2, DVec3};
+use tessera::mesh::Mesh;
+use tessera::profile::{Flavour, Material, Printer, Profiles};
+use tessera::slice::{Settings, gcode};
+
+/// Boxes, outward, as one mesh.
+fn boxes(parts: &[(DVec3, DVec3)]) -> Mesh {
+    let mut m = Mesh {
+        vertices: Vec::new(),
+        triangles: Vec::new(),
+    };
+    for &(lo, hi) in parts {
+        let base = m.vertices.len() as u32;
+        m.vertices.extend((0..8).map(|i| {
+            DVec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        }));
+        for t in [
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
+        ] {
+            m.triangles.push(t.map(|k| base + k));
+        }
+    }
+    m
+}
+
+fn cube(size: f64, height: f64) -> Mesh {
+    boxes(&[(DVec3::ZERO, DVec3::new(size, size, height))])
+}
+
+fn material(name: &str) -> Material {
+    Profiles::load(&[])
+        .unwrap()
+        .material(name, "t")
+        .unwrap()
+        .clone()
+}
+
+fn printer(name: &str) -> Printer {
+    Profiles::load(&[])
+        .unwrap()
+        .printer(name, "t")
+        .unwrap()
+        .clone()
+}
+
+/// One line of G-code: its words (letter, number), its command text for
+/// lines that are not words (`PAUSE`, `M117 …`), and its comment.
+#[derive(Clone, Debug)]
+struct Line {
+    no: usize,
+    words: Vec<(char, f64)>,
+    text: String,
+    comment: String,
+}
+
+impl Line {
+    fn get(&self, c: char) -> Option<f64> {
+        self.words.iter().find(|w| w.0 == c).map(|w| w.1)
+    }
+    fn is(&self, c: char, n: f64) -> bool {
+        self.words.first() == Some(&(c, n))
+    }
+    fn is_move(&self) -> bool {
+        self.is('G', 0.0) || self.is('G', 1.0)
+    }
+}
+
+fn parse(src: &str) -> Vec<Line> {
+    src.lines()
+        .enumerate()
+        .map(|(no, raw)| {
+            let (code, comment) = match raw.find(';') {
+                Some(k) => (&raw[..k], raw[k + 1..].trim()),
+                None => (raw, ""),
+            };
+            let code = code.trim();
+            let mut words = Vec::new();
+            // M117 and M0 carry a message, PAUSE is a macro: text, not words
+            let is_text = code.starts_with("M117") || code.starts_with("M0 ") || code == "PAUSE";
+            if !is_text {
+                for w in code.split_whitespace() {
+                    let mut ch = w.chars();
+                    let letter = ch.next().unwrap();
+                    match ch.as_str().parse::<f64>() {
+                        Ok(v) => {
+                            assert!(v.is_finite(), "line {}: {raw:?}", no + 1);
+                            words.push((letter, v));
+                        }
+                        // a firmware's own word (M862.3 P "MK3S", G28 W);
+                        // a move must be all numbers
+                        Err(_) => {
+                            assert!(
+                                !(code.starts_with("G0 ") || code.starts_with("G1 ")),
+                                "line {}: {raw:?}",
+                                no + 1
+                            );
+                            words.clear();
+                            break;
+                        }
+                    }
+                }
+            }
+            Line {
+                no,
+                words,
+                text: code.to_string(),
+                comment: comment.to_string(),
+            }
+        })
+        .collect()
+}
+
+fn slice(m: &Mesh, s: &Settings, mat: &Material, prn: &Printer) -> gcode::Output {
+    gcode::slice(m, s, mat, prn, "test", &|_, _| {}).unwrap()
+}
+
+/// A 10 mm cube 2 mm high, pausing at 1 mm for 0.5 mm of fabric.
+fn pause_settings() -> Settings {
+    Settings {
+        adhesion_height: 1.0,
+        fabric_thickness: 0.5,
+        ..Settings::default()
+    }
+}
+
+/// What happens around a pause, in order, as the test names it.
+#[derive(Debug, PartialEq)]
+enum Step {
+    Retract,
+    Lift(f64),
+    Park(f64, f64),
+    Standby(f64),
+    Message,
+    Pause(String),
+    ReheatWait(f64),
+    Unretract,
+    Prime,
+    Travel(f64, f64),
+    Lower(f64),
+    Extrude,
+}
+
+/// The steps from the pause comment to the first extrusion after it.
+fn pause_steps(lines: &[Line], pause_cmd: &str) -> Vec<Step> {
+    let start = lines
+        .iter()
+        .position(|l| l.comment.starts_with("PAUSE 1 of"))
+        .expect("a pause");
+    let mut steps = Vec::new();
+    for l in &lines[start + 1..] {
+        let step = if l.comment == "retract" {
+            Step::Retract
+        } else if l.comment == "unretract" {
+            Step::Unretract
+        } else if l.comment.starts_with("prime") {
+            Step::Prime
+        } else if l.text.starts_with("M117") {
+            Step::Message
+        } else if l.text == pause_cmd || (pause_cmd == "M0" && l.text.starts_with("M0 ")) {
+            Step::Pause(pause_cmd.to_string())
+        } else if l.is('M', 104.0) {
+            Step::Standby(l.get('S').unwrap())
+        } else if l.is('M', 109.0) {
+            Step::ReheatWait(l.get('S').unwrap())
+        } else if l.is_move() && l.get('Z').is_some() && l.get('X').is_none() {
+            let z = l.get('Z').unwrap();
+            if steps.iter().any(|s| matches!(s, Step::Travel(..))) {
+                Step::Lower(z)
+            } else {
+                Step::Lift(z)
+            }
+        } else if l.is_move() && l.get('X').is_some() && l.get('E').is_none() {
+            let (x, y) = (l.get('X').unwrap(), l.get('Y').unwrap());
+            if steps.iter().any(|s| matches!(s, Step::Park(..))) {
+                Step::Travel(x, y)
+            } else {
+                Step::Park(x, y)
+            }
+        } else if l.is_move() && l.get('X').is_some() && l.get('E').is_some() {
+            steps.push(Step::Extrude);
+            break;
+        } else if l.text.is_empty() || l.is('M', 106.0) {
+            continue; // comments, the fan
+        } else {
+            panic!("line {}: unexpected {:?} in the pause", l.no + 1, l.text);
+        };
+        steps.push(step);
+    }
+    steps
+}
+
+#[test]
+fn the_pause_sequence_of_every_flavour_in_order() {
+    let marlin = printer("generic-marlin");
+    let rrf = Printer {
+        name: "rrf".into(),
+        flavour: Flavour::Rrf,
+        pause_command: None,
+        ..marlin.clone()
+    };
+    let m600 = Printer {
+        name: "marlin-m600".into(),
+        pause_command: Some("M600".into()),
+        ..marlin.clone()
+    };
+    let cases = [
+        (marlin.clone(), "M0"),
+        (printer("prusa-mk3s"), "M601"),
+        (printer("klipper"), "PAUSE"),
+        (rrf, "M226"),
+        (m600, "M600"),
+    ];
+    let mat = material("pla");
+    let s = pause_settings();
+    let mesh = cube(10.0, 2.0);
+    for (prn, cmd) in &cases {
+        let o = slice(&mesh, &s, &mat, prn);
+        let lines = parse(&o.gcode);
+        assert_eq!(
+            lines
+                .iter()
+                .filter(|l| l.text == *cmd || (*cmd == "M0" && l.text.starts_with("M0 ")))
+                .count(),
+            1,
+            "{}: exactly one pause command",
+            prn.name
+        );
+        // the layers: 0.2 mm first, then 0.2 mm; the last at or below 1 mm
+        // is the fifth (z 1.0), so the print pauses with the nozzle at 1.0
+        // and lifts by pause_lift to 1.0 + lift. The next layer's nominal
+        // top is 1.2, on 0.5 mm of fabric: 1.7.
+        let lift = 1.0 + prn.pause_lift;
+        let steps = pause_steps(&lines, cmd);
+        let travel = steps
+            .iter()
+            .find_map(|s| match s {
+                Step::Travel(x, y) => Some(Step::Travel(*x, *y)),
+                _ => None,
+            })
+            .expect("a travel to the next layer's start");
+        let want = vec![
+            Step::Retract,
+            Step::Lift(lift),
+            Step::Park(prn.park[0], prn.park[1]),
+            Step::Standby(170.0),
+            Step::Message,
+            Step::Pause(cmd.to_string()),
+            Step::ReheatWait(215.0),
+            Step::Unretract,
+            Step::Prime,
+            Step::Retract,
+            travel,
+            Step::Lower(1.7),
+            Step::Unretract,
+            Step::Extrude,
+        ];
+        assert_eq!(steps, want, "{}", prn.name);
+        // the prime happens at the park position: no XY move between the
+        // park and the prime
+        let park_at = lines
+            .iter()
+            .position(|l| {
+                l.is_move() && l.get('X') == Some(prn.park[0]) && l.get('Y') == Some(prn.park[1])
+            })
+            .unwrap();
+        let prime_at = lines
+            .iter()
+            .position(|l| l.comment.starts_with("prime"))
+            .unwrap();
+        assert!(
+            lines[park_at + 1..prime_at]
+                .iter()
+                .all(|l| l.get('X').is_none())
+        );
+    }
+
+    // a material without a standby temperature keeps the nozzle hot: no
+    // M104 or M109 between the pause and the next layer
+    let mut hot = material("pla");
+    hot.standby_temperature = None;
+    let o = slice(&mesh, &s, &hot, &marlin);
+    let steps = pause_steps(&parse(&o.gcode), "M0");
+    assert!(
+        !steps
+            .iter()
+            .any(|s| matches!(s, Step::Standby(_) | Step::ReheatWait(_))),
+        "{steps:?}"
+    );
+    assert_eq!(
+        steps[..4],
+        [
+            Step::Retract,
+            Step::Lift(31.0),
+            Step::Park(0.0, 220.0),
+            Step::Message
+        ]
+    );
+}
+
+/// Every XY extrusion move: (layer, length, ΔE, feed mm/min), lengths
+/// from the printed coordinates, ΔE from the printed E (absolute or
+/// relative).
+fn extrusions(src: &str) -> (Vec<(usize, f64, f64, f64)>, bool) {
+    let mut out = Vec::new();
+    let (mut x, mut y, mut e) = (0.0, 0.0, 0.0);
+    let mut relative = false;
+    let mut layer = 0;
+    let mut seen_m83 = false;
+    for l in parse(src) {
+        if let Some(n) = l.comment.strip_prefix("LAYER:") {
+            layer = n.parse().unwrap();
+        }
+        if l.is('M', 83.0) {
+            relative = true;
+            seen_m83 = true;
+        }
+        if l.is('M', 82.0) {
+            relative = false;
+        }
+        if l.is('G', 92.0) {
+            e = l.get('E').unwrap_or(e);
+        }
+        if !l.is_move() {
+            continue;
+        }
+        let (nx, ny) = (l.get('X').unwrap_or(x), l.get('Y').unwrap_or(y));
+        if let Some(ne) = l.get('E') {
+            let de = if relative { ne } else { ne - e };
+            e = if relative { e + ne } else { ne };
+            let d = DVec2::new(nx - x, ny - y).length();
+            if d > 0.0 {
+                out.push((layer, d, de, l.get('F').unwrap()));
+            }
+        }
+        x = nx;
+        y = ny;
+    }
+    (out, seen_m83)
+}
+
+#[test]
+fn every_move_extrudes_what_its_bead_needs() {
+    // Bead of h = 0.2, w = 0.45 (Slic3r's rounded rectangle):
+    //   A = h·(w − h·(1 − π/4)) = 0.2 · (0.45 − 0.042920) = 0.0814159 mm²
+    // Filament 1.75 mm: π · 0.875² = 2.4052819 mm²
+    //   E/mm = 0.0814159 / 2.4052819 = 0.0338488
+    // with flow 0.95:                  0.0321564
+    // the first layer on the fabric, × 1.15 more:  0.0369798
+    const E_MM: f64 = 0.032_156_368;
+    const E_FABRIC: f64 = 0.036_979_824;
+    let mut mat = material("pla");
+    mat.flow = 0.95;
+    let prn = printer("generic-marlin");
+    let s = Settings {
+        density: 0.2,
+        ..pause_settings()
+    };
+    let mesh = cube(20.0, 2.0);
+    for relative in [false, true] {
+        let s = Settings {
+            relative_e: relative,
+            ..s.clone()
+        };
+        let o = slice(&mesh, &s, &mat, &prn);
+        let (moves, m83) = extrusions(&o.gcode);
+        assert_eq!(m83, relative, "M83 with --relative-e only");
+        let long: Vec<_> = moves.iter().filter(|m| m.1 >= 5.0).collect();
+        assert!(long.len() > 50, "{} long moves", long.len());
+        let fabric_layer = o.pauses[0].0 + 1;
+        for &&(layer, d, de, f) in &long {
+            let want = if layer == fabric_layer {
+                E_FABRIC
+            } else {
+                E_MM
+            };
+            let got = de / d;
+            assert!(
+                (got / want - 1.0).abs() < 5e-4,
+                "layer {layer}: ΔE/L = {got:.7}, want {want:.7} (relative {relative})"
+            );
+            // speeds: the first layer at 20 mm/s, the one on the fabric at
+            // 10 mm/s, walls 45 mm/s and infill 80 mm/s elsewhere; none
+            // reaches the volumetric cap of 15 mm³/s (194 mm/s here)
+            let want_f = match layer {
+                0 => vec![20.0 * 60.0],
+                l if l == fabric_layer => vec![10.0 * 60.0],
+                _ => vec![45.0 * 60.0, 80.0 * 60.0],
+            };
+            assert!(want_f.contains(&f), "layer {layer}: F{f}");
+        }
+        // the same values either way
+        if relative {
+            let abs = slice(
+                &mesh,
+                &Settings {
+                    relative_e: false,
+                    ..s.clone()
+                },
+                &mat,
+                &prn,
+            );
+            let (a, _) = extrusions(&abs.gcode);
+            assert_eq!(a.len(), moves.len());
+            for (p, q) in a.iter().zip(&moves) {
+                assert!((p.2 - q.2).abs() < 2.1e-5, "{p:?} vs {q:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_layer_after_a_pause_is_raised_by_the_fabric() {
+    // A 3 mm cube pausing at 1.0 and 2.0 mm on 0.5 mm fabric. Layer i's top
+    // is 0.2 + 0.2·i, plus 0.5 for each pause before it: layers 0–4 as
+    // they are, 5–9 (nominal 1.2–2.0) +0.5, 10–14 (2.2–3.0) +1.0.
+    let s = Settings {
+        adhesion_height: 1.0,
+        pause_at: vec![2.0],
+        fabric_thickness: 0.5,
+        ..Settings::default()
+    };
+    let o = slice(
+        &cube(10.0, 3.0),
+        &s,
+        &material("pla"),
+        &printer("generic-marlin"),
+    );
+    assert_eq!(o.layers, 15);
+    assert_eq!(o.pauses.iter().map(|p| p.0).collect::<Vec<_>>(), vec![4, 9]);
+    let lines = parse(&o.gcode);
+    let mut layer: Option<usize> = None;
+    let mut stated = vec![f64::NAN; o.layers];
+    let mut lowest = vec![f64::INFINITY; o.layers];
+    let mut z = 0.0;
+    let mut e = 0.0;
+    for l in &lines {
+        if let Some(n) = l.comment.strip_prefix("LAYER:") {
+            layer = Some(n.parse().unwrap());
+        }
+        if let (Some(i), Some(v)) = (layer, l.comment.strip_prefix("Z:")) {
+            stated[i] = v.parse().unwrap();
+        }
+        if l.is_move() {
+            z = l.get('Z').unwrap_or(z);
+            if let Some(ne) = l.get('E') {
+                if ne > e && l.get('X').is_some() {
+                    let i = layer.unwrap();
+                    lowest[i] = lowest[i].min(z);
+                }
+                e = ne;
+            }
+        }
+    }
+    for i in 0..o.layers {
+        let pauses_before = o.pauses.iter().filter(|p| p.0 < i).count() as f64;
+        let want = 0.2 + 0.2 * i as f64 + 0.5 * pauses_before;
+        assert!(
+            (stated[i] - want).abs() < 1e-6,
+            "layer {i}: ;Z:{} want {want}",
+            stated[i]
+        );
+        assert!(
+            (lowest[i] - want).abs() < 1e-6,
+            "layer {i}: extrudes at {} want {want}",
+            lowest[i]
+        );
+    }
+}
+
+#[test]
+fn travels_retract_and_hop_only_when_long_or_leaving_a_part() {
+    // Two 5 mm cubes 6 mm apart: x 0–5 and 11–16. On the bed (220 mm, the
+    // parts' box 16 × 5 centred) they sit at x 102–107 and 113–118.
+    let mesh = boxes(&[
+        (DVec3::ZERO, DVec3::new(5.0, 5.0, 2.0)),
+        (DVec3::new(11.0, 0.0, 0.0), DVec3::new(16.0, 5.0, 2.0)),
+    ]);
+    let mat = material("pla");
+    let prn = printer("generic-marlin");
+    let s = pause_settings();
+    let o = slice(&mesh, &s, &mat, &prn);
+    let lines = parse(&o.gcode);
+    let part = |x: f64| {
+        let x = x - o.offset.x;
+        if (-0.01..=5.01).contains(&x) {
+            Some(0)
+        } else if (10.99..=16.01).contains(&x) {
+            Some(1)
+        } else {
+            None
+        }
+    };
+    // from the first layer to the last extrusion (the end G-code is the
+    // printer's own)
+    let first = lines.iter().position(|l| l.comment == "LAYER:0").unwrap();
+    let last = lines
+        .iter()
+        .rposition(|l| l.is_move() && l.get('E').is_some() && l.get('X').is_some())
+        .unwrap();
+    let (mut pos, mut z) = (DVec2::ZERO, 0.0);
+    let mut layer_z = 0.0;
+    let mut retracted = false;
+    let mut after_resume = false;
+    let (mut hops, mut short) = (0, 0);
+    for (k, l) in lines.iter().enumerate() {
+        if let Some(v) = l.comment.strip_prefix("Z:") {
+            layer_z = v.parse().unwrap();
+        }
+        if l.comment == "RESUME" {
+            after_resume = true;
+        }
+        if l.comment == "retract" {
+            retracted = true;
+        }
+        if l.comment == "unretract" {
+            retracted = false;
+        }
+        if !l.is_move() {
+            continue;
+        }
+        let next = DVec2::new(l.get('X').unwrap_or(pos.x), l.get('Y').unwrap_or(pos.y));
+        let travel = l.get('E').is_none() && next != pos;
+        if travel && k > first && k < last {
+            let d = next.distance(pos);
+            let leaves = part(pos.x) != part(next.x) || part(pos.x).is_none();
+            let parked = l.comment.is_empty() && (next.x, next.y) == (prn.park[0], prn.park[1]);
+            if parked || after_resume {
+                // the pause's own moves are held by the pause test; the
+                // travel after it stays at the safe height
+                assert!(retracted && z > layer_z + mat.z_hop, "line {}", l.no + 1);
+                after_resume = false;
+            } else if d > s.retract_distance || leaves {
+                hops += 1;
+                assert!(
+                    retracted,
+                    "line {}: a travel of {d:.2} mm unretracted",
+                    l.no + 1
+                );
+                assert!(
+                    (z - (layer_z + mat.z_hop)).abs() < 1e-6,
+                    "line {}: travel at z {z}, want {}",
+                    l.no + 1,
+                    layer_z + mat.z_hop
+                );
+                // then down to the layer, then unretract, then print
+                let rest: Vec<&Line> = lines[k + 1..]
+                    .iter()
+                    .filter(|l| l.is_move())
+                    .take(2)
+                    .collect();
+                assert_eq!(rest[0].get('Z'), Some(layer_z), "line {}", rest[0].no + 1);
+                assert_eq!(rest[1].comment, "unretract", "line {}", rest[1].no + 1);
+            } else {
+                short += 1;
+                assert!(
+                    !retracted,
+                    "line {}: a short travel inside a part retracted",
+                    l.no + 1
+                );
+                assert!(
+                    (z - layer_z).abs() < 1e-6,
+                    "line {}: a short travel hopped",
+                    l.no + 1
+                );
+            }
+        }
+        z = l.get('Z').unwrap_or(z);
+        pos = next;
+    }
+    // every layer goes from one part to the other at least once, and short
+    // travels between the walls happen inside each part
+    assert!(hops >= o.layers, "{hops} hops in {} layers", o.layers);
+    assert!(short >= o.layers, "{short} short travels");
+}
+
+#[test]
+fn the_time_estimate_of_hand_worked_paths() {
+    // a = 1000 mm/s², v = 50 mm/s: reaching v takes v/a = 0.05 s over
+    // v²/(2a) = 1.25 mm, so any move over 2.5 mm is a trapezoid.
+    let (v, a) = (50.0, 1000.0);
+    // one 100 mm move: 100/50 + 50/1000 = 2.05 s
+    assert!((gcode::move_time(100.0, v, a) - 2.05).abs() < 1e-12);
+    // a 1 mm move never reaches v: 2·√(1/1000) = 0.0632456 s
+    assert!((gcode::move_time(1.0, v, a) - 0.063_245_553).abs() < 1e-9);
+    // exactly 2.5 mm: both formulas give 0.1 s
+    assert!((gcode::move_time(2.5, v, a) - 0.1).abs() < 1e-12);
+    // a closed 10 mm square stops at each of its 4 corners: 4 × (10/50 +
+    // 0.05) = 1.0 s
+    let sq = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(10.0, 0.0),
+        DVec2::new(10.0, 10.0),
+        DVec2::new(0.0, 10.0),
+        DVec2::new(0.0, 0.0),
+    ];
+    assert!((gcode::path_time(&sq, v, a) - 1.0).abs() < 1e-12);
+    // ten collinear points 1 mm apart are one 9 mm trapezoid: 9/50 + 0.05 =
+    // 0.23 s, not 9 short moves (9 × 0.0632 = 0.569 s)
+    let line: Vec<DVec2> = (0..10).map(|i| DVec2::new(i as f64, 0.0)).collect();
+    assert!((gcode::path_time(&line, v, a) - 0.23).abs() < 1e-12);
+    // a gentle bend (under 60°) does not stop: still one 9 mm trapezoid
+    let mut bent = line.clone();
+    for p in &mut bent[5..] {
+        *p = DVec2::new(4.0, 0.0) + (*p - DVec2::new(4.0, 0.0)).rotate(DVec2::from_angle(0.5));
+    }
+    assert!((gcode::path_time(&bent, v, a) - 0.23).abs() < 1e-9);
+}
