@@ -411,8 +411,26 @@ fn pattern_mesh(name: &str) -> Mesh {
 
 #[test]
 fn layers_that_agree_share_walls_and_print_as_if_each_had_its_own() {
+    for walls in [
+        tessera::slice::Walls::Classic,
+        tessera::slice::Walls::Variable,
+    ] {
+        shared_shells_print_as_their_own(walls);
+    }
+}
+
+fn shared_shells_print_as_their_own(walls: tessera::slice::Walls) {
     use tessera::slice::paths::{all_paths, layer_paths, runs};
-    let s = Settings::default();
+    let s = Settings {
+        walls,
+        ..Settings::default()
+    };
+    // variable walls open the region by whole beads: where a part is within
+    // a few µm of two beads thick, a loop grows or loses a stretch there
+    let wall_tol: f64 = match walls {
+        tessera::slice::Walls::Classic => 5e-3,
+        tessera::slice::Walls::Variable => 2e-2,
+    };
     // an extruded relief: every layer but the first (thinner or not) is one run
     let swirl = layers(&pattern_mesh("scad-reference/swirl-2x2.toml"), &s);
     let r = runs(&swirl);
@@ -430,9 +448,9 @@ fn layers_that_agree_share_walls_and_print_as_if_each_had_its_own() {
             // go where it grazes an edge a few µm away
             let tol = if x.0.starts_with("WALL") {
                 assert_eq!(x.2, y.2, "layer {i}: {x:?} vs {y:?}");
-                5e-3
+                wall_tol
             } else {
-                1e-2
+                wall_tol.max(1e-2)
             };
             assert!((x.1 / y.1 - 1.0).abs() < tol, "layer {i}: {x:?} vs {y:?}");
         }

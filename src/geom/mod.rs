@@ -5,8 +5,11 @@
 //! - [`poly`]: polygons with holes in integer micrometres, the currency of
 //!   every stage after the grammar.
 //! - [`clip`]: the clipper2 boundary: union, intersection, strokes, nesting.
+//! - [`medial`]: the medial axis of a polygon, with inscribed radii, from
+//!   a segment Voronoi diagram.
 
 pub mod clip;
+pub mod medial;
 pub mod outline;
 pub mod poly;
 pub mod region;

@@ -8,6 +8,7 @@ pub mod check;
 pub mod io;
 pub mod repair;
 pub mod section;
+pub mod shapes;
 
 use glam::DVec3;
 use serde::Serialize;
@@ -160,4 +161,40 @@ impl std::fmt::Display for MeshStats {
         )?;
         write!(f, "manifold check   {}", self.check)
     }
+}
+
+/// A straight prism: `polys` (outer counter-clockwise, holes clockwise)
+/// from z = 0 up to `height`, closed and outward. For test meshes and
+/// fixtures: rings, wedges, bands.
+pub fn prism(polys: &[crate::geom::Polygon], height: f64) -> Mesh {
+    let mut b = Builder::default();
+    for p in polys {
+        let (pts, tris) = crate::relief::triangulate(p);
+        for t in &tris {
+            let v = |k: usize, z: f64| DVec3::new(pts[k].x, pts[k].y, z);
+            let (a, bb, c) = (
+                b.vertex(v(t[0], 0.0)),
+                b.vertex(v(t[1], 0.0)),
+                b.vertex(v(t[2], 0.0)),
+            );
+            b.triangle(a, c, bb);
+            let (a, bb, c) = (
+                b.vertex(v(t[0], height)),
+                b.vertex(v(t[1], height)),
+                b.vertex(v(t[2], height)),
+            );
+            b.triangle(a, bb, c);
+        }
+        for r in p.rings() {
+            for i in 0..r.len() {
+                let (p0, p1) = (r[i].to_mm(), r[(i + 1) % r.len()].to_mm());
+                let a0 = b.vertex(DVec3::new(p0.x, p0.y, 0.0));
+                let b0 = b.vertex(DVec3::new(p1.x, p1.y, 0.0));
+                let b1 = b.vertex(DVec3::new(p1.x, p1.y, height));
+                let a1 = b.vertex(DVec3::new(p0.x, p0.y, height));
+                b.quad(a0, b0, b1, a1);
+            }
+        }
+    }
+    b.finish()
 }

@@ -331,11 +331,12 @@ fn order(
         Role::Solid => 3,
         Role::Sparse => 4,
     };
-    paths.sort_by_key(|p| rank(p.role));
+    // loops and open paths of a role are ordered apart (gap fill has both)
+    paths.sort_by_key(|p| (rank(p.role), !p.closed));
     let mut groups: Vec<Vec<Path>> = Vec::new();
     for p in paths {
         match groups.last_mut() {
-            Some(g) if rank(g[0].role) == rank(p.role) => g.push(p),
+            Some(g) if rank(g[0].role) == rank(p.role) && g[0].closed == p.closed => g.push(p),
             _ => groups.push(vec![p]),
         }
     }
@@ -422,11 +423,7 @@ fn order_loops(
         used[k] = true;
         let mut p = std::mem::replace(
             &mut g[k],
-            Path {
-                role: Role::OuterWall,
-                pts: Vec::new(),
-                closed: true,
-            },
+            Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
         );
         let target = match seam {
             Seam::Nearest => *cur,
@@ -441,9 +438,11 @@ fn order_loops(
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map_or(0, |x| x.0);
         p.pts.rotate_left(j);
+        p.widths.rotate_left(j);
         *last_seam = Some(p.pts[0]);
         let first = p.pts[0];
         p.pts.push(first);
+        p.widths.push(p.widths[0]);
         *cur = first;
         out.push(p);
     }
@@ -509,6 +508,7 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
         let mut p = g[i].take().unwrap();
         if end {
             p.pts.reverse();
+            p.widths.reverse();
         }
         *cur = p.pts[p.pts.len() - 1];
         out.push(p);
@@ -654,15 +654,15 @@ pub fn slice(
             w.line(&format!("M106 S{:.0}", fan / 100.0 * 255.0));
         }
         let h = sliced[i].height;
-        let bead = bead_area(h, s.width);
         let flow = m.flow
             * if fabric_layer {
                 m.fabric_layer_flow
             } else {
                 1.0
             };
-        let e_per_mm = bead / fil_area * flow;
-        let cap = m.max_volumetric_speed / (bead * flow);
+        // E per mm and the volumetric speed cap, for a bead `w` wide
+        let e_per_mm = |w: f64| bead_area(h, w) / fil_area * flow;
+        let cap = |w: f64| m.max_volumetric_speed / (bead_area(h, w) * flow);
         let edges = EdgeGrid::new(&sliced[i].region, 2.0);
         let ordered = order(
             layer_paths,
@@ -689,13 +689,15 @@ pub fn slice(
             } else {
                 m.infill_speed
             }
-            .min(cap);
+            .min(cap(path.widths.iter().copied().fold(0.0, f64::max)));
             let start = path.pts[0] + offset;
             w.travel(start, z, &edges, offset);
             w.z_to(z);
             w.unretract();
-            for q in &path.pts[1..] {
-                w.extrude(*q + offset, e_per_mm, speed);
+            // each segment at the mean width of its ends
+            for (k, q) in path.pts.iter().enumerate().skip(1) {
+                let width = (path.widths[k - 1] + path.widths[k]) * 0.5;
+                w.extrude(*q + offset, e_per_mm(width), speed);
             }
             w.path_time(&path.pts, speed);
         }

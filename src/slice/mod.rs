@@ -13,6 +13,8 @@
 pub mod gcode;
 pub mod paths;
 pub mod read;
+pub mod report;
+pub mod walls;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -47,6 +49,18 @@ pub enum Seam {
     Rear,
 }
 
+/// How walls are laid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Walls {
+    /// Beads whose count and width follow the part's thickness, along
+    /// its medial axis where it is thin ([`walls`]).
+    #[default]
+    Variable,
+    /// Fixed-width inward offsets, and 45° gap fill in thin parts.
+    Classic,
+}
+
 /// Slicing settings.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Settings {
@@ -64,6 +78,15 @@ pub struct Settings {
     /// width.
     pub infill_overlap: f64,
     pub seam: Seam,
+    pub walls: Walls,
+    /// Bounds on a variable-width bead's footprint (the width it fills),
+    /// mm: narrower parts are left out and counted, wider ones get two
+    /// beads.
+    pub min_width: f64,
+    pub max_width: f64,
+    /// Infill parts smaller than this (mm²) are filled solid: with
+    /// variable walls, by more loops (PrusaSlicer's `solid_infill_below_area`).
+    pub solid_below: f64,
     /// Travels longer than this (mm) retract and hop.
     pub retract_distance: f64,
     /// M83 relative E instead of M82 absolute.
@@ -88,6 +111,10 @@ impl Default for Settings {
             density: 0.2,
             infill_overlap: 0.25,
             seam: Seam::Aligned,
+            walls: Walls::Variable,
+            min_width: 0.1,
+            max_width: 0.6,
+            solid_below: 70.0,
             retract_distance: 2.0,
             relative_e: false,
             adhesion_height: 1.0,
@@ -107,6 +134,8 @@ impl Settings {
     ) -> Settings {
         let mut st = Settings {
             width: printer.nozzle_diameter * 1.125,
+            min_width: printer.nozzle_diameter * 0.25,
+            max_width: printer.nozzle_diameter * 1.5,
             ..Settings::default()
         };
         if let Some(pr) = print {

@@ -3,7 +3,7 @@
 use glam::DVec2;
 use rayon::prelude::*;
 
-use super::{Infill, Layer, Settings};
+use super::{Infill, Layer, Settings, Walls};
 use crate::geom::clip;
 use crate::geom::poly::Polygon;
 
@@ -38,11 +38,26 @@ impl Role {
 pub struct Path {
     pub role: Role,
     pub pts: Vec<DVec2>,
+    /// The extrusion width at each point, mm (Slic3r's: the bead's outer
+    /// width; it lies `h·(1 − π/4)` wider than the spacing it fills). A
+    /// segment is printed at the mean of its ends' widths.
+    pub widths: Vec<f64>,
     /// A loop: it ends where it starts.
     pub closed: bool,
 }
 
 impl Path {
+    /// A path of one width throughout.
+    pub fn uniform(role: Role, pts: Vec<DVec2>, width: f64, closed: bool) -> Path {
+        let widths = vec![width; pts.len()];
+        Path {
+            role,
+            pts,
+            widths,
+            closed,
+        }
+    }
+
     pub fn length(&self) -> f64 {
         let mut l: f64 = self.pts.windows(2).map(|w| w[0].distance(w[1])).sum();
         if self.closed && self.pts.len() > 2 {
@@ -122,12 +137,9 @@ pub fn lines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<(DVec2, DVec2)
     out
 }
 
-fn line_paths(segs: Vec<(DVec2, DVec2)>, role: Role) -> impl Iterator<Item = Path> {
-    segs.into_iter().map(move |(a, b)| Path {
-        role,
-        pts: vec![a, b],
-        closed: false,
-    })
+fn line_paths(segs: Vec<(DVec2, DVec2)>, role: Role, width: f64) -> impl Iterator<Item = Path> {
+    segs.into_iter()
+        .map(move |(a, b)| Path::uniform(role, vec![a, b], width, false))
 }
 
 /// The region of layer `i` that the layers within `n` above (or below)
@@ -157,6 +169,8 @@ pub struct Shell {
     pub paths: Vec<Path>,
     /// Inside the innermost wall, reaching into it by the overlap.
     pub infill: Vec<Polygon>,
+    /// Area too thin for the narrowest bead, left unprinted, mm².
+    pub left_out: f64,
 }
 
 /// Slightly more than a bead grown back from its centre line, so that the
@@ -165,8 +179,18 @@ pub struct Shell {
 /// quickly (nearly coincident edges cross each other everywhere).
 const OPEN_MARGIN: f64 = 0.005;
 
-/// The [`Shell`] of a region printed in layers `height` mm high.
+/// The [`Shell`] of a region printed in layers `height` mm high, with the
+/// walls the settings ask for.
 pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
+    match s.walls {
+        Walls::Classic => classic_shell(region, height, s),
+        Walls::Variable => super::walls::shell(region, height, s),
+    }
+}
+
+/// Fixed-width walls: inward offsets one spacing apart, and 45° gap fill
+/// where a part is too narrow for a wall.
+fn classic_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     let w = s.width;
     // beads overlap so the rounded rectangles tile the area (Slic3r's
     // spacing): lines and loops sit this far apart
@@ -188,11 +212,12 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         };
         for p in &loops {
             for r in p.rings() {
-                out.push(Path {
+                out.push(Path::uniform(
                     role,
-                    pts: r.iter().map(|q| q.to_mm()).collect(),
-                    closed: true,
-                });
+                    r.iter().map(|q| q.to_mm()).collect(),
+                    w,
+                    true,
+                ));
             }
         }
         if k == 0 {
@@ -209,23 +234,27 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     };
     let first = first.as_ref().unwrap_or(&first_loops);
     let opened = clip::offset_each_miter(first, w * 0.5 + OPEN_MARGIN);
-    let thin: Vec<Polygon> = clip::difference_each(region, &opened)
+    let (thin, dropped): (Vec<Polygon>, Vec<Polygon>) = clip::difference_each(region, &opened)
         .into_iter()
-        .filter(|p| p.area_mm2() > w * w * 0.25)
-        .collect();
+        .partition(|p| p.area_mm2() > w * w * 0.25);
+    let left_out = area(&dropped);
     if !thin.is_empty() {
         let mut segs = lines(&thin, 45.0, w);
         if segs.is_empty() {
             segs = lines(&thin, -45.0, w * 0.5);
         }
-        out.extend(line_paths(segs, Role::GapFill));
+        out.extend(line_paths(segs, Role::GapFill, w));
     }
     let infill = if s.perimeters == 0 {
         region.to_vec()
     } else {
         clip::offset_each_miter(&innermost, -sp * 0.5 + w * s.infill_overlap)
     };
-    Shell { paths: out, infill }
+    Shell {
+        paths: out,
+        infill,
+        left_out,
+    }
 }
 
 /// Centre-to-centre distance of neighbouring beads `height` mm high.
@@ -254,7 +283,7 @@ pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path
         )
     };
     let turn = if i.is_multiple_of(2) { 45.0 } else { -45.0 };
-    out.extend(line_paths(lines(&solid, turn, sp), Role::Solid));
+    out.extend(line_paths(lines(&solid, turn, sp), Role::Solid, s.width));
     if s.density > 0.0 && !sparse.is_empty() {
         let d = s.density.min(1.0);
         let segs = match s.infill {
@@ -272,7 +301,7 @@ pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path
                 v
             }
         };
-        out.extend(line_paths(segs, Role::Sparse));
+        out.extend(line_paths(segs, Role::Sparse, s.width));
     }
     out
 }

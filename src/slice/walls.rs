@@ -1,0 +1,429 @@
+//! Walls that fit the part: beads whose count and width follow the local
+//! thickness, so that their footprints tile the region.
+//!
+//! Every width here is a bead's *footprint* (Slic3r's spacing): a bead of
+//! extrusion width w laid h high covers `w − h·(1 − π/4)`. The paths carry
+//! extrusion widths, converted once at the end.
+//!
+//! 1. **Loops where a pair of whole beads fits.** Loop k's centre line lies
+//!    s/2 inside what the loops before it left, but only where that is at
+//!    least 2s thick (s the nominal footprint): an opening by s keeps the
+//!    loop from running into its twin across a stroke. So the outer loop's
+//!    footprint starts at the region's edge, not inside it.
+//! 2. **The rest along its medial axis.** What no loop can take (parts
+//!    under two beads thick, and what the loops leave between them) is
+//!    filled by beads along the rest's medial axis
+//!    ([`crate::geom::medial`]), each point as wide as the rest is there
+//!    (twice the inscribed radius): one bead where that is within the
+//!    width bounds, two side by side where it is wider. Where it is
+//!    thinner than the minimum, the bead stops; the area left out is
+//!    counted.
+//! 3. **Junctions.** At a fork of the axis the widest branch goes through;
+//!    the others start where they leave the through bead's footprint, so
+//!    crossings of strokes get one bead's material, not three.
+//! 4. **Infill** takes what lies inside the last loop where it is at least
+//!    2s thick; thinner parts of it join the rest. Infill parts smaller
+//!    than `solid_below` are filled solid by more loops (and their rest),
+//!    as at the crossings of strokes.
+
+use glam::DVec2;
+
+use super::Settings;
+use super::paths::{Path, Role, Shell};
+use crate::geom::clip;
+use crate::geom::medial::{Branch, medial_axis};
+use crate::geom::poly::Polygon;
+
+/// Sampling step of the medial axis, mm.
+const AXIS_STEP: f64 = 0.05;
+/// Regions grown back by this much more than they were shrunk, so that
+/// the differences find only the truly thin parts (as in the classic
+/// walls' gap fill).
+const MARGIN: f64 = 0.005;
+
+/// The footprint width lost to the bead's rounded sides, mm.
+fn rounding(height: f64) -> f64 {
+    height * (1.0 - std::f64::consts::FRAC_PI_4)
+}
+
+/// The [`Shell`] of `region` with variable-width walls, for layers
+/// `height` mm high; its `left_out` is the area (mm²) too thin for the
+/// narrowest bead.
+pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
+    let sp = s.width - rounding(height);
+    let ext = |foot: f64| foot + rounding(height);
+    let mut paths = Vec::new();
+    let mut rest: Vec<Polygon> = Vec::new();
+    let inner = loops(
+        region,
+        sp,
+        s.perimeters,
+        true,
+        s.width,
+        &mut paths,
+        &mut rest,
+    );
+    // the infill: what is left inside, where it holds two beads
+    let wide = clip::offset_each_miter(&clip::offset_each_miter(&inner, -sp), sp + MARGIN);
+    let room = clip::intersect_each(&inner, &wide);
+    rest.extend(clip::difference_each(&inner, &room));
+    // small parts of it (as where strokes cross) are filled solid by more
+    // loops, like PrusaSlicer's solid infill below an area
+    let (small, big): (Vec<Polygon>, Vec<Polygon>) =
+        room.into_iter().partition(|p| p.area_mm2() < s.solid_below);
+    let left = loops(&small, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
+    rest.extend(left);
+    let (min_w, max_w) = (s.min_width, s.max_width);
+    let mut left_out = 0.0;
+    // rings that touch at a point are parted by a micrometre first: the
+    // diagram wants segments that meet only end to end
+    let rest = clip::tidy(rest);
+    for part in rest.iter().filter(|p| p.area_mm2() > 1e-4) {
+        let (beads, out) = medial_beads(part, min_w, max_w);
+        left_out += out;
+        for (pts, feet, closed) in beads {
+            paths.push(Path {
+                role: Role::GapFill,
+                widths: feet.iter().map(|&f| ext(f)).collect(),
+                pts,
+                closed,
+            });
+        }
+    }
+    // infill lines end at the walls' footprint (their round ends lie on
+    // it; lines meet the walls at an angle, where a shorter line leaves a
+    // wedge of void)
+    let infill = big;
+    Shell {
+        paths,
+        infill,
+        left_out,
+    }
+}
+
+/// Up to `count` loops of nominal footprint `sp` into `region`, each where
+/// what the loops before it left holds a pair of whole beads; the thin
+/// parts they leave go to `rest`. The first is the outer wall when
+/// `outer`. Returns what lies inside the last loop.
+fn loops(
+    region: &[Polygon],
+    sp: f64,
+    count: u32,
+    outer: bool,
+    width: f64,
+    paths: &mut Vec<Path>,
+    rest: &mut Vec<Polygon>,
+) -> Vec<Polygon> {
+    let mut inner = region.to_vec();
+    let mut k = 0;
+    while k < count && !inner.is_empty() {
+        // where `inner` holds two whole beads
+        let core = clip::offset_each_miter(&inner, -sp);
+        if core.is_empty() {
+            break;
+        }
+        // grown part by part, neighbours may overlap: one union, so that
+        // loops never run over each other
+        let centre = clip::union_polygons(&clip::offset_each_miter(&core, sp * 0.5));
+        let band = clip::offset_each_miter(&centre, sp * 0.5 + MARGIN);
+        rest.extend(clip::difference_each(&inner, &band));
+        let role = if k == 0 && outer {
+            Role::OuterWall
+        } else {
+            Role::InnerWall
+        };
+        for p in &centre {
+            for r in p.rings() {
+                paths.push(Path::uniform(
+                    role,
+                    r.iter().map(|q| q.to_mm()).collect(),
+                    width,
+                    true,
+                ));
+            }
+        }
+        inner = clip::offset_each_miter(&centre, -sp * 0.5);
+        k += 1;
+    }
+    inner
+}
+
+/// A bead: points, footprint widths, closed.
+type Bead = (Vec<DVec2>, Vec<f64>, bool);
+
+/// Beads along the medial axis of a thin part, and the area (mm²) of the
+/// stretches too thin for `min_w` that no bead covers.
+fn medial_beads(part: &Polygon, min_w: f64, max_w: f64) -> (Vec<Bead>, f64) {
+    let axis = medial_axis(part, AXIS_STEP);
+    if axis.is_empty() {
+        return (Vec::new(), part.area_mm2());
+    }
+    let trimmed = trim_forks(axis);
+    let mut out = Vec::new();
+    let mut left_out = 0.0;
+    for b in trimmed {
+        // runs of points wide enough for a bead
+        let mut run: Vec<(DVec2, f64)> = Vec::new();
+        let n = b.pts.len();
+        let flush = |run: &mut Vec<(DVec2, f64)>, out: &mut Vec<Bead>, closed: bool| {
+            if run.len() >= 2 {
+                split_wide(std::mem::take(run), max_w, closed, out);
+            }
+            run.clear();
+        };
+        for k in 0..n {
+            let f = 2.0 * b.r[k];
+            if f >= min_w {
+                run.push((b.pts[k], f));
+            } else {
+                if k + 1 < n {
+                    let d = b.pts[k].distance(b.pts[k + 1]);
+                    left_out += d * f;
+                }
+                flush(&mut run, &mut out, false);
+            }
+        }
+        let whole = run.len() == n;
+        flush(&mut run, &mut out, b.closed && whole);
+    }
+    (out, left_out)
+}
+
+/// How many beads side by side fill a footprint `f` wide, at most `max_w`
+/// each; a width a little over a whole number of beads (by up to
+/// [`SPLIT_SLACK`]) keeps the smaller count, each bead a little wider, so
+/// the count does not flicker with the axis's radius.
+fn bead_count(f: f64, max_w: f64) -> usize {
+    ((f / (max_w * (1.0 + SPLIT_SLACK))).ceil() as usize).max(1)
+}
+
+/// See [`bead_count`].
+const SPLIT_SLACK: f64 = 0.04;
+/// Stretches of the axis with fewer points than this that would change
+/// the bead count join their neighbours instead.
+const MIN_RUN: usize = 12;
+
+/// A run of axis points as beads side by side: as many as its width needs
+/// ([`bead_count`]), each an equal share of the width, spaced across the
+/// axis. Where the count changes, the beads of each count end and start.
+fn split_wide(run: Vec<(DVec2, f64)>, max_w: f64, closed: bool, out: &mut Vec<Bead>) {
+    let n = run.len();
+    let normal = |k: usize| {
+        let a = run[if k == 0 && closed {
+            n - 2
+        } else {
+            k.saturating_sub(1)
+        }]
+        .0;
+        let b = run[(k + 1).min(n - 1)].0;
+        (b - a).normalize_or_zero().perp()
+    };
+    // the count at each point, short stretches merged into their neighbours
+    let mut count: Vec<usize> = run.iter().map(|p| bead_count(p.1, max_w)).collect();
+    let mut k = 0;
+    while k < n {
+        let mut j = k;
+        while j < n && count[j] == count[k] {
+            j += 1;
+        }
+        if j - k < MIN_RUN && !(k == 0 && j == n) {
+            let take = if k > 0 {
+                count[k - 1]
+            } else {
+                count[j.min(n - 1)]
+            };
+            for c in &mut count[k..j] {
+                *c = take;
+            }
+        }
+        k = j;
+    }
+    let uniform = count.iter().all(|&c| c == count[0]);
+    let mut k = 0;
+    while k < n {
+        let c = count[k];
+        let mut j = k;
+        while j < n && count[j] == c {
+            j += 1;
+        }
+        for lane in 0..c {
+            // lane centres across the width: (lane + ½)/c − ½ of it
+            let off = (lane as f64 + 0.5) / c as f64 - 0.5;
+            let (pts, feet): (Vec<DVec2>, Vec<f64>) = (k..j)
+                .map(|i| (run[i].0 + normal(i) * (run[i].1 * off), run[i].1 / c as f64))
+                .unzip();
+            if pts.len() >= 2 {
+                out.push((pts, feet, closed && uniform));
+            }
+        }
+        k = j;
+    }
+}
+
+/// Where several branches meet (a fork of the axis, as where strokes
+/// cross), the two that run on most nearly straight are joined into one
+/// bead through the fork; the others stop short of it, where their round
+/// ends just meet the through bead's footprint (the fork's radius plus
+/// most of their own).
+fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
+    let key = |p: DVec2| ((p.x * 1e4).round() as i64, (p.y * 1e4).round() as i64);
+    let mut ends: crate::fasthash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
+    let mut keys: Vec<(i64, i64)> = Vec::new();
+    for (i, b) in axis.iter().enumerate() {
+        if b.closed || b.pts.len() < 2 {
+            continue;
+        }
+        for (at_end, p) in [(false, b.pts[0]), (true, b.pts[b.pts.len() - 1])] {
+            let k = key(p);
+            let v = ends.entry(k).or_default();
+            if v.is_empty() {
+                keys.push(k);
+            }
+            v.push((i, at_end));
+        }
+    }
+    // the direction a branch leaves its end in, over about half a mm
+    let leaving = |&(i, at_end): &(usize, bool)| {
+        let b = &axis[i];
+        let n = b.pts.len();
+        let (p, q) = if at_end {
+            (b.pts[n - 1], b.pts[n.saturating_sub(11)])
+        } else {
+            (b.pts[0], b.pts[10.min(n - 1)])
+        };
+        (q - p).normalize_or_zero()
+    };
+    let radius_at = |&(i, at_end): &(usize, bool)| {
+        let b = &axis[i];
+        if at_end { b.r[b.r.len() - 1] } else { b.r[0] }
+    };
+    // partner[i][end]: the branch end this one is joined to
+    let mut partner: Vec<[Option<(usize, bool)>; 2]> = vec![[None, None]; axis.len()];
+    let mut cut: Vec<(f64, f64)> = vec![(0.0, 0.0); axis.len()];
+    for k in &keys {
+        let v = &ends[k];
+        if v.len() < 3 {
+            continue;
+        }
+        let mut best: Option<(f64, usize, usize)> = None;
+        for a in 0..v.len() {
+            for b in a + 1..v.len() {
+                if v[a].0 == v[b].0 {
+                    continue;
+                }
+                let d = leaving(&v[a]).dot(leaving(&v[b]));
+                if best.is_none_or(|x| d < x.0) {
+                    best = Some((d, a, b));
+                }
+            }
+        }
+        let Some((_, a, b)) = best else { continue };
+        partner[v[a].0][v[a].1 as usize] = Some(v[b]);
+        partner[v[b].0][v[b].1 as usize] = Some(v[a]);
+        let fork_r = radius_at(&v[a]).max(radius_at(&v[b]));
+        for (m, e) in v.iter().enumerate() {
+            if m != a && m != b {
+                let c = if e.1 {
+                    &mut cut[e.0].1
+                } else {
+                    &mut cut[e.0].0
+                };
+                *c = fork_r;
+            }
+        }
+    }
+    // trim the stopped ends: drop points until the round end (radius r at
+    // the new end) reaches no nearer the fork than its radius less 40 %
+    let trimmed: Vec<Option<Branch>> = axis
+        .into_iter()
+        .zip(&cut)
+        .map(|(b, &(c0, c1))| {
+            if b.pts.len() < 2 {
+                return None;
+            }
+            if c0 == 0.0 && c1 == 0.0 {
+                return Some(b);
+            }
+            let (a, z) = (b.pts[0], b.pts[b.pts.len() - 1]);
+            let clear = |k: usize, c: f64, from: DVec2| {
+                c == 0.0 || b.pts[k].distance(from) >= c + 0.6 * b.r[k]
+            };
+            let keep: Vec<usize> = (0..b.pts.len())
+                .filter(|&k| clear(k, c0, a) && clear(k, c1, z))
+                .collect();
+            (keep.len() >= 2).then(|| Branch {
+                pts: keep.iter().map(|&k| b.pts[k]).collect(),
+                r: keep.iter().map(|&k| b.r[k]).collect(),
+                closed: false,
+            })
+        })
+        .collect();
+    // walk the joined chains from ends with no partner, then the loops
+    let mut used = vec![false; trimmed.len()];
+    let mut out = Vec::new();
+    let walk = |start: usize, from_end: bool, used: &mut Vec<bool>, out: &mut Vec<Branch>| {
+        let mut pts: Vec<DVec2> = Vec::new();
+        let mut r: Vec<f64> = Vec::new();
+        let (mut i, mut at_end) = (start, from_end);
+        let mut closed = false;
+        loop {
+            used[i] = true;
+            let Some(b) = &trimmed[i] else { break };
+            let seq: Vec<usize> = if at_end {
+                (0..b.pts.len()).rev().collect()
+            } else {
+                (0..b.pts.len()).collect()
+            };
+            for (j, &k) in seq.iter().enumerate() {
+                if j == 0 && pts.last() == Some(&b.pts[k]) {
+                    continue;
+                }
+                pts.push(b.pts[k]);
+                r.push(b.r[k]);
+            }
+            // leave by the other end
+            let other = !at_end;
+            match partner[i][other as usize] {
+                Some((n, e)) if !used[n] && trimmed[n].is_some() => {
+                    i = n;
+                    at_end = e;
+                }
+                Some((n, _)) if n == start => {
+                    closed = true;
+                    break;
+                }
+                _ => break,
+            }
+        }
+        if pts.len() >= 2 {
+            if closed && pts.first() == pts.last() {
+                pts.pop();
+                r.pop();
+            }
+            out.push(Branch { pts, r, closed });
+        }
+    };
+    for i in 0..trimmed.len() {
+        if used[i] || trimmed[i].is_none() {
+            continue;
+        }
+        if let Some(b) = &trimmed[i]
+            && b.closed
+        {
+            used[i] = true;
+            out.push(b.clone());
+            continue;
+        }
+        for end in [false, true] {
+            if !used[i] && partner[i][end as usize].is_none_or(|(n, _)| trimmed[n].is_none()) {
+                walk(i, end, &mut used, &mut out);
+            }
+        }
+    }
+    for i in 0..trimmed.len() {
+        if !used[i] && trimmed[i].is_some() {
+            walk(i, false, &mut used, &mut out);
+        }
+    }
+    out
+}
