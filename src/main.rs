@@ -149,6 +149,10 @@ enum Cmd {
         /// Replace an existing file of another kind (never an input).
         #[arg(long)]
         force: bool,
+        /// Print how well the beads fill each layer: region and bead
+        /// area, over-fill, voids and volume, per layer and in total.
+        #[arg(long)]
+        report: bool,
     },
     /// Show one layer's toolpaths as braille: of a G-code file, or of a
     /// pattern sliced with the same options as `slice`.
@@ -232,6 +236,16 @@ struct SliceOpts {
     /// Relative E (M83) instead of absolute (M82).
     #[arg(long)]
     relative_e: bool,
+    /// Walls: variable (bead count and width follow the part's
+    /// thickness, the default) or classic (fixed-width offsets).
+    #[arg(long, value_enum)]
+    walls: Option<WallsArg>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum WallsArg {
+    Variable,
+    Classic,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -427,25 +441,50 @@ fn render_scad(scad: &Path, stl: &Path) -> Result<(), Error> {
     Ok(())
 }
 
+/// What `slice` and `layers` make: the plan, its G-code and the names of
+/// the material and printer used.
+struct Sliced {
+    plan: tessera::slice::plan::Plan,
+    output: tessera::slice::gcode::Output,
+    settings: tessera::slice::Settings,
+    material: tessera::profile::Material,
+    printer: String,
+}
+
+impl SliceOpts {
+    /// The options as the library's overrides.
+    fn overrides(&self) -> tessera::slice::setup::Overrides {
+        use tessera::slice;
+        tessera::slice::setup::Overrides {
+            material: self.material.clone(),
+            printer: self.printer.clone(),
+            fabric_thickness: self.fabric_thickness,
+            adhesion_height: self.adhesion_height,
+            pause_at: self.pause_at.clone(),
+            layer_height: self.layer_height,
+            infill: self.infill.map(|i| match i {
+                InfillArg::Rectilinear => slice::Infill::Rectilinear,
+                InfillArg::Grid => slice::Infill::Grid,
+                InfillArg::Triangles => slice::Infill::Triangles,
+            }),
+            density: self.density,
+            perimeters: self.perimeters,
+            seam: self.seam.map(|x| match x {
+                SeamArg::Aligned => slice::Seam::Aligned,
+                SeamArg::Nearest => slice::Seam::Nearest,
+                SeamArg::Rear => slice::Seam::Rear,
+            }),
+            walls: self.walls.map(|w| match w {
+                WallsArg::Variable => slice::Walls::Variable,
+                WallsArg::Classic => slice::Walls::Classic,
+            }),
+            relative_e: self.relative_e,
+        }
+    }
+}
+
 /// Slice a pattern or mesh with the command-line options.
-fn run_slice(
-    input: Option<&Path>,
-    opts: &SliceOpts,
-) -> Result<(tessera::slice::gcode::Output, String, String), Error> {
-    let SliceOpts {
-        material,
-        printer,
-        fabric_thickness,
-        adhesion_height,
-        pause_at,
-        layer_height,
-        infill,
-        density,
-        perimeters,
-        seam,
-        relative_e,
-    } = opts.clone();
-    use tessera::slice::{self, Settings};
+fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
     let profiles = tessera::profile::Profiles::discover()?;
     let (m, title, from, print) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
         Some(p) => {
@@ -472,60 +511,7 @@ fn run_slice(
             )
         }
     };
-    let mat_name = material
-        .or_else(|| print.as_ref().and_then(|p| p.material.clone()))
-        .unwrap_or_else(|| tessera::profile::DEFAULT_MATERIAL.into());
-    let prn_name = printer
-        .or_else(|| print.as_ref().and_then(|p| p.printer.clone()))
-        .unwrap_or_else(|| tessera::profile::DEFAULT_PRINTER.into());
-    let mat = profiles.material(&mat_name, &from)?;
-    let prn = profiles.printer(&prn_name, &from)?;
-    let mut st = Settings::for_print(print.as_ref(), prn);
-    let check = |what: &str, v: f64, lo: f64, hi: f64| -> Result<f64, Error> {
-        if v.is_finite() && v >= lo && v <= hi {
-            Ok(v)
-        } else {
-            Err(usage(
-                &format!("--{what}"),
-                format!("--{what} {v} is out of range"),
-                &format!("{lo} to {hi}"),
-            ))
-        }
-    };
-    if let Some(v) = fabric_thickness {
-        st.fabric_thickness = check("fabric-thickness", v, 0.0, 20.0)?;
-    }
-    if let Some(v) = adhesion_height {
-        st.adhesion_height = check("adhesion-height", v, 0.0, 1000.0)?;
-    }
-    for v in pause_at {
-        st.pause_at.push(check("pause-at", v, 0.0, 1000.0)?);
-    }
-    if let Some(v) = layer_height {
-        st.layer_height = check("layer-height", v, 0.04, prn.nozzle_diameter * 0.8)?;
-        st.first_layer_height = st.layer_height.max(0.2).min(prn.nozzle_diameter * 0.8);
-    }
-    if let Some(v) = density {
-        st.density = check("density", v, 0.0, 100.0)? / 100.0;
-    }
-    if let Some(v) = perimeters {
-        st.perimeters = check("perimeters", v as f64, 0.0, 20.0)? as u32;
-    }
-    st.relative_e = relative_e;
-    if let Some(i) = infill {
-        st.infill = match i {
-            InfillArg::Rectilinear => slice::Infill::Rectilinear,
-            InfillArg::Grid => slice::Infill::Grid,
-            InfillArg::Triangles => slice::Infill::Triangles,
-        };
-    }
-    if let Some(x) = seam {
-        st.seam = match x {
-            SeamArg::Aligned => slice::Seam::Aligned,
-            SeamArg::Nearest => slice::Seam::Nearest,
-            SeamArg::Rear => slice::Seam::Rear,
-        };
-    }
+    let su = tessera::slice::setup::setup(&profiles, print.as_ref(), &opts.overrides(), &from)?;
     let tty = std::io::stderr().is_terminal();
     let tick = |k: usize, n: usize| {
         if tty && n >= 20 {
@@ -538,21 +524,29 @@ fn run_slice(
             );
         }
     };
-    let o = slice::gcode::slice(&m, &st, mat, prn, &title, &tick).map_err(|e| match &print {
-        Some(_) => {
-            let l = loaded(input);
-            match l {
-                Ok(l) => l.source.error(&[e], Some(&l.pattern)),
-                Err(x) => x,
+    let plan = tessera::slice::plan::plan(&m, &su.settings, su.material, su.printer, &tick)
+        .map_err(|e| match &print {
+            Some(_) => {
+                let l = loaded(input);
+                match l {
+                    Ok(l) => l.source.error(&[e], Some(&l.pattern)),
+                    Err(x) => x,
+                }
             }
-        }
-        None => usage(&from, e.message.clone(), e.help.as_deref().unwrap_or("")),
-    });
+            None => usage(&from, e.message.clone(), e.help.as_deref().unwrap_or("")),
+        });
     if tty {
         eprint!("\r\x1b[2K");
     }
-    let o = o?;
-    Ok((o, mat.name.clone(), prn.name.clone()))
+    let plan = plan?;
+    let output = tessera::slice::gcode::write(&plan, &su.settings, su.material, su.printer, &title);
+    Ok(Sliced {
+        plan,
+        output,
+        settings: su.settings.clone(),
+        material: su.material.clone(),
+        printer: su.printer.name.clone(),
+    })
 }
 
 fn run(cli: Cli) -> Result<u8, Error> {
@@ -888,19 +882,33 @@ fn run(cli: Cli) -> Result<u8, Error> {
             opts,
             output,
             force,
+            report,
         }) => {
             guard(&output, &inputs(&input), Kind::Gcode, force)?;
-            let (o, mat, prn) = run_slice(input.as_deref(), &opts)?;
+            let sl = run_slice(input.as_deref(), &opts)?;
+            let o = &sl.output;
             write_out(&output, o.gcode.as_bytes())?;
             out = format!(
-                "wrote {}: {} layers, {} pause(s), {mat} on {prn}, estimated {}, {:.2} m of filament ({:.1} g)\n",
+                "wrote {}: {} layers, {} pause(s), {} on {}, estimated {}, {:.2} m of filament ({:.1} g)\n",
                 output.display(),
                 o.layers,
                 o.pauses.len(),
+                sl.material.name,
+                sl.printer,
                 tessera::slice::gcode::duration(o.time),
                 o.filament / 1000.0,
                 o.mass
             );
+            let left = sl.plan.left_out();
+            if left > 0.0 {
+                out.push_str(&format!(
+                    "left out: {left:.2} mm² over all layers, thinner than the narrowest bead ({} mm); `tessera check` names such places\n",
+                    sl.settings.min_width
+                ));
+            }
+            if report {
+                out.push_str(&tessera::slice::report::table(&sl.plan, &sl.material));
+            }
         }
         Some(Cmd::Layers {
             input,
@@ -910,17 +918,24 @@ fn run(cli: Cli) -> Result<u8, Error> {
             height,
             opts,
         }) => {
-            let text = match input.as_deref().filter(|p| {
+            // G-code from anywhere is read back; a pattern or mesh is
+            // sliced and its plan drawn
+            let (t, nominal) = match input.as_deref().filter(|p| {
                 p.extension()
                     .is_some_and(|e| e == "gcode" || e == "gco" || e == "g")
             }) {
-                Some(p) => std::fs::read_to_string(p).map_err(|source| Error::Read {
-                    path: p.to_path_buf(),
-                    source,
-                })?,
-                None => run_slice(input.as_deref(), &opts)?.0.gcode,
+                Some(p) => {
+                    let text = std::fs::read_to_string(p).map_err(|source| Error::Read {
+                        path: p.to_path_buf(),
+                        source,
+                    })?;
+                    (tessera::slice::read::read(&text), None)
+                }
+                None => {
+                    let sl = run_slice(input.as_deref(), &opts)?;
+                    (sl.plan.toolpaths(), Some(sl.settings.width))
+                }
             };
-            let t = tessera::slice::read::read(&text);
             if t.layers.is_empty() {
                 return Err(usage(
                     "layers",
@@ -958,7 +973,11 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 cols: width.unwrap_or(tw),
                 rows: height.unwrap_or(th).saturating_sub(2).max(1),
             };
-            for line in preview::render_paths(&l.paths, view, &[], o) {
+            let drawn = match nominal {
+                Some(w) => preview::render_beads(&l.paths, &l.widths, w, view, o),
+                None => preview::render_paths(&l.paths, view, &[], o),
+            };
+            for line in drawn {
                 out.push_str(&line);
                 out.push('\n');
             }

@@ -240,6 +240,61 @@ pub fn render_paths(paths: &[Vec<DVec2>], view: BBox, marks: &[DVec2], o: Option
     render_all(std::iter::empty(), view, None, paths, marks, o)
 }
 
+/// Toolpaths with their bead widths (extrusion widths per point, mm):
+/// beads under 3/4 of `nominal` are drawn dashed, beads over 5/4 of it
+/// drawn three dots wide, so thin and thick beads look different at any
+/// zoom. Paths without widths are drawn plain.
+pub fn render_beads(
+    paths: &[Vec<DVec2>],
+    widths: &[Vec<f64>],
+    nominal: f64,
+    view: BBox,
+    o: Options,
+) -> Vec<String> {
+    let (dots_x, dots_y) = match o.style {
+        Style::Braille => (2, 4),
+        Style::Ascii => (1, 2),
+    };
+    let size = view.size().max(DVec2::splat(1e-6));
+    let (cols, rows) = (o.cols.clamp(1, MAX_COLS), o.rows.clamp(1, MAX_ROWS));
+    let dot = 1.0 / ((cols * dots_x) as f64 / size.x).min((rows * dots_y) as f64 / size.y);
+    let mut drawn: Vec<Vec<DVec2>> = Vec::with_capacity(paths.len());
+    for (i, p) in paths.iter().enumerate() {
+        let w = widths.get(i).filter(|w| w.len() == p.len());
+        let mean = w.map_or(nominal, |w| w.iter().sum::<f64>() / w.len().max(1) as f64);
+        if mean > nominal * 1.25 {
+            // the path and a copy a dot to each side
+            for side in [-1.0, 0.0, 1.0] {
+                drawn.push(
+                    (0..p.len())
+                        .map(|k| {
+                            let a = p[k.saturating_sub(1)];
+                            let b = p[(k + 1).min(p.len() - 1)];
+                            p[k] + (b - a).normalize_or_zero().perp() * (side * dot)
+                        })
+                        .collect(),
+                );
+            }
+        } else if mean < nominal * 0.75 {
+            // dashes two dots long, two apart
+            for seg in p.windows(2) {
+                let len = seg[0].distance(seg[1]);
+                let n = (len / (2.0 * dot)).floor() as usize;
+                for k in (0..=n).step_by(2) {
+                    let t0 = (k as f64 * 2.0 * dot / len).min(1.0);
+                    let t1 = ((k + 1) as f64 * 2.0 * dot / len).min(1.0);
+                    if t1 > t0 {
+                        drawn.push(vec![seg[0].lerp(seg[1], t0), seg[0].lerp(seg[1], t1)]);
+                    }
+                }
+            }
+        } else {
+            drawn.push(p.clone());
+        }
+    }
+    render_all(std::iter::empty(), view, None, &drawn, &[], o)
+}
+
 fn render_all<'a>(
     polys: impl Iterator<Item = &'a Polygon>,
     view: BBox,

@@ -116,6 +116,11 @@ pub struct Sliced {
     pub bounds: crate::geom::poly::BBox,
     pub material: String,
     pub printer: String,
+    /// The nominal extrusion width, mm (the layer view draws thinner and
+    /// thicker beads apart).
+    pub width: f64,
+    /// How well the beads fill the layers above the fabric.
+    pub fit: crate::slice::report::Fit,
     /// The design it was sliced from (to tell when it is out of date).
     pub generation: u64,
     pub seconds: f64,
@@ -769,7 +774,9 @@ impl App {
         std::thread::spawn(move || {
             let started = Instant::now();
             let r = slice_design(&pattern, &built, &file, &d, &t).map(
-                |(output, paths, material, printer)| Sliced {
+                |(output, paths, material, printer, width, fit)| Sliced {
+                    width,
+                    fit,
                     output,
                     bounds: crate::geom::poly::BBox::from_points(
                         paths.layers.iter().flat_map(|l| l.paths.iter().flatten()),
@@ -1370,36 +1377,57 @@ pub fn new_rule(which: usize, p: &Pattern) -> Rule {
     }
 }
 
-/// Relief, settings from the pattern and its profiles, slice, and the
-/// toolpaths read back (as the layer view of `tessera layers` reads them).
+/// What a slice in the editor gives: the G-code, the toolpaths drawn from
+/// the plan, the material and printer names, the nominal width and the
+/// fit of the layers above the fabric.
+type Slice = (
+    crate::slice::gcode::Output,
+    Toolpaths,
+    String,
+    String,
+    f64,
+    crate::slice::report::Fit,
+);
+
+/// Relief, the slicing setup the command line uses (the pattern's print
+/// section and its profiles), the plan, its G-code and its toolpaths.
 fn slice_design(
     p: &Pattern,
     b: &Built,
     file: &str,
     done: &Arc<AtomicUsize>,
     total: &Arc<AtomicUsize>,
-) -> Result<(crate::slice::gcode::Output, Toolpaths, String, String), String> {
+) -> Result<Slice, String> {
     let mesh = crate::relief::build(&b.layout, &p.relief).map_err(|e| describe(&e, p))?;
     let profiles = Profiles::discover().map_err(|e| e.to_string())?;
-    let mat = p
-        .print
-        .material
-        .as_deref()
-        .unwrap_or(crate::profile::DEFAULT_MATERIAL);
-    let prn = p
-        .print
-        .printer
-        .as_deref()
-        .unwrap_or(crate::profile::DEFAULT_PRINTER);
-    let mat = profiles.material(mat, file).map_err(|e| e.to_string())?;
-    let prn = profiles.printer(prn, file).map_err(|e| e.to_string())?;
-    let st = crate::slice::Settings::for_print(Some(&p.print), prn);
+    let su = crate::slice::setup::setup(
+        &profiles,
+        Some(&p.print),
+        &crate::slice::setup::Overrides::default(),
+        file,
+    )
+    .map_err(|e| e.to_string())?;
     let tick = |k: usize, n: usize| {
         done.store(k, Ordering::Relaxed);
         total.store(n, Ordering::Relaxed);
     };
-    let o = crate::slice::gcode::slice(&mesh, &st, mat, prn, file, &tick)
+    let plan = crate::slice::plan::plan(&mesh, &su.settings, su.material, su.printer, &tick)
         .map_err(|e| describe(&e, p))?;
-    let paths = crate::slice::read::read(&o.gcode);
-    Ok((o, paths, mat.name.clone(), prn.name.clone()))
+    let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file);
+    let fits = crate::slice::report::plan_fits(&plan);
+    let mut fit = crate::slice::report::Fit::default();
+    let first_on_fabric = plan.pauses.first().map_or(0, |x| x.after_layer + 1);
+    for (l, f) in plan.layers.iter().zip(&fits).skip(first_on_fabric + 1) {
+        if !l.on_fabric {
+            fit.add(f);
+        }
+    }
+    Ok((
+        o,
+        plan.toolpaths(),
+        su.material.name.clone(),
+        su.printer.name.clone(),
+        su.settings.width,
+        fit,
+    ))
 }

@@ -709,6 +709,8 @@ fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
                     .collect::<Vec<_>>()
                     .join(", ")
             )),
+            Line::raw(format!("overfill  {:.1} %", s.fit.overfill_ratio() * 100.0)),
+            Line::raw(format!("voids     {:.1} %", s.fit.void_ratio() * 100.0)),
             Line::raw(format!("sliced in {:.1} s", s.seconds)),
         ]);
         if stale {
@@ -786,6 +788,6 @@ fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         cols: inner.width as usize,
         rows: inner.height as usize,
     };
-    let lines = preview::render_paths(&l.paths, s.bounds, &[], o);
+    let lines = preview::render_beads(&l.paths, &l.widths, s.width, s.bounds, o);
     draw_raster(f, inner, lines, theme);
 }

@@ -62,8 +62,8 @@ impl Site {
 }
 
 /// The medial axis of `poly`, sampled at most `step` mm apart. Empty when
-/// the diagram cannot be built (which Boost's algorithm does not do for
-/// simple polygons; a failure leaves the caller's fallback to act).
+/// the diagram cannot be built; samples that are not finite numbers are
+/// dropped.
 pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
     // thinned first: a needle of a few micrometres (as differences of
     // nearly equal offsets leave) would give the diagram cells that reach
@@ -99,10 +99,15 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
             DVec2::new(um(s[2]), um(s[3])),
         )
     };
-    let Ok(diagram) = Builder::<i32>::default()
-        .with_segments(segs.iter())
-        .and_then(|b| b.build())
-    else {
+    // the diagram's predicates assert on some degenerate inputs; a part
+    // whose diagram fails gets no axis (its caller fills it another way),
+    // never a crash
+    let built = std::panic::catch_unwind(|| {
+        Builder::<i32>::default()
+            .with_segments(segs.iter())
+            .and_then(|b| b.build())
+    });
+    let Ok(Ok(diagram)) = built else {
         return Vec::new();
     };
     let site = |cell: boostvoronoi::prelude::CellIndex| -> Option<(Site, bool)> {
@@ -134,6 +139,9 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
             DVec2::new(p0.x(), p0.y()) / crate::units::UM_PER_MM,
             DVec2::new(p1.x(), p1.y()) / crate::units::UM_PER_MM,
         );
+        if !p0.is_finite() || !p1.is_finite() {
+            continue;
+        }
         let Some(tc) = diagram.edge(twin).ok().and_then(|t| t.cell().ok()) else {
             continue;
         };

@@ -24,10 +24,9 @@ use std::fmt::Write as _;
 
 use glam::{DVec2, DVec3};
 
-use super::paths::{Path, Role, all_paths};
-use super::{Layer, Seam, Settings, layers};
-use crate::error::{Key, Problem};
-use crate::geom::poly::Polygon;
+use super::Settings;
+use super::plan::{Plan, plan};
+use crate::error::Problem;
 use crate::mesh::Mesh;
 use crate::profile::{Material, Printer};
 
@@ -50,14 +49,6 @@ pub struct Output {
     pub mass: f64,
     /// Where the model was moved to sit centred on the bed, mm.
     pub offset: DVec2,
-}
-
-fn problem(key: &str, msg: String, help: &str) -> Problem {
-    Problem::new(
-        vec![Key::Field("print".into()), Key::Field(key.into())],
-        msg,
-    )
-    .help(help)
 }
 
 /// Time of a move of `d` mm at `v` mm/s with acceleration `a`, from rest
@@ -88,52 +79,6 @@ struct Writer<'a> {
     retracted: bool,
     time: f64,
     filament: f64,
-    last_seam: Option<DVec2>,
-}
-
-/// A layer's outline edges bucketed on a grid, for travel checks.
-struct EdgeGrid {
-    cell: f64,
-    cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>>,
-}
-
-impl EdgeGrid {
-    fn new(region: &[Polygon], cell: f64) -> EdgeGrid {
-        let mut cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>> =
-            Default::default();
-        for r in region.iter().flat_map(|p| p.rings()) {
-            for i in 0..r.len() {
-                let (a, b) = (r[i].to_mm(), r[(i + 1) % r.len()].to_mm());
-                let (lo, hi) = (a.min(b), b.max(a));
-                for x in (lo.x / cell).floor() as i64..=(hi.x / cell).floor() as i64 {
-                    for y in (lo.y / cell).floor() as i64..=(hi.y / cell).floor() as i64 {
-                        cells.entry((x, y)).or_default().push((a, b));
-                    }
-                }
-            }
-        }
-        EdgeGrid { cell, cells }
-    }
-
-    fn crosses(&self, a: DVec2, b: DVec2) -> bool {
-        let (lo, hi) = (a.min(b), a.max(b));
-        for x in (lo.x / self.cell).floor() as i64..=(hi.x / self.cell).floor() as i64 {
-            for y in (lo.y / self.cell).floor() as i64..=(hi.y / self.cell).floor() as i64 {
-                if let Some(v) = self.cells.get(&(x, y))
-                    && v.iter().any(|(c, d)| segment_cross(a, b, *c, *d))
-                {
-                    return true;
-                }
-            }
-        }
-        false
-    }
-}
-
-fn segment_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
-    let o = |p: DVec2, q: DVec2, r: DVec2| (q - p).perp_dot(r - p);
-    let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
-    (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
 }
 
 /// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
@@ -240,15 +185,14 @@ impl Writer<'_> {
         }
     }
 
-    /// Travel to `q` on the current layer at height `z`.
-    fn travel(&mut self, q: DVec2, z: f64, edges: &EdgeGrid, offset: DVec2) {
-        let from = self.pos.truncate();
-        let d = from.distance(q);
+    /// Travel to `q` on the current layer at height `z`, retracted and
+    /// hopped when the plan says so.
+    fn travel(&mut self, q: DVec2, z: f64, retract: bool) {
+        let d = self.pos.truncate().distance(q);
         if d < 1e-6 {
             return;
         }
-        // long travels retract anyway; short ones when they cross an outline
-        if d > self.s.retract_distance || edges.crosses(from - offset, q - offset) {
+        if retract {
             self.retract();
             // up (never down before the XY move: after a pause the nozzle
             // is high above the fabric and comes down only over the start)
@@ -313,208 +257,6 @@ pub fn path_time(pts: &[DVec2], speed: f64, a: f64) -> f64 {
     time
 }
 
-/// Order paths nearest-neighbour from `start`, choosing each loop's seam
-/// and each line's direction.
-fn order(
-    mut paths: Vec<Path>,
-    start: DVec2,
-    seam: Seam,
-    last_seam: &mut Option<DVec2>,
-) -> Vec<Path> {
-    let mut out = Vec::with_capacity(paths.len());
-    let mut cur = start;
-    // walls before infill, and outer walls of a depth first
-    let rank = |r: Role| match r {
-        Role::InnerWall => 0,
-        Role::OuterWall => 1,
-        Role::GapFill => 2,
-        Role::Solid => 3,
-        Role::Sparse => 4,
-    };
-    // loops and open paths of a role are ordered apart (gap fill has both)
-    paths.sort_by_key(|p| (rank(p.role), !p.closed));
-    let mut groups: Vec<Vec<Path>> = Vec::new();
-    for p in paths {
-        match groups.last_mut() {
-            Some(g) if rank(g[0].role) == rank(p.role) && g[0].closed == p.closed => g.push(p),
-            _ => groups.push(vec![p]),
-        }
-    }
-    for g in groups {
-        if g[0].closed {
-            order_loops(g, &mut cur, seam, last_seam, &mut out);
-        } else {
-            order_lines(g, &mut cur, &mut out);
-        }
-    }
-    out
-}
-
-/// Loops nearest-neighbour by their bounds, each started at its seam.
-fn order_loops(
-    mut g: Vec<Path>,
-    cur: &mut DVec2,
-    seam: Seam,
-    last_seam: &mut Option<DVec2>,
-    out: &mut Vec<Path>,
-) {
-    let boxes: Vec<crate::geom::poly::BBox> = g
-        .iter()
-        .map(|p| crate::geom::poly::BBox::from_points(p.pts.iter()))
-        .collect();
-    // boxes bucketed on a grid by every cell they cover: the nearest box
-    // is found by searching rings of cells outwards, and by a scan of all
-    // that are left only when none is within a few rings
-    const CELL: f64 = 2.0;
-    const RINGS: i64 = 6;
-    let cell_of = |v: f64| (v / CELL).floor() as i64;
-    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<usize>> = Default::default();
-    for (k, b) in boxes.iter().enumerate() {
-        for x in cell_of(b.min.x)..=cell_of(b.max.x) {
-            for y in cell_of(b.min.y)..=cell_of(b.max.y) {
-                grid.entry((x, y)).or_default().push(k);
-            }
-        }
-    }
-    let mut used = vec![false; g.len()];
-    for _ in 0..g.len() {
-        let dist = |k: usize| {
-            let b = &boxes[k];
-            let c = cur.clamp(b.min, b.max);
-            c.distance_squared(*cur)
-        };
-        // the nearest, the lowest index among equals (a point inside
-        // nested loops' boxes is at distance 0 from all of them)
-        let better = |best: Option<(f64, usize)>, k: usize, d: f64| {
-            best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk))
-        };
-        let (cx, cy) = (cell_of(cur.x), cell_of(cur.y));
-        let mut best: Option<(f64, usize)> = None;
-        let mut found = false;
-        for r in 0..=RINGS {
-            for x in cx - r..=cx + r {
-                for y in cy - r..=cy + r {
-                    if (x - cx).abs() != r && (y - cy).abs() != r {
-                        continue; // the ring only
-                    }
-                    for &k in grid.get(&(x, y)).into_iter().flatten() {
-                        let d = dist(k);
-                        if !used[k] && better(best, k, d) {
-                            best = Some((d, k));
-                        }
-                    }
-                }
-            }
-            // a box in no cell searched yet is at least r cells away
-            if best.is_some_and(|(d, _)| d.sqrt() <= r as f64 * CELL) {
-                found = true;
-                break;
-            }
-        }
-        if !found {
-            for k in (0..g.len()).filter(|&k| !used[k]) {
-                let d = dist(k);
-                if better(best, k, d) {
-                    best = Some((d, k));
-                }
-            }
-        }
-        let Some((_, k)) = best else { break };
-        used[k] = true;
-        let mut p = std::mem::replace(
-            &mut g[k],
-            Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
-        );
-        let target = match seam {
-            Seam::Nearest => *cur,
-            Seam::Aligned => last_seam.unwrap_or(*cur),
-            Seam::Rear => DVec2::new(boxes[k].center().x, boxes[k].max.y + 1e6),
-        };
-        let j = p
-            .pts
-            .iter()
-            .enumerate()
-            .map(|(j, q)| (j, q.distance_squared(target)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map_or(0, |x| x.0);
-        p.pts.rotate_left(j);
-        p.widths.rotate_left(j);
-        *last_seam = Some(p.pts[0]);
-        let first = p.pts[0];
-        p.pts.push(first);
-        p.widths.push(p.widths[0]);
-        *cur = first;
-        out.push(p);
-    }
-}
-
-/// Lines nearest-neighbour by either end, through a grid of their ends.
-fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
-    const CELL: f64 = 2.0;
-    let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
-    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
-    for (i, p) in g.iter().enumerate() {
-        grid.entry(key(p.pts[0])).or_default().push((i, false));
-        grid.entry(key(p.pts[p.pts.len() - 1]))
-            .or_default()
-            .push((i, true));
-    }
-    let mut used = vec![false; g.len()];
-    let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
-    let mut remaining = g.len();
-    while remaining > 0 {
-        let (cx, cy) = key(*cur);
-        let mut best: Option<(f64, usize, bool)> = None;
-        let mut r = 0i64;
-        loop {
-            for x in cx - r..=cx + r {
-                for y in cy - r..=cy + r {
-                    if (x - cx).abs() != r && (y - cy).abs() != r {
-                        continue; // the ring only
-                    }
-                    if let Some(v) = grid.get(&(x, y)) {
-                        for &(i, end) in v {
-                            if used[i] {
-                                continue;
-                            }
-                            let p = g[i].as_ref().unwrap();
-                            let q = if end {
-                                p.pts[p.pts.len() - 1]
-                            } else {
-                                p.pts[0]
-                            };
-                            let d = q.distance_squared(*cur);
-                            if best.is_none_or(|b| d < b.0) {
-                                best = Some((d, i, end));
-                            }
-                        }
-                    }
-                }
-            }
-            // anything in a farther ring is at least r cells away
-            if let Some(b) = best
-                && b.0.sqrt() <= r as f64 * CELL
-            {
-                break;
-            }
-            r += 1;
-            if r > 100_000 {
-                break;
-            }
-        }
-        let Some((_, i, end)) = best else { break };
-        used[i] = true;
-        remaining -= 1;
-        let mut p = g[i].take().unwrap();
-        if end {
-            p.pts.reverse();
-            p.widths.reverse();
-        }
-        *cur = p.pts[p.pts.len() - 1];
-        out.push(p);
-    }
-}
-
 fn fill_template(t: &str, m: &Material, p: &Printer) -> String {
     t.replace(
         "{first_layer_nozzle_temperature}",
@@ -531,7 +273,8 @@ fn fill_template(t: &str, m: &Material, p: &Printer) -> String {
     .replace("{max_height}", &format!("{}", p.max_height))
 }
 
-/// Slice `mesh` and write G-code. `tick(done, total)` reports layers.
+/// Slice `mesh` and write G-code: [`plan`] then [`write`]. `tick(done,
+/// total)` reports layers.
 pub fn slice(
     mesh: &Mesh,
     s: &Settings,
@@ -540,78 +283,13 @@ pub fn slice(
     title: &str,
     tick: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Output, Problem> {
-    let (lo, hi) = mesh.bbox();
-    let size = hi - lo;
-    if size.x > p.bed[0] || size.y > p.bed[1] {
-        return Err(problem(
-            "printer",
-            format!(
-                "the model is {:.1} × {:.1} mm, larger than the {} × {} mm bed of {}",
-                size.x, size.y, p.bed[0], p.bed[1], p.name
-            ),
-            "use a smaller fabric or design, or a printer with a larger bed",
-        ));
-    }
-    if size.z + s.fabric_thickness > p.max_height {
-        return Err(problem(
-            "printer",
-            format!(
-                "the model is {:.1} mm high, more than the printer's {} mm",
-                size.z, p.max_height
-            ),
-            "a lower relief or a taller printer",
-        ));
-    }
-    let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
-    let sliced: Vec<Layer> = layers(mesh, s);
-    let n = sliced.len();
-    if n == 0 {
-        return Err(problem(
-            "printer",
-            "the model has no layers".into(),
-            "slice a closed mesh with volume",
-        ));
-    }
-    // pauses
-    let top = sliced[n - 1].z;
-    let mut heights: Vec<f64> = std::iter::once(s.adhesion_height)
-        .chain(s.pause_at.iter().copied())
-        .collect();
-    heights.sort_by(|a, b| a.total_cmp(b));
-    heights.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-    let mut pauses: Vec<(usize, f64)> = Vec::new();
-    for &h in &heights {
-        let key = if h == s.adhesion_height {
-            "adhesion_height"
-        } else {
-            "pause_at"
-        };
-        if h >= top - 1e-9 {
-            return Err(problem(
-                key,
-                format!(
-                    "a pause at {h} mm is at or above the top of the model ({top:.2} mm): nothing would print onto the fabric"
-                ),
-                &format!("pause below {top:.2} mm"),
-            ));
-        }
-        match sliced.iter().rposition(|l| l.z <= h + 1e-6) {
-            Some(i) => pauses.push((i, h)),
-            None => {
-                return Err(problem(
-                    key,
-                    format!(
-                        "a pause at {h} mm is below the first layer ({} mm)",
-                        s.first_layer_height
-                    ),
-                    "pause at or above the first layer height",
-                ));
-            }
-        }
-    }
-    // toolpaths, in parallel
-    let paths: Vec<Vec<Path>> = all_paths(&sliced, s, tick);
+    let plan = plan(mesh, s, m, p, tick)?;
+    Ok(write(&plan, s, m, p, title))
+}
 
+/// The G-code of a plan, with its estimates.
+pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) -> Output {
+    let offset = plan.offset;
     let mut w = Writer {
         s,
         m,
@@ -622,7 +300,6 @@ pub fn slice(
         retracted: false,
         time: 0.0,
         filament: 0.0,
-        last_seam: None,
     };
     w.line(fill_template(&p.start_gcode, m, p).trim_end());
     w.line("G21 ; millimetres");
@@ -634,11 +311,9 @@ pub fn slice(
     });
     w.line("G92 E0");
     let fil_area = std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2);
-    let mut raise = 0.0;
-    let mut fabric_layer = false;
     w.pos = DVec3::new(0.0, 0.0, 0.0);
-    for (i, layer_paths) in paths.into_iter().enumerate() {
-        let z = sliced[i].z + raise;
+    for (i, layer) in plan.layers.iter().enumerate() {
+        let z = layer.z;
         let _ = writeln!(w.out, ";LAYER:{i}");
         let _ = writeln!(w.out, ";Z:{z:.3}");
         if i == 1 {
@@ -653,45 +328,23 @@ pub fn slice(
         if i <= 1 {
             w.line(&format!("M106 S{:.0}", fan / 100.0 * 255.0));
         }
-        let h = sliced[i].height;
-        let flow = m.flow
-            * if fabric_layer {
-                m.fabric_layer_flow
-            } else {
-                1.0
-            };
-        // E per mm and the volumetric speed cap, for a bead `w` wide
+        let (h, flow) = (layer.height, layer.flow);
+        // E per mm for a bead `w` wide
         let e_per_mm = |w: f64| bead_area(h, w) / fil_area * flow;
-        let cap = |w: f64| m.max_volumetric_speed / (bead_area(h, w) * flow);
-        let edges = EdgeGrid::new(&sliced[i].region, 2.0);
-        let ordered = order(
-            layer_paths,
-            w.pos.truncate() - offset,
-            s.seam,
-            &mut w.last_seam,
-        );
         let mut role = None;
         // the layer's first move: up to z (never down onto the print)
         if z > w.pos.z {
             w.z_to(z);
         }
-        for path in &ordered {
+        for step in &layer.steps {
+            let path = &step.path;
             if role != Some(path.role) {
                 let _ = writeln!(w.out, ";TYPE:{}", path.role.tag());
                 role = Some(path.role);
             }
-            let speed = if fabric_layer {
-                m.fabric_layer_speed
-            } else if i == 0 {
-                m.first_layer_speed
-            } else if path.role.is_wall() {
-                m.perimeter_speed
-            } else {
-                m.infill_speed
-            }
-            .min(cap(path.widths.iter().copied().fold(0.0, f64::max)));
+            let speed = step.speed;
             let start = path.pts[0] + offset;
-            w.travel(start, z, &edges, offset);
+            w.travel(start, z, step.retract);
             w.z_to(z);
             w.unretract();
             // each segment at the mean width of its ends
@@ -701,15 +354,14 @@ pub fn slice(
             }
             w.path_time(&path.pts, speed);
         }
-        fabric_layer = false;
-        if let Some(k) = pauses.iter().position(|(li, _)| *li == i) {
-            let hz = pauses[k].1;
+        if let Some(k) = plan.pauses.iter().position(|x| x.after_layer == i) {
+            let hz = plan.pauses[k].height;
             let _ = writeln!(
                 w.out,
                 ";PAUSE {} of {}: the adhesion layer is done at {hz} mm; lay the fabric ({} mm)",
                 k + 1,
-                pauses.len(),
-                s.fabric_thickness
+                plan.pauses.len(),
+                plan.pauses[k].fabric_offset
             );
             w.retract();
             let safe = z + p.pause_lift;
@@ -739,8 +391,6 @@ pub fn slice(
             ));
             w.time += PRIME / m.retract_speed.min(5.0);
             w.retract();
-            raise += s.fabric_thickness;
-            fabric_layer = true;
             // the next layer's first point: XY first at the safe height, then Z
             w.pos.z = safe;
         }
@@ -751,18 +401,22 @@ pub fn slice(
         / 1000.0;
     let out = Output {
         gcode: String::new(),
-        layers: n,
-        pauses,
+        layers: plan.layers.len(),
+        pauses: plan
+            .pauses
+            .iter()
+            .map(|x| (x.after_layer, x.height))
+            .collect(),
         time: w.time,
         filament: w.filament,
         mass,
         offset,
     };
     let header = header(&out, s, m, p, title);
-    Ok(Output {
+    Output {
         gcode: header + &w.out,
         ..out
-    })
+    }
 }
 
 /// "1 h 02 m 03 s".

@@ -12,8 +12,10 @@
 
 pub mod gcode;
 pub mod paths;
+pub mod plan;
 pub mod read;
 pub mod report;
+pub mod setup;
 pub mod walls;
 
 use rayon::prelude::*;
@@ -134,8 +136,8 @@ impl Settings {
     ) -> Settings {
         let mut st = Settings {
             width: printer.nozzle_diameter * 1.125,
-            min_width: printer.nozzle_diameter * 0.25,
-            max_width: printer.nozzle_diameter * 1.5,
+            min_width: round_um(printer.nozzle_diameter * 0.25),
+            max_width: round_um(printer.nozzle_diameter * 1.5),
             ..Settings::default()
         };
         if let Some(pr) = print {
@@ -145,6 +147,11 @@ impl Settings {
         }
         st
     }
+}
+
+/// A length in mm to the nearest micrometre (so 0.4 × 1.5 reads 0.6).
+fn round_um(v: f64) -> f64 {
+    (v * 1e3).round() / 1e3
 }
 
 /// How far, µm, a layer's outline may move when its loops are thinned.

@@ -283,7 +283,11 @@ pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path
         )
     };
     let turn = if i.is_multiple_of(2) { 45.0 } else { -45.0 };
-    out.extend(line_paths(lines(&solid, turn, sp), Role::Solid, s.width));
+    match s.walls {
+        Walls::Classic => out.extend(line_paths(lines(&solid, turn, sp), Role::Solid, s.width)),
+        // skins follow the part too: loops inward, the rest along its axis
+        Walls::Variable => out.extend(super::walls::solid(&solid, layers[i].height, s)),
+    }
     if s.density > 0.0 && !sparse.is_empty() {
         let d = s.density.min(1.0);
         let segs = match s.infill {
@@ -333,31 +337,54 @@ pub fn runs(layers: &[Layer]) -> Vec<usize> {
 }
 
 /// Every layer's paths, as [`layer_paths`] gives them, but with one
-/// [`Shell`] per run of layers ([`runs`]). Layers are done in parallel;
-/// `tick(done, total)` counts them.
+/// [`Shell`] per run of layers ([`runs`]). Runs, then layers, are done
+/// in parallel; `tick(done, total)` counts both.
 pub fn all_paths(
     layers: &[Layer],
     s: &Settings,
     tick: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<Vec<Path>> {
+    paths_and_left_out(layers, s, tick).0
+}
+
+/// [`all_paths`], and each layer's area left out as too thin for any
+/// bead (mm²).
+pub fn paths_and_left_out(
+    layers: &[Layer],
+    s: &Settings,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> (Vec<Vec<Path>>, Vec<f64>) {
     let n = layers.len();
     let first_of = runs(layers);
-    // each run's shell is made by the first layer that needs it (the
-    // others of the run wait for it), so progress is counted evenly.
-    // `shell` must not use rayon itself: a worker inside `get_or_init`
-    // could then steal a layer of the same run and wait on itself.
-    let shells: Vec<std::sync::OnceLock<Shell>> = (0..n).map(|_| Default::default()).collect();
+    // each run's shell first, the runs in parallel (a shell may use rayon
+    // itself), then every layer's skins and infill; progress counts both
+    let firsts: Vec<usize> = (0..n).filter(|&i| first_of[i] == i).collect();
+    let total = firsts.len() + n;
     let done = std::sync::atomic::AtomicUsize::new(0);
+    let step = || {
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        tick(k, total);
+    };
+    let shells: Vec<Shell> = firsts
+        .par_iter()
+        .map(|&f| {
+            let sh = shell(&layers[f].region, layers[f].height, s);
+            step();
+            sh
+        })
+        .collect();
+    let shell_of = |i: usize| {
+        let k = firsts.partition_point(|&f| f < first_of[i]);
+        &shells[k]
+    };
     (0..n)
         .into_par_iter()
         .map(|i| {
-            let f = first_of[i];
-            let sh = shells[f].get_or_init(|| shell(&layers[f].region, layers[f].height, s));
+            let sh = shell_of(i);
             let mut v = sh.paths.clone();
             v.extend(fill(layers, i, sh, s));
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            tick(k, n);
-            v
+            step();
+            (v, sh.left_out)
         })
-        .collect()
+        .unzip()
 }

@@ -17,6 +17,9 @@ pub struct LayerPaths {
     pub z: f64,
     /// Extruding polylines, mm.
     pub paths: Vec<Vec<DVec2>>,
+    /// The extrusion width at each point of each path, mm, where known
+    /// (from a plan; G-code read back leaves it empty).
+    pub widths: Vec<Vec<f64>>,
     /// Length extruded, mm of path.
     pub extruded: f64,
 }

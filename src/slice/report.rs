@@ -2,7 +2,9 @@
 //!
 //! A bead's footprint is its path widened by its spacing width (the width
 //! it fills in Slic3r's flow model, `w − h·(1 − π/4)` for an extrusion
-//! width w), with round ends and joins. Then, for the layer's region R:
+//! width w), with round ends and joins; a segment whose ends differ in
+//! width is as wide as their mean all along, as its E prints it. Then, for
+//! the layer's region R:
 //!
 //! - **over-fill**: the footprint area laid on other beads, Σ area(Fᵢ) −
 //!   area(∪ Fᵢ), each path's own footprint counted once;
@@ -70,7 +72,7 @@ fn ratio(a: f64, b: f64) -> f64 {
 }
 
 /// A disc-swept footprint of a segment whose half widths are `ra` and `rb`
-/// at its ends: the hull of the two end circles.
+/// at its ends: the hull of the two end circles (a capsule when equal).
 fn capsule(a: DVec2, ra: f64, b: DVec2, rb: f64) -> Ring {
     const N: usize = 24;
     let mut pts = Vec::with_capacity(2 * N);
@@ -96,9 +98,14 @@ pub fn footprint(b: &Bead) -> Vec<Ring> {
     if uniform {
         return clip::stroke(&b.pts, false, b.feet[0], Join::Round);
     }
+    // each segment as the G-code prints it: at the mean of its ends'
+    // widths all along
     (1..n)
         .filter(|&k| b.pts[k] != b.pts[k - 1])
-        .map(|k| capsule(b.pts[k - 1], b.feet[k - 1] * 0.5, b.pts[k], b.feet[k] * 0.5))
+        .map(|k| {
+            let r = (b.feet[k - 1] + b.feet[k]) * 0.25;
+            capsule(b.pts[k - 1], r, b.pts[k], r)
+        })
         .collect()
 }
 
@@ -202,9 +209,11 @@ mod tests {
     #[test]
     fn a_tapering_bead_fills_a_wedge() {
         // a trapezoid 10 mm long, 0.2 mm wide at x = 0 and 1.0 at x = 10,
-        // filled by one bead along its axis from 0.2 to 1.0 wide: no void
-        // and no over-fill; outside are the round ends, π·(0.1² + 0.5²)/2 =
-        // 0.408 mm², and the 0.6 % the end circles' polygons add
+        // filled by one bead along its axis from 0.2 to 1.0 wide: no
+        // over-fill; outside are the round ends, π·(0.1² + 0.5²)/2 = 0.408
+        // mm², and the steps of 50 segments each at its mean width (each
+        // side a sawtooth of 0.2 × 0.004 mm: 50 × 2 × 0.0004 = 0.04 mm²,
+        // the void the same)
         let poly = Polygon {
             outer: ring_from_mm(&[
                 DVec2::new(0.0, -0.1),
@@ -221,7 +230,169 @@ mod tests {
         let feet: Vec<f64> = pts.iter().map(|p| 0.2 + 0.08 * p.x).collect();
         let f = fit(&[poly], &[Bead { pts, feet }], 0.2, 1.0);
         assert!(f.void_ratio() < 0.01, "{f:?}");
-        assert!((f.outside - 0.408).abs() < 0.06, "{f:?}");
+        assert!((f.outside - 0.448).abs() < 0.04, "{f:?}");
         assert!(f.overfill < 1e-3, "{f:?}");
     }
+}
+
+/// Each layer's measures from a plan (layers in parallel).
+pub fn plan_fits(plan: &super::plan::Plan) -> Vec<Fit> {
+    use rayon::prelude::*;
+    plan.layers
+        .par_iter()
+        .map(|l| {
+            let paths: Vec<super::paths::Path> = l.steps.iter().map(|s| s.path.clone()).collect();
+            fit(&l.region, &beads_of(&paths, l.height), l.height, l.flow)
+        })
+        .collect()
+}
+
+/// The report `tessera slice --report` prints: a row per layer and the
+/// total of the layers above the fabric (the first layer onto the fabric
+/// is over-fed on purpose, by the material's fabric flow, and is shown
+/// apart).
+pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
+    use std::fmt::Write as _;
+    let fits = plan_fits(plan);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "layer       z  region mm²  beads mm²  over-fill   voids  volume"
+    );
+    let row = |s: &mut String, name: &str, z: Option<f64>, f: &Fit| {
+        let _ = writeln!(
+            s,
+            "{name:>5} {:>7} {:>11.1} {:>10.1} {:>9.1} % {:>5.1} % {:>7.3}",
+            z.map_or(String::new(), |z| format!("{z:.2}")),
+            f.region,
+            f.beads,
+            f.overfill_ratio() * 100.0,
+            f.void_ratio() * 100.0,
+            f.volume_ratio()
+        );
+    };
+    let first_after = plan.pauses.first().map(|p| p.after_layer + 1);
+    let mut above = Fit::default();
+    for (i, (l, f)) in plan.layers.iter().zip(&fits).enumerate() {
+        row(&mut s, &i.to_string(), Some(l.z), f);
+        if first_after.is_some_and(|k| i > k) && !l.on_fabric {
+            above.add(f);
+        }
+    }
+    if let Some(k) = first_after.filter(|&k| k < fits.len()) {
+        let _ = writeln!(
+            s,
+            "on the fabric (layer {k}, fed × {} on purpose):",
+            m.fabric_layer_flow
+        );
+        row(&mut s, "", None, &fits[k]);
+    }
+    let _ = writeln!(s, "above the fabric, in total:");
+    row(&mut s, "", None, &above);
+    s
+}
+
+/// One layer of beads read back from G-code: its nozzle height, its
+/// layer height and its beads (on the bed).
+#[derive(Clone, Debug, Default)]
+pub struct GcodeLayer {
+    pub z: f64,
+    pub height: f64,
+    pub beads: Vec<Bead>,
+}
+
+/// The beads of any slicer's G-code, each move's spacing width worked
+/// back from its E (Slic3r's flow model: E × filament area = length × h ×
+/// spacing). Layers start at `;LAYER_CHANGE` or `;LAYER:` comments, or
+/// at a new Z of an extrusion; `;HEIGHT:` gives the layer height where
+/// present, else the rise from the layer below. Absolute and relative E,
+/// and `G92 E`, are followed; retractions and travels end a bead.
+pub fn read_gcode_beads(src: &str, filament_diameter: f64) -> Vec<GcodeLayer> {
+    let fil = std::f64::consts::PI * (filament_diameter * 0.5).powi(2);
+    let mut layers: Vec<GcodeLayer> = Vec::new();
+    let (mut x, mut y, mut z, mut e) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut relative = false;
+    let mut height: Option<f64> = None;
+    let mut cur: Option<Bead> = None;
+    let mut layer_z = f64::NAN;
+    let flush = |layers: &mut Vec<GcodeLayer>, cur: &mut Option<Bead>| {
+        if let Some(b) = cur.take()
+            && b.pts.len() >= 2
+            && let Some(l) = layers.last_mut()
+        {
+            l.beads.push(b);
+        }
+    };
+    for raw in src.lines() {
+        let (code, comment) = match raw.find(';') {
+            Some(k) => (&raw[..k], raw[k + 1..].trim()),
+            None => (raw, ""),
+        };
+        if let Some(v) = comment.strip_prefix("HEIGHT:") {
+            height = v.trim().parse().ok();
+        }
+        let mut words = code.split_whitespace();
+        let Some(cmd) = words.next() else { continue };
+        let arg = |c: char| -> Option<f64> {
+            code.split_whitespace()
+                .skip(1)
+                .find(|w| w.starts_with(c))
+                .and_then(|w| w[1..].parse().ok())
+        };
+        match cmd {
+            "M82" => relative = false,
+            "M83" => relative = true,
+            "G92" => {
+                if let Some(v) = arg('E') {
+                    e = v;
+                }
+            }
+            "G0" | "G1" => {
+                let nx = arg('X').unwrap_or(x);
+                let ny = arg('Y').unwrap_or(y);
+                let nz = arg('Z').unwrap_or(z);
+                let de = match arg('E') {
+                    Some(v) if relative => v,
+                    Some(v) => v - e,
+                    None => 0.0,
+                };
+                if arg('E').is_some() {
+                    e += de;
+                }
+                let l = DVec2::new(nx - x, ny - y).length();
+                if de > 0.0 && l > 1e-9 {
+                    if (nz - layer_z).abs() > 1e-6 || layers.is_empty() {
+                        flush(&mut layers, &mut cur);
+                        let below = layers.last().map_or(0.0, |l| l.z);
+                        layer_z = nz;
+                        layers.push(GcodeLayer {
+                            z: nz,
+                            height: height.unwrap_or(nz - below),
+                            beads: Vec::new(),
+                        });
+                    }
+                    let h = layers.last().map_or(0.2, |l| l.height).max(1e-3);
+                    let foot = de * fil / (l * h);
+                    let b = cur.get_or_insert_with(|| Bead {
+                        pts: Vec::new(),
+                        feet: Vec::new(),
+                    });
+                    // every move at its own width: its start repeated (a
+                    // segment of no length between moves of two widths)
+                    b.pts.push(DVec2::new(x, y));
+                    b.feet.push(foot);
+                    b.pts.push(DVec2::new(nx, ny));
+                    b.feet.push(foot);
+                } else if l > 1e-9 || de < 0.0 {
+                    flush(&mut layers, &mut cur);
+                }
+                x = nx;
+                y = ny;
+                z = nz;
+            }
+            _ => {}
+        }
+    }
+    flush(&mut layers, &mut cur);
+    layers
 }

@@ -27,6 +27,7 @@
 //!    as at the crossings of strokes.
 
 use glam::DVec2;
+use rayon::prelude::*;
 
 use super::Settings;
 use super::paths::{Path, Role, Shell};
@@ -51,7 +52,6 @@ fn rounding(height: f64) -> f64 {
 /// narrowest bead.
 pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     let sp = s.width - rounding(height);
-    let ext = |foot: f64| foot + rounding(height);
     let mut paths = Vec::new();
     let mut rest: Vec<Polygon> = Vec::new();
     let inner = loops(
@@ -73,23 +73,7 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         room.into_iter().partition(|p| p.area_mm2() < s.solid_below);
     let left = loops(&small, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
     rest.extend(left);
-    let (min_w, max_w) = (s.min_width, s.max_width);
-    let mut left_out = 0.0;
-    // rings that touch at a point are parted by a micrometre first: the
-    // diagram wants segments that meet only end to end
-    let rest = clip::tidy(rest);
-    for part in rest.iter().filter(|p| p.area_mm2() > 1e-4) {
-        let (beads, out) = medial_beads(part, min_w, max_w);
-        left_out += out;
-        for (pts, feet, closed) in beads {
-            paths.push(Path {
-                role: Role::GapFill,
-                widths: feet.iter().map(|&f| ext(f)).collect(),
-                pts,
-                closed,
-            });
-        }
-    }
+    let left_out = fill_rest(rest, height, s, Role::GapFill, &mut paths);
     // infill lines end at the walls' footprint (their round ends lie on
     // it; lines meet the walls at an angle, where a shorter line leaves a
     // wedge of void)
@@ -99,6 +83,57 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         infill,
         left_out,
     }
+}
+
+/// A solid skin that fits its part, as the walls do: loops inward to the
+/// middle, and what they leave along its medial axis.
+pub fn solid(region: &[Polygon], height: f64, s: &Settings) -> Vec<Path> {
+    let sp = s.width - rounding(height);
+    let mut paths = Vec::new();
+    let mut rest = Vec::new();
+    let left = loops(region, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
+    rest.extend(left);
+    for p in &mut paths {
+        p.role = Role::Solid;
+    }
+    fill_rest(rest, height, s, Role::Solid, &mut paths);
+    paths
+}
+
+/// Beads along the medial axis of every part of `rest`, as `role`, into
+/// `paths`; returns the area (mm²) too thin for the narrowest bead.
+fn fill_rest(
+    rest: Vec<Polygon>,
+    height: f64,
+    s: &Settings,
+    role: Role,
+    paths: &mut Vec<Path>,
+) -> f64 {
+    let (min_w, max_w) = (s.min_width, s.max_width);
+    // rings that touch at a point are parted by a micrometre first: the
+    // diagram wants segments that meet only end to end
+    let rest = clip::tidy(rest);
+    let parts: Vec<(Vec<Bead>, f64)> = rest
+        .par_iter()
+        .filter(|p| p.area_mm2() > 1e-4)
+        .map(|part| {
+            let (beads, out) = medial_beads(part, min_w, max_w);
+            (beads.into_iter().map(thin_bead).collect(), out)
+        })
+        .collect();
+    let mut left_out = 0.0;
+    for (beads, out) in parts {
+        left_out += out;
+        for (pts, feet, closed) in beads {
+            paths.push(Path {
+                role,
+                widths: feet.iter().map(|&f| f + rounding(height)).collect(),
+                pts,
+                closed,
+            });
+        }
+    }
+    left_out
 }
 
 /// Up to `count` loops of nominal footprint `sp` into `region`, each where
@@ -151,12 +186,84 @@ fn loops(
 /// A bead: points, footprint widths, closed.
 type Bead = (Vec<DVec2>, Vec<f64>, bool);
 
+/// How far a thinned bead's points and widths may move, mm.
+const THIN_POSITION: f64 = 0.005;
+const THIN_WIDTH: f64 = 0.01;
+/// The most a bead's width may change over one segment, mm.
+const WIDTH_STEP: f64 = 0.02;
+
+/// A bead with the points dropped that lie, with their widths, within
+/// [`THIN_POSITION`] and [`THIN_WIDTH`] of the line between the points
+/// kept (Douglas–Peucker on position and width together): the axis is
+/// sampled finely, but straight even stretches need only their ends, and
+/// a printer's planner wants few short moves.
+fn thin_bead((pts, feet, closed): Bead) -> Bead {
+    let n = pts.len();
+    if n <= 2 {
+        return (pts, feet, closed);
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    let mut stack = vec![(0usize, n - 1)];
+    while let Some((a, b)) = stack.pop() {
+        if b <= a + 1 {
+            continue;
+        }
+        let (pa, pb) = (pts[a], pts[b]);
+        let d = pb - pa;
+        let l2 = d.length_squared();
+        let mut worst = (0.0f64, a);
+        for k in a + 1..b {
+            let t = if l2 > 0.0 {
+                ((pts[k] - pa).dot(d) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let off = pts[k].distance(pa + d * t) / THIN_POSITION;
+            let wd = (feet[k] - (feet[a] + (feet[b] - feet[a]) * t)).abs() / THIN_WIDTH;
+            let e = off.max(wd);
+            if e > worst.0 {
+                worst = (e, k);
+            }
+        }
+        // a segment prints at one width: where the width runs on by more
+        // than a step, it is split at its middle point
+        if worst.0 <= 1.0 && (feet[b] - feet[a]).abs() > WIDTH_STEP {
+            worst = (2.0, (a + b) / 2);
+        }
+        if worst.0 > 1.0 {
+            keep[worst.1] = true;
+            stack.push((a, worst.1));
+            stack.push((worst.1, b));
+        }
+    }
+    let (p, f) = (0..n)
+        .filter(|&k| keep[k])
+        .map(|k| (pts[k], feet[k]))
+        .unzip();
+    (p, f, closed)
+}
+
 /// Beads along the medial axis of a thin part, and the area (mm²) of the
 /// stretches too thin for `min_w` that no bead covers.
 fn medial_beads(part: &Polygon, min_w: f64, max_w: f64) -> (Vec<Bead>, f64) {
     let axis = medial_axis(part, AXIS_STEP);
     if axis.is_empty() {
-        return (Vec::new(), part.area_mm2());
+        // no axis (the diagram failed): lines across the part, as the
+        // classic gap fill lays them, rather than nothing
+        let w = (min_w + max_w) * 0.5;
+        let lines = super::paths::lines(std::slice::from_ref(part), 45.0, w);
+        let beads: Vec<Bead> = lines
+            .into_iter()
+            .map(|(a, b)| (vec![a, b], vec![w, w], false))
+            .collect();
+        let out = if beads.is_empty() {
+            part.area_mm2()
+        } else {
+            0.0
+        };
+        return (beads, out);
     }
     let trimmed = trim_forks(axis);
     let mut out = Vec::new();

@@ -1,0 +1,520 @@
+//! The typed plan between the toolpaths and the G-code: per layer, the
+//! paths in print order, each with how the nozzle travels to it (a plain
+//! move, or retracted and hopped) and its speed; the pauses for the
+//! fabric and how far each raises the layers after it.
+//!
+//! [`plan`] makes it from a mesh; [`super::gcode::write`] only turns it
+//! into text. The layer views, the estimates and the fidelity report read
+//! the plan, never the G-code.
+
+use glam::DVec2;
+
+use super::paths::{Path, Role, paths_and_left_out};
+use super::{Layer, Seam, Settings, layers};
+use crate::error::{Key, Problem};
+use crate::geom::poly::Polygon;
+use crate::mesh::Mesh;
+use crate::profile::{Material, Printer};
+
+/// One path of a layer, in print order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// In model coordinates (add [`Plan::offset`] for the bed's).
+    pub path: Path,
+    /// The travel to its start retracts and hops (it is long, or it
+    /// crosses an outline of the layer).
+    pub retract: bool,
+    /// Print speed, mm/s, after the volumetric cap.
+    pub speed: f64,
+}
+
+/// A layer as it prints.
+#[derive(Clone, Debug)]
+pub struct PlannedLayer {
+    /// Nozzle height of the layer as printed, mm: its top in the model,
+    /// raised by the fabric of every pause before it.
+    pub z: f64,
+    pub height: f64,
+    /// The layer's region in model coordinates, µm.
+    pub region: Vec<Polygon>,
+    pub steps: Vec<Step>,
+    /// The flow multiplier of its beads: the material's, times its fabric
+    /// flow on the first layer onto the fabric.
+    pub flow: f64,
+    /// The first layer printed onto the fabric.
+    pub on_fabric: bool,
+    /// Area too thin for the narrowest bead, left out, mm².
+    pub left_out: f64,
+}
+
+/// A pause for the fabric.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pause {
+    /// The layer after which the print pauses.
+    pub after_layer: usize,
+    /// The pause height asked for (adhesion height or a `pause_at`), mm.
+    pub height: f64,
+    /// How much the layers after it are raised, mm (the fabric thickness).
+    pub fabric_offset: f64,
+}
+
+/// Everything the G-code writer needs besides the profiles.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub layers: Vec<PlannedLayer>,
+    pub pauses: Vec<Pause>,
+    /// Where the model is moved to sit centred on the bed, mm.
+    pub offset: DVec2,
+}
+
+impl Plan {
+    /// The layers' paths on the bed, as the layer views draw them.
+    pub fn toolpaths(&self) -> super::read::Toolpaths {
+        let layers = self
+            .layers
+            .iter()
+            .enumerate()
+            .map(|(i, l)| super::read::LayerPaths {
+                index: i,
+                z: l.z,
+                paths: l
+                    .steps
+                    .iter()
+                    .map(|s| s.path.pts.iter().map(|p| *p + self.offset).collect())
+                    .collect(),
+                widths: l.steps.iter().map(|s| s.path.widths.clone()).collect(),
+                extruded: l.steps.iter().map(|s| polyline_length(&s.path.pts)).sum(),
+            })
+            .collect();
+        super::read::Toolpaths {
+            layers,
+            pauses_after: self.pauses.iter().map(|p| p.after_layer).collect(),
+            text_lines: Vec::new(),
+        }
+    }
+
+    /// Area left out as too thin for any bead, mm², over all layers.
+    pub fn left_out(&self) -> f64 {
+        self.layers.iter().map(|l| l.left_out).sum()
+    }
+}
+
+fn polyline_length(p: &[DVec2]) -> f64 {
+    p.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+fn problem(key: &str, msg: String, help: &str) -> Problem {
+    Problem::new(
+        vec![Key::Field("print".into()), Key::Field(key.into())],
+        msg,
+    )
+    .help(help)
+}
+
+/// Plan the print of `mesh`: check it fits the printer, cut the layers,
+/// place the pauses, lay and order the paths. `tick(done, total)` counts
+/// layers as their paths are made.
+pub fn plan(
+    mesh: &Mesh,
+    s: &Settings,
+    m: &Material,
+    p: &Printer,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Plan, Problem> {
+    let (lo, hi) = mesh.bbox();
+    let size = hi - lo;
+    if size.x > p.bed[0] || size.y > p.bed[1] {
+        return Err(problem(
+            "printer",
+            format!(
+                "the model is {:.1} × {:.1} mm, larger than the {} × {} mm bed of {}",
+                size.x, size.y, p.bed[0], p.bed[1], p.name
+            ),
+            "use a smaller fabric or design, or a printer with a larger bed",
+        ));
+    }
+    if size.z + s.fabric_thickness > p.max_height {
+        return Err(problem(
+            "printer",
+            format!(
+                "the model is {:.1} mm high, more than the printer's {} mm",
+                size.z, p.max_height
+            ),
+            "a lower relief or a taller printer",
+        ));
+    }
+    let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
+    let sliced: Vec<Layer> = layers(mesh, s);
+    let n = sliced.len();
+    if n == 0 {
+        return Err(problem(
+            "printer",
+            "the model has no layers".into(),
+            "slice a closed mesh with volume",
+        ));
+    }
+    let pauses = place_pauses(&sliced, s)?;
+    // toolpaths, in parallel
+    let (paths, left_out) = paths_and_left_out(&sliced, s, tick);
+    // the nozzle's position on the bed as the print goes; it starts at
+    // the origin and waits at the park position during a pause
+    let mut cur = DVec2::ZERO;
+    let mut last_seam = None;
+    let mut raise = 0.0;
+    let mut on_fabric = false;
+    let mut out = Vec::with_capacity(n);
+    for (i, layer_paths) in paths.into_iter().enumerate() {
+        let layer = &sliced[i];
+        let h = layer.height;
+        let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
+        let cap = |w: f64| m.max_volumetric_speed / (super::gcode::bead_area(h, w) * flow);
+        let edges = EdgeGrid::new(&layer.region, 2.0);
+        let ordered = order(layer_paths, cur - offset, s.seam, &mut last_seam);
+        let mut steps = Vec::with_capacity(ordered.len());
+        for path in ordered {
+            let speed = if on_fabric {
+                m.fabric_layer_speed
+            } else if i == 0 {
+                m.first_layer_speed
+            } else if path.role.is_wall() {
+                m.perimeter_speed
+            } else {
+                m.infill_speed
+            }
+            .min(cap(path.widths.iter().copied().fold(0.0, f64::max)));
+            let start = path.pts[0] + offset;
+            let d = cur.distance(start);
+            // long travels retract anyway; short ones when they cross an outline
+            let retract = d >= 1e-6
+                && (d > s.retract_distance || edges.crosses(cur - offset, start - offset));
+            if d >= 1e-6 {
+                cur = start;
+            }
+            for q in &path.pts[1..] {
+                let q = *q + offset;
+                if q.distance(cur) >= 1e-6 {
+                    cur = q;
+                }
+            }
+            steps.push(Step {
+                path,
+                retract,
+                speed,
+            });
+        }
+        let pause = pauses.iter().find(|x| x.after_layer == i);
+        out.push(PlannedLayer {
+            z: layer.z + raise,
+            height: h,
+            region: layer.region.clone(),
+            steps,
+            flow,
+            on_fabric,
+            left_out: left_out[i],
+        });
+        on_fabric = false;
+        if let Some(x) = pause {
+            raise += x.fabric_offset;
+            on_fabric = true;
+            cur = DVec2::from(p.park);
+        }
+    }
+    Ok(Plan {
+        layers: out,
+        pauses,
+        offset,
+    })
+}
+
+/// After which layers the print pauses: the last at or below each pause
+/// height (the adhesion height and every `pause_at`).
+fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
+    let top = sliced[sliced.len() - 1].z;
+    let mut heights: Vec<f64> = std::iter::once(s.adhesion_height)
+        .chain(s.pause_at.iter().copied())
+        .collect();
+    heights.sort_by(|a, b| a.total_cmp(b));
+    heights.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut pauses = Vec::new();
+    for &h in &heights {
+        let key = if h == s.adhesion_height {
+            "adhesion_height"
+        } else {
+            "pause_at"
+        };
+        if h >= top - 1e-9 {
+            return Err(problem(
+                key,
+                format!(
+                    "a pause at {h} mm is at or above the top of the model ({top:.2} mm): nothing would print onto the fabric"
+                ),
+                &format!("pause below {top:.2} mm"),
+            ));
+        }
+        match sliced.iter().rposition(|l| l.z <= h + 1e-6) {
+            Some(i) => pauses.push(Pause {
+                after_layer: i,
+                height: h,
+                fabric_offset: s.fabric_thickness,
+            }),
+            None => {
+                return Err(problem(
+                    key,
+                    format!(
+                        "a pause at {h} mm is below the first layer ({} mm)",
+                        s.first_layer_height
+                    ),
+                    "pause at or above the first layer height",
+                ));
+            }
+        }
+    }
+    Ok(pauses)
+}
+
+/// A layer's outline edges bucketed on a grid, for travel checks.
+struct EdgeGrid {
+    cell: f64,
+    cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>>,
+}
+
+impl EdgeGrid {
+    fn new(region: &[Polygon], cell: f64) -> EdgeGrid {
+        let mut cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>> =
+            Default::default();
+        for r in region.iter().flat_map(|p| p.rings()) {
+            for i in 0..r.len() {
+                let (a, b) = (r[i].to_mm(), r[(i + 1) % r.len()].to_mm());
+                let (lo, hi) = (a.min(b), b.max(a));
+                for x in (lo.x / cell).floor() as i64..=(hi.x / cell).floor() as i64 {
+                    for y in (lo.y / cell).floor() as i64..=(hi.y / cell).floor() as i64 {
+                        cells.entry((x, y)).or_default().push((a, b));
+                    }
+                }
+            }
+        }
+        EdgeGrid { cell, cells }
+    }
+
+    fn crosses(&self, a: DVec2, b: DVec2) -> bool {
+        let (lo, hi) = (a.min(b), a.max(b));
+        for x in (lo.x / self.cell).floor() as i64..=(hi.x / self.cell).floor() as i64 {
+            for y in (lo.y / self.cell).floor() as i64..=(hi.y / self.cell).floor() as i64 {
+                if let Some(v) = self.cells.get(&(x, y))
+                    && v.iter().any(|(c, d)| segment_cross(a, b, *c, *d))
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+fn segment_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    let o = |p: DVec2, q: DVec2, r: DVec2| (q - p).perp_dot(r - p);
+    let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
+    (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
+}
+
+/// Order paths nearest-neighbour from `start`, choosing each loop's seam
+/// and each line's direction.
+fn order(
+    mut paths: Vec<Path>,
+    start: DVec2,
+    seam: Seam,
+    last_seam: &mut Option<DVec2>,
+) -> Vec<Path> {
+    let mut out = Vec::with_capacity(paths.len());
+    let mut cur = start;
+    // walls before infill, and outer walls of a depth first
+    let rank = |r: Role| match r {
+        Role::InnerWall => 0,
+        Role::OuterWall => 1,
+        Role::GapFill => 2,
+        Role::Solid => 3,
+        Role::Sparse => 4,
+    };
+    // loops and open paths of a role are ordered apart (gap fill has both)
+    paths.sort_by_key(|p| (rank(p.role), !p.closed));
+    let mut groups: Vec<Vec<Path>> = Vec::new();
+    for p in paths {
+        match groups.last_mut() {
+            Some(g) if rank(g[0].role) == rank(p.role) && g[0].closed == p.closed => g.push(p),
+            _ => groups.push(vec![p]),
+        }
+    }
+    for g in groups {
+        if g[0].closed {
+            order_loops(g, &mut cur, seam, last_seam, &mut out);
+        } else {
+            order_lines(g, &mut cur, &mut out);
+        }
+    }
+    out
+}
+
+/// Loops nearest-neighbour by their bounds, each started at its seam.
+fn order_loops(
+    mut g: Vec<Path>,
+    cur: &mut DVec2,
+    seam: Seam,
+    last_seam: &mut Option<DVec2>,
+    out: &mut Vec<Path>,
+) {
+    let boxes: Vec<crate::geom::poly::BBox> = g
+        .iter()
+        .map(|p| crate::geom::poly::BBox::from_points(p.pts.iter()))
+        .collect();
+    // boxes bucketed on a grid by every cell they cover: the nearest box
+    // is found by searching rings of cells outwards, and by a scan of all
+    // that are left only when none is within a few rings
+    const CELL: f64 = 2.0;
+    const RINGS: i64 = 6;
+    let cell_of = |v: f64| (v / CELL).floor() as i64;
+    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<usize>> = Default::default();
+    for (k, b) in boxes.iter().enumerate() {
+        for x in cell_of(b.min.x)..=cell_of(b.max.x) {
+            for y in cell_of(b.min.y)..=cell_of(b.max.y) {
+                grid.entry((x, y)).or_default().push(k);
+            }
+        }
+    }
+    let mut used = vec![false; g.len()];
+    for _ in 0..g.len() {
+        let dist = |k: usize| {
+            let b = &boxes[k];
+            let c = cur.clamp(b.min, b.max);
+            c.distance_squared(*cur)
+        };
+        // the nearest, the lowest index among equals (a point inside
+        // nested loops' boxes is at distance 0 from all of them)
+        let better = |best: Option<(f64, usize)>, k: usize, d: f64| {
+            best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk))
+        };
+        let (cx, cy) = (cell_of(cur.x), cell_of(cur.y));
+        let mut best: Option<(f64, usize)> = None;
+        let mut found = false;
+        for r in 0..=RINGS {
+            for x in cx - r..=cx + r {
+                for y in cy - r..=cy + r {
+                    if (x - cx).abs() != r && (y - cy).abs() != r {
+                        continue; // the ring only
+                    }
+                    for &k in grid.get(&(x, y)).into_iter().flatten() {
+                        let d = dist(k);
+                        if !used[k] && better(best, k, d) {
+                            best = Some((d, k));
+                        }
+                    }
+                }
+            }
+            // a box in no cell searched yet is at least r cells away
+            if best.is_some_and(|(d, _)| d.sqrt() <= r as f64 * CELL) {
+                found = true;
+                break;
+            }
+        }
+        if !found {
+            for k in (0..g.len()).filter(|&k| !used[k]) {
+                let d = dist(k);
+                if better(best, k, d) {
+                    best = Some((d, k));
+                }
+            }
+        }
+        let Some((_, k)) = best else { break };
+        used[k] = true;
+        let mut p = std::mem::replace(
+            &mut g[k],
+            Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
+        );
+        let target = match seam {
+            Seam::Nearest => *cur,
+            Seam::Aligned => last_seam.unwrap_or(*cur),
+            Seam::Rear => DVec2::new(boxes[k].center().x, boxes[k].max.y + 1e6),
+        };
+        let j = p
+            .pts
+            .iter()
+            .enumerate()
+            .map(|(j, q)| (j, q.distance_squared(target)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map_or(0, |x| x.0);
+        p.pts.rotate_left(j);
+        p.widths.rotate_left(j);
+        *last_seam = Some(p.pts[0]);
+        let first = p.pts[0];
+        p.pts.push(first);
+        p.widths.push(p.widths[0]);
+        *cur = first;
+        out.push(p);
+    }
+}
+
+/// Lines nearest-neighbour by either end, through a grid of their ends.
+fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
+    const CELL: f64 = 2.0;
+    let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
+    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
+    for (i, p) in g.iter().enumerate() {
+        grid.entry(key(p.pts[0])).or_default().push((i, false));
+        grid.entry(key(p.pts[p.pts.len() - 1]))
+            .or_default()
+            .push((i, true));
+    }
+    let mut used = vec![false; g.len()];
+    let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
+    let mut remaining = g.len();
+    while remaining > 0 {
+        let (cx, cy) = key(*cur);
+        let mut best: Option<(f64, usize, bool)> = None;
+        let mut r = 0i64;
+        loop {
+            for x in cx - r..=cx + r {
+                for y in cy - r..=cy + r {
+                    if (x - cx).abs() != r && (y - cy).abs() != r {
+                        continue; // the ring only
+                    }
+                    if let Some(v) = grid.get(&(x, y)) {
+                        for &(i, end) in v {
+                            if used[i] {
+                                continue;
+                            }
+                            let p = g[i].as_ref().unwrap();
+                            let q = if end {
+                                p.pts[p.pts.len() - 1]
+                            } else {
+                                p.pts[0]
+                            };
+                            let d = q.distance_squared(*cur);
+                            if best.is_none_or(|b| d < b.0) {
+                                best = Some((d, i, end));
+                            }
+                        }
+                    }
+                }
+            }
+            // anything in a farther ring is at least r cells away
+            if let Some(b) = best
+                && b.0.sqrt() <= r as f64 * CELL
+            {
+                break;
+            }
+            r += 1;
+            if r > 100_000 {
+                break;
+            }
+        }
+        let Some((_, i, end)) = best else { break };
+        used[i] = true;
+        remaining -= 1;
+        let mut p = g[i].take().unwrap();
+        if end {
+            p.pts.reverse();
+            p.widths.reverse();
+        }
+        *cur = p.pts[p.pts.len() - 1];
+        out.push(p);
+    }
+}
