@@ -228,3 +228,29 @@ fn slice_report_prints_the_fit_per_layer_and_in_total() {
     assert_ne!(variable, classic, "--walls changes the walls");
     assert!(variable.contains("walls = \"variable\"") && classic.contains("walls = \"classic\""));
 }
+
+#[test]
+fn the_same_mesh_slices_to_the_same_gcode_every_time() {
+    // a segment Voronoi whose beach line had random levels gave different
+    // axes (and G-code) on near-degenerate parts from call to call
+    // (the 4 × 4 swirl had a few such parts in every layer)
+    let (m, print) = pattern_mesh("fixtures/swirl-4x4.toml");
+    let prof = Profiles::load(&[]).unwrap();
+    let (mat, prn) = (
+        prof.material("pla", "t").unwrap(),
+        prof.printer("generic-marlin", "t").unwrap(),
+    );
+    let s = Settings::for_print(Some(&print), prn);
+    let first = tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
+        .unwrap()
+        .gcode;
+    for _ in 0..2 {
+        let again = tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
+            .unwrap()
+            .gcode;
+        assert!(
+            again == first,
+            "the G-code changed between two slices of one mesh"
+        );
+    }
+}

@@ -1,7 +1,10 @@
 //! The medial axis of a polygon with holes, with the radius of the largest
 //! inscribed circle along it, from the segment Voronoi diagram of the
 //! polygon's edges (boostvoronoi, a port of Boost.Polygon's Voronoi, the
-//! diagram PrusaSlicer's medial axis and Arachne are built on).
+//! diagram PrusaSlicer's medial axis and Arachne are built on). Version
+//! 0.11, whose beach line is a linked list: 0.12's is a skip list with
+//! random levels, and on near-degenerate input its diagram changed from
+//! run to run, so the same mesh gave different G-code.
 //!
 //! - The polygon's rings are oriented (outer counter-clockwise, holes
 //!   clockwise), so the inside is on the left of every edge. A point of a
@@ -13,7 +16,7 @@
 //!   sampled at the given step, as are long straight edges, so the radius
 //!   is exact at every sample.
 
-use boostvoronoi::prelude::{Builder, SourceCategory};
+use boostvoronoi::{Builder, SourceCategory};
 use glam::DVec2;
 
 use super::poly::Polygon;
@@ -103,17 +106,17 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
     // whose diagram fails gets no axis (its caller fills it another way),
     // never a crash
     let built = std::panic::catch_unwind(|| {
-        Builder::<i32>::default()
+        Builder::<i32, f64>::default()
             .with_segments(segs.iter())
             .and_then(|b| b.build())
     });
     let Ok(Ok(diagram)) = built else {
         return Vec::new();
     };
-    let site = |cell: boostvoronoi::prelude::CellIndex| -> Option<(Site, bool)> {
-        let c = diagram.cell(cell).ok()?;
+    let site = |cell: boostvoronoi::CellIndex| -> Option<(Site, bool)> {
+        let c = diagram.get_cell(cell).ok()?.get();
         let (i, cat) = c.source_index_2();
-        let (a, b) = mm(segs.get(i.usize())?);
+        let (a, b) = mm(segs.get(i)?);
         Some(match cat {
             SourceCategory::Segment => (Site::Segment(a, b), true),
             SourceCategory::SegmentStart => (Site::Point(a), false),
@@ -121,28 +124,33 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
             SourceCategory::SinglePoint => (Site::Point(a), false),
         })
     };
+    let vertex = |v: boostvoronoi::VertexIndex| -> Option<DVec2> {
+        let p = diagram.vertex_get(v).ok()?.get();
+        Some(DVec2::new(p.x(), p.y()) / crate::units::UM_PER_MM)
+    };
     // the kept edges, each as (vertex0, vertex1, samples with radii)
     let mut kept: Vec<AxisEdge> = Vec::new();
     for e in diagram.edges() {
+        let e = e.get();
         let id = e.id();
         let Ok(twin) = e.twin() else { continue };
-        if twin.usize() < id.usize() || !e.is_primary() {
+        if twin.0 < id.0 || !e.is_primary() {
             continue;
         }
         let (Some(v0), Ok(Some(v1))) = (e.vertex0(), diagram.edge_get_vertex1(id)) else {
             continue;
         };
-        let (Ok(p0), Ok(p1)) = (diagram.vertex(v0), diagram.vertex(v1)) else {
+        let (Some(p0), Some(p1)) = (vertex(v0), vertex(v1)) else {
             continue;
         };
-        let (p0, p1) = (
-            DVec2::new(p0.x(), p0.y()) / crate::units::UM_PER_MM,
-            DVec2::new(p1.x(), p1.y()) / crate::units::UM_PER_MM,
-        );
         if !p0.is_finite() || !p1.is_finite() {
             continue;
         }
-        let Some(tc) = diagram.edge(twin).ok().and_then(|t| t.cell().ok()) else {
+        let Some(tc) = diagram
+            .get_edge(twin)
+            .ok()
+            .and_then(|t| t.get().cell().ok())
+        else {
             continue;
         };
         let (Some((s0, seg0)), Some((s1, seg1))) = (e.cell().ok().and_then(site), site(tc)) else {
@@ -174,7 +182,7 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
                     .collect()
             }
         };
-        kept.push((v0.usize(), v1.usize(), samples));
+        kept.push((v0.0, v1.0, samples));
     }
     prune(kept)
 }

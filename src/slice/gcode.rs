@@ -79,6 +79,9 @@ struct Writer<'a> {
     retracted: bool,
     time: f64,
     filament: f64,
+    /// Keep the state and the estimates, write no text (the first pass of
+    /// [`write`]).
+    dry: bool,
 }
 
 /// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
@@ -117,8 +120,10 @@ fn push_fixed(out: &mut String, v: f64, places: usize) {
 
 impl Writer<'_> {
     fn line(&mut self, s: &str) {
-        self.out.push_str(s);
-        self.out.push('\n');
+        if !self.dry {
+            self.out.push_str(s);
+            self.out.push('\n');
+        }
     }
 
     fn e_word(&mut self, de: f64) -> String {
@@ -130,8 +135,10 @@ impl Writer<'_> {
     /// Append ` E…` for `de` more filament to `out`, counting it.
     fn push_e(&mut self, out: &mut String, de: f64) {
         self.e += de;
-        out.push('E');
-        push_fixed(out, if self.s.relative_e { de } else { self.e }, 5);
+        if !self.dry {
+            out.push('E');
+            push_fixed(out, if self.s.relative_e { de } else { self.e }, 5);
+        }
     }
 
     fn retract(&mut self) {
@@ -171,14 +178,16 @@ impl Writer<'_> {
     fn xy_to(&mut self, q: DVec2, speed: f64) {
         let d = q.distance(self.pos.truncate());
         if d > 1e-9 {
-            let o = &mut self.out;
-            o.push_str("G0 X");
-            push_fixed(o, q.x, 3);
-            o.push_str(" Y");
-            push_fixed(o, q.y, 3);
-            o.push_str(" F");
-            push_fixed(o, speed * 60.0, 0);
-            o.push('\n');
+            if !self.dry {
+                let o = &mut self.out;
+                o.push_str("G0 X");
+                push_fixed(o, q.x, 3);
+                o.push_str(" Y");
+                push_fixed(o, q.y, 3);
+                o.push_str(" F");
+                push_fixed(o, speed * 60.0, 0);
+                o.push('\n');
+            }
             self.time += move_time(d, speed, self.p.max_acceleration);
             self.pos.x = q.x;
             self.pos.y = q.y;
@@ -213,6 +222,12 @@ impl Writer<'_> {
             return 0.0;
         }
         self.filament += d * e_per_mm;
+        if self.dry {
+            self.e += d * e_per_mm;
+            self.pos.x = q.x;
+            self.pos.y = q.y;
+            return d;
+        }
         let mut o = std::mem::take(&mut self.out);
         o.push_str("G1 X");
         push_fixed(&mut o, q.x, 3);
@@ -287,9 +302,12 @@ pub fn slice(
     Ok(write(&plan, s, m, p, title))
 }
 
-/// The G-code of a plan, with its estimates.
+/// The G-code of a plan, with its estimates. A first pass keeps only the
+/// machine's state (position, E, retraction) and the estimates, layer by
+/// layer; then the layers' text is written in parallel from their start
+/// states and joined in order, the same text a single pass writes.
 pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) -> Output {
-    let offset = plan.offset;
+    use rayon::prelude::*;
     let mut w = Writer {
         s,
         m,
@@ -300,6 +318,7 @@ pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) 
         retracted: false,
         time: 0.0,
         filament: 0.0,
+        dry: false,
     };
     w.line(fill_template(&p.start_gcode, m, p).trim_end());
     w.line("G21 ; millimetres");
@@ -310,91 +329,35 @@ pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) 
         "M82 ; absolute E"
     });
     w.line("G92 E0");
-    let fil_area = std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2);
-    w.pos = DVec3::new(0.0, 0.0, 0.0);
-    for (i, layer) in plan.layers.iter().enumerate() {
-        let z = layer.z;
-        let _ = writeln!(w.out, ";LAYER:{i}");
-        let _ = writeln!(w.out, ";Z:{z:.3}");
-        if i == 1 {
-            if m.nozzle_temperature != m.first_layer_nozzle_temperature {
-                w.line(&format!("M104 S{}", m.nozzle_temperature));
-            }
-            if m.bed_temperature != m.first_layer_bed_temperature {
-                w.line(&format!("M140 S{}", m.bed_temperature));
-            }
-        }
-        let fan = if i == 0 { m.first_layer_fan } else { m.fan };
-        if i <= 1 {
-            w.line(&format!("M106 S{:.0}", fan / 100.0 * 255.0));
-        }
-        let (h, flow) = (layer.height, layer.flow);
-        // E per mm for a bead `w` wide
-        let e_per_mm = |w: f64| bead_area(h, w) / fil_area * flow;
-        let mut role = None;
-        // the layer's first move: up to z (never down onto the print)
-        if z > w.pos.z {
-            w.z_to(z);
-        }
-        for step in &layer.steps {
-            let path = &step.path;
-            if role != Some(path.role) {
-                let _ = writeln!(w.out, ";TYPE:{}", path.role.tag());
-                role = Some(path.role);
-            }
-            let speed = step.speed;
-            let start = path.pts[0] + offset;
-            w.travel(start, z, step.retract);
-            w.z_to(z);
-            w.unretract();
-            // each segment at the mean width of its ends
-            for (k, q) in path.pts.iter().enumerate().skip(1) {
-                let width = (path.widths[k - 1] + path.widths[k]) * 0.5;
-                w.extrude(*q + offset, e_per_mm(width), speed);
-            }
-            w.path_time(&path.pts, speed);
-        }
-        if let Some(k) = plan.pauses.iter().position(|x| x.after_layer == i) {
-            let hz = plan.pauses[k].height;
-            let _ = writeln!(
-                w.out,
-                ";PAUSE {} of {}: the adhesion layer is done at {hz} mm; lay the fabric ({} mm)",
-                k + 1,
-                plan.pauses.len(),
-                plan.pauses[k].fabric_offset
-            );
-            w.retract();
-            let safe = z + p.pause_lift;
-            w.z_to(safe);
-            w.xy_to(DVec2::from(p.park), m.travel_speed);
-            if let Some(t) = m.standby_temperature {
-                w.line(&format!("M104 S{t} ; standby while the fabric goes down"));
-            }
-            w.line("M117 Lay the fabric, then resume");
-            let cmd = p.pause_command();
-            if cmd == "M0" {
-                w.line("M0 Lay the fabric and press to resume");
-            } else {
-                w.line(cmd);
-            }
-            w.line(";RESUME");
-            if m.standby_temperature.is_some() {
-                w.line(&format!("M109 S{} ; reheat and wait", m.nozzle_temperature));
-            }
-            // prime at the park position, away from the fabric
-            w.unretract();
-            let e = w.e_word(PRIME);
-            w.filament += PRIME;
-            w.line(&format!(
-                "G1 {e} F{:.0} ; prime away from the fabric",
-                m.retract_speed.min(5.0) * 60.0
-            ));
-            w.time += PRIME / m.retract_speed.min(5.0);
-            w.retract();
-            // the next layer's first point: XY first at the safe height, then Z
-            w.pos.z = safe;
-        }
+    let head = std::mem::take(&mut w.out);
+    // the first pass: each layer's start state, and the estimates
+    w.dry = true;
+    let mut starts = Vec::with_capacity(plan.layers.len());
+    for i in 0..plan.layers.len() {
+        starts.push((w.pos, w.e, w.retracted));
+        w.layer(plan, i);
     }
+    let chunks: Vec<String> = starts
+        .par_iter()
+        .enumerate()
+        .map(|(i, &(pos, e, retracted))| {
+            let mut lw = Writer {
+                s,
+                m,
+                p,
+                out: String::with_capacity(1 << 16),
+                pos,
+                e,
+                retracted,
+                time: 0.0,
+                filament: 0.0,
+                dry: false,
+            };
+            lw.layer(plan, i);
+            lw.out
+        })
+        .collect();
+    w.dry = false;
     w.retract();
     w.line(fill_template(&p.end_gcode, m, p).trim_end());
     let mass = w.filament * std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2) * m.density
@@ -410,12 +373,116 @@ pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) 
         time: w.time,
         filament: w.filament,
         mass,
-        offset,
+        offset: plan.offset,
     };
     let header = header(&out, s, m, p, title);
-    Output {
-        gcode: header + &w.out,
-        ..out
+    let mut text = String::with_capacity(
+        header.len() + head.len() + chunks.iter().map(String::len).sum::<usize>() + w.out.len(),
+    );
+    text.push_str(&header);
+    text.push_str(&head);
+    for c in &chunks {
+        text.push_str(c);
+    }
+    text.push_str(&w.out);
+    Output { gcode: text, ..out }
+}
+
+impl Writer<'_> {
+    /// Layer `i` of the plan, and the pause after it if there is one.
+    fn layer(&mut self, plan: &Plan, i: usize) {
+        let (s, m, p) = (self.s, self.m, self.p);
+        let _ = s;
+        let offset = plan.offset;
+        let layer = &plan.layers[i];
+        let z = layer.z;
+        if !self.dry {
+            let _ = writeln!(self.out, ";LAYER:{i}");
+            let _ = writeln!(self.out, ";Z:{z:.3}");
+        }
+        if i == 1 {
+            if m.nozzle_temperature != m.first_layer_nozzle_temperature {
+                self.line(&format!("M104 S{}", m.nozzle_temperature));
+            }
+            if m.bed_temperature != m.first_layer_bed_temperature {
+                self.line(&format!("M140 S{}", m.bed_temperature));
+            }
+        }
+        let fan = if i == 0 { m.first_layer_fan } else { m.fan };
+        if i <= 1 {
+            self.line(&format!("M106 S{:.0}", fan / 100.0 * 255.0));
+        }
+        let fil_area = std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2);
+        let (h, flow) = (layer.height, layer.flow);
+        // E per mm for a bead `w` wide
+        let e_per_mm = |w: f64| bead_area(h, w) / fil_area * flow;
+        let mut role = None;
+        // the layer's first move: up to z (never down onto the print)
+        if z > self.pos.z {
+            self.z_to(z);
+        }
+        for step in &layer.steps {
+            let path = &step.path;
+            if role != Some(path.role) {
+                if !self.dry {
+                    let _ = writeln!(self.out, ";TYPE:{}", path.role.tag());
+                }
+                role = Some(path.role);
+            }
+            let speed = step.speed;
+            let start = path.pts[0] + offset;
+            self.travel(start, z, step.retract);
+            self.z_to(z);
+            self.unretract();
+            // each segment at the mean width of its ends
+            for (k, q) in path.pts.iter().enumerate().skip(1) {
+                let width = (path.widths[k - 1] + path.widths[k]) * 0.5;
+                self.extrude(*q + offset, e_per_mm(width), speed);
+            }
+            self.path_time(&path.pts, speed);
+        }
+        if let Some(k) = plan.pauses.iter().position(|x| x.after_layer == i) {
+            let hz = plan.pauses[k].height;
+            if !self.dry {
+                let _ = writeln!(
+                    self.out,
+                    ";PAUSE {} of {}: the adhesion layer is done at {hz} mm; lay the fabric ({} mm)",
+                    k + 1,
+                    plan.pauses.len(),
+                    plan.pauses[k].fabric_offset
+                );
+            }
+            self.retract();
+            let safe = z + p.pause_lift;
+            self.z_to(safe);
+            self.xy_to(DVec2::from(p.park), m.travel_speed);
+            if let Some(t) = m.standby_temperature {
+                self.line(&format!("M104 S{t} ; standby while the fabric goes down"));
+            }
+            self.line("M117 Lay the fabric, then resume");
+            let cmd = p.pause_command();
+            if cmd == "M0" {
+                self.line("M0 Lay the fabric and press to resume");
+            } else {
+                self.line(cmd);
+            }
+            self.line(";RESUME");
+            if m.standby_temperature.is_some() {
+                self.line(&format!("M109 S{} ; reheat and wait", m.nozzle_temperature));
+            }
+            // prime at the park position, away from the fabric
+            self.unretract();
+            let e = self.e_word(PRIME);
+            self.filament += PRIME;
+            self.line(&format!(
+                "G1 {e} F{:.0} ; prime away from the fabric",
+                m.retract_speed.min(5.0) * 60.0
+            ));
+            self.time += PRIME / m.retract_speed.min(5.0);
+            self.retract();
+            // the next layer's first point: XY first at the safe height, then Z
+            self.pos.z = safe;
+        }
     }
 }
 

@@ -51,6 +51,23 @@ fn rounding(height: f64) -> f64 {
 /// `height` mm high; its `left_out` is the area (mm²) too thin for the
 /// narrowest bead.
 pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
+    // the parts of a layer are apart, and every step stays inside its
+    // part: one part at a time, in parallel, joined in order
+    let parts: Vec<Shell> = region
+        .par_iter()
+        .map(|p| part_shell(std::slice::from_ref(p), height, s))
+        .collect();
+    let mut out = Shell::default();
+    for p in parts {
+        out.paths.extend(p.paths);
+        out.infill.extend(p.infill);
+        out.left_out += p.left_out;
+    }
+    out
+}
+
+/// [`shell`] of one part.
+fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     let sp = s.width - rounding(height);
     let mut paths = Vec::new();
     let mut rest: Vec<Polygon> = Vec::new();
