@@ -22,7 +22,9 @@
 //! ```
 //!
 //! The later stages (relief mesh, check, slice, SCAD export) are drawn in
-//! the README's architecture section. [`edit`] is the terminal editor on
+//! the README's architecture section. The slicer runs layers → paths
+//! (each point with its bead width; `slice::walls` fits them to the part)
+//! → [`slice::plan::Plan`] → `slice::gcode::write`, which only writes text. [`edit`] is the terminal editor on
 //! top of them all: plain state, an update function from keys, and
 //! [`pipeline::rebuild`] so an edit recomputes only the stages after it.
 //!
