@@ -539,7 +539,8 @@ fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
         eprint!("\r\x1b[2K");
     }
     let plan = plan?;
-    let output = tessera::slice::gcode::write(&plan, &su.settings, su.material, su.printer, &title);
+    let output = tessera::slice::gcode::write(&plan, &su.settings, su.material, su.printer, &title)
+        .map_err(|e| usage(&from, e.message.clone(), e.help.as_deref().unwrap_or("")))?;
     Ok(Sliced {
         plan,
         output,

@@ -87,7 +87,16 @@ pub struct Printer {
     pub pause_command: Option<String>,
     /// Bed size, mm.
     pub bed: [f64; 2],
+    /// The build height, mm (`max_z` also names it).
+    #[serde(alias = "max_z")]
     pub max_height: f64,
+    /// The firmware's hottest nozzle and bed, °C: a material asking for
+    /// more is refused before any G-code is written (Klipper's bundled
+    /// Ender-3 configs stop the nozzle at 250 °C).
+    #[serde(default = "default_max_nozzle")]
+    pub max_nozzle_temperature: f64,
+    #[serde(default = "default_max_bed")]
+    pub max_bed_temperature: f64,
     pub nozzle_diameter: f64,
     pub filament_diameter: f64,
     /// mm/s², for the time estimate.
@@ -98,9 +107,19 @@ pub struct Printer {
     pub pause_lift: f64,
     /// Templates: {first_layer_nozzle_temperature}, {nozzle_temperature},
     /// {first_layer_bed_temperature}, {bed_temperature}, {bed_x}, {bed_y},
-    /// {max_height}.
+    /// {max_height}, {park_x}, {park_y} and, for the end, {end_z}: 10 mm
+    /// above the print's top, but never above `max_height` (an absolute
+    /// move, unlike a relative `G91`/`G1 Z10`, can be kept in range).
     pub start_gcode: String,
     pub end_gcode: String,
+}
+
+fn default_max_nozzle() -> f64 {
+    300.0
+}
+
+fn default_max_bed() -> f64 {
+    120.0
 }
 
 impl Printer {
@@ -289,6 +308,32 @@ impl Profiles {
                     self.printers.iter().map(|m| m.profile.name.as_str()),
                 )
             })
+    }
+}
+
+impl Profiles {
+    /// Where a material profile came from: its file, or the embedded copy.
+    pub fn material_origin(&self, name: &str) -> Option<&str> {
+        self.materials
+            .iter()
+            .find(|m| m.profile.name == name)
+            .map(|m| m.origin.as_str())
+    }
+}
+
+/// The text of a material profile and the name to show for it: its file,
+/// or the embedded copy under `<embedded>/materials/`.
+pub fn material_source(name: &str, origin: &str) -> Option<(String, String)> {
+    if origin == "embedded" {
+        let file = format!("{name}.toml");
+        EMBEDDED_MATERIALS
+            .iter()
+            .find(|(f, _)| *f == file)
+            .map(|(f, t)| (format!("<embedded>/materials/{f}"), t.to_string()))
+    } else {
+        std::fs::read_to_string(origin)
+            .ok()
+            .map(|t| (origin.to_string(), t))
     }
 }
 

@@ -627,3 +627,138 @@ fn the_time_estimate_of_hand_worked_paths() {
     }
     assert!((gcode::path_time(&bent, v, a) - 0.23).abs() < 1e-9);
 }
+
+/// Every Z the G-code moves to, and the last XY.
+fn zs_and_last_xy(src: &str) -> (Vec<(usize, f64)>, DVec2) {
+    let mut zs = Vec::new();
+    let mut xy = DVec2::ZERO;
+    for l in parse(src) {
+        assert!(
+            !l.is('G', 91.0),
+            "line {}: relative moves cannot be kept in range",
+            l.no + 1
+        );
+        if l.is_move() {
+            if let Some(z) = l.get('Z') {
+                zs.push((l.no, z));
+            }
+            xy = DVec2::new(l.get('X').unwrap_or(xy.x), l.get('Y').unwrap_or(xy.y));
+        }
+    }
+    (zs, xy)
+}
+
+#[test]
+fn lifts_stay_below_the_build_height_and_the_print_ends_parked() {
+    // a 240 mm tower on a 250 mm printer, paused at 225 mm on 0.5 mm of
+    // fabric: the pause lift (30 mm) and the end lift (10 mm) would reach
+    // 255.5 and 250.5 mm; both stop at 250
+    let s = Settings {
+        adhesion_height: 1.0,
+        pause_at: vec![225.0],
+        fabric_thickness: 0.5,
+        ..Settings::default()
+    };
+    for name in ["generic-marlin", "klipper"] {
+        let prn = printer(name);
+        assert_eq!(prn.max_height, 250.0);
+        let o = slice(&cube(10.0, 240.0), &s, &material("pla"), &prn);
+        let (zs, last) = zs_and_last_xy(&o.gcode);
+        let top = zs.iter().map(|z| z.1).fold(0.0, f64::max);
+        assert!(top <= prn.max_height, "{name}: Z {top}");
+        // the pause at 225 mm lifts to the build height, not 255
+        assert!(
+            zs.iter().any(|z| z.1 == 250.0),
+            "{name}: lifted to the limit"
+        );
+        assert_eq!(
+            last,
+            DVec2::new(prn.park[0], prn.park[1]),
+            "{name}: parked at the end"
+        );
+    }
+    // a 245 mm tower with two pauses of 0.5 mm fabric is 246 mm on the
+    // fabric: still fits; at 249.5 mm it does not
+    let tall = Settings {
+        pause_at: vec![100.0],
+        ..s.clone()
+    };
+    let prn = printer("generic-marlin");
+    assert!(
+        gcode::slice(
+            &cube(10.0, 245.0),
+            &tall,
+            &material("pla"),
+            &prn,
+            "t",
+            &|_, _| {}
+        )
+        .is_ok()
+    );
+    let e = gcode::slice(
+        &cube(10.0, 249.5),
+        &tall,
+        &material("pla"),
+        &prn,
+        "t",
+        &|_, _| {},
+    )
+    .unwrap_err();
+    assert!(
+        e.message.contains("250.5 mm on the fabric"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn a_number_that_is_not_finite_never_reaches_the_gcode() {
+    let mut m = material("pla");
+    m.flow = f64::NAN;
+    let e = gcode::slice(
+        &cube(10.0, 2.0),
+        &pause_settings(),
+        &m,
+        &printer("generic-marlin"),
+        "t",
+        &|_, _| {},
+    )
+    .unwrap_err();
+    assert!(e.message.contains("not a finite number"), "{}", e.message);
+}
+
+#[test]
+fn a_material_hotter_than_the_firmware_is_a_located_error() {
+    // ABS at 255 °C on the klipper profile (max 250 °C, as Klipper's
+    // bundled Ender-3 configs)
+    let out = assert_cmd::Command::cargo_bin("tessera")
+        .unwrap()
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("TESSERA_PROFILES", "/nonexistent")
+        .args([
+            "slice",
+            "fixtures/rule-r1-replace.toml",
+            "--material",
+            "abs",
+            "--printer",
+            "klipper",
+            "-o",
+        ])
+        .arg(std::env::temp_dir().join("tessera-abs-klipper.gcode"))
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("abs.toml:4:1:"), "{err}");
+    assert!(
+        err.contains("nozzle_temperature = 255") && err.contains("= 250 °C"),
+        "{err}"
+    );
+    assert!(err.contains("help: nozzle_temperature = 0 to 250"), "{err}");
+    assert!(
+        !std::env::temp_dir()
+            .join("tessera-abs-klipper.gcode")
+            .exists()
+    );
+}

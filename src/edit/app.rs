@@ -1413,7 +1413,8 @@ fn slice_design(
     };
     let plan = crate::slice::plan::plan(&mesh, &su.settings, su.material, su.printer, &tick)
         .map_err(|e| describe(&e, p))?;
-    let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file);
+    let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)
+        .map_err(|e| describe(&e, p))?;
     let fits = crate::slice::report::plan_fits(&plan);
     let mut fit = crate::slice::report::Fit::default();
     let first_on_fabric = plan.pauses.first().map_or(0, |x| x.after_layer + 1);

@@ -32,6 +32,8 @@ use crate::profile::{Material, Printer};
 
 /// Safe travel height change speed, mm/s.
 const Z_SPEED: f64 = 10.0;
+/// How far the nozzle rises over the print at the end, mm ({end_z}).
+const END_LIFT: f64 = 10.0;
 /// Filament primed after a pause, mm (beyond undoing the retraction).
 const PRIME: f64 = 3.0;
 
@@ -82,6 +84,8 @@ struct Writer<'a> {
     /// Keep the state and the estimates, write no text (the first pass of
     /// [`write`]).
     dry: bool,
+    /// A number that is not finite was to be written.
+    bad: bool,
 }
 
 /// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
@@ -135,6 +139,7 @@ impl Writer<'_> {
     /// Append ` E…` for `de` more filament to `out`, counting it.
     fn push_e(&mut self, out: &mut String, de: f64) {
         self.e += de;
+        self.bad |= !self.e.is_finite();
         if !self.dry {
             out.push('E');
             push_fixed(out, if self.s.relative_e { de } else { self.e }, 5);
@@ -168,6 +173,7 @@ impl Writer<'_> {
     }
 
     fn z_to(&mut self, z: f64) {
+        self.bad |= !z.is_finite();
         if (z - self.pos.z).abs() > 1e-9 {
             self.line(&format!("G1 Z{z:.3} F{:.0}", Z_SPEED * 60.0));
             self.time += (z - self.pos.z).abs() / Z_SPEED;
@@ -177,6 +183,7 @@ impl Writer<'_> {
 
     fn xy_to(&mut self, q: DVec2, speed: f64) {
         let d = q.distance(self.pos.truncate());
+        self.bad |= !(q.is_finite() && speed.is_finite());
         if d > 1e-9 {
             if !self.dry {
                 let o = &mut self.out;
@@ -205,7 +212,7 @@ impl Writer<'_> {
             self.retract();
             // up (never down before the XY move: after a pause the nozzle
             // is high above the fabric and comes down only over the start)
-            let hop = (z + self.m.z_hop).max(self.pos.z);
+            let hop = (z + self.m.z_hop).min(self.p.max_height).max(self.pos.z);
             self.z_to(hop);
             self.xy_to(q, self.m.travel_speed);
             self.z_to(z);
@@ -218,6 +225,7 @@ impl Writer<'_> {
     /// path, see [`Writer::path_time`]).
     fn extrude(&mut self, q: DVec2, e_per_mm: f64, speed: f64) -> f64 {
         let d = q.distance(self.pos.truncate());
+        self.bad |= !(q.is_finite() && e_per_mm.is_finite() && speed.is_finite());
         if d < 1e-6 {
             return 0.0;
         }
@@ -272,7 +280,7 @@ pub fn path_time(pts: &[DVec2], speed: f64, a: f64) -> f64 {
     time
 }
 
-fn fill_template(t: &str, m: &Material, p: &Printer) -> String {
+fn fill_template(t: &str, m: &Material, p: &Printer, end_z: f64) -> String {
     t.replace(
         "{first_layer_nozzle_temperature}",
         &format!("{}", m.first_layer_nozzle_temperature),
@@ -286,6 +294,9 @@ fn fill_template(t: &str, m: &Material, p: &Printer) -> String {
     .replace("{bed_x}", &format!("{}", p.bed[0]))
     .replace("{bed_y}", &format!("{}", p.bed[1]))
     .replace("{max_height}", &format!("{}", p.max_height))
+    .replace("{park_x}", &format!("{}", p.park[0]))
+    .replace("{park_y}", &format!("{}", p.park[1]))
+    .replace("{end_z}", &format!("{:.3}", end_z))
 }
 
 /// Slice `mesh` and write G-code: [`plan`] then [`write`]. `tick(done,
@@ -299,14 +310,20 @@ pub fn slice(
     tick: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Output, Problem> {
     let plan = plan(mesh, s, m, p, tick)?;
-    Ok(write(&plan, s, m, p, title))
+    write(&plan, s, m, p, title)
 }
 
 /// The G-code of a plan, with its estimates. A first pass keeps only the
 /// machine's state (position, E, retraction) and the estimates, layer by
 /// layer; then the layers' text is written in parallel from their start
 /// states and joined in order, the same text a single pass writes.
-pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) -> Output {
+pub fn write(
+    plan: &Plan,
+    s: &Settings,
+    m: &Material,
+    p: &Printer,
+    title: &str,
+) -> Result<Output, Problem> {
     use rayon::prelude::*;
     let mut w = Writer {
         s,
@@ -319,8 +336,9 @@ pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) 
         time: 0.0,
         filament: 0.0,
         dry: false,
+        bad: false,
     };
-    w.line(fill_template(&p.start_gcode, m, p).trim_end());
+    w.line(fill_template(&p.start_gcode, m, p, 0.0).trim_end());
     w.line("G21 ; millimetres");
     w.line("G90 ; absolute XYZ");
     w.line(if s.relative_e {
@@ -337,7 +355,7 @@ pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) 
         starts.push((w.pos, w.e, w.retracted));
         w.layer(plan, i);
     }
-    let chunks: Vec<String> = starts
+    let chunks: Vec<(String, bool)> = starts
         .par_iter()
         .enumerate()
         .map(|(i, &(pos, e, retracted))| {
@@ -352,14 +370,26 @@ pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) 
                 time: 0.0,
                 filament: 0.0,
                 dry: false,
+                bad: false,
             };
             lw.layer(plan, i);
-            lw.out
+            (lw.out, lw.bad)
         })
         .collect();
+    // the last line of defence: no G-code with a number that is not one
+    if w.bad || chunks.iter().any(|c| c.1) || !(w.time.is_finite() && w.filament.is_finite()) {
+        return Err(Problem::new(
+            vec![crate::error::Key::Field("print".into())],
+            "the settings and profiles give a move or an amount that is not a finite number",
+        )
+        .help("check the material and printer profiles for zero, negative or non-numeric values"));
+    }
+    let chunks: Vec<String> = chunks.into_iter().map(|c| c.0).collect();
     w.dry = false;
     w.retract();
-    w.line(fill_template(&p.end_gcode, m, p).trim_end());
+    let top = plan.layers.last().map_or(0.0, |l| l.z);
+    let end_z = (top + END_LIFT).min(p.max_height).max(top);
+    w.line(fill_template(&p.end_gcode, m, p, end_z).trim_end());
     let mass = w.filament * std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2) * m.density
         / 1000.0;
     let out = Output {
@@ -385,7 +415,7 @@ pub fn write(plan: &Plan, s: &Settings, m: &Material, p: &Printer, title: &str) 
         text.push_str(c);
     }
     text.push_str(&w.out);
-    Output { gcode: text, ..out }
+    Ok(Output { gcode: text, ..out })
 }
 
 impl Writer<'_> {
@@ -453,7 +483,8 @@ impl Writer<'_> {
                 );
             }
             self.retract();
-            let safe = z + p.pause_lift;
+            // lifted by pause_lift, but never past the build height
+            let safe = (z + p.pause_lift).min(p.max_height).max(z);
             self.z_to(safe);
             self.xy_to(DVec2::from(p.park), m.travel_speed);
             if let Some(t) = m.standby_temperature {

@@ -133,12 +133,16 @@ pub fn plan(
             "use a smaller fabric or design, or a printer with a larger bed",
         ));
     }
-    if size.z + s.fabric_thickness > p.max_height {
+    // every pause raises what follows by the fabric
+    let pause_count = 1 + s.pause_at.len();
+    if size.z + s.fabric_thickness * pause_count as f64 > p.max_height {
         return Err(problem(
             "printer",
             format!(
-                "the model is {:.1} mm high, more than the printer's {} mm",
-                size.z, p.max_height
+                "the model is {:.1} mm high, {:.1} mm on the fabric, more than the printer's {} mm",
+                size.z,
+                size.z + s.fabric_thickness * pause_count as f64,
+                p.max_height
             ),
             "a lower relief or a taller printer",
         ));

@@ -55,6 +55,7 @@ pub fn setup<'a>(
         .unwrap_or_else(|| DEFAULT_PRINTER.into());
     let material = profiles.material(&mat_name, from)?;
     let printer = profiles.printer(&prn_name, from)?;
+    within_firmware(profiles, material, printer)?;
     let mut st = Settings::for_print(print, printer);
     let check = |what: &str, v: f64, lo: f64, hi: f64| -> Result<f64> {
         if v.is_finite() && v >= lo && v <= hi {
@@ -101,4 +102,76 @@ pub fn setup<'a>(
         material,
         printer,
     })
+}
+
+/// Refuse a material whose temperatures the printer's firmware would not
+/// reach (or that are below zero): a located error in the material's
+/// profile, before any G-code is written.
+fn within_firmware(profiles: &Profiles, m: &Material, p: &Printer) -> Result<()> {
+    let nozzle = [
+        ("nozzle_temperature", Some(m.nozzle_temperature)),
+        (
+            "first_layer_nozzle_temperature",
+            Some(m.first_layer_nozzle_temperature),
+        ),
+        ("standby_temperature", m.standby_temperature),
+    ];
+    let bed = [
+        ("bed_temperature", Some(m.bed_temperature)),
+        (
+            "first_layer_bed_temperature",
+            Some(m.first_layer_bed_temperature),
+        ),
+    ];
+    let limits = nozzle
+        .iter()
+        .map(|x| (x, p.max_nozzle_temperature, "max_nozzle_temperature"))
+        .chain(
+            bed.iter()
+                .map(|x| (x, p.max_bed_temperature, "max_bed_temperature")),
+        );
+    for (&(field, v), max, limit) in limits {
+        let Some(v) = v else { continue };
+        if v >= 0.0 && v <= max {
+            continue;
+        }
+        let origin = profiles.material_origin(&m.name).unwrap_or("embedded");
+        let (file, text) = crate::profile::material_source(&m.name, origin)
+            .unwrap_or_else(|| (origin.to_string(), String::new()));
+        // the field's line, for the location
+        let (line, column) = text
+            .lines()
+            .enumerate()
+            .find_map(|(i, l)| {
+                let t = l.trim_start();
+                let rest = t.strip_prefix(field)?;
+                rest.trim_start()
+                    .starts_with('=')
+                    .then(|| (i + 1, l.len() - t.len() + 1))
+            })
+            .unwrap_or((1, 1));
+        let message = if v < 0.0 || !v.is_finite() {
+            format!(
+                "material {:?}: {field} = {v} °C is not a temperature a heater can hold",
+                m.name
+            )
+        } else {
+            format!(
+                "material {:?}: {field} = {v} °C is above what printer {:?} allows ({limit} = {max} °C): its firmware would stop the print",
+                m.name, p.name
+            )
+        };
+        return Err(Error::Input(vec![crate::error::Diagnostic {
+            file,
+            line,
+            column,
+            rule: None,
+            key: Some(field.to_string()),
+            message,
+            help: Some(format!(
+                "{field} = 0 to {max} for this printer; or a printer profile whose firmware allows more ({limit})"
+            )),
+        }]));
+    }
+    Ok(())
 }
