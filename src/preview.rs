@@ -240,6 +240,38 @@ pub fn render_paths(paths: &[Vec<DVec2>], view: BBox, marks: &[DVec2], o: Option
     render_all(std::iter::empty(), view, None, paths, marks, o)
 }
 
+/// How a view fits the raster: dots per cell, the view's size (mm), the
+/// capped cells and the dots per mm that fit both ways.
+struct Fit {
+    dots_x: usize,
+    dots_y: usize,
+    size: DVec2,
+    cols: usize,
+    rows: usize,
+    k: f64,
+}
+
+impl Fit {
+    fn of(view: BBox, o: Options) -> Fit {
+        let (dots_x, dots_y) = match o.style {
+            Style::Braille => (2, 4),
+            Style::Ascii => (1, 2),
+        };
+        let size = view.size().max(DVec2::splat(1e-6));
+        // a cap on the raster, whatever size the terminal claims
+        let (cols, rows) = (o.cols.clamp(1, MAX_COLS), o.rows.clamp(1, MAX_ROWS));
+        let k = ((cols * dots_x) as f64 / size.x).min((rows * dots_y) as f64 / size.y);
+        Fit {
+            dots_x,
+            dots_y,
+            size,
+            cols,
+            rows,
+            k,
+        }
+    }
+}
+
 /// Toolpaths with their bead widths (extrusion widths per point, mm):
 /// beads under 3/4 of `nominal` are drawn dashed, beads over 5/4 of it
 /// drawn three dots wide, so thin and thick beads look different at any
@@ -251,13 +283,7 @@ pub fn render_beads(
     view: BBox,
     o: Options,
 ) -> Vec<String> {
-    let (dots_x, dots_y) = match o.style {
-        Style::Braille => (2, 4),
-        Style::Ascii => (1, 2),
-    };
-    let size = view.size().max(DVec2::splat(1e-6));
-    let (cols, rows) = (o.cols.clamp(1, MAX_COLS), o.rows.clamp(1, MAX_ROWS));
-    let dot = 1.0 / ((cols * dots_x) as f64 / size.x).min((rows * dots_y) as f64 / size.y);
+    let dot = 1.0 / Fit::of(view, o).k;
     let mut drawn: Vec<Vec<DVec2>> = Vec::with_capacity(paths.len());
     for (i, p) in paths.iter().enumerate() {
         let w = widths.get(i).filter(|w| w.len() == p.len());
@@ -303,15 +329,14 @@ fn render_all<'a>(
     marks: &[DVec2],
     o: Options,
 ) -> Vec<String> {
-    let (dots_x, dots_y) = match o.style {
-        Style::Braille => (2, 4),
-        Style::Ascii => (1, 2),
-    };
-    let size = view.size().max(DVec2::splat(1e-6));
-    // a cap on the raster, whatever size the terminal claims
-    let (cols, rows) = (o.cols.clamp(1, MAX_COLS), o.rows.clamp(1, MAX_ROWS));
-    // dots per mm so the view fits both ways
-    let k = ((cols * dots_x) as f64 / size.x).min((rows * dots_y) as f64 / size.y);
+    let Fit {
+        dots_x,
+        dots_y,
+        size,
+        cols,
+        rows,
+        k,
+    } = Fit::of(view, o);
     let used_cols = ((size.x * k / dots_x as f64).round() as usize).clamp(1, cols);
     let used_rows = ((size.y * k / dots_y as f64).round() as usize).clamp(1, rows);
     let (cw, ch) = (used_cols * dots_x * SS, used_rows * dots_y * SS);

@@ -274,38 +274,9 @@ fn chain_ids(edges: &[AxisEdge]) -> (Vec<Vec<usize>>, Vec<(usize, usize)>) {
     let degree = |v: usize| at.get(&v).map_or(0, Vec::len);
     let mut used = vec![false; edges.len()];
     let (mut ids, mut ends) = (Vec::new(), Vec::new());
-    let mut starts: Vec<usize> = at.keys().copied().filter(|&v| degree(v) != 2).collect();
-    starts.sort_unstable();
-    for v in starts {
-        for &k0 in &at[&v] {
-            if used[k0] {
-                continue;
-            }
-            let (mut k, mut u) = (k0, v);
-            let mut list = Vec::new();
-            loop {
-                used[k] = true;
-                list.push(k);
-                let e = &edges[k];
-                u = if e.0 == u { e.1 } else { e.0 };
-                if degree(u) != 2 {
-                    break;
-                }
-                match at[&u].iter().find(|&&n| !used[n]) {
-                    Some(&n) => k = n,
-                    None => break,
-                }
-            }
-            ids.push(list);
-            ends.push((v, u));
-        }
-    }
-    // what is left are loops of vertices of degree two
-    for k0 in 0..edges.len() {
-        if used[k0] {
-            continue;
-        }
-        let v = edges[k0].0;
+    // walk from edge `k0` at vertex `v` until a vertex of another degree
+    // than two, or back at `v` (a loop)
+    let mut walk = |k0: usize, v: usize, used: &mut Vec<bool>| {
         let (mut k, mut u) = (k0, v);
         let mut list = Vec::new();
         loop {
@@ -313,13 +284,31 @@ fn chain_ids(edges: &[AxisEdge]) -> (Vec<Vec<usize>>, Vec<(usize, usize)>) {
             list.push(k);
             let e = &edges[k];
             u = if e.0 == u { e.1 } else { e.0 };
+            if degree(u) != 2 || u == v {
+                break;
+            }
             match at[&u].iter().find(|&&n| !used[n]) {
-                Some(&n) if u != v => k = n,
-                _ => break,
+                Some(&n) => k = n,
+                None => break,
             }
         }
         ids.push(list);
         ends.push((v, u));
+    };
+    let mut starts: Vec<usize> = at.keys().copied().filter(|&v| degree(v) != 2).collect();
+    starts.sort_unstable();
+    for v in starts {
+        for &k0 in &at[&v] {
+            if !used[k0] {
+                walk(k0, v, &mut used);
+            }
+        }
+    }
+    // what is left are loops of vertices of degree two
+    for k0 in 0..edges.len() {
+        if !used[k0] {
+            walk(k0, edges[k0].0, &mut used);
+        }
     }
     (ids, ends)
 }
