@@ -133,58 +133,101 @@ pub fn read(path: &Path) -> Result<Mesh> {
 
 fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
     let help = "an STL file is either ASCII (`solid … facet … endsolid`) or binary (80-byte header, triangle count, 50 bytes a triangle)";
-    // a binary STL's size must match its triangle count; an ASCII one starts with "solid"
-    let looks_ascii = bytes.len() >= 5
-        && bytes[..5].eq_ignore_ascii_case(b"solid")
-        && bytes.iter().take(1024).all(|b| b.is_ascii());
-    if !looks_ascii {
-        if bytes.len() < 84 {
-            return Err(bad(
-                path,
-                format!("{} bytes is too short for a binary STL", bytes.len()),
-                help,
-            ));
-        }
+    // binary when the size is 84 + 50 bytes a triangle, whatever the
+    // header says (many CAD exporters start it with "solid"); else ASCII,
+    // which may have white space before "solid"
+    let binary_size = bytes.len() >= 84 && {
         let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
-        let want = 84 + 50 * n;
-        if want != bytes.len() as u64 {
-            return Err(bad(
-                path,
-                format!(
-                    "a binary STL of {n} triangles is {want} bytes, this file is {}",
-                    bytes.len()
-                ),
-                help,
-            ));
+        84 + 50 * n == bytes.len() as u64
+    };
+    let body = bytes.trim_ascii_start();
+    let ascii = !binary_size && body.len() >= 5 && body[..5].eq_ignore_ascii_case(b"solid");
+    let m = if binary_size {
+        binary_stl(bytes)
+    } else if ascii {
+        let mut cur = std::io::Cursor::new(body);
+        let im = stl_io::read_stl(&mut cur)
+            .map_err(|e| bad(path, format!("cannot read STL: {e}"), help))?;
+        Mesh {
+            vertices: im
+                .vertices
+                .iter()
+                .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
+                .collect(),
+            triangles: im
+                .faces
+                .iter()
+                .map(|f| f.vertices.map(|k| k as u32))
+                .collect(),
         }
-    }
-    let mut cur = std::io::Cursor::new(bytes);
-    let im =
-        stl_io::read_stl(&mut cur).map_err(|e| bad(path, format!("cannot read STL: {e}"), help))?;
-    let vertices = im
-        .vertices
-        .iter()
-        .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
-        .collect();
-    let triangles = im
-        .faces
-        .iter()
-        .map(|f| {
-            [
-                f.vertices[0] as u32,
-                f.vertices[1] as u32,
-                f.vertices[2] as u32,
-            ]
-        })
-        .collect();
-    let m = Mesh {
-        vertices,
-        triangles,
+    } else if bytes.len() < 84 {
+        return Err(bad(
+            path,
+            format!(
+                "{} bytes is too short for a binary STL, and it is not ASCII STL",
+                bytes.len()
+            ),
+            help,
+        ));
+    } else {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+        return Err(bad(
+            path,
+            format!(
+                "not ASCII STL, and a binary STL of {n} triangles is {} bytes, this file is {}",
+                84 + 50 * n,
+                bytes.len()
+            ),
+            help,
+        ));
     };
     if m.triangles.is_empty() {
         return Err(bad(path, "the STL holds no triangles", help));
     }
+    if let Some((k, t)) = m
+        .triangles
+        .iter()
+        .enumerate()
+        .find(|(_, t)| t.iter().any(|&v| !m.vertices[v as usize].is_finite()))
+    {
+        let v = t.map(|i| m.vertices[i as usize]);
+        return Err(bad(
+            path,
+            format!(
+                "triangle {} has a corner that is not a finite number ({}, {}, {})",
+                k + 1,
+                v[0],
+                v[1],
+                v[2]
+            ),
+            "re-export the mesh from its CAD program; every coordinate must be a number",
+        ));
+    }
     Ok(m)
+}
+
+/// A binary STL (its size already checked), corners that are the same
+/// bits shared.
+fn binary_stl(bytes: &[u8]) -> Mesh {
+    let n = (bytes.len() - 84) / 50;
+    let mut m = Mesh::default();
+    let mut index: crate::fasthash::FastMap<[u32; 3], u32> = Default::default();
+    let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
+    for t in 0..n {
+        let base = 84 + 50 * t + 12;
+        let mut tri = [0u32; 3];
+        for (c, slot) in tri.iter_mut().enumerate() {
+            let o = base + 12 * c;
+            let v = [f(o), f(o + 4), f(o + 8)];
+            *slot = *index.entry(v.map(f32::to_bits)).or_insert_with(|| {
+                m.vertices
+                    .push(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64));
+                (m.vertices.len() - 1) as u32
+            });
+        }
+        m.triangles.push(tri);
+    }
+    m
 }
 
 fn read_obj(path: &Path) -> Result<Mesh> {
