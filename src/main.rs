@@ -52,6 +52,7 @@ enum Cmd {
     /// Check printability: thickness, gap and curvature radius against the
     /// pattern's print limits, plus bed fit, island size, relief height and
     /// overhang. Exit code 0 when clean, 1 with violations, 2 on bad input.
+    #[command(allow_negative_numbers = true)]
     Check {
         pattern: Option<PathBuf>,
         /// The report as JSON.
@@ -138,6 +139,7 @@ enum Cmd {
     },
     /// Slice a pattern's relief (or a mesh) into G-code with the textile
     /// pause: adhesion layer, pause for the fabric, the texture onto it.
+    #[command(allow_negative_numbers = true)]
     Slice {
         /// A pattern (.toml) or a mesh (.stl, .obj).
         input: Option<PathBuf>,
@@ -156,6 +158,7 @@ enum Cmd {
     },
     /// Show one layer's toolpaths as braille: of a G-code file, or of a
     /// pattern sliced with the same options as `slice`.
+    #[command(allow_negative_numbers = true)]
     Layers {
         /// A .gcode file, a pattern (.toml) or a mesh (.stl, .obj).
         input: Option<PathBuf>,

@@ -458,3 +458,55 @@ fn bad_meshes_and_mesh_outputs_are_exit_2() {
         .stderr(predicate::str::contains("relief.wall"));
     assert!(!stl.exists());
 }
+
+#[test]
+fn an_empty_xdg_config_home_counts_as_unset() {
+    let d = tempfile::tempdir().unwrap();
+    let out = tessera()
+        .args(["profiles", "--json"])
+        .env("XDG_CONFIG_HOME", "")
+        .env("HOME", d.path())
+        .env_remove("TESSERA_PROFILES")
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let search: Vec<String> = v["search"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap().to_string())
+        .collect();
+    let home = d
+        .path()
+        .join(".config/tessera/profiles")
+        .display()
+        .to_string();
+    assert_eq!(search, vec!["profiles".to_string(), home], "{search:?}");
+}
+
+#[test]
+fn negative_option_values_reach_the_range_check() {
+    for args in [
+        vec!["slice", "--layer-height", "-1", "-o"],
+        vec!["layers", "--layer-height", "-1"],
+    ] {
+        let d = tempfile::tempdir().unwrap();
+        let mut c = tessera();
+        c.args(&args);
+        if args[0] == "slice" {
+            c.arg(d.path().join("o.gcode"));
+        }
+        let out = c.assert().code(2).get_output().clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains("--layer-height -1 is out of range"), "{err}");
+        // the limits read as people write them (0.8 × a 0.4 mm nozzle)
+        assert!(
+            err.contains("help: 0.04 to 0.32\n") || err.trim_end().ends_with("0.04 to 0.32"),
+            "{err}"
+        );
+        assert!(!d.path().join("o.gcode").exists());
+    }
+}

@@ -65,13 +65,25 @@ pub fn read(path: &Path) -> Option<std::result::Result<Pattern, String>> {
     )
 }
 
-/// Move a recovery file that cannot be offered out of the way (to
-/// `NAME.old`), so the next change does not overwrite it. Returns where it
-/// went.
+/// Move a recovery file that cannot be offered out of the way, so the
+/// next change does not overwrite it: to `NAME.old`, or, when that is
+/// taken by an earlier one, the first free `NAME.old.1`, `NAME.old.2`, ….
+/// Nothing set aside before is replaced. Returns where it went.
 pub fn set_aside(path: &Path) -> PathBuf {
-    let to = PathBuf::from(format!("{}.old", path.display()));
-    match std::fs::rename(path, &to) {
-        Ok(()) => to,
+    let base = format!("{}.old", path.display());
+    let free = std::iter::once(PathBuf::from(&base))
+        .chain((1..10_000).map(|k| PathBuf::from(format!("{base}.{k}"))))
+        .find(|p| std::fs::symlink_metadata(p).is_err());
+    let Some(to) = free else {
+        return path.to_path_buf();
+    };
+    // a hard link fails if `to` appeared meanwhile, where a rename would
+    // replace it
+    match std::fs::hard_link(path, &to) {
+        Ok(()) => {
+            let _ = std::fs::remove_file(path);
+            to
+        }
         Err(_) => path.to_path_buf(),
     }
 }
@@ -79,4 +91,36 @@ pub fn set_aside(path: &Path) -> PathBuf {
 /// Remove the recovery file (nothing to do when there is none).
 pub fn remove(path: &Path) {
     let _ = std::fs::remove_file(path);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::set_aside;
+
+    #[test]
+    fn setting_aside_never_replaces_an_earlier_one() {
+        let d = tempfile::tempdir().unwrap();
+        let rec = d.path().join(".p.toml.recover");
+        let mut went = Vec::new();
+        for k in 0..3 {
+            std::fs::write(&rec, format!("broken {k}")).unwrap();
+            went.push(set_aside(&rec));
+            assert!(!rec.exists());
+        }
+        let names: Vec<String> = went
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ".p.toml.recover.old",
+                ".p.toml.recover.old.1",
+                ".p.toml.recover.old.2"
+            ]
+        );
+        for (k, p) in went.iter().enumerate() {
+            assert_eq!(std::fs::read_to_string(p).unwrap(), format!("broken {k}"));
+        }
+    }
 }

@@ -64,7 +64,12 @@ pub fn setup<'a>(
             Err(Error::usage(
                 format!("--{what}"),
                 format!("--{what} {v} is out of range"),
-                format!("{lo} to {hi}"),
+                // rounded for people: 0.32, not 0.32000000000000006
+                format!(
+                    "{} to {}",
+                    (lo * 1e6).round() / 1e6,
+                    (hi * 1e6).round() / 1e6
+                ),
             ))
         }
     };
