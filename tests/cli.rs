@@ -510,3 +510,36 @@ fn negative_option_values_reach_the_range_check() {
         assert!(!d.path().join("o.gcode").exists());
     }
 }
+
+#[test]
+fn a_file_of_another_format_is_not_read_as_a_pattern() {
+    let dir = tempfile::tempdir().unwrap();
+    let ply = write(dir.path(), "m.ply", "ply\nformat ascii 1.0\nend_header\n");
+    for cmd in [vec!["preview"], vec!["check"], vec!["info"]] {
+        let out = tessera()
+            .args(&cmd)
+            .arg(&ply)
+            .assert()
+            .code(2)
+            .get_output()
+            .clone();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(
+            err.contains("a .ply file is not a pattern"),
+            "{cmd:?}: {err}"
+        );
+        assert!(
+            err.contains("help: patterns are .toml files; meshes (.stl"),
+            "{err}"
+        );
+    }
+    let gcode = dir.path().join("o.gcode");
+    tessera()
+        .arg("slice")
+        .arg(&ply)
+        .arg("-o")
+        .arg(&gcode)
+        .assert()
+        .code(2);
+    assert!(!gcode.exists());
+}

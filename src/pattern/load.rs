@@ -264,6 +264,18 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
     match path {
         None => parse(DEFAULT_NAME, DEFAULT_SOURCE),
         Some(p) => {
+            // a file named for another format is not read as a pattern
+            if let Some(ext) = p
+                .extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                && ext != "toml"
+            {
+                return Err(Error::usage(
+                    p.display().to_string(),
+                    format!("a .{ext} file is not a pattern"),
+                    "patterns are .toml files; meshes (.stl, binary or ASCII, and .obj) go to info, slice and layers; G-code (.gcode) to layers",
+                ));
+            }
             let text = std::fs::read_to_string(p).map_err(|source| Error::Read {
                 path: p.to_path_buf(),
                 source,
