@@ -1415,14 +1415,7 @@ fn slice_design(
         .map_err(|e| describe(&e, p))?;
     let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)
         .map_err(|e| describe(&e, p))?;
-    let fits = crate::slice::report::plan_fits(&plan);
-    let mut fit = crate::slice::report::Fit::default();
-    let first_on_fabric = plan.pauses.first().map_or(0, |x| x.after_layer + 1);
-    for (l, f) in plan.layers.iter().zip(&fits).skip(first_on_fabric + 1) {
-        if !l.on_fabric {
-            fit.add(f);
-        }
-    }
+    let fit = crate::slice::report::above_fabric(&plan, &crate::slice::report::plan_fits(&plan));
     Ok((
         o,
         plan.toolpaths(),

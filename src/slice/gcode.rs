@@ -421,8 +421,7 @@ pub fn write(
 impl Writer<'_> {
     /// Layer `i` of the plan, and the pause after it if there is one.
     fn layer(&mut self, plan: &Plan, i: usize) {
-        let (s, m, p) = (self.s, self.m, self.p);
-        let _ = s;
+        let (m, p) = (self.m, self.p);
         let offset = plan.offset;
         let layer = &plan.layers[i];
         let z = layer.z;

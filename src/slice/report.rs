@@ -147,10 +147,10 @@ pub fn fit(region: &[Polygon], beads: &[Bead], h: f64, flow: f64) -> Fit {
 }
 
 /// tessera's paths as beads, for a layer `h` mm high.
-pub fn beads_of(paths: &[super::paths::Path], h: f64) -> Vec<Bead> {
+pub fn beads_of<'a>(paths: impl IntoIterator<Item = &'a super::paths::Path>, h: f64) -> Vec<Bead> {
     let round = h * (1.0 - std::f64::consts::FRAC_PI_4);
     paths
-        .iter()
+        .into_iter()
         .map(|p| {
             let mut pts = p.pts.clone();
             let mut feet: Vec<f64> = p.widths.iter().map(|w| w - round).collect();
@@ -241,10 +241,23 @@ pub fn plan_fits(plan: &super::plan::Plan) -> Vec<Fit> {
     plan.layers
         .par_iter()
         .map(|l| {
-            let paths: Vec<super::paths::Path> = l.steps.iter().map(|s| s.path.clone()).collect();
-            fit(&l.region, &beads_of(&paths, l.height), l.height, l.flow)
+            let beads = beads_of(l.steps.iter().map(|s| &s.path), l.height);
+            fit(&l.region, &beads, l.height, l.flow)
         })
         .collect()
+}
+
+/// The sum of the layers above the first layer onto the fabric (which is
+/// fed more on purpose), from [`plan_fits`].
+pub fn above_fabric(plan: &super::plan::Plan, fits: &[Fit]) -> Fit {
+    let first = plan.pauses.first().map_or(0, |p| p.after_layer + 1);
+    let mut above = Fit::default();
+    for (l, f) in plan.layers.iter().zip(fits).skip(first + 1) {
+        if !l.on_fabric {
+            above.add(f);
+        }
+    }
+    above
 }
 
 /// The report `tessera slice --report` prints: a row per layer and the
@@ -271,14 +284,11 @@ pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
             f.volume_ratio()
         );
     };
-    let first_after = plan.pauses.first().map(|p| p.after_layer + 1);
-    let mut above = Fit::default();
     for (i, (l, f)) in plan.layers.iter().zip(&fits).enumerate() {
         row(&mut s, &i.to_string(), Some(l.z), f);
-        if first_after.is_some_and(|k| i > k) && !l.on_fabric {
-            above.add(f);
-        }
     }
+    let first_after = plan.pauses.first().map(|p| p.after_layer + 1);
+    let above = above_fabric(plan, &fits);
     if let Some(k) = first_after.filter(|&k| k < fits.len()) {
         let _ = writeln!(
             s,
