@@ -17,12 +17,14 @@ trap 'rm -rf "$work"' EXIT
 ms() { local s; s=$(date +%s%N); "$@" >"$work/log" 2>&1 || { echo "failed: $*" >&2; tail -5 "$work/log" >&2; return 1; }; echo $(( ($(date +%s%N) - s) / 1000000 )); }
 
 # tessera takes well under a second, where one run is noisy: the median
-# of three (the peers take seconds and run once)
+# of seven after one to warm the caches (the peers take seconds and run
+# once)
+"$tessera" slice "$work/swirl.stl" --material pla -o "$work/tessera.gcode" >/dev/null
 runs=()
-for _ in 1 2 3; do
+for _ in 1 2 3 4 5 6 7; do
   runs+=("$(ms "$tessera" slice "$work/swirl.stl" --material pla -o "$work/tessera.gcode")")
 done
-t=$(printf '%s\n' "${runs[@]}" | sort -n | sed -n 2p)
+t=$(printf '%s\n' "${runs[@]}" | sort -n | sed -n 4p)
 echo "tessera slice           ${t} ms   (median of ${runs[*]} ms)"
 if command -v prusa-slicer >/dev/null; then
   p=$(ms prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \

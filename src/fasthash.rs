@@ -30,3 +30,4 @@ impl Hasher for IntHasher {
 }
 
 pub type FastMap<K, V> = std::collections::HashMap<K, V, BuildHasherDefault<IntHasher>>;
+pub type FastSet<K> = std::collections::HashSet<K, BuildHasherDefault<IntHasher>>;

@@ -14,6 +14,11 @@ use tessera::pipeline::{self, Built, build};
 use tessera::preview::{self, Style};
 use tessera::{stats, svg};
 
+// the slicer's stages allocate many small paths from several threads at
+// once, where glibc's allocator spends a fifth of the time
+#[global_allocator]
+static ALLOC: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "tessera",

@@ -321,10 +321,11 @@ fn the_pause_sequence_of_every_flavour_in_order() {
 
 /// Every XY extrusion move: (layer, length, ΔE, feed mm/min), lengths
 /// from the printed coordinates, ΔE from the printed E (absolute or
-/// relative).
+/// relative), the feed as a firmware keeps it (F is modal).
 fn extrusions(src: &str) -> (Vec<(usize, f64, f64, f64)>, bool) {
     let mut out = Vec::new();
     let (mut x, mut y, mut e) = (0.0, 0.0, 0.0);
+    let mut feed = f64::NAN;
     let mut relative = false;
     let mut layer = 0;
     let mut seen_m83 = false;
@@ -345,13 +346,22 @@ fn extrusions(src: &str) -> (Vec<(usize, f64, f64, f64)>, bool) {
         if !l.is_move() {
             continue;
         }
+        // F is written where it changes, not again on every move
+        if let Some(f) = l.get('F') {
+            assert!(
+                !(l.get('E').is_some() && l.get('X').is_some() && f == feed),
+                "F{f} repeated on an extrusion: {l:?}"
+            );
+            feed = f;
+        }
         let (nx, ny) = (l.get('X').unwrap_or(x), l.get('Y').unwrap_or(y));
         if let Some(ne) = l.get('E') {
             let de = if relative { ne } else { ne - e };
             e = if relative { e + ne } else { ne };
             let d = DVec2::new(nx - x, ny - y).length();
             if d > 0.0 {
-                out.push((layer, d, de, l.get('F').unwrap()));
+                assert!(feed.is_finite(), "an extrusion before any feed: {l:?}");
+                out.push((layer, d, de, feed));
             }
         }
         x = nx;

@@ -83,23 +83,35 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
     if poly.outer.len() < 3 {
         return Vec::new();
     }
+    // the diagram is built about the part's own corner: small numbers
+    // keep its floating-point predicates conclusive, where they would
+    // otherwise fall back to exact arithmetic for nearly parallel edges
+    let (ox, oy) = poly
+        .outer
+        .iter()
+        .fold((i64::MAX, i64::MAX), |(x, y), p| (x.min(p.x), y.min(p.y)));
     let mut segs: Vec<[i32; 4]> = Vec::new();
     for r in poly.rings() {
         for i in 0..r.len() {
             let (a, b) = (r[i], r[(i + 1) % r.len()]);
             if a != b {
-                segs.push([a.x as i32, a.y as i32, b.x as i32, b.y as i32]);
+                segs.push([
+                    (a.x - ox) as i32,
+                    (a.y - oy) as i32,
+                    (b.x - ox) as i32,
+                    (b.y - oy) as i32,
+                ]);
             }
         }
     }
+    let origin = DVec2::new(ox as f64, oy as f64);
     if segs.len() < 3 {
         return Vec::new();
     }
-    let um = |x: i32| x as f64 / crate::units::UM_PER_MM;
     let mm = |s: &[i32; 4]| {
         (
-            DVec2::new(um(s[0]), um(s[1])),
-            DVec2::new(um(s[2]), um(s[3])),
+            (DVec2::new(s[0] as f64, s[1] as f64) + origin) / crate::units::UM_PER_MM,
+            (DVec2::new(s[2] as f64, s[3] as f64) + origin) / crate::units::UM_PER_MM,
         )
     };
     // the diagram's predicates assert on some degenerate inputs; a part
@@ -126,7 +138,7 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
     };
     let vertex = |v: boostvoronoi::VertexIndex| -> Option<DVec2> {
         let p = diagram.vertex_get(v).ok()?.get();
-        Some(DVec2::new(p.x(), p.y()) / crate::units::UM_PER_MM)
+        Some((DVec2::new(p.x(), p.y()) + origin) / crate::units::UM_PER_MM)
     };
     // the kept edges, each as (vertex0, vertex1, samples with radii)
     let mut kept: Vec<AxisEdge> = Vec::new();

@@ -129,7 +129,7 @@ pub fn components(m: &Mesh) -> usize {
             used[v as usize] = true;
         }
     }
-    let mut roots = std::collections::HashSet::new();
+    let mut roots = crate::fasthash::FastSet::default();
     for v in 0..m.vertices.len() as u32 {
         if used[v as usize] {
             roots.insert(find(&mut parent, v));

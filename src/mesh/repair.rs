@@ -2,7 +2,9 @@
 //! degenerate and duplicate faces, make the winding consistent and
 //! outward. Holes and non-manifold edges are reported, not patched.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
+
+use crate::fasthash::{FastMap as HashMap, FastSet};
 
 use serde::Serialize;
 
@@ -54,7 +56,7 @@ pub fn repair(m: &mut Mesh) -> Repairs {
             (p.z / MERGE_DISTANCE).floor() as i64,
         ]
     };
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::default();
     let mut remap: Vec<u32> = Vec::with_capacity(m.vertices.len());
     let mut kept: Vec<glam::DVec3> = Vec::new();
     for p in &m.vertices {
@@ -88,7 +90,7 @@ pub fn repair(m: &mut Mesh) -> Repairs {
         };
         remap.push(id);
     }
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = FastSet::default();
     let mut tris = Vec::with_capacity(m.triangles.len());
     for t in &m.triangles {
         let t = [
@@ -128,7 +130,7 @@ pub fn repair(m: &mut Mesh) -> Repairs {
 /// of faces flipped.
 pub fn orient(m: &mut Mesh) -> usize {
     let n = m.triangles.len();
-    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::default();
     for (i, t) in m.triangles.iter().enumerate() {
         for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             by_edge.entry((u.min(v), u.max(v))).or_default().push(i);

@@ -86,6 +86,10 @@ struct Writer<'a> {
     dry: bool,
     /// A number that is not finite was to be written.
     bad: bool,
+    /// The feed rate last set, mm/min as written (NaN where unknown, as
+    /// after the printer's own G-code): F is modal, so a move at the same
+    /// feed leaves it out.
+    feed: f64,
 }
 
 /// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
@@ -130,6 +134,18 @@ impl Writer<'_> {
         }
     }
 
+    /// ` F…` for `speed` (mm/s) where the feed changes.
+    fn push_feed(&mut self, speed: f64) {
+        let f = (speed * 60.0).round();
+        if f != self.feed {
+            if !self.dry {
+                self.out.push_str(" F");
+                push_fixed(&mut self.out, f, 0);
+            }
+            self.feed = f;
+        }
+    }
+
     fn e_word(&mut self, de: f64) -> String {
         let mut w = String::with_capacity(12);
         self.push_e(&mut w, de);
@@ -154,6 +170,7 @@ impl Writer<'_> {
         let e = self.e_word(-self.m.retract_length);
         let f = self.m.retract_speed * 60.0;
         self.line(&format!("G1 {e} F{f:.0} ; retract"));
+        self.feed = f.round();
         self.time += self.m.retract_length / self.m.retract_speed;
         self.retracted = true;
     }
@@ -169,6 +186,7 @@ impl Writer<'_> {
         let e = self.e_word(self.m.retract_length);
         let f = self.m.retract_speed * 60.0;
         self.line(&format!("G1 {e} F{f:.0} ; unretract"));
+        self.feed = f.round();
         self.time += self.m.retract_length / self.m.retract_speed;
     }
 
@@ -176,6 +194,7 @@ impl Writer<'_> {
         self.bad |= !z.is_finite();
         if (z - self.pos.z).abs() > 1e-9 {
             self.line(&format!("G1 Z{z:.3} F{:.0}", Z_SPEED * 60.0));
+            self.feed = (Z_SPEED * 60.0).round();
             self.time += (z - self.pos.z).abs() / Z_SPEED;
             self.pos.z = z;
         }
@@ -191,9 +210,10 @@ impl Writer<'_> {
                 push_fixed(o, q.x, 3);
                 o.push_str(" Y");
                 push_fixed(o, q.y, 3);
-                o.push_str(" F");
-                push_fixed(o, speed * 60.0, 0);
-                o.push('\n');
+            }
+            self.push_feed(speed);
+            if !self.dry {
+                self.out.push('\n');
             }
             self.time += move_time(d, speed, self.p.max_acceleration);
             self.pos.x = q.x;
@@ -232,6 +252,7 @@ impl Writer<'_> {
         self.filament += d * e_per_mm;
         if self.dry {
             self.e += d * e_per_mm;
+            self.feed = (speed * 60.0).round();
             self.pos.x = q.x;
             self.pos.y = q.y;
             return d;
@@ -243,10 +264,9 @@ impl Writer<'_> {
         push_fixed(&mut o, q.y, 3);
         o.push(' ');
         self.push_e(&mut o, d * e_per_mm);
-        o.push_str(" F");
-        push_fixed(&mut o, speed * 60.0, 0);
-        o.push('\n');
         self.out = o;
+        self.push_feed(speed);
+        self.out.push('\n');
         self.pos.x = q.x;
         self.pos.y = q.y;
         d
@@ -337,6 +357,7 @@ pub fn write(
         filament: 0.0,
         dry: false,
         bad: false,
+        feed: f64::NAN,
     };
     w.line(fill_template(&p.start_gcode, m, p, 0.0).trim_end());
     w.line("G21 ; millimetres");
@@ -352,13 +373,13 @@ pub fn write(
     w.dry = true;
     let mut starts = Vec::with_capacity(plan.layers.len());
     for i in 0..plan.layers.len() {
-        starts.push((w.pos, w.e, w.retracted));
+        starts.push((w.pos, w.e, w.retracted, w.feed));
         w.layer(plan, i);
     }
     let chunks: Vec<(String, bool)> = starts
         .par_iter()
         .enumerate()
-        .map(|(i, &(pos, e, retracted))| {
+        .map(|(i, &(pos, e, retracted, feed))| {
             let mut lw = Writer {
                 s,
                 m,
@@ -371,6 +392,7 @@ pub fn write(
                 filament: 0.0,
                 dry: false,
                 bad: false,
+                feed,
             };
             lw.layer(plan, i);
             (lw.out, lw.bad)
@@ -497,6 +519,8 @@ impl Writer<'_> {
                 self.line(cmd);
             }
             self.line(";RESUME");
+            // the printer's pause may move the head at its own feed
+            self.feed = f64::NAN;
             if m.standby_temperature.is_some() {
                 self.line(&format!("M109 S{} ; reheat and wait", m.nozzle_temperature));
             }
@@ -508,6 +532,7 @@ impl Writer<'_> {
                 "G1 {e} F{:.0} ; prime away from the fabric",
                 m.retract_speed.min(5.0) * 60.0
             ));
+            self.feed = (m.retract_speed.min(5.0) * 60.0).round();
             self.time += PRIME / m.retract_speed.min(5.0);
             self.retract();
             // the next layer's first point: XY first at the safe height, then Z

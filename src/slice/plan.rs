@@ -8,6 +8,7 @@
 //! the plan, never the G-code.
 
 use glam::DVec2;
+use rayon::prelude::*;
 
 use super::paths::{Path, Role, paths_and_left_out};
 use super::{Layer, Seam, Settings, layers};
@@ -160,74 +161,106 @@ pub fn plan(
     let pauses = place_pauses(&sliced, s)?;
     // toolpaths, in parallel
     let (paths, left_out) = paths_and_left_out(&sliced, s, tick);
-    // the nozzle's position on the bed as the print goes; it starts at
-    // the origin and waits at the park position during a pause
+    // the paths in print order, layer after layer: each layer starts where
+    // the one before it ended (the nozzle starts at the origin and waits
+    // at the park position during a pause)
     let mut cur = DVec2::ZERO;
     let mut last_seam = None;
-    let mut raise = 0.0;
     let mut on_fabric = false;
-    let mut out = Vec::with_capacity(n);
+    let mut raise = 0.0;
+    let mut ordered = Vec::with_capacity(n);
     for (i, layer_paths) in paths.into_iter().enumerate() {
-        let layer = &sliced[i];
-        let h = layer.height;
-        let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
-        let cap = |w: f64| m.max_volumetric_speed / (super::gcode::bead_area(h, w) * flow);
-        let edges = EdgeGrid::new(&layer.region, 2.0);
-        let ordered = order(layer_paths, cur - offset, s.seam, &mut last_seam);
-        let mut steps = Vec::with_capacity(ordered.len());
-        for path in ordered {
-            let speed = if on_fabric {
-                m.fabric_layer_speed
-            } else if i == 0 {
-                m.first_layer_speed
-            } else if path.role.is_wall() {
-                m.perimeter_speed
-            } else {
-                m.infill_speed
-            }
-            .min(cap(path.widths.iter().copied().fold(0.0, f64::max)));
-            let start = path.pts[0] + offset;
-            let d = cur.distance(start);
-            // long travels retract anyway; short ones when they cross an outline
-            let retract = d >= 1e-6
-                && (d > s.retract_distance || edges.crosses(cur - offset, start - offset));
-            if d >= 1e-6 {
-                cur = start;
-            }
-            for q in &path.pts[1..] {
-                let q = *q + offset;
-                if q.distance(cur) >= 1e-6 {
-                    cur = q;
-                }
-            }
-            steps.push(Step {
-                path,
-                retract,
-                speed,
-            });
-        }
-        let pause = pauses.iter().find(|x| x.after_layer == i);
-        out.push(PlannedLayer {
-            z: layer.z + raise,
-            height: h,
-            region: layer.region.clone(),
-            steps,
-            flow,
-            on_fabric,
-            left_out: left_out[i],
-        });
+        let start = cur;
+        let o = order(layer_paths, cur - offset, s.seam, &mut last_seam);
+        cur = end_of(&o, cur, offset);
+        ordered.push((o, start, on_fabric, sliced[i].z + raise));
         on_fabric = false;
-        if let Some(x) = pause {
+        if let Some(x) = pauses.iter().find(|x| x.after_layer == i) {
             raise += x.fabric_offset;
             on_fabric = true;
             cur = DVec2::from(p.park);
         }
     }
+    // then each layer's travels and speeds, the layers in parallel
+    let out: Vec<PlannedLayer> = ordered
+        .into_par_iter()
+        .enumerate()
+        .map(|(i, (paths, start, on_fabric, z))| {
+            let layer = &sliced[i];
+            let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
+            let speed_of = |path: &Path| {
+                let w = path.widths.iter().copied().fold(0.0, f64::max);
+                let cap =
+                    m.max_volumetric_speed / (super::gcode::bead_area(layer.height, w) * flow);
+                if on_fabric {
+                    m.fabric_layer_speed
+                } else if i == 0 {
+                    m.first_layer_speed
+                } else if path.role.is_wall() {
+                    m.perimeter_speed
+                } else {
+                    m.infill_speed
+                }
+                .min(cap)
+            };
+            PlannedLayer {
+                z,
+                height: layer.height,
+                region: layer.region.clone(),
+                steps: steps(paths, start, offset, &layer.region, s, speed_of),
+                flow,
+                on_fabric,
+                left_out: left_out[i],
+            }
+        })
+        .collect();
     Ok(Plan {
         layers: out,
         pauses,
         offset,
     })
+}
+
+/// Where the nozzle is after printing `paths` from `cur` (bed
+/// coordinates): moves shorter than a nanometre-scale threshold do not
+/// move it, as in [`steps`].
+fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
+    for q in paths.iter().flat_map(|p| p.pts.iter()) {
+        let q = *q + offset;
+        if q.distance(cur) >= 1e-6 {
+            cur = q;
+        }
+    }
+    cur
+}
+
+/// A layer's ordered paths as steps from `cur` (bed coordinates): each
+/// with its speed, and its travel retracted when it is long or crosses an
+/// outline of the layer.
+fn steps(
+    paths: Vec<Path>,
+    mut cur: DVec2,
+    offset: DVec2,
+    region: &[Polygon],
+    s: &Settings,
+    speed_of: impl Fn(&Path) -> f64,
+) -> Vec<Step> {
+    let edges = EdgeGrid::new(region, 2.0);
+    let mut out = Vec::with_capacity(paths.len());
+    for path in paths {
+        let speed = speed_of(&path);
+        let start = path.pts[0] + offset;
+        let d = cur.distance(start);
+        let retract =
+            d >= 1e-6 && (d > s.retract_distance || edges.crosses(cur - offset, start - offset));
+        cur = end_of(std::slice::from_ref(&path), cur, offset);
+        out.push(Step {
+            path,
+            retract,
+            speed,
+        });
+    }
+    out
 }
 
 /// After which layers the print pauses: the last at or below each pause
