@@ -678,6 +678,76 @@ fn save_save_as_and_untitled() {
     assert!(names.is_empty(), "{names:?}");
 }
 
+/// The lines of `after` that are not in `before`, and those of `before`
+/// that are gone, in order.
+fn line_changes(before: &str, after: &str) -> (Vec<String>, Vec<String>) {
+    let (b, a): (Vec<&str>, Vec<&str>) = (before.lines().collect(), after.lines().collect());
+    let added = a
+        .iter()
+        .filter(|l| !b.contains(l))
+        .map(|l| l.to_string())
+        .collect();
+    let gone = b
+        .iter()
+        .filter(|l| !a.contains(l))
+        .map(|l| l.to_string())
+        .collect();
+    (added, gone)
+}
+
+#[test]
+fn saving_rewrites_only_the_edited_values_and_keeps_every_comment() {
+    let d = tmp();
+    let file = d.path().join("commented.toml");
+    // the default pattern, with a comment on a value and one in a rule
+    let original = tessera::pattern::DEFAULT_SOURCE
+        .replace("count = 8\n", "count = 8 # units in the swirl\n")
+        .replace("rule = \"repeat\"\n", "# the swirl\nrule = \"repeat\"\n");
+    assert_ne!(original, tessera::pattern::DEFAULT_SOURCE);
+    std::fs::write(&file, &original).unwrap();
+    let mut a = tessera::edit::term::open(Some(file.clone())).unwrap();
+    // one value: one line changes, its comment stays
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "count");
+    press(&mut a, KeyCode::Char('l'));
+    press(&mut a, KeyCode::Esc);
+    press(&mut a, KeyCode::Char('s'));
+    assert!(!a.dirty(), "{}", status(&a));
+    let saved = std::fs::read_to_string(&file).unwrap();
+    let (b, s): (Vec<&str>, Vec<&str>) = (original.lines().collect(), saved.lines().collect());
+    assert_eq!(b.len(), s.len(), "{saved}");
+    let diff: Vec<(&&str, &&str)> = b.iter().zip(&s).filter(|(x, y)| x != y).collect();
+    assert_eq!(
+        diff,
+        vec![(
+            &"count = 8 # units in the swirl",
+            &"count = 9 # units in the swirl"
+        )]
+    );
+    assert_eq!(load(Some(&file)).unwrap().pattern, a.pattern);
+    // a rule added after it: only its lines are new, nothing is lost
+    press(&mut a, KeyCode::Char('a'));
+    press(&mut a, KeyCode::Char('3'));
+    press(&mut a, KeyCode::Char('s'));
+    let again = std::fs::read_to_string(&file).unwrap();
+    let (added, gone) = line_changes(&saved, &again);
+    assert!(gone.is_empty(), "lost: {gone:?}\n{again}\n{}", status(&a));
+    assert!(added.contains(&"rule = \"scale\"".to_string()), "{added:?}");
+    assert_eq!(load(Some(&file)).unwrap().pattern, a.pattern);
+    // undone and saved: the file is as it was after the first save
+    press(&mut a, KeyCode::Char('u'));
+    press(&mut a, KeyCode::Char('s'));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), saved);
+    // saved as another file, the comments go with it
+    let other = d.path().join("copy.toml");
+    press(&mut a, KeyCode::Char('S'));
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, &other.display().to_string());
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(std::fs::read_to_string(&other).unwrap(), saved);
+}
+
 #[test]
 fn quit_asks_when_there_are_unsaved_changes() {
     let mut a = app();

@@ -345,3 +345,66 @@ fn noise_variation_is_bounded_and_seeded() {
     let (b2, _) = fixture("variation-noise.toml");
     assert_eq!(b.layout, b2.layout);
 }
+
+/// Every fixture saved after an edit keeps each of its comment lines
+/// (apart from those inside a rule that was removed) and reads back as the
+/// edited pattern: a value changed, a value set that the file left to its
+/// default, the rules reversed, the first removed, one appended.
+#[test]
+fn every_fixture_keeps_its_comments_through_each_kind_of_edit() {
+    use tessera::pattern::keep::{Saved, save_text};
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 20);
+    for path in names {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let base = load::parse("f.toml", &text).unwrap().pattern;
+        let comments: Vec<&str> = text
+            .lines()
+            .filter(|l| l.trim_start().starts_with('#'))
+            .collect();
+        let mut edits: Vec<(&str, tessera::pattern::Pattern)> = Vec::new();
+        let mut p = base.clone();
+        p.tiling.gap += 0.5;
+        edits.push(("gap", p));
+        let mut p = base.clone();
+        p.quality.tolerance *= 0.5;
+        edits.push(("tolerance", p));
+        let mut p = base.clone();
+        p.rules.reverse();
+        edits.push(("reversed", p));
+        let mut p = base.clone();
+        p.rules.push(tessera::edit::app::new_rule(2, &p));
+        edits.push(("appended", p));
+        let mut p = base.clone();
+        if !p.rules.is_empty() {
+            p.rules.remove(0);
+            edits.push(("first removed", p));
+        }
+        for (what, now) in edits {
+            let name = format!("{} ({what})", path.display());
+            let saved = match save_text(&text, &base, &now).unwrap() {
+                Saved::Kept(t) => t,
+                Saved::Canonical(_, why) => panic!("{name}: not kept: {why}"),
+            };
+            assert_eq!(
+                load::parse("f.toml", &saved).unwrap().pattern,
+                now,
+                "{name}"
+            );
+            if what != "first removed" {
+                for c in &comments {
+                    assert!(
+                        saved.lines().any(|l| l == *c),
+                        "{name}: lost {c:?}\n{saved}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -21,6 +21,7 @@ use glam::DVec2;
 use super::fields::{self, Change, Entry, Field};
 use super::recovery;
 use crate::check::{self, Report};
+use crate::pattern::keep;
 use crate::pattern::load::{Source, to_toml, write_atomic};
 use crate::pattern::rule::{self as r, Rule};
 use crate::pattern::{Pattern, Primitive, ShapeKind};
@@ -213,6 +214,9 @@ pub struct App {
     pub path: Option<PathBuf>,
     /// The pattern as last saved (or opened).
     saved: Pattern,
+    /// The text `saved` was read from or written as: a save rewrites only
+    /// the values changed since, keeping the file's comments.
+    pub saved_text: Option<String>,
     undo: Vec<Snapshot>,
     redo: Vec<Snapshot>,
     /// Index into [`Entry::all`].
@@ -295,6 +299,7 @@ impl App {
         let built = Arc::new(pipeline::build_pattern(&pattern).map_err(|p| p.message)?);
         let mut app = App {
             saved: pattern.clone(),
+            saved_text: None,
             pattern,
             built,
             generation: 0,
@@ -732,11 +737,43 @@ impl App {
             }
         };
         // a pattern may replace a pattern, never a mesh or G-code
-        let r = crate::output::guard(&path, &[], crate::output::Kind::Pattern, false)
-            .and_then(|()| to_toml(&self.pattern))
-            .and_then(|t| write_atomic(&path, t.as_bytes()));
+        let text =
+            crate::output::guard(&path, &[], crate::output::Kind::Pattern, false).and_then(|()| {
+                match &self.saved_text {
+                    Some(t) => keep::save_text(t, &self.saved, &self.pattern),
+                    None => to_toml(&self.pattern).map(keep::Saved::Kept),
+                }
+            });
+        let mut note = String::new();
+        let r = text.and_then(|t| {
+            let t = match t {
+                keep::Saved::Kept(t) => t,
+                keep::Saved::Canonical(t, why) => {
+                    // the file's comments stay in a copy beside it
+                    if path.exists() {
+                        match recovery::keep_copy(&path) {
+                            Some(old) => {
+                                note = format!(
+                                    "; {why}: the file as it was, comments and all, is {}",
+                                    old.display()
+                                )
+                            }
+                            None => {
+                                return Err(crate::error::Error::usage(
+                                    path.display().to_string(),
+                                    format!("{why}, and no copy of the file could be kept"),
+                                    "save under another name (S)",
+                                ));
+                            }
+                        }
+                    }
+                    t
+                }
+            };
+            write_atomic(&path, t.as_bytes()).map(|()| t)
+        });
         match r {
-            Ok(()) => {
+            Ok(text) => {
                 if let Some(rp) = &self.recovery {
                     recovery::remove(rp);
                 }
@@ -748,7 +785,8 @@ impl App {
                     self.path = Some(path.clone());
                 }
                 self.saved = self.pattern.clone();
-                self.say(format!("saved {}", path.display()));
+                self.saved_text = Some(text);
+                self.say(format!("saved {}{note}", path.display()));
                 true
             }
             Err(e) => {

@@ -70,22 +70,25 @@ pub fn read(path: &Path) -> Option<std::result::Result<Pattern, String>> {
 /// taken by an earlier one, the first free `NAME.old.1`, `NAME.old.2`, ….
 /// Nothing set aside before is replaced. Returns where it went.
 pub fn set_aside(path: &Path) -> PathBuf {
-    let base = format!("{}.old", path.display());
-    let free = std::iter::once(PathBuf::from(&base))
-        .chain((1..10_000).map(|k| PathBuf::from(format!("{base}.{k}"))))
-        .find(|p| std::fs::symlink_metadata(p).is_err());
-    let Some(to) = free else {
-        return path.to_path_buf();
-    };
-    // a hard link fails if `to` appeared meanwhile, where a rename would
-    // replace it
-    match std::fs::hard_link(path, &to) {
-        Ok(()) => {
+    match keep_copy(path) {
+        Some(to) => {
             let _ = std::fs::remove_file(path);
             to
         }
-        Err(_) => path.to_path_buf(),
+        None => path.to_path_buf(),
     }
+}
+
+/// A second name for the file at `path`, as [`set_aside`] chooses it, so
+/// that what is written over `path` next leaves this content there.
+pub fn keep_copy(path: &Path) -> Option<PathBuf> {
+    let base = format!("{}.old", path.display());
+    let to = std::iter::once(PathBuf::from(&base))
+        .chain((1..10_000).map(|k| PathBuf::from(format!("{base}.{k}"))))
+        .find(|p| std::fs::symlink_metadata(p).is_err())?;
+    // a hard link fails if `to` appeared meanwhile, where a rename would
+    // replace it
+    std::fs::hard_link(path, &to).ok().map(|()| to)
 }
 
 /// Remove the recovery file (nothing to do when there is none).

@@ -73,6 +73,7 @@ pub fn open(path: Option<PathBuf>) -> Result<App> {
             .err()
             .unwrap_or(Error::Internal(m))
     })?;
+    app.saved_text = Some(loaded.source.text.clone());
     if let Some(p) = &path
         && !p.exists()
     {

@@ -7,6 +7,7 @@
 //! - [`load`]: reading with located errors, writing back;
 //! - [`validate`]: the checks serde cannot express.
 
+pub mod keep;
 pub mod load;
 pub mod primitive;
 pub mod rule;
