@@ -33,9 +33,11 @@ fn bench(c: &mut Criterion) {
         });
         let motif = grammar::evaluate(p).unwrap();
         g.bench_function("paint", |b| {
-            b.iter(|| paint::motif_region(std::hint::black_box(&motif), p.quality.tolerance))
+            b.iter(|| {
+                paint::motif_region(std::hint::black_box(&motif), p.quality.tolerance).unwrap()
+            })
         });
-        let region = paint::motif_region(&motif, p.quality.tolerance);
+        let region = paint::motif_region(&motif, p.quality.tolerance).unwrap();
         g.bench_function("tile", |b| {
             b.iter(|| tiling::tile(p, std::hint::black_box(&region)).unwrap())
         });

@@ -25,13 +25,34 @@ pub fn build_pattern(
     p: &crate::pattern::Pattern,
 ) -> std::result::Result<Built, crate::error::Problem> {
     let motif = grammar::evaluate(p)?;
-    let region = paint::motif_region(&motif, p.quality.tolerance);
+    let region = paint::motif_region(&motif, p.quality.tolerance).map_err(|w| too_much(p, &w))?;
     let layout = tiling::tile(p, &region)?;
     Ok(Built {
         motif,
         region,
         layout,
     })
+}
+
+/// A motif too costly to union, located at the last rule that ran (the
+/// one that made the motif), or the primitive.
+fn too_much(p: &crate::pattern::Pattern, w: &paint::TooMuchWork) -> crate::error::Problem {
+    use crate::error::{Key, Problem};
+    let at = match p.rules.iter().rposition(|r| r.enabled()) {
+        Some(i) => vec![Key::Field("rules".into()), Key::Index(i)],
+        None => vec![Key::Field("primitive".into())],
+    };
+    Problem::new(
+        at,
+        format!(
+            "the motif's {} shapes ({} outline vertices) would take an estimated {} million steps to union, more than the limit of {} million",
+            w.shapes,
+            w.vertices,
+            w.work / 1_000_000,
+            paint::MAX_UNION_WORK / 1_000_000
+        ),
+    )
+    .help("fewer or simpler shapes: a lower repeat count, fewer sides or segments, or a coarser quality tolerance")
 }
 
 /// The relief mesh of a built layout.

@@ -273,6 +273,31 @@ const BAD: &[(&str, &str, &[&str])] = &[
         &["bad.toml:7:", "rule 2 (repeat)", "limit"],
     ),
     (
+        // refused from the counts, before 75 000 thousand-gons are built
+        // (13 s and 4 GB when the count was checked after the rule)
+        "motif of 1000-gons too large",
+        "[primitive]\nshape = \"circle\"\nsize = 10.0\nsegments = 1000\npaint = \"fill\"\n[[rules]]\nrule = \"repeat\"\ncount = 500\noffset = [0.1, 0.0]\n[[rules]]\nrule = \"repeat\"\ncount = 150\noffset = [0.0, 0.1]\n",
+        &[
+            "bad.toml:10:",
+            "rule 2 (repeat)",
+            "would make 75000 shapes (500 before it)",
+            "help:",
+        ],
+    ),
+    (
+        // 500 nested rings of a thousand sides each, 6 mm apart: a single
+        // union sweep holds all of them at every scan line (minutes);
+        // refused from the estimate in about a second
+        "motif too costly to union",
+        "[primitive]\nshape = \"ngon\"\nsides = 1000\nsize = 40.0\nfillet = 4.0\npaint = \"stroke\"\nstroke_width = 0.1\n[[rules]]\nrule = \"repeat\"\ncount = 500\nrotate = 0.7\nscale = 0.999\n[tiling]\ncount = [1, 1]\n",
+        &[
+            "bad.toml:8:",
+            "rule 1 (repeat)",
+            "to union, more than the limit",
+            "help: fewer or simpler shapes",
+        ],
+    ),
+    (
         "undeclared label",
         "labels = [\"petal\"]\n[primitive]\nshape = \"square\"\nsize = 10.0\n[[rules]]\nrule = \"rotate\"\nangle = 3.0\ntarget = \"petl\"\n",
         &["bad.toml:8:1", "rule 1 (rotate)", "petl", "petal"],

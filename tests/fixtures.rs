@@ -408,3 +408,42 @@ fn every_fixture_keeps_its_comments_through_each_kind_of_edit() {
         }
     }
 }
+
+/// The count the grammar checks before a rule runs is the count the rule
+/// makes, rule by rule, on every fixture (at most it, for a screen, which
+/// drops shapes).
+#[test]
+fn the_shape_count_is_known_before_each_rule_runs() {
+    use tessera::grammar::{evaluate_upto, shapes_after};
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
+    let mut seen = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let p = load::load(Some(&path)).unwrap().pattern;
+        for (i, rule) in p.rules.iter().enumerate() {
+            let before = evaluate_upto(&p, Some(i)).unwrap();
+            let after = evaluate_upto(&p, Some(i + 1)).unwrap();
+            let want = if rule.enabled() {
+                shapes_after(rule, &before)
+            } else {
+                before.shapes.len()
+            };
+            let got = after.shapes.len();
+            if matches!(rule, tessera::pattern::Rule::Screen(_)) {
+                assert!(
+                    want >= got,
+                    "{} rule {}: {want} < {got}",
+                    path.display(),
+                    i + 1
+                );
+            } else {
+                assert_eq!(want, got, "{} rule {}", path.display(), i + 1);
+            }
+            seen += usize::from(want != before.shapes.len());
+        }
+    }
+    assert!(seen >= 5, "only {seen} rules that add shapes");
+}

@@ -79,6 +79,29 @@ pub fn union_rings(rings: &[Ring]) -> Vec<Polygon> {
     nest(boolean(rings, [], Op::Union, FillRule::NonZero))
 }
 
+/// The work of one sweep over `rings` (a union, say), counted as the
+/// edges the sweep holds at each of its scan lines, summed: every edge
+/// counts once for each distinct vertex height it spans. Clipper's sweep
+/// takes time in proportion to it (the edges in its active list at each
+/// scan line), so many long nested rings cost far more than their vertex
+/// count says.
+pub fn sweep_cost(rings: &[&Ring]) -> u64 {
+    let mut ys: Vec<i64> = rings.iter().copied().flatten().map(|p| p.y).collect();
+    ys.sort_unstable();
+    ys.dedup();
+    let mut cost = 0u64;
+    for r in rings {
+        for (i, a) in r.iter().enumerate() {
+            let b = &r[(i + 1) % r.len()];
+            // (the scan lines strictly inside the edge's span, and one)
+            let (lo, hi) = (a.y.min(b.y), a.y.max(b.y));
+            let n = ys.partition_point(|&y| y < hi) - ys.partition_point(|&y| y < lo);
+            cost = cost.saturating_add(n as u64 + 1);
+        }
+    }
+    cost
+}
+
 /// Union of polygons with holes (outers counter-clockwise, holes clockwise).
 pub fn union_polygons(polys: &[Polygon]) -> Vec<Polygon> {
     if polys.is_empty() {

@@ -155,6 +155,19 @@ pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem>
             continue;
         }
         ctx.rule = i;
+        // the count a rule makes is known before it runs: refuse before
+        // building what would be thrown away
+        let after = shapes_after(rule, &motif);
+        if after > MAX_SHAPES {
+            return Err(Problem::new(
+                vec![Key::Field("rules".into()), Key::Index(i)],
+                format!(
+                    "this rule would make {after} shapes ({} before it), more than the limit of {MAX_SHAPES}",
+                    motif.shapes.len()
+                ),
+            )
+            .help("lower the repetition counts, or keep fewer copies with mirror keep = false"));
+        }
         apply(rule, &mut motif, &ctx);
         if motif.shapes.len() > MAX_SHAPES {
             return Err(Problem::new(
@@ -168,6 +181,22 @@ pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem>
         }
     }
     Ok(motif)
+}
+
+/// How many shapes the motif holds after `rule`, worked out from the
+/// rule and the shapes it selects, without applying it: exact, but for a
+/// screen, which may drop some (the count before it is the bound).
+pub fn shapes_after(rule: &Rule, motif: &Motif) -> usize {
+    let n = motif.shapes.len();
+    let selected = |sel: Select| motif.shapes.iter().filter(|s| s.is_selected(&sel)).count();
+    let copies = match rule {
+        Rule::Repeat(r) => selected(r.select()).saturating_mul(r.count.saturating_sub(1) as usize),
+        Rule::Mirror(r) if r.keep => selected(r.select()),
+        Rule::Add(r) => selected(r.select()),
+        Rule::Bezier(r) if matches!(r.mode, crate::pattern::rule::BezierMode::Curve) => 1,
+        _ => 0,
+    };
+    n.saturating_add(copies)
 }
 
 /// Evaluate the whole rule stack.
