@@ -99,7 +99,13 @@ pub struct Diagnostic {
 
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}:{}: ", self.file, self.line, self.column)?;
+        // a diagnostic about an option, or a file without lines (a binary
+        // mesh), has no position (line 0): none is made up
+        if self.line == 0 {
+            write!(f, "{}: ", self.file)?;
+        } else {
+            write!(f, "{}:{}:{}: ", self.file, self.line, self.column)?;
+        }
         if let Some((n, name)) = &self.rule {
             write!(f, "rule {n} ({name}): ")?;
         }
@@ -120,7 +126,7 @@ pub enum Error {
     #[error("{}", .0.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("\n"))]
     Input(Vec<Diagnostic>),
     /// A file that is not there or not readable (bad input too).
-    #[error("cannot read {}: {source}", path.display())]
+    #[error("cannot read {}: {source}\n  help: {}", path.display(), io_help(source, false))]
     Read {
         path: PathBuf,
         #[source]
@@ -134,7 +140,7 @@ pub enum Error {
         help: Option<String>,
     },
     /// An output that could not be written.
-    #[error("cannot write {}: {source}", path.display())]
+    #[error("cannot write {}: {source}\n  help: {}", path.display(), io_help(source, true))]
     Write {
         path: PathBuf,
         #[source]
@@ -150,6 +156,25 @@ pub enum Error {
     /// A fault of tessera's own, not of the input.
     #[error("internal error: {0}")]
     Internal(String),
+}
+
+/// What to do about a file that could not be read or written.
+fn io_help(e: &std::io::Error, writing: bool) -> &'static str {
+    use std::io::ErrorKind as K;
+    match (e.kind(), writing) {
+        (K::NotFound, false) => {
+            "check the file's name and folder (the path is relative to where tessera runs)"
+        }
+        (K::NotFound, true) => "the folder must exist: create it first, or write somewhere else",
+        (K::PermissionDenied, false) => "the file is not readable by you: check its permissions",
+        (K::PermissionDenied, true) => {
+            "the folder or file is not writable by you: check the permissions, or write somewhere else"
+        }
+        (K::IsADirectory, _) => "name a file, not a folder",
+        (K::InvalidData, _) => "the file is not text that tessera can read",
+        (_, true) => "check that the disk has room and the folder is writable",
+        (_, false) => "check that the file exists and can be read",
+    }
 }
 
 impl Error {
@@ -173,8 +198,8 @@ impl Error {
     ) -> Error {
         Error::Input(vec![Diagnostic {
             file: what.into(),
-            line: 1,
-            column: 1,
+            line: 0,
+            column: 0,
             rule: None,
             key: None,
             message: message.into(),

@@ -457,6 +457,9 @@ struct Sliced {
     settings: tessera::slice::Settings,
     material: tessera::profile::Material,
     printer: String,
+    /// The mesh's lowest z, mm: the slicer starts there, so a mesh off
+    /// the bed (below it or above it) is moved onto it.
+    lowest: f64,
 }
 
 impl SliceOpts {
@@ -550,6 +553,7 @@ fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
     let output = tessera::slice::gcode::write(&plan, &su.settings, su.material, su.printer, &title)
         .map_err(|e| usage(&from, e.message.clone(), e.help.as_deref().unwrap_or("")))?;
     Ok(Sliced {
+        lowest: m.bbox().0.z,
         plan,
         output,
         settings: su.settings.clone(),
@@ -908,6 +912,14 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 o.filament / 1000.0,
                 o.mass
             );
+            if sl.lowest.abs() > 1e-6 {
+                out.push_str(&format!(
+                    "note: the mesh's lowest point is at z = {:.3} mm; it is printed from the bed up, moved {} by {:.3} mm\n",
+                    sl.lowest,
+                    if sl.lowest < 0.0 { "up" } else { "down" },
+                    sl.lowest.abs()
+                ));
+            }
             let left = sl.plan.left_out();
             if left > 0.0 {
                 out.push_str(&format!(
@@ -934,10 +946,7 @@ fn run(cli: Cli) -> Result<u8, Error> {
                     .is_some_and(|e| e == "gcode" || e == "gco" || e == "g")
             }) {
                 Some(p) => {
-                    let text = std::fs::read_to_string(p).map_err(|source| Error::Read {
-                        path: p.to_path_buf(),
-                        source,
-                    })?;
+                    let text = load::read_text(p)?;
                     (tessera::slice::read::read(&text), None)
                 }
                 None => {
@@ -946,8 +955,11 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 }
             };
             if t.layers.is_empty() {
+                let file = input
+                    .as_deref()
+                    .map_or("layers".into(), |p| p.display().to_string());
                 return Err(usage(
-                    "layers",
+                    &file,
                     "no ;LAYER: comments in this G-code".into(),
                     "tessera reads G-code with ;LAYER:n markers (tessera's, Cura's, PrusaSlicer's with labels)",
                 ));

@@ -26,12 +26,36 @@ pub fn build_pattern(
 ) -> std::result::Result<Built, crate::error::Problem> {
     let motif = grammar::evaluate(p)?;
     let region = paint::motif_region(&motif, p.quality.tolerance).map_err(|w| too_much(p, &w))?;
-    let layout = tiling::tile(p, &region)?;
+    let layout = tiled(p, &region)?;
     Ok(Built {
         motif,
         region,
         layout,
     })
+}
+
+/// The motif tiled over the fabric; a layout with nothing in it is never
+/// a design to show, check or print.
+fn tiled(
+    p: &crate::pattern::Pattern,
+    region: &MotifRegion,
+) -> std::result::Result<Layout, crate::error::Problem> {
+    use crate::error::{Key, Problem};
+    let layout = tiling::tile(p, region)?;
+    if layout.polygons().next().is_some() {
+        return Ok(layout);
+    }
+    let (lo, hi) = (region.bbox.min, region.bbox.max);
+    Err(Problem::new(
+        vec![Key::Field("tiling".into())],
+        format!(
+            "no tile lies on the fabric: the motif is {:.1} × {:.1} mm and {} tiles were placed",
+            hi.x - lo.x,
+            hi.y - lo.y,
+            layout.tiles.len()
+        ),
+    )
+    .help("a larger fabric, a smaller motif, or trim = \"clip\" to keep the tiles the edge cuts"))
 }
 
 /// A motif too costly to union, located at the last rule that ran (the
@@ -57,8 +81,19 @@ fn too_much(p: &crate::pattern::Pattern, w: &paint::TooMuchWork) -> crate::error
 
 /// The relief mesh of a built layout.
 pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
-    crate::relief::build(&b.layout, &l.pattern.relief)
-        .map_err(|e| l.source.error(&[e], Some(&l.pattern)))
+    use crate::error::{Key, Problem};
+    let located = |e: Problem| l.source.error(&[e], Some(&l.pattern));
+    let m = crate::relief::build(&b.layout, &l.pattern.relief).map_err(located)?;
+    if m.triangles.is_empty() {
+        // the layout has tiles (see build_pattern): the relief made nothing
+        let e = Problem::new(
+            vec![Key::Field("relief".into())],
+            "the relief makes no solid from the layout",
+        )
+        .help("a relief height above 0, and walls or a roof thick enough to print");
+        return Err(located(e));
+    }
+    Ok(m)
 }
 
 /// The OpenSCAD program that rebuilds a built design from its rules (see
@@ -109,7 +144,7 @@ pub fn rebuild(
         Stage::Tiling => Built {
             motif: prev.motif.clone(),
             region: prev.region.clone(),
-            layout: tiling::tile(new, &prev.region)?,
+            layout: tiled(new, &prev.region)?,
         },
         Stage::Grammar => build_pattern(new)?,
     };

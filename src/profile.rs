@@ -206,10 +206,7 @@ fn files(dir: &Path) -> Vec<PathBuf> {
 }
 
 fn read(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })
+    crate::pattern::load::read_text(path)
 }
 
 impl Profiles {

@@ -298,6 +298,43 @@ const BAD: &[(&str, &str, &[&str])] = &[
         ],
     ),
     (
+        "bow-tie polygon",
+        "[primitive]\nshape = \"polygon\"\nvertices = [[0.0, 0.0], [10.0, 10.0], [10.0, 0.0], [0.0, 10.0]]\n",
+        &[
+            "bad.toml:3:",
+            "self-intersecting: edge 1 (vertices 1 to 2) crosses edge 3",
+        ],
+    ),
+    (
+        "fabric on one line",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n[tiling.fabric]\nshape = \"polygon\"\nvertices = [[0.0, 0.0], [50.0, 0.0], [100.0, 0.0]]\n",
+        &["bad.toml:6:", "lie on one line", "tiling.fabric.vertices"],
+    ),
+    (
+        "a huge but finite height",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n[relief]\nheight = 1e9\n",
+        &["bad.toml:5:", "at most 1000, got 1e9", "0 < height"],
+    ),
+    (
+        "no tile on the fabric",
+        "[primitive]\nshape = \"square\"\nsize = 200.0\n[tiling]\ntrim = \"whole\"\n",
+        &[
+            "bad.toml:4:",
+            "no tile lies on the fabric",
+            "trim = \"clip\"",
+        ],
+    ),
+    (
+        "duplicate key",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\nsize = 20.0\n",
+        &["bad.toml:4:", "duplicate key", "once"],
+    ),
+    (
+        "a string for a number",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\n[tiling]\ngap = \"wide\"\n",
+        &["bad.toml:5:", "invalid type", "a number"],
+    ),
+    (
         "undeclared label",
         "labels = [\"petal\"]\n[primitive]\nshape = \"square\"\nsize = 10.0\n[[rules]]\nrule = \"rotate\"\nangle = 3.0\ntarget = \"petl\"\n",
         &["bad.toml:8:1", "rule 1 (rotate)", "petl", "petal"],
@@ -332,6 +369,30 @@ fn bad_input_is_located_with_exit_code_2_and_no_output_file() {
         for n in *needles {
             assert!(err.contains(n), "{what}: expected {n:?} in:\n{err}");
         }
+        // one error, located in the file, and one help line
+        let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+        assert_eq!(errors.len(), 1, "{what}: {err}");
+        let at = errors[0].trim_start_matches("error: ");
+        let mut parts = at.splitn(4, ':');
+        let (file, line, col) = (parts.next(), parts.next(), parts.next());
+        assert!(
+            file.is_some_and(|f| f.ends_with("bad.toml"))
+                && line.is_some_and(|l| l.parse::<usize>().is_ok_and(|n| n > 0))
+                && col.is_some_and(|c| c.parse::<usize>().is_ok_and(|n| n > 0)),
+            "{what}: not located: {err}"
+        );
+        assert_eq!(
+            err.lines()
+                .filter(|l| l.trim_start().starts_with("help:"))
+                .count(),
+            1,
+            "{what}: {err}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(&p).unwrap(),
+            *text,
+            "{what}: the input changed"
+        );
         assert!(!out.exists(), "{what}: an output file was written");
         // nothing but the input in the folder
         assert_eq!(
@@ -567,4 +628,77 @@ fn a_file_of_another_format_is_not_read_as_a_pattern() {
         .assert()
         .code(2);
     assert!(!gcode.exists());
+}
+
+/// Bad input that is not a pattern's text: each exit 2 with one error that
+/// names the file or option (a position only where the file has lines)
+/// and one help line.
+#[test]
+fn bad_files_and_options_are_named_exactly_with_help() {
+    let d = tempfile::tempdir().unwrap();
+    // a byte that is not UTF-8, on line 2
+    let bad8 = d.path().join("latin1.toml");
+    std::fs::write(&bad8, b"name = \"ok\"\nlabels = [\"caf\xe9\"]\n").unwrap();
+    let gcode = write(d.path(), "notes.gcode", "just some text\n");
+    let cases: Vec<(Vec<std::ffi::OsString>, String)> = vec![
+        (
+            vec!["check".into(), bad8.clone().into()],
+            format!("error: {}:2:15: byte 0xe9 is not UTF-8", bad8.display()),
+        ),
+        (
+            vec!["layers".into(), gcode.clone().into()],
+            format!("error: {}: no ;LAYER: comments", gcode.display()),
+        ),
+        (
+            vec![
+                "slice".into(),
+                "--layer-height".into(),
+                "5".into(),
+                "-o".into(),
+                d.path().join("o.gcode").into(),
+            ],
+            "error: --layer-height: --layer-height 5 is out of range".into(),
+        ),
+        (
+            vec!["check".into(), d.path().join("missing.toml").into()],
+            "No such file".into(),
+        ),
+        (
+            vec![
+                "export".into(),
+                "-o".into(),
+                d.path().join("no/such/dir/out.svg").into(),
+            ],
+            "cannot write".into(),
+        ),
+    ];
+    for (args, want) in cases {
+        let o = tessera().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&want),
+            "{args:?}: expected {want:?} in:\n{err}"
+        );
+        assert_eq!(
+            err.lines().filter(|l| l.starts_with("error:")).count(),
+            1,
+            "{args:?}: {err}"
+        );
+        assert_eq!(
+            err.lines()
+                .filter(|l| l.trim_start().starts_with("help:"))
+                .count(),
+            1,
+            "{args:?}: {err}"
+        );
+        assert!(
+            !err.contains(":1:1:"),
+            "{args:?}: a made-up position: {err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read(&bad8).unwrap(),
+        b"name = \"ok\"\nlabels = [\"caf\xe9\"]\n"
+    );
 }

@@ -108,3 +108,59 @@ fn a_binary_stl_with_a_coordinate_that_is_not_a_number_is_refused() {
         assert!(!out.contains("NaN"), "{out}");
     }
 }
+
+/// A mesh that does not stand on z = 0 is moved onto the bed, and the
+/// summary says by how much; a binary mesh's errors name the file with no
+/// made-up line and column.
+#[test]
+fn a_mesh_off_the_bed_is_moved_onto_it_and_said_so() {
+    let d = tempfile::tempdir().unwrap();
+    let below: Vec<[[f32; 3]; 3]> = cube_triangles()
+        .into_iter()
+        .map(|t| t.map(|p| [p[0], p[1], p[2] - 3.5]))
+        .collect();
+    let p = d.path().join("below.stl");
+    std::fs::write(&p, binary("below", &below)).unwrap();
+    let o = Command::cargo_bin("tessera")
+        .unwrap()
+        .args(["slice"])
+        .arg(&p)
+        .arg("-o")
+        .arg(d.path().join("below.gcode"))
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        out.contains("lowest point is at z = -3.500 mm") && out.contains("moved up by 3.500 mm"),
+        "{out}"
+    );
+    // on the bed: no note
+    let on = d.path().join("on.stl");
+    std::fs::write(&on, binary("on", &cube_triangles())).unwrap();
+    let o = Command::cargo_bin("tessera")
+        .unwrap()
+        .args(["slice"])
+        .arg(&on)
+        .arg("-o")
+        .arg(d.path().join("on.gcode"))
+        .output()
+        .unwrap();
+    assert!(!String::from_utf8_lossy(&o.stdout).contains("lowest point"));
+    // an unknown printer for a binary mesh: the file, no position
+    let o = Command::cargo_bin("tessera")
+        .unwrap()
+        .args(["slice", "--printer", "nope"])
+        .arg(&on)
+        .arg("-o")
+        .arg(d.path().join("x.gcode"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err.contains(&format!("error: {}: unknown printer", on.display())),
+        "{err}"
+    );
+    assert!(err.contains("help:"), "{err}");
+}

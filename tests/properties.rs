@@ -109,8 +109,17 @@ proptest! {
             shape_name(shape), lattice_name(lattice), if clip_mode { "clip" } else { "whole" }
         );
         let l = parse("prop.toml", &text).unwrap();
-        let b = build(&l).unwrap();
+        // a fabric that no tile fits is a located error, never an empty design
+        let b = match build(&l) {
+            Ok(b) => b,
+            Err(e) => {
+                let e = e.to_string();
+                prop_assert!(e.contains("prop.toml:") && e.contains("no tile lies on the fabric"), "{}", e);
+                return Ok(());
+            }
+        };
         let all: Vec<Polygon> = b.layout.polygons().cloned().collect();
+        prop_assert!(!all.is_empty());
         let outside = clip::area_outside(&all, std::slice::from_ref(&b.layout.fabric_polygon));
         // clipping rounds each cut point to a whole micrometre (≤ 0.71 µm off),
         // so at most the fabric's boundary length times that may poke out

@@ -49,6 +49,14 @@ impl std::fmt::Display for Report {
         if self.inside_out {
             parts.push("normals point inward".into());
         }
+        // every verdict has its reason
+        if parts.is_empty() {
+            parts.push(if self.components == 0 {
+                "no faces".into()
+            } else {
+                "it encloses no volume".into()
+            });
+        }
         write!(f, "NOT watertight: {}", parts.join(", "))
     }
 }

@@ -202,6 +202,8 @@ fn key_offset(text: &str, span: &std::ops::Range<usize>, message: &str) -> Optio
 
 /// A short hint for common serde messages.
 fn hint_for(message: &str) -> Option<String> {
+    // the word between the first pair of backticks
+    let quoted = |m: &str| m.split('`').nth(1).unwrap_or("").to_string();
     if let Some(rest) = message.strip_prefix("missing field `") {
         let name = rest.split('`').next().unwrap_or("");
         return Some(format!(
@@ -220,7 +222,39 @@ fn hint_for(message: &str) -> Option<String> {
             super::rule::RULE_NAMES.join(", ")
         ));
     }
-    None
+    Some(if message.starts_with("unknown field") {
+        format!(
+            "`{}` is not a key of this table: spell it as one of the keys listed, or remove it",
+            quoted(message)
+        )
+    } else if message.starts_with("unknown variant") {
+        "use one of the values listed, in quotes".to_string()
+    } else if let Some(want) = message
+        .strip_prefix("invalid type: ")
+        .and_then(|m| m.split(", expected ").nth(1))
+    {
+        let example = match want.trim() {
+            w if w.starts_with('f') || w.contains("float") => "a number, such as 10.0",
+            w if w.starts_with('u') || w.starts_with('i') || w.contains("integer") => {
+                "a whole number, such as 4"
+            }
+            w if w.contains("bool") => "true or false",
+            w if w.contains("string") || w.contains("variant") => {
+                "text in quotes, such as \"square\""
+            }
+            w if w.contains("sequence") || w.contains("array") => {
+                "an array in brackets, such as [1.0, 2.0]"
+            }
+            _ => "a value of the kind named",
+        };
+        format!("this key takes {example}")
+    } else if message.starts_with("invalid length") {
+        "give as many values in the brackets as the message says, such as [2, 3]".to_string()
+    } else if message.contains("duplicate key") {
+        "a key may appear once in a table: keep one of them".to_string()
+    } else {
+        "this is not valid TOML here: a value is written key = value, text in quotes (\"...\"), a table header as [name]".to_string()
+    })
 }
 
 /// Parse any TOML document into `T`, with serde's errors located to the
@@ -276,13 +310,38 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
                     "patterns are .toml files; meshes (.stl, binary or ASCII, and .obj) go to info, slice and layers; G-code (.gcode) to layers",
                 ));
             }
-            let text = std::fs::read_to_string(p).map_err(|source| Error::Read {
-                path: p.to_path_buf(),
-                source,
-            })?;
+            let text = read_text(p)?;
             parse(&p.display().to_string(), &text)
         }
     }
+}
+
+/// A text file (a pattern, a profile, G-code): bytes that are not UTF-8
+/// are a located error at the first of them.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(&bytes[..at]);
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Error::Input(vec![crate::error::Diagnostic {
+            file: path.display().to_string(),
+            line,
+            column,
+            rule: None,
+            key: None,
+            message: format!("byte 0x{:02x} is not UTF-8 text", bytes[at]),
+            help: Some(
+                "save the file as UTF-8 (a text editor's \"save with encoding\"), or remove the character"
+                    .into(),
+            ),
+        }])
+    })
 }
 
 /// The pattern as TOML, as the editor saves it. Loading it back gives an

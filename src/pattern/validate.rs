@@ -17,6 +17,41 @@ pub const MAX_STAR_POINTS: u32 = 200;
 pub const MAX_MM: f64 = 10_000.0;
 /// Largest tile count along one axis of `tiling.count`.
 pub const MAX_COUNT_AXIS: u32 = 1000;
+/// Largest angle in degrees, either way (a hundred thousand turns).
+pub const MAX_DEGREES: f64 = 36_000_000.0;
+
+/// The first pair of edges of a closed outline that cross (edge `i` runs
+/// from vertex `i` to the next), not counting edges that share a vertex.
+fn first_crossing(v: &[[f64; 2]]) -> Option<(usize, usize)> {
+    let n = v.len();
+    let o = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+        (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+    };
+    for i in 0..n {
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue;
+            }
+            let (a, b, c, d) = (v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]);
+            let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
+            if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
+/// A number as people read it in a message: rounded to a millionth, and
+/// in exponent form when very large or very small (`1e308`, not 309
+/// digits).
+pub fn num(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e7 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else {
+        format!("{}", (v * 1e6).round() / 1e6)
+    }
+}
 
 /// What a primitive is used for; replacements are sized relative to the
 /// shape they replace.
@@ -43,24 +78,85 @@ impl Checker<'_> {
         self.out.push(Problem::new(path, msg).help(help));
     }
 
+    /// A number at all (not NaN or infinite); its range is the caller's.
     fn finite(&mut self, path: Vec<Key>, v: f64) -> bool {
-        if !v.is_finite() || v.abs() > MAX_MM * 100.0 {
+        if !v.is_finite() {
             self.err(
                 path,
-                format!("{v} is not a usable number"),
-                "give a finite number",
+                format!("{v} is not a finite number"),
+                "give a number, such as 1.0 (nan and inf are not allowed)",
             );
             return false;
         }
         true
     }
 
+    /// An angle in degrees.
+    fn angle(&mut self, path: Vec<Key>, what: &str, v: f64) {
+        if self.finite(path.clone(), v) && v.abs() > MAX_DEGREES {
+            self.err(
+                path,
+                format!("{what} = {}° is out of range", num(v)),
+                format!("{what} = -{0} to {0} degrees", num(MAX_DEGREES)),
+            );
+        }
+    }
+
+    /// The vertices of a polygon (`what`): each a coordinate in range, and
+    /// together an outline that encloses some area without crossing
+    /// itself there.
+    fn outline(&mut self, path: Vec<Key>, v: &[[f64; 2]], what: &str) {
+        for (i, pt) in v.iter().enumerate() {
+            let mut q = path.clone();
+            q.push(Key::Index(i));
+            self.point(q, pt);
+        }
+        let n = v.len();
+        let area: f64 = (0..n)
+            .map(|i| {
+                let (a, b) = (v[i], v[(i + 1) % n]);
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum::<f64>()
+            * 0.5;
+        if n >= 3 && area.abs() >= 1e-6 {
+            return;
+        }
+        let (msg, help) = match first_crossing(v) {
+            Some((i, j)) => (
+                format!(
+                    "{what}'s outline is self-intersecting: edge {} (vertices {} to {}) crosses edge {} (vertices {} to {})",
+                    i + 1,
+                    i + 1,
+                    (i + 1) % n + 1,
+                    j + 1,
+                    j + 1,
+                    (j + 1) % n + 1
+                ),
+                "list the vertices in order around the outline, so no two edges cross",
+            ),
+            None if n >= 3 => (
+                format!("{what}'s {n} vertices lie on one line and enclose no area"),
+                "at least 3 points that are not in a line",
+            ),
+            None => (
+                format!("{what} needs at least 3 vertices, not {n}"),
+                "vertices = [[x, y], ...] with at least 3 points",
+            ),
+        };
+        self.err(path, msg, help);
+    }
+
     fn positive(&mut self, path: Vec<Key>, what: &str, v: f64, max: f64) {
         if self.finite(path.clone(), v) && (v <= 0.0 || v > max) {
             self.err(
                 path,
-                format!("{what} must be greater than 0 and at most {max}, got {v}"),
-                format!("0 < {what} ≤ {max}"),
+                format!(
+                    "{what} must be greater than 0 and at most {}, got {}",
+                    num(max),
+                    num(v)
+                ),
+                format!("0 < {what} ≤ {}", num(max)),
             );
         }
     }
@@ -269,7 +365,7 @@ impl Checker<'_> {
             self.point(p(base, "center"), c);
         }
         if let Some(r) = s.rotation {
-            self.finite(p(base, "rotation"), r);
+            self.angle(p(base, "rotation"), "rotation", r);
         }
         if poly {
             match &s.vertices {
@@ -278,30 +374,7 @@ impl Checker<'_> {
                     "a polygon needs `vertices`",
                     "vertices = [[x, y], ...] with at least 3 points",
                 ),
-                Some(v) => {
-                    for (i, pt) in v.iter().enumerate() {
-                        let mut q = p(base, "vertices");
-                        q.push(Key::Index(i));
-                        self.point(q, pt);
-                    }
-                    let area: f64 = (0..v.len())
-                        .map(|i| {
-                            let (a, b) = (v[i], v[(i + 1) % v.len()]);
-                            a[0] * b[1] - b[0] * a[1]
-                        })
-                        .sum::<f64>()
-                        * 0.5;
-                    if v.len() < 3 || area.abs() < 1e-6 {
-                        self.err(
-                            p(base, "vertices"),
-                            format!(
-                                "{} vertices enclosing {area:.3} mm² make no polygon",
-                                v.len()
-                            ),
-                            "at least 3 points enclosing some area",
-                        );
-                    }
-                }
+                Some(v) => self.outline(p(base, "vertices"), v, "the polygon"),
             }
         }
         if let Some(f) = s.fillet
@@ -393,13 +466,7 @@ impl Checker<'_> {
                 Some(v) => self.positive(p(base, "radius"), "radius", v, MAX_MM),
             },
             RegionShape::Polygon => match &r.vertices {
-                Some(v) if v.len() >= 3 => {
-                    for (i, pt) in v.iter().enumerate() {
-                        let mut q = p(base, "vertices");
-                        q.push(Key::Index(i));
-                        self.point(q, pt);
-                    }
-                }
+                Some(v) if v.len() >= 3 => self.outline(p(base, "vertices"), v, "the region"),
                 _ => self.err(
                     p(base, "vertices"),
                     "a polygon region needs at least 3 vertices",
@@ -422,7 +489,7 @@ impl Checker<'_> {
                     self.positive(p(&base, "scale"), "scale", s, 1000.0);
                 }
                 if let Some(a) = x.rotation {
-                    self.finite(p(&base, "rotation"), a);
+                    self.angle(p(&base, "rotation"), "rotation", a);
                 }
             }
             Rule::Add(x) => {
@@ -493,7 +560,7 @@ impl Checker<'_> {
                     self.point(p(&base, "offset"), o);
                 }
                 if let Some(a) = x.rotate {
-                    self.finite(p(&base, "rotate"), a);
+                    self.angle(p(&base, "rotate"), "rotate", a);
                 }
                 if let Some(s) = x.scale {
                     self.positive(p(&base, "scale"), "scale", s, 10.0);
@@ -501,7 +568,7 @@ impl Checker<'_> {
                 self.pivot(&base, &x.pivot);
             }
             Rule::Rotate(x) => {
-                self.finite(p(&base, "angle"), x.angle);
+                self.angle(p(&base, "angle"), "angle", x.angle);
                 self.pivot(&base, &x.pivot);
             }
             Rule::Skew(x) => {
