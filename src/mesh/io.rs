@@ -184,26 +184,47 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
     if m.triangles.is_empty() {
         return Err(bad(path, "the STL holds no triangles", help));
     }
+    usable_corners(path, &m)?;
+    Ok(m)
+}
+
+/// The largest coordinate a mesh may have, mm (a kilometre): beyond it the
+/// file is in other units or broken.
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// Every corner of every face a finite number within [`MAX_COORDINATE`].
+fn usable_corners(path: &Path, m: &Mesh) -> Result<()> {
+    let bad_corner = |v: &glam::DVec3| !v.is_finite() || v.abs().max_element() > MAX_COORDINATE;
     if let Some((k, t)) = m
         .triangles
         .iter()
         .enumerate()
-        .find(|(_, t)| t.iter().any(|&v| !m.vertices[v as usize].is_finite()))
+        .find(|(_, t)| t.iter().any(|&v| bad_corner(&m.vertices[v as usize])))
     {
         let v = t.map(|i| m.vertices[i as usize]);
+        let finite = v.iter().all(|c| c.is_finite());
         return Err(bad(
             path,
             format!(
-                "triangle {} has a corner that is not a finite number ({}, {}, {})",
+                "triangle {} has a corner that is {} ({}, {}, {})",
                 k + 1,
+                if finite {
+                    "more than a kilometre from the origin"
+                } else {
+                    "not a finite number"
+                },
                 v[0],
                 v[1],
                 v[2]
             ),
-            "re-export the mesh from its CAD program; every coordinate must be a number",
+            if finite {
+                "export the mesh in millimetres, placed near the origin"
+            } else {
+                "re-export the mesh from its CAD program; every coordinate must be a number"
+            },
         ));
     }
-    Ok(m)
+    Ok(())
 }
 
 /// A binary STL (its size already checked), corners that are the same
@@ -269,6 +290,7 @@ fn read_obj(path: &Path) -> Result<Mesh> {
             help,
         ));
     }
+    usable_corners(path, &m)?;
     Ok(m)
 }
 
