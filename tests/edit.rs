@@ -292,6 +292,77 @@ fn nudges_coarse_and_fine_and_choices() {
     assert_eq!(a.field, 0);
 }
 
+/// Poll until the background build of an edit has ended.
+fn settle(a: &mut App) {
+    let t = std::time::Instant::now();
+    while a.pending.is_some() {
+        assert!(t.elapsed() < WAIT, "the build did not end");
+        a.poll();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+#[test]
+fn a_long_build_goes_on_in_the_background_and_esc_cancels_it() {
+    // a zero wait sends every build to the background at once
+    let mut a = app();
+    a.build_wait = Some(Duration::ZERO);
+    let before = a.pattern.clone();
+    let built = a.built.clone();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "count");
+    press(&mut a, KeyCode::Char('l'));
+    assert!(a.pending.is_some(), "{}", status(&a));
+    assert!(status(&a).contains("building"), "{}", status(&a));
+    // the last design stays, and other keys wait
+    assert_eq!(a.pattern, before);
+    assert!(Arc::ptr_eq(&a.built, &built));
+    press(&mut a, KeyCode::Char('l'));
+    assert!(status(&a).contains("still building"), "{}", status(&a));
+    settle(&mut a);
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 9, "one nudge, taken when its build ended");
+    assert!(!Arc::ptr_eq(&a.built, &built));
+    // one undo step
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern, before);
+    // Esc cancels: the design is as it was, and stays so
+    press(&mut a, KeyCode::Char('l'));
+    assert!(a.pending.is_some());
+    press(&mut a, KeyCode::Esc);
+    assert!(a.pending.is_none());
+    assert!(status(&a).contains("cancelled"), "{}", status(&a));
+    std::thread::sleep(Duration::from_millis(200));
+    a.poll();
+    assert_eq!(a.pattern, before);
+}
+
+#[test]
+fn a_typed_value_whose_background_build_fails_comes_back_with_the_reason() {
+    let mut a = app();
+    a.build_wait = Some(Duration::ZERO);
+    for _ in 0..2 {
+        press(&mut a, KeyCode::Char('j'));
+    }
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "fabric.size.0");
+    press(&mut a, KeyCode::Enter);
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, "5");
+    press(&mut a, KeyCode::Enter);
+    assert!(a.pending.is_some(), "{}", status(&a));
+    settle(&mut a);
+    // a 5 mm fabric holds no tile: refused, the typed line back with why
+    let (buf, e) = refused(&a);
+    assert_eq!(buf, "5");
+    assert!(e.contains("no tile lies on the fabric"), "{e}");
+    assert_eq!(a.pattern, default_pattern());
+}
+
 #[test]
 fn typed_values_and_refusals_keep_what_was_typed() {
     let mut a = app();

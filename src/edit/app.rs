@@ -240,6 +240,31 @@ pub struct App {
     /// The last preview drawn, with what it was drawn from: a frame that
     /// changes none of that (moving through the stack, typing) reuses it.
     preview: std::cell::RefCell<Option<PreviewCache>>,
+    /// How long an edit's build is waited for before it goes on in the
+    /// background (`None`: to the end). Meanwhile the last good design
+    /// stays on screen and Esc cancels the edit.
+    pub build_wait: Option<Duration>,
+    /// An edit whose build outlasted [`App::build_wait`].
+    pub pending: Option<PendingBuild>,
+}
+
+/// The build of an edit, going on in the background.
+pub struct PendingBuild {
+    rx: mpsc::Receiver<Result<(Arc<Built>, Stage), crate::error::Problem>>,
+    new: Pattern,
+    sel: usize,
+    /// The selection when the edit was made, for its undo step.
+    from: (usize, usize),
+    pub what: String,
+    /// The typed line the edit came from, reopened if the build fails.
+    retry: Option<Mode>,
+    pub started: Instant,
+}
+
+impl std::fmt::Debug for PendingBuild {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "PendingBuild({})", self.what)
+    }
 }
 
 /// A braille preview and the inputs it was drawn from.
@@ -321,6 +346,8 @@ impl App {
             worker: Worker::start(),
             check_due: None,
             preview: Default::default(),
+            build_wait: None,
+            pending: None,
         };
         if let Some(rp) = app.recovery.clone() {
             // a recovery file is only removed when it holds nothing new
@@ -397,7 +424,7 @@ impl App {
 
     /// Take finished background work. True when something changed.
     pub fn poll(&mut self) -> bool {
-        let mut changed = false;
+        let mut changed = self.finish_pending();
         if self.check_due.is_some_and(|t| Instant::now() >= t) {
             self.send_check();
         }
@@ -490,12 +517,26 @@ impl App {
     /// reaches, write the recovery file and start its check. Returns the
     /// pattern it replaced.
     fn accept(&mut self, new: Pattern, sel: usize) -> Result<Pattern, String> {
-        let problems = crate::pattern::validate::validate(&new);
-        if let Some(p) = problems.first() {
-            return Err(describe(p, &new));
+        self.validate_new(&new)?;
+        let r = pipeline::rebuild(&self.pattern, &new, &self.built);
+        self.install(new, sel, r)
+    }
+
+    fn validate_new(&self, new: &Pattern) -> Result<(), String> {
+        match crate::pattern::validate::validate(new).first() {
+            Some(p) => Err(describe(p, new)),
+            None => Ok(()),
         }
-        let (built, stage) =
-            pipeline::rebuild(&self.pattern, &new, &self.built).map_err(|p| describe(&p, &new))?;
+    }
+
+    /// Install `new` with its build (or say why its build failed).
+    fn install(
+        &mut self,
+        new: Pattern,
+        sel: usize,
+        r: Result<(Arc<Built>, Stage), crate::error::Problem>,
+    ) -> Result<Pattern, String> {
+        let (built, stage) = r.map_err(|p| describe(&p, &new))?;
         // the relief's own checks, without building the mesh
         crate::relief::check_settings(&built.layout, &new.relief)
             .map_err(|p| describe(&p, &new))?;
@@ -510,6 +551,87 @@ impl App {
         Ok(old)
     }
 
+    /// Build `new` on a thread, waiting for it up to [`App::build_wait`]:
+    /// the build, or its receiver when it goes on in the background.
+    #[allow(clippy::type_complexity)]
+    fn build_bounded(
+        &self,
+        new: &Pattern,
+    ) -> Result<
+        Result<(Arc<Built>, Stage), crate::error::Problem>,
+        mpsc::Receiver<Result<(Arc<Built>, Stage), crate::error::Problem>>,
+    > {
+        let Some(wait) = self.build_wait else {
+            return Ok(pipeline::rebuild(&self.pattern, new, &self.built));
+        };
+        let (tx, rx) = mpsc::channel();
+        let (old, new, prev) = (self.pattern.clone(), new.clone(), self.built.clone());
+        std::thread::spawn(move || {
+            let _ = tx.send(pipeline::rebuild(&old, &new, &prev));
+        });
+        if wait.is_zero() {
+            return Err(rx);
+        }
+        match rx.recv_timeout(wait) {
+            Ok(r) => Ok(r),
+            Err(_) => Err(rx),
+        }
+    }
+
+    /// The background build, if it is done: installed, or its error said
+    /// (and a typed line it came from reopened). True when it ended.
+    fn finish_pending(&mut self) -> bool {
+        let Some(pb) = &self.pending else {
+            return false;
+        };
+        let r = match pb.rx.try_recv() {
+            Ok(r) => r,
+            Err(mpsc::TryRecvError::Empty) => return false,
+            Err(mpsc::TryRecvError::Disconnected) => Err(crate::error::Problem::new(
+                Vec::new(),
+                "the build stopped unexpectedly",
+            )),
+        };
+        let Some(pb) = self.pending.take() else {
+            return false;
+        };
+        let seconds = pb.started.elapsed().as_secs_f64();
+        match self.install(pb.new, pb.sel, r) {
+            Ok(old) => {
+                self.push_undo(old, pb.from, &pb.what);
+                self.say(format!("{} (built in {seconds:.1} s)", pb.what));
+            }
+            Err(e) => {
+                self.say_error(e.clone());
+                if let Some(Mode::Input { purpose, buf, .. }) = pb.retry {
+                    self.mode = Mode::Input {
+                        purpose,
+                        buf,
+                        error: Some(e),
+                    };
+                }
+            }
+        }
+        true
+    }
+
+    /// Drop the edit whose build goes on in the background.
+    pub fn cancel_pending(&mut self) {
+        if let Some(pb) = self.pending.take() {
+            self.say(format!("cancelled: {} (the design is as it was)", pb.what));
+        }
+    }
+
+    fn push_undo(&mut self, old: Pattern, (sel, field): (usize, usize), what: &str) {
+        self.undo.push(Snapshot {
+            pattern: old,
+            sel,
+            field,
+            what: what.to_string(),
+        });
+        self.redo.clear();
+    }
+
     fn write_recovery(&mut self) {
         let Some(rp) = self.recovery.clone() else {
             return;
@@ -521,24 +643,42 @@ impl App {
         }
     }
 
-    /// Try a new pattern and keep it undoably, or say why not.
+    /// Try a new pattern and keep it undoably, or say why not. A build
+    /// that outlasts [`App::build_wait`] goes on in the background (see
+    /// [`App::pending`]); that counts as taken.
     fn commit(&mut self, new: Pattern, what: &str, sel: usize) -> bool {
         if new == self.pattern {
             return false;
         }
-        let (s, f) = (self.sel, self.field);
-        match self.accept(new, sel) {
-            Ok(old) => {
-                self.undo.push(Snapshot {
-                    pattern: old,
-                    sel: s,
-                    field: f,
-                    what: what.to_string(),
-                });
-                self.redo.clear();
-                if !matches!(self.status, Some((_, Level::Error))) {
-                    self.say(what.to_string());
+        let from = (self.sel, self.field);
+        let r = self.validate_new(&new).map(|()| self.build_bounded(&new));
+        match r {
+            Ok(Ok(built)) => match self.install(new, sel, built) {
+                Ok(old) => {
+                    self.push_undo(old, from, what);
+                    if !matches!(self.status, Some((_, Level::Error))) {
+                        self.say(what.to_string());
+                    }
+                    true
                 }
+                Err(e) => {
+                    self.say_error(e);
+                    false
+                }
+            },
+            Ok(Err(rx)) => {
+                self.pending = Some(PendingBuild {
+                    rx,
+                    new,
+                    sel,
+                    from,
+                    what: what.to_string(),
+                    retry: matches!(self.mode, Mode::Input { .. }).then(|| self.mode.clone()),
+                    started: Instant::now(),
+                });
+                self.say(format!(
+                    "building: {what} (the last design stays on screen; Esc cancels)"
+                ));
                 true
             }
             Err(e) => {
@@ -940,6 +1080,22 @@ impl App {
     /// The update function: one key, one state change.
     pub fn key(&mut self, k: KeyEvent) {
         let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
+        // while an edit builds in the background, Esc cancels it and the
+        // other keys wait for it
+        if let Some(pb) = &self.pending {
+            match k.code {
+                KeyCode::Esc => self.cancel_pending(),
+                KeyCode::Char('c') if ctrl => {
+                    self.cancel_pending();
+                    self.ask_quit();
+                }
+                _ => {
+                    let what = pb.what.clone();
+                    self.say(format!("still building: {what} (Esc cancels it)"));
+                }
+            }
+            return;
+        }
         // not while a line is being typed: Ctrl-c must not throw it away
         if ctrl
             && k.code == KeyCode::Char('c')

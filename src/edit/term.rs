@@ -74,6 +74,9 @@ pub fn open(path: Option<PathBuf>) -> Result<App> {
             .unwrap_or(Error::Internal(m))
     })?;
     app.saved_text = Some(loaded.source.text.clone());
+    // an edit waits for its build about two frames, then goes on with the
+    // last design on screen
+    app.build_wait = Some(Duration::from_millis(100));
     if let Some(p) = &path
         && !p.exists()
     {
