@@ -365,6 +365,56 @@ fn usage(what: &str, message: String, help: &str) -> Error {
     Error::usage(what, message, help)
 }
 
+/// A command line clap refuses: its message, then one `help:` line in
+/// place of clap's tips (whose `-- value` advice does not fit tessera's
+/// options). Help and version requests print as clap prints them.
+fn usage_error(e: clap::Error) -> ExitCode {
+    use clap::error::{ContextKind, ContextValue, ErrorKind as K};
+    if matches!(
+        e.kind(),
+        K::DisplayHelp | K::DisplayVersion | K::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.render().to_string();
+    let strings = |k: ContextKind| match e.get(k) {
+        Some(ContextValue::Strings(v)) => Some(v.join(", ")),
+        Some(ContextValue::String(v)) => Some(v.clone()),
+        _ => None,
+    };
+    let mut first = text
+        .lines()
+        .next()
+        .unwrap_or("error: bad command line")
+        .to_string();
+    if e.kind() == K::MissingRequiredArgument
+        && let Some(args) = strings(ContextKind::InvalidArg)
+    {
+        first = format!("{} {args}", first.trim_end());
+    }
+    let suggested =
+        strings(ContextKind::SuggestedSubcommand).or(strings(ContextKind::SuggestedArg));
+    let help = match (e.kind(), strings(ContextKind::ValidValue)) {
+        (_, Some(v)) => format!("one of: {v}"),
+        _ if suggested.is_some() => format!("did you mean {}?", suggested.unwrap_or_default()),
+        (K::UnknownArgument, _) => {
+            "`tessera <command> --help` lists each command's options".to_string()
+        }
+        (K::InvalidSubcommand, _) => "`tessera --help` lists the commands".to_string(),
+        (K::MissingRequiredArgument, _) => {
+            "add the missing option; `tessera <command> --help` shows them".to_string()
+        }
+        (K::ValueValidation, _) => {
+            "a number, such as 0.2 (negative numbers are written -1)".to_string()
+        }
+        _ => "`tessera --help` shows the commands and `tessera <command> --help` their options"
+            .to_string(),
+    };
+    eprintln!("{first}\n  help: {help}");
+    ExitCode::from(2)
+}
+
 /// The preview lines and the caption under them.
 fn preview_text(
     l: &Loaded,
@@ -1129,7 +1179,10 @@ fn run(cli: Cli) -> Result<u8, Error> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => return usage_error(e),
+    };
     match run(cli) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {

@@ -664,6 +664,21 @@ fn bad_files_and_options_are_named_exactly_with_help() {
             "No such file".into(),
         ),
         (
+            vec!["slice".into(), "--layer-heigt".into(), "0.2".into()],
+            "help: did you mean --layer-height?".into(),
+        ),
+        (
+            vec![
+                "slice".into(),
+                "--walls".into(),
+                "wide".into(),
+                "-o".into(),
+                "x.gcode".into(),
+            ],
+            "help: one of: variable, classic".into(),
+        ),
+        (vec!["slice".into()], "not provided: --output".into()),
+        (
             vec![
                 "export".into(),
                 "-o".into(),

@@ -4,6 +4,27 @@
 
 use proptest::prelude::*;
 
+/// The most one case may take: a case over it fails when it ends (a
+/// regression to minutes shows up here, not as a hung run).
+const CASE_BUDGET: std::time::Duration = std::time::Duration::from_secs(20);
+
+struct Budget(std::time::Instant);
+
+impl Budget {
+    fn start() -> Budget {
+        Budget(std::time::Instant::now())
+    }
+}
+
+impl Drop for Budget {
+    fn drop(&mut self) {
+        let t = self.0.elapsed();
+        if t > CASE_BUDGET && !std::thread::panicking() {
+            panic!("a case took {t:?}, over its budget of {CASE_BUDGET:?}");
+        }
+    }
+}
+
 use tessera::geom::clip;
 use tessera::geom::poly::Polygon;
 use tessera::grammar::{self, rules};
@@ -68,6 +89,7 @@ proptest! {
         lattice in 0usize..4, alt in 0usize..5, alt_angle in 0.0f64..180.0, gap in 0.5f64..4.0,
         vary in proptest::option::of((0.0f64..30.0, 30.0f64..90.0, 0u64..1000)), fill in any::<bool>(),
     ) {
+        let _budget = Budget::start();
         let text = pattern(shape, size, count, rot, scale, lattice, alt, alt_angle, gap, vary, fill);
         let l = parse("prop.toml", &text).unwrap();
         let b = build(&l).unwrap();
@@ -99,6 +121,7 @@ proptest! {
         shape in 0usize..6, size in 4.0f64..25.0, fabric in 0usize..3, w in 30.0f64..120.0, h in 30.0f64..120.0,
         clip_mode in any::<bool>(), lattice in 0usize..3, gap in 0.0f64..3.0,
     ) {
+        let _budget = Budget::start();
         let region = match fabric {
             0 => format!("shape = \"rect\"\norigin = [-10.0, 5.0]\nsize = [{w:.3}, {h:.3}]"),
             1 => format!("shape = \"circle\"\ncenter = [20.0, 20.0]\nradius = {:.3}", w / 2.0),
@@ -144,6 +167,7 @@ proptest! {
         shape in 0usize..6, cx in -20.0f64..20.0, cy in -20.0f64..20.0, rot in 0.0f64..360.0,
         axis in 0usize..4, pivot in 0usize..3, a in (-10.0f64..10.0, -10.0f64..10.0), d in (0.1f64..10.0, -10.0f64..10.0),
     ) {
+        let _budget = Budget::start();
         let spec = match axis {
             0 => "axis = \"x\"".to_string(),
             1 => "axis = \"y\"".to_string(),
@@ -175,6 +199,7 @@ proptest! {
         lattice in 0usize..4, alt in 0usize..5, alt_angle in 0.0f64..360.0, gap in 0.0f64..5.0,
         vary in proptest::option::of((0.0f64..30.0, 30.0f64..90.0, 0u64..u64::MAX)), fill in any::<bool>(),
     ) {
+        let _budget = Budget::start();
         let text = pattern(shape, size, count, rot, scale, lattice, alt, alt_angle, gap, vary, fill);
         let once = parse("a.toml", &text).unwrap().pattern;
         let saved = to_toml(&once).unwrap();
@@ -193,6 +218,7 @@ proptest! {
         lattice in 0usize..4, alt in 0usize..5, gap in 0.0f64..3.0, fill in any::<bool>(),
         kind in 0usize..4, base in 0usize..3, trim_clip in any::<bool>(),
     ) {
+        let _budget = Budget::start();
         let mut text = pattern(shape, size, count, rot, scale, lattice, alt, 180.0, gap, None, fill);
         text = text.replace("count = [3, 3]\n", &format!("trim = \"{}\"\n", if trim_clip { "clip" } else { "whole" }));
         text += "\n[tiling.fabric]\nshape = \"rect\"\nsize = [60.0, 45.0]\n";
@@ -256,6 +282,7 @@ proptest! {
         shape in 0usize..4,
         rules in proptest::collection::vec((0usize..5, -1.0f64..1.0, -1.0f64..1.0, 0usize..4), 0..5),
     ) {
+        let _budget = Budget::start();
         let mut text = format!(
             "[primitive]\nshape = \"{}\"\nsize = 10.0\ncenter = [1.0, 2.0]\nrotation = 10.0\n",
             shape_name(shape)
