@@ -640,6 +640,17 @@ fn bad_files_and_options_are_named_exactly_with_help() {
     let bad8 = d.path().join("latin1.toml");
     std::fs::write(&bad8, b"name = \"ok\"\nlabels = [\"caf\xe9\"]\n").unwrap();
     let gcode = write(d.path(), "notes.gcode", "just some text\n");
+    let ply = write(d.path(), "scan.ply", "ply\nformat ascii 1.0\nend_header\n");
+    // a binary STL of one triangle with a NaN corner
+    let nan = d.path().join("nan.stl");
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&1u32.to_le_bytes());
+    b.extend_from_slice(&[0u8; 12]);
+    for c in [0.0f32, 0.0, 0.0, 10.0, 0.0, 0.0, f32::NAN, 10.0, 0.0] {
+        b.extend_from_slice(&c.to_le_bytes());
+    }
+    b.extend_from_slice(&[0u8; 2]);
+    std::fs::write(&nan, &b).unwrap();
     let cases: Vec<(Vec<std::ffi::OsString>, String)> = vec![
         (
             vec!["check".into(), bad8.clone().into()],
@@ -658,6 +669,26 @@ fn bad_files_and_options_are_named_exactly_with_help() {
                 d.path().join("o.gcode").into(),
             ],
             "error: --layer-height: --layer-height 5 is out of range".into(),
+        ),
+        (
+            vec!["check".into(), ply.clone().into()],
+            format!("error: {}: a .ply file is not a pattern", ply.display()),
+        ),
+        (
+            vec!["info".into(), nan.clone().into()],
+            format!(
+                "error: {}: triangle 1 has a corner that is not a finite number",
+                nan.display()
+            ),
+        ),
+        (
+            vec![
+                "slice".into(),
+                nan.clone().into(),
+                "-o".into(),
+                nan.clone().into(),
+            ],
+            "nan.stl".into(),
         ),
         (
             vec!["check".into(), d.path().join("missing.toml").into()],
@@ -687,8 +718,27 @@ fn bad_files_and_options_are_named_exactly_with_help() {
             "cannot write".into(),
         ),
     ];
+    let listing = |d: &Path| {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| {
+                let p = e.unwrap().path();
+                (
+                    p.display().to_string(),
+                    std::fs::read(&p).unwrap_or_default(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let before = listing(d.path());
     for (args, want) in cases {
-        let o = tessera().args(&args).output().unwrap();
+        let o = tessera()
+            .current_dir(d.path())
+            .args(&args)
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(
@@ -711,6 +761,8 @@ fn bad_files_and_options_are_named_exactly_with_help() {
             !err.contains(":1:1:"),
             "{args:?}: a made-up position: {err}"
         );
+        // no output written, every input as it was
+        assert_eq!(listing(d.path()), before, "{args:?}");
     }
     assert_eq!(
         std::fs::read(&bad8).unwrap(),
