@@ -105,6 +105,16 @@ pub struct Printer {
     pub park: [f64; 2],
     /// How far above the print the nozzle lifts for the pause, mm.
     pub pause_lift: f64,
+    /// How long the firmware must keep the heaters on and the motors
+    /// enabled while the fabric goes down, s: its idle timers are set to
+    /// this before the pause (Klipper's `idle_timeout` turns both off
+    /// after 600 s; Marlin's stepper timeout releases the motors).
+    #[serde(default = "default_pause_idle")]
+    pub pause_idle_timeout: f64,
+    /// The idle timeout put back after the pause, s (the flavour's
+    /// default when unset: Klipper 600, Marlin 120, RRF 30).
+    #[serde(default)]
+    pub idle_timeout: Option<f64>,
     /// Templates: {first_layer_nozzle_temperature}, {nozzle_temperature},
     /// {first_layer_bed_temperature}, {bed_temperature}, {bed_x}, {bed_y},
     /// {max_height}, {park_x}, {park_y} and, for the end, {end_z}: 10 mm
@@ -112,6 +122,10 @@ pub struct Printer {
     /// move, unlike a relative `G91`/`G1 Z10`, can be kept in range).
     pub start_gcode: String,
     pub end_gcode: String,
+}
+
+fn default_pause_idle() -> f64 {
+    3600.0
 }
 
 fn default_max_nozzle() -> f64 {
@@ -127,6 +141,28 @@ impl Printer {
         self.pause_command
             .as_deref()
             .unwrap_or(self.flavour.pause())
+    }
+
+    /// The line that keeps the heaters and motors alive for `seconds`, in
+    /// the firmware's terms.
+    pub fn idle_timeout_line(&self, seconds: f64) -> String {
+        let s = seconds.round();
+        match self.flavour {
+            // Klipper's idle_timeout runs TURN_OFF_HEATERS and M84
+            Flavour::Klipper => format!("SET_IDLE_TIMEOUT TIMEOUT={s}"),
+            // Marlin and RRF: the stepper idle time (Marlin's heaters stay
+            // on through M0; the bed keeps its M140)
+            Flavour::Marlin | Flavour::Rrf => format!("M84 S{s}"),
+        }
+    }
+
+    /// The idle timeout in force outside the pause, s.
+    pub fn idle_timeout(&self) -> f64 {
+        self.idle_timeout.unwrap_or(match self.flavour {
+            Flavour::Klipper => 600.0,
+            Flavour::Marlin => 120.0,
+            Flavour::Rrf => 30.0,
+        })
     }
 }
 

@@ -155,6 +155,8 @@ enum Step {
     Message,
     Pause(String),
     ReheatWait(f64),
+    /// The firmware's idle timeout set (seconds).
+    IdleTimeout(f64),
     Unretract,
     Prime,
     Travel(f64, f64),
@@ -180,6 +182,13 @@ fn pause_steps(lines: &[Line], pause_cmd: &str) -> Vec<Step> {
             Step::Message
         } else if l.text == pause_cmd || (pause_cmd == "M0" && l.text.starts_with("M0 ")) {
             Step::Pause(pause_cmd.to_string())
+        } else if l.is('M', 84.0) {
+            Step::IdleTimeout(
+                l.get('S')
+                    .expect("M84 with S: never a bare M84 in the pause"),
+            )
+        } else if let Some(t) = l.text.strip_prefix("SET_IDLE_TIMEOUT TIMEOUT=") {
+            Step::IdleTimeout(t.parse().unwrap())
         } else if l.is('M', 104.0) {
             Step::Standby(l.get('S').unwrap())
         } else if l.is('M', 109.0) {
@@ -260,14 +269,23 @@ fn the_pause_sequence_of_every_flavour_in_order() {
                 _ => None,
             })
             .expect("a travel to the next layer's start");
+        // the heaters and motors outlast the pause: the idle timeout is an
+        // hour, put back after it (Klipper 600 s, Marlin 120 s, RRF 30 s)
+        let restore = match prn.flavour {
+            Flavour::Klipper => 600.0,
+            Flavour::Marlin => 120.0,
+            Flavour::Rrf => 30.0,
+        };
         let want = vec![
             Step::Retract,
             Step::Lift(lift),
             Step::Park(prn.park[0], prn.park[1]),
+            Step::IdleTimeout(3600.0),
             Step::Standby(170.0),
             Step::Message,
             Step::Pause(cmd.to_string()),
             Step::ReheatWait(215.0),
+            Step::IdleTimeout(restore),
             Step::Unretract,
             Step::Prime,
             Step::Retract,
@@ -309,13 +327,27 @@ fn the_pause_sequence_of_every_flavour_in_order() {
         "{steps:?}"
     );
     assert_eq!(
-        steps[..4],
+        steps[..5],
         [
             Step::Retract,
             Step::Lift(31.0),
             Step::Park(0.0, 220.0),
+            Step::IdleTimeout(3600.0),
             Step::Message
         ]
+    );
+    // the profile sets both timeouts
+    let mut own = marlin.clone();
+    own.pause_idle_timeout = 7200.0;
+    own.idle_timeout = Some(300.0);
+    let steps = pause_steps(&parse(&slice(&mesh, &s, &hot, &own).gcode), "M0");
+    let timeouts: Vec<&Step> = steps
+        .iter()
+        .filter(|s| matches!(s, Step::IdleTimeout(_)))
+        .collect();
+    assert_eq!(
+        timeouts,
+        [&Step::IdleTimeout(7200.0), &Step::IdleTimeout(300.0)]
     );
 }
 

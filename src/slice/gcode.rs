@@ -508,6 +508,12 @@ impl Writer<'_> {
             let safe = (z + p.pause_lift).min(p.max_height).max(z);
             self.z_to(safe);
             self.xy_to(DVec2::from(p.park), m.travel_speed);
+            // the firmware's idle timers must not turn the heaters off or
+            // release the motors while the fabric goes down
+            let keep = p.idle_timeout_line(p.pause_idle_timeout);
+            self.line(&format!(
+                "{keep} ; keep the heaters and motors on through the pause"
+            ));
             if let Some(t) = m.standby_temperature {
                 self.line(&format!("M104 S{t} ; standby while the fabric goes down"));
             }
@@ -524,6 +530,10 @@ impl Writer<'_> {
             if m.standby_temperature.is_some() {
                 self.line(&format!("M109 S{} ; reheat and wait", m.nozzle_temperature));
             }
+            self.line(&format!(
+                "{} ; the idle timeout as it was",
+                p.idle_timeout_line(p.idle_timeout())
+            ));
             // prime at the park position, away from the fabric
             self.unretract();
             let e = self.e_word(PRIME);
