@@ -245,12 +245,140 @@ fn read(path: &Path) -> Result<String> {
     crate::pattern::load::read_text(path)
 }
 
+/// The range of every number a material may hold: (field, least, most).
+const MATERIAL_RANGES: &[(&str, f64, f64)] = &[
+    ("nozzle_temperature", 0.0, 500.0),
+    ("first_layer_nozzle_temperature", 0.0, 500.0),
+    ("bed_temperature", 0.0, 200.0),
+    ("first_layer_bed_temperature", 0.0, 200.0),
+    ("standby_temperature", 0.0, 500.0),
+    ("fan", 0.0, 100.0),
+    ("first_layer_fan", 0.0, 100.0),
+    ("perimeter_speed", 0.1, 1000.0),
+    ("infill_speed", 0.1, 1000.0),
+    ("first_layer_speed", 0.1, 1000.0),
+    ("travel_speed", 0.1, 1000.0),
+    ("retract_length", 0.0, 20.0),
+    ("retract_speed", 0.1, 500.0),
+    ("z_hop", 0.0, 10.0),
+    ("max_volumetric_speed", 0.1, 200.0),
+    ("flow", 0.1, 3.0),
+    ("density", 0.1, 25.0),
+    ("fabric_layer_speed", 0.1, 1000.0),
+    ("fabric_layer_flow", 0.1, 3.0),
+];
+
+/// The range of every number a printer may hold (each of a pair).
+const PRINTER_RANGES: &[(&str, f64, f64)] = &[
+    ("bed", 1.0, 5000.0),
+    ("max_height", 1.0, 5000.0),
+    ("max_nozzle_temperature", 0.0, 500.0),
+    ("max_bed_temperature", 0.0, 200.0),
+    ("nozzle_diameter", 0.05, 3.0),
+    ("filament_diameter", 0.5, 5.0),
+    ("max_acceleration", 1.0, 100_000.0),
+    ("park", 0.0, 5000.0),
+    ("pause_lift", 0.0, 1000.0),
+    ("pause_idle_timeout", 60.0, 604_800.0),
+    ("idle_timeout", 0.0, 604_800.0),
+];
+
+/// Every number of a profile within its range, or a located error in
+/// the profile's file: its line and column, the field and the range.
+fn in_range<T: Serialize>(
+    file: &str,
+    text: &str,
+    profile: &T,
+    ranges: &[(&str, f64, f64)],
+) -> Result<()> {
+    let Ok(toml::Value::Table(t)) = toml::Value::try_from(profile) else {
+        return Ok(());
+    };
+    for &(field, lo, hi) in ranges {
+        let values: Vec<f64> = match t.get(field) {
+            Some(toml::Value::Float(v)) => vec![*v],
+            Some(toml::Value::Integer(v)) => vec![*v as f64],
+            Some(toml::Value::Array(a)) => a
+                .iter()
+                .filter_map(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+                .collect(),
+            _ => continue,
+        };
+        let Some(bad) = values
+            .iter()
+            .find(|v| !v.is_finite() || **v < lo || **v > hi)
+        else {
+            continue;
+        };
+        let (line, column) = field_position(text, field);
+        let num = crate::pattern::validate::num;
+        return Err(Error::Input(vec![crate::error::Diagnostic {
+            file: file.to_string(),
+            line,
+            column,
+            rule: None,
+            key: Some(field.to_string()),
+            message: format!("{field} = {} is out of range", num(*bad)),
+            help: Some(format!("{field} = {} to {}", num(lo), num(hi))),
+        }]));
+    }
+    Ok(())
+}
+
+/// The line and column of `field = …` in a profile's text (0, 0 when the
+/// field is not written there).
+pub fn field_position(text: &str, field: &str) -> (usize, usize) {
+    text.lines()
+        .enumerate()
+        .find_map(|(i, l)| {
+            let t = l.trim_start();
+            let rest = t.strip_prefix(field)?;
+            rest.trim_start()
+                .starts_with('=')
+                .then(|| (i + 1, l.len() - t.len() + 1))
+        })
+        .unwrap_or((0, 0))
+}
+
+/// A material read from `file`, its numbers in range.
+fn material(file: &str, text: &str) -> Result<Material> {
+    let m: Material = parse_toml(file, text)?;
+    in_range(file, text, &m, MATERIAL_RANGES)?;
+    Ok(m)
+}
+
+/// A printer read from `file`, its numbers in range and its park
+/// position on its bed.
+fn printer(file: &str, text: &str) -> Result<Printer> {
+    let p: Printer = parse_toml(file, text)?;
+    in_range(file, text, &p, PRINTER_RANGES)?;
+    if p.park[0] > p.bed[0] || p.park[1] > p.bed[1] {
+        let (line, column) = field_position(text, "park");
+        return Err(Error::Input(vec![crate::error::Diagnostic {
+            file: file.to_string(),
+            line,
+            column,
+            rule: None,
+            key: Some("park".into()),
+            message: format!(
+                "park = [{}, {}] is off the {} × {} mm bed",
+                p.park[0], p.park[1], p.bed[0], p.bed[1]
+            ),
+            help: Some(format!(
+                "park = [x, y] with x ≤ {} and y ≤ {}",
+                p.bed[0], p.bed[1]
+            )),
+        }]));
+    }
+    Ok(p)
+}
+
 impl Profiles {
     /// The embedded profiles, then those in `dirs`.
     pub fn load(dirs: &[PathBuf]) -> Result<Profiles> {
         let mut p = Profiles::default();
         for (f, text) in EMBEDDED_MATERIALS {
-            let m: Material = parse_toml(&format!("<embedded>/materials/{f}"), text)?;
+            let m = material(&format!("<embedded>/materials/{f}"), text)?;
             add(
                 &mut p.materials,
                 Found {
@@ -261,7 +389,7 @@ impl Profiles {
             );
         }
         for (f, text) in EMBEDDED_PRINTERS {
-            let m: Printer = parse_toml(&format!("<embedded>/printers/{f}"), text)?;
+            let m = printer(&format!("<embedded>/printers/{f}"), text)?;
             add(
                 &mut p.printers,
                 Found {
@@ -273,7 +401,7 @@ impl Profiles {
         }
         for d in dirs {
             for f in files(&d.join("materials")) {
-                let m: Material = parse_toml(&f.display().to_string(), &read(&f)?)?;
+                let m = material(&f.display().to_string(), &read(&f)?)?;
                 add(
                     &mut p.materials,
                     Found {
@@ -284,7 +412,7 @@ impl Profiles {
                 );
             }
             for f in files(&d.join("printers")) {
-                let m: Printer = parse_toml(&f.display().to_string(), &read(&f)?)?;
+                let m = printer(&f.display().to_string(), &read(&f)?)?;
                 add(
                     &mut p.printers,
                     Found {

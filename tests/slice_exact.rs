@@ -804,3 +804,117 @@ fn a_material_hotter_than_the_firmware_is_a_located_error() {
             .exists()
     );
 }
+
+/// A profile with an impossible number is a located error in its file
+/// (line, column, field and range), exit 2, and no G-code: each row of
+/// the table of values that reached the G-code before.
+#[test]
+fn profile_numbers_out_of_range_are_located_errors() {
+    let pla = include_str!("../profiles/materials/pla.toml");
+    let marlin = include_str!("../profiles/printers/generic-marlin.toml");
+    let set = |text: &str, field: &str, value: &str| -> String {
+        let mut found = false;
+        let out: Vec<String> = text
+            .lines()
+            .map(|l| {
+                if l.trim_start().starts_with(&format!("{field} "))
+                    || l.trim_start().starts_with(&format!("{field}="))
+                {
+                    found = true;
+                    format!("{field} = {value}")
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect();
+        assert!(found, "no {field} in the profile");
+        out.join("\n") + "\n"
+    };
+    let cases = [
+        (
+            "materials",
+            "nozzle_temperature",
+            set(pla, "nozzle_temperature", "-10"),
+            "nozzle_temperature = -10 is out of range",
+        ),
+        (
+            "materials",
+            "flow",
+            set(pla, "flow", "nan"),
+            "flow = NaN is out of range",
+        ),
+        (
+            "materials",
+            "max_volumetric_speed",
+            set(pla, "max_volumetric_speed", "0"),
+            "max_volumetric_speed = 0 is out of range",
+        ),
+        (
+            "printers",
+            "nozzle_diameter",
+            set(marlin, "nozzle_diameter", "0"),
+            "nozzle_diameter = 0 is out of range",
+        ),
+        (
+            "printers",
+            "filament_diameter",
+            set(marlin, "filament_diameter", "0"),
+            "filament_diameter = 0 is out of range",
+        ),
+        (
+            "printers",
+            "max_acceleration",
+            set(marlin, "max_acceleration", "0"),
+            "max_acceleration = 0 is out of range",
+        ),
+        (
+            "printers",
+            "park",
+            set(marlin, "park", "[inf, 0.0]"),
+            "park = inf is out of range",
+        ),
+        (
+            "printers",
+            "bed",
+            set(marlin, "bed", "[-220.0, 0.0]"),
+            "bed = -220 is out of range",
+        ),
+        (
+            "printers",
+            "park",
+            set(marlin, "park", "[300.0, 0.0]"),
+            "is off the 220 × 220 mm bed",
+        ),
+    ];
+    for (kind, field, text, want) in cases {
+        let d = tempfile::tempdir().unwrap();
+        let dir = d.path().join("profiles").join(kind);
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join(if kind == "materials" {
+            "pla.toml"
+        } else {
+            "generic-marlin.toml"
+        });
+        std::fs::write(&file, &text).unwrap();
+        let out = d.path().join("out.gcode");
+        let o = assert_cmd::Command::cargo_bin("tessera")
+            .unwrap()
+            .current_dir(d.path())
+            .args(["slice", "-o"])
+            .arg(&out)
+            .env("TESSERA_PROFILES", d.path().join("profiles"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{want}: {err}");
+        assert!(err.contains(want), "expected {want:?} in:\n{err}");
+        let line = text.lines().position(|l| l.starts_with(field)).unwrap() + 1;
+        let name = file.file_name().unwrap().to_string_lossy();
+        assert!(
+            err.contains(&format!("{name}:{line}:1: ")),
+            "{want}: not at line {line}:\n{err}"
+        );
+        assert!(err.contains("help:"), "{err}");
+        assert!(!out.exists(), "{want}: G-code written");
+    }
+}

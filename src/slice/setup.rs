@@ -144,17 +144,7 @@ fn within_firmware(profiles: &Profiles, m: &Material, p: &Printer) -> Result<()>
         let (file, text) = crate::profile::material_source(&m.name, origin)
             .unwrap_or_else(|| (origin.to_string(), String::new()));
         // the field's line, for the location
-        let (line, column) = text
-            .lines()
-            .enumerate()
-            .find_map(|(i, l)| {
-                let t = l.trim_start();
-                let rest = t.strip_prefix(field)?;
-                rest.trim_start()
-                    .starts_with('=')
-                    .then(|| (i + 1, l.len() - t.len() + 1))
-            })
-            .unwrap_or((1, 1));
+        let (line, column) = crate::profile::field_position(&text, field);
         let message = if v < 0.0 || !v.is_finite() {
             format!(
                 "material {:?}: {field} = {v} °C is not a temperature a heater can hold",
