@@ -44,7 +44,6 @@ pub const DEFAULT_ISLAND: f64 = 4.0;
 
 /// Largest overhang from vertical, degrees, by material; the first is the
 /// default.
-pub const MATERIALS: &[(&str, f64)] = &[("pla", 50.0), ("abs", 45.0), ("tpu", 35.0)];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -122,32 +121,21 @@ impl Limits {
             .printer
             .as_deref()
             .unwrap_or(crate::profile::DEFAULT_PRINTER);
-        // the printer profiles (embedded, and the user's) give the bed
+        // the profiles (embedded, and the user's) give the bed and the
+        // overhang limit: any printer or material slice takes
         let profiles = crate::profile::Profiles::cached();
         let bed = profiles
-            .printers
-            .iter()
-            .find(|x| x.profile.name == printer)
-            .map(|x| x.profile.bed)
-            .ok_or_else(|| {
-                let names: Vec<&str> = profiles
-                    .printers
-                    .iter()
-                    .map(|x| x.profile.name.as_str())
-                    .collect();
-                Problem::new(key("printer"), format!("unknown printer {printer:?}"))
-                    .help(format!("printer = one of {}", names.join(", ")))
-            })?;
-        let material = pr.material.as_deref().unwrap_or(MATERIALS[0].0);
-        let max_overhang = MATERIALS
-            .iter()
-            .find(|(n, _)| *n == material)
-            .map(|x| x.1)
-            .ok_or_else(|| {
-                let names: Vec<&str> = MATERIALS.iter().map(|x| x.0).collect();
-                Problem::new(key("material"), format!("unknown material {material:?}"))
-                    .help(format!("material = one of {}", names.join(", ")))
-            })?;
+            .printer(printer, "")
+            .map(|x| x.bed)
+            .map_err(|e| unknown(key("printer"), e))?;
+        let material = pr
+            .material
+            .as_deref()
+            .unwrap_or(crate::profile::DEFAULT_MATERIAL);
+        let max_overhang = profiles
+            .material(material, "")
+            .map(|m| m.max_overhang)
+            .map_err(|e| unknown(key("material"), e))?;
         Ok(Limits {
             min_thickness: pr.min_thickness,
             min_gap: pr.min_gap,
@@ -159,6 +147,22 @@ impl Limits {
             max_overhang,
             layer_height: DEFAULT_LAYER,
         })
+    }
+}
+
+/// A profile lookup's refusal as a problem at `key` (its message and
+/// help, which name the profiles there are).
+fn unknown(key: Vec<Key>, e: crate::error::Error) -> Problem {
+    match e {
+        crate::error::Error::Input(d) if !d.is_empty() => {
+            let d = &d[0];
+            let p = Problem::new(key, d.message.clone());
+            match &d.help {
+                Some(h) => p.help(h.clone()),
+                None => p,
+            }
+        }
+        other => Problem::new(key, other.to_string()),
     }
 }
 
@@ -787,7 +791,10 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
     };
     let size = hi - lo;
     let bed = DVec2::from(limits.bed);
-    let fits = (size.x <= bed.x && size.y <= bed.y) || (size.x <= bed.y && size.y <= bed.x);
+    // the slicer's own test: centred on the bed, not turned
+    let fits = crate::profile::Profiles::cached()
+        .printer(&limits.printer, "")
+        .map_or(size.x <= bed.x && size.y <= bed.y, |p| p.fits(size));
     if !fits {
         let over = (size.x - bed.x).max(size.y - bed.y);
         push(
@@ -800,7 +807,12 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
                 "the print is {:.1} × {:.1} mm, larger than the {:.0} × {:.0} mm bed of {}",
                 size.x, size.y, bed.x, bed.y, limits.printer
             ),
-            format!("a smaller fabric (by {over:.1} mm) or a larger printer"),
+            if size.x <= bed.y && size.y <= bed.x {
+                "turned 90° it would fit: swap the fabric's width and height, or a larger printer"
+                    .to_string()
+            } else {
+                format!("a smaller fabric (by {over:.1} mm) or a larger printer")
+            },
         );
     }
     v.sort_by(|a, b| {

@@ -53,6 +53,14 @@ pub struct Material {
     /// multiplier, so that the melt works into the fibres.
     pub fabric_layer_speed: f64,
     pub fabric_layer_flow: f64,
+    /// The steepest overhang from vertical the material prints without
+    /// support, degrees (`tessera check` holds walls to it).
+    #[serde(default = "default_overhang")]
+    pub max_overhang: f64,
+}
+
+fn default_overhang() -> f64 {
+    45.0
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -137,6 +145,13 @@ fn default_max_bed() -> f64 {
 }
 
 impl Printer {
+    /// Whether a footprint `size` (mm) fits the bed as the slicer places
+    /// it (centred, not turned): `tessera check` and `tessera slice` both
+    /// ask this.
+    pub fn fits(&self, size: glam::DVec2) -> bool {
+        size.x <= self.bed[0] && size.y <= self.bed[1]
+    }
+
     pub fn pause_command(&self) -> &str {
         self.pause_command
             .as_deref()
@@ -266,6 +281,7 @@ const MATERIAL_RANGES: &[(&str, f64, f64)] = &[
     ("density", 0.1, 25.0),
     ("fabric_layer_speed", 0.1, 1000.0),
     ("fabric_layer_flow", 0.1, 3.0),
+    ("max_overhang", 0.0, 90.0),
 ];
 
 /// The range of every number a printer may hold (each of a pair).

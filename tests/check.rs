@@ -367,3 +367,78 @@ fn sweep_rows_columns_and_verdicts_agree_with_check() {
     );
     assert!(!out2.exists());
 }
+
+/// `check` and `slice` agree on the bed: one test serves both (centred,
+/// not turned). On the 250 × 210 mm bed of prusa-mk3s a 240 × 200 print
+/// fits; a 200 × 240 one fits only turned, and both refuse it.
+#[test]
+fn check_and_slice_agree_on_the_bed() {
+    let d = tempfile::tempdir().unwrap();
+    for ((w, h), fits) in [((240.0, 200.0), true), ((200.0, 240.0), false)] {
+        let text = format!(
+            "{}[tiling]\ncount = [1, 1]\n[tiling.fabric]\nshape = \"rect\"\nsize = [300.0, 300.0]\n[relief]\nheight = 1.0\n[print]\nprinter = \"prusa-mk3s\"\nadhesion_height = 0.2\n",
+            rect(w, h)
+        );
+        let r = report(&text);
+        let bed = r.violations.iter().find(|v| v.kind == Kind::Bed);
+        assert_eq!(bed.is_none(), fits, "{w} × {h}: {}", r.table(0));
+        if let Some(v) = bed {
+            assert!(v.fix.contains("turned 90°"), "{}", v.fix);
+        }
+        let p = d.path().join("p.toml");
+        std::fs::write(&p, &text).unwrap();
+        let o = assert_cmd::Command::cargo_bin("tessera")
+            .unwrap()
+            .arg("slice")
+            .arg(&p)
+            .arg("-o")
+            .arg(d.path().join("p.gcode"))
+            .output()
+            .unwrap();
+        assert_eq!(
+            o.status.success(),
+            fits,
+            "{w} × {h}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
+
+/// Any material slice takes, check takes too, with its profile's overhang
+/// limit: a user's petg.toml, unknown to the bundled list.
+#[test]
+fn check_takes_a_users_material_and_its_overhang_limit() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path().join("profiles/materials");
+    std::fs::create_dir_all(&dir).unwrap();
+    let petg = include_str!("../profiles/materials/pla.toml")
+        .replace("name = \"pla\"", "name = \"petg\"")
+        .replace("max_overhang = 50", "max_overhang = 40");
+    std::fs::write(dir.join("petg.toml"), petg).unwrap();
+    let p = d.path().join("p.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "{}{ONE_TILE}[print]\nmaterial = \"petg\"\n",
+            rect(20.0, 20.0)
+        ),
+    )
+    .unwrap();
+    for cmd in ["check", "slice"] {
+        let mut c = assert_cmd::Command::cargo_bin("tessera").unwrap();
+        c.current_dir(d.path()).arg(cmd).arg(&p);
+        if cmd == "slice" {
+            c.arg("-o").arg(d.path().join("p.gcode"));
+        }
+        let o = c
+            .env("TESSERA_PROFILES", d.path().join("profiles"))
+            .output()
+            .unwrap();
+        let out = String::from_utf8_lossy(&o.stdout);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.code() != Some(2), "{cmd}: {err}");
+        if cmd == "check" {
+            assert!(out.contains("overhang ≤ 40° (petg)"), "{out}");
+        }
+    }
+}

@@ -124,7 +124,7 @@ pub fn plan(
 ) -> Result<Plan, Problem> {
     let (lo, hi) = mesh.bbox();
     let size = hi - lo;
-    if size.x > p.bed[0] || size.y > p.bed[1] {
+    if !p.fits(size.truncate()) {
         return Err(problem(
             "printer",
             format!(
