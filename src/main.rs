@@ -549,12 +549,53 @@ fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
     let profiles = tessera::profile::Profiles::discover()?;
     let (m, title, from, print) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
         Some(p) => {
-            let (m, imp) = mesh::io::import(p)?;
-            if !imp.repaired.watertight {
+            // a mesh larger than the bed is refused as read, before repairs
+            let read = mesh::io::read(p)?;
+            let su = tessera::slice::setup::setup(
+                &profiles,
+                None,
+                &opts.overrides(),
+                &p.display().to_string(),
+            )?;
+            let (lo, hi) = read.bbox();
+            if !su.printer.fits((hi - lo).truncate()) {
+                return Err(usage(
+                    &p.display().to_string(),
+                    format!(
+                        "the model is {:.1} × {:.1} mm, larger than the {} × {} mm bed of {}",
+                        hi.x - lo.x,
+                        hi.y - lo.y,
+                        su.printer.bed[0],
+                        su.printer.bed[1],
+                        su.printer.name
+                    ),
+                    "scale the mesh down, or a printer with a larger bed (--printer)",
+                ));
+            }
+            let (m, imp) = mesh::io::import_read(read);
+            // slicing needs every section closed, not a 2-manifold: bodies
+            // that touch (a shared face or edge) slice
+            if !imp.repaired.closed {
+                let at = imp.repaired.open_at.map_or(String::new(), |c| {
+                    format!(
+                        "; the first open edge is near ({:.2}, {:.2}, {:.2})",
+                        c[0], c[1], c[2]
+                    )
+                });
                 return Err(Error::BadMesh {
                     path: p.to_path_buf(),
-                    message: format!("cannot be sliced: {} (after repairs: {})", imp.repaired, imp.repairs),
-                    help: Some("slice a closed mesh: fix the holes in a mesh editor, or export it watertight".into()),
+                    message: format!(
+                        "cannot be sliced: {} (after repairs: {}){at}",
+                        imp.repaired, imp.repairs
+                    ),
+                    help: Some(if imp.repaired.open_edges > 0 {
+                        "the surface has holes: close them in a mesh editor, or export the mesh watertight".into()
+                    } else if imp.repaired.inside_out {
+                        "the faces point inward: flip the normals in a mesh editor".into()
+                    } else {
+                        "some faces run the wrong way round: recompute the normals in a mesh editor"
+                            .into()
+                    }),
                 });
             }
             let name = p.display().to_string();

@@ -601,3 +601,109 @@ fn the_layer_view_reads_the_gcode_back() {
         .assert()
         .code(2);
 }
+
+/// Two meshes as one file.
+fn joined(a: &Mesh, b: &Mesh) -> Mesh {
+    let mut m = a.clone();
+    let off = m.vertices.len() as u32;
+    m.vertices.extend(&b.vertices);
+    m.triangles.extend(
+        b.triangles
+            .iter()
+            .map(|t| [t[0] + off, t[1] + off, t[2] + off]),
+    );
+    m
+}
+
+/// Closed meshes of touching bodies slice: two boxes face to face (the
+/// shared face twice, opposite ways) and two sharing one edge. Each
+/// layer is their union, the G-code rises layer by layer, stays on the
+/// bed and never extrudes a negative amount on a move. An open box is
+/// still refused, and the message says where it is open.
+#[test]
+fn touching_bodies_slice_and_open_meshes_say_where() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = cuboid(DVec3::ZERO, DVec3::splat(10.0));
+    let face = joined(
+        &a,
+        &cuboid(DVec3::new(10.0, 0.0, 0.0), DVec3::new(20.0, 10.0, 10.0)),
+    );
+    let edge = joined(
+        &a,
+        &cuboid(DVec3::new(10.0, 10.0, 0.0), DVec3::new(20.0, 20.0, 10.0)),
+    );
+    for (name, m, area) in [("face", face, 200.0), ("edge", edge, 200.0)] {
+        let f = tmp.path().join(format!("{name}.stl"));
+        tessera::mesh::io::write(&m, &f, false, name).unwrap();
+        let (read, imp) = tessera::mesh::io::import(&f).unwrap();
+        assert!(
+            imp.repaired.closed && !imp.repaired.watertight,
+            "{name}: {}",
+            imp.repaired
+        );
+        let s = Settings::default();
+        for l in layers(&read, &s).iter().skip(1) {
+            let got: f64 = l.region.iter().map(|p| p.area_mm2()).sum();
+            assert!(
+                (got - area).abs() < 0.5,
+                "{name}: layer at {} has {got} mm²",
+                l.z
+            );
+        }
+        let out = tmp.path().join(format!("{name}.gcode"));
+        let o = tessera()
+            .arg("slice")
+            .arg(&f)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .success();
+        let _ = o;
+        let g = std::fs::read_to_string(&out).unwrap();
+        let (mut z, mut e, mut top) = (0.0f64, 0.0f64, 0.0f64);
+        for line in g
+            .lines()
+            .filter(|l| l.starts_with("G1") || l.starts_with("G0"))
+        {
+            let word = |c: char| {
+                line.split_whitespace()
+                    .find_map(|w| w.strip_prefix(c).and_then(|v| v.parse::<f64>().ok()))
+            };
+            if let Some(nz) = word('Z') {
+                z = nz;
+            }
+            if let (Some(x), Some(y)) = (word('X'), word('Y')) {
+                assert!(
+                    (0.0..=220.0).contains(&x) && (0.0..=220.0).contains(&y),
+                    "{name}: {line}"
+                );
+                if let Some(ne) = word('E') {
+                    assert!(ne >= e - 1e-9, "{name}: a negative extrusion: {line}");
+                    top = top.max(z);
+                }
+            }
+            if let Some(ne) = word('E') {
+                e = ne;
+            }
+        }
+        assert!(top > 9.0, "{name}: the print reached {top} mm");
+    }
+    // an open box: refused, with where it is open
+    let mut open = cuboid(DVec3::ZERO, DVec3::splat(10.0));
+    open.triangles.pop();
+    let f = tmp.path().join("open.stl");
+    tessera::mesh::io::write(&open, &f, false, "open").unwrap();
+    let o = tessera()
+        .arg("slice")
+        .arg(&f)
+        .arg("-o")
+        .arg(tmp.path().join("open.gcode"))
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&o.get_output().stderr);
+    assert!(
+        err.contains("open edges") && err.contains("the first open edge is near ("),
+        "{err}"
+    );
+    assert!(err.contains("help: the surface has holes"), "{err}");
+}

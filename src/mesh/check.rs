@@ -23,6 +23,14 @@ pub struct Report {
     /// True when the faces point inward (negative volume).
     pub inside_out: bool,
     pub watertight: bool,
+    /// Every edge is run as often one way as the other, and the volume is
+    /// positive: the surface closes around its volume even where bodies
+    /// touch (an edge or a face shared by two bodies), so every section
+    /// closes. What slicing needs; a watertight mesh is closed.
+    pub closed: bool,
+    /// The middle of the first edge (in index order) that is not run as
+    /// often both ways, where the surface is open, mm.
+    pub open_at: Option<[f64; 3]>,
 }
 
 impl std::fmt::Display for Report {
@@ -61,6 +69,13 @@ impl std::fmt::Display for Report {
     }
 }
 
+/// A face's corners turned so the lowest index comes first, keeping the
+/// winding: equal for the same face the same way round only.
+pub fn oriented_key(t: &[u32; 3]) -> [u32; 3] {
+    let k = (0..3).min_by_key(|&i| t[i]).unwrap_or(0);
+    [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
+}
+
 /// Faces smaller than this (mm²) count as degenerate.
 pub const MIN_FACE_AREA: f64 = 1e-10;
 
@@ -79,20 +94,25 @@ pub fn check(m: &Mesh) -> Report {
         {
             r.degenerate_faces += 1;
         }
-        let mut key = *t;
-        key.sort_unstable();
-        if seen.insert(key, ()).is_some() {
+        // the same face the same way round (a face and its opposite twin,
+        // where two bodies touch, are not duplicates)
+        if seen.insert(oriented_key(t), ()).is_some() {
             r.duplicate_faces += 1;
         }
         for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             *edges.entry((u, v)).or_insert(0) += 1;
         }
     }
+    let mut unbalanced: Option<(u32, u32)> = None;
     for (&(u, v), &n) in &edges {
         if u > v && edges.contains_key(&(v, u)) {
             continue; // counted from the other side
         }
         let back = edges.get(&(v, u)).copied().unwrap_or(0);
+        if n != back {
+            let e = (u.min(v), u.max(v));
+            unbalanced = Some(unbalanced.map_or(e, |x| x.min(e)));
+        }
         let total = n + back;
         match total {
             1 => r.open_edges += 1,
@@ -110,6 +130,11 @@ pub fn check(m: &Mesh) -> Report {
         && r.duplicate_faces == 0
         && !r.inside_out
         && !m.triangles.is_empty();
+    r.closed = unbalanced.is_none() && !r.inside_out && !m.triangles.is_empty();
+    r.open_at = unbalanced.map(|(u, v)| {
+        let c = (m.vertices[u as usize] + m.vertices[v as usize]) * 0.5;
+        [c.x, c.y, c.z]
+    });
     r
 }
 

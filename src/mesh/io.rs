@@ -306,16 +306,20 @@ pub struct Import {
 
 /// Read a mesh and repair what is safe to repair.
 pub fn import(path: &Path) -> Result<(Mesh, Import)> {
-    let mut m = read(path)?;
+    Ok(import_read(read(path)?))
+}
+
+/// [`import`] of a mesh already read.
+pub fn import_read(mut m: Mesh) -> (Mesh, Import) {
     let as_read = super::check::check(&m);
     let repairs = super::repair::repair(&mut m);
     let repaired = super::check::check(&m);
-    Ok((
+    (
         m,
         Import {
             as_read,
             repairs,
             repaired,
         },
-    ))
+    )
 }

@@ -111,9 +111,7 @@ pub fn repair(m: &mut Mesh) -> Repairs {
             r.dropped_degenerate += 1;
             continue;
         }
-        let mut key = t;
-        key.sort_unstable();
-        if !seen.insert(key) {
+        if !seen.insert(super::check::oriented_key(&t)) {
             r.dropped_duplicates += 1;
             continue;
         }
@@ -168,6 +166,17 @@ pub fn orient(m: &mut Mesh) -> usize {
                 comp.push(j);
                 q.push_back(j);
             }
+        }
+        // only a piece that closes on itself has an inside to face away
+        // from: the faces where two bodies touch (edges of more than two
+        // faces) are pieces of their own and keep their winding
+        let mut directed: FastSet<(u32, u32)> = FastSet::default();
+        for &i in &comp {
+            let t = m.triangles[i];
+            directed.extend([(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]);
+        }
+        if !directed.iter().all(|&(u, v)| directed.contains(&(v, u))) {
+            continue;
         }
         let vol: f64 = comp
             .iter()
