@@ -109,6 +109,16 @@ pub struct Printer {
     pub filament_diameter: f64,
     /// mm/s², for the time estimate.
     pub max_acceleration: f64,
+    /// The firmware's motion limits, for the time estimate (Klipper's
+    /// names and defaults): mm/s, mm/s and mm/s².
+    #[serde(default = "default_max_velocity")]
+    pub max_velocity: f64,
+    #[serde(default = "default_square_corner_velocity")]
+    pub square_corner_velocity: f64,
+    #[serde(default = "default_max_z_velocity")]
+    pub max_z_velocity: f64,
+    #[serde(default = "default_max_z_accel")]
+    pub max_z_accel: f64,
     /// Where the head waits while the fabric goes down, mm.
     pub park: [f64; 2],
     /// How far above the print the nozzle lifts for the pause, mm.
@@ -132,6 +142,22 @@ pub struct Printer {
     pub end_gcode: String,
 }
 
+fn default_max_velocity() -> f64 {
+    300.0
+}
+
+fn default_square_corner_velocity() -> f64 {
+    5.0
+}
+
+fn default_max_z_velocity() -> f64 {
+    10.0
+}
+
+fn default_max_z_accel() -> f64 {
+    100.0
+}
+
 fn default_pause_idle() -> f64 {
     3600.0
 }
@@ -145,6 +171,23 @@ fn default_max_bed() -> f64 {
 }
 
 impl Printer {
+    /// The motion limits the time estimate plans with.
+    pub fn motion(&self) -> crate::slice::estimate::Limits {
+        // Klipper's extruder defaults: the head's limits scaled by the
+        // largest bead section (4 × nozzle²) over the filament's
+        let ratio = 4.0 * self.nozzle_diameter.powi(2)
+            / (std::f64::consts::PI * (self.filament_diameter * 0.5).powi(2));
+        crate::slice::estimate::Limits {
+            accel: self.max_acceleration,
+            max_velocity: self.max_velocity,
+            square_corner_velocity: self.square_corner_velocity,
+            max_z_velocity: self.max_z_velocity,
+            max_z_accel: self.max_z_accel,
+            max_extrude_only_velocity: self.max_velocity * ratio,
+            max_extrude_only_accel: self.max_acceleration * ratio,
+        }
+    }
+
     /// Whether a footprint `size` (mm) fits the bed as the slicer places
     /// it (centred, not turned): `tessera check` and `tessera slice` both
     /// ask this.
@@ -293,6 +336,10 @@ const PRINTER_RANGES: &[(&str, f64, f64)] = &[
     ("nozzle_diameter", 0.05, 3.0),
     ("filament_diameter", 0.5, 5.0),
     ("max_acceleration", 1.0, 100_000.0),
+    ("max_velocity", 1.0, 5000.0),
+    ("square_corner_velocity", 0.0, 100.0),
+    ("max_z_velocity", 0.1, 1000.0),
+    ("max_z_accel", 1.0, 100_000.0),
     ("park", 0.0, 5000.0),
     ("pause_lift", 0.0, 1000.0),
     ("pause_idle_timeout", 60.0, 604_800.0),

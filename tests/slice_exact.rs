@@ -637,37 +637,56 @@ fn travels_retract_and_hop_only_when_long_or_leaving_a_part() {
     assert!(short >= o.layers, "{short} short travels");
 }
 
+/// The estimate of a whole print is the firmware's plan of its moves
+/// (the planner's own cases are hand-worked in `slice::estimate`): a
+/// 20 mm square prism of 2 layers with one pause, against the same moves
+/// read back from the G-code and timed by hand here from the bead
+/// lengths, as bounds: no faster than every extrusion at its feed, no
+/// slower than every move from rest to rest.
 #[test]
-fn the_time_estimate_of_hand_worked_paths() {
-    // a = 1000 mm/s², v = 50 mm/s: reaching v takes v/a = 0.05 s over
-    // v²/(2a) = 1.25 mm, so any move over 2.5 mm is a trapezoid.
-    let (v, a) = (50.0, 1000.0);
-    // one 100 mm move: 100/50 + 50/1000 = 2.05 s
-    assert!((gcode::move_time(100.0, v, a) - 2.05).abs() < 1e-12);
-    // a 1 mm move never reaches v: 2·√(1/1000) = 0.0632456 s
-    assert!((gcode::move_time(1.0, v, a) - 0.063_245_553).abs() < 1e-9);
-    // exactly 2.5 mm: both formulas give 0.1 s
-    assert!((gcode::move_time(2.5, v, a) - 0.1).abs() < 1e-12);
-    // a closed 10 mm square stops at each of its 4 corners: 4 × (10/50 +
-    // 0.05) = 1.0 s
-    let sq = [
-        DVec2::new(0.0, 0.0),
-        DVec2::new(10.0, 0.0),
-        DVec2::new(10.0, 10.0),
-        DVec2::new(0.0, 10.0),
-        DVec2::new(0.0, 0.0),
-    ];
-    assert!((gcode::path_time(&sq, v, a) - 1.0).abs() < 1e-12);
-    // ten collinear points 1 mm apart are one 9 mm trapezoid: 9/50 + 0.05 =
-    // 0.23 s, not 9 short moves (9 × 0.0632 = 0.569 s)
-    let line: Vec<DVec2> = (0..10).map(|i| DVec2::new(i as f64, 0.0)).collect();
-    assert!((gcode::path_time(&line, v, a) - 0.23).abs() < 1e-12);
-    // a gentle bend (under 60°) does not stop: still one 9 mm trapezoid
-    let mut bent = line.clone();
-    for p in &mut bent[5..] {
-        *p = DVec2::new(4.0, 0.0) + (*p - DVec2::new(4.0, 0.0)).rotate(DVec2::from_angle(0.5));
+fn the_time_estimate_lies_between_hand_worked_bounds() {
+    let s = Settings {
+        adhesion_height: 0.2,
+        ..pause_settings()
+    };
+    let prn = printer("generic-marlin");
+    let o = slice(&cube(20.0, 0.4), &s, &material("pla"), &prn);
+    let a = prn.max_acceleration;
+    let (mut lo, mut hi) = (0.0, 0.0);
+    let (mut x, mut y, mut z, mut f) = (0.0f64, 0.0f64, 0.0f64, f64::NAN);
+    for l in parse(&o.gcode) {
+        if !l.is_move() {
+            continue;
+        }
+        f = l.get('F').map_or(f, |v| v / 60.0);
+        let (nx, ny, nz) = (
+            l.get('X').unwrap_or(x),
+            l.get('Y').unwrap_or(y),
+            l.get('Z').unwrap_or(z),
+        );
+        let d = ((nx - x).powi(2) + (ny - y).powi(2) + (nz - z).powi(2)).sqrt();
+        if d > 0.0 {
+            // Z moves are held to 10 mm/s and 100 mm/s²
+            let (v, acc) = if nz != z {
+                (f.min(10.0), 100.0)
+            } else {
+                (f, a)
+            };
+            lo += d / v;
+            // from rest to rest: d/v + v/a, or 2√(d/a) when v is not reached
+            hi += if d >= v * v / acc {
+                d / v + v / acc
+            } else {
+                2.0 * (d / acc).sqrt()
+            };
+        }
+        (x, y, z) = (nx, ny, nz);
     }
-    assert!((gcode::path_time(&bent, v, a) - 0.23).abs() < 1e-9);
+    assert!(
+        o.time > lo && o.time < hi,
+        "{} s, not within {lo} to {hi} s",
+        o.time
+    );
 }
 
 /// Every Z the G-code moves to, and the last XY.

@@ -53,19 +53,6 @@ pub struct Output {
     pub offset: DVec2,
 }
 
-/// Time of a move of `d` mm at `v` mm/s with acceleration `a`, from rest
-/// to rest.
-pub fn move_time(d: f64, v: f64, a: f64) -> f64 {
-    if d <= 0.0 || v <= 0.0 {
-        return 0.0;
-    }
-    if d >= v * v / a {
-        d / v + v / a
-    } else {
-        2.0 * (d / a).sqrt()
-    }
-}
-
 /// Bead cross-section, mm² (Slic3r's rounded rectangle).
 pub fn bead_area(h: f64, w: f64) -> f64 {
     h * (w - h * (1.0 - std::f64::consts::FRAC_PI_4))
@@ -79,13 +66,14 @@ struct Writer<'a> {
     pos: DVec3,
     e: f64,
     retracted: bool,
-    time: f64,
     filament: f64,
     /// Keep the state and the estimates, write no text (the first pass of
     /// [`write`]).
     dry: bool,
     /// A number that is not finite was to be written.
     bad: bool,
+    /// The time estimate, fed every move in the first pass.
+    planner: Option<super::estimate::Planner>,
     /// The feed rate last set, mm/min as written (NaN where unknown, as
     /// after the printer's own G-code): F is modal, so a move at the same
     /// feed leaves it out.
@@ -134,6 +122,22 @@ impl Writer<'_> {
         }
     }
 
+    /// A move of the head to `to` at `speed`, for the estimate (first
+    /// pass only).
+    fn plan(&mut self, to: DVec3, speed: f64, e_ratio: f64) {
+        if let Some(pl) = &mut self.planner {
+            pl.line(self.pos, to, speed, e_ratio);
+        }
+    }
+
+    /// The extruder alone moves `de` mm at `speed` (a retraction, a
+    /// prime): the head stops, and the estimate's look-ahead ends here.
+    fn extrude_only(&mut self, de: f64, speed: f64) {
+        if let Some(pl) = &mut self.planner {
+            pl.extrude_only(de, speed);
+        }
+    }
+
     /// ` F…` for `speed` (mm/s) where the feed changes.
     fn push_feed(&mut self, speed: f64) {
         let f = (speed * 60.0).round();
@@ -171,7 +175,7 @@ impl Writer<'_> {
         let f = self.m.retract_speed * 60.0;
         self.line(&format!("G1 {e} F{f:.0} ; retract"));
         self.feed = f.round();
-        self.time += self.m.retract_length / self.m.retract_speed;
+        self.extrude_only(self.m.retract_length, self.m.retract_speed);
         self.retracted = true;
     }
 
@@ -187,7 +191,7 @@ impl Writer<'_> {
         let f = self.m.retract_speed * 60.0;
         self.line(&format!("G1 {e} F{f:.0} ; unretract"));
         self.feed = f.round();
-        self.time += self.m.retract_length / self.m.retract_speed;
+        self.extrude_only(self.m.retract_length, self.m.retract_speed);
     }
 
     fn z_to(&mut self, z: f64) {
@@ -195,7 +199,8 @@ impl Writer<'_> {
         if (z - self.pos.z).abs() > 1e-9 {
             self.line(&format!("G1 Z{z:.3} F{:.0}", Z_SPEED * 60.0));
             self.feed = (Z_SPEED * 60.0).round();
-            self.time += (z - self.pos.z).abs() / Z_SPEED;
+            let to = DVec3::new(self.pos.x, self.pos.y, z);
+            self.plan(to, Z_SPEED, 0.0);
             self.pos.z = z;
         }
     }
@@ -215,7 +220,7 @@ impl Writer<'_> {
             if !self.dry {
                 self.out.push('\n');
             }
-            self.time += move_time(d, speed, self.p.max_acceleration);
+            self.plan(DVec3::new(q.x, q.y, self.pos.z), speed, 0.0);
             self.pos.x = q.x;
             self.pos.y = q.y;
         }
@@ -253,6 +258,7 @@ impl Writer<'_> {
         if self.dry {
             self.e += d * e_per_mm;
             self.feed = (speed * 60.0).round();
+            self.plan(DVec3::new(q.x, q.y, self.pos.z), speed, e_per_mm);
             self.pos.x = q.x;
             self.pos.y = q.y;
             return d;
@@ -271,33 +277,6 @@ impl Writer<'_> {
         self.pos.y = q.y;
         d
     }
-
-    /// Count a path's time, see [`path_time`].
-    fn path_time(&mut self, pts: &[DVec2], speed: f64) {
-        self.time += path_time(pts, speed, self.p.max_acceleration);
-    }
-}
-
-/// A path's time at `speed` with acceleration `a`: one trapezoid from rest
-/// to rest over each run between sharp corners (turns of 60° or more),
-/// gentler turns taken at speed.
-pub fn path_time(pts: &[DVec2], speed: f64, a: f64) -> f64 {
-    let mut time = 0.0;
-    let mut run = 0.0;
-    for k in 1..pts.len() {
-        run += pts[k].distance(pts[k - 1]);
-        let sharp = k + 1 < pts.len() && {
-            let (u, v) = (pts[k] - pts[k - 1], pts[k + 1] - pts[k]);
-            u.length_squared() > 0.0
-                && v.length_squared() > 0.0
-                && u.normalize().dot(v.normalize()) < 0.5
-        };
-        if sharp || k + 1 == pts.len() {
-            time += move_time(run, speed, a);
-            run = 0.0;
-        }
-    }
-    time
 }
 
 fn fill_template(t: &str, m: &Material, p: &Printer, end_z: f64) -> String {
@@ -353,11 +332,11 @@ pub fn write(
         pos: DVec3::new(0.0, 0.0, 0.0),
         e: 0.0,
         retracted: false,
-        time: 0.0,
         filament: 0.0,
         dry: false,
         bad: false,
         feed: f64::NAN,
+        planner: Some(super::estimate::Planner::new(p.motion())),
     };
     w.line(fill_template(&p.start_gcode, m, p, 0.0).trim_end());
     w.line("G21 ; millimetres");
@@ -388,18 +367,19 @@ pub fn write(
                 pos,
                 e,
                 retracted,
-                time: 0.0,
                 filament: 0.0,
                 dry: false,
                 bad: false,
                 feed,
+                planner: None,
             };
             lw.layer(plan, i);
             (lw.out, lw.bad)
         })
         .collect();
     // the last line of defence: no G-code with a number that is not one
-    if w.bad || chunks.iter().any(|c| c.1) || !(w.time.is_finite() && w.filament.is_finite()) {
+    let time = w.planner.take().map_or(0.0, |pl| pl.finish());
+    if w.bad || chunks.iter().any(|c| c.1) || !(time.is_finite() && w.filament.is_finite()) {
         return Err(Problem::new(
             vec![crate::error::Key::Field("print".into())],
             "the settings and profiles give a move or an amount that is not a finite number",
@@ -422,7 +402,7 @@ pub fn write(
             .iter()
             .map(|x| (x.after_layer, x.height))
             .collect(),
-        time: w.time,
+        time,
         filament: w.filament,
         mass,
         offset: plan.offset,
@@ -490,7 +470,6 @@ impl Writer<'_> {
                 let width = (path.widths[k - 1] + path.widths[k]) * 0.5;
                 self.extrude(*q + offset, e_per_mm(width), speed);
             }
-            self.path_time(&path.pts, speed);
         }
         if let Some(k) = plan.pauses.iter().position(|x| x.after_layer == i) {
             let hz = plan.pauses[k].height;
@@ -543,7 +522,7 @@ impl Writer<'_> {
                 m.retract_speed.min(5.0) * 60.0
             ));
             self.feed = (m.retract_speed.min(5.0) * 60.0).round();
-            self.time += PRIME / m.retract_speed.min(5.0);
+            self.extrude_only(PRIME, m.retract_speed.min(5.0));
             self.retract();
             // the next layer's first point: XY first at the safe height, then Z
             self.pos.z = safe;

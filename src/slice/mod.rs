@@ -10,6 +10,7 @@
 //! - [`gcode`]: ordering, travel with retraction and z-hop, extrusion
 //!   amounts, the layer–textile–layer pauses, time and filament estimates.
 
+pub mod estimate;
 pub mod gcode;
 pub mod paths;
 pub mod plan;
