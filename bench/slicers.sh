@@ -17,8 +17,8 @@ trap 'rm -rf "$work"' EXIT
 ms() { local s; s=$(date +%s%N); "$@" >"$work/log" 2>&1 || { echo "failed: $*" >&2; tail -5 "$work/log" >&2; return 1; }; echo $(( ($(date +%s%N) - s) / 1000000 )); }
 
 # tessera takes well under a second, where one run is noisy: the median
-# of seven after one to warm the caches (the peers take seconds and run
-# once)
+# of seven after one to warm the caches (PrusaSlicer's of three;
+# CuraEngine, the slowest, runs once)
 "$tessera" slice "$work/swirl.stl" --material pla -o "$work/tessera.gcode" >/dev/null
 runs=()
 for _ in 1 2 3 4 5 6 7; do
@@ -27,9 +27,14 @@ done
 t=$(printf '%s\n' "${runs[@]}" | sort -n | sed -n 4p)
 echo "tessera slice           ${t} ms   (median of ${runs[*]} ms)"
 if command -v prusa-slicer >/dev/null; then
-  p=$(ms prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
-      --perimeter-generator classic -o "$work/prusa.gcode" "$work/swirl.stl")
-  echo "PrusaSlicer (classic)   ${p} ms   tessera is $(( p / (t > 0 ? t : 1) ))x faster (target: 50x)"
+  # the peer's median of three, as noisy a machine slows it too
+  pruns=()
+  for _ in 1 2 3; do
+    pruns+=("$(ms prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
+        --perimeter-generator classic -o "$work/prusa.gcode" "$work/swirl.stl")")
+  done
+  p=$(printf '%s\n' "${pruns[@]}" | sort -n | sed -n 2p)
+  echo "PrusaSlicer (classic)   ${p} ms   (median of ${pruns[*]} ms)   tessera is $(( p / (t > 0 ? t : 1) ))x faster (target: 50x)"
 else
   echo "PrusaSlicer: not installed (apt-get install prusa-slicer)"
 fi

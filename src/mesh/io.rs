@@ -313,7 +313,12 @@ pub fn import(path: &Path) -> Result<(Mesh, Import)> {
 pub fn import_read(mut m: Mesh) -> (Mesh, Import) {
     let as_read = super::check::check(&m);
     let repairs = super::repair::repair(&mut m);
-    let repaired = super::check::check(&m);
+    // nothing repaired leaves the mesh as it was read, face for face
+    let repaired = if repairs.any() {
+        super::check::check(&m)
+    } else {
+        as_read.clone()
+    };
     (
         m,
         Import {

@@ -348,35 +348,63 @@ pub fn write(
     });
     w.line("G92 E0");
     let head = std::mem::take(&mut w.out);
-    // the first pass: each layer's start state, and the estimates
+    // the first pass: each layer's start state
     w.dry = true;
+    let planner = w.planner.take();
+    let first = (w.pos, w.e, w.retracted, w.feed);
     let mut starts = Vec::with_capacity(plan.layers.len());
     for i in 0..plan.layers.len() {
         starts.push((w.pos, w.e, w.retracted, w.feed));
         w.layer(plan, i);
     }
-    let chunks: Vec<(String, bool)> = starts
-        .par_iter()
-        .enumerate()
-        .map(|(i, &(pos, e, retracted, feed))| {
-            let mut lw = Writer {
-                s,
-                m,
-                p,
-                out: String::with_capacity(1 << 16),
-                pos,
-                e,
-                retracted,
-                filament: 0.0,
-                dry: false,
-                bad: false,
-                feed,
-                planner: None,
-            };
-            lw.layer(plan, i);
-            (lw.out, lw.bad)
-        })
-        .collect();
+    // then the time estimate, a pass of its own over every move, beside
+    // the layers' text written in parallel
+    let estimate = || {
+        let mut tw = Writer {
+            s,
+            m,
+            p,
+            out: String::new(),
+            pos: first.0,
+            e: first.1,
+            retracted: first.2,
+            filament: 0.0,
+            dry: true,
+            bad: false,
+            feed: first.3,
+            planner,
+        };
+        for i in 0..plan.layers.len() {
+            tw.layer(plan, i);
+        }
+        tw.planner
+    };
+    let text = || -> Vec<(String, bool)> {
+        starts
+            .par_iter()
+            .enumerate()
+            .map(|(i, &(pos, e, retracted, feed))| {
+                let mut lw = Writer {
+                    s,
+                    m,
+                    p,
+                    out: String::with_capacity(1 << 16),
+                    pos,
+                    e,
+                    retracted,
+                    filament: 0.0,
+                    dry: false,
+                    bad: false,
+                    feed,
+                    planner: None,
+                };
+                lw.layer(plan, i);
+                (lw.out, lw.bad)
+            })
+            .collect()
+    };
+    let (planner, chunks) = rayon::join(estimate, text);
+    w.planner = planner;
     // the last line of defence: no G-code with a number that is not one
     let time = w.planner.take().map_or(0.0, |pl| pl.finish());
     if w.bad || chunks.iter().any(|c| c.1) || !(time.is_finite() && w.filament.is_finite()) {

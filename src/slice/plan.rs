@@ -309,6 +309,65 @@ fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
     Ok(pauses)
 }
 
+/// Items bucketed in square cells over the cells' bounding range, each
+/// cell a slice: the ordering's nearest-neighbour searches look up many
+/// cells per pick, where a hash map's lookups cost more than the rest.
+struct Cells<T> {
+    lo: (i64, i64),
+    w: i64,
+    h: i64,
+    /// Each cell's items, as ranges into `items`.
+    start: Vec<u32>,
+    items: Vec<T>,
+}
+
+impl<T: Copy> Cells<T> {
+    fn new(entries: &[((i64, i64), T)]) -> Cells<T> {
+        let (mut lo, mut hi) = ((i64::MAX, i64::MAX), (i64::MIN, i64::MIN));
+        for ((x, y), _) in entries {
+            lo = (lo.0.min(*x), lo.1.min(*y));
+            hi = (hi.0.max(*x), hi.1.max(*y));
+        }
+        if entries.is_empty() {
+            lo = (0, 0);
+            hi = (-1, -1);
+        }
+        let (w, h) = (hi.0 - lo.0 + 1, hi.1 - lo.1 + 1);
+        let n = (w * h).max(0) as usize;
+        let index = |(x, y): (i64, i64)| ((y - lo.1) * w + (x - lo.0)) as usize;
+        let mut count = vec![0u32; n + 1];
+        for (c, _) in entries {
+            count[index(*c) + 1] += 1;
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut items: Vec<Option<T>> = vec![None; entries.len()];
+        for (c, t) in entries {
+            let k = index(*c);
+            items[fill[k] as usize] = Some(*t);
+            fill[k] += 1;
+        }
+        Cells {
+            lo,
+            w,
+            h,
+            start: count,
+            items: items.into_iter().flatten().collect(),
+        }
+    }
+
+    fn get(&self, x: i64, y: i64) -> &[T] {
+        let (cx, cy) = (x - self.lo.0, y - self.lo.1);
+        if cx < 0 || cy < 0 || cx >= self.w || cy >= self.h {
+            return &[];
+        }
+        let k = (cy * self.w + cx) as usize;
+        &self.items[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+}
+
 /// A layer's outline edges bucketed on a grid, for travel checks.
 struct EdgeGrid {
     cell: f64,
@@ -409,14 +468,15 @@ fn order_loops(
     const CELL: f64 = 2.0;
     const RINGS: i64 = 6;
     let cell_of = |v: f64| (v / CELL).floor() as i64;
-    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<usize>> = Default::default();
+    let mut entries = Vec::new();
     for (k, b) in boxes.iter().enumerate() {
         for x in cell_of(b.min.x)..=cell_of(b.max.x) {
             for y in cell_of(b.min.y)..=cell_of(b.max.y) {
-                grid.entry((x, y)).or_default().push(k);
+                entries.push(((x, y), k));
             }
         }
     }
+    let grid = Cells::new(&entries);
     let mut used = vec![false; g.len()];
     for _ in 0..g.len() {
         let dist = |k: usize| {
@@ -438,7 +498,7 @@ fn order_loops(
                     if (x - cx).abs() != r && (y - cy).abs() != r {
                         continue; // the ring only
                     }
-                    for &k in grid.get(&(x, y)).into_iter().flatten() {
+                    for &k in grid.get(x, y) {
                         let d = dist(k);
                         if !used[k] && better(best, k, d) {
                             best = Some((d, k));
@@ -493,13 +553,12 @@ fn order_loops(
 fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
     const CELL: f64 = 2.0;
     let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
-    let mut grid: crate::fasthash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
+    let mut entries = Vec::with_capacity(2 * g.len());
     for (i, p) in g.iter().enumerate() {
-        grid.entry(key(p.pts[0])).or_default().push((i, false));
-        grid.entry(key(p.pts[p.pts.len() - 1]))
-            .or_default()
-            .push((i, true));
+        entries.push((key(p.pts[0]), (i, false)));
+        entries.push((key(p.pts[p.pts.len() - 1]), (i, true)));
     }
+    let grid = Cells::new(&entries);
     let mut used = vec![false; g.len()];
     let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
     let mut remaining = g.len();
@@ -513,8 +572,8 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
                     if (x - cx).abs() != r && (y - cy).abs() != r {
                         continue; // the ring only
                     }
-                    if let Some(v) = grid.get(&(x, y)) {
-                        for &(i, end) in v {
+                    {
+                        for &(i, end) in grid.get(x, y) {
                             if used[i] {
                                 continue;
                             }
