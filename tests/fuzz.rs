@@ -17,6 +17,9 @@ use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
 
+mod common;
+use common::cube_triangles;
+
 use tessera::pattern::load::{parse, to_toml};
 
 /// The most one case may take, build and all.
@@ -230,52 +233,13 @@ proptest! {
     }
 }
 
-fn cube() -> Vec<[[f32; 3]; 3]> {
-    let v = |i: usize| {
-        [
-            if i & 1 == 0 { 0.0 } else { 10.0 },
-            if i & 2 == 0 { 0.0 } else { 10.0 },
-            if i & 4 == 0 { 0.0 } else { 10.0 },
-        ]
-    };
-    [
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ]
-    .iter()
-    .map(|t: &[usize; 3]| t.map(v))
-    .collect()
-}
-
 fn binary_cube() -> Vec<u8> {
-    let t = cube();
-    let mut b = vec![b' '; 80];
-    b.extend_from_slice(&(t.len() as u32).to_le_bytes());
-    for tri in &t {
-        b.extend_from_slice(&[0u8; 12]);
-        for p in tri {
-            for c in p {
-                b.extend_from_slice(&c.to_le_bytes());
-            }
-        }
-        b.extend_from_slice(&[0u8; 2]);
-    }
-    b
+    common::binary("", &cube_triangles())
 }
 
 fn ascii_cube() -> String {
     let mut s = String::from("solid cube\n");
-    for t in cube() {
+    for t in cube_triangles() {
         s.push_str(" facet normal 0 0 0\n  outer loop\n");
         for p in t {
             s.push_str(&format!("   vertex {} {} {}\n", p[0], p[1], p[2]));

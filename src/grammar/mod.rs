@@ -168,17 +168,9 @@ pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem>
             )
             .help("lower the repetition counts, or keep fewer copies with mirror keep = false"));
         }
+        // (the count is exact, or for a screen a bound: tests hold it to
+        // each rule's result)
         apply(rule, &mut motif, &ctx);
-        if motif.shapes.len() > MAX_SHAPES {
-            return Err(Problem::new(
-                vec![Key::Field("rules".into()), Key::Index(i)],
-                format!(
-                    "the motif has {} shapes after this rule, more than the limit of {MAX_SHAPES}",
-                    motif.shapes.len()
-                ),
-            )
-            .help("lower the repetition counts, or keep fewer copies with mirror keep = false"));
-        }
     }
     Ok(motif)
 }
