@@ -80,6 +80,26 @@ struct Writer<'a> {
     feed: f64,
 }
 
+/// The machine's state where a layer starts: where the head is, the E
+/// count, whether the filament is retracted, the feed last set.
+#[derive(Clone, Copy, Debug)]
+struct State {
+    pos: DVec3,
+    e: f64,
+    retracted: bool,
+    feed: f64,
+}
+
+impl State {
+    /// At the origin, nothing extruded, the feed unknown.
+    const START: State = State {
+        pos: DVec3::ZERO,
+        e: 0.0,
+        retracted: false,
+        feed: f64::NAN,
+    };
+}
+
 /// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
 /// never `-0.000`), without the float formatter: this is the G-code
 /// writer's inner loop.
@@ -114,7 +134,40 @@ fn push_fixed(out: &mut String, v: f64, places: usize) {
     out.push_str(std::str::from_utf8(&buf[k..]).unwrap_or("0"));
 }
 
-impl Writer<'_> {
+impl<'a> Writer<'a> {
+    /// A writer of text from `at`, planning the time when given a planner.
+    fn new(
+        s: &'a Settings,
+        m: &'a Material,
+        p: &'a Printer,
+        at: State,
+        planner: Option<super::estimate::Planner>,
+    ) -> Writer<'a> {
+        Writer {
+            s,
+            m,
+            p,
+            out: String::new(),
+            pos: at.pos,
+            e: at.e,
+            retracted: at.retracted,
+            filament: 0.0,
+            dry: false,
+            bad: false,
+            planner,
+            feed: at.feed,
+        }
+    }
+
+    fn state(&self) -> State {
+        State {
+            pos: self.pos,
+            e: self.e,
+            retracted: self.retracted,
+            feed: self.feed,
+        }
+    }
+
     fn line(&mut self, s: &str) {
         if !self.dry {
             self.out.push_str(s);
@@ -166,16 +219,22 @@ impl Writer<'_> {
         }
     }
 
+    /// A move of the extruder alone, `de` mm at `speed` mm/s, with its
+    /// comment: a retraction, its undoing, a prime.
+    fn e_move(&mut self, de: f64, speed: f64, note: &str) {
+        let e = self.e_word(de);
+        let f = speed * 60.0;
+        self.line(&format!("G1 {e} F{f:.0} ; {note}"));
+        self.feed = f.round();
+        self.extrude_only(de.abs(), speed);
+    }
+
     fn retract(&mut self) {
         if self.retracted || self.m.retract_length <= 0.0 {
             self.retracted = true;
             return;
         }
-        let e = self.e_word(-self.m.retract_length);
-        let f = self.m.retract_speed * 60.0;
-        self.line(&format!("G1 {e} F{f:.0} ; retract"));
-        self.feed = f.round();
-        self.extrude_only(self.m.retract_length, self.m.retract_speed);
+        self.e_move(-self.m.retract_length, self.m.retract_speed, "retract");
         self.retracted = true;
     }
 
@@ -187,11 +246,7 @@ impl Writer<'_> {
         if self.m.retract_length <= 0.0 {
             return;
         }
-        let e = self.e_word(self.m.retract_length);
-        let f = self.m.retract_speed * 60.0;
-        self.line(&format!("G1 {e} F{f:.0} ; unretract"));
-        self.feed = f.round();
-        self.extrude_only(self.m.retract_length, self.m.retract_speed);
+        self.e_move(self.m.retract_length, self.m.retract_speed, "unretract");
     }
 
     fn z_to(&mut self, z: f64) {
@@ -246,36 +301,31 @@ impl Writer<'_> {
         }
     }
 
-    /// One extrusion move; returns its length (the time is counted per
-    /// path, see [`Writer::path_time`]).
-    fn extrude(&mut self, q: DVec2, e_per_mm: f64, speed: f64) -> f64 {
+    /// One extrusion move (in the first pass only counted and planned).
+    fn extrude(&mut self, q: DVec2, e_per_mm: f64, speed: f64) {
         let d = q.distance(self.pos.truncate());
         self.bad |= !(q.is_finite() && e_per_mm.is_finite() && speed.is_finite());
         if d < 1e-6 {
-            return 0.0;
+            return;
         }
         self.filament += d * e_per_mm;
-        if self.dry {
-            self.e += d * e_per_mm;
-            self.feed = (speed * 60.0).round();
-            self.plan(DVec3::new(q.x, q.y, self.pos.z), speed, e_per_mm);
-            self.pos.x = q.x;
-            self.pos.y = q.y;
-            return d;
-        }
         let mut o = std::mem::take(&mut self.out);
-        o.push_str("G1 X");
-        push_fixed(&mut o, q.x, 3);
-        o.push_str(" Y");
-        push_fixed(&mut o, q.y, 3);
-        o.push(' ');
+        if !self.dry {
+            o.push_str("G1 X");
+            push_fixed(&mut o, q.x, 3);
+            o.push_str(" Y");
+            push_fixed(&mut o, q.y, 3);
+            o.push(' ');
+        }
         self.push_e(&mut o, d * e_per_mm);
         self.out = o;
         self.push_feed(speed);
-        self.out.push('\n');
+        if !self.dry {
+            self.out.push('\n');
+        }
+        self.plan(DVec3::new(q.x, q.y, self.pos.z), speed, e_per_mm);
         self.pos.x = q.x;
         self.pos.y = q.y;
-        d
     }
 }
 
@@ -324,20 +374,7 @@ pub fn write(
     title: &str,
 ) -> Result<Output, Problem> {
     use rayon::prelude::*;
-    let mut w = Writer {
-        s,
-        m,
-        p,
-        out: String::new(),
-        pos: DVec3::new(0.0, 0.0, 0.0),
-        e: 0.0,
-        retracted: false,
-        filament: 0.0,
-        dry: false,
-        bad: false,
-        feed: f64::NAN,
-        planner: Some(super::estimate::Planner::new(p.motion())),
-    };
+    let mut w = Writer::new(s, m, p, State::START, None);
     w.line(fill_template(&p.start_gcode, m, p, 0.0).trim_end());
     w.line("G21 ; millimetres");
     w.line("G90 ; absolute XYZ");
@@ -350,63 +387,42 @@ pub fn write(
     let head = std::mem::take(&mut w.out);
     // the first pass: each layer's start state
     w.dry = true;
-    let planner = w.planner.take();
-    let first = (w.pos, w.e, w.retracted, w.feed);
+    let first = w.state();
     let mut starts = Vec::with_capacity(plan.layers.len());
     for i in 0..plan.layers.len() {
-        starts.push((w.pos, w.e, w.retracted, w.feed));
+        starts.push(w.state());
         w.layer(plan, i);
     }
     // then the time estimate, a pass of its own over every move, beside
     // the layers' text written in parallel
     let estimate = || {
-        let mut tw = Writer {
+        let mut tw = Writer::new(
             s,
             m,
             p,
-            out: String::new(),
-            pos: first.0,
-            e: first.1,
-            retracted: first.2,
-            filament: 0.0,
-            dry: true,
-            bad: false,
-            feed: first.3,
-            planner,
-        };
+            first,
+            Some(super::estimate::Planner::new(p.motion())),
+        );
+        tw.dry = true;
         for i in 0..plan.layers.len() {
             tw.layer(plan, i);
         }
-        tw.planner
+        tw.planner.map_or(0.0, |pl| pl.finish())
     };
     let text = || -> Vec<(String, bool)> {
         starts
             .par_iter()
             .enumerate()
-            .map(|(i, &(pos, e, retracted, feed))| {
-                let mut lw = Writer {
-                    s,
-                    m,
-                    p,
-                    out: String::with_capacity(1 << 16),
-                    pos,
-                    e,
-                    retracted,
-                    filament: 0.0,
-                    dry: false,
-                    bad: false,
-                    feed,
-                    planner: None,
-                };
+            .map(|(i, &at)| {
+                let mut lw = Writer::new(s, m, p, at, None);
+                lw.out.reserve(1 << 16);
                 lw.layer(plan, i);
                 (lw.out, lw.bad)
             })
             .collect()
     };
-    let (planner, chunks) = rayon::join(estimate, text);
-    w.planner = planner;
+    let (time, chunks) = rayon::join(estimate, text);
     // the last line of defence: no G-code with a number that is not one
-    let time = w.planner.take().map_or(0.0, |pl| pl.finish());
     if w.bad || chunks.iter().any(|c| c.1) || !(time.is_finite() && w.filament.is_finite()) {
         return Err(Problem::new(
             vec![crate::error::Key::Field("print".into())],
@@ -543,14 +559,12 @@ impl Writer<'_> {
             ));
             // prime at the park position, away from the fabric
             self.unretract();
-            let e = self.e_word(PRIME);
             self.filament += PRIME;
-            self.line(&format!(
-                "G1 {e} F{:.0} ; prime away from the fabric",
-                m.retract_speed.min(5.0) * 60.0
-            ));
-            self.feed = (m.retract_speed.min(5.0) * 60.0).round();
-            self.extrude_only(PRIME, m.retract_speed.min(5.0));
+            self.e_move(
+                PRIME,
+                m.retract_speed.min(5.0),
+                "prime away from the fabric",
+            );
             self.retract();
             // the next layer's first point: XY first at the safe height, then Z
             self.pos.z = safe;
