@@ -310,8 +310,9 @@ fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
 }
 
 /// Items bucketed in square cells over the cells' bounding range, each
-/// cell a slice: the ordering's nearest-neighbour searches look up many
-/// cells per pick, where a hash map's lookups cost more than the rest.
+/// cell a slice in the items' order: the ordering's nearest-neighbour
+/// searches and the travel checks look up many cells each, where a hash
+/// map's lookups cost more than the rest.
 struct Cells<T> {
     lo: (i64, i64),
     w: i64,
@@ -371,33 +372,38 @@ impl<T: Copy> Cells<T> {
 /// A layer's outline edges bucketed on a grid, for travel checks.
 struct EdgeGrid {
     cell: f64,
-    cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>>,
+    cells: Cells<(DVec2, DVec2)>,
 }
 
 impl EdgeGrid {
     fn new(region: &[Polygon], cell: f64) -> EdgeGrid {
-        let mut cells: crate::fasthash::FastMap<(i64, i64), Vec<(DVec2, DVec2)>> =
-            Default::default();
+        let mut entries = Vec::new();
         for r in region.iter().flat_map(|p| p.rings()) {
             for i in 0..r.len() {
                 let (a, b) = (r[i].to_mm(), r[(i + 1) % r.len()].to_mm());
                 let (lo, hi) = (a.min(b), b.max(a));
                 for x in (lo.x / cell).floor() as i64..=(hi.x / cell).floor() as i64 {
                     for y in (lo.y / cell).floor() as i64..=(hi.y / cell).floor() as i64 {
-                        cells.entry((x, y)).or_default().push((a, b));
+                        entries.push(((x, y), (a, b)));
                     }
                 }
             }
         }
-        EdgeGrid { cell, cells }
+        EdgeGrid {
+            cell,
+            cells: Cells::new(&entries),
+        }
     }
 
     fn crosses(&self, a: DVec2, b: DVec2) -> bool {
         let (lo, hi) = (a.min(b), a.max(b));
         for x in (lo.x / self.cell).floor() as i64..=(hi.x / self.cell).floor() as i64 {
             for y in (lo.y / self.cell).floor() as i64..=(hi.y / self.cell).floor() as i64 {
-                if let Some(v) = self.cells.get(&(x, y))
-                    && v.iter().any(|(c, d)| segment_cross(a, b, *c, *d))
+                if self
+                    .cells
+                    .get(x, y)
+                    .iter()
+                    .any(|(c, d)| segment_cross(a, b, *c, *d))
                 {
                     return true;
                 }
@@ -572,21 +578,19 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
                     if (x - cx).abs() != r && (y - cy).abs() != r {
                         continue; // the ring only
                     }
-                    {
-                        for &(i, end) in grid.get(x, y) {
-                            if used[i] {
-                                continue;
-                            }
-                            let p = g[i].as_ref().unwrap();
-                            let q = if end {
-                                p.pts[p.pts.len() - 1]
-                            } else {
-                                p.pts[0]
-                            };
-                            let d = q.distance_squared(*cur);
-                            if best.is_none_or(|b| d < b.0) {
-                                best = Some((d, i, end));
-                            }
+                    for &(i, end) in grid.get(x, y) {
+                        if used[i] {
+                            continue;
+                        }
+                        let p = g[i].as_ref().unwrap();
+                        let q = if end {
+                            p.pts[p.pts.len() - 1]
+                        } else {
+                            p.pts[0]
+                        };
+                        let d = q.distance_squared(*cur);
+                        if best.is_none_or(|b| d < b.0) {
+                            best = Some((d, i, end));
                         }
                     }
                 }
