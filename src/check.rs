@@ -42,9 +42,6 @@ pub const DEFAULT_LAYER: f64 = 0.2;
 /// mm² (a 2 × 2 mm footprint).
 pub const DEFAULT_ISLAND: f64 = 4.0;
 
-/// Largest overhang from vertical, degrees, by material; the first is the
-/// default.
-
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Kind {
@@ -792,10 +789,7 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
     let size = hi - lo;
     let bed = DVec2::from(limits.bed);
     // the slicer's own test: centred on the bed, not turned
-    let fits = crate::profile::Profiles::cached()
-        .printer(&limits.printer, "")
-        .map_or(size.x <= bed.x && size.y <= bed.y, |p| p.fits(size));
-    if !fits {
+    if !crate::profile::fits_bed(limits.bed, size) {
         let over = (size.x - bed.x).max(size.y - bed.y);
         push(
             Kind::Bed,

@@ -547,28 +547,20 @@ impl SliceOpts {
 /// Slice a pattern or mesh with the command-line options.
 fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
     let profiles = tessera::profile::Profiles::discover()?;
-    let (m, title, from, print) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
+    let setup = |print: Option<&tessera::pattern::Print>, from: &str| {
+        tessera::slice::setup::setup(&profiles, print, &opts.overrides(), from)
+    };
+    let (m, title, from, print, su) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
         Some(p) => {
+            let name = p.display().to_string();
             // a mesh larger than the bed is refused as read, before repairs
             let read = mesh::io::read(p)?;
-            let su = tessera::slice::setup::setup(
-                &profiles,
-                None,
-                &opts.overrides(),
-                &p.display().to_string(),
-            )?;
+            let su = setup(None, &name)?;
             let (lo, hi) = read.bbox();
-            if !su.printer.fits((hi - lo).truncate()) {
+            if let Some(why) = su.printer.bed_misfit((hi - lo).truncate()) {
                 return Err(usage(
-                    &p.display().to_string(),
-                    format!(
-                        "the model is {:.1} × {:.1} mm, larger than the {} × {} mm bed of {}",
-                        hi.x - lo.x,
-                        hi.y - lo.y,
-                        su.printer.bed[0],
-                        su.printer.bed[1],
-                        su.printer.name
-                    ),
+                    &name,
+                    why,
                     "scale the mesh down, or a printer with a larger bed (--printer)",
                 ));
             }
@@ -598,22 +590,22 @@ fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
                     }),
                 });
             }
-            let name = p.display().to_string();
-            (m, name.clone(), name, None)
+            (m, name.clone(), name, None, su)
         }
         None => {
             let l = loaded(input)?;
             let b = build(&l)?;
             let m = pipeline::mesh(&l, &b)?;
+            let su = setup(Some(&l.pattern.print), &l.source.file)?;
             (
                 m,
                 l.source.file.clone(),
                 l.source.file.clone(),
                 Some(l.pattern.print.clone()),
+                su,
             )
         }
     };
-    let su = tessera::slice::setup::setup(&profiles, print.as_ref(), &opts.overrides(), &from)?;
     let tty = std::io::stderr().is_terminal();
     let tick = |k: usize, n: usize| {
         if tty && n >= 20 {

@@ -170,6 +170,13 @@ fn default_max_bed() -> f64 {
     120.0
 }
 
+/// Whether a footprint `size` (mm) fits a bed as the slicer places it
+/// (centred, not turned): `tessera check` and `tessera slice` both ask
+/// this.
+pub fn fits_bed(bed: [f64; 2], size: glam::DVec2) -> bool {
+    size.x <= bed[0] && size.y <= bed[1]
+}
+
 impl Printer {
     /// The motion limits the time estimate plans with.
     pub fn motion(&self) -> crate::slice::estimate::Limits {
@@ -188,11 +195,20 @@ impl Printer {
         }
     }
 
-    /// Whether a footprint `size` (mm) fits the bed as the slicer places
-    /// it (centred, not turned): `tessera check` and `tessera slice` both
-    /// ask this.
+    /// Whether a footprint `size` (mm) fits the bed, see [`fits_bed`].
     pub fn fits(&self, size: glam::DVec2) -> bool {
-        size.x <= self.bed[0] && size.y <= self.bed[1]
+        fits_bed(self.bed, size)
+    }
+
+    /// Why a model with footprint `size` (mm) cannot be sliced for this
+    /// printer, if it does not fit its bed.
+    pub fn bed_misfit(&self, size: glam::DVec2) -> Option<String> {
+        (!self.fits(size)).then(|| {
+            format!(
+                "the model is {:.1} × {:.1} mm, larger than the {} × {} mm bed of {}",
+                size.x, size.y, self.bed[0], self.bed[1], self.name
+            )
+        })
     }
 
     pub fn pause_command(&self) -> &str {

@@ -124,13 +124,10 @@ pub fn plan(
 ) -> Result<Plan, Problem> {
     let (lo, hi) = mesh.bbox();
     let size = hi - lo;
-    if !p.fits(size.truncate()) {
+    if let Some(why) = p.bed_misfit(size.truncate()) {
         return Err(problem(
             "printer",
-            format!(
-                "the model is {:.1} × {:.1} mm, larger than the {} × {} mm bed of {}",
-                size.x, size.y, p.bed[0], p.bed[1], p.name
-            ),
+            why,
             "use a smaller fabric or design, or a printer with a larger bed",
         ));
     }
