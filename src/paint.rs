@@ -64,8 +64,8 @@ pub fn motif_region(m: &Motif, tol: f64) -> Result<MotifRegion, TooMuchWork> {
     let mut check = |rings: &[&Ring]| {
         // a sweep holds at most every edge at each scan line: where that
         // bound is within the budget, the estimate is not needed
-        let vertices: u64 = rings.iter().map(|r| r.len() as u64).sum();
-        let bound = vertices.saturating_mul(vertices);
+        let vertices: usize = rings.iter().map(|r| r.len()).sum();
+        let bound = (vertices as u64).saturating_mul(vertices as u64);
         let cost = if work.saturating_add(bound) <= MAX_UNION_WORK {
             bound
         } else {
@@ -75,7 +75,7 @@ pub fn motif_region(m: &Motif, tol: f64) -> Result<MotifRegion, TooMuchWork> {
         if work > MAX_UNION_WORK {
             Err(TooMuchWork {
                 shapes: m.shapes.len(),
-                vertices: rings.iter().map(|r| r.len()).sum(),
+                vertices,
                 work,
             })
         } else {

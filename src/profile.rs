@@ -389,24 +389,35 @@ fn in_range<T: Serialize>(
         else {
             continue;
         };
-        let (line, column) = field_position(text, field);
         let num = crate::pattern::validate::num;
-        return Err(Error::Input(vec![crate::error::Diagnostic {
-            file: file.to_string(),
-            line,
-            column,
-            rule: None,
-            key: Some(field.to_string()),
-            message: format!("{field} = {} is out of range", num(*bad)),
-            help: Some(format!("{field} = {} to {}", num(lo), num(hi))),
-        }]));
+        return Err(at_field(
+            file,
+            text,
+            field,
+            format!("{field} = {} is out of range", num(*bad)),
+            format!("{field} = {} to {}", num(lo), num(hi)),
+        ));
     }
     Ok(())
 }
 
+/// A located error at `field = …` in a profile's text.
+pub fn at_field(file: &str, text: &str, field: &str, message: String, help: String) -> Error {
+    let (line, column) = field_position(text, field);
+    Error::Input(vec![crate::error::Diagnostic {
+        file: file.to_string(),
+        line,
+        column,
+        rule: None,
+        key: Some(field.to_string()),
+        message,
+        help: Some(help),
+    }])
+}
+
 /// The line and column of `field = …` in a profile's text (0, 0 when the
 /// field is not written there).
-pub fn field_position(text: &str, field: &str) -> (usize, usize) {
+fn field_position(text: &str, field: &str) -> (usize, usize) {
     text.lines()
         .enumerate()
         .find_map(|(i, l)| {
@@ -432,22 +443,16 @@ fn printer(file: &str, text: &str) -> Result<Printer> {
     let p: Printer = parse_toml(file, text)?;
     in_range(file, text, &p, PRINTER_RANGES)?;
     if p.park[0] > p.bed[0] || p.park[1] > p.bed[1] {
-        let (line, column) = field_position(text, "park");
-        return Err(Error::Input(vec![crate::error::Diagnostic {
-            file: file.to_string(),
-            line,
-            column,
-            rule: None,
-            key: Some("park".into()),
-            message: format!(
+        return Err(at_field(
+            file,
+            text,
+            "park",
+            format!(
                 "park = [{}, {}] is off the {} × {} mm bed",
                 p.park[0], p.park[1], p.bed[0], p.bed[1]
             ),
-            help: Some(format!(
-                "park = [x, y] with x ≤ {} and y ≤ {}",
-                p.bed[0], p.bed[1]
-            )),
-        }]));
+            format!("park = [x, y] with x ≤ {} and y ≤ {}", p.bed[0], p.bed[1]),
+        ));
     }
     Ok(p)
 }

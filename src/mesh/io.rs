@@ -136,10 +136,9 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
     // binary when the size is 84 + 50 bytes a triangle, whatever the
     // header says (many CAD exporters start it with "solid"); else ASCII,
     // which may have white space before "solid"
-    let binary_size = bytes.len() >= 84 && {
-        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
-        84 + 50 * n == bytes.len() as u64
-    };
+    let count = (bytes.len() >= 84)
+        .then(|| u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64);
+    let binary_size = count.is_some_and(|n| 84 + 50 * n == bytes.len() as u64);
     let body = bytes.trim_ascii_start();
     let ascii = !binary_size && body.len() >= 5 && body[..5].eq_ignore_ascii_case(b"solid");
     let m = if binary_size {
@@ -160,22 +159,21 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
                 .map(|f| f.vertices.map(|k| k as u32))
                 .collect(),
         }
-    } else if bytes.len() < 84 {
-        return Err(bad(
-            path,
-            format!(
-                "{} bytes is too short for a binary STL, and it is not ASCII STL",
-                bytes.len()
-            ),
-            help,
-        ));
-    } else {
-        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+    } else if let Some(n) = count {
         return Err(bad(
             path,
             format!(
                 "not ASCII STL, and a binary STL of {n} triangles is {} bytes, this file is {}",
                 84 + 50 * n,
+                bytes.len()
+            ),
+            help,
+        ));
+    } else {
+        return Err(bad(
+            path,
+            format!(
+                "{} bytes is too short for a binary STL, and it is not ASCII STL",
                 bytes.len()
             ),
             help,

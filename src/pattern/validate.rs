@@ -112,14 +112,8 @@ impl Checker<'_> {
             self.point(q, pt);
         }
         let n = v.len();
-        let area: f64 = (0..n)
-            .map(|i| {
-                let (a, b) = (v[i], v[(i + 1) % n]);
-                a[0] * b[1] - b[0] * a[1]
-            })
-            .sum::<f64>()
-            * 0.5;
-        if n >= 3 && area.abs() >= 1e-6 {
+        let pts: Vec<glam::DVec2> = v.iter().map(|p| glam::DVec2::from(*p)).collect();
+        if n >= 3 && crate::geom::outline::signed_area(&pts).abs() >= 1e-6 {
             return;
         }
         let (msg, help) = match first_crossing(v) {

@@ -5,6 +5,7 @@
 
 use super::{Infill, Seam, Settings, Walls};
 use crate::error::{Error, Result};
+use crate::pattern::validate::num;
 use crate::profile::{DEFAULT_MATERIAL, DEFAULT_PRINTER, Material, Printer, Profiles};
 
 /// What may be set for one slice on top of the pattern and the profiles;
@@ -65,11 +66,7 @@ pub fn setup<'a>(
                 format!("--{what}"),
                 format!("--{what} {v} is out of range"),
                 // rounded for people: 0.32, not 0.32000000000000006
-                format!(
-                    "{} to {}",
-                    (lo * 1e6).round() / 1e6,
-                    (hi * 1e6).round() / 1e6
-                ),
+                format!("{} to {}", num(lo), num(hi)),
             ))
         }
     };
@@ -143,8 +140,6 @@ fn within_firmware(profiles: &Profiles, m: &Material, p: &Printer) -> Result<()>
         let origin = profiles.material_origin(&m.name).unwrap_or("embedded");
         let (file, text) = crate::profile::material_source(&m.name, origin)
             .unwrap_or_else(|| (origin.to_string(), String::new()));
-        // the field's line, for the location
-        let (line, column) = crate::profile::field_position(&text, field);
         let message = if v < 0.0 || !v.is_finite() {
             format!(
                 "material {:?}: {field} = {v} °C is not a temperature a heater can hold",
@@ -156,17 +151,15 @@ fn within_firmware(profiles: &Profiles, m: &Material, p: &Printer) -> Result<()>
                 m.name, p.name
             )
         };
-        return Err(Error::Input(vec![crate::error::Diagnostic {
-            file,
-            line,
-            column,
-            rule: None,
-            key: Some(field.to_string()),
+        return Err(crate::profile::at_field(
+            &file,
+            &text,
+            field,
             message,
-            help: Some(format!(
+            format!(
                 "{field} = 0 to {max} for this printer; or a printer profile whose firmware allows more ({limit})"
-            )),
-        }]));
+            ),
+        ));
     }
     Ok(())
 }
