@@ -253,27 +253,10 @@ fn ascii_cube() -> String {
 fn obj_cube() -> String {
     let mut s = String::new();
     for i in 0..8 {
-        s.push_str(&format!(
-            "v {} {} {}\n",
-            if i & 1 == 0 { 0 } else { 10 },
-            if i & 2 == 0 { 0 } else { 10 },
-            if i & 4 == 0 { 0 } else { 10 }
-        ));
+        let c = common::corner(glam::DVec3::ZERO, glam::DVec3::splat(10.0), i);
+        s.push_str(&format!("v {} {} {}\n", c.x, c.y, c.z));
     }
-    for [a, b, c] in [
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ] {
+    for [a, b, c] in common::CUBE_FACES {
         s.push_str(&format!("f {} {} {}\n", a + 1, b + 1, c + 1));
     }
     s

@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+mod common;
+
 use tessera::mesh::{Mesh, check, io};
 use tessera::pattern::load::{self, Loaded, parse};
 use tessera::pipeline::{build, mesh};
@@ -311,20 +313,7 @@ fn cube_obj(faces: &[[u32; 3]], jitter: bool) -> String {
     s
 }
 
-const CUBE: [[u32; 3]; 12] = [
-    [0, 2, 1],
-    [1, 2, 3],
-    [4, 5, 6],
-    [5, 7, 6],
-    [0, 1, 4],
-    [1, 5, 4],
-    [2, 6, 3],
-    [3, 6, 7],
-    [0, 4, 2],
-    [2, 4, 6],
-    [1, 3, 5],
-    [3, 7, 5],
-];
+const CUBE: [[u32; 3]; 12] = common::CUBE_FACES;
 
 #[test]
 fn broken_meshes_are_repaired_or_reported() {

@@ -1,40 +1,12 @@
 //! The slicer and its G-code, read back with the gcode crate.
 
 use glam::DVec3;
+
+mod common;
+use common::cuboid;
 use tessera::mesh::Mesh;
 use tessera::profile::Profiles;
 use tessera::slice::{Settings, gcode, layers};
-
-/// An axis-aligned box, outward.
-fn cuboid(lo: DVec3, hi: DVec3) -> Mesh {
-    let v: Vec<DVec3> = (0..8)
-        .map(|i| {
-            DVec3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        })
-        .collect();
-    let t = vec![
-        [0, 2, 1],
-        [1, 2, 3], // bottom
-        [4, 5, 6],
-        [5, 7, 6], // top
-        [0, 1, 4],
-        [1, 5, 4], // front
-        [2, 6, 3],
-        [3, 6, 7], // back
-        [0, 4, 2],
-        [2, 4, 6], // left
-        [1, 3, 5],
-        [3, 7, 5], // right
-    ];
-    Mesh {
-        vertices: v,
-        triangles: t,
-    }
-}
 
 #[test]
 fn a_20mm_cube_slices_into_20mm_squares_on_every_layer() {

@@ -6,6 +6,8 @@
 //! numbers, and the comment), not by the slicer's.
 
 use glam::{DVec2, DVec3};
+
+mod common;
 use tessera::mesh::Mesh;
 use tessera::profile::{Flavour, Material, Printer, Profiles};
 use tessera::slice::{Settings, gcode};
@@ -18,27 +20,8 @@ fn boxes(parts: &[(DVec3, DVec3)]) -> Mesh {
     };
     for &(lo, hi) in parts {
         let base = m.vertices.len() as u32;
-        m.vertices.extend((0..8).map(|i| {
-            DVec3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        }));
-        for t in [
-            [0, 2, 1],
-            [1, 2, 3],
-            [4, 5, 6],
-            [5, 7, 6],
-            [0, 1, 4],
-            [1, 5, 4],
-            [2, 6, 3],
-            [3, 6, 7],
-            [0, 4, 2],
-            [2, 4, 6],
-            [1, 3, 5],
-            [3, 7, 5],
-        ] {
+        m.vertices.extend((0..8).map(|i| common::corner(lo, hi, i)));
+        for t in common::CUBE_FACES {
             m.triangles.push(t.map(|k| base + k));
         }
     }

@@ -1,33 +1,52 @@
-//! Meshes shared by the integration tests that read mesh files.
+//! Meshes shared by the integration tests.
 
 #![allow(dead_code)]
 
+use glam::DVec3;
+use tessera::mesh::Mesh;
+
+/// A box's 12 triangles, outward, over its corners numbered by bits (x
+/// is bit 0, y bit 1, z bit 2: corner 0 at the low end, 7 at the high).
+pub const CUBE_FACES: [[u32; 3]; 12] = [
+    [0, 2, 1],
+    [1, 2, 3],
+    [4, 5, 6],
+    [5, 7, 6],
+    [0, 1, 4],
+    [1, 5, 4],
+    [2, 6, 3],
+    [3, 6, 7],
+    [0, 4, 2],
+    [2, 4, 6],
+    [1, 3, 5],
+    [3, 7, 5],
+];
+
+/// Corner `i` of the box from `lo` to `hi`, numbered as [`CUBE_FACES`].
+pub fn corner(lo: DVec3, hi: DVec3, i: u32) -> DVec3 {
+    DVec3::new(
+        if i & 1 == 0 { lo.x } else { hi.x },
+        if i & 2 == 0 { lo.y } else { hi.y },
+        if i & 4 == 0 { lo.z } else { hi.z },
+    )
+}
+
+/// The box from `lo` to `hi` as a mesh.
+pub fn cuboid(lo: DVec3, hi: DVec3) -> Mesh {
+    Mesh {
+        vertices: (0..8).map(|i| corner(lo, hi, i)).collect(),
+        triangles: CUBE_FACES.to_vec(),
+    }
+}
+
 /// A 10 mm cube's 12 triangles, outward.
 pub fn cube_triangles() -> Vec<[[f32; 3]; 3]> {
-    let v = |i: usize| {
-        [
-            if i & 1 == 0 { 0.0 } else { 10.0 },
-            if i & 2 == 0 { 0.0 } else { 10.0 },
-            if i & 4 == 0 { 0.0 } else { 10.0 },
-        ]
+    let v = |i: u32| {
+        corner(DVec3::ZERO, DVec3::splat(10.0), i)
+            .as_vec3()
+            .to_array()
     };
-    [
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ]
-    .iter()
-    .map(|t: &[usize; 3]| t.map(v))
-    .collect()
+    CUBE_FACES.iter().map(|t| t.map(v)).collect()
 }
 
 /// A binary STL with the given 80-byte header text and zero normals.
