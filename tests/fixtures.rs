@@ -4,6 +4,8 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
+mod common;
+
 use tessera::pattern::load;
 use tessera::pipeline::build;
 use tessera::stats::{Stats, stats};
@@ -353,13 +355,7 @@ fn noise_variation_is_bounded_and_seeded() {
 #[test]
 fn every_fixture_keeps_its_comments_through_each_kind_of_edit() {
     use tessera::pattern::keep::{Saved, save_text};
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
-    let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    names.sort();
+    let names = common::fixture_paths();
     assert!(names.len() >= 20);
     for path in names {
         let text = std::fs::read_to_string(&path).unwrap();
@@ -415,13 +411,8 @@ fn every_fixture_keeps_its_comments_through_each_kind_of_edit() {
 #[test]
 fn the_shape_count_is_known_before_each_rule_runs() {
     use tessera::grammar::{evaluate_upto, shapes_after};
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
     let mut seen = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let path = e.unwrap().path();
-        if path.extension().is_none_or(|e| e != "toml") {
-            continue;
-        }
+    for path in common::fixture_paths() {
         let p = load::load(Some(&path)).unwrap().pattern;
         for (i, rule) in p.rules.iter().enumerate() {
             let before = evaluate_upto(&p, Some(i)).unwrap();

@@ -12,7 +12,6 @@
 //! FUZZ_CASES=20000 cargo test --release --test fuzz
 //! ```
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
@@ -35,14 +34,8 @@ fn cases() -> u32 {
 }
 
 fn fixtures() -> Vec<String> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    v.sort();
-    v.iter()
+    common::fixture_paths()
+        .iter()
         .map(|p| std::fs::read_to_string(p).unwrap())
         .collect()
 }
@@ -202,7 +195,7 @@ proptest! {
         let d = tempfile::tempdir().unwrap();
         let (name, mut bytes) = match kind {
             0 => ("m.stl", binary_cube()),
-            1 => ("m.stl", ascii_cube().into_bytes()),
+            1 => ("m.stl", common::ascii_cube("").into_bytes()),
             _ => ("m.obj", obj_cube().into_bytes()),
         };
         if let Some(n) = noise {
@@ -235,19 +228,6 @@ proptest! {
 
 fn binary_cube() -> Vec<u8> {
     common::binary("", &cube_triangles())
-}
-
-fn ascii_cube() -> String {
-    let mut s = String::from("solid cube\n");
-    for t in cube_triangles() {
-        s.push_str(" facet normal 0 0 0\n  outer loop\n");
-        for p in t {
-            s.push_str(&format!("   vertex {} {} {}\n", p[0], p[1], p[2]));
-        }
-        s.push_str("  endloop\n endfacet\n");
-    }
-    s.push_str("endsolid cube\n");
-    s
 }
 
 fn obj_cube() -> String {

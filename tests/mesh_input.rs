@@ -37,15 +37,7 @@ fn a_binary_stl_whose_header_says_solid_is_read_as_binary() {
 
 #[test]
 fn an_ascii_stl_may_start_with_white_space() {
-    let mut s = String::from("  \n\t solid cube\n");
-    for t in cube_triangles() {
-        s.push_str(" facet normal 0 0 0\n  outer loop\n");
-        for p in t {
-            s.push_str(&format!("   vertex {} {} {}\n", p[0], p[1], p[2]));
-        }
-        s.push_str("  endloop\n endfacet\n");
-    }
-    s.push_str("endsolid cube\n");
+    let s = common::ascii_cube("  \n\t ");
     let (code, out, err) = info(s.as_bytes());
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("1000.000"), "{out}");

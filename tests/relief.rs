@@ -9,16 +9,7 @@ use tessera::mesh::{Mesh, check, io};
 use tessera::pattern::load::{self, Loaded, parse};
 use tessera::pipeline::{build, mesh};
 
-fn fixtures() -> Vec<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    v.sort();
-    v
-}
+use common::fixture_paths as fixtures;
 
 /// A fixture with its [relief] section replaced.
 fn with_relief(file: &str, relief: &str) -> Loaded {

@@ -516,7 +516,14 @@ fn bad_slicing_input_is_exit_2_with_no_gcode() {
         .arg(&out)
         .assert()
         .code(2);
-    assert!(String::from_utf8_lossy(&o.get_output().stderr).contains("cannot be sliced"));
+    let err = String::from_utf8_lossy(&o.get_output().stderr);
+    assert!(err.contains("cannot be sliced"), "{err}");
+    // it says what is open and where
+    assert!(
+        err.contains("open edges") && err.contains("the first open edge is near ("),
+        "{err}"
+    );
+    assert!(err.contains("help: the surface has holes"), "{err}");
     assert!(!out.exists(), "no partial G-code");
     // and a good run writes it, with a summary
     let o = tessera()
@@ -590,10 +597,10 @@ fn joined(a: &Mesh, b: &Mesh) -> Mesh {
 /// Closed meshes of touching bodies slice: two boxes face to face (the
 /// shared face twice, opposite ways) and two sharing one edge. Each
 /// layer is their union, the G-code rises layer by layer, stays on the
-/// bed and never extrudes a negative amount on a move. An open box is
-/// still refused, and the message says where it is open.
+/// bed and never extrudes a negative amount on a move. (An open box is
+/// still refused: see the bad slicing input above.)
 #[test]
-fn touching_bodies_slice_and_open_meshes_say_where() {
+fn closed_meshes_of_touching_bodies_slice() {
     let tmp = tempfile::tempdir().unwrap();
     let a = cuboid(DVec3::ZERO, DVec3::splat(10.0));
     let face = joined(
@@ -660,22 +667,4 @@ fn touching_bodies_slice_and_open_meshes_say_where() {
         }
         assert!(top > 9.0, "{name}: the print reached {top} mm");
     }
-    // an open box: refused, with where it is open
-    let mut open = cuboid(DVec3::ZERO, DVec3::splat(10.0));
-    open.triangles.pop();
-    let f = tmp.path().join("open.stl");
-    tessera::mesh::io::write(&open, &f, false, "open").unwrap();
-    let o = tessera()
-        .arg("slice")
-        .arg(&f)
-        .arg("-o")
-        .arg(tmp.path().join("open.gcode"))
-        .assert()
-        .code(2);
-    let err = String::from_utf8_lossy(&o.get_output().stderr);
-    assert!(
-        err.contains("open edges") && err.contains("the first open edge is near ("),
-        "{err}"
-    );
-    assert!(err.contains("help: the surface has holes"), "{err}");
 }

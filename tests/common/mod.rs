@@ -2,8 +2,22 @@
 
 #![allow(dead_code)]
 
+use std::path::PathBuf;
+
 use glam::DVec3;
 use tessera::mesh::Mesh;
+
+/// Every pattern in `fixtures/`, in name order.
+pub fn fixture_paths() -> Vec<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
 
 /// A box's 12 triangles, outward, over its corners numbered by bits (x
 /// is bit 0, y bit 1, z bit 2: corner 0 at the low end, 7 at the high).
@@ -64,4 +78,18 @@ pub fn binary(header: &str, tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
         b.extend_from_slice(&[0u8; 2]);
     }
     b
+}
+
+/// The 10 mm cube as ASCII STL, after `lead` (white space before `solid`).
+pub fn ascii_cube(lead: &str) -> String {
+    let mut s = format!("{lead}solid cube\n");
+    for t in cube_triangles() {
+        s.push_str(" facet normal 0 0 0\n  outer loop\n");
+        for p in t {
+            s.push_str(&format!("   vertex {} {} {}\n", p[0], p[1], p[2]));
+        }
+        s.push_str("  endloop\n endfacet\n");
+    }
+    s.push_str("endsolid cube\n");
+    s
 }
