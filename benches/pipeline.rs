@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tessera::pattern::load;
-use tessera::{grammar, paint, pipeline, tiling};
+use tessera::{design, grammar, paint, pipeline, tiling};
 
 fn pattern(name: Option<&str>) -> load::Loaded {
     let path = name.map(|n| {
@@ -26,7 +26,7 @@ fn bench(c: &mut Criterion) {
         let p = &l.pattern;
         let mut g = c.benchmark_group(label);
         g.bench_function("evaluate+tile+union", |b| {
-            b.iter(|| pipeline::build(std::hint::black_box(&l)).unwrap())
+            b.iter(|| design::build(std::hint::black_box(&l)).unwrap())
         });
         g.bench_function("evaluate", |b| {
             b.iter(|| grammar::evaluate(std::hint::black_box(p)).unwrap())
@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| tiling::tile(p, std::hint::black_box(&region)).unwrap())
         });
         // printability and metrics, as the editor's status line needs them
-        let built = pipeline::build(&l).unwrap();
+        let built = design::build(&l).unwrap();
         let mesh = pipeline::mesh(&l, &built).unwrap();
         let limits = tessera::check::Limits::of(p).unwrap();
         g.bench_function("check", |b| {

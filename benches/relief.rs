@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tessera::pattern::load;
-use tessera::{mesh, pipeline, relief};
+use tessera::{design, mesh, pipeline, relief};
 
 fn bench(c: &mut Criterion) {
     for name in ["swirl-4x4", "swirl-20x20"] {
@@ -19,11 +19,11 @@ fn bench(c: &mut Criterion) {
         }
         g.bench_function("render", |b| {
             b.iter(|| {
-                let built = pipeline::build(std::hint::black_box(&l)).unwrap();
+                let built = design::build(std::hint::black_box(&l)).unwrap();
                 pipeline::mesh(&l, &built).unwrap()
             })
         });
-        let built = pipeline::build(&l).unwrap();
+        let built = design::build(&l).unwrap();
         g.bench_function("relief", |b| {
             b.iter(|| {
                 relief::build(std::hint::black_box(&built.layout), &l.pattern.relief).unwrap()

@@ -11,7 +11,7 @@ fn mesh(name: &str) -> tessera::mesh::Mesh {
     let l =
         tessera::pattern::load::load(Some(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name)))
             .unwrap();
-    let b = tessera::pipeline::build(&l).unwrap();
+    let b = tessera::design::build(&l).unwrap();
     tessera::pipeline::mesh(&l, &b).unwrap()
 }
 

@@ -19,7 +19,7 @@ use tessera::slice::{Settings, Walls, layers, paths};
 
 fn pattern_mesh(file: &str) -> Mesh {
     let l = tessera::pattern::load::load(Some(std::path::Path::new(file))).unwrap();
-    let b = tessera::pipeline::build(&l).unwrap();
+    let b = tessera::design::build(&l).unwrap();
     tessera::pipeline::mesh(&l, &b).unwrap()
 }
 

@@ -28,13 +28,13 @@
 use glam::DVec2;
 use serde::Serialize;
 
+use crate::design::Built;
 use crate::error::{Key, Problem};
 use crate::geom::clip;
 use crate::geom::poly::{BBox, Polygon, Ring};
 use crate::mesh::Mesh;
 use crate::pattern::sections::{BaseMode, ReliefKind};
 use crate::pattern::{PaintMode, Pattern};
-use crate::pipeline::Built;
 
 /// Layer height used when the pattern does not say, mm.
 pub const DEFAULT_LAYER: f64 = 0.2;
@@ -258,7 +258,7 @@ fn centroid(polys: &[Polygon]) -> DVec2 {
     let mut w = 0.0;
     for p in polys {
         let a = p.area_mm2();
-        acc += crate::relief::centroid(p) * a;
+        acc += crate::geom::triangulate::centroid(p) * a;
         w += a;
     }
     if w > 0.0 {
@@ -535,7 +535,7 @@ fn local_checks(region: &[Polygon], limits: &Limits, stroked: bool, stroke_w: f6
                 );
             }
             if hole.area_mm2() > 0.0 && narrow_whole(&hole, g) {
-                let at = crate::relief::centroid(&hole);
+                let at = crate::geom::triangulate::centroid(&hole);
                 let w = inscribed_width(&hole, g);
                 push(
                     Kind::Gap,
@@ -578,7 +578,7 @@ fn local_checks(region: &[Polygon], limits: &Limits, stroked: bool, stroke_w: f6
                 a,
                 amin,
                 "mm²",
-                crate::relief::centroid(poly),
+                crate::geom::triangulate::centroid(poly),
                 format!("an island of {a:.3} mm² is too small to anchor in the fabric"),
                 format!("join it to its neighbours or grow it to {amin} mm²"),
             );
@@ -597,7 +597,7 @@ fn tile_groups(b: &Built) -> Vec<(Option<usize>, Vec<(Option<usize>, DVec2)>)> {
         return vec![(None, vec![(None, DVec2::ZERO)])];
     }
     let mut groups: Vec<(Option<usize>, Vec<(Option<usize>, DVec2)>)> = Vec::new();
-    let mut index: crate::fasthash::FastMap<(u64, u64, bool), usize> = Default::default();
+    let mut index: crate::geom::hash::FastMap<(u64, u64, bool), usize> = Default::default();
     for (i, t) in b.layout.tiles.iter().enumerate() {
         if t.clipped {
             groups.push((Some(i), vec![(Some(i), DVec2::ZERO)]));
@@ -746,7 +746,7 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
         for (i, t) in b.layout.tiles.iter().enumerate() {
             let h = t.height.unwrap_or(p.relief.height);
             for poly in &t.polygons {
-                let c = crate::relief::centroid(poly);
+                let c = crate::geom::triangulate::centroid(poly);
                 let (reach, at) = poly
                     .outer
                     .iter()

@@ -276,7 +276,7 @@ pub mod distance {
     //! nearest point of the other mesh through a uniform grid.
 
     use super::*;
-    use crate::fasthash::FastMap;
+    use crate::geom::hash::FastMap;
 
     /// Largest spacing of the sample points on a face, mm.
     pub const SPACING: f64 = 0.5;

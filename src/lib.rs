@@ -26,16 +26,16 @@
 //! (each point with its bead width; `slice::walls` fits them to the part)
 //! → [`slice::plan::Plan`] → `slice::gcode::write`, which only writes text. [`edit`] is the terminal editor on
 //! top of them all: plain state, an update function from keys, and
-//! [`pipeline::rebuild`] so an edit recomputes only the stages after it.
+//! [`design::rebuild`] so an edit recomputes only the stages after it.
 //!
 //! Units: millimetres at every interface, integer micrometres at the
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
 pub mod check;
 pub mod compare;
+pub mod design;
 pub mod edit;
 pub mod error;
-pub mod fasthash;
 pub mod geom;
 pub mod grammar;
 pub mod mesh;

@@ -6,11 +6,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use tessera::design::{Built, build};
 use tessera::error::Error;
 use tessera::mesh;
 use tessera::output::{Kind, guard};
 use tessera::pattern::load::{self, Loaded, write_atomic};
-use tessera::pipeline::{self, Built, build};
+use tessera::pipeline;
 use tessera::preview::{self, Style};
 use tessera::{stats, svg};
 

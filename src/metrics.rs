@@ -20,10 +20,10 @@
 use glam::DVec2;
 use serde::Serialize;
 
+use crate::design::Built;
 use crate::mesh::Mesh;
 use crate::pattern::Pattern;
 use crate::pattern::sections::BaseMode;
-use crate::pipeline::Built;
 
 /// Height-map spacing, mm (coarser for fabrics past 1 million cells).
 pub const SPACING: f64 = 0.25;

@@ -200,7 +200,7 @@ pub fn render_marked<'a>(
 
 /// The view that shows a built design whole: the motif with a margin, or
 /// the fabric.
-pub fn home_view(b: &crate::pipeline::Built, motif: bool) -> BBox {
+pub fn home_view(b: &crate::design::Built, motif: bool) -> BBox {
     if motif {
         let mut view = b.region.bbox;
         let pad = view.size().max_element() * 0.05;
@@ -215,7 +215,7 @@ pub fn home_view(b: &crate::pipeline::Built, motif: bool) -> BBox {
 /// A built design: one motif or the tiled layout (with the fabric's
 /// outline and `marks`), through `view` or else its [`home_view`].
 pub fn of_built(
-    b: &crate::pipeline::Built,
+    b: &crate::design::Built,
     motif: bool,
     view: Option<BBox>,
     marks: &[DVec2],

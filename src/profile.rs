@@ -178,23 +178,6 @@ pub fn fits_bed(bed: [f64; 2], size: glam::DVec2) -> bool {
 }
 
 impl Printer {
-    /// The motion limits the time estimate plans with.
-    pub fn motion(&self) -> crate::slice::estimate::Limits {
-        // Klipper's extruder defaults: the head's limits scaled by the
-        // largest bead section (4 × nozzle²) over the filament's
-        let ratio = 4.0 * self.nozzle_diameter.powi(2)
-            / (std::f64::consts::PI * (self.filament_diameter * 0.5).powi(2));
-        crate::slice::estimate::Limits {
-            accel: self.max_acceleration,
-            max_velocity: self.max_velocity,
-            square_corner_velocity: self.square_corner_velocity,
-            max_z_velocity: self.max_z_velocity,
-            max_z_accel: self.max_z_accel,
-            max_extrude_only_velocity: self.max_velocity * ratio,
-            max_extrude_only_accel: self.max_acceleration * ratio,
-        }
-    }
-
     /// Whether a footprint `size` (mm) fits the bed, see [`fits_bed`].
     pub fn fits(&self, size: glam::DVec2) -> bool {
         fits_bed(self.bed, size)

@@ -20,8 +20,8 @@ use glam::{DVec2, DVec3};
 
 use crate::error::{Key, Problem};
 use crate::geom::clip;
-use crate::geom::outline::signed_area;
-use crate::geom::poly::{Polygon, Ring, split_t_junctions};
+use crate::geom::poly::{Polygon, Ring};
+use crate::geom::triangulate::{centroid, triangulate};
 use crate::mesh::{Builder, Mesh};
 use crate::pattern::sections::{BaseMode, Relief, ReliefKind};
 use crate::tiling::Layout;
@@ -52,40 +52,6 @@ fn rev(r: &Ring) -> Ring {
     r.iter().rev().copied().collect()
 }
 
-/// Triangles of a polygon with holes, as indices into its rings laid end
-/// to end (outer first), each counter-clockwise seen from above.
-pub fn triangulate(p: &Polygon) -> (Vec<DVec2>, Vec<[usize; 3]>) {
-    let mut pts = mm(&p.outer);
-    let mut holes: Vec<u32> = Vec::with_capacity(p.holes.len());
-    for h in &p.holes {
-        holes.push(pts.len() as u32);
-        pts.extend(mm(h));
-    }
-    let mut out: Vec<u32> = Vec::new();
-    // whole micrometres as f64 are exact, so earcut's collinearity tests
-    // agree with the integer geometry
-    let um = p
-        .rings()
-        .flat_map(|r| r.iter().map(|q| [q.x as f64, q.y as f64]));
-    earcut::Earcut::new().earcut(um, &holes, &mut out);
-    let ipts: Vec<IPoint> = p.rings().flat_map(|r| r.iter().copied()).collect();
-    let tris = out
-        .chunks_exact(3)
-        .map(|c| [c[0] as usize, c[1] as usize, c[2] as usize])
-        .collect();
-    let tris = split_t_junctions(&ipts, tris)
-        .into_iter()
-        .map(|[a, b, c]| {
-            if (pts[b] - pts[a]).perp_dot(pts[c] - pts[a]) < 0.0 {
-                [a, c, b]
-            } else {
-                [a, b, c]
-            }
-        })
-        .collect();
-    (pts, tris)
-}
-
 /// Triangulations of pieces that are translated copies of each other
 /// (every tile of an unvaried layout) are worked out once.
 #[derive(Default)]
@@ -102,13 +68,13 @@ type Shared = std::rc::Rc<Vec<[usize; 3]>>;
 fn ring_tag(r: &Ring) -> u64 {
     let lo = r.iter().min().copied().unwrap_or(IPoint::new(0, 0));
     let a = crate::geom::poly::ring_area2(r).unsigned_abs() as u64;
-    crate::tiling::variation::splitmix64(
+    crate::geom::hash::splitmix64(
         lo.x as u64 ^ splitmix(lo.y as u64 ^ splitmix(r.len() as u64 ^ splitmix(a))),
     ) | 1
 }
 
 fn splitmix(v: u64) -> u64 {
-    crate::tiling::variation::splitmix64(v)
+    crate::geom::hash::splitmix64(v)
 }
 
 /// The tag of each vertex of a ring. A ring that passes through the same
@@ -118,7 +84,7 @@ fn splitmix(v: u64) -> u64 {
 fn vertex_tags(r: &Ring) -> Vec<u64> {
     let base = ring_tag(r);
     let n = r.len();
-    let mut seen: crate::fasthash::FastMap<IPoint, u32> = Default::default();
+    let mut seen: crate::geom::hash::FastMap<IPoint, u32> = Default::default();
     for p in r {
         *seen.entry(*p).or_default() += 1;
     }
@@ -241,24 +207,6 @@ fn walls(b: &mut Builder, p: &Polygon, z0: f64, z1: f64) {
         let t = vertex_tags(r);
         let r = mm(r);
         band(b, &at(&r, z0), &at(&r, z1), &t);
-    }
-}
-
-/// Area centroid of a polygon with holes, mm.
-pub fn centroid(p: &Polygon) -> DVec2 {
-    let (mut a, mut c) = (0.0, DVec2::ZERO);
-    for r in p.rings() {
-        let r = mm(r);
-        let ar = signed_area(&r);
-        if ar.abs() > 0.0 {
-            a += ar;
-            c += crate::geom::outline::centroid(&r, true) * ar;
-        }
-    }
-    if a.abs() < 1e-12 {
-        mm(&p.outer)[0]
-    } else {
-        c / a
     }
 }
 
@@ -512,7 +460,7 @@ pub fn perforations(cavity: &[Polygon], d: f64, t: f64) -> Vec<Ring> {
 /// Convex hull of a set of polygons as a ring.
 fn hull(polys: &[Polygon]) -> Ring {
     let pts: Vec<DVec2> = polys.iter().flat_map(|p| mm(&p.outer)).collect();
-    let h = crate::tiling::lattice::convex_hull(pts);
+    let h = crate::geom::outline::convex_hull(pts);
     h.iter().map(|q| IPoint::from_mm(*q)).collect()
 }
 

@@ -26,6 +26,7 @@ use std::fmt::Write as _;
 
 use glam::{DAffine2, DVec2};
 
+use crate::design::Built;
 use crate::error::{Key, Problem};
 use crate::geom::outline::{Seg, cubic_steps, signed_area};
 use crate::geom::{Outline, clip};
@@ -34,7 +35,6 @@ use crate::grammar::{Shape, build};
 use crate::pattern::rule::RegionShape;
 use crate::pattern::sections::{BaseMode, ReliefKind, Trim};
 use crate::pattern::{PaintMode, Pattern, Primitive, Rule, ShapeKind};
-use crate::pipeline::Built;
 use crate::relief::{BASE_MARGIN, DEFAULT_BASE};
 use crate::units::IPoint;
 
@@ -433,7 +433,7 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
         let body = match r.kind {
             ReliefKind::Extrude => format!("linear_extrude(height = {}) tile({k})", n(h)),
             ReliefKind::Loft => {
-                let c = crate::relief::centroid(&t.polygons[0]);
+                let c = crate::geom::triangulate::centroid(&t.polygons[0]);
                 format!(
                     "translate({}) linear_extrude(height = {}, scale = {}) translate({}) tile({k})",
                     v(c),

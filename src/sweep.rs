@@ -22,7 +22,7 @@ use crate::check::{self, Kind, Report};
 use crate::error::{Error, Result};
 use crate::metrics::{self, Metrics};
 use crate::pattern::load::{self, Loaded};
-use crate::pipeline;
+use crate::{design, pipeline};
 
 /// Most variants a sweep may have.
 pub const MAX_VARIANTS: usize = 10_000;
@@ -367,7 +367,7 @@ fn value_text(v: &toml::Value) -> String {
 pub fn run_one(l: &Loaded, index: usize, values: &Values) -> Row {
     let values: Vec<String> = values.iter().map(value_text).collect();
     let result = (|| -> Result<(usize, Metrics, Report)> {
-        let b = pipeline::build(l)?;
+        let b = design::build(l)?;
         let m = pipeline::mesh(l, &b)?;
         let limits =
             check::Limits::of(&l.pattern).map_err(|e| l.source.error(&[e], Some(&l.pattern)))?;

@@ -4,8 +4,9 @@
 //! with `tessera check` on each variant.
 
 use tessera::check::{Kind, Limits, Report, check};
+use tessera::design::build;
 use tessera::pattern::load::parse;
-use tessera::pipeline::{build, mesh};
+use tessera::pipeline::mesh;
 
 fn report(text: &str) -> Report {
     let l = parse("check.toml", text).unwrap_or_else(|e| panic!("{e}"));

@@ -8,13 +8,13 @@ use std::time::Duration;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
+use tessera::design::Stage;
 use tessera::edit::app::{Focus, Level, Mode, Purpose};
 use tessera::edit::fields::Entry;
 use tessera::edit::view::{Theme, draw};
 use tessera::edit::{App, recovery};
 use tessera::pattern::load::{load, parse};
 use tessera::pattern::{Pattern, Rule};
-use tessera::pipeline::Stage;
 
 const WAIT: Duration = Duration::from_secs(120);
 
@@ -511,10 +511,9 @@ fn only_the_stages_after_an_edit_are_recomputed() {
     assert_eq!(a.last_stage, Stage::Grammar);
     assert_eq!(a.built.motif.shapes.len(), 9);
     // the result equals a build from scratch
-    let fresh = tessera::pipeline::build_pattern(&a.pattern).unwrap();
+    let fresh = tessera::design::build_pattern(&a.pattern).unwrap();
     assert_eq!(a.built.layout.tiles.len(), fresh.layout.tiles.len());
-    let area =
-        |b: &tessera::pipeline::Built| b.layout.polygons().map(|p| p.area_mm2()).sum::<f64>();
+    let area = |b: &tessera::design::Built| b.layout.polygons().map(|p| p.area_mm2()).sum::<f64>();
     assert!((area(&a.built) - area(&fresh)).abs() < 1e-6);
 }
 
@@ -669,7 +668,7 @@ fn checks_run_in_the_background_and_match_tessera_check() {
     assert!(a.settle(WAIT), "the check did not finish");
     let rep = a.report().unwrap().as_ref().unwrap().clone();
     let l = load(None).unwrap();
-    let b = tessera::pipeline::build(&l).unwrap();
+    let b = tessera::design::build(&l).unwrap();
     let lim = tessera::check::Limits::of(&l.pattern).unwrap();
     let direct = tessera::check::check(&l.pattern, &b, None, &lim);
     assert_eq!(rep.violations.len(), direct.violations.len());

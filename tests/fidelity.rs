@@ -17,7 +17,7 @@ fn pattern_mesh(name: &str) -> (Mesh, tessera::pattern::Print) {
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
     ))
     .unwrap();
-    let b = tessera::pipeline::build(&l).unwrap();
+    let b = tessera::design::build(&l).unwrap();
     (
         tessera::pipeline::mesh(&l, &b).unwrap(),
         l.pattern.print.clone(),

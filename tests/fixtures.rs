@@ -6,11 +6,11 @@ use std::path::PathBuf;
 
 mod common;
 
+use tessera::design::build;
 use tessera::pattern::load;
-use tessera::pipeline::build;
 use tessera::stats::{Stats, stats};
 
-fn fixture(name: &str) -> (tessera::pipeline::Built, Stats) {
+fn fixture(name: &str) -> (tessera::design::Built, Stats) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("fixtures")
         .join(name);

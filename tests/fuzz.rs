@@ -164,7 +164,7 @@ proptest! {
             Ok(l) => {
                 let back = parse("saved.toml", &to_toml(&l.pattern).unwrap()).unwrap();
                 prop_assert_eq!(&back.pattern, &l.pattern);
-                match tessera::pipeline::build(&l) {
+                match tessera::design::build(&l) {
                     Err(e) => well_formed(&e, "fuzz.toml")?,
                     Ok(b) => match tessera::pipeline::mesh(&l, &b) {
                         Err(e) => well_formed(&e, "fuzz.toml")?,

@@ -25,11 +25,11 @@ impl Drop for Budget {
     }
 }
 
+use tessera::design::build;
 use tessera::geom::clip;
 use tessera::geom::poly::Polygon;
 use tessera::grammar::{self, rules};
 use tessera::pattern::load::{parse, to_toml};
-use tessera::pipeline::build;
 
 fn shape_name(i: usize) -> &'static str {
     [

@@ -5,9 +5,10 @@ use std::path::PathBuf;
 
 mod common;
 
+use tessera::design::build;
 use tessera::mesh::{Mesh, check, io};
 use tessera::pattern::load::{self, Loaded, parse};
-use tessera::pipeline::{build, mesh};
+use tessera::pipeline::mesh;
 
 use common::fixture_paths as fixtures;
 

@@ -14,9 +14,10 @@
 use std::path::PathBuf;
 
 use tessera::compare::{Comparison, TOLERANCES, compare};
+use tessera::design::build;
 use tessera::mesh::{Mesh, io};
 use tessera::pattern::load;
-use tessera::pipeline::{build, mesh, scad};
+use tessera::pipeline::{mesh, scad};
 
 fn dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scad-reference")

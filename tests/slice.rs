@@ -28,7 +28,7 @@ fn a_relief_turned_by_90_degrees_has_the_same_area_on_every_layer() {
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scad-reference/swirl-2x2.toml"),
     ))
     .unwrap();
-    let b = tessera::pipeline::build(&l).unwrap();
+    let b = tessera::design::build(&l).unwrap();
     let m = tessera::pipeline::mesh(&l, &b).unwrap();
     let mut r = m.clone();
     for v in &mut r.vertices {
@@ -151,7 +151,7 @@ fn slice_pattern(name: &str, material: &str, printer: &str, s: &Settings) -> gco
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
     ))
     .unwrap();
-    let b = tessera::pipeline::build(&l).unwrap();
+    let b = tessera::design::build(&l).unwrap();
     let m = tessera::pipeline::mesh(&l, &b).unwrap();
     let p = Profiles::load(&[]).unwrap();
     gcode::slice(
@@ -357,7 +357,7 @@ fn a_sparse_cube_extrudes_its_walls_skins_and_infill() {
 }
 
 /// Total length, mm, of each kind of path.
-fn lengths(paths: &[tessera::slice::paths::Path]) -> Vec<(&'static str, f64, usize)> {
+fn lengths(paths: &[tessera::slice::toolpath::Path]) -> Vec<(&'static str, f64, usize)> {
     let mut out: Vec<(&'static str, f64, usize)> = Vec::new();
     for p in paths {
         match out.iter_mut().find(|x| x.0 == p.role.tag()) {
@@ -377,7 +377,7 @@ fn pattern_mesh(name: &str) -> Mesh {
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
     ))
     .unwrap();
-    let b = tessera::pipeline::build(&l).unwrap();
+    let b = tessera::design::build(&l).unwrap();
     tessera::pipeline::mesh(&l, &b).unwrap()
 }
 

@@ -21,11 +21,11 @@ use glam::DVec2;
 use super::fields::{self, Change, Entry, Field};
 use super::recovery;
 use crate::check::{self, Report};
+use crate::design::{self, Built, Stage};
 use crate::pattern::keep;
 use crate::pattern::load::{Source, to_toml, write_atomic};
 use crate::pattern::rule::{self as r, Rule};
 use crate::pattern::{Pattern, Primitive, ShapeKind};
-use crate::pipeline::{self, Built, Stage};
 use crate::profile::Profiles;
 use crate::slice::read::Toolpaths;
 
@@ -321,7 +321,7 @@ impl App {
         path: Option<PathBuf>,
         recovery: Option<PathBuf>,
     ) -> Result<App, String> {
-        let built = Arc::new(pipeline::build_pattern(&pattern).map_err(|p| p.message)?);
+        let built = Arc::new(design::build_pattern(&pattern).map_err(|p| p.message)?);
         let mut app = App {
             saved: pattern.clone(),
             saved_text: None,
@@ -353,7 +353,7 @@ impl App {
             // a recovery file is only removed when it holds nothing new
             match recovery::read(&rp) {
                 Some(Ok(p)) if p == app.pattern => recovery::remove(&rp),
-                Some(Ok(p)) => match pipeline::build_pattern(&p) {
+                Some(Ok(p)) => match design::build_pattern(&p) {
                     Ok(_) => {
                         app.recovered = Some(p);
                         app.mode = Mode::Recover;
@@ -518,7 +518,7 @@ impl App {
     /// pattern it replaced.
     fn accept(&mut self, new: Pattern, sel: usize) -> Result<Pattern, String> {
         self.validate_new(&new)?;
-        let r = pipeline::rebuild(&self.pattern, &new, &self.built);
+        let r = design::rebuild(&self.pattern, &new, &self.built);
         self.install(new, sel, r)
     }
 
@@ -562,12 +562,12 @@ impl App {
         mpsc::Receiver<Result<(Arc<Built>, Stage), crate::error::Problem>>,
     > {
         let Some(wait) = self.build_wait else {
-            return Ok(pipeline::rebuild(&self.pattern, new, &self.built));
+            return Ok(design::rebuild(&self.pattern, new, &self.built));
         };
         let (tx, rx) = mpsc::channel();
         let (old, new, prev) = (self.pattern.clone(), new.clone(), self.built.clone());
         std::thread::spawn(move || {
-            let _ = tx.send(pipeline::rebuild(&old, &new, &prev));
+            let _ = tx.send(design::rebuild(&old, &new, &prev));
         });
         if wait.is_zero() {
             return Err(rx);

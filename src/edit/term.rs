@@ -69,7 +69,7 @@ pub fn open(path: Option<PathBuf>) -> Result<App> {
     let rec = super::recovery::path_for(path.as_deref());
     let mut app = App::new(loaded.pattern.clone(), path.clone(), Some(rec)).map_err(|m| {
         // a pattern that validates but does not build: locate it
-        crate::pipeline::build(&loaded)
+        crate::design::build(&loaded)
             .err()
             .unwrap_or(Error::Internal(m))
     })?;

@@ -206,7 +206,7 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
 fn prune(mut edges: Vec<AxisEdge>) -> Vec<Branch> {
     for _ in 0..4 {
         let (ids, ends) = chain_ids(&edges);
-        let mut degree: crate::fasthash::FastMap<usize, usize> = Default::default();
+        let mut degree: crate::geom::hash::FastMap<usize, usize> = Default::default();
         for e in &edges {
             *degree.entry(e.0).or_default() += 1;
             *degree.entry(e.1).or_default() += 1;
@@ -278,7 +278,7 @@ fn branches_of(edges: &[AxisEdge], ids: &[usize], from: usize) -> Branch {
 /// The edge ids of each branch and its end vertices.
 #[allow(clippy::type_complexity)]
 fn chain_ids(edges: &[AxisEdge]) -> (Vec<Vec<usize>>, Vec<(usize, usize)>) {
-    let mut at: crate::fasthash::FastMap<usize, Vec<usize>> = Default::default();
+    let mut at: crate::geom::hash::FastMap<usize, Vec<usize>> = Default::default();
     for (k, e) in edges.iter().enumerate() {
         at.entry(e.0).or_default().push(k);
         at.entry(e.1).or_default().push(k);
@@ -361,7 +361,7 @@ fn parabola(q: DVec2, a: DVec2, b: DVec2, p0: DVec2, p1: DVec2, step: f64) -> Ve
 /// Join edges into branches that run between vertices of degree other
 /// than two; what is left are loops.
 fn chain(edges: Vec<AxisEdge>) -> Vec<Branch> {
-    let mut degree: crate::fasthash::FastMap<usize, usize> = Default::default();
+    let mut degree: crate::geom::hash::FastMap<usize, usize> = Default::default();
     for e in &edges {
         *degree.entry(e.0).or_default() += 1;
         *degree.entry(e.1).or_default() += 1;

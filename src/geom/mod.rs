@@ -9,10 +9,11 @@
 //!   a segment Voronoi diagram.
 
 pub mod clip;
+pub mod hash;
 pub mod medial;
 pub mod outline;
 pub mod poly;
-pub mod region;
+pub mod triangulate;
 
 pub use outline::{Outline, Seg};
 pub use poly::{BBox, Polygon, Ring};

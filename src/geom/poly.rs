@@ -271,16 +271,16 @@ fn gcd(mut a: i64, mut b: i64) -> i64 {
 /// index of lines, built once per direction.
 pub struct PointIndex<'a> {
     pts: &'a [IPoint],
-    at: crate::fasthash::FastMap<IPoint, usize>,
+    at: crate::geom::hash::FastMap<IPoint, usize>,
     /// direction (a, b) → line key (b·x - a·y) → (position along, point)
-    lines: crate::fasthash::FastMap<(i64, i64), Lines>,
+    lines: crate::geom::hash::FastMap<(i64, i64), Lines>,
 }
 
-type Lines = crate::fasthash::FastMap<i128, Vec<(i128, usize)>>;
+type Lines = crate::geom::hash::FastMap<i128, Vec<(i128, usize)>>;
 
 impl<'a> PointIndex<'a> {
     pub fn new(pts: &'a [IPoint]) -> Self {
-        let mut at: crate::fasthash::FastMap<IPoint, usize> = Default::default();
+        let mut at: crate::geom::hash::FastMap<IPoint, usize> = Default::default();
         for (i, p) in pts.iter().enumerate() {
             at.entry(*p).or_insert(i);
         }
@@ -350,40 +350,6 @@ impl<'a> PointIndex<'a> {
         }
         hits.into_iter().map(|h| h.1).collect()
     }
-}
-
-/// Split triangles (indices into `pts`, integer µm) whose edges pass
-/// exactly through another of the points, fanning from the opposite corner.
-/// Triangulators may bridge holes along collinear edges; without this the
-/// cap would meet the walls in T-junctions.
-pub fn split_t_junctions(pts: &[IPoint], tris: Vec<[usize; 3]>) -> Vec<[usize; 3]> {
-    let mut index = PointIndex::new(pts);
-    let mut work = tris;
-    let mut out = Vec::with_capacity(work.len());
-    while let Some(t) = work.pop() {
-        let mut split = false;
-        for e in 0..3 {
-            let (a, b, c) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
-            let mid: Vec<usize> = index
-                .on_segment(pts[a], pts[b])
-                .into_iter()
-                .filter(|&m| pts[m] != pts[a] && pts[m] != pts[b])
-                .collect();
-            if !mid.is_empty() {
-                let mut prev = a;
-                for m in mid.into_iter().chain(std::iter::once(b)) {
-                    work.push([prev, m, c]);
-                    prev = m;
-                }
-                split = true;
-                break;
-            }
-        }
-        if !split {
-            out.push(t);
-        }
-    }
-    out
 }
 
 /// True when the polygon's rings meet: a point repeated (in one ring or

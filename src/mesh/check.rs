@@ -82,9 +82,9 @@ pub const MIN_FACE_AREA: f64 = 1e-10;
 pub fn check(m: &Mesh) -> Report {
     let mut r = Report::default();
     // directed edge counts
-    let mut edges: crate::fasthash::FastMap<(u32, u32), u32> = Default::default();
+    let mut edges: crate::geom::hash::FastMap<(u32, u32), u32> = Default::default();
     edges.reserve(m.triangles.len() * 3);
-    let mut seen: crate::fasthash::FastMap<[u32; 3], ()> = Default::default();
+    let mut seen: crate::geom::hash::FastMap<[u32; 3], ()> = Default::default();
     for t in &m.triangles {
         let [a, b, c] = m.triangle(t);
         if t[0] == t[1]
@@ -162,7 +162,7 @@ pub fn components(m: &Mesh) -> usize {
             used[v as usize] = true;
         }
     }
-    let mut roots = crate::fasthash::FastSet::default();
+    let mut roots = crate::geom::hash::FastSet::default();
     for v in 0..m.vertices.len() as u32 {
         if used[v as usize] {
             roots.insert(find(&mut parent, v));

@@ -230,7 +230,7 @@ fn usable_corners(path: &Path, m: &Mesh) -> Result<()> {
 fn binary_stl(bytes: &[u8]) -> Mesh {
     let n = (bytes.len() - 84) / 50;
     let mut m = Mesh::default();
-    let mut index: crate::fasthash::FastMap<[u32; 3], u32> = Default::default();
+    let mut index: crate::geom::hash::FastMap<[u32; 3], u32> = Default::default();
     let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
     for t in 0..n {
         let base = 84 + 50 * t + 12;

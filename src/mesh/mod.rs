@@ -28,7 +28,7 @@ pub struct Mesh {
 #[derive(Default)]
 pub struct Builder {
     pub mesh: Mesh,
-    index: crate::fasthash::FastMap<[i64; 4], u32>,
+    index: crate::geom::hash::FastMap<[i64; 4], u32>,
 }
 
 impl Builder {
@@ -169,7 +169,7 @@ impl std::fmt::Display for MeshStats {
 pub fn prism(polys: &[crate::geom::Polygon], height: f64) -> Mesh {
     let mut b = Builder::default();
     for p in polys {
-        let (pts, tris) = crate::relief::triangulate(p);
+        let (pts, tris) = crate::geom::triangulate::triangulate(p);
         for t in &tris {
             let v = |k: usize, z: f64| DVec3::new(pts[k].x, pts[k].y, z);
             let (a, bb, c) = (

@@ -4,7 +4,7 @@
 
 use std::collections::VecDeque;
 
-use crate::fasthash::{FastMap as HashMap, FastSet};
+use crate::geom::hash::{FastMap as HashMap, FastSet};
 
 use serde::Serialize;
 

@@ -16,8 +16,8 @@
 use glam::{DVec2, DVec3};
 
 use super::Mesh;
-use crate::fasthash::FastMap;
 use crate::geom::clip;
+use crate::geom::hash::FastMap;
 use crate::geom::poly::{Polygon, Ring};
 use crate::units::IPoint;
 

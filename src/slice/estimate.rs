@@ -22,6 +22,8 @@
 
 use glam::DVec3;
 
+use crate::profile::Printer;
+
 /// The machine's motion limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
@@ -36,6 +38,25 @@ pub struct Limits {
     /// The extruder alone: mm/s of filament and mm/s².
     pub max_extrude_only_velocity: f64,
     pub max_extrude_only_accel: f64,
+}
+
+impl Limits {
+    /// The motion limits the time estimate plans with.
+    pub fn of(p: &Printer) -> Limits {
+        // Klipper's extruder defaults: the head's limits scaled by the
+        // largest bead section (4 × nozzle²) over the filament's
+        let ratio = 4.0 * p.nozzle_diameter.powi(2)
+            / (std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2));
+        Limits {
+            accel: p.max_acceleration,
+            max_velocity: p.max_velocity,
+            square_corner_velocity: p.square_corner_velocity,
+            max_z_velocity: p.max_z_velocity,
+            max_z_accel: p.max_z_accel,
+            max_extrude_only_velocity: p.max_velocity * ratio,
+            max_extrude_only_accel: p.max_acceleration * ratio,
+        }
+    }
 }
 
 /// Klipper's default jump of the extruder's speed at a join, mm/s.

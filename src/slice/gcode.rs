@@ -26,6 +26,7 @@ use glam::{DVec2, DVec3};
 
 use super::Settings;
 use super::plan::{Plan, plan};
+use super::toolpath::bead_area;
 use crate::error::Problem;
 use crate::mesh::Mesh;
 use crate::profile::{Material, Printer};
@@ -51,11 +52,6 @@ pub struct Output {
     pub mass: f64,
     /// Where the model was moved to sit centred on the bed, mm.
     pub offset: DVec2,
-}
-
-/// Bead cross-section, mm² (Slic3r's rounded rectangle).
-pub fn bead_area(h: f64, w: f64) -> f64 {
-    h * (w - h * (1.0 - std::f64::consts::FRAC_PI_4))
 }
 
 struct Writer<'a> {
@@ -401,7 +397,9 @@ pub fn write(
             m,
             p,
             first,
-            Some(super::estimate::Planner::new(p.motion())),
+            Some(super::estimate::Planner::new(super::estimate::Limits::of(
+                p,
+            ))),
         );
         tw.dry = true;
         for i in 0..plan.layers.len() {

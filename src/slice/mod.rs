@@ -17,6 +17,7 @@ pub mod plan;
 pub mod read;
 pub mod report;
 pub mod setup;
+pub mod toolpath;
 pub mod walls;
 
 use rayon::prelude::*;

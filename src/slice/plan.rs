@@ -10,7 +10,8 @@
 use glam::DVec2;
 use rayon::prelude::*;
 
-use super::paths::{Path, Role, paths_and_left_out};
+use super::paths::paths_and_left_out;
+use super::toolpath::{Path, Role, bead_area};
 use super::{Layer, Seam, Settings, layers};
 use crate::error::{Key, Problem};
 use crate::geom::poly::Polygon;
@@ -187,8 +188,7 @@ pub fn plan(
             let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
             let speed_of = |path: &Path| {
                 let w = path.widths.iter().copied().fold(0.0, f64::max);
-                let cap =
-                    m.max_volumetric_speed / (super::gcode::bead_area(layer.height, w) * flow);
+                let cap = m.max_volumetric_speed / (bead_area(layer.height, w) * flow);
                 if on_fabric {
                     m.fabric_layer_speed
                 } else if i == 0 {

@@ -84,7 +84,7 @@ fn capsule(a: DVec2, ra: f64, b: DVec2, rb: f64) -> Ring {
             pts.push(c + DVec2::from_angle(t) * rr);
         }
     }
-    let hull = crate::tiling::lattice::convex_hull(pts);
+    let hull = crate::geom::outline::convex_hull(pts);
     hull.iter().map(|p| IPoint::from_mm(*p)).collect()
 }
 
@@ -147,7 +147,10 @@ pub fn fit(region: &[Polygon], beads: &[Bead], h: f64, flow: f64) -> Fit {
 }
 
 /// tessera's paths as beads, for a layer `h` mm high.
-pub fn beads_of<'a>(paths: impl IntoIterator<Item = &'a super::paths::Path>, h: f64) -> Vec<Bead> {
+pub fn beads_of<'a>(
+    paths: impl IntoIterator<Item = &'a super::toolpath::Path>,
+    h: f64,
+) -> Vec<Bead> {
     let round = h * (1.0 - std::f64::consts::FRAC_PI_4);
     paths
         .into_iter()

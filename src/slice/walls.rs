@@ -30,7 +30,7 @@ use glam::DVec2;
 use rayon::prelude::*;
 
 use super::Settings;
-use super::paths::{Path, Role, Shell};
+use super::toolpath::{Path, Role, Shell};
 use crate::geom::clip;
 use crate::geom::medial::{Branch, medial_axis};
 use crate::geom::poly::Polygon;
@@ -270,7 +270,7 @@ fn medial_beads(part: &Polygon, min_w: f64, max_w: f64) -> (Vec<Bead>, f64) {
         // no axis (the diagram failed): lines across the part, as the
         // classic gap fill lays them, rather than nothing
         let w = (min_w + max_w) * 0.5;
-        let lines = super::paths::lines(std::slice::from_ref(part), 45.0, w);
+        let lines = super::toolpath::lines(std::slice::from_ref(part), 45.0, w);
         let beads: Vec<Bead> = lines
             .into_iter()
             .map(|(a, b)| (vec![a, b], vec![w, w], false))
@@ -391,7 +391,7 @@ fn split_wide(run: Vec<(DVec2, f64)>, max_w: f64, closed: bool, out: &mut Vec<Be
 /// most of their own).
 fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
     let key = |p: DVec2| ((p.x * 1e4).round() as i64, (p.y * 1e4).round() as i64);
-    let mut ends: crate::fasthash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
+    let mut ends: crate::geom::hash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
     let mut keys: Vec<(i64, i64)> = Vec::new();
     for (i, b) in axis.iter().enumerate() {
         if b.closed || b.pts.len() < 2 {

@@ -66,34 +66,6 @@ impl Spec {
     }
 }
 
-/// Convex hull (counter-clockwise) by the monotone chain.
-pub fn convex_hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
-    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
-    }
-    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
-    let mut lower: Vec<DVec2> = Vec::new();
-    for p in &pts {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], *p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(*p);
-    }
-    let mut upper: Vec<DVec2> = Vec::new();
-    for p in pts.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], *p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(*p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
-}
-
 /// Half-size of the box that holds the hull under every listed rotation
 /// (radians, each with a mirror flag) and scale `smax`. `step` is the
 /// largest gap between sampled angles; the bound pads for what lies between.
@@ -120,6 +92,7 @@ pub fn envelope(hull: &[DVec2], variants: &[(f64, bool)], smax: f64, step: f64) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::outline::convex_hull;
 
     #[test]
     fn square_lattice_is_bbox_plus_gap() {

@@ -250,7 +250,7 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         .iter()
         .flat_map(|q| q.outer.iter().map(|v| v.to_mm()))
         .collect();
-    let hull = lattice::convex_hull(pts);
+    let hull = crate::geom::outline::convex_hull(pts);
     let (vars, smax, step) = variants(p);
     let env = lattice::envelope(&hull, &vars, smax, step) * 2.0;
     let radius = hull.iter().map(|v| v.length()).fold(0.0, f64::max) * smax;

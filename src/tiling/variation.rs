@@ -6,15 +6,8 @@
 
 use glam::DVec2;
 
+use crate::geom::hash::splitmix64;
 use crate::pattern::sections::{Field, MapperKind, Variation};
-
-/// SplitMix64: a small, well-mixed 64-bit hash.
-pub fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
 
 /// A uniform value in [0, 1) for tile (i, j) under a seed.
 pub fn random01(seed: u64, i: i64, j: i64) -> f64 {

@@ -1,10 +1,11 @@
-//! Regions Ω (rule R8) and fabric regions as geometry.
+//! The geometry of regions Ω (rule R8) and of fabric regions: the pattern
+//! file owns the type, and this is what it means in mm.
 
 use glam::DVec2;
 
-use super::outline::arc_steps;
-use super::poly::{BBox, Polygon, ring_from_mm};
-use crate::pattern::rule::{Region, RegionShape};
+use super::rule::{Region, RegionShape};
+use crate::geom::outline::arc_steps;
+use crate::geom::poly::{BBox, Polygon, ring_from_mm};
 
 impl Region {
     pub fn rect_corners(&self) -> (DVec2, DVec2) {
@@ -72,7 +73,7 @@ impl Region {
             }
             RegionShape::Polygon => crate::geom::points(self.vertices.as_deref()),
         };
-        if super::outline::signed_area(&pts) < 0.0 {
+        if crate::geom::outline::signed_area(&pts) < 0.0 {
             pts.reverse();
         }
         pts
@@ -93,7 +94,7 @@ impl Region {
                 let (_, r) = self.circle();
                 std::f64::consts::PI * r * r
             }
-            _ => super::outline::signed_area(&self.outline_mm(0.01)).abs(),
+            _ => crate::geom::outline::signed_area(&self.outline_mm(0.01)).abs(),
         }
     }
 }

@@ -31,3 +31,11 @@ impl Hasher for IntHasher {
 
 pub type FastMap<K, V> = std::collections::HashMap<K, V, BuildHasherDefault<IntHasher>>;
 pub type FastSet<K> = std::collections::HashSet<K, BuildHasherDefault<IntHasher>>;
+
+/// SplitMix64: a small, well-mixed 64-bit hash.
+pub fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
