@@ -36,6 +36,7 @@ pub mod compare;
 pub mod design;
 pub mod edit;
 pub mod error;
+pub mod files;
 pub mod geom;
 pub mod grammar;
 pub mod mesh;

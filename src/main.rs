@@ -8,9 +8,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use tessera::design::{Built, build};
 use tessera::error::Error;
+use tessera::files::{self, write_atomic};
 use tessera::mesh;
 use tessera::output::{Kind, guard};
-use tessera::pattern::load::{self, Loaded, write_atomic};
+use tessera::pattern::load::{self, Loaded};
 use tessera::pipeline;
 use tessera::preview::{self, Style};
 use tessera::{stats, svg};
@@ -1030,7 +1031,7 @@ fn run(cli: Cli) -> Result<u8, Error> {
                     .is_some_and(|e| e == "gcode" || e == "gco" || e == "g")
             }) {
                 Some(p) => {
-                    let text = load::read_text(p)?;
+                    let text = files::read_text(p)?;
                     (tessera::slice::read::read(&text), None)
                 }
                 None => {

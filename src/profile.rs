@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::pattern::load::parse_toml;
+use crate::files::parse_toml;
 
 /// A filament and how to print it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -299,7 +299,7 @@ fn files(dir: &Path) -> Vec<PathBuf> {
 }
 
 fn read(path: &Path) -> Result<String> {
-    crate::pattern::load::read_text(path)
+    crate::files::read_text(path)
 }
 
 /// The range of every number a material may hold: (field, least, most).

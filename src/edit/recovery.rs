@@ -10,8 +10,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::Result;
+use crate::files::write_atomic;
 use crate::pattern::Pattern;
-use crate::pattern::load::{to_toml, write_atomic};
+use crate::pattern::load::to_toml;
 
 /// The first line of every recovery file.
 pub const HEADER: &str = "# tessera recovery file: unsaved changes";

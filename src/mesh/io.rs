@@ -8,7 +8,7 @@ use glam::DVec3;
 
 use super::Mesh;
 use crate::error::{Error, Result};
-use crate::pattern::load::write_atomic;
+use crate::files::write_atomic;
 
 /// Mesh file kinds, by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,6 +7,7 @@ use toml::de::{DeTable, DeValue};
 use super::validate::validate;
 use super::{DEFAULT_NAME, DEFAULT_SOURCE, Pattern};
 use crate::error::{Diagnostic, Error, Key, Problem, Result, path_string};
+use crate::files;
 
 /// The text a pattern came from, for locating problems found later.
 #[derive(Clone, Debug)]
@@ -34,10 +35,7 @@ impl Source {
     /// 1-based line and column (in characters) of a byte offset.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.text.len());
-        let before = &self.text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        (line, before[line_start..].chars().count() + 1)
+        files::line_col(&self.text, offset)
     }
 
     /// Byte span of the deepest existing part of a key path.
@@ -171,104 +169,13 @@ fn find_key<'a, 'i>(
         .map(|(k, v)| (k.span().start..v.span().end, v.get_ref()))
 }
 
-/// For "unknown field `x`", the offset of the key `x` inside the span the
-/// parser reported (the whole table), so the message points at the typo.
-fn key_offset(text: &str, span: &std::ops::Range<usize>, message: &str) -> Option<usize> {
-    let name = message.strip_prefix("unknown field `")?.split('`').next()?;
-    // the parser's span may be just the table's header: search on to the
-    // next header
-    let mut pos = span.start.min(text.len());
-    for (n, line) in text[pos..].split_inclusive('\n').enumerate() {
-        let t = line.trim_start();
-        if n > 0 && t.starts_with('[') && pos >= span.end {
-            break;
-        }
-        if let Some(rest) = t.strip_prefix(name)
-            && rest.trim_start().starts_with('=')
-        {
-            return Some(pos + (line.len() - t.len()));
-        }
-        // inline tables: `{ ..., name = ... }`
-        if let Some(i) = line
-            .find(&format!(" {name} ="))
-            .or_else(|| line.find(&format!("{{{name} =")))
-        {
-            return Some(pos + i + 1);
-        }
-        pos += line.len();
-    }
-    None
-}
-
-/// A short hint for common serde messages.
-fn hint_for(message: &str) -> Option<String> {
-    // the word between the first pair of backticks
-    let quoted = |m: &str| m.split('`').nth(1).unwrap_or("").to_string();
-    if let Some(rest) = message.strip_prefix("missing field `") {
-        let name = rest.split('`').next().unwrap_or("");
-        return Some(format!(
-            "add `{name} = ...` to this table (see the file format in the README)"
-        ));
-    }
+/// The hint for a parser message on a pattern: the rule names for a rule
+/// that does not exist, else the TOML hint.
+fn hint_for(message: &str) -> String {
     if message.contains("unknown variant") && message.contains("replace") {
-        return Some(format!(
-            "valid rules: {}",
-            super::rule::RULE_NAMES.join(", ")
-        ));
+        return format!("valid rules: {}", super::rule::RULE_NAMES.join(", "));
     }
-    if message.contains("missing field `rule`") {
-        return Some(format!(
-            "every [[rules]] entry needs rule = one of: {}",
-            super::rule::RULE_NAMES.join(", ")
-        ));
-    }
-    Some(if message.starts_with("unknown field") {
-        format!(
-            "`{}` is not a key of this table: spell it as one of the keys listed, or remove it",
-            quoted(message)
-        )
-    } else if message.starts_with("unknown variant") {
-        "use one of the values listed, in quotes".to_string()
-    } else if let Some(want) = message
-        .strip_prefix("invalid type: ")
-        .and_then(|m| m.split(", expected ").nth(1))
-    {
-        let example = match want.trim() {
-            w if w.starts_with('f') || w.contains("float") => "a number, such as 10.0",
-            w if w.starts_with('u') || w.starts_with('i') || w.contains("integer") => {
-                "a whole number, such as 4"
-            }
-            w if w.contains("bool") => "true or false",
-            w if w.contains("string") || w.contains("variant") => {
-                "text in quotes, such as \"square\""
-            }
-            w if w.contains("sequence") || w.contains("array") => {
-                "an array in brackets, such as [1.0, 2.0]"
-            }
-            _ => "a value of the kind named",
-        };
-        format!("this key takes {example}")
-    } else if message.starts_with("invalid length") {
-        "give as many values in the brackets as the message says, such as [2, 3]".to_string()
-    } else if message.contains("duplicate key") {
-        "a key may appear once in a table: keep one of them".to_string()
-    } else {
-        "this is not valid TOML here: a value is written key = value, text in quotes (\"...\"), a table header as [name]".to_string()
-    })
-}
-
-/// Parse any TOML document into `T`, with serde's errors located to the
-/// file, line and column (used for profiles too).
-pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T> {
-    toml::from_str(text).map_err(|e| {
-        let span = e.span().unwrap_or(0..0);
-        let message = e.message().trim().to_string();
-        let offset = key_offset(text, &span, &message).unwrap_or(span.start);
-        let help = hint_for(&message);
-        Error::Input(vec![
-            Source::new(file, text).diagnostic(offset, message, help, None, None, None),
-        ])
-    })
+    files::toml_hint(message)
 }
 
 /// Parse and validate a pattern from text.
@@ -277,10 +184,8 @@ pub fn parse(file: &str, text: &str) -> Result<Loaded> {
     let pattern: Pattern = match toml::from_str(text) {
         Ok(p) => p,
         Err(e) => {
-            let span = e.span().unwrap_or(0..0);
-            let message = e.message().trim().to_string();
-            let offset = key_offset(text, &span, &message).unwrap_or(span.start);
-            let help = hint_for(&message);
+            let (offset, message) = files::toml_error(text, &e);
+            let help = Some(hint_for(&message));
             return Err(Error::Input(vec![
                 source.diagnostic(offset, message, help, None, None, None),
             ]));
@@ -310,74 +215,16 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
                     "patterns are .toml files; meshes (.stl, binary or ASCII, and .obj) go to info, slice and layers; G-code (.gcode) to layers",
                 ));
             }
-            let text = read_text(p)?;
+            let text = files::read_text(p)?;
             parse(&p.display().to_string(), &text)
         }
     }
-}
-
-/// A text file (a pattern, a profile, G-code): bytes that are not UTF-8
-/// are a located error at the first of them.
-pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        let bytes = e.as_bytes();
-        let before = String::from_utf8_lossy(&bytes[..at]);
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        Error::Input(vec![crate::error::Diagnostic {
-            file: path.display().to_string(),
-            line,
-            column,
-            rule: None,
-            key: None,
-            message: format!("byte 0x{:02x} is not UTF-8 text", bytes[at]),
-            help: Some(
-                "save the file as UTF-8 (a text editor's \"save with encoding\"), or remove the character"
-                    .into(),
-            ),
-        }])
-    })
 }
 
 /// The pattern as TOML, as the editor saves it. Loading it back gives an
 /// equal pattern.
 pub fn to_toml(p: &Pattern) -> Result<String> {
     toml::to_string(p).map_err(|e| Error::Internal(format!("cannot write pattern as TOML: {e}")))
-}
-
-/// Write `bytes` to `path` through a temporary file in the same folder and
-/// a rename, so a failure never leaves a half-written file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    use std::io::Write;
-    let werr = |source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tessera-{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(werr(e));
-    }
-    Ok(())
 }
 
 /// The 1-based numbers of the lines of a TOML text that hold a comment: a

@@ -1,0 +1,172 @@
+//! Files as the stages read and write them: text that must be UTF-8,
+//! TOML documents with their errors located, and writes that never leave
+//! a half-written file.
+
+use std::path::Path;
+
+use crate::error::{Diagnostic, Error, Result};
+
+/// 1-based line and column (in characters) of a byte offset in `text`.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[line_start..].chars().count() + 1)
+}
+
+/// A text file (a pattern, a profile, G-code): bytes that are not UTF-8
+/// are a located error at the first of them.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(&bytes[..at]);
+        let (line, column) = line_col(&before, before.len());
+        Error::Input(vec![Diagnostic {
+            file: path.display().to_string(),
+            line,
+            column,
+            rule: None,
+            key: None,
+            message: format!("byte 0x{:02x} is not UTF-8 text", bytes[at]),
+            help: Some(
+                "save the file as UTF-8 (a text editor's \"save with encoding\"), or remove the character"
+                    .into(),
+            ),
+        }])
+    })
+}
+
+/// Write `bytes` to `path` through a temporary file in the same folder and
+/// a rename, so a failure never leaves a half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let werr = |source| Error::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tessera-{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(werr(e));
+    }
+    Ok(())
+}
+
+/// Parse any TOML document into `T`, with serde's errors located to the
+/// file, line and column .
+pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let (offset, message) = toml_error(text, &e);
+        let (line, column) = line_col(text, offset);
+        Error::Input(vec![Diagnostic {
+            file: file.to_string(),
+            line,
+            column,
+            rule: None,
+            key: None,
+            help: Some(toml_hint(&message)),
+            message,
+        }])
+    })
+}
+
+/// Where a TOML parser error points (the key itself for an unknown key)
+/// and its message.
+pub fn toml_error(text: &str, e: &toml::de::Error) -> (usize, String) {
+    let span = e.span().unwrap_or(0..0);
+    let message = e.message().trim().to_string();
+    let offset = key_offset(text, &span, &message).unwrap_or(span.start);
+    (offset, message)
+}
+
+/// For "unknown field `x`", the offset of the key `x` inside the span the
+/// parser reported (the whole table), so the message points at the typo.
+fn key_offset(text: &str, span: &std::ops::Range<usize>, message: &str) -> Option<usize> {
+    let name = message.strip_prefix("unknown field `")?.split('`').next()?;
+    // the parser's span may be just the table's header: search on to the
+    // next header
+    let mut pos = span.start.min(text.len());
+    for (n, line) in text[pos..].split_inclusive('\n').enumerate() {
+        let t = line.trim_start();
+        if n > 0 && t.starts_with('[') && pos >= span.end {
+            break;
+        }
+        if let Some(rest) = t.strip_prefix(name)
+            && rest.trim_start().starts_with('=')
+        {
+            return Some(pos + (line.len() - t.len()));
+        }
+        // inline tables: `{ ..., name = ... }`
+        if let Some(i) = line
+            .find(&format!(" {name} ="))
+            .or_else(|| line.find(&format!("{{{name} =")))
+        {
+            return Some(pos + i + 1);
+        }
+        pos += line.len();
+    }
+    None
+}
+
+/// A short hint for a message of the TOML parser or of serde.
+pub fn toml_hint(message: &str) -> String {
+    // the word between the first pair of backticks
+    let quoted = |m: &str| m.split('`').nth(1).unwrap_or("").to_string();
+    if let Some(rest) = message.strip_prefix("missing field `") {
+        let name = rest.split('`').next().unwrap_or("");
+        return format!("add `{name} = ...` to this table (see the file format in the README)");
+    }
+    if message.starts_with("unknown field") {
+        format!(
+            "`{}` is not a key of this table: spell it as one of the keys listed, or remove it",
+            quoted(message)
+        )
+    } else if message.starts_with("unknown variant") {
+        "use one of the values listed, in quotes".to_string()
+    } else if let Some(want) = message
+        .strip_prefix("invalid type: ")
+        .and_then(|m| m.split(", expected ").nth(1))
+    {
+        let example = match want.trim() {
+            w if w.starts_with('f') || w.contains("float") => "a number, such as 10.0",
+            w if w.starts_with('u') || w.starts_with('i') || w.contains("integer") => {
+                "a whole number, such as 4"
+            }
+            w if w.contains("bool") => "true or false",
+            w if w.contains("string") || w.contains("variant") => {
+                "text in quotes, such as \"square\""
+            }
+            w if w.contains("sequence") || w.contains("array") => {
+                "an array in brackets, such as [1.0, 2.0]"
+            }
+            _ => "a value of the kind named",
+        };
+        format!("this key takes {example}")
+    } else if message.starts_with("invalid length") {
+        "give as many values in the brackets as the message says, such as [2, 3]".to_string()
+    } else if message.contains("duplicate key") {
+        "a key may appear once in a table: keep one of them".to_string()
+    } else {
+        "this is not valid TOML here: a value is written key = value, text in quotes (\"...\"), a table header as [name]".to_string()
+    }
+}
