@@ -62,13 +62,13 @@ fn bench(c: &mut Criterion) {
             );
         }
         let a = app();
-        let o = tessera::preview::Options {
-            style: tessera::preview::Style::Braille,
+        let o = tessera::export::preview::Options {
+            style: tessera::export::preview::Style::Braille,
             cols: (w - w / 3 - 2) as usize,
             rows: (h - 5) as usize,
         };
         g.bench_function("preview", |b| {
-            b.iter(|| tessera::preview::of_built(&a.built, false, None, &[], o))
+            b.iter(|| tessera::export::preview::of_built(&a.built, false, None, &[], o))
         });
         g.bench_function("draw", |b| {
             b.iter(|| {

@@ -49,7 +49,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| tessera::check::check(p, std::hint::black_box(&built), Some(&mesh), &limits))
         });
         g.bench_function("metrics", |b| {
-            b.iter(|| tessera::metrics::metrics(p, std::hint::black_box(&built), &mesh))
+            b.iter(|| tessera::measure::metrics::metrics(p, std::hint::black_box(&built), &mesh))
         });
         g.finish();
     }

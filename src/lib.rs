@@ -32,27 +32,22 @@
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
 pub mod check;
-pub mod compare;
 pub mod design;
 pub mod edit;
 pub mod error;
+pub mod export;
 pub mod files;
 pub mod geom;
 pub mod grammar;
+pub mod measure;
 pub mod mesh;
-pub mod metrics;
-pub mod openscad;
 pub mod output;
 pub mod paint;
 pub mod pattern;
 pub mod pipeline;
-pub mod preview;
 pub mod profile;
 pub mod relief;
-pub mod scad;
 pub mod slice;
-pub mod stats;
-pub mod svg;
 pub mod sweep;
 pub mod tiling;
 pub mod units;

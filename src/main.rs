@@ -8,13 +8,14 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use tessera::design::{Built, build};
 use tessera::error::Error;
+use tessera::export::preview::{self, Style};
+use tessera::export::svg;
 use tessera::files::{self, write_atomic};
+use tessera::measure::stats;
 use tessera::mesh;
 use tessera::output::{Kind, guard};
 use tessera::pattern::load::{self, Loaded};
 use tessera::pipeline;
-use tessera::preview::{self, Style};
-use tessera::{stats, svg};
 
 // the slicer's stages allocate many small paths from several threads at
 // once, where glibc's allocator spends a fifth of the time
@@ -476,14 +477,14 @@ impl Drop for Scratch {
 
 /// Render a SCAD program with OpenSCAD, showing progress on stderr.
 fn render_scad(scad: &Path, stl: &Path) -> Result<(), Error> {
-    let exe = tessera::openscad::require()?;
+    let exe = tessera::export::openscad::require()?;
     let tty = std::io::stderr().is_terminal();
     if !tty {
         eprintln!("rendering with OpenSCAD/CGAL (this can take minutes) ...");
     }
     const SPIN: [char; 8] = ['⠋', '⠙', '⠹', '⠸', '⠼', '⠴', '⠦', '⠧'];
     let mut frame = 0;
-    let took = tessera::openscad::render(&exe, scad, stl, |t| {
+    let took = tessera::export::openscad::render(&exe, scad, stl, |t| {
         if tty {
             frame = (frame + 1) % SPIN.len();
             eprint!(
@@ -708,9 +709,9 @@ fn run(cli: Cli) -> Result<u8, Error> {
                         "{} printability violations (marked {}); first: {}\n",
                         r.violations.len(),
                         if ascii {
-                            tessera::preview::MARK_ASCII
+                            tessera::export::preview::MARK_ASCII
                         } else {
-                            tessera::preview::MARK
+                            tessera::export::preview::MARK
                         },
                         v.message
                     ),
@@ -820,7 +821,7 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 let s = stats::stats(&b.layout, b.motif.shapes.len());
                 let mesh = pipeline::mesh(&l, &b)?;
                 let m = mesh.stats();
-                let mt = metrics.then(|| tessera::metrics::metrics(&l.pattern, &b, &mesh));
+                let mt = metrics.then(|| tessera::measure::metrics::metrics(&l.pattern, &b, &mesh));
                 if json {
                     let mut v = serde_json::json!({ "layout": s, "mesh": m });
                     if let Some(mt) = &mt {
@@ -866,8 +867,13 @@ fn run(cli: Cli) -> Result<u8, Error> {
                 }
             };
             let theirs = mesh::io::read(&reference)?;
-            let chord = tessera::scad::chord_tolerance(&l.pattern, &b);
-            let c = tessera::compare::compare(&ours, &theirs, chord, &tessera::compare::TOLERANCES);
+            let chord = tessera::export::scad::chord_tolerance(&l.pattern, &b);
+            let c = tessera::export::compare::compare(
+                &ours,
+                &theirs,
+                chord,
+                &tessera::export::compare::TOLERANCES,
+            );
             if json {
                 out = serde_json::json!({
                     "pattern": l.source.file,

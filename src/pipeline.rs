@@ -24,9 +24,10 @@ pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
 }
 
 /// The OpenSCAD program that rebuilds a built design from its rules (see
-/// [`crate::scad`]), for a design whose relief has been built already (so
+/// [`crate::export::scad`]), for a design whose relief has been built already (so
 /// its relief settings are known to be valid).
 pub fn scad(l: &Loaded, b: &Built) -> Result<String> {
     let name = l.pattern.name.as_deref().unwrap_or(&l.source.file);
-    crate::scad::export(&l.pattern, b, name).map_err(|e| l.source.error(&[e], Some(&l.pattern)))
+    crate::export::scad::export(&l.pattern, b, name)
+        .map_err(|e| l.source.error(&[e], Some(&l.pattern)))
 }

@@ -1,5 +1,5 @@
 //! Parameter sweeps: a grid of variants of one pattern, each built,
-//! measured ([`crate::metrics`]) and checked ([`crate::check`]), as CSV
+//! measured ([`crate::measure::metrics`]) and checked ([`crate::check`]), as CSV
 //! rows. This is Figure 5's comparison by eye, done systematically.
 //!
 //! A setting is `KEY=VALUES`:
@@ -20,7 +20,7 @@ use serde::Serialize;
 
 use crate::check::{self, Kind, Report};
 use crate::error::{Error, Result};
-use crate::metrics::{self, Metrics};
+use crate::measure::metrics::{self, Metrics};
 use crate::pattern::load::{self, Loaded};
 use crate::{design, pipeline};
 

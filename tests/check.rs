@@ -201,7 +201,7 @@ fn metrics_of_squares_on_a_grid() {
     )
     .unwrap();
     let b = build(&l).unwrap();
-    let m = tessera::metrics::metrics(&l.pattern, &b, &mesh(&l, &b).unwrap());
+    let m = tessera::measure::metrics::metrics(&l.pattern, &b, &mesh(&l, &b).unwrap());
     let c = 900.0 / 1296.0;
     let close = |a: f64, b: f64, tol: f64| assert!((a - b).abs() <= tol, "{a} vs {b}");
     close(m.coverage, c, 1e-6);
@@ -280,7 +280,10 @@ fn check_cli_exit_codes_json_and_preview_marks() {
         let lines: Vec<&str> = t.lines().collect();
         lines[..lines.len() - 2].join("\n")
     };
-    assert!(raster(&text).contains(tessera::preview::MARK), "{text}");
+    assert!(
+        raster(&text).contains(tessera::export::preview::MARK),
+        "{text}"
+    );
     assert!(text.contains("violations (marked"), "{text}");
     let out = tessera()
         .args(["preview", "--violations", "--width", "40", "--height", "12"])
@@ -289,7 +292,7 @@ fn check_cli_exit_codes_json_and_preview_marks() {
         .success();
     let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
     assert!(
-        !raster(&text).contains(tessera::preview::MARK)
+        !raster(&text).contains(tessera::export::preview::MARK)
             && text.contains("printable: no violations")
     );
 }

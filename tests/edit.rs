@@ -585,7 +585,7 @@ fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     let before = a.preview_lines(false, home(&a), &[], opts(60, 20));
     assert_eq!(
         before,
-        tessera::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+        tessera::export::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
     );
     // the first rule's count, one more
     press(&mut a, KeyCode::Enter);
@@ -598,17 +598,17 @@ fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     assert_ne!(before, after, "the edit shows");
     assert_eq!(
         after,
-        tessera::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+        tessera::export::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
     );
 }
 
 fn home(a: &App) -> tessera::geom::poly::BBox {
-    tessera::preview::home_view(&a.built, false)
+    tessera::export::preview::home_view(&a.built, false)
 }
 
-fn opts(cols: usize, rows: usize) -> tessera::preview::Options {
-    tessera::preview::Options {
-        style: tessera::preview::Style::Braille,
+fn opts(cols: usize, rows: usize) -> tessera::export::preview::Options {
+    tessera::export::preview::Options {
+        style: tessera::export::preview::Style::Braille,
         cols,
         rows,
     }
@@ -1092,7 +1092,10 @@ fn snapshot_motif_with_marks_160x48() {
     let mut a = settled(app());
     press(&mut a, KeyCode::Char('m'));
     let tiled = screen(&a, 160, 48);
-    assert!(tiled.contains(tessera::preview::MARK), "marks are drawn");
+    assert!(
+        tiled.contains(tessera::export::preview::MARK),
+        "marks are drawn"
+    );
     press(&mut a, KeyCode::Char('v'));
     insta::assert_snapshot!(screen(&a, 160, 48));
 }

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 mod common;
 
 use tessera::design::build;
+use tessera::measure::stats::{Stats, stats};
 use tessera::pattern::load;
-use tessera::stats::{Stats, stats};
 
 fn fixture(name: &str) -> (tessera::design::Built, Stats) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -4,7 +4,7 @@
 //! - the committed `.scad` is what tessera exports from the pattern now;
 //! - tessera's mesh agrees with the committed reference STL on volume,
 //!   area, bounding box, cross-sections and surface distance, within
-//!   [`tessera::compare::TOLERANCES`] (each tolerance is justified there);
+//!   [`tessera::export::compare::TOLERANCES`] (each tolerance is justified there);
 //! - with openscad installed, the committed `.scad` re-renders to a mesh
 //!   that agrees with the committed STL, so the references cannot go stale.
 //!
@@ -13,8 +13,8 @@
 
 use std::path::PathBuf;
 
-use tessera::compare::{Comparison, TOLERANCES, compare};
 use tessera::design::build;
+use tessera::export::compare::{Comparison, TOLERANCES, compare};
 use tessera::mesh::{Mesh, io};
 use tessera::pattern::load;
 use tessera::pipeline::{mesh, scad};
@@ -131,7 +131,7 @@ fn tessera_meshes_agree_with_the_openscad_references() {
         let b = build(&l).map_err(|e| e.to_string())?;
         let ours = mesh(&l, &b).map_err(|e| e.to_string())?;
         let reference = io::read(&dir().join(&f.stl)).map_err(|e| e.to_string())?;
-        let chord = tessera::scad::chord_tolerance(&l.pattern, &b);
+        let chord = tessera::export::scad::chord_tolerance(&l.pattern, &b);
         agree(
             &f.name,
             "tessera against OpenSCAD",
@@ -145,7 +145,7 @@ fn tessera_meshes_agree_with_the_openscad_references() {
 /// The openscad to use, or `None` when it is not installed and not
 /// required. `.ci/run` sets TESSERA_REQUIRE_OPENSCAD=1, so CI cannot skip.
 fn openscad() -> Option<PathBuf> {
-    let found = tessera::openscad::find();
+    let found = tessera::export::openscad::find();
     if found.is_none() {
         assert!(
             std::env::var_os("TESSERA_REQUIRE_OPENSCAD").is_none(),
@@ -162,7 +162,7 @@ fn the_references_re_render_from_their_scad() {
     let tmp = tempfile::tempdir().unwrap();
     each(|f| {
         let out = tmp.path().join(&f.stl);
-        tessera::openscad::render(&exe, &dir().join(&f.scad), &out, |_| {})
+        tessera::export::openscad::render(&exe, &dir().join(&f.scad), &out, |_| {})
             .map_err(|e| format!("{}: {e}", f.name))?;
         let fresh = io::read(&out).map_err(|e| e.to_string())?;
         let committed = io::read(&dir().join(&f.stl)).map_err(|e| e.to_string())?;
@@ -229,7 +229,7 @@ fn crosscheck_against_another_mesh_disagrees_with_exit_1() {
         .args(["crosscheck", "--reference"])
         .arg(fixture("mirror-skew-loft.stl"))
         .arg(fixture("mirror-skew-loft.toml"))
-        .env(tessera::openscad::ENV, "/nonexistent/openscad")
+        .env(tessera::export::openscad::ENV, "/nonexistent/openscad")
         .assert()
         .code(0);
 }
@@ -239,7 +239,7 @@ fn crosscheck_without_openscad_says_how_to_install_it() {
     let out = tessera()
         .arg("crosscheck")
         .arg(fixture("swirl-2x2.toml"))
-        .env(tessera::openscad::ENV, "/nonexistent/openscad")
+        .env(tessera::export::openscad::ENV, "/nonexistent/openscad")
         .assert()
         .code(3);
     let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();

@@ -276,7 +276,7 @@ struct PreviewCache {
     marks: Vec<DVec2>,
     cols: usize,
     rows: usize,
-    style: crate::preview::Style,
+    style: crate::export::preview::Style,
     lines: Vec<String>,
 }
 
@@ -288,7 +288,7 @@ impl App {
         motif: bool,
         view: crate::geom::poly::BBox,
         marks: &[DVec2],
-        o: crate::preview::Options,
+        o: crate::export::preview::Options,
     ) -> Vec<String> {
         let mut cache = self.preview.borrow_mut();
         if let Some(c) = cache.as_ref()
@@ -300,7 +300,7 @@ impl App {
         {
             return c.lines.clone();
         }
-        let lines = crate::preview::of_built(&self.built, motif, Some(view), marks, o);
+        let lines = crate::export::preview::of_built(&self.built, motif, Some(view), marks, o);
         *cache = Some(PreviewCache {
             built: self.built.clone(),
             motif,

@@ -1,7 +1,7 @@
 //! How each shape of a motif came to be: the primitive it was built from
 //! and every Table 1 transform applied to it since, by rule and with the
 //! rule's own parameters. The grammar computes its matrices from these
-//! steps, and the SCAD export ([`crate::scad`]) writes the same steps as
+//! steps, and the SCAD export ([`crate::export::scad`]) writes the same steps as
 //! OpenSCAD `multmatrix` calls whose matrices OpenSCAD computes itself, so
 //! that a CGAL render of the export checks the rules, not a copy of
 //! tessera's output.

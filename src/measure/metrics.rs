@@ -163,7 +163,7 @@ impl HeightMap {
 
 /// The metrics of a built design and its relief mesh.
 pub fn metrics(p: &Pattern, b: &Built, mesh: &Mesh) -> Metrics {
-    let s = crate::stats::stats(&b.layout, b.motif.shapes.len());
+    let s = crate::measure::stats::stats(&b.layout, b.motif.shapes.len());
     let period = [b.layout.step.0.x, b.layout.step.1.y];
     let freq = |d: f64| if d > 0.0 { 1.0 / d } else { 0.0 };
     let g = p.tiling.gap;

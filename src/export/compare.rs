@@ -178,7 +178,7 @@ fn clear_height(z: f64, meshes: [&Mesh; 2]) -> f64 {
 }
 
 /// Compare `ours` with `reference`. `chord` is the design's chord
-/// tolerance (see [`crate::scad::chord_tolerance`]).
+/// tolerance (see [`crate::export::scad::chord_tolerance`]).
 pub fn compare(ours: &Mesh, reference: &Mesh, chord: f64, tol: &Tolerances) -> Comparison {
     let mut rows = vec![
         relative(

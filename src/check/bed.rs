@@ -1,0 +1,55 @@
+//! Bed: the relief's footprint against the printer's bed, by the slicer's
+//! own test (centred on the bed, not turned).
+
+use glam::DVec2;
+
+use super::{Kind, Limits, Violation};
+use crate::geom::poly::{BBox, Polygon};
+use crate::mesh::Mesh;
+use crate::pattern::Pattern;
+use crate::pattern::sections::BaseMode;
+
+/// The footprint: the mesh's, or the layout's bounds and the base's margin.
+pub fn check(
+    p: &Pattern,
+    region: &[Polygon],
+    mesh: Option<&Mesh>,
+    limits: &Limits,
+) -> Option<Violation> {
+    let (lo, hi) = match mesh {
+        Some(m) if !m.vertices.is_empty() => {
+            let (a, b) = m.bbox();
+            (a.truncate(), b.truncate())
+        }
+        _ => {
+            let bb = region.iter().fold(BBox::EMPTY, |a, q| a.union(&q.bbox()));
+            let margin = if p.relief.base == BaseMode::None {
+                0.0
+            } else {
+                crate::relief::BASE_MARGIN
+            };
+            (bb.min - DVec2::splat(margin), bb.max + DVec2::splat(margin))
+        }
+    };
+    let size = hi - lo;
+    let bed = DVec2::from(limits.bed);
+    if crate::profile::fits_bed(limits.bed, size) {
+        return None;
+    }
+    let over = (size.x - bed.x).max(size.y - bed.y);
+    Some(Violation::new(
+        Kind::Bed,
+        (size.x.max(size.y), bed.x.max(bed.y), "mm"),
+        (lo + hi) * 0.5,
+        format!(
+            "the print is {:.1} × {:.1} mm, larger than the {:.0} × {:.0} mm bed of {}",
+            size.x, size.y, bed.x, bed.y, limits.printer
+        ),
+        if size.x <= bed.y && size.y <= bed.x {
+            "turned 90° it would fit: swap the fabric's width and height, or a larger printer"
+                .to_string()
+        } else {
+            format!("a smaller fabric (by {over:.1} mm) or a larger printer")
+        },
+    ))
+}

@@ -1,0 +1,267 @@
+//! Printability (stage 4, section 2.5 of the paper): the laid-out geometry
+//! checked against the three FDM limits and a few more.
+//!
+//! - **thickness** t: the parts of the printed area that a disc of
+//!   diameter t cannot reach, found by a morphological opening (erode by
+//!   t/2, grow back, take what is missing) with clipper2 offsets. Missing
+//!   bits shorter than t are the tips of ordinary corners, which the radius
+//!   check covers, and are not reported. The measured value is twice the
+//!   largest distance from the thin part to the outline (the width there).
+//! - **gap** g: islands closer than g (exact closest points between their
+//!   outlines, inside a tile and across tile seams), and holes whose empty
+//!   space is narrower than g (the opening of the hole).
+//! - **radius** r: along every outline, the radius of the arc that turns as
+//!   much as the outline does over a window of r/2 around each vertex.
+//!   Arcs, fillets and flattened Béziers read as their radius; a sharp
+//!   corner of turn θ reads as r / 2θ. Each run below r is one violation
+//!   (within 3 % of r counts as meeting it: see [`RADIUS_SLACK`]).
+//! - **bed**: the relief's footprint against the printer's bed.
+//! - **island**: pieces smaller than the minimum island area do not anchor
+//!   in the fabric.
+//! - **height**: a relief lower than two layers.
+//! - **overhang**: a loft that widens upwards (top_scale > 1) leans out by
+//!   more than the material allows.
+//!
+//! The report is a plain value: the CLI prints it, `preview --violations`
+//! marks it, and the editor can draw it the same way.
+
+//!
+//! One file per check: [`thickness`], [`gap`], [`radius`], [`island`],
+//! [`height`], [`overhang`] and [`bed`]; [`tiles`] runs the checks that
+//! look at one tile's geometry once per distinct tile.
+
+use glam::DVec2;
+use serde::Serialize;
+
+use crate::design::Built;
+use crate::error::{Key, Problem};
+use crate::geom::poly::Polygon;
+use crate::mesh::Mesh;
+use crate::pattern::{PaintMode, Pattern};
+
+pub mod bed;
+pub mod gap;
+pub mod height;
+pub mod island;
+pub mod overhang;
+pub mod radius;
+mod report;
+pub mod thickness;
+pub mod tiles;
+
+pub use radius::{RADIUS_SLACK, tight_bends};
+pub use report::Report;
+pub use thickness::narrow_parts;
+
+/// Layer height used when the pattern does not say, mm.
+pub const DEFAULT_LAYER: f64 = 0.2;
+/// Smallest island that anchors in fabric when the pattern does not say,
+/// mm² (a 2 × 2 mm footprint).
+pub const DEFAULT_ISLAND: f64 = 4.0;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    Thickness,
+    Gap,
+    Radius,
+    Bed,
+    Island,
+    Height,
+    Overhang,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 7] = [
+        Kind::Thickness,
+        Kind::Gap,
+        Kind::Radius,
+        Kind::Bed,
+        Kind::Island,
+        Kind::Height,
+        Kind::Overhang,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Thickness => "thickness",
+            Kind::Gap => "gap",
+            Kind::Radius => "radius",
+            Kind::Bed => "bed",
+            Kind::Island => "island",
+            Kind::Height => "height",
+            Kind::Overhang => "overhang",
+        }
+    }
+}
+
+/// One place where the design breaks a limit.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Violation {
+    pub kind: Kind,
+    pub measured: f64,
+    pub limit: f64,
+    /// "mm", "mm²" or "°".
+    pub unit: &'static str,
+    /// Where, in mm on the fabric.
+    pub at: [f64; 2],
+    /// The tile it lies in (index into the layout's tiles), if any.
+    pub tile: Option<usize>,
+    pub message: String,
+    pub fix: String,
+}
+
+impl Violation {
+    /// A violation at `at` (mm), its tile not yet known.
+    pub fn new(
+        kind: Kind,
+        (measured, limit, unit): (f64, f64, &'static str),
+        at: DVec2,
+        message: String,
+        fix: String,
+    ) -> Violation {
+        Violation {
+            kind,
+            measured,
+            limit,
+            unit,
+            at: [at.x, at.y],
+            tile: None,
+            message,
+            fix,
+        }
+    }
+}
+
+/// The limits a design is checked against.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Limits {
+    pub min_thickness: f64,
+    pub min_gap: f64,
+    pub min_radius: f64,
+    pub min_island_area: f64,
+    pub printer: String,
+    pub bed: [f64; 2],
+    pub material: String,
+    pub max_overhang: f64,
+    pub layer_height: f64,
+}
+
+impl Limits {
+    /// The pattern's `print` section, with the paper's values as defaults
+    /// and the material's and printer's where they matter.
+    pub fn of(p: &Pattern) -> Result<Limits, Problem> {
+        let pr = &p.print;
+        let key = |k: &str| vec![Key::Field("print".into()), Key::Field(k.into())];
+        let printer = pr
+            .printer
+            .as_deref()
+            .unwrap_or(crate::profile::DEFAULT_PRINTER);
+        // the profiles (embedded, and the user's) give the bed and the
+        // overhang limit: any printer or material slice takes
+        let profiles = crate::profile::Profiles::cached();
+        let bed = profiles
+            .printer(printer, "")
+            .map(|x| x.bed)
+            .map_err(|e| unknown(key("printer"), e))?;
+        let material = pr
+            .material
+            .as_deref()
+            .unwrap_or(crate::profile::DEFAULT_MATERIAL);
+        let max_overhang = profiles
+            .material(material, "")
+            .map(|m| m.max_overhang)
+            .map_err(|e| unknown(key("material"), e))?;
+        Ok(Limits {
+            min_thickness: pr.min_thickness,
+            min_gap: pr.min_gap,
+            min_radius: pr.min_radius,
+            min_island_area: pr.min_island_area.unwrap_or(DEFAULT_ISLAND),
+            printer: printer.into(),
+            bed,
+            material: material.into(),
+            max_overhang,
+            layer_height: DEFAULT_LAYER,
+        })
+    }
+}
+
+/// A profile lookup's refusal as a problem at `key` (its message and
+/// help, which name the profiles there are).
+fn unknown(key: Vec<Key>, e: crate::error::Error) -> Problem {
+    match e {
+        crate::error::Error::Input(d) if !d.is_empty() => {
+            let d = &d[0];
+            let p = Problem::new(key, d.message.clone());
+            match &d.help {
+                Some(h) => p.help(h.clone()),
+                None => p,
+            }
+        }
+        other => Problem::new(key, other.to_string()),
+    }
+}
+
+/// Check a built design. `mesh` (its relief) gives the footprint for the
+/// bed check; without it the layout's bounds are used.
+pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Report {
+    let region: Vec<Polygon> = b.layout.polygons().cloned().collect();
+    let strokes = b
+        .motif
+        .shapes
+        .iter()
+        .filter(|s| s.paint.mode == PaintMode::Stroke)
+        .map(|s| s.paint.width);
+    // the narrowest stroke, if the motif has any, for the thickness fix
+    let stroke = strokes.reduce(f64::min);
+    // thickness, narrow holes, radius and islands, once per distinct tile
+    let mut v = tiles::each_distinct(b, &region, |polys| {
+        let mut found = thickness::check(polys, limits.min_thickness, stroke);
+        found.extend(gap::holes(polys, limits.min_gap));
+        found.extend(radius::check(polys, limits.min_radius));
+        found.extend(island::check(polys, limits.min_island_area));
+        found
+    });
+    // the checks of the whole layout, placed in their tiles
+    let mut whole = gap::islands(&region, limits.min_gap, p.tiling.gap, |at| {
+        tiles::tile_at(b, at)
+    });
+    whole.extend(height::check(p, b, limits.layer_height));
+    whole.extend(overhang::check(p, b, limits.max_overhang));
+    whole.extend(bed::check(p, &region, mesh, limits));
+    for mut x in whole {
+        x.tile = tiles::tile_at(b, DVec2::from(x.at));
+        v.push(x);
+    }
+    v.sort_by(|a, b| {
+        (a.kind as u8)
+            .cmp(&(b.kind as u8))
+            .then(a.measured.total_cmp(&b.measured))
+    });
+    Report {
+        limits: limits.clone(),
+        violations: v,
+    }
+}
+
+pub(crate) fn area(polys: &[Polygon]) -> f64 {
+    polys.iter().map(Polygon::area_mm2).sum()
+}
+
+pub(crate) fn centroid(polys: &[Polygon]) -> DVec2 {
+    let mut acc = DVec2::ZERO;
+    let mut w = 0.0;
+    for p in polys {
+        let a = p.area_mm2();
+        acc += crate::geom::triangulate::centroid(p) * a;
+        w += a;
+    }
+    if w > 0.0 {
+        acc / w
+    } else {
+        polys
+            .first()
+            .map(|p| p.outer[0].to_mm())
+            .unwrap_or(DVec2::ZERO)
+    }
+}

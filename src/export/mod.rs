@@ -1,0 +1,10 @@
+//! The design written for other programs and for the eye: SVG, the
+//! OpenSCAD program that rebuilds the relief from the rules (and running
+//! OpenSCAD on it, and comparing the two meshes), and the braille or
+//! ASCII preview.
+
+pub mod compare;
+pub mod openscad;
+pub mod preview;
+pub mod scad;
+pub mod svg;
