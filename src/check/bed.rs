@@ -53,3 +53,41 @@ pub fn check(
         },
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::shapes::{rect, square_design};
+
+    fn limits(bed: [f64; 2]) -> Limits {
+        Limits {
+            min_thickness: 2.0,
+            min_gap: 1.0,
+            min_radius: 1.0,
+            min_island_area: 4.0,
+            printer: "test".into(),
+            bed,
+            material: "pla".into(),
+            max_overhang: 45.0,
+            layer_height: 0.2,
+        }
+    }
+
+    #[test]
+    fn the_footprint_against_a_non_square_bed() {
+        let (p, _) = square_design(10.0, "height = 1.0");
+        // no base: the footprint is the region's bounds, 200 × 100 mm
+        let region = [rect(0.0, 0.0, 200.0, 100.0)];
+        assert!(check(&p, &region, None, &limits([200.0, 100.0])).is_none());
+        let v = check(&p, &region, None, &limits([100.0, 200.0])).unwrap();
+        assert!(v.fix.starts_with("turned 90° it would fit"), "{}", v.fix);
+        assert_eq!((v.measured, v.limit), (200.0, 200.0));
+        let v = check(&p, &region, None, &limits([150.0, 90.0])).unwrap();
+        assert_eq!(v.fix, "a smaller fabric (by 50.0 mm) or a larger printer");
+        // a base plate runs BASE_MARGIN past the fabric on every side
+        let (p, _) = square_design(10.0, "height = 1.0\nbase = \"region\"");
+        assert!(check(&p, &region, None, &limits([200.0, 100.0])).is_some());
+        let m = crate::relief::BASE_MARGIN * 2.0;
+        assert!(check(&p, &region, None, &limits([200.0 + m, 100.0 + m])).is_none());
+    }
+}

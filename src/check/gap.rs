@@ -167,3 +167,53 @@ fn inscribed_width(poly: &Polygon, limit: f64) -> f64 {
     }
     2.0 * lo
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::shapes::rect;
+
+    /// A 20 × 20 mm plate with a `w` × 10 mm slot in its middle.
+    fn slotted(w: f64) -> Polygon {
+        let mut p = rect(0.0, 0.0, 20.0, 20.0);
+        let slot = rect(10.0 - w / 2.0, 5.0, w, 10.0);
+        p.holes.push(slot.outer.iter().rev().copied().collect());
+        p
+    }
+
+    #[test]
+    fn a_slot_under_the_gap_fires_and_one_at_it_does_not() {
+        let v = holes(&[slotted(0.8)], 1.0);
+        assert_eq!(v.len(), 1, "{v:?}");
+        // the opening's width, to (g/2)/256 below
+        assert!(
+            v[0].measured <= 0.8 && v[0].measured > 0.79,
+            "{}",
+            v[0].measured
+        );
+        assert!(holes(&[slotted(1.0)], 1.0).is_empty());
+    }
+
+    #[test]
+    fn islands_closer_than_the_gap_are_measured_exactly() {
+        // two 5 mm squares with 0.6 mm between them: the closest points are
+        // (5, y) and (5.6, y), so the gap reads 0.6 and sits at x = 5.3
+        let region = [rect(0.0, 0.0, 5.0, 5.0), rect(5.6, 0.0, 5.0, 5.0)];
+        let v = islands(&region, 1.0, 2.0, |_| Some(0));
+        assert_eq!(v.len(), 1);
+        assert!((v[0].measured - 0.6).abs() < 1e-9);
+        assert!((v[0].at[0] - 5.3).abs() < 1e-9);
+        assert_eq!(
+            v[0].fix,
+            "move the shapes apart to 1 mm, or let them overlap"
+        );
+        // across a tile seam the fix is the tiling's gap: 0.6 + (1 - 0.6)
+        // = 1.0 mm, rounded up to a tenth
+        let v = islands(&region, 1.0, 0.6, |p| Some((p.x > 5.3) as usize));
+        assert_eq!(v[0].fix, "raise gap to 1 mm");
+        assert!(v[0].message.ends_with("across a tile seam"));
+        // 1 mm apart meets the limit
+        let apart = [rect(0.0, 0.0, 5.0, 5.0), rect(6.0, 0.0, 5.0, 5.0)];
+        assert!(islands(&apart, 1.0, 2.0, |_| Some(0)).is_empty());
+    }
+}

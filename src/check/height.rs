@@ -23,3 +23,22 @@ pub fn check(p: &Pattern, b: &Built, lh: f64) -> Vec<Violation> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::shapes::square_design;
+
+    #[test]
+    fn a_relief_under_two_layers_fires_and_one_of_two_does_not() {
+        let (p, b) = square_design(10.0, "height = 0.39");
+        let v = check(&p, &b, 0.2);
+        assert_eq!(v.len(), 1);
+        assert_eq!((v[0].measured, v[0].limit), (0.39, 0.4));
+        assert_eq!(v[0].fix, "height to 0.4 mm");
+        let (p, b) = square_design(10.0, "height = 0.4");
+        assert!(check(&p, &b, 0.2).is_empty());
+        // with 0.3 mm layers, 0.4 mm is too low
+        assert_eq!(check(&p, &b, 0.3).len(), 1);
+    }
+}

@@ -21,3 +21,17 @@ pub fn check(region: &[Polygon], amin: f64) -> Vec<Violation> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::shapes::rect;
+
+    #[test]
+    fn an_island_under_the_area_fires_and_one_at_it_does_not() {
+        let v = check(&[rect(0.0, 0.0, 1.0, 3.9), rect(5.0, 0.0, 2.0, 2.0)], 4.0);
+        assert_eq!(v.len(), 1);
+        assert!((v[0].measured - 3.9).abs() < 1e-9);
+        assert!((v[0].at[0] - 0.5).abs() < 1e-9 && (v[0].at[1] - 1.95).abs() < 1e-9);
+    }
+}

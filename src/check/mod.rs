@@ -265,3 +265,48 @@ pub(crate) fn centroid(polys: &[Polygon]) -> DVec2 {
             .unwrap_or(DVec2::ZERO)
     }
 }
+
+/// Shapes the checks' tests are worked out on.
+#[cfg(test)]
+pub(crate) mod shapes {
+    use glam::DVec2;
+
+    use crate::geom::poly::{Polygon, ring_from_mm};
+
+    /// A `w` × `h` mm rectangle with its lower left corner at (x, y).
+    pub fn rect(x: f64, y: f64, w: f64, h: f64) -> Polygon {
+        Polygon {
+            outer: ring_from_mm(&[
+                DVec2::new(x, y),
+                DVec2::new(x + w, y),
+                DVec2::new(x + w, y + h),
+                DVec2::new(x, y + h),
+            ]),
+            holes: Vec::new(),
+        }
+    }
+
+    /// A circle of radius `r` about (0, 0) as an `n`-gon.
+    pub fn circle(r: f64, n: usize) -> Polygon {
+        let pts: Vec<DVec2> = (0..n)
+            .map(|i| DVec2::from_angle(i as f64 / n as f64 * std::f64::consts::TAU) * r)
+            .collect();
+        Polygon {
+            outer: ring_from_mm(&pts),
+            holes: Vec::new(),
+        }
+    }
+
+    /// The one-tile pattern of a plain `side` mm square (no fillet), filled,
+    /// with the given relief lines appended to its TOML.
+    pub fn square_design(side: f64, relief: &str) -> (crate::Pattern, crate::design::Built) {
+        let text = format!(
+            "name = \"square\"\nlabels = [\"unit\"]\n\n[primitive]\nshape = \"square\"\nsize = {side}\n\
+             label = \"unit\"\npaint = \"fill\"\n\n[tiling]\ngap = 2.0\n\n[tiling.fabric]\nshape = \"rect\"\n\
+             size = [{side}, {side}]\n\n[relief]\n{relief}\n"
+        );
+        let l = crate::pattern::load::parse("square.toml", &text).unwrap();
+        let b = crate::design::build(&l).unwrap();
+        (l.pattern, b)
+    }
+}

@@ -42,3 +42,31 @@ pub fn check(p: &Pattern, b: &Built, max: f64) -> Vec<Violation> {
     }
     found
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::shapes::square_design;
+
+    #[test]
+    fn a_widening_loft_fires_past_the_limit() {
+        // a 10 mm square 2 mm high: its corners lie 5√2 = 7.071 mm from
+        // the centroid, so a top scale s leans out atan((s - 1)·7.071 / 2);
+        // 45° is reached at s = 1 + 2/7.071 = 1.2828
+        let (p, b) = square_design(10.0, "kind = \"loft\"\nheight = 2.0\ntop_scale = 1.25");
+        assert!(check(&p, &b, 45.0).is_empty(), "1.25 leans 41.5°");
+        let (p, b) = square_design(10.0, "kind = \"loft\"\nheight = 2.0\ntop_scale = 1.3");
+        let v = check(&p, &b, 45.0);
+        assert_eq!(v.len(), 1);
+        let want = (0.3f64 * 50f64.sqrt() / 2.0).atan().to_degrees();
+        assert!(
+            (v[0].measured - want).abs() < 1e-3,
+            "{} against {want}",
+            v[0].measured
+        );
+        assert_eq!(v[0].fix, "top_scale to 1.28 or less");
+        // a narrowing loft never overhangs
+        let (p, b) = square_design(10.0, "kind = \"loft\"\nheight = 2.0\ntop_scale = 0.5");
+        assert!(check(&p, &b, 0.0).is_empty());
+    }
+}

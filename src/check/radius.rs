@@ -118,3 +118,35 @@ pub fn tight_bends(ring: &Ring, limit: f64) -> Vec<(f64, DVec2)> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::shapes::{circle, rect};
+
+    #[test]
+    fn a_square_corner_reads_as_its_window_over_its_turn() {
+        // r = 1: the window is r/4 = 0.25 mm either side of the corner, and
+        // the turn there is π/2, so each corner reads 0.5 / (π/2) = 0.3183 mm
+        let v = check(&[rect(0.0, 0.0, 10.0, 10.0)], 1.0);
+        assert_eq!(v.len(), 4);
+        for x in &v {
+            assert!(
+                (x.measured - 1.0 / std::f64::consts::PI).abs() < 1e-6,
+                "{}",
+                x.measured
+            );
+        }
+    }
+
+    #[test]
+    fn a_round_outline_reads_as_its_radius_within_the_slack() {
+        // a 32-gon (as a fillet is flattened at the default tolerance) of
+        // radius 1.0 meets r = 1; of radius 0.96, below the 3 % slack, it
+        // fires as one run all round, reading its chords' radius to 1 %
+        assert!(check(&[circle(1.0, 32)], 1.0).is_empty());
+        let v = check(&[circle(0.96, 32)], 1.0);
+        assert_eq!(v.len(), 1, "{v:?}");
+        assert!((v[0].measured - 0.96).abs() < 0.0096, "{}", v[0].measured);
+    }
+}
