@@ -2,8 +2,10 @@
 # Shows that a change of code leaves every output alone: builds BASE (a
 # commit, default main) and the working tree, runs both binaries on every
 # fixture and compares the G-code (three printers), STL, OBJ, SCAD and SVG
-# files and the text of check, info, preview and sweep, byte for byte.
-# The title lines (the version and the source path) are left out. Prints one line per difference; exit 1 when any differs.
+# files and the text of check, info, preview, sweep and every --help,
+# byte for byte.
+# The title lines (the version and the source path) are left out.
+# Prints one line per difference; exit 1 when any differs.
 #
 #   scripts/same-outputs.sh [BASE]
 #
@@ -21,9 +23,10 @@ git worktree add --detach --quiet "$work/base" "$base"
 # against the same base does not rebuild it
 CARGO_TARGET_DIR="${SAME_OUTPUTS_TARGET:-$root/target/same-outputs}" \
   cargo build --release --quiet --manifest-path "$work/base/Cargo.toml"
-cp "${SAME_OUTPUTS_TARGET:-$root/target/same-outputs}/release/tessera" "$work/tessera-base"
+mkdir -p "$work/bin-base" "$work/bin-head"
+cp "${SAME_OUTPUTS_TARGET:-$root/target/same-outputs}/release/tessera" "$work/bin-base/tessera"
 cargo build --release --quiet
-cp target/release/tessera "$work/tessera-head"
+cp target/release/tessera "$work/bin-head/tessera"
 
 # runs one binary over every fixture into OUT
 outputs() {
@@ -44,13 +47,16 @@ outputs() {
         >"$out/$name.$printer.slice.txt" 2>&1 || echo "exit $?" >>"$out/$name.$printer.slice.txt"
     done
   done
+  for c in "" preview check export render info crosscheck sweep slice layers profiles fmt edit new; do
+    "$bin" $c --help >"$out/help-${c:-tessera}.txt" 2>&1 || echo "exit $?" >>"$out/help-${c:-tessera}.txt"
+  done
   "$bin" slice "$out/swirl-4x4.stl" --walls classic -o "$out/swirl-stl.classic.gcode" >/dev/null 2>&1 || true
   "$bin" sweep fixtures/default.toml --set tiling.gap=1,2 --set repeat.count=6,8 \
     -o "$out/sweep.csv" >/dev/null 2>&1 || echo "exit $?" >"$out/sweep.err"
 }
 
-outputs "$work/tessera-base" "$work/base-out" &
-outputs "$work/tessera-head" "$work/head-out"
+outputs "$work/bin-base/tessera" "$work/base-out" &
+outputs "$work/bin-head/tessera" "$work/head-out"
 wait
 
 # a file without its title: the first line of G-code and SCAD (the

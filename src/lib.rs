@@ -32,6 +32,7 @@
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
 pub mod check;
+pub mod cli;
 pub mod design;
 pub mod edit;
 pub mod error;

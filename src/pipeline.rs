@@ -23,6 +23,21 @@ pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
     Ok(m)
 }
 
+/// The relief mesh of a built design and its printability report, with
+/// `layer` mm for the height check in place of the default.
+pub fn checked(
+    l: &Loaded,
+    b: &Built,
+    layer: Option<f64>,
+) -> Result<(crate::mesh::Mesh, crate::check::Report)> {
+    let located = |e| l.source.error(&[e], Some(&l.pattern));
+    // the limits first: a bad printer or material is named before any work
+    crate::check::Limits::of(&l.pattern).map_err(located)?;
+    let m = mesh(l, b)?;
+    let r = crate::check::against_pattern(&l.pattern, b, Some(&m), layer).map_err(located)?;
+    Ok((m, r))
+}
+
 /// The OpenSCAD program that rebuilds a built design from its rules (see
 /// [`crate::export::scad`]), for a design whose relief has been built already (so
 /// its relief settings are known to be valid).

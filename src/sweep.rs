@@ -18,7 +18,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::check::{self, Kind, Report};
+use crate::check::{Kind, Report};
 use crate::error::{Error, Result};
 use crate::measure::metrics::{self, Metrics};
 use crate::pattern::load::{self, Loaded};
@@ -368,10 +368,7 @@ pub fn run_one(l: &Loaded, index: usize, values: &Values) -> Row {
     let values: Vec<String> = values.iter().map(value_text).collect();
     let result = (|| -> Result<(usize, Metrics, Report)> {
         let b = design::build(l)?;
-        let m = pipeline::mesh(l, &b)?;
-        let limits =
-            check::Limits::of(&l.pattern).map_err(|e| l.source.error(&[e], Some(&l.pattern)))?;
-        let report = check::check(&l.pattern, &b, Some(&m), &limits);
+        let (m, report) = pipeline::checked(l, &b, None)?;
         Ok((
             b.layout.tiles.len(),
             metrics::metrics(&l.pattern, &b, &m),

@@ -202,6 +202,21 @@ fn unknown(key: Vec<Key>, e: crate::error::Error) -> Problem {
     }
 }
 
+/// Check a built design against its pattern's limits ([`Limits::of`]),
+/// with `layer` mm for the height check in place of the default.
+pub fn against_pattern(
+    p: &Pattern,
+    b: &Built,
+    mesh: Option<&Mesh>,
+    layer: Option<f64>,
+) -> Result<Report, Problem> {
+    let mut limits = Limits::of(p)?;
+    if let Some(h) = layer {
+        limits.layer_height = h;
+    }
+    Ok(check(p, b, mesh, &limits))
+}
+
 /// Check a built design. `mesh` (its relief) gives the footprint for the
 /// bed check; without it the layout's bounds are used.
 pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Report {

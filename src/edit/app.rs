@@ -179,8 +179,7 @@ impl Worker {
                     job = newer;
                 }
                 let run = || {
-                    check::Limits::of(&job.pattern)
-                        .map(|l| check::check(&job.pattern, &job.built, None, &l))
+                    check::against_pattern(&job.pattern, &job.built, None, None)
                         .map_err(|p| p.message)
                 };
                 let r = match &pool {
@@ -957,9 +956,7 @@ impl App {
                     width,
                     fit,
                     output,
-                    bounds: crate::geom::poly::BBox::from_points(
-                        paths.layers.iter().flat_map(|l| l.paths.iter().flatten()),
-                    ),
+                    bounds: paths.frame(),
                     paths,
                     material,
                     printer,

@@ -34,6 +34,21 @@ pub struct Toolpaths {
     pub text_lines: Vec<String>,
 }
 
+impl Toolpaths {
+    /// The frame a layer is drawn in: the bounds of every layer's paths
+    /// (so the view holds still from layer to layer), padded by 3 % of
+    /// the larger side.
+    pub fn frame(&self) -> crate::geom::poly::BBox {
+        let mut view = crate::geom::poly::BBox::from_points(
+            self.layers.iter().flat_map(|l| l.paths.iter().flatten()),
+        );
+        let pad = view.size().max_element().max(1.0) * 0.03;
+        view.min -= DVec2::splat(pad);
+        view.max += DVec2::splat(pad);
+        view
+    }
+}
+
 fn is_pause(line: &str) -> bool {
     let w = line.split_whitespace().next().unwrap_or("");
     matches!(w, "M0" | "M1" | "M601" | "M600" | "M226" | "PAUSE")

@@ -1,0 +1,144 @@
+//! The commands that check a design: `check` (printability) and
+//! `crosscheck` (against OpenSCAD/CGAL).
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use super::flags::{CheckArgs, CrosscheckArgs};
+use super::{Json, Outcome, loaded, report};
+use crate::design::build;
+use crate::error::Error;
+use crate::files::write_atomic;
+use crate::{mesh, pipeline};
+
+/// `tessera check`: exit code 1 with violations.
+pub fn check(a: CheckArgs) -> Result<Outcome, Error> {
+    let CheckArgs {
+        pattern,
+        json,
+        all,
+        layer_height,
+    } = a;
+    let l = loaded(pattern.as_deref())?;
+    let b = build(&l)?;
+    let r = report(&l, &b, layer_height)?;
+    let out = if json {
+        serde_json::json!({
+            "pattern": l.source.file,
+            "printable": r.is_clean(),
+            "limits": r.limits,
+            "violations": r.violations,
+        })
+        .json()?
+    } else {
+        format!("{}\n{}", l.source.file, r.table(if all { 0 } else { 20 }))
+    };
+    let code = if r.is_clean() { 0 } else { 1 };
+    Ok(Outcome { out, code })
+}
+
+/// `tessera crosscheck`: exit code 1 when the meshes disagree.
+pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
+    let CrosscheckArgs {
+        pattern,
+        reference,
+        keep,
+        json,
+    } = a;
+    let l = loaded(pattern.as_deref())?;
+    let b = build(&l)?;
+    let ours = pipeline::mesh(&l, &b)?;
+    let scad = pipeline::scad(&l, &b)?;
+    let scratch = Scratch::new()?;
+    let dir = keep.clone().unwrap_or_else(|| scratch.0.clone());
+    let reference = match reference {
+        Some(r) => r,
+        None => {
+            std::fs::create_dir_all(&dir).map_err(|source| Error::Write {
+                path: dir.clone(),
+                source,
+            })?;
+            let (sp, rp) = (dir.join("design.scad"), dir.join("openscad.stl"));
+            write_atomic(&sp, scad.as_bytes())?;
+            render_scad(&sp, &rp)?;
+            if keep.is_some() {
+                mesh::io::write(&ours, &dir.join("tessera.stl"), false, "tessera")?;
+                eprintln!("kept {}", dir.display());
+            }
+            rp
+        }
+    };
+    let theirs = mesh::io::read(&reference)?;
+    let chord = crate::export::scad::chord_tolerance(&l.pattern, &b);
+    let c =
+        crate::export::compare::compare(&ours, &theirs, chord, &crate::export::compare::TOLERANCES);
+    let out = if json {
+        serde_json::json!({
+            "pattern": l.source.file,
+            "reference": reference.display().to_string(),
+            "chord_tolerance": chord,
+            "agree": c.ok(),
+            "comparison": c,
+        })
+        .json()?
+    } else {
+        format!(
+            "{} against {} (chord tolerance {chord:.4} mm)\n{c}\n",
+            l.source.file,
+            reference.display()
+        )
+    };
+    let code = if c.ok() { 0 } else { 1 };
+    Ok(Outcome { out, code })
+}
+
+/// A scratch directory, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new() -> Result<Scratch, Error> {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0);
+        let dir = std::env::temp_dir().join(format!("tessera-{}-{nanos}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|source| Error::Write {
+            path: dir.clone(),
+            source,
+        })?;
+        Ok(Scratch(dir))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Render a SCAD program with OpenSCAD, showing progress on stderr.
+fn render_scad(scad: &Path, stl: &Path) -> Result<(), Error> {
+    let exe = crate::export::openscad::require()?;
+    let tty = std::io::stderr().is_terminal();
+    if !tty {
+        eprintln!("rendering with OpenSCAD/CGAL (this can take minutes) ...");
+    }
+    const SPIN: [char; 8] = ['⠋', '⠙', '⠹', '⠸', '⠼', '⠴', '⠦', '⠧'];
+    let mut frame = 0;
+    let took = crate::export::openscad::render(&exe, scad, stl, |t| {
+        if tty {
+            frame = (frame + 1) % SPIN.len();
+            eprint!(
+                "\r{} rendering with OpenSCAD/CGAL ... {:.1} s ",
+                SPIN[frame],
+                t.as_secs_f64()
+            );
+        }
+    });
+    if tty {
+        eprint!("\r\x1b[2K");
+    }
+    let took = took?;
+    eprintln!("OpenSCAD rendered in {:.1} s", took.as_secs_f64());
+    Ok(())
+}

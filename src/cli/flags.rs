@@ -1,0 +1,306 @@
+//! The command line as clap declares it: the commands, their options and
+//! the slicing options `slice` and `layers` share.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+#[derive(Parser)]
+#[command(
+    name = "tessera",
+    version,
+    about = "Tessellated relief textures for 3-D printing onto fabric"
+)]
+#[command(
+    after_help = "Without a command, tessera opens the editor on the embedded default pattern (in a terminal; piped, it prints the preview).\nPATTERN is a TOML pattern file; when it is left out, the embedded default is used."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Cmd>,
+}
+
+#[derive(Subcommand)]
+pub enum Cmd {
+    /// Print the tiled pattern as braille (or ASCII).
+    Preview(PreviewArgs),
+    /// Check printability: thickness, gap and curvature radius against the
+    /// pattern's print limits, plus bed fit, island size, relief height and
+    /// overhang. Exit code 0 when clean, 1 with violations, 2 on bad input.
+    #[command(allow_negative_numbers = true)]
+    Check(CheckArgs),
+    /// Write the tiled pattern as SVG, or as an OpenSCAD program (--format scad).
+    Export(ExportArgs),
+    /// Build the relief mesh and write it as STL (binary, or --ascii) or OBJ.
+    Render(RenderArgs),
+    /// Print the numbers of a pattern (tiles, area, coverage, path length
+    /// and its relief mesh) or of a mesh file (.stl, .obj): triangles,
+    /// volume, area, bounding box and the manifold check.
+    Info(InfoArgs),
+    /// Check tessera's relief mesh against OpenSCAD/CGAL: export the design
+    /// as SCAD, render it with OpenSCAD, and compare volume, area, bounding
+    /// box, cross-sections and surface distance. Exit code 0 when they
+    /// agree, 1 when they do not, 3 when OpenSCAD is missing or fails.
+    Crosscheck(CrosscheckArgs),
+    /// Run a parameter grid: every combination of the --set values is
+    /// built, measured and checked, one CSV row each. Uses all cores.
+    Sweep(SweepArgs),
+    /// Slice a pattern's relief (or a mesh) into G-code with the textile
+    /// pause: adhesion layer, pause for the fabric, the texture onto it.
+    #[command(allow_negative_numbers = true)]
+    Slice(SliceArgs),
+    /// Show one layer's toolpaths as braille: of a G-code file, or of a
+    /// pattern sliced with the same options as `slice`.
+    #[command(allow_negative_numbers = true)]
+    Layers(LayersArgs),
+    /// List the material and printer profiles and where each comes from.
+    Profiles(ProfilesArgs),
+    /// Write the pattern back as canonical TOML (as the editor saves it).
+    Fmt(FmtArgs),
+    /// The terminal editor: the rule stack, parameters, a live braille
+    /// preview, the checks and slicing. `?` in the editor lists the keys.
+    /// A file that does not exist yet starts from the default pattern.
+    Edit(EditArgs),
+    /// Start a new pattern file from the embedded default.
+    New(NewArgs),
+}
+
+#[derive(clap::Args)]
+pub struct PreviewArgs {
+    pub pattern: Option<PathBuf>,
+    /// ASCII shades instead of braille.
+    #[arg(long)]
+    pub ascii: bool,
+    /// Largest width in columns (default: the terminal's, or 80).
+    #[arg(long)]
+    pub width: Option<usize>,
+    /// Largest height in rows (default: the terminal's, or 24).
+    #[arg(long)]
+    pub height: Option<usize>,
+    /// Show one motif instead of the tiled layout.
+    #[arg(long)]
+    pub motif: bool,
+    /// Mark printability violations (as `tessera check` finds them) with ×.
+    #[arg(long)]
+    pub violations: bool,
+}
+
+#[derive(clap::Args)]
+pub struct CheckArgs {
+    pub pattern: Option<PathBuf>,
+    /// The report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// List every violation (the table shows the first 20).
+    #[arg(long)]
+    pub all: bool,
+    /// Layer height in mm for the height check (default 0.2).
+    #[arg(long)]
+    pub layer_height: Option<f64>,
+}
+
+#[derive(clap::Args)]
+pub struct ExportArgs {
+    pub pattern: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = Format::Svg)]
+    pub format: Format,
+    /// Output file ("-" for standard output).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Replace an existing file of another kind (never an input).
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    pub pattern: Option<PathBuf>,
+    /// Output file: .stl or .obj.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// ASCII STL instead of binary.
+    #[arg(long)]
+    pub ascii: bool,
+    /// Replace an existing file of another kind (never an input).
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(clap::Args)]
+pub struct InfoArgs {
+    /// A pattern (.toml) or a mesh (.stl, .obj).
+    pub pattern: Option<PathBuf>,
+    #[arg(long)]
+    pub json: bool,
+    /// Texture metrics: coverage, period, frequency, element-to-gap
+    /// ratio, protrusion, edge density, islands, Sa, Sq, Sdr.
+    #[arg(long)]
+    pub metrics: bool,
+}
+
+#[derive(clap::Args)]
+pub struct CrosscheckArgs {
+    pub pattern: Option<PathBuf>,
+    /// Compare with this mesh (.stl, .obj) instead of rendering.
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+    /// Keep the SCAD program and OpenSCAD's STL in this directory.
+    #[arg(long)]
+    pub keep: Option<PathBuf>,
+    /// The table as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    pub pattern: PathBuf,
+    /// KEY=VALUES: KEY as tiling.gap, repeat.count or rules.2.angle;
+    /// VALUES as 6,8,10 or START:STOP:STEP (7:82:5). Repeatable.
+    #[arg(long = "set", required = true, value_name = "KEY=VALUES")]
+    pub settings: Vec<String>,
+    /// The CSV file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write each variant's pattern, SVG and STL into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub each: Option<PathBuf>,
+    /// Replace an existing file of another kind (never an input).
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(clap::Args)]
+pub struct SliceArgs {
+    /// A pattern (.toml) or a mesh (.stl, .obj).
+    pub input: Option<PathBuf>,
+    #[command(flatten)]
+    pub opts: SliceOpts,
+    /// The G-code file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Replace an existing file of another kind (never an input).
+    #[arg(long)]
+    pub force: bool,
+    /// Print how well the beads fill each layer: region and bead
+    /// area, over-fill, voids and volume, per layer and in total.
+    #[arg(long)]
+    pub report: bool,
+}
+
+#[derive(clap::Args)]
+pub struct LayersArgs {
+    /// A .gcode file, a pattern (.toml) or a mesh (.stl, .obj).
+    pub input: Option<PathBuf>,
+    /// The layer, from 0 (default: the first after the fabric pause).
+    #[arg(long)]
+    pub layer: Option<usize>,
+    #[arg(long)]
+    pub ascii: bool,
+    #[arg(long)]
+    pub width: Option<usize>,
+    #[arg(long)]
+    pub height: Option<usize>,
+    #[command(flatten)]
+    pub opts: SliceOpts,
+}
+
+#[derive(clap::Args)]
+pub struct ProfilesArgs {
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct FmtArgs {
+    pub pattern: Option<PathBuf>,
+    /// Output file (default: standard output). It may be the pattern
+    /// itself; one with comments is rewritten only with --force.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Rewrite a file even though its comments are dropped, or replace
+    /// a file of another kind.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(clap::Args)]
+pub struct EditArgs {
+    pub pattern: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct NewArgs {
+    pub file: PathBuf,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The slicing options shared by `slice` and `layers`.
+#[derive(clap::Args, Clone)]
+pub struct SliceOpts {
+    /// Material profile (default: the pattern's print.material, else pla).
+    #[arg(long)]
+    pub material: Option<String>,
+    /// Printer profile (default: the pattern's print.printer, else generic-marlin).
+    #[arg(long)]
+    pub printer: Option<String>,
+    /// Fabric thickness, mm (default: print.fabric_thickness).
+    #[arg(long)]
+    pub fabric_thickness: Option<f64>,
+    /// Top of the adhesion layer, mm (default: print.adhesion_height).
+    #[arg(long)]
+    pub adhesion_height: Option<f64>,
+    /// More pause heights, mm (repeatable).
+    #[arg(long = "pause-at", value_name = "MM")]
+    pub pause_at: Vec<f64>,
+    #[arg(long)]
+    pub layer_height: Option<f64>,
+    /// Sparse infill: rectilinear, grid or triangles.
+    #[arg(long, value_enum)]
+    pub infill: Option<InfillArg>,
+    /// Sparse infill density, %.
+    #[arg(long)]
+    pub density: Option<f64>,
+    /// Wall count.
+    #[arg(long)]
+    pub perimeters: Option<u32>,
+    /// Seam placement: aligned, nearest or rear.
+    #[arg(long, value_enum)]
+    pub seam: Option<SeamArg>,
+    /// Relative E (M83) instead of absolute (M82).
+    #[arg(long)]
+    pub relative_e: bool,
+    /// Walls: variable (bead count and width follow the part's
+    /// thickness, the default) or classic (fixed-width offsets).
+    #[arg(long, value_enum)]
+    pub walls: Option<WallsArg>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum WallsArg {
+    Variable,
+    Classic,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum InfillArg {
+    Rectilinear,
+    Grid,
+    Triangles,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum SeamArg {
+    Aligned,
+    Nearest,
+    Rear,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Format {
+    /// The tiled layout as SVG paths.
+    Svg,
+    /// An OpenSCAD program that rebuilds the design from its rule stack.
+    Scad,
+}

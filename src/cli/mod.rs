@@ -1,0 +1,242 @@
+//! The command line: [`flags`] declares it (clap), one file per group of
+//! commands runs them, and this module holds what they share: loading,
+//! output, progress and the mapping of clap's errors. `src/main.rs` only
+//! parses, dispatches and sets the exit code.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+use crate::design::Built;
+use crate::error::Error;
+use crate::export::preview::{self, Style};
+use crate::files::write_atomic;
+use crate::measure::stats;
+use crate::pattern::load::{self, Loaded};
+
+pub mod check;
+pub mod flags;
+pub mod show;
+pub mod slice;
+pub mod sweep;
+pub mod write;
+
+/// What a command printed on standard output, and its exit code.
+pub struct Outcome {
+    pub out: String,
+    pub code: u8,
+}
+
+impl Outcome {
+    /// Output with exit code 0.
+    pub fn text(out: String) -> Outcome {
+        Outcome { out, code: 0 }
+    }
+
+    /// Writes the output; a closed pipe (`| head`) is not an error worth
+    /// reporting.
+    pub fn print(&self) {
+        let _ = std::io::stdout().lock().write_all(self.out.as_bytes());
+    }
+}
+
+/// Pretty JSON with a trailing newline.
+pub trait Json {
+    fn json(&self) -> Result<String, Error>;
+}
+
+impl<T: serde::Serialize> Json for T {
+    fn json(&self) -> Result<String, Error> {
+        let mut s =
+            serde_json::to_string_pretty(self).map_err(|e| Error::Internal(e.to_string()))?;
+        s.push('\n');
+        Ok(s)
+    }
+}
+
+pub fn terminal_size() -> (usize, usize) {
+    if std::io::stdout().is_terminal()
+        && let Ok((w, h)) = crossterm::terminal::size()
+        && w > 0
+        && h > 0
+    {
+        return (w as usize, h as usize);
+    }
+    (80, 24)
+}
+
+/// The input files of a command, for [`guard`].
+pub fn inputs(p: &Option<PathBuf>) -> Vec<&Path> {
+    p.as_deref().into_iter().collect()
+}
+
+pub fn loaded(p: Option<&Path>) -> Result<Loaded, Error> {
+    load::load(p)
+}
+
+pub fn caption(l: &Loaded, b: &Built) -> String {
+    let s = stats::stats(&b.layout, b.motif.shapes.len());
+    let name = l
+        .pattern
+        .name
+        .clone()
+        .unwrap_or_else(|| l.source.file.clone());
+    let fs = b.layout.fabric.bbox().size();
+    format!(
+        "{name} · {} tiles · fabric {:.0}×{:.0} mm · coverage {:.1} %",
+        s.tiles,
+        fs.x,
+        fs.y,
+        s.coverage * 100.0
+    )
+}
+
+pub fn preview_lines(
+    b: &Built,
+    motif: bool,
+    marks: &[glam::DVec2],
+    style: Style,
+    cols: usize,
+    rows: usize,
+) -> Vec<String> {
+    let o = preview::Options { style, cols, rows };
+    preview::of_built(b, motif, None, marks, o)
+}
+
+/// The printability report of a loaded, built pattern, with `layer` (from
+/// `--layer-height`) for the height check.
+pub fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<crate::check::Report, Error> {
+    if let Some(h) = layer.filter(|h| !(*h > 0.0 && *h <= 1.0)) {
+        return Err(usage(
+            "--layer-height",
+            format!("--layer-height {h} is out of range"),
+            "a layer height between 0 and 1 mm, e.g. 0.2",
+        ));
+    }
+    Ok(crate::pipeline::checked(l, b, layer)?.1)
+}
+
+/// A progress bar on standard error, `what [####------] k/n`, drawn only
+/// on a terminal and only for `min` steps or more; [`Progress::done`]
+/// clears it.
+pub struct Progress {
+    what: &'static str,
+    min: usize,
+    tty: bool,
+}
+
+impl Progress {
+    pub fn new(what: &'static str, min: usize) -> Progress {
+        Progress {
+            what,
+            min,
+            tty: std::io::stderr().is_terminal(),
+        }
+    }
+
+    pub fn tick(&self, k: usize, n: usize) {
+        if self.tty && n >= self.min {
+            let w = 30;
+            let f = k.min(n) * w / n.max(1);
+            eprint!(
+                "\r{} [{}{}] {k}/{n}",
+                self.what,
+                "#".repeat(f),
+                "-".repeat(w - f)
+            );
+        }
+    }
+
+    pub fn done(&self) {
+        if self.tty {
+            eprint!("\r\x1b[2K");
+        }
+    }
+}
+
+/// A bad command-line value.
+pub fn usage(what: &str, message: String, help: &str) -> Error {
+    Error::usage(what, message, help)
+}
+
+/// A command line clap refuses: its message, then one `help:` line in
+/// place of clap's tips (whose `-- value` advice does not fit tessera's
+/// options). Help and version requests print as clap prints them.
+pub fn usage_error(e: clap::Error) -> u8 {
+    use clap::error::{ContextKind, ContextValue, ErrorKind as K};
+    if matches!(
+        e.kind(),
+        K::DisplayHelp | K::DisplayVersion | K::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return 0;
+    }
+    let text = e.render().to_string();
+    let strings = |k: ContextKind| match e.get(k) {
+        Some(ContextValue::Strings(v)) => Some(v.join(", ")),
+        Some(ContextValue::String(v)) => Some(v.clone()),
+        _ => None,
+    };
+    let mut first = text
+        .lines()
+        .next()
+        .unwrap_or("error: bad command line")
+        .to_string();
+    if e.kind() == K::MissingRequiredArgument
+        && let Some(args) = strings(ContextKind::InvalidArg)
+    {
+        first = format!("{} {args}", first.trim_end());
+    }
+    let suggested =
+        strings(ContextKind::SuggestedSubcommand).or(strings(ContextKind::SuggestedArg));
+    let help = match (e.kind(), strings(ContextKind::ValidValue)) {
+        (_, Some(v)) => format!("one of: {v}"),
+        _ if suggested.is_some() => format!("did you mean {}?", suggested.unwrap_or_default()),
+        (K::UnknownArgument, _) => {
+            "`tessera <command> --help` lists each command's options".to_string()
+        }
+        (K::InvalidSubcommand, _) => "`tessera --help` lists the commands".to_string(),
+        (K::MissingRequiredArgument, _) => {
+            "add the missing option; `tessera <command> --help` shows them".to_string()
+        }
+        (K::ValueValidation, _) => {
+            "a number, such as 0.2 (negative numbers are written -1)".to_string()
+        }
+        _ => "`tessera --help` shows the commands and `tessera <command> --help` their options"
+            .to_string(),
+    };
+    eprintln!("{first}\n  help: {help}");
+    2
+}
+
+/// The preview lines and the caption under them.
+pub fn preview_text(
+    l: &Loaded,
+    b: &Built,
+    motif: bool,
+    marks: &[glam::DVec2],
+    style: Style,
+    cols: usize,
+    rows: usize,
+) -> String {
+    let mut out = String::new();
+    for line in preview_lines(b, motif, marks, style, cols, rows) {
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out.push_str(&caption(l, b));
+    out.push('\n');
+    out
+}
+
+pub fn write_out(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    if path == Path::new("-") {
+        std::io::stdout()
+            .write_all(bytes)
+            .map_err(|source| Error::Write {
+                path: path.to_path_buf(),
+                source,
+            })
+    } else {
+        write_atomic(path, bytes)
+    }
+}

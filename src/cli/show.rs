@@ -1,0 +1,186 @@
+//! The commands that show a design or the profiles: the preview (and the
+//! editor, which shows it live), `info` and `profiles`.
+
+use std::io::IsTerminal;
+
+use super::flags::{EditArgs, InfoArgs, PreviewArgs, ProfilesArgs};
+use super::{Json, Outcome, loaded, preview_text, report, terminal_size};
+use crate::design::build;
+use crate::error::Error;
+use crate::export::preview::Style;
+use crate::measure::stats;
+use crate::{mesh, pipeline};
+
+/// No command in a terminal: the editor on the embedded default.
+pub fn editor_default() -> Result<Outcome, Error> {
+    crate::edit::term::run(crate::edit::term::open(None)?)?;
+    Ok(Outcome::text(String::new()))
+}
+
+/// No command, piped: the default's preview and a hint.
+pub fn default_preview() -> Result<Outcome, Error> {
+    let l = loaded(None)?;
+    let b = build(&l)?;
+    let (w, h) = terminal_size();
+    let mut out = preview_text(
+        &l,
+        &b,
+        false,
+        &[],
+        Style::Braille,
+        w,
+        h.saturating_sub(2).max(4),
+    );
+    out.push_str("hint: `tessera new my.toml` starts your own pattern; `tessera --help` lists every command\n");
+    Ok(Outcome { out, code: 0 })
+}
+
+/// `tessera edit`.
+pub fn edit(a: EditArgs) -> Result<Outcome, Error> {
+    if !(std::io::stdin().is_terminal() && std::io::stdout().is_terminal()) {
+        return Err(Error::usage(
+            "edit",
+            "the editor needs a terminal (standard input and output are not one)",
+            "run it in a terminal, or use `tessera preview` for a printed preview",
+        ));
+    }
+    crate::edit::term::run(crate::edit::term::open(a.pattern)?)?;
+    Ok(Outcome::text(String::new()))
+}
+
+/// `tessera preview`.
+pub fn preview(a: PreviewArgs) -> Result<Outcome, Error> {
+    let PreviewArgs {
+        pattern,
+        ascii,
+        width,
+        height,
+        motif,
+        violations,
+    } = a;
+    let l = loaded(pattern.as_deref())?;
+    let b = build(&l)?;
+    let (tw, th) = terminal_size();
+    let cols = width.unwrap_or(tw);
+    let mut rows = height.unwrap_or(th).saturating_sub(1).max(1);
+    let style = if ascii { Style::Ascii } else { Style::Braille };
+    let rep = if violations {
+        rows = rows.saturating_sub(1).max(1);
+        Some(report(&l, &b, None)?)
+    } else {
+        None
+    };
+    let marks = rep.as_ref().map(|r| r.marks()).unwrap_or_default();
+    let mut out = preview_text(&l, &b, motif, &marks, style, cols, rows);
+    if let Some(r) = rep {
+        out.push_str(&match r.violations.first() {
+            None => "printable: no violations\n".to_string(),
+            Some(v) => format!(
+                "{} printability violations (marked {}); first: {}\n",
+                r.violations.len(),
+                if ascii {
+                    crate::export::preview::MARK_ASCII
+                } else {
+                    crate::export::preview::MARK
+                },
+                v.message
+            ),
+        });
+    }
+    Ok(Outcome { out, code: 0 })
+}
+
+/// `tessera info`: of a mesh file, or of a pattern and its relief.
+pub fn info(a: InfoArgs) -> Result<Outcome, Error> {
+    let InfoArgs {
+        pattern,
+        json,
+        metrics,
+    } = a;
+    if let Some(p) = pattern
+        .as_deref()
+        .filter(|p| mesh::io::kind_of(p).is_some())
+    {
+        let (m, imp) = mesh::io::import(p)?;
+        let s = m.stats();
+        return Ok(Outcome::text(if json {
+            serde_json::json!({ "file": p.display().to_string(), "mesh": s, "import": imp })
+                .json()?
+        } else {
+            format!(
+                "{}\nas read          {}\nrepairs          {}\n{s}\n",
+                p.display(),
+                imp.as_read,
+                imp.repairs
+            )
+        }));
+    }
+    let l = loaded(pattern.as_deref())?;
+    let b = build(&l)?;
+    let s = stats::stats(&b.layout, b.motif.shapes.len());
+    let mesh = pipeline::mesh(&l, &b)?;
+    let m = mesh.stats();
+    let mt = metrics.then(|| crate::measure::metrics::metrics(&l.pattern, &b, &mesh));
+    Ok(Outcome::text(if json {
+        let mut v = serde_json::json!({ "layout": s, "mesh": m });
+        if let Some(mt) = &mt {
+            v["metrics"] = serde_json::to_value(mt).map_err(|e| Error::Internal(e.to_string()))?;
+        }
+        v.json()?
+    } else if let Some(mt) = mt {
+        format!("{}\n{mt}\n", l.source.file)
+    } else {
+        format!("{}\n{s}\nrelief mesh\n{m}\n", l.source.file)
+    }))
+}
+
+/// `tessera profiles`.
+pub fn profiles(a: ProfilesArgs) -> Result<Outcome, Error> {
+    let p = crate::profile::Profiles::discover()?;
+    let mut out = String::new();
+    if a.json {
+        out = serde_json::json!({
+            "search": crate::profile::search_dirs().iter().map(|d| d.display().to_string()).collect::<Vec<_>>(),
+            "materials": p.materials.iter().map(|m| serde_json::json!({"name": m.profile.name, "origin": m.origin, "profile": m.profile})).collect::<Vec<_>>(),
+            "printers": p.printers.iter().map(|m| serde_json::json!({"name": m.profile.name, "origin": m.origin, "profile": m.profile})).collect::<Vec<_>>(),
+        })
+        .json()?;
+    } else {
+        out.push_str("materials\n");
+        for m in &p.materials {
+            let x = &m.profile;
+            out.push_str(&format!(
+                "  {:<10} {:>3.0} °C / bed {:>3.0} °C, ≤ {} mm³/s, retract {} mm   [{}]\n",
+                x.name,
+                x.nozzle_temperature,
+                x.bed_temperature,
+                x.max_volumetric_speed,
+                x.retract_length,
+                m.origin
+            ));
+        }
+        out.push_str("printers\n");
+        for m in &p.printers {
+            let x = &m.profile;
+            out.push_str(&format!(
+                "  {:<16} {}×{} mm, nozzle {} mm, {:?}, pause {}   [{}]\n",
+                x.name,
+                x.bed[0],
+                x.bed[1],
+                x.nozzle_diameter,
+                x.flavour,
+                x.pause_command(),
+                m.origin
+            ));
+        }
+        out.push_str(&format!(
+            "searched: {}\n",
+            crate::profile::search_dirs()
+                .iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    Ok(Outcome { out, code: 0 })
+}

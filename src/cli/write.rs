@@ -1,0 +1,137 @@
+//! The commands that write a design out: `export`, `render`, `fmt` and
+//! `new`.
+
+use std::path::Path;
+
+use super::flags::{ExportArgs, FmtArgs, Format, NewArgs, RenderArgs};
+use super::{Outcome, inputs, loaded, write_out};
+use crate::design::build;
+use crate::error::Error;
+use crate::export::svg;
+use crate::files::write_atomic;
+use crate::output::{Kind, guard};
+use crate::pattern::load;
+use crate::{mesh, pipeline};
+
+/// `tessera export`: SVG or SCAD.
+pub fn export(a: ExportArgs) -> Result<Outcome, Error> {
+    let ExportArgs {
+        pattern,
+        format,
+        output,
+        force,
+    } = a;
+    let kind = match format {
+        Format::Svg => Kind::Svg,
+        Format::Scad => Kind::Scad,
+    };
+    guard(&output, &inputs(&pattern), kind, force)?;
+    let l = loaded(pattern.as_deref())?;
+    let b = build(&l)?;
+    let doc = match format {
+        Format::Svg => svg::to_svg(
+            &b.layout,
+            l.pattern.name.as_deref().unwrap_or(&l.source.file),
+        ),
+        Format::Scad => {
+            // the relief settings are checked as `render` would
+            pipeline::mesh(&l, &b)?;
+            pipeline::scad(&l, &b)?
+        }
+    };
+    write_out(&output, doc.as_bytes())?;
+    if output != Path::new("-") {
+        eprintln!("wrote {}", output.display());
+    }
+    Ok(Outcome::text(String::new()))
+}
+
+/// `tessera render`: the relief mesh as STL or OBJ.
+pub fn render(a: RenderArgs) -> Result<Outcome, Error> {
+    let RenderArgs {
+        pattern,
+        output,
+        ascii,
+        force,
+    } = a;
+    guard(&output, &inputs(&pattern), Kind::Mesh, force)?;
+    let l = loaded(pattern.as_deref())?;
+    let b = build(&l)?;
+    let m = pipeline::mesh(&l, &b)?;
+    let name = l.pattern.name.clone().unwrap_or_else(|| "tessera".into());
+    mesh::io::write(&m, &output, ascii, &name)?;
+    let s = m.stats();
+    eprintln!(
+        "wrote {} ({} triangles, {:.3} mm³, {})",
+        output.display(),
+        s.triangles,
+        s.volume,
+        s.check
+    );
+    Ok(Outcome::text(String::new()))
+}
+
+/// `tessera fmt`: canonical TOML, in place only when no comment is lost.
+pub fn fmt(a: FmtArgs) -> Result<Outcome, Error> {
+    let FmtArgs {
+        pattern,
+        output,
+        force,
+    } = a;
+    let mut out = String::new();
+    let l = loaded(pattern.as_deref())?;
+    let text = load::to_toml(&l.pattern)?;
+    let comments = crate::pattern::load::comment_lines(&l.source.text);
+    match output {
+        Some(o) => {
+            // rewriting the pattern in place is what fmt is for, but
+            // never at the cost of the user's comments unasked
+            let in_place = pattern
+                .as_deref()
+                .is_some_and(|p| crate::output::same_file(&o, p));
+            if in_place && !comments.is_empty() && !force {
+                return Err(Error::usage(
+                    o.display().to_string(),
+                    format!(
+                        "fmt writes canonical TOML, which drops the file's {} comment line(s) (the first is line {})",
+                        comments.len(),
+                        comments[0]
+                    ),
+                    "write to another file (-o formatted.toml), or pass --force to drop the comments",
+                ));
+            }
+            if !in_place {
+                guard(&o, &inputs(&pattern), Kind::Pattern, force)?;
+            }
+            write_out(&o, text.as_bytes())?;
+        }
+        None => out = text,
+    }
+    if !comments.is_empty() {
+        eprintln!(
+            "note: fmt writes canonical TOML: the {} comment line(s) of {} are not kept",
+            comments.len(),
+            l.source.file
+        );
+    }
+    Ok(Outcome::text(out))
+}
+
+/// `tessera new`: the embedded default as a new file.
+pub fn new(a: NewArgs) -> Result<Outcome, Error> {
+    let NewArgs { file, force } = a;
+    if file.exists() && !force {
+        return Err(Error::usage(
+            file.display().to_string(),
+            "the file exists already",
+            "pick another name, or pass --force to overwrite it",
+        ));
+    }
+    write_atomic(&file, crate::pattern::DEFAULT_SOURCE.as_bytes())?;
+    eprintln!(
+        "wrote {} (the paper's exemplar); edit it and run `tessera preview {}`",
+        file.display(),
+        file.display()
+    );
+    Ok(Outcome::text(String::new()))
+}
