@@ -32,10 +32,11 @@ use crate::geom::outline::{Seg, cubic_steps, signed_area};
 use crate::geom::{Outline, clip};
 use crate::grammar::trace::{Base, Source, Xf};
 use crate::grammar::{Shape, build};
+use crate::pattern::resolve::{HollowTop, LoftTop, ReliefPlan, ReliefShape};
 use crate::pattern::rule::RegionShape;
-use crate::pattern::sections::{BaseMode, ReliefKind, Trim};
+use crate::pattern::sections::{BaseMode, Trim};
 use crate::pattern::{PaintMode, Pattern, Primitive, Rule, ShapeKind};
-use crate::relief::{BASE_MARGIN, DEFAULT_BASE};
+use crate::relief::BASE_MARGIN;
 use crate::units::IPoint;
 
 /// Segments per full turn of Clipper2's round offsets (tolerance 1/500 of
@@ -328,24 +329,22 @@ fn fabric(out: &mut String, p: &Pattern) {
 
 /// Write the OpenSCAD program of a built design. `name` goes in the header.
 pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
-    let r = &p.relief;
-    let loft_scale = match r.kind {
-        ReliefKind::Loft => {
-            if r.chamfer.is_some() || r.roof.is_some() {
-                let k = if r.chamfer.is_some() {
-                    "chamfer"
-                } else {
-                    "roof"
-                };
-                return Err(problem(
-                    relief_key(k),
-                    format!(
-                        "the SCAD export cannot build a loft with `{k}`: OpenSCAD 2021 has no offset extrusion"
-                    ),
-                    "export a loft with top_scale, or an extrude or hollow relief",
-                ));
-            }
-            Some(r.top_scale.unwrap_or(1.0))
+    let plan = p.relief.resolve()?;
+    let loft_scale = match plan.shape {
+        ReliefShape::Loft(LoftTop::Scale(s)) => Some(s),
+        ReliefShape::Loft(top) => {
+            let k = if matches!(top, LoftTop::Chamfer(_)) {
+                "chamfer"
+            } else {
+                "roof"
+            };
+            return Err(problem(
+                relief_key(k),
+                format!(
+                    "the SCAD export cannot build a loft with `{k}`: OpenSCAD 2021 has no offset extrusion"
+                ),
+                "export a loft with top_scale, or an extrude or hollow relief",
+            ));
         }
         _ => None,
     };
@@ -387,6 +386,17 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
 
     // tiles
     fabric(&mut out, p);
+    tiles(&mut out, p, layout);
+    // relief
+    let _ = writeln!(out, "// --- relief: {:?} ---", p.relief.kind);
+    pieces(&mut out, p, layout, plan.shape);
+    solid(&mut out, layout, &plan);
+    Ok(out)
+}
+
+/// The module `tile(k)`: the motif placed as tile k, clipped to the fabric
+/// when the tiling clips.
+fn tiles(out: &mut String, p: &Pattern, layout: &crate::tiling::Layout) {
     let c = IPoint::from_mm(layout.motif.bbox.center()).to_mm();
     let clip_fabric = p.tiling.trim == Trim::Clip;
     let _ = writeln!(
@@ -419,32 +429,32 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
         );
     }
     let _ = writeln!(out, "}}\n");
+}
 
-    // relief
-    let base_t = if r.base == BaseMode::None {
-        0.0
-    } else {
-        r.base_thickness.unwrap_or(DEFAULT_BASE)
-    };
-    let _ = writeln!(out, "// --- relief: {:?} ---", r.kind);
+/// The module `piece(k)`: tile k's relief of the resolved `shape`.
+fn pieces(out: &mut String, p: &Pattern, layout: &crate::tiling::Layout, shape: ReliefShape) {
+    let r = &p.relief;
     let _ = writeln!(out, "module piece(k) {{");
     for (k, t) in layout.tiles.iter().enumerate() {
         let h = t.height.unwrap_or(r.height);
-        let body = match r.kind {
-            ReliefKind::Extrude => format!("linear_extrude(height = {}) tile({k})", n(h)),
-            ReliefKind::Loft => {
+        let body = match shape {
+            ReliefShape::Extrude => format!("linear_extrude(height = {}) tile({k})", n(h)),
+            ReliefShape::Loft(top) => {
+                let scale = match top {
+                    LoftTop::Scale(s) => s,
+                    _ => 1.0,
+                };
                 let c = crate::geom::triangulate::centroid(&t.polygons[0]);
                 format!(
                     "translate({}) linear_extrude(height = {}, scale = {}) translate({}) tile({k})",
                     v(c),
                     n(h),
-                    n(loft_scale.unwrap_or(1.0)),
+                    n(scale),
                     v(-c)
                 )
             }
-            ReliefKind::Hollow => {
-                let w = r.wall.unwrap_or(0.0);
-                let open = r.open_top.unwrap_or(r.perforation.is_none());
+            ReliefShape::Hollow { wall: w, top } => {
+                let open = top == HollowTop::Open;
                 let (zf, depth) = if open { (w, h) } else { (w, h - 2.0 * w) };
                 let mut cut = format!(
                     "translate([0, 0, {}]) linear_extrude(height = {}) offset(r = -{}, $fn = OFFSET_FN) tile({k});",
@@ -452,7 +462,7 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
                     n(depth),
                     n(w)
                 );
-                if let (Some(d), false) = (r.perforation, open) {
+                if let HollowTop::Perforated(d) = top {
                     let rings: Vec<_> =
                         t.polygons.iter().flat_map(|q| q.rings().cloned()).collect();
                     let cavity = clip::offset_rings_clean(&rings, -w, 2);
@@ -479,14 +489,18 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
         let _ = writeln!(out, "  if (k == {k}) {body};");
     }
     let _ = writeln!(out, "}}\n");
+}
 
+/// The solid: the base plate (if any) and every piece, one CGAL union.
+fn solid(out: &mut String, layout: &crate::tiling::Layout, plan: &ReliefPlan) {
+    let base_t = plan.base_thickness();
     let _ = writeln!(
         out,
         "// --- the solid: one 3-D union, evaluated by CGAL ---"
     );
     let _ = writeln!(out, "union() {{");
-    if base_t > 0.0 {
-        match r.base {
+    if let Some(base) = plan.base.filter(|_| base_t > 0.0) {
+        match base.mode {
             BaseMode::Region => {
                 let _ = writeln!(
                     out,
@@ -513,7 +527,6 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
         n(base_t)
     );
     let _ = writeln!(out, "}}");
-    Ok(out)
 }
 
 /// The largest chord error of an arc that either program approximates

@@ -11,6 +11,7 @@ pub mod keep;
 pub mod load;
 pub mod primitive;
 pub mod region;
+pub mod resolve;
 pub mod rule;
 pub mod sections;
 pub mod validate;
