@@ -14,6 +14,7 @@ pub mod region;
 pub mod resolve;
 pub mod rule;
 pub mod sections;
+pub mod spec;
 pub mod validate;
 
 use serde::{Deserialize, Serialize};

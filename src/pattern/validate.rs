@@ -7,18 +7,9 @@ use super::rule::{BezierMode, Region, RegionShape, Rule};
 use super::sections::{MapperKind, VaryParam};
 use crate::error::{Key, Problem};
 
-/// Largest `count` of a repetition rule.
-pub const MAX_REPEAT: u32 = 500;
-/// Largest side count of an n-gon, segment count of a circle.
-pub const MAX_SIDES: u32 = 1000;
-/// Largest star point count.
-pub const MAX_STAR_POINTS: u32 = 200;
-/// Largest size or coordinate in mm.
-pub const MAX_MM: f64 = 10_000.0;
-/// Largest tile count along one axis of `tiling.count`.
-pub const MAX_COUNT_AXIS: u32 = 1000;
-/// Largest angle in degrees, either way (a hundred thousand turns).
-pub const MAX_DEGREES: f64 = 36_000_000.0;
+pub use super::spec::{
+    MAX_COUNT_AXIS, MAX_DEGREES, MAX_MM, MAX_REPEAT, MAX_SIDES, MAX_STAR_POINTS,
+};
 
 /// The first pair of edges of a closed outline that cross (edge `i` runs
 /// from vertex `i` to the next), not counting edges that share a vertex.

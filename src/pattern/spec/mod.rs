@@ -1,0 +1,275 @@
+//! The pattern's fields as data: for each section and each rule, its keys
+//! with their kind, range, default and a line of help. The editor's
+//! parameter panel lists and steps them, the validator's limits are the
+//! constants here, and `tessera sweep` checks its keys against them.
+//! Adding a field means adding its line here (and its type and behaviour).
+
+use toml::{Table, Value};
+
+use crate::pattern::{Pattern, ShapeKind};
+
+mod rules;
+mod sections;
+
+/// Largest `count` of a repetition rule.
+pub const MAX_REPEAT: u32 = 500;
+/// Largest side count of an n-gon, segment count of a circle.
+pub const MAX_SIDES: u32 = 1000;
+/// Largest star point count.
+pub const MAX_STAR_POINTS: u32 = 200;
+/// Largest size or coordinate in mm.
+pub const MAX_MM: f64 = 10_000.0;
+/// Largest tile count along one axis of `tiling.count`.
+pub const MAX_COUNT_AXIS: u32 = 1000;
+/// Largest angle in degrees, either way (a hundred thousand turns).
+pub const MAX_DEGREES: f64 = 36_000_000.0;
+
+/// One entry of the stack, as the editor lists it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Entry {
+    Primitive,
+    /// Index into `rules`.
+    Rule(usize),
+    Tiling,
+    Relief,
+    Print,
+}
+
+impl Entry {
+    /// The entries of a pattern in display order.
+    pub fn all(p: &Pattern) -> Vec<Entry> {
+        let mut v = vec![Entry::Primitive];
+        v.extend((0..p.rules.len()).map(Entry::Rule));
+        v.extend([Entry::Tiling, Entry::Relief, Entry::Print]);
+        v
+    }
+
+    /// The entry's section as a TOML table.
+    pub fn table(self, p: &Pattern) -> Table {
+        let v = match self {
+            Entry::Primitive => Value::try_from(&p.primitive),
+            Entry::Rule(i) => Value::try_from(&p.rules[i]),
+            Entry::Tiling => Value::try_from(&p.tiling),
+            Entry::Relief => Value::try_from(&p.relief),
+            Entry::Print => Value::try_from(&p.print),
+        };
+        match v {
+            Ok(Value::Table(t)) => t,
+            _ => Table::new(),
+        }
+    }
+
+    /// Put a changed table back. The error is serde's message.
+    pub fn store(self, p: &mut Pattern, t: Table) -> Result<(), String> {
+        let v = Value::Table(t);
+        let e = |e: toml::de::Error| e.message().trim().to_string();
+        match self {
+            Entry::Primitive => p.primitive = v.try_into().map_err(e)?,
+            Entry::Rule(i) => p.rules[i] = v.try_into().map_err(e)?,
+            Entry::Tiling => p.tiling = v.try_into().map_err(e)?,
+            Entry::Relief => p.relief = v.try_into().map_err(e)?,
+            Entry::Print => p.print = v.try_into().map_err(e)?,
+        }
+        Ok(())
+    }
+}
+
+/// How a field is edited.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    /// A number: `h`/`l` step by `coarse`, `H`/`L` by `fine`, kept in
+    /// `min..=max`; integers are stored as TOML integers.
+    Num {
+        coarse: f64,
+        fine: f64,
+        min: f64,
+        max: f64,
+        int: bool,
+    },
+    /// One of a list of words.
+    Choice(&'static [&'static str]),
+    Bool,
+    /// Free text (labels).
+    Text,
+}
+
+/// One editable value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Field {
+    /// Dotted path in the entry's table; a number indexes an array
+    /// (`offset.0`).
+    pub path: &'static str,
+    pub kind: Kind,
+    /// The value used when the key is absent, as TOML text (`""` when the
+    /// key has no default and absence means "not set").
+    pub default: &'static str,
+    /// A line of help for the status bar.
+    pub help: &'static str,
+}
+
+pub(crate) const fn num(
+    path: &'static str,
+    coarse: f64,
+    fine: f64,
+    min: f64,
+    max: f64,
+    default: &'static str,
+    help: &'static str,
+) -> Field {
+    Field {
+        path,
+        kind: Kind::Num {
+            coarse,
+            fine,
+            min,
+            max,
+            int: false,
+        },
+        default,
+        help,
+    }
+}
+
+pub(crate) const fn int(
+    path: &'static str,
+    min: f64,
+    max: f64,
+    default: &'static str,
+    help: &'static str,
+) -> Field {
+    Field {
+        path,
+        kind: Kind::Num {
+            coarse: 1.0,
+            fine: 1.0,
+            min,
+            max,
+            int: true,
+        },
+        default,
+        help,
+    }
+}
+
+pub(crate) const fn choice(
+    path: &'static str,
+    opts: &'static [&'static str],
+    default: &'static str,
+    help: &'static str,
+) -> Field {
+    Field {
+        path,
+        kind: Kind::Choice(opts),
+        default,
+        help,
+    }
+}
+
+pub(crate) const fn flag(path: &'static str, default: &'static str, help: &'static str) -> Field {
+    Field {
+        path,
+        kind: Kind::Bool,
+        default,
+        help,
+    }
+}
+
+pub(crate) const fn text(path: &'static str, help: &'static str) -> Field {
+    Field {
+        path,
+        kind: Kind::Text,
+        default: "",
+        help,
+    }
+}
+
+/// Primitive shapes a user can switch to (a polygon needs vertices typed
+/// into the file).
+pub const SHAPES: &[&str] = &[
+    "triangle", "square", "pentagon", "hexagon", "ngon", "circle", "star",
+];
+pub(crate) const KINDS: &[&str] = &[
+    "triangle", "square", "pentagon", "hexagon", "ngon", "circle", "star", "polygon", "curve",
+];
+pub(crate) const PIVOTS: &[&str] = &["center", "origin", "each"];
+
+pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
+    // the same fields serve the primitive and the shapes inside R1 and R2
+    let mut v = vec![if prefix {
+        choice(
+            "shape",
+            SHAPES,
+            "",
+            "the shape S (R1 builds it in each replaced shape's frame)",
+        )
+    } else {
+        choice("shape", SHAPES, "", "the primitive shape S")
+    }];
+    match kind {
+        ShapeKind::Ngon => v.push(int(
+            "sides",
+            3.0,
+            MAX_SIDES as f64,
+            "7",
+            "side count of the n-gon",
+        )),
+        ShapeKind::Star => {
+            v.push(int(
+                "points",
+                3.0,
+                MAX_STAR_POINTS as f64,
+                "5",
+                "star points",
+            ));
+            v.push(num(
+                "inner_ratio",
+                0.05,
+                0.01,
+                0.01,
+                0.99,
+                "0.5",
+                "inner radius / outer radius",
+            ));
+        }
+        ShapeKind::Circle => v.push(int(
+            "segments",
+            3.0,
+            MAX_SIDES as f64,
+            "64",
+            "segments of the circle",
+        )),
+        _ => {}
+    }
+    v
+}
+
+/// The fields of an entry, for its current state (a star shows its point
+/// count, a loft its taper).
+pub fn fields(e: Entry, p: &Pattern) -> Vec<Field> {
+    match e {
+        Entry::Primitive => sections::primitive(p),
+        Entry::Rule(i) => rules::fields(&p.rules[i]),
+        Entry::Tiling => sections::tiling(p),
+        Entry::Relief => sections::relief(p),
+        Entry::Print => sections::print(),
+    }
+}
+
+/// A primitive field of a shape nested under `key` (R1's `with`, R2's
+/// `shape`); the paths are static, so the few in use are spelled out.
+pub(crate) fn prefixed(f: Field, key: &str) -> Field {
+    let path = match (key, f.path) {
+        ("with", "shape") => "with.shape",
+        ("with", "sides") => "with.sides",
+        ("with", "points") => "with.points",
+        ("with", "inner_ratio") => "with.inner_ratio",
+        ("with", "segments") => "with.segments",
+        ("shape", "shape") => "shape.shape",
+        ("shape", "sides") => "shape.sides",
+        ("shape", "points") => "shape.points",
+        ("shape", "inner_ratio") => "shape.inner_ratio",
+        ("shape", "segments") => "shape.segments",
+        _ => f.path,
+    };
+    Field { path, ..f }
+}

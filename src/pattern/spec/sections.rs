@@ -1,0 +1,312 @@
+//! The fields of the pattern's sections: the primitive, the tiling, the
+//! relief and the print limits.
+
+use super::{Field, MAX_COUNT_AXIS, MAX_MM as MM, choice, flag, int, num, primitive_fields, text};
+use crate::pattern::Pattern;
+
+/// The primitive S: its shape, size, placement and paint.
+pub fn primitive(p: &Pattern) -> Vec<Field> {
+    let mut v = primitive_fields(p.primitive.shape, false);
+    v.extend([
+        num(
+            "size",
+            1.0,
+            0.1,
+            0.1,
+            MM,
+            "10",
+            "mm: edge length, or diameter of circles and stars",
+        ),
+        num("center.0", 1.0, 0.1, -MM, MM, "0", "mm: centre x"),
+        num("center.1", 1.0, 0.1, -MM, MM, "0", "mm: centre y"),
+        num(
+            "rotation",
+            5.0,
+            1.0,
+            -360.0,
+            360.0,
+            "0",
+            "degrees counter-clockwise",
+        ),
+        num(
+            "fillet",
+            0.5,
+            0.1,
+            0.0,
+            MM,
+            "0",
+            "mm: corner fillet radius (0 = sharp)",
+        ),
+        choice(
+            "paint",
+            &["stroke", "fill"],
+            "stroke",
+            "stroke the outline, or fill it",
+        ),
+        num(
+            "stroke_width",
+            0.5,
+            0.1,
+            0.05,
+            MM,
+            "2",
+            "mm: stroke width w (the paper: t ≥ 2)",
+        ),
+        choice(
+            "join",
+            &["round", "miter"],
+            "round",
+            "stroke joins and ends",
+        ),
+        text("label", "a label from `labels`, for rule targets"),
+    ]);
+    v
+}
+
+/// The tiling: lattice, gap, counts, alternation, fabric and variation.
+pub fn tiling(p: &Pattern) -> Vec<Field> {
+    let mut v = vec![
+        choice(
+            "lattice",
+            &["square", "brick", "hexagonal", "triangular"],
+            "square",
+            "how tiles are placed",
+        ),
+        num(
+            "gap",
+            0.5,
+            0.1,
+            0.0,
+            MM,
+            "2",
+            "mm: inter-unit gap g (the paper: 1 to 5)",
+        ),
+        int(
+            "count.0",
+            1.0,
+            MAX_COUNT_AXIS as f64,
+            "3",
+            "columns (absent: fill the fabric)",
+        ),
+        int(
+            "count.1",
+            1.0,
+            MAX_COUNT_AXIS as f64,
+            "3",
+            "rows (absent: fill the fabric)",
+        ),
+        num(
+            "row_offset",
+            0.1,
+            0.01,
+            0.0,
+            1.0,
+            "0.5",
+            "brick: row shift as a fraction of Δx",
+        ),
+        choice(
+            "alternate",
+            &[
+                "none",
+                "mirror_rows",
+                "mirror_columns",
+                "mirror_checker",
+                "rotate_rows",
+                "rotate_columns",
+                "rotate_checker",
+            ],
+            "none",
+            "mirror or rotate every other row, column or tile",
+        ),
+        num(
+            "alternate_angle",
+            15.0,
+            1.0,
+            -360.0,
+            360.0,
+            "180",
+            "degrees for the rotating alternations",
+        ),
+        choice(
+            "trim",
+            &["clip", "whole"],
+            "clip",
+            "at the fabric edge: clip tiles or keep whole ones",
+        ),
+    ];
+    match p.tiling.fabric.shape {
+        crate::pattern::rule::RegionShape::Circle => v.push(num(
+            "fabric.radius",
+            5.0,
+            1.0,
+            1.0,
+            MM,
+            "75",
+            "mm: fabric radius",
+        )),
+        crate::pattern::rule::RegionShape::Rect => v.extend([
+            num(
+                "fabric.size.0",
+                5.0,
+                1.0,
+                1.0,
+                MM,
+                "150",
+                "mm: fabric width",
+            ),
+            num(
+                "fabric.size.1",
+                5.0,
+                1.0,
+                1.0,
+                MM,
+                "150",
+                "mm: fabric height",
+            ),
+        ]),
+        crate::pattern::rule::RegionShape::Polygon => {}
+    }
+    v
+}
+
+/// The relief: its kind and that kind's keys, and the base plate.
+pub fn relief(p: &Pattern) -> Vec<Field> {
+    let mut v = vec![
+        choice(
+            "kind",
+            &["extrude", "loft", "hollow"],
+            "extrude",
+            "straight, tapered or hollow relief",
+        ),
+        num("height", 0.5, 0.1, 0.1, 1000.0, "2", "mm: relief height h"),
+    ];
+    match p.relief.kind {
+        crate::pattern::sections::ReliefKind::Loft => v.extend([
+            num(
+                "top_scale",
+                0.05,
+                0.01,
+                0.01,
+                1.0,
+                "1",
+                "loft: top outline scale",
+            ),
+            num(
+                "chamfer",
+                0.2,
+                0.05,
+                0.0,
+                100.0,
+                "",
+                "loft: chamfer inset, mm",
+            ),
+            num(
+                "roof",
+                0.2,
+                0.05,
+                0.0,
+                100.0,
+                "",
+                "loft: pyramid roof height, mm",
+            ),
+        ]),
+        crate::pattern::sections::ReliefKind::Hollow => v.extend([
+            num(
+                "wall",
+                0.2,
+                0.05,
+                0.1,
+                100.0,
+                "1",
+                "hollow: wall thickness, mm",
+            ),
+            flag("open_top", "false", "hollow: leave the top open"),
+            num(
+                "perforation",
+                0.5,
+                0.1,
+                0.1,
+                100.0,
+                "",
+                "hollow: perforation hole diameter, mm",
+            ),
+        ]),
+        crate::pattern::sections::ReliefKind::Extrude => {}
+    }
+    v.extend([
+        choice(
+            "base",
+            &["none", "region", "tile"],
+            "none",
+            "a base plate under the fabric or each tile",
+        ),
+        num(
+            "base_thickness",
+            0.2,
+            0.05,
+            0.1,
+            100.0,
+            "0.6",
+            "mm: base plate thickness",
+        ),
+    ]);
+    v
+}
+
+/// The print section: material, printer, pause and limits.
+pub fn print() -> Vec<Field> {
+    vec![
+        choice(
+            "material",
+            &["pla", "abs", "tpu"],
+            "pla",
+            "material profile for checks and slicing",
+        ),
+        text("printer", "printer profile name (see `tessera profiles`)"),
+        num(
+            "adhesion_height",
+            0.2,
+            0.05,
+            0.0,
+            1000.0,
+            "1",
+            "mm printed before the pause for the fabric",
+        ),
+        num(
+            "fabric_thickness",
+            0.1,
+            0.05,
+            0.0,
+            20.0,
+            "0.5",
+            "mm: every layer after the pause is raised by it",
+        ),
+        num(
+            "min_thickness",
+            0.5,
+            0.1,
+            0.0,
+            100.0,
+            "2",
+            "mm: thinnest printable part t",
+        ),
+        num(
+            "min_gap",
+            0.5,
+            0.1,
+            0.0,
+            100.0,
+            "1",
+            "mm: narrowest opening g",
+        ),
+        num(
+            "min_radius",
+            0.5,
+            0.1,
+            0.0,
+            100.0,
+            "1",
+            "mm: tightest bend r",
+        ),
+    ]
+}
