@@ -1,0 +1,266 @@
+//! The sections after the rule stack: the tiling (with its fabric and
+//! variations), the relief, the print limits and the quality, and the
+//! regions they and R8 use.
+
+use super::{Checker, MAX_COUNT_AXIS, MAX_MM, p};
+use crate::error::Key;
+use crate::pattern::Pattern;
+use crate::pattern::rule::{Region, RegionShape};
+use crate::pattern::sections::{MapperKind, Tiling, VaryParam};
+
+impl Checker<'_> {
+    pub(super) fn region(&mut self, base: &[Key], r: &Region) {
+        let name = match r.shape {
+            RegionShape::Rect => "rect",
+            RegionShape::Circle => "circle",
+            RegionShape::Polygon => "polygon",
+        };
+        let rect = r.shape == RegionShape::Rect;
+        let circle = r.shape == RegionShape::Circle;
+        let poly = r.shape == RegionShape::Polygon;
+        self.not_for(
+            base,
+            "origin",
+            r.origin.is_some() && !rect,
+            name,
+            "shape = \"rect\"",
+        );
+        self.not_for(
+            base,
+            "size",
+            r.size.is_some() && !rect,
+            name,
+            "shape = \"rect\"",
+        );
+        self.not_for(
+            base,
+            "center",
+            r.center.is_some() && !circle,
+            name,
+            "shape = \"circle\"",
+        );
+        self.not_for(
+            base,
+            "radius",
+            r.radius.is_some() && !circle,
+            name,
+            "shape = \"circle\"",
+        );
+        self.not_for(
+            base,
+            "vertices",
+            r.vertices.is_some() && !poly,
+            name,
+            "shape = \"polygon\"",
+        );
+        if let Some(o) = &r.origin {
+            self.point(p(base, "origin"), o);
+        }
+        if let Some(c) = &r.center {
+            self.point(p(base, "center"), c);
+        }
+        match r.shape {
+            RegionShape::Rect => match r.size {
+                None => self.err(
+                    base.to_vec(),
+                    "a rect region needs `size`",
+                    "size = [width, height] in mm; origin = [x, y] (lower-left, default [0, 0])",
+                ),
+                Some([w, h]) => {
+                    self.positive(p(base, "size"), "width", w, MAX_MM);
+                    self.positive(p(base, "size"), "height", h, MAX_MM);
+                }
+            },
+            RegionShape::Circle => match r.radius {
+                None => self.err(
+                    base.to_vec(),
+                    "a circle region needs `radius`",
+                    "radius = <mm>; center = [x, y] (default [0, 0])",
+                ),
+                Some(v) => self.positive(p(base, "radius"), "radius", v, MAX_MM),
+            },
+            RegionShape::Polygon => match &r.vertices {
+                Some(v) if v.len() >= 3 => self.outline(p(base, "vertices"), v, "the region"),
+                _ => self.err(
+                    p(base, "vertices"),
+                    "a polygon region needs at least 3 vertices",
+                    "vertices = [[x, y], ...]",
+                ),
+            },
+        }
+    }
+
+    /// The lattice keys, the fabric and every variation.
+    pub(super) fn tiling(&mut self, t: &Tiling) {
+        let tb = [Key::Field("tiling".into())];
+        if self.finite(p(&tb, "gap"), t.gap) && !(0.0..=100.0).contains(&t.gap) {
+            self.err(
+                p(&tb, "gap"),
+                format!("gap = {} mm is out of range", t.gap),
+                "0 ≤ gap ≤ 100 mm (the paper uses 1 to 5)",
+            );
+        }
+        if let Some([nx, ny]) = t.count {
+            for (v, i) in [(nx, 0usize), (ny, 1)] {
+                if v == 0 || v > MAX_COUNT_AXIS {
+                    let mut q = p(&tb, "count");
+                    q.push(Key::Index(i));
+                    self.err(
+                        q,
+                        format!("tile count {v} is out of range"),
+                        format!("count = [columns, rows], each 1 to {MAX_COUNT_AXIS}"),
+                    );
+                }
+            }
+        }
+        if self.finite(p(&tb, "row_offset"), t.row_offset) && !(0.0..=1.0).contains(&t.row_offset) {
+            self.err(
+                p(&tb, "row_offset"),
+                format!("row_offset = {} is out of range", t.row_offset),
+                "0 ≤ row_offset ≤ 1 (a fraction of Δx)",
+            );
+        }
+        self.finite(p(&tb, "alternate_angle"), t.alternate_angle);
+        self.region(&p(&tb, "fabric"), &t.fabric);
+        for (i, v) in t.vary.iter().enumerate() {
+            self.vary(i, v);
+        }
+    }
+
+    /// One `[[tiling.vary]]`: its range for its parameter, its noise and its mapper.
+    pub(super) fn vary(&mut self, i: usize, v: &crate::pattern::sections::Variation) {
+        let tb = [Key::Field("tiling".into())];
+        let mut vb = p(&tb, "vary");
+        vb.push(Key::Index(i));
+        let [lo, hi] = v.range;
+        if self.finite(p(&vb, "range"), lo)
+            && self.finite(p(&vb, "range"), hi)
+            && v.param == VaryParam::Scale
+            && (lo <= 0.0 || hi <= 0.0)
+        {
+            self.err(
+                p(&vb, "range"),
+                format!("scale range [{lo}, {hi}] must be positive"),
+                "range = [min, max] with 0 < min, max",
+            );
+        }
+        if v.param == VaryParam::Height && (lo < 0.0 || hi < 0.0) {
+            self.err(
+                p(&vb, "range"),
+                format!("height range [{lo}, {hi}] must not be negative"),
+                "range = [min, max] in mm, ≥ 0",
+            );
+        }
+        if let Some(f) = v.frequency {
+            self.positive(p(&vb, "frequency"), "frequency", f, 10.0);
+        }
+        if let Some(o) = v.octaves
+            && !(1..=8).contains(&o)
+        {
+            self.err(
+                p(&vb, "octaves"),
+                format!("octaves = {o} is out of range"),
+                "octaves = 1 to 8",
+            );
+        }
+        match (&v.mapper, &v.points) {
+            (MapperKind::Custom, None) => self.err(
+                p(&vb, "points"),
+                "a custom mapper needs `points`",
+                "points = [[0, 0], [0.5, 1], [1, 0]] with x from 0 to 1",
+            ),
+            (MapperKind::Custom, Some(pts)) => {
+                let sorted = pts.windows(2).all(|w| w[0][0] <= w[1][0]);
+                let in_range = pts
+                    .iter()
+                    .all(|q| (0.0..=1.0).contains(&q[0]) && q[1].is_finite());
+                if pts.len() < 2 || !sorted || !in_range {
+                    self.err(
+                        p(&vb, "points"),
+                        "mapper points must be at least 2, with x rising from 0 to 1",
+                        "points = [[0, 0], [0.5, 1], [1, 0]]",
+                    );
+                }
+            }
+            (_, Some(_)) => self.err(
+                p(&vb, "points"),
+                "`points` applies to mapper = \"custom\"",
+                "remove `points`, or set mapper = \"custom\"",
+            ),
+            _ => {}
+        }
+    }
+
+    /// The relief's numbers (their combinations are [`crate::pattern::resolve`]'s).
+    pub(super) fn relief(&mut self, pat: &Pattern) {
+        let rb = [Key::Field("relief".into())];
+        self.positive(p(&rb, "height"), "height", pat.relief.height, 1000.0);
+        for (k, v) in [
+            ("top_scale", pat.relief.top_scale),
+            ("chamfer", pat.relief.chamfer),
+            ("roof", pat.relief.roof),
+            ("wall", pat.relief.wall),
+            ("perforation", pat.relief.perforation),
+            ("base_thickness", pat.relief.base_thickness),
+        ] {
+            if let Some(v) = v {
+                self.positive(p(&rb, k), k, v, 1000.0);
+            }
+        }
+    }
+
+    /// The print section: pause heights and the printability limits.
+    pub(super) fn print(&mut self, pat: &Pattern) {
+        let pb = [Key::Field("print".into())];
+        let pr = &pat.print;
+        for (k, v) in [
+            ("adhesion_height", pr.adhesion_height),
+            ("fabric_thickness", pr.fabric_thickness),
+        ] {
+            if self.finite(p(&pb, k), v) && !(0.0..=100.0).contains(&v) {
+                self.err(
+                    p(&pb, k),
+                    format!("{k} = {v} is out of range"),
+                    format!("0 ≤ {k} ≤ 100 mm"),
+                );
+            }
+        }
+        for (i, z) in pr.pause_at.iter().enumerate() {
+            let mut q = p(&pb, "pause_at");
+            q.push(Key::Index(i));
+            if self.finite(q.clone(), *z) && *z <= 0.0 {
+                self.err(
+                    q,
+                    format!("pause height {z} mm is not above the bed"),
+                    "pause_at = [heights in mm, > 0]",
+                );
+            }
+        }
+        for (k, v) in [
+            ("min_thickness", pr.min_thickness),
+            ("min_gap", pr.min_gap),
+            ("min_radius", pr.min_radius),
+        ] {
+            self.positive(p(&pb, k), k, v, 100.0);
+        }
+        if let Some(a) = pr.min_island_area {
+            self.positive(p(&pb, "min_island_area"), "min_island_area", a, 1e6);
+        }
+    }
+
+    /// The flattening tolerance.
+    pub(super) fn quality(&mut self, pat: &Pattern) {
+        let tol = pat.quality.tolerance;
+        if self.finite(
+            vec![Key::Field("quality".into()), Key::Field("tolerance".into())],
+            tol,
+        ) && !(0.001..=1.0).contains(&tol)
+        {
+            self.err(
+                vec![Key::Field("quality".into()), Key::Field("tolerance".into())],
+                format!("tolerance = {tol} mm is out of range"),
+                "0.001 ≤ tolerance ≤ 1 mm",
+            );
+        }
+    }
+}
