@@ -68,10 +68,33 @@ impl Site {
 /// the diagram cannot be built; samples that are not finite numbers are
 /// dropped.
 pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
-    // thinned first: a needle of a few micrometres (as differences of
-    // nearly equal offsets leave) would give the diagram cells that reach
-    // across the part
-    let poly = &Polygon {
+    let poly = &thinned(poly);
+    if poly.outer.len() < 3 {
+        return Vec::new();
+    }
+    let (segs, origin) = segments(poly);
+    if segs.len() < 3 {
+        return Vec::new();
+    }
+    // the diagram's predicates assert on some degenerate inputs; a part
+    // whose diagram fails gets no axis (its caller fills it another way),
+    // never a crash
+    let built = std::panic::catch_unwind(|| {
+        Builder::<i32, f64>::default()
+            .with_segments(segs.iter())
+            .and_then(|b| b.build())
+    });
+    let Ok(Ok(diagram)) = built else {
+        return Vec::new();
+    };
+    prune(axis_edges(&diagram, &segs, origin, poly, step))
+}
+
+/// The polygon thinned first: a needle of a few micrometres (as
+/// differences of nearly equal offsets leave) would give the diagram cells
+/// that reach across the part.
+fn thinned(poly: &Polygon) -> Polygon {
+    Polygon {
         outer: super::poly::simplify_ring(&poly.outer, SIMPLIFY_UM),
         holes: poly
             .holes
@@ -79,13 +102,14 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
             .map(|h| super::poly::simplify_ring(h, SIMPLIFY_UM))
             .filter(|h| h.len() >= 3)
             .collect(),
-    };
-    if poly.outer.len() < 3 {
-        return Vec::new();
     }
-    // the diagram is built about the part's own corner: small numbers
-    // keep its floating-point predicates conclusive, where they would
-    // otherwise fall back to exact arithmetic for nearly parallel edges
+}
+
+/// The polygon's edges as the diagram's integer segments, about the part's
+/// own corner (returned in µm): small numbers keep its floating-point
+/// predicates conclusive, where they would otherwise fall back to exact
+/// arithmetic for nearly parallel edges.
+fn segments(poly: &Polygon) -> (Vec<[i32; 4]>, DVec2) {
     let (ox, oy) = poly
         .outer
         .iter()
@@ -105,25 +129,23 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
         }
     }
     let origin = DVec2::new(ox as f64, oy as f64);
-    if segs.len() < 3 {
-        return Vec::new();
-    }
+    (segs, origin)
+}
+
+/// The diagram's primary edges that lie inside the part, each sampled at
+/// most `step` mm apart with the radius of the inscribed circle there.
+fn axis_edges(
+    diagram: &boostvoronoi::Diagram<f64>,
+    segs: &[[i32; 4]],
+    origin: DVec2,
+    poly: &Polygon,
+    step: f64,
+) -> Vec<AxisEdge> {
     let mm = |s: &[i32; 4]| {
         (
             (DVec2::new(s[0] as f64, s[1] as f64) + origin) / crate::units::UM_PER_MM,
             (DVec2::new(s[2] as f64, s[3] as f64) + origin) / crate::units::UM_PER_MM,
         )
-    };
-    // the diagram's predicates assert on some degenerate inputs; a part
-    // whose diagram fails gets no axis (its caller fills it another way),
-    // never a crash
-    let built = std::panic::catch_unwind(|| {
-        Builder::<i32, f64>::default()
-            .with_segments(segs.iter())
-            .and_then(|b| b.build())
-    });
-    let Ok(Ok(diagram)) = built else {
-        return Vec::new();
     };
     let site = |cell: boostvoronoi::CellIndex| -> Option<(Site, bool)> {
         let c = diagram.get_cell(cell).ok()?.get();
@@ -196,7 +218,7 @@ pub fn medial_axis(poly: &Polygon, step: f64) -> Vec<Branch> {
         };
         kept.push((v0.0, v1.0, samples));
     }
-    prune(kept)
+    kept
 }
 
 /// The axis without the spokes into convex corners: a branch from a fork

@@ -390,8 +390,21 @@ fn split_wide(run: Vec<(DVec2, f64)>, max_w: f64, closed: bool, out: &mut Vec<Be
 /// ends just meet the through bead's footprint (the fork's radius plus
 /// most of their own).
 fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
+    let (partner, cut) = fork_joins(&axis);
+    let trimmed = trim_ends(axis, &cut);
+    chains(&trimmed, &partner)
+}
+
+/// A branch end: the branch's index, and whether it is the last point.
+type End = (usize, bool);
+
+/// At every fork, the straightest pair of branch ends joined
+/// (`partner[i][end]`), and for the other ends the fork's radius they stop
+/// short of (`cut[i]`, at the start and at the end; 0 for none).
+#[allow(clippy::type_complexity)]
+fn fork_joins(axis: &[Branch]) -> (Vec<[Option<End>; 2]>, Vec<(f64, f64)>) {
     let key = |p: DVec2| ((p.x * 1e4).round() as i64, (p.y * 1e4).round() as i64);
-    let mut ends: crate::geom::hash::FastMap<(i64, i64), Vec<(usize, bool)>> = Default::default();
+    let mut ends: crate::geom::hash::FastMap<(i64, i64), Vec<End>> = Default::default();
     let mut keys: Vec<(i64, i64)> = Vec::new();
     for (i, b) in axis.iter().enumerate() {
         if b.closed || b.pts.len() < 2 {
@@ -407,7 +420,7 @@ fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
         }
     }
     // the direction a branch leaves its end in, over about half a mm
-    let leaving = |&(i, at_end): &(usize, bool)| {
+    let leaving = |&(i, at_end): &End| {
         let b = &axis[i];
         let n = b.pts.len();
         let (p, q) = if at_end {
@@ -417,12 +430,12 @@ fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
         };
         (q - p).normalize_or_zero()
     };
-    let radius_at = |&(i, at_end): &(usize, bool)| {
+    let radius_at = |&(i, at_end): &End| {
         let b = &axis[i];
         if at_end { b.r[b.r.len() - 1] } else { b.r[0] }
     };
     // partner[i][end]: the branch end this one is joined to
-    let mut partner: Vec<[Option<(usize, bool)>; 2]> = vec![[None, None]; axis.len()];
+    let mut partner: Vec<[Option<End>; 2]> = vec![[None, None]; axis.len()];
     let mut cut: Vec<(f64, f64)> = vec![(0.0, 0.0); axis.len()];
     for k in &keys {
         let v = &ends[k];
@@ -456,11 +469,14 @@ fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
             }
         }
     }
-    // trim the stopped ends: drop points until the round end (radius r at
-    // the new end) reaches no nearer the fork than its radius less 40 %
-    let trimmed: Vec<Option<Branch>> = axis
-        .into_iter()
-        .zip(&cut)
+    (partner, cut)
+}
+
+/// The stopped ends trimmed: points dropped until the round end (radius r
+/// at the new end) reaches no nearer the fork than its radius less 40 %.
+fn trim_ends(axis: Vec<Branch>, cut: &[(f64, f64)]) -> Vec<Option<Branch>> {
+    axis.into_iter()
+        .zip(cut)
         .map(|(b, &(c0, c1))| {
             if b.pts.len() < 2 {
                 return None;
@@ -481,52 +497,14 @@ fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
                 closed: false,
             })
         })
-        .collect();
-    // walk the joined chains from ends with no partner, then the loops
+        .collect()
+}
+
+/// The joined branches walked into chains: from the ends with no partner
+/// first, then around the loops that are left.
+fn chains(trimmed: &[Option<Branch>], partner: &[[Option<End>; 2]]) -> Vec<Branch> {
     let mut used = vec![false; trimmed.len()];
     let mut out = Vec::new();
-    let walk = |start: usize, from_end: bool, used: &mut Vec<bool>, out: &mut Vec<Branch>| {
-        let mut pts: Vec<DVec2> = Vec::new();
-        let mut r: Vec<f64> = Vec::new();
-        let (mut i, mut at_end) = (start, from_end);
-        let mut closed = false;
-        loop {
-            used[i] = true;
-            let Some(b) = &trimmed[i] else { break };
-            let seq: Vec<usize> = if at_end {
-                (0..b.pts.len()).rev().collect()
-            } else {
-                (0..b.pts.len()).collect()
-            };
-            for (j, &k) in seq.iter().enumerate() {
-                if j == 0 && pts.last() == Some(&b.pts[k]) {
-                    continue;
-                }
-                pts.push(b.pts[k]);
-                r.push(b.r[k]);
-            }
-            // leave by the other end
-            let other = !at_end;
-            match partner[i][other as usize] {
-                Some((n, e)) if !used[n] && trimmed[n].is_some() => {
-                    i = n;
-                    at_end = e;
-                }
-                Some((n, _)) if n == start => {
-                    closed = true;
-                    break;
-                }
-                _ => break,
-            }
-        }
-        if pts.len() >= 2 {
-            if closed && pts.first() == pts.last() {
-                pts.pop();
-                r.pop();
-            }
-            out.push(Branch { pts, r, closed });
-        }
-    };
     for i in 0..trimmed.len() {
         if used[i] || trimmed[i].is_none() {
             continue;
@@ -540,14 +518,65 @@ fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
         }
         for end in [false, true] {
             if !used[i] && partner[i][end as usize].is_none_or(|(n, _)| trimmed[n].is_none()) {
-                walk(i, end, &mut used, &mut out);
+                walk(trimmed, partner, (i, end), &mut used, &mut out);
             }
         }
     }
     for i in 0..trimmed.len() {
         if !used[i] && trimmed[i].is_some() {
-            walk(i, false, &mut used, &mut out);
+            walk(trimmed, partner, (i, false), &mut used, &mut out);
         }
     }
     out
+}
+
+/// One chain from `start`, leaving by the other end of each branch into
+/// its partner, until an end with none (or back at the start: a loop).
+fn walk(
+    trimmed: &[Option<Branch>],
+    partner: &[[Option<End>; 2]],
+    (start, from_end): End,
+    used: &mut [bool],
+    out: &mut Vec<Branch>,
+) {
+    let mut pts: Vec<DVec2> = Vec::new();
+    let mut r: Vec<f64> = Vec::new();
+    let (mut i, mut at_end) = (start, from_end);
+    let mut closed = false;
+    loop {
+        used[i] = true;
+        let Some(b) = &trimmed[i] else { break };
+        let seq: Vec<usize> = if at_end {
+            (0..b.pts.len()).rev().collect()
+        } else {
+            (0..b.pts.len()).collect()
+        };
+        for (j, &k) in seq.iter().enumerate() {
+            if j == 0 && pts.last() == Some(&b.pts[k]) {
+                continue;
+            }
+            pts.push(b.pts[k]);
+            r.push(b.r[k]);
+        }
+        // leave by the other end
+        let other = !at_end;
+        match partner[i][other as usize] {
+            Some((n, e)) if !used[n] && trimmed[n].is_some() => {
+                i = n;
+                at_end = e;
+            }
+            Some((n, _)) if n == start => {
+                closed = true;
+                break;
+            }
+            _ => break,
+        }
+    }
+    if pts.len() >= 2 {
+        if closed && pts.first() == pts.last() {
+            pts.pop();
+            r.pop();
+        }
+        out.push(Branch { pts, r, closed });
+    }
 }

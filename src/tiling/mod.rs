@@ -260,13 +260,55 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         0.0
     };
     let spec = Spec::new(t.lattice, env, t.gap, t.row_offset, radius, tri_dx);
+    let sites = sites(t, &spec, env, base.len())?;
+    let (imin, jmin) = sites
+        .iter()
+        .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
+
+    let fabric_polygon = t.fabric.polygon(tol);
+    let samplers: Vec<Sampler> = t.vary.iter().map(Sampler::new).collect();
+    let mut tiles = Vec::with_capacity(sites.len());
+    for (i, j, pos) in sites {
+        let tile = placed(t, &spec, &samplers, &base, (i, j, pos), (imin, jmin));
+        if let Some(tile) = trimmed(t, &fabric_polygon, tile) {
+            tiles.push(tile);
+        }
+    }
+    let merged = if any_touch(&tiles) {
+        let all: Vec<Polygon> = tiles
+            .iter()
+            .flat_map(|t| t.polygons.iter().cloned())
+            .collect();
+        Some(clip::union_polygons(&all))
+    } else {
+        None
+    };
+    Ok(Layout {
+        tiles,
+        merged,
+        fabric: t.fabric.clone(),
+        fabric_polygon,
+        step: (spec.a, spec.b),
+        motif: motif.clone(),
+    })
+}
+
+/// The lattice sites (column, row, centre in mm) whose tile box of size
+/// `env` the trim keeps: `tiling.count` of them, or as many as the fabric
+/// holds, the block of whole tiles centred on the fabric. `pieces` is the
+/// motif's polygon count, for the size limits.
+fn sites(
+    t: &crate::pattern::sections::Tiling,
+    spec: &Spec,
+    env: DVec2,
+    pieces: usize,
+) -> Result<Vec<(i64, i64, DVec2)>, Problem> {
     let fabric_box = t.fabric.bbox();
     let half = env * 0.5;
     let tile_box = |pos: DVec2| BBox {
         min: pos - half,
         max: pos + half,
     };
-
     // candidate sites
     let mut sites: Vec<(i64, i64, DVec2)> = Vec::new();
     let eps = 1e-9;
@@ -325,103 +367,101 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
             b.overlaps(&fabric_box)
         }
     });
-    if sites.len() > MAX_TILES || sites.len() * base.len() > MAX_POLYGONS {
+    if sites.len() > MAX_TILES || sites.len() * pieces > MAX_POLYGONS {
         return Err(tiling_problem(
             "",
             format!(
                 "this tiling would make {} tiles × {} polygons = {} polygons, more than the limit of {MAX_POLYGONS}",
                 sites.len(),
-                base.len(),
-                sites.len() * base.len()
+                pieces,
+                sites.len() * pieces
             ),
             "raise the gap, make the motif larger, use a smaller fabric or fewer tiles in tiling.count",
         ));
     }
-    let (imin, jmin) = sites
-        .iter()
-        .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
+    Ok(sites)
+}
 
-    let fabric_polygon = t.fabric.polygon(tol);
-    let fabric_polys = std::slice::from_ref(&fabric_polygon);
-    let samplers: Vec<Sampler> = t.vary.iter().map(Sampler::new).collect();
-    let mut tiles = Vec::with_capacity(sites.len());
-    for (i, j, pos) in sites {
-        let (col, row) = (i - imin, j - jmin);
-        let (mut rot, mirrored) = alternation(t, col, row);
-        if spec.alternate_half_turn && (i + j).rem_euclid(2) == 1 {
-            rot += 180.0;
-        }
-        let (mut scale, mut height) = (1.0, None::<f64>);
-        for s in &samplers {
-            let v = s.value(col, row, pos);
-            match s.v.param {
-                VaryParam::Rotation => rot += v,
-                VaryParam::Scale => scale *= v,
-                VaryParam::Height => height = Some(height.unwrap_or(0.0) + v),
-            }
-        }
-        let site = IPoint::from_mm(pos);
-        let polygons: Vec<Polygon> = if rot.rem_euclid(360.0) == 0.0 && scale == 1.0 && !mirrored {
-            base.iter().map(|q| q.translated(site)).collect()
-        } else {
-            let m = DAffine2::from_translation(site.to_mm())
-                * DAffine2::from_angle(rot.to_radians())
-                * DAffine2::from_scale(DVec2::new(if mirrored { -scale } else { scale }, scale));
-            base.iter().map(|q| q.transformed(&m)).collect()
-        };
-        let bbox = polygons_bbox(&polygons);
-        let mut tile = Tile {
-            col,
-            row,
-            center: site.to_mm(),
-            rotation: rot,
-            scale,
-            mirrored,
-            height,
-            clipped: false,
-            polygons,
-            bbox,
-        };
-        if !inside_region(&t.fabric, &fabric_polygon, &bbox) {
-            if !bbox.overlaps(&fabric_box) {
-                continue;
-            }
-            match t.trim {
-                Trim::Whole => {
-                    if clip::area_outside(&tile.polygons, fabric_polys) > 1e-6 {
-                        continue;
-                    }
-                }
-                Trim::Clip => {
-                    let cut = clip::intersect(&tile.polygons, fabric_polys);
-                    if cut.is_empty() {
-                        continue;
-                    }
-                    tile.bbox = polygons_bbox(&cut);
-                    tile.polygons = cut;
-                    tile.clipped = true;
-                }
-            }
-        }
-        tiles.push(tile);
+/// The tile at a site: the motif turned, mirrored and scaled by the
+/// alternation and the variations, and moved there.
+fn placed(
+    t: &crate::pattern::sections::Tiling,
+    spec: &Spec,
+    samplers: &[Sampler],
+    base: &[Polygon],
+    (i, j, pos): (i64, i64, DVec2),
+    (imin, jmin): (i64, i64),
+) -> Tile {
+    let (col, row) = (i - imin, j - jmin);
+    let (mut rot, mirrored) = alternation(t, col, row);
+    if spec.alternate_half_turn && (i + j).rem_euclid(2) == 1 {
+        rot += 180.0;
     }
-    let merged = if any_touch(&tiles) {
-        let all: Vec<Polygon> = tiles
-            .iter()
-            .flat_map(|t| t.polygons.iter().cloned())
-            .collect();
-        Some(clip::union_polygons(&all))
+    let (mut scale, mut height) = (1.0, None::<f64>);
+    for s in samplers {
+        let v = s.value(col, row, pos);
+        match s.v.param {
+            VaryParam::Rotation => rot += v,
+            VaryParam::Scale => scale *= v,
+            VaryParam::Height => height = Some(height.unwrap_or(0.0) + v),
+        }
+    }
+    let site = IPoint::from_mm(pos);
+    let polygons: Vec<Polygon> = if rot.rem_euclid(360.0) == 0.0 && scale == 1.0 && !mirrored {
+        base.iter().map(|q| q.translated(site)).collect()
     } else {
-        None
+        let m = DAffine2::from_translation(site.to_mm())
+            * DAffine2::from_angle(rot.to_radians())
+            * DAffine2::from_scale(DVec2::new(if mirrored { -scale } else { scale }, scale));
+        base.iter().map(|q| q.transformed(&m)).collect()
     };
-    Ok(Layout {
-        tiles,
-        merged,
-        fabric: t.fabric.clone(),
-        fabric_polygon,
-        step: (spec.a, spec.b),
-        motif: motif.clone(),
-    })
+    let bbox = polygons_bbox(&polygons);
+    Tile {
+        col,
+        row,
+        center: site.to_mm(),
+        rotation: rot,
+        scale,
+        mirrored,
+        height,
+        clipped: false,
+        polygons,
+        bbox,
+    }
+}
+
+/// A tile as the fabric's trim leaves it: whole, clipped to the fabric, or
+/// none.
+fn trimmed(
+    t: &crate::pattern::sections::Tiling,
+    fabric_polygon: &Polygon,
+    mut tile: Tile,
+) -> Option<Tile> {
+    let bbox = tile.bbox;
+    let fabric_box = t.fabric.bbox();
+    let fabric_polys = std::slice::from_ref(fabric_polygon);
+    if !inside_region(&t.fabric, fabric_polygon, &bbox) {
+        if !bbox.overlaps(&fabric_box) {
+            return None;
+        }
+        match t.trim {
+            Trim::Whole => {
+                if clip::area_outside(&tile.polygons, fabric_polys) > 1e-6 {
+                    return None;
+                }
+            }
+            Trim::Clip => {
+                let cut = clip::intersect(&tile.polygons, fabric_polys);
+                if cut.is_empty() {
+                    return None;
+                }
+                tile.bbox = polygons_bbox(&cut);
+                tile.polygons = cut;
+                tile.clipped = true;
+            }
+        }
+    }
+    Some(tile)
 }
 
 /// True when the box lies inside the region (so no trim is needed).
