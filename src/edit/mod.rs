@@ -10,6 +10,7 @@
 
 pub mod app;
 pub mod fields;
+pub mod keymap;
 pub mod recovery;
 pub mod term;
 pub mod view;

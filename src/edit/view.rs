@@ -69,39 +69,13 @@ impl Theme {
     }
 }
 
-/// The single keybinding table: where, keys, what. `?` shows it.
-pub const KEYS: &[(&str, &str, &str)] = &[
-    ("anywhere", "?  F1", "this help"),
-    ("anywhere", "Tab  S-Tab", "cycle the focus"),
-    ("anywhere", "u  U  C-r", "undo, redo"),
-    ("anywhere", "s  S", "save, save as"),
-    ("anywhere", "v", "motif / tiled layout"),
-    ("anywhere", "+  -  0", "zoom in, out, reset"),
-    ("anywhere", "m", "violation marks on/off"),
-    ("anywhere", "p", "slice, browse layers"),
-    ("anywhere", "q  C-c", "quit (asks if unsaved)"),
-    ("rule stack", "j k  ↓ ↑  g G", "select an entry"),
-    ("rule stack", "a", "add a rule (the nine)"),
-    ("rule stack", "x  Del", "delete the rule"),
-    ("rule stack", "c", "duplicate the rule"),
-    ("rule stack", "J K  S-↓ S-↑", "move the rule down, up"),
-    ("rule stack", "Space", "rule on / off"),
-    ("rule stack", "Enter  l  →", "edit its parameters"),
-    ("parameters", "j k  ↓ ↑", "select a parameter"),
-    ("parameters", "h l  ← →", "nudge; cycle a choice"),
-    ("parameters", "H L  S-← S-→", "nudge in fine steps"),
-    ("parameters", "Enter  e", "type an exact value"),
-    ("parameters", "x  Del", "back to the default"),
-    ("parameters", "Space", "flip, or next choice"),
-    ("parameters", "Esc", "back to the stack"),
-    ("preview", "hjkl  arrows", "pan"),
-    ("slicing", "Enter  r", "slice the design"),
-    ("slicing", "m  n", "next material, printer"),
-    ("slicing", "j k  PgUp PgDn", "layer down, up, by 10"),
-    ("slicing", "g  G  P", "first, last, pause"),
-    ("slicing", "w", "write the G-code"),
-    ("slicing", "Esc  q", "back to the editor"),
-];
+/// The help's rows (place, keys, what they do), from the keymap the
+/// handlers use.
+pub fn keys() -> Vec<(&'static str, &'static str, &'static str)> {
+    super::keymap::help_rows()
+        .map(|r| (r.place.name(), r.keys, r.help))
+        .collect()
+}
 
 /// The help as lines: a heading for each place, then its keys.
 fn help_lines(keys: &[(&str, &str, &str)], w: usize) -> Vec<Line<'static>> {
@@ -572,22 +546,23 @@ fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
     let block = theme.block("keys (any key closes)".into(), true);
     let inner = block.inner(box_);
     f.render_widget(block, box_);
-    let places = KEYS
+    let keys = keys();
+    let places = keys
         .iter()
         .map(|k| k.0)
         .collect::<std::collections::BTreeSet<_>>()
         .len();
-    let one = help_lines(KEYS, inner.width as usize);
+    let one = help_lines(&keys, inner.width as usize);
     if one.len() <= inner.height as usize || inner.width < 60 {
         f.render_widget(Paragraph::new(one), inner);
         return;
     }
     // two columns, split where a place starts, near the middle
-    let half = (KEYS.len() + places) / 2;
+    let half = (keys.len() + places) / 2;
     let mut split = 0;
     let mut rows = 0;
-    for (i, k) in KEYS.iter().enumerate() {
-        if i == 0 || KEYS[i - 1].0 != k.0 {
+    for (i, k) in keys.iter().enumerate() {
+        if i == 0 || keys[i - 1].0 != k.0 {
             if rows >= half {
                 split = i;
                 break;
@@ -603,11 +578,11 @@ fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
     ])
     .areas(inner);
     f.render_widget(
-        Paragraph::new(help_lines(&KEYS[..split], a.width as usize)),
+        Paragraph::new(help_lines(&keys[..split], a.width as usize)),
         a,
     );
     f.render_widget(
-        Paragraph::new(help_lines(&KEYS[split..], b.width as usize)),
+        Paragraph::new(help_lines(&keys[split..], b.width as usize)),
         b,
     );
 }
