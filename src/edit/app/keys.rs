@@ -97,7 +97,7 @@ impl App {
         }
     }
 
-    fn ask_quit(&mut self) {
+    pub(super) fn ask_quit(&mut self) {
         if self.dirty() {
             self.mode = Mode::ConfirmQuit;
         } else {
@@ -130,7 +130,7 @@ impl App {
     }
 
     /// The actions that change no parameter.
-    fn act_view(&mut self, a: Action) {
+    pub(super) fn act_view(&mut self, a: Action) {
         let last_layer = || {
             self.slice
                 .result
@@ -229,7 +229,7 @@ impl App {
     }
 
     /// The typed line for the selected parameter, opened on its value.
-    fn type_value(&mut self) {
+    pub(super) fn type_value(&mut self) {
         let buf = self
             .fields()
             .get(self.field)
@@ -247,7 +247,7 @@ impl App {
     }
 
     /// The layer browser to the next pause (around to the first).
-    fn next_pause(&mut self) {
+    pub(super) fn next_pause(&mut self) {
         if let Some(s) = &self.slice.result {
             let pauses = &s.paths.pauses_after;
             if let Some(&next) = pauses
@@ -260,21 +260,21 @@ impl App {
         }
     }
 
-    fn zoom(&mut self, f: f64) {
+    pub(super) fn zoom(&mut self, f: f64) {
         self.view.zoom = (self.view.zoom * f).clamp(ZOOM.0, ZOOM.1);
         if (self.view.zoom - 1.0).abs() < 1e-9 {
             self.view.pan = DVec2::ZERO;
         }
     }
 
-    fn select(&mut self, i: usize) {
+    pub(super) fn select(&mut self, i: usize) {
         if i != self.sel {
             self.sel = i;
             self.field = 0;
         }
     }
 
-    fn key_menu(&mut self, k: KeyEvent, i: usize) {
+    pub(super) fn key_menu(&mut self, k: KeyEvent, i: usize) {
         let n = r::RULE_NAMES.len();
         match k.code {
             KeyCode::Up | KeyCode::Char('k') => self.mode = Mode::AddRule((i + n - 1) % n),
@@ -294,7 +294,7 @@ impl App {
         }
     }
 
-    fn key_input(&mut self, k: KeyEvent, purpose: Purpose, mut buf: String) {
+    pub(super) fn key_input(&mut self, k: KeyEvent, purpose: Purpose, mut buf: String) {
         match k.code {
             KeyCode::Esc => {
                 self.mode = Mode::Normal;

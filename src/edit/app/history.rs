@@ -1,0 +1,350 @@
+//! Changes to the design: every edit is validated and built (in the
+//! background past [`App::build_wait`]), then committed as one undoable
+//! step and written to the recovery file.
+
+use std::sync::{Arc, mpsc};
+use std::time::Instant;
+
+use super::{App, Level, Mode, PendingBuild, Snapshot, describe, new_rule, recovery};
+use crate::design::{self, Built, Stage};
+use crate::edit::fields::{self, Change, Entry};
+use crate::pattern::Pattern;
+
+impl App {
+    /// Install a new pattern: validate it, rebuild the stages it
+    /// reaches, write the recovery file and start its check. Returns the
+    /// pattern it replaced.
+    pub(super) fn accept(&mut self, new: Pattern, sel: usize) -> Result<Pattern, String> {
+        self.validate_new(&new)?;
+        let r = design::rebuild(&self.pattern, &new, &self.built);
+        self.install(new, sel, r)
+    }
+
+    pub(super) fn validate_new(&self, new: &Pattern) -> Result<(), String> {
+        match crate::pattern::validate::validate(new).first() {
+            Some(p) => Err(describe(p, new)),
+            None => Ok(()),
+        }
+    }
+
+    /// Install `new` with its build (or say why its build failed).
+    pub(super) fn install(
+        &mut self,
+        new: Pattern,
+        sel: usize,
+        r: Result<(Arc<Built>, Stage), crate::error::Problem>,
+    ) -> Result<Pattern, String> {
+        let (built, stage) = r.map_err(|p| describe(&p, &new))?;
+        // the relief's own checks, without building the mesh
+        crate::relief::check_settings(&built.layout, &new.relief)
+            .map_err(|p| describe(&p, &new))?;
+        let old = std::mem::replace(&mut self.pattern, new);
+        self.built = built;
+        self.last_stage = stage;
+        self.generation += 1;
+        self.sel = sel.min(self.entries().len() - 1);
+        self.field = self.field.min(self.fields().len().saturating_sub(1));
+        self.write_recovery();
+        self.request_check();
+        Ok(old)
+    }
+
+    /// Build `new` on a thread, waiting for it up to [`App::build_wait`]:
+    /// the build, or its receiver when it goes on in the background.
+    #[allow(clippy::type_complexity)]
+    pub(super) fn build_bounded(
+        &self,
+        new: &Pattern,
+    ) -> Result<
+        Result<(Arc<Built>, Stage), crate::error::Problem>,
+        mpsc::Receiver<Result<(Arc<Built>, Stage), crate::error::Problem>>,
+    > {
+        let Some(wait) = self.build_wait else {
+            return Ok(design::rebuild(&self.pattern, new, &self.built));
+        };
+        let (tx, rx) = mpsc::channel();
+        let (old, new, prev) = (self.pattern.clone(), new.clone(), self.built.clone());
+        std::thread::spawn(move || {
+            let _ = tx.send(design::rebuild(&old, &new, &prev));
+        });
+        if wait.is_zero() {
+            return Err(rx);
+        }
+        match rx.recv_timeout(wait) {
+            Ok(r) => Ok(r),
+            Err(_) => Err(rx),
+        }
+    }
+
+    /// The background build, if it is done: installed, or its error said
+    /// (and a typed line it came from reopened). True when it ended.
+    pub(super) fn finish_pending(&mut self) -> bool {
+        let Some(pb) = &self.pending else {
+            return false;
+        };
+        let r = match pb.rx.try_recv() {
+            Ok(r) => r,
+            Err(mpsc::TryRecvError::Empty) => return false,
+            Err(mpsc::TryRecvError::Disconnected) => Err(crate::error::Problem::new(
+                Vec::new(),
+                "the build stopped unexpectedly",
+            )),
+        };
+        let Some(pb) = self.pending.take() else {
+            return false;
+        };
+        let seconds = pb.started.elapsed().as_secs_f64();
+        match self.install(pb.new, pb.sel, r) {
+            Ok(old) => {
+                self.push_undo(old, pb.from, &pb.what);
+                self.say(format!("{} (built in {seconds:.1} s)", pb.what));
+            }
+            Err(e) => {
+                self.say_error(e.clone());
+                if let Some(Mode::Input { purpose, buf, .. }) = pb.retry {
+                    self.mode = Mode::Input {
+                        purpose,
+                        buf,
+                        error: Some(e),
+                    };
+                }
+            }
+        }
+        true
+    }
+
+    /// Drop the edit whose build goes on in the background.
+    pub fn cancel_pending(&mut self) {
+        if let Some(pb) = self.pending.take() {
+            self.say(format!("cancelled: {} (the design is as it was)", pb.what));
+        }
+    }
+
+    pub(super) fn push_undo(&mut self, old: Pattern, (sel, field): (usize, usize), what: &str) {
+        self.undo.push(Snapshot {
+            pattern: old,
+            sel,
+            field,
+            what: what.to_string(),
+        });
+        self.redo.clear();
+    }
+
+    pub(super) fn write_recovery(&mut self) {
+        let Some(rp) = self.recovery.clone() else {
+            return;
+        };
+        if !self.dirty() {
+            recovery::remove(&rp);
+        } else if let Err(e) = recovery::write(&rp, &self.pattern) {
+            self.say_error(format!("cannot write the recovery file: {e}"));
+        }
+    }
+
+    /// Try a new pattern and keep it undoably, or say why not. A build
+    /// that outlasts [`App::build_wait`] goes on in the background (see
+    /// [`App::pending`]); that counts as taken.
+    pub(super) fn commit(&mut self, new: Pattern, what: &str, sel: usize) -> bool {
+        if new == self.pattern {
+            return false;
+        }
+        let from = (self.sel, self.field);
+        let r = self.validate_new(&new).map(|()| self.build_bounded(&new));
+        match r {
+            Ok(Ok(built)) => match self.install(new, sel, built) {
+                Ok(old) => {
+                    self.push_undo(old, from, what);
+                    if !matches!(self.status, Some((_, Level::Error))) {
+                        self.say(what.to_string());
+                    }
+                    true
+                }
+                Err(e) => {
+                    self.say_error(e);
+                    false
+                }
+            },
+            Ok(Err(rx)) => {
+                self.pending = Some(PendingBuild {
+                    rx,
+                    new,
+                    sel,
+                    from,
+                    what: what.to_string(),
+                    retry: matches!(self.mode, Mode::Input { .. }).then(|| self.mode.clone()),
+                    started: Instant::now(),
+                });
+                self.say(format!(
+                    "building: {what} (the last design stays on screen; Esc cancels)"
+                ));
+                true
+            }
+            Err(e) => {
+                self.say_error(e);
+                false
+            }
+        }
+    }
+
+    pub fn undo(&mut self) {
+        self.step_history(true);
+    }
+
+    pub fn redo(&mut self) {
+        self.step_history(false);
+    }
+
+    pub(super) fn step_history(&mut self, back: bool) {
+        let from = if back { &mut self.undo } else { &mut self.redo };
+        let Some(snap) = from.pop() else {
+            self.say(if back {
+                "nothing to undo"
+            } else {
+                "nothing to redo"
+            });
+            return;
+        };
+        let (s, f) = (self.sel, self.field);
+        let what = snap.what.clone();
+        match self.accept(snap.pattern, snap.sel) {
+            Ok(old) => {
+                self.field = snap.field.min(self.fields().len().saturating_sub(1));
+                let back_snap = Snapshot {
+                    pattern: old,
+                    sel: s,
+                    field: f,
+                    what: what.clone(),
+                };
+                if back {
+                    self.redo.push(back_snap);
+                    self.say(format!("undid: {what}"));
+                } else {
+                    self.undo.push(back_snap);
+                    self.say(format!("redid: {what}"));
+                }
+            }
+            Err(e) => self.say_error(e),
+        }
+    }
+
+    /// The rule index at or after which a new rule goes.
+    pub(super) fn insert_at(&self) -> usize {
+        match self.entry() {
+            Entry::Primitive => 0,
+            Entry::Rule(i) => i + 1,
+            _ => self.pattern.rules.len(),
+        }
+    }
+
+    /// Add a rule of Table 1 (by its index in [`r::RULE_NAMES`]) below the
+    /// selected entry.
+    pub fn add_rule(&mut self, which: usize) {
+        let rule = new_rule(which, &self.pattern);
+        let at = self.insert_at();
+        let mut p = self.pattern.clone();
+        let name = rule.name();
+        p.rules.insert(at, rule);
+        self.field = 0;
+        self.commit(p, &format!("added rule {} ({name})", at + 1), at + 1);
+    }
+
+    pub fn delete_rule(&mut self) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error(
+                "only rules can be deleted (the primitive, tiling, relief and print stay)",
+            );
+            return;
+        };
+        let mut p = self.pattern.clone();
+        let rule = p.rules.remove(i);
+        // the next rule takes its place, or the one above when it was last
+        let sel = self.sel.min(p.rules.len()).max(1.min(p.rules.len()));
+        self.commit(p, &format!("deleted rule {} ({})", i + 1, rule.name()), sel);
+    }
+
+    pub fn duplicate_rule(&mut self) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error("select a rule to duplicate");
+            return;
+        };
+        let mut p = self.pattern.clone();
+        let rule = p.rules[i].clone();
+        let name = rule.name();
+        p.rules.insert(i + 1, rule);
+        self.commit(
+            p,
+            &format!("duplicated rule {} ({name})", i + 1),
+            self.sel + 1,
+        );
+    }
+
+    /// Move the selected rule up (`-1`) or down (`1`).
+    pub fn move_rule(&mut self, d: i32) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error("select a rule to move");
+            return;
+        };
+        let j = i as i64 + d as i64;
+        if j < 0 || j >= self.pattern.rules.len() as i64 {
+            self.say("the rule is already at that end of the stack");
+            return;
+        }
+        let j = j as usize;
+        let mut p = self.pattern.clone();
+        p.rules.swap(i, j);
+        let name = p.rules[j].name();
+        self.commit(p, &format!("moved rule {name} to {}", j + 1), j + 1);
+    }
+
+    pub fn toggle_rule(&mut self) {
+        let Entry::Rule(i) = self.entry() else {
+            self.say_error("only rules switch on and off");
+            return;
+        };
+        let mut p = self.pattern.clone();
+        let on = !p.rules[i].enabled();
+        p.rules[i].set_enabled(on);
+        let name = p.rules[i].name();
+        let state = if on { "on" } else { "off" };
+        self.commit(p, &format!("rule {} ({name}) {state}", i + 1), self.sel);
+    }
+
+    /// Change the selected field.
+    pub fn change_field(&mut self, c: Change) -> Result<(), String> {
+        let e = self.entry();
+        let all = self.fields();
+        let Some(f) = all.get(self.field).copied() else {
+            return Err("this entry has no parameters".into());
+        };
+        let mut t = e.table(&self.pattern);
+        fields::change(&mut t, &f, &all, &c)?;
+        if f.path.ends_with("shape")
+            && let Some(k) = fields::get(&t, f.path)
+                .and_then(|v| v.as_str())
+                .map(str::to_owned)
+        {
+            let prefix = f
+                .path
+                .strip_suffix("shape")
+                .unwrap_or("")
+                .trim_end_matches('.');
+            fields::reshape(&mut t, prefix, &k);
+        }
+        let mut p = self.pattern.clone();
+        e.store(&mut p, t)
+            .map_err(|m| format!("{}: {m}", self.entry_title(e)))?;
+        let shown = fields::current(&e.table(&p), &f)
+            .map(|v| fields::show(&v))
+            .unwrap_or("—".into());
+        let what = format!("{}: {} = {shown}", self.entry_title(e), f.path);
+        if p == self.pattern {
+            return Ok(());
+        }
+        let sel = self.sel;
+        if self.commit(p, &what, sel) {
+            Ok(())
+        } else {
+            Err(self.status.clone().map(|s| s.0).unwrap_or_default())
+        }
+    }
+}

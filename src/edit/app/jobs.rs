@@ -1,0 +1,310 @@
+//! The work off the key path: the checks on a worker thread that always
+//! takes the newest design, and slicing on a thread of its own.
+
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, mpsc};
+use std::time::{Duration, Instant};
+
+use super::{App, CHECK_DELAY, Checked, Running, Sliced, describe};
+use crate::check::{self, Report};
+use crate::design::Built;
+use crate::files::write_atomic;
+use crate::pattern::Pattern;
+use crate::profile::Profiles;
+use crate::slice::read::Toolpaths;
+
+pub(super) struct CheckJob {
+    generation: u64,
+    pattern: Pattern,
+    built: Arc<Built>,
+}
+
+/// The check worker: one thread, always the newest job.
+pub(super) struct Worker {
+    jobs: mpsc::Sender<CheckJob>,
+    done: mpsc::Receiver<(u64, Result<Report, String>)>,
+}
+
+impl Worker {
+    pub(super) fn start() -> Worker {
+        let (jobs, rx) = mpsc::channel::<CheckJob>();
+        let (tx, done) = mpsc::channel();
+        std::thread::spawn(move || {
+            // one thread for the checks, so the keys keep the other cores
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().ok();
+            while let Ok(mut job) = rx.recv() {
+                while let Ok(newer) = rx.try_recv() {
+                    job = newer;
+                }
+                let run = || {
+                    check::against_pattern(&job.pattern, &job.built, None, None)
+                        .map_err(|p| p.message)
+                };
+                let r = match &pool {
+                    Some(p) => p.install(run),
+                    None => run(),
+                };
+                if tx.send((job.generation, r)).is_err() {
+                    break;
+                }
+            }
+        });
+        Worker { jobs, done }
+    }
+}
+
+impl App {
+    /// Take finished background work. True when something changed.
+    pub fn poll(&mut self) -> bool {
+        let mut changed = self.finish_pending();
+        if self.check_due.is_some_and(|t| Instant::now() >= t) {
+            self.send_check();
+        }
+        while let Ok((generation, r)) = self.worker.done.try_recv() {
+            if generation == self.generation {
+                self.checked = Checked {
+                    generation,
+                    report: Some(r),
+                };
+                changed = true;
+            }
+        }
+        if let Some(run) = &self.slice.running {
+            match run.rx.try_recv() {
+                Ok(r) => {
+                    self.slice.running = None;
+                    match r {
+                        Ok(s) => {
+                            self.slice.layer = s.paths.pauses_after.first().copied().unwrap_or(0);
+                            self.say(format!(
+                                "sliced: {} layers, {} , {:.2} m of filament, in {:.1} s",
+                                s.output.layers,
+                                crate::slice::gcode::duration(s.output.time),
+                                s.output.filament / 1000.0,
+                                s.seconds
+                            ));
+                            self.slice.result = Some(s);
+                            self.slice.error = None;
+                        }
+                        Err(e) => {
+                            self.slice.error = Some(e.clone());
+                            self.say_error(e);
+                        }
+                    }
+                    changed = true;
+                }
+                Err(mpsc::TryRecvError::Empty) => changed = true, // progress moves
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    self.slice.running = None;
+                    self.say_error("slicing stopped unexpectedly");
+                    changed = true;
+                }
+            }
+        }
+        changed
+    }
+
+    /// Wait (up to `timeout`) until the check of the current design and any
+    /// running slice have finished. For tests and scripts.
+    pub fn settle(&mut self, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        loop {
+            self.poll();
+            let checked =
+                self.checked.generation == self.generation && self.checked.report.is_some();
+            if checked && self.slice.running.is_none() {
+                return true;
+            }
+            if Instant::now() > end {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+
+    /// Ask for the current design's check. It starts once the keys have
+    /// paused for [`CHECK_DELAY`], so a run of nudges is not slowed by
+    /// checks of designs that are already gone.
+    pub(super) fn request_check(&mut self) {
+        self.check_due = Some(Instant::now() + CHECK_DELAY);
+    }
+
+    pub(super) fn send_check(&mut self) {
+        self.check_due = None;
+        let _ = self.worker.jobs.send(CheckJob {
+            generation: self.generation,
+            pattern: self.pattern.clone(),
+            built: self.built.clone(),
+        });
+    }
+
+    /// The check results for the current design, if they are in.
+    pub fn report(&self) -> Option<&Result<Report, String>> {
+        (self.checked.generation == self.generation)
+            .then_some(self.checked.report.as_ref())
+            .flatten()
+    }
+
+    /// Start slicing the current design in the background.
+    pub fn start_slice(&mut self) {
+        if self.slice.running.is_some() {
+            self.say("already slicing");
+            return;
+        }
+        let done = Arc::new(AtomicUsize::new(0));
+        let total = Arc::new(AtomicUsize::new(0));
+        let (tx, rx) = mpsc::channel();
+        let (pattern, built, generation) =
+            (self.pattern.clone(), self.built.clone(), self.generation);
+        let (d, t) = (done.clone(), total.clone());
+        let file = self.file_name();
+        std::thread::spawn(move || {
+            let started = Instant::now();
+            let r = slice_design(&pattern, &built, &file, &d, &t).map(
+                |(output, paths, material, printer, width, fit)| Sliced {
+                    width,
+                    fit,
+                    output,
+                    bounds: paths.frame(),
+                    paths,
+                    material,
+                    printer,
+                    generation,
+                    seconds: started.elapsed().as_secs_f64(),
+                },
+            );
+            let _ = tx.send(r);
+        });
+        self.slice.running = Some(Running {
+            done,
+            total,
+            started: Instant::now(),
+            rx,
+        });
+        self.slice.error = None;
+        self.say("slicing ...");
+    }
+
+    /// Write the sliced G-code.
+    pub fn write_gcode(&mut self, path: &Path) -> bool {
+        let Some(s) = &self.slice.result else {
+            self.say_error("nothing sliced yet: press Enter to slice");
+            return false;
+        };
+        let inputs: Vec<&Path> = self.path.as_deref().into_iter().collect();
+        let r = crate::output::guard(path, &inputs, crate::output::Kind::Gcode, false)
+            .and_then(|()| write_atomic(path, s.output.gcode.as_bytes()));
+        match r {
+            Ok(()) => {
+                self.say(format!("wrote {}", path.display()));
+                true
+            }
+            Err(e) => {
+                self.say_error(format!("not written: {e}"));
+                false
+            }
+        }
+    }
+
+    /// The G-code file name offered by default.
+    pub fn gcode_name(&self) -> String {
+        match &self.path {
+            Some(p) => p.with_extension("gcode").display().to_string(),
+            None => "pattern.gcode".into(),
+        }
+    }
+
+    /// Cycle the print section's material or printer through the known
+    /// profiles.
+    pub fn cycle_profile(&mut self, printer: bool) {
+        let prof = Profiles::cached();
+        let names: Vec<String> = if printer {
+            prof.printers
+                .iter()
+                .map(|x| x.profile.name.clone())
+                .collect()
+        } else {
+            prof.materials
+                .iter()
+                .map(|x| x.profile.name.clone())
+                .collect()
+        };
+        if names.is_empty() {
+            return;
+        }
+        let mut p = self.pattern.clone();
+        let slot = if printer {
+            &mut p.print.printer
+        } else {
+            &mut p.print.material
+        };
+        let dflt = if printer {
+            crate::profile::DEFAULT_PRINTER
+        } else {
+            crate::profile::DEFAULT_MATERIAL
+        };
+        let cur = slot.clone().unwrap_or_else(|| dflt.to_string());
+        let i = names
+            .iter()
+            .position(|n| *n == cur)
+            .map_or(0, |i| (i + 1) % names.len());
+        *slot = Some(names[i].clone());
+        let what = format!(
+            "print: {} = {}",
+            if printer { "printer" } else { "material" },
+            names[i]
+        );
+        let sel = self.sel;
+        self.commit(p, &what, sel);
+    }
+}
+
+/// What a slice in the editor gives: the G-code, the toolpaths drawn from
+/// the plan, the material and printer names, the nominal width and the
+/// fit of the layers above the fabric.
+type Slice = (
+    crate::slice::gcode::Output,
+    Toolpaths,
+    String,
+    String,
+    f64,
+    crate::slice::report::Fit,
+);
+
+/// Relief, the slicing setup the command line uses (the pattern's print
+/// section and its profiles), the plan, its G-code and its toolpaths.
+fn slice_design(
+    p: &Pattern,
+    b: &Built,
+    file: &str,
+    done: &Arc<AtomicUsize>,
+    total: &Arc<AtomicUsize>,
+) -> Result<Slice, String> {
+    let mesh = crate::relief::build(&b.layout, &p.relief).map_err(|e| describe(&e, p))?;
+    let profiles = Profiles::discover().map_err(|e| e.to_string())?;
+    let su = crate::slice::setup::setup(
+        &profiles,
+        Some(&p.print),
+        &crate::slice::setup::Overrides::default(),
+        file,
+    )
+    .map_err(|e| e.to_string())?;
+    let tick = |k: usize, n: usize| {
+        done.store(k, Ordering::Relaxed);
+        total.store(n, Ordering::Relaxed);
+    };
+    let plan = crate::slice::plan::plan(&mesh, &su.settings, su.material, su.printer, &tick)
+        .map_err(|e| describe(&e, p))?;
+    let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)
+        .map_err(|e| describe(&e, p))?;
+    let fit = crate::slice::report::above_fabric(&plan, &crate::slice::report::plan_fits(&plan));
+    Ok((
+        o,
+        plan.toolpaths(),
+        su.material.name.clone(),
+        su.printer.name.clone(),
+        su.settings.width,
+        fit,
+    ))
+}
