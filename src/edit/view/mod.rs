@@ -12,14 +12,20 @@ use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Wrap};
+use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use super::app::{App, Focus, Level, Mode, Purpose};
 use super::fields::{self, Entry, Kind};
 use crate::export::preview::{self, Options, Style as PStyle};
 use crate::geom::poly::BBox;
 use crate::pattern::Rule;
-use crate::pattern::rule::RULE_NAMES;
+
+mod overlay;
+mod slicing;
+
+pub use overlay::keys;
+use overlay::{draw_help, draw_menu, draw_recover};
+use slicing::{draw_layers, draw_slice_info};
 
 /// Colours on or off (off for `NO_COLOR`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,48 +74,6 @@ impl Theme {
         }
     }
 }
-
-/// The help's rows (place, keys, what they do), from the keymap the
-/// handlers use.
-pub fn keys() -> Vec<(&'static str, &'static str, &'static str)> {
-    super::keymap::help_rows()
-        .map(|r| (r.place.name(), r.keys, r.help))
-        .collect()
-}
-
-/// The help as lines: a heading for each place, then its keys.
-fn help_lines(keys: &[(&str, &str, &str)], w: usize) -> Vec<Line<'static>> {
-    let kw = 15.min(w / 2);
-    let mut out = Vec::new();
-    let mut ctx = "";
-    for (c, k, what) in keys {
-        if *c != ctx {
-            ctx = c;
-            out.push(Line::styled(
-                c.to_string(),
-                Style::default().add_modifier(Modifier::BOLD | Modifier::UNDERLINED),
-            ));
-        }
-        out.push(Line::from(vec![
-            Span::styled(fit(k, kw), Style::default().add_modifier(Modifier::BOLD)),
-            Span::raw(fit(what, w.saturating_sub(kw))),
-        ]));
-    }
-    out
-}
-
-/// What Table 1 calls each rule, for the add menu.
-const RULE_HELP: [&str; 9] = [
-    "R1 replace: another primitive in each shape's frame",
-    "R2 add: a new element at a centre, vertex or edge",
-    "R3 scale: by λx, λy about a pivot",
-    "R4 mirror: about X, Y or a line",
-    "R5 repeat: N units, each moved, turned, scaled",
-    "R6 rotate: by θ about a pivot",
-    "R7 skew: shear by Hx, Hy",
-    "R8 screen: keep the shapes inside Ω",
-    "R9 bezier: a curve, or bend straight edges",
-];
 
 /// Draw the whole editor.
 pub fn draw(f: &mut Frame, app: &App, theme: Theme) {
@@ -538,231 +502,4 @@ fn centered(r: Rect, w: u16, h: u16) -> Rect {
         width: w,
         height: h,
     }
-}
-
-fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
-    let box_ = centered(r, 84, r.height);
-    f.render_widget(Clear, box_);
-    let block = theme.block("keys (any key closes)".into(), true);
-    let inner = block.inner(box_);
-    f.render_widget(block, box_);
-    let keys = keys();
-    let places = keys
-        .iter()
-        .map(|k| k.0)
-        .collect::<std::collections::BTreeSet<_>>()
-        .len();
-    let one = help_lines(&keys, inner.width as usize);
-    if one.len() <= inner.height as usize || inner.width < 60 {
-        f.render_widget(Paragraph::new(one), inner);
-        return;
-    }
-    // two columns, split where a place starts, near the middle
-    let half = (keys.len() + places) / 2;
-    let mut split = 0;
-    let mut rows = 0;
-    for (i, k) in keys.iter().enumerate() {
-        if i == 0 || keys[i - 1].0 != k.0 {
-            if rows >= half {
-                split = i;
-                break;
-            }
-            rows += 1;
-        }
-        rows += 1;
-    }
-    let [a, _, b] = Layout::horizontal([
-        Constraint::Fill(1),
-        Constraint::Length(2),
-        Constraint::Fill(1),
-    ])
-    .areas(inner);
-    f.render_widget(
-        Paragraph::new(help_lines(&keys[..split], a.width as usize)),
-        a,
-    );
-    f.render_widget(
-        Paragraph::new(help_lines(&keys[split..], b.width as usize)),
-        b,
-    );
-}
-
-fn draw_menu(f: &mut Frame, r: Rect, sel: usize, theme: Theme) {
-    let box_ = centered(r, 58, RULE_NAMES.len() as u16 + 2);
-    f.render_widget(Clear, box_);
-    let block = theme.block("add a rule".into(), true);
-    let inner = block.inner(box_);
-    f.render_widget(block, box_);
-    let lines: Vec<Line> = RULE_HELP
-        .iter()
-        .enumerate()
-        .map(|(i, h)| {
-            let t = fit(&format!("{} {h}", i + 1), inner.width as usize);
-            if i == sel {
-                Line::styled(t, theme.selected(true))
-            } else {
-                Line::raw(t)
-            }
-        })
-        .collect();
-    f.render_widget(Paragraph::new(lines), inner);
-}
-
-fn draw_recover(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
-    let box_ = centered(r, 60, 7);
-    f.render_widget(Clear, box_);
-    let block = theme.block("recover unsaved changes?".into(), true);
-    let inner = block.inner(box_);
-    f.render_widget(block, box_);
-    let file = app
-        .recovery
-        .as_ref()
-        .map_or(String::new(), |p| p.display().to_string());
-    let text = vec![
-        Line::raw(format!(
-            "A previous session of {} ended with",
-            app.file_name()
-        )),
-        Line::raw("unsaved changes. They are kept in"),
-        Line::styled(file, theme.dim()),
-        Line::styled(
-            "r recover them · d discard them",
-            Style::default().add_modifier(Modifier::BOLD),
-        ),
-    ];
-    f.render_widget(Paragraph::new(text).wrap(Wrap { trim: false }), inner);
-}
-
-fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
-    let block = theme.block("slice".into(), true);
-    let inner = block.inner(r);
-    f.render_widget(block, r);
-    let p = &app.pattern.print;
-    let mut lines = vec![
-        Line::raw(format!(
-            "material  {}",
-            p.material
-                .as_deref()
-                .unwrap_or(crate::profile::DEFAULT_MATERIAL)
-        )),
-        Line::raw(format!(
-            "printer   {}",
-            p.printer
-                .as_deref()
-                .unwrap_or(crate::profile::DEFAULT_PRINTER)
-        )),
-        Line::raw(format!(
-            "adhesion  {} mm",
-            fields::fmt_num(p.adhesion_height)
-        )),
-        Line::raw(format!(
-            "fabric    {} mm",
-            fields::fmt_num(p.fabric_thickness)
-        )),
-        Line::raw(""),
-    ];
-    if let Some(s) = &app.slice.result {
-        let o = &s.output;
-        let stale = s.generation != app.generation;
-        lines.extend([
-            Line::raw(format!("layers    {}", o.layers)),
-            Line::raw(format!(
-                "time      {}",
-                crate::slice::gcode::duration(o.time)
-            )),
-            Line::raw(format!(
-                "filament  {:.2} m, {:.1} g",
-                o.filament / 1000.0,
-                o.mass
-            )),
-            Line::raw(format!(
-                "pauses    after layer {}",
-                s.paths
-                    .pauses_after
-                    .iter()
-                    .map(|i| (i + 1).to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )),
-            Line::raw(format!("overfill  {:.1} %", s.fit.overfill_ratio() * 100.0)),
-            Line::raw(format!("voids     {:.1} %", s.fit.void_ratio() * 100.0)),
-            Line::raw(format!("sliced in {:.1} s", s.seconds)),
-        ]);
-        if stale {
-            lines.push(Line::styled(
-                "design changed: Enter slices again",
-                theme.fg(Color::Yellow),
-            ));
-        }
-    } else if let Some(e) = &app.slice.error {
-        lines.push(Line::styled(e.clone(), theme.fg(Color::Red)));
-    } else if app.slice.running.is_none() {
-        lines.push(Line::raw("Enter slices the design"));
-    }
-    let n = lines.len() as u16;
-    f.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
-    if let Some(run) = &app.slice.running {
-        let done = run.done.load(std::sync::atomic::Ordering::Relaxed);
-        let total = run.total.load(std::sync::atomic::Ordering::Relaxed);
-        let ratio = if total == 0 {
-            0.0
-        } else {
-            done as f64 / total as f64
-        };
-        let g = Rect {
-            y: inner.y + n.min(inner.height.saturating_sub(1)),
-            height: 1,
-            ..inner
-        };
-        let gauge = Gauge::default()
-            .gauge_style(theme.fg(Color::Cyan))
-            .ratio(ratio.clamp(0.0, 1.0))
-            .label(format!(
-                "{done}/{total} layers · {:.1} s",
-                run.started.elapsed().as_secs_f64()
-            ));
-        f.render_widget(gauge, g);
-    }
-}
-
-fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
-    let Some(s) = &app.slice.result else {
-        let block = theme.block("layers".into(), false);
-        f.render_widget(block, r);
-        return;
-    };
-    let layers = &s.paths.layers;
-    let i = app.slice.layer.min(layers.len().saturating_sub(1));
-    let Some(l) = layers.get(i) else {
-        f.render_widget(theme.block("layers: none".into(), false), r);
-        return;
-    };
-    let pause = s.paths.pauses_after.contains(&i);
-    let title = format!(
-        "layer {}/{} · z {} mm{}",
-        i + 1,
-        layers.len(),
-        fields::fmt_num(l.z),
-        if pause {
-            " · PAUSE after this layer: lay the fabric"
-        } else {
-            ""
-        }
-    );
-    let block = if pause {
-        Block::bordered()
-            .title(title)
-            .border_style(theme.fg(Color::Yellow).add_modifier(Modifier::BOLD))
-    } else {
-        theme.block(title, false)
-    };
-    let inner = block.inner(r);
-    f.render_widget(block, r);
-    let o = Options {
-        style: PStyle::Braille,
-        cols: inner.width as usize,
-        rows: inner.height as usize,
-    };
-    let lines = preview::render_beads(&l.paths, &l.widths, s.width, s.bounds, o);
-    draw_raster(f, inner, lines, theme);
 }

@@ -1,0 +1,147 @@
+//! What opens over the panels: the help (drawn from the keymap), the
+//! add-rule menu and the recovery question.
+
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Clear, Paragraph, Wrap};
+
+use super::{Theme, centered, fit};
+use crate::edit::app::App;
+use crate::pattern::rule::RULE_NAMES;
+
+/// The help's rows (place, keys, what they do), from the keymap the
+/// handlers use.
+pub fn keys() -> Vec<(&'static str, &'static str, &'static str)> {
+    crate::edit::keymap::help_rows()
+        .map(|r| (r.place.name(), r.keys, r.help))
+        .collect()
+}
+
+/// The help as lines: a heading for each place, then its keys.
+fn help_lines(keys: &[(&str, &str, &str)], w: usize) -> Vec<Line<'static>> {
+    let kw = 15.min(w / 2);
+    let mut out = Vec::new();
+    let mut ctx = "";
+    for (c, k, what) in keys {
+        if *c != ctx {
+            ctx = c;
+            out.push(Line::styled(
+                c.to_string(),
+                Style::default().add_modifier(Modifier::BOLD | Modifier::UNDERLINED),
+            ));
+        }
+        out.push(Line::from(vec![
+            Span::styled(fit(k, kw), Style::default().add_modifier(Modifier::BOLD)),
+            Span::raw(fit(what, w.saturating_sub(kw))),
+        ]));
+    }
+    out
+}
+
+/// What Table 1 calls each rule, for the add menu.
+const RULE_HELP: [&str; 9] = [
+    "R1 replace: another primitive in each shape's frame",
+    "R2 add: a new element at a centre, vertex or edge",
+    "R3 scale: by λx, λy about a pivot",
+    "R4 mirror: about X, Y or a line",
+    "R5 repeat: N units, each moved, turned, scaled",
+    "R6 rotate: by θ about a pivot",
+    "R7 skew: shear by Hx, Hy",
+    "R8 screen: keep the shapes inside Ω",
+    "R9 bezier: a curve, or bend straight edges",
+];
+
+pub(super) fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
+    let box_ = centered(r, 84, r.height);
+    f.render_widget(Clear, box_);
+    let block = theme.block("keys (any key closes)".into(), true);
+    let inner = block.inner(box_);
+    f.render_widget(block, box_);
+    let keys = keys();
+    let places = keys
+        .iter()
+        .map(|k| k.0)
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    let one = help_lines(&keys, inner.width as usize);
+    if one.len() <= inner.height as usize || inner.width < 60 {
+        f.render_widget(Paragraph::new(one), inner);
+        return;
+    }
+    // two columns, split where a place starts, near the middle
+    let half = (keys.len() + places) / 2;
+    let mut split = 0;
+    let mut rows = 0;
+    for (i, k) in keys.iter().enumerate() {
+        if i == 0 || keys[i - 1].0 != k.0 {
+            if rows >= half {
+                split = i;
+                break;
+            }
+            rows += 1;
+        }
+        rows += 1;
+    }
+    let [a, _, b] = Layout::horizontal([
+        Constraint::Fill(1),
+        Constraint::Length(2),
+        Constraint::Fill(1),
+    ])
+    .areas(inner);
+    f.render_widget(
+        Paragraph::new(help_lines(&keys[..split], a.width as usize)),
+        a,
+    );
+    f.render_widget(
+        Paragraph::new(help_lines(&keys[split..], b.width as usize)),
+        b,
+    );
+}
+
+pub(super) fn draw_menu(f: &mut Frame, r: Rect, sel: usize, theme: Theme) {
+    let box_ = centered(r, 58, RULE_NAMES.len() as u16 + 2);
+    f.render_widget(Clear, box_);
+    let block = theme.block("add a rule".into(), true);
+    let inner = block.inner(box_);
+    f.render_widget(block, box_);
+    let lines: Vec<Line> = RULE_HELP
+        .iter()
+        .enumerate()
+        .map(|(i, h)| {
+            let t = fit(&format!("{} {h}", i + 1), inner.width as usize);
+            if i == sel {
+                Line::styled(t, theme.selected(true))
+            } else {
+                Line::raw(t)
+            }
+        })
+        .collect();
+    f.render_widget(Paragraph::new(lines), inner);
+}
+
+pub(super) fn draw_recover(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let box_ = centered(r, 60, 7);
+    f.render_widget(Clear, box_);
+    let block = theme.block("recover unsaved changes?".into(), true);
+    let inner = block.inner(box_);
+    f.render_widget(block, box_);
+    let file = app
+        .recovery
+        .as_ref()
+        .map_or(String::new(), |p| p.display().to_string());
+    let text = vec![
+        Line::raw(format!(
+            "A previous session of {} ended with",
+            app.file_name()
+        )),
+        Line::raw("unsaved changes. They are kept in"),
+        Line::styled(file, theme.dim()),
+        Line::styled(
+            "r recover them · d discard them",
+            Style::default().add_modifier(Modifier::BOLD),
+        ),
+    ];
+    f.render_widget(Paragraph::new(text).wrap(Wrap { trim: false }), inner);
+}

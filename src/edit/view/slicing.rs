@@ -1,0 +1,146 @@
+//! The slicing screen: the slice's numbers and one layer's beads.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier};
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Gauge, Paragraph, Wrap};
+
+use super::{Theme, draw_raster};
+use crate::edit::app::App;
+use crate::edit::fields;
+use crate::export::preview::{self, Options, Style as PStyle};
+
+pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let block = theme.block("slice".into(), true);
+    let inner = block.inner(r);
+    f.render_widget(block, r);
+    let p = &app.pattern.print;
+    let mut lines = vec![
+        Line::raw(format!(
+            "material  {}",
+            p.material
+                .as_deref()
+                .unwrap_or(crate::profile::DEFAULT_MATERIAL)
+        )),
+        Line::raw(format!(
+            "printer   {}",
+            p.printer
+                .as_deref()
+                .unwrap_or(crate::profile::DEFAULT_PRINTER)
+        )),
+        Line::raw(format!(
+            "adhesion  {} mm",
+            fields::fmt_num(p.adhesion_height)
+        )),
+        Line::raw(format!(
+            "fabric    {} mm",
+            fields::fmt_num(p.fabric_thickness)
+        )),
+        Line::raw(""),
+    ];
+    if let Some(s) = &app.slice.result {
+        let o = &s.output;
+        let stale = s.generation != app.generation;
+        lines.extend([
+            Line::raw(format!("layers    {}", o.layers)),
+            Line::raw(format!(
+                "time      {}",
+                crate::slice::gcode::duration(o.time)
+            )),
+            Line::raw(format!(
+                "filament  {:.2} m, {:.1} g",
+                o.filament / 1000.0,
+                o.mass
+            )),
+            Line::raw(format!(
+                "pauses    after layer {}",
+                s.paths
+                    .pauses_after
+                    .iter()
+                    .map(|i| (i + 1).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
+            Line::raw(format!("overfill  {:.1} %", s.fit.overfill_ratio() * 100.0)),
+            Line::raw(format!("voids     {:.1} %", s.fit.void_ratio() * 100.0)),
+            Line::raw(format!("sliced in {:.1} s", s.seconds)),
+        ]);
+        if stale {
+            lines.push(Line::styled(
+                "design changed: Enter slices again",
+                theme.fg(Color::Yellow),
+            ));
+        }
+    } else if let Some(e) = &app.slice.error {
+        lines.push(Line::styled(e.clone(), theme.fg(Color::Red)));
+    } else if app.slice.running.is_none() {
+        lines.push(Line::raw("Enter slices the design"));
+    }
+    let n = lines.len() as u16;
+    f.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+    if let Some(run) = &app.slice.running {
+        let done = run.done.load(std::sync::atomic::Ordering::Relaxed);
+        let total = run.total.load(std::sync::atomic::Ordering::Relaxed);
+        let ratio = if total == 0 {
+            0.0
+        } else {
+            done as f64 / total as f64
+        };
+        let g = Rect {
+            y: inner.y + n.min(inner.height.saturating_sub(1)),
+            height: 1,
+            ..inner
+        };
+        let gauge = Gauge::default()
+            .gauge_style(theme.fg(Color::Cyan))
+            .ratio(ratio.clamp(0.0, 1.0))
+            .label(format!(
+                "{done}/{total} layers · {:.1} s",
+                run.started.elapsed().as_secs_f64()
+            ));
+        f.render_widget(gauge, g);
+    }
+}
+
+pub(super) fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let Some(s) = &app.slice.result else {
+        let block = theme.block("layers".into(), false);
+        f.render_widget(block, r);
+        return;
+    };
+    let layers = &s.paths.layers;
+    let i = app.slice.layer.min(layers.len().saturating_sub(1));
+    let Some(l) = layers.get(i) else {
+        f.render_widget(theme.block("layers: none".into(), false), r);
+        return;
+    };
+    let pause = s.paths.pauses_after.contains(&i);
+    let title = format!(
+        "layer {}/{} · z {} mm{}",
+        i + 1,
+        layers.len(),
+        fields::fmt_num(l.z),
+        if pause {
+            " · PAUSE after this layer: lay the fabric"
+        } else {
+            ""
+        }
+    );
+    let block = if pause {
+        Block::bordered()
+            .title(title)
+            .border_style(theme.fg(Color::Yellow).add_modifier(Modifier::BOLD))
+    } else {
+        theme.block(title, false)
+    };
+    let inner = block.inner(r);
+    f.render_widget(block, r);
+    let o = Options {
+        style: PStyle::Braille,
+        cols: inner.width as usize,
+        rows: inner.height as usize,
+    };
+    let lines = preview::render_beads(&l.paths, &l.widths, s.width, s.bounds, o);
+    draw_raster(f, inner, lines, theme);
+}
