@@ -2,30 +2,58 @@
 //!
 //! Tessellated relief textures for 3-D printing onto fabric, after the
 //! rule-based workflow of the seed paper (shape grammar → tessellation →
-//! relief → printability → G-code). Each stage is a function from one plain
-//! value to the next:
+//! relief → printability → G-code). Each stage is a pure function from one
+//! plain value to the next, in its own folder (or file); the arrows only
+//! point down, and `tests/layers.rs` holds it so. This is the one drawing
+//! of the flow (the README links here).
 //!
 //! ```text
-//! pattern file (TOML) ── pattern::load ──▶ Pattern   S, L, R, I + tiling, relief, print
-//!        │ grammar::evaluate   the rule stack, top to bottom (R1..R9, Table 1)
-//!        ▼
-//!      Motif                   labelled outlines (lines + cubic Béziers), in mm
-//!        │ paint::motif_region fillets, strokes or fills, union (clipper2, µm)
-//!        ▼
-//!   MotifRegion                polygons with holes, integer µm
-//!        │ tiling::tile        lattice Δ = bbox + g, alternation, variation, trim
-//!        ▼
-//!     Layout                   placed tiles + overall region, integer µm
-//!        ├── preview           braille / ASCII raster
-//!        ├── svg               SVG export
-//!        └── stats             tile count, area, coverage, path length
+//! primitives   error · units (mm ⇄ integer µm) · files (text, TOML, atomic writes)
+//!              geom/ (clipper2 offsets and booleans, outlines, polygons,
+//!                     triangulation, centroid and hull, medial axis, hashing)
+//!
+//! pattern file (TOML)
+//!    │  pattern/load        parse (serde, unknown keys refused) + pattern/validate/;
+//!    │                      problems located to file:line:column and rule
+//!    ▼                      pattern/spec/: every field's kind, range, default, help
+//! Pattern                   S + I (primitive), L (labels), R (rules), tiling, relief, print
+//!    │  grammar/            the rule stack top to bottom: grammar/rules/{replace,add,
+//!    │                      scale,mirror,repeat,rotate,skew,screen,bezier}.rs; Table 1
+//!    ▼                      matrices in grammar/matrix.rs; each shape's trace
+//! Motif                     labelled outlines in mm: lines + cubic Béziers
+//!    │  paint               fillets, strokes (round/miter) or fills, union (µm)
+//!    ▼
+//! MotifRegion               polygons with holes, µm
+//!    │  tiling/             lattice (bbox + g), alternation, variation, fabric trim
+//!    ▼
+//! Layout ─ design           Built = motif + region + layout; the staged rebuild
+//!    │                      (design::rebuild) redoes only the stages an edit reached
+//!    │  relief/             pattern/resolve → extrude | loft | hollow, base plate
+//!    ▼
+//! Mesh                      mesh/: indexed triangles in mm; io (STL, OBJ), check,
+//!    │                      repair, section (plane cuts as µm polygons)
+//!    ├─ check/              printability: one file per check → Report of Violations
+//!    ├─ measure/            stats (tiles, area, coverage), metrics (Sa, Sq, Sdr, …)
+//!    ├─ export/             svg · scad (rebuilds the relief from the traces) ·
+//!    │                      openscad (runs it) · compare (mesh against mesh) · preview
+//!    ├─ pipeline            build → mesh → check, every problem located in the file
+//!    ├─ sweep               a parameter grid over the whole chain (rayon), CSV
+//!    │  slice/              layers (mesh/section) → paths (walls: loops + beads on the
+//!    │                      medial axis; skins, infill) → plan (order, travel, pauses,
+//!    ▼                      speeds; setup from profile) → gcode (text) · estimate · report
+//! G-code ── slice/read ──▶ the layers view of G-code from anywhere
+//!
+//! profile      material and printer profiles (embedded, then the user's)
+//! cli/         the commands (`src/main.rs` parses and dispatches only)
+//! edit/        the terminal editor: app/ (state: history, jobs, files, keys),
+//!              keymap (keys as data → Action), fields (stepping a field),
+//!              view/ (ratatui drawing), recovery, term (terminal loop)
 //! ```
 //!
-//! The later stages (relief mesh, check, slice, SCAD export) are drawn in
-//! the README's architecture section. The slicer runs layers → paths
-//! (each point with its bead width; `slice::walls` fits them to the part)
-//! → [`slice::plan::Plan`] → `slice::gcode::write`, which only writes text. [`edit`] is the terminal editor on
-//! top of them all: plain state, an update function from keys, and
+//! The slicer runs layers → paths (each point with its bead width;
+//! `slice::walls` fits them to the part) → [`slice::plan::Plan`] →
+//! `slice::gcode::write`, which only writes text. [`edit`] is the terminal
+//! editor on top of them all: plain state, actions from a keymap, and
 //! [`design::rebuild`] so an edit recomputes only the stages after it.
 //!
 //! Units: millimetres at every interface, integer micrometres at the

@@ -177,7 +177,7 @@ fn every_rule_of_table_1_can_be_added_and_builds() {
         );
         assert_eq!(
             a.pattern.rules[1].name(),
-            tessera::pattern::rule::RULE_NAMES[i]
+            tessera::pattern::spec::RULES[i].name
         );
         assert_eq!(a.last_stage, Stage::Grammar);
         // what the editor holds is a valid file

@@ -8,7 +8,7 @@ use super::Violation;
 use crate::design::Built;
 use crate::geom::poly::Polygon;
 
-/// Runs `local` once per group of copies ([`tile_groups`]) and places what
+/// Runs `local` once per group of copies (`tile_groups`) and places what
 /// it finds in every member of the group.
 pub fn each_distinct(
     b: &Built,

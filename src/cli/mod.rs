@@ -64,7 +64,7 @@ pub fn terminal_size() -> (usize, usize) {
     (80, 24)
 }
 
-/// The input files of a command, for [`guard`].
+/// The input files of a command, for [`crate::output::guard`].
 pub fn inputs(p: &Option<PathBuf>) -> Vec<&Path> {
     p.as_deref().into_iter().collect()
 }

@@ -7,7 +7,7 @@
 
 use toml::{Table, Value};
 
-pub use crate::pattern::spec::{Entry, Field, Kind, SHAPES, fields};
+pub use crate::pattern::spec::{Entry, Field, Kind, SHAPES, fields, fmt_num};
 
 /// The value at a dotted path.
 pub fn get<'a>(t: &'a Table, path: &str) -> Option<&'a Value> {
@@ -95,13 +95,6 @@ pub fn show(v: &Value) -> String {
         Value::Array(a) => format!("[{}]", a.iter().map(show).collect::<Vec<_>>().join(", ")),
         other => other.to_string(),
     }
-}
-
-/// A number with at most four decimals and no trailing zeros.
-pub fn fmt_num(f: f64) -> String {
-    let s = format!("{f:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
 }
 
 fn as_f64(v: &Value) -> Option<f64> {

@@ -265,7 +265,7 @@ pub fn same_region(a: &[Polygon], b: &[Polygon]) -> bool {
         })
 }
 
-/// Each polygon offset on its own with mitred joins ([`inflate_miter`]),
+/// Each polygon offset on its own with mitred joins (`inflate_miter`),
 /// by `delta` mm. The polygons must not overlap. Shrunk (delta < 0), the
 /// results are disjoint and equal those of offsetting all together;
 /// grown, neighbours' results may overlap, which is harmless where they

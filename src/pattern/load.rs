@@ -173,7 +173,7 @@ fn find_key<'a, 'i>(
 /// that does not exist, else the TOML hint.
 fn hint_for(message: &str) -> String {
     if message.contains("unknown variant") && message.contains("replace") {
-        return format!("valid rules: {}", super::rule::RULE_NAMES.join(", "));
+        return format!("valid rules: {}", super::spec::rule_names().join(", "));
     }
     files::toml_hint(message)
 }

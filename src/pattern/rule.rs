@@ -42,11 +42,6 @@ pub enum Rule {
     Bezier(Bezier),
 }
 
-/// The rule names, in Table 1 order.
-pub const RULE_NAMES: [&str; 9] = [
-    "replace", "add", "scale", "mirror", "repeat", "rotate", "skew", "screen", "bezier",
-];
-
 /// Which shapes a rule touches.
 #[derive(Clone, Copy, Debug)]
 pub struct Select<'a> {

@@ -1,11 +1,11 @@
 //! Relief (section 2.3): the 2-D layout becomes a closed solid, one file
 //! per kind of relief:
 //!
-//! - [`extrude`]: straight walls to the height h;
-//! - [`loft`]: a taper to a top scaled by `top_scale` about each piece's
+//! - `extrude`: straight walls to the height h;
+//! - `loft`: a taper to a top scaled by `top_scale` about each piece's
 //!   centroid, a chamfer of `chamfer` mm along the top edge, or a faceted
 //!   pyramid `roof` of that height over hole-free, star-shaped pieces;
-//! - [`hollow`]: walls `wall` mm thick around a cavity with a floor of the
+//! - `hollow`: walls `wall` mm thick around a cavity with a floor of the
 //!   same thickness, open at the top (`open_top`, default) or closed; with
 //!   `perforation = d` the closed top is pierced by round holes of diameter
 //!   d on a 2d grid, each clearing the walls by the wall thickness.
@@ -17,7 +17,7 @@
 //! region or tile, `base_thickness`, default 1 mm) runs [`BASE_MARGIN`]
 //! past the fabric or each tile, so the texture stands on it wholly inside
 //! its top face. Faces built here share their vertices exactly
-//! ([`faces`]), so the mesh is closed by construction; the tests check
+//! (`faces`), so the mesh is closed by construction; the tests check
 //! every fixture anyway.
 
 use glam::DVec2;

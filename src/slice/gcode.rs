@@ -344,7 +344,7 @@ fn fill_template(t: &str, m: &Material, p: &Printer, end_z: f64) -> String {
     .replace("{end_z}", &format!("{:.3}", end_z))
 }
 
-/// Slice `mesh` and write G-code: [`plan`] then [`write`]. `tick(done,
+/// Slice `mesh` and write G-code: [`plan`] then [`write()`]. `tick(done,
 /// total)` reports layers.
 pub fn slice(
     mesh: &Mesh,

@@ -73,7 +73,7 @@ impl Path {
 
 /// What a layer's walls leave, from its region alone: the wall loops and
 /// gap fill, and the area inside the walls for the skins and infill.
-/// Layers whose regions agree (within [`clip::SAME_UM`]) and whose heights
+/// Layers whose regions agree (within [`crate::geom::clip::SAME_UM`]) and whose heights
 /// are equal share one, as the layers of an extruded relief do.
 #[derive(Clone, Debug, Default)]
 pub struct Shell {

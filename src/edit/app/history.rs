@@ -236,7 +236,7 @@ impl App {
         }
     }
 
-    /// Add a rule of Table 1 (by its index in [`r::RULE_NAMES`]) below the
+    /// Add a rule of Table 1 (by its index in [`crate::pattern::spec::RULES`]) below the
     /// selected entry.
     pub fn add_rule(&mut self, which: usize) {
         let rule = new_rule(which, &self.pattern);

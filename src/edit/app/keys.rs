@@ -10,7 +10,6 @@ use glam::DVec2;
 use super::{App, Focus, Level, Mode, Purpose, ZOOM};
 use crate::edit::fields::{self, Change};
 use crate::edit::keymap::{self, Action, Place};
-use crate::pattern::rule as r;
 
 /// `i` moved by `d` within `0..n`, stopping at the ends.
 fn step(i: usize, d: i32, n: usize) -> usize {
@@ -275,7 +274,7 @@ impl App {
     }
 
     pub(super) fn key_menu(&mut self, k: KeyEvent, i: usize) {
-        let n = r::RULE_NAMES.len();
+        let n = crate::pattern::spec::RULES.len();
         match k.code {
             KeyCode::Up | KeyCode::Char('k') => self.mode = Mode::AddRule((i + n - 1) % n),
             KeyCode::Down | KeyCode::Char('j') => self.mode = Mode::AddRule((i + 1) % n),

@@ -21,10 +21,11 @@ use super::fields::{self, Entry, Field};
 use super::recovery;
 use crate::check::Report;
 use crate::design::{self, Built, Stage};
+use crate::pattern::Pattern;
 use crate::pattern::load::Source;
-use crate::pattern::rule::{self as r, Rule};
-use crate::pattern::{Pattern, Primitive, ShapeKind};
 use crate::slice::read::Toolpaths;
+
+pub use crate::pattern::spec::new_rule;
 
 mod files;
 mod history;
@@ -422,104 +423,4 @@ pub fn describe(p: &crate::error::Problem, pat: &Pattern) -> String {
         s.push_str(&format!(" — {h}"));
     }
     s
-}
-
-/// A new rule of Table 1 with parameters that show at once what it does.
-pub fn new_rule(which: usize, p: &Pattern) -> Rule {
-    let target = p.primitive.label.clone();
-    let size = p.primitive.size.unwrap_or(10.0);
-    match which {
-        0 => Rule::Replace(r::Replace {
-            enabled: true,
-            target,
-            of_kind: None,
-            with: Primitive::of(ShapeKind::Hexagon),
-            scale: None,
-            rotation: None,
-        }),
-        1 => Rule::Add(r::Add {
-            enabled: true,
-            target,
-            of_kind: None,
-            shape: Primitive {
-                size: Some((size * 0.25).max(1.0)),
-                ..Primitive::of(ShapeKind::Circle)
-            },
-            at: r::Anchor::Vertex,
-            index: None,
-            align: false,
-        }),
-        2 => Rule::Scale(r::Scale {
-            enabled: true,
-            target: None,
-            of_kind: None,
-            factor: Some(0.9),
-            sx: None,
-            sy: None,
-            pivot: r::Pivot::Center,
-        }),
-        3 => Rule::Mirror(r::Mirror {
-            enabled: true,
-            target: None,
-            of_kind: None,
-            axis: Some(r::MirrorAxis::Y),
-            line: None,
-            keep: true,
-            pivot: r::Pivot::Center,
-        }),
-        4 => Rule::Repeat(r::Repeat {
-            enabled: true,
-            target: None,
-            of_kind: None,
-            count: 4,
-            offset: None,
-            rotate: Some(15.0),
-            scale: Some(0.9),
-            pivot: r::Pivot::Center,
-        }),
-        5 => Rule::Rotate(r::Rotate {
-            enabled: true,
-            target: None,
-            of_kind: None,
-            angle: 15.0,
-            pivot: r::Pivot::Center,
-        }),
-        6 => Rule::Skew(r::Skew {
-            enabled: true,
-            target: None,
-            of_kind: None,
-            hx: 0.2,
-            hy: 0.0,
-            pivot: r::Pivot::Center,
-        }),
-        7 => Rule::Screen(r::Screen {
-            enabled: true,
-            target: None,
-            of_kind: None,
-            region: r::Region {
-                shape: r::RegionShape::Circle,
-                origin: None,
-                size: None,
-                center: Some(p.primitive.center.unwrap_or([0.0, 0.0])),
-                radius: Some(size * 0.5),
-                vertices: None,
-            },
-            test: r::ScreenTest::Centroid,
-            invert: false,
-        }),
-        _ => Rule::Bezier(r::Bezier {
-            enabled: true,
-            target,
-            of_kind: None,
-            mode: r::BezierMode::Bend,
-            p0: None,
-            p1: Some([0.33, 0.15]),
-            p2: Some([0.67, -0.15]),
-            p3: None,
-            edges: None,
-            label: None,
-            stroke_width: None,
-            join: None,
-        }),
-    }
 }

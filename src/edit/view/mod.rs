@@ -18,7 +18,7 @@ use super::app::{App, Focus, Level, Mode, Purpose};
 use super::fields::{self, Entry, Kind};
 use crate::export::preview::{self, Options, Style as PStyle};
 use crate::geom::poly::BBox;
-use crate::pattern::Rule;
+use crate::pattern::spec;
 
 mod overlay;
 mod slicing;
@@ -137,37 +137,6 @@ fn draw_title(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     f.render_widget(Paragraph::new(Line::from(spans)), r);
 }
 
-/// A rule's main numbers, for the stack list.
-pub fn summary(r: &Rule) -> String {
-    let n = fields::fmt_num;
-    match r {
-        Rule::Replace(x) => format!("→ {}", x.with.shape.name()),
-        Rule::Add(x) => format!("{} at {:?}", x.shape.shape.name(), x.at).to_lowercase(),
-        Rule::Scale(x) => match x.factor {
-            Some(k) => format!("×{}", n(k)),
-            None => format!("×{} ×{}", n(x.sx.unwrap_or(1.0)), n(x.sy.unwrap_or(1.0))),
-        },
-        Rule::Mirror(x) => match x.axis {
-            Some(a) => format!("axis {a:?}").to_lowercase(),
-            None => "line".into(),
-        },
-        Rule::Repeat(x) => {
-            let mut s = format!("×{}", x.count);
-            if let Some(a) = x.rotate {
-                s.push_str(&format!(" {}°", n(a)));
-            }
-            if let Some(k) = x.scale {
-                s.push_str(&format!(" ×{}", n(k)));
-            }
-            s
-        }
-        Rule::Rotate(x) => format!("{}°", n(x.angle)),
-        Rule::Skew(x) => format!("{} {}", n(x.hx), n(x.hy)),
-        Rule::Screen(x) => format!("{:?}", x.region.shape).to_lowercase(),
-        Rule::Bezier(x) => format!("{:?}", x.mode).to_lowercase(),
-    }
-}
-
 fn entry_line(app: &App, e: Entry) -> (String, bool) {
     let p = &app.pattern;
     match e {
@@ -182,7 +151,7 @@ fn entry_line(app: &App, e: Entry) -> (String, bool) {
         Entry::Rule(i) => {
             let r = &p.rules[i];
             (
-                format!("{:<2} {:<8}{}", i + 1, r.name(), summary(r)),
+                format!("{:<2} {:<8}{}", i + 1, r.name(), spec::summary(r)),
                 r.enabled(),
             )
         }

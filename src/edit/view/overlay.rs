@@ -9,7 +9,7 @@ use ratatui::widgets::{Clear, Paragraph, Wrap};
 
 use super::{Theme, centered, fit};
 use crate::edit::app::App;
-use crate::pattern::rule::RULE_NAMES;
+use crate::pattern::spec::RULES;
 
 /// The help's rows (place, keys, what they do), from the keymap the
 /// handlers use.
@@ -39,19 +39,6 @@ fn help_lines(keys: &[(&str, &str, &str)], w: usize) -> Vec<Line<'static>> {
     }
     out
 }
-
-/// What Table 1 calls each rule, for the add menu.
-const RULE_HELP: [&str; 9] = [
-    "R1 replace: another primitive in each shape's frame",
-    "R2 add: a new element at a centre, vertex or edge",
-    "R3 scale: by λx, λy about a pivot",
-    "R4 mirror: about X, Y or a line",
-    "R5 repeat: N units, each moved, turned, scaled",
-    "R6 rotate: by θ about a pivot",
-    "R7 skew: shear by Hx, Hy",
-    "R8 screen: keep the shapes inside Ω",
-    "R9 bezier: a curve, or bend straight edges",
-];
 
 pub(super) fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
     let box_ = centered(r, 84, r.height);
@@ -101,13 +88,14 @@ pub(super) fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
 }
 
 pub(super) fn draw_menu(f: &mut Frame, r: Rect, sel: usize, theme: Theme) {
-    let box_ = centered(r, 58, RULE_NAMES.len() as u16 + 2);
+    let box_ = centered(r, 58, RULES.len() as u16 + 2);
     f.render_widget(Clear, box_);
     let block = theme.block("add a rule".into(), true);
     let inner = block.inner(box_);
     f.render_widget(block, box_);
-    let lines: Vec<Line> = RULE_HELP
+    let lines: Vec<Line> = RULES
         .iter()
+        .map(|r| r.help)
         .enumerate()
         .map(|(i, h)| {
             let t = fit(&format!("{} {h}", i + 1), inner.width as usize);

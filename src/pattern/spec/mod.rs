@@ -11,6 +11,8 @@ use crate::pattern::{Pattern, ShapeKind};
 mod rules;
 mod sections;
 
+pub use rules::{RULES, RuleSpec, new_rule, rule_names, summary};
+
 /// Largest `count` of a repetition rule.
 pub const MAX_REPEAT: u32 = 500;
 /// Largest side count of an n-gon, segment count of a circle.
@@ -241,6 +243,13 @@ pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
         _ => {}
     }
     v
+}
+
+/// A number with at most four decimals and no trailing zeros.
+pub fn fmt_num(f: f64) -> String {
+    let s = format!("{f:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
 }
 
 /// The fields of an entry, for its current state (a star shows its point

@@ -1,11 +1,116 @@
-//! The fields of each rule of the stack (Table 1: R1 to R9).
+//! The rules of the stack (Table 1: R1 to R9) as the editor offers them:
+//! each one's name, a line of help, the rule the editor adds, its fields
+//! and the summary of its numbers in the stack list.
 
+use super::fmt_num;
 use super::{
     Field, KINDS, Kind, MAX_MM as MM, MAX_REPEAT, PIVOTS, choice, flag, int, num, prefixed,
     primitive_fields, text,
 };
-use crate::pattern::Rule;
+use crate::pattern::rule as r;
 use crate::pattern::rule::{Add, Replace, Screen};
+use crate::pattern::{Pattern, Primitive, Rule, ShapeKind};
+
+/// One rule of Table 1.
+pub struct RuleSpec {
+    /// As the file's `rule = "…"` names it.
+    pub name: &'static str,
+    /// What the add menu says of it.
+    pub help: &'static str,
+    /// The rule the editor adds, from the pattern it goes into.
+    pub new: fn(&Pattern) -> Rule,
+}
+
+/// The rules, in the order of Table 1 (and of the add menu).
+pub const RULES: [RuleSpec; 9] = [
+    RuleSpec {
+        name: "replace",
+        help: "R1 replace: another primitive in each shape's frame",
+        new: new_replace,
+    },
+    RuleSpec {
+        name: "add",
+        help: "R2 add: a new element at a centre, vertex or edge",
+        new: new_add,
+    },
+    RuleSpec {
+        name: "scale",
+        help: "R3 scale: by λx, λy about a pivot",
+        new: new_scale,
+    },
+    RuleSpec {
+        name: "mirror",
+        help: "R4 mirror: about X, Y or a line",
+        new: new_mirror,
+    },
+    RuleSpec {
+        name: "repeat",
+        help: "R5 repeat: N units, each moved, turned, scaled",
+        new: new_repeat,
+    },
+    RuleSpec {
+        name: "rotate",
+        help: "R6 rotate: by θ about a pivot",
+        new: new_rotate,
+    },
+    RuleSpec {
+        name: "skew",
+        help: "R7 skew: shear by Hx, Hy",
+        new: new_skew,
+    },
+    RuleSpec {
+        name: "screen",
+        help: "R8 screen: keep the shapes inside Ω",
+        new: new_screen,
+    },
+    RuleSpec {
+        name: "bezier",
+        help: "R9 bezier: a curve, or bend straight edges",
+        new: new_bezier,
+    },
+];
+
+/// The rules' names, in order.
+pub fn rule_names() -> Vec<&'static str> {
+    RULES.iter().map(|r| r.name).collect()
+}
+
+/// A new rule of Table 1 (by its index in [`RULES`]; past the end, the
+/// last), set up for the pattern it goes into.
+pub fn new_rule(which: usize, p: &Pattern) -> Rule {
+    (RULES.get(which).unwrap_or(&RULES[RULES.len() - 1]).new)(p)
+}
+
+/// A rule's main numbers, for the stack list.
+pub fn summary(r: &Rule) -> String {
+    let n = fmt_num;
+    match r {
+        Rule::Replace(x) => format!("→ {}", x.with.shape.name()),
+        Rule::Add(x) => format!("{} at {:?}", x.shape.shape.name(), x.at).to_lowercase(),
+        Rule::Scale(x) => match x.factor {
+            Some(k) => format!("×{}", n(k)),
+            None => format!("×{} ×{}", n(x.sx.unwrap_or(1.0)), n(x.sy.unwrap_or(1.0))),
+        },
+        Rule::Mirror(x) => match x.axis {
+            Some(a) => format!("axis {a:?}").to_lowercase(),
+            None => "line".into(),
+        },
+        Rule::Repeat(x) => {
+            let mut s = format!("×{}", x.count);
+            if let Some(a) = x.rotate {
+                s.push_str(&format!(" {}°", n(a)));
+            }
+            if let Some(k) = x.scale {
+                s.push_str(&format!(" ×{}", n(k)));
+            }
+            s
+        }
+        Rule::Rotate(x) => format!("{}°", n(x.angle)),
+        Rule::Skew(x) => format!("{} {}", n(x.hx), n(x.hy)),
+        Rule::Screen(x) => format!("{:?}", x.region.shape).to_lowercase(),
+        Rule::Bezier(x) => format!("{:?}", x.mode).to_lowercase(),
+    }
+}
 
 /// The fields of a rule of the stack.
 pub fn fields(r: &Rule) -> Vec<Field> {
@@ -275,4 +380,153 @@ fn bezier(v: &mut Vec<Field>) {
         "2",
         "curve: stroke width, mm",
     ));
+}
+
+fn new_replace(p: &Pattern) -> Rule {
+    let target = p.primitive.label.clone();
+    Rule::Replace(r::Replace {
+        enabled: true,
+        target,
+        of_kind: None,
+        with: Primitive::of(ShapeKind::Hexagon),
+        scale: None,
+        rotation: None,
+    })
+}
+
+fn new_add(p: &Pattern) -> Rule {
+    let target = p.primitive.label.clone();
+    let size = p.primitive.size.unwrap_or(10.0);
+    Rule::Add(r::Add {
+        enabled: true,
+        target,
+        of_kind: None,
+        shape: Primitive {
+            size: Some((size * 0.25).max(1.0)),
+            ..Primitive::of(ShapeKind::Circle)
+        },
+        at: r::Anchor::Vertex,
+        index: None,
+        align: false,
+    })
+}
+
+fn new_scale(_p: &Pattern) -> Rule {
+    Rule::Scale(r::Scale {
+        enabled: true,
+        target: None,
+        of_kind: None,
+        factor: Some(0.9),
+        sx: None,
+        sy: None,
+        pivot: r::Pivot::Center,
+    })
+}
+
+fn new_mirror(_p: &Pattern) -> Rule {
+    Rule::Mirror(r::Mirror {
+        enabled: true,
+        target: None,
+        of_kind: None,
+        axis: Some(r::MirrorAxis::Y),
+        line: None,
+        keep: true,
+        pivot: r::Pivot::Center,
+    })
+}
+
+fn new_repeat(_p: &Pattern) -> Rule {
+    Rule::Repeat(r::Repeat {
+        enabled: true,
+        target: None,
+        of_kind: None,
+        count: 4,
+        offset: None,
+        rotate: Some(15.0),
+        scale: Some(0.9),
+        pivot: r::Pivot::Center,
+    })
+}
+
+fn new_rotate(_p: &Pattern) -> Rule {
+    Rule::Rotate(r::Rotate {
+        enabled: true,
+        target: None,
+        of_kind: None,
+        angle: 15.0,
+        pivot: r::Pivot::Center,
+    })
+}
+
+fn new_skew(_p: &Pattern) -> Rule {
+    Rule::Skew(r::Skew {
+        enabled: true,
+        target: None,
+        of_kind: None,
+        hx: 0.2,
+        hy: 0.0,
+        pivot: r::Pivot::Center,
+    })
+}
+
+fn new_screen(p: &Pattern) -> Rule {
+    let size = p.primitive.size.unwrap_or(10.0);
+    Rule::Screen(r::Screen {
+        enabled: true,
+        target: None,
+        of_kind: None,
+        region: r::Region {
+            shape: r::RegionShape::Circle,
+            origin: None,
+            size: None,
+            center: Some(p.primitive.center.unwrap_or([0.0, 0.0])),
+            radius: Some(size * 0.5),
+            vertices: None,
+        },
+        test: r::ScreenTest::Centroid,
+        invert: false,
+    })
+}
+
+fn new_bezier(p: &Pattern) -> Rule {
+    let target = p.primitive.label.clone();
+    Rule::Bezier(r::Bezier {
+        enabled: true,
+        target,
+        of_kind: None,
+        mode: r::BezierMode::Bend,
+        p0: None,
+        p1: Some([0.33, 0.15]),
+        p2: Some([0.67, -0.15]),
+        p3: None,
+        edges: None,
+        label: None,
+        stroke_width: None,
+        join: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_row_adds_the_rule_it_names_and_that_rule_is_valid() {
+        let p = crate::pattern::load::load(None).unwrap().pattern;
+        for (i, spec) in RULES.iter().enumerate() {
+            let rule = new_rule(i, &p);
+            assert_eq!(rule.name(), spec.name);
+            assert!(spec.help.starts_with(&format!("R{} {}:", i + 1, spec.name)));
+            let mut q = p.clone();
+            q.rules.push(rule.clone());
+            assert_eq!(
+                crate::pattern::validate::validate(&q),
+                vec![],
+                "{}",
+                spec.name
+            );
+            assert!(!fields(&rule).is_empty());
+            assert!(!summary(&rule).is_empty());
+        }
+    }
 }
