@@ -1113,3 +1113,22 @@ fn snapshot_slice_80x24() {
     }
     insta::assert_snapshot!(screen(&a, 80, 24));
 }
+
+#[test]
+fn a_file_that_validates_but_does_not_build_opens_with_a_located_error() {
+    // whole tiles on a fabric smaller than one tile: the layout is empty,
+    // which the build refuses, located in the tiling (line 7 on)
+    let d = tmp();
+    let file = d.path().join("tiny.toml");
+    std::fs::write(
+        &file,
+        "labels = [\"u\"]\n[primitive]\nshape = \"square\"\nsize = 20.0\nlabel = \"u\"\n\n[tiling]\ntrim = \"whole\"\n[tiling.fabric]\nshape = \"rect\"\nsize = [5.0, 5.0]\n",
+    )
+    .unwrap();
+    let Err(tessera::Error::Input(ds)) = tessera::edit::term::open(Some(file.clone())) else {
+        panic!("the empty layout was not refused as input");
+    };
+    assert_eq!(ds[0].file, file.display().to_string());
+    assert!(ds[0].line >= 7, "{:?}", ds[0]);
+    assert!(ds[0].help.is_some());
+}

@@ -67,12 +67,9 @@ pub fn open(path: Option<PathBuf>) -> Result<App> {
         None => crate::pattern::load::load(None)?,
     };
     let rec = super::recovery::path_for(path.as_deref());
-    let mut app = App::new(loaded.pattern.clone(), path.clone(), Some(rec)).map_err(|m| {
-        // a pattern that validates but does not build: locate it
-        crate::design::build(&loaded)
-            .err()
-            .unwrap_or(Error::Internal(m))
-    })?;
+    // a pattern that validates but does not build: its problem located
+    let mut app = App::new(loaded.pattern.clone(), path.clone(), Some(rec))
+        .map_err(|p| loaded.source.error(&[p], Some(&loaded.pattern)))?;
     app.saved_text = Some(loaded.source.text.clone());
     // an edit waits for its build about two frames, then goes on with the
     // last design on screen

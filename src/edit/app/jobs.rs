@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 use super::{App, CHECK_DELAY, Checked, Running, Sliced, describe};
 use crate::check::{self, Report};
 use crate::design::Built;
+use crate::error::Problem;
 use crate::files::write_atomic;
 use crate::pattern::Pattern;
 use crate::profile::Profiles;
@@ -23,7 +24,7 @@ pub(super) struct CheckJob {
 /// The check worker: one thread, always the newest job.
 pub(super) struct Worker {
     jobs: mpsc::Sender<CheckJob>,
-    done: mpsc::Receiver<(u64, Result<Report, String>)>,
+    done: mpsc::Receiver<(u64, Result<Report, Problem>)>,
 }
 
 impl Worker {
@@ -37,10 +38,7 @@ impl Worker {
                 while let Ok(newer) = rx.try_recv() {
                     job = newer;
                 }
-                let run = || {
-                    check::against_pattern(&job.pattern, &job.built, None, None)
-                        .map_err(|p| p.message)
-                };
+                let run = || check::against_pattern(&job.pattern, &job.built, None, None);
                 let r = match &pool {
                     Some(p) => p.install(run),
                     None => run(),
@@ -140,7 +138,7 @@ impl App {
     }
 
     /// The check results for the current design, if they are in.
-    pub fn report(&self) -> Option<&Result<Report, String>> {
+    pub fn report(&self) -> Option<&Result<Report, Problem>> {
         (self.checked.generation == self.generation)
             .then_some(self.checked.report.as_ref())
             .flatten()

@@ -109,7 +109,7 @@ pub const ZOOM: (f64, f64) = (1.0, 64.0);
 pub struct Checked {
     /// The design generation it belongs to.
     pub generation: u64,
-    pub report: Option<Result<Report, String>>,
+    pub report: Option<Result<Report, crate::error::Problem>>,
 }
 
 /// A finished slice.
@@ -284,8 +284,8 @@ impl App {
         pattern: Pattern,
         path: Option<PathBuf>,
         recovery: Option<PathBuf>,
-    ) -> Result<App, String> {
-        let built = Arc::new(design::build_pattern(&pattern).map_err(|p| p.message)?);
+    ) -> Result<App, crate::error::Problem> {
+        let built = Arc::new(design::build_pattern(&pattern)?);
         let mut app = App {
             saved: pattern.clone(),
             saved_text: None,

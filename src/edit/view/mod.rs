@@ -360,7 +360,10 @@ fn draw_raster(f: &mut Frame, inner: Rect, lines: Vec<String>, theme: Theme) {
 pub fn check_line(app: &App) -> (String, Option<Color>) {
     match app.report() {
         None => ("checking …".into(), None),
-        Some(Err(e)) => (format!("check: {e}"), Some(Color::Red)),
+        Some(Err(e)) => (
+            format!("check: {}", super::app::describe(e, &app.pattern)),
+            Some(Color::Red),
+        ),
         Some(Ok(rep)) if rep.is_clean() => ("printable: no violations".into(), Some(Color::Green)),
         Some(Ok(rep)) => {
             let v = &rep.violations[0];
