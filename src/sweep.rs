@@ -129,7 +129,7 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
         path.push(PathStep::Key(name.into()));
     }
     let current = get(doc, &path);
-    let values = parse_values(arg, vals, current)?;
+    let values = parse_values(arg, vals, current, whole_numbers(doc, &path))?;
     if values.len() > MAX_VARIANTS {
         return Err(bad(
             arg,
@@ -192,18 +192,52 @@ fn set(doc: &mut toml::Table, path: &[PathStep], value: toml::Value) -> bool {
     ok
 }
 
-/// Fields that hold whole numbers.
-const INTEGER_FIELDS: &[&str] = &[
-    "count", "seed", "points", "sides", "segments", "octaves", "index",
-];
+/// Whether the field a path names holds whole numbers, by the field's
+/// spec ([`crate::pattern::spec`]); an array field's elements count.
+fn whole_numbers(doc: &toml::Table, path: &[PathStep]) -> bool {
+    use crate::pattern::spec::{Entry, Kind, all_fields};
+    let Ok(p) = toml::Value::Table(doc.clone()).try_into::<crate::Pattern>() else {
+        return false;
+    };
+    let key = |rest: &[PathStep]| -> String {
+        let keys: Vec<&str> = rest
+            .iter()
+            .filter_map(|s| match s {
+                PathStep::Key(k) => Some(k.as_str()),
+                PathStep::Index(_) => None,
+            })
+            .collect();
+        keys.join(".")
+    };
+    let (entry, field) = match path {
+        [PathStep::Key(r), PathStep::Index(i), rest @ ..] if r == "rules" => {
+            (Entry::Rule(*i), key(rest))
+        }
+        [PathStep::Key(s), rest @ ..] => match s.as_str() {
+            "primitive" => (Entry::Primitive, key(rest)),
+            "tiling" => (Entry::Tiling, key(rest)),
+            "relief" => (Entry::Relief, key(rest)),
+            "print" => (Entry::Print, key(rest)),
+            _ => return false,
+        },
+        _ => return false,
+    };
+    all_fields(entry, &p).iter().any(|f| {
+        (f.path == field
+            || f.path
+                .strip_prefix(&field)
+                .is_some_and(|r| r.starts_with('.')))
+            && matches!(f.kind, Kind::Num { int: true, .. })
+    })
+}
 
-fn parse_values(arg: &str, text: &str, current: Option<&toml::Value>) -> Result<Vec<toml::Value>> {
-    let field = arg
-        .split_once('=')
-        .map(|(k, _)| k.rsplit('.').next().unwrap_or(""))
-        .unwrap_or("");
-    let integer = matches!(current, Some(toml::Value::Integer(_)))
-        || (current.is_none() && INTEGER_FIELDS.contains(&field));
+fn parse_values(
+    arg: &str,
+    text: &str,
+    current: Option<&toml::Value>,
+    whole: bool,
+) -> Result<Vec<toml::Value>> {
+    let integer = matches!(current, Some(toml::Value::Integer(_))) || (current.is_none() && whole);
     let string = matches!(current, Some(toml::Value::String(_)));
     let number = |s: &str| -> Result<f64> {
         s.trim().parse::<f64>().map_err(|_| {
@@ -491,4 +525,22 @@ pub fn csv(settings: &[Setting], rows: &[Row]) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_key_absent_from_the_file_takes_whole_numbers_where_its_spec_says() {
+        let doc: toml::Table = toml::from_str(crate::pattern::DEFAULT_SOURCE).unwrap();
+        let values = |arg: &str| parse_setting(arg, &doc).unwrap().values;
+        // the default is a square: no `sides`, which the spec steps as a
+        // whole number; the tiling's count is two whole numbers
+        assert_eq!(values("primitive.sides=5,6")[0], toml::Value::Integer(5));
+        assert_eq!(values("tiling.count=3")[0], toml::Value::Integer(3));
+        // a loft's taper is a number, though the default is extruded
+        assert_eq!(values("relief.top_scale=1,2")[0], toml::Value::Float(1.0));
+        assert!(parse_setting("primitive.sides=5.5", &doc).is_err());
+    }
 }

@@ -1,12 +1,13 @@
 //! The pattern's fields as data: for each section and each rule, its keys
 //! with their kind, range, default and a line of help. The editor's
 //! parameter panel lists and steps them, the validator's limits are the
-//! constants here, and `tessera sweep` checks its keys against them.
+//! constants here, and `tessera sweep` reads from them which keys take
+//! whole numbers.
 //! Adding a field means adding its line here (and its type and behaviour).
 
 use toml::{Table, Value};
 
-use crate::pattern::{Pattern, ShapeKind};
+use crate::pattern::{Pattern, Rule, ShapeKind};
 
 mod rules;
 mod sections;
@@ -262,6 +263,69 @@ pub fn fields(e: Entry, p: &Pattern) -> Vec<Field> {
         Entry::Relief => sections::relief(p),
         Entry::Print => sections::print(),
     }
+}
+
+/// Every field an entry can show, whatever its current shape or kind (a
+/// sweep may set a loft's taper on an extruded pattern together with the
+/// kind).
+pub fn all_fields(e: Entry, p: &Pattern) -> Vec<Field> {
+    use crate::pattern::rule::RegionShape;
+    use crate::pattern::sections::ReliefKind;
+    const SHAPES: [ShapeKind; 8] = [
+        ShapeKind::Triangle,
+        ShapeKind::Square,
+        ShapeKind::Pentagon,
+        ShapeKind::Hexagon,
+        ShapeKind::Ngon,
+        ShapeKind::Circle,
+        ShapeKind::Star,
+        ShapeKind::Polygon,
+    ];
+    const REGIONS: [RegionShape; 3] =
+        [RegionShape::Rect, RegionShape::Circle, RegionShape::Polygon];
+    let mut states = vec![p.clone()];
+    let mut with = |f: &dyn Fn(&mut Pattern)| {
+        let mut q = p.clone();
+        f(&mut q);
+        states.push(q);
+    };
+    match e {
+        Entry::Primitive => SHAPES
+            .iter()
+            .for_each(|k| with(&|q| q.primitive.shape = *k)),
+        Entry::Tiling => REGIONS
+            .iter()
+            .for_each(|k| with(&|q| q.tiling.fabric.shape = *k)),
+        Entry::Relief => [ReliefKind::Extrude, ReliefKind::Loft, ReliefKind::Hollow]
+            .iter()
+            .for_each(|k| with(&|q| q.relief.kind = *k)),
+        Entry::Rule(i) => {
+            for k in SHAPES {
+                with(&|q| match &mut q.rules[i] {
+                    Rule::Replace(x) => x.with.shape = k,
+                    Rule::Add(x) => x.shape.shape = k,
+                    _ => {}
+                });
+            }
+            for k in REGIONS {
+                with(&|q| {
+                    if let Rule::Screen(x) = &mut q.rules[i] {
+                        x.region.shape = k;
+                    }
+                });
+            }
+        }
+        Entry::Print => {}
+    }
+    let mut out: Vec<Field> = Vec::new();
+    for q in &states {
+        for f in fields(e, q) {
+            if !out.iter().any(|g| g.path == f.path) {
+                out.push(f);
+            }
+        }
+    }
+    out
 }
 
 /// A primitive field of a shape nested under `key` (R1's `with`, R2's
