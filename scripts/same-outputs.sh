@@ -2,7 +2,7 @@
 # Shows that a change of code leaves every output alone: builds BASE (a
 # commit, default main) and the working tree, runs both binaries on every
 # fixture and compares the G-code (three printers), STL, OBJ, SCAD and SVG
-# files and the text of check, info, preview, sweep and every --help,
+# files and the text of check, info, preview, layers, sweep and every --help,
 # byte for byte.
 # The title lines (the version and the source path) are left out.
 # Prints one line per difference; exit 1 when any differs.
@@ -41,6 +41,7 @@ outputs() {
     "$bin" check "$f" >"$out/$name.check.txt" 2>&1 || echo "exit $?" >>"$out/$name.check.txt"
     "$bin" info "$f" >"$out/$name.info.txt" 2>&1 || echo "exit $?" >>"$out/$name.info.txt"
     "$bin" preview "$f" --ascii >"$out/$name.preview.txt" 2>&1 || echo "exit $?" >>"$out/$name.preview.txt"
+    "$bin" preview "$f" --violations --width 60 --height 20 >"$out/$name.marks.txt" 2>&1 || echo "exit $?" >>"$out/$name.marks.txt"
     case "$name" in *20x20*) [ "${SAME_OUTPUTS_ALL:-0}" = 1 ] || continue ;; esac
     for printer in generic-marlin prusa-mk3s klipper; do
       "$bin" slice "$f" --printer "$printer" -o "$out/$name.$printer.gcode" \
@@ -50,6 +51,8 @@ outputs() {
   for c in "" preview check export render info crosscheck sweep slice layers profiles fmt edit new; do
     "$bin" $c --help >"$out/help-${c:-tessera}.txt" 2>&1 || echo "exit $?" >>"$out/help-${c:-tessera}.txt"
   done
+  "$bin" layers fixtures/swirl-4x4.toml --width 70 --height 30 >"$out/layers.txt" 2>&1 || echo "exit $?" >>"$out/layers.txt"
+  "$bin" layers "$out/swirl-4x4.klipper.gcode" --layer 7 --ascii >"$out/layers-gcode.txt" 2>&1 || echo "exit $?" >>"$out/layers-gcode.txt"
   "$bin" slice "$out/swirl-4x4.stl" --walls classic -o "$out/swirl-stl.classic.gcode" >/dev/null 2>&1 || true
   "$bin" sweep fixtures/default.toml --set tiling.gap=1,2 --set repeat.count=6,8 \
     -o "$out/sweep.csv" >/dev/null 2>&1 || echo "exit $?" >"$out/sweep.err"

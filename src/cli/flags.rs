@@ -64,9 +64,9 @@ pub enum Cmd {
     New(NewArgs),
 }
 
+/// How a preview is drawn: `preview` and `layers` share these.
 #[derive(clap::Args)]
-pub struct PreviewArgs {
-    pub pattern: Option<PathBuf>,
+pub struct RasterOpts {
     /// ASCII shades instead of braille.
     #[arg(long)]
     pub ascii: bool,
@@ -76,6 +76,13 @@ pub struct PreviewArgs {
     /// Largest height in rows (default: the terminal's, or 24).
     #[arg(long)]
     pub height: Option<usize>,
+}
+
+#[derive(clap::Args)]
+pub struct PreviewArgs {
+    pub pattern: Option<PathBuf>,
+    #[command(flatten)]
+    pub raster: RasterOpts,
     /// Show one motif instead of the tiled layout.
     #[arg(long)]
     pub motif: bool,
@@ -194,12 +201,8 @@ pub struct LayersArgs {
     /// The layer, from 0 (default: the first after the fabric pause).
     #[arg(long)]
     pub layer: Option<usize>,
-    #[arg(long)]
-    pub ascii: bool,
-    #[arg(long)]
-    pub width: Option<usize>,
-    #[arg(long)]
-    pub height: Option<usize>,
+    #[command(flatten)]
+    pub raster: RasterOpts,
     #[command(flatten)]
     pub opts: SliceOpts,
 }

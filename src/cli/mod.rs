@@ -90,18 +90,6 @@ pub fn caption(l: &Loaded, b: &Built) -> String {
     )
 }
 
-pub fn preview_lines(
-    b: &Built,
-    motif: bool,
-    marks: &[glam::DVec2],
-    style: Style,
-    cols: usize,
-    rows: usize,
-) -> Vec<String> {
-    let o = preview::Options { style, cols, rows };
-    preview::of_built(b, motif, None, marks, o)
-}
-
 /// The printability report of a loaded, built pattern, with `layer` (from
 /// `--layer-height`) for the height check.
 pub fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<crate::check::Report, Error> {
@@ -214,18 +202,33 @@ pub fn preview_text(
     b: &Built,
     motif: bool,
     marks: &[glam::DVec2],
-    style: Style,
-    cols: usize,
-    rows: usize,
+    o: preview::Options,
 ) -> String {
     let mut out = String::new();
-    for line in preview_lines(b, motif, marks, style, cols, rows) {
+    for line in preview::of_built(b, motif, None, marks, o) {
         out.push_str(&line);
         out.push('\n');
     }
     out.push_str(&caption(l, b));
     out.push('\n');
     out
+}
+
+impl flags::RasterOpts {
+    /// The raster's style and size: the terminal's, or the options', less
+    /// `reserve` rows for the lines under it.
+    pub fn options(&self, reserve: usize) -> preview::Options {
+        let (tw, th) = terminal_size();
+        preview::Options {
+            style: if self.ascii {
+                Style::Ascii
+            } else {
+                Style::Braille
+            },
+            cols: self.width.unwrap_or(tw),
+            rows: self.height.unwrap_or(th).saturating_sub(reserve).max(1),
+        }
+    }
 }
 
 pub fn write_out(path: &Path, bytes: &[u8]) -> Result<(), Error> {

@@ -7,7 +7,7 @@ use super::flags::{EditArgs, InfoArgs, PreviewArgs, ProfilesArgs};
 use super::{Json, Outcome, loaded, preview_text, report, terminal_size};
 use crate::design::build;
 use crate::error::Error;
-use crate::export::preview::Style;
+use crate::export::preview::{Options, Style};
 use crate::measure::stats;
 use crate::{mesh, pipeline};
 
@@ -22,15 +22,12 @@ pub fn default_preview() -> Result<Outcome, Error> {
     let l = loaded(None)?;
     let b = build(&l)?;
     let (w, h) = terminal_size();
-    let mut out = preview_text(
-        &l,
-        &b,
-        false,
-        &[],
-        Style::Braille,
-        w,
-        h.saturating_sub(2).max(4),
-    );
+    let o = Options {
+        style: Style::Braille,
+        cols: w,
+        rows: h.saturating_sub(2).max(4),
+    };
+    let mut out = preview_text(&l, &b, false, &[], o);
     out.push_str("hint: `tessera new my.toml` starts your own pattern; `tessera --help` lists every command\n");
     Ok(Outcome { out, code: 0 })
 }
@@ -52,33 +49,28 @@ pub fn edit(a: EditArgs) -> Result<Outcome, Error> {
 pub fn preview(a: PreviewArgs) -> Result<Outcome, Error> {
     let PreviewArgs {
         pattern,
-        ascii,
-        width,
-        height,
+        raster,
         motif,
         violations,
     } = a;
     let l = loaded(pattern.as_deref())?;
     let b = build(&l)?;
-    let (tw, th) = terminal_size();
-    let cols = width.unwrap_or(tw);
-    let mut rows = height.unwrap_or(th).saturating_sub(1).max(1);
-    let style = if ascii { Style::Ascii } else { Style::Braille };
+    // a row for the caption, and one for the violations' line
+    let o = raster.options(if violations { 2 } else { 1 });
     let rep = if violations {
-        rows = rows.saturating_sub(1).max(1);
         Some(report(&l, &b, None)?)
     } else {
         None
     };
     let marks = rep.as_ref().map(|r| r.marks()).unwrap_or_default();
-    let mut out = preview_text(&l, &b, motif, &marks, style, cols, rows);
+    let mut out = preview_text(&l, &b, motif, &marks, o);
     if let Some(r) = rep {
         out.push_str(&match r.violations.first() {
             None => "printable: no violations\n".to_string(),
             Some(v) => format!(
                 "{} printability violations (marked {}); first: {}\n",
                 r.violations.len(),
-                if ascii {
+                if raster.ascii {
                     crate::export::preview::MARK_ASCII
                 } else {
                     crate::export::preview::MARK

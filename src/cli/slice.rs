@@ -4,10 +4,10 @@
 use std::path::Path;
 
 use super::flags::{InfillArg, LayersArgs, SeamArg, SliceArgs, SliceOpts, WallsArg};
-use super::{Outcome, Progress, inputs, loaded, terminal_size, usage, write_out};
+use super::{Outcome, Progress, inputs, loaded, usage, write_out};
 use crate::design::build;
 use crate::error::Error;
-use crate::export::preview::{self, Style};
+use crate::export::preview;
 use crate::files;
 use crate::output::{Kind, guard};
 use crate::{mesh, pipeline};
@@ -194,9 +194,7 @@ pub fn layers(a: LayersArgs) -> Result<Outcome, Error> {
     let LayersArgs {
         input,
         layer,
-        ascii,
-        width,
-        height,
+        raster,
         opts,
     } = a;
     let mut out = String::new();
@@ -239,12 +237,7 @@ pub fn layers(a: LayersArgs) -> Result<Outcome, Error> {
     }
     let l = &t.layers[n];
     let view = t.frame();
-    let (tw, th) = terminal_size();
-    let o = preview::Options {
-        style: if ascii { Style::Ascii } else { Style::Braille },
-        cols: width.unwrap_or(tw),
-        rows: height.unwrap_or(th).saturating_sub(2).max(1),
-    };
+    let o = raster.options(2);
     let drawn = match nominal {
         Some(w) => preview::render_beads(&l.paths, &l.widths, w, view, o),
         None => preview::render_paths(&l.paths, view, &[], o),
