@@ -133,6 +133,12 @@ pub(crate) const fn num(
     }
 }
 
+/// An angle in degrees: steps of 5° (1° fine), one turn either way,
+/// default 0.
+pub(crate) const fn angle(path: &'static str, help: &'static str) -> Field {
+    num(path, 5.0, 1.0, -360.0, 360.0, "0", help)
+}
+
 pub(crate) const fn int(
     path: &'static str,
     min: f64,

@@ -4,7 +4,7 @@
 
 use super::fmt_num;
 use super::{
-    Field, KINDS, Kind, MAX_MM as MM, MAX_REPEAT, PIVOTS, choice, flag, int, num, prefixed,
+    Field, KINDS, Kind, MAX_MM as MM, MAX_REPEAT, PIVOTS, angle, choice, flag, int, num, prefixed,
     primitive_fields, text,
 };
 use crate::pattern::rule as r;
@@ -153,18 +153,7 @@ pub fn fields(r: &Rule) -> Vec<Field> {
             pivot,
         ]),
         Rule::Repeat(_) => repeat(&mut v, pivot),
-        Rule::Rotate(_) => v.extend([
-            num(
-                "angle",
-                5.0,
-                1.0,
-                -360.0,
-                360.0,
-                "0",
-                "θ, degrees counter-clockwise",
-            ),
-            pivot,
-        ]),
+        Rule::Rotate(_) => v.extend([angle("angle", "θ, degrees counter-clockwise"), pivot]),
         Rule::Skew(_) => v.extend([
             num("hx", 0.1, 0.01, -100.0, 100.0, "0", "x' = x + Hx·y"),
             num("hy", 0.1, 0.01, -100.0, 100.0, "0", "y' = y + Hy·x"),
@@ -201,15 +190,7 @@ fn replace(v: &mut Vec<Field>, x: &Replace) {
             "1",
             "extra scale of the replacement",
         ),
-        num(
-            "rotation",
-            5.0,
-            1.0,
-            -360.0,
-            360.0,
-            "0",
-            "extra rotation of the replacement, degrees",
-        ),
+        angle("rotation", "extra rotation of the replacement, degrees"),
     ]);
 }
 
@@ -327,15 +308,7 @@ fn repeat(v: &mut Vec<Field>, pivot: Field) {
             "0",
             "mm: y step from unit to unit",
         ),
-        num(
-            "rotate",
-            5.0,
-            1.0,
-            -360.0,
-            360.0,
-            "0",
-            "degrees each unit turns from the last",
-        ),
+        angle("rotate", "degrees each unit turns from the last"),
         num(
             "scale",
             0.05,

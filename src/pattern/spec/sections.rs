@@ -1,7 +1,9 @@
 //! The fields of the pattern's sections: the primitive, the tiling, the
 //! relief and the print limits.
 
-use super::{Field, MAX_COUNT_AXIS, MAX_MM as MM, choice, flag, int, num, primitive_fields, text};
+use super::{
+    Field, MAX_COUNT_AXIS, MAX_MM as MM, angle, choice, flag, int, num, primitive_fields, text,
+};
 use crate::pattern::Pattern;
 
 /// The primitive S: its shape, size, placement and paint.
@@ -19,15 +21,7 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
         ),
         num("center.0", 1.0, 0.1, -MM, MM, "0", "mm: centre x"),
         num("center.1", 1.0, 0.1, -MM, MM, "0", "mm: centre y"),
-        num(
-            "rotation",
-            5.0,
-            1.0,
-            -360.0,
-            360.0,
-            "0",
-            "degrees counter-clockwise",
-        ),
+        angle("rotation", "degrees counter-clockwise"),
         num(
             "fillet",
             0.5,
