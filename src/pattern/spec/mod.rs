@@ -14,6 +14,21 @@ mod sections;
 
 pub use rules::{RULES, RuleSpec, new_rule, rule_names, summary};
 
+/// Largest tiling gap g, mm.
+pub const MAX_GAP: f64 = 100.0;
+/// Largest relief height and relief size (taper, chamfer, roof, wall,
+/// perforation, base), mm.
+pub const MAX_RELIEF_MM: f64 = 1000.0;
+/// Largest scale factor of R1 and R3, and stroke width in mm.
+pub const MAX_FACTOR: f64 = 1000.0;
+/// Largest scale from one R5 unit to the next.
+pub const MAX_REPEAT_SCALE: f64 = 10.0;
+/// Largest shear of R7, either way.
+pub const MAX_SKEW: f64 = 10.0;
+/// Largest adhesion height and fabric thickness, mm.
+pub const MAX_PAUSE_MM: f64 = 100.0;
+/// Largest printability limit (t, g, r), mm.
+pub const MAX_LIMIT_MM: f64 = 100.0;
 /// Largest `count` of a repetition rule.
 pub const MAX_REPEAT: u32 = 500;
 /// Largest side count of an n-gon, segment count of a circle.

@@ -4,8 +4,8 @@
 
 use super::fmt_num;
 use super::{
-    Field, KINDS, Kind, MAX_MM as MM, MAX_REPEAT, PIVOTS, angle, choice, flag, int, num, prefixed,
-    primitive_fields, text,
+    Field, KINDS, Kind, MAX_FACTOR, MAX_MM as MM, MAX_REPEAT, MAX_REPEAT_SCALE, MAX_SKEW, PIVOTS,
+    angle, choice, flag, int, num, prefixed, primitive_fields, text,
 };
 use crate::pattern::rule as r;
 use crate::pattern::rule::{Add, Replace, Screen};
@@ -134,12 +134,12 @@ pub fn fields(r: &Rule) -> Vec<Field> {
                 0.1,
                 0.01,
                 0.001,
-                1000.0,
+                MAX_FACTOR,
                 "1",
                 "uniform λ (sets both)",
             ),
-            num("sx", 0.1, 0.01, 0.001, 1000.0, "1", "λx"),
-            num("sy", 0.1, 0.01, 0.001, 1000.0, "1", "λy"),
+            num("sx", 0.1, 0.01, 0.001, MAX_FACTOR, "1", "λx"),
+            num("sy", 0.1, 0.01, 0.001, MAX_FACTOR, "1", "λy"),
             pivot,
         ]),
         Rule::Mirror(_) => v.extend([
@@ -155,8 +155,8 @@ pub fn fields(r: &Rule) -> Vec<Field> {
         Rule::Repeat(_) => repeat(&mut v, pivot),
         Rule::Rotate(_) => v.extend([angle("angle", "θ, degrees counter-clockwise"), pivot]),
         Rule::Skew(_) => v.extend([
-            num("hx", 0.1, 0.01, -100.0, 100.0, "0", "x' = x + Hx·y"),
-            num("hy", 0.1, 0.01, -100.0, 100.0, "0", "y' = y + Hy·x"),
+            num("hx", 0.1, 0.01, -MAX_SKEW, MAX_SKEW, "0", "x' = x + Hx·y"),
+            num("hy", 0.1, 0.01, -MAX_SKEW, MAX_SKEW, "0", "y' = y + Hy·x"),
             pivot,
         ]),
         Rule::Screen(x) => screen(&mut v, x),
@@ -186,7 +186,7 @@ fn replace(v: &mut Vec<Field>, x: &Replace) {
             0.1,
             0.01,
             0.001,
-            1000.0,
+            MAX_FACTOR,
             "1",
             "extra scale of the replacement",
         ),
@@ -314,7 +314,7 @@ fn repeat(v: &mut Vec<Field>, pivot: Field) {
             0.05,
             0.01,
             0.001,
-            100.0,
+            MAX_REPEAT_SCALE,
             "1",
             "scale of each unit relative to the last",
         ),
@@ -349,7 +349,7 @@ fn bezier(v: &mut Vec<Field>) {
         0.5,
         0.1,
         0.05,
-        MM,
+        MAX_FACTOR,
         "2",
         "curve: stroke width, mm",
     ));

@@ -2,7 +2,8 @@
 //! relief and the print limits.
 
 use super::{
-    Field, MAX_COUNT_AXIS, MAX_MM as MM, angle, choice, flag, int, num, primitive_fields, text,
+    Field, MAX_COUNT_AXIS, MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_MM as MM, MAX_PAUSE_MM,
+    MAX_RELIEF_MM, angle, choice, flag, int, num, primitive_fields, text,
 };
 use crate::pattern::Pattern;
 
@@ -42,7 +43,7 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
             0.5,
             0.1,
             0.05,
-            MM,
+            MAX_FACTOR,
             "2",
             "mm: stroke width w (the paper: t ≥ 2)",
         ),
@@ -71,7 +72,7 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
             0.5,
             0.1,
             0.0,
-            MM,
+            MAX_GAP,
             "2",
             "mm: inter-unit gap g (the paper: 1 to 5)",
         ),
@@ -172,7 +173,15 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
             "extrude",
             "straight, tapered or hollow relief",
         ),
-        num("height", 0.5, 0.1, 0.1, 1000.0, "2", "mm: relief height h"),
+        num(
+            "height",
+            0.5,
+            0.1,
+            0.1,
+            MAX_RELIEF_MM,
+            "2",
+            "mm: relief height h",
+        ),
     ];
     match p.relief.kind {
         crate::pattern::sections::ReliefKind::Loft => v.extend([
@@ -262,7 +271,7 @@ pub fn print() -> Vec<Field> {
             0.2,
             0.05,
             0.0,
-            1000.0,
+            MAX_PAUSE_MM,
             "1",
             "mm printed before the pause for the fabric",
         ),
@@ -271,7 +280,7 @@ pub fn print() -> Vec<Field> {
             0.1,
             0.05,
             0.0,
-            20.0,
+            MAX_PAUSE_MM,
             "0.5",
             "mm: every layer after the pause is raised by it",
         ),
@@ -279,8 +288,8 @@ pub fn print() -> Vec<Field> {
             "min_thickness",
             0.5,
             0.1,
-            0.0,
-            100.0,
+            0.1,
+            MAX_LIMIT_MM,
             "2",
             "mm: thinnest printable part t",
         ),
@@ -288,8 +297,8 @@ pub fn print() -> Vec<Field> {
             "min_gap",
             0.5,
             0.1,
-            0.0,
-            100.0,
+            0.1,
+            MAX_LIMIT_MM,
             "1",
             "mm: narrowest opening g",
         ),
@@ -297,8 +306,8 @@ pub fn print() -> Vec<Field> {
             "min_radius",
             0.5,
             0.1,
-            0.0,
-            100.0,
+            0.1,
+            MAX_LIMIT_MM,
             "1",
             "mm: tightest bend r",
         ),

@@ -3,6 +3,7 @@
 use super::{Checker, MAX_MM, MAX_SIDES, MAX_STAR_POINTS, Use, p};
 use crate::error::Key;
 use crate::pattern::primitive::{Primitive, ShapeKind};
+use crate::pattern::spec::MAX_FACTOR;
 
 impl Checker<'_> {
     pub(super) fn primitive(&mut self, base: &[Key], s: &Primitive, use_: Use) {
@@ -216,7 +217,7 @@ impl Checker<'_> {
             );
         }
         if let Some(w) = s.stroke_width {
-            self.positive(p(base, "stroke_width"), "stroke_width", w, 1000.0);
+            self.positive(p(base, "stroke_width"), "stroke_width", w, MAX_FACTOR);
         }
         if let Some(l) = &s.label {
             self.label(p(base, "label"), l);

@@ -3,6 +3,7 @@
 use super::{Checker, MAX_REPEAT, Use, p};
 use crate::error::Key;
 use crate::pattern::rule::{self, BezierMode, Rule};
+use crate::pattern::spec::{MAX_FACTOR, MAX_REPEAT_SCALE, MAX_SKEW};
 
 impl Checker<'_> {
     pub(super) fn rule(&mut self, i: usize, r: &Rule) {
@@ -15,7 +16,7 @@ impl Checker<'_> {
             Rule::Replace(x) => {
                 self.primitive(&p(&base, "with"), &x.with, Use::Replacement);
                 if let Some(s) = x.scale {
-                    self.positive(p(&base, "scale"), "scale", s, 1000.0);
+                    self.positive(p(&base, "scale"), "scale", s, MAX_FACTOR);
                 }
                 if let Some(a) = x.rotation {
                     self.angle(p(&base, "rotation"), "rotation", a);
@@ -62,12 +63,12 @@ impl Checker<'_> {
         for (k, v) in [("factor", x.factor), ("sx", x.sx), ("sy", x.sy)] {
             if let Some(v) = v
                 && self.finite(p(base, k), v)
-                && (v.abs() < 1e-6 || v.abs() > 1000.0)
+                && (v.abs() < 1e-6 || v.abs() > MAX_FACTOR)
             {
                 self.err(
                     p(base, k),
                     format!("{k} = {v} would collapse or explode the shapes"),
-                    format!("1e-6 < |{k}| ≤ 1000 (negative values mirror)"),
+                    format!("1e-6 < |{k}| ≤ {MAX_FACTOR} (negative values mirror)"),
                 );
             }
         }
@@ -117,18 +118,18 @@ impl Checker<'_> {
             self.angle(p(base, "rotate"), "rotate", a);
         }
         if let Some(s) = x.scale {
-            self.positive(p(base, "scale"), "scale", s, 10.0);
+            self.positive(p(base, "scale"), "scale", s, MAX_REPEAT_SCALE);
         }
         self.pivot(base, &x.pivot);
     }
 
     fn skew_rule(&mut self, base: &[Key], x: &rule::Skew) {
         for (k, v) in [("hx", x.hx), ("hy", x.hy)] {
-            if self.finite(p(base, k), v) && v.abs() > 10.0 {
+            if self.finite(p(base, k), v) && v.abs() > MAX_SKEW {
                 self.err(
                     p(base, k),
                     format!("{k} = {v} is out of range"),
-                    format!("-10 ≤ {k} ≤ 10"),
+                    format!("-{MAX_SKEW} ≤ {k} ≤ {MAX_SKEW}"),
                 );
             }
         }
@@ -166,7 +167,7 @@ impl Checker<'_> {
                     self.label(p(base, "label"), l);
                 }
                 if let Some(w) = x.stroke_width {
-                    self.positive(p(base, "stroke_width"), "stroke_width", w, 1000.0);
+                    self.positive(p(base, "stroke_width"), "stroke_width", w, MAX_FACTOR);
                 }
             }
             BezierMode::Bend => {

@@ -7,6 +7,7 @@ use crate::error::Key;
 use crate::pattern::Pattern;
 use crate::pattern::rule::{Region, RegionShape};
 use crate::pattern::sections::{MapperKind, Tiling, VaryParam};
+use crate::pattern::spec::{MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM};
 
 impl Checker<'_> {
     pub(super) fn region(&mut self, base: &[Key], r: &Region) {
@@ -93,11 +94,11 @@ impl Checker<'_> {
     /// The lattice keys, the fabric and every variation.
     pub(super) fn tiling(&mut self, t: &Tiling) {
         let tb = [Key::Field("tiling".into())];
-        if self.finite(p(&tb, "gap"), t.gap) && !(0.0..=100.0).contains(&t.gap) {
+        if self.finite(p(&tb, "gap"), t.gap) && !(0.0..=MAX_GAP).contains(&t.gap) {
             self.err(
                 p(&tb, "gap"),
                 format!("gap = {} mm is out of range", t.gap),
-                "0 ≤ gap ≤ 100 mm (the paper uses 1 to 5)",
+                format!("0 ≤ gap ≤ {MAX_GAP} mm (the paper uses 1 to 5)"),
             );
         }
         if let Some([nx, ny]) = t.count {
@@ -194,7 +195,7 @@ impl Checker<'_> {
     /// The relief's numbers (their combinations are [`crate::pattern::resolve`]'s).
     pub(super) fn relief(&mut self, pat: &Pattern) {
         let rb = [Key::Field("relief".into())];
-        self.positive(p(&rb, "height"), "height", pat.relief.height, 1000.0);
+        self.positive(p(&rb, "height"), "height", pat.relief.height, MAX_RELIEF_MM);
         for (k, v) in [
             ("top_scale", pat.relief.top_scale),
             ("chamfer", pat.relief.chamfer),
@@ -204,7 +205,7 @@ impl Checker<'_> {
             ("base_thickness", pat.relief.base_thickness),
         ] {
             if let Some(v) = v {
-                self.positive(p(&rb, k), k, v, 1000.0);
+                self.positive(p(&rb, k), k, v, MAX_RELIEF_MM);
             }
         }
     }
@@ -217,11 +218,11 @@ impl Checker<'_> {
             ("adhesion_height", pr.adhesion_height),
             ("fabric_thickness", pr.fabric_thickness),
         ] {
-            if self.finite(p(&pb, k), v) && !(0.0..=100.0).contains(&v) {
+            if self.finite(p(&pb, k), v) && !(0.0..=MAX_PAUSE_MM).contains(&v) {
                 self.err(
                     p(&pb, k),
                     format!("{k} = {v} is out of range"),
-                    format!("0 ≤ {k} ≤ 100 mm"),
+                    format!("0 ≤ {k} ≤ {MAX_PAUSE_MM} mm"),
                 );
             }
         }
@@ -241,7 +242,7 @@ impl Checker<'_> {
             ("min_gap", pr.min_gap),
             ("min_radius", pr.min_radius),
         ] {
-            self.positive(p(&pb, k), k, v, 100.0);
+            self.positive(p(&pb, k), k, v, MAX_LIMIT_MM);
         }
         if let Some(a) = pr.min_island_area {
             self.positive(p(&pb, "min_island_area"), "min_island_area", a, 1e6);
