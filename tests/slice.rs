@@ -668,3 +668,29 @@ fn closed_meshes_of_touching_bodies_slice() {
         assert!(top > 9.0, "{name}: the print reached {top} mm");
     }
 }
+
+#[test]
+fn the_layers_either_side_of_the_fabric_are_solid() {
+    use tessera::slice::paths::layer_paths;
+    use tessera::slice::toolpath::Role;
+    // a 30 mm cube at 0.2 mm: 150 layers; the pause after z = 15 mm falls
+    // between layers 74 (top 15.0) and 75. With 4 top and 3 bottom layers
+    // (the defaults) layers 71–74 are the top under the fabric and 75–77
+    // the bottom on it, solid; 70 and 78, like the middle of either half,
+    // are sparse
+    let m = cuboid(DVec3::ZERO, DVec3::splat(30.0));
+    let s = Settings {
+        adhesion_height: 15.0,
+        ..Settings::default()
+    };
+    assert_eq!((s.top_layers, s.bottom_layers), (4, 3));
+    let ls = layers(&m, &s);
+    assert!((ls[74].z - 15.0).abs() < 1e-9 && ls[75].z > 15.0);
+    let sparse = |i: usize| layer_paths(&ls, i, &s).iter().any(|p| p.role == Role::Sparse);
+    for i in 71..=77 {
+        assert!(!sparse(i), "layer {i} (z {}) is not solid", ls[i].z);
+    }
+    for i in [30, 70, 78, 120] {
+        assert!(sparse(i), "layer {i} (z {}) has no sparse infill", ls[i].z);
+    }
+}

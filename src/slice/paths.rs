@@ -17,6 +17,25 @@ fn line_paths(segs: Vec<(DVec2, DVec2)>, role: Role, width: f64) -> impl Iterato
         .map(move |(a, b)| Path::uniform(role, vec![a, b], width, false))
 }
 
+/// Whether the print pauses (at the adhesion height or a `pause_at`)
+/// within `n` layers above (or below) layer `i`: between two layers, the
+/// lower of which tops out at or below the pause height and the upper
+/// above it, as the plan places its pauses.
+fn pause_within(layers: &[Layer], i: usize, n: u32, up: bool, s: &Settings) -> bool {
+    let heights = || std::iter::once(s.adhesion_height).chain(s.pause_at.iter().copied());
+    let between = |a: usize| {
+        a + 1 < layers.len()
+            && heights().any(|h| layers[a].z <= h + 1e-6 && layers[a + 1].z > h + 1e-6)
+    };
+    (0..n as usize).any(|k| {
+        if up {
+            between(i + k)
+        } else {
+            i > k && between(i - k - 1)
+        }
+    })
+}
+
 /// The region of layer `i` that the layers within `n` above (or below)
 /// all cover; empty past the ends of the stack.
 fn covered(layers: &[Layer], i: usize, n: u32, up: bool) -> Vec<Polygon> {
@@ -131,8 +150,19 @@ pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path
         return out;
     }
     let sp = spacing(layers[i].height, s);
-    let above = covered(layers, i, s.top_layers, true);
-    let below = covered(layers, i, s.bottom_layers, false);
+    // the fabric goes down at a pause: the layers under it are a top and
+    // those printed onto it a bottom, solid so the fabric is held between
+    // whole layers
+    let above = if pause_within(layers, i, s.top_layers, true, s) {
+        Vec::new()
+    } else {
+        covered(layers, i, s.top_layers, true)
+    };
+    let below = if pause_within(layers, i, s.bottom_layers, false, s) {
+        Vec::new()
+    } else {
+        covered(layers, i, s.bottom_layers, false)
+    };
     let inside = clip::intersect_each(&above, &below);
     let (sparse, solid) = if clip::same_region(&inside, &layers[i].region) {
         // covered above and below: no skin (the infill lies inside the region)
