@@ -686,9 +686,13 @@ fn the_layers_either_side_of_the_fabric_are_solid() {
     assert_eq!((s.top_layers, s.bottom_layers), (4, 3));
     let ls = layers(&m, &s);
     assert!((ls[74].z - 15.0).abs() < 1e-9 && ls[75].z > 15.0);
-    let sparse = |i: usize| layer_paths(&ls, i, &s).iter().any(|p| p.role == Role::Sparse);
-    for i in 71..=77 {
-        assert!(!sparse(i), "layer {i} (z {}) is not solid", ls[i].z);
+    let sparse = |i: usize| {
+        layer_paths(&ls, i, &s)
+            .iter()
+            .any(|p| p.role == Role::Sparse)
+    };
+    for (i, l) in ls.iter().enumerate().take(78).skip(71) {
+        assert!(!sparse(i), "layer {i} (z {}) is not solid", l.z);
     }
     for i in [30, 70, 78, 120] {
         assert!(sparse(i), "layer {i} (z {}) has no sparse infill", ls[i].z);
