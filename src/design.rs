@@ -27,7 +27,12 @@ pub fn build_pattern(
     p: &crate::pattern::Pattern,
 ) -> std::result::Result<Built, crate::error::Problem> {
     let motif = grammar::evaluate(p)?;
-    let region = paint::motif_region(&motif, p.quality.tolerance).map_err(|w| too_much(p, &w))?;
+    let mut region =
+        paint::motif_region(&motif, p.quality.tolerance).map_err(|w| too_much(p, &w))?;
+    if let Some(l) = paint::mend::Limits::of(p) {
+        (region.polygons, region.mended) = paint::mend::mend(&region.polygons, &l);
+        region.bbox = crate::geom::poly::polygons_bbox(&region.polygons);
+    }
     let layout = tiled(p, &region)?;
     Ok(Built {
         motif,
@@ -98,6 +103,8 @@ pub fn stage_of(old: &crate::pattern::Pattern, new: &crate::pattern::Pattern) ->
         || old.rules != new.rules
         || old.labels != new.labels
         || old.quality != new.quality
+        || old.paint != new.paint
+        || (paint::mend::Limits::of(old) != paint::mend::Limits::of(new))
     {
         Stage::Grammar
     } else if old.tiling != new.tiling {

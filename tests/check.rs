@@ -3,6 +3,8 @@
 //! past the limit; metrics match hand-computed values; a sweep's rows agree
 //! with `tessera check` on each variant.
 
+mod common;
+
 use tessera::check::{Kind, Limits, Report, check};
 use tessera::design::build;
 use tessera::pattern::load::parse;
@@ -445,4 +447,105 @@ fn check_takes_a_users_material_and_its_overhang_limit() {
             assert!(out.contains("overhang ≤ 40° (petg)"), "{out}");
         }
     }
+}
+
+#[test]
+fn the_embedded_default_passes_its_own_check() {
+    let out = tessera().args(["check"]).assert().code(0);
+    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
+    assert!(text.contains("printable: no violations"), "{text}");
+}
+
+/// The kinds a fixture's check finds, by name.
+fn broken(path: &std::path::Path) -> Vec<&'static str> {
+    let l = tessera::pattern::load::load(Some(path)).unwrap();
+    let b = build(&l).unwrap();
+    let lim = Limits::of(&l.pattern).unwrap();
+    let r = check(&l.pattern, &b, None, &lim);
+    Kind::ALL
+        .iter()
+        .filter(|k| r.count(**k) > 0)
+        .map(|k| k.name())
+        .collect()
+}
+
+#[test]
+fn every_figure_5_fixture_passes_or_says_what_it_breaks_and_fix_mends_it() {
+    let d = tempfile::tempdir().unwrap();
+    let mut mended = 0;
+    for path in common::fixture_paths() {
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        if !name.starts_with("fig5") {
+            continue;
+        }
+        let kinds = broken(&path);
+        if kinds.is_empty() {
+            continue;
+        }
+        // the comment names every limit it breaks, on purpose
+        let text = std::fs::read_to_string(&path).unwrap();
+        let comment: String = text.lines().filter(|l| l.starts_with('#')).collect();
+        for k in &kinds {
+            assert!(
+                comment.contains("on purpose") && comment.contains(k),
+                "{name} breaks {k} and its comment does not say so"
+            );
+        }
+        // --fix writes a pattern that passes, and keeps the comments
+        let out = d.path().join(format!("{name}.toml"));
+        tessera()
+            .args(["check", "--fix", "-o"])
+            .arg(&out)
+            .arg(&path)
+            .assert()
+            .code(0);
+        assert!(
+            broken(&out).is_empty(),
+            "{name} still breaks {:?}",
+            broken(&out)
+        );
+        let fixed = std::fs::read_to_string(&out).unwrap();
+        assert!(fixed.contains("on purpose") && fixed.contains("round = \"auto\""));
+        tessera().arg("check").arg(&out).assert().code(0);
+        mended += 1;
+    }
+    assert_eq!(mended, 11, "the eleven Figure 5 fixtures");
+}
+
+#[test]
+fn fix_says_what_it_cannot_mend_and_exits_1() {
+    // the R9 curve's stroke caps read 0.968 mm, which no parameter of the
+    // list changes
+    let out = tessera()
+        .args(["check", "--fix"])
+        .arg(fixture("rule-r9-curve.toml"))
+        .assert()
+        .code(1);
+    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
+    assert!(text.contains("not fixed: 4 radius (limit 1 mm)"), "{text}");
+    assert!(text.contains("try: "), "{text}");
+    // and a low relief is raised to two layers
+    let d = tempfile::tempdir().unwrap();
+    let low = d.path().join("low.toml");
+    let src = std::fs::read_to_string(fixture("default.toml"))
+        .unwrap()
+        .replace("height = 2.0", "height = 0.3");
+    std::fs::write(&low, src).unwrap();
+    let out = tessera()
+        .args(["check", "--fix"])
+        .arg(&low)
+        .assert()
+        .code(0);
+    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("relief.height") && l.ends_with("0.4")),
+        "{text}"
+    );
+}
+
+fn fixture(name: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name)
 }

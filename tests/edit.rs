@@ -664,10 +664,13 @@ fn view_keys_motif_zoom_pan_marks() {
 
 #[test]
 fn checks_run_in_the_background_and_match_tessera_check() {
-    let mut a = app();
+    // an unrounded design of the paper, which breaks the limits
+    let file =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/fig5a-units-8.toml");
+    let l = load(Some(&file)).unwrap();
+    let mut a = App::new(l.pattern.clone(), None, None).unwrap();
     assert!(a.settle(WAIT), "the check did not finish");
     let rep = a.report().unwrap().as_ref().unwrap().clone();
-    let l = load(None).unwrap();
     let b = tessera::design::build(&l).unwrap();
     let lim = tessera::check::Limits::of(&l.pattern).unwrap();
     let direct = tessera::check::check(&l.pattern, &b, None, &lim);

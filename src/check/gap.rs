@@ -5,8 +5,9 @@
 use glam::DVec2;
 
 use super::thickness::narrow_parts;
-use super::{Kind, Violation, area};
+use super::{Kind, Violation};
 use crate::geom::clip;
+use crate::geom::measure::area;
 use crate::geom::poly::{BBox, Polygon};
 
 /// The openings of one tile's holes narrower than `g`.

@@ -40,6 +40,7 @@ use crate::mesh::Mesh;
 use crate::pattern::{PaintMode, Pattern};
 
 pub mod bed;
+pub mod fix;
 pub mod gap;
 pub mod height;
 pub mod island;
@@ -55,9 +56,7 @@ pub use thickness::narrow_parts;
 
 /// Layer height used when the pattern does not say, mm.
 pub const DEFAULT_LAYER: f64 = 0.2;
-/// Smallest island that anchors in fabric when the pattern does not say,
-/// mm² (a 2 × 2 mm footprint).
-pub const DEFAULT_ISLAND: f64 = 4.0;
+pub use crate::pattern::sections::DEFAULT_ISLAND;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -256,28 +255,6 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
     Report {
         limits: limits.clone(),
         violations: v,
-    }
-}
-
-pub(crate) fn area(polys: &[Polygon]) -> f64 {
-    polys.iter().map(Polygon::area_mm2).sum()
-}
-
-pub(crate) fn centroid(polys: &[Polygon]) -> DVec2 {
-    let mut acc = DVec2::ZERO;
-    let mut w = 0.0;
-    for p in polys {
-        let a = p.area_mm2();
-        acc += crate::geom::triangulate::centroid(p) * a;
-        w += a;
-    }
-    if w > 0.0 {
-        acc / w
-    } else {
-        polys
-            .first()
-            .map(|p| p.outer[0].to_mm())
-            .unwrap_or(DVec2::ZERO)
     }
 }
 

@@ -3,10 +3,9 @@
 //! fillets and flattened Béziers read as their radius; a sharp corner of
 //! turn θ reads as r / 2θ.
 
-use glam::DVec2;
-
 use super::{Kind, Violation};
-use crate::geom::poly::{Polygon, Ring};
+pub use crate::geom::measure::{RADIUS_SLACK, tight_bends};
+use crate::geom::poly::Polygon;
 
 /// Every run of every ring of one tile's polygons bending tighter than `r`.
 pub fn check(region: &[Polygon], r: f64) -> Vec<Violation> {
@@ -27,98 +26,6 @@ pub fn check(region: &[Polygon], r: f64) -> Vec<Violation> {
     found
 }
 
-/// A radius this close to the limit meets it: on micrometre vertices the
-/// estimate for a 1 mm arc wobbles by about 2 %.
-pub const RADIUS_SLACK: f64 = 0.97;
-
-/// Tight stretches of a ring below `limit`: (effective radius, where).
-/// The turn of a polygonal outline sits at its vertices; around each
-/// vertex the turns within a window of `limit`/4 either side are summed and
-/// divided by the length of outline they stand for. A flattened arc reads
-/// as its radius, whatever its segment count; a sharp corner of turn θ as
-/// (limit/2) / θ.
-pub fn tight_bends(ring: &Ring, limit: f64) -> Vec<(f64, DVec2)> {
-    let pts: Vec<DVec2> = ring.iter().map(|p| p.to_mm()).collect();
-    let n = pts.len();
-    if n < 3 {
-        return Vec::new();
-    }
-    // the turn at each vertex and the length of each edge
-    let edge: Vec<f64> = (0..n).map(|i| pts[i].distance(pts[(i + 1) % n])).collect();
-    let turn: Vec<f64> = (0..n)
-        .map(|i| {
-            let (a, p, b) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
-            let (u, v) = (p - a, b - p);
-            if u.length_squared() == 0.0 || v.length_squared() == 0.0 {
-                0.0
-            } else {
-                u.perp_dot(v).atan2(u.dot(v))
-            }
-        })
-        .collect();
-    let perimeter: f64 = edge.iter().sum();
-    let half = (limit * 0.25).min(perimeter * 0.25);
-    // effective radius at each vertex: the turn of the vertices within
-    // `half` of it on either side, over the outline they stand for (the
-    // span between them plus half the edge beyond each end, at most `half`)
-    let radius: Vec<f64> = (0..n)
-        .map(|i| {
-            let mut theta = turn[i];
-            let mut span = 0.0;
-            for dir in [1usize, n - 1] {
-                let (mut j, mut s) = (i, 0.0);
-                loop {
-                    let e = if dir == 1 {
-                        edge[j]
-                    } else {
-                        edge[(j + n - 1) % n]
-                    };
-                    let next = (j + dir) % n;
-                    if s + e > half || next == i {
-                        span += s + (e * 0.5).min(half);
-                        break;
-                    }
-                    s += e;
-                    j = next;
-                    theta += turn[j];
-                }
-            }
-            if theta.abs() < 1e-9 {
-                f64::INFINITY
-            } else {
-                span / theta.abs()
-            }
-        })
-        .collect();
-    // runs below the limit, one violation each at the tightest vertex; a
-    // run ends where the outline goes on for more than the window
-    let below: Vec<bool> = radius.iter().map(|r| *r < limit * RADIUS_SLACK).collect();
-    let start = (0..n)
-        .find(|i| !below[*i] || edge[(*i + n - 1) % n] > 2.0 * half)
-        .unwrap_or(0);
-    let mut out: Vec<(f64, DVec2)> = Vec::new();
-    let mut run: Option<usize> = None;
-    for k in 0..n {
-        let i = (start + k) % n;
-        let joined = k > 0 && edge[(i + n - 1) % n] <= 2.0 * half;
-        if (!below[i] || !joined)
-            && let Some(b) = run.take()
-        {
-            out.push((radius[b], pts[b]));
-        }
-        if below[i] {
-            run = Some(match run {
-                Some(b) if radius[b] <= radius[i] => b,
-                _ => i,
-            });
-        }
-    }
-    if let Some(b) = run {
-        out.push((radius[b], pts[b]));
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -137,6 +44,16 @@ mod tests {
                 x.measured
             );
         }
+    }
+
+    #[test]
+    fn a_finely_flattened_arc_reads_as_its_radius() {
+        // 1000 segments of 6 µm on a 1 mm circle: each edge's direction is
+        // off by up to 10° on the µm grid; thinned first, the circle meets
+        // r = 1 and one of 0.96 mm does not
+        assert!(check(&[circle(1.0, 1000)], 1.0).is_empty());
+        assert!(!check(&[circle(0.96, 1000)], 1.0).is_empty());
+        assert!(check(&[circle(1.0, 360)], 1.0).is_empty());
     }
 
     #[test]

@@ -2,11 +2,9 @@
 //! cannot reach, found by a morphological opening (erode by t/2, grow
 //! back, take what is missing) with clipper2 offsets.
 
-use glam::DVec2;
-
-use super::{Kind, Violation, area, centroid};
-use crate::geom::clip;
-use crate::geom::poly::{BBox, Polygon};
+use super::{Kind, Violation};
+pub use crate::geom::measure::narrow_parts;
+use crate::geom::poly::Polygon;
 
 /// The thin parts of one tile's polygons, each with its fix: the stroke
 /// width when the narrowest stroke (`stroke`) is under the limit.
@@ -27,61 +25,6 @@ pub fn check(region: &[Polygon], t: f64, stroke: Option<f64>) -> Vec<Violation> 
             )
         })
         .collect()
-}
-
-/// Residue thinner than this (mm) is offset rounding, not geometry.
-const SLIVER: f64 = 0.002;
-
-/// The parts of `region` narrower than `limit`, each with its measured
-/// width and a point in it.
-pub fn narrow_parts(region: &[Polygon], limit: f64) -> Vec<(f64, DVec2)> {
-    // a hair under half the limit, so a feature exactly `limit` wide passes
-    let r = limit * 0.5 * (1.0 - 1e-3);
-    let eroded = clip::offset_polygons(region, -r);
-    let opened = clip::offset_polygons(&eroded, r);
-    // offsets move straight edges by rounding (a micrometre or so): an
-    // opening of the residue by 2 µm drops those slivers
-    let residue = clip::difference(region, &opened);
-    let residue = clip::offset_polygons(&clip::offset_polygons(&residue, -SLIVER), SLIVER);
-    let mut out = Vec::new();
-    for piece in residue {
-        let b = piece.bbox();
-        if b.size().length() < limit || piece.area_mm2() < 1e-4 {
-            // the tip of an ordinary corner
-            continue;
-        }
-        // the region around the piece, for cheap erosions
-        let near = BBox {
-            min: b.min - DVec2::splat(limit),
-            max: b.max + DVec2::splat(limit),
-        };
-        let window = Polygon {
-            outer: crate::geom::poly::ring_from_mm(&near.corners()),
-            holes: Vec::new(),
-        };
-        let nearby: Vec<Polygon> = region
-            .iter()
-            .filter(|q| q.bbox().overlaps(&near))
-            .cloned()
-            .collect();
-        let local = clip::intersect(&nearby, std::slice::from_ref(&window));
-        let piece = [piece];
-        let (mut lo, mut hi) = (0.0, r);
-        let mut at = centroid(&piece);
-        // to r / 256, a few micrometres
-        for _ in 0..8 {
-            let mid = 0.5 * (lo + hi);
-            let core = clip::intersect(&clip::offset_polygons(&local, -mid), &piece);
-            if area(&core) > 1e-6 {
-                lo = mid;
-                at = centroid(&core);
-            } else {
-                hi = mid;
-            }
-        }
-        out.push((2.0 * lo, at));
-    }
-    out
 }
 
 #[cfg(test)]

@@ -5,19 +5,24 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use super::flags::{CheckArgs, CrosscheckArgs};
-use super::{Json, Outcome, loaded, report};
+use super::{Json, Outcome, inputs, loaded, report, write_out};
 use crate::design::build;
 use crate::error::Error;
 use crate::files::write_atomic;
+use crate::output::{Kind, guard};
 use crate::{mesh, pipeline};
 
 /// `tessera check`: exit code 1 with violations.
 pub fn check(a: CheckArgs) -> Result<Outcome, Error> {
+    if a.fix {
+        return fix(a);
+    }
     let CheckArgs {
         pattern,
         json,
         all,
         layer_height,
+        ..
     } = a;
     let l = loaded(pattern.as_deref())?;
     let b = build(&l)?;
@@ -34,6 +39,52 @@ pub fn check(a: CheckArgs) -> Result<Outcome, Error> {
         format!("{}\n{}", l.source.file, r.table(if all { 0 } else { 20 }))
     };
     let code = if r.is_clean() { 0 } else { 1 };
+    Ok(Outcome { out, code })
+}
+
+/// `tessera check --fix [-o FILE]`: the changes, the table, and the
+/// mended pattern written (its comments kept where the file allows).
+/// Exit code 0 when the mended design passes, 1 when some limit is still
+/// broken.
+fn fix(a: CheckArgs) -> Result<Outcome, Error> {
+    if let Some(o) = &a.output {
+        guard(o, &inputs(&a.pattern), Kind::Pattern, a.force)?;
+    }
+    let l = loaded(a.pattern.as_deref())?;
+    let b = build(&l)?;
+    // the limits as the report takes them (and --layer-height checked)
+    let limits = report(&l, &b, a.layer_height)?.limits;
+    let fixed = crate::check::fix::fix(&l.pattern, &b, &limits)
+        .map_err(|e| l.source.error(&[e], Some(&l.pattern)))?;
+    let mut out = if a.json {
+        serde_json::json!({
+            "pattern": l.source.file,
+            "printable": fixed.after.is_clean(),
+            "changes": fixed.changes.iter().map(|c| serde_json::json!({
+                "key": c.key, "before": c.before, "after": c.after, "violations": c.violations,
+            })).collect::<Vec<_>>(),
+            "violations_before": fixed.before.violations.len(),
+            "violations": fixed.after.violations,
+        })
+        .json()?
+    } else {
+        format!("{}\n{}", l.source.file, fixed.table())
+    };
+    if let Some(o) = &a.output {
+        let text =
+            match crate::pattern::keep::save_text(&l.source.text, &l.pattern, &fixed.pattern)? {
+                crate::pattern::keep::Saved::Kept(t) => t,
+                crate::pattern::keep::Saved::Canonical(t, why) => {
+                    eprintln!("note: {why}; {} is written as canonical TOML", o.display());
+                    t
+                }
+            };
+        write_out(o, text.as_bytes())?;
+        if !a.json {
+            out.push_str(&format!("wrote {}\n", o.display()));
+        }
+    }
+    let code = if fixed.after.is_clean() { 0 } else { 1 };
     Ok(Outcome { out, code })
 }
 

@@ -103,6 +103,17 @@ pub struct CheckArgs {
     /// Layer height in mm for the height check (default 0.2).
     #[arg(long)]
     pub layer_height: Option<f64>,
+    /// Propose the smallest parameter changes that make the design pass
+    /// (rounding, stroke width, gap, relief height, taper), each
+    /// re-checked, as a before/after table.
+    #[arg(long)]
+    pub fix: bool,
+    /// With --fix: write the mended pattern here (its comments kept).
+    #[arg(short, long, requires = "fix")]
+    pub output: Option<PathBuf>,
+    /// Replace an existing file of another kind (never an input).
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(clap::Args)]

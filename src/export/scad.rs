@@ -378,7 +378,11 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
         "\n// --- the motif: the primitive and the rule stack, {} shapes painted and unioned ---",
         b.motif.shapes.len()
     );
-    let _ = writeln!(out, "module motif() union() {{");
+    let _ = writeln!(
+        out,
+        "module motif() {}union() {{",
+        mend_ops(p, &b.region.mended)?
+    );
     for (i, s) in b.motif.shapes.iter().enumerate() {
         shape(&mut out, p, i, s)?;
     }
@@ -392,6 +396,45 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
     pieces(&mut out, p, layout, plan.shape);
     solid(&mut out, layout, &plan);
     Ok(out)
+}
+
+/// `[paint] round`'s closings and openings as OpenSCAD offsets, outermost
+/// last (the union is mended first); islands it dropped or openings it
+/// widened have no offset of their own, and are refused.
+fn mend_ops(p: &Pattern, steps: &[crate::paint::mend::Step]) -> Result<String, Problem> {
+    use crate::paint::mend::Step;
+    let mut ops = Vec::new();
+    for s in steps {
+        match *s {
+            Step::Close(r) => ops.push(format!(
+                "offset(r = -{}, $fn = OFFSET_FN) offset(r = {}, $fn = OFFSET_FN) ",
+                n(r),
+                n(r)
+            )),
+            Step::Open(r) => ops.push(format!(
+                "offset(r = {}, $fn = OFFSET_FN) offset(r = -{}, $fn = OFFSET_FN) ",
+                n(r),
+                n(r)
+            )),
+            Step::Widen(_) | Step::Drop(..) => {
+                return Err(problem(
+                    vec![Key::Field("paint".into()), Key::Field("round".into())],
+                    format!(
+                        "the SCAD export cannot repeat how {} mended this motif ({})",
+                        p.name.as_deref().unwrap_or("the pattern"),
+                        if matches!(s, Step::Widen(_)) {
+                            "openings widened"
+                        } else {
+                            "small islands dropped"
+                        }
+                    ),
+                    "export with openings = \"fill\" and islands above print.min_island_area, or without round",
+                ));
+            }
+        }
+    }
+    ops.reverse();
+    Ok(ops.concat())
 }
 
 /// The module `tile(k)`: the motif placed as tile k, clipped to the fabric
@@ -547,6 +590,11 @@ pub fn chord_tolerance(p: &Pattern, b: &Built) -> f64 {
         }
     }
     t = t.max(sag(BASE_MARGIN, OFFSET_FN as f64));
+    for step in &b.region.mended {
+        if let crate::paint::mend::Step::Close(r) | crate::paint::mend::Step::Open(r) = step {
+            t = t.max(sag(*r, OFFSET_FN as f64));
+        }
+    }
     if let Some(w) = p.relief.wall {
         t = t.max(sag(w, OFFSET_FN as f64));
     }

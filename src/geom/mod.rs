@@ -10,6 +10,7 @@
 
 pub mod clip;
 pub mod hash;
+pub mod measure;
 pub mod medial;
 pub mod outline;
 pub mod poly;

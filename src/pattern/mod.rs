@@ -39,6 +39,9 @@ pub struct Pattern {
     /// R, applied top to bottom.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rules: Vec<Rule>,
+    /// The paint stage's rounding of the motif region.
+    #[serde(default, skip_serializing_if = "sections::Paint::is_off")]
+    pub paint: sections::Paint,
     #[serde(default)]
     pub tiling: Tiling,
     #[serde(default)]

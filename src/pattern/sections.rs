@@ -312,3 +312,59 @@ impl Default for Quality {
         Quality { tolerance: d_tol() }
     }
 }
+
+/// How openings narrower than the gap limit are mended by rounding.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Openings {
+    /// Filled: the material closes over them.
+    #[default]
+    Fill,
+    /// Widened to the gap (and to twice the radius, so their ends are
+    /// round enough), the material around them cut back.
+    Widen,
+}
+
+/// `round = "auto"`: the print section's radius and gap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RoundWord {
+    Auto,
+}
+
+/// The rounding radius: the print limits', or one in mm.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Round {
+    Auto(RoundWord),
+    Mm(f64),
+}
+
+/// The paint stage's mending of the motif region, after the union: its
+/// corners rounded to a radius, its narrow openings filled or widened, and
+/// its islands too small to anchor dropped, so the design meets the print
+/// limits by construction.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Paint {
+    /// Off when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub round: Option<Round>,
+    #[serde(default, skip_serializing_if = "is_fill")]
+    pub openings: Openings,
+}
+
+fn is_fill(o: &Openings) -> bool {
+    *o == Openings::Fill
+}
+
+impl Paint {
+    /// Whether nothing is mended (the section can be left out).
+    pub fn is_off(&self) -> bool {
+        self.round.is_none()
+    }
+}
+
+/// Smallest island that anchors in fabric when the pattern does not say,
+/// mm² (a 2 × 2 mm footprint).
+pub const DEFAULT_ISLAND: f64 = 4.0;

@@ -210,6 +210,7 @@ pub fn validate(pat: &Pattern) -> Vec<Problem> {
     for (i, r) in pat.rules.iter().enumerate() {
         c.rule(i, r);
     }
+    c.paint(pat);
     c.tiling(&pat.tiling);
     c.relief(pat);
     c.print(pat);

@@ -250,6 +250,14 @@ impl Checker<'_> {
     }
 
     /// The flattening tolerance.
+    /// The rounding radius, when given in mm.
+    pub(super) fn paint(&mut self, pat: &Pattern) {
+        if let Some(crate::pattern::sections::Round::Mm(r)) = pat.paint.round {
+            let path = vec![Key::Field("paint".into()), Key::Field("round".into())];
+            self.positive(path, "round", r, MAX_LIMIT_MM);
+        }
+    }
+
     pub(super) fn quality(&mut self, pat: &Pattern) {
         let tol = pat.quality.tolerance;
         if self.finite(

@@ -1,0 +1,202 @@
+//! `tessera check --fix`: the smallest parameter changes that make a design
+//! pass, each tried in turn and kept only if the re-check finds fewer
+//! violations: rounding (`[paint] round`), the stroke width, the tiling
+//! gap, the relief height and a loft's taper. What no change mends is said
+//! with its limit and its place.
+
+use super::{Kind, Limits, Report, check};
+use crate::design::{Built, build_pattern};
+use crate::error::Problem;
+use crate::pattern::Pattern;
+use crate::pattern::sections::{ReliefKind, Round, RoundWord};
+
+/// One parameter changed, as `key: before → after`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Change {
+    pub key: &'static str,
+    pub before: String,
+    pub after: String,
+    /// The violations after this change (and those before it).
+    pub violations: usize,
+}
+
+/// A design and its changes.
+pub struct Fixed {
+    pub pattern: Pattern,
+    pub built: Built,
+    pub before: Report,
+    pub after: Report,
+    pub changes: Vec<Change>,
+}
+
+fn show(v: f64) -> String {
+    crate::pattern::spec::fmt_num(v)
+}
+
+/// The changes that might mend what `r` reports, on `p`, in the order
+/// tried: each a key, its value now and the edit.
+#[allow(clippy::type_complexity)]
+fn candidates(p: &Pattern, r: &Report) -> Vec<(&'static str, String, Box<dyn Fn(&mut Pattern)>)> {
+    let has = |k: Kind| r.count(k) > 0;
+    let mut out: Vec<(&'static str, String, Box<dyn Fn(&mut Pattern)>)> = Vec::new();
+    if (has(Kind::Radius) || has(Kind::Gap) || has(Kind::Island)) && p.paint.round.is_none() {
+        out.push((
+            "paint.round",
+            "off".into(),
+            Box::new(|q: &mut Pattern| q.paint.round = Some(Round::Auto(RoundWord::Auto))),
+        ));
+    }
+    let t = r.limits.min_thickness;
+    if has(Kind::Thickness) && p.primitive.stroke_width.is_some_and(|w| w < t) {
+        let w = p.primitive.stroke_width.unwrap_or(t);
+        out.push((
+            "primitive.stroke_width",
+            show(w),
+            Box::new(move |q: &mut Pattern| q.primitive.stroke_width = Some(t)),
+        ));
+    }
+    // islands across a tile seam: the gap they need, to a tenth of a mm
+    let g = r.limits.min_gap;
+    let seam = r
+        .violations
+        .iter()
+        .filter(|v| v.kind == Kind::Gap && v.message.contains("tile seam"))
+        .map(|v| ((p.tiling.gap + g - v.measured) * 10.0 - 1e-6).ceil() / 10.0)
+        .fold(f64::NAN, f64::max);
+    if seam.is_finite() && seam > p.tiling.gap {
+        out.push((
+            "tiling.gap",
+            show(p.tiling.gap),
+            Box::new(move |q: &mut Pattern| q.tiling.gap = seam),
+        ));
+    }
+    let h = 2.0 * r.limits.layer_height;
+    if has(Kind::Height) && p.relief.height < h {
+        out.push((
+            "relief.height",
+            show(p.relief.height),
+            Box::new(move |q: &mut Pattern| q.relief.height = h),
+        ));
+    }
+    if has(Kind::Overhang) && p.relief.kind == ReliefKind::Loft {
+        // the steepest tile's taper: the smallest scale any fix names
+        let s = r
+            .violations
+            .iter()
+            .filter(|v| v.kind == Kind::Overhang)
+            .filter_map(|v| v.fix.strip_prefix("top_scale to "))
+            .filter_map(|f| f.split(' ').next()?.parse::<f64>().ok())
+            .fold(f64::INFINITY, f64::min);
+        if s.is_finite() {
+            out.push((
+                "relief.top_scale",
+                show(p.relief.top_scale.unwrap_or(1.0)),
+                Box::new(move |q: &mut Pattern| q.relief.top_scale = Some(s)),
+            ));
+        }
+    }
+    out
+}
+
+/// The value a change left at `key`, as the file would say it.
+fn value_at(p: &Pattern, key: &str) -> String {
+    match key {
+        "paint.round" => match p.paint.round {
+            Some(Round::Auto(_)) => "\"auto\"".into(),
+            Some(Round::Mm(r)) => show(r),
+            None => "off".into(),
+        },
+        "primitive.stroke_width" => show(p.primitive.stroke_width.unwrap_or(0.0)),
+        "tiling.gap" => show(p.tiling.gap),
+        "relief.height" => show(p.relief.height),
+        "relief.top_scale" => show(p.relief.top_scale.unwrap_or(1.0)),
+        _ => String::new(),
+    }
+}
+
+/// The checked design with every change that lowers its violations,
+/// tried in turn and re-checked after each (up to three passes, as one
+/// change can bring another's violations to light).
+pub fn fix(p: &Pattern, b: &Built, limits: &Limits) -> Result<Fixed, Problem> {
+    let before = check(p, b, None, limits);
+    let (mut pattern, mut built, mut now) = (p.clone(), b.clone(), before.clone());
+    let mut changes = Vec::new();
+    for _ in 0..3 {
+        let mut changed = false;
+        for (key, was, edit) in candidates(&pattern, &now) {
+            let mut q = pattern.clone();
+            edit(&mut q);
+            if !crate::pattern::validate::validate(&q).is_empty() {
+                continue;
+            }
+            let Ok(qb) = build_pattern(&q) else { continue };
+            let r = check(&q, &qb, None, limits);
+            if r.violations.len() < now.violations.len() {
+                changes.push(Change {
+                    key,
+                    before: was,
+                    after: value_at(&q, key),
+                    violations: r.violations.len(),
+                });
+                (pattern, built, now) = (q, qb, r);
+                changed = true;
+            }
+        }
+        if !changed || now.is_clean() {
+            break;
+        }
+    }
+    Ok(Fixed {
+        pattern,
+        built,
+        before,
+        after: now,
+        changes,
+    })
+}
+
+impl Fixed {
+    /// The before/after table: each change, then the violations by kind.
+    pub fn table(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::new();
+        let _ = writeln!(s, "{:<24} {:>12} {:>12}", "parameter", "before", "after");
+        if self.changes.is_empty() {
+            let _ = writeln!(s, "{:<24} {:>12} {:>12}", "(no change helps)", "", "");
+        }
+        for c in &self.changes {
+            let _ = writeln!(s, "{:<24} {:>12} {:>12}", c.key, c.before, c.after);
+        }
+        let _ = writeln!(
+            s,
+            "{:<24} {:>12} {:>12}",
+            "violations",
+            self.before.violations.len(),
+            self.after.violations.len()
+        );
+        for k in Kind::ALL {
+            let (a, b) = (self.before.count(k), self.after.count(k));
+            if a + b > 0 {
+                let _ = writeln!(s, "  {:<22} {a:>12} {b:>12}", k.name());
+            }
+        }
+        // what no change mends: its limit and its place
+        for k in Kind::ALL {
+            if let Some(v) = self.after.violations.iter().find(|v| v.kind == k) {
+                let _ = writeln!(
+                    s,
+                    "not fixed: {} {} (limit {} {}); the first at ({:.2}, {:.2}): {}\n  try: {}",
+                    self.after.count(k),
+                    k.name(),
+                    show(v.limit),
+                    v.unit,
+                    v.at[0],
+                    v.at[1],
+                    v.message,
+                    v.fix
+                );
+            }
+        }
+        s
+    }
+}
