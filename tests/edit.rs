@@ -1135,3 +1135,34 @@ fn a_file_that_validates_but_does_not_build_opens_with_a_located_error() {
     assert!(ds[0].line >= 7, "{:?}", ds[0]);
     assert!(ds[0].help.is_some());
 }
+
+#[test]
+fn one_key_fixes_the_open_design_as_one_undoable_step() {
+    let file =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/fig5a-units-8.toml");
+    let p = load(Some(&file)).unwrap().pattern;
+    let mut a = App::new(p.clone(), None, None).unwrap();
+    press(&mut a, KeyCode::Char('F'));
+    assert!(a.pattern.paint.round.is_some(), "{:?}", a.status);
+    let (status, _) = a.status.clone().unwrap();
+    assert!(
+        status.contains("paint.round = \"auto\"") && status.contains("1080 → 0 violations"),
+        "{status}"
+    );
+    assert!(a.settle(WAIT));
+    assert!(a.report().unwrap().as_ref().unwrap().is_clean());
+    assert!(
+        tessera::edit::view::check_line(&a)
+            .0
+            .starts_with("printable")
+    );
+    // one undo takes it back
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern, p);
+    assert!(!a.can_undo());
+    // a design that passes says so and changes nothing
+    let mut d = app();
+    press(&mut d, KeyCode::Char('F'));
+    assert!(!d.dirty());
+    assert!(d.status.unwrap().0.contains("nothing to fix"));
+}

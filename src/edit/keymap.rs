@@ -47,6 +47,8 @@ pub enum Action {
     ZoomReset,
     ToggleMarks,
     OpenSlicing,
+    /// `check --fix` on the open design, as one undoable step.
+    FixPrintability,
     Quit,
     /// Move the selection in the stack: -1 up, +1 down.
     Select(i32),
@@ -202,6 +204,12 @@ pub const KEYMAP: &[Row] = &[
         "p",
         "slice, browse layers",
         &[(Any(C::Char('p')), A::OpenSlicing)],
+    ),
+    row(
+        Place::Anywhere,
+        "F",
+        "fix printability",
+        &[(Any(C::Char('F')), A::FixPrintability)],
     ),
     row(
         Place::Anywhere,

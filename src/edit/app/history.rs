@@ -347,4 +347,38 @@ impl App {
             Err(self.status.clone().map(|s| s.0).unwrap_or_default())
         }
     }
+
+    /// `tessera check --fix` on the open design: its changes as one
+    /// undoable step, and the violations before and after on the status
+    /// line.
+    pub fn fix_printability(&mut self) {
+        let limits = match crate::check::Limits::of(&self.pattern) {
+            Ok(l) => l,
+            Err(e) => return self.say_error(describe(&e, &self.pattern)),
+        };
+        let fixed = match crate::check::fix::fix(&self.pattern, &self.built, &limits) {
+            Ok(f) => f,
+            Err(e) => return self.say_error(describe(&e, &self.pattern)),
+        };
+        let (before, after) = (fixed.before.violations.len(), fixed.after.violations.len());
+        if fixed.changes.is_empty() {
+            let what = if before == 0 {
+                "printable already: nothing to fix".to_string()
+            } else {
+                format!("no parameter change mends the {before} violations (see ? and m)")
+            };
+            return self.say(what);
+        }
+        let what: Vec<String> = fixed
+            .changes
+            .iter()
+            .map(|c| format!("{} = {}", c.key, c.after))
+            .collect();
+        let sel = self.sel;
+        self.commit(
+            fixed.pattern,
+            &format!("fix: {} · {before} → {after} violations", what.join(", ")),
+            sel,
+        );
+    }
 }

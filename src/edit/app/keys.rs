@@ -182,6 +182,7 @@ impl App {
             }
             Action::ToggleMarks => self.view.marks = !self.view.marks,
             Action::OpenSlicing => self.mode = Mode::Slice,
+            Action::FixPrintability => self.fix_printability(),
             Action::Quit => self.ask_quit(),
             Action::Select(d) => {
                 let n = self.entries().len();
