@@ -21,7 +21,8 @@
 //!    │                      scale,mirror,repeat,rotate,skew,screen,bezier}.rs; Table 1
 //!    ▼                      matrices in grammar/matrix.rs; each shape's trace
 //! Motif                     labelled outlines in mm: lines + cubic Béziers
-//!    │  paint               fillets, strokes (round/miter) or fills, union (µm)
+//!    │  paint/              fillets, strokes (round/miter) or fills, union (µm);
+//!    │                      paint/mend: [paint] round closes and opens it to r and g
 //!    ▼
 //! MotifRegion               polygons with holes, µm
 //!    │  tiling/             lattice (bbox + g), alternation, variation, fabric trim
@@ -32,7 +33,8 @@
 //!    ▼
 //! Mesh                      mesh/: indexed triangles in mm; io (STL, OBJ), check,
 //!    │                      repair, section (plane cuts as µm polygons)
-//!    ├─ check/              printability: one file per check → Report of Violations
+//!    ├─ check/              printability: one file per check → Report of Violations;
+//!    │                      check/fix: the smallest parameter changes that pass
 //!    ├─ measure/            stats (tiles, area, coverage), metrics (Sa, Sq, Sdr, …)
 //!    ├─ export/             svg · scad (rebuilds the relief from the traces) ·
 //!    │                      openscad (runs it) · compare (mesh against mesh) · preview

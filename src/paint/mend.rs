@@ -126,12 +126,11 @@ fn widen(polys: &[Polygon], width: f64) -> Vec<Polygon> {
     clip::difference(polys, &clip::offset_polygons(&thin, width * 0.5))
 }
 
-/// How far a region is from the limits: its tight bends, narrow openings
-/// and thin parts.
+/// How far a region is from the limits it is mended to: its tight bends
+/// and narrow openings (thin parts only hold an opening back, see
+/// [`mend`]).
 fn misses(polys: &[Polygon], l: &Limits) -> usize {
-    bends_below(polys, l.radius)
-        + narrow_holes(polys, l.gap).len()
-        + narrow_parts(polys, l.thickness).len()
+    bends_below(polys, l.radius) + narrow_holes(polys, l.gap).len()
 }
 
 /// The region mended to the limits, and the steps that made it: the best
@@ -158,15 +157,19 @@ pub fn mend(polys: &[Polygon], l: &Limits) -> (Vec<Polygon>, Vec<Step>) {
         x = closing(&x, fill);
         steps.push(Step::Close(fill));
         if round > 0 || bends_below(&x, l.radius) > 0 {
-            // the convex corners, by a disc a hair under the radius so a
-            // stroke exactly twice as wide survives it
-            let d = l.radius * RADIUS_SLACK.max(0.99);
-            let o = opening(&x, d);
-            // kept only where it rounds more than it thins
+            // the convex corners: by a disc a little larger than the
+            // radius, or, where that thins the part, a hair under it (so a
+            // stroke exactly twice as wide survives); kept only where it
+            // rounds more than it thins
             let thin = |p: &[Polygon]| narrow_parts(p, l.thickness).len();
-            if bends_below(&o, l.radius) < bends_below(&x, l.radius) && thin(&o) <= thin(&x) {
-                x = o;
-                steps.push(Step::Open(d));
+            let (bends, thins) = (bends_below(&x, l.radius), thin(&x));
+            for d in [r, l.radius * RADIUS_SLACK.max(0.99)] {
+                let o = opening(&x, d);
+                if bends_below(&o, l.radius) < bends && thin(&o) <= thins {
+                    x = o;
+                    steps.push(Step::Open(d));
+                    break;
+                }
             }
         }
         let n = x.len();
