@@ -22,6 +22,11 @@ use crate::pattern::sections::{DEFAULT_ISLAND, Openings, Round, VaryParam};
 /// Rounds of closing and opening at the most.
 const ROUNDS: usize = 4;
 
+/// The most of its area an opening may take from a region: rounding
+/// corners takes slivers; more means whole parts were narrower than the
+/// disc.
+const MAX_LOSS: f64 = 0.05;
+
 /// The discs are a little larger than the limits, so the arcs they leave
 /// (flattened, on the µm grid) still read as meeting them.
 const MARGIN: f64 = 1.02;
@@ -158,14 +163,20 @@ pub fn mend(polys: &[Polygon], l: &Limits) -> (Vec<Polygon>, Vec<Step>) {
         steps.push(Step::Close(fill));
         if round > 0 || bends_below(&x, l.radius) > 0 {
             // the convex corners: by a disc a little larger than the
-            // radius, or, where that thins the part, a hair under it (so a
-            // stroke exactly twice as wide survives); kept only where it
-            // rounds more than it thins
+            // radius, or, where that thins the part or takes whole parts
+            // away, a hair under it (so a stroke exactly twice as wide
+            // survives); kept only where it rounds more than it thins,
+            // takes no part away and no more than the corners' slivers
             let thin = |p: &[Polygon]| narrow_parts(p, l.thickness).len();
-            let (bends, thins) = (bends_below(&x, l.radius), thin(&x));
+            let area = |p: &[Polygon]| p.iter().map(Polygon::area_mm2).sum::<f64>();
+            let (bends, thins, kept) = (bends_below(&x, l.radius), thin(&x), area(&x));
             for d in [r, l.radius * RADIUS_SLACK.max(0.99)] {
                 let o = opening(&x, d);
-                if bends_below(&o, l.radius) < bends && thin(&o) <= thins {
+                if bends_below(&o, l.radius) < bends
+                    && thin(&o) <= thins
+                    && o.len() >= x.len()
+                    && area(&o) >= kept * (1.0 - MAX_LOSS)
+                {
                     x = o;
                     steps.push(Step::Open(d));
                     break;
@@ -186,4 +197,80 @@ pub fn mend(polys: &[Polygon], l: &Limits) -> (Vec<Polygon>, Vec<Step>) {
         }
     }
     best.map(|(_, x, s)| (x, s)).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::shapes::rect;
+    use glam::DVec2;
+
+    fn limits(openings: Openings) -> Limits {
+        Limits {
+            radius: 1.0,
+            gap: 1.0,
+            thickness: 2.0,
+            island: 4.0,
+            openings,
+        }
+    }
+
+    fn area(p: &[Polygon]) -> f64 {
+        p.iter().map(Polygon::area_mm2).sum()
+    }
+
+    #[test]
+    fn a_crossing_of_two_bands_gets_arcs_of_the_radius_in_its_corners() {
+        // two 2 mm strokes (round caps) crossing at right angles: four
+        // concave corners of 90°, each filled by a closing with an arc of
+        // r·1.02 = 1.02 mm, which adds (1 - π/4)·1.02² ≈ 0.2233 mm² each;
+        // the caps are round already (re-flattened by the closing, an
+        // opening a hair under r may touch them up)
+        let band =
+            |a: DVec2, b: DVec2| clip::nest(clip::stroke(&[a, b], false, 2.0, clip::Join::Round));
+        let cross = clip::union_polygons(
+            &[
+                band(DVec2::new(-10.0, 0.0), DVec2::new(10.0, 0.0)),
+                band(DVec2::new(0.0, -10.0), DVec2::new(0.0, 10.0)),
+            ]
+            .concat(),
+        );
+        assert!(bends_below(&cross, 1.0) > 0);
+        let (m, steps) = mend(&cross, &limits(Openings::Fill));
+        assert_eq!(bends_below(&m, 1.0), 0);
+        assert_eq!(steps[0], Step::Close(1.02));
+        let added = area(&m) - area(&cross);
+        let want = 4.0 * (1.0 - std::f64::consts::FRAC_PI_4) * 1.02 * 1.02;
+        assert!((added - want).abs() < 0.05, "{added} against {want}");
+    }
+
+    #[test]
+    fn an_opening_under_the_gap_fills_or_widens() {
+        // a 10 × 10 mm plate with a 0.5 × 6 mm slot
+        let mut plate = rect(0.0, 0.0, 10.0, 10.0);
+        let slot = rect(4.75, 2.0, 0.5, 6.0);
+        plate.holes.push(slot.outer.iter().rev().copied().collect());
+        let (filled, steps) = mend(std::slice::from_ref(&plate), &limits(Openings::Fill));
+        assert!(filled.iter().all(|p| p.holes.is_empty()));
+        // the slot filled, and the plate's four square corners rounded by
+        // an opening of 1.02 mm: 100 - 4·(1 - π/4)·1.02² mm²
+        assert_eq!(steps, vec![Step::Close(1.02), Step::Open(1.02)]);
+        let want = 100.0 - 4.0 * (1.0 - std::f64::consts::FRAC_PI_4) * 1.02 * 1.02;
+        assert!((area(&filled) - want).abs() < 0.02, "{}", area(&filled));
+        // widened: to 2r (the larger of g and 2r) and a little more, so
+        // it is no longer narrower than 2 mm anywhere
+        let (wide, steps) = mend(std::slice::from_ref(&plate), &limits(Openings::Widen));
+        assert!(matches!(steps[0], Step::Widen(w) if (w - 2.04).abs() < 1e-9));
+        assert_eq!(wide.iter().map(|p| p.holes.len()).sum::<usize>(), 1);
+        assert!(narrow_holes(&wide, 2.0).is_empty());
+        assert!(area(&wide) < 100.0 - 6.0 * 2.0 * 0.9);
+    }
+
+    #[test]
+    fn islands_under_the_area_are_dropped() {
+        let region = [rect(0.0, 0.0, 10.0, 10.0), rect(20.0, 0.0, 1.5, 2.0)];
+        let (m, steps) = mend(&region, &limits(Openings::Fill));
+        assert_eq!(m.len(), 1);
+        assert!(steps.contains(&Step::Drop(4.0, 1)));
+    }
 }
