@@ -1,6 +1,7 @@
 //! evaluate + paint + tile + union, on the default pattern and on a
 //! 20 × 20-tile version of it. Target: the 20 × 20 version under 10 ms.
-//! Also the printability check and the texture metrics of both.
+//! Also the rounding of the motif (`[paint] round`, which both use), the
+//! printability check and the texture metrics of both.
 
 use std::path::PathBuf;
 
@@ -38,6 +39,12 @@ fn bench(c: &mut Criterion) {
             })
         });
         let region = paint::motif_region(&motif, p.quality.tolerance).unwrap();
+        // [paint] round: closing, opening, the check's measures after each
+        if let Some(lim) = paint::mend::Limits::of(p) {
+            g.bench_function("mend", |b| {
+                b.iter(|| paint::mend::mend(std::hint::black_box(&region.polygons), &lim))
+            });
+        }
         g.bench_function("tile", |b| {
             b.iter(|| tiling::tile(p, std::hint::black_box(&region)).unwrap())
         });

@@ -135,7 +135,13 @@ fn widen(polys: &[Polygon], width: f64) -> Vec<Polygon> {
 /// and narrow openings (thin parts only hold an opening back, see
 /// [`mend`]).
 fn misses(polys: &[Polygon], l: &Limits) -> usize {
-    bends_below(polys, l.radius) + narrow_holes(polys, l.gap).len()
+    // a closing by half the gap leaves no opening narrower than it, by
+    // construction: only widened openings are measured
+    let narrow = match l.openings {
+        Openings::Fill => 0,
+        Openings::Widen => narrow_holes(polys, l.gap).len(),
+    };
+    bends_below(polys, l.radius) + narrow
 }
 
 /// The region mended to the limits, and the steps that made it: the best
