@@ -225,7 +225,7 @@ fn metrics_of_squares_on_a_grid() {
 }
 
 fn tessera() -> assert_cmd::Command {
-    assert_cmd::Command::cargo_bin("tessera").unwrap()
+    common::tessera()
 }
 
 #[test]
@@ -393,8 +393,7 @@ fn check_and_slice_agree_on_the_bed() {
         }
         let p = d.path().join("p.toml");
         std::fs::write(&p, &text).unwrap();
-        let o = assert_cmd::Command::cargo_bin("tessera")
-            .unwrap()
+        let o = common::tessera()
             .arg("slice")
             .arg(&p)
             .arg("-o")
@@ -431,7 +430,7 @@ fn check_takes_a_users_material_and_its_overhang_limit() {
     )
     .unwrap();
     for cmd in ["check", "slice"] {
-        let mut c = assert_cmd::Command::cargo_bin("tessera").unwrap();
+        let mut c = common::tessera();
         c.current_dir(d.path()).arg(cmd).arg(&p);
         if cmd == "slice" {
             c.arg("-o").arg(d.path().join("p.gcode"));

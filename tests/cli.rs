@@ -1,12 +1,13 @@
 //! The `tessera` binary end to end, bad input included.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 
-fn tessera() -> Command {
-    Command::cargo_bin("tessera").unwrap()
+fn tessera() -> assert_cmd::Command {
+    common::tessera()
 }
 
 fn fixture(name: &str) -> PathBuf {
@@ -767,5 +768,26 @@ fn bad_files_and_options_are_named_exactly_with_help() {
     assert_eq!(
         std::fs::read(&bad8).unwrap(),
         b"name = \"ok\"\nlabels = [\"caf\xe9\"]\n"
+    );
+}
+
+#[test]
+fn the_tests_run_the_binary_in_a_home_of_its_own() {
+    // a user's own profiles never reach a test: the search is under the
+    // scratch home, and only the embedded profiles and the project's own
+    // (`./profiles`, the tests' working folder) are found
+    let out = tessera().arg("profiles").assert().success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
+    let searched = text.lines().find(|l| l.starts_with("searched:")).unwrap();
+    assert!(searched.contains("isolated-home"), "{searched}");
+    if let Some(home) = std::env::var_os("HOME").filter(|h| !h.is_empty()) {
+        let real = format!("{}/.config", home.to_string_lossy());
+        assert!(!searched.contains(&real), "{searched}");
+    }
+    assert!(
+        text.lines()
+            .filter(|l| l.starts_with("  "))
+            .all(|l| l.contains("[embedded]") || l.contains("[profiles/")),
+        "{text}"
     );
 }

@@ -7,6 +7,8 @@
 //! some), volume within 3 %. The first layer on the fabric is fed more on
 //! purpose (the material's fabric flow): its volume is held to that flow.
 
+mod common;
+
 use tessera::mesh::{Mesh, prism, shapes};
 use tessera::profile::Profiles;
 use tessera::slice::report::{Fit, plan_fits};
@@ -182,8 +184,7 @@ fn slice_report_prints_the_fit_per_layer_and_in_total() {
         std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/rule-r1-replace.toml");
     let out = d.path().join("o.gcode");
     let run = |walls: &str| {
-        let o = assert_cmd::Command::cargo_bin("tessera")
-            .unwrap()
+        let o = common::tessera()
             .arg("slice")
             .arg(&fixture)
             .args(["--walls", walls, "--report", "-o"])

@@ -2,8 +2,6 @@
 //! with "solid", ASCII STL with white space before "solid", and coordinates
 //! that are not numbers.
 
-use assert_cmd::Command;
-
 mod common;
 use common::{binary, cube_triangles};
 
@@ -11,12 +9,7 @@ fn info(bytes: &[u8]) -> (i32, String, String) {
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("m.stl");
     std::fs::write(&p, bytes).unwrap();
-    let o = Command::cargo_bin("tessera")
-        .unwrap()
-        .arg("info")
-        .arg(&p)
-        .output()
-        .unwrap();
+    let o = common::tessera().arg("info").arg(&p).output().unwrap();
     (
         o.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&o.stdout).into_owned(),
@@ -71,8 +64,7 @@ fn a_mesh_off_the_bed_is_moved_onto_it_and_said_so() {
         .collect();
     let p = d.path().join("below.stl");
     std::fs::write(&p, binary("below", &below)).unwrap();
-    let o = Command::cargo_bin("tessera")
-        .unwrap()
+    let o = common::tessera()
         .args(["slice"])
         .arg(&p)
         .arg("-o")
@@ -88,8 +80,7 @@ fn a_mesh_off_the_bed_is_moved_onto_it_and_said_so() {
     // on the bed: no note
     let on = d.path().join("on.stl");
     std::fs::write(&on, binary("on", &cube_triangles())).unwrap();
-    let o = Command::cargo_bin("tessera")
-        .unwrap()
+    let o = common::tessera()
         .args(["slice"])
         .arg(&on)
         .arg("-o")
@@ -98,8 +89,7 @@ fn a_mesh_off_the_bed_is_moved_onto_it_and_said_so() {
         .unwrap();
     assert!(!String::from_utf8_lossy(&o.stdout).contains("lowest point"));
     // an unknown printer for a binary mesh: the file, no position
-    let o = Command::cargo_bin("tessera")
-        .unwrap()
+    let o = common::tessera()
         .args(["slice", "--printer", "nope"])
         .arg(&on)
         .arg("-o")

@@ -2,12 +2,12 @@
 //! refused (exit 2), and so is one that would replace another kind of
 //! file, unless `--force`.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-fn tessera() -> Command {
-    Command::cargo_bin("tessera").unwrap()
+fn tessera() -> assert_cmd::Command {
+    common::tessera()
 }
 
 fn fixture(name: &str) -> PathBuf {

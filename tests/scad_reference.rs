@@ -11,6 +11,8 @@
 //! A new fixture is a pattern `NAME.toml` in scad-reference/ and a run of
 //! `scad-reference/regenerate`; this harness picks it up from the manifest.
 
+mod common;
+
 use std::path::PathBuf;
 
 use tessera::design::build;
@@ -178,7 +180,7 @@ fn the_references_re_render_from_their_scad() {
 }
 
 fn tessera() -> assert_cmd::Command {
-    assert_cmd::Command::cargo_bin("tessera").unwrap()
+    common::tessera()
 }
 
 fn fixture(name: &str) -> PathBuf {

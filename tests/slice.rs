@@ -435,7 +435,7 @@ fn shared_shells_print_as_their_own(walls: tessera::slice::Walls) {
 }
 
 fn tessera() -> assert_cmd::Command {
-    assert_cmd::Command::cargo_bin("tessera").unwrap()
+    common::tessera()
 }
 
 #[test]

@@ -775,8 +775,7 @@ fn a_number_that_is_not_finite_never_reaches_the_gcode() {
 fn a_material_hotter_than_the_firmware_is_a_located_error() {
     // ABS at 255 °C on the klipper profile (max 250 °C, as Klipper's
     // bundled Ender-3 configs)
-    let out = assert_cmd::Command::cargo_bin("tessera")
-        .unwrap()
+    let out = common::tessera()
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("TESSERA_PROFILES", "/nonexistent")
         .args([
@@ -899,8 +898,7 @@ fn profile_numbers_out_of_range_are_located_errors() {
         });
         std::fs::write(&file, &text).unwrap();
         let out = d.path().join("out.gcode");
-        let o = assert_cmd::Command::cargo_bin("tessera")
-            .unwrap()
+        let o = common::tessera()
             .current_dir(d.path())
             .args(["slice", "-o"])
             .arg(&out)

@@ -1,11 +1,10 @@
 //! The default preview at 80 × 24, held as a snapshot.
 
-use assert_cmd::Command;
+mod common;
 
 #[test]
 fn default_preview_80x24() {
-    let out = Command::cargo_bin("tessera")
-        .unwrap()
+    let out = common::tessera()
         .args(["preview", "--width", "80", "--height", "24"])
         .assert()
         .success()
@@ -17,8 +16,7 @@ fn default_preview_80x24() {
 
 #[test]
 fn default_preview_80x24_ascii() {
-    let out = Command::cargo_bin("tessera")
-        .unwrap()
+    let out = common::tessera()
         .args(["preview", "--ascii", "--width", "80", "--height", "24"])
         .assert()
         .success()

@@ -1,4 +1,5 @@
-//! Meshes shared by the integration tests.
+//! What the integration tests share: the fixtures, meshes, and the
+//! `tessera` command run in an environment of its own.
 
 #![allow(dead_code)]
 
@@ -6,6 +7,25 @@ use std::path::PathBuf;
 
 use glam::DVec3;
 use tessera::mesh::Mesh;
+
+/// The `tessera` binary with a home of its own: `HOME`, the `XDG_*`
+/// folders and `TESSERA_STATE_DIR` point into the test target's scratch
+/// folder, and `TESSERA_PROFILES` is unset, so a user's own profiles and
+/// recovery files never change a test's result. A test that needs one of
+/// them sets it after.
+pub fn tessera() -> assert_cmd::Command {
+    let home = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("isolated-home");
+    let _ = std::fs::create_dir_all(&home);
+    let mut c = assert_cmd::Command::cargo_bin("tessera").unwrap();
+    c.env("HOME", &home)
+        .env("XDG_CONFIG_HOME", home.join(".config"))
+        .env("XDG_STATE_HOME", home.join(".local/state"))
+        .env("XDG_DATA_HOME", home.join(".local/share"))
+        .env("XDG_CACHE_HOME", home.join(".cache"))
+        .env("TESSERA_STATE_DIR", home.join("state"))
+        .env_remove("TESSERA_PROFILES");
+    c
+}
 
 /// Every pattern in `fixtures/`, in name order.
 pub fn fixture_paths() -> Vec<PathBuf> {
