@@ -218,6 +218,43 @@ mod tests {
     }
 
     #[test]
+    fn perlin_values_are_pinned_off_the_lattice() {
+        // at a cell's centre every corner is (±½, ±½) away and the fades
+        // are ½, so the noise is √2 · ¼ · Σ g·d over the four corners
+        for seed in [42, 7] {
+            let a = Perlin::new(seed);
+            let hand = std::f64::consts::SQRT_2
+                * 0.25
+                * (a.grad(0, 0).dot(DVec2::new(0.5, 0.5))
+                    + a.grad(1, 0).dot(DVec2::new(-0.5, 0.5))
+                    + a.grad(0, 1).dot(DVec2::new(0.5, -0.5))
+                    + a.grad(1, 1).dot(DVec2::new(-0.5, -0.5)));
+            assert!((a.noise(DVec2::new(0.5, 0.5)) - hand).abs() < 1e-15);
+        }
+        // the values themselves, which pin the seeded shuffle and the
+        // interpolation: the README promises the same texture on every
+        // machine
+        let pinned = [
+            (42, [0.5, 0.5], -0.42677669529663687, 0.378063801343818),
+            (42, [3.25, 1.75], -0.10335968736956062, 0.5209762879791646),
+            (42, [-2.3, 10.6], 0.053874771096411374, 0.479024714363753),
+            (7, [0.5, 0.5], 0.0732233047033631, 0.5209209442009609),
+            (7, [3.25, 1.75], 0.13346399527114172, 0.5381325700774691),
+            (7, [-2.3, 10.6], -0.1538023395514001, 0.5292061791390956),
+        ];
+        for (seed, p, n, f) in pinned {
+            let a = Perlin::new(seed);
+            let p = DVec2::from(p);
+            assert!(
+                (a.noise(p) - n).abs() < 1e-12,
+                "seed {seed} at {p}: {}",
+                a.noise(p)
+            );
+            assert!((a.field01(p, 3) - f).abs() < 1e-12, "seed {seed} at {p}");
+        }
+    }
+
+    #[test]
     fn mapper_shapes() {
         for k in [MapperKind::Linear, MapperKind::Ease] {
             assert_eq!(map(k, None, 0.0), 0.0);
