@@ -131,6 +131,7 @@ fn info_json_reports_the_numbers() {
 #[test]
 fn fmt_round_trips() {
     let dir = tempfile::tempdir().unwrap();
+    let mut rewritten = 0;
     for f in std::fs::read_dir(fixture("")).unwrap() {
         let f = f.unwrap().path();
         if f.extension().is_none_or(|e| e != "toml") {
@@ -154,6 +155,16 @@ fn fmt_round_trips() {
             .clone();
         let b = std::fs::read(&once).unwrap();
         assert_eq!(a, b, "{}: fmt is not stable", f.display());
+        // and what it writes is the canonical TOML of the pattern, with no
+        // comment left: a copy of the input would not be
+        let text = String::from_utf8(b).unwrap();
+        let input = std::fs::read_to_string(&f).unwrap();
+        let p = tessera::pattern::load::parse("x.toml", &input)
+            .unwrap()
+            .pattern;
+        assert_eq!(text, tessera::pattern::load::to_toml(&p).unwrap());
+        assert!(tessera::pattern::load::comment_lines(&text).is_empty());
+        rewritten += usize::from(text != input);
         let i1 = tessera()
             .args(["info", "--json"])
             .arg(&f)
@@ -172,6 +183,8 @@ fn fmt_round_trips() {
             .clone();
         assert_eq!(i1, i2, "{}: saved pattern differs", f.display());
     }
+    // every fixture has comments, so fmt rewrote each
+    assert!(rewritten >= 20, "{rewritten}");
 }
 
 #[test]
