@@ -79,11 +79,29 @@ fn ascii_preview_uses_only_ascii() {
 
 #[test]
 fn motif_preview() {
-    tessera()
-        .args(["preview", "--motif", "--width", "30", "--height", "15"])
-        .assert()
-        .success()
-        .stdout(predicate::str::contains('⣿'));
+    let run = |args: &[&str]| {
+        let out = tessera().args(args).assert().success();
+        String::from_utf8_lossy(&out.get_output().stdout).to_string()
+    };
+    let motif = run(&["preview", "--motif", "--width", "30", "--height", "15"]);
+    assert!(motif.contains('⣿'));
+    // the raster is the library's drawing of the one motif (15 rows less
+    // the caption's), not the tiled layout's
+    let l = tessera::pattern::load::load(None).unwrap();
+    let b = tessera::design::build(&l).unwrap();
+    let o = tessera::export::preview::Options {
+        style: tessera::export::preview::Style::Braille,
+        cols: 30,
+        rows: 14,
+    };
+    let want = tessera::export::preview::of_built(&b, true, None, &[], o);
+    let got: Vec<&str> = motif.lines().collect();
+    assert_eq!(
+        got[..got.len() - 1],
+        want.iter().map(String::as_str).collect::<Vec<_>>()[..]
+    );
+    let tiled = run(&["preview", "--width", "30", "--height", "15"]);
+    assert_ne!(tiled.lines().next(), motif.lines().next());
 }
 
 #[test]
