@@ -131,17 +131,14 @@ fn widen(polys: &[Polygon], width: f64) -> Vec<Polygon> {
     clip::difference(polys, &clip::offset_polygons(&thin, width * 0.5))
 }
 
-/// How far a region is from the limits it is mended to: its tight bends
-/// and narrow openings (thin parts only hold an opening back, see
-/// [`mend`]).
-fn misses(polys: &[Polygon], l: &Limits) -> usize {
-    // a closing by half the gap leaves no opening narrower than it, by
-    // construction: only widened openings are measured
-    let narrow = match l.openings {
+/// The openings still narrower than the gap after a round: none after a
+/// closing by half the gap, by construction, so only widened openings are
+/// measured.
+fn narrow_left(polys: &[Polygon], l: &Limits) -> usize {
+    match l.openings {
         Openings::Fill => 0,
         Openings::Widen => narrow_holes(polys, l.gap).len(),
-    };
-    bends_below(polys, l.radius) + narrow
+    }
 }
 
 /// The region mended to the limits, and the steps that made it: the best
@@ -164,10 +161,11 @@ pub fn mend(polys: &[Polygon], l: &Limits) -> (Vec<Polygon>, Vec<Step>) {
         steps.push(Step::Widen(w));
     }
     let mut best: Option<(usize, Vec<Polygon>, Vec<Step>)> = None;
-    for round in 0..ROUNDS {
+    for _ in 0..ROUNDS {
         x = closing(&x, fill);
         steps.push(Step::Close(fill));
-        if round > 0 || bends_below(&x, l.radius) > 0 {
+        let mut bends = bends_below(&x, l.radius);
+        if bends > 0 {
             // the convex corners: by a disc a little larger than the
             // radius, or, where that thins the part or takes whole parts
             // away, a hair under it (so a stroke exactly twice as wide
@@ -175,15 +173,17 @@ pub fn mend(polys: &[Polygon], l: &Limits) -> (Vec<Polygon>, Vec<Step>) {
             // takes no part away and no more than the corners' slivers
             let thin = |p: &[Polygon]| narrow_parts(p, l.thickness).len();
             let area = |p: &[Polygon]| p.iter().map(Polygon::area_mm2).sum::<f64>();
-            let (bends, thins, kept) = (bends_below(&x, l.radius), thin(&x), area(&x));
+            let (thins, kept) = (thin(&x), area(&x));
             for d in [r, l.radius * RADIUS_SLACK.max(0.99)] {
                 let o = opening(&x, d);
-                if bends_below(&o, l.radius) < bends
+                let after = bends_below(&o, l.radius);
+                if after < bends
                     && thin(&o) <= thins
                     && o.len() >= x.len()
                     && area(&o) >= kept * (1.0 - MAX_LOSS)
                 {
                     x = o;
+                    bends = after;
                     steps.push(Step::Open(d));
                     break;
                 }
@@ -193,8 +193,9 @@ pub fn mend(polys: &[Polygon], l: &Limits) -> (Vec<Polygon>, Vec<Step>) {
         x.retain(|p| p.area_mm2() >= l.island);
         if x.len() < n {
             steps.push(Step::Drop(l.island, n - x.len()));
+            bends = bends_below(&x, l.radius);
         }
-        let m = misses(&x, l);
+        let m = bends + narrow_left(&x, l);
         if best.as_ref().is_none_or(|(b, _, _)| m < *b) {
             best = Some((m, x.clone(), steps.clone()));
         }
