@@ -23,6 +23,12 @@ pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
     Ok(m)
 }
 
+/// The limits a loaded pattern is checked against ([`crate::check::Limits::at`]),
+/// a bad printer or material located in its file.
+pub fn limits(l: &Loaded, layer: Option<f64>) -> Result<crate::check::Limits> {
+    crate::check::Limits::at(&l.pattern, layer).map_err(|e| l.source.error(&[e], Some(&l.pattern)))
+}
+
 /// The relief mesh of a built design and its printability report, with
 /// `layer` mm for the height check in place of the default.
 pub fn checked(
@@ -30,11 +36,10 @@ pub fn checked(
     b: &Built,
     layer: Option<f64>,
 ) -> Result<(crate::mesh::Mesh, crate::check::Report)> {
-    let located = |e| l.source.error(&[e], Some(&l.pattern));
     // the limits first: a bad printer or material is named before any work
-    crate::check::Limits::of(&l.pattern).map_err(located)?;
+    let limits = limits(l, layer)?;
     let m = mesh(l, b)?;
-    let r = crate::check::against_pattern(&l.pattern, b, Some(&m), layer).map_err(located)?;
+    let r = crate::check::check(&l.pattern, b, Some(&m), &limits);
     Ok((m, r))
 }
 

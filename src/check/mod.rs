@@ -147,6 +147,16 @@ pub struct Limits {
 }
 
 impl Limits {
+    /// [`Limits::of`], with `layer` mm for the height check in place of
+    /// the default.
+    pub fn at(p: &Pattern, layer: Option<f64>) -> Result<Limits, Problem> {
+        let mut limits = Limits::of(p)?;
+        if let Some(h) = layer {
+            limits.layer_height = h;
+        }
+        Ok(limits)
+    }
+
     /// The pattern's `print` section, with the paper's values as defaults
     /// and the material's and printer's where they matter.
     pub fn of(p: &Pattern) -> Result<Limits, Problem> {
@@ -209,11 +219,7 @@ pub fn against_pattern(
     mesh: Option<&Mesh>,
     layer: Option<f64>,
 ) -> Result<Report, Problem> {
-    let mut limits = Limits::of(p)?;
-    if let Some(h) = layer {
-        limits.layer_height = h;
-    }
-    Ok(check(p, b, mesh, &limits))
+    Ok(check(p, b, mesh, &Limits::at(p, layer)?))
 }
 
 /// Check a built design. `mesh` (its relief) gives the footprint for the

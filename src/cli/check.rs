@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use super::flags::{CheckArgs, CrosscheckArgs};
-use super::{Json, Outcome, inputs, loaded, report, write_out};
+use super::{Json, Outcome, inputs, limits, loaded, report, write_out};
 use crate::design::build;
 use crate::error::Error;
 use crate::files::write_atomic;
@@ -52,8 +52,9 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
     }
     let l = loaded(a.pattern.as_deref())?;
     let b = build(&l)?;
-    // the limits as the report takes them (and --layer-height checked)
-    let limits = report(&l, &b, a.layer_height)?.limits;
+    let limits = limits(&l, a.layer_height)?;
+    // a relief that does not build is bad input here as in `check`
+    crate::pipeline::mesh(&l, &b)?;
     let fixed = crate::check::fix::fix(&l.pattern, &b, &limits)
         .map_err(|e| l.source.error(&[e], Some(&l.pattern)))?;
     let mut out = if a.json {

@@ -90,17 +90,28 @@ pub fn caption(l: &Loaded, b: &Built) -> String {
     )
 }
 
-/// The printability report of a loaded, built pattern, with `layer` (from
-/// `--layer-height`) for the height check.
-pub fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<crate::check::Report, Error> {
-    if let Some(h) = layer.filter(|h| !(*h > 0.0 && *h <= 1.0)) {
-        return Err(usage(
+/// `--layer-height` for the height check, refused outside 0 to 1 mm.
+fn layer_height(layer: Option<f64>) -> Result<Option<f64>, Error> {
+    match layer.filter(|h| !(*h > 0.0 && *h <= 1.0)) {
+        Some(h) => Err(usage(
             "--layer-height",
             format!("--layer-height {h} is out of range"),
             "a layer height between 0 and 1 mm, e.g. 0.2",
-        ));
+        )),
+        None => Ok(layer),
     }
-    Ok(crate::pipeline::checked(l, b, layer)?.1)
+}
+
+/// The limits of a loaded pattern, with `layer` (from `--layer-height`)
+/// for the height check.
+pub fn limits(l: &Loaded, layer: Option<f64>) -> Result<crate::check::Limits, Error> {
+    crate::pipeline::limits(l, layer_height(layer)?)
+}
+
+/// The printability report of a loaded, built pattern, with `layer` (from
+/// `--layer-height`) for the height check.
+pub fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<crate::check::Report, Error> {
+    Ok(crate::pipeline::checked(l, b, layer_height(layer)?)?.1)
 }
 
 /// A progress bar on standard error, `what [####------] k/n`, drawn only
