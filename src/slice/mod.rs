@@ -128,7 +128,19 @@ impl Default for Settings {
     }
 }
 
+/// The layer the print pauses after for a pause at `h` mm: the last
+/// whose top is at or below it.
+pub fn pause_after(layers: &[Layer], h: f64) -> Option<usize> {
+    layers.iter().rposition(|l| l.z <= h + 1e-6)
+}
+
 impl Settings {
+    /// The heights the print pauses at: the adhesion height, then every
+    /// `pause_at`.
+    pub fn pause_heights(&self) -> impl Iterator<Item = f64> + '_ {
+        std::iter::once(self.adhesion_height).chain(self.pause_at.iter().copied())
+    }
+
     /// The defaults, with the pattern's fabric settings (adhesion height,
     /// fabric thickness, pauses) and the extrusion width for the printer's
     /// nozzle.

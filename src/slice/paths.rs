@@ -18,14 +18,13 @@ fn line_paths(segs: Vec<(DVec2, DVec2)>, role: Role, width: f64) -> impl Iterato
 }
 
 /// Whether the print pauses (at the adhesion height or a `pause_at`)
-/// within `n` layers above (or below) layer `i`: between two layers, the
-/// lower of which tops out at or below the pause height and the upper
-/// above it, as the plan places its pauses.
+/// within `n` layers above (or below) layer `i`, after the layer the plan
+/// pauses after ([`super::pause_after`]).
 fn pause_within(layers: &[Layer], i: usize, n: u32, up: bool, s: &Settings) -> bool {
-    let heights = || std::iter::once(s.adhesion_height).chain(s.pause_at.iter().copied());
     let between = |a: usize| {
         a + 1 < layers.len()
-            && heights().any(|h| layers[a].z <= h + 1e-6 && layers[a + 1].z > h + 1e-6)
+            && s.pause_heights()
+                .any(|h| super::pause_after(layers, h) == Some(a))
     };
     (0..n as usize).any(|k| {
         if up {

@@ -264,9 +264,7 @@ fn steps(
 /// height (the adhesion height and every `pause_at`).
 fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
     let top = sliced[sliced.len() - 1].z;
-    let mut heights: Vec<f64> = std::iter::once(s.adhesion_height)
-        .chain(s.pause_at.iter().copied())
-        .collect();
+    let mut heights: Vec<f64> = s.pause_heights().collect();
     heights.sort_by(|a, b| a.total_cmp(b));
     heights.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
     let mut pauses = Vec::new();
@@ -285,7 +283,7 @@ fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
                 &format!("pause below {top:.2} mm"),
             ));
         }
-        match sliced.iter().rposition(|l| l.z <= h + 1e-6) {
+        match super::pause_after(sliced, h) {
             Some(i) => pauses.push(Pause {
                 after_layer: i,
                 height: h,
