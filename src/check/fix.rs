@@ -33,25 +33,25 @@ fn show(v: f64) -> String {
     crate::pattern::spec::fmt_num(v)
 }
 
+/// One change tried: the key it sets (as [`value_at`] reads it) and the
+/// edit.
+type Candidate = (&'static str, Box<dyn Fn(&mut Pattern)>);
+
 /// The changes that might mend what `r` reports, on `p`, in the order
-/// tried: each a key, its value now and the edit.
-#[allow(clippy::type_complexity)]
-fn candidates(p: &Pattern, r: &Report) -> Vec<(&'static str, String, Box<dyn Fn(&mut Pattern)>)> {
+/// tried.
+fn candidates(p: &Pattern, r: &Report) -> Vec<Candidate> {
     let has = |k: Kind| r.count(k) > 0;
-    let mut out: Vec<(&'static str, String, Box<dyn Fn(&mut Pattern)>)> = Vec::new();
+    let mut out: Vec<Candidate> = Vec::new();
     if (has(Kind::Radius) || has(Kind::Gap) || has(Kind::Island)) && p.paint.round.is_none() {
         out.push((
             "paint.round",
-            "off".into(),
             Box::new(|q: &mut Pattern| q.paint.round = Some(Round::Auto(RoundWord::Auto))),
         ));
     }
     let t = r.limits.min_thickness;
     if has(Kind::Thickness) && p.primitive.stroke_width.is_some_and(|w| w < t) {
-        let w = p.primitive.stroke_width.unwrap_or(t);
         out.push((
             "primitive.stroke_width",
-            show(w),
             Box::new(move |q: &mut Pattern| q.primitive.stroke_width = Some(t)),
         ));
     }
@@ -66,7 +66,6 @@ fn candidates(p: &Pattern, r: &Report) -> Vec<(&'static str, String, Box<dyn Fn(
     if seam.is_finite() && seam > p.tiling.gap {
         out.push((
             "tiling.gap",
-            show(p.tiling.gap),
             Box::new(move |q: &mut Pattern| q.tiling.gap = seam),
         ));
     }
@@ -74,7 +73,6 @@ fn candidates(p: &Pattern, r: &Report) -> Vec<(&'static str, String, Box<dyn Fn(
     if has(Kind::Height) && p.relief.height < h {
         out.push((
             "relief.height",
-            show(p.relief.height),
             Box::new(move |q: &mut Pattern| q.relief.height = h),
         ));
     }
@@ -90,7 +88,6 @@ fn candidates(p: &Pattern, r: &Report) -> Vec<(&'static str, String, Box<dyn Fn(
         if s.is_finite() {
             out.push((
                 "relief.top_scale",
-                show(p.relief.top_scale.unwrap_or(1.0)),
                 Box::new(move |q: &mut Pattern| q.relief.top_scale = Some(s)),
             ));
         }
@@ -123,7 +120,7 @@ pub fn fix(p: &Pattern, b: &Built, limits: &Limits) -> Result<Fixed, Problem> {
     let mut changes = Vec::new();
     for _ in 0..3 {
         let mut changed = false;
-        for (key, was, edit) in candidates(&pattern, &now) {
+        for (key, edit) in candidates(&pattern, &now) {
             let mut q = pattern.clone();
             edit(&mut q);
             if !crate::pattern::validate::validate(&q).is_empty() {
@@ -134,7 +131,7 @@ pub fn fix(p: &Pattern, b: &Built, limits: &Limits) -> Result<Fixed, Problem> {
             if r.violations.len() < now.violations.len() {
                 changes.push(Change {
                     key,
-                    before: was,
+                    before: value_at(&pattern, key),
                     after: value_at(&q, key),
                     violations: r.violations.len(),
                 });
