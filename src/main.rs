@@ -39,7 +39,22 @@ fn run(command: Option<Cmd>) -> Result<Outcome, Error> {
     }
 }
 
+/// No transparent huge pages for this process: the allocator asks for
+/// them (`MADV_HUGEPAGE`), and the kernel then zeroes 2 MiB for each
+/// first touch. A slice of the 4 × 4 swirl spent 0.39 s of its 0.48 s
+/// doing that when the kernel had no zeroed huge pages at hand.
+fn no_huge_pages() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: PR_SET_THP_DISABLE takes plain integers and touches no memory
+    // of ours; it only sets a flag on the process (Linux 3.15 and later;
+    // an older kernel returns an error, which changes nothing)
+    unsafe {
+        libc::prctl(libc::PR_SET_THP_DISABLE, 1, 0, 0, 0);
+    }
+}
+
 fn main() -> ExitCode {
+    no_huge_pages();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => return ExitCode::from(cli::usage_error(e)),
