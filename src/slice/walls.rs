@@ -33,7 +33,8 @@ use super::Settings;
 use super::toolpath::{Path, Role, Shell};
 use crate::geom::clip;
 use crate::geom::medial::{Branch, medial_axis};
-use crate::geom::poly::Polygon;
+use crate::geom::poly::{BBox, Polygon, same_within};
+use crate::units::IPoint;
 
 /// Sampling step of the medial axis, mm.
 const AXIS_STEP: f64 = 0.05;
@@ -52,11 +53,17 @@ fn rounding(height: f64) -> f64 {
 /// narrowest bead.
 pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     // the parts of a layer are apart, and every step stays inside its
-    // part: one part at a time, in parallel, joined in order
-    let parts: Vec<Shell> = region
-        .par_iter()
-        .map(|p| part_shell(std::slice::from_ref(p), height, s))
-        .collect();
+    // part: one part at a time, in parallel, joined in order; the tiles
+    // of a tessellation are one part's copies, and share its shell
+    let parts = per_shape(
+        region,
+        |p| part_shell(std::slice::from_ref(p), height, s),
+        |sh, d| Shell {
+            paths: moved(&sh.paths, d),
+            infill: sh.infill.iter().map(|p| p.translated(d)).collect(),
+            left_out: sh.left_out,
+        },
+    );
     let mut out = Shell::default();
     for p in parts {
         out.paths.extend(p.paths);
@@ -64,6 +71,61 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         out.left_out += p.left_out;
     }
     out
+}
+
+/// `f` of each part of `region`, in order, worked out once per shape:
+/// a part that is an earlier one moved (the tiles of a tessellation),
+/// within [`clip::SAME_UM`] as the layers that share a shell are, takes
+/// that one's result moved by `mv`. The shapes are worked out in
+/// parallel.
+fn per_shape<T: Send + Sync>(
+    region: &[Polygon],
+    f: impl Fn(&Polygon) -> T + Sync,
+    mv: impl Fn(&T, IPoint) -> T,
+) -> Vec<T> {
+    let tol = clip::SAME_UM as f64 / crate::units::UM_PER_MM;
+    // the first part of each shape, with its bounds
+    let mut shapes: Vec<(&Polygon, BBox)> = Vec::new();
+    // each part as (its shape, how far it lies from the shape's first)
+    let of: Vec<(usize, IPoint)> = region
+        .iter()
+        .map(|p| {
+            let b = p.bbox();
+            let alike = shapes.iter().position(|(q, qb)| {
+                if q.holes.len() != p.holes.len()
+                    || (b.size() - qb.size()).abs().max_element() > 2.0 * tol
+                {
+                    return false;
+                }
+                let d = IPoint::from_mm(b.min - qb.min);
+                same_within(&p.translated(IPoint::new(-d.x, -d.y)), q, clip::SAME_UM)
+            });
+            match alike {
+                Some(k) => (k, IPoint::from_mm(b.min - shapes[k].1.min)),
+                None => {
+                    shapes.push((p, b));
+                    (shapes.len() - 1, IPoint::new(0, 0))
+                }
+            }
+        })
+        .collect();
+    let done: Vec<T> = shapes.par_iter().map(|(p, _)| f(p)).collect();
+    if done.len() == region.len() {
+        return done; // no two alike: each part's own, in order
+    }
+    of.iter().map(|&(k, d)| mv(&done[k], d)).collect()
+}
+
+/// `paths` moved by `d`.
+fn moved(paths: &[Path], d: IPoint) -> Vec<Path> {
+    let d = d.to_mm();
+    paths
+        .iter()
+        .map(|p| Path {
+            pts: p.pts.iter().map(|q| *q + d).collect(),
+            ..p.clone()
+        })
+        .collect()
 }
 
 /// [`shell`] of one part.
@@ -105,6 +167,17 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
 /// A solid skin that fits its part, as the walls do: loops inward to the
 /// middle, and what they leave along its medial axis.
 pub fn solid(region: &[Polygon], height: f64, s: &Settings) -> Vec<Path> {
+    // a part at a time, as the walls are: the tiles share their skin
+    per_shape(
+        region,
+        |p| part_solid(std::slice::from_ref(p), height, s),
+        |paths, d| moved(paths, d),
+    )
+    .concat()
+}
+
+/// [`solid`] of one part.
+fn part_solid(region: &[Polygon], height: f64, s: &Settings) -> Vec<Path> {
     let sp = s.width - rounding(height);
     let mut paths = Vec::new();
     let mut rest = Vec::new();
@@ -578,5 +651,107 @@ fn walk(
             r.pop();
         }
         out.push(Branch { pts, r, closed });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::poly::ring_from_mm;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// An L of strokes 1.2 and 0.7 mm wide (walls, and a medial bead in
+    /// the thin arm), its corner at `at`.
+    fn ell(at: DVec2) -> Polygon {
+        let pts = [
+            (0.0, 0.0),
+            (8.0, 0.0),
+            (8.0, 1.2),
+            (0.7, 1.2),
+            (0.7, 6.0),
+            (0.0, 6.0),
+        ];
+        let v: Vec<DVec2> = pts.iter().map(|&(x, y)| at + DVec2::new(x, y)).collect();
+        Polygon {
+            outer: ring_from_mm(&v),
+            holes: Vec::new(),
+        }
+    }
+
+    fn length(paths: &[Path]) -> f64 {
+        paths.iter().map(Path::length).sum()
+    }
+
+    #[test]
+    fn copies_of_a_part_are_worked_out_once_and_moved() {
+        let a = ell(DVec2::new(0.0, 0.0));
+        // a copy 20 mm on, one vertex a micrometre off (as a section's
+        // rounding leaves it), and a part of another shape
+        let mut b = ell(DVec2::new(20.0, 0.0));
+        b.outer[2].x += 1;
+        let c = ell(DVec2::new(40.0, 0.0));
+        let c = Polygon {
+            outer: c.outer.iter().map(|q| IPoint::new(q.x, q.y * 2)).collect(),
+            holes: Vec::new(),
+        };
+        let calls = AtomicUsize::new(0);
+        let got = per_shape(
+            &[a.clone(), b.clone(), c.clone()],
+            |p| {
+                calls.fetch_add(1, Ordering::Relaxed);
+                p.bbox().min
+            },
+            |m, d| *m + d.to_mm(),
+        );
+        // two shapes, so two calls; each part's result where the part is
+        assert_eq!(calls.load(Ordering::Relaxed), 2);
+        assert_eq!(got, vec![a.bbox().min, b.bbox().min, c.bbox().min]);
+
+        // the walls of the copy are the first's, 20 mm on: as long, as
+        // much left out, each point 20 mm from its twin within the
+        // tolerance the layers that share a shell are held to
+        let s = Settings::default();
+        let one = shell(std::slice::from_ref(&a), 0.2, &s);
+        let both = shell(&[a.clone(), b.clone()], 0.2, &s);
+        assert!(!one.paths.is_empty());
+        assert_eq!(both.paths.len(), 2 * one.paths.len());
+        assert!((length(&both.paths) - 2.0 * length(&one.paths)).abs() < 1e-9);
+        assert!((both.left_out - 2.0 * one.left_out).abs() < 1e-12);
+        let (first, second) = both.paths.split_at(one.paths.len());
+        let eps = clip::SAME_UM as f64 / 1000.0;
+        for (p, q) in first.iter().zip(second) {
+            assert_eq!(
+                (p.role, p.closed, p.widths.clone()),
+                (q.role, q.closed, q.widths.clone())
+            );
+            for (u, v) in p.pts.iter().zip(&q.pts) {
+                assert!((*v - *u - DVec2::new(20.0, 0.0)).length() <= eps, "{u} {v}");
+            }
+        }
+        // and the copy's walls lie on the copy
+        let bb = b.bbox();
+        assert!(second.iter().flat_map(|p| &p.pts).all(|q| {
+            q.x >= bb.min.x - 1e-9 && q.x <= bb.max.x + 1e-9 && q.y >= bb.min.y - 1e-9
+        }));
+    }
+
+    #[test]
+    fn parts_that_only_look_alike_get_their_own_walls() {
+        // the same outline with a 0.1 mm notch: as big a box, another shape
+        let a = ell(DVec2::new(0.0, 0.0));
+        let mut b = ell(DVec2::new(20.0, 0.0));
+        b.outer.insert(1, IPoint::new(24_000, 100));
+        let s = Settings::default();
+        let calls = AtomicUsize::new(0);
+        let _ = per_shape(
+            &[a.clone(), b.clone()],
+            |_| calls.fetch_add(1, Ordering::Relaxed),
+            |k, _| *k,
+        );
+        assert_eq!(calls.load(Ordering::Relaxed), 2);
+        let both = shell(&[a, b.clone()], 0.2, &s);
+        let alone = shell(std::slice::from_ref(&b), 0.2, &s);
+        let n = both.paths.len() - alone.paths.len();
+        assert!((length(&both.paths[n..]) - length(&alone.paths)).abs() < 1e-9);
     }
 }
