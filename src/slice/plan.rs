@@ -314,6 +314,8 @@ struct Cells<T> {
     h: i64,
     /// Each cell's items, as ranges into `items`.
     start: Vec<u32>,
+    /// The end of each cell's items still there ([`Cells::remove`]).
+    live: Vec<u32>,
     items: Vec<T>,
 }
 
@@ -349,18 +351,35 @@ impl<T: Copy> Cells<T> {
             lo,
             w,
             h,
+            live: count[1..].to_vec(),
             start: count,
             items: items.into_iter().flatten().collect(),
         }
     }
 
-    fn get(&self, x: i64, y: i64) -> &[T] {
+    fn cell(&self, x: i64, y: i64) -> Option<usize> {
         let (cx, cy) = (x - self.lo.0, y - self.lo.1);
-        if cx < 0 || cy < 0 || cx >= self.w || cy >= self.h {
-            return &[];
+        (cx >= 0 && cy >= 0 && cx < self.w && cy < self.h).then(|| (cy * self.w + cx) as usize)
+    }
+
+    /// The items of cell (x, y) still there.
+    fn get(&self, x: i64, y: i64) -> &[T] {
+        match self.cell(x, y) {
+            Some(k) => &self.items[self.start[k] as usize..self.live[k] as usize],
+            None => &[],
         }
-        let k = (cy * self.w + cx) as usize;
-        &self.items[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+}
+
+impl<T: Copy + PartialEq> Cells<T> {
+    /// Take `t` out of cell (x, y), so that searches no longer pass it.
+    fn remove(&mut self, x: i64, y: i64, t: T) {
+        let Some(k) = self.cell(x, y) else { return };
+        let (a, b) = (self.start[k] as usize, self.live[k] as usize);
+        if let Some(j) = self.items[a..b].iter().position(|&u| u == t) {
+            self.items.swap(a + j, b - 1);
+            self.live[k] -= 1;
+        }
     }
 }
 
@@ -477,7 +496,7 @@ fn order_loops(
             }
         }
     }
-    let grid = Cells::new(&entries);
+    let mut grid = Cells::new(&entries);
     let mut used = vec![false; g.len()];
     for _ in 0..g.len() {
         let dist = |k: usize| {
@@ -523,6 +542,12 @@ fn order_loops(
         }
         let Some((_, k)) = best else { break };
         used[k] = true;
+        let b = &boxes[k];
+        for x in cell_of(b.min.x)..=cell_of(b.max.x) {
+            for y in cell_of(b.min.y)..=cell_of(b.max.y) {
+                grid.remove(x, y, k);
+            }
+        }
         let mut p = std::mem::replace(
             &mut g[k],
             Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
@@ -559,7 +584,7 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
         entries.push((key(p.pts[0]), (i, false)));
         entries.push((key(p.pts[p.pts.len() - 1]), (i, true)));
     }
-    let grid = Cells::new(&entries);
+    let mut grid = Cells::new(&entries);
     let mut used = vec![false; g.len()];
     let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
     let mut remaining = g.len();
@@ -605,6 +630,9 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
         used[i] = true;
         remaining -= 1;
         let mut p = g[i].take().unwrap();
+        let (a, b) = (key(p.pts[0]), key(p.pts[p.pts.len() - 1]));
+        grid.remove(a.0, a.1, (i, false));
+        grid.remove(b.0, b.1, (i, true));
         if end {
             p.pts.reverse();
             p.widths.reverse();
