@@ -88,6 +88,29 @@ pub struct Planner {
     junction_deviation: f64,
     queue: Vec<Move>,
     time: f64,
+    /// Planning a stretch of the moves alone ([`Planner::stretch`]): what
+    /// came before it is not known yet.
+    part: Option<Stretch>,
+}
+
+/// A head move as given to [`Planner::line`]: from, to, mm/s, E per mm.
+type Line = (DVec3, DVec3, f64, f64);
+
+/// A stretch of the moves planned alone, to be joined to the stretches
+/// before and after it ([`Planner::join`]). A look-ahead runs from one
+/// stop of the head to the next, so all between the stretch's first stop
+/// and its last is planned within it; the moves before its first stop
+/// and after its last run on into the neighbouring stretches, and wait.
+#[derive(Clone, Debug, Default)]
+pub struct Stretch {
+    /// The moves before the first stop (all of them, if none).
+    head: Vec<Line>,
+    /// Whether the head stops in the stretch.
+    stops: bool,
+    /// Seconds from the first stop to the end of the last.
+    between: f64,
+    /// The moves after the last stop.
+    tail: Vec<Line>,
 }
 
 impl Planner {
@@ -98,12 +121,47 @@ impl Planner {
                 / lim.accel,
             queue: Vec::new(),
             time: 0.0,
+            part: None,
+        }
+    }
+
+    /// A planner of a stretch of moves whose start is not known yet (a
+    /// layer, planned beside the others): [`Planner::into_stretch`] gives
+    /// what [`Planner::join`] needs to carry the look-ahead across.
+    pub fn stretch(lim: Limits) -> Planner {
+        Planner {
+            part: Some(Stretch::default()),
+            ..Planner::new(lim)
+        }
+    }
+
+    /// What a [`Planner::stretch`] planned, and what it could not.
+    pub fn into_stretch(mut self) -> Stretch {
+        let mut st = self.part.take().unwrap_or_default();
+        st.between = self.time;
+        st
+    }
+
+    /// The moves of `st` after these, as if given one by one.
+    pub fn join(&mut self, st: Stretch) {
+        for &(a, b, v, e) in &st.head {
+            self.line(a, b, v, e);
+        }
+        if st.stops {
+            self.flush();
+            self.time += st.between;
+            for &(a, b, v, e) in &st.tail {
+                self.line(a, b, v, e);
+            }
         }
     }
 
     /// A move of the head from `a` to `b` at `speed` mm/s, feeding
     /// `e_ratio` mm of filament per mm.
     pub fn line(&mut self, a: DVec3, b: DVec3, speed: f64, e_ratio: f64) {
+        if let Some(st) = &mut self.part {
+            if st.stops { &mut st.tail } else { &mut st.head }.push((a, b, speed, e_ratio));
+        }
         let delta = b - a;
         let d = delta.length();
         // (NaN fails these too)
@@ -188,7 +246,19 @@ impl Planner {
     /// The head stops here (a retraction, a pause, a wait); `seconds` more
     /// pass while it stands.
     pub fn stop(&mut self, seconds: f64) {
-        self.flush();
+        match &mut self.part {
+            // before a stretch's first stop, the moves wait for the
+            // stretch before it
+            Some(st) if !st.stops => {
+                st.stops = true;
+                self.queue.clear();
+            }
+            Some(st) => {
+                st.tail.clear();
+                self.flush();
+            }
+            None => self.flush(),
+        }
         self.time += seconds.max(0.0);
     }
 
@@ -296,6 +366,79 @@ mod tests {
 
     fn xy(x: f64, y: f64) -> DVec3 {
         DVec3::new(x, y, 0.0)
+    }
+
+    /// A made-up print: runs of short and long moves at changing speeds,
+    /// turns, Z moves, and retractions now and then.
+    enum Op {
+        Line(DVec3, DVec3, f64, f64),
+        Retract(f64),
+    }
+
+    fn ops() -> Vec<Op> {
+        let mut v = Vec::new();
+        let mut at = DVec3::ZERO;
+        let mut k = 0u64;
+        for i in 0..400 {
+            k = crate::geom::hash::splitmix64(k + i);
+            let r = |s: u32| ((k >> s) & 0xff) as f64 / 255.0;
+            if i % 37 == 11 || r(0) < 0.03 {
+                v.push(Op::Retract(-0.8 + r(8)));
+                continue;
+            }
+            let to = if i % 53 == 0 {
+                at + DVec3::new(0.0, 0.0, 0.2 + r(16))
+            } else {
+                at + DVec3::new(r(16) * 8.0 - 4.0, r(24) * 8.0 - 4.0, 0.0)
+            };
+            v.push(Op::Line(at, to, 20.0 + 100.0 * r(32), 0.03 * r(40)));
+            at = to;
+        }
+        v
+    }
+
+    fn feed(p: &mut Planner, ops: &[Op]) {
+        for o in ops {
+            match *o {
+                Op::Line(a, b, v, e) => p.line(a, b, v, e),
+                Op::Retract(de) => p.extrude_only(de, 35.0),
+            }
+        }
+    }
+
+    #[test]
+    fn stretches_planned_apart_and_joined_take_the_time_of_the_whole() {
+        let ops = ops();
+        let mut whole = planner();
+        feed(&mut whole, &ops);
+        let whole = whole.finish();
+        assert!(whole > 10.0, "{whole}");
+        // cut anywhere: at stops, between them, into stretches with no stop
+        for cuts in [
+            vec![1, 2, 3],
+            vec![11, 12, 200],
+            vec![5, 90, 91, 250, 399],
+            vec![],
+        ] {
+            let mut bounds = vec![0];
+            bounds.extend(cuts);
+            bounds.push(ops.len());
+            let mut joined = planner();
+            for w in bounds.windows(2) {
+                let mut part = Planner::stretch(joined.lim);
+                feed(&mut part, &ops[w[0]..w[1]]);
+                joined.join(part.into_stretch());
+            }
+            let t = joined.finish();
+            assert!((t - whole).abs() < 1e-9 * whole, "{t} against {whole}");
+        }
+        // and a cut that lost the look-ahead across it would not agree:
+        // the first half planned to a stop, then the rest
+        let mut apart = planner();
+        feed(&mut apart, &ops[..200]);
+        apart.stop(0.0);
+        feed(&mut apart, &ops[200..]);
+        assert!((apart.finish() - whole).abs() > 1e-6);
     }
 
     #[test]

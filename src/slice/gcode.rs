@@ -63,12 +63,12 @@ struct Writer<'a> {
     e: f64,
     retracted: bool,
     filament: f64,
-    /// Keep the state and the estimates, write no text (the first pass of
+    /// Keep the state, write no text (the first pass of
     /// [`write`]).
     dry: bool,
     /// A number that is not finite was to be written.
     bad: bool,
-    /// The time estimate, fed every move in the first pass.
+    /// The time estimate of the moves written (a layer's stretch of it).
     planner: Option<super::estimate::Planner>,
     /// The feed rate last set, mm/min as written (NaN where unknown, as
     /// after the printer's own G-code): F is modal, so a move at the same
@@ -171,8 +171,7 @@ impl<'a> Writer<'a> {
         }
     }
 
-    /// A move of the head to `to` at `speed`, for the estimate (first
-    /// pass only).
+    /// A move of the head to `to` at `speed`, for the estimate.
     fn plan(&mut self, to: DVec3, speed: f64, e_ratio: f64) {
         if let Some(pl) = &mut self.planner {
             pl.line(self.pos, to, speed, e_ratio);
@@ -297,7 +296,7 @@ impl<'a> Writer<'a> {
         }
     }
 
-    /// One extrusion move (in the first pass only counted and planned).
+    /// One extrusion move (in the first pass only counted).
     fn extrude(&mut self, q: DVec2, e_per_mm: f64, speed: f64) {
         let d = q.distance(self.pos.truncate());
         self.bad |= !(q.is_finite() && e_per_mm.is_finite() && speed.is_finite());
@@ -359,9 +358,11 @@ pub fn slice(
 }
 
 /// The G-code of a plan, with its estimates. A first pass keeps only the
-/// machine's state (position, E, retraction) and the estimates, layer by
-/// layer; then the layers' text is written in parallel from their start
-/// states and joined in order, the same text a single pass writes.
+/// machine's state (position, E, retraction), layer by layer; then the
+/// layers' text is written in parallel from their start states and
+/// joined in order, the same text a single pass writes. The time is
+/// planned beside the text, a layer at a time, and the layers' plans
+/// are joined as the firmware's look-ahead would run across them.
 pub fn write(
     plan: &Plan,
     s: &Settings,
@@ -383,52 +384,45 @@ pub fn write(
     let head = std::mem::take(&mut w.out);
     // the first pass: each layer's start state
     w.dry = true;
-    let first = w.state();
     let mut starts = Vec::with_capacity(plan.layers.len());
     for i in 0..plan.layers.len() {
         starts.push(w.state());
         w.layer(plan, i);
     }
-    // then the time estimate, a pass of its own over every move, beside
-    // the layers' text written in parallel
-    let estimate = || {
-        let mut tw = Writer::new(
-            s,
-            m,
-            p,
-            first,
-            Some(super::estimate::Planner::new(super::estimate::Limits::of(
-                p,
-            ))),
-        );
-        tw.dry = true;
-        for i in 0..plan.layers.len() {
-            tw.layer(plan, i);
-        }
-        tw.planner.map_or(0.0, |pl| pl.finish())
-    };
-    let text = || -> Vec<(String, bool)> {
-        starts
-            .par_iter()
-            .enumerate()
-            .map(|(i, &at)| {
-                let mut lw = Writer::new(s, m, p, at, None);
-                lw.out.reserve(1 << 16);
-                lw.layer(plan, i);
-                (lw.out, lw.bad)
-            })
-            .collect()
-    };
-    let (time, chunks) = rayon::join(estimate, text);
+    // then the layers' text in parallel from their start states, each
+    // layer's moves planned for the estimate as a stretch of its own,
+    // the stretches joined in order
+    use super::estimate::{Limits, Planner};
+    let lim = Limits::of(p);
+    let chunks: Vec<(String, bool, super::estimate::Stretch)> = starts
+        .par_iter()
+        .enumerate()
+        .map(|(i, &at)| {
+            let mut lw = Writer::new(s, m, p, at, Some(Planner::stretch(lim)));
+            lw.out.reserve(1 << 16);
+            lw.layer(plan, i);
+            let st = lw.planner.take().map(Planner::into_stretch);
+            (lw.out, lw.bad, st.unwrap_or_default())
+        })
+        .collect();
+    let mut planner = Planner::new(lim);
+    let mut text_of = Vec::with_capacity(chunks.len());
+    let mut bad = w.bad;
+    for (text, b, st) in chunks {
+        planner.join(st);
+        text_of.push(text);
+        bad |= b;
+    }
+    let time = planner.finish();
     // the last line of defence: no G-code with a number that is not one
-    if w.bad || chunks.iter().any(|c| c.1) || !(time.is_finite() && w.filament.is_finite()) {
+    if bad || !(time.is_finite() && w.filament.is_finite()) {
         return Err(Problem::new(
             vec![crate::error::Key::Field("print".into())],
             "the settings and profiles give a move or an amount that is not a finite number",
         )
         .help("check the material and printer profiles for zero, negative or non-numeric values"));
     }
-    let chunks: Vec<String> = chunks.into_iter().map(|c| c.0).collect();
+    let chunks = text_of;
     w.dry = false;
     w.retract();
     let top = plan.layers.last().map_or(0.0, |l| l.z);
