@@ -918,3 +918,42 @@ fn profile_numbers_out_of_range_are_located_errors() {
         assert!(!out.exists(), "{want}: G-code written");
     }
 }
+
+/// The layers of a prism share one section, but not across a step or up
+/// a leaning side: the sections, worked out by hand, at every layer.
+#[test]
+fn a_prism_keeps_its_section_and_a_step_or_a_lean_does_not() {
+    use tessera::geom::poly::polygons_bbox;
+    let s = Settings::default();
+    let area = |l: &tessera::slice::Layer| l.region.iter().map(|p| p.area_mm2()).sum::<f64>();
+    // a 10 × 10 × 2 box: 10 layers of 100 mm²
+    let layers = tessera::slice::layers(&cube(10.0, 2.0), &s);
+    assert_eq!(layers.len(), 10);
+    assert!(layers.iter().all(|l| (area(l) - 100.0).abs() < 1e-6));
+    // a 10 × 10 × 1 box under a 5 × 5 × 1 one: the cuts at 0.1 … 0.9 mm
+    // give 100 mm², those at 1.1 … 1.9 mm 25 mm² (no face spans the step)
+    let step = boxes(&[
+        (DVec3::ZERO, DVec3::new(10.0, 10.0, 1.0)),
+        (DVec3::new(0.0, 0.0, 1.0), DVec3::new(5.0, 5.0, 2.0)),
+    ]);
+    let layers = tessera::slice::layers(&step, &s);
+    let want: Vec<f64> = (0..10).map(|i| if i < 5 { 100.0 } else { 25.0 }).collect();
+    let got: Vec<f64> = layers.iter().map(area).collect();
+    assert!(
+        got.iter().zip(&want).all(|(g, w)| (g - w).abs() < 1e-6),
+        "{got:?}"
+    );
+    // a box leaning 4 mm in x over its 2 mm: every face spans every cut,
+    // but two sides lean, so each section moves on: 2 mm per mm of
+    // height, the bounds' centre at x = 5 + 2·z for the cut at z
+    let mut lean = cube(10.0, 2.0);
+    for v in &mut lean.vertices {
+        v.x += 2.0 * v.z;
+    }
+    for (i, l) in tessera::slice::layers(&lean, &s).iter().enumerate() {
+        let z = 0.1 + 0.2 * i as f64;
+        let c = polygons_bbox(&l.region).center();
+        assert!((c.x - (5.0 + 2.0 * z)).abs() < 2e-3, "layer {i}: {c}");
+        assert!((area(l) - 100.0).abs() < 0.05, "layer {i}: {}", area(l));
+    }
+}

@@ -216,15 +216,21 @@ pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
             lo.z + z - h * 0.5
         })
         .collect();
-    // the sweep: triangles by their lowest z; the active set spans the cut
-    let zr: Vec<(f64, f64)> = m
+    // the sweep: triangles by their lowest z; the active set spans the
+    // cut. Each is upright when its shadow on the bed is a line (within
+    // UPRIGHT mm), as the walls of an extruded relief are.
+    const UPRIGHT: f64 = 1e-4;
+    let zr: Vec<(f64, f64, bool)> = m
         .triangles
         .iter()
         .map(|t| {
             let p = m.triangle(t);
+            let (u, v) = ((p[1] - p[0]).truncate(), (p[2] - p[0]).truncate());
+            let longest = u.length().max(v.length()).max((v - u).length());
             (
                 p[0].z.min(p[1].z).min(p[2].z),
                 p[0].z.max(p[1].z).max(p[2].z),
+                u.perp_dot(v).abs() <= UPRIGHT * longest,
             )
         })
         .collect();
@@ -232,30 +238,50 @@ pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
     order.sort_by(|a, b| zr[*a].0.total_cmp(&zr[*b].0));
     let mut next = 0;
     let mut active: Vec<usize> = Vec::new();
-    let mut sets: Vec<Vec<usize>> = Vec::with_capacity(cuts.len());
+    // each cut's faces, or None where the cut is the one below's: the
+    // same faces span both, and all of them upright, so that the solid
+    // between the two is a prism
+    let mut sets: Vec<Option<Vec<usize>>> = Vec::with_capacity(cuts.len());
     for &h in &cuts {
+        let before = (next, active.len());
         while next < order.len() && zr[order[next]].0 < h {
             active.push(order[next]);
             next += 1;
         }
         // a face is cut when one vertex is below the plane and one on or above
         active.retain(|&t| zr[t].1 >= h);
-        sets.push(active.clone());
+        let prism =
+            !sets.is_empty() && (next, active.len()) == before && active.iter().all(|&t| zr[t].2);
+        sets.push((!prism).then(|| active.clone()));
     }
-    cuts.par_iter()
+    let mut cut: Vec<Option<Vec<Polygon>>> = cuts
+        .par_iter()
         .zip(sets.par_iter())
-        .zip(tops.par_iter().enumerate())
-        .map(|((&h, set), (i, &z))| {
-            let segs = segments_of(m, set.iter().map(|&t| &m.triangles[t]), h);
-            Layer {
-                z,
-                height: if i == 0 {
-                    s.first_layer_height
-                } else {
-                    s.layer_height
-                },
-                region: chain(&segs, RESOLUTION_UM).polygons,
-            }
+        .map(|(&h, set)| {
+            set.as_ref().map(|set| {
+                let segs = segments_of(m, set.iter().map(|&t| &m.triangles[t]), h);
+                chain(&segs, RESOLUTION_UM).polygons
+            })
         })
-        .collect()
+        .collect();
+    let mut out: Vec<Layer> = Vec::with_capacity(tops.len());
+    for (i, &z) in tops.iter().enumerate() {
+        let region = match cut[i].take() {
+            Some(r) => r,
+            None => out
+                .last()
+                .map(|l: &Layer| l.region.clone())
+                .unwrap_or_default(),
+        };
+        out.push(Layer {
+            z,
+            height: if i == 0 {
+                s.first_layer_height
+            } else {
+                s.layer_height
+            },
+            region,
+        });
+    }
+    out
 }
