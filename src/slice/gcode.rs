@@ -41,7 +41,10 @@ const PRIME: f64 = 3.0;
 /// What was made, with the numbers for the header and the terminal.
 #[derive(Clone, Debug)]
 pub struct Output {
-    pub gcode: String,
+    /// The G-code text in pieces, in order: the header, then each layer's
+    /// text as it was written in parallel, then the end ([`Output::gcode`]
+    /// joins them; a file is written from the pieces).
+    pub parts: Vec<String>,
     pub layers: usize,
     /// (layer index after which the print pauses, pause height asked for).
     pub pauses: Vec<(usize, f64)>,
@@ -98,23 +101,23 @@ impl State {
 
 /// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
 /// never `-0.000`), without the float formatter: this is the G-code
-/// writer's inner loop.
+/// writer's inner loop. Halves round away from zero.
 fn push_fixed(out: &mut String, v: f64, places: usize) {
-    const POW: [u64; 7] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000];
-    let p = POW[places.min(6)];
-    let scaled = (v * p as f64).round();
+    const POW: [f64; 7] = [1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6];
+    let places = places.min(6);
+    let scaled = v * POW[places];
     if !scaled.is_finite() || scaled.abs() >= 9e15 {
         let _ = write!(out, "{v:.places$}");
         return;
     }
-    let n = scaled as i64;
-    if n < 0 {
+    // (adding a half and truncating rounds as `round` does, but for a
+    // value within a rounding of a half, without the library call)
+    let mut u = (scaled.abs() + 0.5) as u64;
+    if scaled < 0.0 && u > 0 {
         out.push('-');
     }
     // the digits, last first, with the point after `places` of them
-    let places = places.min(6);
-    let mut u = n.unsigned_abs();
-    let mut buf = [0u8; 24];
+    let mut buf = [b'0'; 24];
     let mut k = buf.len();
     let mut written = 0;
     while u > 0 || written <= places {
@@ -127,7 +130,9 @@ fn push_fixed(out: &mut String, v: f64, places: usize) {
         u /= 10;
         written += 1;
     }
-    out.push_str(std::str::from_utf8(&buf[k..]).unwrap_or("0"));
+    for &b in &buf[k..] {
+        out.push(char::from(b));
+    }
 }
 
 impl<'a> Writer<'a> {
@@ -198,12 +203,6 @@ impl<'a> Writer<'a> {
         }
     }
 
-    fn e_word(&mut self, de: f64) -> String {
-        let mut w = String::with_capacity(12);
-        self.push_e(&mut w, de);
-        w
-    }
-
     /// Append ` E…` for `de` more filament to `out`, counting it.
     fn push_e(&mut self, out: &mut String, de: f64) {
         self.e += de;
@@ -217,9 +216,20 @@ impl<'a> Writer<'a> {
     /// A move of the extruder alone, `de` mm at `speed` mm/s, with its
     /// comment: a retraction, its undoing, a prime.
     fn e_move(&mut self, de: f64, speed: f64, note: &str) {
-        let e = self.e_word(de);
         let f = speed * 60.0;
-        self.line(&format!("G1 {e} F{f:.0} ; {note}"));
+        let mut o = std::mem::take(&mut self.out);
+        if !self.dry {
+            o.push_str("G1 ");
+        }
+        self.push_e(&mut o, de);
+        if !self.dry {
+            o.push_str(" F");
+            push_fixed(&mut o, f, 0);
+            o.push_str(" ; ");
+            o.push_str(note);
+            o.push('\n');
+        }
+        self.out = o;
         self.feed = f.round();
         self.extrude_only(de.abs(), speed);
     }
@@ -247,7 +257,13 @@ impl<'a> Writer<'a> {
     fn z_to(&mut self, z: f64) {
         self.bad |= !z.is_finite();
         if (z - self.pos.z).abs() > 1e-9 {
-            self.line(&format!("G1 Z{z:.3} F{:.0}", Z_SPEED * 60.0));
+            if !self.dry {
+                self.out.push_str("G1 Z");
+                push_fixed(&mut self.out, z, 3);
+                self.out.push_str(" F");
+                push_fixed(&mut self.out, Z_SPEED * 60.0, 0);
+                self.out.push('\n');
+            }
             self.feed = (Z_SPEED * 60.0).round();
             let to = DVec3::new(self.pos.x, self.pos.y, z);
             self.plan(to, Z_SPEED, 0.0);
@@ -382,7 +398,6 @@ pub fn write(
     });
     w.line("G92 E0");
     let head = std::mem::take(&mut w.out);
-    // the first pass: each layer's start state
     w.dry = true;
     let mut starts = Vec::with_capacity(plan.layers.len());
     for i in 0..plan.layers.len() {
@@ -431,7 +446,7 @@ pub fn write(
     let mass = w.filament * std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2) * m.density
         / 1000.0;
     let out = Output {
-        gcode: String::new(),
+        parts: Vec::new(),
         layers: plan.layers.len(),
         pauses: plan
             .pauses
@@ -443,17 +458,25 @@ pub fn write(
         mass,
         offset: plan.offset,
     };
-    let header = header(&out, s, m, p, title);
-    let mut text = String::with_capacity(
-        header.len() + head.len() + chunks.iter().map(String::len).sum::<usize>() + w.out.len(),
-    );
-    text.push_str(&header);
-    text.push_str(&head);
-    for c in &chunks {
-        text.push_str(c);
+    let mut parts = Vec::with_capacity(chunks.len() + 2);
+    let mut first = header(&out, s, m, p, title);
+    first.push_str(&head);
+    parts.push(first);
+    parts.extend(chunks);
+    parts.push(w.out);
+    Ok(Output { parts, ..out })
+}
+
+impl Output {
+    /// The whole G-code text.
+    pub fn gcode(&self) -> String {
+        self.parts.concat()
     }
-    text.push_str(&w.out);
-    Ok(Output { gcode: text, ..out })
+
+    /// The text's pieces as bytes, in order.
+    pub fn bytes(&self) -> Vec<&[u8]> {
+        self.parts.iter().map(|p| p.as_bytes()).collect()
+    }
 }
 
 impl Writer<'_> {
