@@ -8,7 +8,6 @@
 //! the plan, never the G-code.
 
 use glam::DVec2;
-use rayon::prelude::*;
 
 use super::paths::paths_and_left_out;
 use super::toolpath::{Path, Role, bead_area};
@@ -166,51 +165,58 @@ pub fn plan(
     let mut last_seam = None;
     let mut on_fabric = false;
     let mut raise = 0.0;
-    let mut ordered = Vec::with_capacity(n);
-    for (i, layer_paths) in paths.into_iter().enumerate() {
-        let start = cur;
-        let o = order(layer_paths, cur - offset, s.seam, &mut last_seam);
-        cur = end_of(&o, cur, offset);
-        ordered.push((o, start, on_fabric, sliced[i].z + raise));
-        on_fabric = false;
-        if let Some(x) = pauses.iter().find(|x| x.after_layer == i) {
-            raise += x.fabric_offset;
-            on_fabric = true;
-            cur = DVec2::from(p.park);
-        }
-    }
-    // then each layer's travels and speeds, the layers in parallel
-    let out: Vec<PlannedLayer> = ordered
-        .into_par_iter()
-        .enumerate()
-        .map(|(i, (paths, start, on_fabric, z))| {
-            let layer = &sliced[i];
-            let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
-            let speed_of = |path: &Path| {
-                let w = path.widths.iter().copied().fold(0.0, f64::max);
-                let cap = m.max_volumetric_speed / (bead_area(layer.height, w) * flow);
-                if on_fabric {
-                    m.fabric_layer_speed
-                } else if i == 0 {
-                    m.first_layer_speed
-                } else if path.role.is_wall() {
-                    m.perimeter_speed
-                } else {
-                    m.infill_speed
-                }
-                .min(cap)
-            };
-            PlannedLayer {
-                z,
-                height: layer.height,
-                region: layer.region.clone(),
-                steps: steps(paths, start, offset, &layer.region, s, speed_of),
-                flow,
-                on_fabric,
-                left_out: left_out[i],
+    // each layer's travels and speeds, worked out beside the ordering of
+    // the layers after it
+    let lay = |i: usize, paths: Vec<Path>, start: DVec2, on_fabric: bool, z: f64| {
+        let layer = &sliced[i];
+        let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
+        let speed_of = |path: &Path| {
+            let w = path.widths.iter().copied().fold(0.0, f64::max);
+            let cap = m.max_volumetric_speed / (bead_area(layer.height, w) * flow);
+            if on_fabric {
+                m.fabric_layer_speed
+            } else if i == 0 {
+                m.first_layer_speed
+            } else if path.role.is_wall() {
+                m.perimeter_speed
+            } else {
+                m.infill_speed
             }
-        })
-        .collect();
+            .min(cap)
+        };
+        PlannedLayer {
+            z,
+            height: layer.height,
+            region: layer.region.clone(),
+            steps: steps(paths, start, offset, &layer.region, s, speed_of),
+            flow,
+            on_fabric,
+            left_out: left_out[i],
+        }
+    };
+    let done: Vec<std::sync::OnceLock<PlannedLayer>> =
+        (0..n).map(|_| std::sync::OnceLock::new()).collect();
+    rayon::scope(|sc| {
+        for (i, layer_paths) in paths.into_iter().enumerate() {
+            let start = cur;
+            let o = order(layer_paths, cur - offset, s.seam, &mut last_seam);
+            cur = end_of(&o, cur, offset);
+            let (slot, lay, z) = (&done[i], &lay, sliced[i].z + raise);
+            sc.spawn(move |_| {
+                let _ = slot.set(lay(i, o, start, on_fabric, z));
+            });
+            on_fabric = false;
+            if let Some(x) = pauses.iter().find(|x| x.after_layer == i) {
+                raise += x.fabric_offset;
+                on_fabric = true;
+                cur = DVec2::from(p.park);
+            }
+        }
+    });
+    // (every slot is filled once the scope is over: a job that fails
+    // takes the scope down with it)
+    let out: Vec<PlannedLayer> = done.into_iter().filter_map(|c| c.into_inner()).collect();
+    debug_assert_eq!(out.len(), n);
     Ok(Plan {
         layers: out,
         pauses,
