@@ -45,6 +45,11 @@ pub fn read_text(path: &Path) -> Result<String> {
 /// Write `bytes` to `path` through a temporary file in the same folder and
 /// a rename, so a failure never leaves a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_parts(path, &[bytes])
+}
+
+/// [`write_atomic`] of `parts` one after another.
+pub fn write_atomic_parts(path: &Path, parts: &[&[u8]]) -> Result<()> {
     use std::io::Write;
     let werr = |source| Error::Write {
         path: path.to_path_buf(),
@@ -61,7 +66,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let tmp = dir.join(format!(".{name}.tessera-{}.tmp", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
+        for b in parts {
+            f.write_all(b)?;
+        }
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();

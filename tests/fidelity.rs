@@ -244,11 +244,11 @@ fn the_same_mesh_slices_to_the_same_gcode_every_time() {
     let s = Settings::for_print(Some(&print), prn);
     let first = tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
         .unwrap()
-        .gcode;
+        .gcode();
     for _ in 0..2 {
         let again = tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
             .unwrap()
-            .gcode;
+            .gcode();
         assert!(
             again == first,
             "the G-code changed between two slices of one mesh"

@@ -180,7 +180,7 @@ fn the_gcode_keeps_to_the_bed_rises_and_pauses_as_the_paper_does() {
         "generic-marlin",
         &s,
     );
-    let m = run(&o.gcode);
+    let m = run(&o.gcode());
     // inside the bed
     for &(i, x, y, z, _, _) in &m.moves {
         assert!(
@@ -279,7 +279,8 @@ fn the_gcode_keeps_to_the_bed_rises_and_pauses_as_the_paper_does() {
     }
     // header numbers
     assert!(
-        o.gcode.contains("; estimated printing time") && o.gcode.contains("; filament used [g]")
+        o.gcode().contains("; estimated printing time")
+            && o.gcode().contains("; filament used [g]")
     );
     assert!(o.time > 0.0 && o.filament > 0.0);
 }
@@ -547,7 +548,7 @@ fn the_layer_view_reads_the_gcode_back() {
         "prusa-mk3s",
         &s,
     );
-    let t = tessera::slice::read::read(&o.gcode);
+    let t = tessera::slice::read::read(&o.gcode());
     assert_eq!(t.layers.len(), o.layers);
     assert_eq!(
         t.pauses_after,
@@ -559,7 +560,7 @@ fn the_layer_view_reads_the_gcode_back() {
             .all(|l| !l.paths.is_empty() && l.extruded > 0.0)
     );
     // the prusa profile pauses with M601
-    assert!(o.gcode.lines().any(|l| l.starts_with("M601")));
+    assert!(o.gcode().lines().any(|l| l.starts_with("M601")));
     // layer z: the layer after the pause is raised by the fabric
     let k = o.pauses[0].0;
     assert!((t.layers[k + 1].z - t.layers[k].z - 0.2 - s.fabric_thickness).abs() < 1e-3);

@@ -229,7 +229,7 @@ fn the_pause_sequence_of_every_flavour_in_order() {
     let mesh = cube(10.0, 2.0);
     for (prn, cmd) in &cases {
         let o = slice(&mesh, &s, &mat, prn);
-        let lines = parse(&o.gcode);
+        let lines = parse(&o.gcode());
         assert_eq!(
             lines
                 .iter()
@@ -302,7 +302,7 @@ fn the_pause_sequence_of_every_flavour_in_order() {
     let mut hot = material("pla");
     hot.standby_temperature = None;
     let o = slice(&mesh, &s, &hot, &marlin);
-    let steps = pause_steps(&parse(&o.gcode), "M0");
+    let steps = pause_steps(&parse(&o.gcode()), "M0");
     assert!(
         !steps
             .iter()
@@ -323,7 +323,7 @@ fn the_pause_sequence_of_every_flavour_in_order() {
     let mut own = marlin.clone();
     own.pause_idle_timeout = 7200.0;
     own.idle_timeout = Some(300.0);
-    let steps = pause_steps(&parse(&slice(&mesh, &s, &hot, &own).gcode), "M0");
+    let steps = pause_steps(&parse(&slice(&mesh, &s, &hot, &own).gcode()), "M0");
     let timeouts: Vec<&Step> = steps
         .iter()
         .filter(|s| matches!(s, Step::IdleTimeout(_)))
@@ -409,7 +409,7 @@ fn every_move_extrudes_what_its_bead_needs() {
             ..s.clone()
         };
         let o = slice(&mesh, &s, &mat, &prn);
-        let (moves, m83) = extrusions(&o.gcode);
+        let (moves, m83) = extrusions(&o.gcode());
         assert_eq!(m83, relative, "M83 with --relative-e only");
         let long: Vec<_> = moves.iter().filter(|m| m.1 >= 5.0).collect();
         assert!(long.len() > 50, "{} long moves", long.len());
@@ -446,7 +446,7 @@ fn every_move_extrudes_what_its_bead_needs() {
                 &mat,
                 &prn,
             );
-            let (a, _) = extrusions(&abs.gcode);
+            let (a, _) = extrusions(&abs.gcode());
             assert_eq!(a.len(), moves.len());
             for (p, q) in a.iter().zip(&moves) {
                 assert!((p.2 - q.2).abs() < 2.1e-5, "{p:?} vs {q:?}");
@@ -474,7 +474,7 @@ fn every_layer_after_a_pause_is_raised_by_the_fabric() {
     );
     assert_eq!(o.layers, 15);
     assert_eq!(o.pauses.iter().map(|p| p.0).collect::<Vec<_>>(), vec![4, 9]);
-    let lines = parse(&o.gcode);
+    let lines = parse(&o.gcode());
     let mut layer: Option<usize> = None;
     let mut stated = vec![f64::NAN; o.layers];
     let mut lowest = vec![f64::INFINITY; o.layers];
@@ -526,7 +526,7 @@ fn travels_retract_and_hop_only_when_long_or_leaving_a_part() {
     let prn = printer("generic-marlin");
     let s = pause_settings();
     let o = slice(&mesh, &s, &mat, &prn);
-    let lines = parse(&o.gcode);
+    let lines = parse(&o.gcode());
     let part = |x: f64| {
         let x = x - o.offset.x;
         if (-0.01..=5.01).contains(&x) {
@@ -637,7 +637,7 @@ fn the_time_estimate_lies_between_hand_worked_bounds() {
     let a = prn.max_acceleration;
     let (mut lo, mut hi) = (0.0, 0.0);
     let (mut x, mut y, mut z, mut f) = (0.0f64, 0.0f64, 0.0f64, f64::NAN);
-    for l in parse(&o.gcode) {
+    for l in parse(&o.gcode()) {
         if !l.is_move() {
             continue;
         }
@@ -707,7 +707,7 @@ fn lifts_stay_below_the_build_height_and_the_print_ends_parked() {
         let prn = printer(name);
         assert_eq!(prn.max_height, 250.0);
         let o = slice(&cube(10.0, 240.0), &s, &material("pla"), &prn);
-        let (zs, last) = zs_and_last_xy(&o.gcode);
+        let (zs, last) = zs_and_last_xy(&o.gcode());
         let top = zs.iter().map(|z| z.1).fold(0.0, f64::max);
         assert!(top <= prn.max_height, "{name}: Z {top}");
         // the pause at 225 mm lifts to the build height, not 255

@@ -9,7 +9,6 @@ use std::path::{Path, PathBuf};
 use crate::design::Built;
 use crate::error::Error;
 use crate::export::preview::{self, Style};
-use crate::files::write_atomic;
 use crate::measure::stats;
 use crate::pattern::load::{self, Loaded};
 
@@ -243,14 +242,21 @@ impl flags::RasterOpts {
 }
 
 pub fn write_out(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    write_out_parts(path, &[bytes])
+}
+
+/// [`write_out`] of `parts` one after another.
+pub fn write_out_parts(path: &Path, parts: &[&[u8]]) -> Result<(), Error> {
     if path == Path::new("-") {
-        std::io::stdout()
-            .write_all(bytes)
+        let mut out = std::io::stdout().lock();
+        parts
+            .iter()
+            .try_for_each(|b| out.write_all(b))
             .map_err(|source| Error::Write {
                 path: path.to_path_buf(),
                 source,
             })
     } else {
-        write_atomic(path, bytes)
+        crate::files::write_atomic_parts(path, parts)
     }
 }

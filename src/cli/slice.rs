@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::flags::{InfillArg, LayersArgs, SeamArg, SliceArgs, SliceOpts, WallsArg};
-use super::{Outcome, Progress, inputs, loaded, usage, write_out};
+use super::{Outcome, Progress, inputs, loaded, usage};
 use crate::design::build;
 use crate::error::Error;
 use crate::export::preview;
@@ -156,7 +156,7 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
     guard(&output, &inputs(&input), Kind::Gcode, force)?;
     let sl = run_slice(input.as_deref(), &opts)?;
     let o = &sl.output;
-    write_out(&output, o.gcode.as_bytes())?;
+    super::write_out_parts(&output, &o.bytes())?;
     let mut out = format!(
         "wrote {}: {} layers, {} pause(s), {} on {}, estimated {}, {:.2} m of filament ({:.1} g)\n",
         output.display(),

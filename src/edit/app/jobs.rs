@@ -10,7 +10,6 @@ use super::{App, CHECK_DELAY, Checked, Running, Sliced, describe};
 use crate::check::{self, Report};
 use crate::design::Built;
 use crate::error::Problem;
-use crate::files::write_atomic;
 use crate::pattern::Pattern;
 use crate::profile::Profiles;
 use crate::slice::read::Toolpaths;
@@ -192,7 +191,7 @@ impl App {
         };
         let inputs: Vec<&Path> = self.path.as_deref().into_iter().collect();
         let r = crate::output::guard(path, &inputs, crate::output::Kind::Gcode, false)
-            .and_then(|()| write_atomic(path, s.output.gcode.as_bytes()));
+            .and_then(|()| crate::files::write_atomic_parts(path, &s.output.bytes()));
         match r {
             Ok(()) => {
                 self.say(format!("wrote {}", path.display()));
