@@ -308,9 +308,16 @@ pub fn import(path: &Path) -> Result<(Mesh, Import)> {
 }
 
 /// [`import`] of a mesh already read.
-pub fn import_read(mut m: Mesh) -> (Mesh, Import) {
-    let as_read = super::check::check(&m);
-    let repairs = super::repair::repair(&mut m);
+pub fn import_read(m: Mesh) -> (Mesh, Import) {
+    // the mesh as read is checked beside its repair
+    let (as_read, (m, repairs)) = rayon::join(
+        || super::check::check(&m),
+        || {
+            let mut r = m.clone();
+            let repairs = super::repair::repair(&mut r);
+            (r, repairs)
+        },
+    );
     // nothing repaired leaves the mesh as it was read, face for face
     let repaired = if repairs.any() {
         super::check::check(&m)

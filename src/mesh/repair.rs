@@ -46,6 +46,22 @@ impl std::fmt::Display for Repairs {
 /// Vertices closer than this (mm) are merged.
 pub const MERGE_DISTANCE: f64 = 1e-4;
 
+/// A grid cell and its 26 neighbours, the cell itself first.
+const NEIGHBOURS: [[i64; 3]; 27] = {
+    let mut out = [[0i64; 3]; 27];
+    let mut k = 1;
+    let mut i = 0;
+    while i < 27 {
+        let d = [i as i64 / 9 - 1, (i as i64 / 3) % 3 - 1, i as i64 % 3 - 1];
+        if !(d[0] == 0 && d[1] == 0 && d[2] == 0) {
+            out[k] = d;
+            k += 1;
+        }
+        i += 1;
+    }
+    out
+};
+
 pub fn repair(m: &mut Mesh) -> Repairs {
     let mut r = Repairs::default();
     // merge on a grid of MERGE_DISTANCE, looking at neighbouring cells too
@@ -61,21 +77,13 @@ pub fn repair(m: &mut Mesh) -> Repairs {
     let mut kept: Vec<glam::DVec3> = Vec::new();
     for p in &m.vertices {
         let c = cell(*p);
-        let mut found = None;
-        'search: for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    if let Some(list) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
-                        for &k in list {
-                            if kept[k as usize].distance(*p) < MERGE_DISTANCE {
-                                found = Some(k);
-                                break 'search;
-                            }
-                        }
-                    }
-                }
-            }
-        }
+        // its own cell first, where a twin nearly always is
+        let found = NEIGHBOURS.iter().find_map(|d| {
+            let list = grid.get(&[c[0] + d[0], c[1] + d[1], c[2] + d[2]])?;
+            list.iter()
+                .copied()
+                .find(|&k| kept[k as usize].distance(*p) < MERGE_DISTANCE)
+        });
         let id = match found {
             Some(k) => {
                 r.merged_vertices += 1;
@@ -128,10 +136,17 @@ pub fn repair(m: &mut Mesh) -> Repairs {
 /// of faces flipped.
 pub fn orient(m: &mut Mesh) -> usize {
     let n = m.triangles.len();
-    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::default();
+    // each edge's face count and its first two faces (only an edge of two
+    // faces is walked across)
+    let mut by_edge: HashMap<(u32, u32), (u32, [usize; 2])> = HashMap::default();
+    by_edge.reserve(n * 3 / 2);
     for (i, t) in m.triangles.iter().enumerate() {
         for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            by_edge.entry((u.min(v), u.max(v))).or_default().push(i);
+            let e = by_edge.entry((u.min(v), u.max(v))).or_insert((0, [0; 2]));
+            if e.0 < 2 {
+                e.1[e.0 as usize] = i;
+            }
+            e.0 += 1;
         }
     }
     let has = |t: &[u32; 3], u: u32, v: u32| {
@@ -149,8 +164,8 @@ pub fn orient(m: &mut Mesh) -> usize {
         while let Some(i) = q.pop_front() {
             let t = m.triangles[i];
             for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                let list = &by_edge[&(u.min(v), u.max(v))];
-                if list.len() != 2 {
+                let (count, list) = by_edge[&(u.min(v), u.max(v))];
+                if count != 2 {
                     continue;
                 }
                 let j = if list[0] == i { list[1] } else { list[0] };
