@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # tessera's slicer against PrusaSlicer (classic perimeters) and CuraEngine
 # on the same STL in the same run: the 4 x 4 swirl speed fixture at 0.2 mm.
-# Prints each time and the ratios. Peers that are not installed are
-# skipped with a hint (Debian: apt-get install prusa-slicer cura-engine;
+# Prints each time and the ratios, and the time of the swirl on an 8 x 8
+# layout against the 4 x 4 (the growth with the tile count). Peers that
+# are not installed are skipped with a hint (Debian: apt-get install prusa-slicer cura-engine;
 # CuraEngine also needs Cura's printer definitions, fdmprinter.def.json:
 # from CURA_DEFINITIONS, an installed cura package, or the cura package
 # unpacked by this script into ~/.cache/tessera/cura).
@@ -13,6 +14,9 @@ tessera=target/release/tessera
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 "$tessera" render fixtures/swirl-4x4.toml -o "$work/swirl.stl" 2>/dev/null
+# the same swirl on an 8 x 8 layout, for the growth: 4 times the tiles
+sed 's/count = \[4, 4\]/count = [8, 8]/' fixtures/swirl-4x4.toml >"$work/swirl-8x8.toml"
+"$tessera" render "$work/swirl-8x8.toml" -o "$work/swirl-8x8.stl" 2>/dev/null
 
 ms() { local s; s=$(date +%s%N); "$@" >"$work/log" 2>&1 || { echo "failed: $*" >&2; tail -5 "$work/log" >&2; return 1; }; echo $(( ($(date +%s%N) - s) / 1000000 )); }
 
@@ -26,6 +30,12 @@ for _ in 1 2 3 4 5 6 7; do
 done
 t=$(printf '%s\n' "${runs[@]}" | sort -n | sed -n 4p)
 echo "tessera slice           ${t} ms   (median of ${runs[*]} ms)"
+runs8=()
+for _ in 1 2 3 4 5; do
+  runs8+=("$(ms "$tessera" slice "$work/swirl-8x8.stl" --material pla -o "$work/tessera-8x8.gcode")")
+done
+t8=$(printf '%s\n' "${runs8[@]}" | sort -n | sed -n 3p)
+echo "tessera slice, 8 x 8    ${t8} ms   (median of ${runs8[*]} ms)   $(awk -v a="$t8" -v b="$t" 'BEGIN { printf "%.1f", a / (b > 0 ? b : 1) }')x the 4 x 4 for 4x the tiles (target: at most 4.5x)"
 if command -v prusa-slicer >/dev/null; then
   # the peer's median of three, as noisy a machine slows it too
   pruns=()
@@ -34,7 +44,7 @@ if command -v prusa-slicer >/dev/null; then
         --perimeter-generator classic -o "$work/prusa.gcode" "$work/swirl.stl")")
   done
   p=$(printf '%s\n' "${pruns[@]}" | sort -n | sed -n 2p)
-  echo "PrusaSlicer (classic)   ${p} ms   (median of ${pruns[*]} ms)   tessera is $(( p / (t > 0 ? t : 1) ))x faster (target: 50x)"
+  echo "PrusaSlicer (classic)   ${p} ms   (median of ${pruns[*]} ms)   tessera is $(( p / (t > 0 ? t : 1) ))x faster (target: 100x)"
 else
   echo "PrusaSlicer: not installed (apt-get install prusa-slicer)"
 fi
