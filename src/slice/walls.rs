@@ -84,16 +84,20 @@ fn per_shape<T: Send + Sync>(
     mv: impl Fn(&T, IPoint) -> T,
 ) -> Vec<T> {
     let tol = clip::SAME_UM as f64 / crate::units::UM_PER_MM;
-    // the first part of each shape, with its bounds
-    let mut shapes: Vec<(&Polygon, BBox)> = Vec::new();
+    // the first part of each shape, with its bounds and where its
+    // centroid lies in them (cheap tests before the vertex by vertex one:
+    // a mirrored or turned tile has other bounds or another centroid)
+    let mut shapes: Vec<(&Polygon, BBox, DVec2)> = Vec::new();
     // each part as (its shape, how far it lies from the shape's first)
     let of: Vec<(usize, IPoint)> = region
         .iter()
         .map(|p| {
             let b = p.bbox();
-            let alike = shapes.iter().position(|(q, qb)| {
+            let c = crate::geom::measure::centroid(std::slice::from_ref(p)) - b.min;
+            let alike = shapes.iter().position(|(q, qb, qc)| {
                 if q.holes.len() != p.holes.len()
                     || (b.size() - qb.size()).abs().max_element() > 2.0 * tol
+                    || (c - *qc).abs().max_element() > 2.0 * tol
                 {
                     return false;
                 }
@@ -103,13 +107,13 @@ fn per_shape<T: Send + Sync>(
             match alike {
                 Some(k) => (k, IPoint::from_mm(b.min - shapes[k].1.min)),
                 None => {
-                    shapes.push((p, b));
+                    shapes.push((p, b, c));
                     (shapes.len() - 1, IPoint::new(0, 0))
                 }
             }
         })
         .collect();
-    let done: Vec<T> = shapes.par_iter().map(|(p, _)| f(p)).collect();
+    let done: Vec<T> = shapes.par_iter().map(|(p, ..)| f(p)).collect();
     if done.len() == region.len() {
         return done; // no two alike: each part's own, in order
     }
