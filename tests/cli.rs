@@ -822,3 +822,92 @@ fn the_tests_run_the_binary_in_a_home_of_its_own() {
         "{text}"
     );
 }
+
+/// Three `pla.toml` files, in `./profiles`, the user's config folder and
+/// `$TESSERA_PROFILES`: each later folder replaces the profile of an
+/// earlier one by name, so the one that wins is, step by step, the
+/// working folder's (201 °C), the config folder's (202 °C), then
+/// `$TESSERA_PROFILES`' (203 °C). The config folder is
+/// `$XDG_CONFIG_HOME/tessera/profiles` when that is set and not empty,
+/// else `~/.config/tessera/profiles`. Slicing takes the same one.
+#[test]
+fn profiles_replace_each_other_in_the_order_of_the_folders() {
+    let d = tempfile::tempdir().unwrap();
+    let pla = |dir: &std::path::Path, t: u32| {
+        let m = dir.join("materials");
+        std::fs::create_dir_all(&m).unwrap();
+        let text = include_str!("../profiles/materials/pla.toml").replace(
+            "nozzle_temperature = 215",
+            &format!("nozzle_temperature = {t}"),
+        );
+        std::fs::write(m.join("pla.toml"), text).unwrap();
+    };
+    let (work, home, env, xdg) = (
+        d.path().join("work"),
+        d.path().join("home"),
+        d.path().join("env"),
+        d.path().join("xdg"),
+    );
+    // which pla wins, and where it came from
+    let winner = |xdg_config: &str, profiles: Option<&std::path::Path>| {
+        let mut c = tessera();
+        c.current_dir(&work)
+            .args(["profiles", "--json"])
+            .env("HOME", &home)
+            .env("XDG_CONFIG_HOME", xdg_config);
+        if let Some(p) = profiles {
+            c.env("TESSERA_PROFILES", p);
+        }
+        let out = c.assert().success().get_output().stdout.clone();
+        let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        let m = v["materials"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == "pla")
+            .unwrap()
+            .clone();
+        (
+            m["profile"]["nozzle_temperature"].as_f64().unwrap(),
+            m["origin"].as_str().unwrap().to_string(),
+        )
+    };
+    let from = |dir: &std::path::Path| dir.join("materials/pla.toml").display().to_string();
+    std::fs::create_dir_all(&work).unwrap();
+    std::fs::create_dir_all(&home).unwrap();
+    // none of the three yet: the embedded one
+    assert_eq!(winner("", None), (215.0, "embedded".to_string()));
+    pla(&work.join("profiles"), 201);
+    assert_eq!(winner("", None).0, 201.0);
+    // an empty XDG_CONFIG_HOME is unset: ~/.config is searched
+    let config = home.join(".config/tessera/profiles");
+    pla(&config, 202);
+    assert_eq!(winner("", None), (202.0, from(&config)));
+    pla(&env, 203);
+    assert_eq!(winner("", Some(&env)), (203.0, from(&env)));
+    // a set XDG_CONFIG_HOME takes ~/.config's place
+    pla(&xdg.join("tessera/profiles"), 204);
+    let xdg_s = xdg.display().to_string();
+    assert_eq!(
+        winner(&xdg_s, None),
+        (204.0, from(&xdg.join("tessera/profiles")))
+    );
+    assert_eq!(winner(&xdg_s, Some(&env)).0, 203.0);
+    // and the slicer heats to the winner's temperature after layer 0
+    let gcode = d.path().join("o.gcode");
+    tessera()
+        .current_dir(&work)
+        .env("HOME", &home)
+        .env("XDG_CONFIG_HOME", "")
+        .env("TESSERA_PROFILES", &env)
+        .args(["slice", "--material", "pla", "-o"])
+        .arg(&gcode)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&gcode).unwrap();
+    assert!(
+        text.lines().any(|l| l.starts_with("M109 S203")),
+        "no M109 S203"
+    );
+    assert!(!text.contains("S201") && !text.contains("S202"));
+}

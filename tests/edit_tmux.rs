@@ -6,21 +6,28 @@
 //! Needs tmux. Without it these tests say so and pass, unless
 //! `TESSERA_REQUIRE_TMUX=1` (set by `.ci/run`, which installs tmux).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn have_tmux() -> bool {
+/// Whether tmux is here for `test`; where it is not, the test skips and
+/// says so, unless `TESSERA_REQUIRE_TMUX=1`.
+fn have_tmux(test: &str) -> bool {
     let ok = Command::new("tmux")
         .arg("-V")
         .output()
         .map(|o| o.status.success())
         .unwrap_or(false);
     if !ok {
-        if std::env::var("TESSERA_REQUIRE_TMUX").is_ok_and(|v| v == "1") {
+        if common::required("TESSERA_REQUIRE_TMUX") {
             panic!("tmux is required (TESSERA_REQUIRE_TMUX=1) but was not found");
         }
-        eprintln!("SKIPPED: tmux not found; install it to run the editor end-to-end tests");
+        common::skipped(
+            test,
+            "tmux not found; install it to run the editor end-to-end tests",
+        );
     }
     ok
 }
@@ -142,7 +149,7 @@ fn pattern_file(dir: &Path) -> PathBuf {
 
 #[test]
 fn open_add_rotation_see_preview_change_save_quit() {
-    if !have_tmux() {
+    if !have_tmux("open_add_rotation_see_preview_change_save_quit") {
         return;
     }
     let t = Tmux::new("e2e");
@@ -186,7 +193,7 @@ fn open_add_rotation_see_preview_change_save_quit() {
 
 #[test]
 fn kill_9_after_an_edit_loses_nothing() {
-    if !have_tmux() {
+    if !have_tmux("kill_9_after_an_edit_loses_nothing") {
         return;
     }
     let t = Tmux::new("crash");

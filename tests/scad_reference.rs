@@ -146,21 +146,26 @@ fn tessera_meshes_agree_with_the_openscad_references() {
 
 /// The openscad to use, or `None` when it is not installed and not
 /// required. `.ci/run` sets TESSERA_REQUIRE_OPENSCAD=1, so CI cannot skip.
-fn openscad() -> Option<PathBuf> {
+fn openscad(test: &str) -> Option<PathBuf> {
     let found = tessera::export::openscad::find();
     if found.is_none() {
         assert!(
-            std::env::var_os("TESSERA_REQUIRE_OPENSCAD").is_none(),
-            "TESSERA_REQUIRE_OPENSCAD is set but openscad is not installed"
+            !common::required("TESSERA_REQUIRE_OPENSCAD"),
+            "TESSERA_REQUIRE_OPENSCAD=1 but openscad is not installed"
         );
-        eprintln!("SKIPPED: openscad is not on PATH (install it to run the live check)");
+        common::skipped(
+            test,
+            "openscad is not on PATH (install it to run the live check)",
+        );
     }
     found
 }
 
 #[test]
 fn the_references_re_render_from_their_scad() {
-    let Some(exe) = openscad() else { return };
+    let Some(exe) = openscad("the_references_re_render_from_their_scad") else {
+        return;
+    };
     let tmp = tempfile::tempdir().unwrap();
     each(|f| {
         let out = tmp.path().join(&f.stl);
@@ -189,7 +194,7 @@ fn fixture(name: &str) -> PathBuf {
 
 #[test]
 fn crosscheck_agrees_on_a_fixture() {
-    if openscad().is_none() {
+    if openscad("crosscheck_agrees_on_a_fixture").is_none() {
         return;
     }
     let out = tessera()

@@ -8,6 +8,21 @@ use std::path::PathBuf;
 use glam::DVec3;
 use tessera::mesh::Mesh;
 
+/// Whether `var` asks for an outside tool (`TESSERA_REQUIRE_OPENSCAD`,
+/// `TESSERA_REQUIRE_TMUX`): only `1` does, so `0` or unset lets a test
+/// skip where the tool is missing.
+pub fn required(var: &str) -> bool {
+    std::env::var(var).is_ok_and(|v| v.trim() == "1")
+}
+
+/// Say that `test` skipped, and why, where `cargo test` shows it: straight
+/// to the process's stderr, which the test harness does not capture (it
+/// keeps what `eprintln!` prints of a passing test to itself).
+pub fn skipped(test: &str, why: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why}");
+}
+
 /// The `tessera` binary with a home of its own: `HOME`, the `XDG_*`
 /// folders and `TESSERA_STATE_DIR` point into the test target's scratch
 /// folder, and `TESSERA_PROFILES` is unset, so a user's own profiles and
