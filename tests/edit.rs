@@ -569,18 +569,36 @@ fn preview_part(screen: &str) -> String {
 fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     let mut a = app();
     let first = screen(&a, 100, 30);
-    // moving through the stack reuses the preview: the same braille
+    let r = a.rasters.get();
+    assert!(r >= 1);
+    // moving through the stack reuses the preview: the same braille, and
+    // no raster made for it
     press(&mut a, KeyCode::Char('j'));
     let moved = screen(&a, 100, 30);
     assert_ne!(first, moved, "the selection moved");
     assert_eq!(preview_part(&first), preview_part(&moved));
+    assert_eq!(a.rasters.get(), r, "moving the selection rastered again");
     // a zoom, a resize and an edit each draw it again
     press(&mut a, KeyCode::Char('+'));
     let zoomed = screen(&a, 100, 30);
     assert_ne!(preview_part(&moved), preview_part(&zoomed));
+    assert_eq!(a.rasters.get(), r + 1);
     press(&mut a, KeyCode::Char('0'));
     assert_eq!(preview_part(&screen(&a, 100, 30)), preview_part(&first));
+    assert_eq!(a.rasters.get(), r + 2);
     assert_ne!(screen(&a, 120, 30), first);
+    assert_eq!(a.rasters.get(), r + 3);
+    // the raster is capped at MAX_COLS × MAX_ROWS cells, however large
+    // the terminal: a 1000 × 400 request gives the 400 × 200 one
+    use tessera::export::preview::{MAX_COLS, MAX_ROWS};
+    assert_eq!((MAX_COLS, MAX_ROWS), (400, 200));
+    let huge = a.preview_lines(false, home(&a), &[], opts(1000, 400));
+    assert_eq!(huge.len(), MAX_ROWS);
+    assert!(huge.iter().all(|l| l.chars().count() == MAX_COLS));
+    assert_eq!(
+        huge,
+        a.preview_lines(false, home(&a), &[], opts(MAX_COLS, MAX_ROWS))
+    );
     let view = a.view;
     let before = a.preview_lines(false, home(&a), &[], opts(60, 20));
     assert_eq!(
@@ -674,7 +692,8 @@ fn checks_run_in_the_background_and_match_tessera_check() {
     let b = tessera::design::build(&l).unwrap();
     let lim = tessera::check::Limits::of(&l.pattern).unwrap();
     let direct = tessera::check::check(&l.pattern, &b, None, &lim);
-    assert_eq!(rep.violations.len(), direct.violations.len());
+    // the same violations, each the same kind at the same place and value
+    assert_eq!(rep.violations, direct.violations);
     assert!(!rep.is_clean());
     let (line, _) = tessera::edit::view::check_line(&a);
     assert!(
@@ -939,7 +958,35 @@ fn slice_browse_layers_and_write_gcode() {
     assert_eq!(a.pattern.print.material, m0);
     press(&mut a, KeyCode::Enter);
     assert!(a.slice.running.is_some());
-    assert!(screen(&a, 80, 24).contains("layers"), "progress is shown");
+    // the gauge, "done/total layers · seconds", until the result is taken
+    // in (the idle view says "Enter slices the design" instead); its
+    // counts come from the job as it goes
+    let gauge = |a: &App| {
+        let sc = screen(a, 80, 24);
+        assert!(!sc.contains("Enter slices the design"), "{sc}");
+        let line = sc
+            .lines()
+            .find(|l| l.contains(" layers · "))
+            .unwrap_or_else(|| panic!("no progress gauge:\n{sc}"))
+            .to_string();
+        let counts = line.split(" layers · ").next().unwrap();
+        let counts = counts
+            .rsplit(|c: char| !(c.is_ascii_digit() || c == '/'))
+            .next()
+            .unwrap();
+        let (done, total) = counts.split_once('/').unwrap();
+        (
+            done.parse::<usize>().unwrap(),
+            total.parse::<usize>().unwrap(),
+        )
+    };
+    let t0 = std::time::Instant::now();
+    let (mut done, mut total) = gauge(&a);
+    while total == 0 && t0.elapsed() < WAIT {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+        (done, total) = gauge(&a);
+    }
+    assert!(total > 0 && done <= total, "{done}/{total}");
     assert!(a.settle(WAIT), "slicing did not finish");
     let s = a
         .slice

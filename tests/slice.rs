@@ -312,10 +312,17 @@ fn slice_cube(
 
 #[test]
 fn a_solid_cube_extrudes_its_volume() {
-    let (_, _, _, volume) = slice_cube(10.0, 1.0);
+    // 50 layers of 10 × 10 × 0.2 = 20 mm³ each, the beads tiling every
+    // layer; the layer on the fabric (the second: the pause is after the
+    // first) is fed 1.15 times: 49 × 20 + 20 × 1.15 = 1003 mm³. Held to
+    // 0.2 %: a layer lost is 2 %, the fabric's extra flow 0.3 %
+    let (o, _, mat, volume) = slice_cube(10.0, 1.0);
+    assert_eq!(o.layers, 50);
+    let expected = 49.0 * 20.0 + 20.0 * mat.fabric_layer_flow;
+    assert!((expected - 1003.0).abs() < 1e-9);
     assert!(
-        (volume / 1000.0 - 1.0).abs() < 0.05,
-        "{volume} mm³ for a 1000 mm³ cube"
+        (volume / expected - 1.0).abs() < 0.002,
+        "{volume} mm³ for the {expected} mm³ worked out"
     );
 }
 
@@ -351,8 +358,11 @@ fn a_sparse_cube_extrudes_its_walls_skins_and_infill() {
     assert!(solid < n);
     // well below the solid cube's 8000 mm³
     assert!(volume < 0.5 * 8000.0, "{volume}");
+    // held to 1 % (it comes out 0.6 % over): a skin layer lost is
+    // core / expected, about 2 %
+    assert!(core / expected > 0.015);
     assert!(
-        (volume / expected - 1.0).abs() < 0.05,
+        (volume / expected - 1.0).abs() < 0.01,
         "{volume:.1} mm³ extruded, {expected:.1} mm³ expected"
     );
 }

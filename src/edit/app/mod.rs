@@ -204,6 +204,9 @@ pub struct App {
     /// The last preview drawn, with what it was drawn from: a frame that
     /// changes none of that (moving through the stack, typing) reuses it.
     preview: std::cell::RefCell<Option<PreviewCache>>,
+    /// How many previews were rastered afresh (not taken from the last):
+    /// what tells a reused preview from a new one that looks the same.
+    pub rasters: std::cell::Cell<u64>,
     /// How long an edit's build is waited for before it goes on in the
     /// background (`None`: to the end). Meanwhile the last good design
     /// stays on screen and Esc cancels the edit.
@@ -264,6 +267,7 @@ impl App {
             return c.lines.clone();
         }
         let lines = crate::export::preview::of_built(&self.built, motif, Some(view), marks, o);
+        self.rasters.set(self.rasters.get() + 1);
         *cache = Some(PreviewCache {
             built: self.built.clone(),
             motif,
@@ -310,6 +314,7 @@ impl App {
             worker: Worker::start(),
             check_due: None,
             preview: Default::default(),
+            rasters: Default::default(),
             build_wait: None,
             pending: None,
         };
