@@ -957,3 +957,134 @@ fn a_prism_keeps_its_section_and_a_step_or_a_lean_does_not() {
         assert!((area(l) - 100.0).abs() < 0.05, "layer {i}: {}", area(l));
     }
 }
+
+/// Every sparse and skin line ends inside the walls' footprint by the
+/// inset worked out from the settings, for each infill pattern at 20, 30
+/// and 100 %: two walls of footprint s = w − h(1 − π/4) = 0.45 − 0.2 ×
+/// 0.2146 = 0.40708 mm each, so a sparse line's centre ends 2s = 0.81416
+/// mm inside the outline (its round end on the inner wall's footprint),
+/// and a skin, laid as loops inward, starts half a footprint further in,
+/// at 2.5s = 1.01770 mm. The nearest end lies there (within the
+/// micrometre the sections round to): the lines reach the walls.
+#[test]
+fn infill_and_skins_end_the_worked_out_inset_inside_the_walls() {
+    use tessera::slice::{Infill, plan::plan, toolpath::Role};
+    let m = cube(20.0, 4.0);
+    let base = Settings::default();
+    assert_eq!(
+        (base.width, base.layer_height, base.perimeters),
+        (0.45, 0.2, 2)
+    );
+    let sp = 0.45 - 0.2 * (1.0 - std::f64::consts::FRAC_PI_4);
+    assert!((sp - 0.407_08).abs() < 1e-5);
+    let want = [2.0 * sp, 2.5 * sp];
+    for infill in [Infill::Rectilinear, Infill::Grid, Infill::Triangles] {
+        for density in [0.2, 0.3, 1.0] {
+            let s = Settings {
+                infill,
+                density,
+                ..base.clone()
+            };
+            let p = plan(
+                &m,
+                &s,
+                &material("pla"),
+                &printer("generic-marlin"),
+                &|_, _| {},
+            )
+            .unwrap();
+            // the nearest end of each kind to the outline, and how many
+            let mut near = [f64::MAX; 2];
+            let mut count = [0usize; 2];
+            for st in p.layers.iter().flat_map(|l| &l.steps) {
+                let k = match st.path.role {
+                    Role::Sparse => 0,
+                    Role::Solid => 1,
+                    _ => continue,
+                };
+                for q in [st.path.pts[0], st.path.pts[st.path.pts.len() - 1]] {
+                    let d = q.x.min(20.0 - q.x).min(q.y).min(20.0 - q.y);
+                    near[k] = near[k].min(d);
+                    count[k] += 1;
+                }
+            }
+            for k in 0..2 {
+                assert!(
+                    count[k] > 0,
+                    "{infill:?} {density}: no {}",
+                    ["sparse", "skin"][k]
+                );
+                assert!(
+                    (near[k] - want[k]).abs() < 2e-3,
+                    "{infill:?} at {density}: a {} end {:.4} mm inside, not {:.4}",
+                    ["sparse", "skin"][k],
+                    near[k],
+                    want[k]
+                );
+            }
+        }
+    }
+}
+
+/// `rear` starts every outer loop at its highest point; `aligned` starts
+/// each layer's outer loop where the layer below's started (within 0.01
+/// mm), on a 24-sided prism turned 5° so that one vertex is highest.
+#[test]
+fn rear_and_aligned_seams_start_where_they_say() {
+    use tessera::slice::{Seam, plan::plan, toolpath::Role};
+    let ring: Vec<DVec2> = (0..24)
+        .map(|k| {
+            let a = (k as f64 * 15.0 + 5.0).to_radians();
+            DVec2::new(10.0 + 8.0 * a.cos(), 10.0 + 8.0 * a.sin())
+        })
+        .collect();
+    let poly = tessera::geom::Polygon {
+        outer: tessera::geom::poly::ring_from_mm(&ring),
+        holes: Vec::new(),
+    };
+    let m = tessera::mesh::prism(&[poly], 3.0);
+    let starts = |seam: Seam| {
+        let s = Settings {
+            seam,
+            ..Settings::default()
+        };
+        let p = plan(
+            &m,
+            &s,
+            &material("pla"),
+            &printer("generic-marlin"),
+            &|_, _| {},
+        )
+        .unwrap();
+        p.layers
+            .iter()
+            .map(|l| {
+                l.steps
+                    .iter()
+                    .filter(|st| st.path.role == Role::OuterWall)
+                    .map(|st| st.path.pts.clone())
+                    .collect::<Vec<_>>()
+            })
+            .collect::<Vec<_>>()
+    };
+    let rear = starts(Seam::Rear);
+    assert_eq!(rear.len(), 15);
+    for (i, loops) in rear.iter().enumerate() {
+        assert!(!loops.is_empty(), "layer {i}");
+        for pts in loops {
+            let top = pts.iter().map(|q| q.y).fold(f64::MIN, f64::max);
+            assert!(
+                (pts[0].y - top).abs() < 1e-9,
+                "layer {i}: {} < {top}",
+                pts[0].y
+            );
+            // the loop closes where it starts
+            assert!(pts[0].distance(pts[pts.len() - 1]) < 1e-9);
+        }
+    }
+    let aligned = starts(Seam::Aligned);
+    for w in aligned.windows(2) {
+        let (a, b) = (w[0][0][0], w[1][0][0]);
+        assert!(a.distance(b) <= 0.01, "{a} then {b}");
+    }
+}
