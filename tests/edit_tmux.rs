@@ -54,11 +54,16 @@ impl Tmux {
             .expect("tmux runs")
     }
 
-    /// Start the editor on `file` in an 80 × 24 window.
+    /// Start the editor on `file` in an 80 × 24 window, without colour.
     fn start(&self, file: &Path) {
+        self.start_with(file, "NO_COLOR=1");
+    }
+
+    /// [`Tmux::start`] with `env` (`NAME=value …`) set for the editor.
+    fn start_with(&self, file: &Path, env: &str) {
         let exe = env!("CARGO_BIN_EXE_tessera");
         let line = format!(
-            "exec env TERM=xterm-256color NO_COLOR=1 TESSERA_STATE_DIR='{}' '{exe}' edit '{}'",
+            "exec env -u NO_COLOR TERM=xterm-256color {env} TESSERA_STATE_DIR='{}' '{exe}' edit '{}'",
             self.dir.path().display(),
             file.display()
         );
@@ -88,6 +93,18 @@ impl Tmux {
 
     fn screen(&self) -> String {
         String::from_utf8_lossy(&self.cmd(&["capture-pane", "-p", "-t", "e"]).stdout).into_owned()
+    }
+
+    /// The screen with its attributes, as SGR escapes.
+    fn screen_sgr(&self) -> String {
+        String::from_utf8_lossy(&self.cmd(&["capture-pane", "-p", "-e", "-t", "e"]).stdout)
+            .into_owned()
+    }
+
+    /// A format of the pane (`#{…}`), as tmux expands it.
+    fn pane(&self, format: &str) -> String {
+        let o = self.cmd(&["display-message", "-p", "-t", "e", format]);
+        String::from_utf8_lossy(&o.stdout).trim().to_string()
     }
 
     fn alive(&self) -> bool {
@@ -240,5 +257,140 @@ fn kill_9_after_an_edit_loses_nothing() {
     assert!(
         rec.exists(),
         "unsaved changes stay recoverable after SIGTERM"
+    );
+}
+
+/// Every SGR parameter on a screen captured with `-e`, escape by escape.
+fn sgr_params(s: &str) -> Vec<Vec<u32>> {
+    let mut out = Vec::new();
+    let mut rest = s;
+    while let Some(k) = rest.find("\x1b[") {
+        rest = &rest[k + 2..];
+        let end = rest
+            .find(|c: char| !(c.is_ascii_digit() || c == ';' || c == ':'))
+            .unwrap_or(rest.len());
+        if rest[end..].starts_with('m') {
+            out.push(
+                rest[..end]
+                    .split([';', ':'])
+                    .map(|p| p.parse().unwrap_or(0))
+                    .collect(),
+            );
+        }
+        rest = &rest[end..];
+    }
+    out
+}
+
+/// How many colours set are of the 16 basic ones, and how many are not.
+/// A basic one is 30–37 or 40–47, their bright 90–97 or 100–107, or the
+/// same sixteen by palette index, 38;5;n or 48;5;n with n < 16 (what
+/// crossterm writes for its named colours: the user's theme maps them as
+/// it maps 30–37). Any other 38;5;n, and 38;2;r;g;b, is not basic.
+fn colours(params: &[Vec<u32>]) -> (usize, usize) {
+    let (mut basic, mut other) = (0, 0);
+    for p in params {
+        let mut i = 0;
+        while i < p.len() {
+            match p[i] {
+                30..=37 | 40..=47 | 90..=97 | 100..=107 => basic += 1,
+                38 | 48 if p.get(i + 1) == Some(&5) => {
+                    if p.get(i + 2).is_some_and(|&n| n < 16) {
+                        basic += 1;
+                    } else {
+                        other += 1;
+                    }
+                    i += 2;
+                }
+                38 | 48 => {
+                    other += 1;
+                    i += 4;
+                }
+                _ => {}
+            }
+            i += 1;
+        }
+    }
+    (basic, other)
+}
+
+/// With colour, only the 16 basic colours (which every terminal and a
+/// user's theme map); with NO_COLOR, none at all, and the selection still
+/// shows, in reverse video.
+#[test]
+fn colours_are_the_basic_sixteen_and_no_color_turns_them_off() {
+    if !have_tmux("colours_are_the_basic_sixteen_and_no_color_turns_them_off") {
+        return;
+    }
+    for no_color in [false, true] {
+        let t = Tmux::new(if no_color { "nocolor" } else { "color" });
+        let file = pattern_file(t.dir.path());
+        t.start_with(&file, if no_color { "NO_COLOR=1" } else { "" });
+        t.wait_for("the editor's frame", |s| s.contains("rule stack"));
+        let sgr = t.screen_sgr();
+        let params = sgr_params(&sgr);
+        let (basic, other) = colours(&params);
+        assert_eq!(other, 0, "a colour outside the basic sixteen:\n{sgr:?}");
+        let reverse = params.iter().any(|p| p.contains(&7));
+        assert!(reverse, "no reverse video for the selection");
+        if no_color {
+            assert_eq!(basic, 0, "a colour under NO_COLOR:\n{sgr:?}");
+        } else {
+            assert!(basic > 0, "no colour at all without NO_COLOR");
+        }
+        t.keys(&["q"]);
+        t.wait_gone();
+    }
+}
+
+/// A resize redraws the frame at the new size with no key pressed; a
+/// SIGHUP (the SSH link dropped) leaves the alternate screen.
+#[test]
+fn a_resize_redraws_and_a_hangup_restores_the_terminal() {
+    if !have_tmux("a_resize_redraws_and_a_hangup_restores_the_terminal") {
+        return;
+    }
+    let t = Tmux::new("resize");
+    let file = pattern_file(t.dir.path());
+    t.start(&file);
+    t.wait_for("the editor's frame", |s| s.contains("rule stack"));
+    let width = |s: &str| {
+        s.lines()
+            .map(|l| l.trim_end().chars().count())
+            .max()
+            .unwrap_or(0)
+    };
+    assert_eq!(width(&t.screen()), 80);
+    assert!(
+        t.cmd(&["resize-window", "-t", "e", "-x", "110", "-y", "30"])
+            .status
+            .success()
+    );
+    let s = t.wait_for("the frame at 110 columns", |s| width(s) == 110);
+    assert!(s.lines().count() >= 30, "{s}");
+    assert_eq!(t.pane("#{alternate_on}"), "1");
+    // keep the pane after the editor goes, to see what it left
+    assert!(
+        t.cmd(&["set-option", "-t", "e", "remain-on-exit", "on"])
+            .status
+            .success()
+    );
+    let pid = t.pane_pid();
+    assert!(
+        Command::new("kill")
+            .args(["-HUP", &pid.to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let end = Instant::now() + Duration::from_secs(20);
+    while t.pane("#{pane_dead}") != "1" {
+        assert!(Instant::now() < end, "the editor did not exit on SIGHUP");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert_eq!(
+        t.pane("#{alternate_on}"),
+        "0",
+        "the alternate screen is still on"
     );
 }
