@@ -189,8 +189,34 @@ proptest! {
         for (x, y) in m.shapes[0].outline.anchors().iter().zip(before.shapes[0].outline.anchors()) {
             prop_assert!((*x - y).length() < 1e-9, "{} vs {}", x, y);
         }
-        // and once is not (the shape moved or turned) unless it is symmetric about the axis
-        prop_assert_eq!(m.shapes.len(), 1);
+        // and once is the reflection, worked out here: over the horizontal
+        // line through the pivot (axis x), the vertical one (y), through
+        // the pivot (both), or over the line; the same points, in the
+        // order the image takes (a reflection turns a ring round)
+        let once = grammar::evaluate(p).unwrap();
+        prop_assert_eq!(once.shapes.len(), 1);
+        let pivot = [Some(glam::DVec2::ZERO), None, Some(glam::DVec2::new(3.0, -2.0))][pivot];
+        if let Some(o) = pivot.filter(|_| axis < 3).or((axis == 3).then_some(glam::DVec2::ZERO)) {
+            let reflect = |q: glam::DVec2| match axis {
+                0 => glam::DVec2::new(q.x, 2.0 * o.y - q.y),
+                1 => glam::DVec2::new(2.0 * o.x - q.x, q.y),
+                2 => 2.0 * o - q,
+                _ => {
+                    // the line as the file holds it, to three decimals
+                    let r3 = |v: f64| (v * 1000.0).round() / 1000.0;
+                    let p0 = glam::DVec2::new(r3(a.0), r3(a.1));
+                    let u = (glam::DVec2::new(r3(a.0 + d.0), r3(a.1 + d.1)) - p0).normalize();
+                    let v = q - p0;
+                    p0 + 2.0 * u * v.dot(u) - v
+                }
+            };
+            let want: Vec<glam::DVec2> = before.shapes[0].outline.anchors().iter().map(|&q| reflect(q)).collect();
+            let got = once.shapes[0].outline.anchors();
+            prop_assert_eq!(want.len(), got.len());
+            for w in &want {
+                prop_assert!(got.iter().any(|g| (*g - *w).length() < 1e-6), "{} is not an anchor of the image", w);
+            }
+        }
     }
 
     #[test]
@@ -229,14 +255,22 @@ proptest! {
         let b = build(&l).unwrap();
         let m = tessera::pipeline::mesh(&l, &b).unwrap();
         let r = tessera::mesh::check::check(&m);
-        prop_assert!(r.watertight || m.triangles.is_empty(), "{} in\n{}", r, text);
-        if kind == 0 && base.is_empty() {
-            // exact, but where rings touch at a point: then that piece is
+        // a fabric 60 × 45 mm always holds tiles: an empty mesh is a failure
+        prop_assert!(!m.triangles.is_empty(), "no mesh for\n{}", text);
+        prop_assert!(r.watertight, "{} in\n{}", r, text);
+        if (kind == 0 || kind == 1) && base.is_empty() {
+            // an extrusion is area × height; a loft's every piece tapers to
+            // its outline scaled by s = 0.8 about its centroid, so each
+            // section at a fraction t of the height is (1 − t(1 − s))²
+            // of the area: area × h × (1 + s + s²) / 3 = 0.81333 × area × h.
+            // Exact, but where rings touch at a point: then that piece is
             // pulled in by 1 µm (at most its outline length × 1 µm of area)
             let area: f64 = b.layout.polygons().map(Polygon::area_mm2).sum();
             let outline: f64 = b.layout.polygons().map(Polygon::perimeter_mm).sum();
             let tol = 1e-6 * area.max(1.0) + 2.0 * outline * clip::UNTOUCH;
-            prop_assert!((m.volume() - 2.0 * area).abs() <= tol, "volume {} vs {}", m.volume(), 2.0 * area);
+            let s = 0.8f64;
+            let want = 2.0 * area * if kind == 0 { 1.0 } else { (1.0 + s + s * s) / 3.0 };
+            prop_assert!((m.volume() - want).abs() <= tol, "volume {} vs {} ({})", m.volume(), want, kind);
         }
     }
 }
@@ -305,7 +339,70 @@ proptest! {
             for (q, u) in s.outline.anchors().iter().zip(tessera::grammar::build::unit_ngon(n)) {
                 prop_assert!((*q - f.transform_point2(u)).length() < 1e-9);
             }
-            prop_assert_eq!(s.trace.steps.len(), s.trace.steps.iter().filter(|st| st.rule < rules.len()).count());
+            // a rule that makes no copies leaves one step on the shape
+            if rules.iter().all(|r| r.0 % 5 < 3) {
+                prop_assert_eq!(s.trace.steps.len(), rules.len());
+            }
+        }
+    }
+
+    /// Rotations, scalings and skews about fixed points compose as the
+    /// matrices the rules' help gives (θ counter-clockwise; λx, λy;
+    /// x' = x + Hx·y, y' = y + Hy·x), each about its pivot p as
+    /// q ↦ p + A(q − p): the outline's points are the primitive's under
+    /// the product, worked out here apart from the engine's own matrices.
+    #[test]
+    fn transforms_about_fixed_points_are_the_help_s_matrices(
+        shape in 0usize..4,
+        rules in proptest::collection::vec((0usize..3, -1.0f64..1.0, -1.0f64..1.0, any::<bool>()), 1..5),
+    ) {
+        let _budget = Budget::start();
+        let mut text = format!(
+            "[primitive]\nshape = \"{}\"\nsize = 10.0\ncenter = [1.0, 2.0]\nrotation = 10.0\n",
+            shape_name(shape)
+        );
+        // each rule as (2 × 2 matrix by rows, pivot)
+        let mut steps: Vec<([f64; 4], (f64, f64))> = Vec::new();
+        for &(k, a, b, fixed) in &rules {
+            let (pv, p) = if fixed { ("[3.0, -2.0]", (3.0, -2.0)) } else { ("\"origin\"", (0.0, 0.0)) };
+            text.push_str("\n[[rules]]\n");
+            // the values as the file holds them (three decimals)
+            let r3 = |v: f64| (v * 1000.0).round() / 1000.0;
+            let m = match k {
+                0 => {
+                    let t = r3(a * 90.0);
+                    text.push_str(&format!("rule = \"rotate\"\nangle = {t:.3}\npivot = {pv}\n"));
+                    let (c, s) = (t.to_radians().cos(), t.to_radians().sin());
+                    [c, -s, s, c]
+                }
+                1 => {
+                    let (x, y) = (r3(0.5 + a.abs()), r3(0.5 + b.abs()));
+                    text.push_str(&format!("rule = \"scale\"\nsx = {x:.3}\nsy = {y:.3}\npivot = {pv}\n"));
+                    [x, 0.0, 0.0, y]
+                }
+                _ => {
+                    let (x, y) = (r3(a * 0.5), r3(b * 0.5));
+                    text.push_str(&format!("rule = \"skew\"\nhx = {x:.3}\nhy = {y:.3}\npivot = {pv}\n"));
+                    [1.0, x, y, 1.0]
+                }
+            };
+            steps.push((m, p));
+        }
+        let l = parse("xf.toml", &text).unwrap();
+        let before = grammar::evaluate_upto(&l.pattern, Some(0)).unwrap();
+        let after = grammar::evaluate(&l.pattern).unwrap();
+        prop_assert_eq!(after.shapes.len(), 1);
+        let apply = |q: glam::DVec2| {
+            steps.iter().fold(q, |q, (m, p)| {
+                let (x, y) = (q.x - p.0, q.y - p.1);
+                glam::DVec2::new(p.0 + m[0] * x + m[1] * y, p.1 + m[2] * x + m[3] * y)
+            })
+        };
+        let (b0, a0) = (before.shapes[0].outline.anchors(), after.shapes[0].outline.anchors());
+        prop_assert_eq!(b0.len(), a0.len());
+        for (u, q) in b0.iter().zip(&a0) {
+            let want = apply(*u);
+            prop_assert!((*q - want).length() < 1e-9 * (1.0 + want.length()), "{} vs {}", q, want);
         }
     }
 }

@@ -352,14 +352,41 @@ fn broken_meshes_are_repaired_or_reported() {
     assert_eq!(i.repaired.open_edges, 3);
     assert!(!i.repaired.watertight);
     assert!(i.repaired.to_string().contains("3 open edges"));
-    // two cubes sharing an edge-face set twice: non-manifold, reported
-    let mut f = CUBE.to_vec();
-    f.extend(CUBE.iter().map(|t| [t[0], t[2], t[1]]).take(2));
-    let (_, i) = imp("nonmanifold.obj", cube_obj(&f, false));
-    assert!(
-        i.repaired.non_manifold_edges + i.repaired.open_edges > 0
-            || i.repairs.dropped_duplicates > 0
+    // two cubes that share one edge, x = y = 10 from z = 0 to 10: four
+    // faces meet there, so one edge is non-manifold and nothing is open;
+    // no repair takes it away (it is no duplicate), the mesh is not a
+    // 2-manifold but it is closed (every edge has as many faces one way
+    // as the other), and it slices
+    let a = common::cuboid(glam::DVec3::ZERO, glam::DVec3::splat(10.0));
+    let b = common::cuboid(
+        glam::DVec3::new(10.0, 10.0, 0.0),
+        glam::DVec3::new(20.0, 20.0, 10.0),
     );
+    let mut two = a.clone();
+    let base = two.vertices.len() as u32;
+    two.vertices.extend(&b.vertices);
+    two.triangles
+        .extend(b.triangles.iter().map(|t| t.map(|k| k + base)));
+    let (m, i) = io::import_read(two);
+    assert_eq!(i.repairs.merged_vertices, 2, "the two corners of the edge");
+    assert_eq!(
+        (i.repairs.dropped_degenerate, i.repairs.dropped_duplicates),
+        (0, 0)
+    );
+    let r = &i.repaired;
+    assert_eq!(
+        (r.non_manifold_edges, r.open_edges, r.misoriented_edges),
+        (1, 0, 0)
+    );
+    assert!(!r.watertight && r.closed, "{r}");
+    assert_eq!(m.triangles.len(), 24);
+    assert!((m.volume() - 2000.0).abs() < 1e-9);
+    let layers = tessera::slice::layers(&m, &tessera::slice::Settings::default());
+    assert_eq!(layers.len(), 50);
+    for l in &layers {
+        let area: f64 = l.region.iter().map(|p| p.area_mm2()).sum();
+        assert!((area - 200.0).abs() < 1e-6, "{area}");
+    }
 }
 
 #[test]
