@@ -1161,7 +1161,44 @@ fn snapshot_slice_80x24() {
     if let Some(s) = a.slice.result.as_mut() {
         s.seconds = 0.0;
     }
-    insta::assert_snapshot!(screen(&a, 80, 24));
+    let sc = screen(&a, 80, 24);
+    // the numbers are tessera slice's for the same design (the estimate
+    // itself is held to hand-worked values in tests/slice_exact.rs and
+    // src/slice/estimate.rs): the editor shows what the command line says
+    let d = tmp();
+    let file = d.path().join("one.toml");
+    std::fs::write(&file, tessera::pattern::load::to_toml(&one_tile()).unwrap()).unwrap();
+    let out = assert_cmd::Command::cargo_bin("tessera")
+        .unwrap()
+        .env("HOME", d.path())
+        .env("XDG_CONFIG_HOME", d.path())
+        .env_remove("TESSERA_PROFILES")
+        .current_dir(d.path())
+        .args(["slice", "one.toml", "-o", "one.gcode"])
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&out.stdout).into_owned();
+    let first = said.lines().next().unwrap_or_default();
+    let (time, filament) = first
+        .split_once("estimated ")
+        .and_then(|(_, r)| r.split_once(", "))
+        .and_then(|(t, r)| Some((t.to_string(), r.split_once(" m of filament (")?)))
+        .map(|(t, (m, g))| (t, format!("{m} m, {}", g.trim_end_matches(')'))))
+        .unwrap_or_else(|| panic!("{said}"));
+    assert!(
+        sc.contains(&format!("time      {time} ")),
+        "{time} not in\n{sc}"
+    );
+    assert!(
+        sc.contains(&format!("filament  {filament} ")),
+        "{filament} not in\n{sc}"
+    );
+    // the snapshot is of the layout: the numbers go
+    let mut settings = insta::Settings::clone_current();
+    settings.add_filter(r"\d+ m \d\d s", "[time]");
+    settings.add_filter(r"\d+\.\d\d m, \d+\.\d g", "[filament]");
+    settings.add_filter(r"\d+\.\d %", "[%]");
+    settings.bind(|| insta::assert_snapshot!(sc));
 }
 
 #[test]
