@@ -408,6 +408,30 @@ fn shared_shells_print_as_their_own(walls: tessera::slice::Walls) {
         walls,
         ..Settings::default()
     };
+    // beside the comparison of shared and own shells below, which trusts
+    // the shell, the walls of a 20 mm square worked out by hand: with a
+    // footprint s = w − h(1 − π/4) = 0.40708 mm, variable loops' centres
+    // lie s/2 and 3s/2 inside (4(20 − s) + 4(20 − 3s) = 153.486 mm), and
+    // classic ones w/2 and w/2 + s (4(20 − w) + 4(20 − w − 2s) = 153.144
+    // mm), on every layer, shared or not
+    let (w, h) = (s.width, s.layer_height);
+    let sp = w - h * (1.0 - std::f64::consts::FRAC_PI_4);
+    let want = match walls {
+        tessera::slice::Walls::Classic => 4.0 * (20.0 - w) + 4.0 * (20.0 - w - 2.0 * sp),
+        tessera::slice::Walls::Variable => 4.0 * (20.0 - sp) + 4.0 * (20.0 - 3.0 * sp),
+    };
+    let square = layers(&cuboid(DVec3::ZERO, DVec3::new(20.0, 20.0, 2.0)), &s);
+    for (i, paths) in all_paths(&square, &s, &|_, _| {}).iter().enumerate() {
+        let wall: f64 = paths
+            .iter()
+            .filter(|p| p.role.is_wall())
+            .map(|p| p.length())
+            .sum();
+        assert!(
+            (wall - want).abs() < 1e-2,
+            "layer {i}: {wall} mm of walls, not {want}"
+        );
+    }
     // variable walls open the region by whole beads: where a part is within
     // a few µm of two beads thick, a loop grows or loses a stretch there
     let wall_tol: f64 = match walls {
