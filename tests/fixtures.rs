@@ -127,6 +127,73 @@ impl Swirl {
         let len = nf * (s - 2.0 * self.r * (PI / nf).tan()) + 2.0 * PI * self.r;
         len * self.w
     }
+
+    /// Unit k's inset n-gon (counter-clockwise), whose points at distance
+    /// r are the filleted centre line.
+    fn inset(&self, k: usize) -> Vec<(f64, f64)> {
+        let nf = self.n as f64;
+        let s = self.s * self.lambda.powi(k as i32);
+        let inset_r = (s / (2.0 * (PI / nf).tan()) - self.r) / (PI / nf).cos();
+        (0..self.n)
+            .map(|j| {
+                let a = -PI / 2.0 - PI / nf
+                    + 2.0 * PI * j as f64 / nf
+                    + (self.theta * k as f64).to_radians();
+                (inset_r * a.cos(), inset_r * a.sin())
+            })
+            .collect()
+    }
+
+    /// The area of the union of the bands, counted on a grid of `step`
+    /// mm apart from the geometry alone (no clipper): a point is in unit
+    /// k's band when its distance to the centre line, |d − r| with d its
+    /// signed distance to the inset n-gon, is at most w/2.
+    fn union_area(&self, step: f64) -> f64 {
+        let units: Vec<Vec<(f64, f64)>> = (0..self.count).map(|k| self.inset(k)).collect();
+        // each unit's band lies between these radii (its inset n-gon's
+        // apothem and circumradius, less and more r + w/2): a quick no
+        let reach = self.r + self.w / 2.0;
+        let radii: Vec<(f64, f64)> = units
+            .iter()
+            .map(|u| {
+                let out = u[0].0.hypot(u[0].1);
+                let apothem = out * (PI / self.n as f64).cos();
+                ((apothem - reach).max(0.0), out + reach)
+            })
+            .collect();
+        let signed = |p: (f64, f64), poly: &[(f64, f64)]| {
+            let n = poly.len();
+            let (mut inside, mut dist) = (f64::MIN, f64::MAX);
+            for j in 0..n {
+                let (a, b) = (poly[j], poly[(j + 1) % n]);
+                let (ex, ey) = (b.0 - a.0, b.1 - a.1);
+                let len = ex.hypot(ey);
+                // outward normal of a counter-clockwise edge: (ey, −ex)
+                inside = inside.max(((p.0 - a.0) * ey - (p.1 - a.1) * ex) / len);
+                let t = (((p.0 - a.0) * ex + (p.1 - a.1) * ey) / (len * len)).clamp(0.0, 1.0);
+                dist = dist.min((p.0 - a.0 - t * ex).hypot(p.1 - a.1 - t * ey));
+            }
+            if inside <= 0.0 { inside } else { dist }
+        };
+        let [x0, y0, x1, y1] = self.bbox();
+        let (nx, ny) = (
+            ((x1 - x0) / step).ceil() as usize,
+            ((y1 - y0) / step).ceil() as usize,
+        );
+        let mut hits = 0usize;
+        for i in 0..nx {
+            for j in 0..ny {
+                let p = (x0 + (i as f64 + 0.5) * step, y0 + (j as f64 + 0.5) * step);
+                let rho = p.0.hypot(p.1);
+                if units.iter().zip(&radii).any(|(u, &(lo, hi))| {
+                    rho >= lo && rho <= hi && (signed(p, u) - self.r).abs() <= self.w / 2.0
+                }) {
+                    hits += 1;
+                }
+            }
+        }
+        hits as f64 * step * step
+    }
 }
 
 fn check_swirl(file: &str, sw: Swirl) {
@@ -151,6 +218,15 @@ fn check_swirl(file: &str, sw: Swirl) {
         "{file}: {per_tile} < outer band"
     );
     assert!(per_tile <= w * h, "{file}: more area than the bounding box");
+    // and the union itself, counted on a 0.05 mm grid from the geometry:
+    // within 0.5 % (every figure 5 fixture agrees to 0.1 %); leaving the
+    // innermost unit out takes 2.5 to 8.6 % off the union, so a motif
+    // missing a unit fails
+    let union = sw.union_area(0.05);
+    assert!(
+        (per_tile / union - 1.0).abs() < 0.005,
+        "{file}: {per_tile:.1} mm² a tile, the bands' union {union:.1} mm²"
+    );
     near(
         &format!("{file}: coverage"),
         st.coverage,
