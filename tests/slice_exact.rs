@@ -958,6 +958,18 @@ fn a_prism_keeps_its_section_and_a_step_or_a_lean_does_not() {
     }
 }
 
+/// The plan of `m` in PLA on the generic printer.
+fn pla_plan(m: &Mesh, s: &Settings) -> tessera::slice::plan::Plan {
+    tessera::slice::plan::plan(
+        m,
+        s,
+        &material("pla"),
+        &printer("generic-marlin"),
+        &|_, _| {},
+    )
+    .unwrap()
+}
+
 /// Every sparse and skin line ends inside the walls' footprint by the
 /// inset worked out from the settings, for each infill pattern at 20, 30
 /// and 100 %: two walls of footprint s = w − h(1 − π/4) = 0.45 − 0.2 ×
@@ -968,7 +980,7 @@ fn a_prism_keeps_its_section_and_a_step_or_a_lean_does_not() {
 /// micrometre the sections round to): the lines reach the walls.
 #[test]
 fn infill_and_skins_end_the_worked_out_inset_inside_the_walls() {
-    use tessera::slice::{Infill, plan::plan, toolpath::Role};
+    use tessera::slice::{Infill, toolpath::Role};
     let m = cube(20.0, 4.0);
     let base = Settings::default();
     assert_eq!(
@@ -985,14 +997,7 @@ fn infill_and_skins_end_the_worked_out_inset_inside_the_walls() {
                 density,
                 ..base.clone()
             };
-            let p = plan(
-                &m,
-                &s,
-                &material("pla"),
-                &printer("generic-marlin"),
-                &|_, _| {},
-            )
-            .unwrap();
+            let p = pla_plan(&m, &s);
             // the nearest end of each kind to the outline, and how many
             let mut near = [f64::MAX; 2];
             let mut count = [0usize; 2];
@@ -1031,7 +1036,7 @@ fn infill_and_skins_end_the_worked_out_inset_inside_the_walls() {
 /// mm), on a 24-sided prism turned 5° so that one vertex is highest.
 #[test]
 fn rear_and_aligned_seams_start_where_they_say() {
-    use tessera::slice::{Seam, plan::plan, toolpath::Role};
+    use tessera::slice::{Seam, toolpath::Role};
     let ring: Vec<DVec2> = (0..24)
         .map(|k| {
             let a = (k as f64 * 15.0 + 5.0).to_radians();
@@ -1048,14 +1053,7 @@ fn rear_and_aligned_seams_start_where_they_say() {
             seam,
             ..Settings::default()
         };
-        let p = plan(
-            &m,
-            &s,
-            &material("pla"),
-            &printer("generic-marlin"),
-            &|_, _| {},
-        )
-        .unwrap();
+        let p = pla_plan(&m, &s);
         p.layers
             .iter()
             .map(|l| {
