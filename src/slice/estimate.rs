@@ -352,6 +352,24 @@ mod tests {
     }
 
     #[test]
+    fn the_limits_are_the_printers_and_klippers_extruder_defaults() {
+        // generic-marlin: 0.4 mm nozzle, 1.75 mm filament, 1000 mm/s²,
+        // and the defaults 300 mm/s, 5 mm/s, 10 mm/s, 100 mm/s². The
+        // extruder alone: the head's limits × 4 × 0.4² / (π × 0.875²) =
+        // 0.64 / 2.405282 = 0.266081, so 79.8243 mm/s and 266.081 mm/s²
+        let p = crate::profile::Profiles::load(&[]).unwrap();
+        let l = Limits::of(p.printer("generic-marlin", "t").unwrap());
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-3;
+        assert_eq!(
+            (l.accel, l.max_velocity, l.square_corner_velocity),
+            (1000.0, 300.0, 5.0)
+        );
+        assert_eq!((l.max_z_velocity, l.max_z_accel), (10.0, 100.0));
+        assert!(near(l.max_extrude_only_velocity, 79.8243), "{l:?}");
+        assert!(near(l.max_extrude_only_accel, 266.081), "{l:?}");
+    }
+
+    #[test]
     fn a_retraction_runs_at_the_extruders_limits() {
         // 0.8 mm at 35 mm/s with 800 mm/s²: 35² / 800 = 1.53 mm > 0.8, so
         // it never reaches 35: 2√(0.8 / 800) = 0.0632456 s; 5 mm at 35:
