@@ -3,10 +3,14 @@
 //! - [`layers`]: layer heights (a separate first layer), each cut at its
 //!   mid-height. One sweep over the triangles sorted by their lowest z
 //!   keeps the set that spans the current plane, so the work is
-//!   O(n log n + layers + cuts); the cuts of the layers run in parallel.
-//!   Cutting and loop closing are [`crate::mesh::section`]'s.
+//!   O(n log n + layers + cuts); the cuts of the layers run in parallel,
+//!   and a cut whose faces are all upright and the cut below's takes that
+//!   section (the solid between is a prism). Cutting and loop closing are
+//!   [`crate::mesh::section`]'s.
 //! - [`paths`]: per layer, walls by inward offsets, gap fill where a part
 //!   is too narrow for a wall, solid top and bottom skins, sparse infill.
+//!   Layers that agree share their walls, and so do parts that are copies
+//!   of one another (the tiles), moved into place.
 //! - [`gcode`]: ordering, travel with retraction and z-hop, extrusion
 //!   amounts, the layer–textile–layer pauses, time and filament estimates.
 
