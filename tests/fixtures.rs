@@ -233,6 +233,14 @@ fn check_swirl(file: &str, sw: Swirl) {
         st.covered_area / 22500.0,
         1e-6,
     );
+    // and apart from the layout's own area: the tiles times the bands'
+    // union counted on the grid, over the 150 × 150 mm fabric
+    let counted = st.tiles as f64 * union / 22500.0;
+    assert!(
+        (st.coverage / counted - 1.0).abs() < 0.005,
+        "{file}: coverage {} against {counted} counted",
+        st.coverage
+    );
 }
 
 #[test]
