@@ -1086,3 +1086,64 @@ fn rear_and_aligned_seams_start_where_they_say() {
         assert!(a.distance(b) <= 0.01, "{a} then {b}");
     }
 }
+
+/// A material whose first layer runs hotter than the rest (225 °C and a
+/// 65 °C bed against 215 and 60): the start heats to the first layer's
+/// and waits (M190 S65, M109 S225) before the first move; at layer 1 the
+/// nozzle and bed go to 215 and 60 (M104, M140), once, and the first
+/// layer's values are never set after layer 0 begins.
+#[test]
+fn the_first_layer_has_its_own_temperatures() {
+    let mut mat = material("pla");
+    mat.first_layer_nozzle_temperature = 225.0;
+    mat.first_layer_bed_temperature = 65.0;
+    let o = slice(
+        &cube(10.0, 2.0),
+        &Settings::default(),
+        &mat,
+        &printer("generic-marlin"),
+    );
+    let text = o.gcode();
+    let lines = parse(&text);
+    let sets = |m: f64, t: f64| -> Vec<usize> {
+        lines
+            .iter()
+            .filter(|l| l.words.first() == Some(&('M', m)) && l.get('S') == Some(t))
+            .map(|l| l.no)
+            .collect()
+    };
+    let layer = |i: usize| {
+        lines
+            .iter()
+            .find(|l| l.comment == format!("LAYER:{i}"))
+            .map(|l| l.no)
+            .unwrap()
+    };
+    let first_move = lines
+        .iter()
+        .find(|l| {
+            l.words.first().is_some_and(|w| w.0 == 'G' && w.1 <= 1.0)
+                && (l.get('X').is_some() || l.get('E').is_some())
+        })
+        .map(|l| l.no)
+        .unwrap();
+    let (l0, l1) = (layer(0), layer(1));
+    // the waits for the first layer's, before anything moves or extrudes
+    let (bed, nozzle) = (sets(190.0, 65.0), sets(109.0, 225.0));
+    assert_eq!(bed.len(), 1, "{bed:?}");
+    assert_eq!(nozzle.len(), 1, "{nozzle:?}");
+    assert!(bed[0] < first_move && nozzle[0] < first_move && nozzle[0] < l0);
+    // then the rest's, once, at the start of layer 1
+    let (n104, b140) = (sets(104.0, 215.0), sets(140.0, 60.0));
+    assert_eq!(n104.len(), 1, "{n104:?}");
+    assert_eq!(b140.len(), 1, "{b140:?}");
+    assert!(
+        n104[0] > l1 && b140[0] > l1,
+        "{n104:?} {b140:?} after layer 1 at {l1}"
+    );
+    assert!(n104[0] < layer(2) && b140[0] < layer(2));
+    // the start's own settings of the first layer's (M140, M104 before
+    // the waits) come before layer 0, and none after it
+    let early = |v: Vec<usize>| !v.is_empty() && v.iter().all(|&k| k < l0);
+    assert!(early(sets(104.0, 225.0)) && early(sets(140.0, 65.0)));
+}
