@@ -421,11 +421,11 @@ pub fn write(
         })
         .collect();
     let mut planner = Planner::new(lim);
-    let mut text_of = Vec::with_capacity(chunks.len());
+    let mut texts = Vec::with_capacity(chunks.len());
     let mut bad = w.bad;
     for (text, b, st) in chunks {
         planner.join(st);
-        text_of.push(text);
+        texts.push(text);
         bad |= b;
     }
     let time = planner.finish();
@@ -437,7 +437,6 @@ pub fn write(
         )
         .help("check the material and printer profiles for zero, negative or non-numeric values"));
     }
-    let chunks = text_of;
     w.dry = false;
     w.retract();
     let top = plan.layers.last().map_or(0.0, |l| l.z);
@@ -458,11 +457,11 @@ pub fn write(
         mass,
         offset: plan.offset,
     };
-    let mut parts = Vec::with_capacity(chunks.len() + 2);
+    let mut parts = Vec::with_capacity(texts.len() + 2);
     let mut first = header(&out, s, m, p, title);
     first.push_str(&head);
     parts.push(first);
-    parts.extend(chunks);
+    parts.extend(texts);
     parts.push(w.out);
     Ok(Output { parts, ..out })
 }

@@ -590,8 +590,8 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
         entries.push((key(p.pts[0]), (i, false)));
         entries.push((key(p.pts[p.pts.len() - 1]), (i, true)));
     }
+    // (a printed line leaves the grid, so every entry found is unprinted)
     let mut grid = Cells::new(&entries);
-    let mut used = vec![false; g.len()];
     let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
     let mut remaining = g.len();
     while remaining > 0 {
@@ -605,10 +605,7 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
                         continue; // the ring only
                     }
                     for &(i, end) in grid.get(x, y) {
-                        if used[i] {
-                            continue;
-                        }
-                        let p = g[i].as_ref().unwrap();
+                        let Some(p) = g[i].as_ref() else { continue };
                         let q = if end {
                             p.pts[p.pts.len() - 1]
                         } else {
@@ -633,9 +630,8 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
             }
         }
         let Some((_, i, end)) = best else { break };
-        used[i] = true;
+        let Some(mut p) = g[i].take() else { break };
         remaining -= 1;
-        let mut p = g[i].take().unwrap();
         let (a, b) = (key(p.pts[0]), key(p.pts[p.pts.len() - 1]));
         grid.remove(a.0, a.1, (i, false));
         grid.remove(b.0, b.1, (i, true));

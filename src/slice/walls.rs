@@ -94,23 +94,21 @@ fn per_shape<T: Send + Sync>(
         .map(|p| {
             let b = p.bbox();
             let c = crate::geom::measure::centroid(std::slice::from_ref(p)) - b.min;
-            let alike = shapes.iter().position(|(q, qb, qc)| {
+            let alike = shapes.iter().enumerate().find_map(|(k, (q, qb, qc))| {
                 if q.holes.len() != p.holes.len()
                     || (b.size() - qb.size()).abs().max_element() > 2.0 * tol
                     || (c - *qc).abs().max_element() > 2.0 * tol
                 {
-                    return false;
+                    return None;
                 }
                 let d = IPoint::from_mm(b.min - qb.min);
                 same_within(&p.translated(IPoint::new(-d.x, -d.y)), q, clip::SAME_UM)
+                    .then_some((k, d))
             });
-            match alike {
-                Some(k) => (k, IPoint::from_mm(b.min - shapes[k].1.min)),
-                None => {
-                    shapes.push((p, b, c));
-                    (shapes.len() - 1, IPoint::new(0, 0))
-                }
-            }
+            alike.unwrap_or_else(|| {
+                shapes.push((p, b, c));
+                (shapes.len() - 1, IPoint::new(0, 0))
+            })
         })
         .collect();
     let done: Vec<T> = shapes.par_iter().map(|(p, ..)| f(p)).collect();
