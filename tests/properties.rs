@@ -249,8 +249,8 @@ proptest! {
         text = text.replace("count = [3, 3]\n", &format!("trim = \"{}\"\n", if trim_clip { "clip" } else { "whole" }));
         text += "\n[tiling.fabric]\nshape = \"rect\"\nsize = [60.0, 45.0]\n";
         let relief = ["kind = \"extrude\"", "kind = \"loft\"\ntop_scale = 0.8", "kind = \"hollow\"\nwall = 0.3", "kind = \"hollow\"\nwall = 0.3\nopen_top = false"][kind];
-        let base = ["", "\nbase = \"region\"\nbase_thickness = 0.6", "\nbase = \"tile\""][base];
-        text += &format!("\n[relief]\nheight = 2.0\n{relief}{base}\n");
+        let base_toml = ["", "\nbase = \"region\"\nbase_thickness = 0.6", "\nbase = \"tile\""][base];
+        text += &format!("\n[relief]\nheight = 2.0\n{relief}{base_toml}\n");
         let l = parse("prop.toml", &text).unwrap();
         let b = build(&l).unwrap();
         let m = tessera::pipeline::mesh(&l, &b).unwrap();
@@ -258,21 +258,109 @@ proptest! {
         // a fabric 60 × 45 mm always holds tiles: an empty mesh is a failure
         prop_assert!(!m.triangles.is_empty(), "no mesh for\n{}", text);
         prop_assert!(r.watertight, "{} in\n{}", r, text);
-        if (kind == 0 || kind == 1) && base.is_empty() {
-            // an extrusion is area × height; a loft's every piece tapers to
-            // its outline scaled by s = 0.8 about its centroid, so each
-            // section at a fraction t of the height is (1 − t(1 − s))²
-            // of the area: area × h × (1 + s + s²) / 3 = 0.81333 × area × h.
-            // Exact, but where rings touch at a point: then that piece is
-            // pulled in by 1 µm (at most its outline length × 1 µm of area)
-            let area: f64 = b.layout.polygons().map(Polygon::area_mm2).sum();
-            let outline: f64 = b.layout.polygons().map(Polygon::perimeter_mm).sum();
-            let tol = 1e-6 * area.max(1.0) + 2.0 * outline * clip::UNTOUCH;
-            let s = 0.8f64;
-            let want = 2.0 * area * if kind == 0 { 1.0 } else { (1.0 + s + s * s) / 3.0 };
-            prop_assert!((m.volume() - want).abs() <= tol, "volume {} vs {} ({})", m.volume(), want, kind);
+        // the pieces the relief stands up: touching tiles merged into one
+        // outline, else each tile's polygons on their own
+        let pieces: Vec<Polygon> = if b.layout.is_merged() {
+            clip::tidy(b.layout.polygons().cloned().collect())
+        } else {
+            b.layout.tiles.iter().flat_map(|t| clip::tidy(t.polygons.clone())).collect()
+        };
+        let area: f64 = pieces.iter().map(Polygon::area_mm2).sum();
+        let outline: f64 = pieces.iter().map(Polygon::perimeter_mm).sum();
+        // exact, but where rings touch at a point: then that piece is
+        // pulled in by 1 µm (at most its outline length × 1 µm of area)
+        let tol = 1e-6 * area.max(1.0) + 2.0 * outline * clip::UNTOUCH;
+        let (h, wall) = (2.0f64, 0.3f64);
+        let texture = match kind {
+            // an extrusion is area × height
+            0 => h * area,
+            // a loft's every piece tapers to its outline scaled by s = 0.8
+            // about its centroid, so each section at a fraction f of the
+            // height is (1 − f(1 − s))² of the area: area × h × (1 + s +
+            // s²) / 3 = 0.81333 × area × h
+            1 => h * area * (1.0 + 0.8 + 0.64) / 3.0,
+            // a hollow piece is solid but for its cavity, the piece shrunk
+            // by the wall, from the floor (one wall up) to the top, or to
+            // one wall under the top when it is closed: area × h − cavity
+            // × (h − t) or × (h − 2t)
+            _ => {
+                let mut cavity = 0.0;
+                for p in &pieces {
+                    let rings: Vec<_> = p.rings().cloned().collect();
+                    let c: f64 = clip::tidy(clip::offset_rings_clean(&rings, -wall, 2)).iter().map(Polygon::area_mm2).sum();
+                    // shrinking by t takes off at most the band along the
+                    // edges: outline × t, plus a sector of t²/2 per radian
+                    // where the outline turns away from the solid (a hole
+                    // turns a full 2π so: π t² each), whatever the shape
+                    let away: f64 = p.rings().map(|r| turning_away(r)).sum();
+                    let least = p.area_mm2() - p.perimeter_mm() * wall - away * wall * wall / 2.0;
+                    prop_assert!(c >= least - 1e-3, "cavity {} of a piece of {} mm² and {} mm: least {}", c, p.area_mm2(), p.perimeter_mm(), least);
+                    prop_assert!(c < p.area_mm2() || c == 0.0);
+                    cavity += c;
+                }
+                h * area - cavity * if kind == 2 { h - wall } else { h - 2.0 * wall }
+            }
+        };
+        let plate = match base {
+            // a plate 0.6 mm thick under the fabric grown by 1 mm with
+            // round corners: (60 + 2)(45 + 2) − (4 − π) × 1² mm², its
+            // corner arcs within Clipper's arc tolerance
+            1 => {
+                let a = 62.0 * 47.0 - (4.0 - std::f64::consts::PI);
+                let v = m.volume() - texture;
+                prop_assert!((v - 0.6 * a).abs() <= tol + 0.6 * 0.02, "plate {} mm³ vs {} ({})", v, 0.6 * a, kind);
+                None
+            }
+            // a plate 1 mm thick under each tile's hull grown by 1 mm: at
+            // least the texture's own footprint, and at most the hulls'
+            // grown areas added up (hull area + perimeter × 1 + π × 1²
+            // each), which it equals where no two plates meet
+            2 => {
+                let mut most = 0.0;
+                for t in &b.layout.tiles {
+                    let pts: Vec<_> = t.polygons.iter().flat_map(|p| p.outer.iter().map(|q| q.to_mm())).collect();
+                    let hull = tessera::geom::outline::convex_hull(pts);
+                    let n = hull.len();
+                    if n < 3 {
+                        continue;
+                    }
+                    let (mut a2, mut per) = (0.0, 0.0);
+                    for i in 0..n {
+                        let (p, q) = (hull[i], hull[(i + 1) % n]);
+                        a2 += p.perp_dot(q);
+                        per += p.distance(q);
+                    }
+                    most += a2.abs() / 2.0 + per + std::f64::consts::PI;
+                }
+                Some((area, most))
+            }
+            _ => {
+                prop_assert!((m.volume() - texture).abs() <= tol, "volume {} vs {} ({})", m.volume(), texture, kind);
+                None
+            }
+        };
+        if let Some((least, most)) = plate {
+            let v = m.volume() - texture;
+            prop_assert!(v >= least - tol && v <= most + tol, "plate {} mm³ outside [{}, {}] ({})", v, least, most, kind);
         }
     }
+}
+
+/// How far a ring (solid on its left: outers counter-clockwise, holes
+/// clockwise) turns to the right, in radians, summed over its corners.
+fn turning_away(r: &[tessera::units::IPoint]) -> f64 {
+    let n = r.len();
+    (0..n)
+        .map(|i| {
+            let (a, b, c) = (
+                r[(i + n - 1) % n].to_mm(),
+                r[i].to_mm(),
+                r[(i + 1) % n].to_mm(),
+            );
+            let (u, v) = (b - a, c - b);
+            (-u.perp_dot(v).atan2(u.dot(v))).max(0.0)
+        })
+        .sum()
 }
 
 /// One random transform rule as TOML.
