@@ -394,3 +394,49 @@ fn a_resize_redraws_and_a_hangup_restores_the_terminal() {
         "the alternate screen is still on"
     );
 }
+
+/// Whether process `pid` has ended: gone, or a zombie nobody reaped yet.
+fn ended(pid: i32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Err(_) => true,
+        // the state follows the command's closing parenthesis
+        Ok(s) => s
+            .rsplit_once(')')
+            .is_some_and(|(_, rest)| rest.trim_start().starts_with(['Z', 'X'])),
+    }
+}
+
+/// The terminal vanishing under the editor (the tmux server killed, as an
+/// SSH link dropping without a hangup signal does) ends the editor within
+/// seconds, and the edit stays in the recovery file.
+#[test]
+fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
+    if !have_tmux("the_terminal_going_away_ends_the_editor_and_keeps_the_edit") {
+        return;
+    }
+    let t = Tmux::new("vanish");
+    let file = pattern_file(t.dir.path());
+    t.start(&file);
+    t.wait_for("the editor", |s| s.contains("rule stack"));
+    t.keys(&["j", "Enter", "j", "l"]);
+    t.wait_for("the edit", |s| s.contains("count = 9"));
+    let pid = t.pane_pid();
+    assert!(t.cmd(&["kill-server"]).status.success());
+    let end = Instant::now() + Duration::from_secs(10);
+    while !ended(pid) {
+        if Instant::now() > end {
+            // do not leave it spinning behind the test
+            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+            panic!("the editor ({pid}) outlived its terminal by 10 s");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let rec = tessera::edit::recovery::path_for(Some(&file));
+    let kept = tessera::edit::recovery::read(&rec)
+        .expect("a recovery file")
+        .expect("a readable recovery file");
+    match &kept.rules[0] {
+        tessera::pattern::Rule::Repeat(r) => assert_eq!(r.count, 9),
+        r => panic!("{r:?}"),
+    }
+}

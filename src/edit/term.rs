@@ -5,11 +5,18 @@
 //! panic (ratatui's hook), and SIGTERM or SIGHUP (a dropped SSH link),
 //! which set a flag the loop checks at least every 50 ms. Every change is
 //! already in the recovery file by then, so stopping loses nothing.
+//!
+//! A terminal can also vanish with no signal at all (its tmux server
+//! killed, a pty closed under a detached process): reads then return
+//! nothing forever, and crossterm's poll spins on them without returning
+//! to the loop. A watchdog thread looks for the hang-up on stdin every
+//! 200 ms, sets the same flag, and ends the process itself if the loop has
+//! not ended half a second later.
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
-use std::time::Duration;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 use crossterm::event::{self, Event, KeyEventKind};
 
@@ -24,6 +31,8 @@ pub fn run(mut app: App) -> Result<()> {
         signal_hook::flag::register(sig, stop.clone())
             .map_err(|e| Error::Internal(format!("cannot watch for signals: {e}")))?;
     }
+    let done = Arc::new(AtomicBool::new(false));
+    watchdog(stop.clone(), done.clone());
     let theme = Theme::from_env();
     let mut terminal = ratatui::try_init()
         .map_err(|e| Error::Internal(format!("cannot open the terminal: {e}")))?;
@@ -53,8 +62,67 @@ pub fn run(mut app: App) -> Result<()> {
         }
         Ok(())
     })();
+    done.store(true, Ordering::SeqCst);
     ratatui::try_restore().ok();
     result.map_err(|e| Error::Internal(format!("terminal: {e}")))
+}
+
+/// How long the loop may take to end once the terminal has hung up, or a
+/// signal has asked it to, before the watchdog ends the process. A signal
+/// leaves a working terminal, which the loop restores, so it gets longer.
+const HANGUP_GRACE: Duration = Duration::from_millis(500);
+const SIGNAL_GRACE: Duration = Duration::from_secs(3);
+
+/// Start the thread that ends the editor when its terminal goes away (see
+/// the module's notes); `done` says the loop has ended by itself.
+fn watchdog(stop: Arc<AtomicBool>, done: Arc<AtomicBool>) {
+    // stdin that is not a terminal is not where the keys come from
+    // (crossterm opens /dev/tty then), so its end means nothing; asked
+    // once, as a hung-up terminal may no longer say it is one
+    // SAFETY: isatty only reads the descriptor's state
+    let tty = unsafe { libc::isatty(libc::STDIN_FILENO) } == 1;
+    let spawned = std::thread::Builder::new()
+        .name("terminal-watch".into())
+        .spawn(move || {
+            let mut since: Option<(Instant, Duration)> = None;
+            loop {
+                std::thread::sleep(Duration::from_millis(200));
+                if done.load(Ordering::SeqCst) {
+                    return;
+                }
+                if since.is_none() {
+                    if tty && hung_up() {
+                        stop.store(true, Ordering::SeqCst);
+                        since = Some((Instant::now(), HANGUP_GRACE));
+                    } else if stop.load(Ordering::SeqCst) {
+                        since = Some((Instant::now(), SIGNAL_GRACE));
+                    }
+                }
+                if let Some((t, grace)) = since
+                    && t.elapsed() >= grace
+                    && !done.load(Ordering::SeqCst)
+                {
+                    // the loop is stuck reading a terminal that is gone;
+                    // restoring it is best effort, the edits are on disk
+                    ratatui::try_restore().ok();
+                    std::process::exit(129);
+                }
+            }
+        });
+    // without the watchdog the editor still runs, as it did before it
+    drop(spawned);
+}
+
+/// Whether stdin's terminal has hung up (its other end closed).
+fn hung_up() -> bool {
+    let mut fd = libc::pollfd {
+        fd: libc::STDIN_FILENO,
+        events: 0,
+        revents: 0,
+    };
+    // SAFETY: one valid pollfd, a zero timeout
+    let n = unsafe { libc::poll(&mut fd, 1, 0) };
+    n > 0 && fd.revents & (libc::POLLHUP | libc::POLLERR | libc::POLLNVAL) != 0
 }
 
 /// Open the editor on a pattern file (or the default), with its recovery
