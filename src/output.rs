@@ -27,6 +27,8 @@ pub enum Kind {
     Scad,
     /// A CSV table.
     Csv,
+    /// A 3MF model (a zip package).
+    Model3mf,
 }
 
 impl Kind {
@@ -39,6 +41,7 @@ impl Kind {
             Kind::Svg => "an SVG drawing",
             Kind::Scad => "an OpenSCAD program",
             Kind::Csv => "a CSV table",
+            Kind::Model3mf => "a 3MF model",
         }
     }
 
@@ -51,6 +54,7 @@ impl Kind {
             Kind::Svg => "svg",
             Kind::Scad => "scad",
             Kind::Csv => "csv",
+            Kind::Model3mf => "3mf",
         }
     }
 }
@@ -112,6 +116,17 @@ pub fn sniff(path: &Path) -> Option<Kind> {
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase());
+    // a zip package that names a 3D model part in its first entries
+    if head.starts_with(b"PK\x03\x04") {
+        let model = head
+            .windows(8)
+            .any(|w| w == b"3dmodel." || w == b".3dmodel");
+        return if model || ext.as_deref() == Some("3mf") {
+            Some(Kind::Model3mf)
+        } else {
+            None
+        };
+    }
     let text = std::str::from_utf8(&head).ok().or_else(|| {
         // a multi-byte character cut at the 4 KiB mark
         let valid = std::str::from_utf8(&head).err()?.valid_up_to();
@@ -166,6 +181,7 @@ fn by_extension(ext: &str) -> Option<Kind> {
         "svg" => Kind::Svg,
         "scad" => Kind::Scad,
         "csv" => Kind::Csv,
+        "3mf" => Kind::Model3mf,
         _ => return None,
     })
 }

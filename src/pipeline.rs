@@ -51,3 +51,73 @@ pub fn scad(l: &Loaded, b: &Built) -> Result<String> {
     crate::export::scad::export(&l.pattern, b, name)
         .map_err(|e| l.source.error(&[e], Some(&l.pattern)))
 }
+
+/// The relief of a built design as a 3MF package (see
+/// [`crate::export::threemf`]), with a pause at the adhesion height and at
+/// every `pause_at`, each of which must lie within the model's height.
+pub fn threemf(l: &Loaded, b: &Built, m: &crate::mesh::Mesh) -> Result<Vec<u8>> {
+    use crate::error::{Error, Key, Problem};
+    use crate::export::threemf::{About, Pause, package};
+    use crate::pattern::validate::num;
+    let pr = &l.pattern.print;
+    let top = m.bbox().1.z;
+    let mut heights: Vec<(f64, &str)> = std::iter::once((pr.adhesion_height, "adhesion_height"))
+        .chain(pr.pause_at.iter().map(|&h| (h, "pause_at")))
+        .collect();
+    heights.sort_by(|a, b| a.0.total_cmp(&b.0));
+    heights.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9);
+    let n = heights.len();
+    let mut pauses = Vec::with_capacity(n);
+    for (i, &(h, key)) in heights.iter().enumerate() {
+        if !(h > 0.0 && h < top) {
+            let e = Problem::new(
+                vec![Key::Field("print".into()), Key::Field(key.into())],
+                format!(
+                    "a pause at {} mm is not within the model's height (0 to {} mm): nothing would print onto the fabric",
+                    num(h),
+                    num((top * 1e3).round() / 1e3)
+                ),
+            )
+            .help(format!("a height above 0 and below {:.2} mm", top));
+            return Err(l.source.error(&[e], Some(&l.pattern)));
+        }
+        let fabric = if n == 1 {
+            "the fabric".to_string()
+        } else {
+            format!("fabric {} of {n}", i + 1)
+        };
+        pauses.push(Pause {
+            height: h,
+            message: format!(
+                "Lay {fabric} ({} mm), then resume",
+                num(pr.fabric_thickness)
+            ),
+        });
+    }
+    let title = l
+        .pattern
+        .name
+        .clone()
+        .unwrap_or_else(|| l.source.file.clone());
+    let about = About {
+        title,
+        metadata: vec![
+            ("tessera:tiles".into(), b.layout.tiles.len().to_string()),
+            ("tessera:adhesion_height_mm".into(), num(pr.adhesion_height)),
+            (
+                "tessera:fabric_thickness_mm".into(),
+                num(pr.fabric_thickness),
+            ),
+            (
+                "tessera:pause_heights_mm".into(),
+                heights
+                    .iter()
+                    .map(|h| num(h.0))
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            ),
+        ],
+        pauses,
+    };
+    package(m, &about).map_err(|e| Error::Internal(format!("cannot write the 3MF package: {e}")))
+}

@@ -317,4 +317,8 @@ pub enum Format {
     Svg,
     /// An OpenSCAD program that rebuilds the design from its rule stack.
     Scad,
+    /// The relief as a 3MF model, with the textile pauses in the form
+    /// PrusaSlicer reads (its custom G-code per print height).
+    #[value(name = "3mf")]
+    ThreeMf,
 }

@@ -13,7 +13,7 @@ use crate::output::{Kind, guard};
 use crate::pattern::load;
 use crate::{mesh, pipeline};
 
-/// `tessera export`: SVG or SCAD.
+/// `tessera export`: SVG, SCAD or 3MF.
 pub fn export(a: ExportArgs) -> Result<Outcome, Error> {
     let ExportArgs {
         pattern,
@@ -24,24 +24,36 @@ pub fn export(a: ExportArgs) -> Result<Outcome, Error> {
     let kind = match format {
         Format::Svg => Kind::Svg,
         Format::Scad => Kind::Scad,
+        Format::ThreeMf => Kind::Model3mf,
     };
     guard(&output, &inputs(&pattern), kind, force)?;
     let l = loaded(pattern.as_deref())?;
     let b = build(&l)?;
+    let mut said = String::new();
     let doc = match format {
         Format::Svg => svg::to_svg(
             &b.layout,
             l.pattern.name.as_deref().unwrap_or(&l.source.file),
-        ),
+        )
+        .into_bytes(),
         Format::Scad => {
             // the relief settings are checked as `render` would
             pipeline::mesh(&l, &b)?;
-            pipeline::scad(&l, &b)?
+            pipeline::scad(&l, &b)?.into_bytes()
+        }
+        Format::ThreeMf => {
+            let m = pipeline::mesh(&l, &b)?;
+            let s = m.stats();
+            said = format!(
+                " ({} triangles, {:.3} mm³, {})",
+                s.triangles, s.volume, s.check
+            );
+            pipeline::threemf(&l, &b, &m)?
         }
     };
-    write_out(&output, doc.as_bytes())?;
+    write_out(&output, &doc)?;
     if output != Path::new("-") {
-        eprintln!("wrote {}", output.display());
+        eprintln!("wrote {}{said}", output.display());
     }
     Ok(Outcome::text(String::new()))
 }

@@ -1,4 +1,5 @@
-//! The design written for other programs and for the eye: SVG, the
+//! The design written for other programs and for the eye: SVG, 3MF for
+//! other slicers, the
 //! OpenSCAD program that rebuilds the relief from the rules (and running
 //! OpenSCAD on it, and comparing the two meshes), and the braille or
 //! ASCII preview.
@@ -8,3 +9,4 @@ pub mod openscad;
 pub mod preview;
 pub mod scad;
 pub mod svg;
+pub mod threemf;
