@@ -133,6 +133,11 @@ pub struct Printer {
     /// default when unset: Klipper 600, Marlin 120, RRF 30).
     #[serde(default)]
     pub idle_timeout: Option<f64>,
+    /// Pictures of the print from above for the G-code's header, width
+    /// and height in pixels each (`[[32, 32], [300, 300]]`), as printer
+    /// hosts and screens show them; none when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub thumbnails: Vec<[u32; 2]>,
     /// Templates: {first_layer_nozzle_temperature}, {nozzle_temperature},
     /// {first_layer_bed_temperature}, {bed_temperature}, {bed_x}, {bed_y},
     /// {max_height}, {park_x}, {park_y} and, for the end, {end_z}: 10 mm
@@ -343,6 +348,7 @@ const PRINTER_RANGES: &[(&str, f64, f64)] = &[
     ("pause_lift", 0.0, 1000.0),
     ("pause_idle_timeout", 60.0, 604_800.0),
     ("idle_timeout", 0.0, 604_800.0),
+    ("thumbnails", 8.0, 1024.0),
 ];
 
 /// Every number of a profile within its range, or a located error in
@@ -360,8 +366,13 @@ fn in_range<T: Serialize>(
         let values: Vec<f64> = match t.get(field) {
             Some(toml::Value::Float(v)) => vec![*v],
             Some(toml::Value::Integer(v)) => vec![*v as f64],
+            // an array, or an array of arrays (the thumbnails' sizes)
             Some(toml::Value::Array(a)) => a
                 .iter()
+                .flat_map(|v| match v {
+                    toml::Value::Array(inner) => inner.clone(),
+                    v => vec![v.clone()],
+                })
                 .filter_map(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
                 .collect(),
             _ => continue,

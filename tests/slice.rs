@@ -733,3 +733,100 @@ fn the_layers_either_side_of_the_fabric_are_solid() {
         assert!(sparse(i), "layer {i} (z {}) has no sparse infill", ls[i].z);
     }
 }
+
+/// The header as a printer host reads it (Moonraker's expressions, redone
+/// here): on the klipper profile a picture at each of its thumbnail sizes,
+/// each a PNG of that size showing the print, and the estimates under
+/// PrusaSlicer's and Cura's names agreeing with the slice's own numbers.
+#[test]
+fn the_header_carries_pictures_and_estimates_a_host_can_read() {
+    use base64::Engine;
+    let o = slice_pattern(
+        "fixtures/default.toml",
+        "tpu",
+        "klipper",
+        &Settings::default(),
+    );
+    let g = o.gcode();
+    let head: Vec<&str> = g.lines().take_while(|l| l.starts_with(';')).collect();
+    let mut sizes = Vec::new();
+    let mut i = 0;
+    while i < head.len() {
+        if let Some(rest) = head[i].strip_prefix("; thumbnail begin ") {
+            let (wh, len) = rest.split_once(' ').unwrap();
+            let (w, h) = wh.split_once('x').unwrap();
+            let (w, h, len): (u32, u32, usize) =
+                (w.parse().unwrap(), h.parse().unwrap(), len.parse().unwrap());
+            let mut data = String::new();
+            i += 1;
+            while head[i] != "; thumbnail end" {
+                assert!(head[i].len() <= 80, "{}", head[i]);
+                data.push_str(head[i].strip_prefix("; ").unwrap());
+                i += 1;
+            }
+            assert_eq!(data.len(), len, "the length a host checks");
+            let png = base64::engine::general_purpose::STANDARD
+                .decode(&data)
+                .unwrap();
+            assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+            let img = image::load_from_memory_with_format(&png, image::ImageFormat::Png)
+                .unwrap()
+                .to_rgba8();
+            assert_eq!((img.width(), img.height()), (w, h));
+            // the default's 3 × 3 tiles fill the picture: its middle row
+            // crosses printed and empty pixels
+            let row: Vec<u8> = (0..w).map(|x| img.get_pixel(x, h / 2).0[3]).collect();
+            assert!(row.contains(&255) && row.contains(&0), "{row:?}");
+            sizes.push((w, h));
+        }
+        i += 1;
+    }
+    assert_eq!(sizes, [(32, 32), (300, 300)]);
+    let value = |key: &str| {
+        head.iter()
+            .find_map(|l| l.strip_prefix(key))
+            .unwrap_or_else(|| panic!("no {key} in the header"))
+            .trim()
+            .to_string()
+    };
+    // "7h 2m 59s", as PrusaSlicer writes it: the seconds to the second
+    let dhms = value("; estimated printing time (normal mode) = ");
+    let mut secs = 0.0;
+    for part in dhms.split(' ') {
+        let (n, unit) = part.split_at(part.len() - 1);
+        let n: f64 = n.parse().unwrap();
+        secs += n * match unit {
+            "d" => 86_400.0,
+            "h" => 3600.0,
+            "m" => 60.0,
+            "s" => 1.0,
+            u => panic!("unit {u} in {dhms}"),
+        };
+    }
+    assert_eq!(secs, o.time.round(), "{dhms}");
+    assert_eq!(value(";TIME:"), format!("{:.0}", o.time));
+    let mm: f64 = value("; filament used [mm] = ").parse().unwrap();
+    assert!((mm - o.filament).abs() <= 0.05);
+    let m: f64 = value(";Filament used: ")
+        .trim_end_matches('m')
+        .parse()
+        .unwrap();
+    assert!((m * 1000.0 - o.filament).abs() <= 0.01);
+    // a 1.75 mm filament: π × 0.875² mm² a millimetre
+    let cm3: f64 = value("; filament used [cm3] = ").parse().unwrap();
+    assert!((cm3 - o.filament * std::f64::consts::PI * 0.875 * 0.875 / 1000.0).abs() <= 0.005);
+    let g: f64 = value("; filament used [g] = ").parse().unwrap();
+    assert!((g - o.mass).abs() <= 0.005);
+    assert_eq!(value(";LAYER_COUNT:"), o.layers.to_string());
+    assert_eq!(value("; total layers count = "), o.layers.to_string());
+    assert_eq!(value("; filament_type = "), "TPU");
+    assert_eq!(value("; first_layer_temperature = "), "240");
+    // a printer with no thumbnail sizes gets no pictures
+    let plain = slice_pattern(
+        "fixtures/default.toml",
+        "tpu",
+        "generic-marlin",
+        &Settings::default(),
+    );
+    assert!(!plain.gcode().contains("thumbnail begin"));
+}

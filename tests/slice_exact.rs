@@ -886,6 +886,12 @@ fn profile_numbers_out_of_range_are_located_errors() {
             set(marlin, "park", "[300.0, 0.0]"),
             "is off the 220 × 220 mm bed",
         ),
+        (
+            "printers",
+            "thumbnails",
+            format!("{marlin}thumbnails = [[32, 32], [4000, 300]]\n"),
+            "thumbnails = 4000 is out of range",
+        ),
     ];
     for (kind, field, text, want) in cases {
         let d = tempfile::tempdir().unwrap();

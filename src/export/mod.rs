@@ -10,3 +10,4 @@ pub mod preview;
 pub mod scad;
 pub mod svg;
 pub mod threemf;
+pub mod thumbnail;

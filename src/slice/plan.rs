@@ -66,6 +66,9 @@ pub struct Plan {
     pub pauses: Vec<Pause>,
     /// Where the model is moved to sit centred on the bed, mm.
     pub offset: DVec2,
+    /// Pictures of the print from above, at the printer's thumbnail
+    /// sizes: width, height and PNG bytes.
+    pub thumbnails: Vec<(u32, u32, Vec<u8>)>,
 }
 
 impl Plan {
@@ -156,8 +159,19 @@ pub fn plan(
         ));
     }
     let pauses = place_pauses(&sliced, s)?;
-    // toolpaths, in parallel
-    let (paths, left_out) = paths_and_left_out(&sliced, s, tick);
+    // toolpaths, in parallel, and the pictures beside them
+    let ((paths, left_out), thumbnails) = rayon::join(
+        || paths_and_left_out(&sliced, s, tick),
+        || {
+            p.thumbnails
+                .iter()
+                .map(|&[w, h]| {
+                    let img = crate::export::thumbnail::render(mesh, w, h);
+                    (w, h, crate::export::thumbnail::png(&img))
+                })
+                .collect()
+        },
+    );
     // the paths in print order, layer after layer: each layer starts where
     // the one before it ended (the nozzle starts at the origin and waits
     // at the park position during a pause)
@@ -221,6 +235,7 @@ pub fn plan(
         layers: out,
         pauses,
         offset,
+        thumbnails,
     })
 }
 
