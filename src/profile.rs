@@ -133,6 +133,11 @@ pub struct Printer {
     /// default when unset: Klipper 600, Marlin 120, RRF 30).
     #[serde(default)]
     pub idle_timeout: Option<f64>,
+    /// Label each tile as an object a host may skip (Klipper's
+    /// `EXCLUDE_OBJECT_DEFINE`, `_START`, `_END`; the printer needs an
+    /// `[exclude_object]` section). Unset: on for the klipper flavour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label_objects: Option<bool>,
     /// Pictures of the print from above for the G-code's header, width
     /// and height in pixels each (`[[32, 32], [300, 300]]`), as printer
     /// hosts and screens show them; none when empty.
@@ -183,6 +188,12 @@ pub fn fits_bed(bed: [f64; 2], size: glam::DVec2) -> bool {
 }
 
 impl Printer {
+    /// Whether tiles are labelled as objects (see `label_objects`).
+    pub fn labels_objects(&self) -> bool {
+        self.label_objects
+            .unwrap_or(self.flavour == Flavour::Klipper)
+    }
+
     /// Whether a footprint `size` (mm) fits the bed, see [`fits_bed`].
     pub fn fits(&self, size: glam::DVec2) -> bool {
         fits_bed(self.bed, size)

@@ -830,3 +830,204 @@ fn the_header_carries_pictures_and_estimates_a_host_can_read() {
     );
     assert!(!plain.gcode().contains("thumbnail begin"));
 }
+
+/// Whether `q` is inside the convex polygon `poly` (either winding), or
+/// within `slack` mm of it.
+fn in_convex(poly: &[(f64, f64)], q: (f64, f64), slack: f64) -> bool {
+    let n = poly.len();
+    let area: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            a.0 * b.1 - a.1 * b.0
+        })
+        .sum();
+    (0..n).all(|i| {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let (ex, ey) = (b.0 - a.0, b.1 - a.1);
+        let cross = ex * (q.1 - a.1) - ey * (q.0 - a.0);
+        cross * area.signum() >= -slack * ex.hypot(ey)
+    })
+}
+
+/// On the klipper profile every tile of the default is an object a host
+/// may skip: defined once before the start G-code with a centre and an
+/// outline that covers the tile, and in every layer printed within one
+/// START/END pair, every extrusion inside it within the tile's outline.
+/// generic-marlin labels nothing.
+#[test]
+fn klipper_gcode_labels_every_tile_and_the_labels_cover_the_tiles() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("k.gcode");
+    tessera()
+        .args([
+            "slice",
+            "fixtures/default.toml",
+            "--printer",
+            "klipper",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let g = std::fs::read_to_string(&out).unwrap();
+    let num = |v: &str| v.parse::<f64>().unwrap();
+    let mut outlines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for l in g
+        .lines()
+        .filter(|l| l.starts_with("EXCLUDE_OBJECT_DEFINE "))
+    {
+        let name = l
+            .split("NAME=")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .to_string();
+        let poly = l.split("POLYGON=").nth(1).unwrap();
+        let pts: Vec<(f64, f64)> = poly
+            .trim_matches(|c| c == '[' || c == ']')
+            .split("],[")
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (num(x), num(y))
+            })
+            .collect();
+        assert!(pts.len() >= 3 && pts.len() <= 16, "{l}");
+        let c = l
+            .split("CENTER=")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap();
+        let (cx, cy) = c.split_once(',').unwrap();
+        assert!(
+            in_convex(&pts, (num(cx), num(cy)), 0.0),
+            "the centre is outside: {l}"
+        );
+        outlines.push((name, pts));
+    }
+    assert_eq!(outlines.len(), 9);
+    // the definitions come before the start G-code's first move
+    let first_define = g.find("EXCLUDE_OBJECT_DEFINE").unwrap();
+    assert!(first_define < g.find("\nG28").unwrap());
+    // the tiles' polygons, moved as the header says, inside their outlines
+    let l =
+        tessera::pattern::load::load(Some(std::path::Path::new("fixtures/default.toml"))).unwrap();
+    let b = tessera::design::build(&l).unwrap();
+    let offset = g
+        .lines()
+        .find_map(|l| l.strip_prefix("; model offset on the bed = "))
+        .unwrap();
+    let (ox, oy) = offset.split_once(", ").unwrap();
+    let (ox, oy) = (num(ox), num(oy));
+    for (t, (name, poly)) in b.layout.tiles.iter().zip(&outlines) {
+        for p in &t.polygons {
+            for q in &p.outer {
+                let q = q.to_mm();
+                // the offset is written to 1 µm
+                assert!(
+                    in_convex(poly, (q.x + ox, q.y + oy), 0.002),
+                    "{name} leaves out {q}"
+                );
+            }
+        }
+    }
+    // in every layer: each tile once, every extrusion inside a tile's pair
+    // and within its outline (a bead's half-width of slack)
+    let mut open: Option<usize> = None;
+    let mut per_layer: Vec<Vec<usize>> = Vec::new();
+    let (mut x, mut y) = (0.0, 0.0);
+    let mut extrusions = 0;
+    for line in g.lines() {
+        if line.starts_with(";LAYER:") {
+            assert!(open.is_none(), "an object open across a layer change");
+            per_layer.push(Vec::new());
+        } else if let Some(n) = line.strip_prefix("EXCLUDE_OBJECT_START NAME=") {
+            assert!(open.is_none());
+            let k = outlines.iter().position(|o| o.0 == n).unwrap();
+            per_layer.last_mut().unwrap().push(k);
+            open = Some(k);
+        } else if let Some(n) = line.strip_prefix("EXCLUDE_OBJECT_END NAME=") {
+            assert_eq!(open.map(|k| outlines[k].0.as_str()), Some(n));
+            open = None;
+        } else if line.starts_with("G1 ") || line.starts_with("G0 ") {
+            let word = |c: char| {
+                line.split(' ')
+                    .find_map(|w| w.strip_prefix(c))
+                    .map(|v| num(v.split(';').next().unwrap().trim()))
+            };
+            let (nx, ny) = (word('X').unwrap_or(x), word('Y').unwrap_or(y));
+            let moves = nx != x || ny != y;
+            if moves && word('E').is_some() && !per_layer.is_empty() {
+                let k = open.unwrap_or_else(|| panic!("an extrusion outside every tile: {line}"));
+                assert!(
+                    in_convex(&outlines[k].1, (nx, ny), 0.3),
+                    "{line} outside {}",
+                    outlines[k].0
+                );
+                extrusions += 1;
+            }
+            (x, y) = (nx, ny);
+        }
+    }
+    assert!(extrusions > 10_000);
+    assert_eq!(per_layer.len(), 10);
+    for (i, tiles) in per_layer.iter().enumerate() {
+        let mut sorted = tiles.clone();
+        sorted.sort();
+        assert_eq!(sorted, (0..9).collect::<Vec<_>>(), "layer {i}: {tiles:?}");
+    }
+    let plain = d.path().join("m.gcode");
+    tessera()
+        .args([
+            "slice",
+            "fixtures/default.toml",
+            "--printer",
+            "generic-marlin",
+            "-o",
+        ])
+        .arg(&plain)
+        .assert()
+        .success();
+    assert!(
+        !std::fs::read_to_string(&plain)
+            .unwrap()
+            .contains("EXCLUDE_OBJECT")
+    );
+}
+
+/// A base plate under the whole fabric is no tile's: its layers print
+/// with no object open, and each layer above it has every tile once.
+#[test]
+fn a_base_plate_is_no_tile_s_object() {
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("fixtures/default.toml")
+        .unwrap()
+        .replace(
+            "height = 2.0",
+            "height = 2.0\nbase = \"region\"\nbase_thickness = 0.6",
+        );
+    assert!(text.contains("base = \"region\""));
+    let pattern = d.path().join("plate.toml");
+    std::fs::write(&pattern, text).unwrap();
+    let out = d.path().join("k.gcode");
+    tessera()
+        .args(["slice", "--printer", "klipper", "-o"])
+        .arg(&out)
+        .arg(&pattern)
+        .assert()
+        .success();
+    let g = std::fs::read_to_string(&out).unwrap();
+    let mut starts: Vec<usize> = Vec::new();
+    for l in g.lines() {
+        if l.starts_with(";LAYER:") {
+            starts.push(0);
+        } else if l.starts_with("EXCLUDE_OBJECT_START ") {
+            *starts.last_mut().unwrap() += 1;
+        }
+    }
+    // 0.6 mm of plate: layers 0 to 2; the 2 mm texture above: 10 more
+    assert_eq!(starts, [0, 0, 0, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9]);
+}

@@ -81,8 +81,18 @@ fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
             let m = pipeline::mesh(&l, &b)?;
             let su = setup(Some(&l.pattern.print), &l.source.file)?;
             // a slicer setting's problem is located in the pattern
-            let plan = crate::slice::plan::plan(&m, &su.settings, su.material, su.printer, &tick)
-                .map_err(|e| l.source.error(&[e], Some(&l.pattern)));
+            // each tile an object the host may skip, where the printer
+            // labels objects
+            let tiles = b.layout.tile_polygons();
+            let plan = crate::slice::plan::plan_labelled(
+                &m,
+                &tiles,
+                &su.settings,
+                su.material,
+                su.printer,
+                &tick,
+            )
+            .map_err(|e| l.source.error(&[e], Some(&l.pattern)));
             (m, l.source.file.clone(), su, plan)
         }
     };

@@ -388,6 +388,26 @@ pub fn write(
 ) -> Result<Output, Problem> {
     use rayon::prelude::*;
     let mut w = Writer::new(s, m, p, State::START, None);
+    // the objects a host may skip, before anything prints
+    for o in &plan.objects {
+        let c = o.centre + plan.offset;
+        let mut line = format!(
+            "EXCLUDE_OBJECT_DEFINE NAME={} CENTER={:.3},{:.3} POLYGON=[",
+            o.name, c.x, c.y
+        );
+        for (k, q) in o.outline.iter().enumerate() {
+            let q = *q + plan.offset;
+            let _ = write!(
+                line,
+                "{}[{:.3},{:.3}]",
+                if k > 0 { "," } else { "" },
+                q.x,
+                q.y
+            );
+        }
+        line.push(']');
+        w.line(&line);
+    }
     w.line(fill_template(&p.start_gcode, m, p, 0.0).trim_end());
     w.line("G21 ; millimetres");
     w.line("G90 ; absolute XYZ");
@@ -510,8 +530,26 @@ impl Writer<'_> {
         if z > self.pos.z {
             self.z_to(z);
         }
+        let mut open: Option<u32> = None;
         for step in &layer.steps {
             let path = &step.path;
+            if step.object != open {
+                if let Some(k) = open {
+                    self.line(&format!(
+                        "EXCLUDE_OBJECT_END NAME={}",
+                        plan.objects[k as usize].name
+                    ));
+                }
+                if let Some(k) = step.object {
+                    self.line(&format!(
+                        "EXCLUDE_OBJECT_START NAME={}",
+                        plan.objects[k as usize].name
+                    ));
+                    // a skipped object's last type is not the next one's
+                    role = None;
+                }
+                open = step.object;
+            }
             if role != Some(path.role) {
                 if !self.dry {
                     let _ = writeln!(self.out, ";TYPE:{}", path.role.tag());
@@ -528,6 +566,12 @@ impl Writer<'_> {
                 let width = (path.widths[k - 1] + path.widths[k]) * 0.5;
                 self.extrude(*q + offset, e_per_mm(width), speed);
             }
+        }
+        if let Some(k) = open {
+            self.line(&format!(
+                "EXCLUDE_OBJECT_END NAME={}",
+                plan.objects[k as usize].name
+            ));
         }
         if let Some(k) = plan.pauses.iter().position(|x| x.after_layer == i) {
             let hz = plan.pauses[k].height;

@@ -27,6 +27,8 @@ pub struct Step {
     pub retract: bool,
     /// Print speed, mm/s, after the volumetric cap.
     pub speed: f64,
+    /// The labelled object ([`Plan::objects`]) the path belongs to, if any.
+    pub object: Option<u32>,
 }
 
 /// A layer as it prints.
@@ -69,6 +71,168 @@ pub struct Plan {
     /// Pictures of the print from above, at the printer's thumbnail
     /// sizes: width, height and PNG bytes.
     pub thumbnails: Vec<(u32, u32, Vec<u8>)>,
+    /// The objects a host may skip one by one (Klipper's exclude_object):
+    /// one per tile, when the printer labels objects.
+    pub objects: Vec<Object>,
+}
+
+/// A labelled object: a tile, its paths marked in every layer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// `tile_1`, `tile_2` … in the layout's order.
+    pub name: String,
+    /// The centre of its outline, in model coordinates, mm.
+    pub centre: DVec2,
+    /// Its convex hull, counter-clockwise, in model coordinates, mm.
+    pub outline: Vec<DVec2>,
+}
+
+/// How far, mm, a path may stray outside a tile's hull and still be the
+/// tile's: a bead's half-width and the walls' rounding.
+const LABEL_SLACK: f64 = 0.5;
+
+/// The objects of `tiles` (each a tile's polygons, model coordinates).
+pub fn objects(tiles: &[Vec<Polygon>]) -> Vec<Object> {
+    tiles
+        .iter()
+        .filter_map(|t| {
+            let pts: Vec<DVec2> = t
+                .iter()
+                .flat_map(|p| p.outer.iter().map(|q| q.to_mm()))
+                .collect();
+            let hull = crate::geom::outline::convex_hull(pts);
+            (hull.len() >= 3).then(|| covering(&hull))
+        })
+        .enumerate()
+        .map(|(i, outline)| {
+            let b = crate::geom::poly::BBox::from_points(outline.iter());
+            Object {
+                name: format!("tile_{}", i + 1),
+                centre: b.center(),
+                outline,
+            }
+        })
+        .collect()
+}
+
+/// Sides of an object's outline.
+const OUTLINE_SIDES: usize = 16;
+
+/// A polygon of at most [`OUTLINE_SIDES`] sides around a convex hull
+/// (which may have hundreds where a tile is rounded): the hull's extent
+/// along each of the sides' outward normals, every 360/16 degrees, so
+/// the polygon covers the hull and stands off it by little. Sides that
+/// touch the hull at one point only are kept; the polygon is convex and
+/// counter-clockwise.
+fn covering(hull: &[DVec2]) -> Vec<DVec2> {
+    let normals: Vec<DVec2> = (0..OUTLINE_SIDES)
+        .map(|k| DVec2::from_angle(k as f64 * std::f64::consts::TAU / OUTLINE_SIDES as f64))
+        .collect();
+    let reach: Vec<f64> = normals
+        .iter()
+        .map(|n| {
+            hull.iter()
+                .map(|q| q.dot(*n))
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect();
+    // each corner where the lines of two neighbouring sides cross
+    let mut out: Vec<DVec2> = (0..OUTLINE_SIDES)
+        .map(|k| {
+            let j = (k + 1) % OUTLINE_SIDES;
+            let (a, b) = (normals[k], normals[j]);
+            let det = a.perp_dot(b);
+            DVec2::new(
+                (reach[k] * b.y - reach[j] * a.y) / det,
+                (a.x * reach[j] - b.x * reach[k]) / det,
+            )
+        })
+        .collect();
+    out.dedup_by(|a, b| a.distance(*b) < 1e-9);
+    out
+}
+
+/// Distance from `q` to a convex counter-clockwise ring: 0 inside.
+fn hull_distance(hull: &[DVec2], q: DVec2) -> f64 {
+    let n = hull.len();
+    let mut inside = true;
+    let mut best = f64::INFINITY;
+    for i in 0..n {
+        let (a, b) = (hull[i], hull[(i + 1) % n]);
+        if (b - a).perp_dot(q - a) < 0.0 {
+            inside = false;
+        }
+        let ab = b - a;
+        let t = ((q - a).dot(ab) / ab.length_squared().max(1e-18)).clamp(0.0, 1.0);
+        best = best.min(q.distance(a + ab * t));
+    }
+    if inside { 0.0 } else { best }
+}
+
+/// Which object each path of a layer belongs to. A part of the layer's
+/// region is an object's when the object's outline, grown by
+/// [`LABEL_SLACK`], holds all of its outline; a path is its part's. A
+/// part across tiles (a base plate, tiles that touch) is no object's, so
+/// none of its paths is skipped with a tile.
+fn label(paths: &[Path], objects: &[Object], region: &[Polygon]) -> Vec<Option<u32>> {
+    use crate::geom::poly::BBox;
+    if objects.is_empty() || region.is_empty() {
+        return vec![None; paths.len()];
+    }
+    let grow = |b: BBox| BBox {
+        min: b.min - DVec2::splat(LABEL_SLACK),
+        max: b.max + DVec2::splat(LABEL_SLACK),
+    };
+    let object_boxes: Vec<BBox> = objects
+        .iter()
+        .map(|o| grow(BBox::from_points(o.outline.iter())))
+        .collect();
+    let part_boxes: Vec<BBox> = region.iter().map(Polygon::bbox).collect();
+    let part_object: Vec<Option<u32>> = region
+        .iter()
+        .zip(&part_boxes)
+        .map(|(part, pb)| {
+            let k = object_boxes.iter().enumerate().position(|(k, ob)| {
+                ob.contains_box(pb)
+                    && part
+                        .outer
+                        .iter()
+                        .all(|q| hull_distance(&objects[k].outline, q.to_mm()) <= LABEL_SLACK)
+            })?;
+            Some(k as u32)
+        })
+        .collect();
+    // the parts bucketed by the cells their bounds cover
+    let cell = part_boxes
+        .iter()
+        .map(|b| b.size().max_element())
+        .fold(1.0, f64::max);
+    let key = |v: f64| (v / cell).floor() as i64;
+    let mut entries = Vec::new();
+    for (j, b) in part_boxes.iter().enumerate() {
+        for x in key(b.min.x)..=key(b.max.x) {
+            for y in key(b.min.y)..=key(b.max.y) {
+                entries.push(((x, y), j));
+            }
+        }
+    }
+    let grid = Cells::new(&entries);
+    paths
+        .iter()
+        .map(|p| {
+            let first = *p.pts.first()?;
+            let q = crate::units::IPoint::from_mm(first);
+            let j = grid
+                .get(key(first.x), key(first.y))
+                .iter()
+                .copied()
+                .find(|&j| {
+                    let b = &part_boxes[j];
+                    first.cmpge(b.min).all() && first.cmple(b.max).all() && region[j].contains(q)
+                })?;
+            part_object[j]
+        })
+        .collect()
 }
 
 impl Plan {
@@ -125,6 +289,26 @@ pub fn plan(
     p: &Printer,
     tick: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Plan, Problem> {
+    plan_labelled(mesh, &[], s, m, p, tick)
+}
+
+/// [`plan`], with each of `tiles` (a tile's polygons, in the mesh's
+/// coordinates) an object of its own when the printer labels objects
+/// ([`Printer::labels_objects`]): a layer's paths are then printed a tile
+/// at a time, each tile's marked.
+pub fn plan_labelled(
+    mesh: &Mesh,
+    tiles: &[Vec<Polygon>],
+    s: &Settings,
+    m: &Material,
+    p: &Printer,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Plan, Problem> {
+    let objects = if p.labels_objects() {
+        objects(tiles)
+    } else {
+        Vec::new()
+    };
     let (lo, hi) = mesh.bbox();
     let size = hi - lo;
     if let Some(why) = p.bed_misfit(size.truncate()) {
@@ -181,7 +365,11 @@ pub fn plan(
     let mut raise = 0.0;
     // each layer's travels and speeds, worked out beside the ordering of
     // the layers after it
-    let lay = |i: usize, paths: Vec<Path>, start: DVec2, on_fabric: bool, z: f64| {
+    let lay = |i: usize,
+               (paths, labels): (Vec<Path>, Vec<Option<u32>>),
+               start: DVec2,
+               on_fabric: bool,
+               z: f64| {
         let layer = &sliced[i];
         let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
         let speed_of = |path: &Path| {
@@ -202,7 +390,7 @@ pub fn plan(
             z,
             height: layer.height,
             region: layer.region.clone(),
-            steps: steps(paths, start, offset, &layer.region, s, speed_of),
+            steps: steps(paths, labels, start, offset, &layer.region, s, speed_of),
             flow,
             on_fabric,
             left_out: left_out[i],
@@ -213,8 +401,15 @@ pub fn plan(
     rayon::scope(|sc| {
         for (i, layer_paths) in paths.into_iter().enumerate() {
             let start = cur;
-            let o = order(layer_paths, cur - offset, s.seam, &mut last_seam);
-            cur = end_of(&o, cur, offset);
+            let o = order_by_object(
+                layer_paths,
+                &objects,
+                &sliced[i].region,
+                cur - offset,
+                s.seam,
+                &mut last_seam,
+            );
+            cur = end_of(&o.0, cur, offset);
             let (slot, lay, z) = (&done[i], &lay, sliced[i].z + raise);
             sc.spawn(move |_| {
                 let _ = slot.set(lay(i, o, start, on_fabric, z));
@@ -236,6 +431,7 @@ pub fn plan(
         pauses,
         offset,
         thumbnails,
+        objects,
     })
 }
 
@@ -255,8 +451,12 @@ fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
 /// A layer's ordered paths as steps from `cur` (bed coordinates): each
 /// with its speed, and its travel retracted when it is long or crosses an
 /// outline of the layer.
+///
+/// The first path of each labelled object always retracts: the host may
+/// skip the object before it, and the nozzle then comes from further off.
 fn steps(
     paths: Vec<Path>,
+    labels: Vec<Option<u32>>,
     mut cur: DVec2,
     offset: DVec2,
     region: &[Polygon],
@@ -265,17 +465,21 @@ fn steps(
 ) -> Vec<Step> {
     let edges = EdgeGrid::new(region, 2.0);
     let mut out = Vec::with_capacity(paths.len());
-    for path in paths {
+    let mut last = None;
+    for (path, object) in paths.into_iter().zip(labels) {
         let speed = speed_of(&path);
         let start = path.pts[0] + offset;
         let d = cur.distance(start);
-        let retract =
-            d >= 1e-6 && (d > s.retract_distance || edges.crosses(cur - offset, start - offset));
+        let entering = object.is_some() && object != last;
+        let retract = d >= 1e-6
+            && (entering || d > s.retract_distance || edges.crosses(cur - offset, start - offset));
         cur = end_of(std::slice::from_ref(&path), cur, offset);
+        last = object;
         out.push(Step {
             path,
             retract,
             speed,
+            object,
         });
     }
     out
@@ -456,6 +660,58 @@ fn segment_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
 
 /// Order paths nearest-neighbour from `start`, choosing each loop's seam
 /// and each line's direction.
+/// A layer's paths in print order ([`order`]), a labelled object at a
+/// time when there are objects: first what belongs to none (a base
+/// plate), then the objects nearest first, each ordered on its own.
+/// Returns the paths and each one's object.
+fn order_by_object(
+    paths: Vec<Path>,
+    objects: &[Object],
+    region: &[Polygon],
+    start: DVec2,
+    seam: Seam,
+    last_seam: &mut Option<DVec2>,
+) -> (Vec<Path>, Vec<Option<u32>>) {
+    if objects.is_empty() {
+        let o = order(paths, start, seam, last_seam);
+        let n = o.len();
+        return (o, vec![None; n]);
+    }
+    let labels = label(&paths, objects, region);
+    let mut groups: Vec<Vec<Path>> = vec![Vec::new(); objects.len() + 1];
+    for (p, l) in paths.into_iter().zip(labels) {
+        groups[l.map_or(0, |k| k as usize + 1)].push(p);
+    }
+    let mut out = Vec::new();
+    let mut marks = Vec::new();
+    let mut cur = start;
+    let mut left: Vec<usize> = (1..groups.len())
+        .filter(|&g| !groups[g].is_empty())
+        .collect();
+    let mut next = (!groups[0].is_empty()).then_some(0);
+    loop {
+        let g = match next.take() {
+            Some(g) => g,
+            None => {
+                // the nearest object's centre
+                let Some((i, _)) = left.iter().enumerate().min_by(|a, b| {
+                    let d = |g: usize| objects[g - 1].centre.distance_squared(cur);
+                    d(*a.1).total_cmp(&d(*b.1)).then(a.1.cmp(b.1))
+                }) else {
+                    break;
+                };
+                left.swap_remove(i)
+            }
+        };
+        let o = order(std::mem::take(&mut groups[g]), cur, seam, last_seam);
+        cur = end_of(&o, cur, DVec2::ZERO);
+        let label = (g > 0).then(|| (g - 1) as u32);
+        marks.extend(std::iter::repeat_n(label, o.len()));
+        out.extend(o);
+    }
+    (out, marks)
+}
+
 fn order(
     mut paths: Vec<Path>,
     start: DVec2,

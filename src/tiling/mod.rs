@@ -70,6 +70,12 @@ impl Layout {
         }
     }
 
+    /// Each tile's own polygons (as placed, before any merging), in the
+    /// layout's order: what the slicer labels as objects.
+    pub fn tile_polygons(&self) -> Vec<Vec<Polygon>> {
+        self.tiles.iter().map(|t| t.polygons.clone()).collect()
+    }
+
     pub fn is_merged(&self) -> bool {
         self.merged.is_some()
     }

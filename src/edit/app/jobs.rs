@@ -291,8 +291,16 @@ fn slice_design(
         done.store(k, Ordering::Relaxed);
         total.store(n, Ordering::Relaxed);
     };
-    let plan = crate::slice::plan::plan(&mesh, &su.settings, su.material, su.printer, &tick)
-        .map_err(|e| describe(&e, p))?;
+    let tiles = b.layout.tile_polygons();
+    let plan = crate::slice::plan::plan_labelled(
+        &mesh,
+        &tiles,
+        &su.settings,
+        su.material,
+        su.printer,
+        &tick,
+    )
+    .map_err(|e| describe(&e, p))?;
     let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)
         .map_err(|e| describe(&e, p))?;
     let fit = crate::slice::report::above_fabric(&plan, &crate::slice::report::plan_fits(&plan));
