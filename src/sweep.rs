@@ -362,14 +362,27 @@ pub fn variant(
         .zip(values)
         .map(|(s, v)| format!("{}={v}", s.key))
         .collect();
-    load::parse(
+    let mut l = load::parse(
         &format!(
             "{} [variant {index}: {}]",
             base.source.file,
             label.join(" ")
         ),
         &text,
-    )
+    )?;
+    // the base's pictures, for image fields that read the same file
+    for (v, b) in l
+        .pattern
+        .tiling
+        .vary
+        .iter_mut()
+        .zip(&base.pattern.tiling.vary)
+    {
+        if v.file == b.file {
+            v.image = b.image.clone();
+        }
+    }
+    Ok(l)
 }
 
 /// The outcome of one variant.

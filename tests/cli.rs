@@ -149,6 +149,9 @@ fn info_json_reports_the_numbers() {
 #[test]
 fn fmt_round_trips() {
     let dir = tempfile::tempdir().unwrap();
+    // the pictures of image fields, which a pattern names relative to its
+    // folder (fmt writes the path as it was)
+    std::fs::copy(fixture("gradient.png"), dir.path().join("gradient.png")).unwrap();
     let mut rewritten = 0;
     for f in std::fs::read_dir(fixture("")).unwrap() {
         let f = f.unwrap().path();
@@ -177,7 +180,7 @@ fn fmt_round_trips() {
         // comment left: a copy of the input would not be
         let text = String::from_utf8(b).unwrap();
         let input = std::fs::read_to_string(&f).unwrap();
-        let p = tessera::pattern::load::parse("x.toml", &input)
+        let p = tessera::pattern::load::parse(&f.display().to_string(), &input)
             .unwrap()
             .pattern;
         assert_eq!(text, tessera::pattern::load::to_toml(&p).unwrap());

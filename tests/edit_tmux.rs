@@ -242,10 +242,11 @@ fn kill_9_after_an_edit_loses_nothing() {
     t.start(&file);
     t.wait_for("the offer", |s| s.contains("recover unsaved changes?"));
     t.keys(&["r"]);
-    let s = t.wait_for("the recovered stack", |s| {
-        s.contains("×9") && s.contains("[modified]")
+    // (the status line says "recovered" with the stack, and may say
+    // something else a moment later: both are waited for together)
+    t.wait_for("the recovered stack", |s| {
+        s.contains("×9") && s.contains("[modified]") && s.contains("recovered")
     });
-    assert!(s.contains("recovered"), "{s}");
     // SIGTERM (as from a closing SSH session): a clean exit, the edit kept
     let pid = t.pane_pid();
     let term = Command::new("kill")

@@ -432,6 +432,92 @@ fn noise_variation_is_bounded_and_seeded() {
     assert_eq!(b.layout, b2.layout);
 }
 
+/// The picture a fixture's image field reads is the ramp its script
+/// writes: column k of 64 is round(255 k / 63) on every row.
+#[test]
+fn the_gradient_picture_is_the_ramp_its_script_writes() {
+    let g = tessera::pattern::picture::Grey::read(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/gradient.png"
+    )))
+    .unwrap();
+    assert_eq!((g.width, g.height), (64, 4));
+    for (i, &v) in g.pixels.iter().enumerate() {
+        let k = (i % 64) as f64;
+        assert_eq!(v as f64, (255.0 * k / 63.0).round(), "pixel {i}");
+    }
+}
+
+/// The picture stretched over the 72 × 12 mm fabric: tile k's centre at
+/// x = 6 + 12k mm is u = x / 72 across, 64u − 0.5 in pixel columns
+/// (columns' centres are at k + ½), between columns k0 and k0 + 1 of grey
+/// r(k) = round(255 k / 63); the height is 1 + 2 × grey / 255. Tile 0:
+/// 4.833 columns, between 16 and 20, grey (16 + 0.833 × 4) / 255 =
+/// 0.07582, 1.15163 mm. Tile 5: 58.167, between 235 and 239, 2.84837 mm.
+#[test]
+fn an_image_field_sets_the_heights_the_picture_says() {
+    let (b, s) = fixture("variation-image.toml");
+    assert_eq!(s.tiles, 6);
+    let mut tiles: Vec<_> = b.layout.tiles.iter().collect();
+    tiles.sort_by(|a, b| a.center.x.total_cmp(&b.center.x));
+    let want = [
+        1.1516339869281045,
+        1.4941176470588236,
+        1.8287581699346407,
+        2.1712418300653598,
+        2.5058823529411764,
+        2.848366013071895,
+    ];
+    for (k, (t, w)) in tiles.iter().zip(want).enumerate() {
+        near("centre x", t.center.x, 6.0 + 12.0 * k as f64, 1e-9);
+        near(
+            "height",
+            t.height.expect("a height from the picture"),
+            w,
+            1e-9,
+        );
+    }
+    // and the relief stands them up: the mesh's volume is the tiles' 100
+    // mm² times their heights
+    let l = tessera::pattern::load::load(Some(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/variation-image.toml"
+    ))))
+    .unwrap();
+    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    near("volume", m.volume(), 100.0 * want.iter().sum::<f64>(), 1e-6);
+}
+
+/// An image field's picture that is missing is a located error naming the
+/// file, and so is a `file` on a field of another kind.
+#[test]
+fn a_missing_picture_is_a_located_error() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/variation-image.toml"
+    ))
+    .unwrap();
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("img.toml");
+    std::fs::write(&p, &text).unwrap();
+    let e = tessera::pattern::load::load(Some(&p))
+        .unwrap_err()
+        .to_string();
+    let line = text.lines().position(|l| l.starts_with("file =")).unwrap() + 1;
+    assert!(e.contains(&format!("img.toml:{line}:")), "{e}");
+    assert!(
+        e.contains("cannot read the picture") && e.contains("gradient.png"),
+        "{e}"
+    );
+    assert!(e.contains("help:"), "{e}");
+    let other = text.replace("field = \"image\"", "field = \"random\"");
+    std::fs::write(&p, &other).unwrap();
+    let e = tessera::pattern::load::load(Some(&p))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`file` applies to field = \"image\""), "{e}");
+}
+
 /// Every fixture saved after an edit keeps each of its comment lines
 /// (apart from those inside a rule that was removed) and reads back as the
 /// edited pattern: a value changed, a value set that the file left to its
@@ -443,7 +529,9 @@ fn every_fixture_keeps_its_comments_through_each_kind_of_edit() {
     assert!(names.len() >= 20);
     for path in names {
         let text = std::fs::read_to_string(&path).unwrap();
-        let base = load::parse("f.toml", &text).unwrap().pattern;
+        // named by its path: an image field's picture is beside it
+        let name = path.display().to_string();
+        let base = load::parse(&name, &text).unwrap().pattern;
         let comments: Vec<&str> = text
             .lines()
             .filter(|l| l.trim_start().starts_with('#'))
@@ -472,11 +560,7 @@ fn every_fixture_keeps_its_comments_through_each_kind_of_edit() {
                 Saved::Kept(t) => t,
                 Saved::Canonical(_, why) => panic!("{name}: not kept: {why}"),
             };
-            assert_eq!(
-                load::parse("f.toml", &saved).unwrap().pattern,
-                now,
-                "{name}"
-            );
+            assert_eq!(load::parse(&name, &saved).unwrap().pattern, now, "{name}");
             if what != "first removed" {
                 for c in &comments {
                     assert!(

@@ -59,11 +59,16 @@ pub fn write(path: &Path, pattern: &Pattern) -> Result<()> {
 /// A recovery file's pattern, if there is a readable one.
 pub fn read(path: &Path) -> Option<std::result::Result<Pattern, String>> {
     let text = std::fs::read_to_string(path).ok()?;
-    Some(
-        crate::pattern::load::parse(&path.display().to_string(), &text)
-            .map(|l| l.pattern)
-            .map_err(|e| e.to_string()),
-    )
+    // beside the pattern, so its pictures are where the pattern's are
+    let read = crate::pattern::load::parse(&path.display().to_string(), &text).and_then(|mut l| {
+        let problems = crate::pattern::load::read_pictures(&mut l.pattern, path.parent());
+        if problems.is_empty() {
+            Ok(l.pattern)
+        } else {
+            Err(l.source.error(&problems, Some(&l.pattern)))
+        }
+    });
+    Some(read.map_err(|e| e.to_string()))
 }
 
 /// Move a recovery file that cannot be offered out of the way, so the

@@ -198,6 +198,41 @@ pub fn parse(file: &str, text: &str) -> Result<Loaded> {
     Ok(Loaded { pattern, source })
 }
 
+/// Read the pictures of the pattern's image fields, each `file` relative
+/// to `dir` (the pattern's folder); a picture that cannot be read is a
+/// problem at its `file`. [`load`] does this; a pattern parsed from text
+/// alone has none, and its image fields read mid-grey.
+pub fn read_pictures(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> Vec<Problem> {
+    use crate::error::Key;
+    use crate::pattern::sections::Field;
+    let mut problems = Vec::new();
+    for (i, v) in pattern.tiling.vary.iter_mut().enumerate() {
+        let (Field::Image, Some(name)) = (v.field, &v.file) else {
+            continue;
+        };
+        let path = match dir {
+            Some(d) if Path::new(name).is_relative() => d.join(name),
+            _ => Path::new(name).to_path_buf(),
+        };
+        match crate::pattern::picture::Grey::read(&path) {
+            Ok(g) => v.image = crate::pattern::picture::Picture::of(g),
+            Err(e) => problems.push(
+                Problem::new(
+                    vec![
+                        Key::Field("tiling".into()),
+                        Key::Field("vary".into()),
+                        Key::Index(i),
+                        Key::Field("file".into()),
+                    ],
+                    format!("cannot read the picture {}: {e}", path.display()),
+                )
+                .help("a PNG file, its path relative to the pattern's folder"),
+            ),
+        }
+    }
+    problems
+}
+
 /// Load a pattern file, or the embedded default when `path` is `None`.
 pub fn load(path: Option<&Path>) -> Result<Loaded> {
     match path {
@@ -216,7 +251,12 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
                 ));
             }
             let text = files::read_text(p)?;
-            parse(&p.display().to_string(), &text)
+            let mut l = parse(&p.display().to_string(), &text)?;
+            let problems = read_pictures(&mut l.pattern, p.parent());
+            if !problems.is_empty() {
+                return Err(l.source.error(&problems, Some(&l.pattern)));
+            }
+            Ok(l)
         }
     }
 }

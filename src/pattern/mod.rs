@@ -5,10 +5,12 @@
 //! - [`rule`]: the rule stack R (Table 1, R1..R9);
 //! - [`sections`]: tiling, relief, print, quality;
 //! - [`load`]: reading with located errors, writing back;
-//! - [`validate`]: the checks serde cannot express.
+//! - [`validate`]: the checks serde cannot express;
+//! - [`picture`]: the pictures image fields read.
 
 pub mod keep;
 pub mod load;
+pub mod picture;
 pub mod primitive;
 pub mod region;
 pub mod resolve;

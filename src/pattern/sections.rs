@@ -121,6 +121,9 @@ pub enum Field {
     Random,
     /// Perlin gradient noise sampled at the tile centre.
     Perlin,
+    /// The grey value of a picture (`file`) under the tile centre, the
+    /// picture stretched over the fabric's bounds: black 0, white 1.
+    Image,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -160,6 +163,12 @@ pub struct Variation {
     pub points: Option<Vec<[f64; 2]>>,
     /// [min, max] of the parameter: degrees, a factor, or mm.
     pub range: [f64; 2],
+    /// Image: the picture (PNG), relative to the pattern's folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Image: the picture as read when the pattern was loaded.
+    #[serde(skip)]
+    pub image: crate::pattern::picture::Picture,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -88,7 +88,7 @@ fn variants(p: &Pattern) -> (Vec<(f64, bool)>, f64, f64) {
     let mut rot_hi = 0.0f64;
     let mut smax = 1.0f64;
     for v in &t.vary {
-        let (lo, hi) = Sampler::new(v).bounds();
+        let (lo, hi) = Sampler::new(v, crate::geom::poly::BBox::EMPTY).bounds();
         match v.param {
             VaryParam::Rotation => {
                 rot_lo += lo;
@@ -272,7 +272,8 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
 
     let fabric_polygon = t.fabric.polygon(tol);
-    let samplers: Vec<Sampler> = t.vary.iter().map(Sampler::new).collect();
+    let over = fabric_polygon.bbox();
+    let samplers: Vec<Sampler> = t.vary.iter().map(|v| Sampler::new(v, over)).collect();
     let mut tiles = Vec::with_capacity(sites.len());
     for (i, j, pos) in sites {
         let tile = placed(t, &spec, &samplers, &base, (i, j, pos), (imin, jmin));

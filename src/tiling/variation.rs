@@ -141,24 +141,39 @@ pub const DEFAULT_FREQUENCY: f64 = 0.02;
 pub struct Sampler<'a> {
     pub v: &'a Variation,
     perlin: Option<Perlin>,
+    /// The fabric's bounds, mm, which an image field's picture spans.
+    over: crate::geom::poly::BBox,
 }
 
 impl<'a> Sampler<'a> {
-    pub fn new(v: &'a Variation) -> Sampler<'a> {
+    /// A sampler of `v`; `over`, the fabric's bounds, is where an image
+    /// field's picture lies.
+    pub fn new(v: &'a Variation, over: crate::geom::poly::BBox) -> Sampler<'a> {
         Sampler {
             v,
             perlin: (v.field == Field::Perlin).then(|| Perlin::new(v.seed)),
+            over,
         }
     }
 
     /// The parameter value for tile (i, j) centred at `p` (mm).
     pub fn value(&self, i: i64, j: i64, p: DVec2) -> f64 {
-        let t = match &self.perlin {
-            None => random01(self.v.seed, i, j),
-            Some(n) => n.field01(
+        let t = match (&self.perlin, self.v.field) {
+            (Some(n), _) => n.field01(
                 p * self.v.frequency.unwrap_or(DEFAULT_FREQUENCY),
                 self.v.octaves.unwrap_or(1),
             ),
+            (None, Field::Image) => match self.v.image.get() {
+                Some(g) => {
+                    let size = self.over.size().max(glam::DVec2::splat(1e-9));
+                    let at = (p - self.over.min) / size;
+                    g.at(at.x, at.y)
+                }
+                // a pattern loaded from its file has its pictures; one
+                // parsed from text alone reads mid-grey
+                None => 0.5,
+            },
+            _ => random01(self.v.seed, i, j),
         };
         let m = map(self.v.mapper, self.v.points.as_deref(), t);
         self.v.range[0] + (self.v.range[1] - self.v.range[0]) * m

@@ -164,6 +164,19 @@ impl Checker<'_> {
                 "octaves = 1 to 8",
             );
         }
+        match (v.field, &v.file) {
+            (crate::pattern::sections::Field::Image, None) => self.err(
+                p(&vb, "file"),
+                "an image field needs its picture",
+                "file = \"gradient.png\" (a PNG, relative to the pattern's folder)",
+            ),
+            (crate::pattern::sections::Field::Image, Some(_)) | (_, None) => {}
+            (_, Some(_)) => self.err(
+                p(&vb, "file"),
+                "`file` applies to field = \"image\"",
+                "remove `file`, or set field = \"image\"",
+            ),
+        }
         match (&v.mapper, &v.points) {
             (MapperKind::Custom, None) => self.err(
                 p(&vb, "points"),
