@@ -548,3 +548,97 @@ fn fixture(name: &str) -> std::path::PathBuf {
         .join("fixtures")
         .join(name)
 }
+
+/// What a sample of cargo-mutants found unchecked in `src/check`: where a
+/// bed violation is placed, the tile a point on a tile's edge is in, and
+/// islands one above the other.
+#[test]
+fn violations_sit_where_the_fault_is() {
+    // a 222 mm square (fillets of 2 mm) on a 300 mm fabric from the
+    // origin, one tile: the print's bounds are centred on the tile's
+    // centre, and the bed violation is placed there
+    let big = "[primitive]\nshape = \"square\"\nsize = 222.0\nfillet = 2.0\npaint = \"fill\"\n\n[tiling]\ncount = [1, 1]\nfabric = { shape = \"rect\", origin = [0.0, 0.0], size = [300.0, 300.0] }\n";
+    let l = parse("check.toml", big).unwrap();
+    let b = build(&l).unwrap();
+    let r = report(big);
+    let v = r.violations.iter().find(|v| v.kind == Kind::Bed).unwrap();
+    let c = b.layout.tiles[0].bbox.center();
+    assert!(
+        (v.at[0] - c.x).abs() < 1e-6 && (v.at[1] - c.y).abs() < 1e-6,
+        "{:?} vs {c}",
+        v.at
+    );
+    // a point on a tile's lower left corner is in that tile
+    let t = &b.layout.tiles[0].bbox;
+    assert_eq!(tessera::check::tiles::tile_at(&b, t.min), Some(0));
+    assert_eq!(tessera::check::tiles::tile_at(&b, t.max), Some(0));
+    assert_eq!(
+        tessera::check::tiles::tile_at(&b, t.min - glam::DVec2::splat(0.01)),
+        None
+    );
+    // two 3 mm squares (wide enough not to be islands) one above the
+    // other, 0.6 mm apart, in one tile: the gap between them is found
+    // though their bounds do not overlap across
+    let stacked = format!(
+        "[primitive]\nshape = \"square\"\nsize = 3.0\npaint = \"fill\"\n\n[[rules]]\nrule = \"repeat\"\ncount = 2\noffset = [0.0, 3.6]\n{ONE_TILE}"
+    );
+    let m = measured(&report(&stacked), Kind::Gap);
+    assert_eq!(m.len(), 1, "{m:?}");
+    assert!((m[0] - 0.6).abs() < 1e-3, "{m:?}");
+}
+
+/// The check table lists the first violations and says how many more
+/// there are; a short report has no such line.
+#[test]
+fn the_table_says_how_many_it_left_out() {
+    let pair = "[primitive]\nshape = \"square\"\nsize = 10.0\nfillet = 1.5\npaint = \"fill\"\n\n[tiling]\ngap = 0.7\ncount = [3, 3]\n";
+    let r = report(pair);
+    let n = r.violations.len();
+    assert!(n > 3, "{}", r.table(0));
+    let t = r.table(2);
+    assert!(t.contains(&format!("... and {} more", n - 2)), "{t}");
+    assert!(!r.table(0).contains("more ("), "{}", r.table(0));
+    assert!(!r.table(n).contains("more ("));
+}
+
+/// `check --fix` on tiles 0.7 mm apart at their seams raises the gap to
+/// what the seams need, to a tenth of a millimetre up: 0.7 + (1.0 − 0.7)
+/// = 1.0 mm; its table counts the gap faults before (the four seams side
+/// by side and the diagonals, as the check counts them) and after (none).
+#[test]
+fn fix_raises_a_seam_gap_to_what_the_seams_need() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("seams.toml");
+    std::fs::write(
+        &p,
+        "[primitive]\nshape = \"square\"\nsize = 10.0\nfillet = 1.5\npaint = \"fill\"\n\n[tiling]\ngap = 0.7\ncount = [2, 2]\n",
+    )
+    .unwrap();
+    let before = report(&std::fs::read_to_string(&p).unwrap());
+    let gaps = before.count(Kind::Gap);
+    assert!(gaps >= 4);
+    let out = d.path().join("fixed.toml");
+    let o = tessera()
+        .args(["check", "--fix", "-o"])
+        .arg(&out)
+        .arg(&p)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    let fixed = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        fixed.contains("gap = 1.0") || fixed.contains("gap = 1\n"),
+        "{fixed}"
+    );
+    // the per-kind row: gap faults before and none after
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("gap ") && !l.contains("tiling.gap"))
+        .unwrap_or_else(|| panic!("no gap row in\n{text}"));
+    let nums: Vec<usize> = row
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    assert_eq!(nums, [gaps, 0], "{row}");
+}
