@@ -486,26 +486,19 @@ pub const COLUMNS: &[&str] = &[
     "error",
 ];
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// The CSV text: a header, then one row per variant.
+/// The CSV text: a header, then one row per variant (the csv crate
+/// quotes what needs quoting: commas, quotes, line breaks).
 pub fn csv(settings: &[Setting], rows: &[Row]) -> String {
-    let mut out = String::new();
+    let mut w = csv::Writer::from_writer(Vec::new());
     let mut head = vec!["variant".to_string()];
-    head.extend(settings.iter().map(|s| csv_field(&s.key)));
+    head.extend(settings.iter().map(|s| s.key.clone()));
     head.extend(COLUMNS.iter().map(|c| c.to_string()));
-    out.push_str(&head.join(","));
-    out.push('\n');
+    // writing to memory cannot fail
+    let _ = w.write_record(&head);
     let f = |x: f64| format!("{:.6}", x);
     for r in rows {
         let mut cells = vec![r.index.to_string()];
-        cells.extend(r.values.iter().map(|v| csv_field(v)));
+        cells.extend(r.values.iter().cloned());
         match (&r.metrics, &r.report) {
             (Some(m), Some(rep)) => {
                 cells.push(r.tiles.to_string());
@@ -531,13 +524,13 @@ pub fn csv(settings: &[Setting], rows: &[Row]) -> String {
             _ => {
                 cells.extend(std::iter::repeat_n(String::new(), COLUMNS.len() - 2));
                 cells.push("error".into());
-                cells.push(csv_field(r.error.as_deref().unwrap_or("")));
+                cells.push(r.error.clone().unwrap_or_default());
             }
         }
-        out.push_str(&cells.join(","));
-        out.push('\n');
+        let _ = w.write_record(&cells);
     }
-    out
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8(bytes).unwrap_or_default()
 }
 
 #[cfg(test)]
@@ -555,5 +548,35 @@ mod tests {
         // a loft's taper is a number, though the default is extruded
         assert_eq!(values("relief.top_scale=1,2")[0], toml::Value::Float(1.0));
         assert!(parse_setting("primitive.sides=5.5", &doc).is_err());
+    }
+
+    /// A failed variant's error, with commas, quotes and line breaks (a
+    /// located error's help is on a line of its own), reads back from the
+    /// CSV as one field, the same text.
+    #[test]
+    fn an_error_with_commas_quotes_and_line_breaks_is_one_field() {
+        let why = "error: a.toml:3:1: rule 1 (repeat): count = \"x\", not a number\r\n  help: count = 1 to 500";
+        let settings = [Setting {
+            key: "repeat.count".into(),
+            path: Vec::new(),
+            values: Vec::new(),
+        }];
+        let rows = [Row {
+            index: 0,
+            values: vec!["x".into()],
+            tiles: 0,
+            metrics: None,
+            report: None,
+            error: Some(why.into()),
+        }];
+        let text = csv(&settings, &rows);
+        let mut r = ::csv::Reader::from_reader(text.as_bytes());
+        let head = r.headers().unwrap().clone();
+        assert_eq!(head.len(), 2 + COLUMNS.len());
+        let rec: Vec<::csv::StringRecord> = r.records().map(Result::unwrap).collect();
+        assert_eq!(rec.len(), 1);
+        assert_eq!(rec[0].len(), head.len());
+        assert_eq!(&rec[0][head.len() - 1], why);
+        assert_eq!(&rec[0][head.len() - 2], "error");
     }
 }

@@ -914,3 +914,28 @@ fn profiles_replace_each_other_in_the_order_of_the_folders() {
     );
     assert!(!text.contains("S201") && !text.contains("S202"));
 }
+
+/// The progress bar (indicatif) is drawn only on a terminal: slicing 25
+/// layers, over the bar's 20, into a pipe leaves no bar and no carriage
+/// return in what stderr says.
+#[test]
+fn no_progress_bar_when_stderr_is_not_a_terminal() {
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(fixture("default.toml"))
+        .unwrap()
+        .replace("height = 2.0", "height = 5.0");
+    let p = d.path().join("tall.toml");
+    std::fs::write(&p, text).unwrap();
+    let out = d.path().join("tall.gcode");
+    let o = tessera()
+        .args(["slice", "-o"])
+        .arg(&out)
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("25 layers"), "{said}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("slicing [") && !err.contains('\r'), "{err:?}");
+}

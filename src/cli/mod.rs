@@ -117,37 +117,45 @@ pub fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<crate::check:
 /// on a terminal and only for `min` steps or more; [`Progress::done`]
 /// clears it.
 pub struct Progress {
-    what: &'static str,
+    bar: indicatif::ProgressBar,
     min: usize,
     tty: bool,
+    shown: std::sync::Once,
 }
 
 impl Progress {
+    /// A bar for `what` (indicatif), drawn on stderr once a job of at least
+    /// `min` steps reports, and never when stderr is not a terminal.
     pub fn new(what: &'static str, min: usize) -> Progress {
+        let bar =
+            indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::hidden());
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len}") {
+            bar.set_style(style.progress_chars("#>-"));
+        }
+        bar.set_message(what);
         Progress {
-            what,
+            bar,
             min,
             tty: std::io::stderr().is_terminal(),
+            shown: std::sync::Once::new(),
         }
     }
 
+    /// `k` of `n` steps done (from any thread).
     pub fn tick(&self, k: usize, n: usize) {
         if self.tty && n >= self.min {
-            let w = 30;
-            let f = k.min(n) * w / n.max(1);
-            eprint!(
-                "\r{} [{}{}] {k}/{n}",
-                self.what,
-                "#".repeat(f),
-                "-".repeat(w - f)
-            );
+            self.shown.call_once(|| {
+                self.bar
+                    .set_draw_target(indicatif::ProgressDrawTarget::stderr())
+            });
+            self.bar.set_length(n as u64);
+            self.bar.set_position(k.min(n) as u64);
         }
     }
 
+    /// Take the bar off the screen.
     pub fn done(&self) {
-        if self.tty {
-            eprint!("\r\x1b[2K");
-        }
+        self.bar.finish_and_clear();
     }
 }
 

@@ -1,36 +1,15 @@
-//! A small multiplicative hasher for maps keyed by integer coordinates
-//! (vertex welding, point lookups), where SipHash's strength is not needed
-//! and its cost shows.
+//! Fast hashing for maps keyed by integer coordinates (vertex welding,
+//! point lookups), where SipHash's strength is not needed and its cost
+//! shows, and a seeded integer mix.
 
-use std::hash::{BuildHasherDefault, Hasher};
-
-#[derive(Default, Clone, Copy)]
-pub struct IntHasher(u64);
-
-impl Hasher for IntHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(8) {
-            let mut b = [0u8; 8];
-            b[..chunk.len()].copy_from_slice(chunk);
-            self.write_u64(u64::from_le_bytes(b));
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_i64(&mut self, v: i64) {
-        self.write_u64(v as u64);
-    }
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
-    }
-}
-
-pub type FastMap<K, V> = std::collections::HashMap<K, V, BuildHasherDefault<IntHasher>>;
-pub type FastSet<K> = std::collections::HashSet<K, BuildHasherDefault<IntHasher>>;
+/// Maps and sets keyed by integers and integer arrays, with rustc-hash's
+/// Fx hasher. On mesh welding (`benches/hash.rs`, the 20 × 20 swirl's
+/// 1.98 M corners) it welds STL keys (three f32s) in about half the time
+/// of the plain multiply-and-rotate hasher tessera had, whose unmixed low
+/// bits crowd the table's buckets, and builder keys (four i64s) in the
+/// same time; foldhash is faster on the first and slower on the second.
+pub type FastMap<K, V> = std::collections::HashMap<K, V, rustc_hash::FxBuildHasher>;
+pub type FastSet<K> = std::collections::HashSet<K, rustc_hash::FxBuildHasher>;
 
 /// SplitMix64: a small, well-mixed 64-bit hash.
 pub fn splitmix64(mut z: u64) -> u64 {
