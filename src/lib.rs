@@ -14,7 +14,8 @@
 //!
 //! pattern file (TOML)
 //!    │  pattern/load        parse (serde, unknown keys refused) + pattern/validate/;
-//!    │                      problems located to file:line:column and rule
+//!    │                      problems located to file:line:column and rule;
+//!    │                      pattern/picture: the pictures image fields read
 //!    ▼                      pattern/spec/: every field's kind, range, default, help
 //! Pattern                   S + I (primitive), L (labels), R (rules), tiling, relief, print
 //!    │  grammar/            the rule stack top to bottom: grammar/rules/{replace,add,
@@ -37,12 +38,14 @@
 //!    │                      check/fix: the smallest parameter changes that pass
 //!    ├─ measure/            stats (tiles, area, coverage), metrics (Sa, Sq, Sdr, …)
 //!    ├─ export/             svg · scad (rebuilds the relief from the traces) ·
-//!    │                      openscad (runs it) · compare (mesh against mesh) · preview
+//!    │                      openscad (runs it) · compare (mesh against mesh) · preview ·
+//!    │                      threemf (3MF with PrusaSlicer's pauses) · thumbnail (PNG)
 //!    ├─ pipeline            build → mesh → check, every problem located in the file
 //!    ├─ sweep               a parameter grid over the whole chain (rayon), CSV
 //!    │  slice/              layers (mesh/section) → paths (walls: loops + beads on the
 //!    │                      medial axis; skins, infill) → plan (order, travel, pauses,
-//!    ▼                      speeds; setup from profile) → gcode (text) · estimate · report
+//!    │                      speeds, tiles as objects; setup from profile) → gcode
+//!    ▼                      (text, header with pictures) · estimate · report
 //! G-code ── slice/read ──▶ the layers view of G-code from anywhere
 //!
 //! profile      material and printer profiles (embedded, then the user's)
