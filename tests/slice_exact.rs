@@ -1153,3 +1153,33 @@ fn the_first_layer_has_its_own_temperatures() {
     let early = |v: Vec<usize>| !v.is_empty() && v.iter().all(|&k| k < l0);
     assert!(early(sets(104.0, 225.0)) && early(sets(140.0, 65.0)));
 }
+
+/// A leaning side made of small faces is not upright: a disc 10 mm across
+/// lofted 2 mm to 0.8 of its size has side faces a few tenths of a mm
+/// long, each leaning out by 1 mm over the height, and every layer is cut
+/// afresh. Layer k, cut at mid-height z = 0.2k + 0.1 (the first at 0.1),
+/// is the disc scaled by 1 − 0.2 × z / 2: its area falls layer by layer as
+/// (1 − 0.1 z)² of the disc's (a sample of cargo-mutants found that a
+/// looser upright test, one that took these faces for walls, passed the
+/// prism test above).
+#[test]
+fn a_loft_of_small_faces_is_cut_at_every_layer() {
+    let text = "[primitive]\nshape = \"circle\"\nsize = 10.0\npaint = \"fill\"\n\n[tiling]\ncount = [1, 1]\n\n[relief]\nkind = \"loft\"\nheight = 2.0\ntop_scale = 0.8\n";
+    let l = tessera::pattern::load::parse("loft.toml", text).unwrap();
+    let b = tessera::design::build(&l).unwrap();
+    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    let s = Settings::default();
+    let layers = tessera::slice::layers(&m, &s);
+    assert_eq!(layers.len(), 10);
+    let area = |l: &tessera::slice::Layer| l.region.iter().map(|p| p.area_mm2()).sum::<f64>();
+    let a0 = b.layout.polygons().map(|p| p.area_mm2()).sum::<f64>();
+    for (k, layer) in layers.iter().enumerate() {
+        let z = 0.2 * k as f64 + 0.1;
+        let want = a0 * (1.0 - 0.1 * z).powi(2);
+        let got = area(layer);
+        assert!(
+            (got - want).abs() <= 0.002 * want,
+            "layer {k}: {got} vs {want} mm²"
+        );
+    }
+}
