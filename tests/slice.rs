@@ -1031,3 +1031,43 @@ fn a_base_plate_is_no_tile_s_object() {
     // 0.6 mm of plate: layers 0 to 2; the 2 mm texture above: 10 more
     assert_eq!(starts, [0, 0, 0, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9]);
 }
+
+/// No move goes nowhere: every G0/G1 that names X or Y changes where the
+/// head is as written (to the µm), extrudes, or moves Z.
+#[test]
+fn no_travel_goes_nowhere() {
+    let o = slice_pattern(
+        "fixtures/default.toml",
+        "tpu",
+        "generic-marlin",
+        &Settings::default(),
+    );
+    let (mut x, mut y) = (f64::NAN, f64::NAN);
+    let mut nowhere = Vec::new();
+    for (i, line) in o.gcode().lines().enumerate() {
+        let code = line.split(';').next().unwrap_or("").trim();
+        if !(code.starts_with("G0 ") || code.starts_with("G1 ")) {
+            continue;
+        }
+        let word = |c: char| {
+            code.split(' ')
+                .find_map(|w| w.strip_prefix(c))
+                .map(|v| v.parse::<f64>().unwrap())
+        };
+        let (nx, ny) = (word('X'), word('Y'));
+        if nx.is_none() && ny.is_none() {
+            continue;
+        }
+        let (nx, ny) = (nx.unwrap_or(x), ny.unwrap_or(y));
+        if nx == x && ny == y && word('E').is_none() && word('Z').is_none() {
+            nowhere.push((i + 1, line.to_string()));
+        }
+        (x, y) = (nx, ny);
+    }
+    assert!(
+        nowhere.is_empty(),
+        "{} moves to where the head is, the first {:?}",
+        nowhere.len(),
+        nowhere.first()
+    );
+}

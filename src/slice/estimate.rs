@@ -339,6 +339,19 @@ fn trapezoid(d: f64, accel: f64, s2: f64, c2: f64, e2: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// A move whose cruise speed is zero, or no number, takes no time (it
+    /// never moves) rather than an infinite or undefined one.
+    #[test]
+    fn a_move_with_no_speed_takes_no_time() {
+        assert_eq!(trapezoid(5.0, 1000.0, 0.0, 0.0, 0.0), 0.0);
+        assert_eq!(trapezoid(5.0, 1000.0, 0.0, -1.0, 0.0), 0.0);
+        assert_eq!(trapezoid(5.0, 1000.0, 0.0, f64::NAN, 0.0), 0.0);
+        // and one with speed its trapezoid: 5 mm from rest to 50 mm/s at
+        // 1000 mm/s² and back to rest: 0.05 s each way over 1.25 mm, the
+        // 2.5 mm between at 50 mm/s in 0.05 s
+        assert!((trapezoid(5.0, 1000.0, 0.0, 2500.0, 0.0) - 0.15).abs() < 1e-12);
+    }
+
     fn planner() -> Planner {
         Planner::new(Limits {
             accel: 1000.0,
