@@ -15,21 +15,13 @@ use std::time::{Duration, Instant};
 /// Whether tmux is here for `test`; where it is not, the test skips and
 /// says so, unless `TESSERA_REQUIRE_TMUX=1`.
 fn have_tmux(test: &str) -> bool {
-    let ok = Command::new("tmux")
-        .arg("-V")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        if common::required("TESSERA_REQUIRE_TMUX") {
-            panic!("tmux is required (TESSERA_REQUIRE_TMUX=1) but was not found");
-        }
-        common::skipped(
-            test,
-            "tmux not found; install it to run the editor end-to-end tests",
-        );
-    }
-    ok
+    common::have(
+        "tmux",
+        "-V",
+        "TESSERA_REQUIRE_TMUX",
+        test,
+        "tmux not found; install it to run the editor end-to-end tests",
+    )
 }
 
 /// A tmux server of our own (its own socket), killed when dropped.
@@ -208,6 +200,28 @@ fn open_add_rotation_see_preview_change_save_quit() {
     );
 }
 
+/// Start the editor on `file` and raise rule 1's (repeat's) count from 8
+/// to 9.
+fn start_and_count_to_9(t: &Tmux, file: &Path) {
+    t.start(file);
+    t.wait_for("the editor", |s| s.contains("rule stack"));
+    t.keys(&["j", "Enter", "j", "l"]);
+    t.wait_for("the edit", |s| s.contains("count = 9"));
+}
+
+/// The recovery file of `file` holds rule 1 with a count of 9; its path.
+fn recovered_count_of_9(file: &Path) -> PathBuf {
+    let rec = tessera::edit::recovery::path_for(Some(file));
+    let kept = tessera::edit::recovery::read(&rec)
+        .expect("a recovery file")
+        .expect("a readable recovery file");
+    match &kept.rules[0] {
+        tessera::pattern::Rule::Repeat(r) => assert_eq!(r.count, 9),
+        r => panic!("{r:?}"),
+    }
+    rec
+}
+
 #[test]
 fn kill_9_after_an_edit_loses_nothing() {
     if !have_tmux("kill_9_after_an_edit_loses_nothing") {
@@ -216,11 +230,7 @@ fn kill_9_after_an_edit_loses_nothing() {
     let t = Tmux::new("crash");
     let file = pattern_file(t.dir.path());
     let original = std::fs::read_to_string(&file).unwrap();
-    t.start(&file);
-    t.wait_for("the editor", |s| s.contains("rule stack"));
-    // rule 1 (repeat): count 8 → 9
-    t.keys(&["j", "Enter", "j", "l"]);
-    t.wait_for("the edit", |s| s.contains("count = 9"));
+    start_and_count_to_9(&t, &file);
     let pid = t.pane_pid();
     let killed = Command::new("kill")
         .args(["-9", &pid.to_string()])
@@ -230,14 +240,7 @@ fn kill_9_after_an_edit_loses_nothing() {
     t.wait_gone();
     // the file is untouched, the recovery file holds the edit
     assert_eq!(std::fs::read_to_string(&file).unwrap(), original);
-    let rec = tessera::edit::recovery::path_for(Some(&file));
-    let kept = tessera::edit::recovery::read(&rec)
-        .expect("a recovery file")
-        .expect("a readable recovery file");
-    match &kept.rules[0] {
-        tessera::pattern::Rule::Repeat(r) => assert_eq!(r.count, 9),
-        r => panic!("{r:?}"),
-    }
+    let rec = recovered_count_of_9(&file);
     // the next start offers it; taking it brings the edit back
     t.start(&file);
     t.wait_for("the offer", |s| s.contains("recover unsaved changes?"));
@@ -417,10 +420,7 @@ fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
     }
     let t = Tmux::new("vanish");
     let file = pattern_file(t.dir.path());
-    t.start(&file);
-    t.wait_for("the editor", |s| s.contains("rule stack"));
-    t.keys(&["j", "Enter", "j", "l"]);
-    t.wait_for("the edit", |s| s.contains("count = 9"));
+    start_and_count_to_9(&t, &file);
     let pid = t.pane_pid();
     assert!(t.cmd(&["kill-server"]).status.success());
     let end = Instant::now() + Duration::from_secs(10);
@@ -432,12 +432,5 @@ fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
         }
         std::thread::sleep(Duration::from_millis(50));
     }
-    let rec = tessera::edit::recovery::path_for(Some(&file));
-    let kept = tessera::edit::recovery::read(&rec)
-        .expect("a recovery file")
-        .expect("a readable recovery file");
-    match &kept.rules[0] {
-        tessera::pattern::Rule::Repeat(r) => assert_eq!(r.count, 9),
-        r => panic!("{r:?}"),
-    }
+    recovered_count_of_9(&file);
 }

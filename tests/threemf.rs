@@ -25,6 +25,13 @@ fn one_tile(dir: &Path) -> PathBuf {
     p
 }
 
+/// tessera's relief mesh of a pattern file.
+fn relief(pattern: &Path) -> tessera::mesh::Mesh {
+    let l = tessera::pattern::load::load(Some(pattern)).unwrap();
+    let b = tessera::design::build(&l).unwrap();
+    tessera::pipeline::mesh(&l, &b).unwrap()
+}
+
 fn export(pattern: &Path, out: &Path) {
     tessera()
         .args(["export", "--format", "3mf", "-o"])
@@ -89,9 +96,7 @@ fn the_package_holds_tessera_s_mesh_and_one_pause_per_height() {
     let pattern = one_tile(dir.path());
     let out = dir.path().join("one.3mf");
     export(&pattern, &out);
-    let l = tessera::pattern::load::load(Some(&pattern)).unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    let m = relief(&pattern);
     let (v, t) = model_mesh(&entry(&out, "3D/3dmodel.model"));
     assert_eq!((v.len(), t.len()), (m.vertices.len(), m.triangles.len()));
     // coordinates kept to 0.1 µm: the volume to a millionth
@@ -142,21 +147,13 @@ fn a_pause_above_the_model_is_a_located_error_and_writes_nothing() {
 }
 
 fn have_prusa_slicer(test: &str) -> bool {
-    let ok = Command::new("prusa-slicer")
-        .arg("--help")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        if common::required("TESSERA_REQUIRE_PRUSASLICER") {
-            panic!("prusa-slicer is required (TESSERA_REQUIRE_PRUSASLICER=1) but was not found");
-        }
-        common::skipped(
-            test,
-            "prusa-slicer not found; install it to run the 3MF route's test",
-        );
-    }
-    ok
+    common::have(
+        "prusa-slicer",
+        "--help",
+        "TESSERA_REQUIRE_PRUSASLICER",
+        test,
+        "prusa-slicer not found; install it to run the 3MF route's test",
+    )
 }
 
 /// PrusaSlicer slices the package with its own defaults (layers of 0.2 mm
@@ -172,9 +169,7 @@ fn prusa_slicer_pauses_once_after_the_adhesion_layer() {
     let pattern = one_tile(dir.path());
     let out = dir.path().join("one.3mf");
     export(&pattern, &out);
-    let l = tessera::pattern::load::load(Some(&pattern)).unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    let want = tessera::pipeline::mesh(&l, &b).unwrap().volume();
+    let want = relief(&pattern).volume();
     let info = Command::new("prusa-slicer")
         .arg("--info")
         .arg(&out)

@@ -144,22 +144,7 @@ mod tests {
                     if i & 4 != 0 { top } else { 0.0 },
                 ));
             }
-            // corners numbered by bits: x is bit 0, y bit 1, z bit 2
-            const FACES: [[u32; 3]; 12] = [
-                [0, 2, 1],
-                [1, 2, 3],
-                [4, 5, 6],
-                [5, 7, 6],
-                [0, 1, 4],
-                [1, 5, 4],
-                [2, 6, 3],
-                [3, 6, 7],
-                [0, 4, 2],
-                [2, 4, 6],
-                [1, 3, 5],
-                [3, 7, 5],
-            ];
-            for f in FACES {
+            for f in crate::mesh::BOX_FACES {
                 m.triangles.push(f.map(|i| base + i));
             }
         }

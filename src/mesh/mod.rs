@@ -21,6 +21,23 @@ pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// A box's 12 triangles, outward, over its corners numbered by bits (x
+/// is bit 0, y bit 1, z bit 2: corner 0 at the low end, 7 at the high).
+pub const BOX_FACES: [[u32; 3]; 12] = [
+    [0, 2, 1],
+    [1, 2, 3],
+    [4, 5, 6],
+    [5, 7, 6],
+    [0, 1, 4],
+    [1, 5, 4],
+    [2, 6, 3],
+    [3, 6, 7],
+    [0, 4, 2],
+    [2, 4, 6],
+    [1, 3, 5],
+    [3, 7, 5],
+];
+
 /// A builder that shares vertices at equal positions (to 0.1 µm) and with
 /// equal tags, so faces built separately meet edge to edge. Tags keep
 /// apart what only touches: two pieces meeting at a point stay two

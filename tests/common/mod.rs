@@ -23,6 +23,24 @@ pub fn skipped(test: &str, why: &str) {
     let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why}");
 }
 
+/// Whether the outside program `cmd` runs (`cmd arg` succeeds). When it
+/// does not: a panic if `var` requires it, else a SKIPPED line for `test`
+/// saying `why`.
+pub fn have(cmd: &str, arg: &str, var: &str, test: &str, why: &str) -> bool {
+    let ok = std::process::Command::new(cmd)
+        .arg(arg)
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !ok {
+        if required(var) {
+            panic!("{cmd} is required ({var}=1) but was not found");
+        }
+        skipped(test, why);
+    }
+    ok
+}
+
 /// The `tessera` binary with a home of its own: `HOME`, the `XDG_*`
 /// folders and `TESSERA_STATE_DIR` point into the test target's scratch
 /// folder, and `TESSERA_PROFILES` is unset, so a user's own profiles and
@@ -56,20 +74,7 @@ pub fn fixture_paths() -> Vec<PathBuf> {
 
 /// A box's 12 triangles, outward, over its corners numbered by bits (x
 /// is bit 0, y bit 1, z bit 2: corner 0 at the low end, 7 at the high).
-pub const CUBE_FACES: [[u32; 3]; 12] = [
-    [0, 2, 1],
-    [1, 2, 3],
-    [4, 5, 6],
-    [5, 7, 6],
-    [0, 1, 4],
-    [1, 5, 4],
-    [2, 6, 3],
-    [3, 6, 7],
-    [0, 4, 2],
-    [2, 4, 6],
-    [1, 3, 5],
-    [3, 7, 5],
-];
+pub const CUBE_FACES: [[u32; 3]; 12] = tessera::mesh::BOX_FACES;
 
 /// Corner `i` of the box from `lo` to `hi`, numbered as [`CUBE_FACES`].
 pub fn corner(lo: DVec3, hi: DVec3, i: u32) -> DVec3 {
