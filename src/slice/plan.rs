@@ -914,3 +914,57 @@ fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
         out.push(p);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::poly::ring_from_mm;
+
+    fn square(x: f64, y: f64, s: f64) -> Polygon {
+        Polygon {
+            outer: ring_from_mm(&[
+                DVec2::new(x, y),
+                DVec2::new(x + s, y),
+                DVec2::new(x + s, y + s),
+                DVec2::new(x, y + s),
+            ]),
+            holes: Vec::new(),
+        }
+    }
+
+    /// A part is a tile's only inside the tile's outline, not anywhere in
+    /// its bounds: the right triangle (0, 0), (10, 0), (0, 10) holds a
+    /// square at (1, 1) but not one at (7, 7), which its bounds do hold.
+    /// A path goes with the part it starts in.
+    #[test]
+    fn a_part_in_a_tile_s_bounds_but_off_its_outline_is_no_tile_s() {
+        let tri = objects(&[vec![Polygon {
+            outer: ring_from_mm(&[
+                DVec2::new(0.0, 0.0),
+                DVec2::new(10.0, 0.0),
+                DVec2::new(0.0, 10.0),
+            ]),
+            holes: Vec::new(),
+        }]]);
+        assert_eq!(tri.len(), 1);
+        // the 16-sided outline stands off the triangle by little: its
+        // hypotenuse side is the triangle's own (a side every 22.5°)
+        assert!(hull_distance(&tri[0].outline, DVec2::new(5.2, 5.2)) > 0.2);
+        let region = [square(1.0, 1.0, 1.0), square(7.0, 7.0, 1.0)];
+        let paths = [
+            Path::uniform(
+                Role::OuterWall,
+                vec![DVec2::new(1.5, 1.5), DVec2::new(1.6, 1.5)],
+                0.4,
+                false,
+            ),
+            Path::uniform(
+                Role::OuterWall,
+                vec![DVec2::new(7.5, 7.5), DVec2::new(7.6, 7.5)],
+                0.4,
+                false,
+            ),
+        ];
+        assert_eq!(label(&paths, &tri, &region), [Some(0), None]);
+    }
+}
