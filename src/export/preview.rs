@@ -424,15 +424,7 @@ mod tests {
     use crate::geom::poly::ring_from_mm;
 
     fn square(x: f64, y: f64, s: f64) -> Polygon {
-        Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(x, y),
-                DVec2::new(x + s, y),
-                DVec2::new(x + s, y + s),
-                DVec2::new(x, y + s),
-            ]),
-            holes: vec![],
-        }
+        crate::check::shapes::rect(x, y, s, s)
     }
 
     fn view(w: f64, h: f64) -> BBox {

@@ -21,17 +21,14 @@ impl Grey {
             .map_err(|e| e.to_string())?
             .with_guessed_format()
             .map_err(|e| e.to_string())?;
-        let (w, h) = r.into_dimensions().map_err(|e| e.to_string())?;
+        let d = r.into_decoder().map_err(|e| e.to_string())?;
+        let (w, h) = image::ImageDecoder::dimensions(&d);
         if w == 0 || h == 0 || w as u64 * h as u64 > MAX_PIXELS {
             return Err(format!(
                 "the picture is {w} × {h} pixels (at most 4096 × 4096)"
             ));
         }
-        let img = image::ImageReader::open(path)
-            .map_err(|e| e.to_string())?
-            .with_guessed_format()
-            .map_err(|e| e.to_string())?
-            .decode()
+        let img = image::DynamicImage::from_decoder(d)
             .map_err(|e| e.to_string())?
             .to_luma8();
         Ok(Grey {
