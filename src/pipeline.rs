@@ -61,11 +61,7 @@ pub fn threemf(l: &Loaded, b: &Built, m: &crate::mesh::Mesh) -> Result<Vec<u8>> 
     use crate::pattern::validate::num;
     let pr = &l.pattern.print;
     let top = m.bbox().1.z;
-    let mut heights: Vec<(f64, &str)> = std::iter::once((pr.adhesion_height, "adhesion_height"))
-        .chain(pr.pause_at.iter().map(|&h| (h, "pause_at")))
-        .collect();
-    heights.sort_by(|a, b| a.0.total_cmp(&b.0));
-    heights.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9);
+    let heights = crate::slice::ordered_pauses(pr.adhesion_height, &pr.pause_at);
     let n = heights.len();
     let mut pauses = Vec::with_capacity(n);
     for (i, &(h, key)) in heights.iter().enumerate() {

@@ -176,6 +176,17 @@ impl<'a> Writer<'a> {
         }
     }
 
+    /// `EXCLUDE_OBJECT_START` or `_END` (`what`) of the plan's object `k`.
+    fn object_line(&mut self, what: &str, plan: &Plan, k: u32) {
+        if !self.dry {
+            let _ = writeln!(
+                self.out,
+                "EXCLUDE_OBJECT_{what} NAME={}",
+                plan.objects[k as usize].name
+            );
+        }
+    }
+
     /// A move of the head to `to` at `speed`, for the estimate.
     fn plan(&mut self, to: DVec3, speed: f64, e_ratio: f64) {
         if let Some(pl) = &mut self.planner {
@@ -462,8 +473,7 @@ pub fn write(
     let top = plan.layers.last().map_or(0.0, |l| l.z);
     let end_z = (top + END_LIFT).min(p.max_height).max(top);
     w.line(fill_template(&p.end_gcode, m, p, end_z).trim_end());
-    let mass = w.filament * std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2) * m.density
-        / 1000.0;
+    let mass = filament_cm3(w.filament, p) * m.density;
     let out = Output {
         parts: Vec::new(),
         layers: plan.layers.len(),
@@ -521,7 +531,7 @@ impl Writer<'_> {
         if i <= 1 {
             self.line(&format!("M106 S{:.0}", fan / 100.0 * 255.0));
         }
-        let fil_area = std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2);
+        let fil_area = filament_area(p);
         let (h, flow) = (layer.height, layer.flow);
         // E per mm for a bead `w` wide
         let e_per_mm = |w: f64| bead_area(h, w) / fil_area * flow;
@@ -535,16 +545,10 @@ impl Writer<'_> {
             let path = &step.path;
             if step.object != open {
                 if let Some(k) = open {
-                    self.line(&format!(
-                        "EXCLUDE_OBJECT_END NAME={}",
-                        plan.objects[k as usize].name
-                    ));
+                    self.object_line("END", plan, k);
                 }
                 if let Some(k) = step.object {
-                    self.line(&format!(
-                        "EXCLUDE_OBJECT_START NAME={}",
-                        plan.objects[k as usize].name
-                    ));
+                    self.object_line("START", plan, k);
                     // a skipped object's last type is not the next one's
                     role = None;
                 }
@@ -568,10 +572,7 @@ impl Writer<'_> {
             }
         }
         if let Some(k) = open {
-            self.line(&format!(
-                "EXCLUDE_OBJECT_END NAME={}",
-                plan.objects[k as usize].name
-            ));
+            self.object_line("END", plan, k);
         }
         if let Some(k) = plan.pauses.iter().position(|x| x.after_layer == i) {
             let hz = plan.pauses[k].height;
@@ -656,6 +657,16 @@ fn duration_dhms(t: f64) -> String {
     out
 }
 
+/// The filament's cross-section, mm².
+fn filament_area(p: &Printer) -> f64 {
+    std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2)
+}
+
+/// The volume, cm³, of `mm` of filament.
+fn filament_cm3(mm: f64, p: &Printer) -> f64 {
+    mm * filament_area(p) / 1000.0
+}
+
 /// The header: what made the file, the pictures, then the estimates and
 /// the main settings under the names PrusaSlicer and Cura give them, so
 /// printer hosts and screens find them without knowing tessera.
@@ -669,7 +680,7 @@ fn header(plan: &Plan, o: &Output, s: &Settings, m: &Material, p: &Printer, titl
     for (w, ht, png) in &plan.thumbnails {
         h.push_str(&crate::export::thumbnail::block(png, *w, *ht));
     }
-    let volume = o.filament * std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2) / 1000.0;
+    let volume = filament_cm3(o.filament, p);
     let top = plan.layers.last().map_or(0.0, |l| l.z);
     let _ = writeln!(
         h,

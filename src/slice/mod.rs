@@ -138,11 +138,29 @@ pub fn pause_after(layers: &[Layer], h: f64) -> Option<usize> {
     layers.iter().rposition(|l| l.z <= h + 1e-6)
 }
 
+/// The pause at `adhesion` and those at `pause_at`, lowest first and each
+/// once (heights within 1 nm are one), with the key that asks for each:
+/// `adhesion_height` wins over a `pause_at` at the same height.
+pub fn ordered_pauses(adhesion: f64, pause_at: &[f64]) -> Vec<(f64, &'static str)> {
+    let mut heights: Vec<(f64, &'static str)> = std::iter::once((adhesion, "adhesion_height"))
+        .chain(pause_at.iter().map(|&h| (h, "pause_at")))
+        .collect();
+    heights.sort_by(|a, b| a.0.total_cmp(&b.0));
+    heights.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9);
+    heights
+}
+
 impl Settings {
     /// The heights the print pauses at: the adhesion height, then every
     /// `pause_at`.
     pub fn pause_heights(&self) -> impl Iterator<Item = f64> + '_ {
         std::iter::once(self.adhesion_height).chain(self.pause_at.iter().copied())
+    }
+
+    /// The heights the print pauses at, lowest first and each once, with
+    /// the key that asks for it (see [`ordered_pauses`]).
+    pub fn ordered_pauses(&self) -> Vec<(f64, &'static str)> {
+        ordered_pauses(self.adhesion_height, &self.pause_at)
     }
 
     /// The defaults, with the pattern's fabric settings (adhesion height,

@@ -83,7 +83,8 @@ pub struct Object {
     pub name: String,
     /// The centre of its outline, in model coordinates, mm.
     pub centre: DVec2,
-    /// Its convex hull, counter-clockwise, in model coordinates, mm.
+    /// A convex polygon of at most 16 sides that covers the tile (see
+    /// [`covering`]), counter-clockwise, in model coordinates, mm.
     pub outline: Vec<DVec2>,
 }
 
@@ -92,7 +93,7 @@ pub struct Object {
 const LABEL_SLACK: f64 = 0.5;
 
 /// The objects of `tiles` (each a tile's polygons, model coordinates).
-pub fn objects(tiles: &[Vec<Polygon>]) -> Vec<Object> {
+pub fn objects(tiles: &[&[Polygon]]) -> Vec<Object> {
     tiles
         .iter()
         .filter_map(|t| {
@@ -298,7 +299,7 @@ pub fn plan(
 /// at a time, each tile's marked.
 pub fn plan_labelled(
     mesh: &Mesh,
-    tiles: &[Vec<Polygon>],
+    tiles: &[&[Polygon]],
     s: &Settings,
     m: &Material,
     p: &Printer,
@@ -489,16 +490,8 @@ fn steps(
 /// height (the adhesion height and every `pause_at`).
 fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
     let top = sliced[sliced.len() - 1].z;
-    let mut heights: Vec<f64> = s.pause_heights().collect();
-    heights.sort_by(|a, b| a.total_cmp(b));
-    heights.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
     let mut pauses = Vec::new();
-    for &h in &heights {
-        let key = if h == s.adhesion_height {
-            "adhesion_height"
-        } else {
-            "pause_at"
-        };
+    for (h, key) in s.ordered_pauses() {
         if h >= top - 1e-9 {
             return Err(problem(
                 key,
@@ -921,15 +914,7 @@ mod tests {
     use crate::geom::poly::ring_from_mm;
 
     fn square(x: f64, y: f64, s: f64) -> Polygon {
-        Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(x, y),
-                DVec2::new(x + s, y),
-                DVec2::new(x + s, y + s),
-                DVec2::new(x, y + s),
-            ]),
-            holes: Vec::new(),
-        }
+        crate::check::shapes::rect(x, y, s, s)
     }
 
     /// A part is a tile's only inside the tile's outline, not anywhere in
@@ -938,7 +923,7 @@ mod tests {
     /// A path goes with the part it starts in.
     #[test]
     fn a_part_in_a_tile_s_bounds_but_off_its_outline_is_no_tile_s() {
-        let tri = objects(&[vec![Polygon {
+        let tri = objects(&[&[Polygon {
             outer: ring_from_mm(&[
                 DVec2::new(0.0, 0.0),
                 DVec2::new(10.0, 0.0),

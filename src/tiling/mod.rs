@@ -72,8 +72,8 @@ impl Layout {
 
     /// Each tile's own polygons (as placed, before any merging), in the
     /// layout's order: what the slicer labels as objects.
-    pub fn tile_polygons(&self) -> Vec<Vec<Polygon>> {
-        self.tiles.iter().map(|t| t.polygons.clone()).collect()
+    pub fn tile_polygons(&self) -> Vec<&[Polygon]> {
+        self.tiles.iter().map(|t| t.polygons.as_slice()).collect()
     }
 
     pub fn is_merged(&self) -> bool {
