@@ -15,7 +15,8 @@
 //! pattern file (TOML)
 //!    │  pattern/load        parse (serde, unknown keys refused) + pattern/validate/;
 //!    │                      problems located to file:line:column and rule;
-//!    │                      pattern/picture: the pictures image fields read
+//!    │                      pattern/picture: the pictures image fields read;
+//!    │                      pattern/piece: a DXF or SVG garment piece as the fabric
 //!    ▼                      pattern/spec/: every field's kind, range, default, help
 //! Pattern                   S + I (primitive), L (labels), R (rules), tiling, relief, print
 //!    │  grammar/            the rule stack top to bottom: grammar/rules/{replace,add,

@@ -382,6 +382,25 @@ pub fn variant(
             v.image = b.image.clone();
         }
     }
+    // and its garment piece, for a fabric that reads the same part of
+    // the same file
+    // at the same tolerance; read afresh otherwise
+    let same_tol = l.pattern.quality.tolerance == base.pattern.quality.tolerance;
+    let (f, b) = (&mut l.pattern.tiling.fabric, &base.pattern.tiling.fabric);
+    if f.shape.is_piece() {
+        if same_tol
+            && (f.shape, &f.file, &f.layer, &f.id, f.scale)
+                == (b.shape, &b.file, &b.layer, &b.id, b.scale)
+        {
+            f.piece = b.piece.clone();
+        } else {
+            let dir = std::path::Path::new(&base.source.file).parent();
+            let problems = load::read_files(&mut l.pattern, dir);
+            if !problems.is_empty() {
+                return Err(l.source.error(&problems, Some(&l.pattern)));
+            }
+        }
+    }
     Ok(l)
 }
 

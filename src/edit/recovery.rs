@@ -59,9 +59,9 @@ pub fn write(path: &Path, pattern: &Pattern) -> Result<()> {
 /// A recovery file's pattern, if there is a readable one.
 pub fn read(path: &Path) -> Option<std::result::Result<Pattern, String>> {
     let text = std::fs::read_to_string(path).ok()?;
-    // beside the pattern, so its pictures are where the pattern's are
+    // beside the pattern, so its pictures and pieces are where the pattern's are
     let read = crate::pattern::load::parse(&path.display().to_string(), &text).and_then(|mut l| {
-        let problems = crate::pattern::load::read_pictures(&mut l.pattern, path.parent());
+        let problems = crate::pattern::load::read_files(&mut l.pattern, path.parent());
         if problems.is_empty() {
             Ok(l.pattern)
         } else {

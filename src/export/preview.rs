@@ -359,8 +359,11 @@ fn render_all<'a>(
         affine,
     );
     if let Some(f) = frame {
-        let pts: Vec<DVec2> = f.outer.iter().map(|v| map(v.to_mm())).collect();
-        r.stroke(&pts);
+        // the outline and a garment piece's holes
+        for ring in f.rings() {
+            let pts: Vec<DVec2> = ring.iter().map(|v| map(v.to_mm())).collect();
+            r.stroke(&pts);
+        }
     }
     for path in paths {
         for w in path.windows(2) {

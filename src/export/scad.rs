@@ -323,8 +323,32 @@ fn fabric(out: &mut String, p: &Pattern) {
             let vs: Vec<DVec2> = crate::geom::points(f.vertices.as_deref());
             format!("polygon({})", pts(&vs))
         }
+        RegionShape::Dxf | RegionShape::Svg => {
+            // the piece as read: its outline, then each hole, one path each
+            let outer = f.outline_mm(p.quality.tolerance);
+            let mut all = outer.clone();
+            let mut paths = vec![(0..outer.len()).collect::<Vec<_>>()];
+            for h in f.holes_mm() {
+                paths.push((all.len()..all.len() + h.len()).collect());
+                all.extend_from_slice(h);
+            }
+            let paths: Vec<String> = paths.iter().map(|p| format!("{p:?}")).collect();
+            format!(
+                "polygon(points = {}, paths = [{}])",
+                pts(&all),
+                paths.join(", ")
+            )
+        }
     };
     let _ = writeln!(out, "module fabric() {body};");
+    let holes = f.holes_mm();
+    if !holes.is_empty() {
+        let each: Vec<String> = holes
+            .iter()
+            .map(|h| format!("polygon({});", pts(h)))
+            .collect();
+        let _ = writeln!(out, "module fabric_holes() {{ {} }}", each.join(" "));
+    }
 }
 
 /// Write the OpenSCAD program of a built design. `name` goes in the header.
@@ -544,6 +568,15 @@ fn solid(out: &mut String, layout: &crate::tiling::Layout, plan: &ReliefPlan) {
     let _ = writeln!(out, "union() {{");
     if let Some(base) = plan.base.filter(|_| base_t > 0.0) {
         match base.mode {
+            BaseMode::Region if !layout.fabric.holes_mm().is_empty() => {
+                // the offset closes in on the holes: they are cut again
+                let _ = writeln!(
+                    out,
+                    "  linear_extrude(height = {}) difference() {{ offset(r = {}, $fn = OFFSET_FN) fabric(); fabric_holes(); }}",
+                    n(base_t),
+                    n(BASE_MARGIN)
+                );
+            }
             BaseMode::Region => {
                 let _ = writeln!(
                     out,

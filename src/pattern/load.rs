@@ -198,22 +198,50 @@ pub fn parse(file: &str, text: &str) -> Result<Loaded> {
     Ok(Loaded { pattern, source })
 }
 
-/// Read the pictures of the pattern's image fields, each `file` relative
-/// to `dir` (the pattern's folder); a picture that cannot be read is a
-/// problem at its `file`. [`load`] does this; a pattern parsed from text
-/// alone has none, and its image fields read mid-grey.
-pub fn read_pictures(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> Vec<Problem> {
+/// Read the files the pattern names, each relative to `dir` (the
+/// pattern's folder): the pictures of its image fields, and a garment
+/// piece's outline for a DXF or SVG fabric. A file that cannot be read,
+/// or a piece with no closed outline, is a problem at its key. [`load`]
+/// does this; a pattern parsed from text alone has none: its image
+/// fields read mid-grey and a piece fabric cannot be tiled.
+pub fn read_files(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> Vec<Problem> {
     use crate::error::Key;
     use crate::pattern::sections::Field;
+    let at = |name: &str| match dir {
+        Some(d) if Path::new(name).is_relative() => d.join(name),
+        _ => Path::new(name).to_path_buf(),
+    };
     let mut problems = Vec::new();
+    let tol = pattern.quality.tolerance;
+    let f = &mut pattern.tiling.fabric;
+    if let (true, Some(name)) = (f.shape.is_piece(), f.file.as_deref()) {
+        use crate::pattern::piece::{self, Format};
+        use crate::pattern::rule::RegionShape;
+        let (format, select) = if f.shape == RegionShape::Dxf {
+            (Format::Dxf, f.layer.as_deref())
+        } else {
+            (Format::Svg, f.id.as_deref())
+        };
+        match piece::read(&at(name), format, select, f.scale, tol) {
+            Ok(o) => f.piece = piece::Piece::of(o),
+            Err(bad) => problems.push(
+                Problem::new(
+                    vec![
+                        Key::Field("tiling".into()),
+                        Key::Field("fabric".into()),
+                        Key::Field(bad.key.into()),
+                    ],
+                    bad.message,
+                )
+                .help(bad.help),
+            ),
+        }
+    }
     for (i, v) in pattern.tiling.vary.iter_mut().enumerate() {
         let (Field::Image, Some(name)) = (v.field, &v.file) else {
             continue;
         };
-        let path = match dir {
-            Some(d) if Path::new(name).is_relative() => d.join(name),
-            _ => Path::new(name).to_path_buf(),
-        };
+        let path = at(name);
         match crate::pattern::picture::Grey::read(&path) {
             Ok(g) => v.image = crate::pattern::picture::Picture::of(g),
             Err(e) => problems.push(
@@ -252,7 +280,7 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
             }
             let text = files::read_text(p)?;
             let mut l = parse(&p.display().to_string(), &text)?;
-            let problems = read_pictures(&mut l.pattern, p.parent());
+            let problems = read_files(&mut l.pattern, p.parent());
             if !problems.is_empty() {
                 return Err(l.source.error(&problems, Some(&l.pattern)));
             }

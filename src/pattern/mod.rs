@@ -6,11 +6,13 @@
 //! - [`sections`]: tiling, relief, print, quality;
 //! - [`load`]: reading with located errors, writing back;
 //! - [`validate`]: the checks serde cannot express;
-//! - [`picture`]: the pictures image fields read.
+//! - [`picture`]: the pictures image fields read;
+//! - [`piece`]: the garment pieces DXF and SVG fabrics read.
 
 pub mod keep;
 pub mod load;
 pub mod picture;
+pub mod piece;
 pub mod primitive;
 pub mod region;
 pub mod resolve;

@@ -36,6 +36,13 @@ impl Region {
                 let v = self.vertices.as_deref().unwrap_or(&[]);
                 point_in_polygon_mm(p, v)
             }
+            RegionShape::Dxf | RegionShape::Svg => self.piece.get().is_some_and(|o| {
+                point_in_ring_mm(p, &o.outer)
+                    && o.holes.iter().all(|h| {
+                        // a point on a hole's edge is on the fabric's edge
+                        !point_in_ring_mm(p, h) || on_ring_mm(p, h)
+                    })
+            }),
         }
     }
 
@@ -52,7 +59,9 @@ impl Region {
                     max: c + DVec2::splat(r),
                 }
             }
-            RegionShape::Polygon => BBox::from_points(self.outline_mm(0.01).iter()),
+            RegionShape::Polygon | RegionShape::Dxf | RegionShape::Svg => {
+                BBox::from_points(self.outline_mm(0.01).iter())
+            }
         }
     }
 
@@ -72,6 +81,11 @@ impl Region {
                     .collect()
             }
             RegionShape::Polygon => crate::geom::points(self.vertices.as_deref()),
+            RegionShape::Dxf | RegionShape::Svg => self
+                .piece
+                .get()
+                .map(|o| o.outer.clone())
+                .unwrap_or_default(),
         };
         if crate::geom::outline::signed_area(&pts) < 0.0 {
             pts.reverse();
@@ -79,11 +93,20 @@ impl Region {
         pts
     }
 
-    /// The region as a micrometre polygon.
+    /// The region as a micrometre polygon: a garment piece's with its
+    /// holes.
     pub fn polygon(&self, tol: f64) -> Polygon {
         Polygon {
             outer: ring_from_mm(&self.outline_mm(tol)),
-            holes: Vec::new(),
+            holes: self.holes_mm().iter().map(|h| ring_from_mm(h)).collect(),
+        }
+    }
+
+    /// A garment piece's holes, clockwise, mm; none for the other shapes.
+    pub fn holes_mm(&self) -> &[Vec<DVec2>] {
+        match self.piece.get() {
+            Some(o) if self.shape.is_piece() => &o.holes,
+            _ => &[],
         }
     }
 
@@ -94,24 +117,49 @@ impl Region {
                 let (_, r) = self.circle();
                 std::f64::consts::PI * r * r
             }
-            _ => crate::geom::outline::signed_area(&self.outline_mm(0.01)).abs(),
+            _ => {
+                crate::geom::outline::signed_area(&self.outline_mm(0.01)).abs()
+                    - self
+                        .holes_mm()
+                        .iter()
+                        .map(|h| crate::geom::outline::signed_area(h).abs())
+                        .sum::<f64>()
+            }
         }
     }
 }
 
 /// Even-odd point-in-polygon in mm; points on an edge count as inside.
 pub fn point_in_polygon_mm(p: DVec2, v: &[[f64; 2]]) -> bool {
+    point_in(p, v.len(), |i| DVec2::from(v[i]))
+}
+
+/// [`point_in_polygon_mm`] of a ring of points.
+pub fn point_in_ring_mm(p: DVec2, v: &[DVec2]) -> bool {
+    point_in(p, v.len(), |i| v[i])
+}
+
+/// True when `p` lies on an edge of the ring (within 1 nm).
+fn on_ring_mm(p: DVec2, v: &[DVec2]) -> bool {
     let n = v.len();
+    (0..n).any(|i| on_segment(p, v[i], v[(i + 1) % n]))
+}
+
+fn on_segment(p: DVec2, a: DVec2, b: DVec2) -> bool {
+    let ab = b - a;
+    let ap = p - a;
+    ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0)
+        && ap.dot(ab) >= 0.0
+        && ap.dot(ab) <= ab.length_squared()
+}
+
+/// Even-odd test of the `n`-gon whose vertex `i` is `at(i)`.
+fn point_in(p: DVec2, n: usize, at: impl Fn(usize) -> DVec2) -> bool {
     let mut inside = false;
     for i in 0..n {
-        let a = DVec2::from(v[i]);
-        let b = DVec2::from(v[(i + 1) % n]);
-        let ab = b - a;
-        let ap = p - a;
-        if ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0)
-            && ap.dot(ab) >= 0.0
-            && ap.dot(ab) <= ab.length_squared()
-        {
+        let a = at(i);
+        let b = at((i + 1) % n);
+        if on_segment(p, a, b) {
             return true;
         }
         if (a.y > p.y) != (b.y > p.y) {
@@ -134,12 +182,9 @@ mod tests {
         assert!(r.contains(DVec2::new(10.0, 5.0)));
         assert!(!r.contains(DVec2::new(10.1, 1.0)));
         let c = Region {
-            shape: RegionShape::Circle,
-            origin: None,
-            size: None,
             center: Some([1.0, 1.0]),
             radius: Some(2.0),
-            vertices: None,
+            ..Region::of_shape(RegionShape::Circle)
         };
         assert!(c.contains(DVec2::new(2.9, 1.0)));
         assert!(!c.contains(DVec2::new(2.5, 2.5)));

@@ -172,7 +172,8 @@ fn is_default_pivot(p: &Pivot) -> bool {
 }
 
 /// A region Ω in mm: a rectangle (`origin` = lower-left corner, `size`), a
-/// circle (`center`, `radius`) or a polygon (`vertices`).
+/// circle (`center`, `radius`) or a polygon (`vertices`); a fabric may
+/// also be a garment piece read from a DXF or SVG `file`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Region {
@@ -187,6 +188,23 @@ pub struct Region {
     pub radius: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vertices: Option<Vec<[f64; 2]>>,
+    /// A garment piece (`dxf`, `svg`): its file, relative to the
+    /// pattern's folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// A DXF piece: the layer that holds it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layer: Option<String>,
+    /// An SVG piece: the id of its path or group.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// A garment piece: mm per drawing unit (DXF) or per CSS pixel (SVG),
+    /// in place of the file's own units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
+    /// A garment piece: its outline as read when the pattern was loaded.
+    #[serde(skip)]
+    pub piece: crate::pattern::piece::Piece,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -195,17 +213,53 @@ pub enum RegionShape {
     Rect,
     Circle,
     Polygon,
+    /// The outline of a garment piece in a DXF file.
+    Dxf,
+    /// The outline of a piece in an SVG file.
+    Svg,
+}
+
+impl RegionShape {
+    /// The name the pattern file gives the shape.
+    pub fn name(self) -> &'static str {
+        match self {
+            RegionShape::Rect => "rect",
+            RegionShape::Circle => "circle",
+            RegionShape::Polygon => "polygon",
+            RegionShape::Dxf => "dxf",
+            RegionShape::Svg => "svg",
+        }
+    }
+
+    /// A garment piece read from a file.
+    pub fn is_piece(self) -> bool {
+        matches!(self, RegionShape::Dxf | RegionShape::Svg)
+    }
 }
 
 impl Region {
-    pub fn rect(origin: [f64; 2], size: [f64; 2]) -> Region {
+    /// A region of `shape` with none of its keys given.
+    pub fn of_shape(shape: RegionShape) -> Region {
         Region {
-            shape: RegionShape::Rect,
-            origin: Some(origin),
-            size: Some(size),
+            shape,
+            origin: None,
+            size: None,
             center: None,
             radius: None,
             vertices: None,
+            file: None,
+            layer: None,
+            id: None,
+            scale: None,
+            piece: Default::default(),
+        }
+    }
+
+    pub fn rect(origin: [f64; 2], size: [f64; 2]) -> Region {
+        Region {
+            origin: Some(origin),
+            size: Some(size),
+            ..Region::of_shape(RegionShape::Rect)
         }
     }
 }

@@ -157,10 +157,27 @@ fn base_plate(
     pieces: &[(Polygon, f64)],
 ) {
     let plate: Vec<Polygon> = match mode {
-        BaseMode::Region => clip::nest(clip::offset_rings(
-            std::slice::from_ref(&layout.fabric_polygon.outer),
-            BASE_MARGIN,
-        )),
+        BaseMode::Region => {
+            let grown = clip::nest(clip::offset_rings(
+                std::slice::from_ref(&layout.fabric_polygon.outer),
+                BASE_MARGIN,
+            ));
+            // a garment piece's holes go through the plate as they are
+            let holes: Vec<Polygon> = layout
+                .fabric_polygon
+                .holes
+                .iter()
+                .map(|h| Polygon {
+                    outer: rev(h),
+                    holes: Vec::new(),
+                })
+                .collect();
+            if holes.is_empty() {
+                grown
+            } else {
+                clip::difference(&grown, &holes)
+            }
+        }
         _ => {
             let hulls: Vec<Ring> = layout
                 .tiles

@@ -245,6 +245,17 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         )
         .help("check the screen regions and the targets of the rules"));
     }
+    if t.fabric.shape.is_piece() && t.fabric.piece.get().is_none() {
+        return Err(tiling_problem(
+            "fabric",
+            format!(
+                "the {} piece {} was not read",
+                t.fabric.shape.name(),
+                t.fabric.file.as_deref().unwrap_or("")
+            ),
+            "a garment piece is read from its file when the pattern is loaded from a file: load the pattern from its folder",
+        ));
+    }
     // the motif centred on its bounding box
     let c = IPoint::from_mm(motif.bbox.center());
     let base: Vec<Polygon> = motif
@@ -479,11 +490,12 @@ fn inside_region(r: &Region, poly: &Polygon, b: &BBox) -> bool {
     match r.shape {
         RegionShape::Rect => true,
         RegionShape::Circle => b.corners().iter().all(|c| r.contains(*c)),
-        RegionShape::Polygon => {
-            let ring = &poly.outer;
+        RegionShape::Polygon | RegionShape::Dxf | RegionShape::Svg => {
             b.corners().iter().all(|c| r.contains(*c))
-                && (0..ring.len()).all(|i| {
-                    !segment_enters_box(ring[i].to_mm(), ring[(i + 1) % ring.len()].to_mm(), b)
+                && poly.rings().all(|ring| {
+                    (0..ring.len()).all(|i| {
+                        !segment_enters_box(ring[i].to_mm(), ring[(i + 1) % ring.len()].to_mm(), b)
+                    })
                 })
         }
     }

@@ -80,12 +80,9 @@ mod tests {
     fn every_point_test_in_a_circle() {
         let p = pattern();
         let c = Region {
-            shape: RegionShape::Circle,
-            origin: None,
-            size: None,
             center: Some([0.0, 0.0]),
             radius: Some(7.1),
-            vertices: None,
+            ..Region::of_shape(RegionShape::Circle)
         };
         let mut m = row();
         // the first square's corners are 7.07 mm out: inside; the rest are not

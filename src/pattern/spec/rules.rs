@@ -277,7 +277,9 @@ fn screen(v: &mut Vec<Field>, x: &Screen) {
             num("region.center.1", 1.0, 0.1, -MM, MM, "0", "mm: Ω centre y"),
             num("region.radius", 1.0, 0.1, 0.01, MM, "10", "mm: Ω radius"),
         ]),
-        crate::pattern::rule::RegionShape::Polygon => {}
+        crate::pattern::rule::RegionShape::Polygon
+        | crate::pattern::rule::RegionShape::Dxf
+        | crate::pattern::rule::RegionShape::Svg => {}
     }
 }
 
@@ -449,12 +451,9 @@ fn new_screen(p: &Pattern) -> Rule {
         target: None,
         of_kind: None,
         region: r::Region {
-            shape: r::RegionShape::Circle,
-            origin: None,
-            size: None,
             center: Some(p.primitive.center.unwrap_or([0.0, 0.0])),
             radius: Some(size * 0.5),
-            vertices: None,
+            ..r::Region::of_shape(r::RegionShape::Circle)
         },
         test: r::ScreenTest::Centroid,
         invert: false,

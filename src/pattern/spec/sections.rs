@@ -159,7 +159,9 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
                 "mm: fabric height",
             ),
         ]),
-        crate::pattern::rule::RegionShape::Polygon => {}
+        crate::pattern::rule::RegionShape::Polygon
+        | crate::pattern::rule::RegionShape::Dxf
+        | crate::pattern::rule::RegionShape::Svg => {}
     }
     v
 }

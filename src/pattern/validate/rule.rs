@@ -40,7 +40,21 @@ impl Checker<'_> {
                 self.pivot(&base, &x.pivot);
             }
             Rule::Skew(x) => self.skew_rule(&base, x),
-            Rule::Screen(x) => self.region(&p(&base, "region"), &x.region),
+            Rule::Screen(x) => {
+                let at = p(&base, "region");
+                if x.region.shape.is_piece() {
+                    self.err(
+                        p(&at, "shape"),
+                        format!(
+                            "a screen's region cannot be a {} piece",
+                            x.region.shape.name()
+                        ),
+                        "shape = \"rect\", \"circle\" or \"polygon\"; garment pieces (dxf, svg) are fabrics, in [tiling.fabric]",
+                    );
+                } else {
+                    self.region(&at, &x.region);
+                }
+            }
             Rule::Bezier(x) => self.bezier_rule(&base, x),
         }
     }

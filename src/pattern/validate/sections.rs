@@ -11,11 +11,7 @@ use crate::pattern::spec::{MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM};
 
 impl Checker<'_> {
     pub(super) fn region(&mut self, base: &[Key], r: &Region) {
-        let name = match r.shape {
-            RegionShape::Rect => "rect",
-            RegionShape::Circle => "circle",
-            RegionShape::Polygon => "polygon",
-        };
+        let name = r.shape.name();
         let rect = r.shape == RegionShape::Rect;
         let circle = r.shape == RegionShape::Circle;
         let poly = r.shape == RegionShape::Polygon;
@@ -54,6 +50,38 @@ impl Checker<'_> {
             name,
             "shape = \"polygon\"",
         );
+        let piece = r.shape.is_piece();
+        self.not_for(
+            base,
+            "file",
+            r.file.is_some() && !piece,
+            name,
+            "shape = \"dxf\" or \"svg\"",
+        );
+        self.not_for(
+            base,
+            "layer",
+            r.layer.is_some() && r.shape != RegionShape::Dxf,
+            name,
+            "shape = \"dxf\" (an SVG piece is chosen by `id`)",
+        );
+        self.not_for(
+            base,
+            "id",
+            r.id.is_some() && r.shape != RegionShape::Svg,
+            name,
+            "shape = \"svg\" (a DXF piece is chosen by `layer`)",
+        );
+        self.not_for(
+            base,
+            "scale",
+            r.scale.is_some() && !piece,
+            name,
+            "shape = \"dxf\" or \"svg\"",
+        );
+        if let Some(k) = r.scale {
+            self.positive(p(base, "scale"), "scale", k, 1e4);
+        }
         if let Some(o) = &r.origin {
             self.point(p(base, "origin"), o);
         }
@@ -80,6 +108,22 @@ impl Checker<'_> {
                 ),
                 Some(v) => self.positive(p(base, "radius"), "radius", v, MAX_MM),
             },
+            RegionShape::Dxf | RegionShape::Svg => {
+                if r.file.as_deref().is_none_or(str::is_empty) {
+                    self.err(
+                        base.to_vec(),
+                        format!("a {name} fabric needs `file`"),
+                        format!(
+                            "file = \"piece.{name}\" (relative to the pattern's folder); optional {}",
+                            if r.shape == RegionShape::Dxf {
+                                "layer = \"…\", scale = <mm per drawing unit>"
+                            } else {
+                                "id = \"…\" (of a path or group), scale = <mm per CSS pixel>"
+                            }
+                        ),
+                    );
+                }
+            }
             RegionShape::Polygon => match &r.vertices {
                 Some(v) if v.len() >= 3 => self.outline(p(base, "vertices"), v, "the region"),
                 _ => self.err(
