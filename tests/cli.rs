@@ -152,6 +152,11 @@ fn fmt_round_trips() {
     // the pictures of image fields, which a pattern names relative to its
     // folder (fmt writes the path as it was)
     std::fs::copy(fixture("gradient.png"), dir.path().join("gradient.png")).unwrap();
+    // and the garment pieces' drawings
+    std::fs::create_dir(dir.path().join("pieces")).unwrap();
+    for p in ["yoke.dxf", "pocket.svg"] {
+        std::fs::copy(fixture("pieces").join(p), dir.path().join("pieces").join(p)).unwrap();
+    }
     let mut rewritten = 0;
     for f in std::fs::read_dir(fixture("")).unwrap() {
         let f = f.unwrap().path();

@@ -144,26 +144,9 @@ fn tessera_meshes_agree_with_the_openscad_references() {
     });
 }
 
-/// The openscad to use, or `None` when it is not installed and not
-/// required. `.ci/run` sets TESSERA_REQUIRE_OPENSCAD=1, so CI cannot skip.
-fn openscad(test: &str) -> Option<PathBuf> {
-    let found = tessera::export::openscad::find();
-    if found.is_none() {
-        assert!(
-            !common::required("TESSERA_REQUIRE_OPENSCAD"),
-            "TESSERA_REQUIRE_OPENSCAD=1 but openscad is not installed"
-        );
-        common::skipped(
-            test,
-            "openscad is not on PATH (install it to run the live check)",
-        );
-    }
-    found
-}
-
 #[test]
 fn the_references_re_render_from_their_scad() {
-    let Some(exe) = openscad("the_references_re_render_from_their_scad") else {
+    let Some(exe) = common::openscad("the_references_re_render_from_their_scad") else {
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
@@ -194,7 +177,7 @@ fn fixture(name: &str) -> PathBuf {
 
 #[test]
 fn crosscheck_agrees_on_a_fixture() {
-    if openscad("crosscheck_agrees_on_a_fixture").is_none() {
+    if common::openscad("crosscheck_agrees_on_a_fixture").is_none() {
         return;
     }
     let out = tessera()

@@ -41,6 +41,23 @@ pub fn have(cmd: &str, arg: &str, var: &str, test: &str, why: &str) -> bool {
     ok
 }
 
+/// The openscad to use, or `None` when it is not installed and not
+/// required. `.ci/run` sets TESSERA_REQUIRE_OPENSCAD=1, so CI cannot skip.
+pub fn openscad(test: &str) -> Option<PathBuf> {
+    let found = tessera::export::openscad::find();
+    if found.is_none() {
+        assert!(
+            !required("TESSERA_REQUIRE_OPENSCAD"),
+            "TESSERA_REQUIRE_OPENSCAD=1 but openscad is not installed"
+        );
+        skipped(
+            test,
+            "openscad is not on PATH (install it to run the live check)",
+        );
+    }
+    found
+}
+
 /// The `tessera` binary with a home of its own: `HOME`, the `XDG_*`
 /// folders and `TESSERA_STATE_DIR` point into the test target's scratch
 /// folder, and `TESSERA_PROFILES` is unset, so a user's own profiles and

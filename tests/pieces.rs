@@ -1,0 +1,481 @@
+//! Garment pieces as the fabric: a DXF yoke and an SVG pocket
+//! (`fixtures/pieces/`, drawn by scripts/garment-pieces.py) tiled, trimmed,
+//! sliced and shown, each count and area worked out by hand below.
+//!
+//! The yoke (yoke.dxf, drawn in cm, layer CUT), in mm: a 100 × 110
+//! rectangle from (20, 10) with a neckline, a half disc of radius 45
+//! about (70, 120), cut into its top edge; a button hole of radius 3
+//! about (45, 35); a dart, the triangle (80, 20) (100, 20) (90, 50).
+//!
+//! The pocket (pocket.svg, group pocket-piece), in mm: a 100 × 60
+//! rectangle from (10, 10), a 20 × 20 pocket opening from (70, 30), a
+//! button hole of radius 3 about (35, 35).
+//!
+//! Both are tiled with 8 mm squares (1 mm fillets) at a gap of 2: a
+//! 10 mm pitch. The whole tiles that fit the piece's bounding box are
+//! centred on it, so tile (i, j) covers [1 + 10 i, 9 + 10 i] ×
+//! [1 + 10 j, 9 + 10 j] from the box's lower left corner.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::tessera;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name)
+}
+
+/// `tessera info --json` of a pattern.
+fn info(pattern: &Path) -> serde_json::Value {
+    let out = tessera()
+        .args(["info", "--json"])
+        .arg(pattern)
+        .assert()
+        .success();
+    serde_json::from_slice(&out.get_output().stdout).unwrap()
+}
+
+/// A fixture's text with `from` replaced by `to` (which must be there),
+/// written to a folder of its own beside a copy of the pieces.
+fn variant(name: &str, edits: &[(&str, &str)]) -> (tempfile::TempDir, PathBuf) {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::create_dir(d.path().join("pieces")).unwrap();
+    for f in ["yoke.dxf", "pocket.svg"] {
+        std::fs::copy(fixture("pieces").join(f), d.path().join("pieces").join(f)).unwrap();
+    }
+    let mut text = std::fs::read_to_string(fixture(name)).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name} has no {from:?}");
+        text = text.replace(from, to);
+    }
+    let p = d.path().join(name);
+    std::fs::write(&p, text).unwrap();
+    (d, p)
+}
+
+/// The layout's bounding box, [x0, y0, x1, y1] mm.
+fn bbox(l: &serde_json::Value) -> Vec<f64> {
+    l["bbox"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// Replacements in a fixture's text.
+type Edits<'a> = &'a [(&'a str, &'a str)];
+
+fn close(got: f64, want: f64, tol: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= tol,
+        "{what}: {got} is not {want} ± {tol}"
+    );
+}
+
+/// One 8 mm square with 1 mm fillets, each quarter circle flattened at
+/// the 0.02 mm tolerance into 4 chords (2 acos(1 − 0.02) = 0.4006 rad a
+/// chord, π/2 / 0.4006 = 3.9 → 4): each corner keeps 4 × ½ sin(π/8) =
+/// 0.76537 of its 1 × 1 mm square, so the tile is 64 − 4 (1 − 0.76537)
+/// = 63.06147 mm².
+const TILE: f64 = 63.06147;
+
+/// Vertices rounded to the micrometre move a tile's area by up to about
+/// its perimeter (31 mm) × 0.5 µm: 0.016 mm².
+const ROUNDING: f64 = 0.016;
+
+/// The yoke's fabric: 100 × 110 = 11 000 mm², less the neckline, the
+/// button hole and the dart (½ × 20 × 30 = 300). The neckline's half
+/// circle is drawn in cm: a half turn of radius 4.5 at 0.002 cm takes
+/// π / (2 acos(1 − 0.002/4.5)) = 52.7 → 53 chords, which cut off
+/// 53 × ½ × 45² sin(π/53) = 3179.000 mm² (the true half disc is
+/// 3180.863). The hole: 0.3 cm at 0.002 cm, 2π / 0.2311 = 27.2 → 28
+/// chords, 28 × ½ × 3² sin(2π/28) = 28.038 mm². 11 000 − 3179.000 −
+/// 28.038 − 300 = 7492.962 mm².
+///
+/// Whole tiles (the fixture): the 10 × 11 tiles of the box, less
+/// - those the neckline reaches into: a tile is touched when its corner
+///   nearest (70, 120) is within 45. By rows from the top, the nearest
+///   corners lie 1, 11, 21, 31 and 41 mm below the neckline's centre
+///   line, and 41, 31, 21, 11 and 1 mm off its centre sideways for the
+///   tiles from the edge in: row 1 (41, 1) is 41.0 in, all 10; row 2
+///   (41, 11) 42.4, all 10; row 3 (41, 21) 46.1 out but (31, 21) 37.4 in,
+///   8; row 4 (31, 31) 43.8, 8; row 5 (21, 41) 46.1 out, (11, 41) 42.4
+///   in, 4; row 6 is 51 mm down. 40 in all.
+/// - the tile round the button hole (its centre is the tile's): 1;
+/// - those the dart crosses: tiles 6 and 7 of rows 2 to 4 from the
+///   bottom (the dart spans x 80 + (y − 20)/3 to 100 − (y − 20)/3 and the
+///   tiles x 81–89 and 91–99: at y = 41, the top row's bottom, it still
+///   spans 87–93): 6.
+///
+/// 110 − 40 − 1 − 6 = 63 tiles, 63 × 63.06147 = 3972.87 mm².
+#[test]
+fn a_dxf_yoke_holds_the_whole_tiles_worked_out_by_hand() {
+    let v = info(&fixture("piece-yoke.toml"));
+    let l = &v["layout"];
+    assert_eq!(l["tiles"], 63, "{l}");
+    assert_eq!(l["clipped_tiles"], 0);
+    close(
+        l["fabric_area"].as_f64().unwrap(),
+        7492.962,
+        0.002,
+        "fabric area",
+    );
+    close(
+        l["covered_area"].as_f64().unwrap(),
+        63.0 * TILE,
+        63.0 * ROUNDING,
+        "covered area",
+    );
+    // the box, from the file's centimetres: 100 × 110 mm from (20, 10)
+    // holds the tiles from (21, 11); the highest whole ones are the two
+    // outer tiles of the third row from the top (y 91–99)
+    assert_eq!(bbox(l), [21.0, 11.0, 119.0, 99.0]);
+}
+
+/// Clipped tiles: all 110 of the box but those wholly inside the
+/// neckline (or a hole, which none is: the button hole is 6 mm across,
+/// the dart narrower than 8 mm above y = 31). A tile is inside when its
+/// corner farthest from (70, 120) is within 45. By rows from the top the
+/// farthest corners lie 9, 19, 29 and 39 mm down; the tiles' farthest
+/// sideways are 49, 39, 29, 19 and 9 mm off the centre: row 1
+/// (39, 9) 40.0 in, (49, 9) out: 8; row 2 (39, 19) 43.4: 8; row 3
+/// (29, 29) 41.0, (39, 29) 48.6 out: 6; row 4 (19, 39) 43.4, (29, 39)
+/// 48.6 out: 4; row 5 is 49 down. 110 − 26 = 84 tiles.
+#[test]
+fn a_dxf_yoke_clipped_keeps_every_tile_the_neckline_does_not_swallow() {
+    let (_d, p) = variant(
+        "piece-yoke.toml",
+        &[("trim = \"whole\"", "trim = \"clip\"")],
+    );
+    let l = &info(&p)["layout"];
+    assert_eq!(l["tiles"], 84, "{l}");
+    // clipped: those the neckline, the hole or the dart reach into and
+    // do not swallow: 40 − 26 of the neckline, 1 of the hole, 6 of the
+    // dart
+    assert_eq!(l["clipped_tiles"], 14 + 1 + 6, "{l}");
+}
+
+/// The pocket with clipped tiles (the fixture): the 10 × 6 tiles of the
+/// box less the 4 inside the pocket opening (x 61–79, y 21–39 from the
+/// box's corner, within its 60–80 × 20–40) is 56; the button hole
+/// (radius 3 about the middle of tile (2, 2)) clips one. Their area:
+/// 56 × 63.06147 = 3531.442, less the hole, π 3² = 28.274 (usvg draws
+/// the circle as four cubic Béziers, flattened within 0.02 mm: the
+/// flattened hole is at most ⅔ × 0.02 × its 18.85 mm perimeter = 0.25
+/// mm² smaller), 3503.168 mm². The fabric: 6000 − 400 − 28.274 =
+/// 5571.726 mm², the same 0.25 mm² larger at most.
+#[test]
+fn an_svg_pocket_clips_its_tiles_at_the_opening_and_the_button_hole() {
+    let l = &info(&fixture("piece-pocket.toml"))["layout"];
+    assert_eq!(l["tiles"], 56, "{l}");
+    assert_eq!(l["clipped_tiles"], 1);
+    assert_eq!(l["holes"], 1, "the clipped tile has the button hole in it");
+    let fabric = l["fabric_area"].as_f64().unwrap();
+    assert!(
+        (5571.726..=5571.726 + 0.25).contains(&fabric),
+        "fabric area {fabric}"
+    );
+    let covered = l["covered_area"].as_f64().unwrap();
+    close(
+        covered,
+        3503.168 + 0.125,
+        0.125 + 56.0 * ROUNDING,
+        "covered area",
+    );
+    // the page is 80 mm tall, the group 10 mm in and down: the piece
+    // stands from (10, 10) to (110, 70) with y up
+    assert_eq!(bbox(l), [11.0, 11.0, 109.0, 69.0]);
+}
+
+/// Whole tiles in the pocket: 60 − 4 − 1 = 55, none clipped.
+#[test]
+fn an_svg_pocket_with_whole_tiles_leaves_out_the_button_hole_s() {
+    let (_d, p) = variant(
+        "piece-pocket.toml",
+        &[("trim = \"clip\"", "trim = \"whole\"")],
+    );
+    let l = &info(&p)["layout"];
+    assert_eq!(l["tiles"], 55, "{l}");
+    assert_eq!(l["clipped_tiles"], 0);
+    close(
+        l["covered_area"].as_f64().unwrap(),
+        55.0 * TILE,
+        55.0 * ROUNDING,
+        "covered area",
+    );
+}
+
+/// `scale` takes the place of the file's units: the yoke at 5 mm per
+/// drawing unit (its cm drawn half size) is a quarter of the area, and
+/// the pocket at 0.1323 mm per CSS pixel (half of 25.4/96) too.
+#[test]
+fn scale_overrides_the_file_s_units() {
+    let (_d, p) = variant(
+        "piece-yoke.toml",
+        &[
+            ("layer = \"CUT\"", "layer = \"CUT\"\nscale = 5.0"),
+            ("size = 8.0", "size = 3.0"),
+            ("gap = 2.0", "gap = 1.0"),
+        ],
+    );
+    let l = &info(&p)["layout"];
+    // the same chords: the tolerance is taken to drawing units
+    close(
+        l["fabric_area"].as_f64().unwrap(),
+        7492.962 / 4.0,
+        0.5,
+        "fabric area",
+    );
+    let (_d, p) = variant(
+        "piece-pocket.toml",
+        &[(
+            "id = \"pocket-piece\"",
+            "id = \"pocket-piece\"\nscale = 0.1322917",
+        )],
+    );
+    let l = &info(&p)["layout"];
+    close(
+        l["fabric_area"].as_f64().unwrap(),
+        5571.8 / 4.0,
+        0.2,
+        "fabric area",
+    );
+}
+
+/// Located errors, each at the key that chose the piece, exit 2, with
+/// what the file holds in the help.
+#[test]
+fn a_file_with_no_single_closed_outline_is_a_located_error() {
+    let cases: [(&str, Edits, &[&str]); 6] = [
+        // the NOTES square beside the yoke is a second piece
+        (
+            "piece-yoke.toml",
+            &[("layer = \"CUT\"\n", "")],
+            &[
+                "yoke.dxf holds more than one piece",
+                "[at tiling.fabric.file]",
+                "in the file: CUT, GRAIN, NOTES",
+            ],
+        ),
+        // the grain line is open
+        (
+            "piece-yoke.toml",
+            &[("layer = \"CUT\"", "layer = \"GRAIN\"")],
+            &[
+                "yoke.dxf, layer \"GRAIN\", holds no closed outline (one open line or curve",
+                "[at tiling.fabric.layer]",
+            ],
+        ),
+        (
+            "piece-yoke.toml",
+            &[("layer = \"CUT\"", "layer = \"LINING\"")],
+            &[
+                "has no entities on the layer \"LINING\"",
+                "help: its layers: CUT, GRAIN, NOTES",
+            ],
+        ),
+        // the facing beside the pocket is a second piece
+        (
+            "piece-pocket.toml",
+            &[("id = \"pocket-piece\"\n", "")],
+            &[
+                "pocket.svg holds more than one piece",
+                "in the file: pocket-piece, pocket-outline",
+            ],
+        ),
+        (
+            "piece-pocket.toml",
+            &[("id = \"pocket-piece\"", "id = \"grain-line\"")],
+            &[
+                "element \"grain-line\", holds no closed outline",
+                "[at tiling.fabric.id]",
+            ],
+        ),
+        (
+            "piece-pocket.toml",
+            &[("pieces/pocket.svg", "pieces/sleeve.svg")],
+            &[
+                "cannot read the SVG file",
+                "sleeve.svg",
+                "[at tiling.fabric.file]",
+            ],
+        ),
+    ];
+    for (name, edits, want) in cases {
+        let (_d, p) = variant(name, edits);
+        let out = tessera().arg("info").arg(&p).assert().code(2);
+        let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+        assert!(err.contains(&format!("{}:", p.display())), "{err}");
+        for w in want {
+            assert!(err.contains(w), "{name} {edits:?}: no {w:?} in\n{err}");
+        }
+    }
+    // the file's line: `layer` is line 23 of the yoke's pattern
+    let (_d, p) = variant(
+        "piece-yoke.toml",
+        &[("layer = \"CUT\"", "layer = \"LINING\"")],
+    );
+    let out = tessera().arg("check").arg(&p).assert().code(2);
+    let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    let line = std::fs::read_to_string(&p)
+        .unwrap()
+        .lines()
+        .position(|l| l.starts_with("layer ="))
+        .unwrap()
+        + 1;
+    assert!(err.contains(&format!("{}:{line}:", p.display())), "{err}");
+}
+
+/// The keys of a piece belong to pieces, and pieces to fabrics.
+#[test]
+fn piece_keys_are_checked_where_they_are_given() {
+    let cases: [(&str, Edits, &str); 4] = [
+        (
+            "piece-yoke.toml",
+            &[("layer = \"CUT\"", "id = \"CUT\"")],
+            "`id` does not apply to a dxf",
+        ),
+        (
+            "piece-pocket.toml",
+            &[("id = \"pocket-piece\"", "layer = \"pocket-piece\"")],
+            "`layer` does not apply to a svg",
+        ),
+        (
+            "piece-pocket.toml",
+            &[("file = \"pieces/pocket.svg\"\n", "")],
+            "a svg fabric needs `file`",
+        ),
+        (
+            "piece-yoke.toml",
+            &[("layer = \"CUT\"", "layer = \"CUT\"\nscale = -1.0")],
+            "scale must be greater than 0",
+        ),
+    ];
+    for (name, edits, want) in cases {
+        let (_d, p) = variant(name, edits);
+        let out = tessera().arg("info").arg(&p).assert().code(2);
+        let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+        assert!(err.contains(want), "{edits:?}: no {want:?} in\n{err}");
+    }
+    // a screen's region is no garment piece
+    let (_d, p) = variant(
+        "piece-pocket.toml",
+        &[(
+            "[tiling]",
+            "[[rules]]\nrule = \"screen\"\nregion = { shape = \"svg\", file = \"pieces/pocket.svg\" }\n\n[tiling]",
+        )],
+    );
+    let out = tessera().arg("info").arg(&p).assert().code(2);
+    let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    assert!(
+        err.contains("a screen's region cannot be a svg piece"),
+        "{err}"
+    );
+}
+
+/// Each piece slices end to end: one pause at the adhesion height, and
+/// with the Klipper profile one object per tile, every one started.
+#[test]
+fn each_piece_slices_with_its_pause_and_its_tiles_labelled() {
+    for (name, tiles) in [("piece-yoke.toml", 63), ("piece-pocket.toml", 56)] {
+        let d = tempfile::tempdir().unwrap();
+        let g = d.path().join("out.gcode");
+        tessera()
+            .args(["slice", "--printer", "klipper"])
+            .arg(fixture(name))
+            .arg("-o")
+            .arg(&g)
+            .assert()
+            .success();
+        let text = std::fs::read_to_string(&g).unwrap();
+        assert_eq!(text.matches("\nPAUSE").count(), 1, "{name}");
+        assert_eq!(
+            text.matches("EXCLUDE_OBJECT_DEFINE NAME=tile_").count(),
+            tiles,
+            "{name}"
+        );
+        let started: std::collections::HashSet<&str> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("EXCLUDE_OBJECT_START NAME="))
+            .collect();
+        assert_eq!(started.len(), tiles, "{name}: every tile prints");
+    }
+}
+
+/// The editor's preview draws the piece's outline with its holes: in the
+/// pocket, at the opening's left edge (x = 70, between the tiles at
+/// 61–69 and the opening's missing ones), halfway up it (y = 40), there
+/// are dots; a hair to the right, inside the opening, there are none.
+#[test]
+fn the_editor_shows_the_piece_s_outline_and_holes() {
+    use tessera::edit::app::App;
+    use tessera::export::preview::{Options, Style};
+    use tessera::geom::poly::BBox;
+    let l = tessera::pattern::load::load(Some(&fixture("piece-pocket.toml"))).unwrap();
+    let a = App::new(l.pattern, None, None).unwrap();
+    // 0.5 mm a dot: 200 dots across, 120 up, as 100 × 30 cells
+    let view = BBox {
+        min: glam::DVec2::new(10.0, 10.0),
+        max: glam::DVec2::new(110.0, 70.0),
+    };
+    let o = Options {
+        style: Style::Braille,
+        cols: 100,
+        rows: 30,
+    };
+    let lines = a.preview_lines(false, view, &[], o);
+    assert_eq!(lines.len(), 30);
+    // the dot at (x, y) mm: column 2 per cell, row 4 per cell, from the top
+    let dot = |x: f64, y: f64| {
+        let (dx, dy) = (((x - 10.0) * 2.0) as usize, ((70.0 - y) * 2.0) as usize);
+        let cell = lines[dy / 4].chars().nth(dx / 2).unwrap() as u32 - 0x2800;
+        const BIT: [[u32; 4]; 2] = [[0x01, 0x02, 0x04, 0x40], [0x08, 0x10, 0x20, 0x80]];
+        cell & BIT[dx % 2][dy % 4] != 0
+    };
+    assert!(
+        dot(70.0, 40.0) || dot(69.8, 40.0),
+        "the opening's left edge"
+    );
+    assert!(
+        dot(90.0, 40.0) || dot(89.8, 40.0),
+        "the opening's right edge"
+    );
+    assert!(!dot(75.0, 40.0) && !dot(85.0, 40.0), "inside the opening");
+    // the outer edge, at the left
+    assert!(dot(10.0, 40.0) || dot(10.3, 40.0), "the piece's edge");
+}
+
+/// OpenSCAD/CGAL builds the same yoke, plate and holes included, from the
+/// program tessera writes: `crosscheck` agrees on every metric.
+#[test]
+fn openscad_rebuilds_the_yoke_with_its_holes() {
+    if common::openscad("openscad_rebuilds_the_yoke_with_its_holes").is_none() {
+        return;
+    }
+    let out = tessera()
+        .arg("crosscheck")
+        .arg(fixture("piece-yoke.toml"))
+        .assert()
+        .code(0);
+    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
+    assert!(
+        text.contains("agree: every metric within its tolerance"),
+        "{text}"
+    );
+    // the program has the piece's holes, and cuts them out of the plate
+    let d = tempfile::tempdir().unwrap();
+    let scad = d.path().join("yoke.scad");
+    tessera()
+        .args(["export", "--format", "scad", "-o"])
+        .arg(&scad)
+        .arg(fixture("piece-yoke.toml"))
+        .assert()
+        .success();
+    let scad = std::fs::read_to_string(scad).unwrap();
+    assert!(scad.contains("module fabric_holes() { polygon("), "{scad}");
+    assert!(scad.contains("fabric(); fabric_holes(); }"), "{scad}");
+}
