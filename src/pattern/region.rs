@@ -59,9 +59,12 @@ impl Region {
                     max: c + DVec2::splat(r),
                 }
             }
-            RegionShape::Polygon | RegionShape::Dxf | RegionShape::Svg => {
-                BBox::from_points(self.outline_mm(0.01).iter())
-            }
+            RegionShape::Polygon => BBox::from_points(self.outline_mm(0.01).iter()),
+            // a piece's outline may have thousands of points: not copied
+            RegionShape::Dxf | RegionShape::Svg => match self.piece.get() {
+                Some(o) => BBox::from_points(o.outer.iter()),
+                None => BBox::EMPTY,
+            },
         }
     }
 
