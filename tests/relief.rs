@@ -62,10 +62,18 @@ fn every_fixture_extrudes_to_area_times_height() {
         }
         let (m, area) = solid(&l);
         closed(&m, &f.display().to_string());
-        let v = m.volume();
+        // a base plate under the tiles (the yoke's) adds its own volume:
+        // its section, cut from the mesh halfway up it, times its thickness
+        let t = l.pattern.relief.resolve().unwrap().base_thickness();
+        let plate = if t > 0.0 {
+            tessera::mesh::section::section(&m, t * 0.5).area_mm2() * t
+        } else {
+            0.0
+        };
+        let v = m.volume() - plate;
         assert!(
             (v - area * h).abs() <= 1e-6 * area * h,
-            "{}: volume {v} vs area × h {}",
+            "{}: volume {v} (the plate's {plate} left out) vs area × h {}",
             f.display(),
             area * h
         );

@@ -261,6 +261,49 @@ pub fn convex_hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
     lower
 }
 
+/// Even-odd point-in-polygon in mm; points on an edge count as inside.
+pub fn point_in_vertices(p: DVec2, v: &[[f64; 2]]) -> bool {
+    point_in(p, v.len(), |i| DVec2::from(v[i]))
+}
+
+/// [`point_in_vertices`] of a ring of points.
+pub fn point_in_ring(p: DVec2, v: &[DVec2]) -> bool {
+    point_in(p, v.len(), |i| v[i])
+}
+
+/// True when `p` lies on an edge of the ring (within 1 nm).
+pub fn on_ring(p: DVec2, v: &[DVec2]) -> bool {
+    let n = v.len();
+    (0..n).any(|i| on_segment(p, v[i], v[(i + 1) % n]))
+}
+
+fn on_segment(p: DVec2, a: DVec2, b: DVec2) -> bool {
+    let ab = b - a;
+    let ap = p - a;
+    ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0)
+        && ap.dot(ab) >= 0.0
+        && ap.dot(ab) <= ab.length_squared()
+}
+
+/// Even-odd test of the `n`-gon whose vertex `i` is `at(i)`.
+fn point_in(p: DVec2, n: usize, at: impl Fn(usize) -> DVec2) -> bool {
+    let mut inside = false;
+    for i in 0..n {
+        let a = at(i);
+        let b = at((i + 1) % n);
+        if on_segment(p, a, b) {
+            return true;
+        }
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

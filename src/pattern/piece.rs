@@ -20,7 +20,7 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
-use crate::geom::outline::{arc_steps, signed_area};
+use crate::geom::outline::{arc_steps, point_in_ring, signed_area};
 
 /// A piece in mm: its outline counter-clockwise, its holes clockwise.
 #[derive(Clone, Debug, PartialEq)]
@@ -166,9 +166,7 @@ fn classify(found: Found, what: &str, key: &'static str) -> Result<Outline, Bad>
     }
     let mut holes: Vec<Vec<DVec2>> = Vec::new();
     for (_, mut l) in it {
-        let inside = l
-            .iter()
-            .all(|q| super::region::point_in_ring_mm(*q, &outer));
+        let inside = l.iter().all(|q| point_in_ring(*q, &outer));
         if !inside {
             return Err(Bad {
                 key,
@@ -182,10 +180,7 @@ fn classify(found: Found, what: &str, key: &'static str) -> Result<Outline, Bad>
                 ),
             });
         }
-        if holes
-            .iter()
-            .any(|h| super::region::point_in_ring_mm(l[0], h))
-        {
+        if holes.iter().any(|h| point_in_ring(l[0], h)) {
             return Err(Bad {
                 key,
                 message: format!(

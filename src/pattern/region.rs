@@ -4,7 +4,7 @@
 use glam::DVec2;
 
 use super::rule::{Region, RegionShape};
-use crate::geom::outline::arc_steps;
+use crate::geom::outline::{arc_steps, on_ring, point_in_ring};
 use crate::geom::poly::{BBox, Polygon, ring_from_mm};
 
 impl Region {
@@ -34,13 +34,13 @@ impl Region {
             }
             RegionShape::Polygon => {
                 let v = self.vertices.as_deref().unwrap_or(&[]);
-                point_in_polygon_mm(p, v)
+                crate::geom::outline::point_in_vertices(p, v)
             }
             RegionShape::Dxf | RegionShape::Svg => self.piece.get().is_some_and(|o| {
-                point_in_ring_mm(p, &o.outer)
+                point_in_ring(p, &o.outer)
                     && o.holes.iter().all(|h| {
                         // a point on a hole's edge is on the fabric's edge
-                        !point_in_ring_mm(p, h) || on_ring_mm(p, h)
+                        !point_in_ring(p, h) || on_ring(p, h)
                     })
             }),
         }
@@ -130,49 +130,6 @@ impl Region {
             }
         }
     }
-}
-
-/// Even-odd point-in-polygon in mm; points on an edge count as inside.
-pub fn point_in_polygon_mm(p: DVec2, v: &[[f64; 2]]) -> bool {
-    point_in(p, v.len(), |i| DVec2::from(v[i]))
-}
-
-/// [`point_in_polygon_mm`] of a ring of points.
-pub fn point_in_ring_mm(p: DVec2, v: &[DVec2]) -> bool {
-    point_in(p, v.len(), |i| v[i])
-}
-
-/// True when `p` lies on an edge of the ring (within 1 nm).
-fn on_ring_mm(p: DVec2, v: &[DVec2]) -> bool {
-    let n = v.len();
-    (0..n).any(|i| on_segment(p, v[i], v[(i + 1) % n]))
-}
-
-fn on_segment(p: DVec2, a: DVec2, b: DVec2) -> bool {
-    let ab = b - a;
-    let ap = p - a;
-    ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0)
-        && ap.dot(ab) >= 0.0
-        && ap.dot(ab) <= ab.length_squared()
-}
-
-/// Even-odd test of the `n`-gon whose vertex `i` is `at(i)`.
-fn point_in(p: DVec2, n: usize, at: impl Fn(usize) -> DVec2) -> bool {
-    let mut inside = false;
-    for i in 0..n {
-        let a = at(i);
-        let b = at((i + 1) % n);
-        if on_segment(p, a, b) {
-            return true;
-        }
-        if (a.y > p.y) != (b.y > p.y) {
-            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-            if p.x < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
 }
 
 #[cfg(test)]
