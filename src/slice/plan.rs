@@ -84,7 +84,7 @@ pub struct Object {
     /// The centre of its outline, in model coordinates, mm.
     pub centre: DVec2,
     /// A convex polygon of at most 16 sides that covers the tile (see
-    /// [`covering`]), counter-clockwise, in model coordinates, mm.
+    /// `covering`), counter-clockwise, in model coordinates, mm.
     pub outline: Vec<DVec2>,
 }
 
