@@ -250,7 +250,16 @@ fn scale_overrides_the_file_s_units() {
 /// what the file holds in the help.
 #[test]
 fn a_file_with_no_single_closed_outline_is_a_located_error() {
-    let cases: [(&str, Edits, &[&str]); 6] = [
+    let cases: [(&str, Edits, &[&str]); 7] = [
+        // metres taken for centimetres: the yoke 12 m from the origin
+        (
+            "piece-yoke.toml",
+            &[("layer = \"CUT\"", "layer = \"CUT\"\nscale = 1000.0")],
+            &[
+                "reaches 12000 mm from the origin, beyond the 10000 mm a fabric may span",
+                "[at tiling.fabric.scale]",
+            ],
+        ),
         // the NOTES square beside the yoke is a second piece
         (
             "piece-yoke.toml",

@@ -121,7 +121,26 @@ pub fn read(
         (Format::Svg, Some(i)) => (format!("{name}, element {i:?},"), "id"),
         _ => (name.clone(), "file"),
     };
-    classify(found, &what, key)
+    let o = classify(found, &what, key)?;
+    // a piece as large as the largest fabric the other shapes allow, and
+    // no further from the origin: a wrong unit shows here, not later as
+    // a tile count or an overflow
+    let max = crate::pattern::spec::MAX_MM;
+    let far = o
+        .outer
+        .iter()
+        .map(|q| q.abs().max_element())
+        .fold(0.0, f64::max);
+    if far.is_nan() || far > max {
+        return Err(Bad {
+            key: if scale.is_some() { "scale" } else { key },
+            message: format!(
+                "{what} reaches {far:.0} mm from the origin, beyond the {max:.0} mm a fabric may span"
+            ),
+            help: "check the drawing's units ($INSUNITS for DXF, width and height in mm for SVG), or give `scale = <mm per unit>`".into(),
+        });
+    }
+    Ok(o)
 }
 
 /// The outline and holes of the loops found: the largest loop is the
