@@ -222,7 +222,8 @@ pub fn read_files(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> 
         } else {
             (Format::Svg, f.id.as_deref())
         };
-        match piece::read(&at(name), format, select, f.scale, tol) {
+        let max = crate::pattern::spec::MAX_MM;
+        match piece::read(&at(name), format, select, f.scale, tol, max) {
             Ok(o) => f.piece = piece::Piece::of(o),
             Err(bad) => problems.push(
                 Problem::new(

@@ -98,13 +98,15 @@ struct Found {
 }
 
 /// Read the piece of `path`: of its layer (DXF) or element (SVG) `select`
-/// when given, at `scale` mm per unit when given, curves within `tol` mm.
+/// when given, at `scale` mm per unit when given, curves within `tol` mm;
+/// a piece that reaches further than `max` mm from the origin is refused.
 pub fn read(
     path: &Path,
     format: Format,
     select: Option<&str>,
     scale: Option<f64>,
     tol: f64,
+    max: f64,
 ) -> Result<Outline, Bad> {
     let name = path.display().to_string();
     let tol = if tol.is_finite() && tol > 0.0 {
@@ -125,7 +127,6 @@ pub fn read(
     // a piece as large as the largest fabric the other shapes allow, and
     // no further from the origin: a wrong unit shows here, not later as
     // a tile count or an overflow
-    let max = crate::pattern::spec::MAX_MM;
     let far = o
         .outer
         .iter()
