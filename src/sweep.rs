@@ -383,8 +383,7 @@ pub fn variant(
         }
     }
     // and its garment piece, for a fabric that reads the same part of
-    // the same file
-    // at the same tolerance; read afresh otherwise
+    // the same file at the same tolerance; read afresh otherwise
     let same_tol = l.pattern.quality.tolerance == base.pattern.quality.tolerance;
     let (f, b) = (&mut l.pattern.tiling.fabric, &base.pattern.tiling.fabric);
     if f.shape.is_piece() {

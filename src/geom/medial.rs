@@ -19,6 +19,7 @@
 use boostvoronoi::{Builder, SourceCategory};
 use glam::DVec2;
 
+use super::outline::segment_distance;
 use super::poly::Polygon;
 
 /// An edge of the axis: its end vertices and its samples with radii.
@@ -35,17 +36,6 @@ pub struct Branch {
     pub pts: Vec<DVec2>,
     pub r: Vec<f64>,
     pub closed: bool,
-}
-
-/// The distance from `p` to the segment `a`–`b`.
-fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let d = b - a;
-    let l2 = d.length_squared();
-    if l2 == 0.0 {
-        return p.distance(a);
-    }
-    let t = ((p - a).dot(d) / l2).clamp(0.0, 1.0);
-    p.distance(a + d * t)
 }
 
 /// A Voronoi site: a segment, or one of its end points.

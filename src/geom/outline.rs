@@ -261,6 +261,17 @@ pub fn convex_hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
     lower
 }
 
+/// The distance from `p` to the segment `a`–`b`.
+pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let d = b - a;
+    let l2 = d.length_squared();
+    if l2 == 0.0 {
+        return p.distance(a);
+    }
+    let t = ((p - a).dot(d) / l2).clamp(0.0, 1.0);
+    p.distance(a + d * t)
+}
+
 /// Even-odd point-in-polygon in mm; points on an edge count as inside.
 pub fn point_in_vertices(p: DVec2, v: &[[f64; 2]]) -> bool {
     point_in(p, v.len(), |i| DVec2::from(v[i]))

@@ -97,6 +97,18 @@ struct Found {
     names: Vec<String>,
 }
 
+impl Found {
+    /// What a reader found: its `loops`, and the `open` polylines joined
+    /// into loops where their ends meet ([`chain`]); at most
+    /// [`MAX_LOOPS`] loops are kept.
+    fn chained(mut loops: Vec<Vec<DVec2>>, open: Vec<Vec<DVec2>>, names: Vec<String>) -> Found {
+        let (mut joined, open) = chain(open);
+        loops.append(&mut joined);
+        loops.truncate(MAX_LOOPS);
+        Found { loops, open, names }
+    }
+}
+
 /// Read the piece of `path`: of its layer (DXF) or element (SVG) `select`
 /// when given, at `scale` mm per unit when given, curves within `tol` mm;
 /// a piece that reaches further than `max` mm from the origin is refused.
@@ -314,7 +326,7 @@ mod dxf {
     use dxf::enums::Units;
     use glam::{DAffine2, DVec2};
 
-    use super::{Bad, Found, JOIN_MM, MAX_LOOPS, arc_steps, chain};
+    use super::{Bad, Found, JOIN_MM, MAX_LOOPS, arc_steps};
 
     /// mm per drawing unit of `$INSUNITS`; unitless drawings are mm.
     fn unit_mm(u: Units) -> Option<f64> {
@@ -367,33 +379,27 @@ mod dxf {
         for e in drawing.entities() {
             r.entity(e, DAffine2::IDENTITY, None);
         }
+        r.layers.sort();
         if let Some(l) = layer
             && !r.layers.iter().any(|x| x == l)
         {
-            let mut names = r.layers.clone();
-            names.sort();
             return Err(Bad {
                 key: "layer",
                 message: format!("{name} has no entities on the layer {l:?}"),
-                help: if names.is_empty() {
+                help: if r.layers.is_empty() {
                     "the drawing holds no lines or curves".into()
                 } else {
-                    format!("its layers: {}", names.join(", "))
+                    format!("its layers: {}", r.layers.join(", "))
                 },
             });
         }
-        let (mut joined, open) = chain(r.open);
-        let mut loops = r.loops;
-        loops.append(&mut joined);
-        loops.truncate(MAX_LOOPS);
-        for l in &mut loops {
+        let mut found = Found::chained(r.loops, r.open, r.layers);
+        for l in &mut found.loops {
             for q in l.iter_mut() {
                 *q *= mm;
             }
         }
-        let mut names = r.layers;
-        names.sort();
-        Ok(Found { loops, open, names })
+        Ok(found)
     }
 
     struct Reader<'a> {
@@ -436,7 +442,7 @@ mod dxf {
             if !self.layers.contains(&layer) {
                 self.layers.push(layer);
             }
-            if !wanted || self.loops.len() + self.open.len() > super::MAX_LOOPS {
+            if !wanted || self.loops.len() + self.open.len() > MAX_LOOPS {
                 return;
             }
             let tol = self.tol;
@@ -877,7 +883,7 @@ mod svg {
     use glam::DVec2;
     use usvg::tiny_skia_path::PathSegment;
 
-    use super::{Bad, Found, JOIN_MM, MAX_LOOPS, bezier, chain};
+    use super::{Bad, Found, JOIN_MM, MAX_LOOPS, bezier};
 
     /// mm per CSS pixel.
     const PX_MM: f64 = 25.4 / 96.0;
@@ -937,15 +943,7 @@ mod svg {
                 }
             }
         }
-        let (mut joined, open) = chain(w.open);
-        let mut loops = w.loops;
-        loops.append(&mut joined);
-        loops.truncate(MAX_LOOPS);
-        Ok(Found {
-            loops,
-            open,
-            names: ids,
-        })
+        Ok(Found::chained(w.loops, w.open, ids))
     }
 
     fn ids_of(g: &usvg::Group, out: &mut Vec<String>) {

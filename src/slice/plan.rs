@@ -163,9 +163,7 @@ fn hull_distance(hull: &[DVec2], q: DVec2) -> f64 {
         if (b - a).perp_dot(q - a) < 0.0 {
             inside = false;
         }
-        let ab = b - a;
-        let t = ((q - a).dot(ab) / ab.length_squared().max(1e-18)).clamp(0.0, 1.0);
-        best = best.min(q.distance(a + ab * t));
+        best = best.min(crate::geom::outline::segment_distance(q, a, b));
     }
     if inside { 0.0 } else { best }
 }
@@ -651,8 +649,6 @@ fn segment_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
     (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
 }
 
-/// Order paths nearest-neighbour from `start`, choosing each loop's seam
-/// and each line's direction.
 /// A layer's paths in print order ([`order`]), a labelled object at a
 /// time when there are objects: first what belongs to none (a base
 /// plate), then the objects nearest first, each ordered on its own.
@@ -705,6 +701,8 @@ fn order_by_object(
     (out, marks)
 }
 
+/// Order paths nearest-neighbour from `start`, choosing each loop's seam
+/// and each line's direction.
 fn order(
     mut paths: Vec<Path>,
     start: DVec2,
