@@ -465,16 +465,7 @@ fn openscad_rebuilds_the_yoke_with_its_holes() {
     if common::openscad("openscad_rebuilds_the_yoke_with_its_holes").is_none() {
         return;
     }
-    let out = tessera()
-        .arg("crosscheck")
-        .arg(fixture("piece-yoke.toml"))
-        .assert()
-        .code(0);
-    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
-    assert!(
-        text.contains("agree: every metric within its tolerance"),
-        "{text}"
-    );
+    common::crosscheck_agrees(&fixture("piece-yoke.toml"));
     // the program has the piece's holes, and cuts them out of the plate
     let d = tempfile::tempdir().unwrap();
     let scad = d.path().join("yoke.scad");

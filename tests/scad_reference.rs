@@ -180,20 +180,10 @@ fn crosscheck_agrees_on_a_fixture() {
     if common::openscad("crosscheck_agrees_on_a_fixture").is_none() {
         return;
     }
-    let out = tessera()
-        .args(["crosscheck"])
-        .arg(fixture("mirror-skew-loft.toml"))
-        .assert()
-        .code(0);
-    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
-    assert!(
-        text.contains("agree: every metric within its tolerance"),
-        "{text}"
-    );
+    let (text, err) = common::crosscheck_agrees(&fixture("mirror-skew-loft.toml"));
     for metric in ["volume", "surface area", "bbox", "section z=", "distance"] {
         assert!(text.contains(metric), "{metric} missing:\n{text}");
     }
-    let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
     assert!(err.contains("rendering with OpenSCAD"), "{err}");
 }
 

@@ -58,6 +58,19 @@ pub fn openscad(test: &str) -> Option<PathBuf> {
     found
 }
 
+/// `tessera crosscheck PATTERN`, which must agree on every metric (exit
+/// 0): its stdout (the table) and stderr.
+pub fn crosscheck_agrees(pattern: &std::path::Path) -> (String, String) {
+    let out = tessera().arg("crosscheck").arg(pattern).assert().code(0);
+    let o = out.get_output();
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        text.contains("agree: every metric within its tolerance"),
+        "{text}"
+    );
+    (text, String::from_utf8_lossy(&o.stderr).to_string())
+}
+
 /// The `tessera` binary with a home of its own: `HOME`, the `XDG_*`
 /// folders and `TESSERA_STATE_DIR` point into the test target's scratch
 /// folder, and `TESSERA_PROFILES` is unset, so a user's own profiles and
