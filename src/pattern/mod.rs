@@ -7,8 +7,10 @@
 //! - [`load`]: reading with located errors, writing back;
 //! - [`validate`]: the checks serde cannot express;
 //! - [`picture`]: the pictures image fields read;
+//! - [`attached`]: how those and the pieces are kept with the pattern;
 //! - [`piece`]: the garment pieces DXF and SVG fabrics read.
 
+pub mod attached;
 pub mod keep;
 pub mod load;
 pub mod picture;

@@ -56,34 +56,12 @@ impl Grey {
     }
 }
 
-/// The picture an image field read, kept with the pattern: not part of
-/// its value (two patterns that say the same are equal, whether or not
-/// their pictures were read), and not written back.
-#[derive(Clone, Default)]
-pub struct Picture(Option<std::sync::Arc<Grey>>);
+/// The picture an image field read, kept with the pattern.
+pub type Picture = super::attached::Attached<Grey>;
 
-impl Picture {
-    pub fn of(g: Grey) -> Picture {
-        Picture(Some(std::sync::Arc::new(g)))
-    }
-
-    /// The grey values, when the picture was read.
-    pub fn get(&self) -> Option<&Grey> {
-        self.0.as_deref()
-    }
-}
-
-impl PartialEq for Picture {
-    fn eq(&self, _: &Picture) -> bool {
-        true
-    }
-}
-
-impl std::fmt::Debug for Picture {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.get() {
-            Some(g) => write!(f, "Picture({} × {})", g.width, g.height),
-            None => write!(f, "Picture(not read)"),
-        }
+impl super::attached::Brief for Grey {
+    const NAME: &'static str = "Picture";
+    fn brief(&self) -> String {
+        format!("{} × {}", self.width, self.height)
     }
 }

@@ -16,7 +16,6 @@
 //! turned up the right way, the page's lower left corner at (0, 0).
 
 use std::path::Path;
-use std::sync::Arc;
 
 use glam::DVec2;
 
@@ -45,39 +44,13 @@ pub struct Bad {
     pub help: String,
 }
 
-/// The piece a fabric region read, kept with the pattern like an image
-/// field's picture: not part of its value and not written back.
-#[derive(Clone, Default)]
-pub struct Piece(Option<Arc<Outline>>);
+/// The piece a fabric region read, kept with the pattern.
+pub type Piece = super::attached::Attached<Outline>;
 
-impl Piece {
-    pub fn of(o: Outline) -> Piece {
-        Piece(Some(Arc::new(o)))
-    }
-
-    /// The outline, when the file was read.
-    pub fn get(&self) -> Option<&Outline> {
-        self.0.as_deref()
-    }
-}
-
-impl PartialEq for Piece {
-    fn eq(&self, _: &Piece) -> bool {
-        true
-    }
-}
-
-impl std::fmt::Debug for Piece {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.get() {
-            Some(o) => write!(
-                f,
-                "Piece({} points, {} holes)",
-                o.outer.len(),
-                o.holes.len()
-            ),
-            None => write!(f, "Piece(not read)"),
-        }
+impl super::attached::Brief for Outline {
+    const NAME: &'static str = "Piece";
+    fn brief(&self) -> String {
+        format!("{} points, {} holes", self.outer.len(), self.holes.len())
     }
 }
 
