@@ -944,3 +944,117 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("slicing [") && !err.contains('\r'), "{err:?}");
 }
+
+/// A variation's range far past any sensible value is refused before any
+/// tile is placed, as a located error at the range with a help line, for
+/// each parameter and for check and render alike, within 2 GB and a few
+/// seconds. (A rotation range of 2³¹° once sampled 2³¹ turns of the
+/// motif for the spacing and took all the memory there was.) A range of
+/// many turns that is within bounds works on: a turn is sampled once.
+#[test]
+fn a_variation_range_past_its_bounds_is_refused_before_the_work() {
+    let d = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(fixture("variation-noise.toml")).unwrap();
+    for (from, to, at) in [
+        ("range = [0.0, 45.0]", "range = [0.0, 2147483648]", 0),
+        ("range = [0.0, 45.0]", "range = [-1e308, 45.0]", 0),
+        ("range = [0.8, 1.0]", "range = [0.8, 1e9]", 1),
+        ("range = [1.0, 3.0]", "range = [1.0, 2147483648]", 2),
+    ] {
+        assert!(base.contains(from));
+        let f = write(d.path(), "v.toml", &base.replacen(from, to, 1));
+        for cmd in ["check", "render"] {
+            let out = d.path().join("v.stl");
+            let r = common::limited(
+                &[cmd.as_ref(), f.as_os_str(), "-o".as_ref(), out.as_os_str()]
+                    [..if cmd == "check" { 2 } else { 4 }],
+                2048,
+                20.0,
+            );
+            assert_eq!(r.code, Some(2), "{to} {cmd}: {r:?}");
+            assert!(
+                r.stderr.contains(&format!("[at tiling.vary[{at}].range]"))
+                    && r.stderr.contains("help: range = [min, max]"),
+                "{to}: {}",
+                r.stderr
+            );
+            assert!(!out.exists(), "nothing written for {to}");
+        }
+    }
+    // within bounds, a hundred thousand turns: the spacing samples one
+    let f = write(
+        d.path(),
+        "turns.toml",
+        &base.replacen("range = [0.0, 45.0]", "range = [0.0, 36000000]", 1),
+    );
+    let r = common::limited(&["info".as_ref(), f.as_os_str()], 2048, 20.0);
+    assert_eq!(r.code, Some(0), "{r:?}");
+    assert!(r.stdout.contains("tiles            25"), "{}", r.stdout);
+}
+
+/// A repetition whose copies would grow past the 10 m a pattern may span
+/// (500 copies at 10× each, 10⁴⁹⁹ times the first) is refused before it
+/// is built, naming the first copy past the limit, at the scale that
+/// grows it; once it wrote a 56-triangle mesh of what was left and
+/// exited 0. A repetition that walks off by its offset is refused at
+/// the count.
+#[test]
+fn a_repetition_past_the_span_is_refused_naming_the_first_copy() {
+    let d = tempfile::tempdir().unwrap();
+    let head = "[primitive]\nshape = \"square\"\nsize = 10.0\n\n[[rules]]\nrule = \"repeat\"\n";
+    let grown = write(
+        d.path(),
+        "grown.toml",
+        &format!("{head}count = 500\nscale = 10.0\n"),
+    );
+    let walked = write(
+        d.path(),
+        "walked.toml",
+        &format!("{head}count = 500\noffset = [30.0, 0.0]\n"),
+    );
+    let tiled = write(
+        d.path(),
+        "tiled.toml",
+        &format!("{head}count = 500\nscale = 10.0\n\n[tiling]\ncount = [2, 2]\n"),
+    );
+    for (f, key, copy) in [
+        (
+            &grown,
+            "rules[0].scale",
+            "copy 5 of 500 would reach 50000 mm",
+        ),
+        (&tiled, "rules[0].scale", "copy 5 of 500"),
+        // the square's edge is 5 mm from its centre: copy 334 is the
+        // first past 10 m, at 333 × 30 + 5 = 9995 + 30 mm
+        (
+            &walked,
+            "rules[0].count",
+            "copy 335 of 500 would reach 10025 mm",
+        ),
+    ] {
+        let out = d.path().join("r.stl");
+        let r = tessera()
+            .arg("render")
+            .arg(f)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .code(2);
+        let err = String::from_utf8_lossy(&r.get_output().stderr).to_string();
+        assert!(
+            err.contains(copy)
+                && err.contains(&format!("[at {key}]"))
+                && err.contains("rule 1 (repeat)")
+                && err.contains("help: count ≤"),
+            "{err}"
+        );
+        assert!(!out.exists());
+    }
+    // at the limit's edge it builds: 4 copies at 10× reach 5000 mm
+    let edge = write(
+        d.path(),
+        "edge.toml",
+        &format!("{head}count = 4\nscale = 10.0\n"),
+    );
+    tessera().arg("info").arg(&edge).assert().success();
+}

@@ -16,6 +16,7 @@ use crate::error::{Key, Problem};
 use crate::geom::clip::Join;
 use crate::geom::{BBox, Outline};
 use crate::pattern::rule::{Pivot, Select};
+use crate::pattern::spec::MAX_MM;
 use crate::pattern::{PaintMode, Pattern, Rule, ShapeKind};
 use trace::{Step, Trace, Xf};
 
@@ -170,9 +171,93 @@ pub fn evaluate_upto(p: &Pattern, upto: Option<usize>) -> Result<Motif, Problem>
         }
         // (the count is exact, or for a screen a bound: tests hold it to
         // each rule's result)
+        if let Rule::Repeat(r) = rule
+            && let Some((k, reach)) = rules::repeat::first_beyond(r, &motif, &ctx, MAX_MM)
+        {
+            return Err(repeat_too_far(i, r, k, reach));
+        }
         apply(rule, &mut motif, &ctx);
     }
+    within_reach(&motif, ctx.tol)?;
     Ok(motif)
+}
+
+/// A repetition whose copy `k` (from 1) would reach `reach` mm from the
+/// origin, past what a pattern may span: located at the count, or at
+/// the scale when that is what grows it.
+fn repeat_too_far(i: usize, r: &crate::pattern::rule::Repeat, k: u32, reach: f64) -> Problem {
+    use crate::pattern::validate::num;
+    let s = r.scale.unwrap_or(1.0);
+    let key = if s > 1.0 { "scale" } else { "count" };
+    let far = if reach.is_finite() {
+        format!("{} mm", num(reach))
+    } else {
+        "beyond any number".into()
+    };
+    Problem::new(
+        vec![
+            Key::Field("rules".into()),
+            Key::Index(i),
+            Key::Field(key.into()),
+        ],
+        format!(
+            "copy {} of {} would reach {far} from the origin, past the {} mm a pattern may span",
+            k + 1,
+            r.count,
+            num(MAX_MM)
+        ),
+    )
+    .help(if s > 1.0 {
+        format!(
+            "count ≤ {k} keeps every copy within {} mm at scale = {}; or a scale nearer 1",
+            num(MAX_MM),
+            num(s)
+        )
+    } else {
+        format!(
+            "count ≤ {k}, or a smaller offset, keeps every copy within {} mm",
+            num(MAX_MM)
+        )
+    })
+}
+
+/// Every shape of the motif within the span a pattern may take (±10 m on
+/// each axis), or the rule that last moved the first shape beyond it:
+/// shapes far off would be lost at the tiling's integer grid, and the
+/// user would get less than they asked for without a word.
+fn within_reach(motif: &Motif, tol: f64) -> Result<(), Problem> {
+    use crate::pattern::validate::num;
+    for s in &motif.shapes {
+        let b = s.bbox(tol);
+        if b.is_empty() {
+            continue;
+        }
+        let far = [b.min.x, b.min.y, b.max.x, b.max.y]
+            .iter()
+            .map(|v| if v.is_nan() { f64::INFINITY } else { v.abs() })
+            .fold(0.0, f64::max);
+        if far <= MAX_MM {
+            continue;
+        }
+        let path = match s.trace.steps.last() {
+            Some(st) => vec![Key::Field("rules".into()), Key::Index(st.rule)],
+            None => vec![Key::Field("primitive".into())],
+        };
+        return Err(Problem::new(
+            path,
+            format!(
+                "this makes a shape reaching {} from the origin, past the {} mm a pattern may span",
+                if far.is_finite() {
+                    format!("{} mm", num(far))
+                } else {
+                    "beyond any number".into()
+                },
+                num(MAX_MM)
+            ),
+        )
+        .help("smaller scale factors, offsets or counts keep the motif within ±10 m"));
+    }
+    Ok(())
 }
 
 /// How many shapes the motif holds after `rule`, worked out from the

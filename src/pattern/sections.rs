@@ -171,6 +171,24 @@ pub struct Variation {
     pub image: crate::pattern::picture::Picture,
 }
 
+impl Variation {
+    /// The parameter's extreme values over all tiles: the range, widened
+    /// by a custom mapper's points where they leave [0, 1].
+    pub fn bounds(&self) -> (f64, f64) {
+        let [a, b] = self.range;
+        let start = (a.min(b), a.max(b));
+        if self.mapper != MapperKind::Custom {
+            return start;
+        }
+        self.points
+            .as_deref()
+            .unwrap_or(&[])
+            .iter()
+            .map(|p| a + (b - a) * p[1])
+            .fold(start, |(lo, hi), y| (lo.min(y), hi.max(y)))
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ReliefKind {

@@ -116,7 +116,9 @@ fn variants(p: &Pattern) -> (Vec<(f64, bool)>, f64, f64) {
         extra.extend(more);
     }
     let step = 1f64.to_radians();
-    let span = (rot_hi - rot_lo).to_radians();
+    // a turn is periodic: a span of a full turn or more samples the
+    // whole turn once, whatever the range's numbers
+    let span = (rot_hi - rot_lo).to_radians().min(std::f64::consts::TAU);
     let n = (span / step).ceil().max(0.0) as usize;
     let mut out = Vec::new();
     for k in 0..=n {

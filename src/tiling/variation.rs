@@ -181,19 +181,7 @@ impl<'a> Sampler<'a> {
 
     /// The parameter's extreme values over all tiles (for spacing).
     pub fn bounds(&self) -> (f64, f64) {
-        let [a, b] = self.v.range;
-        if self.v.mapper == MapperKind::Custom {
-            let ys = self
-                .v
-                .points
-                .as_deref()
-                .unwrap_or(&[])
-                .iter()
-                .map(|p| a + (b - a) * p[1]);
-            let (lo, hi) = ys.fold((a.min(b), a.max(b)), |(lo, hi), y| (lo.min(y), hi.max(y)));
-            return (lo, hi);
-        }
-        (a.min(b), a.max(b))
+        self.v.bounds()
     }
 }
 

@@ -163,3 +163,97 @@ pub fn ascii_cube(lead: &str) -> String {
     s.push_str("endsolid cube\n");
     s
 }
+
+/// How a run under [`limited`] ended.
+#[derive(Debug)]
+pub struct Limited {
+    /// The exit code; `None` when a signal ended it (an allocation the
+    /// address-space limit refused aborts) or the time ran out.
+    pub code: Option<i32>,
+    pub stdout: String,
+    pub stderr: String,
+    /// Wall time, s.
+    pub seconds: f64,
+    /// The child's peak resident memory, MB.
+    pub peak_mb: f64,
+    pub timed_out: bool,
+}
+
+/// `tessera ARGS` in the isolated home of [`tessera`], with its address
+/// space limited to `mem_mb` (RLIMIT_AS, set in the child before it runs)
+/// and killed after `secs` of wall time: an input that would take the
+/// machine down ends here as a failed run, not a killed test machine.
+pub fn limited(args: &[&std::ffi::OsStr], mem_mb: u64, secs: f64) -> Limited {
+    use std::io::Read;
+    use std::os::unix::process::CommandExt;
+    use std::process::{Command, Stdio};
+    let home = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("isolated-home");
+    let _ = std::fs::create_dir_all(&home);
+    let mut c = Command::new(env!("CARGO_BIN_EXE_tessera"));
+    c.args(args)
+        .env("HOME", &home)
+        .env("XDG_CONFIG_HOME", home.join(".config"))
+        .env("XDG_STATE_HOME", home.join(".local/state"))
+        .env("XDG_DATA_HOME", home.join(".local/share"))
+        .env("XDG_CACHE_HOME", home.join(".cache"))
+        .env("TESSERA_STATE_DIR", home.join("state"))
+        .env_remove("TESSERA_PROFILES")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let bytes = mem_mb * 1024 * 1024;
+    // SAFETY: setrlimit is async-signal-safe, and nothing else runs
+    // between fork and exec
+    unsafe {
+        c.pre_exec(move || {
+            let lim = libc::rlimit {
+                rlim_cur: bytes,
+                rlim_max: bytes,
+            };
+            if libc::setrlimit(libc::RLIMIT_AS, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let started = std::time::Instant::now();
+    let mut child = c.spawn().expect("tessera runs");
+    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+    let o = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = out.read_to_string(&mut s);
+        s
+    });
+    let e = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = err.read_to_string(&mut s);
+        s
+    });
+    // wait4 reaps the child with its own rusage: its peak memory alone
+    let pid = child.id() as libc::pid_t;
+    let (mut timed_out, mut status, mut usage) =
+        (false, 0i32, unsafe { std::mem::zeroed::<libc::rusage>() });
+    loop {
+        let r = unsafe { libc::wait4(pid, &mut status, libc::WNOHANG, &mut usage) };
+        if r == pid {
+            break;
+        }
+        assert!(r == 0, "wait4 failed: {}", std::io::Error::last_os_error());
+        if !timed_out && started.elapsed().as_secs_f64() > secs {
+            timed_out = true;
+            let _ = child.kill();
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let peak_mb = usage.ru_maxrss as f64 / 1024.0;
+    let code = libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status));
+    Limited {
+        code,
+        stdout: o.join().unwrap(),
+        stderr: e.join().unwrap(),
+        seconds,
+        peak_mb,
+        timed_out,
+    }
+}

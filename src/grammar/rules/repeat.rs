@@ -37,6 +37,48 @@ pub fn apply(r: &Repeat, motif: &mut Motif, ctx: &Ctx) {
     }
 }
 
+/// The first copy (k, counted from 1 after the original) that would
+/// reach beyond `limit` mm from the origin on either axis, or not be a
+/// finite number at all, with how far it reaches. Worked out from each
+/// selected shape's convex hull before any copy is made: a scale above 1
+/// grows as sᵏ, so 500 copies at 10× ask for 10⁴⁹⁹ times the first.
+pub fn first_beyond(r: &Repeat, motif: &Motif, ctx: &Ctx, limit: f64) -> Option<(u32, f64)> {
+    let sel = r.select();
+    let c = pivot_point(&r.pivot, &motif.shapes, &sel, ctx.tol);
+    let m = DVec2::from(r.offset.unwrap_or([0.0, 0.0]));
+    let (deg, s) = (r.rotate.unwrap_or(0.0), r.scale.unwrap_or(1.0));
+    let hulls: Vec<(DVec2, Vec<DVec2>)> = motif
+        .shapes
+        .iter()
+        .filter(|x| x.is_selected(&sel))
+        .map(|o| {
+            let p = c.unwrap_or_else(|| o.centroid(ctx.tol));
+            let hull = crate::geom::outline::convex_hull(o.outline.flatten(o.fillet, ctx.tol));
+            (p, hull)
+        })
+        .collect();
+    for k in 1..r.count {
+        let mut reach = 0.0f64;
+        for (p, hull) in &hulls {
+            let x = crate::grammar::matrix::repetition(k, m, deg, s, *p);
+            for q in hull {
+                let v = x.transform_point2(*q);
+                let far = v.x.abs().max(v.y.abs());
+                // NaN counts as beyond: it is no place at all
+                reach = if far.is_nan() {
+                    f64::INFINITY
+                } else {
+                    reach.max(far)
+                };
+            }
+        }
+        if reach > limit {
+            return Some((k, reach));
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,12 +2,12 @@
 //! variations), the relief, the print limits and the quality, and the
 //! regions they and R8 use.
 
-use super::{Checker, MAX_COUNT_AXIS, MAX_MM, p};
+use super::{Checker, MAX_COUNT_AXIS, MAX_DEGREES, MAX_MM, num, p};
 use crate::error::Key;
 use crate::pattern::Pattern;
 use crate::pattern::rule::{Region, RegionShape};
 use crate::pattern::sections::{MapperKind, Tiling, VaryParam};
-use crate::pattern::spec::{MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM};
+use crate::pattern::spec::{MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM};
 
 impl Checker<'_> {
     pub(super) fn region(&mut self, base: &[Key], r: &Region) {
@@ -178,23 +178,8 @@ impl Checker<'_> {
         let mut vb = p(&tb, "vary");
         vb.push(Key::Index(i));
         let [lo, hi] = v.range;
-        if self.finite(p(&vb, "range"), lo)
-            && self.finite(p(&vb, "range"), hi)
-            && v.param == VaryParam::Scale
-            && (lo <= 0.0 || hi <= 0.0)
-        {
-            self.err(
-                p(&vb, "range"),
-                format!("scale range [{lo}, {hi}] must be positive"),
-                "range = [min, max] with 0 < min, max",
-            );
-        }
-        if v.param == VaryParam::Height && (lo < 0.0 || hi < 0.0) {
-            self.err(
-                p(&vb, "range"),
-                format!("height range [{lo}, {hi}] must not be negative"),
-                "range = [min, max] in mm, ≥ 0",
-            );
+        if self.finite(p(&vb, "range"), lo) && self.finite(p(&vb, "range"), hi) {
+            self.vary_bounds(&vb, v);
         }
         if let Some(f) = v.frequency {
             self.positive(p(&vb, "frequency"), "frequency", f, 10.0);
@@ -247,6 +232,53 @@ impl Checker<'_> {
             ),
             _ => {}
         }
+    }
+
+    /// A variation's values over all tiles (its range, and a custom
+    /// mapper's points beyond it) within what its parameter may take:
+    /// the bounds are checked before any tile is placed, since the
+    /// spacing and the sampled turns are worked out from them.
+    fn vary_bounds(&mut self, vb: &[Key], v: &crate::pattern::sections::Variation) {
+        let (lo, hi) = v.bounds();
+        let [a, b] = v.range;
+        let (ok, what, help) = match v.param {
+            VaryParam::Rotation => (
+                lo >= -MAX_DEGREES && hi <= MAX_DEGREES,
+                "rotation",
+                format!(
+                    "range = [min, max] in degrees, each within ±{} (a turn is 360: [0, 360] turns tiles every way)",
+                    num(MAX_DEGREES)
+                ),
+            ),
+            VaryParam::Scale => (
+                lo > 0.0 && hi <= MAX_FACTOR,
+                "scale",
+                format!("range = [min, max] with 0 < min, max ≤ {}", num(MAX_FACTOR)),
+            ),
+            VaryParam::Height => (
+                lo >= 0.0 && hi <= MAX_RELIEF_MM,
+                "height",
+                format!("range = [min, max] in mm, each 0 to {}", num(MAX_RELIEF_MM)),
+            ),
+        };
+        if ok {
+            return;
+        }
+        let reach = if (lo, hi) == (a.min(b), a.max(b)) {
+            String::new()
+        } else {
+            format!(" (its mapper's points reach {} to {})", num(lo), num(hi))
+        };
+        let key = if reach.is_empty() { "range" } else { "points" };
+        self.err(
+            p(vb, key),
+            format!(
+                "{what} range [{}, {}]{reach} is out of range",
+                num(a),
+                num(b)
+            ),
+            help,
+        );
     }
 
     /// The relief's numbers (their combinations are [`crate::pattern::resolve`]'s).
