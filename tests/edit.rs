@@ -854,6 +854,14 @@ fn quit_asks_when_there_are_unsaved_changes() {
     press(&mut a, KeyCode::Char('z'));
     assert_eq!(a.mode, Mode::Normal, "any other key stays");
     assert!(!a.quit);
+    // the prompt lists s and d only: y and n are other keys, and stay
+    for k in ['y', 'n'] {
+        press(&mut a, KeyCode::Char('q'));
+        assert_eq!(a.mode, Mode::ConfirmQuit);
+        press(&mut a, KeyCode::Char(k));
+        assert_eq!(a.mode, Mode::Normal, "{k} stays, as the prompt promises");
+        assert!(!a.quit && a.dirty(), "{k} neither saved nor discarded");
+    }
     press_mod(&mut a, KeyCode::Char('c'), KeyModifiers::CONTROL);
     assert_eq!(a.mode, Mode::ConfirmQuit);
     press(&mut a, KeyCode::Char('d'));

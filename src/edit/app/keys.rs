@@ -55,23 +55,23 @@ impl App {
             Mode::AddRule(i) => self.key_menu(k, i),
             Mode::Input { purpose, buf, .. } => self.key_input(k, purpose, buf),
             Mode::ConfirmQuit => match k.code {
-                KeyCode::Char('s') | KeyCode::Char('y') => {
+                // only the two keys the prompt names act: any other
+                // key, `y` and `n` too, stays, as the prompt promises
+                KeyCode::Char('s') => {
                     self.mode = Mode::Normal;
                     if self.save(None) {
                         self.quit = true;
                     }
                 }
-                KeyCode::Char('d') | KeyCode::Char('n') => self.discard_and_quit(),
+                KeyCode::Char('d') => self.discard_and_quit(),
                 _ => {
                     self.mode = Mode::Normal;
                     self.say("not quitting");
                 }
             },
             Mode::Recover => match k.code {
-                KeyCode::Char('r') | KeyCode::Char('y') | KeyCode::Enter => {
-                    self.resolve_recovery(true)
-                }
-                KeyCode::Char('d') | KeyCode::Char('n') => self.resolve_recovery(false),
+                KeyCode::Char('r') | KeyCode::Enter => self.resolve_recovery(true),
+                KeyCode::Char('d') => self.resolve_recovery(false),
                 _ => {}
             },
             Mode::Slice => {
