@@ -664,6 +664,15 @@ fn closed_meshes_of_touching_bodies_slice() {
                 l.z
             );
         }
+        // info says what the slicer will do with it: closed, touching,
+        // sliceable (not a bare "NOT watertight")
+        let info = tessera().arg("info").arg(&f).assert().success();
+        let info = String::from_utf8_lossy(&info.get_output().stdout).to_string();
+        assert!(
+            info.contains("closed, sliceable: bodies touching at")
+                && !info.contains("NOT watertight"),
+            "{name}: {info}"
+        );
         let out = tmp.path().join(format!("{name}.gcode"));
         let o = tessera()
             .arg("slice")

@@ -57,6 +57,30 @@ impl std::fmt::Display for Report {
         if self.inside_out {
             parts.push("normals point inward".into());
         }
+        // bodies that touch at an edge or a face: not a 2-manifold, but
+        // every section closes, so it slices
+        if self.closed {
+            let touching = std::mem::take(&mut parts)
+                .into_iter()
+                .map(|p| {
+                    if self.non_manifold_edges > 0 && p.ends_with("non-manifold edges") {
+                        let n = self.non_manifold_edges;
+                        format!(
+                            "bodies touching at {n} edge{}",
+                            if n == 1 { "" } else { "s" }
+                        )
+                    } else {
+                        p
+                    }
+                })
+                .collect::<Vec<_>>();
+            return write!(
+                f,
+                "closed, sliceable: {}, {} component(s)",
+                touching.join(", "),
+                self.components
+            );
+        }
         // every verdict has its reason
         if parts.is_empty() {
             parts.push(if self.components == 0 {
