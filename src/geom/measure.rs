@@ -37,34 +37,37 @@ const SLIVER: f64 = 0.002;
 pub fn narrow_parts(region: &[Polygon], limit: f64) -> Vec<(f64, DVec2)> {
     // a hair under half the limit, so a feature exactly `limit` wide passes
     let r = limit * 0.5 * (1.0 - 1e-3);
-    let eroded = clip::offset_polygons(region, -r);
-    let opened = clip::offset_polygons(&eroded, r);
-    // offsets move straight edges by rounding (a micrometre or so): an
-    // opening of the residue by 2 µm drops those slivers
-    let residue = clip::difference(region, &opened);
-    let residue = clip::offset_polygons(&clip::offset_polygons(&residue, -SLIVER), SLIVER);
+    let residue = unopened(region, r);
     let mut out = Vec::new();
-    for piece in residue {
-        let b = piece.bbox();
-        if b.size().length() < limit || piece.area_mm2() < 1e-4 {
-            // the tip of an ordinary corner
+    // the tips of ordinary corners are not narrow parts
+    let pieces: Vec<Polygon> = residue
+        .into_iter()
+        .filter(|piece| piece.bbox().size().length() >= limit && piece.area_mm2() >= 1e-4)
+        .collect();
+    // the region around each piece, for cheap erosions
+    let windows: Vec<BBox> = pieces
+        .iter()
+        .map(|piece| {
+            let b = piece.bbox();
+            BBox {
+                min: b.min - DVec2::splat(limit),
+                max: b.max + DVec2::splat(limit),
+            }
+        })
+        .collect();
+    let nearby = near_windows(region, &windows);
+    // a piece and its surroundings that are a translated copy of one
+    // measured before measure the same: touching tiles, merged into one
+    // region, repeat their narrow parts tile after tile
+    let mut measured: crate::geom::hash::FastMap<Vec<i64>, (f64, DVec2)> = Default::default();
+    for ((piece, near), nearby) in pieces.into_iter().zip(&windows).zip(nearby) {
+        let window = box_polygon(near);
+        let local = clip::intersect(&nearby, std::slice::from_ref(&window));
+        let (key, origin) = shape_key(&piece, &local);
+        if let Some(&(w, at)) = measured.get(&key) {
+            out.push((w, at + origin));
             continue;
         }
-        // the region around the piece, for cheap erosions
-        let near = BBox {
-            min: b.min - DVec2::splat(limit),
-            max: b.max + DVec2::splat(limit),
-        };
-        let window = Polygon {
-            outer: crate::geom::poly::ring_from_mm(&near.corners()),
-            holes: Vec::new(),
-        };
-        let nearby: Vec<Polygon> = region
-            .iter()
-            .filter(|q| q.bbox().overlaps(&near))
-            .cloned()
-            .collect();
-        let local = clip::intersect(&nearby, std::slice::from_ref(&window));
         let piece = [piece];
         let (mut lo, mut hi) = (0.0, r);
         let mut at = centroid(&piece);
@@ -80,8 +83,151 @@ pub fn narrow_parts(region: &[Polygon], limit: f64) -> Vec<(f64, DVec2)> {
             }
         }
         out.push((2.0 * lo, at));
+        measured.insert(key, (2.0 * lo, at - origin));
     }
     out
+}
+
+/// The rings of `piece` and `local`, in µm from the piece's lowest corner,
+/// as one key, and that corner (mm): equal keys are translated copies.
+fn shape_key(piece: &Polygon, local: &[Polygon]) -> (Vec<i64>, DVec2) {
+    let (ox, oy) = piece
+        .outer
+        .iter()
+        .fold((i64::MAX, i64::MAX), |(x, y), p| (x.min(p.x), y.min(p.y)));
+    let mut key = Vec::new();
+    for poly in std::iter::once(piece).chain(local) {
+        for ring in std::iter::once(&poly.outer).chain(&poly.holes) {
+            key.push(ring.len() as i64);
+            for p in ring {
+                key.push(p.x - ox);
+                key.push(p.y - oy);
+            }
+        }
+        key.push(-1);
+    }
+    (key, crate::units::IPoint::new(ox, oy).to_mm())
+}
+
+/// A region's vertices above which its opening is worked out in strips.
+const STRIP_VERTICES: usize = 40_000;
+
+/// What an opening by a disc of radius `r` (erode, grow back) takes away
+/// from `region`, less slivers of offset rounding. An opening is local: what it does at a point depends on
+/// the region within 2r of it. So a large region (tiles that touch, one
+/// polygon with hundreds of holes, whose sweeps hold many edges at every
+/// scan line) is opened in vertical strips, each from the region within
+/// 2r of it, and the strips' residues joined: a 20 × 20 swirl with no gap
+/// took 12 s whole. A region under [`STRIP_VERTICES`] is opened whole.
+fn unopened(region: &[Polygon], r: f64) -> Vec<Polygon> {
+    let open = |part: &[Polygon]| {
+        let eroded = clip::offset_polygons(part, -r);
+        let opened = clip::offset_polygons(&eroded, r);
+        let residue = clip::difference(part, &opened);
+        // offsets move straight edges by rounding (a micrometre or so):
+        // an opening of the residue by 2 µm drops those slivers
+        clip::offset_polygons(&clip::offset_polygons(&residue, -SLIVER), SLIVER)
+    };
+    let vertices: usize = region.iter().map(Polygon::vertex_count).sum();
+    if vertices <= STRIP_VERTICES {
+        return open(region);
+    }
+    let b = region.iter().fold(BBox::EMPTY, |b, p| b.union(&p.bbox()));
+    let margin = 2.0 * r + 0.01;
+    let n = (vertices / (STRIP_VERTICES / 8)).max(2);
+    let width = (b.size().x / n as f64).max(4.0 * margin);
+    let n = (b.size().x / width).ceil().max(1.0) as usize;
+    let strips: Vec<Vec<Polygon>> = {
+        use rayon::prelude::*;
+        (0..n)
+            .into_par_iter()
+            .map(|k| {
+                let x0 = b.min.x + width * k as f64;
+                let x1 = if k + 1 == n {
+                    b.max.x + 1.0
+                } else {
+                    x0 + width
+                };
+                let strip = |pad: f64| BBox {
+                    min: DVec2::new(x0 - pad, b.min.y - 1.0 - pad),
+                    max: DVec2::new(x1 + pad, b.max.y + 1.0 + pad),
+                };
+                let wide = strip(margin);
+                let part: Vec<Polygon> = region
+                    .iter()
+                    .filter(|q| q.bbox().overlaps(&wide))
+                    .cloned()
+                    .collect();
+                let part = clip::intersect(&part, &[box_polygon(&wide)]);
+                clip::intersect(&open(&part), &[box_polygon(&strip(0.0))])
+            })
+            .collect()
+    };
+    // pieces the strips cut in two are joined again
+    clip::union_polygons(&strips.concat())
+}
+
+fn box_polygon(b: &BBox) -> Polygon {
+    Polygon {
+        outer: crate::geom::poly::ring_from_mm(&b.corners()),
+        holes: Vec::new(),
+    }
+}
+
+/// A part of the region small enough (vertices) to filter by bounds alone.
+const NEAR_VERTICES: usize = 4096;
+
+/// For each window, the polygons of `region` that may overlap it. Where
+/// the region is large (tiles that touch are one polygon of hundreds of
+/// thousands of vertices) and the windows many, the windows are split in
+/// halves at their median, recursively, and the region cut to each
+/// half's bounds, so that no window clips the whole region: a 20 × 20
+/// swirl with no gap had 92,000 narrow parts, each of which clipped all
+/// of it. What each window's later intersection gives is the same.
+fn near_windows(region: &[Polygon], windows: &[BBox]) -> Vec<Vec<Polygon>> {
+    let mut out = vec![Vec::new(); windows.len()];
+    let all: Vec<usize> = (0..windows.len()).collect();
+    near_split(region.to_vec(), &all, windows, &mut out, 0);
+    out
+}
+
+fn near_split(
+    part: Vec<Polygon>,
+    idx: &[usize],
+    windows: &[BBox],
+    out: &mut [Vec<Polygon>],
+    depth: u32,
+) {
+    let vertices: usize = part.iter().map(Polygon::vertex_count).sum();
+    if idx.len() <= 2 || vertices <= NEAR_VERTICES || depth >= 24 {
+        for &i in idx {
+            out[i] = part
+                .iter()
+                .filter(|q| q.bbox().overlaps(&windows[i]))
+                .cloned()
+                .collect();
+        }
+        return;
+    }
+    let bounds = idx.iter().fold(BBox::EMPTY, |b, &i| b.union(&windows[i]));
+    let size = bounds.size();
+    let along = |i: &usize| {
+        let c = windows[*i].center();
+        if size.x >= size.y { c.x } else { c.y }
+    };
+    let mut sorted = idx.to_vec();
+    sorted.sort_by(|a, b| along(a).total_cmp(&along(b)));
+    let (a, b) = sorted.split_at(sorted.len() / 2);
+    for half in [a, b] {
+        let hb = half.iter().fold(BBox::EMPTY, |b, &i| b.union(&windows[i]));
+        let inside: Vec<Polygon> = part
+            .iter()
+            .filter(|q| q.bbox().overlaps(&hb))
+            .cloned()
+            .collect();
+        let cut = clip::intersect(&inside, &[box_polygon(&hb)]);
+        near_split(cut, half, windows, out, depth + 1);
+    }
 }
 
 /// How far (µm) a ring is thinned before its bends are measured.

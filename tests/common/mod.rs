@@ -184,6 +184,16 @@ pub struct Limited {
 /// and killed after `secs` of wall time: an input that would take the
 /// machine down ends here as a failed run, not a killed test machine.
 pub fn limited(args: &[&std::ffi::OsStr], mem_mb: u64, secs: f64) -> Limited {
+    limited_env(args, &[], mem_mb, secs)
+}
+
+/// [`limited`] with more environment variables set.
+pub fn limited_env(
+    args: &[&std::ffi::OsStr],
+    env: &[(&str, &std::ffi::OsStr)],
+    mem_mb: u64,
+    secs: f64,
+) -> Limited {
     use std::io::Read;
     use std::os::unix::process::CommandExt;
     use std::process::{Command, Stdio};
@@ -198,6 +208,7 @@ pub fn limited(args: &[&std::ffi::OsStr], mem_mb: u64, secs: f64) -> Limited {
         .env("XDG_CACHE_HOME", home.join(".cache"))
         .env("TESSERA_STATE_DIR", home.join("state"))
         .env_remove("TESSERA_PROFILES")
+        .envs(env.iter().map(|(k, v)| (k, v)))
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
@@ -217,6 +228,8 @@ pub fn limited(args: &[&std::ffi::OsStr], mem_mb: u64, secs: f64) -> Limited {
         });
     }
     let started = std::time::Instant::now();
+    // reaped by wait4 below, which also gives its own rusage
+    #[allow(clippy::zombie_processes)]
     let mut child = c.spawn().expect("tessera runs");
     let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
     let o = std::thread::spawn(move || {
