@@ -114,14 +114,23 @@ fn bad(path: &Path, message: impl Into<String>, help: &str) -> Error {
     }
 }
 
-/// Read an STL (binary or ASCII) or OBJ file.
+/// Read an STL (binary or ASCII) or OBJ file. A binary STL is streamed
+/// from the file, its triangles taken a block at a time, so that only
+/// the mesh is held, never the file's bytes beside it (10 million
+/// triangles are 500 MB of file and 120 MB of mesh).
 pub fn read(path: &Path) -> Result<Mesh> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Read {
+    let read_error = |source| Error::Read {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
     match kind_of(path) {
-        Some(Kind::Stl) => read_stl(path, &bytes),
+        Some(Kind::Stl) => {
+            if let Some(m) = streamed_binary_stl(path).map_err(read_error)? {
+                return finish_stl(path, m);
+            }
+            let bytes = std::fs::read(path).map_err(read_error)?;
+            read_stl(path, &bytes)
+        }
         Some(Kind::Obj) => read_obj(path),
         None => Err(bad(
             path,
@@ -132,7 +141,7 @@ pub fn read(path: &Path) -> Result<Mesh> {
 }
 
 fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
-    let help = "an STL file is either ASCII (`solid … facet … endsolid`) or binary (80-byte header, triangle count, 50 bytes a triangle)";
+    let help = STL_HELP;
     // binary when the size is 84 + 50 bytes a triangle, whatever the
     // header says (many CAD exporters start it with "solid"); else ASCII,
     // which may have white space before "solid"
@@ -142,7 +151,8 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
     let body = bytes.trim_ascii_start();
     let ascii = !binary_size && body.len() >= 5 && body[..5].eq_ignore_ascii_case(b"solid");
     let m = if binary_size {
-        binary_stl(bytes)
+        binary_stl(&mut &bytes[84..], (bytes.len() - 84) / 50)
+            .map_err(|e| bad(path, format!("cannot read STL: {e}"), help))?
     } else if ascii {
         let mut cur = std::io::Cursor::new(body);
         let im = stl_io::read_stl(&mut cur)
@@ -179,11 +189,39 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
             help,
         ));
     };
+    finish_stl(path, m)
+}
+
+/// What every STL must be once read: some triangles, every corner usable.
+fn finish_stl(path: &Path, m: Mesh) -> Result<Mesh> {
     if m.triangles.is_empty() {
-        return Err(bad(path, "the STL holds no triangles", help));
+        return Err(bad(path, "the STL holds no triangles", STL_HELP));
     }
     usable_corners(path, &m)?;
     Ok(m)
+}
+
+const STL_HELP: &str = "an STL file is either ASCII (`solid … facet … endsolid`) or binary (80-byte header, triangle count, 50 bytes a triangle)";
+
+/// The file as a binary STL read block by block, when its size is that of
+/// the triangle count its header gives (else `None`: ASCII, or broken).
+fn streamed_binary_stl(path: &Path) -> std::io::Result<Option<Mesh>> {
+    use std::io::Read;
+    let mut f = std::fs::File::open(path)?;
+    let len = f.metadata()?.len();
+    let mut head = [0u8; 84];
+    if len < 84 || f.read_exact(&mut head).is_err() {
+        return Ok(None);
+    }
+    let n = u32::from_le_bytes([head[80], head[81], head[82], head[83]]) as u64;
+    if 84 + 50 * n != len {
+        return Ok(None);
+    }
+    binary_stl(
+        &mut std::io::BufReader::with_capacity(1 << 16, f),
+        n as usize,
+    )
+    .map(Some)
 }
 
 /// The largest coordinate a mesh may have, mm (a kilometre): beyond it the
@@ -225,18 +263,19 @@ fn usable_corners(path: &Path, m: &Mesh) -> Result<()> {
     Ok(())
 }
 
-/// A binary STL (its size already checked), corners that are the same
-/// bits shared.
-fn binary_stl(bytes: &[u8]) -> Mesh {
-    let n = (bytes.len() - 84) / 50;
+/// The `n` triangles of a binary STL after its header (its size already
+/// checked), corners that are the same bits shared.
+fn binary_stl(r: &mut impl std::io::Read, n: usize) -> std::io::Result<Mesh> {
     let mut m = Mesh::default();
+    m.triangles.reserve(n);
     let mut index: crate::geom::hash::FastMap<[u32; 3], u32> = Default::default();
-    let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
-    for t in 0..n {
-        let base = 84 + 50 * t + 12;
+    let mut rec = [0u8; 50];
+    for _ in 0..n {
+        r.read_exact(&mut rec)?;
+        let f = |o: usize| f32::from_le_bytes([rec[o], rec[o + 1], rec[o + 2], rec[o + 3]]);
         let mut tri = [0u32; 3];
         for (c, slot) in tri.iter_mut().enumerate() {
-            let o = base + 12 * c;
+            let o = 12 + 12 * c;
             let v = [f(o), f(o + 4), f(o + 8)];
             *slot = *index.entry(v.map(f32::to_bits)).or_insert_with(|| {
                 m.vertices
@@ -246,7 +285,7 @@ fn binary_stl(bytes: &[u8]) -> Mesh {
         }
         m.triangles.push(tri);
     }
-    m
+    Ok(m)
 }
 
 fn read_obj(path: &Path) -> Result<Mesh> {
