@@ -319,7 +319,7 @@ fn read(path: &Path) -> Result<String> {
 }
 
 /// The range of every number a material may hold: (field, least, most).
-const MATERIAL_RANGES: &[(&str, f64, f64)] = &[
+pub const MATERIAL_RANGES: &[(&str, f64, f64)] = &[
     ("nozzle_temperature", 0.0, 500.0),
     ("first_layer_nozzle_temperature", 0.0, 500.0),
     ("bed_temperature", 0.0, 200.0),
@@ -343,7 +343,7 @@ const MATERIAL_RANGES: &[(&str, f64, f64)] = &[
 ];
 
 /// The range of every number a printer may hold (each of a pair).
-const PRINTER_RANGES: &[(&str, f64, f64)] = &[
+pub const PRINTER_RANGES: &[(&str, f64, f64)] = &[
     ("bed", 1.0, 5000.0),
     ("max_height", 1.0, 5000.0),
     ("max_nozzle_temperature", 0.0, 500.0),
