@@ -58,6 +58,10 @@ pub struct Problem {
     pub message: String,
     /// What would be valid.
     pub help: Option<String>,
+    /// The command-line flag that gave the value at fault, as typed
+    /// (`--pause-at 50`): the message is then about the flag, not the
+    /// file, which may not hold the key at all.
+    pub flag: Option<String>,
 }
 
 impl Problem {
@@ -66,7 +70,25 @@ impl Problem {
             path,
             message: message.into(),
             help: None,
+            flag: None,
         }
+    }
+
+    /// The same problem, about the value `flag` gave, where one did.
+    pub fn from_flag(mut self, flag: Option<&str>) -> Problem {
+        self.flag = flag.map(str::to_string);
+        self
+    }
+
+    /// The problem as a message about its flag, where a flag gave the
+    /// value at fault.
+    pub fn flag_error(&self) -> Option<Error> {
+        let f = self.flag.as_ref()?;
+        Some(Error::usage(
+            f.clone(),
+            self.message.clone(),
+            self.help.clone().unwrap_or_default(),
+        ))
     }
 
     pub fn help(mut self, h: impl Into<String>) -> Problem {
@@ -156,6 +178,10 @@ pub enum Error {
     /// A fault of tessera's own, not of the input.
     #[error("internal error: {0}")]
     Internal(String),
+    /// The user stopped the command (Ctrl-C): what was under way and what
+    /// was left as it was.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
 }
 
 /// What to do about a file that could not be read or written.
@@ -208,12 +234,15 @@ impl Error {
     }
 
     /// The exit code of the binary: 2 for bad input, 3 when an outside
-    /// program is missing or failed, 1 otherwise.
+    /// program is missing or failed, 130 when the user interrupted it (as
+    /// a shell reports Ctrl-C), 1 otherwise.
     pub fn exit_code(&self) -> u8 {
         if self.is_bad_input() {
             2
         } else if matches!(self, Error::Tool { .. }) {
             3
+        } else if matches!(self, Error::Interrupted(_)) {
+            130
         } else {
             1
         }

@@ -103,7 +103,50 @@ pub fn toml_error(text: &str, e: &toml::de::Error) -> (usize, String) {
     let span = e.span().unwrap_or(0..0);
     let message = e.message().trim().to_string();
     let offset = key_offset(text, &span, &message).unwrap_or(span.start);
+    let message = match (
+        message.strip_prefix("unknown field `"),
+        table_at(text, offset),
+    ) {
+        (Some(rest), Some(table)) => match rest.split_once('`') {
+            Some((name, tail)) => format!("unknown field `{name}` in {table}{tail}"),
+            None => message,
+        },
+        _ => message,
+    };
     (offset, message)
+}
+
+/// The table the key at `offset` is in, as the file names it: its header
+/// (`[tiling]`, `[[rules]]`), with the inline table's key after it when
+/// the key stands in one (`[tiling] fabric = { ... }`), or "the top level".
+pub fn table_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    if !text.is_char_boundary(offset) {
+        return None;
+    }
+    let before = &text[..offset];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let header = before[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .and_then(|l| {
+            let end = l.rfind(']')?;
+            Some(l[..=end].to_string())
+        });
+    let here = &before[line_start..];
+    let inline = here.rfind('{').and_then(|i| {
+        let key = here[..i].trim_end().strip_suffix('=')?.trim();
+        let key = key.rsplit([',', '{']).next()?.trim();
+        (!key.is_empty()).then(|| key.to_string())
+    });
+    Some(match (header, inline) {
+        (Some(h), Some(k)) => format!("{h} {k} = {{ ... }}"),
+        (Some(h), None) => h,
+        (None, Some(k)) => format!("{k} = {{ ... }}"),
+        (None, None) => "the top level".into(),
+    })
 }
 
 /// For "unknown field `x`", the offset of the key `x` inside the span the
@@ -145,7 +188,7 @@ pub fn toml_hint(message: &str) -> String {
     }
     if message.starts_with("unknown field") {
         format!(
-            "`{}` is not a key of this table: spell it as one of the keys listed, or remove it",
+            "`{}` is not a key of that table: spell it as one of the keys listed, or remove it",
             quoted(message)
         )
     } else if message.starts_with("unknown variant") {
@@ -175,5 +218,43 @@ pub fn toml_hint(message: &str) -> String {
         "a key may appear once in a table: keep one of them".to_string()
     } else {
         "this is not valid TOML here: a value is written key = value, text in quotes (\"...\"), a table header as [name]".to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::table_at;
+
+    #[test]
+    fn an_unknown_key_is_named_with_its_table() {
+        let text = "name = \"x\"\nbogus = 1\n[primitive]\nshape = \"square\"\nwhat = 2\n[tiling]\nfabric = { shape = \"rect\", nope = 3 }\n[[rules]]\nrule = \"repeat\"\nodd = 1\n";
+        let at = |k: &str| table_at(text, text.find(k).unwrap()).unwrap();
+        assert_eq!(at("bogus"), "the top level");
+        assert_eq!(at("what"), "[primitive]");
+        assert_eq!(at("nope"), "[tiling] fabric = { ... }");
+        assert_eq!(at("odd"), "[[rules]]");
+    }
+
+    #[test]
+    fn the_parser_message_names_the_table() {
+        #[derive(serde::Deserialize, Debug)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct T {
+            a: Option<u32>,
+        }
+        #[derive(serde::Deserialize, Debug)]
+        #[allow(dead_code)]
+        struct Top {
+            tiling: T,
+        }
+        let text = "[tiling]\na = 1\nwhat = 2\n";
+        let e = toml::from_str::<Top>(text).unwrap_err();
+        let (offset, msg) = super::toml_error(text, &e);
+        assert_eq!(&text[offset..offset + 4], "what");
+        assert!(
+            msg.starts_with("unknown field `what` in [tiling], expected"),
+            "{msg}"
+        );
     }
 }

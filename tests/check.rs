@@ -523,6 +523,29 @@ fn fix_says_what_it_cannot_mend_and_exits_1() {
     let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
     assert!(text.contains("not fixed: 4 radius (limit 1 mm)"), "{text}");
     assert!(text.contains("try: "), "{text}");
+    // with nothing mended, -o writes nothing: a copy of the input would
+    // pass for a mended pattern
+    let d = tempfile::tempdir().unwrap();
+    let o = d.path().join("mended.toml");
+    let out = tessera()
+        .args(["check", "--fix", "-o"])
+        .arg(&o)
+        .arg(fixture("rule-r9-curve.toml"))
+        .assert()
+        .code(1);
+    let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
+    assert!(text.contains("(no change helps)"), "{text}");
+    assert!(text.contains("nothing written to"), "{text}");
+    assert!(!o.exists(), "a file was written though no change helped");
+    let out = tessera()
+        .args(["check", "--fix", "--json", "-o"])
+        .arg(&o)
+        .arg(fixture("rule-r9-curve.toml"))
+        .assert()
+        .code(1);
+    let j: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(j["written"], serde_json::Value::Null);
+    assert!(!o.exists());
     // and a low relief is raised to two layers
     let d = tempfile::tempdir().unwrap();
     let low = d.path().join("low.toml");

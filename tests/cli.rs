@@ -33,6 +33,45 @@ fn no_arguments_previews_the_default_with_a_hint() {
     assert!(text.contains("9 tiles"));
 }
 
+/// The piped hint names a command the user can paste as it is: `cargo
+/// run --release --` when cargo started tessera (a fresh clone), `tessera`
+/// when that name on the PATH is this program, else the path it was run
+/// by.
+#[test]
+fn the_hint_names_a_command_that_runs() {
+    let bin = PathBuf::from(env!("CARGO_BIN_EXE_tessera"));
+    let hint = |c: &mut assert_cmd::Command| {
+        let out = c.assert().success().get_output().stdout.clone();
+        let text = String::from_utf8(out).unwrap();
+        text.lines().last().unwrap().to_string()
+    };
+    let by_cargo = hint(
+        tessera()
+            .env("CARGO", "cargo")
+            .env("CARGO_MANIFEST_DIR", "."),
+    );
+    assert!(
+        by_cargo.contains("`cargo run --release -- new my.toml`"),
+        "{by_cargo}"
+    );
+    let bare = |c: &mut assert_cmd::Command| {
+        c.env_remove("CARGO").env_remove("CARGO_MANIFEST_DIR");
+    };
+    let mut c = tessera();
+    bare(&mut c);
+    c.env("PATH", "/usr/bin:/bin");
+    let by_path = hint(&mut c);
+    assert!(
+        by_path.contains(&format!("`{} new my.toml`", bin.display())),
+        "{by_path}"
+    );
+    let mut c = tessera();
+    bare(&mut c);
+    c.env("PATH", bin.parent().unwrap());
+    let installed = hint(&mut c);
+    assert!(installed.contains("`tessera new my.toml`"), "{installed}");
+}
+
 #[test]
 fn preview_respects_width_and_height() {
     for (w, h) in [(40usize, 12usize), (80, 24), (120, 40)] {
@@ -188,8 +227,17 @@ fn fmt_round_trips() {
         let p = tessera::pattern::load::parse(&f.display().to_string(), &input)
             .unwrap()
             .pattern;
-        assert_eq!(text, tessera::pattern::load::to_toml(&p).unwrap());
+        assert_eq!(text, tessera::pattern::load::to_toml_spelt_out(&p).unwrap());
         assert!(tessera::pattern::load::comment_lines(&text).is_empty());
+        // every default spelt out, those whose absence means the default too
+        for key in [
+            "material = ",
+            "printer = ",
+            "min_island_area = ",
+            "openings = ",
+        ] {
+            assert!(text.contains(key), "{}: no {key}", f.display());
+        }
         rewritten += usize::from(text != input);
         let i1 = tessera()
             .args(["info", "--json"])
@@ -1057,4 +1105,186 @@ fn a_repetition_past_the_span_is_refused_naming_the_first_copy() {
         &format!("{head}count = 4\nscale = 10.0\n"),
     );
     tessera().arg("info").arg(&edge).assert().success();
+}
+
+/// A value a flag gave is blamed on the flag, as typed, never on a line
+/// of the file that does not hold it (the pattern has no `pause_at`).
+#[test]
+fn a_flag_value_is_blamed_on_the_flag_not_the_file() {
+    let f = fixture("rule-r4-mirror.toml");
+    for (args, flag) in [
+        (vec!["--pause-at", "50"], "--pause-at 50"),
+        (vec!["--adhesion-height", "50"], "--adhesion-height 50"),
+        (vec!["--pause-at", "0.05"], "--pause-at 0.05"),
+    ] {
+        let d = tempfile::tempdir().unwrap();
+        let out = d.path().join("o.gcode");
+        let r = tessera()
+            .arg("slice")
+            .arg(&f)
+            .args(&args)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .code(2);
+        let err = String::from_utf8_lossy(&r.get_output().stderr).to_string();
+        assert!(
+            err.starts_with(&format!("error: {flag}: a pause at")),
+            "{err}"
+        );
+        assert!(!err.contains("rule-r4-mirror.toml"), "{err}");
+        assert!(err.contains("help: "), "{err}");
+        assert!(!out.exists());
+    }
+    // the same height from the file is the file's, at its line
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(&f).unwrap() + "\n[print]\npause_at = [50.0]\n";
+    let p = write(d.path(), "p.toml", &text);
+    let r = tessera()
+        .arg("slice")
+        .arg(&p)
+        .arg("-o")
+        .arg(d.path().join("o.gcode"))
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&r.get_output().stderr).to_string();
+    assert!(
+        err.contains("p.toml:") && err.contains("[at print.pause_at]"),
+        "{err}"
+    );
+    // and a printer from the flag whose bed is too small names the flag
+    let big = write(
+        d.path(),
+        "big.toml",
+        "[primitive]\nshape = \"square\"\nsize = 10.0\npaint = \"fill\"\n\n[tiling]\nfabric = { shape = \"rect\", size = [300.0, 300.0] }\n",
+    );
+    let r = tessera()
+        .arg("slice")
+        .arg(&big)
+        .args(["--printer", "klipper", "-o"])
+        .arg(d.path().join("o.gcode"))
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&r.get_output().stderr).to_string();
+    assert!(err.starts_with("error: --printer klipper: "), "{err}");
+}
+
+/// What `slice` says it left out agrees with what it points to: the layer
+/// it names holds the most in `--report`'s column, the column adds up to
+/// the total, `layers --layer N` draws that layer as "layer N of M", and
+/// `check` (which measures the design, not the beads) passes without a
+/// word of them.
+#[test]
+fn the_left_out_note_points_where_the_slivers_are() {
+    let f = fixture("rule-r4-mirror.toml");
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("o.gcode");
+    let r = tessera()
+        .arg("slice")
+        .arg(&f)
+        .arg("--report")
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&r.get_output().stdout).to_string();
+    let at = text.find("left out: ").expect(&text);
+    let note = &text[at..];
+    let note = &note[..note.find("\nlayer ").unwrap_or(note.len())];
+    let num = |s: &str| s.trim().parse::<f64>().unwrap();
+    let total = num(note["left out: ".len()..].split(" mm²").next().unwrap());
+    let (layer, of) = {
+        let at = note.split("the most on layer ").nth(1).unwrap();
+        let mut w = at.split_whitespace();
+        let n: usize = w.next().unwrap().parse().unwrap();
+        w.next();
+        let m: usize = w.next().unwrap().parse().unwrap();
+        (n, m)
+    };
+    assert!(
+        text.contains(&format!("--layer {layer}` draws that layer")),
+        "{text}"
+    );
+    // the report's rows are numbered from 1, its last column the area
+    let rows: Vec<(usize, f64)> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("layer       z"))
+        .skip(1)
+        .take_while(|l| {
+            l.trim_start()
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_digit())
+        })
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            (w[0].parse().unwrap(), num(w[w.len() - 1]))
+        })
+        .collect();
+    assert_eq!(rows.len(), of, "{text}");
+    assert_eq!(rows[0].0, 1);
+    let sum: f64 = rows.iter().map(|r| r.1).sum();
+    assert!(
+        (sum - total).abs() <= 0.01 * of as f64,
+        "{sum} against {total}"
+    );
+    let most = rows.iter().map(|r| r.1).fold(0.0, f64::max);
+    assert!((rows[layer - 1].1 - most).abs() < 1e-9, "{rows:?}");
+    // the layers view numbers the same way, with the G-code's own index
+    let r = tessera()
+        .arg("layers")
+        .arg(&out)
+        .args(["--layer", &layer.to_string()])
+        .assert()
+        .success();
+    let view = String::from_utf8_lossy(&r.get_output().stdout).to_string();
+    assert!(
+        view.contains(&format!("layer {layer} of {of} (;LAYER:{})", layer - 1)),
+        "{view}"
+    );
+    let r = tessera()
+        .arg("layers")
+        .arg(&out)
+        .args(["--layer", "0"])
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&r.get_output().stderr).to_string();
+    assert!(err.contains(&format!("--layer 1 to {of}")), "{err}");
+    // check says nothing of slivers: it measures the design
+    let r = tessera().arg("check").arg(&f).assert();
+    let c = String::from_utf8_lossy(&r.get_output().stdout).to_string();
+    assert!(!c.contains("left out"), "{c}");
+    assert!(note.contains("check` does not list them"), "{note}");
+}
+
+/// The help texts: every option of `slice` has a line of its own, and
+/// `export` names every format it writes.
+#[test]
+fn help_texts_describe_every_option_and_format() {
+    let r = tessera().args(["export", "--help"]).assert().success();
+    let h = String::from_utf8_lossy(&r.get_output().stdout).to_string();
+    let summary = h.lines().next().unwrap();
+    for f in ["SVG", "OpenSCAD", "3MF"] {
+        assert!(
+            summary.contains(f) || h.lines().take(3).any(|l| l.contains(f)),
+            "{h}"
+        );
+    }
+    for cmd in ["slice", "layers"] {
+        let r = tessera().args([cmd, "--help"]).assert().success();
+        let h = String::from_utf8_lossy(&r.get_output().stdout).to_string();
+        // clap's long help puts an option's description on the line
+        // after it, indented further: an option followed by another
+        // option (or the end) has none
+        let lines: Vec<&str> = h.lines().collect();
+        let is_option = |l: &str| {
+            let t = l.trim_start();
+            (t.starts_with("--") || t.starts_with("-")) && l.len() - t.len() <= 6
+        };
+        for (i, l) in lines.iter().enumerate().filter(|(_, l)| is_option(l)) {
+            let next = lines.get(i + 1).copied().unwrap_or("");
+            let described = !next.trim().is_empty() && !is_option(next);
+            assert!(described, "{cmd} --help: `{}` has no description", l.trim());
+        }
+    }
 }

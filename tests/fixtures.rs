@@ -606,3 +606,63 @@ fn the_shape_count_is_known_before_each_rule_runs() {
     }
     assert!(seen >= 5, "only {seen} rules that add shapes");
 }
+
+/// `Layout::motif_point` undoes a tile's placement, so the motif view can
+/// mark a violation where it lies on the motif: every vertex of every
+/// whole tile maps onto a vertex of the motif region, whether the tile is
+/// turned, scaled, mirrored or half-turned by the lattice.
+#[test]
+fn a_point_of_a_tile_maps_back_onto_the_motif() {
+    // and a mirrored alternation, turned by a variation
+    let mirrored = "[primitive]\nshape = \"polygon\"\nvertices = [[0.0, 0.0], [12.0, 0.0], [3.0, 9.0]]\npaint = \"fill\"\n\n[tiling]\ncount = [4, 4]\nalternate = \"mirror_checker\"\n\n[[tiling.vary]]\nparam = \"rotation\"\nfield = \"random\"\nrange = [0.0, 90.0]\n";
+    let parsed = load::parse("mirrored.toml", mirrored).unwrap();
+    let mirrored = build(&parsed).unwrap();
+    assert!(mirrored.layout.tiles.iter().any(|t| t.mirrored));
+    let named = [
+        "variation-noise.toml",
+        "fig5c-triangle.toml",
+        "fig5b-rotate-36.toml",
+    ];
+    let built = named
+        .iter()
+        .map(|n| (n.to_string(), fixture(n).0))
+        .chain([("mirrored".to_string(), mirrored)]);
+    for (name, b) in built {
+        let motif: Vec<glam::DVec2> = b
+            .region
+            .polygons
+            .iter()
+            .flat_map(|p| p.outer.iter().map(|v| v.to_mm()))
+            .collect();
+        let mut checked = 0;
+        for (i, t) in b
+            .layout
+            .tiles
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| !t.clipped)
+        {
+            for v in t.polygons.iter().flat_map(|p| p.outer.iter()) {
+                let m = b.layout.motif_point(i, v.to_mm()).unwrap();
+                let d = motif
+                    .iter()
+                    .map(|q| q.distance(m))
+                    .fold(f64::INFINITY, f64::min);
+                // each end rounded to the µm, then scaled back by ≤ 1/0.8
+                assert!(
+                    d < 0.005,
+                    "{name}: tile {i} vertex {v:?} maps {d} mm off the motif"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 20, "{name}: {checked}");
+    }
+    // a tile that is not there has no motif point
+    let (b, _) = fixture("fig5c-square.toml");
+    assert!(
+        b.layout
+            .motif_point(b.layout.tiles.len(), glam::DVec2::ZERO)
+            .is_none()
+    );
+}

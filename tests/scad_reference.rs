@@ -152,7 +152,7 @@ fn the_references_re_render_from_their_scad() {
     let tmp = tempfile::tempdir().unwrap();
     each(|f| {
         let out = tmp.path().join(&f.stl);
-        tessera::export::openscad::render(&exe, &dir().join(&f.scad), &out, |_| {})
+        tessera::export::openscad::render(&exe, &dir().join(&f.scad), &out, |_| true)
             .map_err(|e| format!("{}: {e}", f.name))?;
         let fresh = io::read(&out).map_err(|e| e.to_string())?;
         let committed = io::read(&dir().join(&f.stl)).map_err(|e| e.to_string())?;
@@ -254,4 +254,55 @@ fn scad_export_refuses_what_openscad_cannot_build() {
         "{err}"
     );
     assert!(!out_file.exists(), "no partial output");
+}
+
+/// `crosscheck` says before it starts how long OpenSCAD will take, and
+/// Ctrl-C ends it cleanly: OpenSCAD stopped, the scratch folder gone,
+/// exit 130 with a line saying what was stopped. The default takes
+/// OpenSCAD many minutes, so it is stopped long before it ends.
+#[test]
+fn crosscheck_estimates_its_time_and_stops_on_ctrl_c() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    if common::openscad("crosscheck_estimates_its_time_and_stops_on_ctrl_c").is_none() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tessera"))
+        .arg("crosscheck")
+        .arg(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/default.toml"))
+        .env("TMPDIR", tmp.path())
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let mut first = String::new();
+    err.read_line(&mut first).unwrap();
+    // 11,551 vertices: about 12 minutes by the fit (737 s measured)
+    assert!(
+        first.starts_with("rendering with OpenSCAD/CGAL: ") && first.contains(" min expected"),
+        "{first}"
+    );
+    // OpenSCAD is running in the scratch folder
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let scratch: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().collect();
+    assert_eq!(scratch.len(), 1, "one scratch folder while it runs");
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGINT);
+    }
+    let status = child.wait().unwrap();
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut err, &mut rest).unwrap();
+    assert_eq!(status.code(), Some(130), "{rest}");
+    assert!(
+        rest.contains("interrupted: OpenSCAD was stopped after"),
+        "{rest}"
+    );
+    assert_eq!(
+        std::fs::read_dir(tmp.path()).unwrap().count(),
+        0,
+        "the scratch folder is removed"
+    );
 }

@@ -66,12 +66,23 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
             })).collect::<Vec<_>>(),
             "violations_before": fixed.before.violations.len(),
             "violations": fixed.after.violations,
+            // the mended pattern is written only where a change helped
+            "written": a.output.as_ref().filter(|_| !fixed.changes.is_empty()).map(|o| o.display().to_string()),
         })
         .json()?
     } else {
         format!("{}\n{}", l.source.file, fixed.table())
     };
-    if let Some(o) = &a.output {
+    // no change helped: the input stands as it was, and a copy of it
+    // under another name would only pass for a mended one
+    if let Some(o) = a.output.as_ref().filter(|_| fixed.changes.is_empty()) {
+        if !a.json {
+            out.push_str(&format!(
+                "nothing written to {}: no change helped, so there is nothing to save\n",
+                o.display()
+            ));
+        }
+    } else if let Some(o) = &a.output {
         let text =
             match crate::pattern::keep::save_text(&l.source.text, &l.pattern, &fixed.pattern)? {
                 crate::pattern::keep::Saved::Kept(t) => t,
@@ -112,7 +123,7 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
             })?;
             let (sp, rp) = (dir.join("design.scad"), dir.join("openscad.stl"));
             write_atomic(&sp, scad.as_bytes())?;
-            render_scad(&sp, &rp)?;
+            render_scad(&sp, &rp, design_vertices(&b))?;
             if keep.is_some() {
                 mesh::io::write(&ours, &dir.join("tessera.stl"), false, "tessera")?;
                 eprintln!("kept {}", dir.display());
@@ -144,6 +155,14 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
     Ok(Outcome { out, code })
 }
 
+/// The outline vertices of a design's layout, holes and fabric plate
+/// included: what OpenSCAD's time grows with.
+fn design_vertices(b: &crate::design::Built) -> usize {
+    let ring =
+        |p: &crate::geom::Polygon| p.outer.len() + p.holes.iter().map(Vec::len).sum::<usize>();
+    b.layout.polygons().map(ring).sum::<usize>() + ring(&b.layout.fabric_polygon)
+}
+
 /// A scratch directory, removed when dropped.
 struct Scratch(PathBuf);
 
@@ -168,24 +187,48 @@ impl Drop for Scratch {
     }
 }
 
-/// Render a SCAD program with OpenSCAD, showing progress on stderr.
-fn render_scad(scad: &Path, stl: &Path) -> Result<(), Error> {
+/// Render a SCAD program with OpenSCAD, showing progress on stderr: the
+/// time so far against the estimate for a design of `vertices` outline
+/// vertices, on a terminal as a line that updates, elsewhere a line every
+/// half minute (so a log or a CI job shows it is alive). Ctrl-C stops
+/// OpenSCAD and ends the command cleanly, its scratch folder removed.
+fn render_scad(scad: &Path, stl: &Path, vertices: usize) -> Result<(), Error> {
+    use crate::export::openscad::{estimate, rough};
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
     let exe = crate::export::openscad::require()?;
-    let tty = std::io::stderr().is_terminal();
-    if !tty {
-        eprintln!("rendering with OpenSCAD/CGAL (this can take minutes) ...");
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, stop.clone())
+            .map_err(|e| Error::Internal(format!("cannot watch for signals: {e}")))?;
     }
+    let tty = std::io::stderr().is_terminal();
+    let expect = estimate(vertices);
+    eprintln!(
+        "rendering with OpenSCAD/CGAL: {vertices} outline vertices, about {} expected (Ctrl-C stops it)",
+        rough(expect)
+    );
     const SPIN: [char; 8] = ['⠋', '⠙', '⠹', '⠸', '⠼', '⠴', '⠦', '⠧'];
     let mut frame = 0;
+    let mut said = 0u64;
     let took = crate::export::openscad::render(&exe, scad, stl, |t| {
         if tty {
             frame = (frame + 1) % SPIN.len();
             eprint!(
-                "\r{} rendering with OpenSCAD/CGAL ... {:.1} s ",
+                "\r{} rendering with OpenSCAD/CGAL ... {} of about {} ",
                 SPIN[frame],
-                t.as_secs_f64()
+                rough(t),
+                rough(expect)
+            );
+        } else if t.as_secs() / 30 > said {
+            said = t.as_secs() / 30;
+            eprintln!(
+                "OpenSCAD/CGAL still rendering: {} so far, about {} expected",
+                rough(t),
+                rough(expect)
             );
         }
+        !stop.load(Ordering::Relaxed)
     });
     if tty {
         eprint!("\r\x1b[2K");

@@ -28,7 +28,8 @@ pub enum Cmd {
     /// overhang. Exit code 0 when clean, 1 with violations, 2 on bad input.
     #[command(allow_negative_numbers = true)]
     Check(CheckArgs),
-    /// Write the tiled pattern as SVG, or as an OpenSCAD program (--format scad).
+    /// Write the tiled pattern as SVG, as an OpenSCAD program (--format
+    /// scad), or its relief as a 3MF with the textile pauses (--format 3mf).
     Export(ExportArgs),
     /// Build the relief mesh and write it as STL (binary, or --ascii) or OBJ.
     Render(RenderArgs),
@@ -54,7 +55,8 @@ pub enum Cmd {
     Layers(LayersArgs),
     /// List the material and printer profiles and where each comes from.
     Profiles(ProfilesArgs),
-    /// Write the pattern back as canonical TOML (as the editor saves it).
+    /// Write the pattern back as canonical TOML, every default spelt out
+    /// (comments are not kept).
     Fmt(FmtArgs),
     /// The terminal editor: the rule stack, parameters, a live braille
     /// preview, the checks and slicing. `?` in the editor lists the keys.
@@ -209,8 +211,9 @@ pub struct SliceArgs {
 pub struct LayersArgs {
     /// A .gcode file, a pattern (.toml) or a mesh (.stl, .obj).
     pub input: Option<PathBuf>,
-    /// The layer, from 0 (default: the first after the fabric pause).
-    #[arg(long)]
+    /// The layer, from 1 as the screens number them (layer k is the
+    /// G-code's ;LAYER:k-1); default: the first on the fabric.
+    #[arg(long, value_name = "N")]
     pub layer: Option<usize>,
     #[command(flatten)]
     pub raster: RasterOpts,
@@ -268,7 +271,9 @@ pub struct SliceOpts {
     /// More pause heights, mm (repeatable).
     #[arg(long = "pause-at", value_name = "MM")]
     pub pause_at: Vec<f64>,
-    #[arg(long)]
+    /// Layer height, mm (default 0.2; from 0.04 to 0.8 × the nozzle). The
+    /// first layer is this, but at least 0.2 mm.
+    #[arg(long, value_name = "MM")]
     pub layer_height: Option<f64>,
     /// Sparse infill: rectilinear, grid or triangles.
     #[arg(long, value_enum)]

@@ -28,8 +28,38 @@ pub fn default_preview() -> Result<Outcome, Error> {
         rows: h.saturating_sub(2).max(4),
     };
     let mut out = preview_text(&l, &b, false, &[], o);
-    out.push_str("hint: `tessera new my.toml` starts your own pattern; `tessera --help` lists every command\n");
+    let me = invocation();
+    out.push_str(&format!(
+        "hint: `{me} new my.toml` starts your own pattern; `{me} --help` lists every command\n"
+    ));
     Ok(Outcome { out, code: 0 })
+}
+
+/// How the user can run this same tessera again, for hints they can paste:
+/// `cargo run --release --` when cargo started it (a fresh clone, before
+/// `cargo install`), `tessera` when that name on the PATH is this program,
+/// else the path it was started by.
+pub fn invocation() -> String {
+    if std::env::var_os("CARGO").is_some() && std::env::var_os("CARGO_MANIFEST_DIR").is_some() {
+        return "cargo run --release --".into();
+    }
+    let me = std::env::current_exe()
+        .ok()
+        .and_then(|p| p.canonicalize().ok());
+    let on_path = std::env::var_os("PATH").is_some_and(|path| {
+        std::env::split_paths(&path).any(|d| {
+            d.join("tessera")
+                .canonicalize()
+                .is_ok_and(|p| Some(&p) == me.as_ref())
+        })
+    });
+    if on_path {
+        return "tessera".into();
+    }
+    std::env::args()
+        .next()
+        .filter(|a| !a.is_empty())
+        .unwrap_or_else(|| "tessera".into())
 }
 
 /// `tessera edit`.
@@ -62,19 +92,37 @@ pub fn preview(a: PreviewArgs) -> Result<Outcome, Error> {
     } else {
         None
     };
-    let marks = rep.as_ref().map(|r| r.marks()).unwrap_or_default();
+    // on the motif, each violation in a tile is marked where it lies on
+    // the motif; one outside every tile (the bed's) has no place there
+    let marks: Vec<glam::DVec2> = match &rep {
+        None => Vec::new(),
+        Some(r) if motif => r
+            .violations
+            .iter()
+            .filter_map(|v| b.layout.motif_point(v.tile?, glam::DVec2::from(v.at)))
+            .collect(),
+        Some(r) => r.marks(),
+    };
     let mut out = preview_text(&l, &b, motif, &marks, o);
     if let Some(r) = rep {
+        let mark = if raster.ascii {
+            crate::export::preview::MARK_ASCII
+        } else {
+            crate::export::preview::MARK
+        };
+        let shown = if marks.len() == r.violations.len() {
+            format!("marked {mark}")
+        } else {
+            format!(
+                "{} marked {mark} on the motif, the rest in no tile",
+                marks.len()
+            )
+        };
         out.push_str(&match r.violations.first() {
             None => "printable: no violations\n".to_string(),
             Some(v) => format!(
-                "{} printability violations (marked {}); first: {}\n",
+                "{} printability violations ({shown}); first: {}\n",
                 r.violations.len(),
-                if raster.ascii {
-                    crate::export::preview::MARK_ASCII
-                } else {
-                    crate::export::preview::MARK
-                },
                 v.message
             ),
         });

@@ -72,7 +72,11 @@ fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
             let su = setup(None, &from)?;
             let m = sliceable(p, read, su.printer)?;
             let plan = crate::slice::plan::plan(&m, &su.settings, su.material, su.printer, &tick)
-                .map_err(|e| usage(&from, e.message.clone(), e.help.as_deref().unwrap_or("")));
+                .map_err(|e| {
+                    e.flag_error().unwrap_or_else(|| {
+                        usage(&from, e.message.clone(), e.help.as_deref().unwrap_or(""))
+                    })
+                });
             (m, from, su, plan)
         }
         None => {
@@ -188,15 +192,35 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
     }
     let left = sl.plan.left_out();
     if left > 0.0 {
-        out.push_str(&format!(
-            "left out: {left:.2} mm² over all layers, thinner than the narrowest bead ({} mm); `tessera check` names such places\n",
-            sl.settings.min_width
-        ));
+        out.push_str(&left_out_note(&sl, input.as_deref(), left));
     }
     if report {
         out.push_str(&crate::slice::report::table(&sl.plan, &sl.material));
     }
     Ok(Outcome::text(out))
+}
+
+/// What the slicer left out as too thin for a bead, where the most of it
+/// is, and where to see it. `check` measures the design against the print
+/// limits, not the beads, so it does not list these slivers.
+fn left_out_note(sl: &Sliced, input: Option<&Path>, left: f64) -> String {
+    let layers = &sl.plan.layers;
+    let (most, at) = layers
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.left_out, i))
+        .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+    let file = input.map_or(String::new(), |p| format!(" {}", p.display()));
+    let me = super::show::invocation();
+    format!(
+        "left out: {left:.2} mm² over all layers, slivers thinner than the narrowest bead ({} mm); the most on layer {} of {} ({most:.2} mm²)\n  \
+         `--report` lists them layer by layer; `{me} layers{file} --layer {}` draws that layer\n  \
+         (`{me} check` does not list them: it measures the design against the print limits, not the beads the slicer lays)\n",
+        sl.settings.min_width,
+        at + 1,
+        layers.len(),
+        at + 1
+    )
 }
 
 /// `tessera layers`.
@@ -233,18 +257,27 @@ pub fn layers(a: LayersArgs) -> Result<Outcome, Error> {
             "tessera reads G-code with ;LAYER:n markers (tessera's, Cura's, PrusaSlicer's with labels)",
         ));
     }
-    let n = layer.unwrap_or_else(|| {
-        t.pauses_after
+    // screens number layers from 1; the G-code's own ;LAYER: from 0
+    let n = match layer {
+        Some(k) if k == 0 || k > t.layers.len() => {
+            return Err(usage(
+                &format!("--layer {k}"),
+                format!(
+                    "there is no layer {k}: layers are numbered 1 to {}",
+                    t.layers.len()
+                ),
+                &format!(
+                    "--layer 1 to {} (layer k is the G-code's ;LAYER:k-1)",
+                    t.layers.len()
+                ),
+            ));
+        }
+        Some(k) => k - 1,
+        None => t
+            .pauses_after
             .first()
-            .map_or(0, |p| (p + 1).min(t.layers.len() - 1))
-    });
-    if n >= t.layers.len() {
-        return Err(usage(
-            "--layer",
-            format!("there is no layer {n}"),
-            &format!("--layer 0 to {}", t.layers.len() - 1),
-        ));
-    }
+            .map_or(0, |p| (p + 1).min(t.layers.len() - 1)),
+    };
     let l = &t.layers[n];
     let view = t.frame();
     let o = raster.options(2);
@@ -264,7 +297,8 @@ pub fn layers(a: LayersArgs) -> Result<Outcome, Error> {
         ""
     };
     out.push_str(&format!(
-        "layer {n} of {} · z {:.2} mm · {} paths, {:.0} mm extruded{pause}\n",
+        "layer {} of {} (;LAYER:{n}) · z {:.2} mm · {} paths, {:.0} mm extruded{pause}\n",
+        n + 1,
         t.layers.len(),
         l.z,
         l.paths.len(),

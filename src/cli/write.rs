@@ -92,7 +92,7 @@ pub fn fmt(a: FmtArgs) -> Result<Outcome, Error> {
     } = a;
     let mut out = String::new();
     let l = loaded(pattern.as_deref())?;
-    let text = load::to_toml(&l.pattern)?;
+    let text = load::to_toml_spelt_out(&l.pattern)?;
     let comments = crate::pattern::load::comment_lines(&l.source.text);
     match output {
         Some(o) => {

@@ -223,7 +223,8 @@ pub fn of_built(
 ) -> Vec<String> {
     let view = view.unwrap_or_else(|| home_view(b, motif));
     if motif {
-        render_marked(b.region.polygons.iter(), view, None, &[], o)
+        // marks in the motif's own coordinates (see `Layout::motif_point`)
+        render_marked(b.region.polygons.iter(), view, None, marks, o)
     } else {
         render_marked(
             b.layout.polygons(),

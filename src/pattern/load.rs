@@ -154,9 +154,18 @@ impl Source {
         )
     }
 
-    /// Locate a list of problems as one input error.
+    /// Locate a list of problems as one input error; a problem about a
+    /// value a command-line flag gave is about the flag.
     pub fn error(&self, problems: &[Problem], pattern: Option<&Pattern>) -> Error {
-        Error::Input(problems.iter().map(|p| self.locate(p, pattern)).collect())
+        Error::Input(
+            problems
+                .iter()
+                .map(|p| match p.flag_error() {
+                    Some(Error::Input(mut d)) if d.len() == 1 => d.remove(0),
+                    _ => self.locate(p, pattern),
+                })
+                .collect(),
+        )
     }
 }
 
@@ -294,6 +303,52 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
 /// equal pattern.
 pub fn to_toml(p: &Pattern) -> Result<String> {
     toml::to_string(p).map_err(|e| Error::Internal(format!("cannot write pattern as TOML: {e}")))
+}
+
+/// The pattern as canonical TOML with every default written out, also
+/// those that [`to_toml`] leaves out because their absence means the
+/// default (the material and printer, the island area, the paint
+/// stage's openings): what `tessera fmt` writes. It loads back as the
+/// same design. Rounding (`paint.round`) has no value for "off", so an
+/// absent one stays absent.
+pub fn to_toml_spelt_out(p: &Pattern) -> Result<String> {
+    use toml::{Table, Value};
+    let internal =
+        |e: &dyn std::fmt::Display| Error::Internal(format!("cannot write pattern as TOML: {e}"));
+    let mut full = p.clone();
+    let pr = &mut full.print;
+    pr.material
+        .get_or_insert_with(|| crate::profile::DEFAULT_MATERIAL.into());
+    pr.printer
+        .get_or_insert_with(|| crate::profile::DEFAULT_PRINTER.into());
+    pr.min_island_area
+        .get_or_insert(crate::pattern::sections::DEFAULT_ISLAND);
+    let Value::Table(t) = Value::try_from(&full).map_err(|e| internal(&e))? else {
+        return Err(internal(&"not a table"));
+    };
+    // [paint] is left out while rounding is off, and its openings while
+    // they are the default: both go in, the table where it belongs
+    let Value::Table(mut paint) = Value::try_from(&full.paint).map_err(|e| internal(&e))? else {
+        return Err(internal(&"paint is not a table"));
+    };
+    if !paint.contains_key("openings") {
+        let o = Value::try_from(full.paint.openings).map_err(|e| internal(&e))?;
+        paint.insert("openings".into(), o);
+    }
+    let mut paint = Some(Value::Table(paint));
+    let mut out = Table::new();
+    for (k, v) in t {
+        if k == "paint" {
+            continue;
+        }
+        if k == "tiling"
+            && let Some(p) = paint.take()
+        {
+            out.insert("paint".into(), p);
+        }
+        out.insert(k, v);
+    }
+    toml::to_string(&out).map_err(|e| internal(&e))
 }
 
 /// The 1-based numbers of the lines of a TOML text that hold a comment: a

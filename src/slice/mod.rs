@@ -104,6 +104,20 @@ pub struct Settings {
     pub fabric_thickness: f64,
     /// More pause heights, mm (each also inserts a fabric layer).
     pub pause_at: Vec<f64>,
+    /// The settings that command-line flags gave, so that a message about
+    /// one names its flag.
+    #[serde(skip)]
+    pub flags: Flagged,
+}
+
+/// The settings a command-line flag gave, each as typed (`--pause-at 50`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Flagged {
+    pub printer: Option<String>,
+    pub adhesion_height: Option<String>,
+    pub fabric_thickness: Option<String>,
+    /// One for each of the last heights of `pause_at`, which the flags added.
+    pub pause_at: Vec<String>,
 }
 
 impl Default for Settings {
@@ -128,6 +142,7 @@ impl Default for Settings {
             adhesion_height: 1.0,
             fabric_thickness: 0.5,
             pause_at: Vec::new(),
+            flags: Flagged::default(),
         }
     }
 }
@@ -158,9 +173,33 @@ impl Settings {
     }
 
     /// The heights the print pauses at, lowest first and each once, with
-    /// the key that asks for it (see [`ordered_pauses`]).
-    pub fn ordered_pauses(&self) -> Vec<(f64, &'static str)> {
+    /// the key that asks for it (see [`ordered_pauses`]) and the flag, when
+    /// a flag gave it.
+    pub fn ordered_pauses(&self) -> Vec<(f64, &'static str, Option<&str>)> {
+        let first_flagged = self
+            .pause_at
+            .len()
+            .saturating_sub(self.flags.pause_at.len());
         ordered_pauses(self.adhesion_height, &self.pause_at)
+            .into_iter()
+            .map(|(h, key)| {
+                let flag = if key == "adhesion_height" {
+                    self.flags.adhesion_height.as_deref()
+                } else {
+                    // the flag of the last height that equals h (the
+                    // list is deduplicated by height)
+                    self.pause_at
+                        .iter()
+                        .enumerate()
+                        .rev()
+                        .find(|(_, z)| (**z - h).abs() < 1e-9)
+                        .and_then(|(i, _)| i.checked_sub(first_flagged))
+                        .and_then(|k| self.flags.pause_at.get(k))
+                        .map(String::as_str)
+                };
+                (h, key, flag)
+            })
+            .collect()
     }
 
     /// The defaults, with the pattern's fabric settings (adhesion height,

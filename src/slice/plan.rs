@@ -315,7 +315,8 @@ pub fn plan_labelled(
             "printer",
             why,
             "use a smaller fabric or design, or a printer with a larger bed",
-        ));
+        )
+        .from_flag(s.flags.printer.as_deref()));
     }
     // every pause raises what follows by the fabric
     let pause_count = 1 + s.pause_at.len();
@@ -329,6 +330,12 @@ pub fn plan_labelled(
                 p.max_height
             ),
             "a lower relief or a taller printer",
+        )
+        .from_flag(
+            s.flags
+                .printer
+                .as_deref()
+                .or(s.flags.fabric_thickness.as_deref()),
         ));
     }
     let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
@@ -489,7 +496,7 @@ fn steps(
 fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
     let top = sliced[sliced.len() - 1].z;
     let mut pauses = Vec::new();
-    for (h, key) in s.ordered_pauses() {
+    for (h, key, flag) in s.ordered_pauses() {
         if h >= top - 1e-9 {
             return Err(problem(
                 key,
@@ -497,7 +504,8 @@ fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
                     "a pause at {h} mm is at or above the top of the model ({top:.2} mm): nothing would print onto the fabric"
                 ),
                 &format!("pause below {top:.2} mm"),
-            ));
+            )
+            .from_flag(flag));
         }
         match super::pause_after(sliced, h) {
             Some(i) => pauses.push(Pause {
@@ -513,7 +521,8 @@ fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>, Problem> {
                         s.first_layer_height
                     ),
                     "pause at or above the first layer height",
-                ));
+                )
+                .from_flag(flag));
             }
         }
     }

@@ -273,35 +273,48 @@ pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "layer       z  region mm²  beads mm²  over-fill   voids  volume"
+        "layer       z  region mm²  beads mm²  over-fill   voids  volume  left out mm²"
     );
-    let row = |s: &mut String, name: &str, z: Option<f64>, f: &Fit| {
+    let row = |s: &mut String, name: &str, z: Option<f64>, f: &Fit, left: f64| {
         let _ = writeln!(
             s,
-            "{name:>5} {:>7} {:>11.1} {:>10.1} {:>9.1} % {:>5.1} % {:>7.3}",
+            "{name:>5} {:>7} {:>11.1} {:>10.1} {:>9.1} % {:>5.1} % {:>7.3} {:>13.2}",
             z.map_or(String::new(), |z| format!("{z:.2}")),
             f.region,
             f.beads,
             f.overfill_ratio() * 100.0,
             f.void_ratio() * 100.0,
-            f.volume_ratio()
+            f.volume_ratio(),
+            left
         );
     };
+    // numbered from 1, as every screen numbers layers (the G-code's
+    // ;LAYER: counts from 0)
     for (i, (l, f)) in plan.layers.iter().zip(&fits).enumerate() {
-        row(&mut s, &i.to_string(), Some(l.z), f);
+        row(&mut s, &(i + 1).to_string(), Some(l.z), f, l.left_out);
     }
     let first_after = plan.pauses.first().map(|p| p.after_layer + 1);
     let above = above_fabric(plan, &fits);
     if let Some(k) = first_after.filter(|&k| k < fits.len()) {
         let _ = writeln!(
             s,
-            "on the fabric (layer {k}, fed × {} on purpose):",
+            "on the fabric (layer {}, fed × {} on purpose):",
+            k + 1,
             m.fabric_layer_flow
         );
-        row(&mut s, "", None, &fits[k]);
+        row(&mut s, "", None, &fits[k], plan.layers[k].left_out);
     }
     let _ = writeln!(s, "above the fabric, in total:");
-    row(&mut s, "", None, &above);
+    // the same layers as `above_fabric` adds up
+    let first = plan.pauses.first().map_or(0, |p| p.after_layer + 1);
+    let left_above: f64 = plan
+        .layers
+        .iter()
+        .skip(first + 1)
+        .filter(|l| !l.on_fabric)
+        .map(|l| l.left_out)
+        .sum();
+    row(&mut s, "", None, &above, left_above);
     s
 }
 

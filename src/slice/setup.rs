@@ -70,14 +70,21 @@ pub fn setup<'a>(
             ))
         }
     };
+    let typed = |what: &str, v: f64| format!("--{what} {}", num(v));
+    if let Some(p) = &o.printer {
+        st.flags.printer = Some(format!("--printer {p}"));
+    }
     if let Some(v) = o.fabric_thickness {
         st.fabric_thickness = check("fabric-thickness", v, 0.0, 20.0)?;
+        st.flags.fabric_thickness = Some(typed("fabric-thickness", v));
     }
     if let Some(v) = o.adhesion_height {
         st.adhesion_height = check("adhesion-height", v, 0.0, 1000.0)?;
+        st.flags.adhesion_height = Some(typed("adhesion-height", v));
     }
     for &v in &o.pause_at {
         st.pause_at.push(check("pause-at", v, 0.0, 1000.0)?);
+        st.flags.pause_at.push(typed("pause-at", v));
     }
     if let Some(v) = o.layer_height {
         st.layer_height = check("layer-height", v, 0.04, printer.nozzle_diameter * 0.8)?;

@@ -70,6 +70,22 @@ impl Layout {
         }
     }
 
+    /// Where a point of tile `tile` (mm on the fabric) lies on the motif
+    /// (the motif's own coordinates): the tile's placement undone. `None`
+    /// for a tile that is not there.
+    pub fn motif_point(&self, tile: usize, at: DVec2) -> Option<DVec2> {
+        let t = self.tiles.get(tile)?;
+        let m = DAffine2::from_translation(t.center)
+            * DAffine2::from_angle(t.rotation.to_radians())
+            * DAffine2::from_scale(DVec2::new(
+                if t.mirrored { -t.scale } else { t.scale },
+                t.scale,
+            ));
+        // the motif is placed centred on its bounding box, to the µm
+        let c = IPoint::from_mm(self.motif.bbox.center()).to_mm();
+        (m.matrix2.determinant().abs() > 1e-12).then(|| m.inverse().transform_point2(at) + c)
+    }
+
     /// Each tile's own polygons (as placed, before any merging), in the
     /// layout's order: what the slicer labels as objects.
     pub fn tile_polygons(&self) -> Vec<&[Polygon]> {

@@ -116,16 +116,17 @@ pub(super) fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         return;
     };
     let pause = s.paths.pauses_after.contains(&i);
+    // what matters most first: a narrow panel cuts the title's end
     let title = format!(
-        "layer {}/{} · z {} mm{}",
+        "layer {}/{}{} · z {} mm · ;LAYER:{i}",
         i + 1,
         layers.len(),
-        fields::fmt_num(l.z),
         if pause {
-            " · PAUSE after this layer: lay the fabric"
+            " · PAUSE: lay the fabric"
         } else {
             ""
-        }
+        },
+        fields::fmt_num(l.z),
     );
     let block = if pause {
         Block::bordered()
