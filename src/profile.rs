@@ -259,10 +259,7 @@ const EMBEDDED_PRINTERS: &[(&str, &str)] = &[
     ),
 ];
 
-/// The default printer's name.
-pub const DEFAULT_PRINTER: &str = "generic-marlin";
-/// The default material's name.
-pub const DEFAULT_MATERIAL: &str = "pla";
+pub use crate::pattern::sections::{DEFAULT_MATERIAL, DEFAULT_PRINTER};
 
 /// Where a profile came from.
 #[derive(Clone, Debug, PartialEq, Serialize)]

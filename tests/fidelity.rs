@@ -206,18 +206,18 @@ fn slice_report_prints_the_fit_per_layer_and_in_total() {
         .skip_while(|l| !l.starts_with("above the fabric"))
         .nth(1)
         .unwrap_or_else(|| panic!("{report}"));
-    // region, beads, over-fill %, voids %, volume
+    // region, beads, over-fill %, voids %, volume, left out
     let nums: Vec<f64> = total
         .split_whitespace()
         .filter_map(|w| w.parse().ok())
         .collect();
-    assert_eq!(nums.len(), 5, "{total}");
+    assert_eq!(nums.len(), 6, "{total}");
     assert!(nums[0] > 0.0 && nums[1] > 0.0);
     assert!(nums[2] <= 2.0 && nums[3] <= 3.0, "{total}");
     assert!((nums[4] - 1.0).abs() <= 0.03, "{total}");
-    // one row per layer, numbered from 0
+    // one row per layer, numbered from 1 as every screen numbers them
     let layers = variable.matches(";LAYER:").count();
-    for i in 0..layers {
+    for i in 1..=layers {
         assert!(
             report
                 .lines()

@@ -318,9 +318,9 @@ pub fn to_toml_spelt_out(p: &Pattern) -> Result<String> {
     let mut full = p.clone();
     let pr = &mut full.print;
     pr.material
-        .get_or_insert_with(|| crate::profile::DEFAULT_MATERIAL.into());
+        .get_or_insert_with(|| crate::pattern::sections::DEFAULT_MATERIAL.into());
     pr.printer
-        .get_or_insert_with(|| crate::profile::DEFAULT_PRINTER.into());
+        .get_or_insert_with(|| crate::pattern::sections::DEFAULT_PRINTER.into());
     pr.min_island_area
         .get_or_insert(crate::pattern::sections::DEFAULT_ISLAND);
     let Value::Table(t) = Value::try_from(&full).map_err(|e| internal(&e))? else {

@@ -392,6 +392,11 @@ impl Paint {
     }
 }
 
+/// The printer a pattern is sliced for when it names none (`print.printer`).
+pub const DEFAULT_PRINTER: &str = "generic-marlin";
+/// The material a pattern is printed in when it names none.
+pub const DEFAULT_MATERIAL: &str = "pla";
+
 /// Smallest island that anchors in fabric when the pattern does not say,
 /// mm² (a 2 × 2 mm footprint).
 pub const DEFAULT_ISLAND: f64 = 4.0;
