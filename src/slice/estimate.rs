@@ -45,8 +45,8 @@ impl Limits {
     pub fn of(p: &Printer) -> Limits {
         // Klipper's extruder defaults: the head's limits scaled by the
         // largest bead section (4 × nozzle²) over the filament's
-        let ratio = 4.0 * p.nozzle_diameter.powi(2)
-            / (std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2));
+        let ratio =
+            4.0 * p.nozzle_diameter.powi(2) / super::flow::filament_area(p.filament_diameter);
         Limits {
             accel: p.max_acceleration,
             max_velocity: p.max_velocity,

@@ -25,8 +25,8 @@ use std::fmt::Write as _;
 use glam::{DVec2, DVec3};
 
 use super::Settings;
+use super::flow::Flow;
 use super::plan::{Plan, plan};
-use super::toolpath::bead_area;
 use crate::error::Problem;
 use crate::mesh::Mesh;
 use crate::profile::{Material, Printer};
@@ -534,7 +534,15 @@ impl Writer<'_> {
         let fil_area = filament_area(p);
         let (h, flow) = (layer.height, layer.flow);
         // E per mm for a bead `w` wide
-        let e_per_mm = |w: f64| bead_area(h, w) / fil_area * flow;
+        let e_per_mm = |w: f64| {
+            Flow {
+                width: w,
+                height: h,
+            }
+            .area()
+                / fil_area
+                * flow
+        };
         let mut role = None;
         // the layer's first move: up to z (never down onto the print)
         if z > self.pos.z {
@@ -659,7 +667,7 @@ fn duration_dhms(t: f64) -> String {
 
 /// The filament's cross-section, mm².
 fn filament_area(p: &Printer) -> f64 {
-    std::f64::consts::PI * (p.filament_diameter * 0.5).powi(2)
+    super::flow::filament_area(p.filament_diameter)
 }
 
 /// The volume, cm³, of `mm` of filament.

@@ -15,6 +15,7 @@
 //!   amounts, the layer–textile–layer pauses, time and filament estimates.
 
 pub mod estimate;
+pub mod flow;
 pub mod gcode;
 pub mod paths;
 pub mod plan;

@@ -138,7 +138,11 @@ fn classic_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
 
 /// Centre-to-centre distance of neighbouring beads `height` mm high.
 fn spacing(height: f64, s: &Settings) -> f64 {
-    s.width - height * (1.0 - std::f64::consts::FRAC_PI_4)
+    super::flow::Flow {
+        width: s.width,
+        height,
+    }
+    .spacing()
 }
 
 /// Layer `i`'s solid skin and sparse infill inside its shell.

@@ -9,8 +9,9 @@
 
 use glam::DVec2;
 
+use super::flow::Flow;
 use super::paths::paths_and_left_out;
-use super::toolpath::{Path, Role, bead_area};
+use super::toolpath::{Path, Role};
 use super::{Layer, Seam, Settings, layers};
 use crate::error::{Key, Problem};
 use crate::geom::poly::Polygon;
@@ -380,7 +381,11 @@ pub fn plan_labelled(
         let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
         let speed_of = |path: &Path| {
             let w = path.widths.iter().copied().fold(0.0, f64::max);
-            let cap = m.max_volumetric_speed / (bead_area(layer.height, w) * flow);
+            let bead = Flow {
+                width: w,
+                height: layer.height,
+            };
+            let cap = m.max_volumetric_speed / (bead.area() * flow);
             if on_fabric {
                 m.fabric_layer_speed
             } else if i == 0 {

@@ -151,7 +151,7 @@ pub fn beads_of<'a>(
     paths: impl IntoIterator<Item = &'a super::toolpath::Path>,
     h: f64,
 ) -> Vec<Bead> {
-    let round = h * (1.0 - std::f64::consts::FRAC_PI_4);
+    let round = super::flow::rounding(h);
     paths
         .into_iter()
         .map(|p| {
@@ -334,7 +334,7 @@ pub struct GcodeLayer {
 /// present, else the rise from the layer below. Absolute and relative E,
 /// and `G92 E`, are followed; retractions and travels end a bead.
 pub fn read_gcode_beads(src: &str, filament_diameter: f64) -> Vec<GcodeLayer> {
-    let fil = std::f64::consts::PI * (filament_diameter * 0.5).powi(2);
+    let fil = super::flow::filament_area(filament_diameter);
     let mut layers: Vec<GcodeLayer> = Vec::new();
     let (mut x, mut y, mut z, mut e) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut relative = false;

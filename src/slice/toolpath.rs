@@ -1,15 +1,9 @@
 //! What the layer stages hand on: extrusion paths with their role and
-//! bead widths, a region's walls ([`Shell`]), the bead's cross-section,
-//! and the parallel lines that skins, infill and gap fill are cut from.
+//! bead widths, a region's walls ([`Shell`]), and the parallel lines that skins, infill and gap fill are cut from.
 
 use glam::DVec2;
 
 use crate::geom::poly::Polygon;
-
-/// Bead cross-section, mm² (Slic3r's rounded rectangle).
-pub fn bead_area(h: f64, w: f64) -> f64 {
-    h * (w - h * (1.0 - std::f64::consts::FRAC_PI_4))
-}
 
 /// What a path prints (the `;TYPE:` of the G-code).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -43,11 +43,6 @@ const AXIS_STEP: f64 = 0.05;
 /// walls' gap fill).
 const MARGIN: f64 = 0.005;
 
-/// The footprint width lost to the bead's rounded sides, mm.
-fn rounding(height: f64) -> f64 {
-    height * (1.0 - std::f64::consts::FRAC_PI_4)
-}
-
 /// The [`Shell`] of `region` with variable-width walls, for layers
 /// `height` mm high; its `left_out` is the area (mm²) too thin for the
 /// narrowest bead.
@@ -132,7 +127,7 @@ fn moved(paths: &[Path], d: IPoint) -> Vec<Path> {
 
 /// [`shell`] of one part.
 fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
-    let sp = s.width - rounding(height);
+    let sp = s.width - super::flow::rounding(height);
     let mut paths = Vec::new();
     let mut rest: Vec<Polygon> = Vec::new();
     let inner = loops(
@@ -180,7 +175,7 @@ pub fn solid(region: &[Polygon], height: f64, s: &Settings) -> Vec<Path> {
 
 /// [`solid`] of one part.
 fn part_solid(region: &[Polygon], height: f64, s: &Settings) -> Vec<Path> {
-    let sp = s.width - rounding(height);
+    let sp = s.width - super::flow::rounding(height);
     let mut paths = Vec::new();
     let mut rest = Vec::new();
     let left = loops(region, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
@@ -219,7 +214,10 @@ fn fill_rest(
         for (pts, feet, closed) in beads {
             paths.push(Path {
                 role,
-                widths: feet.iter().map(|&f| f + rounding(height)).collect(),
+                widths: feet
+                    .iter()
+                    .map(|&f| f + super::flow::rounding(height))
+                    .collect(),
                 pts,
                 closed,
             });
