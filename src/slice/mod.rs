@@ -7,12 +7,22 @@
 //!   and a cut whose faces are all upright and the cut below's takes that
 //!   section (the solid between is a prism). Cutting and loop closing are
 //!   [`crate::mesh::section`]'s.
-//! - [`paths`]: per layer, walls by inward offsets, gap fill where a part
-//!   is too narrow for a wall, solid top and bottom skins, sparse infill.
-//!   Layers that agree share their walls, and so do parts that are copies
-//!   of one another (the tiles), moved into place.
-//! - [`gcode`]: ordering, travel with retraction and z-hop, extrusion
-//!   amounts, the layer–textile–layer pauses, time and filament estimates.
+//! - [`walls`]: variable-width walls along the medial axis where a part
+//!   is thin (bead count and width follow its thickness), or classic
+//!   fixed-width offsets; [`paths`]: per layer, those walls, solid top and
+//!   bottom skins and sparse infill. Layers that agree share their walls,
+//!   and so do parts that are copies of one another (the tiles), moved
+//!   into place. [`toolpath`] holds what they hand on.
+//! - [`flow`]: the one flow model (a bead's spacing and cross-section,
+//!   the filament's).
+//! - [`plan`]: the typed plan: the tiles as objects, the print order,
+//!   travel and retraction, the pauses for the fabric.
+//! - [`gcode`]: the plan as text, with the extrusion amounts and the
+//!   layer–textile–layer pauses; [`estimate`]: the print time as the
+//!   firmware plans the moves.
+//! - [`setup`]: the settings of a slice from the pattern, the profiles and
+//!   the command line; [`read`]: G-code read back for the layer views;
+//!   [`report`]: how well the beads fill each layer.
 
 pub mod estimate;
 pub mod flow;

@@ -1,0 +1,358 @@
+//! The typed plan between the toolpaths and the G-code: per layer, the
+//! paths in print order, each with how the nozzle travels to it (a plain
+//! move, or retracted and hopped) and its speed; the pauses for the
+//! fabric and how far each raises the layers after it.
+//!
+//! [`plan`] makes it from a mesh; [`super::gcode::write`] only turns it
+//! into text. The layer views, the estimates and the fidelity report read
+//! the plan, never the G-code. By concept:
+//!
+//! - this file: the plan's types and the driver that lays each layer;
+//! - `objects`: the tiles as objects a host may skip, and which object
+//!   each path belongs to;
+//! - `order`: the order paths print in, object by object, nearest first,
+//!   with the seam rule;
+//! - `pauses`: after which layers the print pauses for the fabric.
+//!
+//! The spatial grids the ordering and the travel checks look up are
+//! [`crate::geom::grid`]'s.
+
+mod objects;
+mod order;
+mod pauses;
+
+use glam::DVec2;
+
+pub use objects::{Object, objects};
+use order::order_by_object;
+use pauses::place_pauses;
+
+use super::flow::Flow;
+use super::paths::paths_and_left_out;
+use super::toolpath::Path;
+use super::{Layer, Settings, layers};
+use crate::error::{Key, Problem};
+use crate::geom::grid::EdgeGrid;
+use crate::geom::poly::Polygon;
+use crate::mesh::Mesh;
+use crate::profile::{Material, Printer};
+
+/// One path of a layer, in print order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// In model coordinates (add [`Plan::offset`] for the bed's).
+    pub path: Path,
+    /// The travel to its start retracts and hops (it is long, or it
+    /// crosses an outline of the layer).
+    pub retract: bool,
+    /// Print speed, mm/s, after the volumetric cap.
+    pub speed: f64,
+    /// The labelled object ([`Plan::objects`]) the path belongs to, if any.
+    pub object: Option<u32>,
+}
+
+/// A layer as it prints.
+#[derive(Clone, Debug)]
+pub struct PlannedLayer {
+    /// Nozzle height of the layer as printed, mm: its top in the model,
+    /// raised by the fabric of every pause before it.
+    pub z: f64,
+    pub height: f64,
+    /// The layer's region in model coordinates, µm.
+    pub region: Vec<Polygon>,
+    pub steps: Vec<Step>,
+    /// The flow multiplier of its beads: the material's, times its fabric
+    /// flow on the first layer onto the fabric.
+    pub flow: f64,
+    /// The first layer printed onto the fabric.
+    pub on_fabric: bool,
+    /// Area too thin for the narrowest bead, left out, mm².
+    pub left_out: f64,
+}
+
+/// A pause for the fabric.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pause {
+    /// The layer after which the print pauses.
+    pub after_layer: usize,
+    /// The pause height asked for (adhesion height or a `pause_at`), mm.
+    pub height: f64,
+    /// How much the layers after it are raised, mm (the fabric thickness).
+    pub fabric_offset: f64,
+}
+
+/// Everything the G-code writer needs besides the profiles.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub layers: Vec<PlannedLayer>,
+    pub pauses: Vec<Pause>,
+    /// Where the model is moved to sit centred on the bed, mm.
+    pub offset: DVec2,
+    /// Pictures of the print from above, at the printer's thumbnail
+    /// sizes: width, height and PNG bytes.
+    pub thumbnails: Vec<(u32, u32, Vec<u8>)>,
+    /// The objects a host may skip one by one (Klipper's exclude_object):
+    /// one per tile, when the printer labels objects.
+    pub objects: Vec<Object>,
+}
+
+impl Plan {
+    /// The layers' paths on the bed, as the layer views draw them.
+    pub fn toolpaths(&self) -> super::read::Toolpaths {
+        let layers = self
+            .layers
+            .iter()
+            .enumerate()
+            .map(|(i, l)| super::read::LayerPaths {
+                index: i,
+                z: l.z,
+                paths: l
+                    .steps
+                    .iter()
+                    .map(|s| s.path.pts.iter().map(|p| *p + self.offset).collect())
+                    .collect(),
+                widths: l.steps.iter().map(|s| s.path.widths.clone()).collect(),
+                extruded: l.steps.iter().map(|s| polyline_length(&s.path.pts)).sum(),
+            })
+            .collect();
+        super::read::Toolpaths {
+            layers,
+            pauses_after: self.pauses.iter().map(|p| p.after_layer).collect(),
+            text_lines: Vec::new(),
+        }
+    }
+
+    /// Area left out as too thin for any bead, mm², over all layers.
+    pub fn left_out(&self) -> f64 {
+        self.layers.iter().map(|l| l.left_out).sum()
+    }
+}
+
+pub(super) fn polyline_length(p: &[DVec2]) -> f64 {
+    p.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+pub(super) fn problem(key: &str, msg: String, help: &str) -> Problem {
+    Problem::new(
+        vec![Key::Field("print".into()), Key::Field(key.into())],
+        msg,
+    )
+    .help(help)
+}
+
+/// Plan the print of `mesh`: check it fits the printer, cut the layers,
+/// place the pauses, lay and order the paths. `tick(done, total)` counts
+/// layers as their paths are made.
+pub fn plan(
+    mesh: &Mesh,
+    s: &Settings,
+    m: &Material,
+    p: &Printer,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Plan, Problem> {
+    plan_labelled(mesh, &[], s, m, p, tick)
+}
+
+/// [`plan`], with each of `tiles` (a tile's polygons, in the mesh's
+/// coordinates) an object of its own when the printer labels objects
+/// ([`Printer::labels_objects`]): a layer's paths are then printed a tile
+/// at a time, each tile's marked.
+pub fn plan_labelled(
+    mesh: &Mesh,
+    tiles: &[&[Polygon]],
+    s: &Settings,
+    m: &Material,
+    p: &Printer,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Plan, Problem> {
+    let objects = if p.labels_objects() {
+        objects(tiles)
+    } else {
+        Vec::new()
+    };
+    let (lo, hi) = mesh.bbox();
+    let size = hi - lo;
+    if let Some(why) = p.bed_misfit(size.truncate()) {
+        return Err(problem(
+            "printer",
+            why,
+            "use a smaller fabric or design, or a printer with a larger bed",
+        )
+        .from_flag(s.flags.printer.as_deref()));
+    }
+    // every pause raises what follows by the fabric
+    let pause_count = 1 + s.pause_at.len();
+    if size.z + s.fabric_thickness * pause_count as f64 > p.max_height {
+        return Err(problem(
+            "printer",
+            format!(
+                "the model is {:.1} mm high, {:.1} mm on the fabric, more than the printer's {} mm",
+                size.z,
+                size.z + s.fabric_thickness * pause_count as f64,
+                p.max_height
+            ),
+            "a lower relief or a taller printer",
+        )
+        .from_flag(
+            s.flags
+                .printer
+                .as_deref()
+                .or(s.flags.fabric_thickness.as_deref()),
+        ));
+    }
+    let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
+    let sliced: Vec<Layer> = layers(mesh, s);
+    let n = sliced.len();
+    if n == 0 {
+        return Err(problem(
+            "printer",
+            "the model has no layers".into(),
+            "slice a closed mesh with volume",
+        ));
+    }
+    let pauses = place_pauses(&sliced, s)?;
+    // toolpaths, in parallel, and the pictures beside them
+    let ((paths, left_out), thumbnails) = rayon::join(
+        || paths_and_left_out(&sliced, s, tick),
+        || {
+            p.thumbnails
+                .iter()
+                .map(|&[w, h]| {
+                    let img = crate::export::thumbnail::render(mesh, w, h);
+                    (w, h, crate::export::thumbnail::png(&img))
+                })
+                .collect()
+        },
+    );
+    // the paths in print order, layer after layer: each layer starts where
+    // the one before it ended (the nozzle starts at the origin and waits
+    // at the park position during a pause)
+    let mut cur = DVec2::ZERO;
+    let mut last_seam = None;
+    let mut on_fabric = false;
+    let mut raise = 0.0;
+    // each layer's travels and speeds, worked out beside the ordering of
+    // the layers after it
+    let lay = |i: usize,
+               (paths, labels): (Vec<Path>, Vec<Option<u32>>),
+               start: DVec2,
+               on_fabric: bool,
+               z: f64| {
+        let layer = &sliced[i];
+        let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
+        let speed_of = |path: &Path| {
+            let w = path.widths.iter().copied().fold(0.0, f64::max);
+            let bead = Flow {
+                width: w,
+                height: layer.height,
+            };
+            let cap = m.max_volumetric_speed / (bead.area() * flow);
+            if on_fabric {
+                m.fabric_layer_speed
+            } else if i == 0 {
+                m.first_layer_speed
+            } else if path.role.is_wall() {
+                m.perimeter_speed
+            } else {
+                m.infill_speed
+            }
+            .min(cap)
+        };
+        PlannedLayer {
+            z,
+            height: layer.height,
+            region: layer.region.clone(),
+            steps: steps(paths, labels, start, offset, &layer.region, s, speed_of),
+            flow,
+            on_fabric,
+            left_out: left_out[i],
+        }
+    };
+    let done: Vec<std::sync::OnceLock<PlannedLayer>> =
+        (0..n).map(|_| std::sync::OnceLock::new()).collect();
+    rayon::scope(|sc| {
+        for (i, layer_paths) in paths.into_iter().enumerate() {
+            let start = cur;
+            let o = order_by_object(
+                layer_paths,
+                &objects,
+                &sliced[i].region,
+                cur - offset,
+                s.seam,
+                &mut last_seam,
+            );
+            cur = end_of(&o.0, cur, offset);
+            let (slot, lay, z) = (&done[i], &lay, sliced[i].z + raise);
+            sc.spawn(move |_| {
+                let _ = slot.set(lay(i, o, start, on_fabric, z));
+            });
+            on_fabric = false;
+            if let Some(x) = pauses.iter().find(|x| x.after_layer == i) {
+                raise += x.fabric_offset;
+                on_fabric = true;
+                cur = DVec2::from(p.park);
+            }
+        }
+    });
+    // (every slot is filled once the scope is over: a job that fails
+    // takes the scope down with it)
+    let out: Vec<PlannedLayer> = done.into_iter().filter_map(|c| c.into_inner()).collect();
+    debug_assert_eq!(out.len(), n);
+    Ok(Plan {
+        layers: out,
+        pauses,
+        offset,
+        thumbnails,
+        objects,
+    })
+}
+
+/// Where the nozzle is after printing `paths` from `cur` (bed
+/// coordinates): moves shorter than a nanometre-scale threshold do not
+/// move it, as in [`steps`].
+pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
+    for q in paths.iter().flat_map(|p| p.pts.iter()) {
+        let q = *q + offset;
+        if q.distance(cur) >= 1e-6 {
+            cur = q;
+        }
+    }
+    cur
+}
+
+/// A layer's ordered paths as steps from `cur` (bed coordinates): each
+/// with its speed, and its travel retracted when it is long or crosses an
+/// outline of the layer.
+///
+/// The first path of each labelled object always retracts: the host may
+/// skip the object before it, and the nozzle then comes from further off.
+fn steps(
+    paths: Vec<Path>,
+    labels: Vec<Option<u32>>,
+    mut cur: DVec2,
+    offset: DVec2,
+    region: &[Polygon],
+    s: &Settings,
+    speed_of: impl Fn(&Path) -> f64,
+) -> Vec<Step> {
+    let edges = EdgeGrid::new(region, 2.0);
+    let mut out = Vec::with_capacity(paths.len());
+    let mut last = None;
+    for (path, object) in paths.into_iter().zip(labels) {
+        let speed = speed_of(&path);
+        let start = path.pts[0] + offset;
+        let d = cur.distance(start);
+        let entering = object.is_some() && object != last;
+        let retract = d >= 1e-6
+            && (entering || d > s.retract_distance || edges.crosses(cur - offset, start - offset));
+        cur = end_of(std::slice::from_ref(&path), cur, offset);
+        last = object;
+        out.push(Step {
+            path,
+            retract,
+            speed,
+            object,
+        });
+    }
+    out
+}

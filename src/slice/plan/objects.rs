@@ -1,0 +1,214 @@
+//! The tiles as objects a host may skip (Klipper's `EXCLUDE_OBJECT`):
+//! each tile's covering outline, and which object each path of a layer
+//! belongs to.
+
+use glam::DVec2;
+
+use super::super::toolpath::Path;
+use crate::geom::grid::Cells;
+use crate::geom::poly::Polygon;
+
+/// A labelled object: a tile, its paths marked in every layer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// `tile_1`, `tile_2` … in the layout's order.
+    pub name: String,
+    /// The centre of its outline, in model coordinates, mm.
+    pub centre: DVec2,
+    /// A convex polygon of at most 16 sides that covers the tile (see
+    /// `covering`), counter-clockwise, in model coordinates, mm.
+    pub outline: Vec<DVec2>,
+}
+
+/// How far, mm, a path may stray outside a tile's hull and still be the
+/// tile's: a bead's half-width and the walls' rounding.
+pub(super) const LABEL_SLACK: f64 = 0.5;
+
+/// The objects of `tiles` (each a tile's polygons, model coordinates).
+pub fn objects(tiles: &[&[Polygon]]) -> Vec<Object> {
+    tiles
+        .iter()
+        .filter_map(|t| {
+            let pts: Vec<DVec2> = t
+                .iter()
+                .flat_map(|p| p.outer.iter().map(|q| q.to_mm()))
+                .collect();
+            let hull = crate::geom::outline::convex_hull(pts);
+            (hull.len() >= 3).then(|| covering(&hull))
+        })
+        .enumerate()
+        .map(|(i, outline)| {
+            let b = crate::geom::poly::BBox::from_points(outline.iter());
+            Object {
+                name: format!("tile_{}", i + 1),
+                centre: b.center(),
+                outline,
+            }
+        })
+        .collect()
+}
+
+/// Sides of an object's outline.
+pub(super) const OUTLINE_SIDES: usize = 16;
+
+/// A polygon of at most [`OUTLINE_SIDES`] sides around a convex hull
+/// (which may have hundreds where a tile is rounded): the hull's extent
+/// along each of the sides' outward normals, every 360/16 degrees, so
+/// the polygon covers the hull and stands off it by little. Sides that
+/// touch the hull at one point only are kept; the polygon is convex and
+/// counter-clockwise.
+pub(super) fn covering(hull: &[DVec2]) -> Vec<DVec2> {
+    let normals: Vec<DVec2> = (0..OUTLINE_SIDES)
+        .map(|k| DVec2::from_angle(k as f64 * std::f64::consts::TAU / OUTLINE_SIDES as f64))
+        .collect();
+    let reach: Vec<f64> = normals
+        .iter()
+        .map(|n| {
+            hull.iter()
+                .map(|q| q.dot(*n))
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect();
+    // each corner where the lines of two neighbouring sides cross
+    let mut out: Vec<DVec2> = (0..OUTLINE_SIDES)
+        .map(|k| {
+            let j = (k + 1) % OUTLINE_SIDES;
+            let (a, b) = (normals[k], normals[j]);
+            let det = a.perp_dot(b);
+            DVec2::new(
+                (reach[k] * b.y - reach[j] * a.y) / det,
+                (a.x * reach[j] - b.x * reach[k]) / det,
+            )
+        })
+        .collect();
+    out.dedup_by(|a, b| a.distance(*b) < 1e-9);
+    out
+}
+
+/// Distance from `q` to a convex counter-clockwise ring: 0 inside.
+pub(super) fn hull_distance(hull: &[DVec2], q: DVec2) -> f64 {
+    let n = hull.len();
+    let mut inside = true;
+    let mut best = f64::INFINITY;
+    for i in 0..n {
+        let (a, b) = (hull[i], hull[(i + 1) % n]);
+        if (b - a).perp_dot(q - a) < 0.0 {
+            inside = false;
+        }
+        best = best.min(crate::geom::outline::segment_distance(q, a, b));
+    }
+    if inside { 0.0 } else { best }
+}
+
+/// Which object each path of a layer belongs to. A part of the layer's
+/// region is an object's when the object's outline, grown by
+/// [`LABEL_SLACK`], holds all of its outline; a path is its part's. A
+/// part across tiles (a base plate, tiles that touch) is no object's, so
+/// none of its paths is skipped with a tile.
+pub(super) fn label(paths: &[Path], objects: &[Object], region: &[Polygon]) -> Vec<Option<u32>> {
+    use crate::geom::poly::BBox;
+    if objects.is_empty() || region.is_empty() {
+        return vec![None; paths.len()];
+    }
+    let grow = |b: BBox| BBox {
+        min: b.min - DVec2::splat(LABEL_SLACK),
+        max: b.max + DVec2::splat(LABEL_SLACK),
+    };
+    let object_boxes: Vec<BBox> = objects
+        .iter()
+        .map(|o| grow(BBox::from_points(o.outline.iter())))
+        .collect();
+    let part_boxes: Vec<BBox> = region.iter().map(Polygon::bbox).collect();
+    let part_object: Vec<Option<u32>> = region
+        .iter()
+        .zip(&part_boxes)
+        .map(|(part, pb)| {
+            let k = object_boxes.iter().enumerate().position(|(k, ob)| {
+                ob.contains_box(pb)
+                    && part
+                        .outer
+                        .iter()
+                        .all(|q| hull_distance(&objects[k].outline, q.to_mm()) <= LABEL_SLACK)
+            })?;
+            Some(k as u32)
+        })
+        .collect();
+    // the parts bucketed by the cells their bounds cover
+    let cell = part_boxes
+        .iter()
+        .map(|b| b.size().max_element())
+        .fold(1.0, f64::max);
+    let key = |v: f64| (v / cell).floor() as i64;
+    let mut entries = Vec::new();
+    for (j, b) in part_boxes.iter().enumerate() {
+        for x in key(b.min.x)..=key(b.max.x) {
+            for y in key(b.min.y)..=key(b.max.y) {
+                entries.push(((x, y), j));
+            }
+        }
+    }
+    let grid = Cells::new(&entries);
+    paths
+        .iter()
+        .map(|p| {
+            let first = *p.pts.first()?;
+            let q = crate::units::IPoint::from_mm(first);
+            let j = grid
+                .get(key(first.x), key(first.y))
+                .iter()
+                .copied()
+                .find(|&j| {
+                    let b = &part_boxes[j];
+                    first.cmpge(b.min).all() && first.cmple(b.max).all() && region[j].contains(q)
+                })?;
+            part_object[j]
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::poly::ring_from_mm;
+    use crate::slice::toolpath::Role;
+
+    fn square(x: f64, y: f64, s: f64) -> Polygon {
+        crate::check::shapes::rect(x, y, s, s)
+    }
+
+    /// A part is a tile's only inside the tile's outline, not anywhere in
+    /// its bounds: the right triangle (0, 0), (10, 0), (0, 10) holds a
+    /// square at (1, 1) but not one at (7, 7), which its bounds do hold.
+    /// A path goes with the part it starts in.
+    #[test]
+    fn a_part_in_a_tile_s_bounds_but_off_its_outline_is_no_tile_s() {
+        let tri = objects(&[&[Polygon {
+            outer: ring_from_mm(&[
+                DVec2::new(0.0, 0.0),
+                DVec2::new(10.0, 0.0),
+                DVec2::new(0.0, 10.0),
+            ]),
+            holes: Vec::new(),
+        }]]);
+        assert_eq!(tri.len(), 1);
+        // the 16-sided outline stands off the triangle by little: its
+        // hypotenuse side is the triangle's own (a side every 22.5°)
+        assert!(hull_distance(&tri[0].outline, DVec2::new(5.2, 5.2)) > 0.2);
+        let region = [square(1.0, 1.0, 1.0), square(7.0, 7.0, 1.0)];
+        let paths = [
+            Path::uniform(
+                Role::OuterWall,
+                vec![DVec2::new(1.5, 1.5), DVec2::new(1.6, 1.5)],
+                0.4,
+                false,
+            ),
+            Path::uniform(
+                Role::OuterWall,
+                vec![DVec2::new(7.5, 7.5), DVec2::new(7.6, 7.5)],
+                0.4,
+                false,
+            ),
+        ];
+        assert_eq!(label(&paths, &tri, &region), [Some(0), None]);
+    }
+}
