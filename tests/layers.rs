@@ -1,6 +1,7 @@
-//! The modules import each other in one direction only: no cycle between
-//! the folders (the top-level modules of `src/`), and none between the
-//! modules of one folder. Read from the source: every `crate::…` and
+//! The modules import each other in one direction only: every arrow
+//! between the folders (the top-level modules of `src/`) runs down the
+//! floors declared in `FLOORS`, and no cycle joins the modules of one
+//! folder. Read from the source: every `crate::…` and
 //! `super::…` path outside comments and tests is an arrow from the file's
 //! module to the deepest module the path names. A module's own children
 //! and its parent do not count (a folder's `mod.rs` and the files that
@@ -259,4 +260,48 @@ fn the_cycle_finder_finds_a_cycle() {
         paths("slice::plan", false, "use super::paths::x;"),
         ["slice::paths::x"]
     );
+}
+
+/// The folders by floor, lowest first: a folder may import only folders
+/// on floors below its own, never one on its own floor (a sideways arrow)
+/// or above. A new folder takes its floor here.
+const FLOORS: &[&[&str]] = &[
+    &["units", "error"],
+    &["geom", "files", "output"],
+    &["pattern", "mesh"],
+    &["grammar", "profile"],
+    &["paint"],
+    &["tiling"],
+    &["design", "relief"],
+    // the slicer still takes its thumbnails from export
+    &["export", "check", "measure"],
+    &["slice", "sweep"],
+    &["pipeline", "edit"],
+    &["cli"],
+];
+
+#[test]
+fn every_import_runs_down_the_declared_floors() {
+    let (folders, _) = graphs();
+    let floor = |f: &str| FLOORS.iter().position(|fl| fl.contains(&f));
+    let mut wrong = Vec::new();
+    for (a, tos) in &folders {
+        let Some(fa) = floor(a) else {
+            wrong.push(format!("{a} has no floor in FLOORS"));
+            continue;
+        };
+        for b in tos {
+            match floor(b) {
+                None => wrong.push(format!("{b} has no floor in FLOORS")),
+                Some(fb) if fb >= fa => wrong.push(format!(
+                    "{a} (floor {fa}) imports {b} (floor {fb}): {}",
+                    if fb == fa { "sideways" } else { "upwards" }
+                )),
+                _ => {}
+            }
+        }
+    }
+    wrong.sort();
+    wrong.dedup();
+    assert!(wrong.is_empty(), "{folders:#?}\n{}", wrong.join("\n"));
 }
