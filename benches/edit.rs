@@ -62,13 +62,13 @@ fn bench(c: &mut Criterion) {
             );
         }
         let a = app();
-        let o = tessera::export::preview::Options {
-            style: tessera::export::preview::Style::Braille,
+        let o = tessera::render::preview::Options {
+            style: tessera::render::preview::Style::Braille,
             cols: (w - w / 3 - 2) as usize,
             rows: (h - 5) as usize,
         };
         g.bench_function("preview", |b| {
-            b.iter(|| tessera::export::preview::of_built(&a.built, false, None, &[], o))
+            b.iter(|| tessera::render::preview::of_built(&a.built, false, None, &[], o))
         });
         g.bench_function("draw", |b| {
             b.iter(|| {

@@ -39,8 +39,9 @@
 //!    │                      check/fix: the smallest parameter changes that pass
 //!    ├─ measure/            stats (tiles, area, coverage), metrics (Sa, Sq, Sdr, …)
 //!    ├─ export/             svg · scad (rebuilds the relief from the traces) ·
-//!    │                      openscad (runs it) · compare (mesh against mesh) · preview ·
-//!    │                      threemf (3MF with PrusaSlicer's pauses) · thumbnail (PNG)
+//!    │                      openscad (runs it) · compare (mesh against mesh) ·
+//!    │                      threemf (3MF with PrusaSlicer's pauses)
+//!    ├─ render/             preview (braille, ASCII) · thumbnail (PNG)
 //!    ├─ pipeline            build → mesh → check, every problem located in the file
 //!    ├─ sweep               a parameter grid over the whole chain (rayon), CSV
 //!    │  slice/              layers (mesh/section) → paths (walls: loops + beads on the
@@ -82,6 +83,7 @@ pub mod pattern;
 pub mod pipeline;
 pub mod profile;
 pub mod relief;
+pub mod render;
 pub mod slice;
 pub mod sweep;
 pub mod tiling;

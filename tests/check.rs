@@ -283,7 +283,7 @@ fn check_cli_exit_codes_json_and_preview_marks() {
         lines[..lines.len() - 2].join("\n")
     };
     assert!(
-        raster(&text).contains(tessera::export::preview::MARK),
+        raster(&text).contains(tessera::render::preview::MARK),
         "{text}"
     );
     assert!(text.contains("violations (marked"), "{text}");
@@ -294,7 +294,7 @@ fn check_cli_exit_codes_json_and_preview_marks() {
         .success();
     let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
     assert!(
-        !raster(&text).contains(tessera::export::preview::MARK)
+        !raster(&text).contains(tessera::render::preview::MARK)
             && text.contains("printable: no violations")
     );
 }

@@ -128,12 +128,12 @@ fn motif_preview() {
     // the caption's), not the tiled layout's
     let l = tessera::pattern::load::load(None).unwrap();
     let b = tessera::design::build(&l).unwrap();
-    let o = tessera::export::preview::Options {
-        style: tessera::export::preview::Style::Braille,
+    let o = tessera::render::preview::Options {
+        style: tessera::render::preview::Style::Braille,
         cols: 30,
         rows: 14,
     };
-    let want = tessera::export::preview::of_built(&b, true, None, &[], o);
+    let want = tessera::render::preview::of_built(&b, true, None, &[], o);
     let got: Vec<&str> = motif.lines().collect();
     assert_eq!(
         got[..got.len() - 1],

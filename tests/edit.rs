@@ -590,7 +590,7 @@ fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     assert_eq!(a.rasters.get(), r + 3);
     // the raster is capped at MAX_COLS × MAX_ROWS cells, however large
     // the terminal: a 1000 × 400 request gives the 400 × 200 one
-    use tessera::export::preview::{MAX_COLS, MAX_ROWS};
+    use tessera::render::preview::{MAX_COLS, MAX_ROWS};
     assert_eq!((MAX_COLS, MAX_ROWS), (400, 200));
     let huge = a.preview_lines(false, home(&a), &[], opts(1000, 400));
     assert_eq!(huge.len(), MAX_ROWS);
@@ -603,7 +603,7 @@ fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     let before = a.preview_lines(false, home(&a), &[], opts(60, 20));
     assert_eq!(
         before,
-        tessera::export::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+        tessera::render::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
     );
     // the first rule's count, one more
     press(&mut a, KeyCode::Enter);
@@ -616,17 +616,17 @@ fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     assert_ne!(before, after, "the edit shows");
     assert_eq!(
         after,
-        tessera::export::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+        tessera::render::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
     );
 }
 
 fn home(a: &App) -> tessera::geom::poly::BBox {
-    tessera::export::preview::home_view(&a.built, false)
+    tessera::render::preview::home_view(&a.built, false)
 }
 
-fn opts(cols: usize, rows: usize) -> tessera::export::preview::Options {
-    tessera::export::preview::Options {
-        style: tessera::export::preview::Style::Braille,
+fn opts(cols: usize, rows: usize) -> tessera::render::preview::Options {
+    tessera::render::preview::Options {
+        style: tessera::render::preview::Style::Braille,
         cols,
         rows,
     }
@@ -1151,7 +1151,7 @@ fn snapshot_motif_with_marks_160x48() {
     press(&mut a, KeyCode::Char('m'));
     let tiled = screen(&a, 160, 48);
     assert!(
-        tiled.contains(tessera::export::preview::MARK),
+        tiled.contains(tessera::render::preview::MARK),
         "marks are drawn"
     );
     press(&mut a, KeyCode::Char('v'));

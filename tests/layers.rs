@@ -273,8 +273,7 @@ const FLOORS: &[&[&str]] = &[
     &["paint"],
     &["tiling"],
     &["design", "relief"],
-    // the slicer still takes its thumbnails from export
-    &["export", "check", "measure"],
+    &["export", "check", "measure", "render"],
     &["slice", "sweep"],
     &["pipeline", "edit"],
     &["cli"],

@@ -422,8 +422,8 @@ fn each_piece_slices_with_its_pause_and_its_tiles_labelled() {
 #[test]
 fn the_editor_shows_the_piece_s_outline_and_holes() {
     use tessera::edit::app::App;
-    use tessera::export::preview::{Options, Style};
     use tessera::geom::poly::BBox;
+    use tessera::render::preview::{Options, Style};
     let l = tessera::pattern::load::load(Some(&fixture("piece-pocket.toml"))).unwrap();
     let a = App::new(l.pattern, None, None).unwrap();
     // 0.5 mm a dot: 200 dots across, 120 up, as 100 × 30 cells

@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 
 use crate::design::Built;
 use crate::error::Error;
-use crate::export::preview::{self, Style};
 use crate::measure::stats;
 use crate::pattern::load::{self, Loaded};
+use crate::render::preview::{self, Style};
 
 pub mod check;
 pub mod flags;

@@ -7,8 +7,8 @@ use super::flags::{EditArgs, InfoArgs, PreviewArgs, ProfilesArgs};
 use super::{Json, Outcome, loaded, preview_text, report, terminal_size};
 use crate::design::build;
 use crate::error::Error;
-use crate::export::preview::{Options, Style};
 use crate::measure::stats;
+use crate::render::preview::{Options, Style};
 use crate::{mesh, pipeline};
 
 /// No command in a terminal: the editor on the embedded default.
@@ -106,9 +106,9 @@ pub fn preview(a: PreviewArgs) -> Result<Outcome, Error> {
     let mut out = preview_text(&l, &b, motif, &marks, o);
     if let Some(r) = rep {
         let mark = if raster.ascii {
-            crate::export::preview::MARK_ASCII
+            crate::render::preview::MARK_ASCII
         } else {
-            crate::export::preview::MARK
+            crate::render::preview::MARK
         };
         let shown = if marks.len() == r.violations.len() {
             format!("marked {mark}")

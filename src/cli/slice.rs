@@ -7,9 +7,9 @@ use super::flags::{InfillArg, LayersArgs, SeamArg, SliceArgs, SliceOpts, WallsAr
 use super::{Outcome, Progress, inputs, loaded, usage};
 use crate::design::build;
 use crate::error::Error;
-use crate::export::preview;
 use crate::files;
 use crate::output::{Kind, guard};
+use crate::render::preview;
 use crate::{mesh, pipeline};
 
 /// What `slice` and `layers` make: the plan, its G-code and the names of

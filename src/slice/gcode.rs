@@ -686,7 +686,7 @@ fn header(plan: &Plan, o: &Output, s: &Settings, m: &Material, p: &Printer, titl
         env!("CARGO_PKG_VERSION")
     );
     for (w, ht, png) in &plan.thumbnails {
-        h.push_str(&crate::export::thumbnail::block(png, *w, *ht));
+        h.push_str(&crate::render::thumbnail::block(png, *w, *ht));
     }
     let volume = filament_cm3(o.filament, p);
     let top = plan.layers.last().map_or(0.0, |l| l.z);

@@ -242,7 +242,7 @@ struct PreviewCache {
     marks: Vec<DVec2>,
     cols: usize,
     rows: usize,
-    style: crate::export::preview::Style,
+    style: crate::render::preview::Style,
     lines: Vec<String>,
 }
 
@@ -254,7 +254,7 @@ impl App {
         motif: bool,
         view: crate::geom::poly::BBox,
         marks: &[DVec2],
-        o: crate::export::preview::Options,
+        o: crate::render::preview::Options,
     ) -> Vec<String> {
         let mut cache = self.preview.borrow_mut();
         if let Some(c) = cache.as_ref()
@@ -266,7 +266,7 @@ impl App {
         {
             return c.lines.clone();
         }
-        let lines = crate::export::preview::of_built(&self.built, motif, Some(view), marks, o);
+        let lines = crate::render::preview::of_built(&self.built, motif, Some(view), marks, o);
         self.rasters.set(self.rasters.get() + 1);
         *cache = Some(PreviewCache {
             built: self.built.clone(),

@@ -1,8 +1,8 @@
 //! Drawing the editor's state. Everything here reads [`App`] and writes a
 //! ratatui frame; no state changes.
 //!
-//! The previews are tessera's own braille rasters ([`crate::export::preview`]),
-//! capped at [`crate::export::preview::MAX_COLS`] × [`crate::export::preview::MAX_ROWS`],
+//! The previews are tessera's own braille rasters ([`crate::render::preview`]),
+//! capped at [`crate::render::preview::MAX_COLS`] × [`crate::render::preview::MAX_ROWS`],
 //! so a huge terminal cannot blow up a canvas. Colour is the 16 basic
 //! colours only, and none at all under `NO_COLOR`: selection and focus are
 //! also shown by reverse video and bold, so nothing depends on colour.
@@ -16,9 +16,9 @@ use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use super::app::{App, Focus, Level, Mode, Purpose};
 use super::fields::{self, Entry, Kind};
-use crate::export::preview::{self, Options, Style as PStyle};
 use crate::geom::poly::BBox;
 use crate::pattern::spec;
+use crate::render::preview::{self, Options, Style as PStyle};
 
 mod overlay;
 mod slicing;

@@ -9,7 +9,7 @@ use ratatui::widgets::{Block, Gauge, Paragraph, Wrap};
 use super::{Theme, draw_raster};
 use crate::edit::app::App;
 use crate::edit::fields;
-use crate::export::preview::{self, Options, Style as PStyle};
+use crate::render::preview::{self, Options, Style as PStyle};
 
 pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let block = theme.block("slice".into(), true);

@@ -218,8 +218,8 @@ pub fn plan_labelled(
             p.thumbnails
                 .iter()
                 .map(|&[w, h]| {
-                    let img = crate::export::thumbnail::render(mesh, w, h);
-                    (w, h, crate::export::thumbnail::png(&img))
+                    let img = crate::render::thumbnail::render(mesh, w, h);
+                    (w, h, crate::render::thumbnail::png(&img))
                 })
                 .collect()
         },
