@@ -134,3 +134,38 @@ pub(crate) fn segment_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
     let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
     (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
 }
+
+/// The cells of the square ring `r` cells out from (cx, cy), the cell
+/// itself for r = 0, column by column: a nearest search looks at the
+/// rings outwards until what it found is nearer than the next ring.
+pub(crate) fn ring_cells(cx: i64, cy: i64, r: i64) -> impl Iterator<Item = (i64, i64)> {
+    (cx - r..=cx + r)
+        .flat_map(move |x| (cy - r..=cy + r).map(move |y| (x, y)))
+        .filter(move |&(x, y)| (x - cx).abs() == r || (y - cy).abs() == r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ring_cells;
+
+    #[test]
+    fn a_ring_is_its_border_column_by_column() {
+        assert_eq!(ring_cells(3, 4, 0).collect::<Vec<_>>(), [(3, 4)]);
+        let one: Vec<_> = ring_cells(0, 0, 1).collect();
+        assert_eq!(
+            one,
+            [
+                (-1, -1),
+                (-1, 0),
+                (-1, 1),
+                (0, -1),
+                (0, 1),
+                (1, -1),
+                (1, 0),
+                (1, 1)
+            ]
+        );
+        // a ring r out holds 8r cells
+        assert_eq!(ring_cells(5, -2, 4).count(), 32);
+    }
+}

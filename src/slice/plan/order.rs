@@ -8,7 +8,7 @@ use super::super::Seam;
 use super::super::toolpath::{Path, Role};
 use super::objects::label;
 use super::{Object, end_of};
-use crate::geom::grid::Cells;
+use crate::geom::grid::{Cells, ring_cells};
 use crate::geom::poly::Polygon;
 
 /// A layer's paths in print order ([`order`]), a labelled object at a
@@ -143,16 +143,11 @@ pub(super) fn order_loops(
         let mut best: Option<(f64, usize)> = None;
         let mut found = false;
         for r in 0..=RINGS {
-            for x in cx - r..=cx + r {
-                for y in cy - r..=cy + r {
-                    if (x - cx).abs() != r && (y - cy).abs() != r {
-                        continue; // the ring only
-                    }
-                    for &k in grid.get(x, y) {
-                        let d = dist(k);
-                        if !used[k] && better(best, k, d) {
-                            best = Some((d, k));
-                        }
+            for (x, y) in ring_cells(cx, cy, r) {
+                for &k in grid.get(x, y) {
+                    let d = dist(k);
+                    if !used[k] && better(best, k, d) {
+                        best = Some((d, k));
                     }
                 }
             }
@@ -223,22 +218,17 @@ pub(super) fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
         let mut best: Option<(f64, usize, bool)> = None;
         let mut r = 0i64;
         loop {
-            for x in cx - r..=cx + r {
-                for y in cy - r..=cy + r {
-                    if (x - cx).abs() != r && (y - cy).abs() != r {
-                        continue; // the ring only
-                    }
-                    for &(i, end) in grid.get(x, y) {
-                        let Some(p) = g[i].as_ref() else { continue };
-                        let q = if end {
-                            p.pts[p.pts.len() - 1]
-                        } else {
-                            p.pts[0]
-                        };
-                        let d = q.distance_squared(*cur);
-                        if best.is_none_or(|b| d < b.0) {
-                            best = Some((d, i, end));
-                        }
+            for (x, y) in ring_cells(cx, cy, r) {
+                for &(i, end) in grid.get(x, y) {
+                    let Some(p) = g[i].as_ref() else { continue };
+                    let q = if end {
+                        p.pts[p.pts.len() - 1]
+                    } else {
+                        p.pts[0]
+                    };
+                    let d = q.distance_squared(*cur);
+                    if best.is_none_or(|b| d < b.0) {
+                        best = Some((d, i, end));
                     }
                 }
             }
