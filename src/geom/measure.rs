@@ -152,19 +152,23 @@ fn unopened(region: &[Polygon], r: f64) -> Vec<Polygon> {
                     min: DVec2::new(x0 - pad, b.min.y - 1.0 - pad),
                     max: DVec2::new(x1 + pad, b.max.y + 1.0 + pad),
                 };
-                let wide = strip(margin);
-                let part: Vec<Polygon> = region
-                    .iter()
-                    .filter(|q| q.bbox().overlaps(&wide))
-                    .cloned()
-                    .collect();
-                let part = clip::intersect(&part, &[box_polygon(&wide)]);
+                let part = cut_to(region, &strip(margin));
                 clip::intersect(&open(&part), &[box_polygon(&strip(0.0))])
             })
             .collect()
     };
     // pieces the strips cut in two are joined again
     clip::union_polygons(&strips.concat())
+}
+
+/// The part of `region` inside the box `b`.
+fn cut_to(region: &[Polygon], b: &BBox) -> Vec<Polygon> {
+    let near: Vec<Polygon> = region
+        .iter()
+        .filter(|q| q.bbox().overlaps(b))
+        .cloned()
+        .collect();
+    clip::intersect(&near, &[box_polygon(b)])
 }
 
 fn box_polygon(b: &BBox) -> Polygon {
@@ -220,13 +224,7 @@ fn near_split(
     let (a, b) = sorted.split_at(sorted.len() / 2);
     for half in [a, b] {
         let hb = half.iter().fold(BBox::EMPTY, |b, &i| b.union(&windows[i]));
-        let inside: Vec<Polygon> = part
-            .iter()
-            .filter(|q| q.bbox().overlaps(&hb))
-            .cloned()
-            .collect();
-        let cut = clip::intersect(&inside, &[box_polygon(&hb)]);
-        near_split(cut, half, windows, out, depth + 1);
+        near_split(cut_to(&part, &hb), half, windows, out, depth + 1);
     }
 }
 
