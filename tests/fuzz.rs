@@ -886,3 +886,66 @@ fn ten_million_identical_triangles_stream_within_budget() {
         r.peak_mb
     );
 }
+
+/// Fields whose product decides the work: a tall relief at thin layers on
+/// a large printer is refused from the mesh's volume before a layer is
+/// cut, at the flag that thinned the layers or at the relief's height in
+/// the file, within 2 GB and the budget (2,500 layers of the default once
+/// grew past 4 GB and aborted after 40 s).
+#[test]
+fn a_print_too_long_to_hold_is_refused_before_it_is_sliced() {
+    let d = tempfile::tempdir().unwrap();
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("profiles/printers/klipper.toml")).unwrap();
+    let mut doc: toml_edit::DocumentMut = text.parse().unwrap();
+    doc["name"] = toml_edit::value("big");
+    doc["bed"] = toml_edit::value(toml_edit::Array::from_iter([1000.0, 1000.0]));
+    doc["max_height"] = toml_edit::value(2000.0);
+    std::fs::create_dir_all(d.path().join("printers")).unwrap();
+    std::fs::write(d.path().join("printers/big.toml"), doc.to_string()).unwrap();
+    let default = std::fs::read_to_string(root.join("fixtures/default.toml")).unwrap();
+    assert!(default.contains("\nheight = 2.0\n"));
+    for (height, flag, at) in [
+        (
+            "100.0",
+            Some("0.04"),
+            "error: --layer-height 0.04: this print would lay about 71 km",
+        ),
+        ("1000.0", None, "[at relief.height]"),
+    ] {
+        let p = d.path().join("tall.toml");
+        std::fs::write(
+            &p,
+            default.replace("\nheight = 2.0\n", &format!("\nheight = {height}\n")),
+        )
+        .unwrap();
+        let out = d.path().join("tall.gcode");
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "slice".as_ref(),
+            p.as_os_str(),
+            "--printer".as_ref(),
+            "big".as_ref(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ];
+        if let Some(f) = flag {
+            args.extend([
+                std::ffi::OsStr::new("--layer-height"),
+                std::ffi::OsStr::new(f),
+            ]);
+        }
+        let r = common::limited_env(
+            &args,
+            &[("TESSERA_PROFILES", d.path().as_os_str())],
+            SPEC_MEMORY_MB,
+            command_budget(),
+        );
+        assert_eq!(r.code, Some(2), "{height}: {r:?}");
+        assert!(
+            r.stderr.contains(at) && r.stderr.contains("help: a lower relief"),
+            "{}",
+            r.stderr
+        );
+        assert!(!out.exists());
+    }
+}

@@ -127,6 +127,7 @@ pub struct Flagged {
     pub printer: Option<String>,
     pub adhesion_height: Option<String>,
     pub fabric_thickness: Option<String>,
+    pub layer_height: Option<String>,
     /// One for each of the last heights of `pause_at`, which the flags added.
     pub pause_at: Vec<String>,
 }

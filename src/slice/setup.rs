@@ -88,6 +88,7 @@ pub fn setup<'a>(
     }
     if let Some(v) = o.layer_height {
         st.layer_height = check("layer-height", v, 0.04, printer.nozzle_diameter * 0.8)?;
+        st.flags.layer_height = Some(typed("layer-height", v));
         st.first_layer_height = st.layer_height.max(0.2).min(printer.nozzle_diameter * 0.8);
     }
     if let Some(v) = o.density {

@@ -200,6 +200,7 @@ pub fn plan_labelled(
                 .or(s.flags.fabric_thickness.as_deref()),
         ));
     }
+    within_work(mesh, s)?;
     let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
     let sliced: Vec<Layer> = layers(mesh, s);
     let n = sliced.len();
@@ -310,6 +311,45 @@ pub fn plan_labelled(
 /// Where the nozzle is after printing `paths` from `cur` (bed
 /// coordinates): moves shorter than a nanometre-scale threshold do not
 /// move it, as in [`steps`].
+/// The most bead one slice may lay, mm. The plan and its G-code are held
+/// whole until they are written, about 120 bytes of text a millimetre of
+/// bead: 30 km is some 3.5 GB of G-code, three times a 1 m panel of the
+/// 32 × 32 swirl (9 km).
+pub const MAX_BEAD_MM: f64 = 30e6;
+
+/// The bead a print lays, worked out from the mesh's volume before any
+/// layer is cut (the volume over the layer height is the layers' area,
+/// over the bead spacing their length), within [`MAX_BEAD_MM`]: a tall
+/// relief at thin layers (2,500 layers of the default) once grew past
+/// 4 GB and aborted after 40 s.
+fn within_work(mesh: &Mesh, s: &Settings) -> Result<(), Problem> {
+    let h = s.layer_height;
+    let spacing = Flow {
+        width: s.width,
+        height: h,
+    }
+    .spacing();
+    let volume = mesh.volume().abs();
+    let bead = volume / (h * spacing);
+    if bead <= MAX_BEAD_MM {
+        return Ok(());
+    }
+    let layers = (mesh.bbox().1.z - mesh.bbox().0.z) / h;
+    Err(Problem::new(
+        vec![Key::Field("relief".into()), Key::Field("height".into())],
+        format!(
+            "this print would lay about {:.0} km of bead ({:.0} mm³ in {:.0} layers of {} mm), more than the {:.0} km one slice may hold",
+            bead / 1e6,
+            volume,
+            layers.ceil(),
+            crate::pattern::validate::num(h),
+            MAX_BEAD_MM / 1e6
+        ),
+    )
+    .help("a lower relief, thicker layers (--layer-height), or a smaller fabric")
+    .from_flag(s.flags.layer_height.as_deref()))
+}
+
 pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
     for q in paths.iter().flat_map(|p| p.pts.iter()) {
         let q = *q + offset;
