@@ -67,3 +67,53 @@ fn every_field_accepts_its_own_range() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     assert!(checked > 500, "only {checked} values checked");
 }
+
+/// What the editor shows for an absent key (its spec default) is what the
+/// build uses: the value serde fills in for the key, or, for a key the
+/// build resolves itself, the build's own default. `base_thickness` once
+/// showed 0.6 mm while the relief built 1.0 mm.
+#[test]
+fn every_spec_default_is_what_the_build_uses() {
+    use tessera::edit::fields::{get, parse_value};
+    // the keys whose absence the build resolves (an Option in the file)
+    let resolved = [("base_thickness", tessera::relief::DEFAULT_BASE)];
+    let mut compared = 0;
+    let mut wrong = Vec::new();
+    for kind in ["extrude", "loft", "hollow"] {
+        // every section empty but what the relief kind and a plate need
+        let empty = tessera::pattern::load::parse(
+            "empty.toml",
+            &format!("[primitive]\nshape = \"square\"\nsize = 10.0\n\n[relief]\nkind = \"{kind}\"\nbase = \"region\"\n"),
+        )
+        .unwrap()
+        .pattern;
+        for e in [Entry::Tiling, Entry::Relief, Entry::Print] {
+            let t = e.table(&empty);
+            for f in fields(e, &empty) {
+                let Kind::Num { .. } = f.kind else { continue };
+                let Some(want) = parse_value(f.default)
+                    .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+                else {
+                    continue;
+                };
+                let got = match get(&t, f.path) {
+                    Some(v) => v.as_float().or(v.as_integer().map(|i| i as f64)),
+                    None => resolved.iter().find(|r| r.0 == f.path).map(|r| r.1),
+                };
+                if let Some(got) = got {
+                    compared += 1;
+                    if (got - want).abs() > 1e-9 {
+                        wrong.push(format!(
+                            "{e:?} {}: the editor shows {want}, the build uses {got}",
+                            f.path
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    wrong.sort();
+    wrong.dedup();
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    assert!(compared > 20, "only {compared} defaults compared");
+}

@@ -251,7 +251,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
             0.05,
             0.1,
             100.0,
-            "0.6",
+            "1.0",
             "mm: base plate thickness",
         ),
     ]);
