@@ -75,12 +75,7 @@ impl Layout {
     /// for a tile that is not there.
     pub fn motif_point(&self, tile: usize, at: DVec2) -> Option<DVec2> {
         let t = self.tiles.get(tile)?;
-        let m = DAffine2::from_translation(t.center)
-            * DAffine2::from_angle(t.rotation.to_radians())
-            * DAffine2::from_scale(DVec2::new(
-                if t.mirrored { -t.scale } else { t.scale },
-                t.scale,
-            ));
+        let m = placing(t.center, t.rotation, t.scale, t.mirrored);
         // the motif is placed centred on its bounding box, to the µm
         let c = IPoint::from_mm(self.motif.bbox.center()).to_mm();
         (m.matrix2.determinant().abs() > 1e-12).then(|| m.inverse().transform_point2(at) + c)
@@ -150,6 +145,15 @@ fn variants(p: &Pattern) -> (Vec<(f64, bool)>, f64, f64) {
     }
     let used_step = if n == 0 { 0.0 } else { span / n as f64 };
     (out, smax, used_step)
+}
+
+/// The map that places the motif (centred on its bounding box) as a
+/// tile: scaled, mirrored across its y axis, turned `rot` degrees, moved
+/// to `at`.
+fn placing(at: DVec2, rot: f64, scale: f64, mirrored: bool) -> DAffine2 {
+    DAffine2::from_translation(at)
+        * DAffine2::from_angle(rot.to_radians())
+        * DAffine2::from_scale(DVec2::new(if mirrored { -scale } else { scale }, scale))
 }
 
 /// Is tile (col, row) an alternate one, and how?
@@ -446,9 +450,7 @@ fn placed(
     let polygons: Vec<Polygon> = if rot.rem_euclid(360.0) == 0.0 && scale == 1.0 && !mirrored {
         base.iter().map(|q| q.translated(site)).collect()
     } else {
-        let m = DAffine2::from_translation(site.to_mm())
-            * DAffine2::from_angle(rot.to_radians())
-            * DAffine2::from_scale(DVec2::new(if mirrored { -scale } else { scale }, scale));
+        let m = placing(site.to_mm(), rot, scale, mirrored);
         base.iter().map(|q| q.transformed(&m)).collect()
     };
     let bbox = polygons_bbox(&polygons);
