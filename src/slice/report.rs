@@ -253,14 +253,18 @@ pub fn plan_fits(plan: &super::plan::Plan) -> Vec<Fit> {
 /// The sum of the layers above the first layer onto the fabric (which is
 /// fed more on purpose), from [`plan_fits`].
 pub fn above_fabric(plan: &super::plan::Plan, fits: &[Fit]) -> Fit {
-    let first = plan.pauses.first().map_or(0, |p| p.after_layer + 1);
     let mut above = Fit::default();
-    for (l, f) in plan.layers.iter().zip(fits).skip(first + 1) {
-        if !l.on_fabric {
-            above.add(f);
-        }
+    for i in above_fabric_layers(plan) {
+        above.add(&fits[i]);
     }
     above
+}
+
+/// The layers the totals above the fabric add up: those after the first
+/// layer on the fabric (which is fed more on purpose), none on the fabric.
+fn above_fabric_layers(plan: &super::plan::Plan) -> impl Iterator<Item = usize> + '_ {
+    let first = plan.pauses.first().map_or(0, |p| p.after_layer + 1);
+    (first + 1..plan.layers.len()).filter(|&i| !plan.layers[i].on_fabric)
 }
 
 /// The report `tessera slice --report` prints: a row per layer and the
@@ -305,14 +309,8 @@ pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
         row(&mut s, "", None, &fits[k], plan.layers[k].left_out);
     }
     let _ = writeln!(s, "above the fabric, in total:");
-    // the same layers as `above_fabric` adds up
-    let first = plan.pauses.first().map_or(0, |p| p.after_layer + 1);
-    let left_above: f64 = plan
-        .layers
-        .iter()
-        .skip(first + 1)
-        .filter(|l| !l.on_fabric)
-        .map(|l| l.left_out)
+    let left_above: f64 = above_fabric_layers(plan)
+        .map(|i| plan.layers[i].left_out)
         .sum();
     row(&mut s, "", None, &above, left_above);
     s
