@@ -81,14 +81,22 @@ impl Problem {
     }
 
     /// The problem as a message about its flag, where a flag gave the
-    /// value at fault.
+    /// value at fault: the flag stands where a file would, with no line.
+    pub fn flag_diagnostic(&self) -> Option<Diagnostic> {
+        Some(Diagnostic {
+            file: self.flag.clone()?,
+            line: 0,
+            column: 0,
+            rule: None,
+            key: None,
+            message: self.message.clone(),
+            help: self.help.clone(),
+        })
+    }
+
+    /// [`Problem::flag_diagnostic`] as an input error.
     pub fn flag_error(&self) -> Option<Error> {
-        let f = self.flag.as_ref()?;
-        Some(Error::usage(
-            f.clone(),
-            self.message.clone(),
-            self.help.clone().unwrap_or_default(),
-        ))
+        self.flag_diagnostic().map(|d| Error::Input(vec![d]))
     }
 
     pub fn help(mut self, h: impl Into<String>) -> Problem {

@@ -160,9 +160,9 @@ impl Source {
         Error::Input(
             problems
                 .iter()
-                .map(|p| match p.flag_error() {
-                    Some(Error::Input(mut d)) if d.len() == 1 => d.remove(0),
-                    _ => self.locate(p, pattern),
+                .map(|p| {
+                    p.flag_diagnostic()
+                        .unwrap_or_else(|| self.locate(p, pattern))
                 })
                 .collect(),
         )
