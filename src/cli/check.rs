@@ -57,6 +57,10 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
     crate::pipeline::mesh(&l, &b)?;
     let fixed = crate::check::fix::fix(&l.pattern, &b, &limits)
         .map_err(|e| l.source.error(&[e], Some(&l.pattern)))?;
+    // the mended pattern is written only where a change helped: else the
+    // input stands as it was, and a copy of it under another name would
+    // only pass for a mended one
+    let written = a.output.as_ref().filter(|_| !fixed.changes.is_empty());
     let mut out = if a.json {
         serde_json::json!({
             "pattern": l.source.file,
@@ -66,23 +70,20 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
             })).collect::<Vec<_>>(),
             "violations_before": fixed.before.violations.len(),
             "violations": fixed.after.violations,
-            // the mended pattern is written only where a change helped
-            "written": a.output.as_ref().filter(|_| !fixed.changes.is_empty()).map(|o| o.display().to_string()),
+            "written": written.map(|o| o.display().to_string()),
         })
         .json()?
     } else {
         format!("{}\n{}", l.source.file, fixed.table())
     };
-    // no change helped: the input stands as it was, and a copy of it
-    // under another name would only pass for a mended one
-    if let Some(o) = a.output.as_ref().filter(|_| fixed.changes.is_empty()) {
+    if let (Some(o), None) = (&a.output, written) {
         if !a.json {
             out.push_str(&format!(
                 "nothing written to {}: no change helped, so there is nothing to save\n",
                 o.display()
             ));
         }
-    } else if let Some(o) = &a.output {
+    } else if let Some(o) = written {
         let text =
             match crate::pattern::keep::save_text(&l.source.text, &l.pattern, &fixed.pattern)? {
                 crate::pattern::keep::Saved::Kept(t) => t,
@@ -158,9 +159,8 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
 /// The outline vertices of a design's layout, holes and fabric plate
 /// included: what OpenSCAD's time grows with.
 fn design_vertices(b: &crate::design::Built) -> usize {
-    let ring =
-        |p: &crate::geom::Polygon| p.outer.len() + p.holes.iter().map(Vec::len).sum::<usize>();
-    b.layout.polygons().map(ring).sum::<usize>() + ring(&b.layout.fabric_polygon)
+    let plate = b.layout.fabric_polygon.vertex_count();
+    b.layout.polygons().map(|p| p.vertex_count()).sum::<usize>() + plate
 }
 
 /// A scratch directory, removed when dropped.
