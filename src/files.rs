@@ -129,12 +129,7 @@ pub fn table_at(text: &str, offset: usize) -> Option<String> {
     let header = before[..line_start]
         .lines()
         .rev()
-        .map(str::trim)
-        .find(|l| l.starts_with('['))
-        .and_then(|l| {
-            let end = l.rfind(']')?;
-            Some(l[..=end].to_string())
-        });
+        .find_map(|l| header_of(l.trim()));
     let here = &before[line_start..];
     let inline = here.rfind('{').and_then(|i| {
         let key = here[..i].trim_end().strip_suffix('=')?.trim();
@@ -147,6 +142,26 @@ pub fn table_at(text: &str, offset: usize) -> Option<String> {
         (None, Some(k)) => format!("{k} = {{ ... }}"),
         (None, None) => "the top level".into(),
     })
+}
+
+/// A table header line as written (`[tiling.fabric]`, `[[rules]]`), not a
+/// line of a multi-line array (`[0.0, 1.0],`): its name is a key path.
+fn header_of(line: &str) -> Option<String> {
+    let double = line.starts_with("[[");
+    let inner = line.strip_prefix(if double { "[[" } else { "[" })?;
+    let end = inner.find(']')?;
+    let name = inner[..end].trim();
+    let first = name.chars().next()?;
+    let keyish = |c: char| c.is_alphanumeric() || "_-.\" ".contains(c);
+    if !(first.is_alphabetic() || first == '_' || first == '"') || !name.chars().all(keyish) {
+        return None;
+    }
+    let close = if double { "]]" } else { "]" };
+    Some(format!(
+        "{}{}{close}",
+        if double { "[[" } else { "[" },
+        &inner[..end]
+    ))
 }
 
 /// For "unknown field `x`", the offset of the key `x` inside the span the
@@ -227,7 +242,7 @@ mod tests {
 
     #[test]
     fn an_unknown_key_is_named_with_its_table() {
-        let text = "name = \"x\"\nbogus = 1\n[primitive]\nshape = \"square\"\nwhat = 2\n[tiling]\nfabric = { shape = \"rect\", nope = 3 }\n[[rules]]\nrule = \"repeat\"\nodd = 1\n";
+        let text = "name = \"x\"\nbogus = 1\n[primitive]\nshape = \"polygon\"\nvertices = [\n  [0.0, 0.0],\n  [5.0]\n]\nwhat = 2\n[tiling]\nfabric = { shape = \"rect\", nope = 3 }\n[[rules]]\nrule = \"repeat\"\nodd = 1\n";
         let at = |k: &str| table_at(text, text.find(k).unwrap()).unwrap();
         assert_eq!(at("bogus"), "the top level");
         assert_eq!(at("what"), "[primitive]");
