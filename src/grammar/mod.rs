@@ -189,11 +189,7 @@ fn repeat_too_far(i: usize, r: &crate::pattern::rule::Repeat, k: u32, reach: f64
     use crate::pattern::validate::num;
     let s = r.scale.unwrap_or(1.0);
     let key = if s > 1.0 { "scale" } else { "count" };
-    let far = if reach.is_finite() {
-        format!("{} mm", num(reach))
-    } else {
-        "beyond any number".into()
-    };
+    let far = reach_text(reach);
     Problem::new(
         vec![
             Key::Field("rules".into()),
@@ -219,6 +215,15 @@ fn repeat_too_far(i: usize, r: &crate::pattern::rule::Repeat, k: u32, reach: f64
             num(MAX_MM)
         )
     })
+}
+
+/// How far a shape reaches, as a message says it.
+fn reach_text(mm: f64) -> String {
+    if mm.is_finite() {
+        format!("{} mm", crate::pattern::validate::num(mm))
+    } else {
+        "beyond any number".into()
+    }
 }
 
 /// Every shape of the motif within the span a pattern may take (±10 m on
@@ -247,11 +252,7 @@ fn within_reach(motif: &Motif, tol: f64) -> Result<(), Problem> {
             path,
             format!(
                 "this makes a shape reaching {} from the origin, past the {} mm a pattern may span",
-                if far.is_finite() {
-                    format!("{} mm", num(far))
-                } else {
-                    "beyond any number".into()
-                },
+                reach_text(far),
                 num(MAX_MM)
             ),
         )
