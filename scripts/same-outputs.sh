@@ -64,12 +64,13 @@ wait
 
 # a file without its title: the first line of G-code and SCAD (the
 # version and the path it came from), the 80-byte header of a binary STL; the
-# paths of the two output folders are made alike
+# paths of the two output folders, and of the two binaries (which hints and
+# notes name), are made alike
 body() {
   case "$1" in
     *.stl) tail -c +81 "$1" ;;
-    *.gcode | *.scad) tail -n +2 "$1" | sed "s|$work/[a-z-]*out/||g" ;;
-    *) sed "s|$work/[a-z-]*out/||g" "$1" ;;
+    *.gcode | *.scad) tail -n +2 "$1" | sed "s|$work/[a-z-]*out/||g; s|$work/bin-[a-z]*/||g" ;;
+    *) sed "s|$work/[a-z-]*out/||g; s|$work/bin-[a-z]*/||g" "$1" ;;
   esac
 }
 
