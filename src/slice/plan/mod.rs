@@ -157,6 +157,12 @@ pub fn plan(
 /// coordinates) an object of its own when the printer labels objects
 /// ([`Printer::labels_objects`]): a layer's paths are then printed a tile
 /// at a time, each tile's marked.
+///
+/// The stages in turn: the printer's limits, the work limit, the layers,
+/// the pauses, the paths of every layer (in parallel, beside the
+/// thumbnails), and then each layer ordered from where the one before
+/// it ended ([`Cursor`]) and its travels and speeds worked out
+/// ([`lay`]) while the layers after it are ordered.
 pub fn plan_labelled(
     mesh: &Mesh,
     tiles: &[&[Polygon]],
@@ -170,6 +176,165 @@ pub fn plan_labelled(
     } else {
         Vec::new()
     };
+    within_printer(mesh, s, p)?;
+    within_work(mesh, s)?;
+    let (lo, hi) = mesh.bbox();
+    let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
+    let sliced: Vec<Layer> = layers(mesh, s);
+    if sliced.is_empty() {
+        return Err(problem(
+            "printer",
+            "the model has no layers".into(),
+            "slice a closed mesh with volume",
+        ));
+    }
+    let pauses = place_pauses(&sliced, s)?;
+    let ((paths, left_out), thumbnails) = rayon::join(
+        || paths_and_left_out(&sliced, s, tick),
+        || thumbnails(mesh, p),
+    );
+    let ctx = Lay {
+        sliced: &sliced,
+        left_out: &left_out,
+        offset,
+        s,
+        m,
+    };
+    let done: Vec<std::sync::OnceLock<PlannedLayer>> =
+        (0..sliced.len()).map(|_| std::sync::OnceLock::new()).collect();
+    let mut cur = Cursor::default();
+    rayon::scope(|sc| {
+        for (i, layer_paths) in paths.into_iter().enumerate() {
+            let start = cur.at;
+            let o = order_by_object(
+                layer_paths,
+                &objects,
+                &sliced[i].region,
+                cur.at - offset,
+                s.seam,
+                &mut cur.last_seam,
+            );
+            cur.at = end_of(&o.0, cur.at, offset);
+            let (slot, ctx) = (&done[i], &ctx);
+            let (on_fabric, z) = (cur.on_fabric, sliced[i].z + cur.raise);
+            sc.spawn(move |_| {
+                let _ = slot.set(lay(ctx, i, o, start, on_fabric, z));
+            });
+            cur.next_layer(pauses.iter().find(|x| x.after_layer == i), p);
+        }
+    });
+    // (every slot is filled once the scope is over: a job that fails
+    // takes the scope down with it)
+    let out: Vec<PlannedLayer> = done.into_iter().filter_map(|c| c.into_inner()).collect();
+    debug_assert_eq!(out.len(), sliced.len());
+    Ok(Plan {
+        layers: out,
+        pauses,
+        offset,
+        thumbnails,
+        objects,
+    })
+}
+
+/// Where the print stands as its layers are ordered one after another:
+/// each layer starts where the one before it ended (the nozzle starts at
+/// the origin and waits at the park position during a pause).
+#[derive(Default)]
+struct Cursor {
+    /// The nozzle, bed coordinates.
+    at: DVec2,
+    /// The last loop's seam, for the aligned seam rule.
+    last_seam: Option<DVec2>,
+    /// The next layer is the first onto the fabric.
+    on_fabric: bool,
+    /// How much the fabric of the pauses so far raises the next layer, mm.
+    raise: f64,
+}
+
+impl Cursor {
+    /// Past a layer, and past the pause after it if there is one.
+    fn next_layer(&mut self, pause: Option<&Pause>, p: &Printer) {
+        self.on_fabric = false;
+        if let Some(x) = pause {
+            self.raise += x.fabric_offset;
+            self.on_fabric = true;
+            self.at = DVec2::from(p.park);
+        }
+    }
+}
+
+/// What every layer's travels and speeds are worked out from.
+struct Lay<'a> {
+    sliced: &'a [Layer],
+    left_out: &'a [f64],
+    offset: DVec2,
+    s: &'a Settings,
+    m: &'a Material,
+}
+
+/// Layer `i`'s ordered paths as it prints from `start` (bed coordinates),
+/// at nozzle height `z`: each path's travel and speed.
+fn lay(
+    ctx: &Lay,
+    i: usize,
+    (paths, labels): (Vec<Path>, Vec<Option<u32>>),
+    start: DVec2,
+    on_fabric: bool,
+    z: f64,
+) -> PlannedLayer {
+    let (layer, m) = (&ctx.sliced[i], ctx.m);
+    let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
+    let speed_of = |path: &Path| {
+        let w = path.widths.iter().copied().fold(0.0, f64::max);
+        let bead = Flow {
+            width: w,
+            height: layer.height,
+        };
+        let cap = m.max_volumetric_speed / (bead.area() * flow);
+        if on_fabric {
+            m.fabric_layer_speed
+        } else if i == 0 {
+            m.first_layer_speed
+        } else if path.role.is_wall() {
+            m.perimeter_speed
+        } else {
+            m.infill_speed
+        }
+        .min(cap)
+    };
+    PlannedLayer {
+        z,
+        height: layer.height,
+        region: layer.region.clone(),
+        steps: steps(
+            paths,
+            labels,
+            start,
+            ctx.offset,
+            &layer.region,
+            ctx.s,
+            speed_of,
+        ),
+        flow,
+        on_fabric,
+        left_out: ctx.left_out[i],
+    }
+}
+
+/// The pictures of the print from above at the printer's thumbnail sizes.
+fn thumbnails(mesh: &Mesh, p: &Printer) -> Vec<(u32, u32, Vec<u8>)> {
+    p.thumbnails
+        .iter()
+        .map(|&[w, h]| {
+            let img = crate::render::thumbnail::render(mesh, w, h);
+            (w, h, crate::render::thumbnail::png(&img))
+        })
+        .collect()
+}
+
+/// The model fits the printer: its bed, and its height once every pause
+/// has raised what follows by the fabric.
+fn within_printer(mesh: &Mesh, s: &Settings, p: &Printer) -> Result<(), Problem> {
     let (lo, hi) = mesh.bbox();
     let size = hi - lo;
     if let Some(why) = p.bed_misfit(size.truncate()) {
@@ -180,16 +345,14 @@ pub fn plan_labelled(
         )
         .from_flag(s.flags.printer.as_deref()));
     }
-    // every pause raises what follows by the fabric
     let pause_count = 1 + s.pause_at.len();
-    if size.z + s.fabric_thickness * pause_count as f64 > p.max_height {
+    let on_fabric = size.z + s.fabric_thickness * pause_count as f64;
+    if on_fabric > p.max_height {
         return Err(problem(
             "printer",
             format!(
                 "the model is {:.1} mm high, {:.1} mm on the fabric, more than the printer's {} mm",
-                size.z,
-                size.z + s.fabric_thickness * pause_count as f64,
-                p.max_height
+                size.z, on_fabric, p.max_height
             ),
             "a lower relief or a taller printer",
         )
@@ -200,117 +363,9 @@ pub fn plan_labelled(
                 .or(s.flags.fabric_thickness.as_deref()),
         ));
     }
-    within_work(mesh, s)?;
-    let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
-    let sliced: Vec<Layer> = layers(mesh, s);
-    let n = sliced.len();
-    if n == 0 {
-        return Err(problem(
-            "printer",
-            "the model has no layers".into(),
-            "slice a closed mesh with volume",
-        ));
-    }
-    let pauses = place_pauses(&sliced, s)?;
-    // toolpaths, in parallel, and the pictures beside them
-    let ((paths, left_out), thumbnails) = rayon::join(
-        || paths_and_left_out(&sliced, s, tick),
-        || {
-            p.thumbnails
-                .iter()
-                .map(|&[w, h]| {
-                    let img = crate::render::thumbnail::render(mesh, w, h);
-                    (w, h, crate::render::thumbnail::png(&img))
-                })
-                .collect()
-        },
-    );
-    // the paths in print order, layer after layer: each layer starts where
-    // the one before it ended (the nozzle starts at the origin and waits
-    // at the park position during a pause)
-    let mut cur = DVec2::ZERO;
-    let mut last_seam = None;
-    let mut on_fabric = false;
-    let mut raise = 0.0;
-    // each layer's travels and speeds, worked out beside the ordering of
-    // the layers after it
-    let lay = |i: usize,
-               (paths, labels): (Vec<Path>, Vec<Option<u32>>),
-               start: DVec2,
-               on_fabric: bool,
-               z: f64| {
-        let layer = &sliced[i];
-        let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
-        let speed_of = |path: &Path| {
-            let w = path.widths.iter().copied().fold(0.0, f64::max);
-            let bead = Flow {
-                width: w,
-                height: layer.height,
-            };
-            let cap = m.max_volumetric_speed / (bead.area() * flow);
-            if on_fabric {
-                m.fabric_layer_speed
-            } else if i == 0 {
-                m.first_layer_speed
-            } else if path.role.is_wall() {
-                m.perimeter_speed
-            } else {
-                m.infill_speed
-            }
-            .min(cap)
-        };
-        PlannedLayer {
-            z,
-            height: layer.height,
-            region: layer.region.clone(),
-            steps: steps(paths, labels, start, offset, &layer.region, s, speed_of),
-            flow,
-            on_fabric,
-            left_out: left_out[i],
-        }
-    };
-    let done: Vec<std::sync::OnceLock<PlannedLayer>> =
-        (0..n).map(|_| std::sync::OnceLock::new()).collect();
-    rayon::scope(|sc| {
-        for (i, layer_paths) in paths.into_iter().enumerate() {
-            let start = cur;
-            let o = order_by_object(
-                layer_paths,
-                &objects,
-                &sliced[i].region,
-                cur - offset,
-                s.seam,
-                &mut last_seam,
-            );
-            cur = end_of(&o.0, cur, offset);
-            let (slot, lay, z) = (&done[i], &lay, sliced[i].z + raise);
-            sc.spawn(move |_| {
-                let _ = slot.set(lay(i, o, start, on_fabric, z));
-            });
-            on_fabric = false;
-            if let Some(x) = pauses.iter().find(|x| x.after_layer == i) {
-                raise += x.fabric_offset;
-                on_fabric = true;
-                cur = DVec2::from(p.park);
-            }
-        }
-    });
-    // (every slot is filled once the scope is over: a job that fails
-    // takes the scope down with it)
-    let out: Vec<PlannedLayer> = done.into_iter().filter_map(|c| c.into_inner()).collect();
-    debug_assert_eq!(out.len(), n);
-    Ok(Plan {
-        layers: out,
-        pauses,
-        offset,
-        thumbnails,
-        objects,
-    })
+    Ok(())
 }
 
-/// Where the nozzle is after printing `paths` from `cur` (bed
-/// coordinates): moves shorter than a nanometre-scale threshold do not
-/// move it, as in [`steps`].
 /// The most bead one slice may lay, mm. The plan and its G-code are held
 /// whole until they are written, about 120 bytes of text a millimetre of
 /// bead: 30 km is some 3.5 GB of G-code, three times a 1 m panel of the
@@ -350,6 +405,9 @@ fn within_work(mesh: &Mesh, s: &Settings) -> Result<(), Problem> {
     .from_flag(s.flags.layer_height.as_deref()))
 }
 
+/// Where the nozzle is after printing `paths` from `cur` (bed
+/// coordinates): moves shorter than a nanometre-scale threshold do not
+/// move it, as in [`steps`].
 pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
     for q in paths.iter().flat_map(|p| p.pts.iter()) {
         let q = *q + offset;
