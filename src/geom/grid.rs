@@ -144,6 +144,40 @@ pub(crate) fn ring_cells(cx: i64, cy: i64, r: i64) -> impl Iterator<Item = (i64,
         .filter(move |&(x, y)| (x - cx).abs() == r || (y - cy).abs() == r)
 }
 
+/// The nearest of a grid's items to `at`, by squared distance `dist`
+/// (`None` for an item to pass over), searching the rings of `cell`-sized
+/// cells outwards until what it found is nearer than the next ring, or
+/// `rings` rings are searched. Of two equally near items the one
+/// `better` prefers wins. Returns the nearest found and whether it is
+/// sure to be the nearest of all (false when the search stopped at
+/// `rings` first).
+pub(crate) fn nearest<T: Copy>(
+    cells: &Cells<T>,
+    cell: f64,
+    at: DVec2,
+    rings: i64,
+    dist: impl Fn(T) -> Option<f64>,
+    better: impl Fn(T, T) -> bool,
+) -> (Option<(f64, T)>, bool) {
+    let (cx, cy) = ((at.x / cell).floor() as i64, (at.y / cell).floor() as i64);
+    let mut best: Option<(f64, T)> = None;
+    for r in 0..=rings {
+        for (x, y) in ring_cells(cx, cy, r) {
+            for &t in cells.get(x, y) {
+                let Some(d) = dist(t) else { continue };
+                if best.is_none_or(|(bd, bt)| d < bd || (d == bd && better(t, bt))) {
+                    best = Some((d, t));
+                }
+            }
+        }
+        // an item in no cell searched yet is at least r cells away
+        if best.is_some_and(|(d, _)| d.sqrt() <= r as f64 * cell) {
+            return (best, true);
+        }
+    }
+    (best, false)
+}
+
 #[cfg(test)]
 mod tests {
     use super::ring_cells;

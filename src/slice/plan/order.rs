@@ -8,7 +8,7 @@ use super::super::Seam;
 use super::super::toolpath::{Path, Role};
 use super::objects::label;
 use super::{Object, end_of};
-use crate::geom::grid::{Cells, ring_cells};
+use crate::geom::grid::{Cells, nearest};
 use crate::geom::poly::Polygon;
 
 /// A layer's paths in print order ([`order`]), a labelled object at a
@@ -135,32 +135,20 @@ pub(super) fn order_loops(
             c.distance_squared(*cur)
         };
         // the nearest, the lowest index among equals (a point inside
-        // nested loops' boxes is at distance 0 from all of them)
-        let better = |best: Option<(f64, usize)>, k: usize, d: f64| {
-            best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk))
-        };
-        let (cx, cy) = (cell_of(cur.x), cell_of(cur.y));
-        let mut best: Option<(f64, usize)> = None;
-        let mut found = false;
-        for r in 0..=RINGS {
-            for (x, y) in ring_cells(cx, cy, r) {
-                for &k in grid.get(x, y) {
-                    let d = dist(k);
-                    if !used[k] && better(best, k, d) {
-                        best = Some((d, k));
-                    }
-                }
-            }
-            // a box in no cell searched yet is at least r cells away
-            if best.is_some_and(|(d, _)| d.sqrt() <= r as f64 * CELL) {
-                found = true;
-                break;
-            }
-        }
-        if !found {
+        // nested loops' boxes is at distance 0 from all of them); past a
+        // few rings, a scan of all that are left
+        let (mut best, sure) = nearest(
+            &grid,
+            CELL,
+            *cur,
+            RINGS,
+            |k: usize| (!used[k]).then(|| dist(k)),
+            |k, bk| k < bk,
+        );
+        if !sure {
             for k in (0..g.len()).filter(|&k| !used[k]) {
                 let d = dist(k);
-                if better(best, k, d) {
+                if best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk)) {
                     best = Some((d, k));
                 }
             }
@@ -214,36 +202,20 @@ pub(super) fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
     let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
     let mut remaining = g.len();
     while remaining > 0 {
-        let (cx, cy) = key(*cur);
-        let mut best: Option<(f64, usize, bool)> = None;
-        let mut r = 0i64;
-        loop {
-            for (x, y) in ring_cells(cx, cy, r) {
-                for &(i, end) in grid.get(x, y) {
-                    let Some(p) = g[i].as_ref() else { continue };
-                    let q = if end {
-                        p.pts[p.pts.len() - 1]
-                    } else {
-                        p.pts[0]
-                    };
-                    let d = q.distance_squared(*cur);
-                    if best.is_none_or(|b| d < b.0) {
-                        best = Some((d, i, end));
-                    }
-                }
-            }
-            // anything in a farther ring is at least r cells away
-            if let Some(b) = best
-                && b.0.sqrt() <= r as f64 * CELL
-            {
-                break;
-            }
-            r += 1;
-            if r > 100_000 {
-                break;
-            }
-        }
-        let Some((_, i, end)) = best else { break };
+        // the nearest end, the first found among equals
+        let (best, _) = nearest(
+            &grid,
+            CELL,
+            *cur,
+            100_000,
+            |(i, end): (usize, bool)| {
+                let p = g[i].as_ref()?;
+                let q = if end { p.pts[p.pts.len() - 1] } else { p.pts[0] };
+                Some(q.distance_squared(*cur))
+            },
+            |_, _| false,
+        );
+        let Some((_, (i, end))) = best else { break };
         let Some(mut p) = g[i].take() else { break };
         remaining -= 1;
         let (a, b) = (key(p.pts[0]), key(p.pts[p.pts.len() - 1]));
