@@ -330,12 +330,12 @@ pub struct GcodeLayer {
 /// spacing). Layers start at `;LAYER_CHANGE` or `;LAYER:` comments, or
 /// at a new Z of an extrusion; `;HEIGHT:` gives the layer height where
 /// present, else the rise from the layer below. Absolute and relative E,
-/// and `G92 E`, are followed; retractions and travels end a bead.
+/// and `G92 E`, are followed, and arcs as chords
+/// ([`super::read::follow`]); retractions and travels end a bead.
 pub fn read_gcode_beads(src: &str, filament_diameter: f64) -> Vec<GcodeLayer> {
+    use super::read::{Event, follow};
     let fil = super::flow::filament_area(filament_diameter);
     let mut layers: Vec<GcodeLayer> = Vec::new();
-    let (mut x, mut y, mut z, mut e) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let mut relative = false;
     let mut height: Option<f64> = None;
     let mut cur: Option<Bead> = None;
     let mut layer_z = f64::NAN;
@@ -347,76 +347,44 @@ pub fn read_gcode_beads(src: &str, filament_diameter: f64) -> Vec<GcodeLayer> {
             l.beads.push(b);
         }
     };
-    for raw in src.lines() {
-        let (code, comment) = match raw.find(';') {
-            Some(k) => (&raw[..k], raw[k + 1..].trim()),
-            None => (raw, ""),
-        };
-        if let Some(v) = comment.strip_prefix("HEIGHT:") {
-            height = v.trim().parse().ok();
-        }
-        let mut words = code.split_whitespace();
-        let Some(cmd) = words.next() else { continue };
-        let arg = |c: char| -> Option<f64> {
-            code.split_whitespace()
-                .skip(1)
-                .find(|w| w.starts_with(c))
-                .and_then(|w| w[1..].parse().ok())
-        };
-        match cmd {
-            "M82" => relative = false,
-            "M83" => relative = true,
-            "G92" => {
-                if let Some(v) = arg('E') {
-                    e = v;
-                }
+    follow(src, |ev| match ev {
+        Event::Comment(c) => {
+            if let Some(v) = c.strip_prefix("HEIGHT:") {
+                height = v.trim().parse().ok();
             }
-            "G0" | "G1" => {
-                let nx = arg('X').unwrap_or(x);
-                let ny = arg('Y').unwrap_or(y);
-                let nz = arg('Z').unwrap_or(z);
-                let de = match arg('E') {
-                    Some(v) if relative => v,
-                    Some(v) => v - e,
-                    None => 0.0,
-                };
-                if arg('E').is_some() {
-                    e += de;
-                }
-                let l = DVec2::new(nx - x, ny - y).length();
-                if de > 0.0 && l > 1e-9 {
-                    if (nz - layer_z).abs() > 1e-6 || layers.is_empty() {
-                        flush(&mut layers, &mut cur);
-                        let below = layers.last().map_or(0.0, |l| l.z);
-                        layer_z = nz;
-                        layers.push(GcodeLayer {
-                            z: nz,
-                            height: height.unwrap_or(nz - below),
-                            beads: Vec::new(),
-                        });
-                    }
-                    let h = layers.last().map_or(0.2, |l| l.height).max(1e-3);
-                    let foot = de * fil / (l * h);
-                    let b = cur.get_or_insert_with(|| Bead {
-                        pts: Vec::new(),
-                        feet: Vec::new(),
-                    });
-                    // every move at its own width: its start repeated (a
-                    // segment of no length between moves of two widths)
-                    b.pts.push(DVec2::new(x, y));
-                    b.feet.push(foot);
-                    b.pts.push(DVec2::new(nx, ny));
-                    b.feet.push(foot);
-                } else if l > 1e-9 || de < 0.0 {
+        }
+        Event::Move { from, to, de } => {
+            let (a, b, nz) = (from.truncate(), to.truncate(), to.z);
+            let l = a.distance(b);
+            if de > 0.0 && l > 1e-9 {
+                if (nz - layer_z).abs() > 1e-6 || layers.is_empty() {
                     flush(&mut layers, &mut cur);
+                    let below = layers.last().map_or(0.0, |l| l.z);
+                    layer_z = nz;
+                    layers.push(GcodeLayer {
+                        z: nz,
+                        height: height.unwrap_or(nz - below),
+                        beads: Vec::new(),
+                    });
                 }
-                x = nx;
-                y = ny;
-                z = nz;
+                let h = layers.last().map_or(0.2, |l| l.height).max(1e-3);
+                let foot = de * fil / (l * h);
+                let bead = cur.get_or_insert_with(|| Bead {
+                    pts: Vec::new(),
+                    feet: Vec::new(),
+                });
+                // every move at its own width: its start repeated (a
+                // segment of no length between moves of two widths)
+                bead.pts.push(a);
+                bead.feet.push(foot);
+                bead.pts.push(b);
+                bead.feet.push(foot);
+            } else if l > 1e-9 || de < 0.0 {
+                flush(&mut layers, &mut cur);
             }
-            _ => {}
         }
-    }
+        Event::Pause | Event::Text(_) => {}
+    });
     flush(&mut layers, &mut cur);
     layers
 }
