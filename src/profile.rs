@@ -143,6 +143,36 @@ pub struct Printer {
     /// hosts and screens show them; none when empty.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub thumbnails: Vec<[u32; 2]>,
+    /// The most a simplified path may stray from the beads' path, mm
+    /// (PrusaSlicer's `gcode_resolution`, Cura's maximum deviation): the
+    /// fewer, longer moves a planner and a serial link keep up with.
+    #[serde(default = "default_path_deviation")]
+    pub path_deviation: f64,
+    /// The most a bead's width may differ from the width its move
+    /// prints at, mm: a bead's width changes in steps of twice this.
+    #[serde(default = "default_width_deviation")]
+    pub width_deviation: f64,
+    /// More width deviation is allowed while a move's footprint differs
+    /// from its beads' by at most this area, mm².
+    #[serde(default = "default_area_deviation")]
+    pub area_deviation: f64,
+    /// Moves shorter than this (mm) are merged into their neighbours
+    /// where the point dropped lies within half of it from the merged
+    /// move.
+    #[serde(default = "default_min_move")]
+    pub min_move: f64,
+    /// Gap-fill strands shorter than this (mm), or with less plastic
+    /// than `min_gap_fill_volume` (mm³), are dropped as specks and
+    /// counted: too small to print cleanly, each would cost a travel.
+    #[serde(default = "default_min_gap_fill_length")]
+    pub min_gap_fill_length: f64,
+    #[serde(default = "default_min_gap_fill_volume")]
+    pub min_gap_fill_volume: f64,
+    /// The longest route around inside an island a travel takes rather
+    /// than cross the island's outline, mm; a travel with none retracts,
+    /// and hops where it would cross printed beads.
+    #[serde(default = "default_max_detour")]
+    pub max_detour: f64,
     /// Templates: {first_layer_nozzle_temperature}, {nozzle_temperature},
     /// {first_layer_bed_temperature}, {bed_temperature}, {bed_x}, {bed_y},
     /// {max_height}, {park_x}, {park_y} and, for the end, {end_z}: 10 mm
@@ -150,6 +180,55 @@ pub struct Printer {
     /// move, unlike a relative `G91`/`G1 Z10`, can be kept in range).
     pub start_gcode: String,
     pub end_gcode: String,
+}
+
+fn default_path_deviation() -> f64 {
+    resolution::PATH_DEVIATION
+}
+
+fn default_width_deviation() -> f64 {
+    resolution::WIDTH_DEVIATION
+}
+
+fn default_area_deviation() -> f64 {
+    resolution::AREA_DEVIATION
+}
+
+fn default_min_move() -> f64 {
+    resolution::MIN_MOVE
+}
+
+fn default_min_gap_fill_length() -> f64 {
+    resolution::MIN_GAP_FILL_LENGTH
+}
+
+fn default_min_gap_fill_volume() -> f64 {
+    resolution::MIN_GAP_FILL_VOLUME
+}
+
+fn default_max_detour() -> f64 {
+    resolution::MAX_DETOUR
+}
+
+/// The defaults of the printer keys for the G-code's resolution and
+/// travels. With them the fill bench (`bench/fidelity.sh`) stays ahead
+/// of PrusaSlicer's on every mesh it measures, and no second of the
+/// 4 × 4 swirl asks a planner for more than about 130 moves.
+pub mod resolution {
+    /// mm: PrusaSlicer's `gcode_resolution`.
+    pub const PATH_DEVIATION: f64 = 0.0125;
+    /// mm: a bead's width changes in steps of up to 0.06 mm.
+    pub const WIDTH_DEVIATION: f64 = 0.03;
+    /// mm²: a 0.1 mm step of a taper may be 0.1 mm off in width.
+    pub const AREA_DEVIATION: f64 = 0.01;
+    /// mm.
+    pub const MIN_MOVE: f64 = 0.1;
+    /// mm: about a nozzle's width.
+    pub const MIN_GAP_FILL_LENGTH: f64 = 0.5;
+    /// mm³: 0.25 mm of a bead 0.2 mm wide and high.
+    pub const MIN_GAP_FILL_VOLUME: f64 = 0.01;
+    /// mm.
+    pub const MAX_DETOUR: f64 = 15.0;
 }
 
 fn default_max_velocity() -> f64 {
@@ -357,6 +436,13 @@ pub const PRINTER_RANGES: &[(&str, f64, f64)] = &[
     ("pause_idle_timeout", 60.0, 604_800.0),
     ("idle_timeout", 0.0, 604_800.0),
     ("thumbnails", 8.0, 1024.0),
+    ("path_deviation", 0.0, 1.0),
+    ("width_deviation", 0.0, 1.0),
+    ("area_deviation", 0.0, 10.0),
+    ("min_move", 0.0, 10.0),
+    ("min_gap_fill_length", 0.0, 100.0),
+    ("min_gap_fill_volume", 0.0, 100.0),
+    ("max_detour", 0.0, 1000.0),
 ];
 
 /// Every number of a profile within its range, or a located error in

@@ -3,8 +3,11 @@
 //! wedge, a zigzag band, the swirl and the default pattern. Measured on
 //! the plan (`slice::report`), as `tessera slice --report` prints it.
 //!
-//! Above the fabric: over-fill ≤ 2 %, voids ≤ 3 % (round bead ends leave
-//! some), volume within 3 %. The first layer on the fabric is fed more on
+//! Above the fabric: over-fill ≤ 2 %, voids ≤ 3.5 % (round bead ends
+//! leave some, and so does the G-code's resolution: each move a chord
+//! within 0.0125 mm of the beads' path, at one width within 0.03 mm of
+//! theirs; the swirl's voids were 2.6 % before the paths were simplified
+//! to a third of the moves), volume within 3 %. The first layer on the fabric is fed more on
 //! purpose (the material's fabric flow): its volume is held to that flow.
 
 mod common;
@@ -57,7 +60,7 @@ fn check(name: &str, m: &Mesh, s: &Settings) {
         v * 100.0
     );
     assert!(o <= 0.02, "{name}: over-fill {:.2} %", o * 100.0);
-    assert!(v <= 0.03, "{name}: voids {:.2} %", v * 100.0);
+    assert!(v <= 0.035, "{name}: voids {:.2} %", v * 100.0);
     assert!((vol - 1.0).abs() <= 0.03, "{name}: volume × {vol:.3}");
     // PLA's fabric flow is 1.15: the layer on the fabric gets 15 % more,
     // on the same beads
@@ -68,7 +71,7 @@ fn check(name: &str, m: &Mesh, s: &Settings) {
         fabric.volume_ratio()
     );
     assert!(
-        fabric.overfill_ratio() <= 0.02 && fabric.void_ratio() <= 0.03,
+        fabric.overfill_ratio() <= 0.02 && fabric.void_ratio() <= 0.035,
         "{name}: {fabric:?}"
     );
 }

@@ -57,6 +57,8 @@ struct Machine {
     e: f64,
     /// (line, x, y, z, e, retract?) after every G0/G1.
     moves: Vec<(usize, f64, f64, f64, f64, bool)>,
+    /// The lines that set E (`G92 E…`).
+    resets: Vec<usize>,
     /// Lines that extrude while moving in XY.
     extrusions: Vec<(usize, f64)>,
     /// (line, M number, S value).
@@ -124,6 +126,7 @@ fn run(src: &str) -> Machine {
                     Code::General(g) if g.number.major() == 92 => {
                         if let Some(v) = arg(&g.args, 'E') {
                             m.e = v;
+                            m.resets.push(i);
                         }
                     }
                     Code::Miscellaneous(c) if [104, 109, 140, 190].contains(&c.number.major()) => {
@@ -269,9 +272,15 @@ fn the_gcode_keeps_to_the_bed_rises_and_pauses_as_the_paper_does() {
             .iter()
             .any(|t| t.1 == 109 && t.2 == mat.first_layer_nozzle_temperature)
     );
-    // absolute E falls only in retractions
+    // absolute E falls only in retractions (and where G92 sets it again,
+    // at every layer)
     let mut e = 0.0;
+    let mut last = 0;
     for &(i, _, _, _, ee, retract) in &m.moves {
+        if m.resets.iter().any(|&r| r > last && r < i) {
+            e = 0.0;
+        }
+        last = i;
         if ee < e - 1e-4 {
             assert!(retract, "E fell at line {i} outside a retraction");
         }
@@ -684,16 +693,20 @@ fn closed_meshes_of_touching_bodies_slice() {
         let _ = o;
         let g = std::fs::read_to_string(&out).unwrap();
         let (mut z, mut e, mut top) = (0.0f64, 0.0f64, 0.0f64);
-        for line in g
-            .lines()
-            .filter(|l| l.starts_with("G1") || l.starts_with("G0"))
-        {
+        for line in g.lines().filter(|l| {
+            // (G92 E0 sets E to 0 again at every layer)
+            l.starts_with("G1") || l.starts_with("G0") || l.starts_with("G92")
+        }) {
             let word = |c: char| {
                 line.split_whitespace()
                     .find_map(|w| w.strip_prefix(c).and_then(|v| v.parse::<f64>().ok()))
             };
             if let Some(nz) = word('Z') {
                 z = nz;
+            }
+            if line.starts_with("G92") {
+                e = word('E').unwrap_or(e);
+                continue;
             }
             if let (Some(x), Some(y)) = (word('X'), word('Y')) {
                 assert!(

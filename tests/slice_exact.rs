@@ -193,8 +193,8 @@ fn pause_steps(lines: &[Line], pause_cmd: &str) -> Vec<Step> {
         } else if l.is_move() && l.get('X').is_some() && l.get('E').is_some() {
             steps.push(Step::Extrude);
             break;
-        } else if l.text.is_empty() || l.is('M', 106.0) {
-            continue; // comments, the fan
+        } else if l.text.is_empty() || l.is('M', 106.0) || l.is('G', 92.0) {
+            continue; // comments, the fan, the layer's E set to 0
         } else {
             panic!("line {}: unexpected {:?} in the pause", l.no + 1, l.text);
         };
@@ -515,7 +515,7 @@ fn every_layer_after_a_pause_is_raised_by_the_fabric() {
 }
 
 #[test]
-fn travels_retract_and_hop_only_when_long_or_leaving_a_part() {
+fn travels_retract_only_out_of_a_part_and_never_hop_over_bare_fabric() {
     // Two 5 mm cubes 6 mm apart: x 0–5 and 11–16. On the bed (220 mm, the
     // parts' box 16 × 5 centred) they sit at x 102–107 and 113–118.
     let mesh = boxes(&[
@@ -576,37 +576,34 @@ fn travels_retract_and_hop_only_when_long_or_leaving_a_part() {
                 // travel after it stays at the safe height
                 assert!(retracted && z > layer_z + mat.z_hop, "line {}", l.no + 1);
                 after_resume = false;
-            } else if d > s.retract_distance || leaves {
+            } else if leaves {
+                // from one cube to the other: over bare fabric, retracted
+                // (no string on the fabric) but not hopped (no beads in
+                // the way)
                 hops += 1;
                 assert!(
                     retracted,
-                    "line {}: a travel of {d:.2} mm unretracted",
-                    l.no + 1
-                );
-                assert!(
-                    (z - (layer_z + mat.z_hop)).abs() < 1e-6,
-                    "line {}: travel at z {z}, want {}",
-                    l.no + 1,
-                    layer_z + mat.z_hop
-                );
-                // then down to the layer, then unretract, then print
-                let rest: Vec<&Line> = lines[k + 1..]
-                    .iter()
-                    .filter(|l| l.is_move())
-                    .take(2)
-                    .collect();
-                assert_eq!(rest[0].get('Z'), Some(layer_z), "line {}", rest[0].no + 1);
-                assert_eq!(rest[1].comment, "unretract", "line {}", rest[1].no + 1);
-            } else {
-                short += 1;
-                assert!(
-                    !retracted,
-                    "line {}: a short travel inside a part retracted",
+                    "line {}: a travel of {d:.2} mm out of a part unretracted",
                     l.no + 1
                 );
                 assert!(
                     (z - layer_z).abs() < 1e-6,
-                    "line {}: a short travel hopped",
+                    "line {}: a travel over bare fabric hopped to z {z}",
+                    l.no + 1
+                );
+                // then unretract, then print
+                let rest = lines[k + 1..].iter().find(|l| l.is_move()).unwrap();
+                assert_eq!(rest.comment, "unretract", "line {}", rest.no + 1);
+            } else {
+                short += 1;
+                assert!(
+                    !retracted,
+                    "line {}: a travel of {d:.2} mm inside a part retracted",
+                    l.no + 1
+                );
+                assert!(
+                    (z - layer_z).abs() < 1e-6,
+                    "line {}: a travel inside a part hopped",
                     l.no + 1
                 );
             }
@@ -616,7 +613,11 @@ fn travels_retract_and_hop_only_when_long_or_leaving_a_part() {
     }
     // every layer goes from one part to the other at least once, and short
     // travels between the walls happen inside each part
-    assert!(hops >= o.layers, "{hops} hops in {} layers", o.layers);
+    assert!(
+        hops >= o.layers,
+        "{hops} travels between parts in {} layers",
+        o.layers
+    );
     assert!(short >= o.layers, "{short} short travels");
 }
 

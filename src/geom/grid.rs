@@ -4,7 +4,7 @@
 
 use glam::DVec2;
 
-use super::poly::Polygon;
+use super::poly::BBox;
 
 /// Items bucketed in square cells over the cells' bounding range, each
 /// cell a slice in the items' order: the ordering's nearest-neighbour
@@ -85,43 +85,99 @@ impl<T: Copy + PartialEq> Cells<T> {
     }
 }
 
-/// A layer's outline edges bucketed on a grid, for travel checks.
+/// Closed rings' edges bucketed on a grid: which edges a segment crosses,
+/// for the travel checks of the slicer's ordering.
 pub(crate) struct EdgeGrid {
+    rings: Vec<Vec<DVec2>>,
     cell: f64,
-    cells: Cells<(DVec2, DVec2)>,
+    /// (ring, edge) by cell.
+    cells: Cells<(u32, u32)>,
+}
+
+/// An edge a segment crosses: its ring and edge (from point `edge` to
+/// the next), where along the segment (0..1), and the point.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Crossing {
+    pub ring: usize,
+    pub edge: usize,
+    pub t: f64,
+    pub at: DVec2,
 }
 
 impl EdgeGrid {
-    pub(crate) fn new(region: &[Polygon], cell: f64) -> EdgeGrid {
+    pub(crate) fn new(rings: Vec<Vec<DVec2>>, cell: f64) -> EdgeGrid {
         let mut entries = Vec::new();
-        for r in region.iter().flat_map(|p| p.rings()) {
+        for (k, r) in rings.iter().enumerate() {
             for i in 0..r.len() {
-                let (a, b) = (r[i].to_mm(), r[(i + 1) % r.len()].to_mm());
-                let (lo, hi) = (a.min(b), b.max(a));
+                let (a, b) = (r[i], r[(i + 1) % r.len()]);
+                let (lo, hi) = (a.min(b), a.max(b));
                 for x in (lo.x / cell).floor() as i64..=(hi.x / cell).floor() as i64 {
                     for y in (lo.y / cell).floor() as i64..=(hi.y / cell).floor() as i64 {
-                        entries.push(((x, y), (a, b)));
+                        entries.push(((x, y), (k as u32, i as u32)));
                     }
                 }
             }
         }
         EdgeGrid {
+            rings,
             cell,
             cells: Cells::new(&entries),
         }
     }
 
+    /// The rings' points, mm.
+    pub(crate) fn ring(&self, k: usize) -> &[DVec2] {
+        &self.rings[k]
+    }
+
+    /// Every edge the segment a–b crosses, in order along it.
+    pub(crate) fn crossings(&self, a: DVec2, b: DVec2) -> Vec<Crossing> {
+        let (lo, hi) = (a.min(b), a.max(b));
+        let mut out: Vec<Crossing> = Vec::new();
+        let c = self.cell;
+        for x in (lo.x / c).floor() as i64..=(hi.x / c).floor() as i64 {
+            for y in (lo.y / c).floor() as i64..=(hi.y / c).floor() as i64 {
+                for &(k, i) in self.cells.get(x, y) {
+                    let (k, i) = (k as usize, i as usize);
+                    let r = &self.rings[k];
+                    let (p, q) = (r[i], r[(i + 1) % r.len()]);
+                    // (an edge in several cells is found once)
+                    if !segment_cross(a, b, p, q) || out.iter().any(|o| o.ring == k && o.edge == i)
+                    {
+                        continue;
+                    }
+                    let (d, e) = (b - a, q - p);
+                    let den = d.perp_dot(e);
+                    let t = if den == 0.0 {
+                        0.0
+                    } else {
+                        (p - a).perp_dot(e) / den
+                    };
+                    out.push(Crossing {
+                        ring: k,
+                        edge: i,
+                        t,
+                        at: a + d * t,
+                    });
+                }
+            }
+        }
+        out.sort_by(|x, y| x.t.total_cmp(&y.t));
+        out
+    }
+
+    /// Whether the segment a–b crosses any edge.
     pub(crate) fn crosses(&self, a: DVec2, b: DVec2) -> bool {
         let (lo, hi) = (a.min(b), a.max(b));
-        for x in (lo.x / self.cell).floor() as i64..=(hi.x / self.cell).floor() as i64 {
-            for y in (lo.y / self.cell).floor() as i64..=(hi.y / self.cell).floor() as i64 {
-                if self
-                    .cells
-                    .get(x, y)
-                    .iter()
-                    .any(|(c, d)| segment_cross(a, b, *c, *d))
-                {
-                    return true;
+        let c = self.cell;
+        for x in (lo.x / c).floor() as i64..=(hi.x / c).floor() as i64 {
+            for y in (lo.y / c).floor() as i64..=(hi.y / c).floor() as i64 {
+                for &(k, i) in self.cells.get(x, y) {
+                    let r = &self.rings[k as usize];
+                    let i = i as usize;
+                    if segment_cross(a, b, r[i], r[(i + 1) % r.len()]) {
+                        return true;
+                    }
                 }
             }
         }
@@ -176,6 +232,90 @@ pub(crate) fn nearest<T: Copy>(
         }
     }
     (best, false)
+}
+
+/// Boxes taken nearest first: [`Boxes::take_nearest`] hands out the box
+/// nearest a point (the lowest index among equals: a point inside nested
+/// boxes is at distance 0 from all of them) and takes it out. The boxes
+/// are bucketed by every cell they cover; a search looks a few rings of
+/// cells out and scans all that are left only when none is that near.
+pub(crate) struct Boxes {
+    boxes: Vec<BBox>,
+    cells: Cells<usize>,
+    used: Vec<bool>,
+    left: usize,
+}
+
+/// The cell size of [`Boxes`], mm, and how many rings a search looks at
+/// before it scans every box left.
+const BOX_CELL: f64 = 2.0;
+const BOX_RINGS: i64 = 6;
+
+impl Boxes {
+    pub(crate) fn new(boxes: Vec<BBox>) -> Boxes {
+        let mut entries = Vec::new();
+        for (k, b) in boxes.iter().enumerate() {
+            for (x, y) in box_cells(b) {
+                entries.push(((x, y), k));
+            }
+        }
+        Boxes {
+            cells: Cells::new(&entries),
+            used: vec![false; boxes.len()],
+            left: boxes.len(),
+            boxes,
+        }
+    }
+
+    pub(crate) fn get(&self, k: usize) -> &BBox {
+        &self.boxes[k]
+    }
+
+    /// The box nearest `at`, taken out; none when all are taken.
+    pub(crate) fn take_nearest(&mut self, at: DVec2) -> Option<usize> {
+        if self.left == 0 {
+            return None;
+        }
+        let dist = |k: usize| {
+            let b = &self.boxes[k];
+            at.clamp(b.min, b.max).distance_squared(at)
+        };
+        let (mut best, sure) = nearest(
+            &self.cells,
+            BOX_CELL,
+            at,
+            BOX_RINGS,
+            |k: usize| (!self.used[k]).then(|| dist(k)),
+            |k, bk| k < bk,
+        );
+        if !sure {
+            for k in (0..self.boxes.len()).filter(|&k| !self.used[k]) {
+                let d = dist(k);
+                if best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk)) {
+                    best = Some((d, k));
+                }
+            }
+        }
+        let (_, k) = best?;
+        self.used[k] = true;
+        self.left -= 1;
+        for (x, y) in box_cells(&self.boxes[k]) {
+            self.cells.remove(x, y, k);
+        }
+        Some(k)
+    }
+}
+
+/// The cells of [`Boxes`] a box covers.
+fn box_cells(b: &BBox) -> impl Iterator<Item = (i64, i64)> {
+    let cell_of = |v: f64| (v / BOX_CELL).floor() as i64;
+    let (x0, x1, y0, y1) = (
+        cell_of(b.min.x),
+        cell_of(b.max.x),
+        cell_of(b.min.y),
+        cell_of(b.max.y),
+    );
+    (x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y)))
 }
 
 #[cfg(test)]

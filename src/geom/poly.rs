@@ -74,6 +74,10 @@ impl BBox {
         self.min.x < o.max.x && o.min.x < self.max.x && self.min.y < o.max.y && o.min.y < self.max.y
     }
 
+    pub fn contains_point(&self, p: DVec2) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
     pub fn contains_box(&self, o: &BBox) -> bool {
         o.min.x >= self.min.x
             && o.max.x <= self.max.x

@@ -4,9 +4,9 @@
 //! - Extrusion: a bead of height h and width w has the cross-section of
 //!   Slic3r's rounded rectangle, h·(w − h·(1 − π/4)); E per mm of path is
 //!   that over the filament's cross-section, times the flow multiplier.
-//! - Travel: retract and z-hop when a travel is longer than
-//!   `retract_distance` or crosses an outline of the layer (on fabric a
-//!   dragging nozzle snags).
+//! - Travel: as the plan says ([`super::plan::Travel`]): inside an island
+//!   straight or around inside it, retracted when it leaves the island,
+//!   hopped only where it would cross printed beads.
 //! - Pauses (section 2.5 of the paper): after the last layer at or below
 //!   each pause height, finish, retract, lift by the printer's
 //!   `pause_lift`, park at its `park` X/Y, drop the nozzle to the
@@ -97,6 +97,18 @@ impl State {
         retracted: false,
         feed: f64::NAN,
     };
+}
+
+/// Append `v` to `places` decimals as [`push_fixed`] does, without the
+/// zeros that end its decimals (and without a point that would end it):
+/// `12.5`, not `12.500`. A G-code file is mostly these numbers.
+fn push_num(out: &mut String, v: f64, places: usize) {
+    let from = out.len();
+    push_fixed(out, v, places);
+    if places > 0 && out[from..].contains('.') {
+        let kept = out.trim_end_matches('0').trim_end_matches('.').len();
+        out.truncate(kept);
+    }
 }
 
 /// Append `v` with `places` decimals (at most 6), as `{:.N}` would (but
@@ -220,7 +232,7 @@ impl<'a> Writer<'a> {
         self.bad |= !self.e.is_finite();
         if !self.dry {
             out.push('E');
-            push_fixed(out, if self.s.relative_e { de } else { self.e }, 5);
+            push_num(out, if self.s.relative_e { de } else { self.e }, 5);
         }
     }
 
@@ -270,7 +282,7 @@ impl<'a> Writer<'a> {
         if (z - self.pos.z).abs() > 1e-9 {
             if !self.dry {
                 self.out.push_str("G1 Z");
-                push_fixed(&mut self.out, z, 3);
+                push_num(&mut self.out, z, 3);
                 self.out.push_str(" F");
                 push_fixed(&mut self.out, Z_SPEED * 60.0, 0);
                 self.out.push('\n');
@@ -289,9 +301,9 @@ impl<'a> Writer<'a> {
             if !self.dry {
                 let o = &mut self.out;
                 o.push_str("G0 X");
-                push_fixed(o, q.x, 3);
+                push_num(o, q.x, 3);
                 o.push_str(" Y");
-                push_fixed(o, q.y, 3);
+                push_num(o, q.y, 3);
             }
             self.push_feed(speed);
             if !self.dry {
@@ -303,23 +315,29 @@ impl<'a> Writer<'a> {
         }
     }
 
-    /// Travel to `q` on the current layer at height `z`, retracted and
-    /// hopped when the plan says so.
-    fn travel(&mut self, q: DVec2, z: f64, retract: bool) {
+    /// Travel to `q` on the current layer at height `z`, through the
+    /// plan's points on the way (`offset` moves them onto the bed),
+    /// retracted and hopped as the plan says. The nozzle never goes down
+    /// before the XY move: after a pause it is high above the fabric and
+    /// comes down only over the start.
+    fn travel(&mut self, q: DVec2, z: f64, t: &super::plan::Travel, offset: DVec2) {
         let d = self.pos.truncate().distance(q);
         if d < 1e-6 {
             return;
         }
-        if retract {
+        if t.retract {
             self.retract();
-            // up (never down before the XY move: after a pause the nozzle
-            // is high above the fabric and comes down only over the start)
+        }
+        if t.hop {
             let hop = (z + self.m.z_hop).min(self.p.max_height).max(self.pos.z);
             self.z_to(hop);
-            self.xy_to(q, self.m.travel_speed);
+        }
+        for w in &t.via {
+            self.xy_to(*w + offset, self.m.travel_speed);
+        }
+        self.xy_to(q, self.m.travel_speed);
+        if t.hop {
             self.z_to(z);
-        } else {
-            self.xy_to(q, self.m.travel_speed);
         }
     }
 
@@ -334,9 +352,9 @@ impl<'a> Writer<'a> {
         let mut o = std::mem::take(&mut self.out);
         if !self.dry {
             o.push_str("G1 X");
-            push_fixed(&mut o, q.x, 3);
+            push_num(&mut o, q.x, 3);
             o.push_str(" Y");
-            push_fixed(&mut o, q.y, 3);
+            push_num(&mut o, q.y, 3);
             o.push(' ');
         }
         self.push_e(&mut o, d * e_per_mm);
@@ -519,6 +537,12 @@ impl Writer<'_> {
             let _ = writeln!(self.out, ";LAYER:{i}");
             let _ = writeln!(self.out, ";Z:{z:.3}");
         }
+        // an absolute E starts again from 0 on every layer, so that its
+        // numbers stay short
+        if !self.s.relative_e {
+            self.line("G92 E0");
+            self.e = 0.0;
+        }
         if i == 1 {
             if m.nozzle_temperature != m.first_layer_nozzle_temperature {
                 self.line(&format!("M104 S{}", m.nozzle_temperature));
@@ -570,7 +594,7 @@ impl Writer<'_> {
             }
             let speed = step.speed;
             let start = path.pts[0] + offset;
-            self.travel(start, z, step.retract);
+            self.travel(start, z, &step.travel, offset);
             self.z_to(z);
             self.unretract();
             // each segment at the mean width of its ends
@@ -771,7 +795,24 @@ impl serde::Serialize for PrinterHeader<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::push_fixed;
+    use super::{push_fixed, push_num};
+
+    #[test]
+    fn numbers_are_written_without_the_zeros_that_end_them() {
+        for (v, want) in [
+            (12.5, "12.5"),
+            (12.0, "12"),
+            (0.0001, "0"),
+            (-0.0001, "0"),
+            (-2.25, "-2.25"),
+            (100.0, "100"),
+            (0.02345, "0.023"),
+        ] {
+            let mut s = String::from("X");
+            push_num(&mut s, v, 3);
+            assert_eq!(s, format!("X{want}"), "{v}");
+        }
+    }
 
     #[test]
     fn fixed_point_numbers_read_as_the_float_formatter_writes_them() {

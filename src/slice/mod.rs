@@ -32,6 +32,7 @@ pub mod plan;
 pub mod read;
 pub mod report;
 pub mod setup;
+pub mod simplify;
 pub mod toolpath;
 pub mod walls;
 
@@ -106,8 +107,14 @@ pub struct Settings {
     /// Infill parts smaller than this (mm²) are filled solid: with
     /// variable walls, by more loops (PrusaSlicer's `solid_infill_below_area`).
     pub solid_below: f64,
-    /// Travels longer than this (mm) retract and hop.
-    pub retract_distance: f64,
+    /// The longest route inside an island a travel takes to keep off the
+    /// outline, mm (the printer's `max_detour`); a travel with no such
+    /// route retracts, and hops where it crosses printed beads.
+    pub max_detour: f64,
+    /// How far paths are simplified, and which gap fill is too small to
+    /// print (the printer's `path_deviation`, `width_deviation`,
+    /// `min_gap_fill_length` and `min_gap_fill_volume`).
+    pub resolution: simplify::Resolution,
     /// M83 relative E instead of M82 absolute.
     pub relative_e: bool,
     /// Top of the adhesion layer, mm: the print pauses there for the fabric.
@@ -149,7 +156,8 @@ impl Default for Settings {
             min_width: 0.1,
             max_width: 0.6,
             solid_below: 70.0,
-            retract_distance: 2.0,
+            max_detour: crate::profile::resolution::MAX_DETOUR,
+            resolution: simplify::Resolution::default(),
             relative_e: false,
             adhesion_height: 1.0,
             fabric_thickness: 0.5,
@@ -225,6 +233,15 @@ impl Settings {
             width: printer.nozzle_diameter * 1.125,
             min_width: round_um(printer.nozzle_diameter * 0.25),
             max_width: round_um(printer.nozzle_diameter * 1.5),
+            max_detour: printer.max_detour,
+            resolution: simplify::Resolution {
+                deviation: printer.path_deviation,
+                width: printer.width_deviation,
+                area: printer.area_deviation,
+                min_move: printer.min_move,
+                min_strand: printer.min_gap_fill_length,
+                min_strand_volume: printer.min_gap_fill_volume,
+            },
             ..Settings::default()
         };
         if let Some(pr) = print {

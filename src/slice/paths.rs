@@ -3,6 +3,7 @@
 use glam::DVec2;
 use rayon::prelude::*;
 
+use super::toolpath::Specks;
 use super::toolpath::{Path, Role, Shell, lines};
 use super::{Infill, Layer, Settings, Walls};
 use crate::geom::clip;
@@ -60,11 +61,16 @@ const OPEN_MARGIN: f64 = 0.005;
 
 /// The [`Shell`] of a region printed in layers `height` mm high, with the
 /// walls the settings ask for.
+///
+/// Its paths are simplified and its specks dropped
+/// ([`super::simplify::tidy`]), once for every layer that shares it.
 pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
-    match s.walls {
+    let mut sh = match s.walls {
         Walls::Classic => classic_shell(region, height, s),
         Walls::Variable => super::walls::shell(region, height, s),
-    }
+    };
+    sh.specks = super::simplify::tidy(&mut sh.paths, height, &s.resolution);
+    sh
 }
 
 /// Fixed-width walls: inward offsets one spacing apart, and 45° gap fill
@@ -132,6 +138,7 @@ fn classic_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     Shell {
         paths: out,
         infill,
+        specks: Default::default(),
         left_out,
     }
 }
@@ -241,13 +248,20 @@ pub fn all_paths(
     paths_and_left_out(layers, s, tick).0
 }
 
-/// [`all_paths`], and each layer's area left out as too thin for any
-/// bead (mm²).
+/// What a layer leaves unprinted: the area too thin for any bead (mm²)
+/// and the gap-fill specks dropped.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Unprinted {
+    pub left_out: f64,
+    pub specks: Specks,
+}
+
+/// [`all_paths`], and what each layer leaves unprinted.
 pub fn paths_and_left_out(
     layers: &[Layer],
     s: &Settings,
     tick: &(dyn Fn(usize, usize) + Sync),
-) -> (Vec<Vec<Path>>, Vec<f64>) {
+) -> (Vec<Vec<Path>>, Vec<Unprinted>) {
     let n = layers.len();
     let first_of = runs(layers);
     // each run's shell first, the runs in parallel (a shell may use rayon
@@ -276,9 +290,18 @@ pub fn paths_and_left_out(
         .map(|i| {
             let sh = shell_of(i);
             let mut v = sh.paths.clone();
-            v.extend(fill(layers, i, sh, s));
+            let mut f = fill(layers, i, sh, s);
+            let mut specks = super::simplify::tidy(&mut f, layers[i].height, &s.resolution);
+            specks.add(sh.specks);
+            v.extend(f);
             step();
-            (v, sh.left_out)
+            (
+                v,
+                Unprinted {
+                    left_out: sh.left_out,
+                    specks,
+                },
+            )
         })
         .unzip()
 }

@@ -313,6 +313,44 @@ pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
         .map(|i| plan.layers[i].left_out)
         .sum();
     row(&mut s, "", None, &above, left_above);
+    s.push_str(&resolution_lines(plan));
+    s
+}
+
+/// How the G-code was simplified, the specks dropped and how the nozzle
+/// travels: the last lines of the report.
+fn resolution_lines(plan: &super::plan::Plan) -> String {
+    let r = &plan.resolution;
+    let num = crate::pattern::validate::num;
+    let sp = plan.specks();
+    let t = plan.travels();
+    let most = plan
+        .layers
+        .iter()
+        .enumerate()
+        .max_by_key(|(i, l)| (l.specks.count, std::cmp::Reverse(*i)))
+        .filter(|(_, l)| l.specks.count > 0)
+        .map_or(String::new(), |(i, l)| {
+            format!("; the most on layer {} ({})", i + 1, l.specks.count)
+        });
+    let mut s = format!(
+        "paths simplified to within {} mm of the beads' path and {} mm of their width ({} mm² a move), moves under {} mm merged\n",
+        num(r.deviation),
+        num(r.width),
+        num(r.area),
+        num(r.min_move),
+    );
+    s += &format!(
+        "specks: {} gap-fill strands dropped, {:.2} mm², under {} mm long or {} mm³{most}\n",
+        sp.count,
+        sp.area,
+        num(r.min_strand),
+        num(r.min_strand_volume),
+    );
+    s += &format!(
+        "paths: {}; the travels to them: {} around inside an island, {} retracted, {} hopped\n",
+        t.count, t.detours, t.retracted, t.hopped,
+    );
     s
 }
 

@@ -2,6 +2,7 @@
 //! bead widths, a region's walls ([`Shell`]), and the parallel lines that skins, infill and gap fill are cut from.
 
 use glam::DVec2;
+use serde::Serialize;
 
 use crate::geom::poly::Polygon;
 
@@ -77,6 +78,23 @@ pub struct Shell {
     pub infill: Vec<Polygon>,
     /// Area too thin for the narrowest bead, left unprinted, mm².
     pub left_out: f64,
+    /// Gap-fill strands dropped as too small to print.
+    pub specks: Specks,
+}
+
+/// Gap-fill strands dropped as too small to print ([`super::simplify::speck`]): how many strands and the area they covered,
+/// mm² (length × footprint width).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Specks {
+    pub count: usize,
+    pub area: f64,
+}
+
+impl Specks {
+    pub fn add(&mut self, o: Specks) {
+        self.count += o.count;
+        self.area += o.area;
+    }
 }
 
 /// Parallel lines `spacing` apart at `angle` degrees, clipped to

@@ -57,6 +57,7 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
             paths: moved(&sh.paths, d),
             infill: sh.infill.iter().map(|p| p.translated(d)).collect(),
             left_out: sh.left_out,
+            specks: sh.specks,
         },
     );
     let mut out = Shell::default();
@@ -158,6 +159,7 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         paths,
         infill,
         left_out,
+        specks: Default::default(),
     }
 }
 
@@ -205,7 +207,7 @@ fn fill_rest(
         .filter(|p| p.area_mm2() > 1e-4)
         .map(|part| {
             let (beads, out) = medial_beads(part, min_w, max_w);
-            (beads.into_iter().map(thin_bead).collect(), out)
+            (beads, out)
         })
         .collect();
     let mut left_out = 0.0;
@@ -275,65 +277,6 @@ fn loops(
 
 /// A bead: points, footprint widths, closed.
 type Bead = (Vec<DVec2>, Vec<f64>, bool);
-
-/// How far a thinned bead's points and widths may move, mm.
-const THIN_POSITION: f64 = 0.005;
-const THIN_WIDTH: f64 = 0.01;
-/// The most a bead's width may change over one segment, mm.
-const WIDTH_STEP: f64 = 0.02;
-
-/// A bead with the points dropped that lie, with their widths, within
-/// [`THIN_POSITION`] and [`THIN_WIDTH`] of the line between the points
-/// kept (Douglas–Peucker on position and width together): the axis is
-/// sampled finely, but straight even stretches need only their ends, and
-/// a printer's planner wants few short moves.
-fn thin_bead((pts, feet, closed): Bead) -> Bead {
-    let n = pts.len();
-    if n <= 2 {
-        return (pts, feet, closed);
-    }
-    let mut keep = vec![false; n];
-    keep[0] = true;
-    keep[n - 1] = true;
-    let mut stack = vec![(0usize, n - 1)];
-    while let Some((a, b)) = stack.pop() {
-        if b <= a + 1 {
-            continue;
-        }
-        let (pa, pb) = (pts[a], pts[b]);
-        let d = pb - pa;
-        let l2 = d.length_squared();
-        let mut worst = (0.0f64, a);
-        for k in a + 1..b {
-            let t = if l2 > 0.0 {
-                ((pts[k] - pa).dot(d) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let off = pts[k].distance(pa + d * t) / THIN_POSITION;
-            let wd = (feet[k] - (feet[a] + (feet[b] - feet[a]) * t)).abs() / THIN_WIDTH;
-            let e = off.max(wd);
-            if e > worst.0 {
-                worst = (e, k);
-            }
-        }
-        // a segment prints at one width: where the width runs on by more
-        // than a step, it is split at its middle point
-        if worst.0 <= 1.0 && (feet[b] - feet[a]).abs() > WIDTH_STEP {
-            worst = (2.0, (a + b) / 2);
-        }
-        if worst.0 > 1.0 {
-            keep[worst.1] = true;
-            stack.push((a, worst.1));
-            stack.push((worst.1, b));
-        }
-    }
-    let (p, f) = (0..n)
-        .filter(|&k| keep[k])
-        .map(|k| (pts[k], feet[k]))
-        .unzip();
-    (p, f, closed)
-}
 
 /// Beads along the medial axis of a thin part, and the area (mm²) of the
 /// stretches too thin for `min_w` that no bead covers.

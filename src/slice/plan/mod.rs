@@ -20,19 +20,20 @@
 mod objects;
 mod order;
 mod pauses;
+mod travel;
 
 use glam::DVec2;
 
 pub use objects::{Object, objects};
 use order::order_by_object;
 use pauses::place_pauses;
+pub use travel::Travel;
 
 use super::flow::Flow;
 use super::paths::paths_and_left_out;
-use super::toolpath::Path;
+use super::toolpath::{Path, Role};
 use super::{Layer, Settings, layers};
 use crate::error::{Key, Problem};
-use crate::geom::grid::EdgeGrid;
 use crate::geom::poly::Polygon;
 use crate::mesh::Mesh;
 use crate::profile::{Material, Printer};
@@ -42,9 +43,8 @@ use crate::profile::{Material, Printer};
 pub struct Step {
     /// In model coordinates (add [`Plan::offset`] for the bed's).
     pub path: Path,
-    /// The travel to its start retracts and hops (it is long, or it
-    /// crosses an outline of the layer).
-    pub retract: bool,
+    /// How the nozzle travels to its start ([`travel`]).
+    pub travel: Travel,
     /// Print speed, mm/s, after the volumetric cap.
     pub speed: f64,
     /// The labelled object ([`Plan::objects`]) the path belongs to, if any.
@@ -68,6 +68,17 @@ pub struct PlannedLayer {
     pub on_fabric: bool,
     /// Area too thin for the narrowest bead, left out, mm².
     pub left_out: f64,
+    /// Gap-fill strands dropped as too small to print.
+    pub specks: super::toolpath::Specks,
+}
+
+/// How a plan's travels go, counted ([`Plan::travels`]): one per path.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Travels {
+    pub count: usize,
+    pub detours: usize,
+    pub retracted: usize,
+    pub hopped: usize,
 }
 
 /// A pause for the fabric.
@@ -94,6 +105,8 @@ pub struct Plan {
     /// The objects a host may skip one by one (Klipper's exclude_object):
     /// one per tile, when the printer labels objects.
     pub objects: Vec<Object>,
+    /// How far the paths were simplified, and which gap fill was dropped.
+    pub resolution: super::simplify::Resolution,
 }
 
 impl Plan {
@@ -125,6 +138,29 @@ impl Plan {
     /// Area left out as too thin for any bead, mm², over all layers.
     pub fn left_out(&self) -> f64 {
         self.layers.iter().map(|l| l.left_out).sum()
+    }
+
+    /// The travels of every layer: how many, how many go around inside
+    /// an island, retract and hop.
+    pub fn travels(&self) -> Travels {
+        let mut t = Travels::default();
+        for step in self.layers.iter().flat_map(|l| &l.steps) {
+            let tr = &step.travel;
+            t.count += 1;
+            t.detours += usize::from(!tr.via.is_empty());
+            t.retracted += usize::from(tr.retract);
+            t.hopped += usize::from(tr.hop);
+        }
+        t
+    }
+
+    /// Gap-fill specks dropped, over all layers.
+    pub fn specks(&self) -> super::toolpath::Specks {
+        let mut s = super::toolpath::Specks::default();
+        for l in &self.layers {
+            s.add(l.specks);
+        }
+        s
     }
 }
 
@@ -189,19 +225,20 @@ pub fn plan_labelled(
         ));
     }
     let pauses = place_pauses(&sliced, s)?;
-    let ((paths, left_out), thumbnails) = rayon::join(
+    let ((paths, unprinted), thumbnails) = rayon::join(
         || paths_and_left_out(&sliced, s, tick),
         || thumbnails(mesh, p),
     );
     let ctx = Lay {
         sliced: &sliced,
-        left_out: &left_out,
+        unprinted: &unprinted,
         offset,
         s,
         m,
     };
-    let done: Vec<std::sync::OnceLock<PlannedLayer>> =
-        (0..sliced.len()).map(|_| std::sync::OnceLock::new()).collect();
+    let done: Vec<std::sync::OnceLock<PlannedLayer>> = (0..sliced.len())
+        .map(|_| std::sync::OnceLock::new())
+        .collect();
     let mut cur = Cursor::default();
     rayon::scope(|sc| {
         for (i, layer_paths) in paths.into_iter().enumerate() {
@@ -233,6 +270,7 @@ pub fn plan_labelled(
         offset,
         thumbnails,
         objects,
+        resolution: s.resolution,
     })
 }
 
@@ -266,7 +304,7 @@ impl Cursor {
 /// What every layer's travels and speeds are worked out from.
 struct Lay<'a> {
     sliced: &'a [Layer],
-    left_out: &'a [f64],
+    unprinted: &'a [super::paths::Unprinted],
     offset: DVec2,
     s: &'a Settings,
     m: &'a Material,
@@ -295,7 +333,8 @@ fn lay(
             m.fabric_layer_speed
         } else if i == 0 {
             m.first_layer_speed
-        } else if path.role.is_wall() {
+        } else if path.role.is_wall() || path.role == Role::GapFill {
+            // gap fill is the thin part of the walls, laid as they are
             m.perimeter_speed
         } else {
             m.infill_speed
@@ -317,7 +356,8 @@ fn lay(
         ),
         flow,
         on_fabric,
-        left_out: ctx.left_out[i],
+        left_out: ctx.unprinted[i].left_out,
+        specks: ctx.unprinted[i].specks,
     }
 }
 
@@ -419,11 +459,13 @@ pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
 }
 
 /// A layer's ordered paths as steps from `cur` (bed coordinates): each
-/// with its speed, and its travel retracted when it is long or crosses an
-/// outline of the layer.
+/// with its speed and its travel ([`travel::Outlines::travel`]): inside
+/// an island straight or around inside it, out of one retracted, and
+/// hopped only over printed beads.
 ///
-/// The first path of each labelled object always retracts: the host may
-/// skip the object before it, and the nozzle then comes from further off.
+/// The first path of each labelled object always retracts and hops: the
+/// host may skip the object before it, and the nozzle then comes from
+/// further off.
 fn steps(
     paths: Vec<Path>,
     labels: Vec<Option<u32>>,
@@ -433,21 +475,43 @@ fn steps(
     s: &Settings,
     speed_of: impl Fn(&Path) -> f64,
 ) -> Vec<Step> {
-    let edges = EdgeGrid::new(region, 2.0);
+    let outlines = travel::Outlines::new(region, 2.0);
+    let islands = objects::islands(&paths, region);
     let mut out = Vec::with_capacity(paths.len());
-    let mut last = None;
-    for (path, object) in paths.into_iter().zip(labels) {
+    // the nozzle starts the layer in the island under it, if any
+    let here = crate::units::IPoint::from_mm(cur - offset);
+    let under = region
+        .iter()
+        .position(|p| p.bbox().contains_point(cur - offset) && p.contains(here));
+    let (mut last, mut from) = (None, under);
+    for ((path, object), island) in paths.into_iter().zip(labels).zip(islands) {
         let speed = speed_of(&path);
         let start = path.pts[0] + offset;
         let d = cur.distance(start);
         let entering = object.is_some() && object != last;
-        let retract = d >= 1e-6
-            && (entering || d > s.retract_distance || edges.crosses(cur - offset, start - offset));
+        let travel = if d < 1e-6 {
+            Travel::default()
+        } else if entering {
+            Travel {
+                via: Vec::new(),
+                retract: true,
+                hop: true,
+            }
+        } else {
+            outlines.travel(
+                cur - offset,
+                start - offset,
+                from,
+                island,
+                s.width,
+                s.max_detour,
+            )
+        };
         cur = end_of(std::slice::from_ref(&path), cur, offset);
-        last = object;
+        (last, from) = (object, island);
         out.push(Step {
             path,
-            retract,
+            travel,
             speed,
             object,
         });

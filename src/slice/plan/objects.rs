@@ -105,10 +105,21 @@ pub(super) fn hull_distance(hull: &[DVec2], q: DVec2) -> f64 {
 /// [`LABEL_SLACK`], holds all of its outline; a path is its part's. A
 /// part across tiles (a base plate, tiles that touch) is no object's, so
 /// none of its paths is skipped with a tile.
+#[cfg(test)]
 pub(super) fn label(paths: &[Path], objects: &[Object], region: &[Polygon]) -> Vec<Option<u32>> {
+    let owner = part_objects(objects, region);
+    islands(paths, region)
+        .into_iter()
+        .map(|j| j.and_then(|j| owner[j]))
+        .collect()
+}
+
+/// The object each part of the layer's region belongs to (see
+/// [`label`]); none when there are no objects.
+pub(super) fn part_objects(objects: &[Object], region: &[Polygon]) -> Vec<Option<u32>> {
     use crate::geom::poly::BBox;
-    if objects.is_empty() || region.is_empty() {
-        return vec![None; paths.len()];
+    if objects.is_empty() {
+        return vec![None; region.len()];
     }
     let grow = |b: BBox| BBox {
         min: b.min - DVec2::splat(LABEL_SLACK),
@@ -118,13 +129,12 @@ pub(super) fn label(paths: &[Path], objects: &[Object], region: &[Polygon]) -> V
         .iter()
         .map(|o| grow(BBox::from_points(o.outline.iter())))
         .collect();
-    let part_boxes: Vec<BBox> = region.iter().map(Polygon::bbox).collect();
-    let part_object: Vec<Option<u32>> = region
+    region
         .iter()
-        .zip(&part_boxes)
-        .map(|(part, pb)| {
+        .map(|part| {
+            let pb = part.bbox();
             let k = object_boxes.iter().enumerate().position(|(k, ob)| {
-                ob.contains_box(pb)
+                ob.contains_box(&pb)
                     && part
                         .outer
                         .iter()
@@ -132,8 +142,13 @@ pub(super) fn label(paths: &[Path], objects: &[Object], region: &[Polygon]) -> V
             })?;
             Some(k as u32)
         })
-        .collect();
-    // the parts bucketed by the cells their bounds cover
+        .collect()
+}
+
+/// The part of the layer's region (its island) each path lies in, by its
+/// first point: none for a path whose first point no part holds.
+pub(super) fn islands(paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> {
+    let part_boxes: Vec<crate::geom::poly::BBox> = region.iter().map(Polygon::bbox).collect();
     let cell = part_boxes
         .iter()
         .map(|b| b.size().max_element())
@@ -153,15 +168,13 @@ pub(super) fn label(paths: &[Path], objects: &[Object], region: &[Polygon]) -> V
         .map(|p| {
             let first = *p.pts.first()?;
             let q = crate::units::IPoint::from_mm(first);
-            let j = grid
-                .get(key(first.x), key(first.y))
+            grid.get(key(first.x), key(first.y))
                 .iter()
                 .copied()
                 .find(|&j| {
                     let b = &part_boxes[j];
                     first.cmpge(b.min).all() && first.cmple(b.max).all() && region[j].contains(q)
-                })?;
-            part_object[j]
+                })
         })
         .collect()
 }

@@ -6,15 +6,18 @@ use glam::DVec2;
 
 use super::super::Seam;
 use super::super::toolpath::{Path, Role};
-use super::objects::label;
+use super::objects::{islands, part_objects};
 use super::{Object, end_of};
-use crate::geom::grid::{Cells, nearest};
+use crate::geom::grid::{Boxes, Cells, nearest};
 use crate::geom::poly::Polygon;
 
-/// A layer's paths in print order ([`order`]), a labelled object at a
-/// time when there are objects: first what belongs to none (a base
-/// plate), then the objects nearest first, each ordered on its own.
-/// Returns the paths and each one's object.
+/// A layer's paths in print order, island by island: each part of the
+/// layer's region (an island) whole, its walls, gap fill and infill
+/// ([`order`]), then the nearest island left. Where there are labelled
+/// objects, first the islands that belong to none (a base plate), then
+/// the objects nearest first, each one's islands together. Paths that no
+/// island holds are an island of their own. Returns the paths and each
+/// one's object.
 pub(super) fn order_by_object(
     paths: Vec<Path>,
     objects: &[Object],
@@ -23,26 +26,31 @@ pub(super) fn order_by_object(
     seam: Seam,
     last_seam: &mut Option<DVec2>,
 ) -> (Vec<Path>, Vec<Option<u32>>) {
-    if objects.is_empty() {
-        let o = order(paths, start, seam, last_seam);
-        let n = o.len();
-        return (o, vec![None; n]);
+    let owner = part_objects(objects, region);
+    let stray = region.len();
+    let mut groups: Vec<Vec<Path>> = vec![Vec::new(); region.len() + 1];
+    let island = islands(&paths, region);
+    for (p, j) in paths.into_iter().zip(island) {
+        groups[j.unwrap_or(stray)].push(p);
     }
-    let labels = label(&paths, objects, region);
-    let mut groups: Vec<Vec<Path>> = vec![Vec::new(); objects.len() + 1];
-    for (p, l) in paths.into_iter().zip(labels) {
-        groups[l.map_or(0, |k| k as usize + 1)].push(p);
+    // each object's islands (0 for none, k + 1 for object k)
+    let mut by_object: Vec<Vec<usize>> = vec![Vec::new(); objects.len() + 1];
+    for (j, g) in groups.iter().enumerate() {
+        if !g.is_empty() {
+            let o = owner.get(j).copied().flatten();
+            by_object[o.map_or(0, |k| k as usize + 1)].push(j);
+        }
     }
     let mut out = Vec::new();
     let mut marks = Vec::new();
     let mut cur = start;
-    let mut left: Vec<usize> = (1..groups.len())
-        .filter(|&g| !groups[g].is_empty())
+    let mut left: Vec<usize> = (1..by_object.len())
+        .filter(|&g| !by_object[g].is_empty())
         .collect();
-    let mut next = (!groups[0].is_empty()).then_some(0);
+    let mut next = (!by_object[0].is_empty()).then_some(0);
     loop {
-        let g = match next.take() {
-            Some(g) => g,
+        let o = match next.take() {
+            Some(o) => o,
             None => {
                 // the nearest object's centre
                 let Some((i, _)) = left.iter().enumerate().min_by(|a, b| {
@@ -54,11 +62,25 @@ pub(super) fn order_by_object(
                 left.swap_remove(i)
             }
         };
-        let o = order(std::mem::take(&mut groups[g]), cur, seam, last_seam);
-        cur = end_of(&o, cur, DVec2::ZERO);
-        let label = (g > 0).then(|| (g - 1) as u32);
-        marks.extend(std::iter::repeat_n(label, o.len()));
-        out.extend(o);
+        let label = (o > 0).then(|| (o - 1) as u32);
+        let isles = std::mem::take(&mut by_object[o]);
+        let mut boxes = Boxes::new(
+            isles
+                .iter()
+                .map(|&j| match region.get(j) {
+                    Some(part) => part.bbox(),
+                    None => crate::geom::poly::BBox::from_points(
+                        groups[j].iter().flat_map(|p| p.pts.iter()),
+                    ),
+                })
+                .collect(),
+        );
+        while let Some(k) = boxes.take_nearest(cur) {
+            let ordered = order(std::mem::take(&mut groups[isles[k]]), cur, seam, last_seam);
+            cur = end_of(&ordered, cur, DVec2::ZERO);
+            marks.extend(std::iter::repeat_n(label, ordered.len()));
+            out.extend(ordered);
+        }
     }
     (out, marks)
 }
@@ -108,67 +130,21 @@ pub(super) fn order_loops(
     last_seam: &mut Option<DVec2>,
     out: &mut Vec<Path>,
 ) {
-    let boxes: Vec<crate::geom::poly::BBox> = g
-        .iter()
-        .map(|p| crate::geom::poly::BBox::from_points(p.pts.iter()))
-        .collect();
-    // boxes bucketed on a grid by every cell they cover: the nearest box
-    // is found by searching rings of cells outwards, and by a scan of all
-    // that are left only when none is within a few rings
-    const CELL: f64 = 2.0;
-    const RINGS: i64 = 6;
-    let cell_of = |v: f64| (v / CELL).floor() as i64;
-    let mut entries = Vec::new();
-    for (k, b) in boxes.iter().enumerate() {
-        for x in cell_of(b.min.x)..=cell_of(b.max.x) {
-            for y in cell_of(b.min.y)..=cell_of(b.max.y) {
-                entries.push(((x, y), k));
-            }
-        }
-    }
-    let mut grid = Cells::new(&entries);
-    let mut used = vec![false; g.len()];
-    for _ in 0..g.len() {
-        let dist = |k: usize| {
-            let b = &boxes[k];
-            let c = cur.clamp(b.min, b.max);
-            c.distance_squared(*cur)
-        };
-        // the nearest, the lowest index among equals (a point inside
-        // nested loops' boxes is at distance 0 from all of them); past a
-        // few rings, a scan of all that are left
-        let (mut best, sure) = nearest(
-            &grid,
-            CELL,
-            *cur,
-            RINGS,
-            |k: usize| (!used[k]).then(|| dist(k)),
-            |k, bk| k < bk,
-        );
-        if !sure {
-            for k in (0..g.len()).filter(|&k| !used[k]) {
-                let d = dist(k);
-                if best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk)) {
-                    best = Some((d, k));
-                }
-            }
-        }
-        let Some((_, k)) = best else { break };
-        used[k] = true;
-        let b = &boxes[k];
-        for x in cell_of(b.min.x)..=cell_of(b.max.x) {
-            for y in cell_of(b.min.y)..=cell_of(b.max.y) {
-                grid.remove(x, y, k);
-            }
-        }
+    let mut boxes = Boxes::new(
+        g.iter()
+            .map(|p| crate::geom::poly::BBox::from_points(p.pts.iter()))
+            .collect(),
+    );
+    while let Some(k) = boxes.take_nearest(*cur) {
         let mut p = std::mem::replace(
             &mut g[k],
             Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
         );
+        let b = boxes.get(k);
         let target = match seam {
             Seam::Nearest => *cur,
             Seam::Aligned => last_seam.unwrap_or(*cur),
-            Seam::Rear => DVec2::new(boxes[k].center().x, boxes[k].max.y + 1e6),
+            Seam::Rear => DVec2::new(b.center().x, b.max.y + 1e6),
         };
         let j = p
             .pts
@@ -210,7 +186,11 @@ pub(super) fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
             100_000,
             |(i, end): (usize, bool)| {
                 let p = g[i].as_ref()?;
-                let q = if end { p.pts[p.pts.len() - 1] } else { p.pts[0] };
+                let q = if end {
+                    p.pts[p.pts.len() - 1]
+                } else {
+                    p.pts[0]
+                };
                 Some(q.distance_squared(*cur))
             },
             |_, _| false,
