@@ -173,6 +173,12 @@ pub struct Printer {
     /// and hops where it would cross printed beads.
     #[serde(default = "default_max_detour")]
     pub max_detour: f64,
+    /// Runs of moves on a circle written as `G2`/`G3` arcs. The firmware
+    /// must take them: Klipper with a `[gcode_arcs]` section (with
+    /// `resolution: 0.1` or finer: its default, 1 mm, cuts small arcs
+    /// coarsely), Marlin built with `ARC_SUPPORT`.
+    #[serde(default)]
+    pub arcs: bool,
     /// Templates: {first_layer_nozzle_temperature}, {nozzle_temperature},
     /// {first_layer_bed_temperature}, {bed_temperature}, {bed_x}, {bed_y},
     /// {max_height}, {park_x}, {park_y} and, for the end, {end_z}: 10 mm

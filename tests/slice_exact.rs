@@ -1184,3 +1184,97 @@ fn a_loft_of_small_faces_is_cut_at_every_layer() {
         );
     }
 }
+
+/// With arcs on, a round wall is a few arcs: a ring of 256-gon circles
+/// (radii 8.5 and 11.5 mm, 2.8 mm high), each wall loop at most 4 G2/G3
+/// moves, their length along the circle and their E worked out here.
+#[test]
+fn a_round_wall_with_arcs_on_is_a_few_arcs_of_its_length_and_e() {
+    use tessera::mesh::{prism, shapes};
+    let mesh = prism(&shapes::ring(10.0, 3.0), 2.8);
+    let mat = material("pla");
+    let prn = printer("klipper");
+    // relative E: each arc's E is its own
+    let s = Settings {
+        arcs: true,
+        relative_e: true,
+        ..pause_settings()
+    };
+    let o = slice(&mesh, &s, &mat, &prn);
+    let lines = parse(&o.gcode());
+    // E per mm of a 0.45 mm bead 0.2 mm high: h·(w − h·(1 − π/4)) over
+    // the filament's cross-section, at PLA's flow 1
+    let (w, h) = (s.width, 0.2);
+    let fil = std::f64::consts::PI * 0.875 * 0.875;
+    let e_per_mm = h * (w - h * (1.0 - std::f64::consts::FRAC_PI_4)) / fil * mat.flow;
+    // the loops of outer wall above the fabric's first layer: runs of
+    // arcs between travels
+    let first_above = lines
+        .iter()
+        .position(|l| l.comment == "RESUME")
+        .expect("a pause");
+    let mut layer_after = 0;
+    let (mut pos, mut role) = (DVec2::ZERO, String::new());
+    let mut loops: Vec<(usize, f64, f64, f64)> = Vec::new(); // (arcs, length, e, radius)
+    let mut open = false;
+    for (k, l) in lines.iter().enumerate() {
+        if let Some(t) = l.comment.strip_prefix("TYPE:") {
+            role = t.to_string();
+            open = false;
+        }
+        if l.comment.starts_with("LAYER:") && k > first_above {
+            layer_after += 1;
+        }
+        let arc = l.is('G', 2.0) || l.is('G', 3.0);
+        if !l.is_move() && !arc {
+            continue;
+        }
+        let to = DVec2::new(l.get('X').unwrap_or(pos.x), l.get('Y').unwrap_or(pos.y));
+        // the layers from the second above the fabric (the first is fed
+        // by the fabric flow)
+        if arc && role == "WALL-OUTER" && layer_after >= 2 {
+            let c = pos + DVec2::new(l.get('I').unwrap(), l.get('J').unwrap());
+            let r = pos.distance(c);
+            let mut turn = (pos - c).angle_to(to - c);
+            if l.is('G', 3.0) && turn <= 0.0 {
+                turn += std::f64::consts::TAU;
+            }
+            if l.is('G', 2.0) && turn >= 0.0 {
+                turn -= std::f64::consts::TAU;
+            }
+            if !open {
+                loops.push((0, 0.0, 0.0, r));
+                open = true;
+            }
+            let lp = loops.last_mut().unwrap();
+            lp.0 += 1;
+            lp.1 += turn.abs() * r;
+            lp.2 += l.get('E').unwrap();
+        } else if l.get('E').is_none() && to != pos {
+            open = false;
+        }
+        pos = to;
+    }
+    // the ring's two outlines in every layer from the second above the
+    // fabric to the top (the relief's 14 layers: 5 under the fabric)
+    assert!(loops.len() >= 2 * 4, "{loops:?}");
+    // the wall loops' centre lines lie half a bead's spacing inside the
+    // ring's outlines
+    let sp = w - h * (1.0 - std::f64::consts::FRAC_PI_4);
+    for &(arcs, length, e, _) in &loops {
+        assert!(arcs <= 4, "{arcs} arcs in a loop of {length} mm");
+        // a whole turn of one of the two circles
+        let turn = |r: f64| std::f64::consts::TAU * r;
+        let near = [11.5 - sp / 2.0, 8.5 + sp / 2.0]
+            .map(|r| (length - turn(r)).abs() / turn(r))
+            .into_iter()
+            .fold(f64::MAX, f64::min);
+        assert!(near < 2e-3, "a loop of {length} mm");
+        // its E: its length along the circle at E per mm
+        assert!(
+            (e - length * e_per_mm).abs() < 1e-3 * e,
+            "{e} vs {}",
+            length * e_per_mm
+        );
+    }
+}

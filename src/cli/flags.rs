@@ -290,6 +290,13 @@ pub struct SliceOpts {
     /// Relative E (M83) instead of absolute (M82).
     #[arg(long)]
     pub relative_e: bool,
+    /// Write runs of moves on a circle as G2/G3 arcs (the printer's
+    /// `arcs`; Klipper needs [gcode_arcs], Marlin ARC_SUPPORT).
+    #[arg(long, overrides_with = "no_arcs")]
+    pub arcs: bool,
+    /// Write only straight moves, even where the printer takes arcs.
+    #[arg(long, overrides_with = "arcs")]
+    pub no_arcs: bool,
     /// Walls: variable (bead count and width follow the part's
     /// thickness, the default) or classic (fixed-width offsets).
     #[arg(long, value_enum)]

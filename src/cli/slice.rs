@@ -53,6 +53,11 @@ impl SliceOpts {
                 WallsArg::Classic => slice::Walls::Classic,
             }),
             relative_e: self.relative_e,
+            arcs: match (self.arcs, self.no_arcs) {
+                (true, _) => Some(true),
+                (_, true) => Some(false),
+                _ => None,
+            },
         }
     }
 }

@@ -367,7 +367,62 @@ impl<'a> Writer<'a> {
         self.pos.x = q.x;
         self.pos.y = q.y;
     }
+
+    /// One arc to `q` about `centre` (`G3` counter-clockwise, `G2` not),
+    /// its E for its length along the circle. The estimate plans it as
+    /// the firmware runs it: chords of [`ARC_SEGMENT`].
+    fn extrude_arc(&mut self, q: DVec2, centre: DVec2, ccw: bool, e_per_mm: f64, speed: f64) {
+        let from = self.pos.truncate();
+        self.bad |= !(q.is_finite() && centre.is_finite() && e_per_mm.is_finite());
+        let mv = super::arcs::Move::Arc {
+            to: q,
+            centre,
+            ccw,
+            width: 0.0,
+        };
+        let d = mv.length(from);
+        if d < 1e-6 {
+            return;
+        }
+        self.filament += d * e_per_mm;
+        let mut o = std::mem::take(&mut self.out);
+        if !self.dry {
+            o.push_str(if ccw { "G3 X" } else { "G2 X" });
+            push_num(&mut o, q.x, 3);
+            o.push_str(" Y");
+            push_num(&mut o, q.y, 3);
+            o.push_str(" I");
+            push_num(&mut o, centre.x - from.x, 3);
+            o.push_str(" J");
+            push_num(&mut o, centre.y - from.y, 3);
+            o.push(' ');
+        }
+        self.push_e(&mut o, d * e_per_mm);
+        self.out = o;
+        self.push_feed(speed);
+        if !self.dry {
+            self.out.push('\n');
+        }
+        let turn = super::arcs::sweep(from - centre, q - centre, ccw);
+        let n = (d / ARC_SEGMENT).floor().max(1.0) as usize;
+        let z = self.pos.z;
+        for k in 1..=n {
+            let p = if k == n {
+                q
+            } else {
+                centre + DVec2::from_angle(turn * k as f64 / n as f64).rotate(from - centre)
+            };
+            self.plan(p.extend(z), speed, e_per_mm);
+            self.pos.x = p.x;
+            self.pos.y = p.y;
+        }
+    }
 }
+
+/// The chord firmware cuts an arc into, mm, for the estimate: Klipper's
+/// `[gcode_arcs]` `resolution` as the README asks for it (Marlin's
+/// `MIN_ARC_SEGMENT_MM` is about the same).
+const ARC_SEGMENT: f64 = 0.1;
 
 fn fill_template(t: &str, m: &Material, p: &Printer, end_z: f64) -> String {
     t.replace(
@@ -597,10 +652,34 @@ impl Writer<'_> {
             self.travel(start, z, &step.travel, offset);
             self.z_to(z);
             self.unretract();
-            // each segment at the mean width of its ends
-            for (k, q) in path.pts.iter().enumerate().skip(1) {
-                let width = (path.widths[k - 1] + path.widths[k]) * 0.5;
-                self.extrude(*q + offset, e_per_mm(width), speed);
+            // each segment at the mean width of its ends, runs of them
+            // on a circle as arcs where the printer takes them
+            if self.s.arcs {
+                let r = &self.s.resolution;
+                for mv in super::arcs::fit(&path.pts, &path.widths, r.deviation, r.width) {
+                    match mv {
+                        super::arcs::Move::Line { to, width } => {
+                            self.extrude(to + offset, e_per_mm(width), speed)
+                        }
+                        super::arcs::Move::Arc {
+                            to,
+                            centre,
+                            ccw,
+                            width,
+                        } => self.extrude_arc(
+                            to + offset,
+                            centre + offset,
+                            ccw,
+                            e_per_mm(width),
+                            speed,
+                        ),
+                    }
+                }
+            } else {
+                for (k, q) in path.pts.iter().enumerate().skip(1) {
+                    let width = (path.widths[k - 1] + path.widths[k]) * 0.5;
+                    self.extrude(*q + offset, e_per_mm(width), speed);
+                }
             }
         }
         if let Some(k) = open {

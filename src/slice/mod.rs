@@ -24,6 +24,7 @@
 //!   the command line; [`read`]: G-code read back for the layer views;
 //!   [`report`]: how well the beads fill each layer.
 
+pub mod arcs;
 pub mod estimate;
 pub mod flow;
 pub mod gcode;
@@ -117,6 +118,9 @@ pub struct Settings {
     pub resolution: simplify::Resolution,
     /// M83 relative E instead of M82 absolute.
     pub relative_e: bool,
+    /// Runs of moves on a circle as `G2`/`G3` arcs (the printer's `arcs`,
+    /// or `--arcs` / `--no-arcs`).
+    pub arcs: bool,
     /// Top of the adhesion layer, mm: the print pauses there for the fabric.
     pub adhesion_height: f64,
     pub fabric_thickness: f64,
@@ -159,6 +163,7 @@ impl Default for Settings {
             max_detour: crate::profile::resolution::MAX_DETOUR,
             resolution: simplify::Resolution::default(),
             relative_e: false,
+            arcs: false,
             adhesion_height: 1.0,
             fabric_thickness: 0.5,
             pause_at: Vec::new(),
@@ -234,6 +239,7 @@ impl Settings {
             min_width: round_um(printer.nozzle_diameter * 0.25),
             max_width: round_um(printer.nozzle_diameter * 1.5),
             max_detour: printer.max_detour,
+            arcs: printer.arcs,
             resolution: simplify::Resolution {
                 deviation: printer.path_deviation,
                 width: printer.width_deviation,

@@ -26,6 +26,8 @@ pub struct Overrides {
     pub seam: Option<Seam>,
     pub walls: Option<Walls>,
     pub relative_e: bool,
+    /// Arcs on or off, over the printer's `arcs`.
+    pub arcs: Option<bool>,
 }
 
 /// The settings, material and printer of a slice.
@@ -98,6 +100,9 @@ pub fn setup<'a>(
         st.perimeters = check("perimeters", v as f64, 0.0, 20.0)? as u32;
     }
     st.relative_e = o.relative_e;
+    if let Some(a) = o.arcs {
+        st.arcs = a;
+    }
     if let Some(i) = o.infill {
         st.infill = i;
     }
