@@ -113,8 +113,14 @@ pub(super) fn order(
         }
     }
     for g in groups {
-        if g[0].closed {
+        if g[0].closed && g[0].role.is_wall() {
             order_loops(g, &mut cur, seam, last_seam, &mut out);
+        } else if g[0].closed {
+            // the seams of loops inside the part (skins, gap fill) are
+            // not seen: each starts nearest the nozzle, and leaves the
+            // walls' seam rule alone
+            let mut own = None;
+            order_loops(g, &mut cur, Seam::Nearest, &mut own, &mut out);
         } else {
             order_lines(g, &mut cur, &mut out);
         }
@@ -207,5 +213,110 @@ pub(super) fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
         }
         *cur = p.pts[p.pts.len() - 1];
         out.push(p);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::poly::ring_from_mm;
+
+    fn square(x: f64) -> Polygon {
+        Polygon {
+            outer: ring_from_mm(&[
+                DVec2::new(x, 0.0),
+                DVec2::new(x + 5.0, 0.0),
+                DVec2::new(x + 5.0, 5.0),
+                DVec2::new(x, 5.0),
+            ]),
+            holes: vec![],
+        }
+    }
+
+    fn square_loop(x: f64, inset: f64, role: Role) -> Path {
+        let (a, b) = (x + inset, x + 5.0 - inset);
+        Path::uniform(
+            role,
+            vec![
+                DVec2::new(a, inset),
+                DVec2::new(b, inset),
+                DVec2::new(b, 5.0 - inset),
+                DVec2::new(a, 5.0 - inset),
+            ],
+            0.45,
+            true,
+        )
+    }
+
+    #[test]
+    fn two_islands_print_one_after_the_other_not_interleaved() {
+        // two 5 mm squares 3 mm apart, each with an outer and an inner
+        // wall loop and a line of gap fill, handed over role by role
+        let region = vec![square(0.0), square(8.0)];
+        let gap = |x: f64| {
+            Path::uniform(
+                Role::GapFill,
+                vec![DVec2::new(x + 2.0, 2.5), DVec2::new(x + 3.0, 2.5)],
+                0.3,
+                false,
+            )
+        };
+        let paths = vec![
+            square_loop(0.0, 0.2, Role::OuterWall),
+            square_loop(8.0, 0.2, Role::OuterWall),
+            square_loop(0.0, 0.6, Role::InnerWall),
+            square_loop(8.0, 0.6, Role::InnerWall),
+            gap(0.0),
+            gap(8.0),
+        ];
+        let mut seam = None;
+        let (ordered, _) = order_by_object(
+            paths,
+            &[],
+            &region,
+            DVec2::new(-1.0, 0.0),
+            Seam::Nearest,
+            &mut seam,
+        );
+        let island: Vec<usize> = ordered
+            .iter()
+            .map(|p| usize::from(p.pts[0].x > 6.5))
+            .collect();
+        // the near island whole, then the far one: inner wall, outer
+        // wall, gap fill in each
+        assert_eq!(island, [0, 0, 0, 1, 1, 1], "{island:?}");
+        let roles: Vec<Role> = ordered.iter().map(|p| p.role).collect();
+        assert_eq!(
+            roles,
+            [
+                Role::InnerWall,
+                Role::OuterWall,
+                Role::GapFill,
+                Role::InnerWall,
+                Role::OuterWall,
+                Role::GapFill
+            ]
+        );
+        // the layer as one island (no region to part it) is three tours of
+        // both squares, which the test above rules out
+        let mut seam = None;
+        let (whole, _) = order_by_object(
+            vec![
+                square_loop(0.0, 0.2, Role::OuterWall),
+                square_loop(8.0, 0.2, Role::OuterWall),
+                square_loop(0.0, 0.6, Role::InnerWall),
+                square_loop(8.0, 0.6, Role::InnerWall),
+            ],
+            &[],
+            &[],
+            DVec2::new(-1.0, 0.0),
+            Seam::Nearest,
+            &mut seam,
+        );
+        let tours: Vec<usize> = whole
+            .iter()
+            .map(|p| usize::from(p.pts[0].x > 6.5))
+            .collect();
+        assert_eq!(tours, [0, 1, 1, 0]);
     }
 }
