@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # How well tessera's walls fill thin parts, against PrusaSlicer (classic
-# perimeters, no skirt) on the same STL files in the same run: over-fill,
+# and Arachne perimeters, no skirt) and CuraEngine on the same STL files in
+# the same run, tessera's G-code with arcs off and on: over-fill,
 # voids, beads outside the part and the volume ratio of the layers above
 # the first (tessera's: above the layer onto the fabric, which is fed more
 # on purpose). Every G-code, tessera's included, is measured the same way
@@ -20,6 +21,17 @@ echo
 echo "the G-code of each slicer, measured alike:"
 echo "| mesh | slicer | over-fill | voids | outside | volume | |"
 echo "|---|---|---|---|---|---|---|"
+def="${CURA_DEFINITIONS:-}"
+cache="${XDG_CACHE_HOME:-$HOME/.cache}/tessera/cura"
+for d in /usr/share/cura/resources/definitions "$cache/usr/share/cura/resources/definitions"; do
+  [ -z "$def" ] && [ -f "$d/fdmprinter.def.json" ] && def="$d"
+done
+if [ -z "$def" ] && command -v CuraEngine >/dev/null && command -v apt-get >/dev/null; then
+  mkdir -p "$cache"
+  if (cd "$cache" && apt-get download cura >/dev/null 2>&1 && dpkg-deb -x cura_*.deb . && rm -f cura_*.deb); then
+    def="$cache/usr/share/cura/resources/definitions"
+  fi
+fi
 for stl in "$work"/*.stl; do
   name=$(basename "$stl" .stl)
   for walls in variable classic; do
@@ -28,12 +40,32 @@ for stl in "$work"/*.stl; do
     "$measure" --gcode "$work/$name-$walls.gcode" --mesh "$stl" --skip 2 \
       --name "$name | tessera $walls" | sed 's/| G-code //'
   done
+  "$tessera" slice "$stl" --arcs --adhesion-height 0.2 --fabric-thickness 0 \
+    -o "$work/$name-arcs.gcode" >/dev/null
+  "$measure" --gcode "$work/$name-arcs.gcode" --mesh "$stl" --skip 2 \
+    --name "$name | tessera variable, arcs" | sed 's/| G-code //'
   if command -v prusa-slicer >/dev/null; then
-    prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
-      --perimeter-generator classic --skirts 0 --center 110,110 \
-      -o "$work/$name-prusa.gcode" "$stl" >/dev/null 2>&1 || { echo "| $name | PrusaSlicer failed | | | | | |"; continue; }
-    "$measure" --gcode "$work/$name-prusa.gcode" --mesh "$stl" --skip 1 \
-      --name "$name | PrusaSlicer classic" | sed 's/| G-code //'
+    for gen in classic arachne; do
+      if prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
+        --perimeter-generator "$gen" --skirts 0 --center 110,110 \
+        -o "$work/$name-prusa-$gen.gcode" "$stl" >/dev/null 2>&1; then
+        "$measure" --gcode "$work/$name-prusa-$gen.gcode" --mesh "$stl" --skip 1 \
+          --name "$name | PrusaSlicer $gen" | sed 's/| G-code //'
+      else
+        echo "| $name | PrusaSlicer $gen failed | | | | | |"
+      fi
+    done
+  fi
+  if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
+    if CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 \
+      -s machine_width=220 -s machine_depth=220 -s machine_height=200 -s machine_center_is_zero=false \
+      -s adhesion_type=none -l "$stl" -o "$work/$name-cura.gcode" >/dev/null 2>&1; then
+      "$measure" --gcode "$work/$name-cura.gcode" --mesh "$stl" --skip 1 \
+        --name "$name | CuraEngine" | sed 's/| G-code //'
+    else
+      echo "| $name | CuraEngine failed | | | | | |"
+    fi
   fi
 done
+{ command -v CuraEngine >/dev/null && [ -n "$def" ]; } || echo "CuraEngine: not installed, or no fdmprinter.def.json (apt-get install cura-engine)"
 command -v prusa-slicer >/dev/null || echo "PrusaSlicer: not installed (apt-get install prusa-slicer)"

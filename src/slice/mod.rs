@@ -14,15 +14,17 @@
 //!   and so do parts that are copies of one another (the tiles), moved
 //!   into place. [`toolpath`] holds what they hand on.
 //! - [`flow`]: the one flow model (a bead's spacing and cross-section,
-//!   the filament's).
-//! - [`plan`]: the typed plan: the tiles as objects, the print order,
-//!   travel and retraction, the pauses for the fabric.
-//! - [`gcode`]: the plan as text, with the extrusion amounts and the
-//!   layer–textile–layer pauses; [`estimate`]: the print time as the
-//!   firmware plans the moves.
+//!   the filament's); [`simplify`]: paths within the printer's
+//!   tolerances, and the gap-fill specks dropped.
+//! - [`plan`]: the typed plan: the tiles as objects, the print order
+//!   island by island, the seams, the travels, the pauses for the fabric.
+//! - [`gcode`]: the plan as text, with the extrusion amounts, the arcs
+//!   ([`arcs`]) and the layer–textile–layer pauses; [`estimate`]: the
+//!   print time as the firmware plans the moves.
 //! - [`setup`]: the settings of a slice from the pattern, the profiles and
-//!   the command line; [`read`]: G-code read back for the layer views;
-//!   [`report`]: how well the beads fill each layer.
+//!   the command line; [`read`]: the one G-code reader, for the layer
+//!   views and the fill measure; [`report`]: how well the beads fill each
+//!   layer.
 
 pub mod arcs;
 pub mod estimate;

@@ -10,16 +10,20 @@
 //! - this file: the plan's types and the driver that lays each layer;
 //! - `objects`: the tiles as objects a host may skip, and which object
 //!   each path belongs to;
-//! - `order`: the order paths print in, object by object, nearest first,
-//!   with the seam rule;
+//! - `order`: the order paths print in, object by object and island by
+//!   island, nearest first;
+//! - `seam`: where each loop starts;
+//! - `travel`: how the nozzle gets from one path to the next (straight,
+//!   around inside an island, retracted, hopped);
 //! - `pauses`: after which layers the print pauses for the fabric.
 //!
-//! The spatial grids the ordering and the travel checks look up are
+//! The spatial grids the ordering and the travels look up are
 //! [`crate::geom::grid`]'s.
 
 mod objects;
 mod order;
 mod pauses;
+mod seam;
 mod travel;
 
 use glam::DVec2;
@@ -333,8 +337,11 @@ fn lay(
             m.fabric_layer_speed
         } else if i == 0 {
             m.first_layer_speed
-        } else if path.role.is_wall() || path.role == Role::GapFill {
-            // gap fill is the thin part of the walls, laid as they are
+        } else if path.role != Role::Sparse {
+            // gap fill is the thin part of the walls, and skins are solid
+            // (loops to the middle with variable walls): laid as walls
+            // are, slower than sparse infill (PrusaSlicer's solid infill
+            // is slower than its infill too)
             m.perimeter_speed
         } else {
             m.infill_speed

@@ -1,12 +1,14 @@
 //! The order a layer's paths print in: object by object (a tile at a
-//! time, where the printer labels objects), and within each the walls
-//! and fills as tours, nearest first, with the seam rule.
+//! time, where the printer labels objects), island by island within
+//! each, and within an island its walls, gap fill and infill, nearest
+//! first, each loop started at its seam ([`super::seam`]).
 
 use glam::DVec2;
 
 use super::super::Seam;
 use super::super::toolpath::{Path, Role};
 use super::objects::{islands, part_objects};
+use super::seam;
 use super::{Object, end_of};
 use crate::geom::grid::{Boxes, Cells, nearest};
 use crate::geom::poly::Polygon;
@@ -146,25 +148,10 @@ pub(super) fn order_loops(
             &mut g[k],
             Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
         );
-        let b = boxes.get(k);
-        let target = match seam {
-            Seam::Nearest => *cur,
-            Seam::Aligned => last_seam.unwrap_or(*cur),
-            Seam::Rear => DVec2::new(b.center().x, b.max.y + 1e6),
-        };
-        let j = p
-            .pts
-            .iter()
-            .enumerate()
-            .map(|(j, q)| (j, q.distance_squared(target)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map_or(0, |x| x.0);
-        p.pts.rotate_left(j);
-        p.widths.rotate_left(j);
-        *last_seam = Some(p.pts[0]);
+        let to = seam::target(seam, *cur, *last_seam, boxes.get(k));
+        seam::start_at(&mut p, to);
         let first = p.pts[0];
-        p.pts.push(first);
-        p.widths.push(p.widths[0]);
+        *last_seam = Some(first);
         *cur = first;
         out.push(p);
     }
