@@ -21,17 +21,7 @@ echo
 echo "the G-code of each slicer, measured alike:"
 echo "| mesh | slicer | over-fill | voids | outside | volume | |"
 echo "|---|---|---|---|---|---|---|"
-def="${CURA_DEFINITIONS:-}"
-cache="${XDG_CACHE_HOME:-$HOME/.cache}/tessera/cura"
-for d in /usr/share/cura/resources/definitions "$cache/usr/share/cura/resources/definitions"; do
-  [ -z "$def" ] && [ -f "$d/fdmprinter.def.json" ] && def="$d"
-done
-if [ -z "$def" ] && command -v CuraEngine >/dev/null && command -v apt-get >/dev/null; then
-  mkdir -p "$cache"
-  if (cd "$cache" && apt-get download cura >/dev/null 2>&1 && dpkg-deb -x cura_*.deb . && rm -f cura_*.deb); then
-    def="$cache/usr/share/cura/resources/definitions"
-  fi
-fi
+. bench/cura-definitions.sh
 for stl in "$work"/*.stl; do
   name=$(basename "$stl" .stl)
   for walls in variable classic; do
@@ -57,7 +47,7 @@ for stl in "$work"/*.stl; do
     done
   fi
   if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
-    if CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 \
+    if CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 -s material_diameter=1.75 \
       -s machine_width=220 -s machine_depth=220 -s machine_height=200 -s machine_center_is_zero=false \
       -s adhesion_type=none -l "$stl" -o "$work/$name-cura.gcode" >/dev/null 2>&1; then
       "$measure" --gcode "$work/$name-cura.gcode" --mesh "$stl" --skip 1 \

@@ -48,19 +48,7 @@ if command -v prusa-slicer >/dev/null; then
 else
   echo "PrusaSlicer: not installed (apt-get install prusa-slicer)"
 fi
-def="${CURA_DEFINITIONS:-}"
-cache="${XDG_CACHE_HOME:-$HOME/.cache}/tessera/cura"
-for d in /usr/share/cura/resources/definitions "$cache/usr/share/cura/resources/definitions"; do
-  [ -z "$def" ] && [ -f "$d/fdmprinter.def.json" ] && def="$d"
-done
-# Cura's definitions come with the cura package, whose desktop dependencies
-# (Qt, Python) CuraEngine does not need: unpack the package alone
-if [ -z "$def" ] && command -v CuraEngine >/dev/null && command -v apt-get >/dev/null; then
-  mkdir -p "$cache"
-  if (cd "$cache" && apt-get download cura >/dev/null 2>&1 && dpkg-deb -x cura_*.deb . && rm -f cura_*.deb); then
-    def="$cache/usr/share/cura/resources/definitions"
-  fi
-fi
+. bench/cura-definitions.sh
 if command -v CuraEngine >/dev/null && [ -n "$def" ] && [ -f "$def/fdmprinter.def.json" ]; then
   c=$(ms CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 \
       -s machine_width=250 -s machine_depth=250 -s machine_height=200 \

@@ -27,17 +27,7 @@ target/release/examples/fidelity --stl "$work" >/dev/null
 if command -v openscad >/dev/null; then
   openscad -o "$work/swirl-openscad.stl" bench/swirl.scad >/dev/null 2>&1 || echo "openscad failed on bench/swirl.scad"
 fi
-def="${CURA_DEFINITIONS:-}"
-cache="${XDG_CACHE_HOME:-$HOME/.cache}/tessera/cura"
-for d in /usr/share/cura/resources/definitions "$cache/usr/share/cura/resources/definitions"; do
-  [ -z "$def" ] && [ -f "$d/fdmprinter.def.json" ] && def="$d"
-done
-if [ -z "$def" ] && command -v CuraEngine >/dev/null && command -v apt-get >/dev/null; then
-  mkdir -p "$cache"
-  if (cd "$cache" && apt-get download cura >/dev/null 2>&1 && dpkg-deb -x cura_*.deb . && rm -f cura_*.deb); then
-    def="$cache/usr/share/cura/resources/definitions"
-  fi
-fi
+. bench/cura-definitions.sh
 
 echo "| mesh | slicer | bytes | lines | moves | extrusions < 0.1 mm | moves < 2 ms | peak moves in 1 s | hops | travels | travel | arcs |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -65,7 +55,7 @@ for stl in "$work"/*.stl; do
     done
   fi
   if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
-    CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 \
+    CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 -s material_diameter=1.75 \
       -s machine_width=220 -s machine_depth=220 -s machine_height=200 -s machine_center_is_zero=false \
       -s adhesion_type=none -l "$stl" -o "$g/curaengine.gcode" >/dev/null 2>&1 && peers+=("$g/curaengine.gcode")
   fi

@@ -348,24 +348,37 @@ impl<'a> Writer<'a> {
         if d < 1e-6 {
             return;
         }
-        self.filament += d * e_per_mm;
+        self.extrusion_line("G1", q, None, d * e_per_mm, speed);
+        self.plan(DVec3::new(q.x, q.y, self.pos.z), speed, e_per_mm);
+        self.pos.x = q.x;
+        self.pos.y = q.y;
+    }
+
+    /// The text of one extruding move `g` (`G1`, `G2`, `G3`) to `q`, with
+    /// an arc's centre `ij` from the start, pushing `de`, counted.
+    fn extrusion_line(&mut self, g: &str, q: DVec2, ij: Option<DVec2>, de: f64, speed: f64) {
+        self.filament += de;
         let mut o = std::mem::take(&mut self.out);
         if !self.dry {
-            o.push_str("G1 X");
+            o.push_str(g);
+            o.push_str(" X");
             push_num(&mut o, q.x, 3);
             o.push_str(" Y");
             push_num(&mut o, q.y, 3);
+            if let Some(c) = ij {
+                o.push_str(" I");
+                push_num(&mut o, c.x, 3);
+                o.push_str(" J");
+                push_num(&mut o, c.y, 3);
+            }
             o.push(' ');
         }
-        self.push_e(&mut o, d * e_per_mm);
+        self.push_e(&mut o, de);
         self.out = o;
         self.push_feed(speed);
         if !self.dry {
             self.out.push('\n');
         }
-        self.plan(DVec3::new(q.x, q.y, self.pos.z), speed, e_per_mm);
-        self.pos.x = q.x;
-        self.pos.y = q.y;
     }
 
     /// One arc to `q` about `centre` (`G3` counter-clockwise, `G2` not),
@@ -384,25 +397,8 @@ impl<'a> Writer<'a> {
         if d < 1e-6 {
             return;
         }
-        self.filament += d * e_per_mm;
-        let mut o = std::mem::take(&mut self.out);
-        if !self.dry {
-            o.push_str(if ccw { "G3 X" } else { "G2 X" });
-            push_num(&mut o, q.x, 3);
-            o.push_str(" Y");
-            push_num(&mut o, q.y, 3);
-            o.push_str(" I");
-            push_num(&mut o, centre.x - from.x, 3);
-            o.push_str(" J");
-            push_num(&mut o, centre.y - from.y, 3);
-            o.push(' ');
-        }
-        self.push_e(&mut o, d * e_per_mm);
-        self.out = o;
-        self.push_feed(speed);
-        if !self.dry {
-            self.out.push('\n');
-        }
+        let g = if ccw { "G3" } else { "G2" };
+        self.extrusion_line(g, q, Some(centre - from), d * e_per_mm, speed);
         let turn = super::arcs::sweep(from - centre, q - centre, ccw);
         let n = (d / ARC_SEGMENT).floor().max(1.0) as usize;
         let z = self.pos.z;
