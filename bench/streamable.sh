@@ -24,7 +24,7 @@ stats="python3 bench/gcode_stats.py"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 target/release/examples/fidelity --stl "$work" >/dev/null
-if command -v openscad >/dev/null; then
+if command -v openscad >/dev/null && { [ -z "${STREAMABLE_MESHES:-}" ] || grep -qw swirl-openscad <<<"$STREAMABLE_MESHES"; }; then
   openscad -o "$work/swirl-openscad.stl" bench/swirl.scad >/dev/null 2>&1 || echo "openscad failed on bench/swirl.scad"
 fi
 . bench/cura-definitions.sh

@@ -179,6 +179,13 @@ pub struct Printer {
     /// coarsely), Marlin built with `ARC_SUPPORT`.
     #[serde(default)]
     pub arcs: bool,
+    /// The most moves a second a path may ask of the firmware: a path of
+    /// short moves (a tight curve) prints slower. Marlin on an 8-bit
+    /// board plans 16 moves ahead and stretches moves under 20 ms when
+    /// its buffer runs low; a 250,000-baud serial link carries a few
+    /// hundred lines a second.
+    #[serde(default = "default_max_moves_per_second")]
+    pub max_moves_per_second: f64,
     /// Templates: {first_layer_nozzle_temperature}, {nozzle_temperature},
     /// {first_layer_bed_temperature}, {bed_temperature}, {bed_x}, {bed_y},
     /// {max_height}, {park_x}, {park_y} and, for the end, {end_z}: 10 mm
@@ -235,6 +242,12 @@ pub mod resolution {
     pub const MIN_GAP_FILL_VOLUME: f64 = 0.01;
     /// mm.
     pub const MAX_DETOUR: f64 = 15.0;
+    /// Moves a second.
+    pub const MAX_MOVES_PER_SECOND: f64 = 140.0;
+}
+
+fn default_max_moves_per_second() -> f64 {
+    resolution::MAX_MOVES_PER_SECOND
 }
 
 fn default_max_velocity() -> f64 {
@@ -449,6 +462,7 @@ pub const PRINTER_RANGES: &[(&str, f64, f64)] = &[
     ("min_gap_fill_length", 0.0, 100.0),
     ("min_gap_fill_volume", 0.0, 100.0),
     ("max_detour", 0.0, 1000.0),
+    ("max_moves_per_second", 10.0, 100_000.0),
 ];
 
 /// Every number of a profile within its range, or a located error in

@@ -1278,3 +1278,36 @@ fn a_round_wall_with_arcs_on_is_a_few_arcs_of_its_length_and_e() {
         );
     }
 }
+
+/// A path of short moves prints no faster than the planner takes them:
+/// the small ring's one bead (0.22 mm chords of a 0.5 mm circle) at most
+/// `max_moves_per_second` moves a second, below the perimeter speed.
+#[test]
+fn a_path_of_short_moves_asks_no_more_moves_a_second_than_the_printer_takes() {
+    use tessera::mesh::{prism, shapes};
+    let mesh = prism(&shapes::ring(0.5, 0.6), 2.0);
+    let mat = material("pla");
+    let prn = printer("generic-marlin");
+    let s = pause_settings();
+    let p = tessera::slice::plan::plan(&mesh, &s, &mat, &prn, &|_, _| {}).unwrap();
+    let mut slowed = 0;
+    for (i, l) in p.layers.iter().enumerate() {
+        for step in &l.steps {
+            let pts = &step.path.pts;
+            let moves = (pts.len() - 1) as f64;
+            let length: f64 = pts.windows(2).map(|w| w[0].distance(w[1])).sum();
+            let per_second = step.speed / (length / moves);
+            assert!(
+                per_second <= s.max_moves_per_second + 1e-9 || step.speed <= 5.0 + 1e-9,
+                "{per_second} moves a second"
+            );
+            // (the first layer and the one on the fabric have speeds of
+            // their own)
+            if i > 0 && !l.on_fabric && step.speed < mat.perimeter_speed - 1e-9 {
+                slowed += 1;
+            }
+        }
+    }
+    // the rule binds here: without it the ring's bead prints at 45 mm/s
+    assert!(slowed > 0);
+}

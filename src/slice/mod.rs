@@ -120,6 +120,10 @@ pub struct Settings {
     pub resolution: simplify::Resolution,
     /// M83 relative E instead of M82 absolute.
     pub relative_e: bool,
+    /// The most moves a second a path asks of the firmware's planner (the
+    /// printer's `max_moves_per_second`): a path of short moves prints
+    /// slower.
+    pub max_moves_per_second: f64,
     /// Runs of moves on a circle as `G2`/`G3` arcs (the printer's `arcs`,
     /// or `--arcs` / `--no-arcs`).
     pub arcs: bool,
@@ -166,6 +170,7 @@ impl Default for Settings {
             resolution: simplify::Resolution::default(),
             relative_e: false,
             arcs: false,
+            max_moves_per_second: crate::profile::resolution::MAX_MOVES_PER_SECOND,
             adhesion_height: 1.0,
             fabric_thickness: 0.5,
             pause_at: Vec::new(),
@@ -242,6 +247,7 @@ impl Settings {
             max_width: round_um(printer.nozzle_diameter * 1.5),
             max_detour: printer.max_detour,
             arcs: printer.arcs,
+            max_moves_per_second: printer.max_moves_per_second,
             resolution: simplify::Resolution {
                 deviation: printer.path_deviation,
                 width: printer.width_deviation,

@@ -305,6 +305,10 @@ impl Cursor {
     }
 }
 
+/// The slowest a path's moves per second may make it, mm/s: a path of a
+/// few micrometres' moves still prints.
+const MIN_STREAMED_SPEED: f64 = 5.0;
+
 /// What every layer's travels and speeds are worked out from.
 struct Lay<'a> {
     sliced: &'a [Layer],
@@ -333,6 +337,11 @@ fn lay(
             height: layer.height,
         };
         let cap = m.max_volumetric_speed / (bead.area() * flow);
+        // no faster than the planner takes its moves: a path of short
+        // moves (a tight curve) slows to `max_moves_per_second` of them
+        let moves = (path.pts.len() - 1).max(1) as f64;
+        let streamed = polyline_length(&path.pts) / moves * ctx.s.max_moves_per_second;
+        let cap = cap.min(streamed.max(MIN_STREAMED_SPEED));
         if on_fabric {
             m.fabric_layer_speed
         } else if i == 0 {
