@@ -47,9 +47,9 @@ for stl in "$work"/*.stl; do
     done
   fi
   if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
-    if CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 -s material_diameter=1.75 \
+    if CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 \
       -s machine_width=220 -s machine_depth=220 -s machine_height=200 -s machine_center_is_zero=false \
-      -s adhesion_type=none -l "$stl" -o "$work/$name-cura.gcode" >/dev/null 2>&1; then
+      -s adhesion_type=none -e0 -s material_diameter=1.75 -l "$stl" -o "$work/$name-cura.gcode" >/dev/null 2>&1; then
       "$measure" --gcode "$work/$name-cura.gcode" --mesh "$stl" --skip 1 \
         --name "$name | CuraEngine" | sed 's/| G-code //'
     else
