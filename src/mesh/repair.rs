@@ -1,6 +1,9 @@
 //! Safe repairs for imported meshes: merge near-coincident vertices, drop
 //! degenerate and duplicate faces, make the winding consistent and
-//! outward. Holes and non-manifold edges are reported, not patched.
+//! outward. A sliver (a face of no area whose third corner lies on its
+//! long edge, as CGAL's exports leave them) is dropped with the face
+//! across its long edge split at that corner, so no T-junction opens a
+//! hole. Holes and non-manifold edges are reported, not patched.
 
 use std::collections::VecDeque;
 
@@ -18,6 +21,8 @@ pub struct Repairs {
     pub dropped_degenerate: usize,
     pub dropped_duplicates: usize,
     pub flipped_faces: usize,
+    /// Faces split at a dropped sliver's middle corner.
+    pub split_faces: usize,
 }
 
 impl Repairs {
@@ -26,6 +31,7 @@ impl Repairs {
             + self.dropped_degenerate
             + self.dropped_duplicates
             + self.flipped_faces
+            + self.split_faces
             > 0
     }
 }
@@ -39,7 +45,11 @@ impl std::fmt::Display for Repairs {
             self.dropped_degenerate,
             self.dropped_duplicates,
             self.flipped_faces
-        )
+        )?;
+        if self.split_faces > 0 {
+            write!(f, ", split {} faces at slivers' corners", self.split_faces)?;
+        }
+        Ok(())
     }
 }
 
@@ -100,6 +110,8 @@ pub fn repair(m: &mut Mesh) -> Repairs {
     }
     let mut seen = FastSet::default();
     let mut tris = Vec::with_capacity(m.triangles.len());
+    // slivers: (the long edge's ends, the corner on it)
+    let mut slivers: Vec<(u32, u32, u32)> = Vec::new();
     for t in &m.triangles {
         let t = [
             remap[t[0] as usize],
@@ -117,6 +129,9 @@ pub fn repair(m: &mut Mesh) -> Repairs {
             || (b - a).cross(c - a).length() * 0.5 < MIN_FACE_AREA
         {
             r.dropped_degenerate += 1;
+            if let Some(s) = sliver(&t, &kept) {
+                slivers.push(s);
+            }
             continue;
         }
         if !seen.insert(super::check::oriented_key(&t)) {
@@ -125,10 +140,97 @@ pub fn repair(m: &mut Mesh) -> Repairs {
         }
         tris.push(t);
     }
+    r.split_faces = split_at_slivers(&mut tris, &slivers);
     m.vertices = kept;
     m.triangles = tris;
     r.flipped_faces = orient(m);
     r
+}
+
+/// A face of three distinct corners and no area whose middle corner lies
+/// inside its long edge: the long edge's ends and that corner.
+fn sliver(t: &[u32; 3], p: &[glam::DVec3]) -> Option<(u32, u32, u32)> {
+    if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+        return None;
+    }
+    (0..3).find_map(|k| {
+        let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        let (pa, pb, pc) = (p[a as usize], p[b as usize], p[c as usize]);
+        let ab = pb - pa;
+        let u = (pc - pa).dot(ab) / ab.length_squared();
+        (u > 0.0 && u < 1.0 && (pa + ab * u).distance(pc) < MERGE_DISTANCE).then_some((a, b, c))
+    })
+}
+
+/// Each face that has a sliver's long edge a–b split in two at the
+/// sliver's corner c (a–c and c–b), so the faces across the sliver's two
+/// short edges meet it edge to edge. Slivers in a row along one edge
+/// split the pieces in turn. Returns how many faces were split.
+fn split_at_slivers(tris: &mut Vec<[u32; 3]>, slivers: &[(u32, u32, u32)]) -> usize {
+    if slivers.is_empty() {
+        return 0;
+    }
+    let key = |u: u32, v: u32| (u.min(v), u.max(v));
+    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::default();
+    for (i, t) in tris.iter().enumerate() {
+        for k in 0..3 {
+            by_edge
+                .entry(key(t[k], t[(k + 1) % 3]))
+                .or_default()
+                .push(i);
+        }
+    }
+    let mut split = 0;
+    // a fan of slivers from one corner opens its long edges one by one:
+    // each split makes the next sliver's long edge, so go round until
+    // none is left that a split can take
+    let mut left: Vec<(u32, u32, u32)> = slivers.to_vec();
+    loop {
+        let before = left.len();
+        left.retain(|&(a, b, c)| !split_one(tris, &mut by_edge, a, b, c));
+        split += before - left.len();
+        if left.len() == before {
+            break;
+        }
+    }
+    split
+}
+
+/// [`split_at_slivers`] for one sliver: the one face with the edge a–b
+/// (a second means the edge is not open) split at c. Whether it was.
+fn split_one(
+    tris: &mut Vec<[u32; 3]>,
+    by_edge: &mut HashMap<(u32, u32), Vec<usize>>,
+    a: u32,
+    b: u32,
+    c: u32,
+) -> bool {
+    let key = |u: u32, v: u32| (u.min(v), u.max(v));
+    let i = match by_edge.get(&key(a, b)) {
+        Some(l) if l.len() == 1 => l[0],
+        _ => return false,
+    };
+    let t = tris[i];
+    let Some(k) = (0..3).find(|&k| key(t[k], t[(k + 1) % 3]) == key(a, b)) else {
+        return false;
+    };
+    let (u, v, w) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+    // u → c → v keeps the face's winding
+    let first = [u, c, w];
+    let second = [c, v, w];
+    let j = tris.len();
+    tris[i] = first;
+    tris.push(second);
+    by_edge.remove(&key(u, v));
+    for (e, f) in [((u, c), i), ((c, v), j), ((c, w), i), ((c, w), j)] {
+        by_edge.entry(key(e.0, e.1)).or_default().push(f);
+    }
+    if let Some(l) = by_edge.get_mut(&key(v, w)) {
+        for x in l.iter_mut().filter(|x| **x == i) {
+            *x = j;
+        }
+    }
+    true
 }
 
 /// Make neighbouring faces agree (walking across edges shared by exactly
@@ -208,4 +310,40 @@ pub fn orient(m: &mut Mesh) -> usize {
         }
     }
     flipped
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    #[test]
+    fn a_sliver_at_a_t_junction_is_dropped_and_its_neighbour_split() {
+        // a tetrahedron whose face ABD is two faces meeting at M, the
+        // middle of AB, with a sliver A–B–M closing the T-junction, as
+        // CGAL writes them: dropped alone, it leaves AB, AM and MB open
+        let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+        let mesh = || Mesh {
+            vertices: vec![
+                p(0.0, 0.0, 0.0),
+                p(1.0, 0.0, 0.0),
+                p(0.0, 1.0, 0.0),
+                p(0.0, 0.0, 1.0),
+                p(0.5, 0.0, 0.0),
+            ],
+            // A B C D M = 0 1 2 3 4
+            triangles: vec![[0, 2, 1], [0, 3, 2], [1, 2, 3], [0, 4, 3], [4, 1, 3], [0, 1, 4]],
+        };
+        let mut m = mesh();
+        let r = repair(&mut m);
+        assert_eq!((r.dropped_degenerate, r.split_faces), (1, 1));
+        let c = super::super::check::check(&m);
+        assert!(c.watertight, "{c}");
+        assert_eq!(m.triangles.len(), 6);
+        // with the sliver only dropped, the mesh is open
+        let mut open = mesh();
+        open.triangles.pop();
+        let c = super::super::check::check(&open);
+        assert!(!c.watertight);
+    }
 }
