@@ -291,7 +291,7 @@ pub struct SliceOpts {
     #[arg(long)]
     pub relative_e: bool,
     /// Write runs of moves on a circle as G2/G3 arcs (the printer's
-    /// `arcs`; Klipper needs [gcode_arcs], Marlin ARC_SUPPORT).
+    /// `arcs`; Klipper needs a gcode_arcs section, Marlin ARC_SUPPORT).
     #[arg(long, overrides_with = "no_arcs")]
     pub arcs: bool,
     /// Write only straight moves, even where the printer takes arcs.

@@ -61,10 +61,10 @@ const MAX_PIECE: f64 = std::f64::consts::TAU / 3.0;
 
 /// The moves of a path (its points and the width at each; a segment
 /// prints at the mean of its ends' widths), with every run of at least
-/// [`MIN_POINTS`] points that lies on one circle within `deviation`, turns
+/// four points that lies on one circle within `deviation`, turns
 /// one way (at most a whole turn) and keeps its segments' widths within
 /// `width_tol` of their mean fitted as arcs: one, or equal ones of at
-/// most [`MAX_PIECE`] each.
+/// most a third of a turn each.
 pub fn fit(pts: &[DVec2], widths: &[f64], deviation: f64, width_tol: f64) -> Vec<Move> {
     let n = pts.len();
     let seg_w = |k: usize| (widths[k] + widths[k + 1]) * 0.5;

@@ -47,7 +47,7 @@ use crate::profile::{Material, Printer};
 pub struct Step {
     /// In model coordinates (add [`Plan::offset`] for the bed's).
     pub path: Path,
-    /// How the nozzle travels to its start ([`travel`]).
+    /// How the nozzle travels to its start (see the `travel` module).
     pub travel: Travel,
     /// Print speed, mm/s, after the volumetric cap.
     pub speed: f64,
@@ -201,8 +201,8 @@ pub fn plan(
 /// The stages in turn: the printer's limits, the work limit, the layers,
 /// the pauses, the paths of every layer (in parallel, beside the
 /// thumbnails), and then each layer ordered from where the one before
-/// it ended ([`Cursor`]) and its travels and speeds worked out
-/// ([`lay`]) while the layers after it are ordered.
+/// it ended (a `Cursor`) and its travels and speeds worked out
+/// (`lay`) while the layers after it are ordered.
 pub fn plan_labelled(
     mesh: &Mesh,
     tiles: &[&[Polygon]],
