@@ -52,7 +52,11 @@ fn klipper_takes_the_swirl_and_a_garment_piece_with_arcs_off_and_on() {
     }
     // the arcs are there to be checked
     let with_arcs = std::fs::read_to_string(&files[1]).unwrap();
-    assert!(with_arcs.lines().any(|l| l.starts_with("G2 ") || l.starts_with("G3 ")));
+    assert!(
+        with_arcs
+            .lines()
+            .any(|l| l.starts_with("G2 ") || l.starts_with("G3 "))
+    );
     let o = std::process::Command::new("bash")
         .arg(&check)
         .args(&files)
