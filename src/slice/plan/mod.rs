@@ -29,7 +29,7 @@ mod travel;
 use glam::DVec2;
 
 pub use objects::{Object, objects};
-use order::order_by_object;
+use order::{Ordered, order_by_object};
 use pauses::place_pauses;
 pub use travel::Travel;
 
@@ -255,7 +255,7 @@ pub fn plan_labelled(
                 s.seam,
                 &mut cur.last_seam,
             );
-            cur.at = end_of(&o.0, cur.at, offset);
+            cur.at = end_of(&o.paths, cur.at, offset);
             let (slot, ctx) = (&done[i], &ctx);
             let (on_fabric, z) = (cur.on_fabric, sliced[i].z + cur.raise);
             sc.spawn(move |_| {
@@ -323,7 +323,7 @@ struct Lay<'a> {
 fn lay(
     ctx: &Lay,
     i: usize,
-    (paths, labels): (Vec<Path>, Vec<Option<u32>>),
+    ordered: Ordered,
     start: DVec2,
     on_fabric: bool,
     z: f64,
@@ -361,15 +361,7 @@ fn lay(
         z,
         height: layer.height,
         region: layer.region.clone(),
-        steps: steps(
-            paths,
-            labels,
-            start,
-            ctx.offset,
-            &layer.region,
-            ctx.s,
-            speed_of,
-        ),
+        steps: steps(ordered, start, ctx.offset, &layer.region, ctx.s, speed_of),
         flow,
         on_fabric,
         left_out: ctx.unprinted[i].left_out,
@@ -483,8 +475,7 @@ pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
 /// host may skip the object before it, and the nozzle then comes from
 /// further off.
 fn steps(
-    paths: Vec<Path>,
-    labels: Vec<Option<u32>>,
+    ordered: Ordered,
     mut cur: DVec2,
     offset: DVec2,
     region: &[Polygon],
@@ -492,7 +483,11 @@ fn steps(
     speed_of: impl Fn(&Path) -> f64,
 ) -> Vec<Step> {
     let outlines = travel::Outlines::new(region, 2.0);
-    let islands = objects::islands(&paths, region);
+    let Ordered {
+        paths,
+        objects: labels,
+        islands,
+    } = ordered;
     let mut out = Vec::with_capacity(paths.len());
     // the nozzle starts the layer in the island under it, if any
     let here = crate::units::IPoint::from_mm(cur - offset);

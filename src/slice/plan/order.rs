@@ -18,8 +18,8 @@ use crate::geom::poly::Polygon;
 /// ([`order`]), then the nearest island left. Where there are labelled
 /// objects, first the islands that belong to none (a base plate), then
 /// the objects nearest first, each one's islands together. Paths that no
-/// island holds are an island of their own. Returns the paths and each
-/// one's object.
+/// island holds are an island of their own. Returns the paths with each
+/// one's object and island.
 pub(super) fn order_by_object(
     paths: Vec<Path>,
     objects: &[Object],
@@ -27,7 +27,7 @@ pub(super) fn order_by_object(
     start: DVec2,
     seam: Seam,
     last_seam: &mut Option<DVec2>,
-) -> (Vec<Path>, Vec<Option<u32>>) {
+) -> Ordered {
     let owner = part_objects(objects, region);
     let stray = region.len();
     let mut groups: Vec<Vec<Path>> = vec![Vec::new(); region.len() + 1];
@@ -43,8 +43,7 @@ pub(super) fn order_by_object(
             by_object[o.map_or(0, |k| k as usize + 1)].push(j);
         }
     }
-    let mut out = Vec::new();
-    let mut marks = Vec::new();
+    let mut out = Ordered::default();
     let mut cur = start;
     let mut left: Vec<usize> = (1..by_object.len())
         .filter(|&g| !by_object[g].is_empty())
@@ -78,13 +77,27 @@ pub(super) fn order_by_object(
                 .collect(),
         );
         while let Some(k) = boxes.take_nearest(cur) {
-            let ordered = order(std::mem::take(&mut groups[isles[k]]), cur, seam, last_seam);
+            let j = isles[k];
+            let ordered = order(std::mem::take(&mut groups[j]), cur, seam, last_seam);
             cur = end_of(&ordered, cur, DVec2::ZERO);
-            marks.extend(std::iter::repeat_n(label, ordered.len()));
-            out.extend(ordered);
+            let n = ordered.len();
+            out.objects.extend(std::iter::repeat_n(label, n));
+            out.islands
+                .extend(std::iter::repeat_n((j < stray).then_some(j), n));
+            out.paths.extend(ordered);
         }
     }
-    (out, marks)
+    out
+}
+
+/// A layer's paths in print order, with each one's labelled object and
+/// its island (the part of the layer's region it lies in; none for a
+/// path no part holds).
+#[derive(Default)]
+pub(super) struct Ordered {
+    pub paths: Vec<Path>,
+    pub objects: Vec<Option<u32>>,
+    pub islands: Vec<Option<usize>>,
 }
 
 /// Order paths nearest-neighbour from `start`, choosing each loop's seam
@@ -257,7 +270,7 @@ mod tests {
             gap(8.0),
         ];
         let mut seam = None;
-        let (ordered, _) = order_by_object(
+        let ordered = order_by_object(
             paths,
             &[],
             &region,
@@ -265,6 +278,7 @@ mod tests {
             Seam::Nearest,
             &mut seam,
         );
+        let ordered = ordered.paths;
         let island: Vec<usize> = ordered
             .iter()
             .map(|p| usize::from(p.pts[0].x > 6.5))
@@ -287,7 +301,7 @@ mod tests {
         // the layer as one island (no region to part it) is three tours of
         // both squares, which the test above rules out
         let mut seam = None;
-        let (whole, _) = order_by_object(
+        let whole = order_by_object(
             vec![
                 square_loop(0.0, 0.2, Role::OuterWall),
                 square_loop(8.0, 0.2, Role::OuterWall),
@@ -301,6 +315,7 @@ mod tests {
             &mut seam,
         );
         let tours: Vec<usize> = whole
+            .paths
             .iter()
             .map(|p| usize::from(p.pts[0].x > 6.5))
             .collect();
