@@ -638,11 +638,29 @@ fn the_time_estimate_lies_between_hand_worked_bounds() {
     let a = prn.max_acceleration;
     let (mut lo, mut hi) = (0.0, 0.0);
     let (mut x, mut y, mut z, mut f) = (0.0f64, 0.0f64, 0.0f64, f64::NAN);
-    for l in parse(&o.gcode()) {
+    // the moves tessera plans: from the first layer to the last
+    // retraction, not the printer's start and end templates (homing, the
+    // lift and the park at the end), which the estimate leaves out
+    let g = o.gcode();
+    let text: Vec<&str> = g.lines().collect();
+    let lines = parse(&g);
+    let first = lines.iter().position(|l| text[l.no] == ";LAYER:0").unwrap();
+    let last = lines
+        .iter()
+        .rposition(|l| text[l.no].ends_with("; retract"))
+        .unwrap();
+    for l in &lines[..=last] {
         if !l.is_move() {
             continue;
         }
         f = l.get('F').map_or(f, |v| v / 60.0);
+        if l.no < lines[first].no {
+            // (where the head is, and its feed, when the print starts)
+            x = l.get('X').unwrap_or(x);
+            y = l.get('Y').unwrap_or(y);
+            z = l.get('Z').unwrap_or(z);
+            continue;
+        }
         let (nx, ny, nz) = (
             l.get('X').unwrap_or(x),
             l.get('Y').unwrap_or(y),
@@ -982,9 +1000,10 @@ fn pla_plan(m: &Mesh, s: &Settings) -> tessera::slice::plan::Plan {
 /// and 100 %: two walls of footprint s = w − h(1 − π/4) = 0.45 − 0.2 ×
 /// 0.2146 = 0.40708 mm each, so a sparse line's centre ends 2s = 0.81416
 /// mm inside the outline (its round end on the inner wall's footprint),
-/// and a skin, laid as loops inward, starts half a footprint further in,
-/// at 2.5s = 1.01770 mm. The nearest end lies there (within the
-/// micrometre the sections round to): the lines reach the walls.
+/// and a skin's lines end π/8 of a footprint further in (where a round
+/// end fills what it leaves), at (2 + π/8)s = 0.97402 mm. The nearest end
+/// lies there (within the micrometre the sections round to): the lines
+/// reach the walls.
 #[test]
 fn infill_and_skins_end_the_worked_out_inset_inside_the_walls() {
     use tessera::slice::{Infill, toolpath::Role};
@@ -996,7 +1015,7 @@ fn infill_and_skins_end_the_worked_out_inset_inside_the_walls() {
     );
     let sp = 0.45 - 0.2 * (1.0 - std::f64::consts::FRAC_PI_4);
     assert!((sp - 0.407_08).abs() < 1e-5);
-    let want = [2.0 * sp, 2.5 * sp];
+    let want = [2.0 * sp, (2.0 + std::f64::consts::FRAC_PI_8) * sp];
     for infill in [Infill::Rectilinear, Infill::Grid, Infill::Triangles] {
         for density in [0.2, 0.3, 1.0] {
             let s = Settings {

@@ -273,15 +273,7 @@ pub(crate) mod shapes {
 
     /// A `w` × `h` mm rectangle with its lower left corner at (x, y).
     pub fn rect(x: f64, y: f64, w: f64, h: f64) -> Polygon {
-        Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(x, y),
-                DVec2::new(x + w, y),
-                DVec2::new(x + w, y + h),
-                DVec2::new(x, y + h),
-            ]),
-            holes: Vec::new(),
-        }
+        crate::geom::poly::rect_mm(x, y, w, h)
     }
 
     /// A circle of radius `r` about (0, 0) as an `n`-gon.

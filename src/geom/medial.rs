@@ -396,15 +396,7 @@ mod tests {
     use crate::geom::poly::ring_from_mm;
 
     fn rect(w: f64, h: f64) -> Polygon {
-        Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(0.0, 0.0),
-                DVec2::new(w, 0.0),
-                DVec2::new(w, h),
-                DVec2::new(0.0, h),
-            ]),
-            holes: Vec::new(),
-        }
+        crate::geom::poly::rect_mm(0.0, 0.0, w, h)
     }
 
     #[test]

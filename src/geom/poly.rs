@@ -528,6 +528,21 @@ pub fn clean_polygons(polys: &mut Vec<Polygon>) {
     polys.retain(|p| !p.outer.is_empty());
 }
 
+/// A `w` × `h` mm rectangle with its lower left corner at (x, y), for
+/// the tests.
+#[cfg(test)]
+pub(crate) fn rect_mm(x: f64, y: f64, w: f64, h: f64) -> Polygon {
+    Polygon {
+        outer: ring_from_mm(&[
+            DVec2::new(x, y),
+            DVec2::new(x + w, y),
+            DVec2::new(x + w, y + h),
+            DVec2::new(x, y + h),
+        ]),
+        holes: Vec::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

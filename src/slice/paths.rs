@@ -4,7 +4,7 @@ use glam::DVec2;
 use rayon::prelude::*;
 
 use super::toolpath::Specks;
-use super::toolpath::{Path, Role, Shell, lines};
+use super::toolpath::{Lines, Path, Role, Shell, lines, zigzag_paths};
 use super::{Infill, Layer, Settings, Walls};
 use crate::geom::clip;
 use crate::geom::poly::Polygon;
@@ -185,12 +185,15 @@ pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path
     };
     let turn = if i.is_multiple_of(2) { 45.0 } else { -45.0 };
     match s.walls {
-        Walls::Classic => out.extend(line_paths(lines(&solid, turn, sp), Role::Solid, s.width)),
-        // skins follow the part too: loops inward, the rest along its axis
-        Walls::Variable => out.extend(super::walls::solid(&solid, layers[i].height, s)),
+        Walls::Classic => out.extend(zigzag_paths(&solid, Lines::solid(turn, sp, s.width))),
+        // skins follow the part too: lines where two beads fit, the rest
+        // along its axis
+        Walls::Variable => out.extend(super::walls::solid(&solid, layers[i].height, turn, s)),
     }
     if s.density > 0.0 && !sparse.is_empty() {
         let d = s.density.min(1.0);
+        // (sparse lines end on the walls' footprint, to hold on to them,
+        // each on its own: joins along the walls would be a wall more)
         let segs = match s.infill {
             Infill::Rectilinear => lines(&sparse, turn, sp / d),
             Infill::Grid => {

@@ -4,7 +4,9 @@
 use glam::DVec2;
 use serde::Serialize;
 
+use crate::geom::clip;
 use crate::geom::poly::Polygon;
+use crate::units::IPoint;
 
 /// What a path prints (the `;TYPE:` of the G-code).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -101,6 +103,12 @@ impl Specks {
 /// `region` (even-odd over all rings). The lines sit on a grid fixed in
 /// space, so they line up from layer to layer.
 pub fn lines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<(DVec2, DVec2)> {
+    scanlines(region, angle, spacing).concat()
+}
+
+/// [`lines`] by scanline, in order across them; each scanline's
+/// segments run the same way, in order along it.
+pub fn scanlines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<Vec<(DVec2, DVec2)>> {
     if region.is_empty() || spacing <= 0.0 {
         return Vec::new();
     }
@@ -150,15 +158,234 @@ pub fn lines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<(DVec2, DVec2)
             }
         }
         xs.sort_by(|a, b| a.total_cmp(b));
-        for pair in xs.chunks_exact(2) {
-            if pair[1] - pair[0] > 1e-3 {
-                out.push((
+        let row: Vec<(DVec2, DVec2)> = xs
+            .chunks_exact(2)
+            .filter(|pair| pair[1] - pair[0] > 1e-3)
+            .map(|pair| {
+                (
                     back.rotate(DVec2::new(pair[0], y)),
                     back.rotate(DVec2::new(pair[1], y)),
-                ));
-            }
-        }
+                )
+            })
+            .collect();
+        // (an empty scanline is kept: it parts the lines on either side)
+        out.push(row);
         k += 1;
     }
     out
+}
+
+/// How far inside its part a solid line ends, in bead footprints: what
+/// a round end lays past a square one fills what that leaves (and a join
+/// along the edge about fills the band the ends leave: in the fill
+/// measure, half a footprint in under-fills and a quarter over-fills).
+pub const LINE_END_INSET: f64 = std::f64::consts::PI / 8.0;
+
+/// How a part is filled by lines ([`zigzag_paths`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Lines {
+    /// Degrees.
+    pub angle: f64,
+    /// Between the lines, mm.
+    pub spacing: f64,
+    /// How far inside the part the lines end, mm.
+    pub inset: f64,
+    pub role: Role,
+    /// The beads' extrusion width, and the footprint they cover, mm.
+    pub width: f64,
+    pub footprint: f64,
+}
+
+impl Lines {
+    /// A solid skin's lines: a footprint apart, ending
+    /// [`LINE_END_INSET`] of one inside the part.
+    pub fn solid(angle: f64, footprint: f64, width: f64) -> Lines {
+        Lines {
+            angle,
+            spacing: footprint,
+            inset: footprint * LINE_END_INSET,
+            role: Role::Solid,
+            width,
+            footprint,
+        }
+    }
+}
+
+/// Each part of `region` filled by [`scanlines`] as `how` says, joined
+/// into zigzags ([`zigzag`]). A join runs along the part's edge, so it
+/// may be no longer than three spacings and must stay within a quarter
+/// of a bead's footprint of the part (tested every half footprint along
+/// it).
+pub fn zigzag_paths(region: &[Polygon], how: Lines) -> Vec<Path> {
+    let Lines {
+        angle,
+        spacing,
+        inset,
+        role,
+        width,
+        footprint,
+    } = how;
+    let mut out = Vec::new();
+    for part in region {
+        let part = std::slice::from_ref(part);
+        let near = clip::offset_each_miter(part, footprint * 0.25);
+        let fits = |a: DVec2, b: DVec2| {
+            let n = ((a.distance(b) / (footprint * 0.5)).ceil() as usize).max(2);
+            (1..n).all(|k| {
+                let q = IPoint::from_mm(a.lerp(b, k as f64 / n as f64));
+                near.iter().any(|p| p.contains(q))
+            })
+        };
+        let inside = if inset > 0.0 {
+            clip::offset_each_miter(part, -inset)
+        } else {
+            part.to_vec()
+        };
+        let rows = scanlines(&inside, angle, spacing);
+        for pts in zigzag(rows, 3.0 * spacing, fits) {
+            out.push(Path::uniform(role, pts, width, false));
+        }
+    }
+    out
+}
+
+/// The segments of [`scanlines`] joined into polylines: the end of a run
+/// to the nearer end of a segment on the next scanline, where the two
+/// lie at most `reach` apart and `fits` the step between them; the
+/// shortest joins first, each run and segment joined once.
+pub fn zigzag(
+    rows: Vec<Vec<(DVec2, DVec2)>>,
+    reach: f64,
+    fits: impl Fn(DVec2, DVec2) -> bool,
+) -> Vec<Vec<DVec2>> {
+    let Some(&(a, b)) = rows.iter().flatten().next() else {
+        return Vec::new();
+    };
+    // the scanlines' direction: a segment's ends and the runs' ends by
+    // where they lie along it, to find the segments near a run's end
+    let along = (b - a).normalize_or_zero();
+    let at = |p: DVec2| p.dot(along);
+    let mut done = Vec::new();
+    let mut open: Vec<Vec<DVec2>> = Vec::new();
+    for row in rows {
+        let mut joins: Vec<(f64, usize, usize, bool)> = Vec::new();
+        for (c, run) in open.iter().enumerate() {
+            let e = run[run.len() - 1];
+            let u = at(e);
+            let first = row.partition_point(|s| at(s.1) < u - reach);
+            for (k, &(a, b)) in row.iter().enumerate().skip(first) {
+                if at(a) > u + reach {
+                    break;
+                }
+                for (reversed, p) in [(false, a), (true, b)] {
+                    let d = e.distance(p);
+                    if d <= reach {
+                        joins.push((d, c, k, reversed));
+                    }
+                }
+            }
+        }
+        joins.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut joined: Vec<Option<(usize, bool)>> = vec![None; row.len()];
+        let mut taken = vec![false; open.len()];
+        for (_, c, k, reversed) in joins {
+            if taken[c] || joined[k].is_some() {
+                continue;
+            }
+            let e = open[c][open[c].len() - 1];
+            let p = if reversed { row[k].1 } else { row[k].0 };
+            if fits(e, p) {
+                taken[c] = true;
+                joined[k] = Some((c, reversed));
+            }
+        }
+        let mut runs: Vec<Option<Vec<DVec2>>> = open.into_iter().map(Some).collect();
+        let mut next = Vec::with_capacity(row.len());
+        for (k, &(a, b)) in row.iter().enumerate() {
+            let (mut run, reversed) = match joined[k] {
+                Some((c, reversed)) => (runs[c].take().unwrap_or_default(), reversed),
+                None => (Vec::new(), false),
+            };
+            if reversed {
+                run.extend([b, a]);
+            } else {
+                run.extend([a, b]);
+            }
+            next.push(run);
+        }
+        done.extend(runs.into_iter().flatten());
+        open = next;
+    }
+    done.extend(open);
+    done
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(w: f64, h: f64) -> Polygon {
+        crate::geom::poly::rect_mm(0.0, 0.0, w, h)
+    }
+
+    #[test]
+    fn a_rectangle_of_lines_is_one_zigzag() {
+        // 10 × 4 mm, lines along x 0.4 mm apart: the scanlines at y =
+        // 0.2, 0.6, … 3.8 (10 of them), each ending π/8 · 0.4 = 0.157 mm
+        // inside the ends, joined end to end into one path that turns at
+        // alternate ends
+        let paths = zigzag_paths(&[rect(10.0, 4.0)], Lines::solid(0.0, 0.4, 0.45));
+        assert_eq!(paths.len(), 1, "{paths:?}");
+        let p = &paths[0];
+        assert_eq!(p.pts.len(), 20);
+        let inset = 0.4 * LINE_END_INSET;
+        for (k, q) in p.pts.iter().enumerate() {
+            let row = k / 2;
+            assert!((q.y - (0.2 + 0.4 * row as f64)).abs() < 1e-3, "{q}");
+            // rows run right, left, right…: a row's first point is at
+            // the end the row before finished at
+            let right = (row % 2 == 0) == (k % 2 == 1);
+            let x = if right { 10.0 - inset } else { inset };
+            assert!((q.x - x).abs() < 2e-3, "{k}: {q}");
+        }
+        // each line 10 − 2 × 0.157 mm, each join 0.4 mm
+        let want = 10.0 * (10.0 - 2.0 * inset) + 9.0 * 0.4;
+        assert!((p.length() - want).abs() < 0.02, "{}", p.length());
+    }
+
+    #[test]
+    fn lines_are_joined_only_within_reach_and_where_the_join_fits() {
+        // three scanlines 0.4 mm apart, one 10 mm segment each
+        let rows = || -> Vec<Vec<(DVec2, DVec2)>> {
+            (0..3)
+                .map(|k| {
+                    let y = 0.4 * k as f64;
+                    vec![(DVec2::new(0.0, y), DVec2::new(10.0, y))]
+                })
+                .collect()
+        };
+        let all = zigzag(rows(), 1.2, |_, _| true);
+        assert_eq!(all.len(), 1);
+        assert_eq!(
+            all[0],
+            [
+                DVec2::new(0.0, 0.0),
+                DVec2::new(10.0, 0.0),
+                DVec2::new(10.0, 0.4),
+                DVec2::new(0.0, 0.4),
+                DVec2::new(0.0, 0.8),
+                DVec2::new(10.0, 0.8),
+            ]
+        );
+        // a join that leaves the part (here: any that reaches y = 0.8) is
+        // not made
+        let cut = zigzag(rows(), 1.2, |a, b| a.y.max(b.y) < 0.7);
+        assert_eq!(cut.len(), 2, "{cut:?}");
+        // nor one longer than the reach
+        assert_eq!(zigzag(rows(), 0.3, |_, _| true).len(), 3);
+        // an empty scanline parts the runs either side of it
+        let mut gap = rows();
+        gap[1].clear();
+        assert_eq!(zigzag(gap, 1.2, |_, _| true).len(), 2);
+    }
 }

@@ -163,25 +163,36 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     }
 }
 
-/// A solid skin that fits its part, as the walls do: loops inward to the
-/// middle, and what they leave along its medial axis.
-pub fn solid(region: &[Polygon], height: f64, s: &Settings) -> Vec<Path> {
+/// A solid skin that fits its part, as the walls do: lines at `angle`
+/// degrees, joined into zigzags, where the part holds two beads, and
+/// what they leave along its medial axis. A part smaller than
+/// `solid_below` takes loops inward to the middle instead, as the small
+/// parts inside the walls do.
+pub fn solid(region: &[Polygon], height: f64, angle: f64, s: &Settings) -> Vec<Path> {
     // a part at a time, as the walls are: the tiles share their skin
     per_shape(
         region,
-        |p| part_solid(std::slice::from_ref(p), height, s),
+        |p| part_solid(std::slice::from_ref(p), height, angle, s),
         |paths, d| moved(paths, d),
     )
     .concat()
 }
 
 /// [`solid`] of one part.
-fn part_solid(region: &[Polygon], height: f64, s: &Settings) -> Vec<Path> {
+fn part_solid(region: &[Polygon], height: f64, angle: f64, s: &Settings) -> Vec<Path> {
     let sp = s.width - super::flow::rounding(height);
     let mut paths = Vec::new();
     let mut rest = Vec::new();
-    let left = loops(region, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
-    rest.extend(left);
+    if region.iter().map(Polygon::area_mm2).sum::<f64>() < s.solid_below {
+        let left = loops(region, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
+        rest.extend(left);
+    } else {
+        let wide = clip::offset_each_miter(&clip::offset_each_miter(region, -sp), sp + MARGIN);
+        let room = clip::intersect_each(region, &wide);
+        rest.extend(clip::difference_each(region, &room));
+        let how = super::toolpath::Lines::solid(angle, sp, s.width);
+        paths = super::toolpath::zigzag_paths(&room, how);
+    }
     for p in &mut paths {
         p.role = Role::Solid;
     }
