@@ -103,13 +103,18 @@ pub(super) struct Ordered {
 /// Order paths nearest-neighbour from `start`, choosing each loop's seam
 /// and each line's direction.
 pub(super) fn order(
-    mut paths: Vec<Path>,
+    paths: Vec<Path>,
     start: DVec2,
     seam: Seam,
     last_seam: &mut Option<DVec2>,
 ) -> Vec<Path> {
     let mut out = Vec::with_capacity(paths.len());
     let mut cur = start;
+    // the wall loops edge by edge, then the rest role by role
+    let (walls, mut paths): (Vec<Path>, Vec<Path>) = paths
+        .into_iter()
+        .partition(|p| p.closed && p.role.is_wall());
+    order_walls(walls, &mut cur, seam, last_seam, &mut out);
     // walls before infill, and outer walls of a depth first
     let rank = |r: Role| match r {
         Role::InnerWall => 0,
@@ -141,6 +146,88 @@ pub(super) fn order(
         }
     }
     out
+}
+
+/// Wall loops edge by edge: each inner wall goes with the outer wall
+/// nearest it (by most of a few of its points), and each outer wall's
+/// inner walls print, then it, before the nearest outer wall's group; so
+/// the nozzle goes round a hole's walls once, not once for every depth.
+fn order_walls(
+    walls: Vec<Path>,
+    cur: &mut DVec2,
+    seam: Seam,
+    last_seam: &mut Option<DVec2>,
+    out: &mut Vec<Path>,
+) {
+    /// Grid cell of the outer walls' points, mm, and how many rings of
+    /// cells an inner wall's point looks out for its outer wall.
+    const CELL: f64 = 1.0;
+    const RINGS: i64 = 4;
+    /// Points of an inner wall that vote for its outer wall.
+    const VOTES: usize = 8;
+    let (outers, inners): (Vec<Path>, Vec<Path>) =
+        walls.into_iter().partition(|p| p.role == Role::OuterWall);
+    let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
+    let entries: Vec<((i64, i64), (usize, usize))> = outers
+        .iter()
+        .enumerate()
+        .flat_map(|(k, p)| {
+            p.pts
+                .iter()
+                .enumerate()
+                .map(move |(i, q)| (key(*q), (k, i)))
+        })
+        .collect();
+    let grid = Cells::new(&entries);
+    let mut groups: Vec<Vec<Path>> = vec![Vec::new(); outers.len() + 1];
+    let strays = outers.len();
+    for p in inners {
+        let step = p.pts.len().div_ceil(VOTES).max(1);
+        let mut votes: Vec<usize> = p
+            .pts
+            .iter()
+            .step_by(step)
+            .filter_map(|q| {
+                let (best, _) = nearest(
+                    &grid,
+                    CELL,
+                    *q,
+                    RINGS,
+                    |(k, i): (usize, usize)| Some(outers[k].pts[i].distance_squared(*q)),
+                    |_, _| false,
+                );
+                best.map(|(_, (k, _))| k)
+            })
+            .collect();
+        votes.sort_unstable();
+        // the outer wall most of its points are nearest, the first among
+        // equals
+        let owner = votes
+            .chunk_by(|a, b| a == b)
+            .max_by(|a, b| a.len().cmp(&b.len()).then(b[0].cmp(&a[0])))
+            .map_or(strays, |c| c[0]);
+        groups[owner].push(p);
+    }
+    for (g, o) in groups.iter_mut().zip(outers) {
+        g.push(o);
+    }
+    groups.retain(|g| !g.is_empty());
+    let mut boxes = Boxes::new(
+        groups
+            .iter()
+            .map(|g| crate::geom::poly::BBox::from_points(g.iter().flat_map(|p| p.pts.iter())))
+            .collect(),
+    );
+    while let Some(k) = boxes.take_nearest(*cur) {
+        let mut g = std::mem::take(&mut groups[k]);
+        let outer = (g[g.len() - 1].role == Role::OuterWall)
+            .then(|| g.pop())
+            .flatten();
+        order_loops(g, cur, seam, last_seam, out);
+        if let Some(o) = outer {
+            order_loops(vec![o], cur, seam, last_seam, out);
+        }
+    }
 }
 
 /// Loops nearest-neighbour by their bounds, each started at its seam.
@@ -298,8 +385,9 @@ mod tests {
                 Role::GapFill
             ]
         );
-        // the layer as one island (no region to part it) is three tours of
-        // both squares, which the test above rules out
+        // the layer as one island (no region to part it) goes round each
+        // square's walls, then back for the gap fill: the islands above
+        // rule that out
         let mut seam = None;
         let whole = order_by_object(
             vec![
@@ -307,6 +395,8 @@ mod tests {
                 square_loop(8.0, 0.2, Role::OuterWall),
                 square_loop(0.0, 0.6, Role::InnerWall),
                 square_loop(8.0, 0.6, Role::InnerWall),
+                gap(0.0),
+                gap(8.0),
             ],
             &[],
             &[],
@@ -319,6 +409,71 @@ mod tests {
             .iter()
             .map(|p| usize::from(p.pts[0].x > 6.5))
             .collect();
-        assert_eq!(tours, [0, 1, 1, 0]);
+        assert_eq!(tours, [0, 0, 1, 1, 1, 0]);
+    }
+
+    #[test]
+    fn each_edge_has_its_walls_inside_out_before_the_next_edge() {
+        // one island, a 20 mm square with two square holes, each edge
+        // with an outer wall and two inner walls, handed over depth by
+        // depth
+        let ring = |x: f64, y: f64, s: f64, role: Role| {
+            Path::uniform(
+                role,
+                vec![
+                    DVec2::new(x, y),
+                    DVec2::new(x + s, y),
+                    DVec2::new(x + s, y + s),
+                    DVec2::new(x, y + s),
+                ],
+                0.45,
+                true,
+            )
+        };
+        // a hole's walls lie outside it: the outer wall 0.2 mm out, the
+        // inner ones 0.6 and 1.0 mm out
+        let hole = |x: f64, k: f64, role: Role| ring(x - k, 8.0 - k, 4.0 + 2.0 * k, role);
+        let mut paths = Vec::new();
+        for (k, role) in [
+            (0.2, Role::OuterWall),
+            (0.6, Role::InnerWall),
+            (1.0, Role::InnerWall),
+        ] {
+            paths.push(ring(k, k, 20.0 - 2.0 * k, role));
+            paths.push(hole(3.0, k, role));
+            paths.push(hole(13.0, k, role));
+        }
+        let mut seam = None;
+        let ordered = order(paths, DVec2::new(-1.0, -1.0), Seam::Nearest, &mut seam);
+        // which edge each loop follows (0 the square's, 1 and 2 the
+        // holes'), and its depth
+        let edge: Vec<(usize, Role)> = ordered
+            .iter()
+            .map(|p| {
+                let b = crate::geom::poly::BBox::from_points(p.pts.iter());
+                let e = if b.size().x > 10.0 {
+                    0
+                } else if b.min.x < 8.0 {
+                    1
+                } else {
+                    2
+                };
+                (e, p.role)
+            })
+            .collect();
+        let edges: Vec<usize> = edge.iter().map(|e| e.0).collect();
+        let mut runs = edges.clone();
+        runs.dedup();
+        // each edge once: its three loops together
+        assert_eq!(runs.len(), 3, "{edges:?}");
+        // and inside out: the inner walls, then the outer one
+        for e in edge.chunks(3) {
+            let roles: Vec<Role> = e.iter().map(|x| x.1).collect();
+            assert_eq!(
+                roles,
+                [Role::InnerWall, Role::InnerWall, Role::OuterWall],
+                "{edge:?}"
+            );
+        }
     }
 }
