@@ -59,6 +59,8 @@ struct Machine {
     moves: Vec<(usize, f64, f64, f64, f64, bool)>,
     /// The lines that set E (`G92 E…`).
     resets: Vec<usize>,
+    /// E words are each move's own (after `M83`), not the total.
+    relative_e: bool,
     /// Lines that extrude while moving in XY.
     extrusions: Vec<(usize, f64)>,
     /// (line, M number, S value).
@@ -115,8 +117,9 @@ fn run(src: &str) -> Machine {
                             m.z = v;
                         }
                         let retract = raw.contains("; retract");
+                        // (e is the total so far either way)
                         if let Some(v) = arg(&g.args, 'E') {
-                            m.e = v;
+                            m.e = if m.relative_e { m.e + v } else { v };
                         }
                         if m.e > e0 && (m.x, m.y) != (x0, y0) {
                             m.extrusions.push((i, m.z));
@@ -128,6 +131,9 @@ fn run(src: &str) -> Machine {
                             m.e = v;
                             m.resets.push(i);
                         }
+                    }
+                    Code::Miscellaneous(c) if [82, 83].contains(&c.number.major()) => {
+                        m.relative_e = c.number.major() == 83;
                     }
                     Code::Miscellaneous(c) if [104, 109, 140, 190].contains(&c.number.major()) => {
                         if let Some(s) = arg(&c.args, 'S') {
@@ -272,8 +278,8 @@ fn the_gcode_keeps_to_the_bed_rises_and_pauses_as_the_paper_does() {
             .iter()
             .any(|t| t.1 == 109 && t.2 == mat.first_layer_nozzle_temperature)
     );
-    // absolute E falls only in retractions (and where G92 sets it again,
-    // at every layer)
+    // E (the total so far) falls only in retractions (and where G92 sets
+    // it again, at every layer)
     let mut e = 0.0;
     let mut last = 0;
     for &(i, _, _, _, ee, retract) in &m.moves {
@@ -693,6 +699,8 @@ fn closed_meshes_of_touching_bodies_slice() {
         let _ = o;
         let g = std::fs::read_to_string(&out).unwrap();
         let (mut z, mut e, mut top) = (0.0f64, 0.0f64, 0.0f64);
+        // E words are each move's own after M83
+        let relative = g.lines().any(|l| l.starts_with("M83"));
         for line in g.lines().filter(|l| {
             // (G92 E0 sets E to 0 again at every layer)
             l.starts_with("G1") || l.starts_with("G0") || l.starts_with("G92")
@@ -714,12 +722,13 @@ fn closed_meshes_of_touching_bodies_slice() {
                     "{name}: {line}"
                 );
                 if let Some(ne) = word('E') {
-                    assert!(ne >= e - 1e-9, "{name}: a negative extrusion: {line}");
+                    let de = if relative { ne } else { ne - e };
+                    assert!(de >= -1e-9, "{name}: a negative extrusion: {line}");
                     top = top.max(z);
                 }
             }
             if let Some(ne) = word('E') {
-                e = ne;
+                e = if relative { e + ne } else { ne };
             }
         }
         assert!(top > 9.0, "{name}: the print reached {top} mm");
@@ -1092,4 +1101,79 @@ fn no_travel_goes_nowhere() {
         nowhere.len(),
         nowhere.first()
     );
+}
+
+#[test]
+fn e_is_relative_unless_the_printer_or_the_command_line_says_absolute() {
+    let tmp = tempfile::tempdir().unwrap();
+    // the default: a layer of it takes about a metre of filament
+    let fixture =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/default.toml");
+    let run = |args: &[&str]| {
+        let out = tmp.path().join("e.gcode");
+        tessera()
+            .arg("slice")
+            .arg(&fixture)
+            .args(args)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .success();
+        std::fs::read_to_string(&out).unwrap()
+    };
+    // the words E of the moves that lay plastic
+    let es = |g: &str| -> Vec<f64> {
+        g.lines()
+            .filter(|l| l.starts_with("G1 X") || l.starts_with("G2 ") || l.starts_with("G3 "))
+            .filter_map(|l| {
+                l.split_whitespace()
+                    .find_map(|w| w.strip_prefix('E').map(|v| v.parse::<f64>().unwrap()))
+            })
+            .collect()
+    };
+    let rel = run(&[]);
+    assert!(rel.contains("\nM83 ; relative E\n") && !rel.contains("\nM82"));
+    let e = es(&rel);
+    // each move's own filament: small, and written without the zero
+    // before the point
+    assert!(e.len() > 1000 && e.iter().all(|&v| v > 0.0 && v < 2.0));
+    assert!(
+        rel.lines()
+            .any(|l| l.starts_with("G1 X") && l.contains(" E."))
+    );
+    assert!(!rel.lines().any(|l| l.contains(" E0.")));
+    let abs = run(&["--absolute-e"]);
+    assert!(abs.contains("\nM82 ; absolute E\n") && !abs.contains("\nM83"));
+    // absolute: E climbs, and is set to 0 again (G92 E0) before it
+    // reaches 10 mm (and a path more), many times a layer
+    let e = es(&abs);
+    assert!(e.windows(2).filter(|w| w[1] > w[0]).count() > e.len() / 2);
+    let top = e.iter().cloned().fold(0.0, f64::max);
+    assert!((9.0..40.0).contains(&top), "{top}");
+    let layers = abs.lines().filter(|l| l.starts_with(";LAYER:")).count();
+    assert!(abs.matches("\nG92 E0\n").count() > 10 * layers);
+    // the same plastic either way
+    let total = |g: &str, relative: bool| {
+        let mut sum = 0.0;
+        let mut last = 0.0;
+        for l in g.lines() {
+            if l.starts_with("G92 E0") {
+                last = 0.0;
+            }
+            if !(l.starts_with("G1 ") || l.starts_with("G2 ") || l.starts_with("G3 ")) {
+                continue;
+            }
+            if let Some(v) = l
+                .split_whitespace()
+                .find_map(|w| w.strip_prefix('E').map(|v| v.parse::<f64>().unwrap()))
+            {
+                let de = if relative { v } else { v - last };
+                last = v;
+                sum += de;
+            }
+        }
+        sum
+    };
+    let (a, b) = (total(&rel, true), total(&abs, false));
+    assert!((a - b).abs() < 1e-3 * a, "{a} against {b}");
 }

@@ -287,9 +287,12 @@ pub struct SliceOpts {
     /// Seam placement: aligned, nearest or rear.
     #[arg(long, value_enum)]
     pub seam: Option<SeamArg>,
-    /// Relative E (M83) instead of absolute (M82).
-    #[arg(long)]
+    /// Relative E (M83, the printer's `relative_e`, on by default).
+    #[arg(long, overrides_with = "absolute_e")]
     pub relative_e: bool,
+    /// Absolute E (M82), even where the printer's `relative_e` is on.
+    #[arg(long, overrides_with = "relative_e")]
+    pub absolute_e: bool,
     /// Write runs of moves on a circle as G2/G3 arcs (the printer's
     /// `arcs`; Klipper needs a gcode_arcs section, Marlin ARC_SUPPORT).
     #[arg(long, overrides_with = "no_arcs")]

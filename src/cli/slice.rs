@@ -52,7 +52,11 @@ impl SliceOpts {
                 WallsArg::Variable => slice::Walls::Variable,
                 WallsArg::Classic => slice::Walls::Classic,
             }),
-            relative_e: self.relative_e,
+            relative_e: match (self.relative_e, self.absolute_e) {
+                (true, _) => Some(true),
+                (_, true) => Some(false),
+                _ => None,
+            },
             arcs: match (self.arcs, self.no_arcs) {
                 (true, _) => Some(true),
                 (_, true) => Some(false),

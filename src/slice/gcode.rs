@@ -37,6 +37,9 @@ const Z_SPEED: f64 = 10.0;
 const END_LIFT: f64 = 10.0;
 /// Filament primed after a pause, mm (beyond undoing the retraction).
 const PRIME: f64 = 3.0;
+/// An absolute E is set to 0 again before a path once it is this far
+/// (mm of filament), so that it keeps few digits.
+const E_RESET: f64 = 10.0;
 
 /// What was made, with the numbers for the header and the terminal.
 #[derive(Clone, Debug)]
@@ -100,14 +103,20 @@ impl State {
 }
 
 /// Append `v` to `places` decimals as [`push_fixed`] does, without the
-/// zeros that end its decimals (and without a point that would end it):
-/// `12.5`, not `12.500`. A G-code file is mostly these numbers.
+/// zeros that end its decimals (and without a point that would end it)
+/// or the zero before the point: `12.5`, not `12.500`, and `.02`, not
+/// `0.02` (as PrusaSlicer writes them; every firmware reads both). A
+/// G-code file is mostly these numbers.
 fn push_num(out: &mut String, v: f64, places: usize) {
     let from = out.len();
     push_fixed(out, v, places);
     if places > 0 && out[from..].contains('.') {
         let kept = out.trim_end_matches('0').trim_end_matches('.').len();
         out.truncate(kept);
+    }
+    let digits = from + usize::from(out[from..].starts_with('-'));
+    if out[digits..].starts_with("0.") {
+        out.remove(digits);
     }
 }
 
@@ -645,6 +654,13 @@ impl Writer<'_> {
             }
             let speed = step.speed;
             let start = path.pts[0] + offset;
+            // and again before it reaches ten millimetres, as PrusaSlicer
+            // sets it again at every retraction: a layer of a garment
+            // panel takes metres of filament
+            if !self.s.relative_e && self.e >= E_RESET {
+                self.line("G92 E0");
+                self.e = 0.0;
+            }
             self.travel(start, z, &step.travel, offset);
             self.z_to(z);
             self.unretract();
@@ -873,7 +889,7 @@ mod tests {
     use super::{push_fixed, push_num};
 
     #[test]
-    fn numbers_are_written_without_the_zeros_that_end_them() {
+    fn numbers_are_written_without_the_zeros_that_end_or_lead_them() {
         for (v, want) in [
             (12.5, "12.5"),
             (12.0, "12"),
@@ -881,7 +897,10 @@ mod tests {
             (-0.0001, "0"),
             (-2.25, "-2.25"),
             (100.0, "100"),
-            (0.02345, "0.023"),
+            (0.02345, ".023"),
+            (-0.5, "-.5"),
+            (0.9996, "1"),
+            (10.02, "10.02"),
         ] {
             let mut s = String::from("X");
             push_num(&mut s, v, 3);

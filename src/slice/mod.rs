@@ -118,7 +118,8 @@ pub struct Settings {
     /// print (the printer's `path_deviation`, `width_deviation`,
     /// `min_gap_fill_length` and `min_gap_fill_volume`).
     pub resolution: simplify::Resolution,
-    /// M83 relative E instead of M82 absolute.
+    /// M83 relative E instead of M82 absolute (the printer's
+    /// `relative_e`).
     pub relative_e: bool,
     /// The most moves a second a path asks of the firmware's planner (the
     /// printer's `max_moves_per_second`): a path of short moves prints
@@ -168,7 +169,7 @@ impl Default for Settings {
             solid_below: 70.0,
             max_detour: crate::profile::resolution::MAX_DETOUR,
             resolution: simplify::Resolution::default(),
-            relative_e: false,
+            relative_e: true,
             arcs: false,
             max_moves_per_second: crate::profile::resolution::MAX_MOVES_PER_SECOND,
             adhesion_height: 1.0,
@@ -247,6 +248,7 @@ impl Settings {
             max_width: round_um(printer.nozzle_diameter * 1.5),
             max_detour: printer.max_detour,
             arcs: printer.arcs,
+            relative_e: printer.relative_e,
             max_moves_per_second: printer.max_moves_per_second,
             resolution: simplify::Resolution {
                 deviation: printer.path_deviation,

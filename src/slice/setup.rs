@@ -25,7 +25,8 @@ pub struct Overrides {
     pub perimeters: Option<u32>,
     pub seam: Option<Seam>,
     pub walls: Option<Walls>,
-    pub relative_e: bool,
+    /// Relative E on or off, over the printer's `relative_e`.
+    pub relative_e: Option<bool>,
     /// Arcs on or off, over the printer's `arcs`.
     pub arcs: Option<bool>,
 }
@@ -99,7 +100,9 @@ pub fn setup<'a>(
     if let Some(v) = o.perimeters {
         st.perimeters = check("perimeters", v as f64, 0.0, 20.0)? as u32;
     }
-    st.relative_e = o.relative_e;
+    if let Some(r) = o.relative_e {
+        st.relative_e = r;
+    }
     if let Some(a) = o.arcs {
         st.arcs = a;
     }
