@@ -65,12 +65,15 @@ const OPEN_MARGIN: f64 = 0.005;
 /// Its paths are simplified and its specks dropped
 /// ([`super::simplify::tidy`]), once for every layer that shares it.
 pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
-    let mut sh = match s.walls {
-        Walls::Classic => classic_shell(region, height, s),
+    match s.walls {
+        Walls::Classic => {
+            let mut sh = classic_shell(region, height, s);
+            sh.specks = super::simplify::tidy(&mut sh.paths, height, &s.resolution);
+            sh
+        }
+        // (a part at a time, once for each shape)
         Walls::Variable => super::walls::shell(region, height, s),
-    };
-    sh.specks = super::simplify::tidy(&mut sh.paths, height, &s.resolution);
-    sh
+    }
 }
 
 /// Fixed-width walls: inward offsets one spacing apart, and 45° gap fill

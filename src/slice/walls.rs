@@ -45,7 +45,8 @@ const MARGIN: f64 = 0.005;
 
 /// The [`Shell`] of `region` with variable-width walls, for layers
 /// `height` mm high; its `left_out` is the area (mm²) too thin for the
-/// narrowest bead.
+/// narrowest bead. Its paths are simplified and its specks dropped
+/// ([`super::simplify::tidy`]).
 pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     // the parts of a layer are apart, and every step stays inside its
     // part: one part at a time, in parallel, joined in order; the tiles
@@ -65,6 +66,7 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         out.paths.extend(p.paths);
         out.infill.extend(p.infill);
         out.left_out += p.left_out;
+        out.specks.add(p.specks);
     }
     out
 }
@@ -155,11 +157,13 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     // it; lines meet the walls at an angle, where a shorter line leaves a
     // wedge of void)
     let infill = big;
+    // simplified here, once for each shape, not for each of its copies
+    let specks = super::simplify::tidy(&mut paths, height, &s.resolution);
     Shell {
         paths,
         infill,
         left_out,
-        specks: Default::default(),
+        specks,
     }
 }
 
