@@ -9,7 +9,10 @@ the most moves asked for in any 1 s of print (each move timed as its length
 over its F, no acceleration), z hops, travels and travel length, and the
 G2/G3 arcs. A z hop is a rise of Z off the print that comes back down to the
 same height before the next extrusion; a travel is a run of moves in XY that
-push no filament.
+push no filament, from one extrusion to the next (so not the printer's start
+and end templates' moves to the print and away from it). The travel that runs through a pause for the user (M0, M1,
+M25, M226, M600, M601 or PAUSE: the trip to the park position and back) is
+also given on its own ("to the pause"), since only tessera pauses.
 """
 import math
 import re
@@ -28,6 +31,9 @@ def stats(path):
     moves = extrusions = short = brief = arcs = 0
     hops = travels = 0
     travel_len = 0.0
+    pause_len = 0.0
+    run_len = 0.0
+    run_paused = False
     print_z = None
     hopped = False
     in_travel = False
@@ -40,10 +46,15 @@ def stats(path):
         code = raw.split(";", 1)[0].strip()
         if not code:
             continue
+        if code.upper().split()[0] == "PAUSE":
+            run_paused = True
+            continue
         words = WORD.findall(code)
         if not words:
             continue
         cmd = words[0][0].upper() + str(int(float(words[0][1])))
+        if cmd in ("M0", "M1", "M25", "M226", "M600", "M601"):
+            run_paused = True
         args = {}
         for k, v in words[1:]:
             args[k.upper()] = float(v)
@@ -107,14 +118,22 @@ def stats(path):
             if hopped and print_z is not None and abs(nz - print_z) < 1e-6:
                 hops += 1
             hopped = False
+            # a travel counts once it reaches the next extrusion, and
+            # only after the first: not the printer's start and end
+            # templates (the moves to the print and to the park after it)
+            if in_travel and print_z is not None:
+                travels += 1
+                travel_len += run_len
+                if run_paused:
+                    pause_len += run_len
             print_z = nz
             in_travel = False
+            run_len = 0.0
+            run_paused = False
         else:
             if d > 0:
-                if not in_travel:
-                    travels += 1
                 in_travel = True
-                travel_len += d
+                run_len += d
             if print_z is not None and nz > print_z + 1e-6:
                 hopped = True
         x, y, z = nx, ny, nz
@@ -128,6 +147,7 @@ def stats(path):
         "hops": hops,
         "travels": travels,
         "travel_m": travel_len / 1000.0,
+        "pause_m": pause_len / 1000.0,
         "arcs": arcs,
     }
 
@@ -140,7 +160,7 @@ def main():
         print(
             f"| {name} | {label} | {s['bytes'] / 1e6:.2f} MB | {s['lines']:,} | {s['moves']:,} "
             f"| {s['short']:.1f} % | {s['brief']:,} | {s['peak']:,} | {s['hops']:,} "
-            f"| {s['travels']:,} | {s['travel_m']:.1f} m | {s['arcs']:,} |"
+            f"| {s['travels']:,} | {s['travel_m']:.2f} m | {s['pause_m']:.2f} m | {s['arcs']:,} |"
         )
 
 

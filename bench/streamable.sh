@@ -29,8 +29,8 @@ if command -v openscad >/dev/null && { [ -z "${STREAMABLE_MESHES:-}" ] || grep -
 fi
 . bench/cura-definitions.sh
 
-echo "| mesh | slicer | bytes | lines | moves | extrusions < 0.1 mm | moves < 2 ms | peak moves in 1 s | hops | travels | travel | arcs |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| mesh | slicer | bytes | lines | moves | extrusions < 0.1 mm | moves < 2 ms | peak moves in 1 s | hops | travels | travel | of it, to the pause | arcs |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for stl in "$work"/*.stl; do
   name=$(basename "$stl" .stl)
   if [ -n "${STREAMABLE_MESHES:-}" ] && ! grep -qw "$name" <<<"$STREAMABLE_MESHES"; then
@@ -41,7 +41,7 @@ for stl in "$work"/*.stl; do
   # tessera with the fidelity bench's settings (no fabric, so that the
   # peers print the same part), arcs off and on
   if ! "$tessera" slice "$stl" --adhesion-height 0.2 --fabric-thickness 0 -o "$g/tessera.gcode" >"$g/log" 2>&1; then
-    echo "| $name | tessera refused it: $(head -1 "$g/log" | cut -c1-160) | | | | | | | | | | |"
+    echo "| $name | tessera refused it: $(head -1 "$g/log" | cut -c1-160) | | | | | | | | | | | |"
     rm -rf "$g"
     continue
   fi
@@ -55,9 +55,12 @@ for stl in "$work"/*.stl; do
     done
   fi
   if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
+    # (CuraEngine alone takes each setting's default_value, not the formula
+    # Cura's front end works out: top_layers 8 and bottom_layers 6, where
+    # Cura itself gives ceil(0.8 mm / 0.2 mm) = 4 of each)
     CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 \
       -s machine_width=220 -s machine_depth=220 -s machine_height=200 -s machine_center_is_zero=false \
-      -s adhesion_type=none -e0 -s material_diameter=1.75 -l "$stl" -o "$g/curaengine.gcode" >/dev/null 2>&1 && peers+=("$g/curaengine.gcode")
+      -s adhesion_type=none -s top_layers=4 -s bottom_layers=4 -e0 -s material_diameter=1.75 -l "$stl" -o "$g/curaengine.gcode" >/dev/null 2>&1 && peers+=("$g/curaengine.gcode")
   fi
   $stats "$name" "$g/tessera.gcode" "$g/tessera-arcs.gcode" "${peers[@]}"
 done
@@ -67,8 +70,8 @@ command -v prusa-slicer >/dev/null || echo "PrusaSlicer: not installed (apt-get 
 echo
 echo "tessera (arcs off) against the targets: file no larger than PrusaSlicer classic's, at most 2 % of"
 echo "extrusions under 0.1 mm, at most 150 moves in any 1 s, hops at most a tenth of the travels,"
-echo "travel at most PrusaSlicer classic's x 1.05 (on a small part, tessera's travel is mostly the"
-echo "trip to the park position for the pause and back); and arcs on, on the default, at least 25 %"
+echo "travel, without the trip to the park position for the pause and back (the peers do not"
+echo "pause), at most PrusaSlicer classic's x 1.05; and arcs on, on the default, at least 25 %"
 echo "fewer lines than off:"
 for d in "$work"/*/; do
   name=$(basename "$d")
@@ -87,7 +90,7 @@ checks = [
     ("short", t["short"] <= 2.0, f"{t['short']:.1f} %"),
     ("peak", t["peak"] <= 150, f"{t['peak']}"),
     ("hops", t["hops"] <= t["travels"] / 10, f"{t['hops']} of {t['travels']}"),
-    ("travel", p is None or t["travel_m"] <= p["travel_m"] * 1.05, f"{t['travel_m']:.1f} m" + (f" vs {p['travel_m']:.1f}" if p else "")),
+    ("travel", p is None or t["travel_m"] - t["pause_m"] <= p["travel_m"] * 1.05, f"{t['travel_m'] - t['pause_m']:.2f} m" + (f" vs {p['travel_m']:.2f}" if p else "")),
 ]
 cut = 100.0 * (1 - a["lines"] / max(t["lines"], 1))
 if name == "default":
