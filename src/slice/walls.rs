@@ -36,6 +36,14 @@ use crate::geom::medial::{Branch, medial_axis};
 use crate::geom::poly::{BBox, Polygon, same_within};
 use crate::units::IPoint;
 
+/// A skin part thinner than this many bead footprints on average (twice
+/// its area over its outline) takes loops, not lines: on a ring with a
+/// 3 mm wall (a skin band 3.4 footprints wide between the walls) lines
+/// leave 1.7 % over-fill and 3.3 % voids, loops 0.5 % and 0.6 %; any
+/// bound from 4 to 8 gives the same there and on the default pattern,
+/// whose skins are broader.
+const BAND_FOOTPRINTS: f64 = 5.0;
+
 /// Sampling step of the medial axis, mm.
 const AXIS_STEP: f64 = 0.05;
 /// Regions grown back by this much more than they were shrunk, so that
@@ -170,8 +178,8 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
 /// A solid skin that fits its part, as the walls do: lines at `angle`
 /// degrees, joined into zigzags, where the part holds two beads, and
 /// what they leave along its medial axis. A part smaller than
-/// `solid_below` takes loops inward to the middle instead, as the small
-/// parts inside the walls do.
+/// `solid_below`, or a band thinner than [`BAND_FOOTPRINTS`], takes loops
+/// inward to the middle instead, as the small parts inside the walls do.
 pub fn solid(region: &[Polygon], height: f64, angle: f64, s: &Settings) -> Vec<Path> {
     // a part at a time, as the walls are: the tiles share their skin
     per_shape(
@@ -187,7 +195,13 @@ fn part_solid(region: &[Polygon], height: f64, angle: f64, s: &Settings) -> Vec<
     let sp = s.width - super::flow::rounding(height);
     let mut paths = Vec::new();
     let mut rest = Vec::new();
-    if region.iter().map(Polygon::area_mm2).sum::<f64>() < s.solid_below {
+    // a band (a ring's skin between its walls) is a few loops along it,
+    // where lines across it would be short, each with two ends
+    let (area, outline) = region.iter().fold((0.0, 0.0), |(a, o), p| {
+        (a + p.area_mm2(), o + p.perimeter_mm())
+    });
+    let band = outline > 0.0 && 2.0 * area / outline < BAND_FOOTPRINTS * sp;
+    if area < s.solid_below || band {
         let left = loops(region, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
         rest.extend(left);
     } else {
