@@ -55,12 +55,13 @@ for stl in "$work"/*.stl; do
     done
   fi
   if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
-    # (CuraEngine alone takes each setting's default_value, not the formula
-    # Cura's front end works out: top_layers 8 and bottom_layers 6, where
-    # Cura itself gives ceil(0.8 mm / 0.2 mm) = 4 of each)
+    # (run alone, it fills every layer of the default pattern solid: all its
+    # moves there are skin, with or without -s top_layers=4 -s
+    # bottom_layers=4 before or after -e0 or -l; so its voids there are
+    # not those of the others' two sparse layers)
     CuraEngine slice -j "$def/fdmprinter.def.json" -s layer_height=0.2 -s layer_height_0=0.2 \
       -s machine_width=220 -s machine_depth=220 -s machine_height=200 -s machine_center_is_zero=false \
-      -s adhesion_type=none -s top_layers=4 -s bottom_layers=4 -e0 -s material_diameter=1.75 -l "$stl" -o "$g/curaengine.gcode" >/dev/null 2>&1 && peers+=("$g/curaengine.gcode")
+      -s adhesion_type=none -e0 -s material_diameter=1.75 -l "$stl" -o "$g/curaengine.gcode" >/dev/null 2>&1 && peers+=("$g/curaengine.gcode")
   fi
   $stats "$name" "$g/tessera.gcode" "$g/tessera-arcs.gcode" "${peers[@]}"
 done
