@@ -235,17 +235,18 @@ fn default_max_detour() -> f64 {
 
 /// The defaults of the printer keys for the G-code's resolution and
 /// travels. With them the fill bench (`bench/fidelity.sh`) stays ahead
-/// of PrusaSlicer's and CuraEngine's on every mesh it measures, the
-/// swirl's G-code is no larger than PrusaSlicer's, and no second of the
-/// 4 × 4 swirl asks a planner for more than about 110 moves.
+/// of PrusaSlicer's, classic and Arachne, on every mesh it measures (and
+/// of CuraEngine's but on the 1.6 mm band and the default pattern), and
+/// no second of the 4 × 4 swirl asks a planner for more than about 125
+/// moves. Looser ones (CuraEngine's 0.025 mm and 0.05 mm²) would make the
+/// swirl's G-code 7 % smaller, but fill the band and the 3 mm ring worse
+/// than `tests/fidelity.rs` allows.
 pub mod resolution {
-    /// mm: CuraEngine's `meshfix_maximum_deviation` (PrusaSlicer's
-    /// `gcode_resolution` is half of it).
+    /// mm: PrusaSlicer's `gcode_resolution`.
     pub const PATH_DEVIATION: f64 = 0.0125;
-    /// mm: a bead's width changes in steps of up to 0.1 mm.
+    /// mm: a bead's width changes in steps of up to 0.06 mm.
     pub const WIDTH_DEVIATION: f64 = 0.03;
-    /// mm²: CuraEngine's `meshfix_maximum_extrusion_area_deviation`; a
-    /// 0.5 mm step of a taper may be 0.1 mm off in width.
+    /// mm²: a 0.1 mm step of a taper may be 0.1 mm off in width.
     pub const AREA_DEVIATION: f64 = 0.01;
     /// mm.
     pub const MIN_MOVE: f64 = 0.1;
