@@ -262,6 +262,7 @@ pub fn convex_hull(mut pts: Vec<DVec2>) -> Vec<DVec2> {
 }
 
 /// The distance from `p` to the segment `a`–`b`.
+#[inline]
 pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let d = b - a;
     let l2 = d.length_squared();

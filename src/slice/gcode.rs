@@ -190,6 +190,16 @@ impl<'a> Writer<'a> {
         }
     }
 
+    /// An absolute E set to 0 again (`G92 E0`) where it is `from` mm or
+    /// more (`f64::NEG_INFINITY`: whatever it is); a relative E needs
+    /// none.
+    fn zero_e(&mut self, from: f64) {
+        if !self.s.relative_e && self.e >= from {
+            self.line("G92 E0");
+            self.e = 0.0;
+        }
+    }
+
     fn line(&mut self, s: &str) {
         if !self.dry {
             self.out.push_str(s);
@@ -599,10 +609,7 @@ impl Writer<'_> {
         }
         // an absolute E starts again from 0 on every layer, so that its
         // numbers stay short
-        if !self.s.relative_e {
-            self.line("G92 E0");
-            self.e = 0.0;
-        }
+        self.zero_e(f64::NEG_INFINITY);
         if i == 1 {
             if m.nozzle_temperature != m.first_layer_nozzle_temperature {
                 self.line(&format!("M104 S{}", m.nozzle_temperature));
@@ -657,10 +664,7 @@ impl Writer<'_> {
             // and again before it reaches ten millimetres, as PrusaSlicer
             // sets it again at every retraction: a layer of a garment
             // panel takes metres of filament
-            if !self.s.relative_e && self.e >= E_RESET {
-                self.line("G92 E0");
-                self.e = 0.0;
-            }
+            self.zero_e(E_RESET);
             self.travel(start, z, &step.travel, offset);
             self.z_to(z);
             self.unretract();

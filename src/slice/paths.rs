@@ -4,7 +4,7 @@ use glam::DVec2;
 use rayon::prelude::*;
 
 use super::toolpath::Specks;
-use super::toolpath::{Lines, Path, Role, Shell, lines, zigzag_paths};
+use super::toolpath::{Path, Role, Shell, lines, zigzag_paths};
 use super::{Infill, Layer, Settings, Walls};
 use crate::geom::clip;
 use crate::geom::poly::Polygon;
@@ -188,7 +188,7 @@ pub fn fill(layers: &[Layer], i: usize, shell: &Shell, s: &Settings) -> Vec<Path
     };
     let turn = if i.is_multiple_of(2) { 45.0 } else { -45.0 };
     match s.walls {
-        Walls::Classic => out.extend(zigzag_paths(&solid, Lines::solid(turn, sp, s.width))),
+        Walls::Classic => out.extend(zigzag_paths(&solid, turn, sp, s.width)),
         // skins follow the part too: lines where two beads fit, the rest
         // along its axis
         Walls::Variable => out.extend(super::walls::solid(&solid, layers[i].height, turn, s)),

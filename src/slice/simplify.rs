@@ -16,6 +16,7 @@ use serde::Serialize;
 
 use super::flow::Flow;
 use super::toolpath::{Path, Role, Specks};
+use crate::geom::outline::segment_distance;
 
 /// How far a path may be simplified, and which gap-fill strands are
 /// specks; all mm (the volume mm³).
@@ -116,7 +117,7 @@ fn kept(pts: &[DVec2], widths: &[f64], r: &Resolution) -> Vec<usize> {
             if !within && area_off(pts, widths, a, c, mean) > r.area {
                 break;
             }
-            if (a + 1..c).any(|k| off_segment(pts[k], pts[a], pts[c]) > r.deviation) {
+            if (a + 1..c).any(|k| segment_distance(pts[k], pts[a], pts[c]) > r.deviation) {
                 break;
             }
             (lo, hi) = (l2, h2);
@@ -154,7 +155,7 @@ fn merge_short(pts: &mut Vec<DVec2>, widths: &mut Vec<f64>, closed: bool, r: &Re
             } else {
                 (pts[k - 1], pts[k + 1])
             };
-            if off_segment(pts[drop], a, b) <= r.min_move * 0.5 {
+            if segment_distance(pts[drop], a, b) <= r.min_move * 0.5 {
                 widths[end] = widths[drop];
                 pts.remove(drop);
                 widths.remove(drop);
@@ -180,18 +181,6 @@ fn area_off(pts: &[DVec2], widths: &[f64], a: usize, c: usize, w: f64) -> f64 {
     (a + 1..=c)
         .map(|k| pts[k - 1].distance(pts[k]) * ((widths[k - 1] + widths[k]) * 0.5 - w).abs())
         .sum()
-}
-
-/// The distance of `p` from the segment a–b.
-fn off_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let d = b - a;
-    let l2 = d.length_squared();
-    let t = if l2 > 0.0 {
-        ((p - a).dot(d) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + d * t)
 }
 
 /// Whether a gap-fill strand is a speck: shorter than `r.min_strand`, or
@@ -390,7 +379,7 @@ mod tests {
                 let near = p
                     .pts
                     .windows(2)
-                    .map(|w| off_segment(*q, w[0], w[1]))
+                    .map(|w| segment_distance(*q, w[0], w[1]))
                     .fold(f64::MAX, f64::min);
                 assert!(near <= within + 1e-12);
             }

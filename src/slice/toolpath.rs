@@ -181,50 +181,13 @@ pub fn scanlines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<Vec<(DVec2
 /// measure, half a footprint in under-fills and a quarter over-fills).
 pub const LINE_END_INSET: f64 = std::f64::consts::PI / 8.0;
 
-/// How a part is filled by lines ([`zigzag_paths`]).
-#[derive(Clone, Copy, Debug)]
-pub struct Lines {
-    /// Degrees.
-    pub angle: f64,
-    /// Between the lines, mm.
-    pub spacing: f64,
-    /// How far inside the part the lines end, mm.
-    pub inset: f64,
-    pub role: Role,
-    /// The beads' extrusion width, and the footprint they cover, mm.
-    pub width: f64,
-    pub footprint: f64,
-}
-
-impl Lines {
-    /// A solid skin's lines: a footprint apart, ending
-    /// [`LINE_END_INSET`] of one inside the part.
-    pub fn solid(angle: f64, footprint: f64, width: f64) -> Lines {
-        Lines {
-            angle,
-            spacing: footprint,
-            inset: footprint * LINE_END_INSET,
-            role: Role::Solid,
-            width,
-            footprint,
-        }
-    }
-}
-
-/// Each part of `region` filled by [`scanlines`] as `how` says, joined
-/// into zigzags ([`zigzag`]). A join runs along the part's edge, so it
-/// may be no longer than three spacings and must stay within a quarter
-/// of a bead's footprint of the part (tested every half footprint along
-/// it).
-pub fn zigzag_paths(region: &[Polygon], how: Lines) -> Vec<Path> {
-    let Lines {
-        angle,
-        spacing,
-        inset,
-        role,
-        width,
-        footprint,
-    } = how;
+/// A solid skin's lines in each part of `region`: [`scanlines`] at
+/// `angle`, a bead's `footprint` apart, ending [`LINE_END_INSET`] of one
+/// inside the part, joined into zigzags ([`zigzag`]), as beads `width`
+/// wide. A join runs along the part's edge, so it may be no longer than
+/// three footprints and must stay within a quarter of one of the part
+/// (tested every half footprint along it).
+pub fn zigzag_paths(region: &[Polygon], angle: f64, footprint: f64, width: f64) -> Vec<Path> {
     let mut out = Vec::new();
     for part in region {
         let part = std::slice::from_ref(part);
@@ -236,14 +199,10 @@ pub fn zigzag_paths(region: &[Polygon], how: Lines) -> Vec<Path> {
                 near.iter().any(|p| p.contains(q))
             })
         };
-        let inside = if inset > 0.0 {
-            clip::offset_each_miter(part, -inset)
-        } else {
-            part.to_vec()
-        };
-        let rows = scanlines(&inside, angle, spacing);
-        for pts in zigzag(rows, 3.0 * spacing, fits) {
-            out.push(Path::uniform(role, pts, width, false));
+        let inside = clip::offset_each_miter(part, -footprint * LINE_END_INSET);
+        let rows = scanlines(&inside, angle, footprint);
+        for pts in zigzag(rows, 3.0 * footprint, fits) {
+            out.push(Path::uniform(Role::Solid, pts, width, false));
         }
     }
     out
@@ -334,7 +293,7 @@ mod tests {
         // 0.2, 0.6, … 3.8 (10 of them), each ending π/8 · 0.4 = 0.157 mm
         // inside the ends, joined end to end into one path that turns at
         // alternate ends
-        let paths = zigzag_paths(&[rect(10.0, 4.0)], Lines::solid(0.0, 0.4, 0.45));
+        let paths = zigzag_paths(&[rect(10.0, 4.0)], 0.0, 0.4, 0.45);
         assert_eq!(paths.len(), 1, "{paths:?}");
         let p = &paths[0];
         assert_eq!(p.pts.len(), 20);

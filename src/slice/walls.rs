@@ -151,9 +151,7 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         &mut rest,
     );
     // the infill: what is left inside, where it holds two beads
-    let wide = clip::offset_each_miter(&clip::offset_each_miter(&inner, -sp), sp + MARGIN);
-    let room = clip::intersect_each(&inner, &wide);
-    rest.extend(clip::difference_each(&inner, &room));
+    let room = two_beads(&inner, sp, &mut rest);
     // small parts of it (as where strokes cross) are filled solid by more
     // loops, like PrusaSlicer's solid infill below an area
     let (small, big): (Vec<Polygon>, Vec<Polygon>) =
@@ -178,7 +176,7 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
 /// A solid skin that fits its part, as the walls do: lines at `angle`
 /// degrees, joined into zigzags, where the part holds two beads, and
 /// what they leave along its medial axis. A part smaller than
-/// `solid_below`, or a band thinner than [`BAND_FOOTPRINTS`], takes loops
+/// `solid_below`, or a band thinner than five footprints, takes loops
 /// inward to the middle instead, as the small parts inside the walls do.
 pub fn solid(region: &[Polygon], height: f64, angle: f64, s: &Settings) -> Vec<Path> {
     // a part at a time, as the walls are: the tiles share their skin
@@ -205,17 +203,23 @@ fn part_solid(region: &[Polygon], height: f64, angle: f64, s: &Settings) -> Vec<
         let left = loops(region, sp, u32::MAX, false, s.width, &mut paths, &mut rest);
         rest.extend(left);
     } else {
-        let wide = clip::offset_each_miter(&clip::offset_each_miter(region, -sp), sp + MARGIN);
-        let room = clip::intersect_each(region, &wide);
-        rest.extend(clip::difference_each(region, &room));
-        let how = super::toolpath::Lines::solid(angle, sp, s.width);
-        paths = super::toolpath::zigzag_paths(&room, how);
+        let room = two_beads(region, sp, &mut rest);
+        paths = super::toolpath::zigzag_paths(&room, angle, sp, s.width);
     }
     for p in &mut paths {
         p.role = Role::Solid;
     }
     fill_rest(rest, height, s, Role::Solid, &mut paths);
     paths
+}
+
+/// What of `region` holds two whole beads of footprint `sp` side by
+/// side (an opening by `sp`); the thinner rest goes to `rest`.
+fn two_beads(region: &[Polygon], sp: f64, rest: &mut Vec<Polygon>) -> Vec<Polygon> {
+    let wide = clip::offset_each_miter(&clip::offset_each_miter(region, -sp), sp + MARGIN);
+    let room = clip::intersect_each(region, &wide);
+    rest.extend(clip::difference_each(region, &room));
+    room
 }
 
 /// Beads along the medial axis of every part of `rest`, as `role`, into
@@ -234,10 +238,7 @@ fn fill_rest(
     let parts: Vec<(Vec<Bead>, f64)> = rest
         .par_iter()
         .filter(|p| p.area_mm2() > 1e-4)
-        .map(|part| {
-            let (beads, out) = medial_beads(part, min_w, max_w);
-            (beads, out)
-        })
+        .map(|part| medial_beads(part, min_w, max_w))
         .collect();
     let mut left_out = 0.0;
     for (beads, out) in parts {

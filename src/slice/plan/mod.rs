@@ -347,10 +347,9 @@ fn lay(
         } else if i == 0 {
             m.first_layer_speed
         } else if path.role != Role::Sparse {
-            // gap fill is the thin part of the walls, and skins are solid
-            // (loops to the middle with variable walls): laid as walls
-            // are, slower than sparse infill (PrusaSlicer's solid infill
-            // is slower than its infill too)
+            // gap fill is the thin part of the walls, and skins are solid:
+            // laid as walls are, slower than sparse infill (PrusaSlicer's
+            // solid infill is slower than its infill too)
             m.perimeter_speed
         } else {
             m.infill_speed

@@ -186,7 +186,7 @@ mod tests {
     use crate::slice::toolpath::Role;
 
     fn square(x: f64, y: f64, s: f64) -> Polygon {
-        crate::check::shapes::rect(x, y, s, s)
+        crate::geom::poly::rect_mm(x, y, s, s)
     }
 
     /// A part is a tile's only inside the tile's outline, not anywhere in

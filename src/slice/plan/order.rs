@@ -115,7 +115,7 @@ pub(super) fn order(
         .into_iter()
         .partition(|p| p.closed && p.role.is_wall());
     order_walls(walls, &mut cur, seam, last_seam, &mut out);
-    // walls before infill, and outer walls of a depth first
+    // then gap fill, skin and infill (and any open wall, before them)
     let rank = |r: Role| match r {
         Role::InnerWall => 0,
         Role::OuterWall => 1,
@@ -133,9 +133,7 @@ pub(super) fn order(
         }
     }
     for g in groups {
-        if g[0].closed && g[0].role.is_wall() {
-            order_loops(g, &mut cur, seam, last_seam, &mut out);
-        } else if g[0].closed {
+        if g[0].closed {
             // the seams of loops inside the part (skins, gap fill) are
             // not seen: each starts nearest the nozzle, and leaves the
             // walls' seam rule alone
@@ -306,18 +304,9 @@ pub(super) fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::poly::ring_from_mm;
 
     fn square(x: f64) -> Polygon {
-        Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(x, 0.0),
-                DVec2::new(x + 5.0, 0.0),
-                DVec2::new(x + 5.0, 5.0),
-                DVec2::new(x, 5.0),
-            ]),
-            holes: vec![],
-        }
+        crate::geom::poly::rect_mm(x, 0.0, 5.0, 5.0)
     }
 
     fn square_loop(x: f64, inset: f64, role: Role) -> Path {
@@ -348,17 +337,19 @@ mod tests {
                 false,
             )
         };
-        let paths = vec![
-            square_loop(0.0, 0.2, Role::OuterWall),
-            square_loop(8.0, 0.2, Role::OuterWall),
-            square_loop(0.0, 0.6, Role::InnerWall),
-            square_loop(8.0, 0.6, Role::InnerWall),
-            gap(0.0),
-            gap(8.0),
-        ];
+        let paths = || {
+            vec![
+                square_loop(0.0, 0.2, Role::OuterWall),
+                square_loop(8.0, 0.2, Role::OuterWall),
+                square_loop(0.0, 0.6, Role::InnerWall),
+                square_loop(8.0, 0.6, Role::InnerWall),
+                gap(0.0),
+                gap(8.0),
+            ]
+        };
         let mut seam = None;
         let ordered = order_by_object(
-            paths,
+            paths(),
             &[],
             &region,
             DVec2::new(-1.0, 0.0),
@@ -390,14 +381,7 @@ mod tests {
         // rule that out
         let mut seam = None;
         let whole = order_by_object(
-            vec![
-                square_loop(0.0, 0.2, Role::OuterWall),
-                square_loop(8.0, 0.2, Role::OuterWall),
-                square_loop(0.0, 0.6, Role::InnerWall),
-                square_loop(8.0, 0.6, Role::InnerWall),
-                gap(0.0),
-                gap(8.0),
-            ],
+            paths(),
             &[],
             &[],
             DVec2::new(-1.0, 0.0),

@@ -197,7 +197,7 @@ impl<'a> Outlines<'a> {
             let mut pts = vec![p.at];
             pts.extend(idx.iter().map(|&i| r[i]));
             pts.push(q.at);
-            pts.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>()
+            super::polyline_length(&pts)
         };
         let way = if p.edge == q.edge {
             Vec::new()
@@ -290,15 +290,7 @@ mod tests {
 
     #[test]
     fn a_travel_to_another_island_over_bare_fabric_retracts_but_does_not_hop() {
-        let sq = |x: f64| Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(x, 0.0),
-                DVec2::new(x + 4.0, 0.0),
-                DVec2::new(x + 4.0, 4.0),
-                DVec2::new(x, 4.0),
-            ]),
-            holes: vec![],
-        };
+        let sq = |x: f64| crate::geom::poly::rect_mm(x, 0.0, 4.0, 4.0);
         let region = vec![sq(0.0), sq(10.0), sq(20.0)];
         let o = Outlines::new(&region, 2.0);
         let t = o.travel(
