@@ -420,9 +420,11 @@ fn every_move_extrudes_what_its_bead_needs() {
             } else {
                 E_MM
             };
+            // within 0.05 % of the formula, and the last place of E
+            // (0.0001 mm, each step between totals rounded to it)
             let got = de / d;
             assert!(
-                (got / want - 1.0).abs() < 5e-4,
+                (de - want * d).abs() < 5e-4 * want * d + 1e-4,
                 "layer {layer}: ΔE/L = {got:.7}, want {want:.7} (relative {relative})"
             );
             // speeds: the first layer at 20 mm/s, the one on the fabric at
@@ -449,7 +451,8 @@ fn every_move_extrudes_what_its_bead_needs() {
             let (a, _) = extrusions(&abs.gcode());
             assert_eq!(a.len(), moves.len());
             for (p, q) in a.iter().zip(&moves) {
-                assert!((p.2 - q.2).abs() < 2.1e-5, "{p:?} vs {q:?}");
+                // (each a difference of two totals rounded to 0.0001 mm)
+                assert!((p.2 - q.2).abs() < 1.01e-4, "{p:?} vs {q:?}");
             }
         }
     }

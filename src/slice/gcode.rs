@@ -41,6 +41,18 @@ const PRIME: f64 = 3.0;
 /// (mm of filament), so that it keeps few digits.
 const E_RESET: f64 = 10.0;
 
+/// Decimals of E, mm of filament: a ten-thousandth of a millimetre is
+/// a small part of an extruder's step (a geared extruder's 415 steps/mm
+/// make 0.0024 mm each), and a fifth decimal would cost a byte on almost
+/// every move.
+const E_PLACES: usize = 4;
+
+/// `e` rounded to [`E_PLACES`] decimals.
+fn round_e(e: f64) -> f64 {
+    let k = 10f64.powi(E_PLACES as i32);
+    (e * k).round() / k
+}
+
 /// What was made, with the numbers for the header and the terminal.
 #[derive(Clone, Debug)]
 pub struct Output {
@@ -245,13 +257,23 @@ impl<'a> Writer<'a> {
         }
     }
 
-    /// Append ` E…` for `de` more filament to `out`, counting it.
+    /// Append ` E…` for `de` more filament to `out`, counting it. A
+    /// relative E is the step between the totals before and after, each
+    /// rounded to [`E_PLACES`], so that the rounding never adds up: the
+    /// filament the firmware counts stays within half a last place of
+    /// the total, however many moves there are.
     fn push_e(&mut self, out: &mut String, de: f64) {
+        let before = self.e;
         self.e += de;
         self.bad |= !self.e.is_finite();
         if !self.dry {
             out.push('E');
-            push_num(out, if self.s.relative_e { de } else { self.e }, 5);
+            let v = if self.s.relative_e {
+                round_e(self.e) - round_e(before)
+            } else {
+                self.e
+            };
+            push_num(out, v, E_PLACES);
         }
     }
 
