@@ -17,7 +17,8 @@
 //!    (twice the inscribed radius): one bead where that is within the
 //!    width bounds, two side by side where it is wider. Where it is
 //!    thinner than the minimum, the bead stops; the area left out is
-//!    counted.
+//!    counted. Side by side beads go on past a free end of the axis
+//!    until their round ends reach the part's edge there.
 //! 3. **Junctions.** At a fork of the axis the widest branch goes through;
 //!    the others start where they leave the through bead's footprint, so
 //!    crossings of strokes get one bead's material, not three.
@@ -331,16 +332,19 @@ fn medial_beads(part: &Polygon, min_w: f64, max_w: f64) -> (Vec<Bead>, f64) {
     let trimmed = trim_forks(axis);
     let mut out = Vec::new();
     let mut left_out = 0.0;
-    for b in trimmed {
-        // runs of points wide enough for a bead
+    for (b, free) in trimmed {
+        // runs of points wide enough for a bead; a run that starts or
+        // ends at a free end of the chain keeps that end free
         let mut run: Vec<(DVec2, f64)> = Vec::new();
         let n = b.pts.len();
-        let flush = |run: &mut Vec<(DVec2, f64)>, out: &mut Vec<Bead>, closed: bool| {
-            if run.len() >= 2 {
-                split_wide(std::mem::take(run), max_w, closed, out);
-            }
-            run.clear();
-        };
+        let flush =
+            |run: &mut Vec<(DVec2, f64)>, out: &mut Vec<Bead>, closed: bool, ends: [bool; 2]| {
+                if run.len() >= 2 {
+                    split_wide(std::mem::take(run), max_w, closed, ends, out);
+                }
+                run.clear();
+            };
+        let mut starts_free = free[0];
         for k in 0..n {
             let f = 2.0 * b.r[k];
             if f >= min_w {
@@ -350,11 +354,17 @@ fn medial_beads(part: &Polygon, min_w: f64, max_w: f64) -> (Vec<Bead>, f64) {
                     let d = b.pts[k].distance(b.pts[k + 1]);
                     left_out += d * f;
                 }
-                flush(&mut run, &mut out, false);
+                flush(&mut run, &mut out, false, [starts_free, false]);
+                starts_free = false;
             }
         }
         let whole = run.len() == n;
-        flush(&mut run, &mut out, b.closed && whole);
+        flush(
+            &mut run,
+            &mut out,
+            b.closed && whole,
+            [starts_free, free[1]],
+        );
     }
     (out, left_out)
 }
@@ -376,7 +386,13 @@ const MIN_RUN: usize = 12;
 /// A run of axis points as beads side by side: as many as its width needs
 /// ([`bead_count`]), each an equal share of the width, spaced across the
 /// axis. Where the count changes, the beads of each count end and start.
-fn split_wide(run: Vec<(DVec2, f64)>, max_w: f64, closed: bool, out: &mut Vec<Bead>) {
+fn split_wide(
+    run: Vec<(DVec2, f64)>,
+    max_w: f64,
+    closed: bool,
+    free: [bool; 2],
+    out: &mut Vec<Bead>,
+) {
     let n = run.len();
     let normal = |k: usize| {
         let a = run[if k == 0 && closed {
@@ -419,9 +435,25 @@ fn split_wide(run: Vec<(DVec2, f64)>, max_w: f64, closed: bool, out: &mut Vec<Be
         for lane in 0..c {
             // lane centres across the width: (lane + ½)/c − ½ of it
             let off = (lane as f64 + 0.5) / c as f64 - 0.5;
-            let (pts, feet): (Vec<DVec2>, Vec<f64>) = (k..j)
+            let (mut pts, mut feet): (Vec<DVec2>, Vec<f64>) = (k..j)
                 .map(|i| (run[i].0 + normal(i) * (run[i].1 * off), run[i].1 / c as f64))
                 .unzip();
+            // at a free end the part goes on for the axis's radius: side
+            // by side beads go on until their round ends reach its edge
+            if c > 1 && pts.len() >= 2 {
+                let reach = |i: usize| run[i].1 * 0.5 * (1.0 - 1.0 / c as f64);
+                if k == 0 && free[0] {
+                    let t = (pts[0] - pts[1]).normalize_or_zero();
+                    pts.insert(0, pts[0] + t * reach(0));
+                    feet.insert(0, feet[0]);
+                }
+                if j == n && free[1] {
+                    let m = pts.len();
+                    let t = (pts[m - 1] - pts[m - 2]).normalize_or_zero();
+                    pts.push(pts[m - 1] + t * reach(n - 1));
+                    feet.push(feet[m - 1]);
+                }
+            }
             if pts.len() >= 2 {
                 out.push((pts, feet, closed && uniform));
             }
@@ -435,11 +467,18 @@ fn split_wide(run: Vec<(DVec2, f64)>, max_w: f64, closed: bool, out: &mut Vec<Be
 /// bead through the fork; the others stop short of it, where their round
 /// ends just meet the through bead's footprint (the fork's radius plus
 /// most of their own).
-fn trim_forks(axis: Vec<Branch>) -> Vec<Branch> {
+fn trim_forks(axis: Vec<Branch>) -> Vec<Chain> {
     let (partner, cut) = fork_joins(&axis);
     let trimmed = trim_ends(axis, &cut);
-    chains(&trimmed, &partner)
+    chains(&trimmed, &partner, &cut)
 }
+
+/// A chain of the axis, and whether each of its ends (the first, the
+/// last) is an end of the axis itself, not one stopped short of a
+/// through bead at a fork: the part goes on past it for about its
+/// radius, as at the square end of a band whose spokes into the
+/// corners were pruned.
+type Chain = (Branch, [bool; 2]);
 
 /// A branch end: the branch's index, and whether it is the last point.
 type End = (usize, bool);
@@ -548,7 +587,11 @@ fn trim_ends(axis: Vec<Branch>, cut: &[(f64, f64)]) -> Vec<Option<Branch>> {
 
 /// The joined branches walked into chains: from the ends with no partner
 /// first, then around the loops that are left.
-fn chains(trimmed: &[Option<Branch>], partner: &[[Option<End>; 2]]) -> Vec<Branch> {
+fn chains(
+    trimmed: &[Option<Branch>],
+    partner: &[[Option<End>; 2]],
+    cut: &[(f64, f64)],
+) -> Vec<Chain> {
     let mut used = vec![false; trimmed.len()];
     let mut out = Vec::new();
     for i in 0..trimmed.len() {
@@ -559,18 +602,18 @@ fn chains(trimmed: &[Option<Branch>], partner: &[[Option<End>; 2]]) -> Vec<Branc
             && b.closed
         {
             used[i] = true;
-            out.push(b.clone());
+            out.push((b.clone(), [false; 2]));
             continue;
         }
         for end in [false, true] {
             if !used[i] && partner[i][end as usize].is_none_or(|(n, _)| trimmed[n].is_none()) {
-                walk(trimmed, partner, (i, end), &mut used, &mut out);
+                walk(trimmed, partner, cut, (i, end), &mut used, &mut out);
             }
         }
     }
     for i in 0..trimmed.len() {
         if !used[i] && trimmed[i].is_some() {
-            walk(trimmed, partner, (i, false), &mut used, &mut out);
+            walk(trimmed, partner, cut, (i, false), &mut used, &mut out);
         }
     }
     out
@@ -581,10 +624,14 @@ fn chains(trimmed: &[Option<Branch>], partner: &[[Option<End>; 2]]) -> Vec<Branc
 fn walk(
     trimmed: &[Option<Branch>],
     partner: &[[Option<End>; 2]],
+    cut: &[(f64, f64)],
     (start, from_end): End,
     used: &mut [bool],
-    out: &mut Vec<Branch>,
+    out: &mut Vec<Chain>,
 ) {
+    let uncut = |(i, at_end): End| if at_end { cut[i].1 } else { cut[i].0 } == 0.0;
+    let first_free = uncut((start, from_end));
+    let mut last_free = false;
     let mut pts: Vec<DVec2> = Vec::new();
     let mut r: Vec<f64> = Vec::new();
     let (mut i, mut at_end) = (start, from_end);
@@ -606,6 +653,7 @@ fn walk(
         }
         // leave by the other end
         let other = !at_end;
+        last_free = uncut((i, other));
         match partner[i][other as usize] {
             Some((n, e)) if !used[n] && trimmed[n].is_some() => {
                 i = n;
@@ -623,7 +671,12 @@ fn walk(
             pts.pop();
             r.pop();
         }
-        out.push(Branch { pts, r, closed });
+        let free = if closed {
+            [false; 2]
+        } else {
+            [first_free, last_free]
+        };
+        out.push((Branch { pts, r, closed }, free));
     }
 }
 
@@ -653,6 +706,38 @@ mod tests {
 
     fn length(paths: &[Path]) -> f64 {
         paths.iter().map(Path::length).sum()
+    }
+
+    #[test]
+    fn side_by_side_beads_reach_the_square_end_of_a_band() {
+        // a band 0.8 × 10 mm, too wide for one bead of at most 0.5 mm: two
+        // beads 0.4 wide side by side. Its axis ends 0.4 mm from each end
+        // (the spokes into the corners are pruned); the beads go on by a
+        // quarter of the width, so that their round ends (0.2 mm) reach
+        // the band's ends, not 0.2 mm short of them
+        let band = Polygon {
+            outer: ring_from_mm(&[
+                DVec2::new(0.0, 0.0),
+                DVec2::new(10.0, 0.0),
+                DVec2::new(10.0, 0.8),
+                DVec2::new(0.0, 0.8),
+            ]),
+            holes: Vec::new(),
+        };
+        let (beads, left_out) = medial_beads(&band, 0.1, 0.5);
+        assert_eq!(beads.len(), 2, "{beads:?}");
+        assert!(left_out < 1e-9);
+        for (pts, feet, closed) in &beads {
+            assert!(!closed);
+            let xs = pts.iter().map(|p| p.x);
+            let (lo, hi) = xs.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+            for &f in feet {
+                assert!((f - 0.4).abs() < 0.01, "footprint {f}");
+            }
+            // each end 0.2 mm (its round end's radius) from the band's end
+            assert!((lo - 0.2).abs() < 0.02, "starts at x = {lo}");
+            assert!((hi - 9.8).abs() < 0.02, "ends at x = {hi}");
+        }
     }
 
     #[test]
