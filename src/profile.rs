@@ -238,16 +238,17 @@ fn default_max_detour() -> f64 {
 /// of PrusaSlicer's, classic and Arachne, on every mesh it measures (and
 /// of CuraEngine's but on the 1.6 mm band and the default pattern), and
 /// no second of the 4 × 4 swirl asks a planner for more than about 125
-/// moves. Looser ones (CuraEngine's 0.025 mm and 0.05 mm²) would make the
-/// swirl's G-code 7 % smaller, but fill the band and the 3 mm ring worse
-/// than `tests/fidelity.rs` allows.
+/// moves. The area tolerance is where the bytes are: 0.01 mm² made the
+/// swirl's G-code 5 % bigger, for the same fill. A looser path
+/// (CuraEngine's 0.025 mm) saves little and a longer `min_move` (0.2 mm)
+/// fills the band and the swirl worse (over-fill +2 and +1 points).
 pub mod resolution {
     /// mm: PrusaSlicer's `gcode_resolution`.
     pub const PATH_DEVIATION: f64 = 0.0125;
     /// mm: a bead's width changes in steps of up to 0.06 mm.
     pub const WIDTH_DEVIATION: f64 = 0.03;
-    /// mm²: a 0.1 mm step of a taper may be 0.1 mm off in width.
-    pub const AREA_DEVIATION: f64 = 0.01;
+    /// mm²: a 0.3 mm step of a taper may be 0.1 mm off in width.
+    pub const AREA_DEVIATION: f64 = 0.03;
     /// mm.
     pub const MIN_MOVE: f64 = 0.1;
     /// mm: about a nozzle's width.

@@ -6,8 +6,9 @@
 //! Above the fabric: over-fill ≤ 2 %, voids ≤ 3.5 % (round bead ends
 //! leave some, and so does the G-code's resolution: each move a chord
 //! within 0.0125 mm of the beads' path, at one width within 0.03 mm of
-//! theirs; the swirl's voids were 2.6 % before the paths were simplified
-//! to a third of the moves), volume within 3 %. The first layer on the fabric is fed more on
+//! theirs or a footprint within 0.03 mm² of theirs; the swirl's voids
+//! were 2.6 % before the paths were simplified to a third of the moves),
+//! volume within 3 %. The first layer on the fabric is fed more on
 //! purpose (the material's fabric flow): its volume is held to that flow.
 
 mod common;

@@ -2,9 +2,11 @@
 //! point is dropped where the path stays within a distance tolerance of
 //! the straight move that replaces it, and every bead width the move
 //! covers stays within a width tolerance of the width it prints at (a
-//! move prints at the mean of its ends' widths). So a bead's width
-//! changes along a path only where the part's thickness does, by steps
-//! of at most twice the width tolerance. Cura's
+//! move prints at the mean of its ends' widths), or its footprint within
+//! an area tolerance of theirs. So a bead's width changes along a path
+//! only where the part's thickness does. The kept points' widths are
+//! then fitted, so that each move puts down the plastic of the beads it
+//! replaces. Cura's
 //! `meshfix_maximum_deviation` and PrusaSlicer's `gcode_resolution` are
 //! the models of the distance tolerance.
 //!
@@ -85,7 +87,7 @@ pub fn simplify(path: &mut Path, r: &Resolution) {
     };
     let keep = kept(&pts, &widths, r);
     let mut out_p: Vec<DVec2> = keep.iter().map(|&k| pts[k]).collect();
-    let mut out_w: Vec<f64> = keep.iter().map(|&k| widths[k]).collect();
+    let mut out_w = fitted_widths(&pts, &widths, &keep, r.width);
     merge_short(&mut out_p, &mut out_w, path.closed, r);
     if path.closed {
         out_p.pop();
@@ -127,6 +129,52 @@ fn kept(pts: &[DVec2], widths: &[f64], r: &Resolution) -> Vec<usize> {
         a = b;
     }
     keep
+}
+
+/// How many times [`fitted_widths`] goes along the path.
+const FIT_SWEEPS: usize = 8;
+
+/// The widths at the points `keep` of a path (`pts`, `widths`): the
+/// moves between them print at the mean of their ends' widths, and that
+/// mean is fitted to the mean width (by length) of the beads each move
+/// replaces, so that a move that covers a taper puts down the plastic
+/// its beads would, neither more nor less. The fit goes along the moves
+/// a few times, setting each move's mean to its own by moving its two
+/// ends alike (the least change that does, as Kaczmarz's method finds);
+/// no width moves by more than `tol` from the beads' own at that point.
+fn fitted_widths(pts: &[DVec2], widths: &[f64], keep: &[usize], tol: f64) -> Vec<f64> {
+    let orig: Vec<f64> = keep.iter().map(|&k| widths[k]).collect();
+    let mut w = orig.clone();
+    let target: Vec<f64> = keep
+        .windows(2)
+        .map(|ab| {
+            let (mut length, mut sum) = (0.0, 0.0);
+            for k in ab[0] + 1..=ab[1] {
+                let l = pts[k - 1].distance(pts[k]);
+                length += l;
+                sum += l * (widths[k - 1] + widths[k]) * 0.5;
+            }
+            if length > 0.0 {
+                sum / length
+            } else {
+                (widths[ab[0]] + widths[ab[1]]) * 0.5
+            }
+        })
+        .collect();
+    for _ in 0..FIT_SWEEPS {
+        for (k, t) in target.iter().enumerate() {
+            // (a nanometre is no change: a bead of one width keeps it)
+            let d = t - (w[k] + w[k + 1]) * 0.5;
+            if d.abs() > 1e-9 {
+                w[k] += d;
+                w[k + 1] += d;
+            }
+        }
+    }
+    for (w, o) in w.iter_mut().zip(&orig) {
+        *w = w.clamp(o - tol, o + tol);
+    }
+    w
 }
 
 /// Moves shorter than `r.min_move` merged away. At an end of an open
@@ -250,6 +298,40 @@ mod tests {
         simplify(&mut p, &R);
         assert_eq!(p.pts, vec![DVec2::ZERO, DVec2::new(10.0, 0.0)]);
         assert_eq!(p.widths, vec![0.4, 0.4]);
+    }
+
+    #[test]
+    fn a_move_over_a_curved_taper_puts_down_its_beads_plastic() {
+        // widths 0.3 → 0.6 mm along a parabola over 10 mm (the mean of the
+        // beads is 0.4, the mean of the ends 0.45); a loose area tolerance
+        // lets a few moves cover it, each printed at the mean of its ends.
+        // Fitted, those means are the beads' own: the footprint (length ×
+        // width) is the beads', where the ends' widths alone would put
+        // down up to 12 % more
+        let mut p = line(500, 10.0, |t| 0.3 + 0.3 * t * t);
+        let foot = |p: &Path| -> f64 {
+            p.pts
+                .windows(2)
+                .zip(p.widths.windows(2))
+                .map(|(q, w)| q[0].distance(q[1]) * (w[0] + w[1]) * 0.5)
+                .sum()
+        };
+        let beads = foot(&p);
+        assert!((beads - 4.0).abs() < 1e-3, "{beads}");
+        let r = Resolution {
+            area: 0.5,
+            width: 0.05,
+            ..R
+        };
+        simplify(&mut p, &r);
+        assert!(p.pts.len() < 10, "{} points", p.pts.len());
+        let got = foot(&p);
+        assert!((got / beads - 1.0).abs() < 0.01, "{got} for {beads}");
+        // no width moved by more than the tolerance from the beads' own
+        for (q, w) in p.pts.iter().zip(&p.widths) {
+            let own = 0.3 + 0.3 * (q.x / 10.0).powi(2);
+            assert!((w - own).abs() <= 0.05 + 1e-9, "{w} at x = {}", q.x);
+        }
     }
 
     #[test]
