@@ -55,6 +55,48 @@ pub fn write_atomic_parts(path: &Path, parts: &[&[u8]]) -> Result<()> {
         path: path.to_path_buf(),
         source,
     };
+    write_atomic_with(path, |f| -> std::io::Result<()> {
+        for b in parts {
+            f.write_all(b)?;
+        }
+        Ok(())
+    })
+    .map_err(werr)
+}
+
+/// Write `path` through `fill`, which is given the file to write: to a
+/// file beside it first, synced, then renamed over it, so that `path`
+/// is either as it was or whole. On any error the file beside it is
+/// removed.
+pub fn write_atomic_with<T, E: From<std::io::Error>>(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> std::result::Result<T, E>,
+) -> std::result::Result<T, E> {
+    let tmp = beside(path);
+    let result = (|| {
+        let t = write_with(&tmp, fill)?;
+        std::fs::rename(&tmp, path)?;
+        Ok(t)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// `path` created (or emptied) and written through `fill`, then synced.
+pub fn write_with<T, E: From<std::io::Error>>(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> std::result::Result<T, E>,
+) -> std::result::Result<T, E> {
+    let mut f = std::fs::File::create(path)?;
+    let t = fill(&mut f)?;
+    f.sync_all()?;
+    Ok(t)
+}
+
+/// The file beside `path` that it is written to before it is renamed.
+fn beside(path: &Path) -> std::path::PathBuf {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -63,20 +105,7 @@ pub fn write_atomic_parts(path: &Path, parts: &[&[u8]]) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tessera-{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        for b in parts {
-            f.write_all(b)?;
-        }
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(werr(e));
-    }
-    Ok(())
+    dir.join(format!(".{name}.tessera-{}.tmp", std::process::id()))
 }
 
 /// Parse any TOML document into `T`, with serde's errors located to the

@@ -12,18 +12,7 @@ use crate::output::{Kind, guard};
 use crate::render::preview;
 use crate::{mesh, pipeline};
 
-/// What `slice` and `layers` make: the plan, its G-code and the names of
-/// the material and printer used.
-struct Sliced {
-    plan: crate::slice::plan::Plan,
-    output: crate::slice::gcode::Output,
-    settings: crate::slice::Settings,
-    material: crate::profile::Material,
-    printer: String,
-    /// The mesh's lowest z, mm: the slicer starts there, so a mesh off
-    /// the bed (below it or above it) is moved onto it.
-    lowest: f64,
-}
+use crate::slice::plan::{Head, PlannedLayer, Planning};
 
 impl SliceOpts {
     /// The options as the library's overrides.
@@ -66,61 +55,173 @@ impl SliceOpts {
     }
 }
 
-/// Slice a pattern or mesh with the command-line options.
-fn run_slice(input: Option<&Path>, opts: &SliceOpts) -> Result<Sliced, Error> {
+/// A slice to make: the mesh (with its tiles, for a pattern) and the
+/// settings, material and printer it is made with.
+struct Job {
+    mesh: mesh::Mesh,
+    /// Each tile's polygons, an object the host may skip where the
+    /// printer labels objects.
+    tiles: Vec<Vec<crate::geom::poly::Polygon>>,
+    settings: crate::slice::Settings,
+    material: crate::profile::Material,
+    printer: crate::profile::Printer,
+    /// The file sliced, as the G-code's title and errors name it.
+    from: String,
+    /// The pattern sliced, where a setting's problem is located.
+    loaded: Option<crate::pattern::load::Loaded>,
+}
+
+/// The job of slicing a pattern or mesh with the command-line options.
+fn job(input: Option<&Path>, opts: &SliceOpts) -> Result<Job, Error> {
     let profiles = crate::profile::Profiles::discover()?;
     let setup = |print: Option<&crate::pattern::Print>, from: &str| {
         crate::slice::setup::setup(&profiles, print, &opts.overrides(), from)
     };
-    let bar = Progress::new("slicing", 20);
-    let tick = |k: usize, n: usize| bar.tick(k, n);
-    let (m, from, su, plan) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
+    match input.filter(|p| mesh::io::kind_of(p).is_some()) {
         Some(p) => {
             let from = p.display().to_string();
             let read = mesh::io::read(p)?;
             let su = setup(None, &from)?;
-            let m = sliceable(p, read, su.printer)?;
-            let plan = crate::slice::plan::plan(&m, &su.settings, su.material, su.printer, &tick)
-                .map_err(|e| {
-                    e.flag_error().unwrap_or_else(|| {
-                        usage(&from, e.message.clone(), e.help.as_deref().unwrap_or(""))
-                    })
-                });
-            (m, from, su, plan)
+            let mesh = sliceable(p, read, su.printer)?;
+            Ok(Job {
+                mesh,
+                tiles: Vec::new(),
+                settings: su.settings.clone(),
+                material: su.material.clone(),
+                printer: su.printer.clone(),
+                from,
+                loaded: None,
+            })
         }
         None => {
             let l = loaded(input)?;
             let b = build(&l)?;
-            let m = pipeline::mesh(&l, &b)?;
+            let mesh = pipeline::mesh(&l, &b)?;
             let su = setup(Some(&l.pattern.print), &l.source.file)?;
-            // a slicer setting's problem is located in the pattern
-            // each tile an object the host may skip, where the printer
-            // labels objects
-            let tiles = b.layout.tile_polygons();
-            let plan = crate::slice::plan::plan_labelled(
-                &m,
-                &tiles,
-                &su.settings,
-                su.material,
-                su.printer,
-                &tick,
-            )
-            .map_err(|e| l.source.error(&[e], Some(&l.pattern)));
-            (m, l.source.file.clone(), su, plan)
+            let tiles = b
+                .layout
+                .tile_polygons()
+                .into_iter()
+                .map(<[_]>::to_vec)
+                .collect();
+            Ok(Job {
+                mesh,
+                tiles,
+                settings: su.settings.clone(),
+                material: su.material.clone(),
+                printer: su.printer.clone(),
+                from: l.source.file.clone(),
+                loaded: Some(l),
+            })
         }
-    };
-    bar.done();
-    let plan = plan?;
-    let output = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, &from)
-        .map_err(|e| usage(&from, e.message.clone(), e.help.as_deref().unwrap_or("")))?;
-    Ok(Sliced {
-        lowest: m.bbox().0.z,
-        plan,
-        output,
-        settings: su.settings.clone(),
-        material: su.material.clone(),
-        printer: su.printer.name.clone(),
-    })
+    }
+}
+
+impl Job {
+    /// The plan's first stages ([`crate::slice::plan::start`]); a
+    /// setting's problem is located in the pattern, or named with the
+    /// mesh.
+    fn start(&self) -> Result<(Head, Planning<'_>), Error> {
+        let tiles: Vec<&[crate::geom::poly::Polygon]> =
+            self.tiles.iter().map(Vec::as_slice).collect();
+        crate::slice::plan::start(
+            &self.mesh,
+            &tiles,
+            &self.settings,
+            &self.material,
+            &self.printer,
+        )
+        .map_err(|e| match &self.loaded {
+            Some(l) => l.source.error(&[e], Some(&l.pattern)),
+            None => e.flag_error().unwrap_or_else(|| {
+                usage(
+                    &self.from,
+                    e.message.clone(),
+                    e.help.as_deref().unwrap_or(""),
+                )
+            }),
+        })
+    }
+
+    /// The whole plan, held.
+    fn plan(&self) -> Result<crate::slice::plan::Plan, Error> {
+        let (head, mut planning) = self.start()?;
+        let bar = Progress::new("slicing", 20);
+        let tick = |k: usize, n: usize| bar.tick(k, n);
+        let mut layers = Vec::with_capacity(head.layers);
+        while let Some(batch) = planning.next_batch(&tick) {
+            layers.extend(batch);
+        }
+        bar.done();
+        Ok(head.into_plan(layers))
+    }
+
+    /// The mesh's lowest z, mm: the slicer starts there, so a mesh off
+    /// the bed (below it or above it) is moved onto it.
+    fn lowest(&self) -> f64 {
+        self.mesh.bbox().0.z
+    }
+
+    /// The G-code written to `output` as the layers are planned, a batch
+    /// at a time (to a file beside it, renamed over it once whole; `-` for
+    /// standard output, through a file in the temporary folder): neither
+    /// the plan nor its text is ever held whole. `each` is given every
+    /// batch once it is written.
+    fn write_gcode(
+        &self,
+        output: &Path,
+        mut each: impl FnMut(Vec<PlannedLayer>),
+    ) -> Result<(Head, crate::slice::gcode::Output), Error> {
+        use crate::slice::gcode::{Failure, Stream};
+        let (head, mut planning) = self.start()?;
+        let bar = Progress::new("slicing", 20);
+        let tick = |k: usize, n: usize| bar.tick(k, n);
+        let stream = |f: &mut std::fs::File| -> Result<crate::slice::gcode::Output, Failure> {
+            let sink = std::io::BufWriter::with_capacity(1 << 20, f);
+            let mut st = Stream::start(
+                head.frame(),
+                &self.settings,
+                &self.material,
+                &self.printer,
+                &self.from,
+                sink,
+            )?;
+            while let Some(batch) = planning.next_batch(&tick) {
+                st.layers(&batch)?;
+                each(batch);
+            }
+            let (o, sink) = st.finish()?;
+            sink.into_inner().map_err(|e| Failure::Io(e.into_error()))?;
+            Ok(o)
+        };
+        let failed = |e: Failure, at: &Path| match e {
+            Failure::Io(source) => Error::Write {
+                path: at.to_path_buf(),
+                source,
+            },
+            Failure::Problem(e) => usage(
+                &self.from,
+                e.message.clone(),
+                e.help.as_deref().unwrap_or(""),
+            ),
+        };
+        let result = if output == Path::new("-") {
+            let tmp = std::env::temp_dir().join(format!(".tessera-{}.gcode", std::process::id()));
+            let result = (|| {
+                let o = files::write_with(&tmp, stream).map_err(|e| failed(e, output))?;
+                let mut f = std::fs::File::open(&tmp).map_err(|e| failed(Failure::Io(e), &tmp))?;
+                std::io::copy(&mut f, &mut std::io::stdout().lock())
+                    .map_err(|e| failed(Failure::Io(e), output))?;
+                Ok(o)
+            })();
+            let _ = std::fs::remove_file(&tmp);
+            result
+        } else {
+            files::write_atomic_with(output, stream).map_err(|e| failed(e, output))
+        };
+        bar.done();
+        Ok((head, result?))
+    }
 }
 
 /// A mesh read from `p`, repaired, if it can be sliced on `printer`: one
@@ -177,34 +278,54 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         report,
     } = a;
     guard(&output, &inputs(&input), Kind::Gcode, force)?;
-    let sl = run_slice(input.as_deref(), &opts)?;
-    let o = &sl.output;
-    super::write_out_parts(&output, &o.bytes())?;
+    let job = job(input.as_deref(), &opts)?;
+    // each layer's area left out, and, for the report, the layers
+    let mut left: Vec<f64> = Vec::new();
+    let mut kept: Vec<PlannedLayer> = Vec::new();
+    let (head, o) = job.write_gcode(&output, |batch| {
+        left.extend(batch.iter().map(|l| l.left_out));
+        if report {
+            kept.extend(batch);
+        }
+    })?;
     let mut out = format!(
         "wrote {}: {} layers, {} pause(s), {} on {}, estimated {}, {:.2} m of filament ({:.1} g)\n",
         output.display(),
         o.layers,
         o.pauses.len(),
-        sl.material.name,
-        sl.printer,
+        job.material.name,
+        job.printer.name,
         crate::slice::gcode::duration(o.time),
         o.filament / 1000.0,
         o.mass
     );
-    if sl.lowest.abs() > 1e-6 {
+    let lowest = job.lowest();
+    if lowest.abs() > 1e-6 {
         out.push_str(&format!(
             "note: the mesh's lowest point is at z = {:.3} mm; it is printed from the bed up, moved {} by {:.3} mm\n",
-            sl.lowest,
-            if sl.lowest < 0.0 { "up" } else { "down" },
-            sl.lowest.abs()
+            lowest,
+            if lowest < 0.0 { "up" } else { "down" },
+            lowest.abs()
         ));
     }
-    let left = sl.plan.left_out();
-    if left > 0.0 {
-        out.push_str(&left_out_note(&sl, input.as_deref(), left));
+    let total: f64 = left.iter().sum();
+    if total > 0.0 {
+        out.push_str(&left_out_note(
+            &left,
+            job.settings.min_width,
+            input.as_deref(),
+            total,
+        ));
     }
     if report {
-        out.push_str(&crate::slice::report::table(&sl.plan, &sl.material));
+        let plan = head.into_plan(kept);
+        out.push_str(&crate::slice::report::table(&plan, &job.material));
+    }
+    if output == Path::new("-") {
+        // the G-code went to standard output: the summary must not
+        // follow it there, where a host would send it to the printer
+        eprint!("{out}");
+        return Ok(Outcome::text(String::new()));
     }
     Ok(Outcome::text(out))
 }
@@ -212,12 +333,11 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
 /// What the slicer left out as too thin for a bead, where the most of it
 /// is, and where to see it. `check` measures the design against the print
 /// limits, not the beads, so it does not list these slivers.
-fn left_out_note(sl: &Sliced, input: Option<&Path>, left: f64) -> String {
-    let layers = &sl.plan.layers;
+fn left_out_note(layers: &[f64], min_width: f64, input: Option<&Path>, left: f64) -> String {
     let (most, at) = layers
         .iter()
         .enumerate()
-        .map(|(i, l)| (l.left_out, i))
+        .map(|(i, &l)| (l, i))
         .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
     let file = input.map_or(String::new(), |p| format!(" {}", p.display()));
     let me = super::show::invocation();
@@ -225,7 +345,7 @@ fn left_out_note(sl: &Sliced, input: Option<&Path>, left: f64) -> String {
         "left out: {left:.2} mm² over all layers, slivers thinner than the narrowest bead ({} mm); the most on layer {} of {} ({most:.2} mm²)\n  \
          `--report` lists them layer by layer; `{me} layers{file} --layer {}` draws that layer\n  \
          (`{me} check` does not list them: it measures the design against the print limits, not the beads the slicer lays)\n",
-        sl.settings.min_width,
+        min_width,
         at + 1,
         layers.len(),
         at + 1
@@ -252,8 +372,8 @@ pub fn layers(a: LayersArgs) -> Result<Outcome, Error> {
             (crate::slice::read::read(&text), None)
         }
         None => {
-            let sl = run_slice(input.as_deref(), &opts)?;
-            (sl.plan.toolpaths(), Some(sl.settings.width))
+            let job = job(input.as_deref(), &opts)?;
+            (job.plan()?.toolpaths(), Some(job.settings.width))
         }
     };
     if t.layers.is_empty() {

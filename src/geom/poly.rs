@@ -144,11 +144,24 @@ pub enum Inside {
 
 /// Point-in-ring by winding crossing, exact in integers.
 pub fn point_in_ring(p: IPoint, r: &[IPoint]) -> Inside {
-    let n = r.len();
+    point_in_edges(p, &[r], (0..r.len()).map(|i| (0, i)))
+}
+
+/// [`point_in_ring`] over the edges `edges`, each (ring, i) of the rings
+/// `rings` (edge i runs from point i to the next), crossings counted over
+/// all of them: inside the outer ring and no hole where they are every
+/// edge whose span of y holds `p.y` (as [`Located`] lists them) of a
+/// polygon's rings. A point on any edge is on the polygon.
+fn point_in_edges(
+    p: IPoint,
+    rings: &[&[IPoint]],
+    edges: impl IntoIterator<Item = (usize, usize)>,
+) -> Inside {
     let mut inside = false;
-    for i in 0..n {
+    for (k, i) in edges {
+        let r = rings[k];
         let a = r[i];
-        let b = r[(i + 1) % n];
+        let b = r[(i + 1) % r.len()];
         // on-segment test
         let cross =
             (b.x - a.x) as i128 * (p.y - a.y) as i128 - (b.y - a.y) as i128 * (p.x - a.x) as i128;
@@ -171,6 +184,84 @@ pub fn point_in_ring(p: IPoint, r: &[IPoint]) -> Inside {
         }
     }
     if inside { Inside::In } else { Inside::Out }
+}
+
+/// A polygon's edges (its outer ring's and its holes') sorted into
+/// horizontal bands, so that a point is placed against the few edges of
+/// its band, not all of them: [`Polygon::contains`] in time that grows
+/// with neither the rings nor the holes. For the many points placed
+/// against the same large parts (the paths of a layer of a garment
+/// panel against its parts, the adhesion layer one part with a hole for
+/// every opening of every tile).
+#[derive(Clone, Debug)]
+pub struct Located<'a> {
+    rings: Vec<&'a [IPoint]>,
+    y0: i64,
+    /// Band height, µm.
+    h: i64,
+    /// Each band's edges, (ring, edge): those whose span of y meets it.
+    bands: Vec<Vec<(u32, u32)>>,
+}
+
+impl<'a> Located<'a> {
+    /// About this many edges to a band.
+    const EDGES_PER_BAND: usize = 4;
+
+    pub fn new(poly: &'a Polygon) -> Located<'a> {
+        let rings: Vec<&[IPoint]> = poly.rings().map(|r| r.as_slice()).collect();
+        let (lo, hi) = poly
+            .outer
+            .iter()
+            .fold((i64::MAX, i64::MIN), |(l, h), q| (l.min(q.y), h.max(q.y)));
+        let edges: usize = rings.iter().map(|r| r.len()).sum();
+        if poly.outer.is_empty() {
+            return Located {
+                rings,
+                y0: 0,
+                h: 1,
+                bands: Vec::new(),
+            };
+        }
+        let count = (edges / Self::EDGES_PER_BAND).max(1) as i64;
+        let h = ((hi - lo) / count + 1).max(1);
+        let last = (hi - lo) / h;
+        let mut bands = vec![Vec::new(); last as usize + 1];
+        for (k, r) in rings.iter().enumerate() {
+            let n = r.len();
+            for i in 0..n {
+                let (a, b) = (r[i], r[(i + 1) % n]);
+                let band = |y: i64| ((y - lo) / h).clamp(0, last) as usize;
+                let (ya, yb) = (a.y.min(b.y), a.y.max(b.y));
+                for e in &mut bands[band(ya)..=band(yb)] {
+                    e.push((k as u32, i as u32));
+                }
+            }
+        }
+        Located {
+            rings,
+            y0: lo,
+            h,
+            bands,
+        }
+    }
+
+    /// [`Polygon::contains`], for a polygon whose holes lie apart inside
+    /// its outer ring (as clipper leaves them).
+    pub fn contains(&self, p: IPoint) -> bool {
+        if p.y < self.y0 {
+            return false;
+        }
+        match self.bands.get(((p.y - self.y0) / self.h) as usize) {
+            Some(edges) => {
+                point_in_edges(
+                    p,
+                    &self.rings,
+                    edges.iter().map(|&(k, i)| (k as usize, i as usize)),
+                ) != Inside::Out
+            }
+            None => false,
+        }
+    }
 }
 
 impl Polygon {

@@ -26,7 +26,7 @@ use glam::{DVec2, DVec3};
 
 use super::Settings;
 use super::flow::Flow;
-use super::plan::{Plan, plan};
+use super::plan::{Frame, Plan, plan};
 use crate::error::Problem;
 use crate::mesh::Mesh;
 use crate::profile::{Material, Printer};
@@ -220,12 +220,12 @@ impl<'a> Writer<'a> {
     }
 
     /// `EXCLUDE_OBJECT_START` or `_END` (`what`) of the plan's object `k`.
-    fn object_line(&mut self, what: &str, plan: &Plan, k: u32) {
+    fn object_line(&mut self, what: &str, f: &Frame, k: u32) {
         if !self.dry {
             let _ = writeln!(
                 self.out,
                 "EXCLUDE_OBJECT_{what} NAME={}",
-                plan.objects[k as usize].name
+                f.objects[k as usize].name
             );
         }
     }
@@ -494,12 +494,8 @@ pub fn slice(
     write(&plan, s, m, p, title)
 }
 
-/// The G-code of a plan, with its estimates. A first pass keeps only the
-/// machine's state (position, E, retraction), layer by layer; then the
-/// layers' text is written in parallel from their start states and
-/// joined in order, the same text a single pass writes. The time is
-/// planned beside the text, a layer at a time, and the layers' plans
-/// are joined as the firmware's look-ahead would run across them.
+/// The G-code of a plan, with its estimates, held in memory: the
+/// [`Stream`] written into a buffer.
 pub fn write(
     plan: &Plan,
     s: &Settings,
@@ -507,103 +503,219 @@ pub fn write(
     p: &Printer,
     title: &str,
 ) -> Result<Output, Problem> {
-    use rayon::prelude::*;
-    let mut w = Writer::new(s, m, p, State::START, None);
-    // the objects a host may skip, before anything prints
-    for o in &plan.objects {
-        let c = o.centre + plan.offset;
-        let mut line = format!(
-            "EXCLUDE_OBJECT_DEFINE NAME={} CENTER={:.3},{:.3} POLYGON=[",
-            o.name, c.x, c.y
-        );
-        for (k, q) in o.outline.iter().enumerate() {
-            let q = *q + plan.offset;
-            let _ = write!(
-                line,
-                "{}[{:.3},{:.3}]",
-                if k > 0 { "," } else { "" },
-                q.x,
-                q.y
+    let mut st = Stream::start(
+        plan.frame(),
+        s,
+        m,
+        p,
+        title,
+        std::io::Cursor::new(Vec::new()),
+    )
+    .map_err(io_problem)?;
+    st.layers(&plan.layers).map_err(io_problem)?;
+    let (out, buf) = st.finish().map_err(|e| match e {
+        Failure::Io(e) => io_problem(e),
+        Failure::Problem(p) => p,
+    })?;
+    // (the writer writes only text)
+    let text = String::from_utf8(buf.into_inner()).unwrap_or_default();
+    Ok(Output {
+        parts: vec![text],
+        ..out
+    })
+}
+
+/// An I/O error where there is no file (a buffer cannot fail).
+fn io_problem(e: std::io::Error) -> Problem {
+    Problem::new(
+        vec![crate::error::Key::Field("print".into())],
+        format!("the G-code could not be written: {e}"),
+    )
+}
+
+/// Why a [`Stream`] did not finish.
+#[derive(Debug)]
+pub enum Failure {
+    /// Writing failed.
+    Io(std::io::Error),
+    /// The settings gave a number that is not one (the text written so
+    /// far must not be kept).
+    Problem(Problem),
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Failure::Io(e)
+    }
+}
+
+/// G-code written as the layers come, a batch at a time, so that no more
+/// than a batch of layers' text is ever held: the header first, with the
+/// totals (time, filament) in a region reserved for them and rewritten
+/// in place at the end, when they are known; each batch's layers written
+/// in parallel from the machine's state where each starts (a first pass
+/// over the batch keeps only that state) and joined in order; then the
+/// end, and a footer with the totals again, where printer hosts that
+/// read PrusaSlicer's files look for them (Moonraker reads the last
+/// megabyte). The time is planned beside the text, a layer at a time,
+/// and the layers' plans are joined as the firmware's look-ahead would
+/// run across them.
+pub struct Stream<'a, W: std::io::Write + std::io::Seek> {
+    frame: Frame<'a>,
+    /// The first pass's writer: it keeps the machine's state from layer
+    /// to layer and writes no text but the start and the end.
+    w: Writer<'a>,
+    planner: super::estimate::Planner,
+    out: W,
+    /// Where the reserved totals start, bytes into the text.
+    totals_at: u64,
+    /// The next layer's index.
+    next: usize,
+    bad: bool,
+}
+
+impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
+    /// The header and the start of the print, written to `out`.
+    pub fn start(
+        frame: Frame<'a>,
+        s: &'a Settings,
+        m: &'a Material,
+        p: &'a Printer,
+        title: &str,
+        mut out: W,
+    ) -> std::io::Result<Self> {
+        use super::estimate::{Limits, Planner};
+        let top = header_top(&frame, title);
+        out.write_all(top.as_bytes())?;
+        let totals_at = top.len() as u64;
+        out.write_all(reserved_totals(None, p).as_bytes())?;
+        out.write_all(header_rest(&frame, s, m, p).as_bytes())?;
+        let mut w = Writer::new(s, m, p, State::START, None);
+        // the objects a host may skip, before anything prints
+        for o in frame.objects {
+            let c = o.centre + frame.offset;
+            let mut line = format!(
+                "EXCLUDE_OBJECT_DEFINE NAME={} CENTER={:.3},{:.3} POLYGON=[",
+                o.name, c.x, c.y
             );
+            for (k, q) in o.outline.iter().enumerate() {
+                let q = *q + frame.offset;
+                let _ = write!(
+                    line,
+                    "{}[{:.3},{:.3}]",
+                    if k > 0 { "," } else { "" },
+                    q.x,
+                    q.y
+                );
+            }
+            line.push(']');
+            w.line(&line);
         }
-        line.push(']');
-        w.line(&line);
-    }
-    w.line(fill_template(&p.start_gcode, m, p, 0.0).trim_end());
-    w.line("G21 ; millimetres");
-    w.line("G90 ; absolute XYZ");
-    w.line(if s.relative_e {
-        "M83 ; relative E"
-    } else {
-        "M82 ; absolute E"
-    });
-    w.line("G92 E0");
-    let head = std::mem::take(&mut w.out);
-    w.dry = true;
-    let mut starts = Vec::with_capacity(plan.layers.len());
-    for i in 0..plan.layers.len() {
-        starts.push(w.state());
-        w.layer(plan, i);
-    }
-    // then the layers' text in parallel from their start states, each
-    // layer's moves planned for the estimate as a stretch of its own,
-    // the stretches joined in order
-    use super::estimate::{Limits, Planner};
-    let lim = Limits::of(p);
-    let chunks: Vec<(String, bool, super::estimate::Stretch)> = starts
-        .par_iter()
-        .enumerate()
-        .map(|(i, &at)| {
-            let mut lw = Writer::new(s, m, p, at, Some(Planner::stretch(lim)));
-            lw.out.reserve(1 << 16);
-            lw.layer(plan, i);
-            let st = lw.planner.take().map(Planner::into_stretch);
-            (lw.out, lw.bad, st.unwrap_or_default())
+        w.line(fill_template(&p.start_gcode, m, p, 0.0).trim_end());
+        w.line("G21 ; millimetres");
+        w.line("G90 ; absolute XYZ");
+        w.line(if s.relative_e {
+            "M83 ; relative E"
+        } else {
+            "M82 ; absolute E"
+        });
+        w.line("G92 E0");
+        out.write_all(std::mem::take(&mut w.out).as_bytes())?;
+        w.dry = true;
+        Ok(Stream {
+            frame,
+            w,
+            planner: Planner::new(Limits::of(p)),
+            out,
+            totals_at,
+            next: 0,
+            bad: false,
         })
-        .collect();
-    let mut planner = Planner::new(lim);
-    let mut texts = Vec::with_capacity(chunks.len());
-    let mut bad = w.bad;
-    for (text, b, st) in chunks {
-        planner.join(st);
-        texts.push(text);
-        bad |= b;
     }
-    let time = planner.finish();
-    // the last line of defence: no G-code with a number that is not one
-    if bad || !(time.is_finite() && w.filament.is_finite()) {
-        return Err(Problem::new(
-            vec![crate::error::Key::Field("print".into())],
-            "the settings and profiles give a move or an amount that is not a finite number",
+
+    /// The next layers, in order: their text, written.
+    pub fn layers(&mut self, batch: &[super::plan::PlannedLayer]) -> std::io::Result<()> {
+        use super::estimate::{Limits, Planner};
+        use rayon::prelude::*;
+        let (f, first) = (self.frame, self.next);
+        let mut starts = Vec::with_capacity(batch.len());
+        for (k, l) in batch.iter().enumerate() {
+            starts.push(self.w.state());
+            self.w.layer(&f, first + k, l);
+        }
+        let (s, m, p) = (self.w.s, self.w.m, self.w.p);
+        let lim = Limits::of(p);
+        let chunks: Vec<(String, bool, super::estimate::Stretch)> = starts
+            .par_iter()
+            .enumerate()
+            .map(|(k, &at)| {
+                let mut lw = Writer::new(s, m, p, at, Some(Planner::stretch(lim)));
+                lw.out.reserve(1 << 16);
+                lw.layer(&f, first + k, &batch[k]);
+                let st = lw.planner.take().map(Planner::into_stretch);
+                (lw.out, lw.bad, st.unwrap_or_default())
+            })
+            .collect();
+        for (text, b, st) in chunks {
+            self.planner.join(st);
+            self.out.write_all(text.as_bytes())?;
+            self.bad |= b;
+        }
+        self.next += batch.len();
+        Ok(())
+    }
+
+    /// The end of the print and the footer; the totals written into the
+    /// header's reserved region. Returns the numbers and the sink.
+    pub fn finish(mut self) -> Result<(Output, W), Failure> {
+        use std::io::SeekFrom;
+        let time = std::mem::replace(
+            &mut self.planner,
+            super::estimate::Planner::new(super::estimate::Limits::of(self.w.p)),
         )
-        .help("check the material and printer profiles for zero, negative or non-numeric values"));
+        .finish();
+        let w = &mut self.w;
+        // the last line of defence: no G-code with a number that is not one
+        if self.bad || w.bad || !(time.is_finite() && w.filament.is_finite()) {
+            return Err(Failure::Problem(
+                Problem::new(
+                    vec![crate::error::Key::Field("print".into())],
+                    "the settings and profiles give a move or an amount that is not a finite number",
+                )
+                .help("check the material and printer profiles for zero, negative or non-numeric values"),
+            ));
+        }
+        let (m, p) = (w.m, w.p);
+        w.dry = false;
+        w.retract();
+        let top = self.frame.top;
+        let end_z = (top + END_LIFT).min(p.max_height).max(top);
+        w.line(fill_template(&p.end_gcode, m, p, end_z).trim_end());
+        let mass = filament_cm3(w.filament, p) * m.density;
+        let out = Output {
+            parts: Vec::new(),
+            layers: self.frame.layers,
+            pauses: self
+                .frame
+                .pauses
+                .iter()
+                .map(|x| (x.after_layer, x.height))
+                .collect(),
+            time,
+            filament: w.filament,
+            mass,
+            offset: self.frame.offset,
+        };
+        let totals = totals(&out, p);
+        w.out.push_str(&totals);
+        self.out.write_all(w.out.as_bytes())?;
+        self.out.seek(SeekFrom::Start(self.totals_at))?;
+        self.out
+            .write_all(reserved_totals(Some(&out), p).as_bytes())?;
+        self.out.seek(SeekFrom::End(0))?;
+        self.out.flush()?;
+        Ok((out, self.out))
     }
-    w.dry = false;
-    w.retract();
-    let top = plan.layers.last().map_or(0.0, |l| l.z);
-    let end_z = (top + END_LIFT).min(p.max_height).max(top);
-    w.line(fill_template(&p.end_gcode, m, p, end_z).trim_end());
-    let mass = filament_cm3(w.filament, p) * m.density;
-    let out = Output {
-        parts: Vec::new(),
-        layers: plan.layers.len(),
-        pauses: plan
-            .pauses
-            .iter()
-            .map(|x| (x.after_layer, x.height))
-            .collect(),
-        time,
-        filament: w.filament,
-        mass,
-        offset: plan.offset,
-    };
-    let mut parts = Vec::with_capacity(texts.len() + 2);
-    let mut first = header(plan, &out, s, m, p, title);
-    first.push_str(&head);
-    parts.push(first);
-    parts.extend(texts);
-    parts.push(w.out);
-    Ok(Output { parts, ..out })
 }
 
 impl Output {
@@ -619,11 +731,10 @@ impl Output {
 }
 
 impl Writer<'_> {
-    /// Layer `i` of the plan, and the pause after it if there is one.
-    fn layer(&mut self, plan: &Plan, i: usize) {
+    /// Layer `i` of the print, and the pause after it if there is one.
+    fn layer(&mut self, f: &Frame, i: usize, layer: &super::plan::PlannedLayer) {
         let (m, p) = (self.m, self.p);
-        let offset = plan.offset;
-        let layer = &plan.layers[i];
+        let offset = f.offset;
         let z = layer.z;
         if !self.dry {
             let _ = writeln!(self.out, ";LAYER:{i}");
@@ -666,10 +777,10 @@ impl Writer<'_> {
             let path = &step.path;
             if step.object != open {
                 if let Some(k) = open {
-                    self.object_line("END", plan, k);
+                    self.object_line("END", f, k);
                 }
                 if let Some(k) = step.object {
-                    self.object_line("START", plan, k);
+                    self.object_line("START", f, k);
                     // a skipped object's last type is not the next one's
                     role = None;
                 }
@@ -721,17 +832,17 @@ impl Writer<'_> {
             }
         }
         if let Some(k) = open {
-            self.object_line("END", plan, k);
+            self.object_line("END", f, k);
         }
-        if let Some(k) = plan.pauses.iter().position(|x| x.after_layer == i) {
-            let hz = plan.pauses[k].height;
+        if let Some(k) = f.pauses.iter().position(|x| x.after_layer == i) {
+            let hz = f.pauses[k].height;
             if !self.dry {
                 let _ = writeln!(
                     self.out,
                     ";PAUSE {} of {}: the adhesion layer is done at {hz} mm; lay the fabric ({} mm)",
                     k + 1,
-                    plan.pauses.len(),
-                    plan.pauses[k].fabric_offset
+                    f.pauses.len(),
+                    f.pauses[k].fabric_offset
                 );
             }
             self.retract();
@@ -816,21 +927,28 @@ fn filament_cm3(mm: f64, p: &Printer) -> f64 {
     mm * filament_area(p) / 1000.0
 }
 
-/// The header: what made the file, the pictures, then the estimates and
+/// The header's start: what made the file, and the pictures. The
+/// totals follow ([`reserved_totals`]), then the rest ([`header_rest`]):
 /// the main settings under the names PrusaSlicer and Cura give them, so
 /// printer hosts and screens find them without knowing tessera.
-fn header(plan: &Plan, o: &Output, s: &Settings, m: &Material, p: &Printer, title: &str) -> String {
+fn header_top(f: &Frame, title: &str) -> String {
     let mut h = String::new();
     let _ = writeln!(
         h,
         "; generated by tessera {} from {title}",
         env!("CARGO_PKG_VERSION")
     );
-    for (w, ht, png) in &plan.thumbnails {
+    for (w, ht, png) in f.thumbnails {
         h.push_str(&crate::render::thumbnail::block(png, *w, *ht));
     }
+    h
+}
+
+/// The totals as printer hosts and screens read them: the time, the
+/// filament.
+fn totals(o: &Output, p: &Printer) -> String {
+    let mut h = String::new();
     let volume = filament_cm3(o.filament, p);
-    let top = plan.layers.last().map_or(0.0, |l| l.z);
     let _ = writeln!(
         h,
         "; estimated printing time (normal mode) = {}",
@@ -843,8 +961,53 @@ fn header(plan: &Plan, o: &Output, s: &Settings, m: &Material, p: &Printer, titl
     let _ = writeln!(h, "; filament used [g] = {:.2}", o.mass);
     let _ = writeln!(h, "; total filament used [g] = {:.2}", o.mass);
     let _ = writeln!(h, ";Filament used: {:.5}m", o.filament / 1000.0);
-    let _ = writeln!(h, ";LAYER_COUNT:{}", o.layers);
-    let _ = writeln!(h, "; total layers count = {}", o.layers);
+    h
+}
+
+/// The most the totals can be: 10⁹ s (32 years), 10⁹ mm of filament.
+const MOST: f64 = 999_999_999.0;
+
+/// The header's region for the totals: [`totals`] (of `o`; before they
+/// are known, of nothing) followed by a comment of spaces, so that the
+/// region is as long as the totals can ever be, and they can be
+/// written into it in place.
+fn reserved_totals(o: Option<&Output>, p: &Printer) -> String {
+    let most = Output {
+        parts: Vec::new(),
+        layers: 0,
+        pauses: Vec::new(),
+        time: MOST,
+        filament: MOST,
+        mass: MOST,
+        offset: DVec2::ZERO,
+    };
+    let size = totals(&most, p).len() + 2;
+    let none = Output {
+        time: 0.0,
+        filament: 0.0,
+        mass: 0.0,
+        ..most
+    };
+    let mut t = totals(o.unwrap_or(&none), p);
+    // (a total past the most is not one a printer would start)
+    if t.len() + 2 > size {
+        t = totals(&none, p);
+    }
+    t.push(';');
+    while t.len() < size - 1 {
+        t.push(' ');
+    }
+    t.push('\n');
+    t
+}
+
+/// The header after the totals: the layers, the main settings under the
+/// names PrusaSlicer and Cura give them, and every setting.
+fn header_rest(f: &Frame, s: &Settings, m: &Material, p: &Printer) -> String {
+    let mut h = String::new();
+    let top = f.top;
+    let _ = writeln!(h, ";LAYER_COUNT:{}", f.layers);
+    let _ = writeln!(h, "; total layers count = {}", f.layers);
     let _ = writeln!(h, "; layer_height = {}", s.layer_height);
     let _ = writeln!(h, "; first_layer_height = {}", s.first_layer_height);
     let _ = writeln!(h, "; max_layer_z = {top:.3}");
@@ -860,13 +1023,17 @@ fn header(plan: &Plan, o: &Output, s: &Settings, m: &Material, p: &Printer, titl
         "; first_layer_bed_temperature = {}",
         m.first_layer_bed_temperature
     );
-    for (i, z) in &o.pauses {
-        let _ = writeln!(h, "; pause after layer {i} (adhesion/pause height {z} mm)");
+    for x in f.pauses {
+        let _ = writeln!(
+            h,
+            "; pause after layer {} (adhesion/pause height {} mm)",
+            x.after_layer, x.height
+        );
     }
     let _ = writeln!(
         h,
         "; model offset on the bed = {:.3}, {:.3}",
-        o.offset.x, o.offset.y
+        f.offset.x, f.offset.y
     );
     let _ = writeln!(h, "; --- settings ---");
     if let Ok(t) = toml::to_string(s) {

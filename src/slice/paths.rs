@@ -294,20 +294,27 @@ pub fn paths_and_left_out(
     (0..n)
         .into_par_iter()
         .map(|i| {
-            let sh = shell_of(i);
-            let mut v = sh.paths.clone();
-            let mut f = fill(layers, i, sh, s);
-            let mut specks = super::simplify::tidy(&mut f, layers[i].height, &s.resolution);
-            specks.add(sh.specks);
-            v.extend(f);
+            let done = with_shell(layers, i, shell_of(i), s);
             step();
-            (
-                v,
-                Unprinted {
-                    left_out: sh.left_out,
-                    specks,
-                },
-            )
+            done
         })
         .unzip()
+}
+
+/// The paths of layer `i` whose run's shell is `sh` ([`runs`]): the
+/// shell's, then the layer's skins and infill, and what it leaves
+/// unprinted.
+pub fn with_shell(layers: &[Layer], i: usize, sh: &Shell, s: &Settings) -> (Vec<Path>, Unprinted) {
+    let mut v = sh.paths.clone();
+    let mut f = fill(layers, i, sh, s);
+    let mut specks = super::simplify::tidy(&mut f, layers[i].height, &s.resolution);
+    specks.add(sh.specks);
+    v.extend(f);
+    (
+        v,
+        Unprinted {
+            left_out: sh.left_out,
+            specks,
+        },
+    )
 }

@@ -34,7 +34,6 @@ use pauses::place_pauses;
 pub use travel::Travel;
 
 use super::flow::Flow;
-use super::paths::paths_and_left_out;
 use super::toolpath::{Path, Role};
 use super::{Layer, Settings, layers};
 use crate::error::{Key, Problem};
@@ -113,7 +112,35 @@ pub struct Plan {
     pub resolution: super::simplify::Resolution,
 }
 
+/// What the G-code writer needs of a print besides its layers, all known
+/// before the first layer is laid: so the G-code can be written a layer
+/// at a time, as the layers are planned.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame<'a> {
+    /// How many layers the print has.
+    pub layers: usize,
+    /// The nozzle height of the last layer as printed, mm.
+    pub top: f64,
+    pub pauses: &'a [Pause],
+    /// Where the model is moved to sit centred on the bed, mm.
+    pub offset: DVec2,
+    pub thumbnails: &'a [(u32, u32, Vec<u8>)],
+    pub objects: &'a [Object],
+}
+
 impl Plan {
+    /// The print-wide parts of the plan, for the writer.
+    pub fn frame(&self) -> Frame<'_> {
+        Frame {
+            layers: self.layers.len(),
+            top: self.layers.last().map_or(0.0, |l| l.z),
+            pauses: &self.pauses,
+            offset: self.offset,
+            thumbnails: &self.thumbnails,
+            objects: &self.objects,
+        }
+    }
+
     /// The layers' paths on the bed, as the layer views draw them.
     pub fn toolpaths(&self) -> super::read::Toolpaths {
         let layers = self
@@ -196,13 +223,8 @@ pub fn plan(
 /// [`plan`], with each of `tiles` (a tile's polygons, in the mesh's
 /// coordinates) an object of its own when the printer labels objects
 /// ([`Printer::labels_objects`]): a layer's paths are then printed a tile
-/// at a time, each tile's marked.
-///
-/// The stages in turn: the printer's limits, the work limit, the layers,
-/// the pauses, the paths of every layer (in parallel, beside the
-/// thumbnails), and then each layer ordered from where the one before
-/// it ended (a `Cursor`) and its travels and speeds worked out
-/// (`lay`) while the layers after it are ordered.
+/// at a time, each tile's marked. The layers are laid by [`start`]'s
+/// [`Planning`], a batch at a time, and kept.
 pub fn plan_labelled(
     mesh: &Mesh,
     tiles: &[&[Polygon]],
@@ -211,6 +233,63 @@ pub fn plan_labelled(
     p: &Printer,
     tick: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Plan, Problem> {
+    let (head, mut planning) = start(mesh, tiles, s, m, p)?;
+    let mut layers = Vec::with_capacity(head.layers);
+    while let Some(batch) = planning.next_batch(tick) {
+        layers.extend(batch);
+    }
+    Ok(head.into_plan(layers))
+}
+
+/// What is known of a plan before its layers are laid: all the G-code
+/// writer needs besides them ([`Head::frame`]).
+#[derive(Clone, Debug)]
+pub struct Head {
+    pub layers: usize,
+    /// The nozzle height of the last layer as printed, mm.
+    pub top: f64,
+    pub pauses: Vec<Pause>,
+    pub offset: DVec2,
+    pub thumbnails: Vec<(u32, u32, Vec<u8>)>,
+    pub objects: Vec<Object>,
+    pub resolution: super::simplify::Resolution,
+}
+
+impl Head {
+    /// The plan of these layers (all of them, in order).
+    pub fn into_plan(self, layers: Vec<PlannedLayer>) -> Plan {
+        Plan {
+            layers,
+            pauses: self.pauses,
+            offset: self.offset,
+            thumbnails: self.thumbnails,
+            objects: self.objects,
+            resolution: self.resolution,
+        }
+    }
+
+    pub fn frame(&self) -> Frame<'_> {
+        Frame {
+            layers: self.layers,
+            top: self.top,
+            pauses: &self.pauses,
+            offset: self.offset,
+            thumbnails: &self.thumbnails,
+            objects: &self.objects,
+        }
+    }
+}
+
+/// The first stages of a plan: the printer's limits, the work limit, the
+/// layers' sections (beside the thumbnails) and the pauses. The layers'
+/// paths come from the [`Planning`], a batch at a time.
+pub fn start<'a>(
+    mesh: &Mesh,
+    tiles: &[&[Polygon]],
+    s: &'a Settings,
+    m: &'a Material,
+    p: &'a Printer,
+) -> Result<(Head, Planning<'a>), Problem> {
     let objects = if p.labels_objects() {
         objects(tiles)
     } else {
@@ -220,7 +299,7 @@ pub fn plan_labelled(
     within_work(mesh, s)?;
     let (lo, hi) = mesh.bbox();
     let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
-    let sliced: Vec<Layer> = layers(mesh, s);
+    let (sliced, thumbnails) = rayon::join(|| layers(mesh, s), || thumbnails(mesh, p));
     if sliced.is_empty() {
         return Err(problem(
             "printer",
@@ -229,53 +308,179 @@ pub fn plan_labelled(
         ));
     }
     let pauses = place_pauses(&sliced, s)?;
-    let ((paths, unprinted), thumbnails) = rayon::join(
-        || paths_and_left_out(&sliced, s, tick),
-        || thumbnails(mesh, p),
-    );
-    let ctx = Lay {
-        sliced: &sliced,
-        unprinted: &unprinted,
-        offset,
-        s,
-        m,
-    };
-    let done: Vec<std::sync::OnceLock<PlannedLayer>> = (0..sliced.len())
-        .map(|_| std::sync::OnceLock::new())
-        .collect();
-    let mut cur = Cursor::default();
-    rayon::scope(|sc| {
-        for (i, layer_paths) in paths.into_iter().enumerate() {
-            let start = cur.at;
-            let o = order_by_object(
-                layer_paths,
-                &objects,
-                &sliced[i].region,
-                cur.at - offset,
-                s.seam,
-                &mut cur.last_seam,
-            );
-            cur.at = end_of(&o.paths, cur.at, offset);
-            let (slot, ctx) = (&done[i], &ctx);
-            let (on_fabric, z) = (cur.on_fabric, sliced[i].z + cur.raise);
-            sc.spawn(move |_| {
-                let _ = slot.set(lay(ctx, i, o, start, on_fabric, z));
-            });
-            cur.next_layer(pauses.iter().find(|x| x.after_layer == i), p);
-        }
-    });
-    // (every slot is filled once the scope is over: a job that fails
-    // takes the scope down with it)
-    let out: Vec<PlannedLayer> = done.into_iter().filter_map(|c| c.into_inner()).collect();
-    debug_assert_eq!(out.len(), sliced.len());
-    Ok(Plan {
-        layers: out,
-        pauses,
+    let n = sliced.len();
+    let raised: f64 = pauses
+        .iter()
+        .filter(|x| x.after_layer + 1 < n)
+        .map(|x| x.fabric_offset)
+        .sum();
+    let head = Head {
+        layers: n,
+        top: sliced[n - 1].z + raised,
+        pauses: pauses.clone(),
         offset,
         thumbnails,
-        objects,
+        objects: objects.clone(),
         resolution: s.resolution,
-    })
+    };
+    let first_of = super::paths::runs(&sliced);
+    let firsts = (0..n).filter(|&i| first_of[i] == i).count();
+    let planning = Planning {
+        sliced,
+        first_of,
+        shell: None,
+        pauses,
+        objects,
+        offset,
+        cur: Cursor::default(),
+        next: 0,
+        points: 0,
+        done: std::sync::atomic::AtomicUsize::new(0),
+        total: firsts + n,
+        s,
+        m,
+        p,
+    };
+    Ok((head, planning))
+}
+
+/// About how many path points a batch of layers may hold: some 60 MB of
+/// plan, so that a garment panel's layers (a million points each) come
+/// a few at a time, and a swatch's all at once.
+const BATCH_POINTS: usize = 2_500_000;
+
+/// A plan's layers laid a batch at a time ([`Planning::next_batch`]),
+/// each layer ordered from where the one before it ended: the same
+/// layers, batch by batch, as all at once. Only a batch's paths are held,
+/// and the shell of the run of layers the next batch starts in.
+pub struct Planning<'a> {
+    sliced: Vec<Layer>,
+    /// Each layer's run's first layer ([`super::paths::runs`]).
+    first_of: Vec<usize>,
+    /// The shell of a run, by its first layer, kept while it goes on.
+    shell: Option<(usize, super::toolpath::Shell)>,
+    pauses: Vec<Pause>,
+    objects: Vec<Object>,
+    offset: DVec2,
+    cur: Cursor,
+    /// The next layer to lay.
+    next: usize,
+    /// The path points of the layers laid so far.
+    points: usize,
+    /// Progress: shells and layers done, of `total`.
+    done: std::sync::atomic::AtomicUsize,
+    total: usize,
+    s: &'a Settings,
+    m: &'a Material,
+    p: &'a Printer,
+}
+
+impl Planning<'_> {
+    /// The next layers, laid, or `None` once every layer is. `tick(done,
+    /// total)` counts the shells and layers as they are made.
+    ///
+    /// A batch is as many layers as the threads on the first one, then
+    /// as many as make about [`BATCH_POINTS`] at the layers' mean so
+    /// far. Its runs' shells are made in parallel, then its layers' paths,
+    /// then each layer is ordered in turn and its travels and speeds
+    /// worked out (`lay`) while the layers after it are ordered.
+    pub fn next_batch(
+        &mut self,
+        tick: &(dyn Fn(usize, usize) + Sync),
+    ) -> Option<Vec<PlannedLayer>> {
+        use rayon::prelude::*;
+        let n = self.sliced.len();
+        if self.next >= n {
+            return None;
+        }
+        let from = self.next;
+        let count = match self.points.checked_div(from) {
+            Some(mean) => (BATCH_POINTS / mean.max(1)).max(1),
+            None => rayon::current_num_threads().max(1),
+        };
+        let to = (from + count).min(n);
+        let (s, m, p) = (self.s, self.m, self.p);
+        let sliced = &self.sliced;
+        let step = || {
+            let k = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            tick(k, self.total);
+        };
+        // the runs' shells the batch needs that are not kept
+        let mut firsts: Vec<usize> = self.first_of[from..to].to_vec();
+        firsts.dedup();
+        let kept = self.shell.take();
+        let made: Vec<(usize, super::toolpath::Shell)> = firsts
+            .par_iter()
+            .filter(|&&f| kept.as_ref().is_none_or(|k| k.0 != f))
+            .map(|&f| {
+                let sh = super::paths::shell(&sliced[f].region, sliced[f].height, s);
+                step();
+                (f, sh)
+            })
+            .collect();
+        let mut shells: Vec<(usize, super::toolpath::Shell)> = kept.into_iter().collect();
+        shells.extend(made);
+        let first_of = &self.first_of;
+        let shell_of = |i: usize| {
+            &shells
+                .iter()
+                .find(|(f, _)| *f == first_of[i])
+                .expect("every run of the batch has its shell")
+                .1
+        };
+        let (paths, unprinted): (Vec<Vec<Path>>, Vec<super::paths::Unprinted>) = (from..to)
+            .into_par_iter()
+            .map(|i| {
+                let done = super::paths::with_shell(sliced, i, shell_of(i), s);
+                step();
+                done
+            })
+            .unzip();
+        self.points += paths
+            .iter()
+            .flat_map(|v| v.iter())
+            .map(|q| q.pts.len())
+            .sum::<usize>();
+        let ctx = Lay {
+            sliced,
+            offset: self.offset,
+            s,
+            m,
+        };
+        let done: Vec<std::sync::OnceLock<PlannedLayer>> =
+            (from..to).map(|_| std::sync::OnceLock::new()).collect();
+        let (cur, objects, pauses) = (&mut self.cur, &self.objects, &self.pauses);
+        rayon::scope(|sc| {
+            for (k, (layer_paths, left)) in paths.into_iter().zip(unprinted).enumerate() {
+                let i = from + k;
+                let start = cur.at;
+                let o = order_by_object(
+                    layer_paths,
+                    objects,
+                    &sliced[i].region,
+                    cur.at - ctx.offset,
+                    s.seam,
+                    &mut cur.last_seam,
+                );
+                cur.at = end_of(&o.paths, cur.at, ctx.offset);
+                let (slot, ctx) = (&done[k], &ctx);
+                let (on_fabric, z) = (cur.on_fabric, sliced[i].z + cur.raise);
+                sc.spawn(move |_| {
+                    let _ = slot.set(lay(ctx, i, o, start, on_fabric, z, left));
+                });
+                cur.next_layer(pauses.iter().find(|x| x.after_layer == i), p);
+            }
+        });
+        // keep the shell of a run that goes on past the batch
+        if to < n {
+            let f = self.first_of[to];
+            self.shell = shells.into_iter().find(|(g, _)| *g == f);
+        }
+        self.next = to;
+        // (every slot is filled once the scope is over: a job that fails
+        // takes the scope down with it)
+        Some(done.into_iter().filter_map(|c| c.into_inner()).collect())
+    }
 }
 
 /// Where the print stands as its layers are ordered one after another:
@@ -312,7 +517,6 @@ const MIN_STREAMED_SPEED: f64 = 5.0;
 /// What every layer's travels and speeds are worked out from.
 struct Lay<'a> {
     sliced: &'a [Layer],
-    unprinted: &'a [super::paths::Unprinted],
     offset: DVec2,
     s: &'a Settings,
     m: &'a Material,
@@ -327,6 +531,7 @@ fn lay(
     start: DVec2,
     on_fabric: bool,
     z: f64,
+    unprinted: super::paths::Unprinted,
 ) -> PlannedLayer {
     let (layer, m) = (&ctx.sliced[i], ctx.m);
     let flow = m.flow * if on_fabric { m.fabric_layer_flow } else { 1.0 };
@@ -363,8 +568,8 @@ fn lay(
         steps: steps(ordered, start, ctx.offset, &layer.region, ctx.s, speed_of),
         flow,
         on_fabric,
-        left_out: ctx.unprinted[i].left_out,
-        specks: ctx.unprinted[i].specks,
+        left_out: unprinted.left_out,
+        specks: unprinted.specks,
     }
 }
 

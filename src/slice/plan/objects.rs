@@ -163,6 +163,10 @@ pub(super) fn islands(paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> 
         }
     }
     let grid = Cells::new(&entries);
+    // (a layer of a garment panel places 10⁵ paths against parts of 10⁴
+    // edges each: each part's edges in bands, made once)
+    let located: Vec<crate::geom::poly::Located> =
+        region.iter().map(crate::geom::poly::Located::new).collect();
     paths
         .iter()
         .map(|p| {
@@ -173,7 +177,7 @@ pub(super) fn islands(paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> 
                 .copied()
                 .find(|&j| {
                     let b = &part_boxes[j];
-                    first.cmpge(b.min).all() && first.cmple(b.max).all() && region[j].contains(q)
+                    first.cmpge(b.min).all() && first.cmple(b.max).all() && located[j].contains(q)
                 })
         })
         .collect()
