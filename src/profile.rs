@@ -370,6 +370,10 @@ const EMBEDDED_PRINTERS: &[(&str, &str)] = &[
         "klipper.toml",
         include_str!("../profiles/printers/klipper.toml"),
     ),
+    (
+        "large-format-klipper.toml",
+        include_str!("../profiles/printers/large-format-klipper.toml"),
+    ),
 ];
 
 pub use crate::pattern::sections::{DEFAULT_MATERIAL, DEFAULT_PRINTER};

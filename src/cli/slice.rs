@@ -186,9 +186,14 @@ impl Job {
                 &self.from,
                 sink,
             )?;
-            while let Some(batch) = planning.next_batch(&tick) {
-                st.layers(&batch)?;
+            // each batch written while the next is laid
+            let mut next = planning.next_batch(&tick);
+            while let Some(batch) = next {
+                let (written, laid) =
+                    rayon::join(|| st.layers(&batch), || planning.next_batch(&tick));
+                written?;
                 each(batch);
+                next = laid;
             }
             let (o, sink) = st.finish()?;
             sink.into_inner().map_err(|e| Failure::Io(e.into_error()))?;

@@ -31,6 +31,11 @@ use crate::error::Problem;
 use crate::mesh::Mesh;
 use crate::profile::{Material, Printer};
 
+/// The most steps (paths) of a layer written as one part: a layer of a
+/// garment panel (10⁵ paths) is written in parallel parts, a swatch's
+/// layer (10³) whole.
+const PART_STEPS: usize = 4096;
+
 /// Safe travel height change speed, mm/s.
 const Z_SPEED: f64 = 10.0;
 /// How far the nozzle rises over the print at the end, mm ({end_z}).
@@ -102,6 +107,14 @@ struct State {
     e: f64,
     retracted: bool,
     feed: f64,
+}
+
+/// What a layer's text carries from one step to the next: the type last
+/// marked and the object open.
+#[derive(Clone, Copy, Debug, Default)]
+struct Marks {
+    role: Option<super::toolpath::Role>,
+    open: Option<u32>,
 }
 
 impl State {
@@ -638,28 +651,45 @@ impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
         use super::estimate::{Limits, Planner};
         use rayon::prelude::*;
         let (f, first) = (self.frame, self.next);
-        let mut starts = Vec::with_capacity(batch.len());
+        // each layer cut into parts of up to PART_STEPS steps, and where
+        // each part starts
+        let mut parts = Vec::new();
         for (k, l) in batch.iter().enumerate() {
-            starts.push(self.w.state());
-            self.w.layer(&f, first + k, l);
+            let n = l.steps.len();
+            let mut marks = Marks::default();
+            let mut a = 0;
+            loop {
+                let b = (a + PART_STEPS).min(n);
+                parts.push((k, a..b, self.w.state(), marks));
+                self.w.layer_part(&f, first + k, l, a..b, &mut marks);
+                if b == n {
+                    break;
+                }
+                a = b;
+            }
         }
         let (s, m, p) = (self.w.s, self.w.m, self.w.p);
         let lim = Limits::of(p);
-        let chunks: Vec<(String, bool, super::estimate::Stretch)> = starts
-            .par_iter()
-            .enumerate()
-            .map(|(k, &at)| {
-                let mut lw = Writer::new(s, m, p, at, Some(Planner::stretch(lim)));
-                lw.out.reserve(1 << 16);
-                lw.layer(&f, first + k, &batch[k]);
-                let st = lw.planner.take().map(Planner::into_stretch);
-                (lw.out, lw.bad, st.unwrap_or_default())
-            })
-            .collect();
-        for (text, b, st) in chunks {
-            self.planner.join(st);
-            self.out.write_all(text.as_bytes())?;
-            self.bad |= b;
+        // a few parts for each thread at a time, so that only their text
+        // is held before it is written
+        let group = rayon::current_num_threads().max(1) * 4;
+        for parts in parts.chunks(group) {
+            let chunks: Vec<(String, bool, super::estimate::Stretch)> = parts
+                .par_iter()
+                .map(|(k, range, at, marks)| {
+                    let mut lw = Writer::new(s, m, p, *at, Some(Planner::stretch(lim)));
+                    lw.out.reserve(1 << 16);
+                    let mut marks = *marks;
+                    lw.layer_part(&f, first + k, &batch[*k], range.clone(), &mut marks);
+                    let st = lw.planner.take().map(Planner::into_stretch);
+                    (lw.out, lw.bad, st.unwrap_or_default())
+                })
+                .collect();
+            for (text, b, st) in chunks {
+                self.planner.join(st);
+                self.out.write_all(text.as_bytes())?;
+                self.bad |= b;
+            }
         }
         self.next += batch.len();
         Ok(())
@@ -731,10 +761,10 @@ impl Output {
 }
 
 impl Writer<'_> {
-    /// Layer `i` of the print, and the pause after it if there is one.
-    fn layer(&mut self, f: &Frame, i: usize, layer: &super::plan::PlannedLayer) {
-        let (m, p) = (self.m, self.p);
-        let offset = f.offset;
+    /// A layer's start: its marks, the temperatures and fan where they
+    /// change, and the move up to it.
+    fn layer_start(&mut self, i: usize, layer: &super::plan::PlannedLayer) {
+        let m = self.m;
         let z = layer.z;
         if !self.dry {
             let _ = writeln!(self.out, ";LAYER:{i}");
@@ -755,6 +785,30 @@ impl Writer<'_> {
         if i <= 1 {
             self.line(&format!("M106 S{:.0}", fan / 100.0 * 255.0));
         }
+        // the layer's first move: up to z (never down onto the print)
+        if z > self.pos.z {
+            self.z_to(z);
+        }
+    }
+
+    /// The steps `part` of layer `i`, from where `marks` left the last
+    /// part: the layer's start with its first step, its end (and the
+    /// pause after it, if there is one) with its last.
+    fn layer_part(
+        &mut self,
+        f: &Frame,
+        i: usize,
+        layer: &super::plan::PlannedLayer,
+        part: std::ops::Range<usize>,
+        marks: &mut Marks,
+    ) {
+        let (m, p) = (self.m, self.p);
+        let offset = f.offset;
+        let z = layer.z;
+        let (first, last) = (part.start == 0, part.end == layer.steps.len());
+        if first {
+            self.layer_start(i, layer);
+        }
         let fil_area = filament_area(p);
         let (h, flow) = (layer.height, layer.flow);
         // E per mm for a bead `w` wide
@@ -767,13 +821,8 @@ impl Writer<'_> {
                 / fil_area
                 * flow
         };
-        let mut role = None;
-        // the layer's first move: up to z (never down onto the print)
-        if z > self.pos.z {
-            self.z_to(z);
-        }
-        let mut open: Option<u32> = None;
-        for step in &layer.steps {
+        let Marks { mut role, mut open } = *marks;
+        for step in &layer.steps[part] {
             let path = &step.path;
             if step.object != open {
                 if let Some(k) = open {
@@ -830,6 +879,10 @@ impl Writer<'_> {
                     self.extrude(*q + offset, e_per_mm(width), speed);
                 }
             }
+        }
+        *marks = Marks { role, open };
+        if !last {
+            return;
         }
         if let Some(k) = open {
             self.object_line("END", f, k);
