@@ -24,7 +24,7 @@ command -v /usr/bin/time >/dev/null || { echo "needs GNU time (apt-get install t
 # wall seconds and peak MB of a command, as "secs mb"
 measure() {
   /usr/bin/time -f "%e %M" -o "$work/time" "$@" >/dev/null 2>"$work/err" || { cat "$work/err"; return 1; }
-  awk '{printf "%.2f %.0f", $1, $2 / 1024}' "$work/time"
+  awk '{printf "%.2f %.0f\n", $1, $2 / 1024}' "$work/time"
 }
 
 echo "| layout | fabric | tiles | slice (wall) | peak memory | G-code | time × | memory × |"
