@@ -434,3 +434,61 @@ fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
     }
     recovered_count_of_9(&file);
 }
+
+#[test]
+fn a_slice_shows_its_summary_before_its_fill_measure() {
+    if !have_tmux("a_slice_shows_its_summary_before_its_fill_measure") {
+        return;
+    }
+    let t = Tmux::new("slice");
+    let file = pattern_file(t.dir.path());
+    t.start(&file);
+    t.wait_for("the editor", |s| s.contains("rule stack"));
+    t.keys(&["p"]);
+    t.wait_for("the slicing screen", |s| s.contains("Enter slices"));
+    t.keys(&["Enter"]);
+    let pressed = Instant::now();
+    // every screen from Enter on, until the fill measure is in: the
+    // summary comes first, with the measure still being worked out, and
+    // the over-fill and voids take its place later
+    let measured =
+        |s: &str| s.contains("overfill  ") && s.contains(" %") && !s.contains("measuring");
+    let end = Instant::now() + Duration::from_secs(60);
+    let mut first_summary: Option<String> = None;
+    let last = loop {
+        let s = t.screen();
+        // (a whole summary: a capture may catch a frame half drawn)
+        if first_summary.is_none() && s.contains("layers    10") && s.contains("sliced in") {
+            first_summary = Some(s.clone());
+            eprintln!(
+                "summary on screen {:.2} s after Enter",
+                pressed.elapsed().as_secs_f64()
+            );
+        }
+        if measured(&s) {
+            eprintln!(
+                "fill measure on screen {:.2} s after Enter",
+                pressed.elapsed().as_secs_f64()
+            );
+            break s;
+        }
+        assert!(Instant::now() < end, "no fill measure; the screen:\n{s}");
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let first = first_summary.expect("the summary was never on screen");
+    assert!(
+        first.contains("measuring ..."),
+        "the summary came with the measure already in, or after it:\n{first}"
+    );
+    assert!(
+        first.contains("time      ") && first.contains("filament  "),
+        "{first}"
+    );
+    assert!(
+        last.contains("layers    10") && last.contains("voids     "),
+        "{last}"
+    );
+    // and the keys were never held: the screen leaves at once
+    t.keys(&["Escape"]);
+    t.wait_for("the editor again", |s| s.contains("rule stack"));
+}

@@ -170,7 +170,7 @@ impl Job {
     fn write_gcode(
         &self,
         output: &Path,
-        mut each: impl FnMut(Vec<PlannedLayer>),
+        mut each: impl FnMut(&[PlannedLayer]) + Send,
     ) -> Result<(Head, crate::slice::gcode::Output), Error> {
         use crate::slice::gcode::{Failure, Stream};
         let (head, mut planning) = self.start()?;
@@ -186,13 +186,15 @@ impl Job {
                 &self.from,
                 sink,
             )?;
-            // each batch written while the next is laid
+            // each batch written (and handed to `each`) while the next
+            // is laid
             let mut next = planning.next_batch(&tick);
             while let Some(batch) = next {
-                let (written, laid) =
-                    rayon::join(|| st.layers(&batch), || planning.next_batch(&tick));
+                let ((written, ()), laid) = rayon::join(
+                    || rayon::join(|| st.layers(&batch), || each(&batch)),
+                    || planning.next_batch(&tick),
+                );
                 written?;
-                each(batch);
                 next = laid;
             }
             let (o, sink) = st.finish()?;
@@ -286,11 +288,11 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
     let job = job(input.as_deref(), &opts)?;
     // each layer's area left out, and, for the report, the layers
     let mut left: Vec<f64> = Vec::new();
-    let mut kept: Vec<PlannedLayer> = Vec::new();
+    let mut tally = crate::slice::report::Tally::default();
     let (head, o) = job.write_gcode(&output, |batch| {
         left.extend(batch.iter().map(|l| l.left_out));
         if report {
-            kept.extend(batch);
+            tally.add(batch);
         }
     })?;
     let mut out = format!(
@@ -323,8 +325,12 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         ));
     }
     if report {
-        let plan = head.into_plan(kept);
-        out.push_str(&crate::slice::report::table(&plan, &job.material));
+        out.push_str(&crate::slice::report::tally_table(
+            &tally,
+            &head.pauses,
+            &head.resolution,
+            &job.material,
+        ));
     }
     if output == Path::new("-") {
         // the G-code went to standard output: the summary must not

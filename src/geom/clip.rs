@@ -294,6 +294,190 @@ pub fn area_outside(polys: &[Polygon], region: &[Polygon]) -> f64 {
     .sum()
 }
 
+/// The area, mm², of the union of `rings` (non-zero rule), and of that
+/// union within `region`: the two figures a fill measure needs.
+///
+/// Clipper's sweep costs about its active edges times its scan lines
+/// ([`sweep_cost`]), which for a whole layer of beads side by side grows
+/// with the square of the layer's width. So the plane is cut into square
+/// cells, each ring is clipped to the cells its box meets (a clip that
+/// keeps, inside the cell, the winding number of every point), and each
+/// cell's union and intersection are taken on their own, in parallel. The
+/// areas add up to those of one sweep over the whole, but for the
+/// micrometre the clip rounds its crossings to.
+pub fn covered_areas(rings: &[Ring], region: &[Polygon]) -> (f64, f64) {
+    use rayon::prelude::*;
+    let boxes: Vec<IBox> = rings.iter().map(|r| IBox::of(r)).collect();
+    let Some(all) = boxes.iter().copied().reduce(IBox::join) else {
+        return (0.0, 0.0);
+    };
+    let vertices: usize = rings.iter().map(Vec::len).sum();
+    let (w, h) = ((all.x1 - all.x0).max(1), (all.y1 - all.y0).max(1));
+    // about CELL_VERTICES vertices a cell, and no cell under MIN_CELL_UM
+    let cells = (vertices / CELL_VERTICES).max(1) as f64;
+    let side = ((w as f64 * h as f64 / cells).sqrt() as i64).max(MIN_CELL_UM);
+    let (nx, ny) = ((w + side - 1) / side, (h + side - 1) / side);
+    let (nx, ny) = (nx.max(1) as usize, ny.max(1) as usize);
+    let cell = |i: usize, j: usize| IBox {
+        x0: all.x0 + i as i64 * side,
+        y0: all.y0 + j as i64 * side,
+        x1: (all.x0 + (i as i64 + 1) * side).min(all.x1),
+        y1: (all.y0 + (j as i64 + 1) * side).min(all.y1),
+    };
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
+    for (k, b) in boxes.iter().enumerate() {
+        let i0 = (((b.x0 - all.x0) / side) as usize).min(nx - 1);
+        let i1 = (((b.x1 - all.x0) / side) as usize).min(nx - 1);
+        let j0 = (((b.y0 - all.y0) / side) as usize).min(ny - 1);
+        let j1 = (((b.y1 - all.y0) / side) as usize).min(ny - 1);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                members[j * nx + i].push(k);
+            }
+        }
+    }
+    let region_rings: Vec<(&Ring, IBox)> =
+        polygon_rings(region).map(|r| (r, IBox::of(r))).collect();
+    members
+        .par_iter()
+        .enumerate()
+        .filter(|(_, m)| !m.is_empty())
+        .map(|(c, m)| {
+            let b = cell(c % nx, c / nx);
+            let own: Vec<Ring> = m
+                .iter()
+                .filter_map(|&k| b.clip(&rings[k], &boxes[k]))
+                .collect();
+            let union = boolean(&own, [], Op::Union, FillRule::NonZero);
+            let area: f64 = union.iter().map(|r| super::poly::ring_area_mm2(r)).sum();
+            let within: Vec<Ring> = region_rings
+                .iter()
+                .filter_map(|(r, rb)| b.clip(r, rb))
+                .collect();
+            let whole = within.len() == 1 && IBox::of(&within[0]) == b && {
+                let a = super::poly::ring_area2(&within[0]);
+                a == 2 * i128::from(b.x1 - b.x0) * i128::from(b.y1 - b.y0)
+            };
+            let inside: f64 = if within.is_empty() {
+                0.0
+            } else if whole {
+                // the cell lies inside the region
+                area
+            } else {
+                boolean(&union, &within, Op::Intersect, FillRule::Positive)
+                    .iter()
+                    .map(|r| super::poly::ring_area_mm2(r))
+                    .sum()
+            };
+            (area, inside)
+        })
+        .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
+}
+
+/// Vertices a cell of [`covered_areas`] is sized to hold, on average.
+const CELL_VERTICES: usize = 4000;
+/// The smallest cell of [`covered_areas`], µm.
+const MIN_CELL_UM: i64 = 8000;
+
+/// An integer box, µm, bounds included.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct IBox {
+    x0: i64,
+    y0: i64,
+    x1: i64,
+    y1: i64,
+}
+
+impl IBox {
+    fn of(r: &[IPoint]) -> IBox {
+        let mut b = IBox {
+            x0: i64::MAX,
+            y0: i64::MAX,
+            x1: i64::MIN,
+            y1: i64::MIN,
+        };
+        for p in r {
+            b.x0 = b.x0.min(p.x);
+            b.y0 = b.y0.min(p.y);
+            b.x1 = b.x1.max(p.x);
+            b.y1 = b.y1.max(p.y);
+        }
+        b
+    }
+
+    fn join(self, o: IBox) -> IBox {
+        IBox {
+            x0: self.x0.min(o.x0),
+            y0: self.y0.min(o.y0),
+            x1: self.x1.max(o.x1),
+            y1: self.y1.max(o.y1),
+        }
+    }
+
+    fn holds(&self, o: &IBox) -> bool {
+        o.x0 >= self.x0 && o.x1 <= self.x1 && o.y0 >= self.y0 && o.y1 <= self.y1
+    }
+
+    fn meets(&self, o: &IBox) -> bool {
+        o.x0 <= self.x1 && o.x1 >= self.x0 && o.y0 <= self.y1 && o.y1 >= self.y0
+    }
+
+    /// `r` (whose box is `rb`) clipped to the box, one side at a time
+    /// (Sutherland and Hodgman): inside the box every point is wound
+    /// round as often as by `r`. None where nothing of it is left.
+    fn clip(&self, r: &Ring, rb: &IBox) -> Option<Ring> {
+        if !self.meets(rb) {
+            return None;
+        }
+        if self.holds(rb) {
+            return Some(r.clone());
+        }
+        let mut cur: Ring = r.clone();
+        let mut next: Ring = Vec::with_capacity(r.len() + 4);
+        // each side as (axis is x, bound, keep below)
+        for (on_x, bound, below) in [
+            (true, self.x0, false),
+            (true, self.x1, true),
+            (false, self.y0, false),
+            (false, self.y1, true),
+        ] {
+            let at = |p: &IPoint| if on_x { p.x } else { p.y };
+            let keep = |p: &IPoint| {
+                if below {
+                    at(p) <= bound
+                } else {
+                    at(p) >= bound
+                }
+            };
+            next.clear();
+            let n = cur.len();
+            for i in 0..n {
+                let (a, b) = (cur[i], cur[(i + 1) % n]);
+                let (ka, kb) = (keep(&a), keep(&b));
+                if ka {
+                    next.push(a);
+                }
+                if ka != kb {
+                    // where a–b crosses the bound, to the nearest µm
+                    let (da, db) = ((at(&a) - bound) as f64, (at(&b) - bound) as f64);
+                    let t = da / (da - db);
+                    let p = if on_x {
+                        IPoint::new(bound, a.y + ((b.y - a.y) as f64 * t).round() as i64)
+                    } else {
+                        IPoint::new(a.x + ((b.x - a.x) as f64 * t).round() as i64, bound)
+                    };
+                    next.push(p);
+                }
+            }
+            std::mem::swap(&mut cur, &mut next);
+            if cur.len() < 3 {
+                return None;
+            }
+        }
+        Some(cur)
+    }
+}
+
 /// The area covered by a stroke of `width` mm along a polyline in mm.
 /// Closed polylines give a band (outer ring and hole); open ones get round
 /// or butt ends to match the join.
@@ -533,6 +717,37 @@ mod tests {
 
     fn total(p: &[Polygon]) -> f64 {
         p.iter().map(Polygon::area_mm2).sum()
+    }
+
+    #[test]
+    fn covered_areas_in_cells_equal_one_sweep_over_the_whole() {
+        // many overlapping strokes and closed bands over a region of
+        // frames with holes, more vertices than one cell holds
+        let region = frames(0.0, 0.0);
+        let mut rings: Vec<Ring> = Vec::new();
+        for k in 0..120 {
+            let t = k as f64 * 0.4;
+            let pts: Vec<DVec2> = (0..=40)
+                .map(|i| {
+                    let u = i as f64 * 1.2;
+                    DVec2::new(u, t + 3.0 * (u * 0.3 + t).sin())
+                })
+                .collect();
+            rings.extend(stroke(&pts, false, 0.9, Join::Round));
+            rings.extend(stroke(&sq(t * 0.7, t * 0.5, 4.0), true, 0.6, Join::Round));
+        }
+        assert!(rings.iter().map(Vec::len).sum::<usize>() > 3 * CELL_VERTICES);
+        let union = union_rings(&rings);
+        let (whole, whole_in) = (total(&union), total(&intersect(&union, &region)));
+        let (area, inside) = covered_areas(&rings, &region);
+        // the cells' clip rounds each crossing to the micrometre
+        assert!((area - whole).abs() < 1e-3 * whole, "{area} vs {whole}");
+        assert!(
+            (inside - whole_in).abs() < 1e-3 * whole_in,
+            "{inside} vs {whole_in}"
+        );
+        assert!(inside < area && inside > 0.0);
+        assert_eq!(covered_areas(&[], &region), (0.0, 0.0));
     }
 
     #[test]

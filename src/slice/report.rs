@@ -94,8 +94,7 @@ pub fn footprint(b: &Bead) -> Vec<Ring> {
     if n < 2 {
         return Vec::new();
     }
-    let uniform = b.feet.iter().all(|f| (f - b.feet[0]).abs() < 1e-9);
-    if uniform {
+    if is_uniform(b) {
         return clip::stroke(&b.pts, false, b.feet[0], Join::Round);
     }
     // each segment as the G-code prints it: at the mean of its ends'
@@ -112,29 +111,29 @@ pub fn footprint(b: &Bead) -> Vec<Ring> {
 /// Measure beads laid `h` mm high over `region`; `flow` scales the
 /// deposited volume (a fabric layer's extra flow).
 pub fn fit(region: &[Polygon], beads: &[Bead], h: f64, flow: f64) -> Fit {
+    use rayon::prelude::*;
     let region_area: f64 = region.iter().map(Polygon::area_mm2).sum();
-    let mut all: Vec<Ring> = Vec::new();
-    let mut sum = 0.0;
-    let mut deposited = 0.0;
-    for b in beads {
-        let rings = footprint(b);
-        let own = clip::union_rings(&rings);
-        sum += own.iter().map(Polygon::area_mm2).sum::<f64>();
-        for p in own {
-            all.push(p.outer);
-            all.extend(p.holes);
-        }
-        for k in 1..b.pts.len() {
-            let f = (b.feet[k - 1] + b.feet[k]) * 0.5;
-            deposited += b.pts[k].distance(b.pts[k - 1]) * f * h * flow;
-        }
-    }
-    let union = clip::union_rings(&all);
-    let union_area: f64 = union.iter().map(Polygon::area_mm2).sum();
-    let inside: f64 = clip::intersect(&union, region)
-        .iter()
-        .map(Polygon::area_mm2)
-        .sum();
+    // each bead's own footprint, its area and its plastic
+    let own: Vec<(Vec<Ring>, f64, f64)> = beads
+        .par_iter()
+        .map(|b| {
+            let rings = own_footprint(b);
+            let area = rings
+                .iter()
+                .map(|r| crate::geom::poly::ring_area_mm2(r))
+                .sum();
+            let mut deposited = 0.0;
+            for k in 1..b.pts.len() {
+                let f = (b.feet[k - 1] + b.feet[k]) * 0.5;
+                deposited += b.pts[k].distance(b.pts[k - 1]) * f * h * flow;
+            }
+            (rings, area, deposited)
+        })
+        .collect();
+    let sum: f64 = own.iter().map(|o| o.1).sum();
+    let deposited: f64 = own.iter().map(|o| o.2).sum();
+    let all: Vec<Ring> = own.into_iter().flat_map(|o| o.0).collect();
+    let (union_area, inside) = clip::covered_areas(&all, region);
     Fit {
         region: region_area,
         beads: sum,
@@ -144,6 +143,24 @@ pub fn fit(region: &[Polygon], beads: &[Bead], h: f64, flow: f64) -> Fit {
         deposited,
         capacity: region_area * h,
     }
+}
+
+/// A bead's footprint as rings that do not overlap (outers
+/// counter-clockwise, holes clockwise): a stroke's as it comes, since
+/// clipper's offset unions its own result, else its segments' unioned.
+fn own_footprint(b: &Bead) -> Vec<Ring> {
+    let rings = footprint(b);
+    if rings.len() <= 2 && is_uniform(b) {
+        return rings;
+    }
+    clip::union_rings(&rings)
+        .into_iter()
+        .flat_map(|p| std::iter::once(p.outer).chain(p.holes))
+        .collect()
+}
+
+fn is_uniform(b: &Bead) -> bool {
+    b.feet.iter().all(|f| (f - b.feet[0]).abs() < 1e-9)
 }
 
 /// tessera's paths as beads, for a layer `h` mm high.
@@ -210,6 +227,49 @@ mod tests {
     }
 
     #[test]
+    fn a_bead_printed_either_way_from_any_start_is_measured_as_one() {
+        let sq = [(0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (0.0, 3.0)];
+        let closed = |start: usize, rev: bool| {
+            let mut pts: Vec<DVec2> = (0..4)
+                .map(|k| {
+                    let (x, y) = sq[(start + k) % 4];
+                    DVec2::new(x, y)
+                })
+                .collect();
+            if rev {
+                pts.reverse();
+            }
+            pts.push(pts[0]);
+            let feet = pts.iter().map(|p| 0.4 + 0.01 * p.x).collect();
+            Bead { pts, feet }
+        };
+        let mut want = closed(0, false);
+        canonical(&mut want);
+        for start in 0..4 {
+            for rev in [false, true] {
+                let mut b = closed(start, rev);
+                canonical(&mut b);
+                assert_eq!(b, want, "from corner {start}, reversed {rev}");
+            }
+        }
+        let open = |rev: bool| {
+            let mut b = Bead {
+                pts: vec![DVec2::new(5.0, 1.0), DVec2::new(1.0, 1.0)],
+                feet: vec![0.3, 0.5],
+            };
+            if rev {
+                b.pts.reverse();
+                b.feet.reverse();
+            }
+            canonical(&mut b);
+            b
+        };
+        assert_eq!(open(false), open(true));
+        assert_eq!(open(true).pts[0], DVec2::new(1.0, 1.0));
+        assert_eq!(open(true).feet[0], 0.5);
+    }
+
+    #[test]
     fn a_tapering_bead_fills_a_wedge() {
         // a trapezoid 10 mm long, 0.2 mm wide at x = 0 and 1.0 at x = 10,
         // filled by one bead along its axis from 0.2 to 1.0 wide: no
@@ -238,23 +298,168 @@ mod tests {
     }
 }
 
-/// Each layer's measures from a plan (layers in parallel).
+/// Each layer's measures from a plan ([`Tally`]).
 pub fn plan_fits(plan: &super::plan::Plan) -> Vec<Fit> {
-    use rayon::prelude::*;
-    plan.layers
-        .par_iter()
-        .map(|l| {
-            let beads = beads_of(l.steps.iter().map(|s| &s.path), l.height);
-            fit(&l.region, &beads, l.height, l.flow)
+    let mut t = Tally::default();
+    t.add(&plan.layers);
+    t.rows.iter().map(|r| r.fit).collect()
+}
+
+/// What the report keeps of a layer: its measures and counts, not its
+/// paths, so that a print can be measured a batch of layers at a time
+/// as it is written.
+#[derive(Clone, Copy, Debug)]
+pub struct Row {
+    pub z: f64,
+    pub on_fabric: bool,
+    pub left_out: f64,
+    pub specks: super::toolpath::Specks,
+    pub travels: super::plan::Travels,
+    pub fit: Fit,
+}
+
+/// The report's rows, layer by layer, added a batch at a time
+/// ([`Tally::add`]).
+///
+/// Layers that lay the same beads over the same region at the same
+/// height (a relief's straight sides, the shells many layers share) are
+/// measured once: their areas are the same, and their plastic differs
+/// only by their flow. Layers are known to be the same by a 128-bit
+/// fingerprint of their region, height and beads, the beads taken in an
+/// order and form of their own ([`canonical`]), not the order they print
+/// in.
+#[derive(Debug, Default)]
+pub struct Tally {
+    pub rows: Vec<Row>,
+    seen: std::collections::HashMap<u128, Fit>,
+}
+
+impl Tally {
+    /// Measure the next layers of the print, in parallel.
+    pub fn add(&mut self, layers: &[super::plan::PlannedLayer]) {
+        use rayon::prelude::*;
+        let prints: Vec<(u128, Vec<Bead>)> = layers
+            .par_iter()
+            .map(|l| {
+                let mut b = beads_of(l.steps.iter().map(|s| &s.path), l.height);
+                b.iter_mut().for_each(canonical);
+                b.sort_by(|x, y| {
+                    bead_order(x)
+                        .partial_cmp(&bead_order(y))
+                        .unwrap_or(std::cmp::Ordering::Equal)
+                });
+                (fingerprint(l, &b), b)
+            })
+            .collect();
+        // the first layer of each new fingerprint, measured
+        let mut fresh: Vec<usize> = Vec::new();
+        let mut pending: std::collections::HashSet<u128> = Default::default();
+        for (i, (k, _)) in prints.iter().enumerate() {
+            if !self.seen.contains_key(k) && pending.insert(*k) {
+                fresh.push(i);
+            }
+        }
+        let measured: Vec<(u128, Fit)> = fresh
+            .par_iter()
+            .map(|&i| {
+                let l = &layers[i];
+                (prints[i].0, fit(&l.region, &prints[i].1, l.height, 1.0))
+            })
+            .collect();
+        self.seen.extend(measured);
+        for (l, (k, _)) in layers.iter().zip(&prints) {
+            let f = self.seen[k];
+            let mut t = super::plan::Travels::default();
+            for s in &l.steps {
+                t.add(&s.travel);
+            }
+            self.rows.push(Row {
+                z: l.z,
+                on_fabric: l.on_fabric,
+                left_out: l.left_out,
+                specks: l.specks,
+                travels: t,
+                fit: Fit {
+                    deposited: f.deposited * l.flow,
+                    ..f
+                },
+            });
+        }
+    }
+}
+
+/// A 128-bit fingerprint of a layer's region, height and beads (two
+/// SipHashes with different keys).
+fn fingerprint(l: &super::plan::PlannedLayer, beads: &[Bead]) -> u128 {
+    use std::hash::{Hash, Hasher};
+    let mut hs = [
+        std::hash::DefaultHasher::new(),
+        std::hash::DefaultHasher::new(),
+    ];
+    0x9e37_79b9_7f4a_7c15_u64.hash(&mut hs[1]);
+    for h in &mut hs {
+        l.height.to_bits().hash(h);
+        l.region.len().hash(h);
+        for p in &l.region {
+            p.outer.hash(h);
+            p.holes.hash(h);
+        }
+        beads.len().hash(h);
+        for b in beads {
+            b.pts.len().hash(h);
+            for (p, f) in b.pts.iter().zip(&b.feet) {
+                (p.x.to_bits(), p.y.to_bits(), f.to_bits()).hash(h);
+            }
+        }
+    }
+    (u128::from(hs[0].finish()) << 64) | u128::from(hs[1].finish())
+}
+
+/// A bead put in a form of its own, whichever way it prints: an open one
+/// run from its smaller end, a closed one started at its smallest point
+/// and run counter-clockwise. Its footprint is the same.
+fn canonical(b: &mut Bead) {
+    let n = b.pts.len();
+    if n < 3 || b.pts[0] != b.pts[n - 1] {
+        if n >= 2 && (b.pts[n - 1].x, b.pts[n - 1].y) < (b.pts[0].x, b.pts[0].y) {
+            b.pts.reverse();
+            b.feet.reverse();
+        }
+        return;
+    }
+    b.pts.pop();
+    b.feet.pop();
+    let m = n - 1;
+    let area2: f64 = (0..m).map(|i| b.pts[i].perp_dot(b.pts[(i + 1) % m])).sum();
+    if area2 < 0.0 {
+        b.pts.reverse();
+        b.feet.reverse();
+    }
+    let at = (0..m)
+        .min_by(|&i, &k| {
+            (b.pts[i].x, b.pts[i].y)
+                .partial_cmp(&(b.pts[k].x, b.pts[k].y))
+                .unwrap_or(std::cmp::Ordering::Equal)
         })
-        .collect()
+        .unwrap_or(0);
+    b.pts.rotate_left(at);
+    b.feet.rotate_left(at);
+    b.pts.push(b.pts[0]);
+    b.feet.push(b.feet[0]);
+}
+
+/// A bead's place in the order [`Tally`] measures beads in.
+fn bead_order(b: &Bead) -> (f64, f64, usize) {
+    let p = b.pts.first().copied().unwrap_or_default();
+    (p.x, p.y, b.pts.len())
 }
 
 /// The sum of the layers above the first layer onto the fabric (which is
 /// fed more on purpose), from [`plan_fits`].
 pub fn above_fabric(plan: &super::plan::Plan, fits: &[Fit]) -> Fit {
+    let on: Vec<bool> = plan.layers.iter().map(|l| l.on_fabric).collect();
     let mut above = Fit::default();
-    for i in above_fabric_layers(plan) {
+    for i in above_fabric_layers(&plan.pauses, &on) {
         above.add(&fits[i]);
     }
     above
@@ -262,9 +467,12 @@ pub fn above_fabric(plan: &super::plan::Plan, fits: &[Fit]) -> Fit {
 
 /// The layers the totals above the fabric add up: those after the first
 /// layer on the fabric (which is fed more on purpose), none on the fabric.
-fn above_fabric_layers(plan: &super::plan::Plan) -> impl Iterator<Item = usize> + '_ {
-    let first = plan.pauses.first().map_or(0, |p| p.after_layer + 1);
-    (first + 1..plan.layers.len()).filter(|&i| !plan.layers[i].on_fabric)
+fn above_fabric_layers<'a>(
+    pauses: &[super::plan::Pause],
+    on_fabric: &'a [bool],
+) -> impl Iterator<Item = usize> + 'a {
+    let first = pauses.first().map_or(0, |p| p.after_layer + 1);
+    (first + 1..on_fabric.len()).filter(|&i| !on_fabric[i])
 }
 
 /// The report `tessera slice --report` prints: a row per layer and the
@@ -272,8 +480,21 @@ fn above_fabric_layers(plan: &super::plan::Plan) -> impl Iterator<Item = usize> 
 /// is over-fed on purpose, by the material's fabric flow, and is shown
 /// apart).
 pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
+    let mut t = Tally::default();
+    t.add(&plan.layers);
+    tally_table(&t, &plan.pauses, &plan.resolution, m)
+}
+
+/// [`table`] from the rows of a [`Tally`], with the plan's pauses and
+/// resolution.
+pub fn tally_table(
+    t: &Tally,
+    pauses: &[super::plan::Pause],
+    r: &super::simplify::Resolution,
+    m: &crate::profile::Material,
+) -> String {
     use std::fmt::Write as _;
-    let fits = plan_fits(plan);
+    let rows = &t.rows;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -294,38 +515,46 @@ pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
     };
     // numbered from 1, as every screen numbers layers (the G-code's
     // ;LAYER: counts from 0)
-    for (i, (l, f)) in plan.layers.iter().zip(&fits).enumerate() {
-        row(&mut s, &(i + 1).to_string(), Some(l.z), f, l.left_out);
+    for (i, l) in rows.iter().enumerate() {
+        row(&mut s, &(i + 1).to_string(), Some(l.z), &l.fit, l.left_out);
     }
-    let first_after = plan.pauses.first().map(|p| p.after_layer + 1);
-    let above = above_fabric(plan, &fits);
-    if let Some(k) = first_after.filter(|&k| k < fits.len()) {
+    let on: Vec<bool> = rows.iter().map(|l| l.on_fabric).collect();
+    let first_after = pauses.first().map(|p| p.after_layer + 1);
+    let mut above = Fit::default();
+    let mut left_above = 0.0;
+    for i in above_fabric_layers(pauses, &on) {
+        above.add(&rows[i].fit);
+        left_above += rows[i].left_out;
+    }
+    if let Some(k) = first_after.filter(|&k| k < rows.len()) {
         let _ = writeln!(
             s,
             "on the fabric (layer {}, fed × {} on purpose):",
             k + 1,
             m.fabric_layer_flow
         );
-        row(&mut s, "", None, &fits[k], plan.layers[k].left_out);
+        row(&mut s, "", None, &rows[k].fit, rows[k].left_out);
     }
     let _ = writeln!(s, "above the fabric, in total:");
-    let left_above: f64 = above_fabric_layers(plan)
-        .map(|i| plan.layers[i].left_out)
-        .sum();
     row(&mut s, "", None, &above, left_above);
-    s.push_str(&resolution_lines(plan));
+    s.push_str(&resolution_lines(rows, r));
     s
 }
 
 /// How the G-code was simplified, the specks dropped and how the nozzle
 /// travels: the last lines of the report.
-fn resolution_lines(plan: &super::plan::Plan) -> String {
-    let r = &plan.resolution;
+fn resolution_lines(rows: &[Row], r: &super::simplify::Resolution) -> String {
     let num = crate::pattern::validate::num;
-    let sp = plan.specks();
-    let t = plan.travels();
-    let most = plan
-        .layers
+    let mut sp = super::toolpath::Specks::default();
+    let mut t = super::plan::Travels::default();
+    for l in rows {
+        sp.add(l.specks);
+        t.count += l.travels.count;
+        t.detours += l.travels.detours;
+        t.retracted += l.travels.retracted;
+        t.hopped += l.travels.hopped;
+    }
+    let most = rows
         .iter()
         .enumerate()
         .max_by_key(|(i, l)| (l.specks.count, std::cmp::Reverse(*i)))

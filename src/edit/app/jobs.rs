@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
-use super::{App, CHECK_DELAY, Checked, Running, Sliced, describe};
+use super::{App, CHECK_DELAY, Checked, Running, SliceMsg, Sliced, describe};
 use crate::check::{self, Report};
 use crate::design::Built;
 use crate::error::Problem;
@@ -67,10 +67,27 @@ impl App {
                 changed = true;
             }
         }
+        if let Some(rx) = &self.slice.measuring {
+            match rx.try_recv() {
+                Ok(SliceMsg::Fit(f)) => {
+                    if let Some(s) = &mut self.slice.result {
+                        s.fit = Some(f);
+                    }
+                    self.slice.measuring = None;
+                    changed = true;
+                }
+                Ok(SliceMsg::Sliced(_)) | Err(mpsc::TryRecvError::Disconnected) => {
+                    self.slice.measuring = None;
+                    changed = true;
+                }
+                Err(mpsc::TryRecvError::Empty) => {}
+            }
+        }
         if let Some(run) = &self.slice.running {
             match run.rx.try_recv() {
-                Ok(r) => {
-                    self.slice.running = None;
+                Ok(SliceMsg::Fit(_)) => {}
+                Ok(SliceMsg::Sliced(r)) => {
+                    let run = self.slice.running.take();
                     match r {
                         Ok(s) => {
                             self.slice.layer = s.paths.pauses_after.first().copied().unwrap_or(0);
@@ -81,7 +98,9 @@ impl App {
                                 s.output.filament / 1000.0,
                                 s.seconds
                             ));
-                            self.slice.result = Some(s);
+                            self.slice.result = Some(*s);
+                            // the fill measure follows on the same channel
+                            self.slice.measuring = run.map(|r| r.rx);
                             self.slice.error = None;
                         }
                         Err(e) => {
@@ -103,14 +122,15 @@ impl App {
     }
 
     /// Wait (up to `timeout`) until the check of the current design and any
-    /// running slice have finished. For tests and scripts.
+    /// running slice, its fill measure too, have finished. For tests and
+    /// scripts.
     pub fn settle(&mut self, timeout: Duration) -> bool {
         let end = Instant::now() + timeout;
         loop {
             self.poll();
             let checked =
                 self.checked.generation == self.generation && self.checked.report.is_some();
-            if checked && self.slice.running.is_none() {
+            if checked && self.slice.running.is_none() && self.slice.measuring.is_none() {
                 return true;
             }
             if Instant::now() > end {
@@ -158,20 +178,35 @@ impl App {
         let file = self.file_name();
         std::thread::spawn(move || {
             let started = Instant::now();
-            let r = slice_design(&pattern, &built, &file, &d, &t).map(
-                |(output, paths, material, printer, width, fit)| Sliced {
-                    width,
-                    fit,
-                    output,
-                    bounds: paths.frame(),
-                    paths,
-                    material,
-                    printer,
-                    generation,
-                    seconds: started.elapsed().as_secs_f64(),
-                },
-            );
-            let _ = tx.send(r);
+            let r = slice_design(&pattern, &built, &file, &d, &t);
+            let (r, plan) = match r {
+                Ok((output, paths, material, printer, width, plan)) => (
+                    Ok(Box::new(Sliced {
+                        width,
+                        fit: None,
+                        output,
+                        bounds: paths.frame(),
+                        paths,
+                        material,
+                        printer,
+                        generation,
+                        seconds: started.elapsed().as_secs_f64(),
+                    })),
+                    Some(plan),
+                ),
+                Err(e) => (Err(e), None),
+            };
+            // the slice goes on screen now; the fill measure, which takes
+            // as long again, follows
+            if tx.send(SliceMsg::Sliced(r)).is_err() {
+                return;
+            }
+            if let Some(plan) = plan {
+                let fits = crate::slice::report::plan_fits(&plan);
+                let _ = tx.send(SliceMsg::Fit(crate::slice::report::above_fabric(
+                    &plan, &fits,
+                )));
+            }
         });
         self.slice.running = Some(Running {
             done,
@@ -259,14 +294,14 @@ impl App {
 
 /// What a slice in the editor gives: the G-code, the toolpaths drawn from
 /// the plan, the material and printer names, the nominal width and the
-/// fit of the layers above the fabric.
+/// plan (for the fill measure that follows).
 type Slice = (
     crate::slice::gcode::Output,
     Toolpaths,
     String,
     String,
     f64,
-    crate::slice::report::Fit,
+    crate::slice::plan::Plan,
 );
 
 /// Relief, the slicing setup the command line uses (the pattern's print
@@ -303,13 +338,12 @@ fn slice_design(
     .map_err(|e| describe(&e, p))?;
     let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)
         .map_err(|e| describe(&e, p))?;
-    let fit = crate::slice::report::above_fabric(&plan, &crate::slice::report::plan_fits(&plan));
     Ok((
         o,
         plan.toolpaths(),
         su.material.name.clone(),
         su.printer.name.clone(),
         su.settings.width,
-        fit,
+        plan,
     ))
 }

@@ -125,8 +125,9 @@ pub struct Sliced {
     /// The nominal extrusion width, mm (the layer view draws thinner and
     /// thicker beads apart).
     pub width: f64,
-    /// How well the beads fill the layers above the fabric.
-    pub fit: crate::slice::report::Fit,
+    /// How well the beads fill the layers above the fabric: measured
+    /// after the slice is shown, so None until the measure is in.
+    pub fit: Option<crate::slice::report::Fit>,
     /// The design it was sliced from (to tell when it is out of date).
     pub generation: u64,
     pub seconds: f64,
@@ -137,7 +138,14 @@ pub struct Running {
     pub done: Arc<AtomicUsize>,
     pub total: Arc<AtomicUsize>,
     pub started: Instant,
-    rx: mpsc::Receiver<Result<Sliced, String>>,
+    rx: mpsc::Receiver<SliceMsg>,
+}
+
+/// What a slice's thread sends: the slice as soon as its G-code is
+/// planned and written, then the fill measure of its layers.
+pub(super) enum SliceMsg {
+    Sliced(Result<Box<Sliced>, String>),
+    Fit(crate::slice::report::Fit),
 }
 
 /// The slicing screen.
@@ -145,6 +153,8 @@ pub struct Running {
 pub struct SliceState {
     pub running: Option<Running>,
     pub result: Option<Sliced>,
+    /// The fill measure of the slice shown, while it is worked out.
+    pub(super) measuring: Option<mpsc::Receiver<SliceMsg>>,
     pub error: Option<String>,
     /// The layer shown.
     pub layer: usize,

@@ -62,8 +62,14 @@ pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
                     .collect::<Vec<_>>()
                     .join(", ")
             )),
-            Line::raw(format!("overfill  {:.1} %", s.fit.overfill_ratio() * 100.0)),
-            Line::raw(format!("voids     {:.1} %", s.fit.void_ratio() * 100.0)),
+            Line::raw(match &s.fit {
+                Some(f) => format!("overfill  {:.1} %", f.overfill_ratio() * 100.0),
+                None => "overfill  measuring ...".into(),
+            }),
+            Line::raw(match &s.fit {
+                Some(f) => format!("voids     {:.1} %", f.void_ratio() * 100.0),
+                None => "voids     measuring ...".into(),
+            }),
             Line::raw(format!("sliced in {:.1} s", s.seconds)),
         ]);
         if stale {

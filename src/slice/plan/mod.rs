@@ -84,6 +84,16 @@ pub struct Travels {
     pub hopped: usize,
 }
 
+impl Travels {
+    /// Count one more travel.
+    pub fn add(&mut self, tr: &Travel) {
+        self.count += 1;
+        self.detours += usize::from(!tr.via.is_empty());
+        self.retracted += usize::from(tr.retract);
+        self.hopped += usize::from(tr.hop);
+    }
+}
+
 /// A pause for the fabric.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pause {
@@ -176,11 +186,7 @@ impl Plan {
     pub fn travels(&self) -> Travels {
         let mut t = Travels::default();
         for step in self.layers.iter().flat_map(|l| &l.steps) {
-            let tr = &step.travel;
-            t.count += 1;
-            t.detours += usize::from(!tr.via.is_empty());
-            t.retracted += usize::from(tr.retract);
-            t.hopped += usize::from(tr.hop);
+            t.add(&step.travel);
         }
         t
     }
