@@ -29,7 +29,7 @@ mod travel;
 use glam::DVec2;
 
 pub use objects::{Object, objects};
-use order::{Ordered, order_by_object};
+use order::{Ordered, group, order_grouped};
 use pauses::place_pauses;
 pub use travel::Travel;
 
@@ -456,11 +456,19 @@ impl Planning<'_> {
         let done: Vec<std::sync::OnceLock<PlannedLayer>> =
             (from..to).map(|_| std::sync::OnceLock::new()).collect();
         let (cur, objects, pauses) = (&mut self.cur, &self.objects, &self.pauses);
+        // the paths put in their islands, every layer at once; only the
+        // order, which starts where the layer before ended, goes a layer
+        // at a time
+        let grouped: Vec<order::Grouped> = paths
+            .into_par_iter()
+            .enumerate()
+            .map(|(k, lp)| group(lp, objects, &sliced[from + k].region))
+            .collect();
         rayon::scope(|sc| {
-            for (k, (layer_paths, left)) in paths.into_iter().zip(unprinted).enumerate() {
+            for (k, (layer_paths, left)) in grouped.into_iter().zip(unprinted).enumerate() {
                 let i = from + k;
                 let start = cur.at;
-                let o = order_by_object(
+                let o = order_grouped(
                     layer_paths,
                     objects,
                     &sliced[i].region,

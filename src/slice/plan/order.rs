@@ -13,13 +13,8 @@ use super::{Object, end_of};
 use crate::geom::grid::{Boxes, Cells, nearest};
 use crate::geom::poly::Polygon;
 
-/// A layer's paths in print order, island by island: each part of the
-/// layer's region (an island) whole, its walls, gap fill and infill
-/// ([`order`]), then the nearest island left. Where there are labelled
-/// objects, first the islands that belong to none (a base plate), then
-/// the objects nearest first, each one's islands together. Paths that no
-/// island holds are an island of their own. Returns the paths with each
-/// one's object and island.
+/// [`group`] and [`order_grouped`] in one.
+#[cfg(test)]
 pub(super) fn order_by_object(
     paths: Vec<Path>,
     objects: &[Object],
@@ -28,6 +23,29 @@ pub(super) fn order_by_object(
     seam: Seam,
     last_seam: &mut Option<DVec2>,
 ) -> Ordered {
+    order_grouped(
+        group(paths, objects, region),
+        objects,
+        region,
+        start,
+        seam,
+        last_seam,
+    )
+}
+
+/// A layer's paths put in their islands, and its islands in their
+/// objects ([`group`]): the part of [`order_grouped`] that does not
+/// depend on where the nozzle is, so that many layers can be grouped at
+/// once.
+pub(super) struct Grouped {
+    /// Each island's paths, then those of no island.
+    groups: Vec<Vec<Path>>,
+    /// Each object's islands (0 for none, k + 1 for object k).
+    by_object: Vec<Vec<usize>>,
+}
+
+/// Put a layer's paths in their islands and its islands in their objects.
+pub(super) fn group(paths: Vec<Path>, objects: &[Object], region: &[Polygon]) -> Grouped {
     let owner = part_objects(objects, region);
     let stray = region.len();
     let mut groups: Vec<Vec<Path>> = vec![Vec::new(); region.len() + 1];
@@ -43,6 +61,29 @@ pub(super) fn order_by_object(
             by_object[o.map_or(0, |k| k as usize + 1)].push(j);
         }
     }
+    Grouped { groups, by_object }
+}
+
+/// A layer's paths ([`group`]ed) in print order, island by island: each
+/// part of the layer's region (an island) whole, its walls, gap fill and infill
+/// ([`order`]), then the nearest island left. Where there are labelled
+/// objects, first the islands that belong to none (a base plate), then
+/// the objects nearest first, each one's islands together. Paths that no
+/// island holds are an island of their own. Returns the paths with each
+/// one's object and island.
+pub(super) fn order_grouped(
+    grouped: Grouped,
+    objects: &[Object],
+    region: &[Polygon],
+    start: DVec2,
+    seam: Seam,
+    last_seam: &mut Option<DVec2>,
+) -> Ordered {
+    let Grouped {
+        mut groups,
+        mut by_object,
+    } = grouped;
+    let stray = region.len();
     let mut out = Ordered::default();
     let mut cur = start;
     let mut left: Vec<usize> = (1..by_object.len())
