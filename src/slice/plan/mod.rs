@@ -350,10 +350,12 @@ pub fn start<'a>(
     Ok((head, planning))
 }
 
-/// About how many path points a batch of layers may hold: some 60 MB of
+/// About how many path points a batch of layers may hold: some 25 MB of
 /// plan, so that a garment panel's layers (a million points each) come
-/// a few at a time, and a swatch's all at once.
-const BATCH_POINTS: usize = 2_500_000;
+/// one at a time, and a swatch's all at once. Two batches are held, one
+/// written while the next is laid; at 2.5 M points the 32 × 32 swirl's
+/// peak was 100 MB higher, in no less time.
+const BATCH_POINTS: usize = 1_000_000;
 
 /// A plan's layers laid a batch at a time ([`Planning::next_batch`]),
 /// each layer ordered from where the one before it ended: the same
