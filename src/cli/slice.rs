@@ -122,25 +122,24 @@ impl Job {
     /// setting's problem is located in the pattern, or named with the
     /// mesh.
     fn start(&self) -> Result<(Head, Planning<'_>), Error> {
+        self.start_on(&self.mesh)
+    }
+
+    /// [`Job::start`] on `mesh` (the job's, taken out of it).
+    fn start_on(&self, mesh: &mesh::Mesh) -> Result<(Head, Planning<'_>), Error> {
         let tiles: Vec<&[crate::geom::poly::Polygon]> =
             self.tiles.iter().map(Vec::as_slice).collect();
-        crate::slice::plan::start(
-            &self.mesh,
-            &tiles,
-            &self.settings,
-            &self.material,
-            &self.printer,
-        )
-        .map_err(|e| match &self.loaded {
-            Some(l) => l.source.error(&[e], Some(&l.pattern)),
-            None => e.flag_error().unwrap_or_else(|| {
-                usage(
-                    &self.from,
-                    e.message.clone(),
-                    e.help.as_deref().unwrap_or(""),
-                )
-            }),
-        })
+        crate::slice::plan::start(mesh, &tiles, &self.settings, &self.material, &self.printer)
+            .map_err(|e| match &self.loaded {
+                Some(l) => l.source.error(&[e], Some(&l.pattern)),
+                None => e.flag_error().unwrap_or_else(|| {
+                    usage(
+                        &self.from,
+                        e.message.clone(),
+                        e.help.as_deref().unwrap_or(""),
+                    )
+                }),
+            })
     }
 
     /// The whole plan, held.
@@ -168,12 +167,17 @@ impl Job {
     /// the plan nor its text is ever held whole. `each` is given every
     /// batch once it is written.
     fn write_gcode(
-        &self,
+        &mut self,
         output: &Path,
         mut each: impl FnMut(&[PlannedLayer]) + Send,
     ) -> Result<(Head, crate::slice::gcode::Output), Error> {
         use crate::slice::gcode::{Failure, Stream};
-        let (head, mut planning) = self.start()?;
+        // the mesh is needed only until its layers are cut: its memory
+        // goes to the batches
+        let mesh = std::mem::take(&mut self.mesh);
+        let started = self.start_on(&mesh);
+        drop(mesh);
+        let (head, mut planning) = started?;
         let bar = Progress::new("slicing", 20);
         let tick = |k: usize, n: usize| bar.tick(k, n);
         let stream = |f: &mut std::fs::File| -> Result<crate::slice::gcode::Output, Failure> {
@@ -285,7 +289,8 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         report,
     } = a;
     guard(&output, &inputs(&input), Kind::Gcode, force)?;
-    let job = job(input.as_deref(), &opts)?;
+    let mut job = job(input.as_deref(), &opts)?;
+    let lowest = job.lowest();
     // each layer's area left out, and, for the report, the layers
     let mut left: Vec<f64> = Vec::new();
     let mut tally = crate::slice::report::Tally::default();
@@ -306,7 +311,6 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         o.filament / 1000.0,
         o.mass
     );
-    let lowest = job.lowest();
     if lowest.abs() > 1e-6 {
         out.push_str(&format!(
             "note: the mesh's lowest point is at z = {:.3} mm; it is printed from the bed up, moved {} by {:.3} mm\n",
