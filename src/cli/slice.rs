@@ -329,7 +329,7 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         ));
     }
     if report {
-        out.push_str(&crate::slice::report::tally_table(
+        out.push_str(&crate::slice::report::table(
             &tally,
             &head.pauses,
             &head.resolution,

@@ -475,19 +475,12 @@ fn above_fabric_layers<'a>(
     (first + 1..on_fabric.len()).filter(|&i| !on_fabric[i])
 }
 
-/// The report `tessera slice --report` prints: a row per layer and the
-/// total of the layers above the fabric (the first layer onto the fabric
-/// is over-fed on purpose, by the material's fabric flow, and is shown
-/// apart).
-pub fn table(plan: &super::plan::Plan, m: &crate::profile::Material) -> String {
-    let mut t = Tally::default();
-    t.add(&plan.layers);
-    tally_table(&t, &plan.pauses, &plan.resolution, m)
-}
-
-/// [`table`] from the rows of a [`Tally`], with the plan's pauses and
-/// resolution.
-pub fn tally_table(
+/// The report `tessera slice --report` prints, from the rows of a
+/// [`Tally`] and the plan's pauses and resolution: a row per layer and
+/// the total of the layers above the fabric (the first layer onto the
+/// fabric is over-fed on purpose, by the material's fabric flow, and is
+/// shown apart).
+pub fn table(
     t: &Tally,
     pauses: &[super::plan::Pause],
     r: &super::simplify::Resolution,

@@ -13,26 +13,6 @@ use super::{Object, end_of};
 use crate::geom::grid::{Boxes, Cells, nearest};
 use crate::geom::poly::Polygon;
 
-/// [`group`] and [`order_grouped`] in one.
-#[cfg(test)]
-pub(super) fn order_by_object(
-    paths: Vec<Path>,
-    objects: &[Object],
-    region: &[Polygon],
-    start: DVec2,
-    seam: Seam,
-    last_seam: &mut Option<DVec2>,
-) -> Ordered {
-    order_grouped(
-        group(paths, objects, region),
-        objects,
-        region,
-        start,
-        seam,
-        last_seam,
-    )
-}
-
 /// A layer's paths put in their islands, and its islands in their
 /// objects ([`group`]): the part of [`order_grouped`] that does not
 /// depend on where the nozzle is, so that many layers can be grouped at
@@ -389,8 +369,8 @@ mod tests {
             ]
         };
         let mut seam = None;
-        let ordered = order_by_object(
-            paths(),
+        let ordered = order_grouped(
+            group(paths(), &[], &region),
             &[],
             &region,
             DVec2::new(-1.0, 0.0),
@@ -421,8 +401,8 @@ mod tests {
         // square's walls, then back for the gap fill: the islands above
         // rule that out
         let mut seam = None;
-        let whole = order_by_object(
-            paths(),
+        let whole = order_grouped(
+            group(paths(), &[], &[]),
             &[],
             &[],
             DVec2::new(-1.0, 0.0),
