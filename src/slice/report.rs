@@ -326,7 +326,7 @@ pub struct Row {
 /// measured once: their areas are the same, and their plastic differs
 /// only by their flow. Layers are known to be the same by a 128-bit
 /// fingerprint of their region, height and beads, the beads taken in an
-/// order and form of their own ([`canonical`]), not the order they print
+/// order and form of their own, not the order they print
 /// in.
 #[derive(Debug, Default)]
 pub struct Tally {

@@ -388,7 +388,7 @@ impl Planning<'_> {
     /// total)` counts the shells and layers as they are made.
     ///
     /// A batch is as many layers as the threads on the first one, then
-    /// as many as make about [`BATCH_POINTS`] at the layers' mean so
+    /// as many as make about `BATCH_POINTS` at the layers' mean so
     /// far. Its runs' shells are made in parallel, then its layers' paths,
     /// then each layer is ordered in turn and its travels and speeds
     /// worked out (`lay`) while the layers after it are ordered.
