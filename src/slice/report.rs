@@ -542,10 +542,7 @@ fn resolution_lines(rows: &[Row], r: &super::simplify::Resolution) -> String {
     let mut t = super::plan::Travels::default();
     for l in rows {
         sp.add(l.specks);
-        t.count += l.travels.count;
-        t.detours += l.travels.detours;
-        t.retracted += l.travels.retracted;
-        t.hopped += l.travels.hopped;
+        t.merge(&l.travels);
     }
     let most = rows
         .iter()

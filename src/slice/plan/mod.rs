@@ -92,6 +92,14 @@ impl Travels {
         self.retracted += usize::from(tr.retract);
         self.hopped += usize::from(tr.hop);
     }
+
+    /// Count another set of travels.
+    pub fn merge(&mut self, o: &Travels) {
+        self.count += o.count;
+        self.detours += o.detours;
+        self.retracted += o.retracted;
+        self.hopped += o.hopped;
+    }
 }
 
 /// A pause for the fabric.
