@@ -246,13 +246,20 @@ fn the_same_mesh_slices_to_the_same_gcode_every_time() {
         prof.printer("generic-marlin", "t").unwrap(),
     );
     let s = Settings::for_print(Some(&print), prn);
-    let first = tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
-        .unwrap()
-        .gcode();
-    for _ in 0..2 {
-        let again = tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
+    // (all but the first line, which holds the clock's time unless
+    // SOURCE_DATE_EPOCH is set: tests/slice.rs holds that one)
+    let body = |g: String| g.split_once('\n').map(|x| x.1.to_string()).unwrap();
+    let first = body(
+        tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
             .unwrap()
-            .gcode();
+            .gcode(),
+    );
+    for _ in 0..2 {
+        let again = body(
+            tessera::slice::gcode::slice(&m, &s, mat, prn, "t", &|_, _| {})
+                .unwrap()
+                .gcode(),
+        );
         assert!(
             again == first,
             "the G-code changed between two slices of one mesh"
