@@ -265,6 +265,27 @@ pub fn toml_hint(message: &str) -> String {
     }
 }
 
+/// Where a user's configuration `name` (a folder or a file) is looked
+/// for, in order, later ones winning: `name` in the working directory,
+/// then `$XDG_CONFIG_HOME/tessera/name` (or `~/.config/tessera/name`),
+/// then the path in the variable `over`.
+pub fn config_search(name: &str, over: &str) -> Vec<std::path::PathBuf> {
+    use std::path::PathBuf;
+    let mut v = vec![PathBuf::from(name)];
+    // an empty variable counts as unset (as the XDG spec says), never as
+    // a folder relative to the working directory
+    let set = |k: &str| std::env::var_os(k).filter(|x| !x.is_empty());
+    if let Some(x) = set("XDG_CONFIG_HOME") {
+        v.push(PathBuf::from(x).join("tessera").join(name));
+    } else if let Some(h) = set("HOME") {
+        v.push(PathBuf::from(h).join(".config/tessera").join(name));
+    }
+    if let Some(x) = set(over) {
+        v.push(PathBuf::from(x));
+    }
+    v
+}
+
 #[cfg(test)]
 mod tests {
     use super::table_at;

@@ -51,6 +51,7 @@
 //! G-code ── slice/read ──▶ the layers view of G-code from anywhere
 //!
 //! profile      material and printer profiles (embedded, then the user's)
+//! host/        printer hosts (hosts.toml; Moonraker and OctoPrint uploads)
 //! cli/         the commands (`src/main.rs` parses and dispatches only)
 //! edit/        the terminal editor: app/ (state: history, jobs, files, keys),
 //!              keymap (keys as data → Action), fields (stepping a field),
@@ -75,6 +76,7 @@ pub mod export;
 pub mod files;
 pub mod geom;
 pub mod grammar;
+pub mod host;
 pub mod measure;
 pub mod mesh;
 pub mod output;

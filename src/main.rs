@@ -1,7 +1,7 @@
 //! The `tessera` command: parse the command line, run the command (each
 //! lives in `tessera::cli`), print what it made and set the exit code:
 //! 0 done (or clean), 1 with violations or disagreement, 2 on bad input,
-//! 3 when an outside tool (OpenSCAD) fails.
+//! 3 when an outside tool (OpenSCAD) or a printer host fails.
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -36,6 +36,8 @@ fn run(command: Option<Cmd>) -> Result<Outcome, Error> {
         Some(Cmd::Sweep(a)) => cli::sweep::sweep(a),
         Some(Cmd::Slice(a)) => cli::slice::slice(a),
         Some(Cmd::Layers(a)) => cli::slice::layers(a),
+        Some(Cmd::Hosts(a)) => cli::host::hosts(a),
+        Some(Cmd::Upload(a)) => cli::host::upload(a),
     }
 }
 

@@ -395,19 +395,7 @@ pub struct Profiles {
 
 /// The folders searched for profiles, in order.
 pub fn search_dirs() -> Vec<PathBuf> {
-    let mut v = vec![PathBuf::from("profiles")];
-    // an empty variable counts as unset (as the XDG spec says), never as
-    // a folder relative to the working directory
-    let set = |k: &str| std::env::var_os(k).filter(|x| !x.is_empty());
-    if let Some(x) = set("XDG_CONFIG_HOME") {
-        v.push(PathBuf::from(x).join("tessera/profiles"));
-    } else if let Some(h) = set("HOME") {
-        v.push(PathBuf::from(h).join(".config/tessera/profiles"));
-    }
-    if let Some(x) = set("TESSERA_PROFILES") {
-        v.push(PathBuf::from(x));
-    }
-    v
+    crate::files::config_search("profiles", "TESSERA_PROFILES")
 }
 
 fn add<T>(list: &mut Vec<Found<T>>, f: Found<T>, name: impl Fn(&T) -> &str) {

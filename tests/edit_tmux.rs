@@ -492,3 +492,96 @@ fn a_slice_shows_its_summary_before_its_fill_measure() {
     t.keys(&["Escape"]);
     t.wait_for("the editor again", |s| s.contains("rule stack"));
 }
+
+#[test]
+fn the_slicing_screen_sends_the_written_gcode_to_a_host_and_esc_stops_it() {
+    let test = "the_slicing_screen_sends_the_written_gcode_to_a_host_and_esc_stops_it";
+    if !have_tmux(test) {
+        return;
+    }
+    let Some(py) = common::moonraker::python(test) else {
+        return;
+    };
+    let t = Tmux::new("send");
+    let m = common::moonraker::Moonraker::start(
+        &py,
+        &t.dir.path().join("printer_data"),
+        common::moonraker::Setup {
+            trusted: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let hosts = common::moonraker::hosts_file(
+        t.dir.path(),
+        &[("workshop", "moonraker", &m.url, "timeout = 5")],
+    );
+    let file = pattern_file(t.dir.path());
+    t.start_with(
+        &file,
+        &format!("NO_COLOR=1 TESSERA_HOSTS='{}'", hosts.display()),
+    );
+    t.wait_for("the editor", |s| s.contains("rule stack"));
+    t.keys(&["p"]);
+    t.wait_for("the slicing screen", |s| s.contains("Enter slices"));
+    // nothing written yet: nothing to send
+    t.keys(&["s"]);
+    t.wait_for("the refusal", |s| s.contains("write the G-code first (w)"));
+    t.keys(&["Enter"]);
+    t.wait_for("the slice", |s| s.contains("sliced in"));
+    t.keys(&["w"]);
+    t.wait_for("the G-code prompt", |s| s.contains("write G-code to: "));
+    t.keys(&["Enter"]);
+    t.wait_for("the file written", |s| {
+        s.contains("(s sends it to a printer host)")
+    });
+    let gcode = t.dir.path().join("mine.gcode");
+    let size = std::fs::metadata(&gcode).unwrap().len();
+    // the host stops answering: the upload waits on it, the keys do not,
+    // and Esc stops it with nothing sent
+    unsafe {
+        libc::kill(m.pid(), libc::SIGSTOP);
+    }
+    t.keys(&["s"]);
+    t.wait_for("the host prompt", |s| {
+        s.contains("send to host (workshop): workshop")
+    });
+    t.keys(&["Enter"]);
+    t.wait_for("the upload under way", |s| {
+        s.contains("sending to workshop")
+    });
+    let layer = |s: &str| {
+        s.lines()
+            .find_map(|l| l.split("layer ").nth(1).and_then(|r| r.split('/').next()))
+            .and_then(|n| n.trim().parse::<usize>().ok())
+    };
+    let before = layer(&t.screen()).expect("a layer on screen");
+    t.keys(&["k"]);
+    t.wait_for("a layer up while it waits", |s| {
+        layer(s) == Some(before + 1) && s.contains("sending to workshop")
+    });
+    t.keys(&["Escape"]);
+    t.wait_for("the upload stopped", |s| {
+        s.contains("upload to workshop stopped") && s.contains("w write")
+    });
+    unsafe {
+        libc::kill(m.pid(), libc::SIGCONT);
+    }
+    // the stopped upload's thread gives up on its own: nothing lands
+    std::thread::sleep(Duration::from_secs(6));
+    assert!(m.files().is_empty(), "{:?}", m.files());
+    // and sent again, through to the host's check of its SHA-256
+    t.keys(&["s"]);
+    t.wait_for("the host prompt", |s| s.contains("send to host (workshop)"));
+    t.keys(&["Enter"]);
+    let done = t.wait_for("the host's answer", |s| {
+        s.contains("sent ") || s.contains("not sent")
+    });
+    assert!(
+        done.contains("sent mine.gcode to workshop") && done.contains("SHA-256 checked"),
+        "{done}"
+    );
+    assert_eq!(m.files(), vec![("mine.gcode".to_string(), size)]);
+    t.keys(&["Escape"]);
+    t.wait_for("the editor again", |s| s.contains("rule stack"));
+}

@@ -274,7 +274,7 @@ const FLOORS: &[&[&str]] = &[
     &["tiling"],
     &["design", "relief"],
     &["export", "check", "measure", "render"],
-    &["slice", "sweep"],
+    &["slice", "sweep", "host"],
     &["pipeline", "edit"],
     &["cli"],
 ];

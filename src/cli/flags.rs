@@ -55,6 +55,13 @@ pub enum Cmd {
     Layers(LayersArgs),
     /// List the material and printer profiles and where each comes from.
     Profiles(ProfilesArgs),
+    /// List the printer hosts of hosts.toml and ask each whether it is
+    /// there and its printer ready. Exit code 3 when one cannot be reached.
+    Hosts(HostsArgs),
+    /// Send a G-code file to a printer host (Moonraker or OctoPrint),
+    /// checked once there, and start it with --start. Exit code 3 when
+    /// the host fails; the file is never changed.
+    Upload(UploadArgs),
     /// Write the pattern back as canonical TOML, every default spelt out
     /// (comments are not kept).
     Fmt(FmtArgs),
@@ -205,6 +212,41 @@ pub struct SliceArgs {
     /// area, over-fill, voids and volume, per layer and in total.
     #[arg(long)]
     pub report: bool,
+    #[command(flatten)]
+    pub send: SendOpts,
+}
+
+/// Sending G-code to a printer host (`slice --upload`, `upload`).
+#[derive(clap::Args)]
+pub struct SendOpts {
+    /// Upload the G-code to this printer host (named in hosts.toml;
+    /// `tessera hosts` lists them) once it is written.
+    #[arg(long, value_name = "HOST")]
+    pub upload: Option<String>,
+    /// Start the print once uploaded: refused, before anything is sent,
+    /// when the host's printer is not ready.
+    #[arg(long, requires = "upload")]
+    pub start: bool,
+}
+
+#[derive(clap::Args)]
+pub struct UploadArgs {
+    /// The G-code file to send.
+    pub file: PathBuf,
+    /// The printer host (named in hosts.toml; `tessera hosts` lists them).
+    #[arg(long, value_name = "HOST")]
+    pub host: String,
+    /// Start the print once uploaded: refused, before anything is sent,
+    /// when the host's printer is not ready.
+    #[arg(long)]
+    pub start: bool,
+}
+
+#[derive(clap::Args)]
+pub struct HostsArgs {
+    /// List the hosts without asking each whether it is there.
+    #[arg(long)]
+    pub offline: bool,
 }
 
 #[derive(clap::Args)]

@@ -14,6 +14,7 @@ use crate::render::preview::{self, Style};
 
 pub mod check;
 pub mod flags;
+pub mod host;
 pub mod show;
 pub mod slice;
 pub mod sweep;

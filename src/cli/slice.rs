@@ -287,7 +287,30 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         output,
         force,
         report,
+        send,
     } = a;
+    // a stamp that cannot be read is told before the slice, as the
+    // setting it is
+    crate::slice::gcode::made_at().map_err(|e| {
+        usage(
+            "SOURCE_DATE_EPOCH",
+            e.to_string(),
+            "unset it for the clock's time, or set it to whole seconds since 1970 (`date +%s`)",
+        )
+    })?;
+    if send.upload.is_some() && output == Path::new("-") {
+        return Err(usage(
+            "--upload",
+            "--upload sends a file, and -o - writes to standard output".into(),
+            "write a file with -o FILE.gcode and upload that",
+        ));
+    }
+    // the host and its key before the slice, so that a wrong name or an
+    // unreadable key is told at once
+    let host = match &send.upload {
+        Some(name) => Some(super::host::named(name, "--upload")?),
+        None => None,
+    };
     guard(&output, &inputs(&input), Kind::Gcode, force)?;
     let mut job = job(input.as_deref(), &opts)?;
     let lowest = job.lowest();
@@ -341,6 +364,12 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         // follow it there, where a host would send it to the printer
         eprint!("{out}");
         return Ok(Outcome::text(String::new()));
+    }
+    if let Some(h) = host {
+        // the slice's summary first: the file is written whatever the
+        // host does
+        Outcome::text(out).print();
+        return Ok(Outcome::text(super::host::send(&h, &output, send.start)?));
     }
     Ok(Outcome::text(out))
 }

@@ -83,6 +83,8 @@ pub enum Action {
     LastLayer,
     NextPause,
     WriteGcode,
+    /// Send the written G-code to a printer host.
+    SendGcode,
     LeaveSlicing,
 }
 
@@ -466,6 +468,12 @@ pub const KEYMAP: &[Row] = &[
         "w",
         "write the G-code",
         &[(Any(C::Char('w')), A::WriteGcode)],
+    ),
+    row(
+        Place::Slicing,
+        "s",
+        "send to a printer host",
+        &[(Any(C::Char('s')), A::SendGcode)],
     ),
     row(
         Place::Slicing,

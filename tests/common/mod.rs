@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod moonraker;
+
 use std::path::PathBuf;
 
 use glam::DVec3;
@@ -86,7 +88,8 @@ pub fn tessera() -> assert_cmd::Command {
         .env("XDG_DATA_HOME", home.join(".local/share"))
         .env("XDG_CACHE_HOME", home.join(".cache"))
         .env("TESSERA_STATE_DIR", home.join("state"))
-        .env_remove("TESSERA_PROFILES");
+        .env_remove("TESSERA_PROFILES")
+        .env_remove("TESSERA_HOSTS");
     c
 }
 

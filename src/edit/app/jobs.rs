@@ -55,6 +55,7 @@ impl App {
     /// Take finished background work. True when something changed.
     pub fn poll(&mut self) -> bool {
         let mut changed = self.finish_pending();
+        changed |= self.poll_upload();
         if self.check_due.is_some_and(|t| Instant::now() >= t) {
             self.send_check();
         }
@@ -99,6 +100,7 @@ impl App {
                                 s.seconds
                             ));
                             self.slice.result = Some(*s);
+                            self.slice.written = None;
                             // the fill measure follows on the same channel
                             self.slice.measuring = run.map(|r| r.rx);
                             self.slice.error = None;
@@ -229,7 +231,13 @@ impl App {
             .and_then(|()| crate::files::write_atomic_parts(path, &s.output.bytes()));
         match r {
             Ok(()) => {
-                self.say(format!("wrote {}", path.display()));
+                let hosts = if crate::host::discover().is_ok_and(|h| !h.is_empty()) {
+                    " (s sends it to a printer host)"
+                } else {
+                    ""
+                };
+                self.say(format!("wrote {}{hosts}", path.display()));
+                self.slice.written = Some(path.to_path_buf());
                 true
             }
             Err(e) => {

@@ -223,7 +223,13 @@ impl App {
                     self.say_error("nothing sliced yet: press Enter to slice");
                 }
             }
-            Action::LeaveSlicing => self.mode = Mode::Normal,
+            Action::SendGcode => self.ask_host(),
+            Action::LeaveSlicing => {
+                // Esc stops an upload first
+                if !self.stop_upload() {
+                    self.mode = Mode::Normal
+                }
+            }
             Action::Field(_) | Action::Nudge { .. } | Action::ClearField | Action::TypeValue => {}
         }
     }
@@ -297,7 +303,12 @@ impl App {
     pub(super) fn key_input(&mut self, k: KeyEvent, purpose: Purpose, mut buf: String) {
         match k.code {
             KeyCode::Esc => {
-                self.mode = Mode::Normal;
+                // (a host is chosen on the slicing screen, and back to it)
+                self.mode = if purpose == Purpose::Host {
+                    Mode::Slice
+                } else {
+                    Mode::Normal
+                };
                 self.say("cancelled");
                 return;
             }
@@ -323,6 +334,13 @@ impl App {
                         }
                         Err(self.status.clone().map(|s| s.0).unwrap_or_default())
                     }
+                    Purpose::Host => match self.send_gcode(buf.trim()) {
+                        Ok(()) => {
+                            self.mode = Mode::Slice;
+                            return;
+                        }
+                        Err(e) => Err(e),
+                    },
                 };
                 match r {
                     Ok(()) => {

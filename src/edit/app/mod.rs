@@ -31,6 +31,7 @@ mod files;
 mod history;
 mod jobs;
 mod keys;
+pub mod send;
 
 use jobs::Worker;
 
@@ -51,6 +52,8 @@ pub enum Purpose {
     SaveAs,
     /// A file name for the G-code.
     Gcode,
+    /// The printer host to send the written G-code to.
+    Host,
 }
 
 /// The editor's modes; all but `Normal` take the keys first.
@@ -158,6 +161,10 @@ pub struct SliceState {
     pub error: Option<String>,
     /// The layer shown.
     pub layer: usize,
+    /// The file the slice shown was last written to (what `s` sends).
+    pub written: Option<PathBuf>,
+    /// An upload to a printer host, going on in the background.
+    pub upload: Option<send::Upload>,
 }
 
 /// A state to return to with undo.

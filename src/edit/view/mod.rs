@@ -411,6 +411,7 @@ fn draw_status(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
                 }
                 Purpose::SaveAs => "save as".into(),
                 Purpose::Gcode => "write G-code to".into(),
+                Purpose::Host => format!("send to host ({})", app.host_names().join(" ")),
             };
             Line::from(vec![
                 Span::styled(
