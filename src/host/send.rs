@@ -212,6 +212,8 @@ impl<'a> Client<'a> {
             path: file.to_path_buf(),
             source: e,
         };
+        let stopped =
+            || Error::Interrupted(format!("{doing} stopped; the G-code file is as it was"));
         if start && let Some(why) = self.status()?.not_ready {
             return Err(self.fail(
                 format!("not starting {name}: {why}; nothing was sent"),
@@ -227,83 +229,24 @@ impl<'a> Client<'a> {
         }
         let checksum = sha256_of(file, cancel).map_err(|e| {
             if e.to_string() == CANCELLED {
-                Error::Interrupted(format!("{doing} stopped; the G-code file is as it was"))
+                stopped()
             } else {
                 read_err(e)
             }
         })?;
-        let mut fields: Vec<(&str, &str)> = Vec::new();
-        match self.host.kind {
-            Kind::Moonraker => {
-                fields.push(("root", "gcodes"));
-                fields.push(("checksum", &checksum));
-            }
-            Kind::Octoprint => {
-                if start {
-                    fields.push(("select", "true"));
-                    fields.push(("print", "true"));
-                }
-            }
-        }
+        let fields: Vec<(&str, &str)> = match (self.host.kind, start) {
+            (Kind::Moonraker, _) => vec![("root", "gcodes"), ("checksum", &checksum)],
+            (Kind::Octoprint, true) => vec![("select", "true"), ("print", "true")],
+            (Kind::Octoprint, false) => Vec::new(),
+        };
         // (stopped while the host was asked: nothing is sent)
         if cancel.load(Ordering::Relaxed) {
-            return Err(Error::Interrupted(format!(
-                "{doing} stopped; the G-code file is as it was"
-            )));
+            return Err(stopped());
         }
-        let boundary = boundary();
-        let (head, tail) = multipart(&boundary, &fields, &name);
-        let total = head.len() as u64 + size + tail.len() as u64;
         let f = std::fs::File::open(file).map_err(read_err)?;
-        let mut body = Counting {
-            inner: std::io::Cursor::new(head)
-                .chain(f)
-                .chain(std::io::Cursor::new(tail)),
-            sent: 0,
-            total,
-            progress,
-            cancel,
-        };
-        let path = match self.host.kind {
-            Kind::Moonraker => "/server/files/upload",
-            Kind::Octoprint => "/api/files/local",
-        };
-        let r = self
-            .request("POST", path)
-            .header(
-                "Content-Type",
-                format!("multipart/form-data; boundary={boundary}"),
-            )
-            .header("Content-Length", total.to_string())
-            .send(ureq::SendBody::from_reader(&mut body));
-        let a = self.answer(r, &doing)?;
-        if !(200..300).contains(&a.status) {
-            return Err(self.refused(&a, &doing));
-        }
+        let a = self.post_file(f, size, &name, &fields, progress, cancel, &doing)?;
         let v = json(&a.body).unwrap_or_default();
-        let item = v.get("result").unwrap_or(&v).get("item");
-        let remote = item
-            .and_then(|i| i.get("path"))
-            .and_then(|x| x.as_str())
-            .or_else(|| v.pointer("/files/local/name").and_then(|x| x.as_str()))
-            .unwrap_or(&name)
-            .to_string();
-        let told = match item.and_then(|i| i.get("size")).and_then(|x| x.as_u64()) {
-            Some(s) => Some(s),
-            None => self.remote_size(&remote, &doing)?,
-        };
-        let Some(told) = told else {
-            return Err(self.fail(
-                format!("{doing}: the host took the file but does not say how big it is, so it cannot be checked"),
-                "see the file in the host's file list; its size should be the local file's",
-            ));
-        };
-        if told != size {
-            return Err(self.fail(
-                format!("{doing}: the host holds {told} bytes of the file's {size}"),
-                "the upload was cut short: send it again",
-            ));
-        }
+        let (remote, told) = self.held(&v, &name, size, &doing)?;
         let started = match (self.host.kind, start) {
             (Kind::Moonraker, true) => {
                 let doing = format!("starting {remote}");
@@ -326,6 +269,86 @@ impl<'a> Client<'a> {
             checksum_checked: self.host.kind == Kind::Moonraker,
             started,
         })
+    }
+
+    /// The file posted as a multipart form after `fields`, streamed from
+    /// disk with its length known; the host's answer, a success.
+    #[allow(clippy::too_many_arguments)]
+    fn post_file(
+        &self,
+        f: std::fs::File,
+        size: u64,
+        name: &str,
+        fields: &[(&str, &str)],
+        progress: &(dyn Fn(u64, u64) + Sync),
+        cancel: &AtomicBool,
+        doing: &str,
+    ) -> Result<Answer> {
+        let boundary = boundary();
+        let (head, tail) = multipart(&boundary, fields, name);
+        let total = head.len() as u64 + size + tail.len() as u64;
+        let mut body = Counting {
+            inner: std::io::Cursor::new(head)
+                .chain(f)
+                .chain(std::io::Cursor::new(tail)),
+            sent: 0,
+            total,
+            progress,
+            cancel,
+        };
+        let path = match self.host.kind {
+            Kind::Moonraker => "/server/files/upload",
+            Kind::Octoprint => "/api/files/local",
+        };
+        let r = self
+            .request("POST", path)
+            .header(
+                "Content-Type",
+                format!("multipart/form-data; boundary={boundary}"),
+            )
+            .header("Content-Length", total.to_string())
+            .send(ureq::SendBody::from_reader(&mut body));
+        let a = self.answer(r, doing)?;
+        if !(200..300).contains(&a.status) {
+            return Err(self.refused(&a, doing));
+        }
+        Ok(a)
+    }
+
+    /// The name the host keeps the upload under and its size there, from
+    /// the upload's answer `v` (Moonraker's item) or else asked for
+    /// (OctoPrint's file), checked against the `size` sent.
+    fn held(
+        &self,
+        v: &serde_json::Value,
+        name: &str,
+        size: u64,
+        doing: &str,
+    ) -> Result<(String, u64)> {
+        let item = v.get("result").unwrap_or(v).get("item");
+        let remote = item
+            .and_then(|i| i.get("path"))
+            .and_then(|x| x.as_str())
+            .or_else(|| v.pointer("/files/local/name").and_then(|x| x.as_str()))
+            .unwrap_or(name)
+            .to_string();
+        let told = match item.and_then(|i| i.get("size")).and_then(|x| x.as_u64()) {
+            Some(s) => Some(s),
+            None => self.remote_size(&remote, doing)?,
+        };
+        let Some(told) = told else {
+            return Err(self.fail(
+                format!("{doing}: the host took the file but does not say how big it is, so it cannot be checked"),
+                "see the file in the host's file list; its size should be the local file's",
+            ));
+        };
+        if told != size {
+            return Err(self.fail(
+                format!("{doing}: the host holds {told} bytes of the file's {size}"),
+                "the upload was cut short: send it again",
+            ));
+        }
+        Ok((remote, told))
     }
 
     /// A Moonraker's limits, asked before the upload so that a file it
