@@ -37,10 +37,10 @@
 //!    │                      repair, section (plane cuts as µm polygons)
 //!    ├─ check/              printability: one file per check → Report of Violations;
 //!    │                      check/fix: the smallest parameter changes that pass
-//!    ├─ measure/            stats (tiles, area, coverage), metrics (Sa, Sq, Sdr, …)
+//!    ├─ measure/            stats (tiles, area, coverage), metrics (Sa, Sq, Sdr, …),
+//!    │                      compare (mesh against mesh: tessera's and OpenSCAD's)
 //!    ├─ export/             svg · scad (rebuilds the relief from the traces) ·
-//!    │                      openscad (runs it) · compare (mesh against mesh) ·
-//!    │                      threemf (3MF with PrusaSlicer's pauses)
+//!    │                      openscad (runs it) · threemf (3MF with PrusaSlicer's pauses)
 //!    ├─ render/             preview (braille, ASCII) · thumbnail (PNG)
 //!    ├─ pipeline            build → mesh → check, every problem located in the file
 //!    ├─ sweep               a parameter grid over the whole chain (rayon), CSV

@@ -4,7 +4,7 @@
 //! - the committed `.scad` is what tessera exports from the pattern now;
 //! - tessera's mesh agrees with the committed reference STL on volume,
 //!   area, bounding box, cross-sections and surface distance, within
-//!   [`tessera::export::compare::TOLERANCES`] (each tolerance is justified there);
+//!   [`tessera::measure::compare::TOLERANCES`] (each tolerance is justified there);
 //! - with openscad installed, the committed `.scad` re-renders to a mesh
 //!   that agrees with the committed STL, so the references cannot go stale.
 //!
@@ -16,7 +16,7 @@ mod common;
 use std::path::PathBuf;
 
 use tessera::design::build;
-use tessera::export::compare::{Comparison, TOLERANCES, compare};
+use tessera::measure::compare::{Comparison, TOLERANCES, compare};
 use tessera::mesh::{Mesh, io};
 use tessera::pattern::load;
 use tessera::pipeline::{mesh, scad};

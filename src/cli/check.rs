@@ -134,8 +134,12 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
     };
     let theirs = mesh::io::read(&reference)?;
     let chord = crate::export::scad::chord_tolerance(&l.pattern, &b);
-    let c =
-        crate::export::compare::compare(&ours, &theirs, chord, &crate::export::compare::TOLERANCES);
+    let c = crate::measure::compare::compare(
+        &ours,
+        &theirs,
+        chord,
+        &crate::measure::compare::TOLERANCES,
+    );
     let out = if json {
         serde_json::json!({
             "pattern": l.source.file,

@@ -1,6 +1,6 @@
 //! SCAD export: an OpenSCAD program that rebuilds a design from its rule
 //! stack, so that OpenSCAD/CGAL can render it on its own and the two
-//! meshes can be held against each other ([`crate::export::compare`]).
+//! meshes can be held against each other ([`crate::measure::compare`]).
 //!
 //! What OpenSCAD computes itself, from the rules' parameters:
 //! - the unit primitives (`square`, `circle` with `$fn`, `polygon` of the

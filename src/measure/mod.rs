@@ -1,6 +1,8 @@
 //! Numbers of a design: its layout statistics (tiles, area, coverage,
 //! path length) and the texture metrics of its relief (periods,
-//! roughness, element-to-gap ratio) that a sweep writes out.
+//! roughness, element-to-gap ratio) that a sweep writes out; and the
+//! comparison of two meshes of one design (tessera's and OpenSCAD's).
 
+pub mod compare;
 pub mod metrics;
 pub mod stats;

@@ -1,0 +1,422 @@
+//! Garment pattern pieces: the outline of a piece drawn in a fashion CAD
+//! program (DXF, the DXF-AAMA / ASTM exchange of garment systems) or in
+//! a drawing program (SVG), read as the fabric region the tiles fill.
+//!
+//! Every closed loop of the file (or of its chosen layer or element) is
+//! read, its curves flattened to the quality tolerance: the largest is
+//! the piece's outline, the loops inside it are its holes (darts, button
+//! holes). A loop inside a hole, or a second outline beside the first,
+//! is a located error: the file holds more than one piece, and `layer`
+//! (DXF) or `id` (SVG) names the one to use.
+//!
+//! Units come from the file: DXF's `$INSUNITS` (unitless drawings are
+//! taken as mm), SVG's `width` and `height` with the `viewBox` (CSS
+//! pixels are 1/96 in). An explicit `scale` (mm per drawing unit, or per
+//! CSS pixel) overrides them. SVG's y axis points down; the piece is
+//! turned up the right way, the page's lower left corner at (0, 0).
+
+use std::path::Path;
+
+use glam::DVec2;
+
+use crate::geom::outline::{arc_steps, point_in_ring, signed_area};
+
+/// A piece in mm: its outline counter-clockwise, its holes clockwise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    pub outer: Vec<DVec2>,
+    pub holes: Vec<Vec<DVec2>>,
+}
+
+/// Which reader a piece's file goes to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Dxf,
+    Svg,
+}
+
+/// Why a piece could not be read: the key of the fabric it is told at
+/// (`file`, `layer` or `id`), the message and what would be valid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bad {
+    pub key: &'static str,
+    pub message: String,
+    pub help: String,
+}
+
+/// The piece a fabric region read, kept with the pattern.
+pub type Piece = super::attached::Attached<Outline>;
+
+impl super::attached::Brief for Outline {
+    const NAME: &'static str = "Piece";
+    fn brief(&self) -> String {
+        format!("{} points, {} holes", self.outer.len(), self.holes.len())
+    }
+}
+
+/// At most this many loops are kept from one file.
+const MAX_LOOPS: usize = 10_000;
+
+/// Ends closer than this, mm, meet (a loop is closed, two lines join).
+const JOIN_MM: f64 = 1e-3;
+
+/// What a file's chosen part held: its closed loops in mm, and what did
+/// not close.
+struct Found {
+    loops: Vec<Vec<DVec2>>,
+    open: usize,
+    /// What `layer` or `id` may name: the file's layers, or the ids of
+    /// its elements.
+    names: Vec<String>,
+}
+
+impl Found {
+    /// What a reader found: its `loops`, and the `open` polylines joined
+    /// into loops where their ends meet ([`chain`]); at most
+    /// [`MAX_LOOPS`] loops are kept.
+    fn chained(mut loops: Vec<Vec<DVec2>>, open: Vec<Vec<DVec2>>, names: Vec<String>) -> Found {
+        let (mut joined, open) = chain(open);
+        loops.append(&mut joined);
+        loops.truncate(MAX_LOOPS);
+        Found { loops, open, names }
+    }
+}
+
+/// Read the piece of `path`: of its layer (DXF) or element (SVG) `select`
+/// when given, at `scale` mm per unit when given, curves within `tol` mm;
+/// a piece that reaches further than `max` mm from the origin is refused.
+pub fn read(
+    path: &Path,
+    format: Format,
+    select: Option<&str>,
+    scale: Option<f64>,
+    tol: f64,
+    max: f64,
+) -> Result<Outline, Bad> {
+    let name = path.display().to_string();
+    let tol = if tol.is_finite() && tol > 0.0 {
+        tol
+    } else {
+        0.02
+    };
+    let found = match format {
+        Format::Dxf => dxf::read(path, &name, select, scale, tol)?,
+        Format::Svg => svg::read(path, &name, select, scale, tol)?,
+    };
+    let (what, key) = match (format, select) {
+        (Format::Dxf, Some(l)) => (format!("{name}, layer {l:?},"), "layer"),
+        (Format::Svg, Some(i)) => (format!("{name}, element {i:?},"), "id"),
+        _ => (name.clone(), "file"),
+    };
+    let o = classify(found, &what, key)?;
+    // a piece as large as the largest fabric the other shapes allow, and
+    // no further from the origin: a wrong unit shows here, not later as
+    // a tile count or an overflow
+    let far = o
+        .outer
+        .iter()
+        .map(|q| q.abs().max_element())
+        .fold(0.0, f64::max);
+    if far.is_nan() || far > max {
+        return Err(Bad {
+            key: if scale.is_some() { "scale" } else { key },
+            message: format!(
+                "{what} reaches {far:.0} mm from the origin, beyond the {max:.0} mm a fabric may span"
+            ),
+            help: "check the drawing's units ($INSUNITS for DXF, width and height in mm for SVG), or give `scale = <mm per unit>`".into(),
+        });
+    }
+    Ok(o)
+}
+
+/// The outline and holes of the loops found: the largest loop is the
+/// outline, and every other must lie inside it and outside the rest.
+fn classify(found: Found, what: &str, key: &'static str) -> Result<Outline, Bad> {
+    let Found {
+        loops,
+        open,
+        names: choices,
+    } = found;
+    let mut loops: Vec<(f64, Vec<DVec2>)> = loops
+        .into_iter()
+        .map(|mut l| {
+            l.dedup_by(|a, b| a.distance(*b) < 1e-9);
+            while l.len() > 1 && l[0].distance(l[l.len() - 1]) < 1e-9 {
+                l.pop();
+            }
+            (signed_area(&l).abs(), l)
+        })
+        .filter(|(a, l)| l.len() >= 3 && *a > 1e-6)
+        .collect();
+    if loops.is_empty() {
+        let open = match open {
+            0 => String::new(),
+            1 => " (one open line or curve, whose ends do not meet)".into(),
+            n => format!(" ({n} open lines or curves, whose ends do not meet)"),
+        };
+        return Err(Bad {
+            key,
+            message: format!("{what} holds no closed outline{open}"),
+            help: format!(
+                "draw the piece's cut line as one closed polyline, spline or path (its ends meeting within 0.001 mm), or name the layer (DXF) or element id (SVG) that holds it{}",
+                names(&choices)
+            ),
+        });
+    }
+    loops.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut it = loops.into_iter();
+    let (_, mut outer) = it.next().expect("one loop at least");
+    if signed_area(&outer) < 0.0 {
+        outer.reverse();
+    }
+    let mut holes: Vec<Vec<DVec2>> = Vec::new();
+    for (_, mut l) in it {
+        let inside = l.iter().all(|q| point_in_ring(*q, &outer));
+        if !inside {
+            return Err(Bad {
+                key,
+                message: format!(
+                    "{what} holds more than one piece: a closed outline at ({:.1}, {:.1}) mm lies outside the largest",
+                    l[0].x, l[0].y
+                ),
+                help: format!(
+                    "name the one piece to tile: `layer = \"…\"` for a DXF layer, `id = \"…\"` for an SVG element or group{}",
+                    names(&choices)
+                ),
+            });
+        }
+        if holes.iter().any(|h| point_in_ring(l[0], h)) {
+            return Err(Bad {
+                key,
+                message: format!(
+                    "{what} has a closed outline at ({:.1}, {:.1}) mm inside a hole",
+                    l[0].x, l[0].y
+                ),
+                help: "a piece's holes hold no fabric: remove the inner outline or name the piece's own layer or element".into(),
+            });
+        }
+        if signed_area(&l) > 0.0 {
+            l.reverse();
+        }
+        holes.push(l);
+    }
+    Ok(Outline { outer, holes })
+}
+
+/// `; its layers or ids: a, b, c` (at most 12), or nothing.
+fn names(n: &[String]) -> String {
+    if n.is_empty() {
+        return String::new();
+    }
+    let more = if n.len() > 12 {
+        format!(" and {} more", n.len() - 12)
+    } else {
+        String::new()
+    };
+    let shown: Vec<&str> = n.iter().take(12).map(String::as_str).collect();
+    format!("; in the file: {}{more}", shown.join(", "))
+}
+
+/// Points along a quadratic or cubic Bézier from `p[0]` (left out) to its
+/// last point, within `tol` of the curve: halved until its control points
+/// lie within `tol` of the chord.
+fn bezier(p: &[DVec2], tol: f64, out: &mut Vec<DVec2>) {
+    fn flat(p: &[DVec2], tol: f64) -> bool {
+        let (a, b) = (p[0], p[p.len() - 1]);
+        let d = b - a;
+        let len = d.length();
+        p[1..p.len() - 1].iter().all(|q| {
+            let off = if len < 1e-12 {
+                q.distance(a)
+            } else {
+                d.perp_dot(*q - a).abs() / len
+            };
+            off <= tol
+        })
+    }
+    fn split(p: &[DVec2]) -> (Vec<DVec2>, Vec<DVec2>) {
+        // de Casteljau at t = 1/2
+        let mut rows = vec![p.to_vec()];
+        while rows[rows.len() - 1].len() > 1 {
+            let r = &rows[rows.len() - 1];
+            let next: Vec<DVec2> = r.windows(2).map(|w| (w[0] + w[1]) * 0.5).collect();
+            rows.push(next);
+        }
+        let left = rows.iter().map(|r| r[0]).collect();
+        let right = rows.iter().rev().map(|r| r[r.len() - 1]).collect();
+        (left, right)
+    }
+    fn go(p: &[DVec2], tol: f64, depth: u32, out: &mut Vec<DVec2>) {
+        if depth >= 16 || flat(p, tol) {
+            out.push(p[p.len() - 1]);
+        } else {
+            let (l, r) = split(p);
+            go(&l, tol, depth + 1, out);
+            go(&r, tol, depth + 1, out);
+        }
+    }
+    go(p, tol, 0, out);
+}
+
+/// Join open polylines whose ends meet into loops: the loops, and how
+/// many pieces were left open.
+fn chain(mut open: Vec<Vec<DVec2>>) -> (Vec<Vec<DVec2>>, usize) {
+    let mut loops = Vec::new();
+    let mut left = 0;
+    while let Some(mut cur) = open.pop() {
+        loop {
+            let start = cur[0];
+            let end = cur[cur.len() - 1];
+            if cur.len() > 2 && start.distance(end) < JOIN_MM {
+                loops.push(cur);
+                break;
+            }
+            let next = open.iter().position(|o| {
+                o[0].distance(end) < JOIN_MM || o[o.len() - 1].distance(end) < JOIN_MM
+            });
+            match next {
+                Some(k) => {
+                    let mut o = open.swap_remove(k);
+                    if o[0].distance(end) >= JOIN_MM {
+                        o.reverse();
+                    }
+                    cur.extend(o.into_iter().skip(1));
+                }
+                None => {
+                    left += 1;
+                    break;
+                }
+            }
+        }
+    }
+    (loops, left)
+}
+
+mod dxf;
+
+mod svg;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(x: f64, y: f64, s: f64) -> Vec<DVec2> {
+        vec![
+            DVec2::new(x, y),
+            DVec2::new(x + s, y),
+            DVec2::new(x + s, y + s),
+            DVec2::new(x, y + s),
+        ]
+    }
+
+    /// Lines whose ends meet, in any direction, close into one loop; a
+    /// line left over is open.
+    #[test]
+    fn lines_join_into_loops_whatever_their_direction() {
+        let (a, b, c) = (
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(1.0, 3.0),
+        );
+        let lines = vec![
+            vec![a, b],
+            vec![c, b],
+            vec![c, a + DVec2::splat(1e-4)],
+            vec![DVec2::new(5.0, 5.0), DVec2::new(6.0, 5.0)],
+        ];
+        let (loops, open) = chain(lines);
+        assert_eq!(open, 1);
+        assert_eq!(loops.len(), 1);
+        let l = &loops[0];
+        assert_eq!(l.len(), 4, "{l:?}");
+        assert!((signed_area(&l[..3]).abs() - 3.0).abs() < 1e-3);
+    }
+
+    /// A cubic's flattened points lie on it, and each chord's middle
+    /// stands off it by no more than the tolerance: the quarter circle
+    /// of radius 10 (control points 0.5523 r along the tangents) is
+    /// within 0.0027 of the circle itself.
+    #[test]
+    fn a_bezier_is_flattened_within_the_tolerance() {
+        let k = 0.552_284_75 * 10.0;
+        let p = [
+            DVec2::new(10.0, 0.0),
+            DVec2::new(10.0, k),
+            DVec2::new(k, 10.0),
+            DVec2::new(0.0, 10.0),
+        ];
+        for tol in [0.1, 0.01] {
+            let mut out = vec![p[0]];
+            bezier(&p, tol, &mut out);
+            assert_eq!(out[out.len() - 1], p[3]);
+            for w in out.windows(2) {
+                let mid = (w[0] + w[1]) * 0.5;
+                assert!(10.0 - mid.length() <= tol + 0.003, "{tol}: {mid}");
+            }
+            // fewer chords would stand off by more
+            let n = out.len() - 1;
+            let sag = 10.0 * (1.0 - (std::f64::consts::FRAC_PI_4 / (n as f64 / 2.0)).cos());
+            assert!(sag > tol * 0.25, "{tol}: {n} chords are too many");
+        }
+    }
+
+    /// The largest loop is the outline, counter-clockwise; the loops in
+    /// it are holes, clockwise; one beside it or inside a hole is refused.
+    #[test]
+    fn the_largest_loop_is_the_outline_and_the_loops_in_it_holes() {
+        let mut hole = square(2.0, 2.0, 1.0);
+        hole.reverse();
+        let found = |loops: Vec<Vec<DVec2>>| Found {
+            loops,
+            open: 0,
+            names: vec!["CUT".into()],
+        };
+        let o = classify(
+            found(vec![hole.clone(), square(0.0, 0.0, 10.0)]),
+            "f",
+            "file",
+        )
+        .unwrap();
+        assert!(signed_area(&o.outer) > 0.0);
+        assert_eq!(o.holes.len(), 1);
+        assert!(signed_area(&o.holes[0]) < 0.0);
+        // beside it
+        let e = classify(
+            found(vec![square(0.0, 0.0, 10.0), square(20.0, 0.0, 1.0)]),
+            "f",
+            "file",
+        )
+        .unwrap_err();
+        assert!(e.message.contains("more than one piece"), "{}", e.message);
+        assert!(e.help.contains("in the file: CUT"), "{}", e.help);
+        // inside a hole
+        let e = classify(
+            found(vec![
+                square(0.0, 0.0, 10.0),
+                square(2.0, 2.0, 4.0),
+                square(3.0, 3.0, 1.0),
+            ]),
+            "f",
+            "file",
+        )
+        .unwrap_err();
+        assert!(e.message.contains("inside a hole"), "{}", e.message);
+        // nothing closed
+        let e = classify(
+            Found {
+                loops: vec![],
+                open: 2,
+                names: vec![],
+            },
+            "f",
+            "layer",
+        )
+        .unwrap_err();
+        assert_eq!(e.key, "layer");
+        assert!(
+            e.message.contains("2 open lines or curves"),
+            "{}",
+            e.message
+        );
+    }
+}
