@@ -182,7 +182,14 @@ impl App {
             let started = Instant::now();
             let r = slice_design(&pattern, &built, &file, &d, &t);
             let (r, plan) = match r {
-                Ok((output, paths, material, printer, width, plan)) => (
+                Ok(Slice {
+                    output,
+                    paths,
+                    material,
+                    printer,
+                    width,
+                    plan,
+                }) => (
                     Ok(Box::new(Sliced {
                         width,
                         fit: None,
@@ -300,17 +307,18 @@ impl App {
     }
 }
 
-/// What a slice in the editor gives: the G-code, the toolpaths drawn from
-/// the plan, the material and printer names, the nominal width and the
-/// plan (for the fill measure that follows).
-type Slice = (
-    crate::slice::gcode::Output,
-    Toolpaths,
-    String,
-    String,
-    f64,
-    crate::slice::plan::Plan,
-);
+/// What a slice in the editor gives.
+struct Slice {
+    output: crate::slice::gcode::Output,
+    /// The toolpaths drawn from the plan.
+    paths: Toolpaths,
+    material: String,
+    printer: String,
+    /// The nominal bead width, mm.
+    width: f64,
+    /// The plan, for the fill measure that follows.
+    plan: crate::slice::plan::Plan,
+}
 
 /// Relief, the slicing setup the command line uses (the pattern's print
 /// section and its profiles), the plan, its G-code and its toolpaths.
@@ -346,12 +354,12 @@ fn slice_design(
     .map_err(|e| describe(&e, p))?;
     let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)
         .map_err(|e| describe(&e, p))?;
-    Ok((
-        o,
-        plan.toolpaths(),
-        su.material.name.clone(),
-        su.printer.name.clone(),
-        su.settings.width,
+    Ok(Slice {
+        output: o,
+        paths: plan.toolpaths(),
+        material: su.material.name.clone(),
+        printer: su.printer.name.clone(),
+        width: su.settings.width,
         plan,
-    ))
+    })
 }
