@@ -123,7 +123,11 @@ pub fn parse(file: &str, text: &str) -> Result<Vec<Host>> {
     let mut out = Vec::new();
     for (name, e) in f.hosts {
         let url = e.url.trim().trim_end_matches('/').to_string();
-        if !(url.starts_with("http://") || url.starts_with("https://")) || url.len() < 9 {
+        let host_part = url.split_once("://").map_or("", |x| x.1);
+        if !(url.starts_with("http://") || url.starts_with("https://"))
+            || host_part.is_empty()
+            || host_part.starts_with('/')
+        {
             return Err(bad(
                 file,
                 text,
@@ -284,5 +288,85 @@ fn too_open(p: &Path) -> Option<String> {
     {
         let _ = p;
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hosts_file_names_each_host_and_refuses_what_cannot_work() {
+        let h = parse(
+            "h.toml",
+            "[hosts.a]\nkind = \"moonraker\"\nurl = \"http://p.local:7125/\"\n\n\
+             [hosts.b]\nkind = \"octoprint\"\nurl = \"https://o.local\"\napi_key_env = \"K\"\ntimeout = 5\n",
+        )
+        .unwrap();
+        assert_eq!(h.len(), 2);
+        assert_eq!(
+            (h[0].kind, h[0].url.as_str()),
+            (Kind::Moonraker, "http://p.local:7125")
+        );
+        assert_eq!(h[0].key, KeyFrom::None);
+        assert_eq!(h[0].timeout, DEFAULT_TIMEOUT);
+        assert_eq!(
+            (h[1].key.clone(), h[1].timeout),
+            (KeyFrom::Env("K".into()), 5.0)
+        );
+        for (text, says) in [
+            (
+                "[hosts.a]\nkind = \"moonraker\"\nurl = \"printer.local\"\n",
+                "not an http://",
+            ),
+            (
+                "[hosts.a]\nkind = \"octoprint\"\nurl = \"http://o\"\napi_key_env = \"K\"\napi_key_file = \"k\"\n",
+                "both api_key_env and api_key_file",
+            ),
+            (
+                "[hosts.a]\nkind = \"moonraker\"\nurl = \"http://p.local\"\ntimeout = 0\n",
+                "timeout 0",
+            ),
+            (
+                "[hosts.a]\nkind = \"klipper\"\nurl = \"http://p.local\"\n",
+                "unknown variant",
+            ),
+            (
+                "[hosts.a]\nkind = \"moonraker\"\nurl = \"http://p.local\"\napi_key = \"x\"\n",
+                "unknown field",
+            ),
+        ] {
+            let e = parse("h.toml", text).unwrap_err().to_string();
+            assert!(e.contains(says) && e.contains("h.toml:"), "{e}");
+            assert!(e.contains("help: "), "{e}");
+        }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_key_file_others_can_read_is_refused_and_never_shown() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("key");
+        std::fs::write(&f, "s3cr3t-key\n").unwrap();
+        let host = |p: &Path| Host {
+            name: "w".into(),
+            kind: Kind::Moonraker,
+            url: "http://p.local".into(),
+            key: KeyFrom::File(p.to_path_buf()),
+            timeout: DEFAULT_TIMEOUT,
+            origin: "h.toml".into(),
+        };
+        for mode in [0o644, 0o640, 0o604] {
+            std::fs::set_permissions(&f, std::fs::Permissions::from_mode(mode)).unwrap();
+            let e = host(&f).api_key().unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("mode {mode:03o}")) && e.contains("chmod 600"),
+                "{e}"
+            );
+            assert!(!e.contains("s3cr3t"), "{e}");
+        }
+        std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o600)).unwrap();
+        assert_eq!(host(&f).api_key().unwrap().as_deref(), Some("s3cr3t-key"));
     }
 }
