@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Writes the garment-piece fixtures: fixtures/pieces/yoke.dxf and
-fixtures/pieces/pocket.svg, small pieces whose areas and tile counts the
-tests work out by hand.
+"""Writes the garment-piece fixtures: fixtures/pieces/yoke.dxf,
+fixtures/pieces/pocket.svg and fixtures/pieces/skirt.dxf, pieces whose
+areas and tile counts the tests work out by hand.
 
 yoke.dxf (drawn in cm, $INSUNITS = 5), the block YOKE inserted at
 (2, 1) cm, its entities on layer 0 so they take the insert's layer CUT:
@@ -22,6 +22,17 @@ pocket.svg (240 x 80 mm, viewBox 0 0 480 160: a user unit is 0.5 mm):
   - an open grain line in it;
   - the group "facing" beside it: a 60 x 40 mm rectangle with rounded
     corners.
+
+skirt.dxf, a two-piece skirt the way garment CAD (Seamly2D's R12 "AAMA"
+export) writes one: R12 (AC1009), no $INSUNITS (mm), each piece a BLOCK
+placed by an INSERT, its cut line on layer 1, its sew line on layer 8,
+notches on layer 4, the grain line on layer 7 and a "Piece Name:" text:
+  - SKIRT-FRONT ("Piece Name: Front") at the origin: a 300 x 500 mm
+    rectangle, the sew line 10 mm inside it, the grain line upright;
+  - SKIRT-BACK ("Piece Name: Back") 13 m to the right (INSERT at
+    x = 13000 mm): a 320 x 520 mm rectangle with a dart, a closed
+    triangle of 20 mm base and 100 mm height (1000 mm2) inside it on
+    layer 1: 166400 - 1000 = 165400 mm2.
 
   scripts/garment-pieces.py [OUT_DIR]   (default fixtures/pieces)
 """
@@ -73,6 +84,60 @@ def dxf(out):
         f.write("\n".join(rows) + "\n")
 
 
+def skirt(out):
+    rows = []
+
+    def g(code, value):
+        rows.append(f"{code:>3}")
+        rows.append(str(value))
+
+    def polyline(layer, pts, closed):
+        g(0, "POLYLINE"), g(8, layer), g(66, 1), g(70, 1 if closed else 0)
+        g(10, 0.0), g(20, 0.0), g(30, 0.0)
+        for x, y in pts:
+            g(0, "VERTEX"), g(8, layer), g(10, float(x)), g(20, float(y)), g(30, 0.0)
+        g(0, "SEQEND"), g(8, layer)
+
+    def line(layer, a, b):
+        g(0, "LINE"), g(8, layer)
+        g(10, float(a[0])), g(20, float(a[1])), g(30, 0.0)
+        g(11, float(b[0])), g(21, float(b[1])), g(31, 0.0)
+
+    def text(layer, at, value):
+        g(0, "TEXT"), g(8, layer), g(10, float(at[0])), g(20, float(at[1])), g(30, 0.0)
+        g(40, 5.0), g(1, value)
+
+    def piece(name, label, w, h, dart):
+        g(0, "BLOCK"), g(8, "0"), g(2, name), g(70, 0)
+        g(10, 0.0), g(20, 0.0), g(30, 0.0), g(3, name)
+        polyline("1", [(0, 0), (w, 0), (w, h), (0, h)], True)
+        polyline("8", [(10, 10), (w - 10, 10), (w - 10, h - 10), (10, h - 10)], True)
+        for x in (w / 3, 2 * w / 3):
+            line("4", (x, 0), (x, 6))
+        line("7", (w / 2, 50), (w / 2, h - 50))
+        if dart:
+            (x, y) = dart
+            polyline("1", [(x - 10, y), (x + 10, y), (x, y - 100)], True)
+        text("1", (20, h / 2), f"Piece Name: {label}")
+        g(0, "ENDBLK"), g(8, "0")
+
+    g(0, "SECTION"), g(2, "HEADER")
+    g(9, "$ACADVER"), g(1, "AC1009")
+    g(0, "ENDSEC")
+    g(0, "SECTION"), g(2, "BLOCKS")
+    piece("SKIRT-FRONT", "Front", 300, 500, None)
+    piece("SKIRT-BACK", "Back", 320, 520, (160, 500))
+    g(0, "ENDSEC")
+    g(0, "SECTION"), g(2, "ENTITIES")
+    for name, x in [("SKIRT-FRONT", 0.0), ("SKIRT-BACK", 13000.0)]:
+        g(0, "INSERT"), g(8, "0"), g(2, name)
+        g(10, x), g(20, 0.0), g(30, 0.0)
+    g(0, "ENDSEC")
+    g(0, "EOF")
+    with open(out, "w", newline="\r\n") as f:
+        f.write("\n".join(rows) + "\n")
+
+
 SVG = """<?xml version="1.0" encoding="UTF-8"?>
 <!-- a pocket piece and a facing, for tessera's tests (scripts/garment-pieces.py) -->
 <svg xmlns="http://www.w3.org/2000/svg" width="240mm" height="80mm" viewBox="0 0 480 160">
@@ -94,6 +159,7 @@ def main():
         os.path.dirname(__file__), "..", "fixtures", "pieces")
     os.makedirs(out, exist_ok=True)
     dxf(os.path.join(out, "yoke.dxf"))
+    skirt(os.path.join(out, "skirt.dxf"))
     with open(os.path.join(out, "pocket.svg"), "w") as f:
         f.write(SVG)
 

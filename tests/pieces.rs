@@ -479,3 +479,132 @@ fn openscad_rebuilds_the_yoke_with_its_holes() {
     assert!(scad.contains("module fabric_holes() { polygon("), "{scad}");
     assert!(scad.contains("fabric(); fabric_holes(); }"), "{scad}");
 }
+
+/// A pattern of 8 mm squares at a 10 mm pitch, whole tiles only, on the
+/// skirt's piece chosen by `select` (TOML lines of [tiling.fabric]), in
+/// a folder of its own beside `dxf` (the skirt's text, maybe edited).
+fn skirt(select: &str, dxf: &str) -> (tempfile::TempDir, PathBuf) {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("skirt.dxf"), dxf).unwrap();
+    let p = d.path().join("skirt.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "name = \"skirt\"\n\n[primitive]\nshape = \"square\"\nsize = 8.0\npaint = \"fill\"\n\n\
+             [tiling]\ngap = 2.0\ntrim = \"whole\"\n\n[tiling.fabric]\nshape = \"dxf\"\nfile = \"skirt.dxf\"\n{select}\n"
+        ),
+    )
+    .unwrap();
+    (d, p)
+}
+
+fn skirt_dxf() -> String {
+    std::fs::read_to_string(fixture("pieces/skirt.dxf")).unwrap()
+}
+
+#[test]
+fn a_two_piece_skirt_lists_its_pieces_by_name() {
+    // skirt.dxf (scripts/garment-pieces.py): SKIRT-FRONT, 300 × 500 mm;
+    // SKIRT-BACK, 320 × 520 mm less a dart of 20 × 100 / 2 = 1000 mm²,
+    // 13 m to the right; each on AAMA's layers 1, 4, 7 and 8
+    let out = tessera()
+        .args(["info", "--json"])
+        .arg(fixture("pieces/skirt.dxf"))
+        .assert()
+        .success();
+    let v: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let p = v["pieces"].as_array().unwrap();
+    assert_eq!(p.len(), 2, "{v}");
+    for (i, (name, label, w, h, area, holes)) in [
+        ("SKIRT-FRONT", "Front", 300.0, 500.0, 150_000.0, 0),
+        ("SKIRT-BACK", "Back", 320.0, 520.0, 165_400.0, 1),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        assert_eq!(p[i]["name"], name);
+        assert_eq!(p[i]["label"], label);
+        close(p[i]["size_mm"][0].as_f64().unwrap(), w, 1e-6, "width");
+        close(p[i]["size_mm"][1].as_f64().unwrap(), h, 1e-6, "height");
+        close(p[i]["area_mm2"].as_f64().unwrap(), area, 1e-6, "area");
+        assert_eq!(p[i]["holes"], holes);
+        assert_eq!(p[i]["layers"], serde_json::json!(["1", "4", "7", "8"]));
+    }
+    let text = tessera()
+        .arg("info")
+        .arg(fixture("pieces/skirt.dxf"))
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&text.get_output().stdout).to_string();
+    assert!(
+        text.contains("SKIRT-BACK (\"Back\"): 320.0 × 520.0 mm, 165400 mm², 1 hole(s)"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_piece_chosen_by_name_is_tiled_wherever_the_cad_put_it() {
+    // whole 8 mm squares on a 10 mm pitch, centred on the piece's box:
+    // tile (i, j) covers [1 + 10 i, 9 + 10 i] × [1 + 10 j, 9 + 10 j].
+    // The front, 300 × 500: 30 × 50 = 1500 tiles.
+    let (_d, p) = skirt("piece = \"SKIRT-FRONT\"", &skirt_dxf());
+    let l = &info(&p)["layout"];
+    assert_eq!(l["tiles"], 1500, "{l}");
+    // the piece is moved to the origin by its own bounds
+    let b = bbox(l);
+    close(b[0], 1.0, 1e-6, "x0");
+    close(b[1], 1.0, 1e-6, "y0");
+    // the back, 320 × 520 at x = 13 m (past the 10 m a fabric may span,
+    // from the drawing's origin): 32 × 52 = 1664 tiles, less those the
+    // dart (apex (160, 400), base y = 500 from x 150 to 170, half as wide
+    // as it is above the apex, / 10) takes: columns 15 ([151, 159]) and
+    // 16 ([161, 169]) where the dart is wider than 1 mm, above y = 410,
+    // rows 41 to 49, 9 each: 1664 - 18 = 1646. Chosen by its "Piece Name:"
+    let (_d, p) = skirt("piece = \"Back\"", &skirt_dxf());
+    assert_eq!(info(&p)["layout"]["tiles"], 1646);
+    // the front drawn 13 m off too: the same tiles in the same place
+    let far = skirt_dxf().replacen(
+        "SKIRT-FRONT\r\n 10\r\n0.0",
+        "SKIRT-FRONT\r\n 10\r\n13000.0",
+        1,
+    );
+    assert_ne!(far, skirt_dxf());
+    let (_d, p) = skirt("piece = \"SKIRT-FRONT\"", &far);
+    let l = &info(&p)["layout"];
+    assert_eq!(l["tiles"], 1500);
+    close(bbox(l)[0], 1.0, 1e-6, "x0 of the far front");
+}
+
+#[test]
+fn a_garment_file_s_pieces_are_offered_by_name_where_one_is_wanted() {
+    let refused = |select: &str| {
+        let (_d, p) = skirt(select, &skirt_dxf());
+        let out = tessera().arg("check").arg(&p).assert().code(2);
+        String::from_utf8_lossy(&out.get_output().stderr).to_string()
+    };
+    // layer 1 alone holds both pieces: the names are offered
+    let e = refused("layer = \"1\"");
+    assert!(e.contains("holds more than one piece"), "{e}");
+    assert!(
+        e.contains("piece = one of SKIRT-FRONT (\"Front\"), SKIRT-BACK (\"Back\")"),
+        "{e}"
+    );
+    // an unknown name: located, with the names there are
+    let e = refused("piece = \"SLEEVE\"");
+    assert!(
+        e.contains("skirt.toml:15:1") && e.contains("has no piece called \"SLEEVE\""),
+        "{e}"
+    );
+    assert!(e.contains("[at tiling.fabric.piece]"), "{e}");
+    assert!(
+        e.contains("SKIRT-FRONT (\"Front\"), SKIRT-BACK (\"Back\")"),
+        "{e}"
+    );
+    // a layer the piece does not have: its own layers
+    let e = refused("piece = \"SKIRT-FRONT\"\nlayer = \"CUT\"");
+    assert!(e.contains("the piece SKIRT-FRONT of"), "{e}");
+    assert!(e.contains("help: its layers: 1, 4, 7, 8"), "{e}");
+    // its sew line, layer 8, 10 mm inside: 280 × 480, 28 × 48 tiles
+    let (_d, p) = skirt("piece = \"SKIRT-FRONT\"\nlayer = \"8\"", &skirt_dxf());
+    assert_eq!(info(&p)["layout"]["tiles"], 28 * 48);
+}

@@ -155,6 +155,11 @@ pub fn info(a: InfoArgs) -> Result<Outcome, Error> {
             )
         }));
     }
+    if let Some(p) = pattern.as_deref()
+        && let Some(format) = piece_format(p)
+    {
+        return pieces_info(p, format, json);
+    }
     let l = loaded(pattern.as_deref())?;
     let b = build(&l)?;
     let s = stats::stats(&b.layout, b.motif.shapes.len());
@@ -223,4 +228,90 @@ pub fn profiles(a: ProfilesArgs) -> Result<Outcome, Error> {
         ));
     }
     Ok(Outcome { out, code: 0 })
+}
+
+/// The piece reader of a garment file (`.dxf`, `.svg`), if it is one.
+fn piece_format(p: &std::path::Path) -> Option<crate::pattern::piece::Format> {
+    use crate::pattern::piece::Format;
+    match p
+        .extension()?
+        .to_string_lossy()
+        .to_ascii_lowercase()
+        .as_str()
+    {
+        "dxf" => Some(Format::Dxf),
+        "svg" => Some(Format::Svg),
+        _ => None,
+    }
+}
+
+/// `tessera info FILE.dxf` (or `.svg`): each piece a pattern can name
+/// with `piece = …`: its size, area and holes as its cut line reads, and
+/// (DXF) the layers it has.
+fn pieces_info(
+    p: &std::path::Path,
+    format: crate::pattern::piece::Format,
+    json: bool,
+) -> Result<Outcome, Error> {
+    use crate::pattern::piece;
+    let tol = crate::pattern::sections::Quality::default().tolerance;
+    let listed = piece::list(p, format, None, tol)
+        .map_err(|b| super::usage(&p.display().to_string(), b.message, &b.help))?;
+    if json {
+        let v: Vec<serde_json::Value> = listed
+            .iter()
+            .map(|l| {
+                let mut v = serde_json::json!({
+                    "name": l.name,
+                    "label": l.label,
+                    "layers": l.layers,
+                });
+                match &l.outline {
+                    Ok(o) => {
+                        let s = o.size();
+                        v["size_mm"] = serde_json::json!([s.x, s.y]);
+                        v["area_mm2"] = serde_json::json!(o.area());
+                        v["holes"] = serde_json::json!(o.holes.len());
+                    }
+                    Err(e) => v["error"] = serde_json::json!(e),
+                }
+                v
+            })
+            .collect();
+        return Ok(Outcome::text(
+            serde_json::json!({ "file": p.display().to_string(), "pieces": v }).json()?,
+        ));
+    }
+    let mut out = format!("{}: {} piece(s)\n", p.display(), listed.len());
+    for l in &listed {
+        let label = match &l.label {
+            Some(x) if *x != l.name => format!(" (\"{x}\")"),
+            _ => String::new(),
+        };
+        let what = match &l.outline {
+            Ok(o) => {
+                let s = o.size();
+                format!(
+                    "{:.1} × {:.1} mm, {:.0} mm², {} hole(s)",
+                    s.x,
+                    s.y,
+                    o.area(),
+                    o.holes.len()
+                )
+            }
+            Err(e) => format!("no outline: {e}"),
+        };
+        let layers = if l.layers.is_empty() {
+            String::new()
+        } else {
+            format!("; layers {}", l.layers.join(", "))
+        };
+        out.push_str(&format!("  {}{label}: {what}{layers}\n", l.name));
+    }
+    if listed.is_empty() {
+        out.push_str(
+            "  (no named pieces: a pattern takes the file's outline with `layer` (DXF) or `id` (SVG))\n",
+        );
+    }
+    Ok(Outcome::text(out))
 }

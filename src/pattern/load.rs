@@ -232,7 +232,15 @@ pub fn read_files(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> 
             (Format::Svg, f.id.as_deref())
         };
         let max = crate::pattern::spec::MAX_MM;
-        match piece::read(&at(name), format, select, f.scale, tol, max) {
+        match piece::read(
+            &at(name),
+            format,
+            select,
+            f.piece_name.as_deref(),
+            f.scale,
+            tol,
+            max,
+        ) {
             Ok(o) => f.piece = piece::Piece::of(o),
             Err(bad) => problems.push(
                 Problem::new(
@@ -285,7 +293,7 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
                 return Err(Error::usage(
                     p.display().to_string(),
                     format!("a .{ext} file is not a pattern"),
-                    "patterns are .toml files; meshes (.stl, binary or ASCII, and .obj) go to info, slice and layers; G-code (.gcode) to layers",
+                    "patterns are .toml files; meshes (.stl, binary or ASCII, and .obj) go to info, slice and layers; G-code (.gcode) to layers; garment pieces (.dxf, .svg) to info",
                 ));
             }
             let text = files::read_text(p)?;

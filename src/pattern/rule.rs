@@ -198,6 +198,12 @@ pub struct Region {
     /// An SVG piece: the id of its path or group.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub id: Option<String>,
+    /// A garment piece by name: a DXF block's name or its "Piece Name:"
+    /// text (its outline on `layer`, by default DXF-AAMA's cut line,
+    /// layer 1), or an SVG element's id; moved to the origin by its own
+    /// bounds.
+    #[serde(default, rename = "piece", skip_serializing_if = "Option::is_none")]
+    pub piece_name: Option<String>,
     /// A garment piece: mm per drawing unit (DXF) or per CSS pixel (SVG),
     /// in place of the file's own units.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -250,6 +256,7 @@ impl Region {
             file: None,
             layer: None,
             id: None,
+            piece_name: None,
             scale: None,
             piece: Default::default(),
         }

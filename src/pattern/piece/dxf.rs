@@ -27,13 +27,12 @@ fn unit_mm(u: Units) -> Option<f64> {
     })
 }
 
-pub(super) fn read(
-    path: &Path,
-    name: &str,
-    layer: Option<&str>,
-    scale: Option<f64>,
-    tol: f64,
-) -> Result<Found, Bad> {
+/// The layer of a piece's cut line in DXF-AAMA (ASTM D6673), the
+/// `layer` a piece chosen by name is read from unless it says otherwise.
+pub const AAMA_CUT: &str = "1";
+
+/// A drawing and its mm per unit.
+fn load(path: &Path, name: &str, scale: Option<f64>) -> Result<(dxf::Drawing, f64), Bad> {
     let drawing = dxf::Drawing::load_file(path).map_err(|e| Bad {
         key: "file",
         message: format!("cannot read the DXF file {name}: {e}"),
@@ -48,25 +47,132 @@ pub(super) fn read(
             help: "give `scale = <mm per drawing unit>` in [tiling.fabric]".into(),
         })?,
     };
-    let mut r = Reader {
-        drawing: &drawing,
-        layer,
-        tol: tol / mm,
-        loops: Vec::new(),
-        open: Vec::new(),
-        layers: Vec::new(),
-        depth: 0,
+    Ok((drawing, mm))
+}
+
+/// A piece of a garment file: a block placed by an INSERT of the
+/// drawing's own entities (one per piece, as garment CAD exports them),
+/// with the name its "Piece Name:" text gives, if any.
+#[derive(Clone, Debug)]
+pub(super) struct Named {
+    /// The INSERT's index among the drawing's entities.
+    at: usize,
+    pub block: String,
+    pub label: Option<String>,
+}
+
+/// The pieces of a drawing, in its order.
+fn pieces(drawing: &dxf::Drawing) -> Vec<Named> {
+    let text_of = |e: &Entity| match &e.specific {
+        EntityType::Text(t) => Some(t.value.clone()),
+        EntityType::MText(t) => Some(t.text.clone()),
+        _ => None,
     };
-    for e in drawing.entities() {
-        r.entity(e, DAffine2::IDENTITY, None);
+    drawing
+        .entities()
+        .enumerate()
+        .filter_map(|(at, e)| match &e.specific {
+            EntityType::Insert(ins) => {
+                let block = drawing.blocks().find(|b| b.name == ins.name)?;
+                let label = block.entities.iter().filter_map(text_of).find_map(|t| {
+                    let (k, v) = t.split_once(':')?;
+                    (k.trim().eq_ignore_ascii_case("piece name") && !v.trim().is_empty())
+                        .then(|| v.trim().to_string())
+                });
+                Some(Named {
+                    at,
+                    block: ins.name.clone(),
+                    label,
+                })
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// The names a piece may be chosen by, for a message: each block, with
+/// its "Piece Name:" where it differs.
+fn piece_names(all: &[Named]) -> String {
+    all.iter()
+        .map(|n| match &n.label {
+            Some(l) if *l != n.block => format!("{} (\"{l}\")", n.block),
+            _ => n.block.clone(),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The names of the drawing's pieces, for a message (None when it has
+/// none or cannot be read).
+pub(super) fn names(path: &Path, name: &str) -> Option<String> {
+    let (drawing, _) = load(path, name, Some(1.0)).ok()?;
+    let all = pieces(&drawing);
+    (!all.is_empty()).then(|| piece_names(&all))
+}
+
+/// The loops of `path` (of its `layer` when given), or of its piece
+/// `piece` (by block name or "Piece Name:" text) on `layer`, by
+/// default [`AAMA_CUT`].
+pub(super) fn read(
+    path: &Path,
+    name: &str,
+    layer: Option<&str>,
+    piece: Option<&str>,
+    scale: Option<f64>,
+    tol: f64,
+) -> Result<Found, Bad> {
+    let (drawing, mm) = load(path, name, scale)?;
+    let only = match piece {
+        None => None,
+        Some(want) => {
+            let all = pieces(&drawing);
+            let hit = all
+                .iter()
+                .find(|n| n.block == want)
+                .or_else(|| all.iter().find(|n| n.label.as_deref() == Some(want)));
+            match hit {
+                Some(n) => Some(n.clone()),
+                None => {
+                    return Err(Bad {
+                        key: "piece",
+                        message: format!("{name} has no piece called {want:?}"),
+                        help: if all.is_empty() {
+                            "the drawing places no blocks, so it has no named pieces: choose its outline by `layer` alone".into()
+                        } else {
+                            format!(
+                                "piece = one of {} (`tessera info {name}` lists them)",
+                                piece_names(&all)
+                            )
+                        },
+                    });
+                }
+            }
+        }
+    };
+    let layer = layer.or(only.as_ref().map(|_| AAMA_CUT));
+    let mut r = Reader::new(&drawing, layer, tol / mm);
+    match &only {
+        Some(n) => {
+            if let Some(e) = drawing.entities().nth(n.at) {
+                r.entity(e, DAffine2::IDENTITY, None);
+            }
+        }
+        None => {
+            for e in drawing.entities() {
+                r.entity(e, DAffine2::IDENTITY, None);
+            }
+        }
     }
     r.layers.sort();
     if let Some(l) = layer
         && !r.layers.iter().any(|x| x == l)
     {
+        let whose = only.as_ref().map_or(name.to_string(), |n| {
+            format!("the piece {} of {name}", n.block)
+        });
         return Err(Bad {
             key: "layer",
-            message: format!("{name} has no entities on the layer {l:?}"),
+            message: format!("{whose} has no entities on the layer {l:?}"),
             help: if r.layers.is_empty() {
                 "the drawing holds no lines or curves".into()
             } else {
@@ -74,13 +180,63 @@ pub(super) fn read(
             },
         });
     }
-    let mut found = Found::chained(r.loops, r.open, r.layers);
-    for l in &mut found.loops {
-        for q in l.iter_mut() {
-            *q *= mm;
+    Ok(r.found(mm))
+}
+
+/// Each piece of the drawing with its layers and the loops of its cut
+/// line ([`AAMA_CUT`], or where it has none every loop it has), for
+/// `tessera info`.
+pub(super) fn list(
+    path: &Path,
+    name: &str,
+    scale: Option<f64>,
+    tol: f64,
+) -> Result<Vec<(Named, Vec<String>, Found)>, Bad> {
+    let (drawing, mm) = load(path, name, scale)?;
+    let mut out = Vec::new();
+    for n in pieces(&drawing) {
+        let Some(e) = drawing.entities().nth(n.at) else {
+            continue;
+        };
+        let mut r = Reader::new(&drawing, Some(AAMA_CUT), tol / mm);
+        r.entity(e, DAffine2::IDENTITY, None);
+        r.layers.sort();
+        let layers = r.layers.clone();
+        let found = if layers.iter().any(|l| l == AAMA_CUT) {
+            r.found(mm)
+        } else {
+            let mut all = Reader::new(&drawing, None, tol / mm);
+            all.entity(e, DAffine2::IDENTITY, None);
+            all.found(mm)
+        };
+        out.push((n, layers, found));
+    }
+    Ok(out)
+}
+
+impl<'a> Reader<'a> {
+    fn new(drawing: &'a dxf::Drawing, layer: Option<&'a str>, tol: f64) -> Reader<'a> {
+        Reader {
+            drawing,
+            layer,
+            tol,
+            loops: Vec::new(),
+            open: Vec::new(),
+            layers: Vec::new(),
+            depth: 0,
         }
     }
-    Ok(found)
+
+    /// What was read, in mm.
+    fn found(self, mm: f64) -> Found {
+        let mut found = Found::chained(self.loops, self.open, self.layers);
+        for l in &mut found.loops {
+            for q in l.iter_mut() {
+                *q *= mm;
+            }
+        }
+        found
+    }
 }
 
 struct Reader<'a> {

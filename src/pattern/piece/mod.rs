@@ -6,8 +6,9 @@
 //! read, its curves flattened to the quality tolerance: the largest is
 //! the piece's outline, the loops inside it are its holes (darts, button
 //! holes). A loop inside a hole, or a second outline beside the first,
-//! is a located error: the file holds more than one piece, and `layer`
-//! (DXF) or `id` (SVG) names the one to use.
+//! is a located error: the file holds more than one piece, and `piece`
+//! (a DXF block, as garment CAD exports each piece, or an SVG id),
+//! `layer` (DXF) or `id` (SVG) names the one to use.
 //!
 //! Units come from the file: DXF's `$INSUNITS` (unitless drawings are
 //! taken as mm), SVG's `width` and `height` with the `viewBox` (CSS
@@ -26,6 +27,88 @@ use crate::geom::outline::{arc_steps, point_in_ring, signed_area};
 pub struct Outline {
     pub outer: Vec<DVec2>,
     pub holes: Vec<Vec<DVec2>>,
+}
+
+impl Outline {
+    /// Moved so that its bounds start at the origin.
+    pub fn moved_to_origin(mut self) -> Outline {
+        let lo = self
+            .outer
+            .iter()
+            .fold(DVec2::splat(f64::INFINITY), |a, q| a.min(*q));
+        if lo.is_finite() {
+            for q in self.outer.iter_mut().chain(self.holes.iter_mut().flatten()) {
+                *q -= lo;
+            }
+        }
+        self
+    }
+
+    /// Width and height of its bounds, mm.
+    pub fn size(&self) -> DVec2 {
+        let (lo, hi) = self.outer.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(a, b), q| (a.min(*q), b.max(*q)),
+        );
+        hi - lo
+    }
+
+    /// Its area less its holes', mm².
+    pub fn area(&self) -> f64 {
+        signed_area(&self.outer).abs()
+            - self.holes.iter().map(|h| signed_area(h).abs()).sum::<f64>()
+    }
+}
+
+/// One piece of a file, as `tessera info` lists it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Listed {
+    /// The name it is chosen by (`piece = …`): a DXF block's, an SVG id.
+    pub name: String,
+    /// Its "Piece Name:" text, where it has one.
+    pub label: Option<String>,
+    /// The layers its entities are on (DXF).
+    pub layers: Vec<String>,
+    /// Its outline (the cut line), or why it has none.
+    pub outline: Result<Outline, String>,
+}
+
+/// The pieces of a file: a DXF's placed blocks, an SVG's elements with
+/// ids, each with its outline as `piece = …` would read it.
+pub fn list(path: &Path, format: Format, scale: Option<f64>, tol: f64) -> Result<Vec<Listed>, Bad> {
+    let name = path.display().to_string();
+    let tol = if tol.is_finite() && tol > 0.0 {
+        tol
+    } else {
+        0.02
+    };
+    Ok(match format {
+        Format::Dxf => dxf::list(path, &name, scale, tol)?
+            .into_iter()
+            .map(|(n, layers, found)| Listed {
+                outline: classify(found, &format!("{name}, piece {:?},", n.block), "piece")
+                    .map(Outline::moved_to_origin)
+                    .map_err(|b| b.message),
+                name: n.block,
+                label: n.label,
+                layers,
+            })
+            .collect(),
+        Format::Svg => {
+            let ids = svg::read(path, &name, None, scale, tol)?.names;
+            ids.into_iter()
+                .map(|id| Listed {
+                    outline: svg::read(path, &name, Some(&id), scale, tol)
+                        .and_then(|f| classify(f, &format!("{name}, element {id:?},"), "id"))
+                        .map(Outline::moved_to_origin)
+                        .map_err(|b| b.message),
+                    name: id,
+                    label: None,
+                    layers: Vec::new(),
+                })
+                .collect()
+        }
+    })
 }
 
 /// Which reader a piece's file goes to.
@@ -82,13 +165,21 @@ impl Found {
     }
 }
 
+pub use dxf::AAMA_CUT;
+
 /// Read the piece of `path`: of its layer (DXF) or element (SVG) `select`
-/// when given, at `scale` mm per unit when given, curves within `tol` mm;
-/// a piece that reaches further than `max` mm from the origin is refused.
+/// when given, or its piece called `piece` (a DXF block by its name or
+/// its "Piece Name:" text, on the layer `select` or else [`AAMA_CUT`];
+/// an SVG element by its id), at `scale` mm per unit when given, curves
+/// within `tol` mm. A piece chosen by name is moved to the origin by its
+/// own bounds: garment CAD lays pieces metres apart, and where one lies
+/// does not matter. A piece that reaches further than `max` mm from the
+/// origin is refused.
 pub fn read(
     path: &Path,
     format: Format,
     select: Option<&str>,
+    piece: Option<&str>,
     scale: Option<f64>,
     tol: f64,
     max: f64,
@@ -100,15 +191,32 @@ pub fn read(
         0.02
     };
     let found = match format {
-        Format::Dxf => dxf::read(path, &name, select, scale, tol)?,
-        Format::Svg => svg::read(path, &name, select, scale, tol)?,
+        Format::Dxf => dxf::read(path, &name, select, piece, scale, tol)?,
+        Format::Svg => svg::read(path, &name, piece.or(select), scale, tol)?,
     };
-    let (what, key) = match (format, select) {
-        (Format::Dxf, Some(l)) => (format!("{name}, layer {l:?},"), "layer"),
-        (Format::Svg, Some(i)) => (format!("{name}, element {i:?},"), "id"),
+    let (what, key) = match (format, piece, select) {
+        (_, Some(n), _) => (format!("{name}, piece {n:?},"), "piece"),
+        (Format::Dxf, None, Some(l)) => (format!("{name}, layer {l:?},"), "layer"),
+        (Format::Svg, None, Some(i)) => (format!("{name}, element {i:?},"), "id"),
         _ => (name.clone(), "file"),
     };
-    let o = classify(found, &what, key)?;
+    let mut o = classify(found, &what, key).map_err(|mut b| {
+        // a garment file's pieces are its blocks: offer them by name
+        if format == Format::Dxf
+            && piece.is_none()
+            && b.message.contains("more than one piece")
+            && let Some(names) = dxf::names(path, &name)
+        {
+            b.help = format!(
+                "{}; or a garment piece by name: piece = one of {names} (its cut line, layer {AAMA_CUT:?}, unless `layer` says otherwise)",
+                b.help
+            );
+        }
+        b
+    })?;
+    if piece.is_some() {
+        o = o.moved_to_origin();
+    }
     // a piece as large as the largest fabric the other shapes allow, and
     // no further from the origin: a wrong unit shows here, not later as
     // a tile count or an overflow

@@ -74,6 +74,20 @@ impl Checker<'_> {
         );
         self.not_for(
             base,
+            "piece",
+            r.piece_name.is_some() && !piece,
+            name,
+            "shape = \"dxf\" or \"svg\"",
+        );
+        if r.piece_name.is_some() && r.id.is_some() {
+            self.err(
+                p(base, "piece"),
+                "an SVG piece is named by `piece` or by `id`, not both",
+                "keep `piece = \"…\"` (the element's id)",
+            );
+        }
+        self.not_for(
+            base,
             "scale",
             r.scale.is_some() && !piece,
             name,
