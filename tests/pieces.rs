@@ -608,3 +608,43 @@ fn a_garment_file_s_pieces_are_offered_by_name_where_one_is_wanted() {
     let (_d, p) = skirt("piece = \"SKIRT-FRONT\"\nlayer = \"8\"", &skirt_dxf());
     assert_eq!(info(&p)["layout"]["tiles"], 28 * 48);
 }
+
+#[test]
+fn the_seam_allowance_stays_bare_inset_or_drawn() {
+    // the front, 300 × 500 mm, its cut line inset by 10 mm: 280 × 480
+    // from (10, 10); whole 8 mm squares on a 10 mm pitch centred on it,
+    // tile (i, j) on [11 + 10 i, 19 + 10 i] × [11 + 10 j, 19 + 10 j]:
+    // 28 × 48 = 1344, none nearer the cut line than 11 mm
+    for select in [
+        "piece = \"SKIRT-FRONT\"\nseam_allowance = 10.0",
+        // its sew line, drawn 10 mm inside the cut line on layer 8, in
+        // its place inside the cut line
+        "piece = \"SKIRT-FRONT\"\noutline = \"sew\"",
+    ] {
+        let (_d, p) = skirt(select, &skirt_dxf());
+        let l = &info(&p)["layout"];
+        assert_eq!(l["tiles"], 28 * 48, "{select}");
+        let b = bbox(l);
+        for (got, want) in b.iter().zip([11.0, 11.0, 289.0, 489.0]) {
+            close(*got, want, 1e-6, select);
+        }
+    }
+    let refused = |select: &str| {
+        let (_d, p) = skirt(select, &skirt_dxf());
+        let out = tessera().arg("check").arg(&p).assert().code(2);
+        String::from_utf8_lossy(&out.get_output().stderr).to_string()
+    };
+    let e = refused("piece = \"SKIRT-FRONT\"\nseam_allowance = 200.0");
+    assert!(
+        e.contains("leaves nothing of the piece")
+            && e.contains("[at tiling.fabric.seam_allowance]"),
+        "{e}"
+    );
+    let e = refused("piece = \"SKIRT-FRONT\"\nseam_allowance = 5.0\noutline = \"sew\"");
+    assert!(e.contains("give one"), "{e}");
+    let e = refused("layer = \"8\"\noutline = \"sew\"");
+    assert!(
+        e.contains("[at tiling.fabric.outline]") && e.contains("with a `piece` named"),
+        "{e}"
+    );
+}

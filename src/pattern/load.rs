@@ -232,15 +232,30 @@ pub fn read_files(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> 
             (Format::Svg, f.id.as_deref())
         };
         let max = crate::pattern::spec::MAX_MM;
-        match piece::read(
+        let sew = f.outline == Some(crate::pattern::rule::PieceLine::Sew);
+        let read = piece::read(
             &at(name),
             format,
             select,
             f.piece_name.as_deref(),
+            sew,
             f.scale,
             tol,
             max,
-        ) {
+        )
+        .and_then(|o| match f.seam_allowance {
+            // (a seam allowance the validator refuses is not applied)
+            Some(sa) if sa.is_finite() && sa > 0.0 => o.inset(sa).ok_or_else(|| piece::Bad {
+                key: "seam_allowance",
+                message: format!(
+                    "a seam allowance of {sa} mm leaves nothing of the piece: it is nowhere {} mm wide",
+                    2.0 * sa
+                ),
+                help: "a smaller seam_allowance (garment CAD's are 6 to 15 mm)".into(),
+            }),
+            _ => Ok(o),
+        });
+        match read {
             Ok(o) => f.piece = piece::Piece::of(o),
             Err(bad) => problems.push(
                 Problem::new(

@@ -204,6 +204,14 @@ pub struct Region {
     /// bounds.
     #[serde(default, rename = "piece", skip_serializing_if = "Option::is_none")]
     pub piece_name: Option<String>,
+    /// A garment piece: mm kept bare inside its cut line (and around its
+    /// holes), so that it can still be sewn.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seam_allowance: Option<f64>,
+    /// A DXF piece chosen by name: its cut line (the default) or its sew
+    /// line, the closed outline inside the cut line on another layer.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outline: Option<PieceLine>,
     /// A garment piece: mm per drawing unit (DXF) or per CSS pixel (SVG),
     /// in place of the file's own units.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -211,6 +219,16 @@ pub struct Region {
     /// A garment piece: its outline as read when the pattern was loaded.
     #[serde(skip)]
     pub piece: crate::pattern::piece::Piece,
+}
+
+/// Which line of a garment piece is the region tiled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PieceLine {
+    /// Where the fabric is cut.
+    Cut,
+    /// Where it is sewn: the seam allowance stays bare.
+    Sew,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -257,6 +275,8 @@ impl Region {
             layer: None,
             id: None,
             piece_name: None,
+            seam_allowance: None,
+            outline: None,
             scale: None,
             piece: Default::default(),
         }

@@ -30,18 +30,60 @@ pub struct Outline {
 }
 
 impl Outline {
-    /// Moved so that its bounds start at the origin.
-    pub fn moved_to_origin(mut self) -> Outline {
-        let lo = self
-            .outer
+    /// Shrunk by `by` mm inside its outline and grown by it around its
+    /// holes (round corners): what stays `by` from every cut edge. Where
+    /// a narrow part closes up the piece falls apart; the largest part is
+    /// kept. None when nothing is left.
+    pub fn inset(&self, by: f64) -> Option<Outline> {
+        use crate::geom::poly::{Polygon, ring_from_mm};
+        let poly = Polygon {
+            outer: ring_from_mm(&self.outer),
+            holes: self.holes.iter().map(|h| ring_from_mm(h)).collect(),
+        };
+        let parts = crate::geom::clip::offset_polygons(&[poly], -by);
+        let best = parts
+            .into_iter()
+            .max_by(|a, b| a.area_mm2().total_cmp(&b.area_mm2()))?;
+        let mm = |r: &crate::geom::poly::Ring| r.iter().map(|q| q.to_mm()).collect::<Vec<DVec2>>();
+        let mut outer = mm(&best.outer);
+        if signed_area(&outer) < 0.0 {
+            outer.reverse();
+        }
+        let holes = best
+            .holes
             .iter()
-            .fold(DVec2::splat(f64::INFINITY), |a, q| a.min(*q));
-        if lo.is_finite() {
+            .map(|h| {
+                let mut h = mm(h);
+                if signed_area(&h) > 0.0 {
+                    h.reverse();
+                }
+                h
+            })
+            .collect();
+        Some(Outline { outer, holes })
+    }
+
+    /// The lower left corner of its bounds (infinite when it is empty).
+    pub fn lower_left(&self) -> DVec2 {
+        self.outer
+            .iter()
+            .fold(DVec2::splat(f64::INFINITY), |a, q| a.min(*q))
+    }
+
+    /// Moved by `d` mm (not at all when `d` is not finite).
+    pub fn moved_by(mut self, d: DVec2) -> Outline {
+        if d.is_finite() {
             for q in self.outer.iter_mut().chain(self.holes.iter_mut().flatten()) {
-                *q -= lo;
+                *q += d;
             }
         }
         self
+    }
+
+    /// Moved so that its bounds start at the origin.
+    pub fn moved_to_origin(self) -> Outline {
+        let lo = self.lower_left();
+        self.moved_by(-lo)
     }
 
     /// Width and height of its bounds, mm.
@@ -58,6 +100,51 @@ impl Outline {
         signed_area(&self.outer).abs()
             - self.holes.iter().map(|h| signed_area(h).abs()).sum::<f64>()
     }
+}
+
+/// A DXF piece's sew line: the largest closed outline on one of its
+/// other layers that lies inside its cut line `cut`, with the cut
+/// line's holes that lie inside it.
+fn sew_line(
+    path: &Path,
+    name: &str,
+    piece: Option<&str>,
+    scale: Option<f64>,
+    tol: f64,
+    cut: &Outline,
+) -> Result<Outline, Bad> {
+    let cut_layer = AAMA_CUT;
+    let layers = dxf::read(path, name, None, piece, scale, tol)
+        .map(|f| f.names)
+        .unwrap_or_default();
+    let inside = |o: &Outline| o.outer.iter().all(|q| point_in_ring(*q, &cut.outer));
+    let best = layers
+        .iter()
+        .filter(|l| l.as_str() != cut_layer)
+        .filter_map(|l| {
+            let f = dxf::read(path, name, Some(l), piece, scale, tol).ok()?;
+            let o = classify(f, name, "outline").ok()?;
+            inside(&o).then_some(o)
+        })
+        .max_by(|a, b| a.area().total_cmp(&b.area()));
+    let Some(mut sew) = best else {
+        return Err(Bad {
+            key: "outline",
+            message: format!(
+                "{name}, piece {:?}, has no sew line: no closed outline inside its cut line on another of its layers ({})",
+                piece.unwrap_or(""),
+                layers.join(", ")
+            ),
+            help: "give `seam_allowance = <mm>` to keep the allowance bare inside the cut line instead".into(),
+        });
+    };
+    sew.holes = cut
+        .holes
+        .iter()
+        .filter(|h| h.iter().all(|q| point_in_ring(*q, &sew.outer)))
+        .cloned()
+        .collect();
+    Ok(sew)
 }
 
 /// One piece of a file, as `tessera info` lists it.
@@ -171,15 +258,18 @@ pub use dxf::AAMA_CUT;
 /// when given, or its piece called `piece` (a DXF block by its name or
 /// its "Piece Name:" text, on the layer `select` or else [`AAMA_CUT`];
 /// an SVG element by its id), at `scale` mm per unit when given, curves
-/// within `tol` mm. A piece chosen by name is moved to the origin by its
-/// own bounds: garment CAD lays pieces metres apart, and where one lies
-/// does not matter. A piece that reaches further than `max` mm from the
-/// origin is refused.
+/// within `tol` mm; with `sew`, the piece's sew line in place of its cut
+/// line (the closed outline inside it on another layer). A piece chosen
+/// by name is moved to the origin by its cut line's bounds: garment CAD
+/// lays pieces metres apart, and where one lies does not matter. A piece
+/// that reaches further than `max` mm from the origin is refused.
+#[allow(clippy::too_many_arguments)]
 pub fn read(
     path: &Path,
     format: Format,
     select: Option<&str>,
     piece: Option<&str>,
+    sew: bool,
     scale: Option<f64>,
     tol: f64,
     max: f64,
@@ -214,8 +304,14 @@ pub fn read(
         }
         b
     })?;
+    // (moved by the cut line's bounds, so that the sew line keeps its
+    // place inside it)
+    let lo = o.lower_left();
+    if sew && format == Format::Dxf {
+        o = sew_line(path, &name, piece, scale, tol, &o)?;
+    }
     if piece.is_some() {
-        o = o.moved_to_origin();
+        o = o.moved_by(-lo);
     }
     // a piece as large as the largest fabric the other shapes allow, and
     // no further from the origin: a wrong unit shows here, not later as

@@ -79,6 +79,31 @@ impl Checker<'_> {
             name,
             "shape = \"dxf\" or \"svg\"",
         );
+        self.not_for(
+            base,
+            "seam_allowance",
+            r.seam_allowance.is_some() && !piece,
+            name,
+            "shape = \"dxf\" or \"svg\"",
+        );
+        if let Some(sa) = r.seam_allowance {
+            self.positive(p(base, "seam_allowance"), "seam_allowance", sa, 1000.0);
+        }
+        let sew = r.outline == Some(crate::pattern::rule::PieceLine::Sew);
+        self.not_for(
+            base,
+            "outline",
+            sew && !(r.shape == RegionShape::Dxf && r.piece_name.is_some()),
+            name,
+            "shape = \"dxf\" with a `piece` named (its sew line is on a layer of the piece's own)",
+        );
+        if sew && r.seam_allowance.is_some() {
+            self.err(
+                p(base, "outline"),
+                "the sew line and a seam allowance each keep the allowance bare: give one",
+                "outline = \"sew\" takes the drawn sew line; seam_allowance = <mm> insets the cut line",
+            );
+        }
         if r.piece_name.is_some() && r.id.is_some() {
             self.err(
                 p(base, "piece"),
