@@ -648,3 +648,60 @@ fn the_seam_allowance_stays_bare_inset_or_drawn() {
         "{e}"
     );
 }
+
+#[test]
+fn align_grain_turns_the_piece_so_the_lattice_runs_along_its_grain() {
+    use tessera::pattern::rule::PieceAlign;
+    // the front's grain line runs up the piece (90°): turned by -90°,
+    // 300 × 500 becomes 500 × 300, 50 × 30 whole tiles, the same 1500
+    let (_d, p) = skirt("piece = \"SKIRT-FRONT\"\nalign = \"grain\"", &skirt_dxf());
+    let l = &info(&p)["layout"];
+    assert_eq!(l["tiles"], 1500);
+    for (got, want) in bbox(l).iter().zip([1.0, 1.0, 499.0, 299.0]) {
+        close(*got, want, 1e-6, "the turned front");
+    }
+    // a grain line at 30° (from (150, 50), 400 mm long): the piece turns
+    // by -30°, so the lattice's x axis, seen on the piece, lies at 30°:
+    // its bottom edge, (0, 0) to (300, 0) as drawn, runs at -30°
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let grain = format!(
+        " 11\r\n{:.4}\r\n 21\r\n{:.4}\r\n",
+        150.0 + 400.0 * c,
+        50.0 + 400.0 * s
+    );
+    let dxf = skirt_dxf().replacen(" 11\r\n150.0\r\n 21\r\n450.0\r\n", &grain, 1);
+    assert_ne!(dxf, skirt_dxf());
+    let (_d, p) = skirt("piece = \"SKIRT-FRONT\"\nalign = \"grain\"", &dxf);
+    let loaded = tessera::pattern::load::load(Some(&p)).unwrap();
+    let f = &loaded.pattern.tiling.fabric;
+    assert_eq!(f.align, Some(PieceAlign::Grain));
+    let o = f.piece.get().expect("the piece was read");
+    let edges: Vec<f64> = o
+        .outer
+        .iter()
+        .zip(o.outer.iter().cycle().skip(1))
+        .filter(|(a, b)| (**b - **a).length() > 299.0 && (**b - **a).length() < 301.0)
+        .map(|(a, b)| {
+            let d = *b - *a;
+            d.y.atan2(d.x).to_degrees()
+        })
+        .collect();
+    assert!(
+        // (the grain line's end is written to 4 decimals)
+        edges.iter().any(|a| (a + 30.0).abs() < 1e-4),
+        "no edge of the front at -30°: {edges:?}"
+    );
+    // the area is the piece's, and it starts at the origin
+    close(o.area(), 150_000.0, 1e-6, "area");
+    close(o.lower_left().x, 0.0, 1e-9, "x0");
+    close(o.lower_left().y, 0.0, 1e-9, "y0");
+    // a piece with no grain line, or no named piece: refused where it is said
+    let no_grain = skirt_dxf().replace("  8\r\n7\r\n", "  8\r\n9\r\n");
+    let (_d, p) = skirt("piece = \"SKIRT-FRONT\"\nalign = \"grain\"", &no_grain);
+    let out = tessera().arg("check").arg(&p).assert().code(2);
+    let e = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    assert!(
+        e.contains("has no grain line") && e.contains("[at tiling.fabric.align]"),
+        "{e}"
+    );
+}

@@ -243,6 +243,12 @@ pub fn read_files(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> 
             tol,
             max,
         )
+        .and_then(|o| match (f.align, f.piece_name.as_deref()) {
+            (Some(crate::pattern::rule::PieceAlign::Grain), Some(n)) if format == Format::Dxf => {
+                piece::along_grain(o, &at(name), n, f.scale).map(|x| x.0)
+            }
+            _ => Ok(o),
+        })
         .and_then(|o| match f.seam_allowance {
             // (a seam allowance the validator refuses is not applied)
             Some(sa) if sa.is_finite() && sa > 0.0 => o.inset(sa).ok_or_else(|| piece::Bad {

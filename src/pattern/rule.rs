@@ -212,6 +212,10 @@ pub struct Region {
     /// line, the closed outline inside the cut line on another layer.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outline: Option<PieceLine>,
+    /// A DXF piece chosen by name: `"grain"` turns it so that its grain
+    /// line (layer 7) runs along x, and the lattice with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub align: Option<PieceAlign>,
     /// A garment piece: mm per drawing unit (DXF) or per CSS pixel (SVG),
     /// in place of the file's own units.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -219,6 +223,16 @@ pub struct Region {
     /// A garment piece: its outline as read when the pattern was loaded.
     #[serde(skip)]
     pub piece: crate::pattern::piece::Piece,
+}
+
+/// How a garment piece lies under the lattice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PieceAlign {
+    /// As drawn.
+    Drawn,
+    /// Its grain line along the lattice's x axis.
+    Grain,
 }
 
 /// Which line of a garment piece is the region tiled.
@@ -277,6 +291,7 @@ impl Region {
             piece_name: None,
             seam_allowance: None,
             outline: None,
+            align: None,
             scale: None,
             piece: Default::default(),
         }

@@ -183,6 +183,38 @@ pub(super) fn read(
     Ok(r.found(mm))
 }
 
+/// The layer of a piece's grain line in DXF-AAMA.
+pub const AAMA_GRAIN: &str = "7";
+
+/// The direction of the piece `piece`'s grain line, degrees from x in
+/// (-90, 90]: its longest line on [`AAMA_GRAIN`], from end to end.
+pub(super) fn grain(path: &Path, name: &str, piece: &str, scale: Option<f64>) -> Option<f64> {
+    let (drawing, mm) = load(path, name, scale).ok()?;
+    let all = pieces(&drawing);
+    let n = all
+        .iter()
+        .find(|n| n.block == piece)
+        .or_else(|| all.iter().find(|n| n.label.as_deref() == Some(piece)))?;
+    let mut r = Reader::new(&drawing, Some(AAMA_GRAIN), 1e-3 / mm);
+    r.entity(drawing.entities().nth(n.at)?, DAffine2::IDENTITY, None);
+    let d = r
+        .open
+        .iter()
+        .filter_map(|l| Some(*l.last()? - *l.first()?))
+        .max_by(|a, b| a.length().total_cmp(&b.length()))?;
+    if d.length() <= 0.0 {
+        return None;
+    }
+    let mut a = d.y.atan2(d.x).to_degrees();
+    while a > 90.0 {
+        a -= 180.0;
+    }
+    while a <= -90.0 {
+        a += 180.0;
+    }
+    Some(a)
+}
+
 /// Each piece of the drawing with its layers and the loops of its cut
 /// line ([`AAMA_CUT`], or where it has none every loop it has), for
 /// `tessera info`.

@@ -80,6 +80,15 @@ impl Outline {
         self
     }
 
+    /// Turned by `deg` degrees (counter-clockwise) about the origin.
+    pub fn turned(mut self, deg: f64) -> Outline {
+        let r = DVec2::from_angle(deg.to_radians());
+        for q in self.outer.iter_mut().chain(self.holes.iter_mut().flatten()) {
+            *q = r.rotate(*q);
+        }
+        self
+    }
+
     /// Moved so that its bounds start at the origin.
     pub fn moved_to_origin(self) -> Outline {
         let lo = self.lower_left();
@@ -100,6 +109,28 @@ impl Outline {
         signed_area(&self.outer).abs()
             - self.holes.iter().map(|h| signed_area(h).abs()).sum::<f64>()
     }
+}
+
+/// A DXF piece turned so that its grain line (on [`AAMA_GRAIN`]) runs
+/// along x, and moved to the origin: the lattice then runs along the
+/// grain, as the fabric is laid with its grain along the bed's x axis.
+/// The grain line's angle from x, degrees, with the piece; a piece
+/// without one is refused.
+pub fn along_grain(
+    o: Outline,
+    path: &Path,
+    piece: &str,
+    scale: Option<f64>,
+) -> Result<(Outline, f64), Bad> {
+    let name = path.display().to_string();
+    let a = dxf::grain(path, &name, piece, scale).ok_or_else(|| Bad {
+        key: "align",
+        message: format!(
+            "{name}, piece {piece:?}, has no grain line: no line on its layer {AAMA_GRAIN:?}"
+        ),
+        help: "draw the grain line on layer 7 (DXF-AAMA's), or leave align out".into(),
+    })?;
+    Ok((o.turned(-a).moved_to_origin(), a))
 }
 
 /// A DXF piece's sew line: the largest closed outline on one of its
@@ -252,7 +283,7 @@ impl Found {
     }
 }
 
-pub use dxf::AAMA_CUT;
+pub use dxf::{AAMA_CUT, AAMA_GRAIN};
 
 /// Read the piece of `path`: of its layer (DXF) or element (SVG) `select`
 /// when given, or its piece called `piece` (a DXF block by its name or

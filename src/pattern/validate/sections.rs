@@ -97,6 +97,14 @@ impl Checker<'_> {
             name,
             "shape = \"dxf\" with a `piece` named (its sew line is on a layer of the piece's own)",
         );
+        self.not_for(
+            base,
+            "align",
+            r.align == Some(crate::pattern::rule::PieceAlign::Grain)
+                && !(r.shape == RegionShape::Dxf && r.piece_name.is_some()),
+            name,
+            "shape = \"dxf\" with a `piece` named (its grain line is on the piece's layer 7)",
+        );
         if sew && r.seam_allowance.is_some() {
             self.err(
                 p(base, "outline"),
