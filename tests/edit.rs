@@ -1258,3 +1258,70 @@ fn one_key_fixes_the_open_design_as_one_undoable_step() {
     assert!(!d.dirty());
     assert!(d.status.unwrap().0.contains("nothing to fix"));
 }
+
+#[test]
+fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
+    let d = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(
+        root.join("fixtures/pieces/skirt.dxf"),
+        d.path().join("skirt.dxf"),
+    )
+    .unwrap();
+    let file = d.path().join("skirt.toml");
+    std::fs::write(
+        &file,
+        "name = \"skirt\"\n\n[primitive]\nshape = \"square\"\nsize = 8.0\npaint = \"fill\"\n\n\
+         [tiling]\ngap = 2.0\ntrim = \"whole\"\n\n[tiling.fabric]\nshape = \"dxf\"\nfile = \"skirt.dxf\"\npiece = \"SKIRT-FRONT\"\n",
+    )
+    .unwrap();
+    let l = tessera::pattern::load::load(Some(&file)).unwrap();
+    let mut a = App::new(l.pattern, Some(file.clone()), None).unwrap();
+    for _ in 0..10 {
+        if a.entry() == Entry::Tiling {
+            break;
+        }
+        press(&mut a, KeyCode::Char('j'));
+    }
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "fabric.piece");
+    let size = |a: &App| {
+        let s = a.pattern.tiling.fabric.piece.get().unwrap().size();
+        (s.x.round(), s.y.round())
+    };
+    let tiles = |a: &App| tessera::measure::stats::stats(&a.built.layout, 1).tiles;
+    assert_eq!(size(&a), (300.0, 500.0));
+    assert_eq!(tiles(&a), 1500);
+    // → the next piece, read from the file: the back, and its tiles
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(
+        a.pattern.tiling.fabric.piece_name.as_deref(),
+        Some("SKIRT-BACK")
+    );
+    assert_eq!(size(&a), (320.0, 520.0));
+    assert_eq!(tiles(&a), 1646);
+    // round to the front again, and back
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(
+        a.pattern.tiling.fabric.piece_name.as_deref(),
+        Some("SKIRT-FRONT")
+    );
+    press(&mut a, KeyCode::Char('h'));
+    assert_eq!(
+        a.pattern.tiling.fabric.piece_name.as_deref(),
+        Some("SKIRT-BACK")
+    );
+    // a name typed that the file does not have: refused, the piece kept
+    assert!(
+        a.change_field(tessera::edit::fields::Change::Typed("SLEEVE".into()))
+            .is_err()
+    );
+    assert_eq!(
+        a.pattern.tiling.fabric.piece_name.as_deref(),
+        Some("SKIRT-BACK")
+    );
+    // and undo goes back to the front, its outline with it
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(size(&a), (300.0, 500.0));
+}

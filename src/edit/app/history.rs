@@ -2,6 +2,7 @@
 //! background past [`App::build_wait`]), then committed as one undoable
 //! step and written to the recovery file.
 
+use std::path::Path;
 use std::sync::{Arc, mpsc};
 use std::time::Instant;
 
@@ -309,12 +310,60 @@ impl App {
         self.commit(p, &format!("rule {} ({name}) {state}", i + 1), self.sel);
     }
 
+    /// The garment piece `steps` on from the fabric's (by name, in the
+    /// file's order, round), from the fabric's file.
+    fn next_piece(&self, steps: i32) -> Result<String, String> {
+        use crate::pattern::piece::{self, Format};
+        use crate::pattern::rule::RegionShape;
+        let f = &self.pattern.tiling.fabric;
+        let Some(file) = f.file.as_deref() else {
+            return Err("the fabric names no file".into());
+        };
+        let path = match self.path.as_deref().and_then(Path::parent) {
+            Some(d) if Path::new(file).is_relative() => d.join(file),
+            _ => Path::new(file).to_path_buf(),
+        };
+        let format = if f.shape == RegionShape::Dxf {
+            Format::Dxf
+        } else {
+            Format::Svg
+        };
+        let names: Vec<String> =
+            piece::list(&path, format, f.scale, self.pattern.quality.tolerance)
+                .map_err(|b| b.message)?
+                .into_iter()
+                .filter(|l| l.outline.is_ok())
+                .map(|l| l.name)
+                .collect();
+        if names.is_empty() {
+            return Err(format!("{} has no named pieces", path.display()));
+        }
+        let n = names.len() as i32;
+        let at = f
+            .piece_name
+            .as_deref()
+            .and_then(|c| names.iter().position(|x| x == c));
+        let j = match at {
+            Some(i) => (i as i32 + steps).rem_euclid(n),
+            None if steps >= 0 => 0,
+            None => n - 1,
+        };
+        Ok(names[j as usize].clone())
+    }
+
     /// Change the selected field.
     pub fn change_field(&mut self, c: Change) -> Result<(), String> {
         let e = self.entry();
         let all = self.fields();
         let Some(f) = all.get(self.field).copied() else {
             return Err("this entry has no parameters".into());
+        };
+        // a garment file's pieces, stepped through by name
+        let c = match c {
+            Change::Nudge { steps, .. } if f.path == "fabric.piece" => {
+                Change::Typed(self.next_piece(steps)?)
+            }
+            c => c,
         };
         let mut t = e.table(&self.pattern);
         fields::change(&mut t, &f, &all, &c)?;
@@ -333,6 +382,19 @@ impl App {
         let mut p = self.pattern.clone();
         e.store(&mut p, t)
             .map_err(|m| format!("{}: {m}", self.entry_title(e)))?;
+        // a piece named anew is read from its file again
+        if f.path.starts_with("fabric.") && p.tiling.fabric.shape.is_piece() {
+            let dir = self.path.as_deref().and_then(Path::parent);
+            if let Some(bad) = crate::pattern::load::read_files(&mut p, dir).first() {
+                return Err(format!(
+                    "{}{}",
+                    bad.message,
+                    bad.help
+                        .as_deref()
+                        .map_or(String::new(), |h| format!(" · {h}"))
+                ));
+            }
+        }
         let shown = fields::current(&e.table(&p), &f)
             .map(|v| fields::show(&v))
             .unwrap_or("—".into());

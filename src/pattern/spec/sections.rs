@@ -159,9 +159,13 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
                 "mm: fabric height",
             ),
         ]),
-        crate::pattern::rule::RegionShape::Polygon
-        | crate::pattern::rule::RegionShape::Dxf
-        | crate::pattern::rule::RegionShape::Svg => {}
+        crate::pattern::rule::RegionShape::Dxf | crate::pattern::rule::RegionShape::Svg => {
+            v.push(text(
+                "fabric.piece",
+                "a garment piece by name: ←/→ go through the file's (tessera info FILE lists them)",
+            ))
+        }
+        crate::pattern::rule::RegionShape::Polygon => {}
     }
     v
 }
