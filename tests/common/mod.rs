@@ -76,7 +76,8 @@ pub fn crosscheck_agrees(pattern: &std::path::Path) -> (String, String) {
 /// The `tessera` binary with a home of its own: `HOME`, the `XDG_*`
 /// folders and `TESSERA_STATE_DIR` point into the test target's scratch
 /// folder, and `TESSERA_PROFILES` is unset, so a user's own profiles and
-/// recovery files never change a test's result. A test that needs one of
+/// recovery files never change a test's result; `SOURCE_DATE_EPOCH` is
+/// set, so G-code is stamped with one time. A test that needs one of
 /// them sets it after.
 pub fn tessera() -> assert_cmd::Command {
     let home = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("isolated-home");
@@ -89,7 +90,10 @@ pub fn tessera() -> assert_cmd::Command {
         .env("XDG_CACHE_HOME", home.join(".cache"))
         .env("TESSERA_STATE_DIR", home.join("state"))
         .env_remove("TESSERA_PROFILES")
-        .env_remove("TESSERA_HOSTS");
+        .env_remove("TESSERA_HOSTS")
+        // G-code stamped with one time, not the clock's: two slices of
+        // one pattern are the same bytes whatever second each ran in
+        .env("SOURCE_DATE_EPOCH", "1797552000");
     c
 }
 
