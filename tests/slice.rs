@@ -1238,9 +1238,11 @@ fn the_first_line_names_tessera_and_follows_source_date_epoch() {
         .duration_since(std::time::UNIX_EPOCH)
         .unwrap()
         .as_secs();
+    // (the year from the mean year's length: within one of the stamp's)
     let year = 1970 + secs / 31_556_952;
+    let stamped: u64 = stamp[..4].parse().unwrap_or_else(|_| panic!("{first}"));
     assert!(
-        stamp.starts_with(&year.to_string()) && stamp.ends_with(" UTC"),
+        stamped.abs_diff(year) <= 1 && stamp.ends_with(" UTC"),
         "{first}"
     );
     assert_eq!(stamp.len(), "2026-12-17 at 23:26:40 UTC".len(), "{first}");
