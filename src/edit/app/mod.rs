@@ -165,6 +165,8 @@ pub struct SliceState {
     pub written: Option<PathBuf>,
     /// An upload to a printer host, going on in the background.
     pub upload: Option<send::Upload>,
+    /// The printer hosts' names, as read when `s` asked for one.
+    pub hosts: Vec<String>,
 }
 
 /// A state to return to with undo.

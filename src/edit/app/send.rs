@@ -46,6 +46,7 @@ impl App {
                 "no printer hosts: name one in ~/.config/tessera/hosts.toml (the README's \"Printing through a host\")",
             ),
             Ok(hosts) => {
+                self.slice.hosts = hosts.iter().map(|h| h.name.clone()).collect();
                 self.mode = Mode::Input {
                     purpose: Purpose::Host,
                     buf: hosts[0].name.clone(),
@@ -54,13 +55,6 @@ impl App {
             }
             Err(e) => self.say_error(format!("hosts.toml: {e}")),
         }
-    }
-
-    /// The names of the hosts the prompt offers.
-    pub fn host_names(&self) -> Vec<String> {
-        crate::host::discover()
-            .map(|h| h.into_iter().map(|x| x.name).collect())
-            .unwrap_or_default()
     }
 
     /// The written G-code sent to the host called `name`, in the

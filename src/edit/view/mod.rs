@@ -411,7 +411,7 @@ fn draw_status(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
                 }
                 Purpose::SaveAs => "save as".into(),
                 Purpose::Gcode => "write G-code to".into(),
-                Purpose::Host => format!("send to host ({})", app.host_names().join(" ")),
+                Purpose::Host => format!("send to host ({})", app.slice.hosts.join(" ")),
             };
             Line::from(vec![
                 Span::styled(
