@@ -129,6 +129,14 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
             "at the fabric edge: clip tiles or keep whole ones",
         ),
     ];
+    v.extend(fabric(p));
+    v
+}
+
+/// The fabric's own keys: its size for a rectangle or a circle, the
+/// piece's name for a garment file.
+fn fabric(p: &Pattern) -> Vec<Field> {
+    let mut v = Vec::new();
     match p.tiling.fabric.shape {
         crate::pattern::rule::RegionShape::Circle => v.push(num(
             "fabric.radius",
