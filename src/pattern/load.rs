@@ -207,6 +207,15 @@ pub fn parse(file: &str, text: &str) -> Result<Loaded> {
     Ok(Loaded { pattern, source })
 }
 
+/// The file a pattern names, `name`: relative to `dir` (the pattern's
+/// folder) unless it is absolute.
+pub fn beside(dir: Option<&Path>, name: &str) -> std::path::PathBuf {
+    match dir {
+        Some(d) if Path::new(name).is_relative() => d.join(name),
+        _ => Path::new(name).to_path_buf(),
+    }
+}
+
 /// Read the files the pattern names, each relative to `dir` (the
 /// pattern's folder): the pictures of its image fields, and a garment
 /// piece's outline for a DXF or SVG fabric. A file that cannot be read,
@@ -216,10 +225,7 @@ pub fn parse(file: &str, text: &str) -> Result<Loaded> {
 pub fn read_files(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> Vec<Problem> {
     use crate::error::Key;
     use crate::pattern::sections::Field;
-    let at = |name: &str| match dir {
-        Some(d) if Path::new(name).is_relative() => d.join(name),
-        _ => Path::new(name).to_path_buf(),
-    };
+    let at = |name: &str| beside(dir, name);
     let mut problems = Vec::new();
     let tol = pattern.quality.tolerance;
     let f = &mut pattern.tiling.fabric;

@@ -319,10 +319,7 @@ impl App {
         let Some(file) = f.file.as_deref() else {
             return Err("the fabric names no file".into());
         };
-        let path = match self.path.as_deref().and_then(Path::parent) {
-            Some(d) if Path::new(file).is_relative() => d.join(file),
-            _ => Path::new(file).to_path_buf(),
-        };
+        let path = crate::pattern::load::beside(self.path.as_deref().and_then(Path::parent), file);
         let format = if f.shape == RegionShape::Dxf {
             Format::Dxf
         } else {

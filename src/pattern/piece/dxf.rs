@@ -90,6 +90,14 @@ fn pieces(drawing: &dxf::Drawing) -> Vec<Named> {
         .collect()
 }
 
+/// The piece called `want`: by its block's name, else by its "Piece
+/// Name:" text.
+fn find<'a>(all: &'a [Named], want: &str) -> Option<&'a Named> {
+    all.iter()
+        .find(|n| n.block == want)
+        .or_else(|| all.iter().find(|n| n.label.as_deref() == Some(want)))
+}
+
 /// The names a piece may be chosen by, for a message: each block, with
 /// its "Piece Name:" where it differs.
 fn piece_names(all: &[Named]) -> String {
@@ -126,11 +134,7 @@ pub(super) fn read(
         None => None,
         Some(want) => {
             let all = pieces(&drawing);
-            let hit = all
-                .iter()
-                .find(|n| n.block == want)
-                .or_else(|| all.iter().find(|n| n.label.as_deref() == Some(want)));
-            match hit {
+            match find(&all, want) {
                 Some(n) => Some(n.clone()),
                 None => {
                     return Err(Bad {
@@ -191,10 +195,7 @@ pub const AAMA_GRAIN: &str = "7";
 pub(super) fn grain(path: &Path, name: &str, piece: &str, scale: Option<f64>) -> Option<f64> {
     let (drawing, mm) = load(path, name, scale).ok()?;
     let all = pieces(&drawing);
-    let n = all
-        .iter()
-        .find(|n| n.block == piece)
-        .or_else(|| all.iter().find(|n| n.label.as_deref() == Some(piece)))?;
+    let n = find(&all, piece)?;
     let mut r = Reader::new(&drawing, Some(AAMA_GRAIN), 1e-3 / mm);
     r.entity(drawing.entities().nth(n.at)?, DAffine2::IDENTITY, None);
     let d = r
