@@ -9,6 +9,7 @@
 //!   a segment Voronoi diagram.
 
 pub mod clip;
+pub mod collinear;
 pub mod grid;
 pub mod hash;
 pub mod measure;
