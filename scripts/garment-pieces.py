@@ -34,6 +34,11 @@ notches on layer 4, the grain line on layer 7 and a "Piece Name:" text:
     triangle of 20 mm base and 100 mm height (1000 mm2) inside it on
     layer 1: 166400 - 1000 = 165400 mm2.
 
+mini-skirt.dxf, the same skirt at 0.3 of its size, small enough that
+both pieces fit a 235 x 235 mm bed side by side: the front 90 x 150 mm,
+the back 96 x 156 mm with a dart of 6 mm base and 30 mm height (90 mm2),
+the sew lines 3 mm inside the cut lines; the INSERTs as above.
+
   scripts/garment-pieces.py [OUT_DIR]   (default fixtures/pieces)
 """
 
@@ -84,7 +89,7 @@ def dxf(out):
         f.write("\n".join(rows) + "\n")
 
 
-def skirt(out):
+def skirt(out, k=1.0):
     rows = []
 
     def g(code, value):
@@ -95,16 +100,16 @@ def skirt(out):
         g(0, "POLYLINE"), g(8, layer), g(66, 1), g(70, 1 if closed else 0)
         g(10, 0.0), g(20, 0.0), g(30, 0.0)
         for x, y in pts:
-            g(0, "VERTEX"), g(8, layer), g(10, float(x)), g(20, float(y)), g(30, 0.0)
+            g(0, "VERTEX"), g(8, layer), g(10, float(x * k)), g(20, float(y * k)), g(30, 0.0)
         g(0, "SEQEND"), g(8, layer)
 
     def line(layer, a, b):
         g(0, "LINE"), g(8, layer)
-        g(10, float(a[0])), g(20, float(a[1])), g(30, 0.0)
-        g(11, float(b[0])), g(21, float(b[1])), g(31, 0.0)
+        g(10, float(a[0] * k)), g(20, float(a[1] * k)), g(30, 0.0)
+        g(11, float(b[0] * k)), g(21, float(b[1] * k)), g(31, 0.0)
 
     def text(layer, at, value):
-        g(0, "TEXT"), g(8, layer), g(10, float(at[0])), g(20, float(at[1])), g(30, 0.0)
+        g(0, "TEXT"), g(8, layer), g(10, float(at[0] * k)), g(20, float(at[1] * k)), g(30, 0.0)
         g(40, 5.0), g(1, value)
 
     def piece(name, label, w, h, dart):
@@ -160,6 +165,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     dxf(os.path.join(out, "yoke.dxf"))
     skirt(os.path.join(out, "skirt.dxf"))
+    skirt(os.path.join(out, "mini-skirt.dxf"), 0.3)
     with open(os.path.join(out, "pocket.svg"), "w") as f:
         f.write(SVG)
 

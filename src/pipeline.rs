@@ -23,6 +23,28 @@ pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
     Ok(m)
 }
 
+/// Whether a layout's garment pieces, laid side by side, fit the bed of
+/// `printer`: when they do not, by how much and which piece, at
+/// `tiling.fabric.pieces`.
+pub fn pieces_fit(l: &Loaded, b: &Built, printer: &crate::profile::Printer) -> Result<()> {
+    use crate::error::{Key, Problem};
+    match printer.pieces_misfit(&b.layout.piece_bounds()) {
+        None => Ok(()),
+        Some(why) => {
+            let e = Problem::new(
+                vec![
+                    Key::Field("tiling".into()),
+                    Key::Field("fabric".into()),
+                    Key::Field("pieces".into()),
+                ],
+                why,
+            )
+            .help("print fewer pieces at a time, lay them closer (`spacing`), or a printer with a larger bed (print.printer)");
+            Err(l.source.error(&[e], Some(&l.pattern)))
+        }
+    }
+}
+
 /// The limits a loaded pattern is checked against ([`crate::check::Limits::at`]),
 /// a bad printer or material located in its file.
 pub fn limits(l: &Loaded, layer: Option<f64>) -> Result<crate::check::Limits> {

@@ -323,6 +323,59 @@ impl Printer {
         })
     }
 
+    /// Why garment pieces laid side by side (each a name and the bounds
+    /// of its cut line, mm) cannot be printed at once on this bed: by how
+    /// much the row is too large, and which pieces are too large alone.
+    /// None when the row fits, or when there is one piece.
+    pub fn pieces_misfit(&self, pieces: &[(&str, crate::geom::poly::BBox)]) -> Option<String> {
+        use std::fmt::Write;
+        if pieces.len() < 2 {
+            return None;
+        }
+        let row = pieces
+            .iter()
+            .fold(crate::geom::poly::BBox::EMPTY, |a, (_, b)| a.union(b))
+            .size();
+        if self.fits(row) {
+            return None;
+        }
+        let bed = glam::DVec2::new(self.bed[0], self.bed[1]);
+        let over = |s: glam::DVec2| {
+            let d = s - bed;
+            let mut parts = Vec::new();
+            if d.x > 0.0 {
+                parts.push(format!("{:.1} mm wider", d.x));
+            }
+            if d.y > 0.0 {
+                parts.push(format!("{:.1} mm deeper", d.y));
+            }
+            parts.join(" and ")
+        };
+        let mut why = format!(
+            "the {} pieces laid side by side span {:.1} × {:.1} mm, {} than the {} × {} mm bed of {}",
+            pieces.len(),
+            row.x,
+            row.y,
+            over(row),
+            self.bed[0],
+            self.bed[1],
+            self.name
+        );
+        for (name, b) in pieces {
+            let s = b.size();
+            if !self.fits(s) {
+                let _ = write!(
+                    why,
+                    "; {name} alone is {:.1} × {:.1} mm, {}",
+                    s.x,
+                    s.y,
+                    over(s)
+                );
+            }
+        }
+        Some(why)
+    }
+
     pub fn pause_command(&self) -> &str {
         self.pause_command
             .as_deref()

@@ -193,8 +193,9 @@ fn fmt_round_trips() {
     std::fs::copy(fixture("gradient.png"), dir.path().join("gradient.png")).unwrap();
     // and the garment pieces' drawings
     std::fs::create_dir(dir.path().join("pieces")).unwrap();
-    for p in ["yoke.dxf", "pocket.svg"] {
-        std::fs::copy(fixture("pieces").join(p), dir.path().join("pieces").join(p)).unwrap();
+    for p in std::fs::read_dir(fixture("pieces")).unwrap() {
+        let p = p.unwrap().path();
+        std::fs::copy(&p, dir.path().join("pieces").join(p.file_name().unwrap())).unwrap();
     }
     let mut rewritten = 0;
     for f in std::fs::read_dir(fixture("")).unwrap() {

@@ -1259,24 +1259,32 @@ fn one_key_fixes_the_open_design_as_one_undoable_step() {
     assert!(d.status.unwrap().0.contains("nothing to fix"));
 }
 
-#[test]
-fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
+/// A pattern of 8 mm squares on the fixture `dxf`'s pieces (a copy, as
+/// skirt.dxf, beside it) with the fabric keys `select`.
+fn skirt_file(dxf: &str, select: &str) -> (tempfile::TempDir, std::path::PathBuf) {
     let d = tempfile::tempdir().unwrap();
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     std::fs::copy(
-        root.join("fixtures/pieces/skirt.dxf"),
+        root.join("fixtures/pieces").join(dxf),
         d.path().join("skirt.dxf"),
     )
     .unwrap();
     let file = d.path().join("skirt.toml");
     std::fs::write(
         &file,
-        "name = \"skirt\"\n\n[primitive]\nshape = \"square\"\nsize = 8.0\npaint = \"fill\"\n\n\
-         [tiling]\ngap = 2.0\ntrim = \"whole\"\n\n[tiling.fabric]\nshape = \"dxf\"\nfile = \"skirt.dxf\"\npiece = \"SKIRT-FRONT\"\n",
+        format!(
+            "name = \"skirt\"\n\n[primitive]\nshape = \"square\"\nsize = 8.0\npaint = \"fill\"\n\n\
+             [tiling]\ngap = 2.0\ntrim = \"whole\"\n\n[tiling.fabric]\nshape = \"dxf\"\nfile = \"skirt.dxf\"\n{select}\n"
+        ),
     )
     .unwrap();
-    let l = tessera::pattern::load::load(Some(&file)).unwrap();
-    let mut a = App::new(l.pattern, Some(file.clone()), None).unwrap();
+    (d, file)
+}
+
+/// The editor on `file`, in the tiling entry's fields.
+fn at_the_tiling(file: &std::path::Path) -> App {
+    let l = tessera::pattern::load::load(Some(file)).unwrap();
+    let mut a = App::new(l.pattern, Some(file.to_path_buf()), None).unwrap();
     for _ in 0..10 {
         if a.entry() == Entry::Tiling {
             break;
@@ -1285,9 +1293,16 @@ fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
     }
     assert_eq!(a.entry(), Entry::Tiling);
     press(&mut a, KeyCode::Enter);
+    a
+}
+
+#[test]
+fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
+    let (_d, file) = skirt_file("skirt.dxf", "piece = \"SKIRT-FRONT\"");
+    let mut a = at_the_tiling(&file);
     select_field(&mut a, "fabric.piece");
     let size = |a: &App| {
-        let s = a.pattern.tiling.fabric.piece.get().unwrap().size();
+        let s = a.pattern.tiling.fabric.parts()[0].region.size();
         (s.x.round(), s.y.round())
     };
     let tiles = |a: &App| tessera::measure::stats::stats(&a.built.layout, 1).tiles;
@@ -1324,4 +1339,33 @@ fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
     // and undo goes back to the front, its outline with it
     press(&mut a, KeyCode::Char('u'));
     assert_eq!(size(&a), (300.0, 500.0));
+}
+
+#[test]
+fn the_fabric_panel_steps_each_of_several_pieces_on_its_own() {
+    let names = |a: &App| a.pattern.tiling.fabric.pieces.clone().unwrap();
+    let tiles = |a: &App| a.built.layout.tiles.len();
+    // one piece in the list: → steps it to the next of the file's, and
+    // its tiles follow (the front, 90 × 150: 9 × 15; the back, 96 × 156,
+    // less the four its dart takes: 9 × 15 − 4)
+    let (_d, file) = skirt_file("mini-skirt.dxf", "pieces = [\"SKIRT-FRONT\"]");
+    let mut a = at_the_tiling(&file);
+    assert!(a.fields().iter().all(|f| f.path != "fabric.piece"));
+    select_field(&mut a, "fabric.pieces.0");
+    assert_eq!(tiles(&a), 135);
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(names(&a), ["SKIRT-BACK"]);
+    assert_eq!(tiles(&a), 131);
+    // two: each shows, and one steps past the piece the other prints
+    let (_d, file) = skirt_file(
+        "mini-skirt.dxf",
+        "pieces = [\"SKIRT-FRONT\", \"SKIRT-BACK\"]",
+    );
+    let mut a = at_the_tiling(&file);
+    assert!(a.fields().iter().any(|f| f.path == "fabric.pieces.0"));
+    select_field(&mut a, "fabric.pieces.1");
+    assert_eq!(tiles(&a), 135 + 131);
+    press(&mut a, KeyCode::Char('l'));
+    assert_eq!(names(&a), ["SKIRT-FRONT", "SKIRT-BACK"]);
+    assert!(status(&a).contains("no other piece"), "{}", status(&a));
 }

@@ -1,7 +1,8 @@
 //! tessera's G-code through Klipper's own host software in batch mode
 //! (`../shared/klipper/check`: Klipper's parser, kinematics and move
 //! checks, with `[gcode_arcs]` and `[exclude_object]` in its printer
-//! config): the swirl and a garment piece for the `klipper` profile, arcs
+//! config): the swirl, a garment piece and two pieces in one print (their
+//! objects named after them) for the `klipper` profile, arcs
 //! off and on. The kit needs gcc, and a Python venv from PyPI on first
 //! use. Where it is not beside the project the test says that it skipped,
 //! unless `TESSERA_REQUIRE_KLIPPER=1` (`.ci/run` sets it when the kit is
@@ -33,7 +34,7 @@ fn klipper_takes_the_swirl_and_a_garment_piece_with_arcs_off_and_on() {
     let Some(check) = kit() else { return };
     let dir = tempfile::tempdir().unwrap();
     let mut files = Vec::new();
-    for fixture in ["swirl-4x4", "piece-pocket"] {
+    for fixture in ["swirl-4x4", "piece-pocket", "piece-skirt-pair"] {
         for arcs in ["--no-arcs", "--arcs"] {
             let out = dir.path().join(format!("{fixture}{arcs}.gcode"));
             common::tessera()
@@ -68,5 +69,5 @@ fn klipper_takes_the_swirl_and_a_garment_piece_with_arcs_off_and_on() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(o.status.success(), "klipper check failed:\n{text}");
-    assert!(text.contains("klipper-check: OK 4/4"), "{text}");
+    assert!(text.contains("klipper-check: OK 6/6"), "{text}");
 }

@@ -43,7 +43,7 @@ fn info(pattern: &Path) -> serde_json::Value {
 fn variant(name: &str, edits: &[(&str, &str)]) -> (tempfile::TempDir, PathBuf) {
     let d = tempfile::tempdir().unwrap();
     std::fs::create_dir(d.path().join("pieces")).unwrap();
-    for f in ["yoke.dxf", "pocket.svg"] {
+    for f in ["yoke.dxf", "pocket.svg", "mini-skirt.dxf"] {
         std::fs::copy(fixture("pieces").join(f), d.path().join("pieces").join(f)).unwrap();
     }
     let mut text = std::fs::read_to_string(fixture(name)).unwrap();
@@ -415,21 +415,18 @@ fn each_piece_slices_with_its_pause_and_its_tiles_labelled() {
     }
 }
 
-/// The editor's preview draws the piece's outline with its holes: in the
-/// pocket, at the opening's left edge (x = 70, between the tiles at
-/// 61–69 and the opening's missing ones), halfway up it (y = 40), there
-/// are dots; a hair to the right, inside the opening, there are none.
-#[test]
-fn the_editor_shows_the_piece_s_outline_and_holes() {
+/// The editor's preview of a fixture through the 100 × 60 mm view from
+/// `from`, at 0.5 mm a dot (200 dots across, 120 up, as 100 × 30 braille
+/// cells): whether the dot at (x, y) mm is set.
+fn preview_dots(name: &str, from: glam::DVec2) -> impl Fn(f64, f64) -> bool {
     use tessera::edit::app::App;
     use tessera::geom::poly::BBox;
     use tessera::render::preview::{Options, Style};
-    let l = tessera::pattern::load::load(Some(&fixture("piece-pocket.toml"))).unwrap();
+    let l = tessera::pattern::load::load(Some(&fixture(name))).unwrap();
     let a = App::new(l.pattern, None, None).unwrap();
-    // 0.5 mm a dot: 200 dots across, 120 up, as 100 × 30 cells
     let view = BBox {
-        min: glam::DVec2::new(10.0, 10.0),
-        max: glam::DVec2::new(110.0, 70.0),
+        min: from,
+        max: from + glam::DVec2::new(100.0, 60.0),
     };
     let o = Options {
         style: Style::Braille,
@@ -438,13 +435,23 @@ fn the_editor_shows_the_piece_s_outline_and_holes() {
     };
     let lines = a.preview_lines(false, view, &[], o);
     assert_eq!(lines.len(), 30);
-    // the dot at (x, y) mm: column 2 per cell, row 4 per cell, from the top
-    let dot = |x: f64, y: f64| {
-        let (dx, dy) = (((x - 10.0) * 2.0) as usize, ((70.0 - y) * 2.0) as usize);
+    // column 2 per cell, row 4 per cell, from the top
+    move |x: f64, y: f64| {
+        let dx = ((x - from.x) * 2.0) as usize;
+        let dy = (((from.y + 60.0 - y) * 2.0) as usize).min(119);
         let cell = lines[dy / 4].chars().nth(dx / 2).unwrap() as u32 - 0x2800;
         const BIT: [[u32; 4]; 2] = [[0x01, 0x02, 0x04, 0x40], [0x08, 0x10, 0x20, 0x80]];
         cell & BIT[dx % 2][dy % 4] != 0
-    };
+    }
+}
+
+/// The editor's preview draws the piece's outline with its holes: in the
+/// pocket, at the opening's left edge (x = 70, between the tiles at
+/// 61–69 and the opening's missing ones), halfway up it (y = 40), there
+/// are dots; a hair to the right, inside the opening, there are none.
+#[test]
+fn the_editor_shows_the_piece_s_outline_and_holes() {
+    let dot = preview_dots("piece-pocket.toml", glam::DVec2::new(10.0, 10.0));
     assert!(
         dot(70.0, 40.0) || dot(69.8, 40.0),
         "the opening's left edge"
@@ -500,6 +507,13 @@ fn skirt(select: &str, dxf: &str) -> (tempfile::TempDir, PathBuf) {
 
 fn skirt_dxf() -> String {
     std::fs::read_to_string(fixture("pieces/skirt.dxf")).unwrap()
+}
+
+/// What `check` says, exit 2, of the skirt's fabric with `select`.
+fn refused(select: &str) -> String {
+    let (_d, p) = skirt(select, &skirt_dxf());
+    let out = tessera().arg("check").arg(&p).assert().code(2);
+    String::from_utf8_lossy(&out.get_output().stderr).to_string()
 }
 
 #[test]
@@ -577,11 +591,6 @@ fn a_piece_chosen_by_name_is_tiled_wherever_the_cad_put_it() {
 
 #[test]
 fn a_garment_file_s_pieces_are_offered_by_name_where_one_is_wanted() {
-    let refused = |select: &str| {
-        let (_d, p) = skirt(select, &skirt_dxf());
-        let out = tessera().arg("check").arg(&p).assert().code(2);
-        String::from_utf8_lossy(&out.get_output().stderr).to_string()
-    };
     // layer 1 alone holds both pieces: the names are offered
     let e = refused("layer = \"1\"");
     assert!(e.contains("holds more than one piece"), "{e}");
@@ -629,11 +638,6 @@ fn the_seam_allowance_stays_bare_inset_or_drawn() {
             close(*got, want, 1e-6, select);
         }
     }
-    let refused = |select: &str| {
-        let (_d, p) = skirt(select, &skirt_dxf());
-        let out = tessera().arg("check").arg(&p).assert().code(2);
-        String::from_utf8_lossy(&out.get_output().stderr).to_string()
-    };
     let e = refused("piece = \"SKIRT-FRONT\"\nseam_allowance = 200.0");
     assert!(
         e.contains("leaves nothing of the piece")
@@ -675,7 +679,7 @@ fn align_grain_turns_the_piece_so_the_lattice_runs_along_its_grain() {
     let loaded = tessera::pattern::load::load(Some(&p)).unwrap();
     let f = &loaded.pattern.tiling.fabric;
     assert_eq!(f.align, Some(PieceAlign::Grain));
-    let o = f.piece.get().expect("the piece was read");
+    let o = &f.parts().first().expect("the piece was read").region;
     let edges: Vec<f64> = o
         .outer
         .iter()
@@ -704,4 +708,309 @@ fn align_grain_turns_the_piece_so_the_lattice_runs_along_its_grain() {
         e.contains("has no grain line") && e.contains("[at tiling.fabric.align]"),
         "{e}"
     );
+}
+
+/// Two pieces in one print (`fixtures/piece-skirt-pair.toml`): the
+/// mini skirt's front, 90 × 150 mm, and back, 96 × 156 mm with its dart,
+/// side by side 10 mm apart, a 5 mm seam allowance bare inside each.
+/// Whole 8 mm squares on a 10 mm pitch, the block centred on each inset:
+/// - the front's inset is 80 × 140 from (5, 5): 8 × 14 = 112 tiles
+///   (10 n − 2 ≤ 80 and ≤ 140), from (6, 6);
+/// - the back lies from x = 90 + 10 = 100, its inset 86 × 146 from
+///   (105, 5): 8 × 14 = 112 tiles, the block from (109, 9), columns
+///   [109 + 10 i, 117 + 10 i], rows [9 + 10 j, 17 + 10 j]. The dart (base
+///   (145, 150)–(151, 150), apex (148, 120)) grown by the 5 mm allowance
+///   reaches x 140–156 and down to y 115: it takes columns 3 and 4
+///   ([139, 147], [149, 157]) in rows 10 to 13 (row 10, [109, 117], has
+///   corners 3.2 mm from the apex; row 9 tops out at 107): 112 − 8 = 104.
+#[test]
+fn two_pieces_print_side_by_side_each_tiled_within_its_own_outline() {
+    let pair = fixture("piece-skirt-pair.toml");
+    let l = &info(&pair)["layout"];
+    assert_eq!(l["tiles"], 216, "{l}");
+    let pieces = l["pieces"].as_array().expect("the pieces' figures");
+    let figures: Vec<(&str, u64, Vec<f64>)> = pieces
+        .iter()
+        .map(|p| {
+            let b = p["cut_bbox"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            (p["name"].as_str().unwrap(), p["tiles"].as_u64().unwrap(), b)
+        })
+        .collect();
+    assert_eq!(figures[0].0, "SKIRT-FRONT");
+    assert_eq!(figures[0].1, 112);
+    assert_eq!(figures[1].0, "Back");
+    assert_eq!(figures[1].1, 104);
+    for (got, want) in figures[0].2.iter().zip([0.0, 0.0, 90.0, 150.0]) {
+        close(*got, want, 1e-9, "the front's cut line");
+    }
+    for (got, want) in figures[1].2.iter().zip([100.0, 0.0, 196.0, 156.0]) {
+        close(*got, want, 1e-9, "the back's cut line");
+    }
+    close(
+        pieces[0]["fabric_area"].as_f64().unwrap(),
+        80.0 * 140.0,
+        1e-6,
+        "front inset",
+    );
+    close(
+        pieces[1]["cut_area"].as_f64().unwrap(),
+        96.0 * 156.0 - 90.0,
+        1e-6,
+        "back cut",
+    );
+    for (got, want) in bbox(l).iter().zip([6.0, 6.0, 187.0, 147.0]) {
+        close(*got, want, 1e-6, "the tiles' bounds");
+    }
+    // no tile of one piece lies outside that piece's outline (inset)
+    let loaded = tessera::pattern::load::load(Some(&pair)).unwrap();
+    let b = tessera::design::build(&loaded).unwrap();
+    assert_eq!(b.layout.fabric_polygons.len(), 2);
+    for t in &b.layout.tiles {
+        let own = std::slice::from_ref(&b.layout.fabric_polygons[t.piece]);
+        let other = std::slice::from_ref(&b.layout.fabric_polygons[1 - t.piece]);
+        let out = tessera::geom::clip::area_outside(&t.polygons, own);
+        assert!(
+            out < 1e-6,
+            "a tile of piece {} lies {out} mm² outside it",
+            t.piece
+        );
+        let area: f64 = t.polygons.iter().map(|p| p.area_mm2()).sum();
+        let off = tessera::geom::clip::area_outside(&t.polygons, other);
+        close(off, area, 1e-6, "a tile of one piece on the other");
+    }
+    // the same pieces drawn anywhere: the front moved 5 m along, the
+    // back left 13 m away; the same tiles in the same places
+    let (d, moved) = variant("piece-skirt-pair.toml", &[]);
+    let dxf = d.path().join("pieces/mini-skirt.dxf");
+    let text = std::fs::read_to_string(&dxf).unwrap();
+    let far = text.replacen(
+        "SKIRT-FRONT\r\n 10\r\n0.0",
+        "SKIRT-FRONT\r\n 10\r\n5000.0",
+        1,
+    );
+    assert_ne!(far, text);
+    std::fs::write(&dxf, far).unwrap();
+    assert_eq!(&info(&moved)["layout"], l);
+}
+
+#[test]
+fn two_pieces_slice_as_one_print_with_their_tiles_named_after_them() {
+    let d = tempfile::tempdir().unwrap();
+    let g = d.path().join("pair.gcode");
+    tessera()
+        .args(["slice", "--printer", "klipper"])
+        .arg(fixture("piece-skirt-pair.toml"))
+        .arg("-o")
+        .arg(&g)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&g).unwrap();
+    // one fabric pause for both
+    assert_eq!(text.matches("\nPAUSE").count(), 1);
+    let defined: Vec<(&str, f64)> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("EXCLUDE_OBJECT_DEFINE NAME="))
+        .map(|l| {
+            let (name, rest) = l.split_once(' ').unwrap();
+            let x = rest
+                .strip_prefix("CENTER=")
+                .unwrap()
+                .split(',')
+                .next()
+                .unwrap();
+            (name, x.parse::<f64>().unwrap())
+        })
+        .collect();
+    assert_eq!(defined.len(), 216);
+    let front: Vec<&(&str, f64)> = defined
+        .iter()
+        .filter(|(n, _)| n.starts_with("skirt_front_tile_"))
+        .collect();
+    let back: Vec<&(&str, f64)> = defined
+        .iter()
+        .filter(|(n, _)| n.starts_with("back_tile_"))
+        .collect();
+    assert_eq!((front.len(), back.len()), (112, 104));
+    // counted within each piece, one object a tile
+    for (all, prefix) in [(&front, "skirt_front_tile_"), (&back, "back_tile_")] {
+        let mut k: Vec<u32> = all
+            .iter()
+            .map(|(n, _)| n[prefix.len()..].parse().unwrap())
+            .collect();
+        k.sort();
+        assert_eq!(k, (1..=all.len() as u32).collect::<Vec<_>>(), "{prefix}");
+    }
+    // the front's tiles lie left of the back's, 10 mm + a tile apart at least
+    let front_max = front.iter().map(|f| f.1).fold(f64::MIN, f64::max);
+    let back_min = back.iter().map(|f| f.1).fold(f64::MAX, f64::min);
+    assert!(back_min - front_max >= 10.0 + 8.0, "{front_max} {back_min}");
+    // every object prints
+    let started: std::collections::HashSet<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("EXCLUDE_OBJECT_START NAME="))
+        .collect();
+    assert_eq!(started.len(), 216);
+    // the SVG draws each piece's cut line, grain line and notches, and
+    // tells the pieces' tiles apart
+    let svg = d.path().join("pair.svg");
+    tessera()
+        .arg("export")
+        .arg(fixture("piece-skirt-pair.toml"))
+        .arg("-o")
+        .arg(&svg)
+        .assert()
+        .success();
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    // (y runs down from the sheet's top, 156 mm)
+    assert!(svg.contains(r#"<path id="cut-skirt_front" d="M0.000 156.000 L90.000 156.000 L90.000 6.000 L0.000 6.000 Z"/>"#), "{svg}");
+    assert!(svg.contains(r#"<path id="cut-back" d="M100.000 156.000 L196.000 156.000 L196.000 0.000 L100.000 0.000 Z M145.000 6.000 L151.000 6.000 L148.000 36.000 Z"/>"#), "{svg}");
+    assert!(
+        svg.contains(r#"id="marks-back" d="M148.000 141.000 L148.000 15.000 "#),
+        "{svg}"
+    );
+    assert_eq!(svg.matches(r#"<path id="skirt_front-tile-"#).count(), 112);
+    assert_eq!(svg.matches(r#"<path id="back-tile-"#).count(), 104);
+}
+
+/// What `slice` for the klipper profile says, exit 2, of `p` (to `g`).
+fn refused_slice(p: &Path, g: &Path) -> String {
+    let out = tessera()
+        .args(["slice", "--printer", "klipper"])
+        .arg(p)
+        .arg("-o")
+        .arg(g)
+        .assert()
+        .code(2);
+    String::from_utf8_lossy(&out.get_output().stderr).to_string()
+}
+
+#[test]
+fn pieces_that_do_not_fit_the_bed_are_told_by_how_much_and_which() {
+    // the full-size skirt on the 235 × 235 mm klipper bed: 630 × 520 mm
+    // side by side, 395 mm wider and 285 mm deeper; each too large alone
+    let (_d, p) = skirt("pieces = [\"SKIRT-FRONT\", \"SKIRT-BACK\"]", &skirt_dxf());
+    let d = tempfile::tempdir().unwrap();
+    let g = d.path().join("x.gcode");
+    let e = refused_slice(&p, &g);
+    assert!(
+        e.contains("the 2 pieces laid side by side span 630.0 × 520.0 mm, 395.0 mm wider and 285.0 mm deeper than the 235 × 235 mm bed"),
+        "{e}"
+    );
+    assert!(
+        e.contains("SKIRT-FRONT alone is 300.0 × 500.0 mm, 65.0 mm wider and 265.0 mm deeper"),
+        "{e}"
+    );
+    assert!(e.contains("SKIRT-BACK alone is 320.0 × 520.0 mm"), "{e}");
+    assert!(
+        e.contains("[at tiling.fabric.pieces]") && e.contains("help:"),
+        "{e}"
+    );
+    assert!(!g.exists(), "no G-code is written");
+    // the mini skirt's pieces fit alone and together, 10 mm apart; 40 mm
+    // apart they span 226 mm, still within 235; 50 mm, 236 mm: not
+    let (_d, p) = variant(
+        "piece-skirt-pair.toml",
+        &[("spacing = 10.0", "spacing = 50.0")],
+    );
+    let e = refused_slice(&p, &g);
+    assert!(
+        e.contains("span 236.0 × 156.0 mm, 1.0 mm wider than"),
+        "{e}"
+    );
+    assert!(!e.contains("alone"), "{e}");
+}
+
+#[test]
+fn several_pieces_are_checked_where_they_are_named() {
+    // an unknown name, at its place in the list, with the names there are
+    let e = refused("pieces = [\"SKIRT-FRONT\", \"SLEEVE\"]");
+    assert!(e.contains("has no piece called \"SLEEVE\""), "{e}");
+    assert!(e.contains("[at tiling.fabric.pieces[1]]"), "{e}");
+    assert!(
+        e.contains("SKIRT-FRONT (\"Front\"), SKIRT-BACK (\"Back\")"),
+        "{e}"
+    );
+    let e = refused("pieces = [\"SKIRT-FRONT\", \"SKIRT-FRONT\"]");
+    assert!(
+        e.contains("named twice") && e.contains("[at tiling.fabric.pieces[1]]"),
+        "{e}"
+    );
+    let e = refused("pieces = []");
+    assert!(e.contains("names 0 pieces"), "{e}");
+    let e = refused("piece = \"Front\"\npieces = [\"Back\"]");
+    assert!(e.contains("give one of them"), "{e}");
+    let e = refused("piece = \"Front\"\nspacing = 5.0");
+    assert!(e.contains("[at tiling.fabric.spacing]"), "{e}");
+    let e = refused("pieces = [\"Front\", \"Back\"]\nspacing = -1.0");
+    assert!(e.contains("spacing = -1 mm is out of range"), "{e}");
+    // the grain and the sew line apply to each piece
+    let (_d, p) = skirt(
+        "pieces = [\"Front\", \"Back\"]\noutline = \"sew\"",
+        &skirt_dxf(),
+    );
+    let l = &info(&p)["layout"];
+    assert_eq!(l["pieces"][0]["tiles"], 28 * 48, "{l}");
+    let (_d, p) = skirt(
+        "pieces = [\"Front\", \"Back\"]\nalign = \"grain\"",
+        &skirt_dxf(),
+    );
+    let l = &info(&p)["layout"];
+    // each turned by −90°: the front 500 × 300, the back 520 × 320
+    let b = |k: usize| {
+        l["pieces"][k]["cut_bbox"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect::<Vec<f64>>()
+    };
+    for (got, want) in b(0).iter().zip([0.0, 0.0, 500.0, 300.0]) {
+        close(*got, want, 1e-6, "the turned front");
+    }
+    for (got, want) in b(1).iter().zip([510.0, 0.0, 1030.0, 320.0]) {
+        close(*got, want, 1e-6, "the turned back");
+    }
+    assert_eq!(l["pieces"][0]["tiles"], 1500);
+}
+
+/// OpenSCAD rebuilds the two pieces in one program: each piece's inset
+/// outline in the fabric module, a plate under each (20 mm squares, to
+/// keep CGAL's time short).
+#[test]
+fn openscad_rebuilds_two_pieces_side_by_side() {
+    if common::openscad("openscad_rebuilds_two_pieces_side_by_side").is_none() {
+        return;
+    }
+    let (_d, p) = variant(
+        "piece-skirt-pair.toml",
+        &[
+            ("size = 8.0", "size = 20.0"),
+            ("fillet = 1.0", "fillet = 2.0"),
+        ],
+    );
+    common::crosscheck_agrees(&p);
+}
+
+/// The preview draws what is not printed: a piece's cut line outside its
+/// seam allowance, its grain line and its notches. On the pair's front
+/// (its cut line at x = 0, the 5 mm allowance's edge at x = 5, tiles from
+/// x = 6 on a 10 mm pitch), the grain line runs up x = 45 from y = 15 to
+/// 135, between the tiles of [36, 44] and [46, 54]; a notch stands at
+/// x = 90 / 3 = 30 from the cut line's bottom edge up to y = 1.8.
+#[test]
+fn the_preview_draws_the_cut_line_the_grain_line_and_the_notches() {
+    let dot = preview_dots("piece-skirt-pair.toml", glam::DVec2::ZERO);
+    let near = |x: f64, y: f64| dot(x, y) || dot(x - 0.3, y) || dot(x + 0.3, y);
+    assert!(near(45.0, 30.0), "the grain line");
+    assert!(!near(45.0, 10.0), "below the grain line");
+    assert!(near(0.2, 30.0), "the cut line");
+    assert!(near(5.0, 30.0), "the allowance's edge");
+    assert!(!near(2.5, 30.0), "the bare seam allowance");
+    assert!(near(30.0, 1.0), "a notch");
+    assert!(!near(20.0, 1.0), "beside the notch");
 }

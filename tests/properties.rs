@@ -143,10 +143,10 @@ proptest! {
         };
         let all: Vec<Polygon> = b.layout.polygons().cloned().collect();
         prop_assert!(!all.is_empty());
-        let outside = clip::area_outside(&all, std::slice::from_ref(&b.layout.fabric_polygon));
+        let outside = clip::area_outside(&all, &b.layout.fabric_polygons);
         // clipping rounds each cut point to a whole micrometre (≤ 0.71 µm off),
         // so at most the fabric's boundary length times that may poke out
-        let boundary = b.layout.fabric_polygon.perimeter_mm();
+        let boundary = b.layout.fabric_polygons.iter().map(|p| p.perimeter_mm()).sum::<f64>();
         prop_assert!(outside <= boundary * 0.000_708, "{} mm² outside the fabric in\n{}", outside, text);
         for p in &all {
             for v in &p.outer {

@@ -163,7 +163,12 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
 /// The outline vertices of a design's layout, holes and fabric plate
 /// included: what OpenSCAD's time grows with.
 fn design_vertices(b: &crate::design::Built) -> usize {
-    let plate = b.layout.fabric_polygon.vertex_count();
+    let plate: usize = b
+        .layout
+        .fabric_polygons
+        .iter()
+        .map(|p| p.vertex_count())
+        .sum();
     b.layout.polygons().map(|p| p.vertex_count()).sum::<usize>() + plate
 }
 

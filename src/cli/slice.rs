@@ -61,7 +61,7 @@ struct Job {
     mesh: mesh::Mesh,
     /// Each tile's polygons, an object the host may skip where the
     /// printer labels objects.
-    tiles: Vec<Vec<crate::geom::poly::Polygon>>,
+    tiles: Vec<(String, Vec<crate::geom::poly::Polygon>)>,
     settings: crate::slice::Settings,
     material: crate::profile::Material,
     printer: crate::profile::Printer,
@@ -96,13 +96,14 @@ fn job(input: Option<&Path>, opts: &SliceOpts) -> Result<Job, Error> {
         None => {
             let l = loaded(input)?;
             let b = build(&l)?;
-            let mesh = pipeline::mesh(&l, &b)?;
             let su = setup(Some(&l.pattern.print), &l.source.file)?;
+            pipeline::pieces_fit(&l, &b, su.printer)?;
+            let mesh = pipeline::mesh(&l, &b)?;
             let tiles = b
                 .layout
                 .tile_polygons()
                 .into_iter()
-                .map(<[_]>::to_vec)
+                .map(|(g, t)| (g.to_string(), t.to_vec()))
                 .collect();
             Ok(Job {
                 mesh,
@@ -127,8 +128,11 @@ impl Job {
 
     /// [`Job::start`] on `mesh` (the job's, taken out of it).
     fn start_on(&self, mesh: &mesh::Mesh) -> Result<(Head, Planning<'_>), Error> {
-        let tiles: Vec<&[crate::geom::poly::Polygon]> =
-            self.tiles.iter().map(Vec::as_slice).collect();
+        let tiles: Vec<crate::slice::plan::Labelled> = self
+            .tiles
+            .iter()
+            .map(|(g, t)| (g.as_str(), t.as_slice()))
+            .collect();
         crate::slice::plan::start(mesh, &tiles, &self.settings, &self.material, &self.printer)
             .map_err(|e| match &self.loaded {
                 Some(l) => l.source.error(&[e], Some(&l.pattern)),

@@ -324,24 +324,38 @@ fn fabric(out: &mut String, p: &Pattern) {
             format!("polygon({})", pts(&vs))
         }
         RegionShape::Dxf | RegionShape::Svg => {
-            // the piece as read: its outline, then each hole, one path each
-            let outer = f.outline_mm(p.quality.tolerance);
-            let mut all = outer.clone();
-            let mut paths = vec![(0..outer.len()).collect::<Vec<_>>()];
-            for h in f.holes_mm() {
-                paths.push((all.len()..all.len() + h.len()).collect());
-                all.extend_from_slice(h);
+            // each piece as read: its outline, then each hole, one path each
+            let each: Vec<String> = f
+                .parts()
+                .iter()
+                .map(|q| {
+                    let mut outer = q.region.outer.clone();
+                    if crate::geom::outline::signed_area(&outer) < 0.0 {
+                        outer.reverse();
+                    }
+                    let mut all = outer.clone();
+                    let mut paths = vec![(0..outer.len()).collect::<Vec<_>>()];
+                    for h in &q.region.holes {
+                        paths.push((all.len()..all.len() + h.len()).collect());
+                        all.extend_from_slice(h);
+                    }
+                    let paths: Vec<String> = paths.iter().map(|p| format!("{p:?}")).collect();
+                    format!(
+                        "polygon(points = {}, paths = [{}])",
+                        pts(&all),
+                        paths.join(", ")
+                    )
+                })
+                .collect();
+            if each.len() == 1 {
+                each.concat()
+            } else {
+                format!("union() {{ {}; }}", each.join("; "))
             }
-            let paths: Vec<String> = paths.iter().map(|p| format!("{p:?}")).collect();
-            format!(
-                "polygon(points = {}, paths = [{}])",
-                pts(&all),
-                paths.join(", ")
-            )
         }
     };
     let _ = writeln!(out, "module fabric() {body};");
-    let holes = f.holes_mm();
+    let holes: Vec<&Vec<DVec2>> = f.parts().iter().flat_map(|q| &q.region.holes).collect();
     if !holes.is_empty() {
         let each: Vec<String> = holes
             .iter()
@@ -568,7 +582,13 @@ fn solid(out: &mut String, layout: &crate::tiling::Layout, plan: &ReliefPlan) {
     let _ = writeln!(out, "union() {{");
     if let Some(base) = plan.base.filter(|_| base_t > 0.0) {
         match base.mode {
-            BaseMode::Region if !layout.fabric.holes_mm().is_empty() => {
+            BaseMode::Region
+                if layout
+                    .fabric
+                    .parts()
+                    .iter()
+                    .any(|q| !q.region.holes.is_empty()) =>
+            {
                 // the offset closes in on the holes: they are cut again
                 let _ = writeln!(
                     out,

@@ -3,12 +3,12 @@
 
 use std::fmt::Write;
 
-use crate::geom::poly::{Polygon, Ring};
+use crate::geom::poly::{BBox, Polygon, Ring, ring_from_mm};
 use crate::tiling::Layout;
 
-fn ring_d(out: &mut String, r: &Ring, ymax: f64) {
-    for (i, p) in r.iter().enumerate() {
-        let q = p.to_mm();
+/// A polyline's path data, mm, the y axis turned down from `ymax`.
+fn line_d(out: &mut String, pts: impl Iterator<Item = glam::DVec2>, ymax: f64) {
+    for (i, q) in pts.enumerate() {
         let _ = write!(
             out,
             "{}{:.3} {:.3}",
@@ -18,6 +18,10 @@ fn ring_d(out: &mut String, r: &Ring, ymax: f64) {
         );
         out.push(' ');
     }
+}
+
+fn ring_d(out: &mut String, r: &Ring, ymax: f64) {
+    line_d(out, r.iter().map(|p| p.to_mm()), ymax);
     out.push_str("Z ");
 }
 
@@ -33,11 +37,13 @@ fn path(polys: &[&Polygon], ymax: f64) -> String {
 
 /// The layout as an SVG document.
 pub fn to_svg(layout: &Layout, title: &str) -> String {
-    let fb = layout.fabric.bbox();
+    let parts = layout.fabric.parts();
+    let cuts = BBox::from_points(parts.iter().flat_map(|p| p.cut.outer.iter()));
+    let fb = layout.fabric.bbox().union(&cuts);
     let view = fb.union(
         &layout
             .polygons()
-            .fold(crate::geom::poly::BBox::EMPTY, |b, p| b.union(&p.bbox())),
+            .fold(BBox::EMPTY, |b, p| b.union(&p.bbox())),
     );
     let (w, h) = (view.size().x, view.size().y);
     let ymax = view.max.y;
@@ -50,11 +56,48 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
         ymax - view.max.y
     );
     let _ = writeln!(s, "  <title>{}</title>", xml_escape(title));
-    let fabric = path(&[&layout.fabric_polygon], ymax);
+    let fabric = path(&layout.fabric_polygons.iter().collect::<Vec<_>>(), ymax);
     let _ = writeln!(
         s,
         r##"  <path id="fabric" d="{fabric}" fill="none" stroke="#999" stroke-width="0.2"/>"##
     );
+    if !parts.is_empty() {
+        // each garment piece's cut line, to cut the printed sheet along,
+        // with its grain line and notches
+        let _ = writeln!(
+            s,
+            r##"  <g id="cut-lines" fill="none" stroke="#000" stroke-width="0.3">"##
+        );
+        for (k, p) in parts.iter().enumerate() {
+            let id = part_id(p, k);
+            let cut = Polygon {
+                outer: ring_from_mm(&p.cut.outer),
+                holes: p.cut.holes.iter().map(|h| ring_from_mm(h)).collect(),
+            };
+            let _ = writeln!(
+                s,
+                r#"    <path id="cut-{id}" d="{}"/>"#,
+                path(&[&cut], ymax)
+            );
+            let mut marks = String::new();
+            for line in p
+                .grain
+                .iter()
+                .map(|g| g.as_slice())
+                .chain(p.notches.iter().map(Vec::as_slice))
+            {
+                line_d(&mut marks, line.iter().copied(), ymax);
+            }
+            if !marks.is_empty() {
+                let _ = writeln!(
+                    s,
+                    r#"    <path id="marks-{id}" d="{}" stroke-width="0.2"/>"#,
+                    marks.trim_end()
+                );
+            }
+        }
+        let _ = writeln!(s, "  </g>");
+    }
     let _ = writeln!(
         s,
         r##"  <g id="tiles" fill="#222" fill-rule="evenodd" stroke="none">"##
@@ -65,9 +108,14 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
     } else {
         for t in &layout.tiles {
             let ps: Vec<&Polygon> = t.polygons.iter().collect();
+            // several pieces' tiles are told apart by the piece
+            let piece = match parts.get(t.piece) {
+                Some(p) if parts.len() > 1 => format!("{}-", part_id(p, t.piece)),
+                _ => String::new(),
+            };
             let _ = writeln!(
                 s,
-                r#"    <path id="tile-{}-{}" d="{}"/>"#,
+                r#"    <path id="{piece}tile-{}-{}" d="{}"/>"#,
                 t.col,
                 t.row,
                 path(&ps, ymax)
@@ -77,6 +125,16 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
     let _ = writeln!(s, "  </g>");
     let _ = writeln!(s, "</svg>");
     s
+}
+
+/// A garment piece's id in the SVG: its name as G-code objects carry it
+/// ([`crate::pattern::piece::clean_name`]), or `piece-N`.
+fn part_id(p: &crate::pattern::piece::Part, k: usize) -> String {
+    p.name
+        .as_deref()
+        .map(crate::pattern::piece::clean_name)
+        .filter(|n| !n.is_empty())
+        .unwrap_or_else(|| format!("piece-{}", k + 1))
 }
 
 fn xml_escape(t: &str) -> String {

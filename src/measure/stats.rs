@@ -31,6 +31,23 @@ pub struct Stats {
     pub path_length: f64,
     /// [Δx, Δy] of the lattice.
     pub lattice_step: [f64; 2],
+    /// Each garment piece of a fabric that names its pieces.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub pieces: Vec<PieceStats>,
+}
+
+/// A garment piece's figures. Lengths in mm, areas in mm².
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PieceStats {
+    pub name: String,
+    pub tiles: usize,
+    /// The area tiled: inside the seam allowance, or the sew line.
+    pub fabric_area: f64,
+    /// Inside the cut line.
+    pub cut_area: f64,
+    /// [min x, min y, max x, max y] of its cut line, where it lies on
+    /// the fabric.
+    pub cut_bbox: [f64; 4],
 }
 
 pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
@@ -71,6 +88,22 @@ pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
         }),
         path_length: r6(length),
         lattice_step: [r6(layout.step.0.x), r6(layout.step.1.y)],
+        pieces: layout
+            .fabric
+            .parts()
+            .iter()
+            .enumerate()
+            .filter_map(|(k, p)| {
+                let b = BBox::from_points(p.cut.outer.iter());
+                Some(PieceStats {
+                    name: p.name.clone()?,
+                    tiles: layout.tiles.iter().filter(|t| t.piece == k).count(),
+                    fabric_area: r6(p.region.area()),
+                    cut_area: r6(p.cut.area()),
+                    cut_bbox: [b.min.x, b.min.y, b.max.x, b.max.y].map(r6),
+                })
+            })
+            .collect(),
     }
 }
 
@@ -103,6 +136,20 @@ impl std::fmt::Display for Stats {
             self.covered_area, self.fabric_area
         )?;
         writeln!(f, "coverage         {:.2} %", self.coverage * 100.0)?;
+        for p in &self.pieces {
+            writeln!(
+                f,
+                "piece            {}: {} tiles on {:.3} mm² ({:.3} mm² cut), {:.3} × {:.3} mm at ({:.3}, {:.3})",
+                p.name,
+                p.tiles,
+                p.fabric_area,
+                p.cut_area,
+                p.cut_bbox[2] - p.cut_bbox[0],
+                p.cut_bbox[3] - p.cut_bbox[1],
+                p.cut_bbox[0],
+                p.cut_bbox[1]
+            )?;
+        }
         write!(f, "path length      {:.3} mm", self.path_length)
     }
 }

@@ -216,6 +216,73 @@ pub fn beside(dir: Option<&Path>, name: &str) -> std::path::PathBuf {
     }
 }
 
+/// The pieces a garment fabric `f` names, read from `path` and laid
+/// out; why not, at the fabric's key (with the index in `pieces`).
+fn read_sheet(
+    f: &crate::pattern::rule::Region,
+    path: &Path,
+    tol: f64,
+) -> std::result::Result<crate::pattern::piece::Sheet, (crate::pattern::piece::Bad, Option<usize>)>
+{
+    use crate::pattern::piece::{self, Choice, Format, Sheet, Source};
+    use crate::pattern::rule::{PIECE_SPACING, PieceAlign, PieceLine, RegionShape};
+    let (format, select) = if f.shape == RegionShape::Dxf {
+        (Format::Dxf, f.layer.as_deref())
+    } else {
+        (Format::Svg, f.id.as_deref())
+    };
+    let src = Source::open(path, format, f.scale, tol).map_err(|b| (b, None))?;
+    let c = Choice {
+        select,
+        sew: f.outline == Some(PieceLine::Sew),
+        grain: f.align == Some(PieceAlign::Grain),
+        allowance: f.seam_allowance,
+        max: crate::pattern::spec::MAX_MM,
+    };
+    let names = f.piece_names();
+    if names.is_empty() {
+        return piece::part(&src, None, &c)
+            .map(|p| Sheet::laid_out(vec![p], 0.0))
+            .map_err(|b| (b, None));
+    }
+    let several = f.pieces.is_some();
+    let parts = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            piece::part(&src, Some(n), &c).map_err(|mut b| {
+                // a piece of `pieces` is told at its place in the list
+                if several && b.key == "piece" {
+                    b.key = "pieces";
+                    return (b, Some(i));
+                }
+                (b, None)
+            })
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    let sheet = Sheet::laid_out(parts, f.spacing.unwrap_or(PIECE_SPACING));
+    let span = sheet
+        .parts
+        .iter()
+        .flat_map(|p| p.cut.outer.iter())
+        .map(|q| q.abs().max_element())
+        .fold(0.0, f64::max);
+    if span > c.max {
+        return Err((
+            piece::Bad {
+                key: "pieces",
+                message: format!(
+                    "the pieces laid side by side reach {span:.0} mm from the origin, beyond the {:.0} mm a fabric may span",
+                    c.max
+                ),
+                help: "print fewer pieces at once, or lay them closer (`spacing`)".into(),
+            },
+            None,
+        ));
+    }
+    Ok(sheet)
+}
+
 /// Read the files the pattern names, each relative to `dir` (the
 /// pattern's folder): the pictures of its image fields, and a garment
 /// piece's outline for a DXF or SVG fabric. A file that cannot be read,
@@ -230,56 +297,17 @@ pub fn read_files(pattern: &mut crate::pattern::Pattern, dir: Option<&Path>) -> 
     let tol = pattern.quality.tolerance;
     let f = &mut pattern.tiling.fabric;
     if let (true, Some(name)) = (f.shape.is_piece(), f.file.as_deref()) {
-        use crate::pattern::piece::{self, Format};
-        use crate::pattern::rule::RegionShape;
-        let (format, select) = if f.shape == RegionShape::Dxf {
-            (Format::Dxf, f.layer.as_deref())
-        } else {
-            (Format::Svg, f.id.as_deref())
-        };
-        let max = crate::pattern::spec::MAX_MM;
-        let sew = f.outline == Some(crate::pattern::rule::PieceLine::Sew);
-        let read = piece::read(
-            &at(name),
-            format,
-            select,
-            f.piece_name.as_deref(),
-            sew,
-            f.scale,
-            tol,
-            max,
-        )
-        .and_then(|o| match (f.align, f.piece_name.as_deref()) {
-            (Some(crate::pattern::rule::PieceAlign::Grain), Some(n)) if format == Format::Dxf => {
-                piece::along_grain(o, &at(name), n, f.scale).map(|x| x.0)
+        match read_sheet(f, &at(name), tol) {
+            Ok(sheet) => f.piece = crate::pattern::piece::Piece::of(sheet),
+            Err((bad, index)) => {
+                let mut path = vec![
+                    Key::Field("tiling".into()),
+                    Key::Field("fabric".into()),
+                    Key::Field(bad.key.into()),
+                ];
+                path.extend(index.map(Key::Index));
+                problems.push(Problem::new(path, bad.message).help(bad.help));
             }
-            _ => Ok(o),
-        })
-        .and_then(|o| match f.seam_allowance {
-            // (a seam allowance the validator refuses is not applied)
-            Some(sa) if sa.is_finite() && sa > 0.0 => o.inset(sa).ok_or_else(|| piece::Bad {
-                key: "seam_allowance",
-                message: format!(
-                    "a seam allowance of {sa} mm leaves nothing of the piece: it is nowhere {} mm wide",
-                    2.0 * sa
-                ),
-                help: "a smaller seam_allowance (garment CAD's are 6 to 15 mm)".into(),
-            }),
-            _ => Ok(o),
-        });
-        match read {
-            Ok(o) => f.piece = piece::Piece::of(o),
-            Err(bad) => problems.push(
-                Problem::new(
-                    vec![
-                        Key::Field("tiling".into()),
-                        Key::Field("fabric".into()),
-                        Key::Field(bad.key.into()),
-                    ],
-                    bad.message,
-                )
-                .help(bad.help),
-            ),
         }
     }
     for (i, v) in pattern.tiling.vary.iter_mut().enumerate() {

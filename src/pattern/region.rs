@@ -3,6 +3,7 @@
 
 use glam::DVec2;
 
+use super::piece::Part;
 use super::rule::{Region, RegionShape};
 use crate::geom::outline::{arc_steps, on_ring, point_in_ring};
 use crate::geom::poly::{BBox, Polygon, ring_from_mm};
@@ -36,7 +37,8 @@ impl Region {
                 let v = self.vertices.as_deref().unwrap_or(&[]);
                 crate::geom::outline::point_in_vertices(p, v)
             }
-            RegionShape::Dxf | RegionShape::Svg => self.piece.get().is_some_and(|o| {
+            RegionShape::Dxf | RegionShape::Svg => self.parts().iter().any(|part| {
+                let o = &part.region;
                 point_in_ring(p, &o.outer)
                     && o.holes.iter().all(|h| {
                         // a point on a hole's edge is on the fabric's edge
@@ -61,17 +63,26 @@ impl Region {
             }
             RegionShape::Polygon => BBox::from_points(self.outline_mm(0.01).iter()),
             // a piece's outline may have thousands of points: not copied
-            RegionShape::Dxf | RegionShape::Svg => match self.piece.get() {
-                Some(o) => BBox::from_points(o.outer.iter()),
-                None => BBox::EMPTY,
-            },
+            RegionShape::Dxf | RegionShape::Svg => {
+                BBox::from_points(self.parts().iter().flat_map(|p| p.region.outer.iter()))
+            }
+        }
+    }
+
+    /// The garment pieces it read (none for the other shapes, or when
+    /// its file was not read).
+    pub fn parts(&self) -> &[Part] {
+        match self.piece.get() {
+            Some(s) if self.shape.is_piece() => &s.parts,
+            _ => &[],
         }
     }
 
     /// The boundary as a counter-clockwise polyline in mm; circles are
-    /// inscribed polygons within `tol`.
+    /// inscribed polygons within `tol`. Of several garment pieces, the
+    /// first's ([`Region::polygons`] has each).
     pub fn outline_mm(&self, tol: f64) -> Vec<DVec2> {
-        let mut pts: Vec<DVec2> = match self.shape {
+        let pts: Vec<DVec2> = match self.shape {
             RegionShape::Rect => {
                 let (a, b) = self.rect_corners();
                 vec![a, DVec2::new(b.x, a.y), b, DVec2::new(a.x, b.y)]
@@ -85,19 +96,16 @@ impl Region {
             }
             RegionShape::Polygon => crate::geom::points(self.vertices.as_deref()),
             RegionShape::Dxf | RegionShape::Svg => self
-                .piece
-                .get()
-                .map(|o| o.outer.clone())
+                .parts()
+                .first()
+                .map(|p| p.region.outer.clone())
                 .unwrap_or_default(),
         };
-        if crate::geom::outline::signed_area(&pts) < 0.0 {
-            pts.reverse();
-        }
-        pts
+        ccw(pts)
     }
 
     /// The region as a micrometre polygon: a garment piece's with its
-    /// holes.
+    /// holes (the first's, of several).
     pub fn polygon(&self, tol: f64) -> Polygon {
         Polygon {
             outer: ring_from_mm(&self.outline_mm(tol)),
@@ -105,12 +113,25 @@ impl Region {
         }
     }
 
-    /// A garment piece's holes, clockwise, mm; none for the other shapes.
-    pub fn holes_mm(&self) -> &[Vec<DVec2>] {
-        match self.piece.get() {
-            Some(o) if self.shape.is_piece() => &o.holes,
-            _ => &[],
+    /// The region as micrometre polygons: one for each garment piece
+    /// (each with its holes), else the one.
+    pub fn polygons(&self, tol: f64) -> Vec<Polygon> {
+        if !self.shape.is_piece() {
+            return vec![self.polygon(tol)];
         }
+        self.parts()
+            .iter()
+            .map(|p| Polygon {
+                outer: ring_from_mm(&ccw(p.region.outer.clone())),
+                holes: p.region.holes.iter().map(|h| ring_from_mm(h)).collect(),
+            })
+            .collect()
+    }
+
+    /// A garment piece's holes, clockwise, mm (the first's, of several);
+    /// none for the other shapes.
+    pub fn holes_mm(&self) -> &[Vec<DVec2>] {
+        self.parts().first().map_or(&[], |p| &p.region.holes)
     }
 
     /// Area in mm² (exact for rectangles and polygons, the true disc for circles).
@@ -119,6 +140,9 @@ impl Region {
             RegionShape::Circle => {
                 let (_, r) = self.circle();
                 std::f64::consts::PI * r * r
+            }
+            RegionShape::Dxf | RegionShape::Svg => {
+                self.parts().iter().map(|p| p.region.area()).sum()
             }
             _ => {
                 crate::geom::outline::signed_area(&self.outline_mm(0.01)).abs()
@@ -130,6 +154,14 @@ impl Region {
             }
         }
     }
+}
+
+/// `pts` counter-clockwise.
+fn ccw(mut pts: Vec<DVec2>) -> Vec<DVec2> {
+    if crate::geom::outline::signed_area(&pts) < 0.0 {
+        pts.reverse();
+    }
+    pts
 }
 
 #[cfg(test)]

@@ -204,6 +204,13 @@ pub struct Region {
     /// bounds.
     #[serde(default, rename = "piece", skip_serializing_if = "Option::is_none")]
     pub piece_name: Option<String>,
+    /// Several garment pieces by name, laid side by side along x and
+    /// printed at once, each tiled on its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pieces: Option<Vec<String>>,
+    /// mm between neighbouring `pieces`' cut lines.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
     /// A garment piece: mm kept bare inside its cut line (and around its
     /// holes), so that it can still be sewn.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -275,6 +282,26 @@ impl RegionShape {
     }
 }
 
+/// mm between garment pieces laid side by side, unless `spacing` says.
+pub const PIECE_SPACING: f64 = 10.0;
+
+impl Region {
+    /// The pieces it names, in order: those of `pieces`, or `piece`, or
+    /// none (a whole file, layer or element).
+    pub fn piece_names(&self) -> Vec<&str> {
+        match (&self.pieces, &self.piece_name) {
+            (Some(all), _) => all.iter().map(String::as_str).collect(),
+            (None, Some(one)) => vec![one.as_str()],
+            (None, None) => Vec::new(),
+        }
+    }
+
+    /// True when a piece is chosen by name (`piece` or `pieces`).
+    pub fn names_pieces(&self) -> bool {
+        self.piece_name.is_some() || self.pieces.is_some()
+    }
+}
+
 impl Region {
     /// A region of `shape` with none of its keys given.
     pub fn of_shape(shape: RegionShape) -> Region {
@@ -289,6 +316,8 @@ impl Region {
             layer: None,
             id: None,
             piece_name: None,
+            pieces: None,
+            spacing: None,
             seam_allowance: None,
             outline: None,
             align: None,

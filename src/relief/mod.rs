@@ -158,15 +158,21 @@ fn base_plate(
 ) {
     let plate: Vec<Polygon> = match mode {
         BaseMode::Region => {
-            let grown = clip::nest(clip::offset_rings(
-                std::slice::from_ref(&layout.fabric_polygon.outer),
-                BASE_MARGIN,
-            ));
+            let outers: Vec<Ring> = layout
+                .fabric_polygons
+                .iter()
+                .map(|p| p.outer.clone())
+                .collect();
+            let mut grown = clip::nest(clip::offset_rings(&outers, BASE_MARGIN));
+            if outers.len() > 1 {
+                // garment pieces laid closer than two margins share a plate
+                grown = clip::union_polygons(&grown);
+            }
             // a garment piece's holes go through the plate as they are
             let holes: Vec<Polygon> = layout
-                .fabric_polygon
-                .holes
+                .fabric_polygons
                 .iter()
+                .flat_map(|p| p.holes.iter())
                 .map(|h| Polygon {
                     outer: rev(h),
                     holes: Vec::new(),

@@ -175,7 +175,7 @@ pub struct Options {
 pub fn render<'a>(
     polys: impl Iterator<Item = &'a Polygon>,
     view: BBox,
-    frame: Option<&Polygon>,
+    frame: &[Polygon],
     o: Options,
 ) -> Vec<String> {
     render_marked(polys, view, frame, &[], o)
@@ -191,7 +191,7 @@ pub const MARK_ASCII: char = 'X';
 pub fn render_marked<'a>(
     polys: impl Iterator<Item = &'a Polygon>,
     view: BBox,
-    frame: Option<&Polygon>,
+    frame: &[Polygon],
     marks: &[DVec2],
     o: Options,
 ) -> Vec<String> {
@@ -208,7 +208,15 @@ pub fn home_view(b: &crate::design::Built, motif: bool) -> BBox {
         view.max += DVec2::splat(pad);
         view
     } else {
-        b.layout.fabric.bbox()
+        // with a garment piece's cut line, outside the seam allowance
+        let cut = BBox::from_points(
+            b.layout
+                .fabric
+                .parts()
+                .iter()
+                .flat_map(|p| p.cut.outer.iter()),
+        );
+        b.layout.fabric.bbox().union(&cut)
     }
 }
 
@@ -224,12 +232,25 @@ pub fn of_built(
     let view = view.unwrap_or_else(|| home_view(b, motif));
     if motif {
         // marks in the motif's own coordinates (see `Layout::motif_point`)
-        render_marked(b.region.polygons.iter(), view, None, marks, o)
+        render_marked(b.region.polygons.iter(), view, &[], marks, o)
     } else {
-        render_marked(
+        // a garment piece's cut line (where the tiles keep off it), its
+        // grain line and notches: drawn, not printed
+        let mut lines: Vec<Vec<DVec2>> = Vec::new();
+        for p in b.layout.fabric.parts() {
+            if p.cut != p.region {
+                for r in std::iter::once(&p.cut.outer).chain(&p.cut.holes) {
+                    lines.push(r.iter().chain(r.first()).copied().collect());
+                }
+            }
+            lines.extend(p.grain.map(|g| g.to_vec()));
+            lines.extend(p.notches.iter().cloned());
+        }
+        render_all(
             b.layout.polygons(),
             view,
-            Some(&b.layout.fabric_polygon),
+            &b.layout.fabric_polygons,
+            &lines,
             marks,
             o,
         )
@@ -238,7 +259,7 @@ pub fn of_built(
 
 /// Open polylines (toolpaths, mm) drawn one dot wide, with `marks`.
 pub fn render_paths(paths: &[Vec<DVec2>], view: BBox, marks: &[DVec2], o: Options) -> Vec<String> {
-    render_all(std::iter::empty(), view, None, paths, marks, o)
+    render_all(std::iter::empty(), view, &[], paths, marks, o)
 }
 
 /// How a view fits the raster: dots per cell, the view's size (mm), the
@@ -319,13 +340,13 @@ pub fn render_beads(
             drawn.push(p.clone());
         }
     }
-    render_all(std::iter::empty(), view, None, &drawn, &[], o)
+    render_all(std::iter::empty(), view, &[], &drawn, &[], o)
 }
 
 fn render_all<'a>(
     polys: impl Iterator<Item = &'a Polygon>,
     view: BBox,
-    frame: Option<&Polygon>,
+    frame: &[Polygon],
     paths: &[Vec<DVec2>],
     marks: &[DVec2],
     o: Options,
@@ -359,8 +380,8 @@ fn render_all<'a>(
         polys.iter().flat_map(|p| p.rings().map(|x| x.as_slice())),
         affine,
     );
-    if let Some(f) = frame {
-        // the outline and a garment piece's holes
+    // the outline and a garment piece's holes
+    for f in frame {
         for ring in f.rings() {
             let pts: Vec<DVec2> = ring.iter().map(|v| map(v.to_mm())).collect();
             r.stroke(&pts);
@@ -444,7 +465,7 @@ mod tests {
         let lines = render(
             [&p].into_iter(),
             view(10.0, 8.0),
-            None,
+            &[],
             Options {
                 style: Style::Braille,
                 cols: 5,
@@ -466,7 +487,7 @@ mod tests {
         let lines = render(
             [&p].into_iter(),
             view(20.0, 10.0),
-            None,
+            &[],
             Options {
                 style: Style::Ascii,
                 cols: 20,
@@ -503,7 +524,7 @@ mod tests {
         let lines = render(
             [&p].into_iter(),
             view(12.0, 24.0),
-            None,
+            &[],
             Options {
                 style: Style::Ascii,
                 cols: 3,

@@ -43,6 +43,9 @@ pub struct Tile {
     pub height: Option<f64>,
     /// True when the fabric boundary cut this tile.
     pub clipped: bool,
+    /// The garment piece it lies on, an index into the fabric's
+    /// [`Region::parts`] (0 for any other fabric).
+    pub piece: usize,
     pub polygons: Vec<Polygon>,
     pub bbox: BBox,
 }
@@ -55,7 +58,12 @@ pub struct Layout {
     /// they are apart, and the tiles' own polygons are the union.
     merged: Option<Vec<Polygon>>,
     pub fabric: Region,
-    pub fabric_polygon: Polygon,
+    /// The fabric as µm polygons: one for each garment piece, else the one.
+    pub fabric_polygons: Vec<Polygon>,
+    /// Each garment piece's name as its tiles' objects are named
+    /// ([`crate::pattern::piece::clean_name`]) where the fabric has
+    /// several; else none.
+    groups: Vec<String>,
     /// Lattice steps (column, row) in mm.
     pub step: (DVec2, DVec2),
     pub motif: MotifRegion,
@@ -82,9 +90,31 @@ impl Layout {
     }
 
     /// Each tile's own polygons (as placed, before any merging), in the
-    /// layout's order: what the slicer labels as objects.
-    pub fn tile_polygons(&self) -> Vec<&[Polygon]> {
-        self.tiles.iter().map(|t| t.polygons.as_slice()).collect()
+    /// layout's order, with the group it is named in (its garment
+    /// piece's name where the fabric has several): what the slicer
+    /// labels as objects.
+    pub fn tile_polygons(&self) -> Vec<(&str, &[Polygon])> {
+        self.tiles
+            .iter()
+            .map(|t| {
+                let group = self.groups.get(t.piece).map_or("", String::as_str);
+                (group, t.polygons.as_slice())
+            })
+            .collect()
+    }
+
+    /// Each garment piece's name and the bounds of its cut line, mm.
+    pub fn piece_bounds(&self) -> Vec<(&str, BBox)> {
+        self.fabric
+            .parts()
+            .iter()
+            .map(|p| {
+                (
+                    p.name.as_deref().unwrap_or("the piece"),
+                    BBox::from_points(p.cut.outer.iter()),
+                )
+            })
+            .collect()
     }
 
     pub fn is_merged(&self) -> bool {
@@ -299,20 +329,36 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         0.0
     };
     let spec = Spec::new(t.lattice, env, t.gap, t.row_offset, radius, tri_dx);
-    let sites = sites(t, &spec, env, base.len())?;
-    let (imin, jmin) = sites
-        .iter()
-        .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
 
-    let fabric_polygon = t.fabric.polygon(tol);
-    let over = fabric_polygon.bbox();
-    let samplers: Vec<Sampler> = t.vary.iter().map(|v| Sampler::new(v, over)).collect();
-    let mut tiles = Vec::with_capacity(sites.len());
-    for (i, j, pos) in sites {
-        let tile = placed(t, &spec, &samplers, &base, (i, j, pos), (imin, jmin));
-        if let Some(tile) = trimmed(t, &fabric_polygon, tile) {
-            tiles.push(tile);
+    let fabric_polygons = t.fabric.polygons(tol);
+    let mut tiles = Vec::new();
+    for (k, fabric_polygon) in fabric_polygons.iter().enumerate() {
+        // each garment piece is tiled on its own, its lattice centred on it
+        let one = match t.fabric.piece.get().and_then(|s| s.only(k)) {
+            Some(s) if fabric_polygons.len() > 1 => Some(Region {
+                piece: crate::pattern::piece::Piece::of(s),
+                ..t.fabric.clone()
+            }),
+            _ => None,
+        };
+        let fabric = one.as_ref().unwrap_or(&t.fabric);
+        let sites = sites(t, fabric, &spec, env, base.len())?;
+        let (imin, jmin) = sites
+            .iter()
+            .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
+        let over = fabric_polygon.bbox();
+        let samplers: Vec<Sampler> = t.vary.iter().map(|v| Sampler::new(v, over)).collect();
+        tiles.reserve(sites.len());
+        for (i, j, pos) in sites {
+            let mut tile = placed(t, &spec, &samplers, &base, (i, j, pos), (imin, jmin));
+            tile.piece = k;
+            if let Some(tile) = trimmed(t, fabric, fabric_polygon, tile) {
+                tiles.push(tile);
+            }
         }
+    }
+    if tiles.len() > MAX_TILES || tiles.len() * base.len() > MAX_POLYGONS {
+        return Err(too_many(tiles.len(), base.len()));
     }
     let merged = if any_touch(&tiles) {
         let all: Vec<Polygon> = tiles
@@ -326,24 +372,50 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     Ok(Layout {
         tiles,
         merged,
+        groups: groups(&t.fabric),
         fabric: t.fabric.clone(),
-        fabric_polygon,
+        fabric_polygons,
         step: (spec.a, spec.b),
         motif: motif.clone(),
     })
 }
 
+/// The names each garment piece's tiles are labelled with where the
+/// fabric has several: the piece's, cleaned, or `piece_N`; kept apart
+/// where two clean to the same.
+fn groups(fabric: &Region) -> Vec<String> {
+    let parts = fabric.parts();
+    if parts.len() < 2 {
+        return Vec::new();
+    }
+    let mut out: Vec<String> = Vec::with_capacity(parts.len());
+    for (k, p) in parts.iter().enumerate() {
+        let mut g = p
+            .name
+            .as_deref()
+            .map(crate::pattern::piece::clean_name)
+            .filter(|n| !n.is_empty())
+            .unwrap_or_else(|| format!("piece_{}", k + 1));
+        if out.contains(&g) {
+            g = format!("{g}_{}", k + 1);
+        }
+        out.push(g);
+    }
+    out
+}
+
 /// The lattice sites (column, row, centre in mm) whose tile box of size
-/// `env` the trim keeps: `tiling.count` of them, or as many as the fabric
-/// holds, the block of whole tiles centred on the fabric. `pieces` is the
+/// `env` the trim keeps: `tiling.count` of them, or as many as `fabric`
+/// holds, the block of whole tiles centred on it. `pieces` is the
 /// motif's polygon count, for the size limits.
 fn sites(
     t: &crate::pattern::sections::Tiling,
+    fabric: &Region,
     spec: &Spec,
     env: DVec2,
     pieces: usize,
 ) -> Result<Vec<(i64, i64, DVec2)>, Problem> {
-    let fabric_box = t.fabric.bbox();
+    let fabric_box = fabric.bbox();
     let half = env * 0.5;
     let tile_box = |pos: DVec2| BBox {
         min: pos - half,
@@ -398,7 +470,7 @@ fn sites(
             s.2 += d;
         }
     }
-    let whole_rect = t.trim == Trim::Whole && t.fabric.shape == RegionShape::Rect;
+    let whole_rect = t.trim == Trim::Whole && fabric.shape == RegionShape::Rect;
     sites.retain(|s| {
         let b = tile_box(s.2);
         if whole_rect {
@@ -408,18 +480,21 @@ fn sites(
         }
     });
     if sites.len() > MAX_TILES || sites.len() * pieces > MAX_POLYGONS {
-        return Err(tiling_problem(
-            "",
-            format!(
-                "this tiling would make {} tiles × {} polygons = {} polygons, more than the limit of {MAX_POLYGONS}",
-                sites.len(),
-                pieces,
-                sites.len() * pieces
-            ),
-            "raise the gap, make the motif larger, use a smaller fabric or fewer tiles in tiling.count",
-        ));
+        return Err(too_many(sites.len(), pieces));
     }
     Ok(sites)
+}
+
+/// `tiles` tiles of `pieces` polygons each are more than a layout holds.
+fn too_many(tiles: usize, pieces: usize) -> Problem {
+    tiling_problem(
+        "",
+        format!(
+            "this tiling would make {tiles} tiles × {pieces} polygons = {} polygons, more than the limit of {MAX_POLYGONS}",
+            tiles * pieces
+        ),
+        "raise the gap, make the motif larger, use a smaller fabric or fewer tiles in tiling.count",
+    )
 }
 
 /// The tile at a site: the motif turned, mirrored and scaled by the
@@ -463,6 +538,7 @@ fn placed(
         mirrored,
         height,
         clipped: false,
+        piece: 0,
         polygons,
         bbox,
     }
@@ -472,13 +548,14 @@ fn placed(
 /// none.
 fn trimmed(
     t: &crate::pattern::sections::Tiling,
+    fabric: &Region,
     fabric_polygon: &Polygon,
     mut tile: Tile,
 ) -> Option<Tile> {
     let bbox = tile.bbox;
-    let fabric_box = t.fabric.bbox();
+    let fabric_box = fabric.bbox();
     let fabric_polys = std::slice::from_ref(fabric_polygon);
-    if !inside_region(&t.fabric, fabric_polygon, &bbox) {
+    if !inside_region(fabric, fabric_polygon, &bbox) {
         if !bbox.overlaps(&fabric_box) {
             return None;
         }

@@ -310,9 +310,15 @@ impl App {
         self.commit(p, &format!("rule {} ({name}) {state}", i + 1), self.sel);
     }
 
-    /// The garment piece `steps` on from the fabric's (by name, in the
-    /// file's order, round), from the fabric's file.
-    fn next_piece(&self, steps: i32) -> Result<String, String> {
+    /// The garment piece `steps` on from `current` (by name, in the
+    /// file's order, round), from the fabric's file, passing over those
+    /// `taken` (the other pieces printed beside it).
+    fn next_piece(
+        &self,
+        current: Option<&str>,
+        taken: &[&str],
+        steps: i32,
+    ) -> Result<String, String> {
         use crate::pattern::piece::{self, Format};
         use crate::pattern::rule::RegionShape;
         let f = &self.pattern.tiling.fabric;
@@ -330,16 +336,26 @@ impl App {
                 .map_err(|b| b.message)?
                 .into_iter()
                 .filter(|l| l.outline.is_ok())
+                .filter(|l| {
+                    // a piece may be taken by its block's name or its label
+                    Some(l.name.as_str()) == current
+                        || !taken
+                            .iter()
+                            .any(|t| *t == l.name || Some(*t) == l.label.as_deref())
+                })
                 .map(|l| l.name)
                 .collect();
         if names.is_empty() {
             return Err(format!("{} has no named pieces", path.display()));
         }
+        if names.len() == 1 && !taken.is_empty() && current.is_some() {
+            return Err(format!(
+                "{} has no other piece: each of the rest is printed beside it",
+                path.display()
+            ));
+        }
         let n = names.len() as i32;
-        let at = f
-            .piece_name
-            .as_deref()
-            .and_then(|c| names.iter().position(|x| x == c));
+        let at = current.and_then(|c| names.iter().position(|x| x == c));
         let j = match at {
             Some(i) => (i as i32 + steps).rem_euclid(n),
             None if steps >= 0 => 0,
@@ -358,7 +374,17 @@ impl App {
         // a garment file's pieces, stepped through by name
         let c = match c {
             Change::Nudge { steps, .. } if f.path == "fabric.piece" => {
-                Change::Typed(self.next_piece(steps)?)
+                let current = self.pattern.tiling.fabric.piece_name.as_deref();
+                Change::Typed(self.next_piece(current, &[], steps)?)
+            }
+            Change::Nudge { steps, .. } if f.path.starts_with("fabric.pieces.") => {
+                let k: usize = f.path["fabric.pieces.".len()..].parse().unwrap_or(0);
+                let all = self.pattern.tiling.fabric.pieces.as_deref().unwrap_or(&[]);
+                let taken: Vec<&str> = (all.iter().enumerate())
+                    .filter(|(i, _)| *i != k)
+                    .map(|(_, n)| n.as_str())
+                    .collect();
+                Change::Typed(self.next_piece(all.get(k).map(String::as_str), &taken, steps)?)
             }
             c => c,
         };

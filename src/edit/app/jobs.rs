@@ -338,6 +338,9 @@ fn slice_design(
         file,
     )
     .map_err(|e| e.to_string())?;
+    if let Some(why) = su.printer.pieces_misfit(&b.layout.piece_bounds()) {
+        return Err(why);
+    }
     let tick = |k: usize, n: usize| {
         done.store(k, Ordering::Relaxed);
         total.store(n, Ordering::Relaxed);

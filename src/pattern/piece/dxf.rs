@@ -31,8 +31,17 @@ fn unit_mm(u: Units) -> Option<f64> {
 /// `layer` a piece chosen by name is read from unless it says otherwise.
 pub const AAMA_CUT: &str = "1";
 
-/// A drawing and its mm per unit.
-fn load(path: &Path, name: &str, scale: Option<f64>) -> Result<(dxf::Drawing, f64), Bad> {
+/// A drawing read once, with its mm per unit and the name its messages
+/// give it.
+pub(super) struct Opened {
+    drawing: dxf::Drawing,
+    mm: f64,
+    name: String,
+}
+
+/// The drawing of `path` (`name` in messages), at `scale` mm per unit
+/// when given, else its own units.
+pub(super) fn open(path: &Path, name: &str, scale: Option<f64>) -> Result<Opened, Bad> {
     let drawing = dxf::Drawing::load_file(path).map_err(|e| Bad {
         key: "file",
         message: format!("cannot read the DXF file {name}: {e}"),
@@ -47,7 +56,11 @@ fn load(path: &Path, name: &str, scale: Option<f64>) -> Result<(dxf::Drawing, f6
             help: "give `scale = <mm per drawing unit>` in [tiling.fabric]".into(),
         })?,
     };
-    Ok((drawing, mm))
+    Ok(Opened {
+        drawing,
+        mm,
+        name: name.to_string(),
+    })
 }
 
 /// A piece of a garment file: a block placed by an INSERT of the
@@ -111,29 +124,26 @@ fn piece_names(all: &[Named]) -> String {
 }
 
 /// The names of the drawing's pieces, for a message (None when it has
-/// none or cannot be read).
-pub(super) fn names(path: &Path, name: &str) -> Option<String> {
-    let (drawing, _) = load(path, name, Some(1.0)).ok()?;
-    let all = pieces(&drawing);
+/// none).
+pub(super) fn names(d: &Opened) -> Option<String> {
+    let all = pieces(&d.drawing);
     (!all.is_empty()).then(|| piece_names(&all))
 }
 
-/// The loops of `path` (of its `layer` when given), or of its piece
-/// `piece` (by block name or "Piece Name:" text) on `layer`, by
+/// The loops of the drawing (of its `layer` when given), or of its
+/// piece `piece` (by block name or "Piece Name:" text) on `layer`, by
 /// default [`AAMA_CUT`].
 pub(super) fn read(
-    path: &Path,
-    name: &str,
+    d: &Opened,
     layer: Option<&str>,
     piece: Option<&str>,
-    scale: Option<f64>,
     tol: f64,
 ) -> Result<Found, Bad> {
-    let (drawing, mm) = load(path, name, scale)?;
+    let (drawing, mm, name) = (&d.drawing, d.mm, d.name.as_str());
     let only = match piece {
         None => None,
         Some(want) => {
-            let all = pieces(&drawing);
+            let all = pieces(drawing);
             match find(&all, want) {
                 Some(n) => Some(n.clone()),
                 None => {
@@ -154,7 +164,7 @@ pub(super) fn read(
         }
     };
     let layer = layer.or(only.as_ref().map(|_| AAMA_CUT));
-    let mut r = Reader::new(&drawing, layer, tol / mm);
+    let mut r = Reader::new(drawing, layer, tol / mm);
     match &only {
         Some(n) => {
             if let Some(e) = drawing.entities().nth(n.at) {
@@ -190,55 +200,43 @@ pub(super) fn read(
 /// The layer of a piece's grain line in DXF-AAMA.
 pub const AAMA_GRAIN: &str = "7";
 
-/// The direction of the piece `piece`'s grain line, degrees from x in
-/// (-90, 90]: its longest line on [`AAMA_GRAIN`], from end to end.
-pub(super) fn grain(path: &Path, name: &str, piece: &str, scale: Option<f64>) -> Option<f64> {
-    let (drawing, mm) = load(path, name, scale).ok()?;
-    let all = pieces(&drawing);
+/// The open lines of the piece `piece` on `layer`, mm: its grain line
+/// on [`AAMA_GRAIN`], its notches on [`AAMA_NOTCH`]. None when the
+/// drawing has no such piece.
+pub(super) fn lines(d: &Opened, piece: &str, layer: &str) -> Option<Vec<Vec<DVec2>>> {
+    let all = pieces(&d.drawing);
     let n = find(&all, piece)?;
-    let mut r = Reader::new(&drawing, Some(AAMA_GRAIN), 1e-3 / mm);
-    r.entity(drawing.entities().nth(n.at)?, DAffine2::IDENTITY, None);
-    let d = r
-        .open
-        .iter()
-        .filter_map(|l| Some(*l.last()? - *l.first()?))
-        .max_by(|a, b| a.length().total_cmp(&b.length()))?;
-    if d.length() <= 0.0 {
-        return None;
-    }
-    let mut a = d.y.atan2(d.x).to_degrees();
-    while a > 90.0 {
-        a -= 180.0;
-    }
-    while a <= -90.0 {
-        a += 180.0;
-    }
-    Some(a)
+    let mut r = Reader::new(&d.drawing, Some(layer), 1e-3 / d.mm);
+    r.entity(d.drawing.entities().nth(n.at)?, DAffine2::IDENTITY, None);
+    Some(
+        r.open
+            .into_iter()
+            .map(|l| l.into_iter().map(|q| q * d.mm).collect())
+            .collect(),
+    )
 }
+
+/// The layer of a piece's notches in DXF-AAMA.
+pub const AAMA_NOTCH: &str = "4";
 
 /// Each piece of the drawing with its layers and the loops of its cut
 /// line ([`AAMA_CUT`], or where it has none every loop it has), for
 /// `tessera info`.
-pub(super) fn list(
-    path: &Path,
-    name: &str,
-    scale: Option<f64>,
-    tol: f64,
-) -> Result<Vec<(Named, Vec<String>, Found)>, Bad> {
-    let (drawing, mm) = load(path, name, scale)?;
+pub(super) fn list(d: &Opened, tol: f64) -> Result<Vec<(Named, Vec<String>, Found)>, Bad> {
+    let (drawing, mm) = (&d.drawing, d.mm);
     let mut out = Vec::new();
-    for n in pieces(&drawing) {
+    for n in pieces(drawing) {
         let Some(e) = drawing.entities().nth(n.at) else {
             continue;
         };
-        let mut r = Reader::new(&drawing, Some(AAMA_CUT), tol / mm);
+        let mut r = Reader::new(drawing, Some(AAMA_CUT), tol / mm);
         r.entity(e, DAffine2::IDENTITY, None);
         r.layers.sort();
         let layers = r.layers.clone();
         let found = if layers.iter().any(|l| l == AAMA_CUT) {
             r.found(mm)
         } else {
-            let mut all = Reader::new(&drawing, None, tol / mm);
+            let mut all = Reader::new(drawing, None, tol / mm);
             all.entity(e, DAffine2::IDENTITY, None);
             all.found(mm)
         };

@@ -8,7 +8,8 @@
 //! holes). A loop inside a hole, or a second outline beside the first,
 //! is a located error: the file holds more than one piece, and `piece`
 //! (a DXF block, as garment CAD exports each piece, or an SVG id),
-//! `layer` (DXF) or `id` (SVG) names the one to use.
+//! `layer` (DXF) or `id` (SVG) names the one to use. `pieces` names
+//! several, laid side by side ([`Sheet::laid_out`]) and printed at once.
 //!
 //! Units come from the file: DXF's `$INSUNITS` (unitless drawings are
 //! taken as mm), SVG's `width` and `height` with the `viewBox` (CSS
@@ -111,41 +112,319 @@ impl Outline {
     }
 }
 
-/// A DXF piece turned so that its grain line (on [`AAMA_GRAIN`]) runs
-/// along x, and moved to the origin: the lattice then runs along the
-/// grain, as the fabric is laid with its grain along the bed's x axis.
-/// The grain line's angle from x, degrees, with the piece; a piece
-/// without one is refused.
-pub fn along_grain(
-    o: Outline,
-    path: &Path,
-    piece: &str,
+/// A file the fabric's pieces are read from, parsed once however many
+/// pieces, layers and lines are read from it.
+pub struct Source {
+    /// As messages name it.
+    name: String,
     scale: Option<f64>,
-) -> Result<(Outline, f64), Bad> {
-    let name = path.display().to_string();
-    let a = dxf::grain(path, &name, piece, scale).ok_or_else(|| Bad {
-        key: "align",
-        message: format!(
-            "{name}, piece {piece:?}, has no grain line: no line on its layer {AAMA_GRAIN:?}"
-        ),
-        help: "draw the grain line on layer 7 (DXF-AAMA's), or leave align out".into(),
+    /// The tolerance curves are flattened to, mm.
+    tol: f64,
+    drawing: Drawing,
+}
+
+enum Drawing {
+    Dxf(Box<dxf::Opened>),
+    Svg(Box<usvg::Tree>),
+}
+
+impl Source {
+    /// The file at `path`, read as `format`, at `scale` mm per unit (or
+    /// its own units), its curves within `tol` mm.
+    pub fn open(path: &Path, format: Format, scale: Option<f64>, tol: f64) -> Result<Source, Bad> {
+        let name = path.display().to_string();
+        let tol = if tol.is_finite() && tol > 0.0 {
+            tol
+        } else {
+            0.02
+        };
+        let drawing = match format {
+            Format::Dxf => Drawing::Dxf(Box::new(dxf::open(path, &name, scale)?)),
+            Format::Svg => Drawing::Svg(Box::new(svg::open(path, &name)?)),
+        };
+        Ok(Source {
+            name,
+            scale,
+            tol,
+            drawing,
+        })
+    }
+
+    fn format(&self) -> Format {
+        match self.drawing {
+            Drawing::Dxf(_) => Format::Dxf,
+            Drawing::Svg(_) => Format::Svg,
+        }
+    }
+
+    /// The loops of its layer (DXF) or element (SVG) `select`, or of its
+    /// piece `piece`.
+    fn found(&self, select: Option<&str>, piece: Option<&str>) -> Result<Found, Bad> {
+        match &self.drawing {
+            Drawing::Dxf(d) => dxf::read(d, select, piece, self.tol),
+            Drawing::Svg(t) => svg::read(t, &self.name, piece.or(select), self.scale, self.tol),
+        }
+    }
+
+    /// The open lines of a DXF piece on `layer`, mm (none for SVG).
+    fn lines(&self, piece: &str, layer: &str) -> Vec<Vec<DVec2>> {
+        match &self.drawing {
+            Drawing::Dxf(d) => dxf::lines(d, piece, layer).unwrap_or_default(),
+            Drawing::Svg(_) => Vec::new(),
+        }
+    }
+}
+
+/// How a fabric takes its piece: the layer (DXF) or element (SVG) that
+/// holds it, or the layer of its cut line within a named piece; its sew
+/// line in place of its cut line; turned along its grain line; the seam
+/// allowance kept bare inside it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Choice<'a> {
+    pub select: Option<&'a str>,
+    pub sew: bool,
+    pub grain: bool,
+    pub allowance: Option<f64>,
+    /// The furthest a piece may reach from the origin, mm.
+    pub max: f64,
+}
+
+/// One piece of a fabric, in the fabric's coordinates (mm): what is
+/// tiled, where it is cut, and the marks drawn on it, which are not
+/// printed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Part {
+    /// The name the pattern chose it by (`piece`, or one of `pieces`);
+    /// None for a file's, a layer's or an element's one outline.
+    pub name: Option<String>,
+    /// Where the tiles go: the cut line, inset by the seam allowance,
+    /// or the sew line.
+    pub region: Outline,
+    /// Where the fabric is cut.
+    pub cut: Outline,
+    /// Its grain line (a DXF piece's, on [`AAMA_GRAIN`]), end to end.
+    pub grain: Option<[DVec2; 2]>,
+    /// Its notches (a DXF piece's lines on [`AAMA_NOTCH`]).
+    pub notches: Vec<Vec<DVec2>>,
+}
+
+impl Part {
+    /// Every point of it, its marks' with its outlines', through `f`.
+    fn mapped(mut self, f: impl Fn(DVec2) -> DVec2) -> Part {
+        for o in [&mut self.region, &mut self.cut] {
+            for q in o.outer.iter_mut().chain(o.holes.iter_mut().flatten()) {
+                *q = f(*q);
+            }
+        }
+        for q in self
+            .grain
+            .iter_mut()
+            .flatten()
+            .chain(self.notches.iter_mut().flatten())
+        {
+            *q = f(*q);
+        }
+        self
+    }
+
+    /// Moved by `d` mm (not at all when `d` is not finite), its marks
+    /// with it.
+    pub fn moved_by(self, d: DVec2) -> Part {
+        if !d.is_finite() {
+            return self;
+        }
+        self.mapped(|q| q + d)
+    }
+
+    /// Turned by `deg` degrees about the origin, its marks with it.
+    pub fn turned(self, deg: f64) -> Part {
+        let r = DVec2::from_angle(deg.to_radians());
+        self.mapped(|q| r.rotate(q))
+    }
+
+    /// Its grain line's angle from x, degrees in (-90, 90].
+    pub fn grain_angle(&self) -> Option<f64> {
+        let [a, b] = self.grain?;
+        let d = b - a;
+        if d.length().is_nan() || d.length() <= 0.0 {
+            return None;
+        }
+        let mut deg = d.y.atan2(d.x).to_degrees();
+        while deg > 90.0 {
+            deg -= 180.0;
+        }
+        while deg <= -90.0 {
+            deg += 180.0;
+        }
+        Some(deg)
+    }
+}
+
+/// A piece's name as a host takes an object's: its letters and digits
+/// lower-cased, every other run of characters one `_` (Klipper's
+/// `EXCLUDE_OBJECT` names stop at a space and are upper-cased);
+/// `SKIRT-FRONT` is `skirt_front`.
+pub fn clean_name(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.is_empty() && !out.ends_with('_') {
+            out.push('_');
+        }
+    }
+    while out.ends_with('_') {
+        out.pop();
+    }
+    out
+}
+
+/// The pieces a fabric region read, side by side.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sheet {
+    pub parts: Vec<Part>,
+}
+
+impl Sheet {
+    /// `parts` laid out along x, `spacing` mm apart, their cut lines'
+    /// bounds on the x axis; one part stays where it is.
+    pub fn laid_out(parts: Vec<Part>, spacing: f64) -> Sheet {
+        if parts.len() < 2 {
+            return Sheet { parts };
+        }
+        let mut x = 0.0;
+        let parts = parts
+            .into_iter()
+            .map(|p| {
+                let lo = p.cut.lower_left();
+                let w = p.cut.size().x;
+                let p = p.moved_by(DVec2::new(x, 0.0) - lo);
+                x += w + spacing;
+                p
+            })
+            .collect();
+        Sheet { parts }
+    }
+
+    /// A sheet of the one part `k`.
+    pub fn only(&self, k: usize) -> Option<Sheet> {
+        Some(Sheet {
+            parts: vec![self.parts.get(k)?.clone()],
+        })
+    }
+}
+
+/// The piece `piece` of `src` (its one outline when None), as `c` takes
+/// it. A piece chosen by name is moved to the origin by its cut line's
+/// bounds: garment CAD lays pieces metres apart, and where one lies does
+/// not matter. A piece that reaches further than `c.max` mm from the
+/// origin is refused.
+pub fn part(src: &Source, piece: Option<&str>, c: &Choice) -> Result<Part, Bad> {
+    let name = src.name.as_str();
+    let format = src.format();
+    let found = src.found(c.select, piece)?;
+    let (what, key) = match (format, piece, c.select) {
+        (_, Some(n), _) => (format!("{name}, piece {n:?},"), "piece"),
+        (Format::Dxf, None, Some(l)) => (format!("{name}, layer {l:?},"), "layer"),
+        (Format::Svg, None, Some(i)) => (format!("{name}, element {i:?},"), "id"),
+        _ => (name.to_string(), "file"),
+    };
+    let cut = classify(found, &what, key).map_err(|mut b| {
+        // a garment file's pieces are its blocks: offer them by name
+        if piece.is_none()
+            && b.message.contains("more than one piece")
+            && let Drawing::Dxf(d) = &src.drawing
+            && let Some(names) = dxf::names(d)
+        {
+            b.help = format!(
+                "{}; or a garment piece by name: piece = one of {names} (its cut line, layer {AAMA_CUT:?}, unless `layer` says otherwise)",
+                b.help
+            );
+        }
+        b
     })?;
-    Ok((o.turned(-a).moved_to_origin(), a))
+    let region = match piece {
+        Some(n) if c.sew && format == Format::Dxf => sew_line(src, n, &cut)?,
+        _ => cut.clone(),
+    };
+    let (grain, notches) = match piece {
+        Some(n) if format == Format::Dxf => (
+            src.lines(n, AAMA_GRAIN)
+                .into_iter()
+                .filter_map(|l| Some([*l.first()?, *l.last()?]))
+                .max_by(|a, b| (a[1] - a[0]).length().total_cmp(&(b[1] - b[0]).length())),
+            src.lines(n, AAMA_NOTCH),
+        ),
+        _ => (None, Vec::new()),
+    };
+    let mut p = Part {
+        name: piece.map(str::to_string),
+        region,
+        cut,
+        grain,
+        notches,
+    };
+    if piece.is_some() {
+        let lo = p.cut.lower_left();
+        p = p.moved_by(-lo);
+    }
+    if c.grain && format == Format::Dxf {
+        let Some(a) = p.grain_angle() else {
+            return Err(Bad {
+                key: "align",
+                message: format!(
+                    "{name}, piece {:?}, has no grain line: no line on its layer {AAMA_GRAIN:?}",
+                    piece.unwrap_or("")
+                ),
+                help: "draw the grain line on layer 7 (DXF-AAMA's), or leave align out".into(),
+            });
+        };
+        p = p.turned(-a);
+        let lo = p.cut.lower_left();
+        p = p.moved_by(-lo);
+    }
+    // a piece as large as the largest fabric the other shapes allow, and
+    // no further from the origin: a wrong unit shows here, not later as
+    // a tile count or an overflow
+    let far = p
+        .cut
+        .outer
+        .iter()
+        .map(|q| q.abs().max_element())
+        .fold(0.0, f64::max);
+    if far.is_nan() || far > c.max {
+        return Err(Bad {
+            key: if src.scale.is_some() { "scale" } else { key },
+            message: format!(
+                "{what} reaches {far:.0} mm from the origin, beyond the {:.0} mm a fabric may span",
+                c.max
+            ),
+            help: "check the drawing's units ($INSUNITS for DXF, width and height in mm for SVG), or give `scale = <mm per unit>`".into(),
+        });
+    }
+    // (a seam allowance the validator refuses is not applied)
+    if let Some(sa) = c.allowance.filter(|sa| sa.is_finite() && *sa > 0.0) {
+        p.region = p.region.inset(sa).ok_or_else(|| Bad {
+            key: "seam_allowance",
+            message: format!(
+                "a seam allowance of {sa} mm leaves nothing of the piece{}: it is nowhere {} mm wide",
+                piece.map_or(String::new(), |n| format!(" {n:?}")),
+                2.0 * sa
+            ),
+            help: "a smaller seam_allowance (garment CAD's are 6 to 15 mm)".into(),
+        })?;
+    }
+    Ok(p)
 }
 
 /// A DXF piece's sew line: the largest closed outline on one of its
 /// other layers that lies inside its cut line `cut`, with the cut
 /// line's holes that lie inside it.
-fn sew_line(
-    path: &Path,
-    name: &str,
-    piece: Option<&str>,
-    scale: Option<f64>,
-    tol: f64,
-    cut: &Outline,
-) -> Result<Outline, Bad> {
+fn sew_line(src: &Source, piece: &str, cut: &Outline) -> Result<Outline, Bad> {
+    let name = src.name.as_str();
     let cut_layer = AAMA_CUT;
-    let layers = dxf::read(path, name, None, piece, scale, tol)
+    let layers = src
+        .found(None, Some(piece))
         .map(|f| f.names)
         .unwrap_or_default();
     let inside = |o: &Outline| o.outer.iter().all(|q| point_in_ring(*q, &cut.outer));
@@ -153,7 +432,7 @@ fn sew_line(
         .iter()
         .filter(|l| l.as_str() != cut_layer)
         .filter_map(|l| {
-            let f = dxf::read(path, name, Some(l), piece, scale, tol).ok()?;
+            let f = src.found(Some(l), Some(piece)).ok()?;
             let o = classify(f, name, "outline").ok()?;
             inside(&o).then_some(o)
         })
@@ -162,8 +441,7 @@ fn sew_line(
         return Err(Bad {
             key: "outline",
             message: format!(
-                "{name}, piece {:?}, has no sew line: no closed outline inside its cut line on another of its layers ({})",
-                piece.unwrap_or(""),
+                "{name}, piece {piece:?}, has no sew line: no closed outline inside its cut line on another of its layers ({})",
                 layers.join(", ")
             ),
             help: "give `seam_allowance = <mm>` to keep the allowance bare inside the cut line instead".into(),
@@ -194,14 +472,10 @@ pub struct Listed {
 /// The pieces of a file: a DXF's placed blocks, an SVG's elements with
 /// ids, each with its outline as `piece = …` would read it.
 pub fn list(path: &Path, format: Format, scale: Option<f64>, tol: f64) -> Result<Vec<Listed>, Bad> {
-    let name = path.display().to_string();
-    let tol = if tol.is_finite() && tol > 0.0 {
-        tol
-    } else {
-        0.02
-    };
-    Ok(match format {
-        Format::Dxf => dxf::list(path, &name, scale, tol)?
+    let src = Source::open(path, format, scale, tol)?;
+    let name = src.name.as_str();
+    Ok(match &src.drawing {
+        Drawing::Dxf(d) => dxf::list(d, src.tol)?
             .into_iter()
             .map(|(n, layers, found)| Listed {
                 outline: classify(found, &format!("{name}, piece {:?},", n.block), "piece")
@@ -212,11 +486,12 @@ pub fn list(path: &Path, format: Format, scale: Option<f64>, tol: f64) -> Result
                 layers,
             })
             .collect(),
-        Format::Svg => {
-            let ids = svg::read(path, &name, None, scale, tol)?.names;
+        Drawing::Svg(_) => {
+            let ids = src.found(None, None)?.names;
             ids.into_iter()
                 .map(|id| Listed {
-                    outline: svg::read(path, &name, Some(&id), scale, tol)
+                    outline: src
+                        .found(Some(&id), None)
                         .and_then(|f| classify(f, &format!("{name}, element {id:?},"), "id"))
                         .map(Outline::moved_to_origin)
                         .map_err(|b| b.message),
@@ -245,13 +520,26 @@ pub struct Bad {
     pub help: String,
 }
 
-/// The piece a fabric region read, kept with the pattern.
-pub type Piece = super::attached::Attached<Outline>;
+/// The pieces a fabric region read, kept with the pattern.
+pub type Piece = super::attached::Attached<Sheet>;
 
-impl super::attached::Brief for Outline {
+impl super::attached::Brief for Sheet {
     const NAME: &'static str = "Piece";
     fn brief(&self) -> String {
-        format!("{} points, {} holes", self.outer.len(), self.holes.len())
+        self.parts
+            .iter()
+            .map(|p| {
+                format!(
+                    "{}{} points, {} holes",
+                    p.name
+                        .as_deref()
+                        .map_or(String::new(), |n| format!("{n}: ")),
+                    p.region.outer.len(),
+                    p.region.holes.len()
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
     }
 }
 
@@ -283,86 +571,7 @@ impl Found {
     }
 }
 
-pub use dxf::{AAMA_CUT, AAMA_GRAIN};
-
-/// Read the piece of `path`: of its layer (DXF) or element (SVG) `select`
-/// when given, or its piece called `piece` (a DXF block by its name or
-/// its "Piece Name:" text, on the layer `select` or else [`AAMA_CUT`];
-/// an SVG element by its id), at `scale` mm per unit when given, curves
-/// within `tol` mm; with `sew`, the piece's sew line in place of its cut
-/// line (the closed outline inside it on another layer). A piece chosen
-/// by name is moved to the origin by its cut line's bounds: garment CAD
-/// lays pieces metres apart, and where one lies does not matter. A piece
-/// that reaches further than `max` mm from the origin is refused.
-#[allow(clippy::too_many_arguments)]
-pub fn read(
-    path: &Path,
-    format: Format,
-    select: Option<&str>,
-    piece: Option<&str>,
-    sew: bool,
-    scale: Option<f64>,
-    tol: f64,
-    max: f64,
-) -> Result<Outline, Bad> {
-    let name = path.display().to_string();
-    let tol = if tol.is_finite() && tol > 0.0 {
-        tol
-    } else {
-        0.02
-    };
-    let found = match format {
-        Format::Dxf => dxf::read(path, &name, select, piece, scale, tol)?,
-        Format::Svg => svg::read(path, &name, piece.or(select), scale, tol)?,
-    };
-    let (what, key) = match (format, piece, select) {
-        (_, Some(n), _) => (format!("{name}, piece {n:?},"), "piece"),
-        (Format::Dxf, None, Some(l)) => (format!("{name}, layer {l:?},"), "layer"),
-        (Format::Svg, None, Some(i)) => (format!("{name}, element {i:?},"), "id"),
-        _ => (name.clone(), "file"),
-    };
-    let mut o = classify(found, &what, key).map_err(|mut b| {
-        // a garment file's pieces are its blocks: offer them by name
-        if format == Format::Dxf
-            && piece.is_none()
-            && b.message.contains("more than one piece")
-            && let Some(names) = dxf::names(path, &name)
-        {
-            b.help = format!(
-                "{}; or a garment piece by name: piece = one of {names} (its cut line, layer {AAMA_CUT:?}, unless `layer` says otherwise)",
-                b.help
-            );
-        }
-        b
-    })?;
-    // (moved by the cut line's bounds, so that the sew line keeps its
-    // place inside it)
-    let lo = o.lower_left();
-    if sew && format == Format::Dxf {
-        o = sew_line(path, &name, piece, scale, tol, &o)?;
-    }
-    if piece.is_some() {
-        o = o.moved_by(-lo);
-    }
-    // a piece as large as the largest fabric the other shapes allow, and
-    // no further from the origin: a wrong unit shows here, not later as
-    // a tile count or an overflow
-    let far = o
-        .outer
-        .iter()
-        .map(|q| q.abs().max_element())
-        .fold(0.0, f64::max);
-    if far.is_nan() || far > max {
-        return Err(Bad {
-            key: if scale.is_some() { "scale" } else { key },
-            message: format!(
-                "{what} reaches {far:.0} mm from the origin, beyond the {max:.0} mm a fabric may span"
-            ),
-            help: "check the drawing's units ($INSUNITS for DXF, width and height in mm for SVG), or give `scale = <mm per unit>`".into(),
-        });
-    }
-    Ok(o)
-}
+pub use dxf::{AAMA_CUT, AAMA_GRAIN, AAMA_NOTCH};
 
 /// The outline and holes of the loops found: the largest loop is the
 /// outline, and every other must lie inside it and outside the rest.

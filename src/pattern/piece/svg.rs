@@ -10,13 +10,8 @@ use super::{Bad, Found, JOIN_MM, MAX_LOOPS, bezier};
 /// mm per CSS pixel.
 const PX_MM: f64 = 25.4 / 96.0;
 
-pub(super) fn read(
-    path: &Path,
-    name: &str,
-    id: Option<&str>,
-    scale: Option<f64>,
-    tol: f64,
-) -> Result<Found, Bad> {
+/// The drawing of `path` (`name` in messages), parsed once.
+pub(super) fn open(path: &Path, name: &str) -> Result<usvg::Tree, Bad> {
     let data = std::fs::read(path).map_err(|e| Bad {
         key: "file",
         message: format!("cannot read the SVG file {name}: {e}"),
@@ -24,7 +19,7 @@ pub(super) fn read(
             "an SVG drawing holding the piece's outline, its path relative to the pattern's folder"
                 .into(),
     })?;
-    let tree = usvg::Tree::from_data(
+    usvg::Tree::from_data(
         &data,
         &usvg::Options::default(),
         &usvg::Resolvers::default(),
@@ -34,7 +29,18 @@ pub(super) fn read(
         message: format!("cannot read the SVG file {name}: {e}"),
         help: "an SVG drawing (as Inkscape or Illustrator save it) holding the piece's outline"
             .into(),
-    })?;
+    })
+}
+
+/// The loops of the drawing `tree` (`name` in messages), or of its
+/// element `id`.
+pub(super) fn read(
+    tree: &usvg::Tree,
+    name: &str,
+    id: Option<&str>,
+    scale: Option<f64>,
+    tol: f64,
+) -> Result<Found, Bad> {
     let k = scale.unwrap_or(PX_MM);
     let height = tree.size().height() as f64;
     let to_mm = |q: DVec2| DVec2::new(q.x * k, (height - q.y) * k);

@@ -168,15 +168,36 @@ fn fabric(p: &Pattern) -> Vec<Field> {
             ),
         ]),
         crate::pattern::rule::RegionShape::Dxf | crate::pattern::rule::RegionShape::Svg => {
-            v.push(text(
-                "fabric.piece",
-                "a garment piece by name: ←/→ go through the file's (tessera info FILE lists them)",
-            ))
+            match &p.tiling.fabric.pieces {
+                // each of several pieces, stepped through on its own
+                Some(all) => v.extend(PIECES_AT.iter().take(all.len()).map(|path| {
+                    text(
+                        path,
+                        "one of the pieces printed side by side: ←/→ go through the file's",
+                    )
+                })),
+                None => v.push(text(
+                    "fabric.piece",
+                    "a garment piece by name: ←/→ go through the file's (tessera info FILE lists them)",
+                )),
+            }
         }
         crate::pattern::rule::RegionShape::Polygon => {}
     }
     v
 }
+
+/// The editor's fields of a fabric's `pieces`, the first few of them.
+pub const PIECES_AT: [&str; 8] = [
+    "fabric.pieces.0",
+    "fabric.pieces.1",
+    "fabric.pieces.2",
+    "fabric.pieces.3",
+    "fabric.pieces.4",
+    "fabric.pieces.5",
+    "fabric.pieces.6",
+    "fabric.pieces.7",
+];
 
 /// The relief: its kind and that kind's keys, and the base plate.
 pub fn relief(p: &Pattern) -> Vec<Field> {

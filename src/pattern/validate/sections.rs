@@ -9,6 +9,12 @@ use crate::pattern::rule::{Region, RegionShape};
 use crate::pattern::sections::{MapperKind, Tiling, VaryParam};
 use crate::pattern::spec::{MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM};
 
+/// The most pieces one fabric lays out.
+const MAX_PIECES: usize = 64;
+
+/// The most mm between two pieces laid side by side.
+const MAX_SPACING: f64 = 1000.0;
+
 impl Checker<'_> {
     pub(super) fn region(&mut self, base: &[Key], r: &Region) {
         let name = r.shape.name();
@@ -93,7 +99,7 @@ impl Checker<'_> {
         self.not_for(
             base,
             "outline",
-            sew && !(r.shape == RegionShape::Dxf && r.piece_name.is_some()),
+            sew && !(r.shape == RegionShape::Dxf && r.names_pieces()),
             name,
             "shape = \"dxf\" with a `piece` named (its sew line is on a layer of the piece's own)",
         );
@@ -101,7 +107,7 @@ impl Checker<'_> {
             base,
             "align",
             r.align == Some(crate::pattern::rule::PieceAlign::Grain)
-                && !(r.shape == RegionShape::Dxf && r.piece_name.is_some()),
+                && !(r.shape == RegionShape::Dxf && r.names_pieces()),
             name,
             "shape = \"dxf\" with a `piece` named (its grain line is on the piece's layer 7)",
         );
@@ -112,7 +118,70 @@ impl Checker<'_> {
                 "outline = \"sew\" takes the drawn sew line; seam_allowance = <mm> insets the cut line",
             );
         }
-        if r.piece_name.is_some() && r.id.is_some() {
+        self.not_for(
+            base,
+            "pieces",
+            r.pieces.is_some() && !piece,
+            name,
+            "shape = \"dxf\" or \"svg\"",
+        );
+        self.not_for(
+            base,
+            "spacing",
+            r.spacing.is_some() && r.pieces.is_none(),
+            name,
+            "`pieces = [\"…\", \"…\"]`, which it lays apart",
+        );
+        if let Some(d) = r.spacing
+            && self.finite(p(base, "spacing"), d)
+            && !(0.0..=MAX_SPACING).contains(&d)
+        {
+            self.err(
+                p(base, "spacing"),
+                format!("spacing = {} mm is out of range", num(d)),
+                format!(
+                    "0 ≤ spacing ≤ {} mm between neighbouring pieces",
+                    num(MAX_SPACING)
+                ),
+            );
+        }
+        if let Some(all) = &r.pieces {
+            if r.piece_name.is_some() {
+                self.err(
+                    p(base, "pieces"),
+                    "`piece` names one piece and `pieces` several: give one of them",
+                    "pieces = [\"…\", \"…\"] to print several side by side, piece = \"…\" for one",
+                );
+            }
+            if all.is_empty() || all.len() > MAX_PIECES {
+                self.err(
+                    p(base, "pieces"),
+                    format!("`pieces` names {} pieces", all.len()),
+                    format!("from 1 to {MAX_PIECES} piece names"),
+                );
+            }
+            for (i, n) in all.iter().enumerate() {
+                let at = || {
+                    let mut k = p(base, "pieces");
+                    k.push(Key::Index(i));
+                    k
+                };
+                if n.trim().is_empty() {
+                    self.err(
+                        at(),
+                        "a piece's name is empty",
+                        "a DXF block's name, its \"Piece Name:\" text, or an SVG id",
+                    );
+                } else if all[..i].contains(n) {
+                    self.err(
+                        at(),
+                        format!("the piece {n:?} is named twice"),
+                        "name each piece once (its tiles are named after it in the G-code)",
+                    );
+                }
+            }
+        }
+        if r.names_pieces() && r.id.is_some() {
             self.err(
                 p(base, "piece"),
                 "an SVG piece is named by `piece` or by `id`, not both",

@@ -28,7 +28,7 @@ mod travel;
 
 use glam::DVec2;
 
-pub use objects::{Object, objects};
+pub use objects::{Labelled, Object, objects};
 use order::{Ordered, group, order_grouped};
 use pauses::place_pauses;
 pub use travel::Travel;
@@ -241,7 +241,7 @@ pub fn plan(
 /// [`Planning`], a batch at a time, and kept.
 pub fn plan_labelled(
     mesh: &Mesh,
-    tiles: &[&[Polygon]],
+    tiles: &[Labelled],
     s: &Settings,
     m: &Material,
     p: &Printer,
@@ -299,7 +299,7 @@ impl Head {
 /// paths come from the [`Planning`], a batch at a time.
 pub fn start<'a>(
     mesh: &Mesh,
-    tiles: &[&[Polygon]],
+    tiles: &[Labelled],
     s: &'a Settings,
     m: &'a Material,
     p: &'a Printer,

@@ -8,10 +8,16 @@ use super::super::toolpath::Path;
 use crate::geom::grid::Cells;
 use crate::geom::poly::Polygon;
 
+/// A tile to label: the group it is named in (its garment piece's
+/// name, cleaned, where a print holds several; else empty) and its
+/// polygons.
+pub type Labelled<'a> = (&'a str, &'a [Polygon]);
+
 /// A labelled object: a tile, its paths marked in every layer.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
-    /// `tile_1`, `tile_2` … in the layout's order.
+    /// `tile_1`, `tile_2` … in the layout's order; in a group,
+    /// `skirt_front_tile_1` …, counted within it.
     pub name: String,
     /// The centre of its outline, in model coordinates, mm.
     pub centre: DVec2,
@@ -25,22 +31,28 @@ pub struct Object {
 pub(super) const LABEL_SLACK: f64 = 0.5;
 
 /// The objects of `tiles` (each a tile's polygons, model coordinates).
-pub fn objects(tiles: &[&[Polygon]]) -> Vec<Object> {
+pub fn objects(tiles: &[Labelled]) -> Vec<Object> {
+    let mut counts: std::collections::HashMap<&str, usize> = Default::default();
     tiles
         .iter()
-        .filter_map(|t| {
+        .filter_map(|(group, t)| {
             let pts: Vec<DVec2> = t
                 .iter()
                 .flat_map(|p| p.outer.iter().map(|q| q.to_mm()))
                 .collect();
             let hull = crate::geom::outline::convex_hull(pts);
-            (hull.len() >= 3).then(|| covering(&hull))
+            (hull.len() >= 3).then(|| (*group, covering(&hull)))
         })
-        .enumerate()
-        .map(|(i, outline)| {
+        .map(|(group, outline)| {
             let b = crate::geom::poly::BBox::from_points(outline.iter());
+            let n = counts.entry(group).or_insert(0);
+            *n += 1;
             Object {
-                name: format!("tile_{}", i + 1),
+                name: if group.is_empty() {
+                    format!("tile_{n}")
+                } else {
+                    format!("{group}_tile_{n}")
+                },
                 centre: b.center(),
                 outline,
             }
@@ -199,14 +211,17 @@ mod tests {
     /// A path goes with the part it starts in.
     #[test]
     fn a_part_in_a_tile_s_bounds_but_off_its_outline_is_no_tile_s() {
-        let tri = objects(&[&[Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(0.0, 0.0),
-                DVec2::new(10.0, 0.0),
-                DVec2::new(0.0, 10.0),
-            ]),
-            holes: Vec::new(),
-        }]]);
+        let tri = objects(&[(
+            "",
+            &[Polygon {
+                outer: ring_from_mm(&[
+                    DVec2::new(0.0, 0.0),
+                    DVec2::new(10.0, 0.0),
+                    DVec2::new(0.0, 10.0),
+                ]),
+                holes: Vec::new(),
+            }],
+        )]);
         assert_eq!(tri.len(), 1);
         // the 16-sided outline stands off the triangle by little: its
         // hypotenuse side is the triangle's own (a side every 22.5°)
