@@ -38,7 +38,9 @@
 //!    ├─ check/              printability: one file per check → Report of Violations;
 //!    │                      check/fix: the smallest parameter changes that pass
 //!    ├─ measure/            stats (tiles, area, coverage), metrics (Sa, Sq, Sdr, …),
-//!    │                      compare (mesh against mesh: tessera's and OpenSCAD's)
+//!    │                      flex (how much the print stiffens the fabric, by
+//!    │                      direction), compare (mesh against mesh: tessera's
+//!    │                      and OpenSCAD's)
 //!    ├─ export/             svg · scad (rebuilds the relief from the traces) ·
 //!    │                      openscad (runs it) · threemf (3MF with PrusaSlicer's pauses)
 //!    ├─ render/             preview (braille, ASCII) · thumbnail (PNG)

@@ -27,6 +27,7 @@ fn run(command: Option<Cmd>) -> Result<Outcome, Error> {
         Some(Cmd::Preview(a)) => cli::show::preview(a),
         Some(Cmd::Info(a)) => cli::show::info(a),
         Some(Cmd::Profiles(a)) => cli::show::profiles(a),
+        Some(Cmd::Fabric(a)) => cli::write::fabric(a),
         Some(Cmd::Check(a)) => cli::check::check(a),
         Some(Cmd::Crosscheck(a)) => cli::check::crosscheck(a),
         Some(Cmd::Export(a)) => cli::write::export(a),

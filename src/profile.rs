@@ -57,6 +57,26 @@ pub struct Material {
     /// support, degrees (`tessera check` holds walls to it).
     #[serde(default = "default_overhang")]
     pub max_overhang: f64,
+    /// Young's modulus of the printed plastic, MPa: how much the print
+    /// stiffens the fabric ([`crate::measure::flex`]); without it the
+    /// estimate is left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modulus: Option<f64>,
+}
+
+/// A fabric the print goes onto: how thick it is and how it bends.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fabric {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// mm.
+    pub thickness: f64,
+    /// g/m².
+    pub weight: f64,
+    /// Bending rigidity per unit width, µN·m.
+    pub rigidity: f64,
 }
 
 fn default_overhang() -> f64 {
@@ -410,6 +430,8 @@ const EMBEDDED_MATERIALS: &[(&str, &str)] = &[
     ("abs.toml", include_str!("../profiles/materials/abs.toml")),
     ("tpu.toml", include_str!("../profiles/materials/tpu.toml")),
 ];
+const EMBEDDED_FABRICS: &[(&str, &str)] =
+    &[("denim.toml", include_str!("../profiles/fabrics/denim.toml"))];
 const EMBEDDED_PRINTERS: &[(&str, &str)] = &[
     (
         "generic-marlin.toml",
@@ -439,11 +461,12 @@ pub struct Found<T> {
     pub origin: String,
 }
 
-/// Every known profile of both kinds.
+/// Every known profile of each kind.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Profiles {
     pub materials: Vec<Found<Material>>,
     pub printers: Vec<Found<Printer>>,
+    pub fabrics: Vec<Found<Fabric>>,
 }
 
 /// The folders searched for profiles, in order.
@@ -495,6 +518,14 @@ pub const MATERIAL_RANGES: &[(&str, f64, f64)] = &[
     ("fabric_layer_speed", 0.1, 1000.0),
     ("fabric_layer_flow", 0.1, 3.0),
     ("max_overhang", 0.0, 90.0),
+    ("modulus", 0.1, 1e6),
+];
+
+/// The range of every number a fabric may hold.
+pub const FABRIC_RANGES: &[(&str, f64, f64)] = &[
+    ("thickness", 0.0, 20.0),
+    ("weight", 1.0, 5000.0),
+    ("rigidity", 0.01, 1e6),
 ];
 
 /// The range of every number a printer may hold (each of a pair).
@@ -605,6 +636,39 @@ fn material(file: &str, text: &str) -> Result<Material> {
     Ok(m)
 }
 
+/// A fabric read from `file`, its numbers in range.
+fn fabric(file: &str, text: &str) -> Result<Fabric> {
+    let f: Fabric = parse_toml(file, text)?;
+    in_range(file, text, &f, FABRIC_RANGES)?;
+    Ok(f)
+}
+
+/// The profiles of one kind, in `kind/` (`materials`, …): the embedded
+/// ones, then each folder's, a later one replacing an earlier of its
+/// name.
+fn load_kind<T>(
+    kind: &str,
+    embedded: &[(&str, &str)],
+    dirs: &[PathBuf],
+    parse: fn(&str, &str) -> Result<T>,
+    name: fn(&T) -> &str,
+) -> Result<Vec<Found<T>>> {
+    let mut list = Vec::new();
+    for (f, text) in embedded {
+        let profile = parse(&format!("<embedded>/{kind}/{f}"), text)?;
+        let origin = "embedded".into();
+        add(&mut list, Found { profile, origin }, name);
+    }
+    for d in dirs {
+        for f in files(&d.join(kind)) {
+            let profile = parse(&f.display().to_string(), &read(&f)?)?;
+            let origin = f.display().to_string();
+            add(&mut list, Found { profile, origin }, name);
+        }
+    }
+    Ok(list)
+}
+
 /// A printer read from `file`, its numbers in range and its park
 /// position on its bed.
 fn printer(file: &str, text: &str) -> Result<Printer> {
@@ -628,54 +692,11 @@ fn printer(file: &str, text: &str) -> Result<Printer> {
 impl Profiles {
     /// The embedded profiles, then those in `dirs`.
     pub fn load(dirs: &[PathBuf]) -> Result<Profiles> {
-        let mut p = Profiles::default();
-        for (f, text) in EMBEDDED_MATERIALS {
-            let m = material(&format!("<embedded>/materials/{f}"), text)?;
-            add(
-                &mut p.materials,
-                Found {
-                    profile: m,
-                    origin: "embedded".into(),
-                },
-                |m| &m.name,
-            );
-        }
-        for (f, text) in EMBEDDED_PRINTERS {
-            let m = printer(&format!("<embedded>/printers/{f}"), text)?;
-            add(
-                &mut p.printers,
-                Found {
-                    profile: m,
-                    origin: "embedded".into(),
-                },
-                |m| &m.name,
-            );
-        }
-        for d in dirs {
-            for f in files(&d.join("materials")) {
-                let m = material(&f.display().to_string(), &read(&f)?)?;
-                add(
-                    &mut p.materials,
-                    Found {
-                        profile: m,
-                        origin: f.display().to_string(),
-                    },
-                    |m| &m.name,
-                );
-            }
-            for f in files(&d.join("printers")) {
-                let m = printer(&f.display().to_string(), &read(&f)?)?;
-                add(
-                    &mut p.printers,
-                    Found {
-                        profile: m,
-                        origin: f.display().to_string(),
-                    },
-                    |m| &m.name,
-                );
-            }
-        }
-        Ok(p)
+        Ok(Profiles {
+            materials: load_kind("materials", EMBEDDED_MATERIALS, dirs, material, |m| &m.name)?,
+            printers: load_kind("printers", EMBEDDED_PRINTERS, dirs, printer, |p| &p.name)?,
+            fabrics: load_kind("fabrics", EMBEDDED_FABRICS, dirs, fabric, |f| &f.name)?,
+        })
     }
 
     /// The embedded profiles and those in the usual folders.
@@ -697,34 +718,31 @@ impl Profiles {
     }
 
     pub fn material(&self, name: &str, from: &str) -> Result<&Material> {
-        self.materials
-            .iter()
-            .find(|m| m.profile.name == name)
-            .map(|m| &m.profile)
-            .ok_or_else(|| {
-                unknown(
-                    "material",
-                    name,
-                    from,
-                    self.materials.iter().map(|m| m.profile.name.as_str()),
-                )
-            })
+        named("material", &self.materials, name, from, |m| &m.name)
+    }
+
+    pub fn fabric(&self, name: &str, from: &str) -> Result<&Fabric> {
+        named("fabric", &self.fabrics, name, from, |f| &f.name)
     }
 
     pub fn printer(&self, name: &str, from: &str) -> Result<&Printer> {
-        self.printers
-            .iter()
-            .find(|m| m.profile.name == name)
-            .map(|m| &m.profile)
-            .ok_or_else(|| {
-                unknown(
-                    "printer",
-                    name,
-                    from,
-                    self.printers.iter().map(|m| m.profile.name.as_str()),
-                )
-            })
+        named("printer", &self.printers, name, from, |p| &p.name)
     }
+}
+
+/// The profile of `kind` called `name` in `list`, or an error (from
+/// `from`) that lists the names there are.
+fn named<'a, T>(
+    kind: &str,
+    list: &'a [Found<T>],
+    name: &str,
+    from: &str,
+    name_of: fn(&T) -> &str,
+) -> Result<&'a T> {
+    list.iter()
+        .map(|f| &f.profile)
+        .find(|p| name_of(p) == name)
+        .ok_or_else(|| unknown(kind, name, from, list.iter().map(|f| name_of(&f.profile))))
 }
 
 impl Profiles {

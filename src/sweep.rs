@@ -492,6 +492,13 @@ pub const COLUMNS: &[&str] = &[
     "sa_mm",
     "sq_mm",
     "sdr_percent",
+    "stiffening_0",
+    "stiffening_45",
+    "stiffening_90",
+    "stiffening_135",
+    "softest_deg",
+    "lockup_x_mm",
+    "lockup_y_mm",
     "violations",
     "thickness",
     "gap",
@@ -500,6 +507,7 @@ pub const COLUMNS: &[&str] = &[
     "island",
     "height",
     "overhang",
+    "flex",
     "printable",
     "error",
 ];
@@ -532,6 +540,15 @@ pub fn csv(settings: &[Setting], rows: &[Row]) -> String {
                 cells.push(f(m.sa));
                 cells.push(f(m.sq));
                 cells.push(f(m.sdr));
+                // the bending estimate, where the pattern names its fabric
+                match &m.flex {
+                    Some(x) => {
+                        cells.extend(x.ratios.map(f));
+                        cells.push(format!("{}", x.softest[0]));
+                        cells.extend(x.lockup_radius.map(|r| r.map(f).unwrap_or_default()));
+                    }
+                    None => cells.extend(std::iter::repeat_n(String::new(), 7)),
+                }
                 cells.push(rep.violations.len().to_string());
                 for k in Kind::ALL {
                     cells.push(rep.count(k).to_string());

@@ -70,6 +70,7 @@ mod tests {
             material: "pla".into(),
             max_overhang: 45.0,
             layer_height: 0.2,
+            max_stiffness: None,
         }
     }
 

@@ -76,6 +76,28 @@ fn candidates(p: &Pattern, r: &Report) -> Vec<Candidate> {
             Box::new(move |q: &mut Pattern| q.relief.height = h),
         ));
     }
+    if has(Kind::Flex) && p.relief.height > h {
+        // the stiffening grows with the height cubed where the print is
+        // solid: the height that meets the limit, to a tenth of a mm,
+        // found by halving between two layers and today's
+        let max = r.limits.max_stiffness.unwrap_or(f64::INFINITY);
+        if let Some(lower) = flex_height(p, h, max) {
+            out.push((
+                "relief.height",
+                Box::new(move |q: &mut Pattern| q.relief.height = lower),
+            ));
+        }
+    }
+    if has(Kind::Flex) {
+        // or wider hinges: the gap doubled
+        let g = (p.tiling.gap * 2.0).max(1.0);
+        if g <= crate::pattern::spec::MAX_GAP {
+            out.push((
+                "tiling.gap",
+                Box::new(move |q: &mut Pattern| q.tiling.gap = g),
+            ));
+        }
+    }
     if has(Kind::Overhang) && p.relief.kind == ReliefKind::Loft {
         // the steepest tile's taper: the smallest scale any fix names
         let s = r
@@ -93,6 +115,36 @@ fn candidates(p: &Pattern, r: &Report) -> Vec<Candidate> {
         }
     }
     out
+}
+
+/// The highest relief, from `lo` mm up to the pattern's own, a tenth of
+/// a mm at a time, whose stiffest direction stays within `max` times bare
+/// fabric; None when even `lo` does not.
+fn flex_height(p: &Pattern, lo: f64, max: f64) -> Option<f64> {
+    let stiff = |h: f64| {
+        let mut q = p.clone();
+        q.relief.height = h;
+        let b = build_pattern(&q).ok()?;
+        let m = crate::relief::build(&b.layout, &q.relief).ok()?;
+        crate::measure::metrics::flex_of_design(&q, &b, &m)
+            .ok()
+            .map(|f| f.stiffest[1])
+    };
+    let (mut ok, mut bad) = ((lo * 10.0).ceil() / 10.0, p.relief.height);
+    if stiff(ok)? > max {
+        return None;
+    }
+    while bad - ok > 0.1 + 1e-9 {
+        let mid = ((ok + bad) * 5.0).round() / 10.0;
+        if mid <= ok || mid >= bad {
+            break;
+        }
+        match stiff(mid) {
+            Some(s) if s <= max => ok = mid,
+            _ => bad = mid,
+        }
+    }
+    Some(ok)
 }
 
 /// The value a change left at `key`, as the file would say it.

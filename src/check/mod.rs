@@ -21,13 +21,15 @@
 //! - **height**: a relief lower than two layers.
 //! - **overhang**: a loft that widens upwards (top_scale > 1) leans out by
 //!   more than the material allows.
+//! - **flex** (with `[print] max_stiffness`): the print stiffens the fabric
+//!   more than that, times bare fabric, in its stiffest direction.
 //!
 //! The report is a plain value: the CLI prints it, `preview --violations`
 //! marks it, and the editor can draw it the same way.
 
 //!
 //! One file per check: [`thickness`], [`gap`], [`radius`], [`island`],
-//! [`height`], [`overhang`] and [`bed`]; [`tiles`] runs the checks that
+//! [`height`], [`overhang`], [`flex`] and [`bed`]; [`tiles`] runs the checks that
 //! look at one tile's geometry once per distinct tile.
 
 use glam::DVec2;
@@ -41,6 +43,7 @@ use crate::pattern::{PaintMode, Pattern};
 
 pub mod bed;
 pub mod fix;
+pub mod flex;
 pub mod gap;
 pub mod height;
 pub mod island;
@@ -68,10 +71,12 @@ pub enum Kind {
     Island,
     Height,
     Overhang,
+    /// The print stiffens the fabric past `max_stiffness`.
+    Flex,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 7] = [
+    pub const ALL: [Kind; 8] = [
         Kind::Thickness,
         Kind::Gap,
         Kind::Radius,
@@ -79,6 +84,7 @@ impl Kind {
         Kind::Island,
         Kind::Height,
         Kind::Overhang,
+        Kind::Flex,
     ];
 
     pub fn name(self) -> &'static str {
@@ -90,6 +96,7 @@ impl Kind {
             Kind::Island => "island",
             Kind::Height => "height",
             Kind::Overhang => "overhang",
+            Kind::Flex => "flex",
         }
     }
 }
@@ -144,6 +151,10 @@ pub struct Limits {
     pub material: String,
     pub max_overhang: f64,
     pub layer_height: f64,
+    /// The most the print may stiffen the fabric, times bare fabric
+    /// (`[print] max_stiffness`); none checks nothing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_stiffness: Option<f64>,
 }
 
 impl Limits {
@@ -177,10 +188,25 @@ impl Limits {
             .material
             .as_deref()
             .unwrap_or(crate::profile::DEFAULT_MATERIAL);
-        let max_overhang = profiles
+        let m = profiles
             .material(material, "")
-            .map(|m| m.max_overhang)
             .map_err(|e| unknown(key("material"), e))?;
+        let max_overhang = m.max_overhang;
+        // the stiffening is estimated against a fabric, with a modulus
+        if pr.max_stiffness.is_some() {
+            if let Some(f) = pr.fabric.as_deref() {
+                profiles
+                    .fabric(f, "")
+                    .map_err(|e| unknown(key("fabric"), e))?;
+            }
+            if m.modulus.is_none() {
+                return Err(Problem::new(
+                    key("max_stiffness"),
+                    format!("the material {material} has no modulus, so the stiffening cannot be estimated"),
+                )
+                .help("give its profile `modulus = <MPa>` (PLA about 3500), or leave max_stiffness out"));
+            }
+        }
         Ok(Limits {
             min_thickness: pr.min_thickness,
             min_gap: pr.min_gap,
@@ -191,6 +217,7 @@ impl Limits {
             material: material.into(),
             max_overhang,
             layer_height: DEFAULT_LAYER,
+            max_stiffness: pr.max_stiffness,
         })
     }
 }
@@ -249,6 +276,9 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
     whole.extend(height::check(p, b, limits.layer_height));
     whole.extend(overhang::check(p, b, limits.max_overhang));
     whole.extend(bed::check(p, &region, mesh, limits));
+    if let Some(max) = limits.max_stiffness {
+        whole.extend(flex::check(p, b, mesh, max));
+    }
     for mut x in whole {
         x.tile = tiles::tile_at(b, DVec2::from(x.at));
         v.push(x);

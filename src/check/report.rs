@@ -31,7 +31,7 @@ impl Report {
         use std::fmt::Write as _;
         let l = &self.limits;
         let mut s = format!(
-            "limits: thickness ≥ {} mm, gap ≥ {} mm, radius ≥ {} mm, island ≥ {} mm², bed {}×{} mm ({}), overhang ≤ {}° ({}), layer {} mm\n",
+            "limits: thickness ≥ {} mm, gap ≥ {} mm, radius ≥ {} mm, island ≥ {} mm², bed {}×{} mm ({}), overhang ≤ {}° ({}), layer {} mm{}\n",
             l.min_thickness,
             l.min_gap,
             l.min_radius,
@@ -41,7 +41,9 @@ impl Report {
             l.printer,
             l.max_overhang,
             l.material,
-            l.layer_height
+            l.layer_height,
+            l.max_stiffness
+                .map_or(String::new(), |s| format!(", stiffening ≤ ×{s}"))
         );
         if self.is_clean() {
             s.push_str("printable: no violations\n");

@@ -22,9 +22,10 @@ pub fn check(a: CheckArgs) -> Result<Outcome, Error> {
         json,
         all,
         layer_height,
+        max_stiffness,
         ..
     } = a;
-    let l = loaded(pattern.as_deref())?;
+    let l = stiffness_from(loaded(pattern.as_deref())?, max_stiffness)?;
     let b = build(&l)?;
     let r = report(&l, &b, layer_height)?;
     let out = if json {
@@ -42,6 +43,31 @@ pub fn check(a: CheckArgs) -> Result<Outcome, Error> {
     Ok(Outcome { out, code })
 }
 
+/// The pattern with `--max-stiffness` in place of its own
+/// `print.max_stiffness`, checked as the file's would be.
+fn stiffness_from(
+    mut l: crate::pattern::load::Loaded,
+    max: Option<f64>,
+) -> Result<crate::pattern::load::Loaded, Error> {
+    let Some(s) = max else { return Ok(l) };
+    if !(s.is_finite() && (1.0..=1e6).contains(&s)) {
+        return Err(Error::usage(
+            "--max-stiffness",
+            format!("--max-stiffness {s} is out of range"),
+            "1 to 1000000 (times bare fabric; 1 is the fabric itself)",
+        ));
+    }
+    if l.pattern.print.fabric.is_none() {
+        return Err(Error::usage(
+            "--max-stiffness",
+            "--max-stiffness needs the fabric it is measured against",
+            "name it in the pattern: [print] fabric = \"denim\" (tessera profiles lists the fabrics)",
+        ));
+    }
+    l.pattern.print.max_stiffness = Some(s);
+    Ok(l)
+}
+
 /// `tessera check --fix [-o FILE]`: the changes, the table, and the
 /// mended pattern written (its comments kept where the file allows).
 /// Exit code 0 when the mended design passes, 1 when some limit is still
@@ -50,7 +76,7 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
     if let Some(o) = &a.output {
         guard(o, &inputs(&a.pattern), Kind::Pattern, a.force)?;
     }
-    let l = loaded(a.pattern.as_deref())?;
+    let l = stiffness_from(loaded(a.pattern.as_deref())?, a.max_stiffness)?;
     let b = build(&l)?;
     let limits = limits(&l, a.layer_height)?;
     // a relief that does not build is bad input here as in `check`

@@ -53,8 +53,15 @@ pub enum Cmd {
     /// pattern sliced with the same options as `slice`.
     #[command(allow_negative_numbers = true)]
     Layers(LayersArgs),
-    /// List the material and printer profiles and where each comes from.
+    /// List the material, printer and fabric profiles and where each
+    /// comes from.
     Profiles(ProfilesArgs),
+    /// A fabric's bending rigidity from the cantilever test (Peirce, ASTM
+    /// D1388): slide a 25 mm strip over a table's edge until its tip bends
+    /// down to 41.5°, then give the overhang and the fabric's weight; -o
+    /// writes a fabric profile.
+    #[command(allow_negative_numbers = true)]
+    Fabric(FabricArgs),
     /// List the printer hosts of hosts.toml and ask each whether it is
     /// there and its printer ready. Exit code 3 when one cannot be reached.
     Hosts(HostsArgs),
@@ -112,6 +119,10 @@ pub struct CheckArgs {
     /// Layer height in mm for the height check (default 0.2).
     #[arg(long)]
     pub layer_height: Option<f64>,
+    /// The most the print may stiffen the fabric in any direction, times
+    /// bare fabric (default: print.max_stiffness); needs print.fabric.
+    #[arg(long)]
+    pub max_stiffness: Option<f64>,
     /// Propose the smallest parameter changes that make the design pass
     /// (rounding, stroke width, gap, relief height, taper), each
     /// re-checked, as a before/after table.
@@ -261,6 +272,29 @@ pub struct LayersArgs {
     pub raster: RasterOpts,
     #[command(flatten)]
     pub opts: SliceOpts,
+}
+
+#[derive(clap::Args)]
+pub struct FabricArgs {
+    /// The strip's overhang when its tip reaches 41.5° below the table,
+    /// mm.
+    #[arg(long)]
+    pub overhang: f64,
+    /// The fabric's weight, g/m².
+    #[arg(long)]
+    pub weight: f64,
+    /// Its thickness, mm, for the profile (`-o`).
+    #[arg(long, default_value_t = 0.5)]
+    pub thickness: f64,
+    /// The profile's name (default: the output file's stem).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Write a fabric profile (for `profiles/fabrics/`) here.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Overwrite an existing profile.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(clap::Args)]

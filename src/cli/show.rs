@@ -188,6 +188,7 @@ pub fn profiles(a: ProfilesArgs) -> Result<Outcome, Error> {
             "search": crate::profile::search_dirs().iter().map(|d| d.display().to_string()).collect::<Vec<_>>(),
             "materials": p.materials.iter().map(|m| serde_json::json!({"name": m.profile.name, "origin": m.origin, "profile": m.profile})).collect::<Vec<_>>(),
             "printers": p.printers.iter().map(|m| serde_json::json!({"name": m.profile.name, "origin": m.origin, "profile": m.profile})).collect::<Vec<_>>(),
+            "fabrics": p.fabrics.iter().map(|m| serde_json::json!({"name": m.profile.name, "origin": m.origin, "profile": m.profile})).collect::<Vec<_>>(),
         })
         .json()?;
     } else {
@@ -216,6 +217,14 @@ pub fn profiles(a: ProfilesArgs) -> Result<Outcome, Error> {
                 x.flavour,
                 x.pause_command(),
                 m.origin
+            ));
+        }
+        out.push_str("fabrics\n");
+        for m in &p.fabrics {
+            let x = &m.profile;
+            out.push_str(&format!(
+                "  {:<10} {} mm, {} g/m², bends at {} µN·m   [{}]\n",
+                x.name, x.thickness, x.weight, x.rigidity, m.origin
             ));
         }
         out.push_str(&format!(

@@ -130,6 +130,78 @@ pub fn fmt(a: FmtArgs) -> Result<Outcome, Error> {
 }
 
 /// `tessera new`: the embedded default as a new file.
+/// `tessera fabric`: the cantilever test's rigidity, and a profile.
+pub fn fabric(a: super::flags::FabricArgs) -> Result<Outcome, Error> {
+    let in_range = |flag: &str, v: f64, lo: f64, hi: f64, help: &str| {
+        if v.is_finite() && v > lo && v <= hi {
+            Ok(())
+        } else {
+            Err(Error::usage(
+                format!("--{flag}"),
+                format!("--{flag} {v} is out of range"),
+                help,
+            ))
+        }
+    };
+    in_range(
+        "overhang",
+        a.overhang,
+        0.0,
+        1000.0,
+        "the overhang in mm, more than 0 and at most 1000 (a 25 mm strip of cloth overhangs 20 to 150)",
+    )?;
+    in_range(
+        "weight",
+        a.weight,
+        0.0,
+        5000.0,
+        "the weight in g/m², more than 0 and at most 5000 (shirting 100, denim 400)",
+    )?;
+    in_range(
+        "thickness",
+        a.thickness,
+        0.0,
+        20.0,
+        "the thickness in mm, more than 0 and at most 20",
+    )?;
+    let g = crate::measure::flex::cantilever(a.overhang, a.weight);
+    let c = a.overhang / 20.0;
+    let mut out = format!(
+        "bending length {c:.2} cm (half the overhang); rigidity G = 9.81e-3 × {} g/m² × ({c:.2} cm)³ = {g:.2} µN·m\n",
+        a.weight
+    );
+    if let Some(file) = &a.output {
+        if file.exists() && !a.force {
+            return Err(Error::usage(
+                file.display().to_string(),
+                "the file exists already",
+                "pick another name, or pass --force to overwrite it",
+            ));
+        }
+        let name = a.name.clone().unwrap_or_else(|| {
+            file.file_stem()
+                .map_or("fabric".into(), |s| s.to_string_lossy().to_string())
+        });
+        let text = format!(
+            "# Measured by the cantilever test (ASTM D1388, option A): a 25 mm strip\n\
+             # overhung {} mm when its tip reached 41.5°; {} g/m².\n\
+             name = {}\nthickness = {}\nweight = {}\nrigidity = {}\n",
+            a.overhang,
+            a.weight,
+            toml::Value::String(name),
+            a.thickness,
+            a.weight,
+            (g * 100.0).round() / 100.0
+        );
+        write_atomic(file, text.as_bytes())?;
+        out.push_str(&format!(
+            "wrote {}: put it in profiles/fabrics/ and name it in [print] fabric\n",
+            file.display()
+        ));
+    }
+    Ok(Outcome::text(out))
+}
+
 pub fn new(a: NewArgs) -> Result<Outcome, Error> {
     let NewArgs { file, force } = a;
     if file.exists() && !force {

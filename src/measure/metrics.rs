@@ -17,13 +17,15 @@
 //!   forward differences. Steps are walls, so Sdr depends on the spacing,
 //!   which is reported with it.
 
-use glam::DVec2;
 use serde::Serialize;
 
 use crate::design::Built;
 use crate::mesh::Mesh;
 use crate::pattern::Pattern;
 use crate::pattern::sections::BaseMode;
+
+use super::flex::{Hinges, flex, on_fabric};
+pub use super::height_map::HeightMap;
 
 /// Height-map spacing, mm (coarser for fabrics past 1 million cells).
 pub const SPACING: f64 = 0.25;
@@ -49,6 +51,13 @@ pub struct Metrics {
     pub sdr: f64,
     /// Height-map spacing used, mm.
     pub spacing: f64,
+    /// How much the print stiffens the fabric, where the pattern names
+    /// its fabric (`[print] fabric`) and the material has a modulus.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flex: Option<super::flex::Flex>,
+    /// Why there is no `flex`.
+    #[serde(skip)]
+    pub flex_missing: Option<String>,
 }
 
 impl std::fmt::Display for Metrics {
@@ -75,90 +84,26 @@ impl std::fmt::Display for Metrics {
             f,
             "Sa {:.4} mm, Sq {:.4} mm, Sdr {:.2} % (height map every {} mm)",
             self.sa, self.sq, self.sdr, self.spacing
-        )
-    }
-}
-
-/// The top surface of a mesh over a rectangle: the highest z at each cell
-/// centre, 0 where no face lies above it. Row-major, `nx` × `ny`.
-pub struct HeightMap {
-    pub origin: DVec2,
-    pub spacing: f64,
-    pub nx: usize,
-    pub ny: usize,
-    pub z: Vec<f64>,
-}
-
-impl HeightMap {
-    pub fn of(m: &Mesh, min: DVec2, max: DVec2, spacing: f64) -> HeightMap {
-        let size = (max - min).max(DVec2::splat(spacing));
-        let nx = (size.x / spacing).ceil() as usize;
-        let ny = (size.y / spacing).ceil() as usize;
-        let mut z = vec![0.0f64; nx * ny];
-        for t in &m.triangles {
-            let [a, b, c] = m.triangle(t);
-            let (a2, b2, c2) = (a.truncate(), b.truncate(), c.truncate());
-            let det = (b2 - a2).perp_dot(c2 - a2);
-            if det.abs() < 1e-12 {
-                continue; // a wall, seen edge-on
-            }
-            let lo = a2.min(b2).min(c2);
-            let hi = a2.max(b2).max(c2);
-            let i0 = (((lo.x - min.x) / spacing - 0.5).ceil().max(0.0)) as usize;
-            let j0 = (((lo.y - min.y) / spacing - 0.5).ceil().max(0.0)) as usize;
-            let i1 = (((hi.x - min.x) / spacing - 0.5).floor()).min(nx as f64 - 1.0);
-            let j1 = (((hi.y - min.y) / spacing - 0.5).floor()).min(ny as f64 - 1.0);
-            if i1 < 0.0 || j1 < 0.0 {
-                continue;
-            }
-            for j in j0..=j1 as usize {
-                for i in i0..=i1 as usize {
-                    let p = min + (DVec2::new(i as f64, j as f64) + 0.5) * spacing;
-                    let u = (p - a2).perp_dot(c2 - a2) / det;
-                    let v = (b2 - a2).perp_dot(p - a2) / det;
-                    if u < -1e-12 || v < -1e-12 || u + v > 1.0 + 1e-12 {
-                        continue;
-                    }
-                    let h = a.z + (b.z - a.z) * u + (c.z - a.z) * v;
-                    let cell = &mut z[j * nx + i];
-                    if h > *cell {
-                        *cell = h;
-                    }
+        )?;
+        match (&self.flex, &self.flex_missing) {
+            (Some(x), _) => {
+                write!(f, "\n{x}\nstiffening by direction (log, x to the right):")?;
+                for l in x.polar(12, 6) {
+                    write!(f, "\n  {l}")?;
                 }
+                Ok(())
             }
-        }
-        HeightMap {
-            origin: min,
-            spacing,
-            nx,
-            ny,
-            z,
+            (None, Some(why)) => write!(f, "\nstiffening       - ({why})"),
+            (None, None) => Ok(()),
         }
     }
+}
 
-    /// (Sa, Sq, Sdr %) by ISO 25178.
-    pub fn areal(&self) -> (f64, f64, f64) {
-        let n = self.z.len().max(1) as f64;
-        let mean = self.z.iter().sum::<f64>() / n;
-        let sa = self.z.iter().map(|z| (z - mean).abs()).sum::<f64>() / n;
-        let sq = (self.z.iter().map(|z| (z - mean).powi(2)).sum::<f64>() / n).sqrt();
-        let (mut dev, mut cells) = (0.0, 0usize);
-        for j in 0..self.ny.saturating_sub(1) {
-            for i in 0..self.nx.saturating_sub(1) {
-                let z = self.z[j * self.nx + i];
-                let zx = (self.z[j * self.nx + i + 1] - z) / self.spacing;
-                let zy = (self.z[(j + 1) * self.nx + i] - z) / self.spacing;
-                dev += (1.0 + zx * zx + zy * zy).sqrt() - 1.0;
-                cells += 1;
-            }
-        }
-        let sdr = if cells > 0 {
-            dev / cells as f64 * 100.0
-        } else {
-            0.0
-        };
-        (sa, sq, sdr)
-    }
+/// The height map's spacing over a fabric's bounds: [`SPACING`], or
+/// coarser past a million cells.
+pub fn spacing_for(fabric: crate::geom::poly::BBox) -> f64 {
+    let area = fabric.size().x * fabric.size().y;
+    SPACING.max((area / MAX_CELLS).sqrt())
 }
 
 /// The metrics of a built design and its relief mesh.
@@ -180,10 +125,13 @@ pub fn metrics(p: &Pattern, b: &Built, mesh: &Mesh) -> Metrics {
         mesh.bbox().1.z
     };
     let fabric = b.layout.fabric.bbox();
-    let area = fabric.size().x * fabric.size().y;
-    let spacing = SPACING.max((area / MAX_CELLS).sqrt());
+    let spacing = spacing_for(fabric);
     let hm = HeightMap::of(mesh, fabric.min, fabric.max, spacing);
     let (sa, sq, sdr) = hm.areal();
+    let (flex, flex_missing) = match flex_of_map(p, b, &hm, top) {
+        Ok(x) => (Some(x), None),
+        Err(why) => (None, Some(why)),
+    };
     Metrics {
         coverage: s.coverage,
         period,
@@ -200,5 +148,77 @@ pub fn metrics(p: &Pattern, b: &Built, mesh: &Mesh) -> Metrics {
         sq,
         sdr,
         spacing,
+        flex,
+        flex_missing,
     }
+}
+
+/// The bending estimate of a design over its height map (whose highest
+/// point is `top` mm), with the pattern's fabric and material profiles;
+/// why not, when it names no fabric or its material has no modulus.
+pub fn flex_of_map(
+    p: &crate::pattern::Pattern,
+    b: &crate::design::Built,
+    hm: &HeightMap,
+    top: f64,
+) -> Result<super::flex::Flex, String> {
+    let profiles = crate::profile::Profiles::cached();
+    let Some(name) = p.print.fabric.as_deref() else {
+        return Err(
+            "name the fabric: [print] fabric = \"denim\"; `tessera fabric` measures your own"
+                .into(),
+        );
+    };
+    let fabric = profiles
+        .fabric(name, "[print] fabric")
+        .map_err(|e| e.to_string())?;
+    let m = p
+        .print
+        .material
+        .as_deref()
+        .unwrap_or(crate::profile::DEFAULT_MATERIAL);
+    let material = profiles
+        .material(m, "[print] material")
+        .map_err(|e| e.to_string())?;
+    let Some(modulus) = material.modulus else {
+        return Err(format!(
+            "the material {m} has no modulus (MPa) in its profile"
+        ));
+    };
+    let rect = p.tiling.fabric.shape == crate::pattern::rule::RegionShape::Rect;
+    let on = if rect {
+        Vec::new()
+    } else {
+        let rings: Vec<&[crate::units::IPoint]> = b
+            .layout
+            .fabric_polygons
+            .iter()
+            .flat_map(|q| q.rings().map(|r| r.as_slice()))
+            .collect();
+        on_fabric(hm, &rings)
+    };
+    let hinges = Hinges {
+        pitch: [b.layout.step.0.length(), b.layout.step.1.length()],
+        gap: p.tiling.gap,
+        height: top,
+    };
+    Ok(flex(hm, &on, fabric.rigidity, modulus, hinges))
+}
+
+/// [`flex_of_map`] over the height map of `mesh` (the design's relief), at the
+/// metrics' spacing.
+pub fn flex_of_design(
+    p: &crate::pattern::Pattern,
+    b: &crate::design::Built,
+    mesh: &crate::mesh::Mesh,
+) -> Result<super::flex::Flex, String> {
+    let fabric = b.layout.fabric.bbox();
+    let spacing = spacing_for(fabric);
+    let hm = HeightMap::of(mesh, fabric.min, fabric.max, spacing);
+    let top = if mesh.vertices.is_empty() {
+        0.0
+    } else {
+        mesh.bbox().1.z
+    };
+    flex_of_map(p, b, &hm, top)
 }

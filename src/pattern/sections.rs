@@ -285,6 +285,10 @@ pub struct Print {
     pub material: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub printer: Option<String>,
+    /// The fabric profile printed onto (`profiles/fabrics/`), for the
+    /// estimate of how much the print stiffens it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fabric: Option<String>,
     /// Height of the adhesion layer printed before the fabric goes down.
     #[serde(default = "d_adhesion")]
     pub adhesion_height: f64,
@@ -302,6 +306,10 @@ pub struct Print {
     pub min_radius: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_island_area: Option<f64>,
+    /// The most the print may stiffen the fabric in any direction, as a
+    /// ratio to bare fabric (`check` kind `flex`); needs `fabric`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_stiffness: Option<f64>,
 }
 
 impl Default for Print {
@@ -309,6 +317,7 @@ impl Default for Print {
         Print {
             material: None,
             printer: None,
+            fabric: None,
             adhesion_height: d_adhesion(),
             fabric_thickness: d_fabric_t(),
             pause_at: Vec::new(),
@@ -316,6 +325,7 @@ impl Default for Print {
             min_gap: d_g(),
             min_radius: d_r(),
             min_island_area: None,
+            max_stiffness: None,
         }
     }
 }

@@ -449,6 +449,23 @@ impl Checker<'_> {
         ] {
             self.positive(p(&pb, k), k, v, MAX_LIMIT_MM);
         }
+        if let Some(s) = pr.max_stiffness
+            && self.finite(p(&pb, "max_stiffness"), s)
+        {
+            if !(1.0..=1e6).contains(&s) {
+                self.err(
+                    p(&pb, "max_stiffness"),
+                    format!("max_stiffness = {} is out of range", num(s)),
+                    "1 ≤ max_stiffness ≤ 1000000 (times bare fabric; 1 is the fabric itself)",
+                );
+            } else if pr.fabric.is_none() {
+                self.err(
+                    p(&pb, "max_stiffness"),
+                    "max_stiffness needs the fabric it is measured against",
+                    "name it: fabric = \"denim\" (tessera profiles lists the fabrics; tessera fabric measures yours)",
+                );
+            }
+        }
         if let Some(a) = pr.min_island_area {
             self.positive(p(&pb, "min_island_area"), "min_island_area", a, 1e6);
         }
