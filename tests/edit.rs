@@ -1369,3 +1369,42 @@ fn the_fabric_panel_steps_each_of_several_pieces_on_its_own() {
     assert_eq!(names(&a), ["SKIRT-FRONT", "SKIRT-BACK"]);
     assert!(status(&a).contains("no other piece"), "{}", status(&a));
 }
+
+/// `i` opens the metrics, measured in the background: the default on
+/// denim shows how much it stiffens the fabric, with the polar plot, in
+/// an 80 × 24 terminal; any key closes them; a wider gap measures softer.
+#[test]
+fn the_metrics_view_shows_the_stiffening_measured_in_the_background() {
+    let mut p = default_pattern();
+    p.print.fabric = Some("denim".into());
+    let mut a = App::new(p, None, None).unwrap();
+    press(&mut a, KeyCode::Char('i'));
+    assert!(a.settle(std::time::Duration::from_secs(20)));
+    let m = a.metrics().expect("measured").as_ref().expect("metrics");
+    let flex = m.flex.as_ref().expect("the stiffening");
+    assert!(flex.stiffest[1] >= flex.softest[1] && flex.softest[1] > 1.0);
+    let before = flex.stiffest[1];
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("metrics (any key closes)"), "{s}");
+    assert!(s.contains("stiffening       ×"), "{s}");
+    assert!(s.contains("lock-up radius"), "{s}");
+    assert!(s.contains("stiffening by direction"), "{s}");
+    press(&mut a, KeyCode::Char('x'));
+    assert!(!screen(&a, 80, 24).contains("metrics (any key closes)"));
+    // a wider gap, measured again when the view opens: softer
+    let mut p = a.pattern.clone();
+    p.tiling.gap *= 2.0;
+    let mut a = App::new(p, None, None).unwrap();
+    press(&mut a, KeyCode::Char('i'));
+    assert!(a.settle(std::time::Duration::from_secs(20)));
+    let after = a
+        .metrics()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .flex
+        .as_ref()
+        .unwrap()
+        .stiffest[1];
+    assert!(after < before, "{after} !< {before}");
+}

@@ -35,6 +35,9 @@ impl Place {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Action {
     Help,
+    /// The texture metrics and the stiffening, measured in the
+    /// background.
+    Metrics,
     FocusNext,
     FocusBack,
     Undo,
@@ -197,9 +200,12 @@ pub const KEYMAP: &[Row] = &[
     ),
     row(
         Place::Anywhere,
-        "m",
-        "violation marks on/off",
-        &[(Any(C::Char('m')), A::ToggleMarks)],
+        "m  i",
+        "marks on/off, metrics",
+        &[
+            (Any(C::Char('m')), A::ToggleMarks),
+            (Any(C::Char('i')), A::Metrics),
+        ],
     ),
     row(
         Place::Anywhere,

@@ -18,12 +18,22 @@ pub(super) struct CheckJob {
     generation: u64,
     pattern: Pattern,
     built: Arc<Built>,
+    /// Measure the design's metrics too (the relief is built for them).
+    measure: bool,
 }
+
+/// What the worker found for a design generation: its check, and its
+/// metrics when they were asked for.
+type Done = (
+    u64,
+    Result<Report, Problem>,
+    Option<Result<crate::measure::metrics::Metrics, String>>,
+);
 
 /// The check worker: one thread, always the newest job.
 pub(super) struct Worker {
     jobs: mpsc::Sender<CheckJob>,
-    done: mpsc::Receiver<(u64, Result<Report, Problem>)>,
+    done: mpsc::Receiver<Done>,
 }
 
 impl Worker {
@@ -37,12 +47,22 @@ impl Worker {
                 while let Ok(newer) = rx.try_recv() {
                     job = newer;
                 }
-                let run = || check::against_pattern(&job.pattern, &job.built, None, None);
-                let r = match &pool {
+                let run = || {
+                    let r = check::against_pattern(&job.pattern, &job.built, None, None);
+                    let m = job.measure.then(|| {
+                        crate::relief::build(&job.built.layout, &job.pattern.relief)
+                            .map(|mesh| {
+                                crate::measure::metrics::metrics(&job.pattern, &job.built, &mesh)
+                            })
+                            .map_err(|e| e.message)
+                    });
+                    (r, m)
+                };
+                let (r, m) = match &pool {
                     Some(p) => p.install(run),
                     None => run(),
                 };
-                if tx.send((job.generation, r)).is_err() {
+                if tx.send((job.generation, r, m)).is_err() {
                     break;
                 }
             }
@@ -59,12 +79,18 @@ impl App {
         if self.check_due.is_some_and(|t| Instant::now() >= t) {
             self.send_check();
         }
-        while let Ok((generation, r)) = self.worker.done.try_recv() {
+        while let Ok((generation, r, m)) = self.worker.done.try_recv() {
             if generation == self.generation {
                 self.checked = Checked {
                     generation,
                     report: Some(r),
                 };
+                if m.is_some() {
+                    self.measured = super::Measured {
+                        generation,
+                        metrics: m,
+                    };
+                }
                 changed = true;
             }
         }
@@ -155,7 +181,26 @@ impl App {
             generation: self.generation,
             pattern: self.pattern.clone(),
             built: self.built.clone(),
+            measure: self.mode == super::Mode::Metrics,
         });
+    }
+
+    /// Open the metrics view, the current design measured in the
+    /// background if it has not been.
+    pub(super) fn open_metrics(&mut self) {
+        self.mode = super::Mode::Metrics;
+        if self.measured.generation != self.generation || self.measured.metrics.is_none() {
+            self.measured = super::Measured::default();
+            self.send_check();
+        }
+    }
+
+    /// The current design's metrics, when they are in (or why there are
+    /// none).
+    pub fn metrics(&self) -> Option<&Result<crate::measure::metrics::Metrics, String>> {
+        (self.measured.generation == self.generation)
+            .then_some(self.measured.metrics.as_ref())
+            .flatten()
     }
 
     /// The check results for the current design, if they are in.

@@ -51,7 +51,7 @@ impl App {
             return;
         }
         match self.mode.clone() {
-            Mode::Help => self.mode = Mode::Normal,
+            Mode::Help | Mode::Metrics => self.mode = Mode::Normal,
             Mode::AddRule(i) => self.key_menu(k, i),
             Mode::Input { purpose, buf, .. } => self.key_input(k, purpose, buf),
             Mode::ConfirmQuit => match k.code {
@@ -139,6 +139,7 @@ impl App {
         };
         match a {
             Action::Help => self.mode = Mode::Help,
+            Action::Metrics => self.open_metrics(),
             Action::FocusNext => {
                 self.focus = match self.focus {
                     Focus::Stack => Focus::Params,

@@ -61,6 +61,9 @@ pub enum Purpose {
 pub enum Mode {
     Normal,
     Help,
+    /// The metrics of the design: its texture and how much it stiffens
+    /// the fabric ([`App::metrics`]).
+    Metrics,
     /// The menu of the nine rules, with the highlighted one.
     AddRule(usize),
     /// A line being typed. A refused line stays, with the reason.
@@ -113,6 +116,14 @@ pub struct Checked {
     /// The design generation it belongs to.
     pub generation: u64,
     pub report: Option<Result<Report, crate::error::Problem>>,
+}
+
+/// The metrics of a design generation, when asked for, or why there are
+/// none.
+#[derive(Default)]
+pub struct Measured {
+    pub generation: u64,
+    pub metrics: Option<Result<crate::measure::metrics::Metrics, String>>,
 }
 
 /// A finished slice.
@@ -218,6 +229,8 @@ pub struct App {
     /// A recovery file's pattern, offered in [`Mode::Recover`].
     pub recovered: Option<Pattern>,
     worker: Worker,
+    /// The metrics of the design last asked for.
+    measured: Measured,
     /// When the pending check is to start.
     check_due: Option<Instant>,
     /// The last preview drawn, with what it was drawn from: a frame that
@@ -331,6 +344,7 @@ impl App {
             recovery,
             recovered: None,
             worker: Worker::start(),
+            measured: Measured::default(),
             check_due: None,
             preview: Default::default(),
             rasters: Default::default(),

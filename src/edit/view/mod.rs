@@ -113,6 +113,7 @@ pub fn draw(f: &mut Frame, app: &App, theme: Theme) {
     draw_hints(f, hints, app, theme);
     match &app.mode {
         Mode::Help => draw_help(f, main, theme),
+        Mode::Metrics => overlay::draw_metrics(f, main, app, theme),
         Mode::AddRule(i) => draw_menu(f, main, *i, theme),
         Mode::Recover => draw_recover(f, main, app, theme),
         _ => {}
@@ -451,6 +452,7 @@ fn draw_hints(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         }
         Mode::Input { .. } => "Enter accept · Esc cancel · Backspace delete · Ctrl-u clear".into(),
         Mode::Help => "any key closes the help".into(),
+        Mode::Metrics => "any key closes the metrics".into(),
         Mode::AddRule(_) => "j k choose · Enter or 1-9 add · Esc cancel".into(),
         Mode::Recover => "r recover the changes · d discard them".into(),
         Mode::ConfirmQuit => String::new(),

@@ -1,5 +1,5 @@
 //! What opens over the panels: the help (drawn from the keymap), the
-//! add-rule menu and the recovery question.
+//! metrics, the add-rule menu and the recovery question.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -38,6 +38,24 @@ fn help_lines(keys: &[(&str, &str, &str)], w: usize) -> Vec<Line<'static>> {
         ]));
     }
     out
+}
+
+/// The design's metrics (`info --metrics`): its texture, and how much it
+/// stiffens the fabric with the polar plot; "measuring" until the worker
+/// has them.
+pub(super) fn draw_metrics(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let text = match app.metrics() {
+        None => "measuring the relief in the background…".to_string(),
+        Some(Ok(m)) => m.to_string(),
+        Some(Err(e)) => format!("no metrics: {e}"),
+    };
+    let lines: Vec<Line<'static>> = text.lines().map(|l| Line::raw(l.to_string())).collect();
+    let box_ = centered(r, 96, (lines.len() as u16 + 2).min(r.height));
+    f.render_widget(Clear, box_);
+    let block = theme.block("metrics (any key closes)".into(), true);
+    let inner = block.inner(box_);
+    f.render_widget(block, box_);
+    f.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
 
 pub(super) fn draw_help(f: &mut Frame, r: Rect, theme: Theme) {
