@@ -108,7 +108,7 @@ pub fn threemf(l: &Loaded, b: &Built, m: &crate::mesh::Mesh) -> Result<Vec<u8>> 
             height: h,
             message: format!(
                 "Lay {fabric} ({} mm), then resume",
-                num(pr.fabric_thickness)
+                num(crate::slice::fabric_thickness(pr))
             ),
         });
     }
@@ -124,7 +124,7 @@ pub fn threemf(l: &Loaded, b: &Built, m: &crate::mesh::Mesh) -> Result<Vec<u8>> 
             ("tessera:adhesion_height_mm".into(), num(pr.adhesion_height)),
             (
                 "tessera:fabric_thickness_mm".into(),
-                num(pr.fabric_thickness),
+                num(crate::slice::fabric_thickness(pr)),
             ),
             (
                 "tessera:pause_heights_mm".into(),

@@ -265,3 +265,44 @@ fn a_sweep_has_the_stiffening_columns() {
         "{text}"
     );
 }
+
+/// The fabric profile's thickness raises the print after the pause
+/// (denim's 1 mm), unless the pattern gives its own; an unknown fabric
+/// is refused before any G-code is written.
+#[test]
+fn a_fabric_profile_s_thickness_raises_the_print_unless_the_pattern_says() {
+    let d = tempfile::tempdir().unwrap();
+    let header = |p: &Path| {
+        let g = d.path().join("out.gcode");
+        tessera()
+            .arg("slice")
+            .arg(p)
+            .arg("-o")
+            .arg(&g)
+            .assert()
+            .success();
+        let text = std::fs::read_to_string(&g).unwrap();
+        text.lines()
+            .find_map(|l| l.strip_prefix("; fabric_thickness = ").map(str::to_string))
+            .unwrap()
+    };
+    assert_eq!(header(&squares(d.path(), "denim", "")), "1.0");
+    assert_eq!(
+        header(&squares(d.path(), "denim", "fabric_thickness = 0.7\n")),
+        "0.7"
+    );
+    let g = d.path().join("never.gcode");
+    let out = tessera()
+        .arg("slice")
+        .arg(squares(d.path(), "silk", ""))
+        .arg("-o")
+        .arg(&g)
+        .assert()
+        .code(2);
+    let e = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    assert!(
+        e.contains("unknown fabric profile \"silk\"") && e.contains("denim"),
+        "{e}"
+    );
+    assert!(!g.exists());
+}

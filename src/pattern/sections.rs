@@ -263,9 +263,9 @@ impl Default for Relief {
 fn d_adhesion() -> f64 {
     1.0
 }
-fn d_fabric_t() -> f64 {
-    0.5
-}
+/// mm of fabric under the print when neither the pattern nor its fabric
+/// profile says.
+pub const DEFAULT_FABRIC_THICKNESS: f64 = 0.5;
 fn d_t() -> f64 {
     2.0
 }
@@ -292,9 +292,11 @@ pub struct Print {
     /// Height of the adhesion layer printed before the fabric goes down.
     #[serde(default = "d_adhesion")]
     pub adhesion_height: f64,
-    /// Thickness of the fabric; every layer after the pause is raised by it.
-    #[serde(default = "d_fabric_t")]
-    pub fabric_thickness: f64,
+    /// Thickness of the fabric; every layer after the pause is raised by
+    /// it. Unset, the `fabric` profile's, else [`DEFAULT_FABRIC_THICKNESS`]
+    /// (`crate::slice::fabric_thickness` resolves it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fabric_thickness: Option<f64>,
     /// Extra pause heights in mm.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub pause_at: Vec<f64>,
@@ -319,7 +321,7 @@ impl Default for Print {
             printer: None,
             fabric: None,
             adhesion_height: d_adhesion(),
-            fabric_thickness: d_fabric_t(),
+            fabric_thickness: None,
             pause_at: Vec::new(),
             min_thickness: d_t(),
             min_gap: d_g(),

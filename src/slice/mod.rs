@@ -198,6 +198,19 @@ pub fn ordered_pauses(adhesion: f64, pause_at: &[f64]) -> Vec<(f64, &'static str
     heights
 }
 
+/// The fabric's thickness a print section means, mm: its own
+/// `fabric_thickness`, else its `fabric` profile's thickness, else
+/// [`crate::pattern::sections::DEFAULT_FABRIC_THICKNESS`].
+pub fn fabric_thickness(pr: &crate::pattern::Print) -> f64 {
+    pr.fabric_thickness
+        .or_else(|| {
+            let name = pr.fabric.as_deref()?;
+            let profiles = crate::profile::Profiles::cached();
+            profiles.fabric(name, "").ok().map(|f| f.thickness)
+        })
+        .unwrap_or(crate::pattern::sections::DEFAULT_FABRIC_THICKNESS)
+}
+
 impl Settings {
     /// The heights the print pauses at: the adhesion height, then every
     /// `pause_at`.
@@ -262,7 +275,7 @@ impl Settings {
         };
         if let Some(pr) = print {
             st.adhesion_height = pr.adhesion_height;
-            st.fabric_thickness = pr.fabric_thickness;
+            st.fabric_thickness = fabric_thickness(pr);
             st.pause_at = pr.pause_at.clone();
         }
         st

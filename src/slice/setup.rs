@@ -59,6 +59,10 @@ pub fn setup<'a>(
         .unwrap_or_else(|| DEFAULT_PRINTER.into());
     let material = profiles.material(&mat_name, from)?;
     let printer = profiles.printer(&prn_name, from)?;
+    // a fabric named is one there is: its thickness raises the print
+    if let Some(f) = print.and_then(|p| p.fabric.as_deref()) {
+        profiles.fabric(f, from)?;
+    }
     within_firmware(profiles, material, printer)?;
     let mut st = Settings::for_print(print, printer);
     let check = |what: &str, v: f64, lo: f64, hi: f64| -> Result<f64> {

@@ -35,7 +35,7 @@ pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         )),
         Line::raw(format!(
             "fabric    {} mm",
-            fields::fmt_num(p.fabric_thickness)
+            fields::fmt_num(crate::slice::fabric_thickness(p))
         )),
         Line::raw(""),
     ];

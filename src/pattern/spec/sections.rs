@@ -317,7 +317,7 @@ pub fn print() -> Vec<Field> {
             0.0,
             MAX_PAUSE_MM,
             "0.5",
-            "mm: every layer after the pause is raised by it",
+            "mm: every layer after the pause is raised by it (unset: the fabric profile's)",
         ),
         num(
             "min_thickness",

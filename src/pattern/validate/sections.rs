@@ -420,9 +420,10 @@ impl Checker<'_> {
         let pb = [Key::Field("print".into())];
         let pr = &pat.print;
         for (k, v) in [
-            ("adhesion_height", pr.adhesion_height),
+            ("adhesion_height", Some(pr.adhesion_height)),
             ("fabric_thickness", pr.fabric_thickness),
         ] {
+            let Some(v) = v else { continue };
             if self.finite(p(&pb, k), v) && !(0.0..=MAX_PAUSE_MM).contains(&v) {
                 self.err(
                     p(&pb, k),
