@@ -149,16 +149,19 @@ impl App {
         changed
     }
 
-    /// Wait (up to `timeout`) until the check of the current design and any
-    /// running slice, its fill measure too, have finished. For tests and
-    /// scripts.
+    /// Wait (up to `timeout`) until the check of the current design (and
+    /// its metrics, with the metrics view open) and any running slice, its
+    /// fill measure too, have finished. For tests and scripts.
     pub fn settle(&mut self, timeout: Duration) -> bool {
         let end = Instant::now() + timeout;
         loop {
             self.poll();
             let checked =
                 self.checked.generation == self.generation && self.checked.report.is_some();
-            if checked && self.slice.running.is_none() && self.slice.measuring.is_none() {
+            // an open metrics view waits for its figures too
+            let measured = self.mode != super::Mode::Metrics || self.metrics().is_some();
+            if checked && measured && self.slice.running.is_none() && self.slice.measuring.is_none()
+            {
                 return true;
             }
             if Instant::now() > end {
