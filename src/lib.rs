@@ -52,7 +52,7 @@
 //!    ▼                      (text, header with pictures) · estimate · report
 //! G-code ── slice/read ──▶ the layers view of G-code from anywhere
 //!
-//! profile      material and printer profiles (embedded, then the user's)
+//! profile      material, printer and fabric profiles (embedded, then the user's)
 //! host/        printer hosts (hosts.toml; Moonraker and OctoPrint uploads)
 //! cli/         the commands (`src/main.rs` parses and dispatches only)
 //! edit/        the terminal editor: app/ (state: history, jobs, files, keys),
