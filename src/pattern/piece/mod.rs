@@ -69,12 +69,17 @@ impl Outline {
             .fold(DVec2::splat(f64::INFINITY), |a, q| a.min(*q))
     }
 
+    /// Every point of its outline and holes through `f`.
+    pub(super) fn map(&mut self, f: &impl Fn(DVec2) -> DVec2) {
+        for q in self.outer.iter_mut().chain(self.holes.iter_mut().flatten()) {
+            *q = f(*q);
+        }
+    }
+
     /// Moved by `d` mm (not at all when `d` is not finite).
     pub fn moved_by(mut self, d: DVec2) -> Outline {
         if d.is_finite() {
-            for q in self.outer.iter_mut().chain(self.holes.iter_mut().flatten()) {
-                *q += d;
-            }
+            self.map(&|q| q + d);
         }
         self
     }
@@ -82,9 +87,7 @@ impl Outline {
     /// Turned by `deg` degrees (counter-clockwise) about the origin.
     pub fn turned(mut self, deg: f64) -> Outline {
         let r = DVec2::from_angle(deg.to_radians());
-        for q in self.outer.iter_mut().chain(self.holes.iter_mut().flatten()) {
-            *q = r.rotate(*q);
-        }
+        self.map(&|q| r.rotate(q));
         self
     }
 

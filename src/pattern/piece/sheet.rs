@@ -28,11 +28,8 @@ pub struct Part {
 impl Part {
     /// Every point of it, its marks' with its outlines', through `f`.
     fn mapped(mut self, f: impl Fn(DVec2) -> DVec2) -> Part {
-        for o in [&mut self.region, &mut self.cut] {
-            for q in o.outer.iter_mut().chain(o.holes.iter_mut().flatten()) {
-                *q = f(*q);
-            }
-        }
+        self.region.map(&f);
+        self.cut.map(&f);
         for q in self
             .grain
             .iter_mut()
