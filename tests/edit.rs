@@ -1,6 +1,8 @@
 //! The editor's update function, key by key, and its screens drawn on a
 //! ratatui TestBackend (held as insta snapshots at 80 × 24 and 160 × 48).
 
+mod common;
+
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
@@ -1269,15 +1271,7 @@ fn skirt_file(dxf: &str, select: &str) -> (tempfile::TempDir, std::path::PathBuf
         d.path().join("skirt.dxf"),
     )
     .unwrap();
-    let file = d.path().join("skirt.toml");
-    std::fs::write(
-        &file,
-        format!(
-            "name = \"skirt\"\n\n[primitive]\nshape = \"square\"\nsize = 8.0\npaint = \"fill\"\n\n\
-             [tiling]\ngap = 2.0\ntrim = \"whole\"\n\n[tiling.fabric]\nshape = \"dxf\"\nfile = \"skirt.dxf\"\n{select}\n"
-        ),
-    )
-    .unwrap();
+    let file = common::skirt_pattern(d.path(), select);
     (d, file)
 }
 

@@ -493,15 +493,7 @@ fn openscad_rebuilds_the_yoke_with_its_holes() {
 fn skirt(select: &str, dxf: &str) -> (tempfile::TempDir, PathBuf) {
     let d = tempfile::tempdir().unwrap();
     std::fs::write(d.path().join("skirt.dxf"), dxf).unwrap();
-    let p = d.path().join("skirt.toml");
-    std::fs::write(
-        &p,
-        format!(
-            "name = \"skirt\"\n\n[primitive]\nshape = \"square\"\nsize = 8.0\npaint = \"fill\"\n\n\
-             [tiling]\ngap = 2.0\ntrim = \"whole\"\n\n[tiling.fabric]\nshape = \"dxf\"\nfile = \"skirt.dxf\"\n{select}\n"
-        ),
-    )
-    .unwrap();
+    let p = common::skirt_pattern(d.path(), select);
     (d, p)
 }
 

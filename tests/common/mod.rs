@@ -277,3 +277,19 @@ pub fn limited_env(
         timed_out,
     }
 }
+
+/// `dir/skirt.toml`: 8 mm squares at a 10 mm pitch, whole tiles only,
+/// on the garment piece of `dir/skirt.dxf` that `select` (TOML lines of
+/// `[tiling.fabric]`) chooses.
+pub fn skirt_pattern(dir: &std::path::Path, select: &str) -> PathBuf {
+    let p = dir.join("skirt.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "name = \"skirt\"\n\n[primitive]\nshape = \"square\"\nsize = 8.0\npaint = \"fill\"\n\n\
+             [tiling]\ngap = 2.0\ntrim = \"whole\"\n\n[tiling.fabric]\nshape = \"dxf\"\nfile = \"skirt.dxf\"\n{select}\n"
+        ),
+    )
+    .unwrap();
+    p
+}
