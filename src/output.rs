@@ -29,6 +29,8 @@ pub enum Kind {
     Csv,
     /// A 3MF model (a zip package).
     Model3mf,
+    /// A PNG picture.
+    Png,
 }
 
 impl Kind {
@@ -42,6 +44,7 @@ impl Kind {
             Kind::Scad => "an OpenSCAD program",
             Kind::Csv => "a CSV table",
             Kind::Model3mf => "a 3MF model",
+            Kind::Png => "a PNG picture",
         }
     }
 
@@ -55,6 +58,7 @@ impl Kind {
             Kind::Scad => "scad",
             Kind::Csv => "csv",
             Kind::Model3mf => "3mf",
+            Kind::Png => "png",
         }
     }
 }
@@ -116,6 +120,9 @@ pub fn sniff(path: &Path) -> Option<Kind> {
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase());
+    if head.starts_with(b"\x89PNG\r\n\x1a\n") {
+        return Some(Kind::Png);
+    }
     // a zip package that names a 3D model part in its first entries
     if head.starts_with(b"PK\x03\x04") {
         let model = head
@@ -182,6 +189,7 @@ fn by_extension(ext: &str) -> Option<Kind> {
         "scad" => Kind::Scad,
         "csv" => Kind::Csv,
         "3mf" => Kind::Model3mf,
+        "png" => Kind::Png,
         _ => return None,
     })
 }

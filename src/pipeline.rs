@@ -139,3 +139,111 @@ pub fn threemf(l: &Loaded, b: &Built, m: &crate::mesh::Mesh) -> Result<Vec<u8>> 
     };
     package(m, &about).map_err(|e| Error::Internal(format!("cannot write the 3MF package: {e}")))
 }
+
+/// What slicing a pattern gave: the G-code's totals and, where the beads
+/// were measured against the layers, their fit.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Sliced {
+    pub layers: usize,
+    /// Seconds.
+    pub time: f64,
+    /// mm of filament and grams.
+    pub filament: f64,
+    pub mass: f64,
+    /// The whole print's beads against its layers (`--report`).
+    pub fit: Option<crate::slice::report::Fit>,
+}
+
+/// The relief `m` of a built design sliced with the pattern's own print
+/// settings and profiles into `sink`, a layer batch at a time (as
+/// `tessera slice` writes it); with `report`, the beads measured too.
+pub fn slice_into<W: std::io::Write + std::io::Seek>(
+    l: &Loaded,
+    b: &Built,
+    m: &crate::mesh::Mesh,
+    profiles: &crate::profile::Profiles,
+    sink: W,
+    report: bool,
+) -> Result<(Sliced, W)> {
+    use crate::error::Error;
+    use crate::slice::gcode::{Failure, Stream};
+    let located = |e: crate::error::Problem| l.source.error(&[e], Some(&l.pattern));
+    let file = &l.source.file;
+    let su =
+        crate::slice::setup::setup(profiles, Some(&l.pattern.print), &Default::default(), file)?;
+    pieces_fit(l, b, su.printer)?;
+    let tiles = b.layout.tile_polygons();
+    let (head, mut planning) =
+        crate::slice::plan::start(m, &tiles, &su.settings, su.material, su.printer)
+            .map_err(located)?;
+    let failed = |e: Failure| match e {
+        Failure::Io(e) => Error::Internal(format!("writing the G-code: {e}")),
+        Failure::Problem(e) => located(e),
+    };
+    let mut st = Stream::start(
+        head.frame(),
+        &su.settings,
+        su.material,
+        su.printer,
+        file,
+        sink,
+    )
+    .map_err(|e| failed(Failure::Io(e)))?;
+    let mut tally = crate::slice::report::Tally::default();
+    while let Some(batch) = planning.next_batch(&|_, _| {}) {
+        st.layers(&batch).map_err(|e| failed(Failure::Io(e)))?;
+        if report {
+            tally.add(&batch);
+        }
+    }
+    let (o, sink) = st.finish().map_err(failed)?;
+    let fit = report.then(|| {
+        let mut all = crate::slice::report::Fit::default();
+        for r in &tally.rows {
+            all.add(&r.fit);
+        }
+        all
+    });
+    Ok((
+        Sliced {
+            layers: o.layers,
+            time: o.time,
+            filament: o.filament,
+            mass: o.mass,
+            fit,
+        },
+        sink,
+    ))
+}
+
+/// A sink that keeps nothing, for a slice whose figures are wanted and
+/// not its text.
+#[derive(Default)]
+pub struct Discard {
+    at: u64,
+    len: u64,
+}
+
+impl std::io::Write for Discard {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.at += buf.len() as u64;
+        self.len = self.len.max(self.at);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for Discard {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        use std::io::SeekFrom;
+        let to = match pos {
+            SeekFrom::Start(n) => Some(n),
+            SeekFrom::End(d) => self.len.checked_add_signed(d),
+            SeekFrom::Current(d) => self.at.checked_add_signed(d),
+        };
+        self.at = to.ok_or_else(|| std::io::Error::other("a seek before the start"))?;
+        Ok(self.at)
+    }
+}

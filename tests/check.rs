@@ -332,7 +332,7 @@ fn sweep_rows_columns_and_verdicts_agree_with_check() {
     assert_eq!(lines.len(), 1 + 2 * 3 * 2);
     let head: Vec<&str> = lines[0].split(',').collect();
     let mut want = vec!["variant", "tiling.gap", "repeat.count", "primitive.fillet"];
-    want.extend(tessera::sweep::COLUMNS);
+    want.extend(tessera::sweep::Columns::default().names());
     assert_eq!(head, want);
     let printable = head.iter().position(|c| *c == "printable").unwrap();
     let count = head.iter().position(|c| *c == "repeat.count").unwrap();

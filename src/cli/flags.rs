@@ -191,17 +191,55 @@ pub struct CrosscheckArgs {
 
 #[derive(clap::Args)]
 pub struct SweepArgs {
-    pub pattern: PathBuf,
+    /// The pattern to vary.
+    #[arg(required_unless_present = "merge")]
+    pub pattern: Option<PathBuf>,
     /// KEY=VALUES: KEY as tiling.gap, repeat.count or rules.2.angle;
     /// VALUES as 6,8,10 or START:STOP:STEP (7:82:5). Repeatable.
-    #[arg(long = "set", required = true, value_name = "KEY=VALUES")]
+    #[arg(
+        long = "set",
+        required_unless_present = "merge",
+        value_name = "KEY=VALUES"
+    )]
     pub settings: Vec<String>,
     /// The CSV file.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Also write each variant's pattern, SVG and STL into this folder.
+    /// Also write each variant's pattern, SVG and STL into this folder
+    /// (and its G-code, with --slice).
     #[arg(long, value_name = "DIR")]
     pub each: Option<PathBuf>,
+    /// Only shard K of N: the variants whose index i has i mod N = K - 1,
+    /// for one machine or job of many; --merge joins the shards' files.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Merge the CSV files of a sharded sweep's shards into the one the
+    /// whole sweep writes, checking that each variant is there once.
+    #[arg(long, value_name = "CSV", num_args = 1.., conflicts_with_all = ["pattern", "settings", "each", "shard", "slice", "gallery"])]
+    pub merge: Vec<PathBuf>,
+    /// Also slice each variant with its own print settings: its layers,
+    /// print time and filament in the CSV (its G-code into --each).
+    #[arg(long)]
+    pub slice: bool,
+    /// With --slice, measure the beads against the layers: the over-fill
+    /// and voids in the CSV.
+    #[arg(long, requires = "slice")]
+    pub report: bool,
+    /// Draw the variants side by side, one cell each, with their values,
+    /// verdict and a metric under it: an .svg or a .png.
+    #[arg(long, value_name = "FILE")]
+    pub gallery: Option<PathBuf>,
+    /// In the gallery, draw each variant's motif, not its tiled layout.
+    #[arg(long, requires = "gallery")]
+    pub gallery_motif: bool,
+    /// The CSV column shown under each gallery cell.
+    #[arg(
+        long,
+        requires = "gallery",
+        value_name = "COLUMN",
+        default_value = "coverage"
+    )]
+    pub gallery_metric: String,
     /// Replace an existing file of another kind (never an input).
     #[arg(long)]
     pub force: bool,

@@ -11,19 +11,48 @@ use crate::export::svg;
 use crate::files::write_atomic;
 use crate::output::{Kind, guard};
 use crate::pattern::load::{self, Loaded};
-use crate::sweep;
+use crate::sweep::{self, Shard, gallery};
 use crate::{mesh, pipeline};
+use rayon::prelude::*;
 
 /// `tessera sweep`.
 pub fn sweep(a: SweepArgs) -> Result<Outcome, Error> {
+    if !a.merge.is_empty() {
+        return merge(&a.merge, &a.output, a.force);
+    }
     let SweepArgs {
         pattern,
         settings,
         output,
         each,
+        shard,
+        slice,
+        report,
+        gallery,
+        gallery_motif,
+        gallery_metric,
         force,
+        ..
     } = a;
+    let Some(pattern) = pattern else {
+        return Err(super::usage(
+            "sweep",
+            "a sweep needs a pattern".into(),
+            "tessera sweep PATTERN --set KEY=VALUES -o results.csv",
+        ));
+    };
     guard(&output, &[&pattern], Kind::Csv, force)?;
+    let shard = shard.as_deref().map(Shard::parse).transpose()?;
+    let columns = sweep::Columns { slice, report };
+    let gallery = match &gallery {
+        Some(g) => {
+            let kind = gallery::Format::of(g)?;
+            guard(g, &[&pattern, &output], kind.kind(), force)?;
+            let metric = gallery::metric_column(&gallery_metric, columns)?;
+            Some((g, kind, metric))
+        }
+        None => None,
+    };
     let base = loaded(Some(&pattern))?;
     let doc: toml::Table =
         toml::from_str(&base.source.text).map_err(|e| Error::Internal(e.to_string()))?;
@@ -31,83 +60,171 @@ pub fn sweep(a: SweepArgs) -> Result<Outcome, Error> {
         .iter()
         .map(|a| sweep::parse_setting(a, &doc))
         .collect::<Result<_, _>>()?;
-    let grid = sweep::grid(&settings)?;
+    let all = sweep::total(&settings)?;
+    let picks = sweep::grid(&settings, shard.unwrap_or(Shard::WHOLE))?;
     // every variant is validated before any work starts
-    let variants: Vec<Loaded> = grid
+    let variants: Vec<Loaded> = picks
         .iter()
-        .enumerate()
-        .map(|(i, v)| sweep::variant(&base, &settings, v, i))
+        .map(|(i, v)| sweep::variant(&base, &settings, v, *i))
         .collect::<Result<_, _>>()?;
     let total = variants.len();
-    eprintln!(
-        "sweeping {total} variants on {} threads",
-        rayon::current_num_threads()
-    );
-    let bar = Progress::new("sweeping", 0);
-    let rows = sweep::run(&variants, &grid, &|k| bar.tick(k, total));
-    bar.done();
-    if let Some(dir) = &each {
-        write_each(dir, &pattern, &output, force, &variants, &rows)?;
+    let names = match &each {
+        Some(dir) => Some(each_names(dir, &pattern, &output, force, &picks, slice)?),
+        None => None,
+    };
+    let profiles = if slice {
+        Some(crate::profile::Profiles::discover()?)
+    } else {
+        None
+    };
+    let gcode_at = |i: usize| {
+        names
+            .as_ref()
+            .map(|(_, n)| n[&i].with_extension("gcode"))
+            .unwrap_or_default()
+    };
+    let options = sweep::Options {
+        slice: profiles.as_ref().map(|p| sweep::SliceWith {
+            profiles: p,
+            report,
+            gcode: names.is_some().then_some(&gcode_at as _),
+        }),
+    };
+    match shard {
+        Some(s) => eprintln!(
+            "sweeping shard {s}: {total} of {all} variants on {} threads",
+            rayon::current_num_threads()
+        ),
+        None => eprintln!(
+            "sweeping {total} variants on {} threads",
+            rayon::current_num_threads()
+        ),
     }
-    write_out(&output, sweep::csv(&settings, &rows).as_bytes())?;
+    let bar = Progress::new("sweeping", 0);
+    let rows = sweep::run(&variants, &picks, &options, &|k| bar.tick(k, total));
+    bar.done();
+    if let (Some(dir), Some((stem, names))) = (&each, &names) {
+        write_each(dir, stem, names, &variants, &rows)?;
+    }
+    if let Some((file, format, metric)) = gallery {
+        let built: Vec<Option<crate::design::Built>> = variants
+            .par_iter()
+            .zip(&rows)
+            .map(|(l, r)| r.report.as_ref().and_then(|_| build(l).ok()))
+            .collect();
+        let g = gallery::Gallery {
+            title: &pattern.display().to_string(),
+            settings: &settings,
+            rows: &rows,
+            built: &built,
+            motif: gallery_motif,
+            metric,
+            columns,
+        };
+        write_out(file, &g.render(format)?)?;
+        eprintln!("wrote {}: {} cells", file.display(), rows.len());
+    }
+    let mut text = sweep::csv(&settings, &rows, columns);
+    if let Some(s) = shard {
+        let fp = sweep::shard::fingerprint(&base.source.text, &settings, all);
+        text.insert_str(0, &sweep::shard::first_line(s, all, &fp));
+    }
+    write_out(&output, text.as_bytes())?;
     let ok = rows.iter().filter(|r| r.printable() == Some(true)).count();
-    let failed = rows.iter().filter(|r| r.error.is_some()).count();
+    let failed = rows.iter().filter(|r| r.report.is_none()).count();
+    let unsliced = rows
+        .iter()
+        .filter(|r| slice && r.report.is_some() && r.sliced.is_none())
+        .count();
     eprintln!(
-        "wrote {}: {total} variants, {ok} printable, {} with violations, {failed} failed to build",
+        "wrote {}: {total} variants, {ok} printable, {} with violations, {failed} failed to build{}",
         output.display(),
-        total - ok - failed
+        total - ok - failed,
+        if slice {
+            format!(", {unsliced} failed to slice")
+        } else {
+            String::new()
+        }
     );
     Ok(Outcome::text(String::new()))
 }
 
-/// `--each DIR`: every variant's pattern, and the SVG and STL of those that
-/// built. Every file the folder will get is checked before any is written.
-fn write_each(
+/// `tessera sweep --merge PARTS… -o OUT`.
+fn merge(parts: &[PathBuf], output: &Path, force: bool) -> Result<Outcome, Error> {
+    let inputs: Vec<&Path> = parts.iter().map(|p| p.as_path()).collect();
+    guard(output, &inputs, Kind::Csv, force)?;
+    let files = sweep::shard::read_files(parts)?;
+    let (text, total) = sweep::shard::merge(&files)?;
+    write_out(output, text.as_bytes())?;
+    eprintln!(
+        "wrote {}: {total} variants from {} shards",
+        output.display(),
+        parts.len()
+    );
+    Ok(Outcome::text(String::new()))
+}
+
+/// `--each DIR`: the file stem and each variant's name (by index), every
+/// file the folder will get checked before any is written.
+fn each_names(
     dir: &Path,
     pattern: &Path,
     output: &Path,
     force: bool,
+    picks: &[(usize, sweep::Values)],
+    slice: bool,
+) -> Result<(String, std::collections::HashMap<usize, PathBuf>), Error> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let stem = pattern
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "variant".into());
+    let names: std::collections::HashMap<usize, PathBuf> = picks
+        .iter()
+        .map(|(i, _)| (*i, dir.join(format!("{stem}-{i:04}"))))
+        .collect();
+    let mut kinds = vec![
+        ("toml", Kind::Pattern),
+        ("svg", Kind::Svg),
+        ("stl", Kind::Mesh),
+    ];
+    if slice {
+        kinds.push(("gcode", Kind::Gcode));
+    }
+    for name in names.values() {
+        for (ext, kind) in &kinds {
+            guard(&name.with_extension(ext), &[pattern, output], *kind, force)?;
+        }
+    }
+    Ok((stem, names))
+}
+
+/// `--each DIR`: every variant's pattern, and the SVG and STL of those that
+/// built (their G-code is written as they are sliced).
+fn write_each(
+    dir: &Path,
+    stem: &str,
+    names: &std::collections::HashMap<usize, PathBuf>,
     variants: &[Loaded],
     rows: &[sweep::Row],
 ) -> Result<(), Error> {
-    let total = variants.len();
-    {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        let stem = pattern
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_else(|| "variant".into());
-        // every file the folder will get is checked before any is written
-        let names: Vec<PathBuf> = (0..total)
-            .map(|i| dir.join(format!("{stem}-{i:04}")))
-            .collect();
-        for name in &names {
-            for (ext, kind) in [
-                ("toml", Kind::Pattern),
-                ("svg", Kind::Svg),
-                ("stl", Kind::Mesh),
-            ] {
-                guard(&name.with_extension(ext), &[pattern, output], kind, force)?;
-            }
+    for (l, r) in variants.iter().zip(rows) {
+        let name = &names[&r.index];
+        write_atomic(
+            &name.with_extension("toml"),
+            load::to_toml(&l.pattern)?.as_bytes(),
+        )?;
+        if r.report.is_some() {
+            let b = build(l)?;
+            let doc = svg::to_svg(&b.layout, &format!("{stem} variant {}", r.index));
+            write_atomic(&name.with_extension("svg"), doc.as_bytes())?;
+            let m = pipeline::mesh(l, &b)?;
+            mesh::io::write(&m, &name.with_extension("stl"), false, stem)?;
         }
-        for (i, l) in variants.iter().enumerate() {
-            let name = &names[i];
-            write_atomic(
-                &name.with_extension("toml"),
-                load::to_toml(&l.pattern)?.as_bytes(),
-            )?;
-            if rows[i].error.is_none() {
-                let b = build(l)?;
-                let doc = svg::to_svg(&b.layout, &format!("{stem} variant {i}"));
-                write_atomic(&name.with_extension("svg"), doc.as_bytes())?;
-                let m = pipeline::mesh(l, &b)?;
-                mesh::io::write(&m, &name.with_extension("stl"), false, &stem)?;
-            }
-        }
-        eprintln!("wrote {total} variants into {}", dir.display());
     }
+    eprintln!("wrote {} variants into {}", variants.len(), dir.display());
     Ok(())
 }

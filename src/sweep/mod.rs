@@ -24,7 +24,12 @@ use crate::measure::metrics::{self, Metrics};
 use crate::pattern::load::{self, Loaded};
 use crate::{design, pipeline};
 
-/// Most variants a sweep may have.
+pub mod gallery;
+pub mod shard;
+
+pub use shard::{MAX_TOTAL, Shard};
+
+/// Most variants one run (or one shard) of a sweep may have.
 pub const MAX_VARIANTS: usize = 10_000;
 
 /// One `--set`.
@@ -130,10 +135,10 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
     }
     let current = get(doc, &path);
     let values = parse_values(arg, vals, current, whole_numbers(doc, &path))?;
-    if values.len() > MAX_VARIANTS {
+    if values.len() > MAX_TOTAL {
         return Err(bad(
             arg,
-            format!("{} values, more than {MAX_VARIANTS}", values.len()),
+            format!("{} values, more than {MAX_TOTAL}", values.len()),
             "use a coarser step",
         ));
     }
@@ -273,10 +278,10 @@ fn parse_values(
             ));
         }
         let n = ((b - a) / s + 1e-9).floor() as usize + 1;
-        if n > MAX_VARIANTS {
+        if n > MAX_TOTAL {
             return Err(bad(
                 arg,
-                format!("{n} values, more than {MAX_VARIANTS}"),
+                format!("{n} values, more than {MAX_TOTAL}"),
                 "use a coarser step",
             ));
         }
@@ -308,34 +313,68 @@ fn parse_values(
 /// One variant's values, in setting order.
 pub type Values = Vec<toml::Value>;
 
-/// Every combination, the first setting slowest.
-pub fn grid(settings: &[Setting]) -> Result<Vec<Values>> {
-    let total: usize = settings.iter().map(|s| s.values.len()).product();
-    if total > MAX_VARIANTS {
-        return Err(bad(
-            &settings
-                .iter()
-                .map(|s| s.key.clone())
-                .collect::<Vec<_>>()
-                .join(" "),
-            format!("{total} variants, more than {MAX_VARIANTS}"),
+/// How many variants the settings make: their values' counts multiplied,
+/// at most [`shard::MAX_TOTAL`].
+pub fn total(settings: &[Setting]) -> Result<usize> {
+    let total = settings
+        .iter()
+        .try_fold(1usize, |a, s| a.checked_mul(s.values.len()))
+        .filter(|t| *t <= MAX_TOTAL);
+    total.ok_or_else(|| {
+        bad(
+            &keys(settings),
+            format!("more than {MAX_TOTAL} variants"),
             "sweep fewer values at once",
+        )
+    })
+}
+
+fn keys(settings: &[Setting]) -> String {
+    settings
+        .iter()
+        .map(|s| s.key.clone())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Variant `i`'s values: `i` in a mixed radix, the last setting fastest.
+pub fn values_at(settings: &[Setting], mut i: usize) -> Values {
+    let mut out: Values = Vec::with_capacity(settings.len());
+    for s in settings.iter().rev() {
+        let n = s.values.len().max(1);
+        out.push(s.values[i % n].clone());
+        i /= n;
+    }
+    out.reverse();
+    out
+}
+
+/// The variants of `shard` (every one for [`Shard::WHOLE`]), each with its
+/// index among all: every combination, the first setting slowest. A shard
+/// holds at most [`MAX_VARIANTS`].
+pub fn grid(settings: &[Setting], shard: Shard) -> Result<Vec<(usize, Values)>> {
+    let total = total(settings)?;
+    let count = shard.count(total);
+    if count > MAX_VARIANTS {
+        let least = total.div_ceil(MAX_VARIANTS);
+        return Err(bad(
+            &keys(settings),
+            if shard == Shard::WHOLE {
+                format!("{total} variants, more than {MAX_VARIANTS} in one run")
+            } else {
+                format!(
+                    "{total} variants, {count} in shard {shard}: more than {MAX_VARIANTS} in one shard"
+                )
+            },
+            &format!(
+                "sweep fewer values, or cut the sweep into at least {least} shards (--shard K/{least}) and merge their files (--merge)"
+            ),
         ));
     }
-    let mut out: Vec<Values> = vec![Vec::new()];
-    for s in settings {
-        out = out
-            .into_iter()
-            .flat_map(|v| {
-                s.values.iter().map(move |x| {
-                    let mut w = v.clone();
-                    w.push(x.clone());
-                    w
-                })
-            })
-            .collect();
-    }
-    Ok(out)
+    Ok(shard
+        .indices(total)
+        .map(|i| (i, values_at(settings, i)))
+        .collect())
 }
 
 /// The pattern of one variant, loaded and validated.
@@ -411,7 +450,9 @@ pub struct Row {
     pub tiles: usize,
     pub metrics: Option<Metrics>,
     pub report: Option<Report>,
-    /// Why the variant could not be built.
+    /// The slicer's figures (`--slice`).
+    pub sliced: Option<pipeline::Sliced>,
+    /// Why the variant could not be built (or sliced).
     pub error: Option<String>,
 }
 
@@ -421,55 +462,127 @@ impl Row {
     }
 }
 
-fn value_text(v: &toml::Value) -> String {
+pub(crate) fn value_text(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => s.clone(),
         other => other.to_string(),
     }
 }
 
-/// Build, measure and check one variant.
-pub fn run_one(l: &Loaded, index: usize, values: &Values) -> Row {
-    let values: Vec<String> = values.iter().map(value_text).collect();
-    let result = (|| -> Result<(usize, Metrics, Report)> {
-        let b = design::build(l)?;
-        let (m, report) = pipeline::checked(l, &b, None)?;
-        Ok((
-            b.layout.tiles.len(),
-            metrics::metrics(&l.pattern, &b, &m),
-            report,
-        ))
-    })();
-    match result {
-        Ok((tiles, m, r)) => Row {
-            index,
-            values,
-            tiles,
-            metrics: Some(m),
-            report: Some(r),
-            error: None,
-        },
-        Err(e) => Row {
-            index,
-            values,
-            tiles: 0,
-            metrics: None,
-            report: None,
-            error: Some(e.to_string().lines().next().unwrap_or("").to_string()),
-        },
+/// What a sweep does to each variant beyond building, measuring and
+/// checking it.
+#[derive(Clone, Copy, Default)]
+pub struct Options<'a> {
+    /// Slice it with its own print settings (`--slice`).
+    pub slice: Option<SliceWith<'a>>,
+}
+
+/// How a sweep slices.
+#[derive(Clone, Copy)]
+pub struct SliceWith<'a> {
+    pub profiles: &'a crate::profile::Profiles,
+    /// Measure the beads against the layers (`--report`).
+    pub report: bool,
+    /// Where variant i's G-code is written; none keeps only its figures.
+    pub gcode: Option<&'a (dyn Fn(usize) -> std::path::PathBuf + Sync)>,
+}
+
+/// A slice written to a file: failed to write, or failed.
+enum Failed {
+    Io(std::io::Error),
+    Other(Error),
+}
+
+impl From<std::io::Error> for Failed {
+    fn from(e: std::io::Error) -> Self {
+        Failed::Io(e)
     }
 }
 
-/// Run every variant on all cores; `tick` is called after each (from any
-/// thread) with the number done.
-pub fn run(variants: &[Loaded], grid: &[Values], tick: &(dyn Fn(usize) + Sync)) -> Vec<Row> {
+impl From<Error> for Failed {
+    fn from(e: Error) -> Self {
+        Failed::Other(e)
+    }
+}
+
+fn first_line(e: &Error) -> String {
+    e.to_string().lines().next().unwrap_or("").to_string()
+}
+
+/// Build, measure and check one variant, and slice it if asked.
+pub fn run_one(l: &Loaded, index: usize, values: &Values, o: &Options) -> Row {
+    let values: Vec<String> = values.iter().map(value_text).collect();
+    let mut row = Row {
+        index,
+        values,
+        tiles: 0,
+        metrics: None,
+        report: None,
+        sliced: None,
+        error: None,
+    };
+    let built = (|| -> Result<_> {
+        let b = design::build(l)?;
+        let (m, report) = pipeline::checked(l, &b, None)?;
+        Ok((b, m, report))
+    })();
+    let (b, m, report) = match built {
+        Ok(x) => x,
+        Err(e) => {
+            row.error = Some(first_line(&e));
+            return row;
+        }
+    };
+    row.tiles = b.layout.tiles.len();
+    row.metrics = Some(metrics::metrics(&l.pattern, &b, &m));
+    row.report = Some(report);
+    if let Some(w) = o.slice {
+        let sliced = match w.gcode {
+            Some(path) => {
+                let at = path(index);
+                crate::files::write_atomic_with(&at, |f| {
+                    let sink = std::io::BufWriter::with_capacity(1 << 20, f);
+                    let (s, sink) = pipeline::slice_into(l, &b, &m, w.profiles, sink, w.report)?;
+                    sink.into_inner().map_err(|e| e.into_error())?;
+                    Ok::<_, Failed>(s)
+                })
+                .map_err(|e| match e {
+                    Failed::Io(source) => Error::Write { path: at, source },
+                    Failed::Other(e) => e,
+                })
+            }
+            None => pipeline::slice_into(
+                l,
+                &b,
+                &m,
+                w.profiles,
+                pipeline::Discard::default(),
+                w.report,
+            )
+            .map(|(s, _)| s),
+        };
+        match sliced {
+            Ok(s) => row.sliced = Some(s),
+            Err(e) => row.error = Some(first_line(&e)),
+        }
+    }
+    row
+}
+
+/// Run the variants (each with its index and values) on all cores; `tick`
+/// is called after each (from any thread) with the number done.
+pub fn run(
+    variants: &[Loaded],
+    picks: &[(usize, Values)],
+    o: &Options,
+    tick: &(dyn Fn(usize) + Sync),
+) -> Vec<Row> {
     let done = std::sync::atomic::AtomicUsize::new(0);
     variants
         .par_iter()
-        .zip(grid.par_iter())
-        .enumerate()
-        .map(|(i, (l, v))| {
-            let r = run_one(l, i, v);
+        .zip(picks.par_iter())
+        .map(|(l, (i, v))| {
+            let r = run_one(l, *i, v, o);
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             tick(n);
             r
@@ -509,60 +622,115 @@ pub const COLUMNS: &[&str] = &[
     "overhang",
     "flex",
     "printable",
-    "error",
 ];
+
+/// The slicer's columns (`--slice`), before `error`; the last two only
+/// with `--report`.
+pub const SLICE_COLUMNS: &[&str] = &[
+    "layers",
+    "print_time_s",
+    "filament_mm",
+    "filament_g",
+    "overfill_percent",
+    "voids_percent",
+];
+
+/// Which columns a sweep writes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Columns {
+    pub slice: bool,
+    pub report: bool,
+}
+
+impl Columns {
+    /// The names after the settings, in order.
+    pub fn names(&self) -> Vec<&'static str> {
+        let mut v: Vec<&str> = COLUMNS.to_vec();
+        if self.slice {
+            let n = if self.report { 6 } else { 4 };
+            v.extend(&SLICE_COLUMNS[..n]);
+        }
+        v.push("error");
+        v
+    }
+}
+
+/// One row's cells after the settings, as [`Columns::names`] names them.
+pub fn cells(r: &Row, c: Columns) -> Vec<String> {
+    let f = |x: f64| format!("{:.6}", x);
+    let mut cells = Vec::with_capacity(COLUMNS.len() + 7);
+    match (&r.metrics, &r.report) {
+        (Some(m), Some(rep)) => {
+            cells.push(r.tiles.to_string());
+            cells.push(f(m.coverage));
+            cells.push(f(m.period[0]));
+            cells.push(f(m.period[1]));
+            cells.push(f(m.frequency[0]));
+            cells.push(f(m.frequency[1]));
+            cells.push(m.element_to_gap.map(f).unwrap_or_default());
+            cells.push(f(m.protrusion_height));
+            cells.push(f(m.edge_density));
+            cells.push(m.islands.to_string());
+            cells.push(f(m.sa));
+            cells.push(f(m.sq));
+            cells.push(f(m.sdr));
+            // the bending estimate, where the pattern names its fabric
+            match &m.flex {
+                Some(x) => {
+                    cells.extend(x.ratios.map(f));
+                    cells.push(format!("{}", x.softest[0]));
+                    cells.extend(x.lockup_radius.map(|r| r.map(f).unwrap_or_default()));
+                }
+                None => cells.extend(std::iter::repeat_n(String::new(), 7)),
+            }
+            cells.push(rep.violations.len().to_string());
+            for k in Kind::ALL {
+                cells.push(rep.count(k).to_string());
+            }
+            cells.push(if rep.is_clean() { "yes" } else { "no" }.into());
+        }
+        _ => {
+            cells.extend(std::iter::repeat_n(String::new(), COLUMNS.len() - 1));
+            cells.push("error".into());
+        }
+    }
+    if c.slice {
+        match &r.sliced {
+            Some(s) => {
+                cells.push(s.layers.to_string());
+                cells.push(format!("{:.1}", s.time));
+                cells.push(format!("{:.3}", s.filament));
+                cells.push(format!("{:.4}", s.mass));
+                if c.report {
+                    let fit = s.fit.unwrap_or_default();
+                    cells.push(f(fit.overfill_ratio() * 100.0));
+                    cells.push(f(fit.void_ratio() * 100.0));
+                }
+            }
+            None => {
+                let n = if c.report { 6 } else { 4 };
+                cells.extend(std::iter::repeat_n(String::new(), n));
+            }
+        }
+    }
+    cells.push(r.error.clone().unwrap_or_default());
+    cells
+}
 
 /// The CSV text: a header, then one row per variant (the csv crate
 /// quotes what needs quoting: commas, quotes, line breaks).
-pub fn csv(settings: &[Setting], rows: &[Row]) -> String {
+pub fn csv(settings: &[Setting], rows: &[Row], c: Columns) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut head = vec!["variant".to_string()];
     head.extend(settings.iter().map(|s| s.key.clone()));
-    head.extend(COLUMNS.iter().map(|c| c.to_string()));
+    head.extend(c.names().iter().map(|c| c.to_string()));
     // writing to memory cannot fail
     let _ = w.write_record(&head);
-    let f = |x: f64| format!("{:.6}", x);
     for r in rows {
-        let mut cells = vec![r.index.to_string()];
-        cells.extend(r.values.iter().cloned());
-        match (&r.metrics, &r.report) {
-            (Some(m), Some(rep)) => {
-                cells.push(r.tiles.to_string());
-                cells.push(f(m.coverage));
-                cells.push(f(m.period[0]));
-                cells.push(f(m.period[1]));
-                cells.push(f(m.frequency[0]));
-                cells.push(f(m.frequency[1]));
-                cells.push(m.element_to_gap.map(f).unwrap_or_default());
-                cells.push(f(m.protrusion_height));
-                cells.push(f(m.edge_density));
-                cells.push(m.islands.to_string());
-                cells.push(f(m.sa));
-                cells.push(f(m.sq));
-                cells.push(f(m.sdr));
-                // the bending estimate, where the pattern names its fabric
-                match &m.flex {
-                    Some(x) => {
-                        cells.extend(x.ratios.map(f));
-                        cells.push(format!("{}", x.softest[0]));
-                        cells.extend(x.lockup_radius.map(|r| r.map(f).unwrap_or_default()));
-                    }
-                    None => cells.extend(std::iter::repeat_n(String::new(), 7)),
-                }
-                cells.push(rep.violations.len().to_string());
-                for k in Kind::ALL {
-                    cells.push(rep.count(k).to_string());
-                }
-                cells.push(if rep.is_clean() { "yes" } else { "no" }.into());
-                cells.push(String::new());
-            }
-            _ => {
-                cells.extend(std::iter::repeat_n(String::new(), COLUMNS.len() - 2));
-                cells.push("error".into());
-                cells.push(r.error.clone().unwrap_or_default());
-            }
-        }
-        let _ = w.write_record(&cells);
+        let mut row = vec![r.index.to_string()];
+        row.extend(r.values.iter().cloned());
+        row.extend(cells(r, c));
+        let _ = w.write_record(&row);
     }
     let bytes = w.into_inner().unwrap_or_default();
     String::from_utf8(bytes).unwrap_or_default()
@@ -585,6 +753,43 @@ mod tests {
         assert!(parse_setting("primitive.sides=5.5", &doc).is_err());
     }
 
+    /// Variant i's values are the i-th of the cartesian product, the first
+    /// setting slowest; a shard takes every N-th; and the cap is one run's
+    /// (or one shard's), not the sweep's.
+    #[test]
+    fn variants_count_in_a_mixed_radix_and_shards_share_the_cap() {
+        let doc: toml::Table = toml::from_str(crate::pattern::DEFAULT_SOURCE).unwrap();
+        let settings = [
+            parse_setting("tiling.gap=1,2", &doc).unwrap(),
+            parse_setting("relief.height=1:3:1", &doc).unwrap(),
+        ];
+        let mut product = Vec::new();
+        for a in &settings[0].values {
+            for b in &settings[1].values {
+                product.push(vec![a.clone(), b.clone()]);
+            }
+        }
+        let all = grid(&settings, Shard::WHOLE).unwrap();
+        assert_eq!(all.len(), 6);
+        for (k, (i, v)) in all.iter().enumerate() {
+            assert_eq!((*i, v), (k, &product[k]));
+        }
+        let second: Vec<usize> = grid(&settings, Shard { k: 2, n: 4 })
+            .unwrap()
+            .into_iter()
+            .map(|x| x.0)
+            .collect();
+        assert_eq!(second, [1, 5]);
+        // 20,000 variants: too many for one run, not for one of two shards
+        let big = [
+            parse_setting("tiling.gap=1:200:1", &doc).unwrap(),
+            parse_setting("relief.height=1:100:1", &doc).unwrap(),
+        ];
+        assert!(grid(&big, Shard::WHOLE).is_err());
+        assert!(grid(&big, Shard { k: 1, n: 3 }).is_ok_and(|g| g.len() == 6667));
+        assert!(grid(&big, Shard { k: 2, n: 2 }).is_ok_and(|g| g[0].0 == 1));
+    }
+
     /// A failed variant's error, with commas, quotes and line breaks (a
     /// located error's help is on a line of its own), reads back from the
     /// CSV as one field, the same text.
@@ -602,12 +807,13 @@ mod tests {
             tiles: 0,
             metrics: None,
             report: None,
+            sliced: None,
             error: Some(why.into()),
         }];
-        let text = csv(&settings, &rows);
+        let text = csv(&settings, &rows, Columns::default());
         let mut r = ::csv::Reader::from_reader(text.as_bytes());
         let head = r.headers().unwrap().clone();
-        assert_eq!(head.len(), 2 + COLUMNS.len());
+        assert_eq!(head.len(), 2 + Columns::default().names().len());
         let rec: Vec<::csv::StringRecord> = r.records().map(Result::unwrap).collect();
         assert_eq!(rec.len(), 1);
         assert_eq!(rec[0].len(), head.len());
