@@ -1402,3 +1402,105 @@ fn the_metrics_view_shows_the_stiffening_measured_in_the_background() {
         .stiffest[1];
     assert!(after < before, "{after} !< {before}");
 }
+
+/// `n` on the repeat's count: the designs a step down and up beside the
+/// current one (count 7, 8, 9 at 80 × 24; 6 to 10 at 160 × 48), each built
+/// and checked in the background; → and Enter take 9 as one undoable step.
+#[test]
+fn the_neighbour_row_shows_a_step_down_and_up_and_enter_takes_one() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "count");
+    press(&mut a, KeyCode::Char('n'));
+    assert_eq!(a.mode, Mode::Neighbours);
+    assert!(a.settle(WAIT), "the neighbours did not come in");
+    let row = a.neighbours.as_ref().unwrap();
+    let shown: Vec<&str> = row.cells.iter().map(|c| c.shown.as_str()).collect();
+    assert_eq!(shown, ["6", "7", "8", "9", "10"]);
+    for c in &row.cells {
+        assert!(matches!(&c.built, Some(Ok(_))), "{}", c.verdict());
+    }
+    // each one's own design: 9 copies of the unit for count = 9
+    let motif = |c: &tessera::edit::app::neighbours::Neighbour| match &c.built {
+        Some(Ok((b, _))) => b.motif.shapes.len(),
+        _ => 0,
+    };
+    assert_eq!(motif(&row.cells[3]), 9 * motif(&row.cells[2]) / 8);
+    let small = screen(&a, 80, 24);
+    for want in [
+        "▶ now ◀",
+        "count = 7",
+        "count = 8",
+        "count = 9",
+        "violations",
+    ] {
+        assert!(small.contains(want), "{want} not in\n{small}");
+    }
+    assert!(!small.contains("count = 6"), "three at 80 × 24\n{small}");
+    let large = screen(&a, 160, 48);
+    for want in ["count = 6", "count = 10", "+2"] {
+        assert!(large.contains(want), "{want} not in\n{large}");
+    }
+    // → chooses 9 (and stops at the row's end), Enter takes it
+    press(&mut a, KeyCode::Right);
+    let _ = screen(&a, 80, 24);
+    press(&mut a, KeyCode::Right);
+    press(&mut a, KeyCode::Right);
+    let row = a.neighbours.as_ref().unwrap();
+    assert_eq!(
+        row.cells[row.chosen].steps, 1,
+        "three shown: no further than +1"
+    );
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.mode, Mode::Normal);
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 9);
+    // one step back to 8
+    press(&mut a, KeyCode::Char('u'));
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 8);
+    assert!(!a.can_undo());
+    // Esc leaves it changing nothing; a switch has no neighbours
+    press(&mut a, KeyCode::Char('n'));
+    press(&mut a, KeyCode::Left);
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.mode, Mode::Normal);
+    assert!(a.neighbours.is_none());
+    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+        panic!()
+    };
+    assert_eq!(r.count, 8);
+}
+
+/// At a parameter's limit the row says so, and Enter on it changes
+/// nothing.
+#[test]
+fn a_neighbour_past_the_limit_is_not_there() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "count");
+    typ(&mut a, "e");
+    for _ in 0..3 {
+        press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    }
+    typ(&mut a, "1");
+    press(&mut a, KeyCode::Enter);
+    assert!(a.settle(WAIT));
+    press(&mut a, KeyCode::Char('n'));
+    assert!(a.settle(WAIT));
+    let row = a.neighbours.as_ref().unwrap();
+    let shown: Vec<&str> = row.cells.iter().map(|c| c.shown.as_str()).collect();
+    assert_eq!(shown, ["—", "—", "1", "2", "3"]);
+    assert_eq!(row.cells[1].verdict(), "at the limit");
+    let before = a.pattern.clone();
+    press(&mut a, KeyCode::Left);
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.pattern, before);
+    assert!(status(&a).contains("at the limit"), "{}", status(&a));
+}

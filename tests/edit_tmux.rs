@@ -585,3 +585,58 @@ fn the_slicing_screen_sends_the_written_gcode_to_a_host_and_esc_stops_it() {
     t.keys(&["Escape"]);
     t.wait_for("the editor again", |s| s.contains("rule stack"));
 }
+
+/// The neighbour row at 80 × 24 without colour: three previews, counts 7,
+/// 8 and 9 one step apart, each drawn; → Enter takes 9, `u` undoes it in
+/// one step, and the saved file has what was taken.
+#[test]
+fn the_neighbour_row_shows_three_previews_and_enter_takes_one() {
+    if !have_tmux("the_neighbour_row_shows_three_previews_and_enter_takes_one") {
+        return;
+    }
+    let t = Tmux::new("neighbours");
+    let file = pattern_file(t.dir.path());
+    t.start(&file);
+    t.wait_for("the editor", |s| s.contains("rule stack"));
+    t.keys(&["j", "Enter", "j", "n"]);
+    let row = t.wait_for("the three neighbours", |s| {
+        s.contains("count = 7")
+            && s.contains("count = 8")
+            && s.contains("count = 9")
+            && !s.contains("building")
+            && !s.contains("checking")
+    });
+    assert!(!row.contains("count = 6"), "three at 80 × 24:\n{row}");
+    assert!(row.contains("▶ now ◀"), "{row}");
+    // three previews side by side: braille in each third of the screen
+    let lines: Vec<&str> = row.lines().collect();
+    for third in 0..3 {
+        let drawn = lines.iter().any(|l| {
+            let c: Vec<char> = l.chars().collect();
+            let (a, b) = (third * c.len() / 3, (third + 1) * c.len() / 3);
+            c[a..b.min(c.len())]
+                .iter()
+                .any(|&ch| ('\u{2801}'..='\u{28FF}').contains(&ch))
+        });
+        assert!(drawn, "no preview in third {third}:\n{row}");
+    }
+    t.keys(&["Right"]);
+    t.wait_for("the choice moved", |s| s.contains("▶ +1 ◀"));
+    t.keys(&["Enter"]);
+    t.wait_for("count 9 taken", |s| {
+        s.contains("×9") && !s.contains("▶") && s.contains("[modified]")
+    });
+    t.keys(&["u"]);
+    t.wait_for("one undo back to 8", |s| {
+        s.contains("×8") && !s.contains("[modified]")
+    });
+    t.keys(&["U", "s"]);
+    t.wait_for("the save", |s| s.contains("saved"));
+    t.keys(&["q"]);
+    t.wait_gone();
+    let saved = tessera::pattern::load::load(Some(&file)).unwrap().pattern;
+    match &saved.rules[0] {
+        tessera::pattern::Rule::Repeat(r) => assert_eq!(r.count, 9),
+        r => panic!("{r:?}"),
+    }
+}

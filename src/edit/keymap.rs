@@ -72,6 +72,8 @@ pub enum Action {
         fine: bool,
     },
     TypeValue,
+    /// The parameter's neighbours side by side: a step down and up.
+    Neighbours,
     ClearField,
     /// Back to the rule stack.
     Back,
@@ -380,6 +382,12 @@ pub const KEYMAP: &[Row] = &[
             (Any(C::Enter), A::TypeValue),
             (Any(C::Char('e')), A::TypeValue),
         ],
+    ),
+    row(
+        Place::Params,
+        "n",
+        "neighbours side by side",
+        &[(Any(C::Char('n')), A::Neighbours)],
     ),
     row(
         Place::Params,

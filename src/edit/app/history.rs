@@ -366,6 +366,21 @@ impl App {
 
     /// Change the selected field.
     pub fn change_field(&mut self, c: Change) -> Result<(), String> {
+        let Some(ch) = self.changed(c)? else {
+            return Ok(());
+        };
+        let sel = self.sel;
+        if self.commit(ch.pattern, &ch.what, sel) {
+            Ok(())
+        } else {
+            Err(self.status.clone().map(|s| s.0).unwrap_or_default())
+        }
+    }
+
+    /// The pattern with the selected field changed, what the change is
+    /// called and the value it shows; `None` when it changes nothing (a
+    /// nudge past the field's limit).
+    pub(super) fn changed(&self, c: Change) -> Result<Option<Changed>, String> {
         let e = self.entry();
         let all = self.fields();
         let Some(f) = all.get(self.field).copied() else {
@@ -423,14 +438,13 @@ impl App {
             .unwrap_or("—".into());
         let what = format!("{}: {} = {shown}", self.entry_title(e), f.path);
         if p == self.pattern {
-            return Ok(());
+            return Ok(None);
         }
-        let sel = self.sel;
-        if self.commit(p, &what, sel) {
-            Ok(())
-        } else {
-            Err(self.status.clone().map(|s| s.0).unwrap_or_default())
-        }
+        Ok(Some(Changed {
+            pattern: p,
+            what,
+            shown,
+        }))
     }
 
     /// `tessera check --fix` on the open design: its changes as one
@@ -466,4 +480,14 @@ impl App {
             sel,
         );
     }
+}
+
+/// A field's change, worked out and not yet made.
+pub(super) struct Changed {
+    pub pattern: Pattern,
+    /// "rule 1 (repeat): count = 9", as the undo step and the status
+    /// line name it.
+    pub what: String,
+    /// The value as the parameters panel shows it.
+    pub shown: String,
 }

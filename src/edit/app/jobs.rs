@@ -76,6 +76,7 @@ impl App {
     pub fn poll(&mut self) -> bool {
         let mut changed = self.finish_pending();
         changed |= self.poll_upload();
+        changed |= self.poll_neighbours();
         if self.check_due.is_some_and(|t| Instant::now() >= t) {
             self.send_check();
         }
@@ -150,8 +151,9 @@ impl App {
     }
 
     /// Wait (up to `timeout`) until the check of the current design (and
-    /// its metrics, with the metrics view open) and any running slice, its
-    /// fill measure too, have finished. For tests and scripts.
+    /// its metrics, with the metrics view open; the neighbours, with their
+    /// row open) and any running slice, its fill measure too, have
+    /// finished. For tests and scripts.
     pub fn settle(&mut self, timeout: Duration) -> bool {
         let end = Instant::now() + timeout;
         loop {
@@ -160,7 +162,17 @@ impl App {
                 self.checked.generation == self.generation && self.checked.report.is_some();
             // an open metrics view waits for its figures too
             let measured = self.mode != super::Mode::Metrics || self.metrics().is_some();
-            if checked && measured && self.slice.running.is_none() && self.slice.measuring.is_none()
+            // and an open neighbour row for its designs
+            let neighbours = self.neighbours.as_ref().is_none_or(|r| {
+                r.cells
+                    .iter()
+                    .all(|c| c.built.is_some() || c.refused.is_some())
+            });
+            if checked
+                && measured
+                && neighbours
+                && self.slice.running.is_none()
+                && self.slice.measuring.is_none()
             {
                 return true;
             }

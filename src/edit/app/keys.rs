@@ -52,6 +52,13 @@ impl App {
         }
         match self.mode.clone() {
             Mode::Help | Mode::Metrics => self.mode = Mode::Normal,
+            Mode::Neighbours => match k.code {
+                KeyCode::Left | KeyCode::Char('h') => self.choose_neighbour(-1),
+                KeyCode::Right | KeyCode::Char('l') => self.choose_neighbour(1),
+                KeyCode::Enter => self.take_neighbour(),
+                KeyCode::Esc | KeyCode::Char('n') | KeyCode::Char('q') => self.close_neighbours(),
+                _ => self.say("← → choose · Enter takes the value · Esc leaves"),
+            },
             Mode::AddRule(i) => self.key_menu(k, i),
             Mode::Input { purpose, buf, .. } => self.key_input(k, purpose, buf),
             Mode::ConfirmQuit => match k.code {
@@ -116,6 +123,10 @@ impl App {
             Action::ClearField => self.change_field(Change::Clear),
             Action::TypeValue => {
                 self.type_value();
+                Ok(())
+            }
+            Action::Neighbours => {
+                self.open_neighbours();
                 Ok(())
             }
             other => {
@@ -231,7 +242,11 @@ impl App {
                     self.mode = Mode::Normal
                 }
             }
-            Action::Field(_) | Action::Nudge { .. } | Action::ClearField | Action::TypeValue => {}
+            Action::Field(_)
+            | Action::Nudge { .. }
+            | Action::ClearField
+            | Action::TypeValue
+            | Action::Neighbours => {}
         }
     }
 

@@ -31,6 +31,7 @@ mod files;
 mod history;
 mod jobs;
 mod keys;
+pub mod neighbours;
 pub mod send;
 
 use jobs::Worker;
@@ -78,6 +79,9 @@ pub enum Mode {
     Recover,
     /// Slicing and the layer browser.
     Slice,
+    /// The selected parameter's neighbours side by side
+    /// ([`App::neighbours`]).
+    Neighbours,
 }
 
 /// How the preview looks at the design.
@@ -245,6 +249,8 @@ pub struct App {
     pub build_wait: Option<Duration>,
     /// An edit whose build outlasted [`App::build_wait`].
     pub pending: Option<PendingBuild>,
+    /// The neighbour row, while it is open.
+    pub neighbours: Option<neighbours::Row>,
 }
 
 /// The build of an edit, going on in the background.
@@ -350,6 +356,7 @@ impl App {
             rasters: Default::default(),
             build_wait: None,
             pending: None,
+            neighbours: None,
         };
         if let Some(rp) = app.recovery.clone() {
             // a recovery file is only removed when it holds nothing new

@@ -41,7 +41,7 @@ impl Theme {
         }
     }
 
-    fn fg(self, c: Color) -> Style {
+    pub(super) fn fg(self, c: Color) -> Style {
         if self.color {
             Style::default().fg(c)
         } else {
@@ -57,7 +57,7 @@ impl Theme {
         }
     }
 
-    fn dim(self) -> Style {
+    pub(super) fn dim(self) -> Style {
         if self.color {
             Style::default().fg(Color::DarkGray)
         } else {
@@ -65,7 +65,7 @@ impl Theme {
         }
     }
 
-    fn block(self, title: String, focused: bool) -> Block<'static> {
+    pub(super) fn block(self, title: String, focused: bool) -> Block<'static> {
         let b = Block::bordered().title(title);
         if focused {
             b.border_style(self.fg(Color::Cyan).add_modifier(Modifier::BOLD))
@@ -114,6 +114,7 @@ pub fn draw(f: &mut Frame, app: &App, theme: Theme) {
     match &app.mode {
         Mode::Help => draw_help(f, main, theme),
         Mode::Metrics => overlay::draw_metrics(f, main, app, theme),
+        Mode::Neighbours => overlay::draw_neighbours(f, main, app, theme),
         Mode::AddRule(i) => draw_menu(f, main, *i, theme),
         Mode::Recover => draw_recover(f, main, app, theme),
         _ => {}
@@ -453,6 +454,7 @@ fn draw_hints(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         Mode::Input { .. } => "Enter accept · Esc cancel · Backspace delete · Ctrl-u clear".into(),
         Mode::Help => "any key closes the help".into(),
         Mode::Metrics => "any key closes the metrics".into(),
+        Mode::Neighbours => "← → choose · Enter takes the value (u undoes it) · Esc leaves".into(),
         Mode::AddRule(_) => "j k choose · Enter or 1-9 add · Esc cancel".into(),
         Mode::Recover => "r recover the changes · d discard them".into(),
         Mode::ConfirmQuit => String::new(),

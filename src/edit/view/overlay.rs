@@ -151,3 +151,83 @@ pub(super) fn draw_recover(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     ];
     f.render_widget(Paragraph::new(text).wrap(Wrap { trim: false }), inner);
 }
+
+/// The neighbour row over the panels: three designs side by side (five
+/// where the screen is at least 150 × 30), the current one in the middle,
+/// each with its value and verdict under its preview; the chosen one's
+/// border stands out, and its title is marked ▶ ◀ for a screen without
+/// colour.
+pub(super) fn draw_neighbours(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    let Some(row) = &app.neighbours else {
+        return;
+    };
+    let n = if r.width >= 150 && r.height >= 30 {
+        5
+    } else {
+        3
+    };
+    row.showing.set(n);
+    f.render_widget(Clear, r);
+    let [head, cells] = Layout::vertical([Constraint::Length(1), Constraint::Min(6)]).areas(r);
+    f.render_widget(
+        Paragraph::new(Line::styled(
+            fit(
+                &format!(
+                    "neighbours of {} · {} · a step is the parameter's coarse nudge",
+                    app.entry_title(app.entry()),
+                    row.path
+                ),
+                head.width as usize,
+            ),
+            Style::default().add_modifier(Modifier::BOLD),
+        )),
+        head,
+    );
+    let shown = row.shown(n);
+    let first = (row.cells.len() - shown.len()) / 2;
+    let areas = Layout::horizontal(vec![Constraint::Ratio(1, shown.len() as u32); shown.len()])
+        .split(cells);
+    for (k, (cell, area)) in shown.iter().zip(areas.iter()).enumerate() {
+        let chosen = first + k == row.chosen;
+        let title = match (chosen, cell.steps) {
+            (true, 0) => "▶ now ◀".to_string(),
+            (true, s) => format!("▶ {s:+} ◀"),
+            (false, 0) => "now".to_string(),
+            (false, s) => format!("{s:+}"),
+        };
+        let block = theme.block(title, chosen);
+        let inner = block.inner(*area);
+        f.render_widget(block, *area);
+        let [pic, value, verdict] = Layout::vertical([
+            Constraint::Min(1),
+            Constraint::Length(1),
+            Constraint::Length(1),
+        ])
+        .areas(inner);
+        let w = inner.width as usize;
+        if let Some(lines) = cell.preview(app.view.motif, pic.width as usize, pic.height as usize) {
+            super::draw_raster(f, pic, lines, theme);
+        }
+        let label = format!(
+            "{} = {}",
+            row.path.rsplit('.').next().unwrap_or(""),
+            cell.shown
+        );
+        f.render_widget(
+            Paragraph::new(Line::styled(
+                fit(&label, w),
+                Style::default().add_modifier(Modifier::BOLD),
+            )),
+            value,
+        );
+        let v = cell.verdict();
+        let ink = if v.starts_with('✓') {
+            theme.fg(ratatui::style::Color::Green)
+        } else if v.starts_with('✗') || v.ends_with("violations") {
+            theme.fg(ratatui::style::Color::Yellow)
+        } else {
+            theme.dim()
+        };
+        f.render_widget(Paragraph::new(Line::styled(fit(&v, w), ink)), verdict);
+    }
+}
