@@ -134,7 +134,7 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
         path.push(PathStep::Key(name.into()));
     }
     let current = get(doc, &path);
-    let values = parse_values(arg, vals, current, whole_numbers(doc, &path))?;
+    let values = parse_values(arg, vals, current, takes(doc, &path))?;
     if values.len() > MAX_TOTAL {
         return Err(bad(
             arg,
@@ -197,12 +197,21 @@ fn set(doc: &mut toml::Table, path: &[PathStep], value: toml::Value) -> bool {
     ok
 }
 
-/// Whether the field a path names holds whole numbers, by the field's
-/// spec ([`crate::pattern::spec`]); an array field's elements count.
-fn whole_numbers(doc: &toml::Table, path: &[PathStep]) -> bool {
+/// What a field takes, by its spec, for a key the file leaves out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Takes {
+    Whole,
+    Text,
+    Number,
+}
+
+/// What the field a path names holds, by the field's spec
+/// ([`crate::pattern::spec`]): whole numbers, text (a choice or a name,
+/// such as `print.material`) or numbers; an array field's elements count.
+fn takes(doc: &toml::Table, path: &[PathStep]) -> Takes {
     use crate::pattern::spec::{Entry, Kind, all_fields};
     let Ok(p) = toml::Value::Table(doc.clone()).try_into::<crate::Pattern>() else {
-        return false;
+        return Takes::Number;
     };
     let key = |rest: &[PathStep]| -> String {
         let keys: Vec<&str> = rest
@@ -223,27 +232,33 @@ fn whole_numbers(doc: &toml::Table, path: &[PathStep]) -> bool {
             "tiling" => (Entry::Tiling, key(rest)),
             "relief" => (Entry::Relief, key(rest)),
             "print" => (Entry::Print, key(rest)),
-            _ => return false,
+            _ => return Takes::Number,
         },
-        _ => return false,
+        _ => return Takes::Number,
     };
-    all_fields(entry, &p).iter().any(|f| {
-        (f.path == field
+    let found = all_fields(entry, &p).into_iter().find(|f| {
+        f.path == field
             || f.path
                 .strip_prefix(&field)
-                .is_some_and(|r| r.starts_with('.')))
-            && matches!(f.kind, Kind::Num { int: true, .. })
-    })
+                .is_some_and(|r| r.starts_with('.'))
+    });
+    match found.map(|f| f.kind) {
+        Some(Kind::Num { int: true, .. }) => Takes::Whole,
+        Some(Kind::Choice(_) | Kind::Text) => Takes::Text,
+        _ => Takes::Number,
+    }
 }
 
 fn parse_values(
     arg: &str,
     text: &str,
     current: Option<&toml::Value>,
-    whole: bool,
+    takes: Takes,
 ) -> Result<Vec<toml::Value>> {
-    let integer = matches!(current, Some(toml::Value::Integer(_))) || (current.is_none() && whole);
-    let string = matches!(current, Some(toml::Value::String(_)));
+    let integer = matches!(current, Some(toml::Value::Integer(_)))
+        || (current.is_none() && takes == Takes::Whole);
+    let string = matches!(current, Some(toml::Value::String(_)))
+        || (current.is_none() && takes == Takes::Text);
     let number = |s: &str| -> Result<f64> {
         s.trim().parse::<f64>().map_err(|_| {
             bad(
@@ -751,6 +766,14 @@ mod tests {
         // a loft's taper is a number, though the default is extruded
         assert_eq!(values("relief.top_scale=1,2")[0], toml::Value::Float(1.0));
         assert!(parse_setting("primitive.sides=5.5", &doc).is_err());
+        // and a name the file leaves out is text: the material to print in
+        assert_eq!(
+            values("print.material=pla,tpu"),
+            [
+                toml::Value::String("pla".into()),
+                toml::Value::String("tpu".into())
+            ]
+        );
     }
 
     /// Variant i's values are the i-th of the cartesian product, the first
