@@ -1504,3 +1504,33 @@ fn a_neighbour_past_the_limit_is_not_there() {
     assert_eq!(a.pattern, before);
     assert!(status(&a).contains("at the limit"), "{}", status(&a));
 }
+
+/// The tiling panel cycles the wallpaper groups, its help line naming
+/// what the chosen one does, and the preview shows the group's copies.
+#[test]
+fn the_tiling_panel_offers_the_wallpaper_groups() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "symmetry");
+    let before = a.built.layout.tiles.len();
+    // none → p1 → p2 → … → p4g, the twelfth
+    for _ in 0..12 {
+        press(&mut a, KeyCode::Char('l'));
+        settle(&mut a);
+    }
+    assert_eq!(a.pattern.tiling.symmetry.name(), "p4g", "{}", status(&a));
+    let s = screen(&a, 80, 24);
+    assert!(
+        s.contains("p4g: 90° turns, mirrors off the turn centres"),
+        "{s}"
+    );
+    assert!(a.fields().iter().any(|f| f.path == "cell.0"));
+    assert!(a.built.layout.symmetry.is_some());
+    assert_ne!(a.built.layout.tiles.len(), before);
+    // one undo step per nudge
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern.tiling.symmetry.name(), "p4m");
+}

@@ -34,6 +34,9 @@ pub struct Stats {
     /// Each garment piece of a fabric that names its pieces.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub pieces: Vec<PieceStats>,
+    /// The wallpaper group, its primitive cell and operations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub symmetry: Option<crate::tiling::symmetry::Report>,
 }
 
 /// A garment piece's figures. Lengths in mm, areas in mm².
@@ -104,6 +107,7 @@ pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
                 })
             })
             .collect(),
+        symmetry: layout.symmetry.map(|s| s.report()),
     }
 }
 
@@ -130,6 +134,20 @@ impl std::fmt::Display for Stats {
             "lattice step     Δx {:.3} mm, Δy {:.3} mm",
             self.lattice_step[0], self.lattice_step[1]
         )?;
+        if let Some(s) = &self.symmetry {
+            let [a, b] = s.lattice;
+            let len = |v: [f64; 2]| (v[0] * v[0] + v[1] * v[1]).sqrt();
+            let angle = (a[0] * b[0] + a[1] * b[1]).atan2(a[0] * b[1] - a[1] * b[0]);
+            writeln!(
+                f,
+                "symmetry         {}: {} operations a cell, primitive cell {:.3} × {:.3} mm at {:.1}°",
+                s.group,
+                s.operations.len(),
+                len(a),
+                len(b),
+                90.0 - angle.to_degrees()
+            )?;
+        }
         writeln!(
             f,
             "covered area     {:.3} mm² of {:.3} mm² fabric",

@@ -49,6 +49,19 @@ pub struct Tiling {
     /// Controlled variation fields.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub vary: Vec<Variation>,
+    /// A wallpaper group (p1 … p6m): each lattice cell holds the group's
+    /// copies of the motif. It sets the lattice.
+    #[serde(default, skip_serializing_if = "Symmetry::is_none")]
+    pub symmetry: Symmetry,
+    /// With a symmetry: the cell's sides [a, b] in mm (the conventional,
+    /// rectangular cell of cm and cmm); by default as small as keeps the
+    /// copies the gap apart.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<[f64; 2]>,
+    /// With p1 or p2: the angle between the cell's sides, degrees
+    /// (default 90); the other groups fix it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell_angle: Option<f64>,
 }
 
 impl Default for Tiling {
@@ -63,6 +76,97 @@ impl Default for Tiling {
             trim: Trim::default(),
             fabric: d_fabric(),
             vary: Vec::new(),
+            symmetry: Symmetry::None,
+            cell: None,
+            cell_angle: None,
+        }
+    }
+}
+
+/// A wallpaper group, or none (the plain lattice of `tiling.lattice`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, Hash)]
+#[serde(rename_all = "lowercase")]
+pub enum Symmetry {
+    #[default]
+    None,
+    P1,
+    P2,
+    Pm,
+    Pg,
+    Cm,
+    Pmm,
+    Pmg,
+    Pgg,
+    Cmm,
+    P4,
+    P4m,
+    P4g,
+    P3,
+    P3m1,
+    P31m,
+    P6,
+    P6m,
+}
+
+impl Symmetry {
+    pub const ALL: [Symmetry; 17] = [
+        Symmetry::P1,
+        Symmetry::P2,
+        Symmetry::Pm,
+        Symmetry::Pg,
+        Symmetry::Cm,
+        Symmetry::Pmm,
+        Symmetry::Pmg,
+        Symmetry::Pgg,
+        Symmetry::Cmm,
+        Symmetry::P4,
+        Symmetry::P4m,
+        Symmetry::P4g,
+        Symmetry::P3,
+        Symmetry::P3m1,
+        Symmetry::P31m,
+        Symmetry::P6,
+        Symmetry::P6m,
+    ];
+
+    /// The names the files use, `none` first.
+    pub const NAMES: [&'static str; 18] = [
+        "none", "p1", "p2", "pm", "pg", "cm", "pmm", "pmg", "pgg", "cmm", "p4", "p4m", "p4g", "p3",
+        "p3m1", "p31m", "p6", "p6m",
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Symmetry::None => "none",
+            g => Symmetry::NAMES[Symmetry::ALL.iter().position(|x| *x == g).unwrap_or(0) + 1],
+        }
+    }
+
+    pub fn is_none(&self) -> bool {
+        *self == Symmetry::None
+    }
+
+    /// What the group does, in a line: the editor's help for it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Symmetry::None => "none: the plain lattice of `lattice`, no symmetry group",
+            Symmetry::P1 => "p1: translations only, any cell angle",
+            Symmetry::P2 => "p2: half turns, any cell angle",
+            Symmetry::Pm => "pm: mirrors, all parallel",
+            Symmetry::Pg => "pg: glide reflections, all parallel (mirror and half a cell on)",
+            Symmetry::Cm => "cm: mirrors, with glides between them (a centred cell)",
+            Symmetry::Pmm => "pmm: mirrors both ways; half turns where they cross",
+            Symmetry::Pmg => "pmg: mirrors one way, glides across them, half turns off the mirrors",
+            Symmetry::Pgg => "pgg: glides both ways, half turns off them",
+            Symmetry::Cmm => "cmm: mirrors both ways, half turns on and off them (a centred cell)",
+            Symmetry::P4 => "p4: 90° turns",
+            Symmetry::P4m => "p4m: 90° turns, mirrors through every turn centre (the square's)",
+            Symmetry::P4g => "p4g: 90° turns, mirrors off the turn centres",
+            Symmetry::P3 => "p3: 120° turns",
+            Symmetry::P3m1 => "p3m1: 120° turns, every turn centre on mirrors",
+            Symmetry::P31m => "p31m: 120° turns, mirrors through some turn centres only",
+            Symmetry::P6 => "p6: 60° turns",
+            Symmetry::P6m => "p6m: 60° turns and mirrors (the hexagon's)",
         }
     }
 }
@@ -79,6 +183,17 @@ pub enum Lattice {
     /// Rows of alternately upright and inverted tiles, packed as close as
     /// the gap allows.
     Triangular,
+}
+
+impl Lattice {
+    pub fn name(self) -> &'static str {
+        match self {
+            Lattice::Square => "square",
+            Lattice::Brick => "brick",
+            Lattice::Hexagonal => "hexagonal",
+            Lattice::Triangular => "triangular",
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -8,6 +8,7 @@
 
 pub mod lattice;
 mod place;
+pub mod symmetry;
 pub mod variation;
 
 use glam::{DAffine2, DVec2};
@@ -22,7 +23,7 @@ use crate::pattern::sections::{Alternate, Lattice, VaryParam};
 use crate::units::IPoint;
 use lattice::Spec;
 pub use place::segment_enters_box;
-use place::{any_touch, placed, sites, too_many, trimmed};
+use place::{Copy, any_touch, placed, sites, too_many, trimmed};
 use variation::Sampler;
 
 /// Most tiles a layout may hold.
@@ -33,9 +34,11 @@ pub const MAX_POLYGONS: usize = 200_000;
 /// One placed tile.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tile {
-    /// Column and row from the lower left, from 0.
+    /// Column and row from the lower left, from 0: the lattice cell's.
     pub col: i64,
     pub row: i64,
+    /// Which of the cell's copies it is (0 but for a symmetry group's).
+    pub copy: usize,
     /// Centre of the tile's bounding box before trimming, mm.
     pub center: DVec2,
     /// Degrees, from alternation and variation.
@@ -70,6 +73,9 @@ pub struct Layout {
     /// Lattice steps (column, row) in mm.
     pub step: (DVec2, DVec2),
     pub motif: MotifRegion,
+    /// The wallpaper group, where the tiling has one: its cell as laid on
+    /// the (first) fabric.
+    pub symmetry: Option<symmetry::Laid>,
 }
 
 impl Layout {
@@ -143,6 +149,10 @@ fn variants(p: &Pattern) -> (Vec<(f64, bool)>, f64, f64) {
         }
     }
     let mut extra = vec![(0.0, false)];
+    if !t.symmetry.is_none() {
+        // the group's turns and mirrors (alternation goes with no group)
+        extra = symmetry::orientations(t.symmetry);
+    }
     match t.alternate {
         Alternate::MirrorRows | Alternate::MirrorColumns | Alternate::MirrorChecker => {
             extra.push((0.0, true))
@@ -281,6 +291,42 @@ fn triangular_step(base: &[Polygon], width: f64, t: &crate::pattern::Tiling) -> 
     hi
 }
 
+/// A symmetry's cell: `cell` and `cell_angle` as given, else the group's
+/// default for this motif ([`symmetry::default_cell`]); `env` is the full
+/// size of the box that holds every tile, `hull` the motif's convex hull
+/// about its centre, at scale 1 (`smax` the largest scale a variation
+/// gives).
+fn group_cell(t: &crate::pattern::Tiling, env: DVec2, hull: &[DVec2], smax: f64) -> symmetry::Cell {
+    let g = t.symmetry;
+    let angle = g.fixed_angle().or(t.cell_angle).unwrap_or(90.0);
+    match t.cell {
+        Some([a, b]) => symmetry::Cell::new(a, b, angle),
+        None => {
+            let hull: Vec<DVec2> = hull.iter().map(|v| *v * smax).collect();
+            symmetry::default_cell(g, env * 0.5, &hull, t.gap, angle)
+        }
+    }
+}
+
+/// The copies of the motif a symmetry group puts in each cell, each
+/// reduced into the cell.
+fn group_copies(g: symmetry::Group, cell: &symmetry::Cell) -> Vec<Copy> {
+    let p0 = DVec2::from(g.site().0);
+    g.ops()
+        .iter()
+        .map(|o| {
+            let (at, turn, mirrored) = symmetry::copy(cell, p0, o);
+            let f = cell.fraction(at);
+            let f = DVec2::new(f.x.rem_euclid(1.0), f.y.rem_euclid(1.0));
+            Copy {
+                at: cell.point(f),
+                turn,
+                mirrored,
+            }
+        })
+        .collect()
+}
+
 fn tiling_problem(key: &str, msg: String, help: &str) -> Problem {
     let mut path = vec![Key::Field("tiling".into())];
     if !key.is_empty() {
@@ -331,10 +377,25 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     } else {
         0.0
     };
-    let spec = Spec::new(t.lattice, env, t.gap, t.row_offset, radius, tri_dx);
+    let (spec, copies) = if t.symmetry.is_none() {
+        let spec = Spec::new(t.lattice, env, t.gap, t.row_offset, radius, tri_dx);
+        (spec, vec![Copy::ONE])
+    } else {
+        let cell = group_cell(t, env, &hull, smax);
+        (
+            Spec {
+                a: cell.a,
+                b: cell.b,
+                shift: DVec2::ZERO,
+                alternate_half_turn: false,
+            },
+            group_copies(t.symmetry, &cell),
+        )
+    };
 
     let fabric_polygons = t.fabric.polygons(tol);
     let mut tiles = Vec::new();
+    let mut laid: Option<symmetry::Laid> = None;
     for (k, fabric_polygon) in fabric_polygons.iter().enumerate() {
         // each garment piece is tiled on its own, its lattice centred on it
         let one = match t.fabric.piece.get().and_then(|s| s.only(k)) {
@@ -345,15 +406,31 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
             _ => None,
         };
         let fabric = one.as_ref().unwrap_or(&t.fabric);
-        let sites = sites(t, fabric, &spec, env, base.len())?;
+        let sites = sites(t, fabric, &spec, &copies, env, base.len())?;
+        // where a cell's origin lies on the fabric, from any of its copies
+        if laid.is_none()
+            && !t.symmetry.is_none()
+            && let Some(&(i, j, pos, c)) = sites.first()
+        {
+            laid = Some(symmetry::Laid {
+                group: t.symmetry,
+                cell: symmetry::Cell {
+                    a: spec.a,
+                    b: spec.b,
+                },
+                origin: pos - copies[c].at - spec.site(i, j),
+            });
+        }
         let (imin, jmin) = sites
             .iter()
             .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
         let over = fabric_polygon.bbox();
         let samplers: Vec<Sampler> = t.vary.iter().map(|v| Sampler::new(v, over)).collect();
         tiles.reserve(sites.len());
-        for (i, j, pos) in sites {
-            let mut tile = placed(t, &spec, &samplers, &base, (i, j, pos), (imin, jmin));
+        for (i, j, pos, c) in sites {
+            let site = (i, j, pos, copies[c]);
+            let mut tile = placed(t, &spec, &samplers, &base, site, (imin, jmin));
+            tile.copy = c;
             tile.piece = k;
             if let Some(tile) = trimmed(t, fabric, fabric_polygon, tile) {
                 tiles.push(tile);
@@ -380,6 +457,7 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         fabric_polygons,
         step: (spec.a, spec.b),
         motif: motif.clone(),
+        symmetry: laid,
     })
 }
 

@@ -14,17 +14,41 @@ use crate::pattern::rule::{Region, RegionShape};
 use crate::pattern::sections::{Trim, VaryParam};
 use crate::units::IPoint;
 
-/// The lattice sites (column, row, centre in mm) whose tile box of size
-/// `env` the trim keeps: `tiling.count` of them, or as many as `fabric`
+/// One of the motif's copies in a lattice cell: where its centre lies from
+/// the cell's origin (mm), its turn (degrees) and whether it is mirrored.
+/// A plain lattice has one, at the origin; a symmetry group one for each
+/// of its operations ([`super::symmetry`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Copy {
+    pub at: DVec2,
+    pub turn: f64,
+    pub mirrored: bool,
+}
+
+impl Copy {
+    pub const ONE: Copy = Copy {
+        at: DVec2::ZERO,
+        turn: 0.0,
+        mirrored: false,
+    };
+}
+
+/// A tile's place: its cell (column, row), its centre in mm and which of
+/// the cell's copies it is.
+pub(super) type Site = (i64, i64, DVec2, usize);
+
+/// The tile sites whose tile box of size `env` the trim keeps: each
+/// copy of each lattice cell of `tiling.count`, or as many as `fabric`
 /// holds, the block of whole tiles centred on it. `pieces` is the
 /// motif's polygon count, for the size limits.
 pub(super) fn sites(
     t: &crate::pattern::sections::Tiling,
     fabric: &Region,
     spec: &Spec,
+    copies: &[Copy],
     env: DVec2,
     pieces: usize,
-) -> Result<Vec<(i64, i64, DVec2)>, Problem> {
+) -> Result<Vec<Site>, Problem> {
     let fabric_box = fabric.bbox();
     let half = env * 0.5;
     let tile_box = |pos: DVec2| BBox {
@@ -32,7 +56,7 @@ pub(super) fn sites(
         max: pos + half,
     };
     // candidate sites
-    let mut sites: Vec<(i64, i64, DVec2)> = Vec::new();
+    let mut sites: Vec<Site> = Vec::new();
     let eps = 1e-9;
     let fits = |b: &BBox| {
         b.min.x >= fabric_box.min.x - eps
@@ -40,10 +64,15 @@ pub(super) fn sites(
             && b.max.x <= fabric_box.max.x + eps
             && b.max.y <= fabric_box.max.y + eps
     };
+    let mut cell = |i: i64, j: i64, at: DVec2| {
+        for (k, c) in copies.iter().enumerate() {
+            sites.push((i, j, at + c.at, k));
+        }
+    };
     if let Some([nx, ny]) = t.count {
         for j in 0..ny as i64 {
             for i in 0..nx as i64 {
-                sites.push((i, j, spec.site(i, j)));
+                cell(i, j, spec.site(i, j));
             }
         }
     } else {
@@ -51,7 +80,11 @@ pub(super) fn sites(
         let (ax, by) = (spec.a.x.max(1e-3), spec.b.y.max(1e-3));
         let ni = (fs.x / ax).ceil() as i64 + 2;
         let nj = (fs.y / by).ceil() as i64 + 2;
-        if (ni + 3) as u128 * (nj + 3) as u128 > (MAX_TILES as u128) * 4 {
+        // a slanted cell's rows drift along x: as many more columns
+        let drift = ((nj + 1) as f64 * spec.b.x.abs() / ax).ceil() as i64;
+        if (ni + 3 + 2 * drift) as u128 * (nj + 3) as u128 * copies.len() as u128
+            > (MAX_TILES as u128) * 4
+        {
             return Err(tiling_problem(
                 "",
                 format!(
@@ -62,9 +95,14 @@ pub(super) fn sites(
             ));
         }
         let origin = fabric_box.min + half;
+        let (lo, hi) = if spec.b.x < 0.0 {
+            (-2, ni + drift)
+        } else {
+            (-2 - drift, ni)
+        };
         for j in -1..=nj {
-            for i in -2..=ni {
-                sites.push((i, j, origin + spec.site(i, j)));
+            for i in lo..=hi {
+                cell(i, j, origin + spec.site(i, j));
             }
         }
     }
@@ -107,30 +145,37 @@ pub(super) fn too_many(tiles: usize, pieces: usize) -> Problem {
     )
 }
 
-/// The tile at a site: the motif turned, mirrored and scaled by the
-/// alternation and the variations, and moved there.
+/// The tile at a site: the motif turned and mirrored as its copy of the
+/// cell is, by the alternation, and by the variations (scaled too), and
+/// moved there.
 pub(super) fn placed(
     t: &crate::pattern::sections::Tiling,
     spec: &Spec,
     samplers: &[Sampler],
     base: &[Polygon],
-    (i, j, pos): (i64, i64, DVec2),
+    (i, j, pos, copy): (i64, i64, DVec2, Copy),
     (imin, jmin): (i64, i64),
 ) -> Tile {
     let (col, row) = (i - imin, j - jmin);
-    let (mut rot, mirrored) = alternation(t, col, row);
+    let (mut rot, alternated) = alternation(t, col, row);
     if spec.alternate_half_turn && (i + j).rem_euclid(2) == 1 {
         rot += 180.0;
     }
+    // the copy's mirror comes before the tile's own turns, which it
+    // reverses: R(θ)·M·R(v) = R(θ − v)·M
+    let mirrored = alternated != copy.mirrored;
+    let sign = if copy.mirrored { -1.0 } else { 1.0 };
+    rot *= sign;
     let (mut scale, mut height) = (1.0, None::<f64>);
     for s in samplers {
         let v = s.value(col, row, pos);
         match s.v.param {
-            VaryParam::Rotation => rot += v,
+            VaryParam::Rotation => rot += sign * v,
             VaryParam::Scale => scale *= v,
             VaryParam::Height => height = Some(height.unwrap_or(0.0) + v),
         }
     }
+    rot += copy.turn;
     let site = IPoint::from_mm(pos);
     let polygons: Vec<Polygon> = if rot.rem_euclid(360.0) == 0.0 && scale == 1.0 && !mirrored {
         base.iter().map(|q| q.translated(site)).collect()
@@ -142,6 +187,7 @@ pub(super) fn placed(
     Tile {
         col,
         row,
+        copy: 0,
         center: site.to_mm(),
         rotation: rot,
         scale,

@@ -459,10 +459,14 @@ fn draw_hints(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         Mode::Recover => "r recover the changes · d discard them".into(),
         Mode::ConfirmQuit => String::new(),
         Mode::Slice => "Enter slice · m material · n printer · j k layer · P pause · w write · Esc back".into(),
+        // on a parameter: what it is, then the keys
+        Mode::Normal if app.focus == Focus::Params => match app.fields().get(app.field) {
+            Some(fd) => format!("{} · h l nudge · Enter type · x default · n neighbours · ? keys", fd.help),
+            None => "? help · Esc stack · u undo · s save".into(),
+        },
         Mode::Normal => match app.focus {
             Focus::Stack => "? help · a add · x del · c dup · J K move · Space on/off · Enter params · u undo · s save · p slice · q quit",
-            Focus::Params => "? help · h l nudge · H L fine · Enter type · x default · Esc stack · u undo · s save",
-            Focus::Preview => "? help · h j k l pan · + - zoom · 0 whole · v motif/tiled · m marks · Esc stack",
+            Focus::Params | Focus::Preview => "? help · h j k l pan · + - zoom · 0 whole · v motif/tiled · m marks · Esc stack",
         }
         .into(),
     };

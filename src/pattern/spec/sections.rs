@@ -128,7 +128,46 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
             "clip",
             "at the fabric edge: clip tiles or keep whole ones",
         ),
+        choice(
+            "symmetry",
+            &crate::pattern::sections::Symmetry::NAMES,
+            "none",
+            p.tiling.symmetry.describe(),
+        ),
     ];
+    if !p.tiling.symmetry.is_none() {
+        v.extend([
+            num(
+                "cell.0",
+                1.0,
+                0.1,
+                0.1,
+                MM,
+                "auto",
+                "mm: cell side a (absent: as small as keeps the copies the gap apart)",
+            ),
+            num(
+                "cell.1",
+                1.0,
+                0.1,
+                0.1,
+                MM,
+                "auto",
+                "mm: cell side b (p4*, p3* and p6*: equal to a)",
+            ),
+        ]);
+        if p.tiling.symmetry.fixed_angle().is_none() {
+            v.push(num(
+                "cell_angle",
+                5.0,
+                1.0,
+                20.0,
+                160.0,
+                "90",
+                "degrees between the cell's sides (p1, p2)",
+            ));
+        }
+    }
     v.extend(fabric(p));
     v
 }

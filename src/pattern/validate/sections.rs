@@ -282,9 +282,102 @@ impl Checker<'_> {
             );
         }
         self.finite(p(&tb, "alternate_angle"), t.alternate_angle);
+        self.symmetry(t);
         self.region(&p(&tb, "fabric"), &t.fabric);
         for (i, v) in t.vary.iter().enumerate() {
             self.vary(i, v);
+        }
+    }
+
+    /// A wallpaper group and the keys that go with it: `cell` and
+    /// `cell_angle` only with a group, the sides and angle it fixes kept,
+    /// no alternation, and no lattice that disagrees with the group's.
+    fn symmetry(&mut self, t: &Tiling) {
+        use crate::pattern::sections::{Alternate, Lattice, Symmetry};
+        let tb = [Key::Field("tiling".into())];
+        let g = t.symmetry;
+        if g == Symmetry::None {
+            for (key, set) in [
+                ("cell", t.cell.is_some()),
+                ("cell_angle", t.cell_angle.is_some()),
+            ] {
+                if set {
+                    self.err(
+                        p(&tb, key),
+                        format!("`{key}` goes with a symmetry group"),
+                        "set symmetry = \"p1\" … \"p6m\", or remove it (the plain lattice's step is the motif's box plus the gap)",
+                    );
+                }
+            }
+            return;
+        }
+        let name = g.name();
+        if t.alternate != Alternate::None {
+            self.err(
+                p(&tb, "alternate"),
+                format!("alternate does not go with symmetry = \"{name}\": the group turns and mirrors the copies itself"),
+                "remove `alternate`, or `symmetry`",
+            );
+        }
+        let hexagonal = matches!(
+            g,
+            Symmetry::P3 | Symmetry::P3m1 | Symmetry::P31m | Symmetry::P6 | Symmetry::P6m
+        );
+        let agrees = match t.lattice {
+            Lattice::Square => true,
+            Lattice::Hexagonal => hexagonal,
+            Lattice::Brick | Lattice::Triangular => false,
+        };
+        if !agrees {
+            self.err(
+                p(&tb, "lattice"),
+                format!(
+                    "symmetry = \"{name}\" sets the lattice, and lattice = \"{}\" disagrees",
+                    t.lattice.name()
+                ),
+                "remove `lattice`: the group's lattice is used",
+            );
+        }
+        let fixed = g.fixed_angle();
+        let equal = matches!(g, Symmetry::P4 | Symmetry::P4m | Symmetry::P4g) || hexagonal;
+        if let Some([a, b]) = t.cell {
+            for (i, v) in [a, b].into_iter().enumerate() {
+                let mut q = p(&tb, "cell");
+                q.push(Key::Index(i));
+                self.positive(q, "a cell side", v, MAX_MM);
+            }
+            if equal && (a - b).abs() > 1e-9 {
+                self.err(
+                    p(&tb, "cell"),
+                    format!(
+                        "{name} needs equal sides, and cell = [{}, {}]",
+                        num(a),
+                        num(b)
+                    ),
+                    format!("cell = [{}, {}]", num(a), num(a)),
+                );
+            }
+        }
+        if let Some(x) = t.cell_angle
+            && self.finite(p(&tb, "cell_angle"), x)
+        {
+            match fixed {
+                Some(f) if (x - f).abs() > 1e-9 => self.err(
+                    p(&tb, "cell_angle"),
+                    format!(
+                        "{name} fixes the cell angle at {}°, and cell_angle = {}",
+                        num(f),
+                        num(x)
+                    ),
+                    "remove `cell_angle`: only p1 and p2 take any angle",
+                ),
+                None if !(20.0..=160.0).contains(&x) => self.err(
+                    p(&tb, "cell_angle"),
+                    format!("cell_angle = {}° is out of range", num(x)),
+                    "20° ≤ cell_angle ≤ 160°",
+                ),
+                _ => {}
+            }
         }
     }
 
