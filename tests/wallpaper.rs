@@ -144,3 +144,96 @@ fn a_glide_without_its_slide_moves_the_print() {
         }
     }
 }
+
+fn fixture_text(g: &str) -> String {
+    std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fixtures")
+            .join(format!("wallpaper-{g}.toml")),
+    )
+    .unwrap()
+}
+
+/// `check --fix` mends a group's layout as any other: p6 at a gap of
+/// 0.5 mm (under the 1 mm limit) fixed into a file that passes, still p6.
+#[test]
+fn check_fix_mends_a_groups_gap() {
+    let d = tempfile::tempdir().unwrap();
+    let bad = d.path().join("p6.toml");
+    std::fs::write(&bad, fixture_text("p6").replace("gap = 2.0", "gap = 0.5")).unwrap();
+    common::tessera().arg("check").arg(&bad).assert().code(1);
+    let fixed = d.path().join("fixed.toml");
+    common::tessera()
+        .args(["check", "--fix", "-o"])
+        .arg(&fixed)
+        .arg(&bad)
+        .assert()
+        .success();
+    common::tessera()
+        .arg("check")
+        .arg(&fixed)
+        .assert()
+        .success();
+    let p = load(Some(&fixed)).unwrap().pattern;
+    assert_eq!(p.tiling.symmetry.name(), "p6");
+    assert!(p.tiling.gap >= 1.0);
+}
+
+/// The keys that do not go together are located errors with a help line.
+#[test]
+fn keys_a_group_fixes_or_refuses_are_located_errors() {
+    let d = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "p4",
+            "trim = \"whole\"\ncell = [30, 40]",
+            "p4 needs equal sides",
+            "cell = [30, 30]",
+        ),
+        (
+            "p4m",
+            "trim = \"whole\"\ncell_angle = 80",
+            "p4m fixes the cell angle at 90°",
+            "only p1 and p2",
+        ),
+        (
+            "p2",
+            "trim = \"whole\"\nalternate = \"mirror_rows\"",
+            "alternate does not go with",
+            "remove `alternate`",
+        ),
+        (
+            "p6",
+            "trim = \"whole\"\nlattice = \"brick\"",
+            "disagrees",
+            "remove `lattice`",
+        ),
+        (
+            "p1",
+            "trim = \"whole\"\ncell_angle = 170",
+            "out of range",
+            "20° ≤ cell_angle ≤ 160°",
+        ),
+    ];
+    for (g, extra, message, help) in cases {
+        let f = d.path().join(format!("{g}.toml"));
+        std::fs::write(&f, fixture_text(g).replace("trim = \"whole\"", extra)).unwrap();
+        let a = common::tessera().arg("check").arg(&f).assert().code(2);
+        let e = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+        assert!(e.contains(message) && e.contains(help), "{g}: {e}");
+        assert!(
+            e.contains(&format!("{}:", f.display())),
+            "{g}: located in the file: {e}"
+        );
+    }
+    // cell without a group
+    let f = d.path().join("plain.toml");
+    std::fs::write(
+        &f,
+        fixture_text("p1").replace("symmetry = \"p1\"", "cell = [20, 20]"),
+    )
+    .unwrap();
+    let a = common::tessera().arg("check").arg(&f).assert().code(2);
+    let e = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+    assert!(e.contains("`cell` goes with a symmetry group"), "{e}");
+}
