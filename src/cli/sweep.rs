@@ -54,19 +54,7 @@ pub fn sweep(a: SweepArgs) -> Result<Outcome, Error> {
         None => None,
     };
     let base = loaded(Some(&pattern))?;
-    let doc: toml::Table =
-        toml::from_str(&base.source.text).map_err(|e| Error::Internal(e.to_string()))?;
-    let settings: Vec<sweep::Setting> = settings
-        .iter()
-        .map(|a| sweep::parse_setting(a, &doc))
-        .collect::<Result<_, _>>()?;
-    let all = sweep::total(&settings)?;
-    let picks = sweep::grid(&settings, shard.unwrap_or(Shard::WHOLE))?;
-    // every variant is validated before any work starts
-    let variants: Vec<Loaded> = picks
-        .iter()
-        .map(|(i, v)| sweep::variant(&base, &settings, v, *i))
-        .collect::<Result<_, _>>()?;
+    let (settings, all, picks, variants) = variants_of(&base, &settings, shard)?;
     let total = variants.len();
     let names = match &each {
         Some(dir) => Some(each_names(dir, &pattern, &output, force, &picks, slice)?),
@@ -90,15 +78,10 @@ pub fn sweep(a: SweepArgs) -> Result<Outcome, Error> {
             gcode: names.is_some().then_some(&gcode_at as _),
         }),
     };
+    let threads = rayon::current_num_threads();
     match shard {
-        Some(s) => eprintln!(
-            "sweeping shard {s}: {total} of {all} variants on {} threads",
-            rayon::current_num_threads()
-        ),
-        None => eprintln!(
-            "sweeping {total} variants on {} threads",
-            rayon::current_num_threads()
-        ),
+        Some(s) => eprintln!("sweeping shard {s}: {total} of {all} variants on {threads} threads"),
+        None => eprintln!("sweeping {total} variants on {threads} threads"),
     }
     let bar = Progress::new("sweeping", 0);
     let rows = sweep::run(&variants, &picks, &options, &|k| bar.tick(k, total));
@@ -107,22 +90,14 @@ pub fn sweep(a: SweepArgs) -> Result<Outcome, Error> {
         write_each(dir, stem, names, &variants, &rows)?;
     }
     if let Some((file, format, metric)) = gallery {
-        let built: Vec<Option<crate::design::Built>> = variants
-            .par_iter()
-            .zip(&rows)
-            .map(|(l, r)| r.report.as_ref().and_then(|_| build(l).ok()))
-            .collect();
-        let g = gallery::Gallery {
-            title: &pattern.display().to_string(),
-            settings: &settings,
-            rows: &rows,
-            built: &built,
-            motif: gallery_motif,
+        let g = Drawn {
+            file,
+            format,
             metric,
-            columns,
+            motif: gallery_motif,
+            title: &pattern.display().to_string(),
         };
-        write_out(file, &g.render(format)?)?;
-        eprintln!("wrote {}: {} cells", file.display(), rows.len());
+        write_gallery(&g, &settings, &variants, &rows, columns)?;
     }
     let mut text = sweep::csv(&settings, &rows, columns);
     if let Some(s) = shard {
@@ -130,23 +105,96 @@ pub fn sweep(a: SweepArgs) -> Result<Outcome, Error> {
         text.insert_str(0, &sweep::shard::first_line(s, all, &fp));
     }
     write_out(&output, text.as_bytes())?;
+    eprintln!("wrote {}: {}", output.display(), summary(&rows, slice));
+    Ok(Outcome::text(String::new()))
+}
+
+/// The settings parsed against the pattern, the sweep's variant count,
+/// and the variants of `shard` (each with its index and values), every
+/// one loaded and validated before any work starts.
+#[allow(clippy::type_complexity)]
+fn variants_of(
+    base: &Loaded,
+    settings: &[String],
+    shard: Option<Shard>,
+) -> Result<
+    (
+        Vec<sweep::Setting>,
+        usize,
+        Vec<(usize, sweep::Values)>,
+        Vec<Loaded>,
+    ),
+    Error,
+> {
+    let doc: toml::Table =
+        toml::from_str(&base.source.text).map_err(|e| Error::Internal(e.to_string()))?;
+    let settings: Vec<sweep::Setting> = settings
+        .iter()
+        .map(|a| sweep::parse_setting(a, &doc))
+        .collect::<Result<_, _>>()?;
+    let all = sweep::total(&settings)?;
+    let picks = sweep::grid(&settings, shard.unwrap_or(Shard::WHOLE))?;
+    let variants: Vec<Loaded> = picks
+        .iter()
+        .map(|(i, v)| sweep::variant(base, &settings, v, *i))
+        .collect::<Result<_, _>>()?;
+    Ok((settings, all, picks, variants))
+}
+
+/// Where and how the gallery is drawn.
+struct Drawn<'a> {
+    file: &'a Path,
+    format: gallery::Format,
+    metric: usize,
+    motif: bool,
+    title: &'a str,
+}
+
+/// `--gallery FILE`: the variants that built, drawn side by side.
+fn write_gallery(
+    g: &Drawn,
+    settings: &[sweep::Setting],
+    variants: &[Loaded],
+    rows: &[sweep::Row],
+    columns: sweep::Columns,
+) -> Result<(), Error> {
+    let built: Vec<Option<crate::design::Built>> = variants
+        .par_iter()
+        .zip(rows)
+        .map(|(l, r)| r.report.as_ref().and_then(|_| build(l).ok()))
+        .collect();
+    let gallery = gallery::Gallery {
+        title: g.title,
+        settings,
+        rows,
+        built: &built,
+        motif: g.motif,
+        metric: g.metric,
+        columns,
+    };
+    write_out(g.file, &gallery.render(g.format)?)?;
+    eprintln!("wrote {}: {} cells", g.file.display(), rows.len());
+    Ok(())
+}
+
+/// "24 variants, 3 printable, 21 with violations, 0 failed to build".
+fn summary(rows: &[sweep::Row], slice: bool) -> String {
+    let total = rows.len();
     let ok = rows.iter().filter(|r| r.printable() == Some(true)).count();
     let failed = rows.iter().filter(|r| r.report.is_none()).count();
     let unsliced = rows
         .iter()
         .filter(|r| slice && r.report.is_some() && r.sliced.is_none())
         .count();
-    eprintln!(
-        "wrote {}: {total} variants, {ok} printable, {} with violations, {failed} failed to build{}",
-        output.display(),
+    format!(
+        "{total} variants, {ok} printable, {} with violations, {failed} failed to build{}",
         total - ok - failed,
         if slice {
             format!(", {unsliced} failed to slice")
         } else {
             String::new()
         }
-    );
-    Ok(Outcome::text(String::new()))
+    )
 }
 
 /// `tessera sweep --merge PARTS… -o OUT`.

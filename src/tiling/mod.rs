@@ -308,6 +308,55 @@ fn group_cell(t: &crate::pattern::Tiling, env: DVec2, hull: &[DVec2], smax: f64)
     }
 }
 
+/// The union of the tiles where some touch or overlap, else none.
+fn merged(tiles: &[Tile]) -> Option<Vec<Polygon>> {
+    any_touch(tiles).then(|| {
+        let all: Vec<Polygon> = tiles
+            .iter()
+            .flat_map(|t| t.polygons.iter().cloned())
+            .collect();
+        clip::union_polygons(&all)
+    })
+}
+
+/// A symmetry's lattice: its cell as the steps, and its copies.
+fn group_lattice(
+    t: &crate::pattern::Tiling,
+    env: DVec2,
+    hull: &[DVec2],
+    smax: f64,
+) -> (Spec, Vec<Copy>) {
+    let cell = group_cell(t, env, hull, smax);
+    (
+        Spec {
+            a: cell.a,
+            b: cell.b,
+            shift: DVec2::ZERO,
+            alternate_half_turn: false,
+        },
+        group_copies(t.symmetry, &cell),
+    )
+}
+
+/// Where a symmetry's cell lies on the fabric, from any site: its cell's
+/// origin is the site less its copy's place and its cell's step.
+fn group_laid(
+    t: &crate::pattern::Tiling,
+    spec: &Spec,
+    copies: &[Copy],
+    site: Option<&place::Site>,
+) -> Option<symmetry::Laid> {
+    let &(i, j, pos, c) = site?;
+    (!t.symmetry.is_none()).then(|| symmetry::Laid {
+        group: t.symmetry,
+        cell: symmetry::Cell {
+            a: spec.a,
+            b: spec.b,
+        },
+        origin: pos - copies[c].at - spec.site(i, j),
+    })
+}
+
 /// The copies of the motif a symmetry group puts in each cell, each
 /// reduced into the cell.
 fn group_copies(g: symmetry::Group, cell: &symmetry::Cell) -> Vec<Copy> {
@@ -381,16 +430,7 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         let spec = Spec::new(t.lattice, env, t.gap, t.row_offset, radius, tri_dx);
         (spec, vec![Copy::ONE])
     } else {
-        let cell = group_cell(t, env, &hull, smax);
-        (
-            Spec {
-                a: cell.a,
-                b: cell.b,
-                shift: DVec2::ZERO,
-                alternate_half_turn: false,
-            },
-            group_copies(t.symmetry, &cell),
-        )
+        group_lattice(t, env, &hull, smax)
     };
 
     let fabric_polygons = t.fabric.polygons(tol);
@@ -407,19 +447,8 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         };
         let fabric = one.as_ref().unwrap_or(&t.fabric);
         let sites = sites(t, fabric, &spec, &copies, env, base.len())?;
-        // where a cell's origin lies on the fabric, from any of its copies
-        if laid.is_none()
-            && !t.symmetry.is_none()
-            && let Some(&(i, j, pos, c)) = sites.first()
-        {
-            laid = Some(symmetry::Laid {
-                group: t.symmetry,
-                cell: symmetry::Cell {
-                    a: spec.a,
-                    b: spec.b,
-                },
-                origin: pos - copies[c].at - spec.site(i, j),
-            });
+        if laid.is_none() {
+            laid = group_laid(t, &spec, &copies, sites.first());
         }
         let (imin, jmin) = sites
             .iter()
@@ -440,15 +469,7 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     if tiles.len() > MAX_TILES || tiles.len() * base.len() > MAX_POLYGONS {
         return Err(too_many(tiles.len(), base.len()));
     }
-    let merged = if any_touch(&tiles) {
-        let all: Vec<Polygon> = tiles
-            .iter()
-            .flat_map(|t| t.polygons.iter().cloned())
-            .collect();
-        Some(clip::union_polygons(&all))
-    } else {
-        None
-    };
+    let merged = merged(&tiles);
     Ok(Layout {
         tiles,
         merged,
