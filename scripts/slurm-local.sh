@@ -45,6 +45,8 @@ CONF
     [ -f /etc/munge/munge.key ] || { mungekey --create 2>/dev/null || create-munge-key -f; }
     mkdir -p /run/munge && chown munge:munge /run/munge
     runuser -u munge -- munged
+    # stopped with the cluster, having been started with it
+    pgrep -n -u munge -x munged > "$dir/munged.pid" || true
   fi
   export SLURM_CONF=$dir/slurm.conf
   slurmctld
@@ -60,7 +62,8 @@ CONF
   exit 1
   ;;
 stop)
-  for d in slurmd slurmctld; do
+  # and munge, where this cluster started it
+  for d in slurmd slurmctld munged; do
     [ -f "$dir/$d.pid" ] && kill "$(cat "$dir/$d.pid")" 2>/dev/null || true
   done
   ;;
