@@ -1364,9 +1364,11 @@ fn the_fabric_panel_steps_each_of_several_pieces_on_its_own() {
     assert!(status(&a).contains("no other piece"), "{}", status(&a));
 }
 
-/// `i` opens the metrics, measured in the background: the default on
-/// denim shows how much it stiffens the fabric, with the polar plot, in
-/// an 80 × 24 terminal; any key closes them; a wider gap measures softer.
+/// `i` opens the metrics in the preview's place, measured in the
+/// background: the default on denim shows how much it stiffens the
+/// fabric, with the polar plot, in an 80 × 24 terminal. They stay open
+/// while the keys edit, and follow each edit: a wider gap measures
+/// softer. `i` or Esc closes them.
 #[test]
 fn the_metrics_view_shows_the_stiffening_measured_in_the_background() {
     let mut p = default_pattern();
@@ -1374,33 +1376,43 @@ fn the_metrics_view_shows_the_stiffening_measured_in_the_background() {
     let mut a = App::new(p, None, None).unwrap();
     press(&mut a, KeyCode::Char('i'));
     assert!(a.settle(std::time::Duration::from_secs(20)));
-    let m = a.metrics().expect("measured").as_ref().expect("metrics");
-    let flex = m.flex.as_ref().expect("the stiffening");
-    assert!(flex.stiffest[1] >= flex.softest[1] && flex.softest[1] > 1.0);
-    let before = flex.stiffest[1];
+    let stiffest = |a: &App| {
+        let m = a.metrics().expect("measured").as_ref().expect("metrics");
+        let flex = m.flex.as_ref().expect("the stiffening");
+        assert!(flex.stiffest[1] >= flex.softest[1] && flex.softest[1] > 1.0);
+        flex.stiffest[1]
+    };
+    let before = stiffest(&a);
     let s = screen(&a, 80, 24);
-    assert!(s.contains("metrics (any key closes)"), "{s}");
+    assert!(s.contains("metrics (i closes)"), "{s}");
     assert!(s.contains("stiffening       ×"), "{s}");
     assert!(s.contains("lock-up radius"), "{s}");
     assert!(s.contains("stiffening by direction"), "{s}");
-    press(&mut a, KeyCode::Char('x'));
-    assert!(!screen(&a, 80, 24).contains("metrics (any key closes)"));
-    // a wider gap, measured again when the view opens: softer
-    let mut p = a.pattern.clone();
-    p.tiling.gap *= 2.0;
-    let mut a = App::new(p, None, None).unwrap();
-    press(&mut a, KeyCode::Char('i'));
+    // on a wide screen the rule stack stays in view beside them; on any,
+    // its keys work
+    let wide = screen(&a, 160, 48);
+    assert!(wide.contains("rule stack") && wide.contains("metrics (i closes)"), "{wide}");
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Enter);
+    select_field(&mut a, "gap");
+    let gap = a.pattern.tiling.gap;
+    for _ in 0..4 {
+        press(&mut a, KeyCode::Char('l'));
+    }
+    assert!(a.pattern.tiling.gap > gap);
+    assert_eq!(a.mode, Mode::Metrics, "an edit keeps the metrics open");
     assert!(a.settle(std::time::Duration::from_secs(20)));
-    let after = a
-        .metrics()
-        .unwrap()
-        .as_ref()
-        .unwrap()
-        .flex
-        .as_ref()
-        .unwrap()
-        .stiffest[1];
+    let after = stiffest(&a);
     assert!(after < before, "{after} !< {before}");
+    assert!(screen(&a, 80, 24).contains("metrics (i closes)"));
+    press(&mut a, KeyCode::Char('i'));
+    assert_eq!(a.mode, Mode::Normal);
+    assert!(!screen(&a, 80, 24).contains("metrics (i closes)"));
+    press(&mut a, KeyCode::Char('i'));
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.mode, Mode::Normal);
 }
 
 /// `n` on the repeat's count: the designs a step down and up beside the

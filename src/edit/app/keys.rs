@@ -51,7 +51,13 @@ impl App {
             return;
         }
         match self.mode.clone() {
-            Mode::Help | Mode::Metrics => self.mode = Mode::Normal,
+            Mode::Help => self.mode = Mode::Normal,
+            // the metrics stay open while the keys edit the design, and
+            // follow each edit; `i` or Esc closes them
+            Mode::Metrics if matches!(k.code, KeyCode::Esc | KeyCode::Char('i')) => {
+                self.mode = Mode::Normal
+            }
+            Mode::Metrics => self.key_panels(k),
             Mode::Neighbours => match k.code {
                 KeyCode::Left | KeyCode::Char('h') => self.choose_neighbour(-1),
                 KeyCode::Right | KeyCode::Char('l') => self.choose_neighbour(1),
@@ -86,20 +92,23 @@ impl App {
                     self.act(a);
                 }
             }
-            Mode::Normal => {
-                if self.status.as_ref().is_some_and(|s| s.1 == Level::Info) {
-                    self.status = None;
-                }
-                let place = match self.focus {
-                    Focus::Stack => Place::Stack,
-                    Focus::Params => Place::Params,
-                    Focus::Preview => Place::Preview,
-                };
-                let a = keymap::lookup(place, &k).or_else(|| keymap::lookup(Place::Anywhere, &k));
-                if let Some(a) = a {
-                    self.act(a);
-                }
-            }
+            Mode::Normal => self.key_panels(k),
+        }
+    }
+
+    /// A key for the focused panel, else for anywhere.
+    fn key_panels(&mut self, k: KeyEvent) {
+        if self.status.as_ref().is_some_and(|s| s.1 == Level::Info) {
+            self.status = None;
+        }
+        let place = match self.focus {
+            Focus::Stack => Place::Stack,
+            Focus::Params => Place::Params,
+            Focus::Preview => Place::Preview,
+        };
+        let a = keymap::lookup(place, &k).or_else(|| keymap::lookup(Place::Anywhere, &k));
+        if let Some(a) = a {
+            self.act(a);
         }
     }
 

@@ -113,7 +113,11 @@ pub fn draw(f: &mut Frame, app: &App, theme: Theme) {
     draw_hints(f, hints, app, theme);
     match &app.mode {
         Mode::Help => draw_help(f, main, theme),
-        Mode::Metrics => overlay::draw_metrics(f, main, app, theme),
+        // beside the panels where the preview's place is wide enough for
+        // the figures, over them (the status line naming each edit) where not
+        Mode::Metrics => {
+            overlay::draw_metrics(f, if right.width >= 64 { right } else { main }, app, theme)
+        }
         Mode::Neighbours => overlay::draw_neighbours(f, main, app, theme),
         Mode::AddRule(i) => draw_menu(f, main, *i, theme),
         Mode::Recover => draw_recover(f, main, app, theme),
@@ -183,7 +187,7 @@ fn entry_line(app: &App, e: Entry) -> (String, bool) {
 }
 
 fn draw_stack(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
-    let focused = app.focus == Focus::Stack && app.mode == Mode::Normal;
+    let focused = app.focus == Focus::Stack && matches!(app.mode, Mode::Normal | Mode::Metrics);
     let block = theme.block(format!("rule stack ({})", app.pattern.rules.len()), focused);
     let inner = block.inner(r);
     f.render_widget(block, r);
@@ -227,7 +231,7 @@ fn fit(s: &str, w: usize) -> String {
 }
 
 fn draw_params(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
-    let focused = app.focus == Focus::Params && app.mode == Mode::Normal
+    let focused = app.focus == Focus::Params && matches!(app.mode, Mode::Normal | Mode::Metrics)
         || matches!(
             app.mode,
             Mode::Input {
@@ -453,7 +457,7 @@ fn draw_hints(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         }
         Mode::Input { .. } => "Enter accept · Esc cancel · Backspace delete · Ctrl-u clear".into(),
         Mode::Help => "any key closes the help".into(),
-        Mode::Metrics => "any key closes the metrics".into(),
+        Mode::Metrics => "i or Esc closes the metrics · the keys edit as ever, and the figures follow".into(),
         Mode::Neighbours => "← → choose · Enter takes the value (u undoes it) · Esc leaves".into(),
         Mode::AddRule(_) => "j k choose · Enter or 1-9 add · Esc cancel".into(),
         Mode::Recover => "r recover the changes · d discard them".into(),

@@ -40,9 +40,9 @@ fn help_lines(keys: &[(&str, &str, &str)], w: usize) -> Vec<Line<'static>> {
     out
 }
 
-/// The design's metrics (`info --metrics`): its texture, and how much it
-/// stiffens the fabric with the polar plot; "measuring" until the worker
-/// has them.
+/// The design's metrics (`info --metrics`) in the preview's place: its
+/// texture, and how much it stiffens the fabric with the polar plot;
+/// "measuring" until the worker has them, after each edit too.
 pub(super) fn draw_metrics(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let text = match app.metrics() {
         None => "measuring the relief in the background…".to_string(),
@@ -50,9 +50,9 @@ pub(super) fn draw_metrics(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         Some(Err(e)) => format!("no metrics: {e}"),
     };
     let lines: Vec<Line<'static>> = text.lines().map(|l| Line::raw(l.to_string())).collect();
-    let box_ = centered(r, 96, (lines.len() as u16 + 2).min(r.height));
+    let box_ = r;
     f.render_widget(Clear, box_);
-    let block = theme.block("metrics (any key closes)".into(), true);
+    let block = theme.block("metrics (i closes)".into(), true);
     let inner = block.inner(box_);
     f.render_widget(block, box_);
     f.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
