@@ -1391,7 +1391,10 @@ fn the_metrics_view_shows_the_stiffening_measured_in_the_background() {
     // on a wide screen the rule stack stays in view beside them; on any,
     // its keys work
     let wide = screen(&a, 160, 48);
-    assert!(wide.contains("rule stack") && wide.contains("metrics (i closes)"), "{wide}");
+    assert!(
+        wide.contains("rule stack") && wide.contains("metrics (i closes)"),
+        "{wide}"
+    );
     press(&mut a, KeyCode::Char('j'));
     press(&mut a, KeyCode::Char('j'));
     assert_eq!(a.entry(), Entry::Tiling);
