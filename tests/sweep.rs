@@ -27,23 +27,21 @@ fn repo(p: &str) -> PathBuf {
 /// The unsharded sweep's CSV, written to `dir`.
 fn whole(dir: &Path) -> Vec<u8> {
     let out = dir.join("whole.csv");
-    tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
-        .args(SETS)
-        .arg("-o")
-        .arg(&out)
-        .assert()
-        .success();
+    sweeping().args(SETS).arg("-o").arg(&out).assert().success();
     std::fs::read(&out).unwrap()
+}
+
+/// `tessera sweep PATTERN`, the options to follow.
+fn sweeping() -> assert_cmd::Command {
+    let mut c = tessera();
+    c.arg("sweep").arg(repo(PATTERN));
+    c
 }
 
 /// Shard `k` of `n` written to `dir/part-k.csv`.
 fn shard(dir: &Path, k: usize, n: usize) -> PathBuf {
     let out = dir.join(format!("part-{k}.csv"));
-    tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    sweeping()
         .args(SETS)
         .arg("--shard")
         .arg(format!("{k}/{n}"))
@@ -124,9 +122,7 @@ fn a_missing_or_duplicated_shard_is_refused_by_name() {
     assert!(e.contains("copy-of-2.csv"), "{e}");
     // a shard of another sweep
     let other = d.path().join("other.csv");
-    tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    sweeping()
         .args(["--set", "tiling.gap=1,2,3", "--shard", "2/3", "-o"])
         .arg(&other)
         .assert()
@@ -151,9 +147,7 @@ fn a_missing_or_duplicated_shard_is_refused_by_name() {
 #[test]
 fn a_sweep_past_one_runs_cap_is_told_to_shard() {
     let d = tempfile::tempdir().unwrap();
-    let a = tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    let a = sweeping()
         .args([
             "--set",
             "tiling.gap=1:200:1",
@@ -170,9 +164,7 @@ fn a_sweep_past_one_runs_cap_is_told_to_shard() {
         "{e}"
     );
     assert!(e.contains("at least 3 shards (--shard K/3)"), "{e}");
-    let a = tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    let a = sweeping()
         .args(["--set", "tiling.gap=1:200:1", "--shard", "4/3", "-o"])
         .arg(d.path().join("x.csv"))
         .assert()
@@ -344,9 +336,7 @@ fn a_gallery_of_a_3_by_3_sweep_has_nine_labelled_cells() {
     let d = tempfile::tempdir().unwrap();
     let svg = d.path().join("g.svg");
     let csv = d.path().join("g.csv");
-    tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    sweeping()
         .args([
             "--set",
             "repeat.count=4,5,6",
@@ -423,9 +413,7 @@ fn a_gallery_of_a_3_by_3_sweep_has_nine_labelled_cells() {
 fn a_png_gallery_and_an_unknown_metric() {
     let d = tempfile::tempdir().unwrap();
     let png = d.path().join("g.png");
-    tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    sweeping()
         .args(["--set", "repeat.count=4,6", "--gallery-motif", "-o"])
         .arg(d.path().join("g.csv"))
         .arg("--gallery")
@@ -446,9 +434,7 @@ fn a_png_gallery_and_an_unknown_metric() {
         .filter(|p| p.0[..3] == [0x30, 0x30, 0x38])
         .count();
     assert!(dark > 500, "{dark} pixels of print");
-    let a = tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    let a = sweeping()
         .args([
             "--set",
             "repeat.count=4,6",
@@ -474,9 +460,7 @@ fn a_sliced_sweep_writes_each_variants_gcode_and_its_figures() {
     let d = tempfile::tempdir().unwrap();
     let csv = d.path().join("s.csv");
     let each = d.path().join("each");
-    tessera()
-        .arg("sweep")
-        .arg(repo(PATTERN))
+    sweeping()
         .args(["--set", "repeat.count=4,5", "--slice", "--report", "-o"])
         .arg(&csv)
         .arg("--each")
