@@ -64,6 +64,20 @@ fn script(name: &str) -> Command {
     c
 }
 
+/// A recipe script run on the test sweep in 3 shards into `out`, which
+/// must then hold `want`, the unsharded sweep's CSV.
+fn recipe(mut c: Command, out: &Path, want: &[u8], what: &str) {
+    let o = c
+        .arg("3")
+        .arg(out)
+        .arg(repo(PATTERN))
+        .args(SETS)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(out).unwrap(), want, "{what}");
+}
+
 #[test]
 fn three_shards_merge_into_the_unsharded_csv_byte_for_byte() {
     let d = tempfile::tempdir().unwrap();
@@ -195,15 +209,7 @@ fn gnu_parallel_runs_the_shards_and_their_merge_is_the_whole_sweep() {
             // through parallel's ssh path, with this machine as the host
             c.env("SSHLOGIN", s);
         }
-        let o = c
-            .arg("3")
-            .arg(&out)
-            .arg(repo(PATTERN))
-            .args(SETS)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        assert_eq!(std::fs::read(&out).unwrap(), want, "SSHLOGIN={ssh:?}");
+        recipe(c, &out, &want, &format!("SSHLOGIN={ssh:?}"));
     }
 }
 
@@ -257,17 +263,10 @@ fn a_slurm_job_array_runs_the_shards_and_their_merge_is_the_whole_sweep() {
         String::from_utf8_lossy(&start.stderr)
     );
     let out = d.path().join("slurm.csv");
-    let o = script("sweep-slurm.sh")
-        .env("SLURM_CONF", cluster.join("slurm.conf"))
-        .current_dir(d.path())
-        .arg("3")
-        .arg(&out)
-        .arg(repo(PATTERN))
-        .args(SETS)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(std::fs::read(&out).unwrap(), want);
+    let mut c = script("sweep-slurm.sh");
+    c.env("SLURM_CONF", cluster.join("slurm.conf"))
+        .current_dir(d.path());
+    recipe(c, &out, &want, "the Slurm job array");
 }
 
 /// The recipes the README shows are the scripts the tests run.

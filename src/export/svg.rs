@@ -195,7 +195,7 @@ fn part_id(p: &crate::pattern::piece::Part, k: usize) -> String {
         .unwrap_or_else(|| format!("piece-{}", k + 1))
 }
 
-fn xml_escape(t: &str) -> String {
+pub(crate) fn xml_escape(t: &str) -> String {
     t.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -20,6 +20,7 @@ use super::{Columns, Row, Setting, cells};
 use crate::check::Kind as Violation;
 use crate::design::Built;
 use crate::error::{Error, Result};
+use crate::export::svg::xml_escape as xml;
 use crate::geom::poly::{BBox, Polygon};
 
 /// The gallery's file format, from its extension.
@@ -372,13 +373,6 @@ fn verdict(r: &Row) -> (String, Ink) {
             (format!("failed: {why}"), Ink::Bad)
         }
     }
-}
-
-fn xml(t: &str) -> String {
-    t.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 fn svg(s: &Scene, title: &str) -> String {
