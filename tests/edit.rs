@@ -1549,3 +1549,61 @@ fn the_tiling_panel_offers_the_wallpaper_groups() {
     press(&mut a, KeyCode::Char('u'));
     assert_eq!(a.pattern.tiling.symmetry.name(), "p4m");
 }
+
+/// The tiling panel's first field is the kind: a lattice, Penrose's
+/// rhombs or hats, the help line naming what each lays, and an aperiodic
+/// kind's panel its own keys (the edge) and not the lattice's.
+#[test]
+fn the_tiling_panel_offers_the_aperiodic_tilings() {
+    let mut a = app();
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.entry(), Entry::Tiling);
+    press(&mut a, KeyCode::Enter);
+    // the default's 48 mm motif needs rhombs of 85 mm: whole ones would
+    // not fit its fabric, so the edge clips them
+    select_field(&mut a, "trim");
+    press(&mut a, KeyCode::Char('h'));
+    settle(&mut a);
+    assert_eq!(
+        a.pattern.tiling.trim,
+        tessera::pattern::sections::Trim::Clip
+    );
+    select_field(&mut a, "kind");
+    press(&mut a, KeyCode::Char('l'));
+    settle(&mut a);
+    assert_eq!(a.pattern.tiling.kind.name(), "penrose", "{}", status(&a));
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("penrose: thick and thin rhombs"), "{s}");
+    let fields: Vec<String> = a.fields().iter().map(|f| f.path.to_string()).collect();
+    assert!(fields.iter().any(|f| f == "edge"), "{fields:?}");
+    assert!(!fields.iter().any(|f| f == "symmetry"), "{fields:?}");
+    let g = a.built.layout.aperiodic.as_ref().expect("a penrose layout");
+    assert!(g.outlines.len() > 3);
+    press(&mut a, KeyCode::Char('l'));
+    settle(&mut a);
+    assert_eq!(a.pattern.tiling.kind.name(), "hat", "{}", status(&a));
+    assert!(a.built.layout.tiles.iter().all(|t| t.label.is_some()));
+    // V draws each hat over the layout, and again hides them (the
+    // screen less its two status lines)
+    let shown = |a: &tessera::edit::app::App| {
+        let s = screen(a, 80, 24);
+        s.lines().take(22).collect::<Vec<_>>().join("\n")
+    };
+    let bare = shown(&a);
+    press(&mut a, KeyCode::Char('V'));
+    assert!(a.view.cells);
+    let drawn = shown(&a);
+    let lit = |s: &str| {
+        s.chars()
+            .filter(|c| ('\u{2800}'..='\u{28ff}').contains(c))
+            .map(|c| (c as u32 - 0x2800).count_ones())
+            .sum::<u32>()
+    };
+    assert!(lit(&drawn) > lit(&bare), "the cells add dots");
+    press(&mut a, KeyCode::Char('V'));
+    assert_eq!(shown(&a), bare);
+    // one undo step per nudge
+    press(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.pattern.tiling.kind.name(), "penrose");
+}

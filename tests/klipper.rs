@@ -2,8 +2,8 @@
 //! (`../shared/klipper/check`: Klipper's parser, kinematics and move
 //! checks, with `[gcode_arcs]` and `[exclude_object]` in its printer
 //! config): the swirl, a garment piece and two pieces in one print (their
-//! objects named after them) and the wallpaper group p4g for the
-//! `klipper` profile, arcs off and on. The kit needs gcc, and a Python venv from PyPI on first
+//! objects named after them), the wallpaper group p4g and a hat tiling
+//! (its tiles turned six ways and mirrored) for the `klipper` profile, arcs off and on. The kit needs gcc, and a Python venv from PyPI on first
 //! use. Where it is not beside the project the test says that it skipped,
 //! unless `TESSERA_REQUIRE_KLIPPER=1` (`.ci/run` sets it when the kit is
 //! there).
@@ -40,6 +40,7 @@ fn klipper_takes_the_swirl_and_a_garment_piece_with_arcs_off_and_on() {
         "piece-pocket",
         "piece-skirt-pair",
         "wallpaper-p4g",
+        "hat",
     ] {
         for arcs in ["--no-arcs", "--arcs"] {
             let out = dir.path().join(format!("{fixture}{arcs}.gcode"));
@@ -75,5 +76,6 @@ fn klipper_takes_the_swirl_and_a_garment_piece_with_arcs_off_and_on() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(o.status.success(), "klipper check failed:\n{text}");
-    assert!(text.contains("klipper-check: OK 8/8"), "{text}");
+    let all = format!("klipper-check: OK {0}/{0}", files.len());
+    assert!(text.contains(&all), "{text}");
 }

@@ -71,8 +71,9 @@ fn every_fixture_extrudes_to_area_times_height() {
             0.0
         };
         let v = m.volume() - plate;
+        // (the plate's section is measured, to a millionth of the whole)
         assert!(
-            (v - area * h).abs() <= 1e-6 * area * h,
+            (v - area * h).abs() <= 1e-6 * (area * h + plate),
             "{}: volume {v} (the plate's {plate} left out) vs area × h {}",
             f.display(),
             area * h

@@ -39,7 +39,7 @@ type Candidate = (&'static str, Box<dyn Fn(&mut Pattern)>);
 
 /// The changes that might mend what `r` reports, on `p`, in the order
 /// tried.
-fn candidates(p: &Pattern, r: &Report) -> Vec<Candidate> {
+fn candidates(p: &Pattern, b: &Built, r: &Report) -> Vec<Candidate> {
     let has = |k: Kind| r.count(k) > 0;
     let mut out: Vec<Candidate> = Vec::new();
     if (has(Kind::Radius) || has(Kind::Gap) || has(Kind::Island)) && p.paint.round.is_none() {
@@ -63,6 +63,16 @@ fn candidates(p: &Pattern, r: &Report) -> Vec<Candidate> {
         .filter(|v| v.kind == Kind::Gap && v.message.contains("tile seam"))
         .map(|v| ((p.tiling.gap + g - v.measured) * 10.0 - 1e-6).ceil() / 10.0)
         .fold(f64::NAN, f64::max);
+    // an aperiodic tiling whose edge is set: the edge that keeps the
+    // motifs the gap apart, to a tenth of a mm
+    if seam.is_finite()
+        && let Some(fit) = super::seam_edge(p, b, g)
+    {
+        out.push((
+            "tiling.edge",
+            Box::new(move |q: &mut Pattern| q.tiling.edge = Some(fit)),
+        ));
+    }
     if seam.is_finite() && seam > p.tiling.gap {
         out.push((
             "tiling.gap",
@@ -157,6 +167,7 @@ fn value_at(p: &Pattern, key: &str) -> String {
         },
         "primitive.stroke_width" => show(p.primitive.stroke_width.unwrap_or(0.0)),
         "tiling.gap" => show(p.tiling.gap),
+        "tiling.edge" => p.tiling.edge.map_or("auto".into(), show),
         "relief.height" => show(p.relief.height),
         "relief.top_scale" => show(p.relief.top_scale.unwrap_or(1.0)),
         _ => String::new(),
@@ -172,7 +183,7 @@ pub fn fix(p: &Pattern, b: &Built, limits: &Limits) -> Result<Fixed, Problem> {
     let mut changes = Vec::new();
     for _ in 0..3 {
         let mut changed = false;
-        for (key, edit) in candidates(&pattern, &now) {
+        for (key, edit) in candidates(&pattern, &built, &now) {
             let mut q = pattern.clone();
             edit(&mut q);
             if !crate::pattern::validate::validate(&q).is_empty() {

@@ -273,6 +273,13 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
     let mut whole = gap::islands(&region, limits.min_gap, p.tiling.gap, |at| {
         tiles::tile_at(b, at)
     });
+    // an aperiodic tiling of a set edge keeps its motifs apart by that
+    // edge, not by the gap
+    if let Some(e) = seam_edge(p, b, limits.min_gap) {
+        for x in whole.iter_mut().filter(|x| x.message.contains("tile seam")) {
+            x.fix = format!("lengthen the edge to {e} mm");
+        }
+    }
     whole.extend(height::check(p, b, limits.layer_height));
     whole.extend(overhang::check(p, b, limits.max_overhang));
     whole.extend(bed::check(p, &region, mesh, limits));
@@ -292,6 +299,17 @@ pub fn check(p: &Pattern, b: &Built, mesh: Option<&Mesh>, limits: &Limits) -> Re
         limits: limits.clone(),
         violations: v,
     }
+}
+
+/// An aperiodic tiling of a set edge: the edge, to a tenth of a mm,
+/// that keeps its motifs `min_gap` (or its own gap, if more) apart
+/// across the seams, where that is longer than the edge set.
+pub(crate) fn seam_edge(p: &Pattern, b: &Built, min_gap: f64) -> Option<f64> {
+    let e = p.tiling.edge.filter(|_| p.tiling.kind.is_aperiodic())?;
+    let g = p.tiling.gap.max(min_gap);
+    let fit = crate::tiling::fitted_edge(&p.tiling, &b.layout.motif, g);
+    let fit = (fit * 10.0 - 1e-6).ceil() / 10.0;
+    (fit > e).then_some(fit)
 }
 
 /// Shapes the checks' tests are worked out on.

@@ -105,6 +105,9 @@ pub struct PreviewArgs {
     /// Mark printability violations (as `tessera check` finds them) with ×.
     #[arg(long)]
     pub violations: bool,
+    /// Draw the tiling's cells too: the lattice's, or each rhomb or hat.
+    #[arg(long, conflicts_with = "motif")]
+    pub cells: bool,
 }
 
 #[derive(clap::Args)]

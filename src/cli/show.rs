@@ -82,6 +82,7 @@ pub fn preview(a: PreviewArgs) -> Result<Outcome, Error> {
         raster,
         motif,
         violations,
+        cells,
     } = a;
     let l = loaded(pattern.as_deref())?;
     let b = build(&l)?;
@@ -103,7 +104,15 @@ pub fn preview(a: PreviewArgs) -> Result<Outcome, Error> {
             .collect(),
         Some(r) => r.marks(),
     };
-    let mut out = preview_text(&l, &b, motif, &marks, o);
+    let mut out = if cells {
+        let mut t = crate::render::preview::of_built_with_cells(&b, None, &marks, o).join("\n");
+        t.push('\n');
+        t.push_str(&super::caption(&l, &b));
+        t.push('\n');
+        t
+    } else {
+        preview_text(&l, &b, motif, &marks, o)
+    };
     if let Some(r) = rep {
         let mark = if raster.ascii {
             crate::render::preview::MARK_ASCII

@@ -45,6 +45,7 @@ pub enum Action {
     Save,
     SaveAs,
     ToggleMotif,
+    ToggleCells,
     ZoomIn,
     ZoomOut,
     ZoomReset,
@@ -184,9 +185,12 @@ pub const KEYMAP: &[Row] = &[
     ),
     row(
         Place::Anywhere,
-        "v",
-        "motif / tiled layout",
-        &[(Any(C::Char('v')), A::ToggleMotif)],
+        "v  V",
+        "motif / layout, cells",
+        &[
+            (Any(C::Char('v')), A::ToggleMotif),
+            (Any(C::Char('V')), A::ToggleCells),
+        ],
     ),
     row(
         Place::Anywhere,

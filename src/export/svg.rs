@@ -104,10 +104,10 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
         s,
         r##"  <g id="cells" fill="none" stroke="#bbb" stroke-width="0.1">"##
     );
-    for c in cells(layout) {
+    for (kind, c) in layout.cells() {
         let mut d = String::new();
         line_d(&mut d, c.into_iter(), ymax);
-        let _ = writeln!(s, r#"    <path data-kind="cell" d="{}Z"/>"#, d);
+        let _ = writeln!(s, r#"    <path data-kind="{kind}" d="{}Z"/>"#, d);
     }
     let _ = writeln!(s, "  </g>");
     let _ = writeln!(
@@ -131,58 +131,29 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
             } else {
                 String::new()
             };
-            let _ = writeln!(
-                s,
-                r#"    <path id="{piece}tile-{}-{}{copy}" d="{}"/>"#,
-                t.col,
-                t.row,
-                path(&ps, ymax)
-            );
+            // an aperiodic tiling's tiles go by their place in the patch,
+            // and carry their label
+            let _ = match t.label {
+                Some(l) => writeln!(
+                    s,
+                    r#"    <path id="{piece}tile-{}" data-label="{}" d="{}"/>"#,
+                    t.col,
+                    l.name(),
+                    path(&ps, ymax)
+                ),
+                None => writeln!(
+                    s,
+                    r#"    <path id="{piece}tile-{}-{}{copy}" d="{}"/>"#,
+                    t.col,
+                    t.row,
+                    path(&ps, ymax)
+                ),
+            };
         }
     }
     let _ = writeln!(s, "  </g>");
     let _ = writeln!(s, "</svg>");
     s
-}
-
-/// The tiling's cells, each its four corners in mm: a symmetry group's
-/// cells over the fabric, from the cell's origin; else each tile's
-/// lattice cell about its centre.
-fn cells(layout: &Layout) -> Vec<[glam::DVec2; 4]> {
-    let quad = |o: glam::DVec2, a: glam::DVec2, b: glam::DVec2| [o, o + a, o + a + b, o + b];
-    match &layout.symmetry {
-        Some(s) => {
-            let (a, b) = (s.cell.a, s.cell.b);
-            let fb = layout.fabric.bbox();
-            let f: Vec<glam::DVec2> = fb
-                .corners()
-                .iter()
-                .map(|c| s.cell.fraction(*c - s.origin))
-                .collect();
-            let lo = f.iter().fold(glam::DVec2::MAX, |m, v| m.min(*v)).floor();
-            let hi = f.iter().fold(glam::DVec2::MIN, |m, v| m.max(*v)).ceil();
-            let mut out = Vec::new();
-            for j in lo.y as i64..hi.y as i64 {
-                for i in lo.x as i64..hi.x as i64 {
-                    let o = s.origin + a * i as f64 + b * j as f64;
-                    let q = quad(o, a, b);
-                    let bb = BBox::from_points(q.iter());
-                    if bb.overlaps(&fb) {
-                        out.push(q);
-                    }
-                }
-            }
-            out
-        }
-        None => {
-            let (a, b) = layout.step;
-            layout
-                .tiles
-                .iter()
-                .map(|t| quad(t.center - (a + b) * 0.5, a, b))
-                .collect()
-        }
-    }
 }
 
 /// A garment piece's id in the SVG: its name as G-code objects carry it

@@ -37,6 +37,28 @@ pub struct Stats {
     /// The wallpaper group, its primitive cell and operations.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub symmetry: Option<crate::tiling::symmetry::Report>,
+    /// An aperiodic tiling: its kind, edge and tiles by label.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aperiodic: Option<Aperiodic>,
+}
+
+/// An aperiodic tiling's figures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Aperiodic {
+    /// `penrose` or `hat`.
+    pub kind: &'static str,
+    /// The tiles' edge, mm (a hat's short edges).
+    pub edge: f64,
+    /// Each label's tiles that carry a motif, and the tiling's tiles over
+    /// the fabric (with a motif or not).
+    pub tiles: std::collections::BTreeMap<&'static str, LabelCount>,
+}
+
+/// How many tiles of one label a layout has.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LabelCount {
+    pub printed: usize,
+    pub over_fabric: usize,
 }
 
 /// A garment piece's figures. Lengths in mm, areas in mm².
@@ -108,6 +130,28 @@ pub fn stats(layout: &Layout, motif_shapes: usize) -> Stats {
             })
             .collect(),
         symmetry: layout.symmetry.map(|s| s.report()),
+        aperiodic: layout.aperiodic.as_ref().map(|g| Aperiodic {
+            kind: g.kind.name(),
+            edge: r6(g.edge),
+            tiles: g
+                .counts()
+                .into_iter()
+                .map(|(label, over_fabric)| {
+                    let printed = layout
+                        .tiles
+                        .iter()
+                        .filter(|t| t.label == Some(label))
+                        .count();
+                    (
+                        label.name(),
+                        LabelCount {
+                            printed,
+                            over_fabric,
+                        },
+                    )
+                })
+                .collect(),
+        }),
     }
 }
 
@@ -129,11 +173,19 @@ impl std::fmt::Display for Stats {
             "bounding box     {:.3} × {:.3} mm, from ({:.3}, {:.3}) to ({:.3}, {:.3})",
             self.width, self.height, self.bbox[0], self.bbox[1], self.bbox[2], self.bbox[3]
         )?;
-        writeln!(
-            f,
-            "lattice step     Δx {:.3} mm, Δy {:.3} mm",
-            self.lattice_step[0], self.lattice_step[1]
-        )?;
+        if self.aperiodic.is_some() {
+            writeln!(
+                f,
+                "mean pitch       {:.3} mm (no lattice: the side of the mean tile's area)",
+                self.lattice_step[0]
+            )?;
+        } else {
+            writeln!(
+                f,
+                "lattice step     Δx {:.3} mm, Δy {:.3} mm",
+                self.lattice_step[0], self.lattice_step[1]
+            )?;
+        }
         if let Some(s) = &self.symmetry {
             let [a, b] = s.lattice;
             let len = |v: [f64; 2]| (v[0] * v[0] + v[1] * v[1]).sqrt();
@@ -146,6 +198,20 @@ impl std::fmt::Display for Stats {
                 len(a),
                 len(b),
                 90.0 - angle.to_degrees()
+            )?;
+        }
+        if let Some(a) = &self.aperiodic {
+            let each: Vec<String> = a
+                .tiles
+                .iter()
+                .map(|(l, n)| format!("{} {l} ({} over the fabric)", n.printed, n.over_fabric))
+                .collect();
+            writeln!(
+                f,
+                "tiling           {}, edge {:.3} mm: {}",
+                a.kind,
+                a.edge,
+                each.join(", ")
             )?;
         }
         writeln!(

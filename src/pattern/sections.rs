@@ -62,6 +62,15 @@ pub struct Tiling {
     /// (default 90); the other groups fix it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cell_angle: Option<f64>,
+    /// How the tiles are laid: on a lattice (default), or as an
+    /// aperiodic tiling (Penrose rhombs, hats).
+    #[serde(default, skip_serializing_if = "TilingKind::is_lattice")]
+    pub kind: TilingKind,
+    /// With an aperiodic kind: the tiles' edge in mm (a hat's short
+    /// edges; its long ones are √3 as long); by default as short as
+    /// keeps the motifs the gap apart.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<f64>,
 }
 
 impl Default for Tiling {
@@ -79,6 +88,94 @@ impl Default for Tiling {
             symmetry: Symmetry::None,
             cell: None,
             cell_angle: None,
+            kind: TilingKind::Lattice,
+            edge: None,
+        }
+    }
+}
+
+/// How the fabric is tiled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, Hash)]
+#[serde(rename_all = "lowercase")]
+pub enum TilingKind {
+    /// A lattice, and on it a wallpaper group where `symmetry` names one.
+    #[default]
+    Lattice,
+    /// Tactile's isohedral types (not available yet).
+    Isohedral,
+    /// Penrose's P3: thick and thin rhombs, by subdivision.
+    Penrose,
+    /// Smith, Myers, Kaplan and Goodman-Strauss's hat monotile, by the
+    /// H, T, P, F metatile substitution.
+    Hat,
+}
+
+impl TilingKind {
+    /// The kinds that can be built, as the files name them.
+    pub const NAMES: [&'static str; 3] = ["lattice", "penrose", "hat"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TilingKind::Lattice => "lattice",
+            TilingKind::Isohedral => "isohedral",
+            TilingKind::Penrose => "penrose",
+            TilingKind::Hat => "hat",
+        }
+    }
+
+    pub fn is_lattice(&self) -> bool {
+        *self == TilingKind::Lattice
+    }
+
+    /// An aperiodic kind (a patch grown over the fabric, not a lattice).
+    pub fn is_aperiodic(self) -> bool {
+        matches!(self, TilingKind::Penrose | TilingKind::Hat)
+    }
+
+    /// The labels its tiles carry.
+    pub fn labels(self) -> &'static [TileLabel] {
+        match self {
+            TilingKind::Penrose => &[TileLabel::Thick, TileLabel::Thin],
+            TilingKind::Hat => &[TileLabel::Hat, TileLabel::HatReflected],
+            TilingKind::Lattice | TilingKind::Isohedral => &[],
+        }
+    }
+
+    /// What it does, in a line: the editor's help for it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            TilingKind::Lattice => {
+                "lattice: the motif repeated on a lattice (and a symmetry group)"
+            }
+            TilingKind::Isohedral => "isohedral: not available yet",
+            TilingKind::Penrose => "penrose: thick and thin rhombs, never repeating (P3)",
+            TilingKind::Hat => "hat: one tile and its mirror image, never repeating",
+        }
+    }
+}
+
+/// The label of a tile of an aperiodic tiling, which a variation may be
+/// limited to (`on`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Hash, PartialOrd, Ord)]
+#[serde(rename_all = "kebab-case")]
+pub enum TileLabel {
+    /// Penrose's thick rhomb (72° and 108°).
+    Thick,
+    /// Penrose's thin rhomb (36° and 144°).
+    Thin,
+    /// A hat.
+    Hat,
+    /// A hat's mirror image.
+    HatReflected,
+}
+
+impl TileLabel {
+    pub fn name(self) -> &'static str {
+        match self {
+            TileLabel::Thick => "thick",
+            TileLabel::Thin => "thin",
+            TileLabel::Hat => "hat",
+            TileLabel::HatReflected => "hat-reflected",
         }
     }
 }
@@ -284,6 +381,9 @@ pub struct Variation {
     /// Image: the picture as read when the pattern was loaded.
     #[serde(skip)]
     pub image: crate::pattern::picture::Picture,
+    /// With an aperiodic tiling: only the tiles of this label vary.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub on: Option<TileLabel>,
 }
 
 impl Variation {

@@ -112,11 +112,21 @@ fn hull(polys: &[Polygon]) -> Ring {
 pub fn check_settings(layout: &Layout, r: &Relief) -> Result<ReliefPlan, Problem> {
     let plan = r.resolve()?;
     if layout.is_merged() && layout.tiles.iter().any(|t| t.height.is_some()) {
+        // an aperiodic tiling's motifs touch where its edge is too short
+        let (key, help) = match layout.aperiodic.as_ref().map(|g| g.edge) {
+            Some(e) => (
+                "edge",
+                format!(
+                    "lengthen the edge (now {e} mm), or leave it out to fit the tiles to the motif"
+                ),
+            ),
+            None => ("gap", "raise the gap above 0".to_string()),
+        };
         return Err(Problem::new(
-            vec![Key::Field("tiling".into()), Key::Field("gap".into())],
+            vec![Key::Field("tiling".into()), Key::Field(key.into())],
             "per-tile heights need tiles that stand apart, but these touch",
         )
-        .help("raise the gap above 0"));
+        .help(help));
     }
     for t in &layout.tiles {
         let h = t.height.unwrap_or(r.height);

@@ -229,6 +229,29 @@ pub fn of_built(
     marks: &[DVec2],
     o: Options,
 ) -> Vec<String> {
+    built(b, motif, view, marks, o, false)
+}
+
+/// [`of_built`]'s tiled layout with the tiling's cells drawn over it
+/// ([`crate::tiling::Layout::cells`]): the lattice's cells, or each
+/// rhomb and hat.
+pub fn of_built_with_cells(
+    b: &crate::design::Built,
+    view: Option<BBox>,
+    marks: &[DVec2],
+    o: Options,
+) -> Vec<String> {
+    built(b, false, view, marks, o, true)
+}
+
+fn built(
+    b: &crate::design::Built,
+    motif: bool,
+    view: Option<BBox>,
+    marks: &[DVec2],
+    o: Options,
+    cells: bool,
+) -> Vec<String> {
     let view = view.unwrap_or_else(|| home_view(b, motif));
     if motif {
         // marks in the motif's own coordinates (see `Layout::motif_point`)
@@ -245,6 +268,11 @@ pub fn of_built(
             }
             lines.extend(p.grain.map(|g| g.to_vec()));
             lines.extend(p.notches.iter().cloned());
+        }
+        if cells {
+            for (_, c) in b.layout.cells() {
+                lines.push(c.iter().chain(c.first()).copied().collect());
+            }
         }
         render_all(
             b.layout.polygons(),

@@ -6,7 +6,10 @@
 //! - [`lattice`]: lattice kinds and the box that holds every tile variant;
 //! - [`variation`]: random and Perlin fields, graph mappers.
 
+pub mod aperiodic;
+mod grown;
 pub mod lattice;
+pub use grown::Grown;
 mod place;
 pub mod symmetry;
 pub mod variation;
@@ -19,7 +22,7 @@ use crate::geom::poly::{BBox, Polygon};
 use crate::paint::MotifRegion;
 use crate::pattern::Pattern;
 use crate::pattern::rule::Region;
-use crate::pattern::sections::{Alternate, Lattice, VaryParam};
+use crate::pattern::sections::{Alternate, Lattice, TileLabel, VaryParam};
 use crate::units::IPoint;
 use lattice::Spec;
 pub use place::segment_enters_box;
@@ -52,6 +55,8 @@ pub struct Tile {
     /// The garment piece it lies on, an index into the fabric's
     /// [`Region::parts`] (0 for any other fabric).
     pub piece: usize,
+    /// An aperiodic tiling's label for it: thick, thin, hat, hat-reflected.
+    pub label: Option<TileLabel>,
     pub polygons: Vec<Polygon>,
     pub bbox: BBox,
 }
@@ -76,6 +81,9 @@ pub struct Layout {
     /// The wallpaper group, where the tiling has one: its cell as laid on
     /// the (first) fabric.
     pub symmetry: Option<symmetry::Laid>,
+    /// An aperiodic tiling's edge (mm) and its tiles' outlines over the
+    /// fabric, each with its label, whether or not a motif was kept there.
+    pub aperiodic: Option<grown::Grown>,
 }
 
 impl Layout {
@@ -128,6 +136,55 @@ impl Layout {
 
     pub fn is_merged(&self) -> bool {
         self.merged.is_some()
+    }
+
+    /// The tiling's cells, each its kind and its corners in mm: an aperiodic
+    /// tiling's tiles over the fabric, each of its label; a symmetry group's
+    /// cells over the fabric, from the cell's origin; else each tile's
+    /// lattice cell about its centre.
+    pub fn cells(&self) -> Vec<(&'static str, Vec<DVec2>)> {
+        let layout = self;
+        if let Some(g) = &layout.aperiodic {
+            return g
+                .outlines
+                .iter()
+                .map(|(label, o)| (label.name(), o.clone()))
+                .collect();
+        }
+        let quad = |o: DVec2, a: DVec2, b: DVec2| ("cell", vec![o, o + a, o + a + b, o + b]);
+        match &layout.symmetry {
+            Some(s) => {
+                let (a, b) = (s.cell.a, s.cell.b);
+                let fb = layout.fabric.bbox();
+                let f: Vec<DVec2> = fb
+                    .corners()
+                    .iter()
+                    .map(|c| s.cell.fraction(*c - s.origin))
+                    .collect();
+                let lo = f.iter().fold(DVec2::MAX, |m, v| m.min(*v)).floor();
+                let hi = f.iter().fold(DVec2::MIN, |m, v| m.max(*v)).ceil();
+                let mut out = Vec::new();
+                for j in lo.y as i64..hi.y as i64 {
+                    for i in lo.x as i64..hi.x as i64 {
+                        let o = s.origin + a * i as f64 + b * j as f64;
+                        let q = quad(o, a, b);
+                        let bb = BBox::from_points(q.1.iter());
+                        if bb.overlaps(&fb) {
+                            out.push(q);
+                        }
+                    }
+                }
+                out
+            }
+            None => {
+                let (a, b) = layout.step;
+                layout
+                    .tiles
+                    .iter()
+                    .map(|t| quad(t.center - (a + b) * 0.5, a, b))
+                    .collect()
+            }
+        }
     }
 }
 
@@ -384,6 +441,29 @@ fn tiling_problem(key: &str, msg: String, help: &str) -> Problem {
     Problem::new(path, msg).help(help)
 }
 
+/// The motif centred on its bounding box (to the µm), and its convex
+/// hull about that centre, mm.
+fn centred(motif: &MotifRegion) -> (Vec<Polygon>, Vec<DVec2>) {
+    let c = IPoint::from_mm(motif.bbox.center());
+    let base: Vec<Polygon> = motif
+        .polygons
+        .iter()
+        .map(|q| q.translated(IPoint::new(-c.x, -c.y)))
+        .collect();
+    let pts: Vec<DVec2> = base
+        .iter()
+        .flat_map(|q| q.outer.iter().map(|v| v.to_mm()))
+        .collect();
+    (base, crate::geom::outline::convex_hull(pts))
+}
+
+/// The edge at which an aperiodic tiling `t` keeps copies of `motif`
+/// `gap` mm apart: what a tiling without `edge` takes at its own gap.
+pub fn fitted_edge(t: &crate::pattern::Tiling, motif: &MotifRegion, gap: f64) -> f64 {
+    let t = crate::pattern::Tiling { gap, ..t.clone() };
+    grown::default_edge(&t, &centred(motif).1)
+}
+
 /// Place the motif region over the fabric.
 pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     let t = &p.tiling;
@@ -406,18 +486,10 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
             "a garment piece is read from its file when the pattern is loaded from a file: load the pattern from its folder",
         ));
     }
-    // the motif centred on its bounding box
-    let c = IPoint::from_mm(motif.bbox.center());
-    let base: Vec<Polygon> = motif
-        .polygons
-        .iter()
-        .map(|q| q.translated(IPoint::new(-c.x, -c.y)))
-        .collect();
-    let pts: Vec<DVec2> = base
-        .iter()
-        .flat_map(|q| q.outer.iter().map(|v| v.to_mm()))
-        .collect();
-    let hull = crate::geom::outline::convex_hull(pts);
+    let (base, hull) = centred(motif);
+    if t.kind.is_aperiodic() {
+        return grown::layout(p, motif, &base, &hull);
+    }
     let (vars, smax, step) = variants(p);
     let env = lattice::envelope(&hull, &vars, smax, step) * 2.0;
     let radius = hull.iter().map(|v| v.length()).fold(0.0, f64::max) * smax;
@@ -438,13 +510,7 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     let mut laid: Option<symmetry::Laid> = None;
     for (k, fabric_polygon) in fabric_polygons.iter().enumerate() {
         // each garment piece is tiled on its own, its lattice centred on it
-        let one = match t.fabric.piece.get().and_then(|s| s.only(k)) {
-            Some(s) if fabric_polygons.len() > 1 => Some(Region {
-                piece: crate::pattern::piece::Piece::of(s),
-                ..t.fabric.clone()
-            }),
-            _ => None,
-        };
+        let one = piece_fabric(t, k, fabric_polygons.len());
         let fabric = one.as_ref().unwrap_or(&t.fabric);
         let sites = sites(t, fabric, &spec, &copies, env, base.len())?;
         if laid.is_none() {
@@ -458,7 +524,7 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         tiles.reserve(sites.len());
         for (i, j, pos, c) in sites {
             let site = (i, j, pos, copies[c]);
-            let mut tile = placed(t, &spec, &samplers, &base, site, (imin, jmin));
+            let mut tile = placed(t, &spec, &samplers, &base, site, (imin, jmin), None);
             tile.copy = c;
             tile.piece = k;
             if let Some(tile) = trimmed(t, fabric, fabric_polygon, tile) {
@@ -479,7 +545,20 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
         step: (spec.a, spec.b),
         motif: motif.clone(),
         symmetry: laid,
+        aperiodic: None,
     })
+}
+
+/// Garment piece `k` of `n` as a fabric of its own, where the fabric
+/// has several; else none (the fabric is the one).
+fn piece_fabric(t: &crate::pattern::Tiling, k: usize, n: usize) -> Option<Region> {
+    match t.fabric.piece.get().and_then(|s| s.only(k)) {
+        Some(s) if n > 1 => Some(Region {
+            piece: crate::pattern::piece::Piece::of(s),
+            ..t.fabric.clone()
+        }),
+        _ => None,
+    }
 }
 
 /// The names each garment piece's tiles are labelled with where the

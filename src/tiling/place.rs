@@ -11,7 +11,7 @@ use crate::error::Problem;
 use crate::geom::clip;
 use crate::geom::poly::{BBox, Polygon, polygons_bbox};
 use crate::pattern::rule::{Region, RegionShape};
-use crate::pattern::sections::{Trim, VaryParam};
+use crate::pattern::sections::{TileLabel, Trim, VaryParam};
 use crate::units::IPoint;
 
 /// One of the motif's copies in a lattice cell: where its centre lies from
@@ -155,6 +155,7 @@ pub(super) fn placed(
     base: &[Polygon],
     (i, j, pos, copy): (i64, i64, DVec2, Copy),
     (imin, jmin): (i64, i64),
+    label: Option<TileLabel>,
 ) -> Tile {
     let (col, row) = (i - imin, j - jmin);
     let (mut rot, alternated) = alternation(t, col, row);
@@ -167,7 +168,11 @@ pub(super) fn placed(
     let sign = if copy.mirrored { -1.0 } else { 1.0 };
     rot *= sign;
     let (mut scale, mut height) = (1.0, None::<f64>);
-    for s in samplers {
+    // a variation limited to one label passes the others by
+    for s in samplers
+        .iter()
+        .filter(|s| s.v.on.is_none() || s.v.on == label)
+    {
         let v = s.value(col, row, pos);
         match s.v.param {
             VaryParam::Rotation => rot += sign * v,
@@ -195,6 +200,7 @@ pub(super) fn placed(
         height,
         clipped: false,
         piece: 0,
+        label,
         polygons,
         bbox,
     }

@@ -190,6 +190,7 @@ impl App {
                     error: None,
                 };
             }
+            Action::ToggleCells => self.view.cells = !self.view.cells,
             Action::ToggleMotif => {
                 self.view.motif = !self.view.motif;
                 self.view.zoom = 1.0;

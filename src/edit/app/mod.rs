@@ -95,6 +95,9 @@ pub struct View {
     pub pan: DVec2,
     /// Mark check violations.
     pub marks: bool,
+    /// Draw the tiling's cells over the layout: the lattice's, or each
+    /// rhomb or hat.
+    pub cells: bool,
 }
 
 impl Default for View {
@@ -104,6 +107,7 @@ impl Default for View {
             zoom: 1.0,
             pan: DVec2::ZERO,
             marks: false,
+            cells: false,
         }
     }
 }
@@ -276,6 +280,7 @@ impl std::fmt::Debug for PendingBuild {
 struct PreviewCache {
     built: Arc<Built>,
     motif: bool,
+    cells: bool,
     view: crate::geom::poly::BBox,
     marks: Vec<DVec2>,
     cols: usize,
@@ -286,7 +291,8 @@ struct PreviewCache {
 
 impl App {
     /// The braille preview of the current design through `view`, drawn
-    /// again only when the design, the view, the marks or the size changed.
+    /// again only when the design, the view, the marks or the size changed;
+    /// with the tiling's cells where the view has them on.
     pub fn preview_lines(
         &self,
         motif: bool,
@@ -298,17 +304,23 @@ impl App {
         if let Some(c) = cache.as_ref()
             && Arc::ptr_eq(&c.built, &self.built)
             && c.motif == motif
+            && c.cells == self.view.cells
             && c.view == view
             && c.marks == marks
             && (c.cols, c.rows, c.style) == (o.cols, o.rows, o.style)
         {
             return c.lines.clone();
         }
-        let lines = crate::render::preview::of_built(&self.built, motif, Some(view), marks, o);
+        let lines = if self.view.cells && !motif {
+            crate::render::preview::of_built_with_cells(&self.built, Some(view), marks, o)
+        } else {
+            crate::render::preview::of_built(&self.built, motif, Some(view), marks, o)
+        };
         self.rasters.set(self.rasters.get() + 1);
         *cache = Some(PreviewCache {
             built: self.built.clone(),
             motif,
+            cells: self.view.cells,
             view,
             marks: marks.to_vec(),
             cols: o.cols,

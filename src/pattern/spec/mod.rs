@@ -39,6 +39,9 @@ pub const MAX_STAR_POINTS: u32 = 200;
 pub const MAX_MM: f64 = 10_000.0;
 /// Largest tile count along one axis of `tiling.count`.
 pub const MAX_COUNT_AXIS: u32 = 1000;
+/// Shortest tile edge of an aperiodic tiling, mm: below it the tiles are
+/// finer than a nozzle prints.
+pub const MIN_EDGE: f64 = 0.5;
 /// Largest angle in degrees, either way (a hundred thousand turns).
 pub const MAX_DEGREES: f64 = 36_000_000.0;
 

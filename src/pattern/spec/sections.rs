@@ -60,22 +60,39 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
 
 /// The tiling: lattice, gap, counts, alternation, fabric and variation.
 pub fn tiling(p: &Pattern) -> Vec<Field> {
+    let kind = choice(
+        "kind",
+        &crate::pattern::sections::TilingKind::NAMES,
+        "lattice",
+        p.tiling.kind.describe(),
+    );
+    if p.tiling.kind.is_aperiodic() {
+        let mut v = vec![
+            kind,
+            num(
+                "edge",
+                0.5,
+                0.1,
+                crate::pattern::spec::MIN_EDGE,
+                MM,
+                "auto",
+                "mm: the tiles' edge (hats: the short edges; absent: as short as keeps the motifs the gap apart)",
+            ),
+            gap("mm: the least gap between motifs, which the edge keeps when absent"),
+            trim(),
+        ];
+        v.extend(fabric(p));
+        return v;
+    }
     let mut v = vec![
+        kind,
         choice(
             "lattice",
             &["square", "brick", "hexagonal", "triangular"],
             "square",
             "how tiles are placed",
         ),
-        num(
-            "gap",
-            0.5,
-            0.1,
-            0.0,
-            MAX_GAP,
-            "2",
-            "mm: inter-unit gap g (the paper: 1 to 5)",
-        ),
+        gap("mm: inter-unit gap g (the paper: 1 to 5)"),
         int(
             "count.0",
             1.0,
@@ -122,12 +139,7 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
             "180",
             "degrees for the rotating alternations",
         ),
-        choice(
-            "trim",
-            &["clip", "whole"],
-            "clip",
-            "at the fabric edge: clip tiles or keep whole ones",
-        ),
+        trim(),
         choice(
             "symmetry",
             &crate::pattern::sections::Symmetry::NAMES,
@@ -170,6 +182,21 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
     }
     v.extend(fabric(p));
     v
+}
+
+/// The gap g, in every kind of tiling, with its help.
+fn gap(help: &'static str) -> Field {
+    num("gap", 0.5, 0.1, 0.0, MAX_GAP, "2", help)
+}
+
+/// The trim at the fabric's edge, which every kind of tiling takes.
+fn trim() -> Field {
+    choice(
+        "trim",
+        &["clip", "whole"],
+        "clip",
+        "at the fabric edge: clip tiles or keep whole ones",
+    )
 }
 
 /// The fabric's own keys: its size for a rectangle or a circle, the

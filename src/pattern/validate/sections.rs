@@ -7,7 +7,9 @@ use crate::error::Key;
 use crate::pattern::Pattern;
 use crate::pattern::rule::{Region, RegionShape};
 use crate::pattern::sections::{MapperKind, Tiling, VaryParam};
-use crate::pattern::spec::{MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM};
+use crate::pattern::spec::{
+    MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM, MIN_EDGE,
+};
 
 /// The most pieces one fabric lays out.
 const MAX_PIECES: usize = 64;
@@ -283,9 +285,93 @@ impl Checker<'_> {
         }
         self.finite(p(&tb, "alternate_angle"), t.alternate_angle);
         self.symmetry(t);
+        self.kind(t);
         self.region(&p(&tb, "fabric"), &t.fabric);
         for (i, v) in t.vary.iter().enumerate() {
             self.vary(i, v);
+        }
+    }
+
+    /// The tiling's kind and the keys that go with it: a lattice's keys
+    /// only with a lattice, `edge` only with an aperiodic kind, and each
+    /// variation's `on` a label of the kind's tiles.
+    fn kind(&mut self, t: &Tiling) {
+        use crate::pattern::sections::{Alternate, Lattice, TilingKind};
+        let tb = [Key::Field("tiling".into())];
+        let kinds = "kind = \"lattice\", \"penrose\" or \"hat\"";
+        if t.kind == TilingKind::Isohedral {
+            self.err(
+                p(&tb, "kind"),
+                "isohedral tilings are not available yet",
+                kinds,
+            );
+            return;
+        }
+        if t.kind.is_aperiodic() {
+            let name = t.kind.name();
+            for (key, set) in [
+                ("lattice", t.lattice != Lattice::Square),
+                ("symmetry", !t.symmetry.is_none()),
+                ("count", t.count.is_some()),
+                ("row_offset", t.row_offset != 0.5),
+                ("alternate", t.alternate != Alternate::None),
+                ("cell", t.cell.is_some()),
+                ("cell_angle", t.cell_angle.is_some()),
+            ] {
+                if set {
+                    self.err(
+                        p(&tb, key),
+                        format!("`{key}` goes with kind = \"lattice\", and this tiling is kind = \"{name}\""),
+                        format!("remove `{key}`: a {name} tiling takes `edge`, `gap`, `trim`, `fabric` and `vary`"),
+                    );
+                }
+            }
+            if let Some(e) = t.edge
+                && self.finite(p(&tb, "edge"), e)
+                && !(MIN_EDGE..=MAX_MM).contains(&e)
+            {
+                self.err(
+                    p(&tb, "edge"),
+                    format!("edge = {} mm is out of range", num(e)),
+                    format!(
+                        "{} ≤ edge ≤ {} mm, or leave it out to fit the tiles to the motif",
+                        num(MIN_EDGE),
+                        num(MAX_MM)
+                    ),
+                );
+            }
+        } else if t.edge.is_some() {
+            self.err(
+                p(&tb, "edge"),
+                "`edge` goes with an aperiodic tiling, and this one is a lattice",
+                "set kind = \"penrose\" or \"hat\", or remove `edge` (a lattice's step is the motif's box plus the gap)",
+            );
+        }
+        let labels = t.kind.labels();
+        for (i, v) in t.vary.iter().enumerate() {
+            let Some(on) = v.on else { continue };
+            let mut q = p(&tb, "vary");
+            q.push(Key::Index(i));
+            q.push(Key::Field("on".into()));
+            if labels.is_empty() {
+                self.err(
+                    q,
+                    "`on` goes with an aperiodic tiling, whose tiles carry labels",
+                    "set kind = \"penrose\" (thick, thin) or \"hat\" (hat, hat-reflected), or remove `on`",
+                );
+            } else if !labels.contains(&on) {
+                let names: Vec<String> =
+                    labels.iter().map(|l| format!("\"{}\"", l.name())).collect();
+                self.err(
+                    q,
+                    format!(
+                        "on = \"{}\" is not a label of a {} tiling",
+                        on.name(),
+                        t.kind.name()
+                    ),
+                    format!("on = {}", names.join(" or ")),
+                );
+            }
         }
     }
 
