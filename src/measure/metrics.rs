@@ -51,6 +51,10 @@ pub struct Metrics {
     pub sdr: f64,
     /// Height-map spacing used, mm.
     pub spacing: f64,
+    /// The tiling has no lattice (an aperiodic one): the period is the
+    /// mean tile's side, both ways.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub aperiodic: bool,
     /// How much the print stiffens the fabric, where the pattern names
     /// its fabric (`[print] fabric`) and the material has a modulus.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -63,11 +67,19 @@ pub struct Metrics {
 impl std::fmt::Display for Metrics {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(f, "coverage         {:.2} %", self.coverage * 100.0)?;
-        writeln!(
-            f,
-            "lattice period   Δx {:.3} mm, Δy {:.3} mm",
-            self.period[0], self.period[1]
-        )?;
+        if self.aperiodic {
+            writeln!(
+                f,
+                "mean pitch       {:.3} mm both ways (no lattice: the mean tile's side)",
+                self.period[0]
+            )?;
+        } else {
+            writeln!(
+                f,
+                "lattice period   Δx {:.3} mm, Δy {:.3} mm",
+                self.period[0], self.period[1]
+            )?;
+        }
         writeln!(
             f,
             "frequency        {:.4} /mm, {:.4} /mm",
@@ -135,6 +147,7 @@ pub fn metrics(p: &Pattern, b: &Built, mesh: &Mesh) -> Metrics {
     Metrics {
         coverage: s.coverage,
         period,
+        aperiodic: b.layout.aperiodic.is_some(),
         frequency: [freq(period[0]), freq(period[1])],
         element_to_gap: (g > 0.0).then(|| (period[0] - g) / g),
         protrusion_height: (top - base).max(0.0),
