@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
-use super::{App, CHECK_DELAY, Checked, Running, SliceMsg, Sliced, describe};
+use super::{App, CHECK_DELAY, Checked, KeptMesh, Running, SliceMsg, Sliced, describe};
 use crate::check::{self, Report};
 use crate::design::Built;
 use crate::error::Problem;
@@ -126,7 +126,9 @@ impl App {
                                 s.output.filament / 1000.0,
                                 s.seconds
                             ));
-                            self.slice.result = Some(*s);
+                            let mut s = *s;
+                            self.slice.mesh = s.kept.take();
+                            self.slice.result = Some(s);
                             self.slice.written = None;
                             // the fill measure follows on the same channel
                             self.slice.measuring = run.map(|r| r.rx);
@@ -238,18 +240,45 @@ impl App {
             (self.pattern.clone(), self.built.clone(), self.generation);
         let (d, t) = (done.clone(), total.clone());
         let file = self.file_name();
+        // the last slice's mesh, where the layout and the relief are its
+        let reuse = self
+            .slice
+            .mesh
+            .as_ref()
+            .filter(|k| Arc::ptr_eq(&k.built, &built) && k.relief == pattern.relief)
+            .map(|k| k.mesh.clone());
+        let builds = self.slice.meshes_built.clone();
         std::thread::spawn(move || {
             let started = Instant::now();
-            let r = slice_design(&pattern, &built, &file, &d, &t);
+            let mesh = match reuse {
+                Some(m) => Ok(m),
+                None => {
+                    builds.fetch_add(1, Ordering::Relaxed);
+                    crate::relief::build(&built.layout, &pattern.relief)
+                        .map(Arc::new)
+                        .map_err(|e| describe(&e, &pattern))
+                }
+            };
+            let r = mesh.and_then(|m| {
+                let kept = KeptMesh {
+                    built: built.clone(),
+                    relief: pattern.relief.clone(),
+                    mesh: m.clone(),
+                };
+                slice_design(&pattern, &built, &m, &file, &d, &t).map(|s| (s, kept))
+            });
             let (r, plan) = match r {
-                Ok(Slice {
-                    output,
-                    paths,
-                    material,
-                    printer,
-                    width,
-                    plan,
-                }) => (
+                Ok((
+                    Slice {
+                        output,
+                        paths,
+                        material,
+                        printer,
+                        width,
+                        plan,
+                    },
+                    kept,
+                )) => (
                     Ok(Box::new(Sliced {
                         width,
                         fit: None,
@@ -260,6 +289,7 @@ impl App {
                         printer,
                         generation,
                         seconds: started.elapsed().as_secs_f64(),
+                        kept: Some(kept),
                     })),
                     Some(plan),
                 ),
@@ -380,16 +410,16 @@ struct Slice {
     plan: crate::slice::plan::Plan,
 }
 
-/// Relief, the slicing setup the command line uses (the pattern's print
+/// The slicing setup the command line uses (the pattern's print
 /// section and its profiles), the plan, its G-code and its toolpaths.
 fn slice_design(
     p: &Pattern,
     b: &Built,
+    mesh: &crate::mesh::Mesh,
     file: &str,
     done: &Arc<AtomicUsize>,
     total: &Arc<AtomicUsize>,
 ) -> Result<Slice, String> {
-    let mesh = crate::relief::build(&b.layout, &p.relief).map_err(|e| describe(&e, p))?;
     let profiles = Profiles::discover().map_err(|e| e.to_string())?;
     let su = crate::slice::setup::setup(
         &profiles,
@@ -407,7 +437,7 @@ fn slice_design(
     };
     let tiles = b.layout.tile_polygons();
     let plan = crate::slice::plan::plan_labelled(
-        &mesh,
+        mesh,
         &tiles,
         &su.settings,
         su.material,

@@ -153,6 +153,20 @@ pub struct Sliced {
     /// The design it was sliced from (to tell when it is out of date).
     pub generation: u64,
     pub seconds: f64,
+    /// Its relief mesh, for the next slice of the same layout and relief.
+    pub(super) kept: Option<KeptMesh>,
+}
+
+/// A slice's relief mesh and what it was built from. An edit that leaves
+/// the layout (the same build) and the relief as they were, one of the
+/// print section's (material, printer, layer height and the other slicer
+/// settings), slices it again without building it: only the layers, the
+/// plan and the G-code are made again.
+#[derive(Clone, Debug)]
+pub(super) struct KeptMesh {
+    pub built: Arc<Built>,
+    pub relief: crate::pattern::sections::Relief,
+    pub mesh: Arc<crate::mesh::Mesh>,
 }
 
 /// A slice in progress.
@@ -186,6 +200,10 @@ pub struct SliceState {
     pub upload: Option<send::Upload>,
     /// The printer hosts' names, as read when `s` asked for one.
     pub hosts: Vec<String>,
+    /// The last slice's relief mesh, which the next may reuse.
+    pub(super) mesh: Option<KeptMesh>,
+    /// How many relief meshes the slices have built.
+    pub meshes_built: Arc<AtomicUsize>,
 }
 
 /// A state to return to with undo.
