@@ -60,6 +60,28 @@ for stl in "$work"/*.stl; do
       echo "| $name | CuraEngine failed | | | | | |"
     fi
   fi
+  # CuraEngine fills every layer of the default solid; so that the default
+  # is also compared like for like, tessera and PrusaSlicer fill it solid
+  # too (the rows marked "solid")
+  if [ "$name" = default ]; then
+    "$tessera" slice "$stl" --density 100 --adhesion-height 0.2 --fabric-thickness 0 \
+      -o "$work/$name-solid.gcode" >/dev/null
+    "$measure" --gcode "$work/$name-solid.gcode" --mesh "$stl" --skip 2 \
+      --name "$name | tessera variable, solid" | sed 's/| G-code //'
+    if command -v prusa-slicer >/dev/null; then
+      for gen in classic arachne; do
+        if prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
+          --perimeter-generator "$gen" --skirts 0 --center 110,110 \
+          --fill-density 100% --fill-pattern rectilinear \
+          -o "$work/$name-prusa-$gen-solid.gcode" "$stl" >/dev/null 2>&1; then
+          "$measure" --gcode "$work/$name-prusa-$gen-solid.gcode" --mesh "$stl" --skip 1 \
+            --name "$name | PrusaSlicer $gen, solid" | sed 's/| G-code //'
+        else
+          echo "| $name | PrusaSlicer $gen, solid, failed | | | | | |"
+        fi
+      done
+    fi
+  fi
 done
 { command -v CuraEngine >/dev/null && [ -n "$def" ]; } || echo "CuraEngine: not installed, or no fdmprinter.def.json (apt-get install cura-engine)"
 command -v prusa-slicer >/dev/null || echo "PrusaSlicer: not installed (apt-get install prusa-slicer)"
