@@ -1584,6 +1584,8 @@ fn the_tiling_panel_offers_the_aperiodic_tilings() {
     settle(&mut a);
     assert_eq!(a.pattern.tiling.kind.name(), "hat", "{}", status(&a));
     assert!(a.built.layout.tiles.iter().all(|t| t.label.is_some()));
+    // the rule stack names the kind
+    assert!(screen(&a, 80, 24).contains("tiling  hat g 2"));
     // V draws each hat over the layout, and again hides them (the
     // screen less its two status lines)
     let shown = |a: &tessera::edit::app::App| {

@@ -163,7 +163,17 @@ fn entry_line(app: &App, e: Entry) -> (String, bool) {
         }
         Entry::Tiling => {
             let t = &p.tiling;
-            let lat = format!("{:?}", t.lattice).to_lowercase();
+            // what lays the tiles: the aperiodic kind, the group, or the
+            // lattice
+            let lat = if t.kind.is_lattice() {
+                if t.symmetry.is_none() {
+                    t.lattice.name()
+                } else {
+                    t.symmetry.name()
+                }
+            } else {
+                t.kind.name()
+            };
             (
                 format!("·  tiling  {lat} g {}", fields::fmt_num(t.gap)),
                 true,
