@@ -22,28 +22,35 @@ echo "the G-code of each slicer, measured alike:"
 echo "| mesh | slicer | over-fill | voids | outside | volume | |"
 echo "|---|---|---|---|---|---|---|"
 . bench/cura-definitions.sh
+# tessera's G-code of $stl, measured as "$name | tessera $1"; its options
+# after
+ours() {
+  local label=$1 out="$work/$name-${1//[ ,]/-}.gcode"
+  shift
+  "$tessera" slice "$stl" "$@" --adhesion-height 0.2 --fabric-thickness 0 -o "$out" >/dev/null
+  "$measure" --gcode "$out" --mesh "$stl" --skip 2 --name "$name | tessera $label" | sed 's/| G-code //'
+}
+# PrusaSlicer's G-code of $stl with the perimeter generator $1, measured as
+# "$name | PrusaSlicer $1$2"; its options after
+prusa() {
+  local gen=$1 label="PrusaSlicer $1$2" out="$work/$name-prusa-$1${2//[ ,]/-}.gcode"
+  shift 2
+  if prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
+    --perimeter-generator "$gen" --skirts 0 --center 110,110 "$@" -o "$out" "$stl" >/dev/null 2>&1; then
+    "$measure" --gcode "$out" --mesh "$stl" --skip 1 --name "$name | $label" | sed 's/| G-code //'
+  else
+    echo "| $name | $label failed | | | | | |"
+  fi
+}
 for stl in "$work"/*.stl; do
   name=$(basename "$stl" .stl)
   for walls in variable classic; do
-    "$tessera" slice "$stl" --walls "$walls" --adhesion-height 0.2 --fabric-thickness 0 \
-      -o "$work/$name-$walls.gcode" >/dev/null
-    "$measure" --gcode "$work/$name-$walls.gcode" --mesh "$stl" --skip 2 \
-      --name "$name | tessera $walls" | sed 's/| G-code //'
+    ours "$walls" --walls "$walls"
   done
-  "$tessera" slice "$stl" --arcs --adhesion-height 0.2 --fabric-thickness 0 \
-    -o "$work/$name-arcs.gcode" >/dev/null
-  "$measure" --gcode "$work/$name-arcs.gcode" --mesh "$stl" --skip 2 \
-    --name "$name | tessera variable, arcs" | sed 's/| G-code //'
+  ours "variable, arcs" --arcs
   if command -v prusa-slicer >/dev/null; then
     for gen in classic arachne; do
-      if prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
-        --perimeter-generator "$gen" --skirts 0 --center 110,110 \
-        -o "$work/$name-prusa-$gen.gcode" "$stl" >/dev/null 2>&1; then
-        "$measure" --gcode "$work/$name-prusa-$gen.gcode" --mesh "$stl" --skip 1 \
-          --name "$name | PrusaSlicer $gen" | sed 's/| G-code //'
-      else
-        echo "| $name | PrusaSlicer $gen failed | | | | | |"
-      fi
+      prusa "$gen" ""
     done
   fi
   if command -v CuraEngine >/dev/null && [ -n "$def" ]; then
@@ -64,21 +71,10 @@ for stl in "$work"/*.stl; do
   # is also compared like for like, tessera and PrusaSlicer fill it solid
   # too (the rows marked "solid")
   if [ "$name" = default ]; then
-    "$tessera" slice "$stl" --density 100 --adhesion-height 0.2 --fabric-thickness 0 \
-      -o "$work/$name-solid.gcode" >/dev/null
-    "$measure" --gcode "$work/$name-solid.gcode" --mesh "$stl" --skip 2 \
-      --name "$name | tessera variable, solid" | sed 's/| G-code //'
+    ours "variable, solid" --density 100
     if command -v prusa-slicer >/dev/null; then
       for gen in classic arachne; do
-        if prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
-          --perimeter-generator "$gen" --skirts 0 --center 110,110 \
-          --fill-density 100% --fill-pattern rectilinear \
-          -o "$work/$name-prusa-$gen-solid.gcode" "$stl" >/dev/null 2>&1; then
-          "$measure" --gcode "$work/$name-prusa-$gen-solid.gcode" --mesh "$stl" --skip 1 \
-            --name "$name | PrusaSlicer $gen, solid" | sed 's/| G-code //'
-        else
-          echo "| $name | PrusaSlicer $gen, solid, failed | | | | | |"
-        fi
+        prusa "$gen" ", solid" --fill-density 100% --fill-pattern rectilinear
       done
     fi
   fi
