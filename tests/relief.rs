@@ -31,8 +31,9 @@ fn with_relief(file: &str, relief: &str) -> Loaded {
 
 fn solid(l: &Loaded) -> (Mesh, f64) {
     let b = build(l).unwrap();
-    // the relief fills a hole thinner than a bead can leave open
-    // (`relief::sliver`)
+    // over a base plate the relief fills a hole thinner than a bead can
+    // leave open (`relief::sliver`)
+    let plated = l.pattern.relief.base != tessera::pattern::sections::BaseMode::None;
     let area: f64 = b
         .layout
         .polygons()
@@ -40,7 +41,7 @@ fn solid(l: &Loaded) -> (Mesh, f64) {
             let filled: f64 = p
                 .holes
                 .iter()
-                .filter(|h| tessera::relief::sliver(h))
+                .filter(|h| plated && tessera::relief::sliver(h))
                 .map(|h| tessera::geom::poly::ring_area_mm2(h).abs())
                 .sum();
             p.area_mm2() + filled
