@@ -164,20 +164,25 @@ fn pieces(layout: &Layout, height: f64, plate: bool) -> Vec<(Polygon, f64)> {
     out
 }
 
-/// A hole thinner on average than [`SLIVER_MM`]: twice its area over its
+/// A hole thinner on average than [`SLIVER_UM`]: twice its area over its
 /// perimeter. It prints as nothing, and over a base plate its caps cannot
 /// be triangulated alike on both sides (the piece's top and the plate's),
 /// so there it is filled.
 pub fn sliver(ring: &Ring) -> bool {
-    use crate::geom::poly::{ring_area_mm2, ring_perimeter_mm};
-    let perimeter = ring_perimeter_mm(ring);
-    perimeter > 0.0 && 2.0 * ring_area_mm2(ring).abs() / perimeter < SLIVER_MM
+    let perimeter: f64 = (0..ring.len())
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+            ((a.x - b.x) as f64).hypot((a.y - b.y) as f64)
+        })
+        .sum();
+    let area = crate::geom::poly::ring_area2(ring).unsigned_abs() as f64 * 0.5;
+    perimeter > 0.0 && 2.0 * area / perimeter < SLIVER_UM
 }
 
-/// The mean width, mm, under which a hole in the relief is filled: an
+/// The mean width, µm, under which a hole in the relief is filled: an
 /// eighth of a 0.4 mm nozzle's bead, far under the narrowest gap a
 /// printer leaves open.
-const SLIVER_MM: f64 = 0.05;
+const SLIVER_UM: f64 = 50.0;
 
 /// The base plate under the fabric or under each tile, with the pieces'
 /// footprints cut out of its top.
@@ -242,8 +247,8 @@ fn base_plate(
 pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
     let plan = check_settings(layout, r)?;
     let base_t = plan.base_thickness();
-    let plate = plan.base.filter(|_| base_t > 0.0);
-    let pieces = pieces(layout, plan.height, plate.is_some());
+    let plated = plan.base.is_some() && base_t > 0.0;
+    let pieces = pieces(layout, plan.height, plated);
     // every piece is checked before any face is built
     let mut tc = Triangulations::default();
     let mut ready = Vec::with_capacity(pieces.len());
@@ -262,7 +267,7 @@ pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
         ready.push(x);
     }
     let mut b = Builder::default();
-    if let Some(base) = plate {
+    if let Some(base) = plan.base.filter(|_| base_t > 0.0) {
         base_plate(&mut b, layout, base.mode, base_t, &pieces);
     }
     for x in &ready {
