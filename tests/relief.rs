@@ -31,9 +31,8 @@ fn with_relief(file: &str, relief: &str) -> Loaded {
 
 fn solid(l: &Loaded) -> (Mesh, f64) {
     let b = build(l).unwrap();
-    // over a base plate the relief fills a hole thinner than a bead can
-    // leave open (`relief::sliver`)
-    let plated = l.pattern.relief.base != tessera::pattern::sections::BaseMode::None;
+    // the relief fills a hole thinner than a bead can leave open
+    // (`relief::sliver`)
     let area: f64 = b
         .layout
         .polygons()
@@ -41,7 +40,7 @@ fn solid(l: &Loaded) -> (Mesh, f64) {
             let filled: f64 = p
                 .holes
                 .iter()
-                .filter(|h| plated && tessera::relief::sliver(h))
+                .filter(|h| tessera::relief::sliver(h))
                 .map(|h| tessera::geom::poly::ring_area_mm2(h).abs())
                 .sum();
             p.area_mm2() + filled

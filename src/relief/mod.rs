@@ -143,7 +143,7 @@ pub fn check_settings(layout: &Layout, r: &Relief) -> Result<ReliefPlan, Problem
 
 /// The texture pieces of a layout with their heights; walls and caps must
 /// see the same vertices on every ring.
-fn pieces(layout: &Layout, height: f64, plate: bool) -> Vec<(Polygon, f64)> {
+fn pieces(layout: &Layout, height: f64) -> Vec<(Polygon, f64)> {
     let mut out = Vec::new();
     if layout.is_merged() {
         let polys = clip::tidy(layout.polygons().cloned().collect());
@@ -155,19 +155,16 @@ fn pieces(layout: &Layout, height: f64, plate: bool) -> Vec<(Polygon, f64)> {
             out.extend(tidied.get(&t.polygons).into_iter().map(|p| (p, h)));
         }
     }
-    // over a base plate, whose top fills the pieces' holes
-    if plate {
-        for (p, _) in &mut out {
-            p.holes.retain(|h| !sliver(h));
-        }
+    for (p, _) in &mut out {
+        p.holes.retain(|h| !sliver(h));
     }
     out
 }
 
 /// A hole thinner on average than [`SLIVER_UM`]: twice its area over its
-/// perimeter. It prints as nothing, and over a base plate its caps cannot
-/// be triangulated alike on both sides (the piece's top and the plate's),
-/// so there it is filled.
+/// perimeter. It prints as nothing, and its caps cannot be triangulated
+/// alike on both sides (the piece's top and the base plate's), so it is
+/// filled.
 pub fn sliver(ring: &Ring) -> bool {
     let perimeter: f64 = (0..ring.len())
         .map(|i| {
@@ -247,8 +244,7 @@ fn base_plate(
 pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
     let plan = check_settings(layout, r)?;
     let base_t = plan.base_thickness();
-    let plated = plan.base.is_some() && base_t > 0.0;
-    let pieces = pieces(layout, plan.height, plated);
+    let pieces = pieces(layout, plan.height);
     // every piece is checked before any face is built
     let mut tc = Triangulations::default();
     let mut ready = Vec::with_capacity(pieces.len());
