@@ -31,21 +31,7 @@ fn with_relief(file: &str, relief: &str) -> Loaded {
 
 fn solid(l: &Loaded) -> (Mesh, f64) {
     let b = build(l).unwrap();
-    // the relief fills a hole thinner than a bead can leave open
-    // (`relief::sliver`)
-    let area: f64 = b
-        .layout
-        .polygons()
-        .map(|p| {
-            let filled: f64 = p
-                .holes
-                .iter()
-                .filter(|h| tessera::relief::sliver(h))
-                .map(|h| tessera::geom::poly::ring_area_mm2(h).abs())
-                .sum();
-            p.area_mm2() + filled
-        })
-        .sum();
+    let area: f64 = b.layout.polygons().map(|p| p.area_mm2()).sum();
     let m = mesh(l, &b).unwrap_or_else(|e| panic!("{e}"));
     (m, area)
 }

@@ -165,7 +165,7 @@ fn pieces(layout: &Layout, height: f64) -> Vec<(Polygon, f64)> {
 /// perimeter. It prints as nothing, and its caps cannot be triangulated
 /// alike on both sides (the piece's top and the base plate's), so it is
 /// filled.
-pub fn sliver(ring: &Ring) -> bool {
+fn sliver(ring: &Ring) -> bool {
     let perimeter: f64 = (0..ring.len())
         .map(|i| {
             let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
