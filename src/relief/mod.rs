@@ -144,42 +144,18 @@ pub fn check_settings(layout: &Layout, r: &Relief) -> Result<ReliefPlan, Problem
 /// The texture pieces of a layout with their heights; walls and caps must
 /// see the same vertices on every ring.
 fn pieces(layout: &Layout, height: f64) -> Vec<(Polygon, f64)> {
-    let mut out = Vec::new();
     if layout.is_merged() {
         let polys = clip::tidy(layout.polygons().cloned().collect());
-        out.extend(polys.into_iter().map(|p| (p, height)));
-    } else {
-        let mut tidied = Tidied::default();
-        for t in &layout.tiles {
-            let h = t.height.unwrap_or(height);
-            out.extend(tidied.get(&t.polygons).into_iter().map(|p| (p, h)));
-        }
+        return polys.into_iter().map(|p| (p, height)).collect();
     }
-    for (p, _) in &mut out {
-        p.holes.retain(|h| !sliver(h));
+    let mut tidied = Tidied::default();
+    let mut out = Vec::new();
+    for t in &layout.tiles {
+        let h = t.height.unwrap_or(height);
+        out.extend(tidied.get(&t.polygons).into_iter().map(|p| (p, h)));
     }
     out
 }
-
-/// A hole thinner on average than [`SLIVER_UM`]: twice its area over its
-/// perimeter. It prints as nothing, and its caps cannot be triangulated
-/// alike on both sides (the piece's top and the base plate's), so it is
-/// filled.
-fn sliver(ring: &Ring) -> bool {
-    let perimeter: f64 = (0..ring.len())
-        .map(|i| {
-            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
-            ((a.x - b.x) as f64).hypot((a.y - b.y) as f64)
-        })
-        .sum();
-    let area = crate::geom::poly::ring_area2(ring).unsigned_abs() as f64 * 0.5;
-    perimeter > 0.0 && 2.0 * area / perimeter < SLIVER_UM
-}
-
-/// The mean width, µm, under which a hole in the relief is filled: an
-/// eighth of a 0.4 mm nozzle's bead, far under the narrowest gap a
-/// printer leaves open.
-const SLIVER_UM: f64 = 50.0;
 
 /// The base plate under the fabric or under each tile, with the pieces'
 /// footprints cut out of its top.
