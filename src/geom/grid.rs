@@ -241,7 +241,8 @@ pub(crate) fn nearest<T: Copy>(
 /// cells out and scans all that are left only when none is that near.
 pub(crate) struct Boxes {
     boxes: Vec<BBox>,
-    cells: Cells<usize>,
+    /// None for a few boxes, which a search scans.
+    cells: Option<Cells<usize>>,
     used: Vec<bool>,
     left: usize,
 }
@@ -250,17 +251,23 @@ pub(crate) struct Boxes {
 /// before it scans every box left.
 const BOX_CELL: f64 = 2.0;
 const BOX_RINGS: i64 = 6;
+/// At most this many boxes are scanned, not bucketed: a search of the
+/// cells looks at up to 169 of them.
+const BOX_SCAN: usize = 16;
 
 impl Boxes {
     pub(crate) fn new(boxes: Vec<BBox>) -> Boxes {
-        let mut entries = Vec::new();
-        for (k, b) in boxes.iter().enumerate() {
-            for (x, y) in box_cells(b) {
-                entries.push(((x, y), k));
+        let cells = (boxes.len() > BOX_SCAN).then(|| {
+            let mut entries = Vec::new();
+            for (k, b) in boxes.iter().enumerate() {
+                for (x, y) in box_cells(b) {
+                    entries.push(((x, y), k));
+                }
             }
-        }
+            Cells::new(&entries)
+        });
         Boxes {
-            cells: Cells::new(&entries),
+            cells,
             used: vec![false; boxes.len()],
             left: boxes.len(),
             boxes,
@@ -280,14 +287,17 @@ impl Boxes {
             let b = &self.boxes[k];
             at.clamp(b.min, b.max).distance_squared(at)
         };
-        let (mut best, sure) = nearest(
-            &self.cells,
-            BOX_CELL,
-            at,
-            BOX_RINGS,
-            |k: usize| (!self.used[k]).then(|| dist(k)),
-            |k, bk| k < bk,
-        );
+        let (mut best, sure) = match &self.cells {
+            Some(cells) => nearest(
+                cells,
+                BOX_CELL,
+                at,
+                BOX_RINGS,
+                |k: usize| (!self.used[k]).then(|| dist(k)),
+                |k, bk| k < bk,
+            ),
+            None => (None, false),
+        };
         if !sure {
             for k in (0..self.boxes.len()).filter(|&k| !self.used[k]) {
                 let d = dist(k);
@@ -299,8 +309,10 @@ impl Boxes {
         let (_, k) = best?;
         self.used[k] = true;
         self.left -= 1;
-        for (x, y) in box_cells(&self.boxes[k]) {
-            self.cells.remove(x, y, k);
+        if let Some(cells) = &mut self.cells {
+            for (x, y) in box_cells(&self.boxes[k]) {
+                cells.remove(x, y, k);
+            }
         }
         Some(k)
     }

@@ -2,8 +2,16 @@
 //! time, where the printer labels objects), island by island within
 //! each, and within an island its walls, gap fill and infill, nearest
 //! first, each loop started at its seam ([`super::seam`]).
+//!
+//! What does not depend on where the nozzle is (which island and object
+//! each path is in, which outer wall each inner wall goes with, the
+//! grids of the nearest searches) is worked out first, every island at
+//! once ([`group`]); only the walk from the nozzle, which starts where
+//! the island before ended, goes one island after another
+//! ([`order_grouped`]).
 
 use glam::DVec2;
+use rayon::prelude::*;
 
 use super::super::Seam;
 use super::super::toolpath::{Path, Role};
@@ -11,15 +19,13 @@ use super::objects::{islands, part_objects};
 use super::seam;
 use super::{Object, end_of};
 use crate::geom::grid::{Boxes, Cells, nearest};
-use crate::geom::poly::Polygon;
+use crate::geom::poly::{BBox, Polygon};
 
 /// A layer's paths put in their islands, and its islands in their
-/// objects ([`group`]): the part of [`order_grouped`] that does not
-/// depend on where the nozzle is, so that many layers can be grouped at
-/// once.
+/// objects ([`group`]), each island ready for its walk ([`Island`]).
 pub(super) struct Grouped {
     /// Each island's paths, then those of no island.
-    groups: Vec<Vec<Path>>,
+    groups: Vec<Option<Island>>,
     /// Each object's islands (0 for none, k + 1 for object k).
     by_object: Vec<Vec<usize>>,
 }
@@ -41,12 +47,16 @@ pub(super) fn group(paths: Vec<Path>, objects: &[Object], region: &[Polygon]) ->
             by_object[o.map_or(0, |k| k as usize + 1)].push(j);
         }
     }
+    let groups = groups
+        .into_par_iter()
+        .map(|g| (!g.is_empty()).then(|| Island::new(g)))
+        .collect();
     Grouped { groups, by_object }
 }
 
 /// A layer's paths ([`group`]ed) in print order, island by island: each
 /// part of the layer's region (an island) whole, its walls, gap fill and infill
-/// ([`order`]), then the nearest island left. Where there are labelled
+/// ([`Island::walk`]), then the nearest island left. Where there are labelled
 /// objects, first the islands that belong to none (a base plate), then
 /// the objects nearest first, each one's islands together. Paths that no
 /// island holds are an island of their own. Returns the paths with each
@@ -66,46 +76,50 @@ pub(super) fn order_grouped(
     let stray = region.len();
     let mut out = Ordered::default();
     let mut cur = start;
-    let mut left: Vec<usize> = (1..by_object.len())
+    // the objects with islands on the layer, by their centres (nearest
+    // first, the first of equals)
+    let left: Vec<usize> = (1..by_object.len())
         .filter(|&g| !by_object[g].is_empty())
         .collect();
+    let mut centres = Boxes::new(
+        left.iter()
+            .map(|&g| BBox::from_points(std::iter::once(&objects[g - 1].centre)))
+            .collect(),
+    );
     let mut next = (!by_object[0].is_empty()).then_some(0);
     loop {
         let o = match next.take() {
             Some(o) => o,
-            None => {
-                // the nearest object's centre
-                let Some((i, _)) = left.iter().enumerate().min_by(|a, b| {
-                    let d = |g: usize| objects[g - 1].centre.distance_squared(cur);
-                    d(*a.1).total_cmp(&d(*b.1)).then(a.1.cmp(b.1))
-                }) else {
-                    break;
-                };
-                left.swap_remove(i)
-            }
+            None => match centres.take_nearest(cur) {
+                Some(k) => left[k],
+                None => break,
+            },
         };
         let label = (o > 0).then(|| (o - 1) as u32);
         let isles = std::mem::take(&mut by_object[o]);
         let mut boxes = Boxes::new(
             isles
                 .iter()
-                .map(|&j| match region.get(j) {
-                    Some(part) => part.bbox(),
-                    None => crate::geom::poly::BBox::from_points(
-                        groups[j].iter().flat_map(|p| p.pts.iter()),
-                    ),
+                .map(|&j| match (region.get(j), &groups[j]) {
+                    (Some(part), _) => part.bbox(),
+                    (None, Some(g)) => g.bounds,
+                    (None, None) => BBox::from_points(std::iter::empty()),
                 })
                 .collect(),
         );
         while let Some(k) = boxes.take_nearest(cur) {
             let j = isles[k];
-            let ordered = order(std::mem::take(&mut groups[j]), cur, seam, last_seam);
-            cur = end_of(&ordered, cur, DVec2::ZERO);
-            let n = ordered.len();
+            let Some(island) = groups[j].take() else {
+                continue;
+            };
+            let from = out.paths.len();
+            let mut at = cur;
+            island.walk(&mut at, seam, last_seam, &mut out.paths);
+            cur = end_of(&out.paths[from..], cur, DVec2::ZERO);
+            let n = out.paths.len() - from;
             out.objects.extend(std::iter::repeat_n(label, n));
             out.islands
                 .extend(std::iter::repeat_n((j < stray).then_some(j), n));
-            out.paths.extend(ordered);
         }
     }
     out
@@ -122,62 +136,125 @@ pub(super) struct Ordered {
 }
 
 /// Order paths nearest-neighbour from `start`, choosing each loop's seam
-/// and each line's direction.
-pub(super) fn order(
-    paths: Vec<Path>,
-    start: DVec2,
-    seam: Seam,
-    last_seam: &mut Option<DVec2>,
-) -> Vec<Path> {
+/// and each line's direction ([`Island::walk`]).
+#[cfg(test)]
+fn order(paths: Vec<Path>, start: DVec2, seam: Seam, last_seam: &mut Option<DVec2>) -> Vec<Path> {
     let mut out = Vec::with_capacity(paths.len());
     let mut cur = start;
-    // the wall loops edge by edge, then the rest role by role
-    let (walls, mut paths): (Vec<Path>, Vec<Path>) = paths
-        .into_iter()
-        .partition(|p| p.closed && p.role.is_wall());
-    order_walls(walls, &mut cur, seam, last_seam, &mut out);
-    // then gap fill, skin and infill (and any open wall, before them)
-    let rank = |r: Role| match r {
-        Role::InnerWall => 0,
-        Role::OuterWall => 1,
-        Role::GapFill => 2,
-        Role::Solid => 3,
-        Role::Sparse => 4,
-    };
-    // loops and open paths of a role are ordered apart (gap fill has both)
-    paths.sort_by_key(|p| (rank(p.role), !p.closed));
-    let mut groups: Vec<Vec<Path>> = Vec::new();
-    for p in paths {
-        match groups.last_mut() {
-            Some(g) if rank(g[0].role) == rank(p.role) && g[0].closed == p.closed => g.push(p),
-            _ => groups.push(vec![p]),
-        }
-    }
-    for g in groups {
-        if g[0].closed {
-            // the seams of loops inside the part (skins, gap fill) are
-            // not seen: each starts nearest the nozzle, and leaves the
-            // walls' seam rule alone
-            let mut own = None;
-            order_loops(g, &mut cur, Seam::Nearest, &mut own, &mut out);
-        } else {
-            order_lines(g, &mut cur, &mut out);
-        }
-    }
+    Island::new(paths).walk(&mut cur, seam, last_seam, &mut out);
     out
 }
 
-/// Wall loops edge by edge: each inner wall goes with the outer wall
-/// nearest it (by most of a few of its points), and each outer wall's
-/// inner walls print, then it, before the nearest outer wall's group; so
-/// the nozzle goes round a hole's walls once, not once for every depth.
-fn order_walls(
-    walls: Vec<Path>,
-    cur: &mut DVec2,
-    seam: Seam,
-    last_seam: &mut Option<DVec2>,
-    out: &mut Vec<Path>,
-) {
+/// An island's paths made ready for the walk from the nozzle: its wall
+/// loops edge by edge (each outer wall with the inner walls nearest it),
+/// then the rest role by role, with the grids of their nearest searches.
+pub(super) struct Island {
+    /// The bounds of all its points.
+    bounds: BBox,
+    /// Each edge's inner walls, then its outer wall (none for the inner
+    /// walls no outer wall is near).
+    walls: Vec<Option<(Loops, Option<Loops>)>>,
+    /// Where each edge's walls lie.
+    wall_boxes: Boxes,
+    /// Gap fill, skin and infill (and any open wall, before them): each
+    /// role's loops, then its lines.
+    rest: Vec<Run>,
+}
+
+impl Island {
+    fn new(paths: Vec<Path>) -> Island {
+        let bounds = BBox::from_points(paths.iter().flat_map(|p| p.pts.iter()));
+        let (walls, mut paths): (Vec<Path>, Vec<Path>) = paths
+            .into_iter()
+            .partition(|p| p.closed && p.role.is_wall());
+        let edges = wall_edges(walls);
+        let wall_boxes = Boxes::new(
+            edges
+                .iter()
+                .map(|g| BBox::from_points(g.iter().flat_map(|p| p.pts.iter())))
+                .collect(),
+        );
+        let walls = edges
+            .into_iter()
+            .map(|mut g| {
+                let outer = (g[g.len() - 1].role == Role::OuterWall)
+                    .then(|| g.pop())
+                    .flatten();
+                Some((Loops::new(g), outer.map(|o| Loops::new(vec![o]))))
+            })
+            .collect();
+        let rank = |r: Role| match r {
+            Role::InnerWall => 0,
+            Role::OuterWall => 1,
+            Role::GapFill => 2,
+            Role::Solid => 3,
+            Role::Sparse => 4,
+        };
+        // loops and open paths of a role are ordered apart (gap fill has both)
+        paths.sort_by_key(|p| (rank(p.role), !p.closed));
+        let mut runs: Vec<Vec<Path>> = Vec::new();
+        for p in paths {
+            match runs.last_mut() {
+                Some(g) if rank(g[0].role) == rank(p.role) && g[0].closed == p.closed => g.push(p),
+                _ => runs.push(vec![p]),
+            }
+        }
+        let rest = runs
+            .into_iter()
+            .map(|g| {
+                if g[0].closed {
+                    Run::Loops(Loops::new(g))
+                } else {
+                    Run::Lines(Lines::new(g))
+                }
+            })
+            .collect();
+        Island {
+            bounds,
+            walls,
+            wall_boxes,
+            rest,
+        }
+    }
+
+    /// The island's paths nearest-neighbour from `cur`, each loop started
+    /// at its seam and each line run in the direction it is nearest,
+    /// appended to `out`: edge by edge, the inner walls and then the
+    /// outer wall, before the nearest edge left; then the rest.
+    fn walk(
+        mut self,
+        cur: &mut DVec2,
+        seam: Seam,
+        last_seam: &mut Option<DVec2>,
+        out: &mut Vec<Path>,
+    ) {
+        while let Some(k) = self.wall_boxes.take_nearest(*cur) {
+            let Some((inner, outer)) = self.walls[k].take() else {
+                continue;
+            };
+            inner.walk(cur, seam, last_seam, out);
+            if let Some(o) = outer {
+                o.walk(cur, seam, last_seam, out);
+            }
+        }
+        for run in self.rest {
+            match run {
+                // the seams of loops inside the part (skins, gap fill) are
+                // not seen: each starts nearest the nozzle, and leaves the
+                // walls' seam rule alone
+                Run::Loops(g) => g.walk(cur, Seam::Nearest, &mut None, out),
+                Run::Lines(g) => g.walk(cur, out),
+            }
+        }
+    }
+}
+
+/// Wall loops by edge: each inner wall goes with the outer wall nearest
+/// it (by most of a few of its points), after the other inner walls of
+/// that edge, and the outer wall last; so the nozzle goes round a hole's
+/// walls once, not once for every depth. Inner walls no outer wall is
+/// near are an edge of their own, the last.
+fn wall_edges(walls: Vec<Path>) -> Vec<Vec<Path>> {
     /// Grid cell of the outer walls' points, mm, and how many rings of
     /// cells an inner wall's point looks out for its outer wall.
     const CELL: f64 = 1.0;
@@ -202,6 +279,22 @@ fn order_walls(
     let strays = outers.len();
     for p in inners {
         let step = p.pts.len().div_ceil(VOTES).max(1);
+        if outers.len() == 1 {
+            // one outer wall has every vote that finds any: the first
+            // point with an outer wall's point in the cells searched
+            let finds = |q: &DVec2| {
+                let (cx, cy) = key(*q);
+                (cx - RINGS..=cx + RINGS)
+                    .any(|x| (cy - RINGS..=cy + RINGS).any(|y| !grid.get(x, y).is_empty()))
+            };
+            let owner = if p.pts.iter().step_by(step).any(finds) {
+                0
+            } else {
+                strays
+            };
+            groups[owner].push(p);
+            continue;
+        }
         let mut votes: Vec<usize> = p
             .pts
             .iter()
@@ -231,94 +324,121 @@ fn order_walls(
         g.push(o);
     }
     groups.retain(|g| !g.is_empty());
-    let mut boxes = Boxes::new(
-        groups
-            .iter()
-            .map(|g| crate::geom::poly::BBox::from_points(g.iter().flat_map(|p| p.pts.iter())))
-            .collect(),
-    );
-    while let Some(k) = boxes.take_nearest(*cur) {
-        let mut g = std::mem::take(&mut groups[k]);
-        let outer = (g[g.len() - 1].role == Role::OuterWall)
-            .then(|| g.pop())
-            .flatten();
-        order_loops(g, cur, seam, last_seam, out);
-        if let Some(o) = outer {
-            order_loops(vec![o], cur, seam, last_seam, out);
+    groups
+}
+
+/// One role's paths of an island: loops, or open lines.
+enum Run {
+    Loops(Loops),
+    Lines(Lines),
+}
+
+/// Loops taken nearest-neighbour by their bounds, each started at its
+/// seam.
+struct Loops {
+    paths: Vec<Path>,
+    boxes: Boxes,
+}
+
+impl Loops {
+    fn new(paths: Vec<Path>) -> Loops {
+        let boxes = Boxes::new(
+            paths
+                .iter()
+                .map(|p| BBox::from_points(p.pts.iter()))
+                .collect(),
+        );
+        Loops { paths, boxes }
+    }
+
+    fn walk(
+        mut self,
+        cur: &mut DVec2,
+        seam: Seam,
+        last_seam: &mut Option<DVec2>,
+        out: &mut Vec<Path>,
+    ) {
+        while let Some(k) = self.boxes.take_nearest(*cur) {
+            let mut p = std::mem::replace(
+                &mut self.paths[k],
+                Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
+            );
+            let to = seam::target(seam, *cur, *last_seam, self.boxes.get(k));
+            seam::start_at(&mut p, to);
+            let first = p.pts[0];
+            *last_seam = Some(first);
+            *cur = first;
+            out.push(p);
         }
     }
 }
 
-/// Loops nearest-neighbour by their bounds, each started at its seam.
-pub(super) fn order_loops(
-    mut g: Vec<Path>,
-    cur: &mut DVec2,
-    seam: Seam,
-    last_seam: &mut Option<DVec2>,
-    out: &mut Vec<Path>,
-) {
-    let mut boxes = Boxes::new(
-        g.iter()
-            .map(|p| crate::geom::poly::BBox::from_points(p.pts.iter()))
-            .collect(),
-    );
-    while let Some(k) = boxes.take_nearest(*cur) {
-        let mut p = std::mem::replace(
-            &mut g[k],
-            Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
-        );
-        let to = seam::target(seam, *cur, *last_seam, boxes.get(k));
-        seam::start_at(&mut p, to);
-        let first = p.pts[0];
-        *last_seam = Some(first);
-        *cur = first;
-        out.push(p);
-    }
+/// Lines taken nearest-neighbour by either end, through a grid of their
+/// ends.
+struct Lines {
+    paths: Vec<Option<Path>>,
+    /// Each line's ends (true for the last point); a printed line leaves
+    /// the grid, so every entry found is unprinted.
+    grid: Cells<(usize, bool)>,
 }
 
-/// Lines nearest-neighbour by either end, through a grid of their ends.
-pub(super) fn order_lines(g: Vec<Path>, cur: &mut DVec2, out: &mut Vec<Path>) {
-    const CELL: f64 = 2.0;
-    let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
-    let mut entries = Vec::with_capacity(2 * g.len());
-    for (i, p) in g.iter().enumerate() {
-        entries.push((key(p.pts[0]), (i, false)));
-        entries.push((key(p.pts[p.pts.len() - 1]), (i, true)));
-    }
-    // (a printed line leaves the grid, so every entry found is unprinted)
-    let mut grid = Cells::new(&entries);
-    let mut g: Vec<Option<Path>> = g.into_iter().map(Some).collect();
-    let mut remaining = g.len();
-    while remaining > 0 {
-        // the nearest end, the first found among equals
-        let (best, _) = nearest(
-            &grid,
-            CELL,
-            *cur,
-            100_000,
-            |(i, end): (usize, bool)| {
-                let p = g[i].as_ref()?;
-                let q = if end {
-                    p.pts[p.pts.len() - 1]
-                } else {
-                    p.pts[0]
-                };
-                Some(q.distance_squared(*cur))
-            },
-            |_, _| false,
-        );
-        let Some((_, (i, end))) = best else { break };
-        let Some(mut p) = g[i].take() else { break };
-        remaining -= 1;
-        let (a, b) = (key(p.pts[0]), key(p.pts[p.pts.len() - 1]));
-        grid.remove(a.0, a.1, (i, false));
-        grid.remove(b.0, b.1, (i, true));
-        if end {
-            p.pts.reverse();
-            p.widths.reverse();
+/// The cell of [`Lines`]' grid, mm.
+const LINE_CELL: f64 = 2.0;
+
+fn line_key(q: DVec2) -> (i64, i64) {
+    (
+        (q.x / LINE_CELL).floor() as i64,
+        (q.y / LINE_CELL).floor() as i64,
+    )
+}
+
+impl Lines {
+    fn new(paths: Vec<Path>) -> Lines {
+        let mut entries = Vec::with_capacity(2 * paths.len());
+        for (i, p) in paths.iter().enumerate() {
+            entries.push((line_key(p.pts[0]), (i, false)));
+            entries.push((line_key(p.pts[p.pts.len() - 1]), (i, true)));
         }
-        *cur = p.pts[p.pts.len() - 1];
-        out.push(p);
+        Lines {
+            grid: Cells::new(&entries),
+            paths: paths.into_iter().map(Some).collect(),
+        }
+    }
+
+    fn walk(mut self, cur: &mut DVec2, out: &mut Vec<Path>) {
+        let g = &mut self.paths;
+        let mut remaining = g.len();
+        while remaining > 0 {
+            // the nearest end, the first found among equals
+            let (best, _) = nearest(
+                &self.grid,
+                LINE_CELL,
+                *cur,
+                100_000,
+                |(i, end): (usize, bool)| {
+                    let p = g[i].as_ref()?;
+                    let q = if end {
+                        p.pts[p.pts.len() - 1]
+                    } else {
+                        p.pts[0]
+                    };
+                    Some(q.distance_squared(*cur))
+                },
+                |_, _| false,
+            );
+            let Some((_, (i, end))) = best else { break };
+            let Some(mut p) = g[i].take() else { break };
+            remaining -= 1;
+            let (a, b) = (line_key(p.pts[0]), line_key(p.pts[p.pts.len() - 1]));
+            self.grid.remove(a.0, a.1, (i, false));
+            self.grid.remove(b.0, b.1, (i, true));
+            if end {
+                p.pts.reverse();
+                p.widths.reverse();
+            }
+            *cur = p.pts[p.pts.len() - 1];
+            out.push(p);
+        }
     }
 }
 
