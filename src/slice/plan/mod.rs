@@ -708,52 +708,64 @@ fn steps(
     offset: DVec2,
     region: &[Polygon],
     s: &Settings,
-    speed_of: impl Fn(&Path) -> f64,
+    speed_of: impl Fn(&Path) -> f64 + Sync,
 ) -> Vec<Step> {
+    use rayon::prelude::*;
     let outlines = travel::Outlines::new(region, 2.0);
     let Ordered {
         paths,
         objects: labels,
         islands,
     } = ordered;
-    let mut out = Vec::with_capacity(paths.len());
     // the nozzle starts the layer in the island under it, if any
     let here = crate::units::IPoint::from_mm(cur - offset);
     let under = region
         .iter()
         .position(|p| p.bbox().contains_point(cur - offset) && p.contains(here));
+    // where the nozzle comes from to each path, and from which island
+    // and object: known once the order is, so the travels are worked out
+    // side by side
+    let mut before = Vec::with_capacity(paths.len());
     let (mut last, mut from) = (None, under);
-    for ((path, object), island) in paths.into_iter().zip(labels).zip(islands) {
-        let speed = speed_of(&path);
-        let start = path.pts[0] + offset;
-        let d = cur.distance(start);
-        let entering = object.is_some() && object != last;
-        let travel = if d < 1e-6 {
-            Travel::default()
-        } else if entering {
-            Travel {
-                via: Vec::new(),
-                retract: true,
-                hop: true,
-            }
-        } else {
-            outlines.travel(
-                cur - offset,
-                start - offset,
-                from,
-                island,
-                s.width,
-                s.max_detour,
-            )
-        };
-        cur = end_of(std::slice::from_ref(&path), cur, offset);
+    for (path, (&object, &island)) in paths.iter().zip(labels.iter().zip(&islands)) {
+        before.push((cur, last, from));
+        cur = end_of(std::slice::from_ref(path), cur, offset);
         (last, from) = (object, island);
-        out.push(Step {
-            path,
-            travel,
-            speed,
-            object,
-        });
     }
-    out
+    paths
+        .into_par_iter()
+        .zip(labels)
+        .zip(islands)
+        .zip(before)
+        .map(|(((path, object), island), (cur, last, from))| {
+            let speed = speed_of(&path);
+            let start = path.pts[0] + offset;
+            let d = cur.distance(start);
+            let entering = object.is_some() && object != last;
+            let travel = if d < 1e-6 {
+                Travel::default()
+            } else if entering {
+                Travel {
+                    via: Vec::new(),
+                    retract: true,
+                    hop: true,
+                }
+            } else {
+                outlines.travel(
+                    cur - offset,
+                    start - offset,
+                    from,
+                    island,
+                    s.width,
+                    s.max_detour,
+                )
+            };
+            Step {
+                path,
+                travel,
+                speed,
+                object,
+            }
+        })
+        .collect()
 }
