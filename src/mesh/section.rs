@@ -104,32 +104,44 @@ pub fn section(m: &Mesh, h: f64) -> Section {
 /// With `simplify_um` > 0 each loop is first thinned by Douglas–Peucker
 /// to that tolerance ([`crate::geom::poly::simplify_ring`]).
 pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
-    let mut starts: FastMap<IPoint, Vec<usize>> = FastMap::default();
-    for (i, s) in segs.iter().enumerate() {
-        starts.entry(key(s.0)).or_default().push(i);
+    // the segments starting at each point, as the first of them and the
+    // next of each (in the segments' order): almost every point starts
+    // one segment, and a list of its own for each cost more than the
+    // chaining
+    const NONE: u32 = u32::MAX;
+    let mut starts: FastMap<IPoint, u32> = FastMap::default();
+    starts.reserve(segs.len());
+    let mut then = vec![NONE; segs.len()];
+    for (i, s) in segs.iter().enumerate().rev() {
+        if let Some(first) = starts.insert(key(s.0), i as u32) {
+            then[i] = first;
+        }
     }
     let mut used = vec![false; segs.len()];
     // the unused chain starting nearest to `k`, within `reach` µm
-    let take =
-        |k: IPoint, reach: i64, used: &mut Vec<bool>, starts: &FastMap<IPoint, Vec<usize>>| {
-            let mut best: Option<(i64, usize)> = None;
-            for dx in -reach..=reach {
-                for dy in -reach..=reach {
-                    if let Some(list) = starts.get(&IPoint::new(k.x + dx, k.y + dy)) {
-                        for &i in list {
-                            let d = dx * dx + dy * dy;
-                            if !used[i] && best.is_none_or(|b| d < b.0) {
-                                best = Some((d, i));
-                            }
-                        }
+    let take = |k: IPoint, reach: i64, used: &mut Vec<bool>, starts: &FastMap<IPoint, u32>| {
+        let mut best: Option<(i64, usize)> = None;
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                let mut at = starts
+                    .get(&IPoint::new(k.x + dx, k.y + dy))
+                    .copied()
+                    .unwrap_or(NONE);
+                while at != NONE {
+                    let i = at as usize;
+                    let d = dx * dx + dy * dy;
+                    if !used[i] && best.is_none_or(|b| d < b.0) {
+                        best = Some((d, i));
                     }
+                    at = then[i];
                 }
             }
-            if let Some((_, i)) = best {
-                used[i] = true;
-            }
-            best.map(|b| b.1)
-        };
+        }
+        if let Some((_, i)) = best {
+            used[i] = true;
+        }
+        best.map(|b| b.1)
+    };
     let mut out = Section::default();
     let mut rings: Vec<Ring> = Vec::new();
     for first in 0..segs.len() {
