@@ -95,6 +95,81 @@ pub fn write_with<T, E: From<std::io::Error>>(
     Ok(t)
 }
 
+/// A file written from start to end whose pages are handed to the disk
+/// as it grows, every [`Writeback::EVERY`] bytes, without waiting: the
+/// sync that ends [`write_with`] then waits only for the last of them (a
+/// garment panel's G-code is hundreds of megabytes, which a sync at the
+/// end alone took most of a second to write out).
+pub struct Writeback<'a> {
+    file: &'a mut std::fs::File,
+    /// Where the next write goes, the end of what is written, and the
+    /// end of what was handed on.
+    at: u64,
+    end: u64,
+    handed: u64,
+}
+
+impl<'a> Writeback<'a> {
+    pub const EVERY: u64 = 32 << 20;
+
+    pub fn new(file: &'a mut std::fs::File) -> Writeback<'a> {
+        Writeback {
+            file,
+            at: 0,
+            end: 0,
+            handed: 0,
+        }
+    }
+
+    /// Start writing out the pages from `handed` to `end` (Linux's
+    /// `sync_file_range`; elsewhere the sync at the end does it all).
+    fn hand_on(&mut self) {
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::fd::AsRawFd;
+            let (from, len) = (self.handed as i64, (self.end - self.handed) as i64);
+            // SAFETY: the descriptor is the open file's own; the call
+            // only starts the write-out of its pages and reads no memory
+            // (a failure is left to the sync at the end, which reports it)
+            unsafe {
+                libc::sync_file_range(
+                    self.file.as_raw_fd(),
+                    from,
+                    len,
+                    libc::SYNC_FILE_RANGE_WRITE,
+                );
+            }
+        }
+        self.handed = self.end;
+    }
+}
+
+impl std::io::Write for Writeback<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.at += n as u64;
+        self.end = self.end.max(self.at);
+        if self.end - self.handed >= Self::EVERY {
+            self.hand_on();
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl std::io::Seek for Writeback<'_> {
+    /// (what is written again after a seek back is left to the sync at
+    /// the end)
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.at = self.file.seek(pos)?;
+        self.end = self.end.max(self.at);
+        Ok(self.at)
+    }
+}
+
 /// The file beside `path` that it is written to before it is renamed.
 fn beside(path: &Path) -> std::path::PathBuf {
     let dir = path

@@ -185,7 +185,7 @@ impl Job {
         let bar = Progress::new("slicing", 20);
         let tick = |k: usize, n: usize| bar.tick(k, n);
         let stream = |f: &mut std::fs::File| -> Result<crate::slice::gcode::Output, Failure> {
-            let sink = std::io::BufWriter::with_capacity(1 << 20, f);
+            let sink = std::io::BufWriter::with_capacity(1 << 20, files::Writeback::new(f));
             let mut st = Stream::start(
                 head.frame(),
                 &self.settings,
