@@ -141,9 +141,8 @@ pub(super) fn part_objects(objects: &[Object], region: &[Polygon]) -> Vec<Option
         .iter()
         .map(|o| grow(BBox::from_points(o.outline.iter())))
         .collect();
-    use rayon::prelude::*;
     region
-        .par_iter()
+        .iter()
         .map(|part| {
             let pb = part.bbox();
             let k = object_boxes.iter().enumerate().position(|(k, ob)| {
@@ -178,13 +177,10 @@ pub(super) fn islands(paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> 
     let grid = Cells::new(&entries);
     // (a layer of a garment panel places 10⁵ paths against parts of 10⁴
     // edges each: each part's edges in bands, made once)
-    use rayon::prelude::*;
-    let located: Vec<crate::geom::poly::Located> = region
-        .par_iter()
-        .map(crate::geom::poly::Located::new)
-        .collect();
+    let located: Vec<crate::geom::poly::Located> =
+        region.iter().map(crate::geom::poly::Located::new).collect();
     paths
-        .par_iter()
+        .iter()
         .map(|p| {
             let first = *p.pts.first()?;
             let q = crate::units::IPoint::from_mm(first);

@@ -3,15 +3,15 @@
 //! each, and within an island its walls, gap fill and infill, nearest
 //! first, each loop started at its seam ([`super::seam`]).
 //!
-//! What does not depend on where the nozzle is (which island and object
-//! each path is in, which outer wall each inner wall goes with, the
-//! grids of the nearest searches) is worked out first, every island at
-//! once ([`group`]); only the walk from the nozzle, which starts where
-//! the island before ended, goes one island after another
-//! ([`order_grouped`]).
+//! Which island and object each path is in does not depend on where the
+//! nozzle is, and is worked out for many layers at once ([`group`]); the
+//! walk from the nozzle, which starts where the island before ended,
+//! goes one island after another ([`order_grouped`]). (Making every
+//! island of a layer ready for its walk in parallel was tried: on two
+//! cores, busy with the G-code text too, it held more memory and was
+//! slower.)
 
 use glam::DVec2;
-use rayon::prelude::*;
 
 use super::super::Seam;
 use super::super::toolpath::{Path, Role};
@@ -22,10 +22,10 @@ use crate::geom::grid::{Boxes, Cells, nearest};
 use crate::geom::poly::{BBox, Polygon};
 
 /// A layer's paths put in their islands, and its islands in their
-/// objects ([`group`]), each island ready for its walk ([`Island`]).
+/// objects ([`group`]).
 pub(super) struct Grouped {
     /// Each island's paths, then those of no island.
-    groups: Vec<Option<Island>>,
+    groups: Vec<Vec<Path>>,
     /// Each object's islands (0 for none, k + 1 for object k).
     by_object: Vec<Vec<usize>>,
 }
@@ -47,10 +47,6 @@ pub(super) fn group(paths: Vec<Path>, objects: &[Object], region: &[Polygon]) ->
             by_object[o.map_or(0, |k| k as usize + 1)].push(j);
         }
     }
-    let groups = groups
-        .into_par_iter()
-        .map(|g| (!g.is_empty()).then(|| Island::new(g)))
-        .collect();
     Grouped { groups, by_object }
 }
 
@@ -100,21 +96,22 @@ pub(super) fn order_grouped(
         let mut boxes = Boxes::new(
             isles
                 .iter()
-                .map(|&j| match (region.get(j), &groups[j]) {
-                    (Some(part), _) => part.bbox(),
-                    (None, Some(g)) => g.bounds,
-                    (None, None) => BBox::from_points(std::iter::empty()),
+                .map(|&j| match region.get(j) {
+                    Some(part) => part.bbox(),
+                    None => BBox::from_points(groups[j].iter().flat_map(|p| p.pts.iter())),
                 })
                 .collect(),
         );
         while let Some(k) = boxes.take_nearest(cur) {
             let j = isles[k];
-            let Some(island) = groups[j].take() else {
-                continue;
-            };
             let from = out.paths.len();
             let mut at = cur;
-            island.walk(&mut at, seam, last_seam, &mut out.paths);
+            Island::new(std::mem::take(&mut groups[j])).walk(
+                &mut at,
+                seam,
+                last_seam,
+                &mut out.paths,
+            );
             cur = end_of(&out.paths[from..], cur, DVec2::ZERO);
             let n = out.paths.len() - from;
             out.objects.extend(std::iter::repeat_n(label, n));
@@ -148,9 +145,7 @@ fn order(paths: Vec<Path>, start: DVec2, seam: Seam, last_seam: &mut Option<DVec
 /// An island's paths made ready for the walk from the nozzle: its wall
 /// loops edge by edge (each outer wall with the inner walls nearest it),
 /// then the rest role by role, with the grids of their nearest searches.
-pub(super) struct Island {
-    /// The bounds of all its points.
-    bounds: BBox,
+struct Island {
     /// Each edge's inner walls, then its outer wall (none for the inner
     /// walls no outer wall is near).
     walls: Vec<Option<(Loops, Option<Loops>)>>,
@@ -163,7 +158,6 @@ pub(super) struct Island {
 
 impl Island {
     fn new(paths: Vec<Path>) -> Island {
-        let bounds = BBox::from_points(paths.iter().flat_map(|p| p.pts.iter()));
         let (walls, mut paths): (Vec<Path>, Vec<Path>) = paths
             .into_iter()
             .partition(|p| p.closed && p.role.is_wall());
@@ -210,7 +204,6 @@ impl Island {
             })
             .collect();
         Island {
-            bounds,
             walls,
             wall_boxes,
             rest,
