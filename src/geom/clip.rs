@@ -257,12 +257,16 @@ pub fn difference_each(polys: &[Polygon], region: &[Polygon]) -> Vec<Polygon> {
 /// Whether two regions (each of polygons that do not overlap) agree
 /// polygon by polygon within [`SAME_UM`].
 pub fn same_region(a: &[Polygon], b: &[Polygon]) -> bool {
-    a.len() == b.len()
-        && partners(a, b).iter().all(|(group, near)| {
-            group
-                .iter()
-                .all(|&i| near.iter().any(|&k| same_within(&a[i], &b[k], SAME_UM)))
-        })
+    // (the layers of a prism are the first one's copies: 0.17 s of
+    // matching on a 32 x 32 panel, where a comparison of the points is
+    // quick)
+    a == b
+        || a.len() == b.len()
+            && partners(a, b).iter().all(|(group, near)| {
+                group
+                    .iter()
+                    .all(|&i| near.iter().any(|&k| same_within(&a[i], &b[k], SAME_UM)))
+            })
 }
 
 /// Each polygon offset on its own with mitred joins (`inflate_miter`),
