@@ -302,7 +302,7 @@ pub struct Layer {
     pub z: f64,
     pub height: f64,
     /// The region the layer prints, µm.
-    pub region: Vec<Polygon>,
+    pub region: std::sync::Arc<Vec<Polygon>>,
 }
 
 /// The top of each layer for a mesh `top` mm high.
@@ -386,7 +386,7 @@ pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
     let mut out: Vec<Layer> = Vec::with_capacity(tops.len());
     for (i, &z) in tops.iter().enumerate() {
         let region = match cut[i].take() {
-            Some(r) => r,
+            Some(r) => std::sync::Arc::new(r),
             None => out
                 .last()
                 .map(|l: &Layer| l.region.clone())

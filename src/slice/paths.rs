@@ -46,11 +46,11 @@ fn covered(layers: &[Layer], i: usize, n: u32, up: bool) -> Vec<Polygon> {
             return Vec::new();
         }
         acc = Some(match acc {
-            None => layers[j].region.clone(),
+            None => layers[j].region.to_vec(),
             Some(a) => clip::intersect_each(&a, &layers[j].region),
         });
     }
-    acc.unwrap_or_else(|| layers[i].region.clone())
+    acc.unwrap_or_else(|| layers[i].region.to_vec())
 }
 
 /// Slightly more than a bead grown back from its centre line, so that the

@@ -400,7 +400,7 @@ fn fingerprint(l: &super::plan::PlannedLayer, beads: &[Bead]) -> u128 {
     for h in &mut hs {
         l.height.to_bits().hash(h);
         l.region.len().hash(h);
-        for p in &l.region {
+        for p in l.region.iter() {
             p.outer.hash(h);
             p.holes.hash(h);
         }

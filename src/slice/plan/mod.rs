@@ -62,7 +62,7 @@ pub struct PlannedLayer {
     pub z: f64,
     pub height: f64,
     /// The layer's region in model coordinates, µm.
-    pub region: Vec<Polygon>,
+    pub region: std::sync::Arc<Vec<Polygon>>,
     pub steps: Vec<Step>,
     /// The flow multiplier of its beads: the material's, times its fabric
     /// flow on the first layer onto the fabric.
