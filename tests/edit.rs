@@ -1681,3 +1681,85 @@ fn a_print_only_edit_reuses_the_last_slices_mesh() {
     slice(&mut a);
     assert_eq!(a.slice.meshes_built.load(Relaxed), 2);
 }
+
+#[test]
+fn a_failed_slice_keeps_its_problem_and_e_goes_to_the_field_at_fault() {
+    use tessera::error::Key;
+    // the adhesion layer's pause above the relief's top: the slice fails
+    // at print.adhesion_height
+    let mut p = one_tile();
+    p.print.adhesion_height = 40.0;
+    let mut a = App::new(p, None, None).unwrap();
+    press(&mut a, KeyCode::Char('p'));
+    press(&mut a, KeyCode::Enter);
+    assert!(a.settle(WAIT), "slicing did not finish");
+    let e = a.slice.error.clone().expect("the slice fails");
+    assert_eq!(
+        e.path,
+        vec![
+            Key::Field("print".into()),
+            Key::Field("adhesion_height".into())
+        ]
+    );
+    // worded where it is drawn, with the way to the field
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("E goes to the field at fault"), "{s}");
+    assert!(s.contains("pause at 40 mm"), "{s}");
+    // E leaves the slicing screen with the print section's field selected
+    press(&mut a, KeyCode::Char('E'));
+    assert_eq!(a.mode, Mode::Normal);
+    assert_eq!(a.entry(), Entry::Print);
+    assert_eq!(a.focus, Focus::Params);
+    assert_eq!(a.fields()[a.field].path, "adhesion_height");
+    // mended there and sliced again: no problem left to go to
+    a.pattern.print.adhesion_height = 0.2;
+    press(&mut a, KeyCode::Char('p'));
+    press(&mut a, KeyCode::Enter);
+    assert!(a.settle(WAIT), "slicing did not finish");
+    assert!(a.slice.error.is_none() && a.fault.is_none());
+    press(&mut a, KeyCode::Char('E'));
+    assert_eq!(a.mode, Mode::Slice, "E with no problem stays");
+}
+
+#[test]
+fn a_problems_key_names_its_entry_and_field() {
+    use tessera::edit::app::fault_place;
+    use tessera::error::{Key, Problem};
+    let p = default_pattern();
+    let at = |path: Vec<Key>| fault_place(&Problem::new(path, "x"), &p);
+    let field = |e: Entry, path: &str| {
+        let fields = tessera::edit::fields::fields(e, &p);
+        (e, fields.iter().position(|f| f.path == path).unwrap())
+    };
+    assert_eq!(
+        at(vec![
+            Key::Field("print".into()),
+            Key::Field("adhesion_height".into())
+        ]),
+        Some(field(Entry::Print, "adhesion_height"))
+    );
+    // a rule's field, by its index in the stack
+    let first = tessera::edit::fields::fields(Entry::Rule(0), &p)[1].path;
+    let key: Vec<Key> = std::iter::once(Key::Field("rules".into()))
+        .chain(std::iter::once(Key::Index(0)))
+        .chain(first.split('.').map(|s| Key::Field(s.into())))
+        .collect();
+    assert_eq!(at(key), Some(field(Entry::Rule(0), first)));
+    // a key under a field (an array's item) goes to the field; a whole
+    // section to its first field; a rule past the stack, or no section,
+    // nowhere
+    assert_eq!(
+        at(vec![
+            Key::Field("tiling".into()),
+            Key::Field("fabric".into()),
+        ])
+        .map(|x| x.0),
+        Some(Entry::Tiling)
+    );
+    assert_eq!(
+        at(vec![Key::Field("relief".into())]),
+        Some((Entry::Relief, 0))
+    );
+    assert_eq!(at(vec![Key::Field("rules".into()), Key::Index(99)]), None);
+    assert_eq!(at(vec![Key::Field("profiles".into())]), None);
+}

@@ -53,6 +53,8 @@ pub enum Action {
     OpenSlicing,
     /// `check --fix` on the open design, as one undoable step.
     FixPrintability,
+    /// The rule and field of the last problem reported.
+    GoToFault,
     Quit,
     /// Move the selection in the stack: -1 up, +1 down.
     Select(i32),
@@ -221,9 +223,12 @@ pub const KEYMAP: &[Row] = &[
     ),
     row(
         Place::Anywhere,
-        "F",
-        "fix printability",
-        &[(Any(C::Char('F')), A::FixPrintability)],
+        "F  E",
+        "fix; go to the problem",
+        &[
+            (Any(C::Char('F')), A::FixPrintability),
+            (Any(C::Char('E')), A::GoToFault),
+        ],
     ),
     row(
         Place::Anywhere,
@@ -493,6 +498,8 @@ pub const KEYMAP: &[Row] = &[
         "send to a printer host",
         &[(Any(C::Char('s')), A::SendGcode)],
     ),
+    // (drawn on the slicing screen under a failed slice's problem)
+    row(Place::Slicing, "", "", &[(Any(C::Char('E')), A::GoToFault)]),
     row(
         Place::Slicing,
         "Esc  q",

@@ -461,11 +461,11 @@ impl App {
     pub fn fix_printability(&mut self) {
         let limits = match crate::check::Limits::of(&self.pattern) {
             Ok(l) => l,
-            Err(e) => return self.say_error(describe(&e, &self.pattern)),
+            Err(e) => return self.say_problem(e),
         };
         let fixed = match crate::check::fix::fix(&self.pattern, &self.built, &limits) {
             Ok(f) => f,
-            Err(e) => return self.say_error(describe(&e, &self.pattern)),
+            Err(e) => return self.say_problem(e),
         };
         let (before, after) = (fixed.before.violations.len(), fixed.after.violations.len());
         if fixed.changes.is_empty() {

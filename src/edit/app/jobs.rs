@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
-use super::{App, CHECK_DELAY, Checked, KeptMesh, Running, SliceMsg, Sliced, describe};
+use super::{App, CHECK_DELAY, Checked, KeptMesh, Running, SliceMsg, Sliced};
 use crate::check::{self, Report};
 use crate::design::Built;
 use crate::error::Problem;
@@ -133,10 +133,11 @@ impl App {
                             // the fill measure follows on the same channel
                             self.slice.measuring = run.map(|r| r.rx);
                             self.slice.error = None;
+                            self.fault = None;
                         }
                         Err(e) => {
                             self.slice.error = Some(e.clone());
-                            self.say_error(e);
+                            self.say_problem(e);
                         }
                     }
                     changed = true;
@@ -254,9 +255,7 @@ impl App {
                 Some(m) => Ok(m),
                 None => {
                     builds.fetch_add(1, Ordering::Relaxed);
-                    crate::relief::build(&built.layout, &pattern.relief)
-                        .map(Arc::new)
-                        .map_err(|e| describe(&e, &pattern))
+                    crate::relief::build(&built.layout, &pattern.relief).map(Arc::new)
                 }
             };
             let r = mesh.and_then(|m| {
@@ -411,7 +410,9 @@ struct Slice {
 }
 
 /// The slicing setup the command line uses (the pattern's print
-/// section and its profiles), the plan, its G-code and its toolpaths.
+/// section and its profiles), the plan, its G-code and its toolpaths. A
+/// profile that cannot be read or used is a problem of the print
+/// section, which names the profiles.
 fn slice_design(
     p: &Pattern,
     b: &Built,
@@ -419,17 +420,23 @@ fn slice_design(
     file: &str,
     done: &Arc<AtomicUsize>,
     total: &Arc<AtomicUsize>,
-) -> Result<Slice, String> {
-    let profiles = Profiles::discover().map_err(|e| e.to_string())?;
+) -> Result<Slice, Problem> {
+    let in_print = |e: crate::error::Error| {
+        Problem::new(
+            vec![crate::error::Key::Field("print".into())],
+            e.to_string(),
+        )
+    };
+    let profiles = Profiles::discover().map_err(in_print)?;
     let su = crate::slice::setup::setup(
         &profiles,
         Some(&p.print),
         &crate::slice::setup::Overrides::default(),
         file,
     )
-    .map_err(|e| e.to_string())?;
-    if let Some(why) = su.printer.pieces_misfit(&b.layout.piece_bounds()) {
-        return Err(why);
+    .map_err(in_print)?;
+    if let Some(e) = crate::pipeline::pieces_misfit(b, su.printer) {
+        return Err(e);
     }
     let tick = |k: usize, n: usize| {
         done.store(k, Ordering::Relaxed);
@@ -443,10 +450,8 @@ fn slice_design(
         su.material,
         su.printer,
         &tick,
-    )
-    .map_err(|e| describe(&e, p))?;
-    let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)
-        .map_err(|e| describe(&e, p))?;
+    )?;
+    let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)?;
     Ok(Slice {
         output: o,
         paths: plan.toolpaths(),

@@ -160,6 +160,7 @@ impl App {
         match a {
             Action::Help => self.mode = Mode::Help,
             Action::Metrics => self.open_metrics(),
+            Action::GoToFault => self.go_to_fault(),
             Action::FocusNext => {
                 self.focus = match self.focus {
                     Focus::Stack => Focus::Params,

@@ -21,6 +21,7 @@ use super::fields::{self, Entry, Field};
 use super::recovery;
 use crate::check::Report;
 use crate::design::{self, Built, Stage};
+use crate::error::Problem;
 use crate::pattern::Pattern;
 use crate::pattern::load::Source;
 use crate::slice::read::Toolpaths;
@@ -180,7 +181,7 @@ pub struct Running {
 /// What a slice's thread sends: the slice as soon as its G-code is
 /// planned and written, then the fill measure of its layers.
 pub(super) enum SliceMsg {
-    Sliced(Result<Box<Sliced>, String>),
+    Sliced(Result<Box<Sliced>, Problem>),
     Fit(crate::slice::report::Fit),
 }
 
@@ -191,7 +192,8 @@ pub struct SliceState {
     pub result: Option<Sliced>,
     /// The fill measure of the slice shown, while it is worked out.
     pub(super) measuring: Option<mpsc::Receiver<SliceMsg>>,
-    pub error: Option<String>,
+    /// Why the last slice failed, drawn as [`describe`] words it.
+    pub error: Option<Problem>,
     /// The layer shown.
     pub layer: usize,
     /// The file the slice shown was last written to (what `s` sends).
@@ -247,6 +249,10 @@ pub struct App {
     pub mode: Mode,
     pub view: View,
     pub status: Option<(String, Level)>,
+    /// The last problem reported with a place in the pattern, which
+    /// [`App::go_to_fault`] selects; kept as a problem, and worded only
+    /// where it is drawn.
+    pub fault: Option<Problem>,
     pub checked: Checked,
     pub slice: SliceState,
     pub quit: bool,
@@ -374,6 +380,7 @@ impl App {
             mode: Mode::Normal,
             view: View::default(),
             status: None,
+            fault: None,
             checked: Checked::default(),
             slice: SliceState::default(),
             quit: false,
@@ -461,6 +468,38 @@ impl App {
         self.status = Some((s.into(), Level::Error));
     }
 
+    /// A problem on the status line, kept for [`App::go_to_fault`].
+    pub(super) fn say_problem(&mut self, p: Problem) {
+        let hint = if fault_place(&p, &self.pattern).is_some() {
+            " (E goes to it)"
+        } else {
+            ""
+        };
+        self.say_error(format!("{}{hint}", describe(&p, &self.pattern)));
+        self.fault = Some(p);
+    }
+
+    /// Select the entry and field of the last problem reported
+    /// ([`App::fault`]), with the parameters focused; from the slicing
+    /// screen, back to the panels.
+    pub fn go_to_fault(&mut self) {
+        let Some(p) = &self.fault else {
+            return self.say("no problem to go to");
+        };
+        let Some((entry, field)) = fault_place(p, &self.pattern) else {
+            return self.say("the problem names no place in the pattern");
+        };
+        let entries = self.entries();
+        self.sel = entries.iter().position(|e| *e == entry).unwrap_or(0);
+        self.field = field;
+        self.focus = Focus::Params;
+        if self.mode == Mode::Slice {
+            self.mode = Mode::Normal;
+        }
+        let what = describe(p, &self.pattern);
+        self.say_error(what);
+    }
+
     // ---- actions ----------------------------------------------------
 
     /// "rule 2 (repeat)", "primitive", "tiling" ...
@@ -485,6 +524,48 @@ impl App {
 }
 
 /// A problem of an edited pattern in one line, naming the rule.
+/// The stack entry and the index of the field in it that a problem's key
+/// names: the field whose path is the key's, else the first under it,
+/// else the one the key lies under (`tiling.fabric.pieces` is the
+/// tiling's `fabric.pieces`; a key that names a whole section selects its
+/// first field). None for a key outside the pattern's sections.
+pub fn fault_place(p: &Problem, pat: &Pattern) -> Option<(Entry, usize)> {
+    use crate::error::Key;
+    let (entry, rest) = match p.path.as_slice() {
+        [Key::Field(r), Key::Index(i), rest @ ..] if r == "rules" && *i < pat.rules.len() => {
+            (Entry::Rule(*i), rest)
+        }
+        [Key::Field(s), rest @ ..] => (
+            match s.as_str() {
+                "primitive" => Entry::Primitive,
+                "tiling" => Entry::Tiling,
+                "relief" => Entry::Relief,
+                "print" => Entry::Print,
+                _ => return None,
+            },
+            rest,
+        ),
+        _ => return None,
+    };
+    let dotted = rest
+        .iter()
+        .map(|k| match k {
+            Key::Field(f) => f.clone(),
+            Key::Index(i) => i.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(".");
+    let fields = fields::fields(entry, pat);
+    let under = |a: &str, b: &str| a.strip_prefix(b).is_some_and(|t| t.starts_with('.'));
+    let k = fields
+        .iter()
+        .position(|f| f.path == dotted)
+        .or_else(|| fields.iter().position(|f| under(f.path, &dotted)))
+        .or_else(|| fields.iter().position(|f| under(&dotted, f.path)))
+        .unwrap_or(0);
+    Some((entry, k))
+}
+
 pub fn describe(p: &crate::error::Problem, pat: &Pattern) -> String {
     let d = Source::new("", "").locate(p, Some(pat));
     let mut s = String::new();

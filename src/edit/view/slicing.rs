@@ -79,7 +79,13 @@ pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
             ));
         }
     } else if let Some(e) = &app.slice.error {
-        lines.push(Line::styled(e.clone(), theme.fg(Color::Red)));
+        lines.push(Line::styled(
+            crate::edit::app::describe(e, &app.pattern),
+            theme.fg(Color::Red),
+        ));
+        if crate::edit::app::fault_place(e, &app.pattern).is_some() {
+            lines.push(Line::raw("E goes to the field at fault"));
+        }
     } else if app.slice.running.is_none() {
         lines.push(Line::raw("Enter slices the design"));
     }
