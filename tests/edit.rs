@@ -363,6 +363,20 @@ fn a_typed_value_whose_background_build_fails_comes_back_with_the_reason() {
     assert_eq!(buf, "5");
     assert!(e.contains("no tile lies on the fabric"), "{e}");
     assert_eq!(a.pattern, default_pattern());
+    // the refusal's problem is kept: it names the tiling section, and E
+    // goes to the section's first field
+    let fault = a.fault.clone().expect("the refusal is kept");
+    assert_eq!(
+        fault.path,
+        [tessera::error::Key::Field("tiling".into())],
+        "{fault:?}"
+    );
+    press(&mut a, KeyCode::Esc);
+    a.sel = 0;
+    a.focus = Focus::Stack;
+    press(&mut a, KeyCode::Char('E'));
+    assert_eq!(a.entry(), Entry::Tiling);
+    assert_eq!((a.focus, a.field), (Focus::Params, 0));
 }
 
 #[test]

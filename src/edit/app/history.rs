@@ -16,16 +16,26 @@ impl App {
     /// reaches, write the recovery file and start its check. Returns the
     /// pattern it replaced.
     pub(super) fn accept(&mut self, new: Pattern, sel: usize) -> Result<Pattern, String> {
-        self.validate_new(&new)?;
+        if let Err(p) = self.validate_new(&new) {
+            return Err(self.refuse(p, &new));
+        }
         let r = design::rebuild(&self.pattern, &new, &self.built);
         self.install(new, sel, r)
     }
 
-    pub(super) fn validate_new(&self, new: &Pattern) -> Result<(), String> {
-        match crate::pattern::validate::validate(new).first() {
-            Some(p) => Err(describe(p, new)),
+    pub(super) fn validate_new(&self, new: &Pattern) -> Result<(), crate::error::Problem> {
+        match crate::pattern::validate::validate(new).into_iter().next() {
+            Some(p) => Err(p),
             None => Ok(()),
         }
+    }
+
+    /// A refused pattern's problem kept for [`App::go_to_fault`], and its
+    /// words (located in the refused pattern, whose rules it names).
+    pub(super) fn refuse(&mut self, p: crate::error::Problem, new: &Pattern) -> String {
+        let words = describe(&p, new);
+        self.fault = Some(p);
+        words
     }
 
     /// Install `new` with its build (or say why its build failed).
@@ -35,10 +45,16 @@ impl App {
         sel: usize,
         r: Result<(Arc<Built>, Stage), crate::error::Problem>,
     ) -> Result<Pattern, String> {
-        let (built, stage) = r.map_err(|p| describe(&p, &new))?;
+        let (built, stage) = match r {
+            Ok(b) => b,
+            Err(p) => return Err(self.refuse(p, &new)),
+        };
         // the relief's own checks, without building the mesh
-        crate::relief::check_settings(&built.layout, &new.relief)
-            .map_err(|p| describe(&p, &new))?;
+        if let Err(p) = crate::relief::check_settings(&built.layout, &new.relief) {
+            return Err(self.refuse(p, &new));
+        }
+        // (a design that builds has mended what was refused before)
+        self.fault = None;
         let old = std::mem::replace(&mut self.pattern, new);
         self.built = built;
         self.last_stage = stage;
@@ -180,7 +196,8 @@ impl App {
                 ));
                 true
             }
-            Err(e) => {
+            Err(p) => {
+                let e = self.refuse(p, &new);
                 self.say_error(e);
                 false
             }

@@ -249,7 +249,8 @@ pub struct App {
     pub mode: Mode,
     pub view: View,
     pub status: Option<(String, Level)>,
-    /// The last problem reported with a place in the pattern, which
+    /// The last problem reported with a place in the pattern (a refused
+    /// edit's, a failed slice's or fix's) until a design builds, which
     /// [`App::go_to_fault`] selects; kept as a problem, and worded only
     /// where it is drawn.
     pub fault: Option<Problem>,
@@ -483,7 +484,13 @@ impl App {
     /// ([`App::fault`]), with the parameters focused; from the slicing
     /// screen, back to the panels.
     pub fn go_to_fault(&mut self) {
-        let Some(p) = &self.fault else {
+        // (on the slicing screen, the problem it shows)
+        let shown = if self.mode == Mode::Slice {
+            self.slice.error.as_ref()
+        } else {
+            self.fault.as_ref()
+        };
+        let Some(p) = shown else {
             return self.say("no problem to go to");
         };
         let Some((entry, field)) = fault_place(p, &self.pattern) else {
