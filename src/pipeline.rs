@@ -27,31 +27,10 @@ pub fn mesh(l: &Loaded, b: &Built) -> Result<crate::mesh::Mesh> {
 /// `printer`: when they do not, by how much and which piece, at
 /// `tiling.fabric.pieces`.
 pub fn pieces_fit(l: &Loaded, b: &Built, printer: &crate::profile::Printer) -> Result<()> {
-    match pieces_misfit(b, printer) {
+    match crate::slice::setup::pieces_misfit(b, printer) {
         None => Ok(()),
         Some(e) => Err(l.source.error(&[e], Some(&l.pattern))),
     }
-}
-
-/// Why a layout's garment pieces do not fit the bed of `printer`, at
-/// `tiling.fabric.pieces` ([`pieces_fit`]); none when they fit.
-pub fn pieces_misfit(
-    b: &Built,
-    printer: &crate::profile::Printer,
-) -> Option<crate::error::Problem> {
-    use crate::error::{Key, Problem};
-    let why = printer.pieces_misfit(&b.layout.piece_bounds())?;
-    Some(
-        Problem::new(
-            vec![
-                Key::Field("tiling".into()),
-                Key::Field("fabric".into()),
-                Key::Field("pieces".into()),
-            ],
-            why,
-        )
-        .help("print fewer pieces at a time, lay them closer (`spacing`), or a printer with a larger bed (print.printer)"),
-    )
 }
 
 /// The limits a loaded pattern is checked against ([`crate::check::Limits::at`]),

@@ -126,6 +126,25 @@ pub fn setup<'a>(
     })
 }
 
+/// Why a layout's garment pieces do not fit the bed of `printer`, at
+/// `tiling.fabric.pieces` (the command line's `pipeline::pieces_fit`
+/// locates it in the pattern's file); none when they fit.
+pub fn pieces_misfit(b: &crate::design::Built, printer: &Printer) -> Option<crate::error::Problem> {
+    use crate::error::{Key, Problem};
+    let why = printer.pieces_misfit(&b.layout.piece_bounds())?;
+    Some(
+        Problem::new(
+            vec![
+                Key::Field("tiling".into()),
+                Key::Field("fabric".into()),
+                Key::Field("pieces".into()),
+            ],
+            why,
+        )
+        .help("print fewer pieces at a time, lay them closer (`spacing`), or a printer with a larger bed (print.printer)"),
+    )
+}
+
 /// Refuse a material whose temperatures the printer's firmware would not
 /// reach (or that are below zero): a located error in the material's
 /// profile, before any G-code is written.

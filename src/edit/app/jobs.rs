@@ -435,7 +435,7 @@ fn slice_design(
         file,
     )
     .map_err(in_print)?;
-    if let Some(e) = crate::pipeline::pieces_misfit(b, su.printer) {
+    if let Some(e) = crate::slice::setup::pieces_misfit(b, su.printer) {
         return Err(e);
     }
     let tick = |k: usize, n: usize| {
