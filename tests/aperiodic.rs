@@ -15,9 +15,7 @@ use tessera::pattern::sections::TileLabel;
 mod common;
 
 fn fixture(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(format!("{name}.toml"))
+    common::fixture(&format!("{name}.toml"))
 }
 
 fn built(name: &str) -> (tessera::pattern::Pattern, tessera::design::Built) {

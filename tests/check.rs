@@ -5,6 +5,8 @@
 
 mod common;
 
+use common::fixture;
+
 use tessera::check::{Kind, Limits, Report, check};
 use tessera::design::build;
 use tessera::pattern::load::parse;
@@ -564,12 +566,6 @@ fn fix_says_what_it_cannot_mend_and_exits_1() {
             .any(|l| l.starts_with("relief.height") && l.ends_with("0.4")),
         "{text}"
     );
-}
-
-fn fixture(name: &str) -> std::path::PathBuf {
-    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
 }
 
 /// What a sample of cargo-mutants found unchecked in `src/check`: where a

@@ -2,18 +2,14 @@
 
 mod common;
 
+use common::fixture;
+
 use std::path::{Path, PathBuf};
 
 use predicates::prelude::*;
 
 fn tessera() -> assert_cmd::Command {
     common::tessera()
-}
-
-fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {

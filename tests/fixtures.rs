@@ -2,7 +2,6 @@
 //! (not from the program's output): tile count, covered area, bounding box.
 
 use std::f64::consts::PI;
-use std::path::PathBuf;
 
 mod common;
 
@@ -11,9 +10,7 @@ use tessera::measure::stats::{Stats, stats};
 use tessera::pattern::load;
 
 fn fixture(name: &str) -> (tessera::design::Built, Stats) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name);
+    let path = common::fixture(name);
     let l = load::load(Some(&path)).unwrap_or_else(|e| panic!("{name}: {e}"));
     let b = build(&l).unwrap_or_else(|e| panic!("{name}: {e}"));
     let s = stats(&b.layout, b.motif.shapes.len());

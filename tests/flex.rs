@@ -6,6 +6,8 @@
 
 mod common;
 
+use common::fixture;
+
 use std::path::{Path, PathBuf};
 
 use common::tessera;
@@ -26,12 +28,6 @@ fn squares(dir: &Path, fabric: &str, extra: &str) -> PathBuf {
     )
     .unwrap();
     p
-}
-
-fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
 }
 
 fn metrics(p: &Path, profiles: Option<&Path>) -> serde_json::Value {

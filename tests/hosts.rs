@@ -35,11 +35,7 @@ fn run(dir: &Path, hosts: &Path, args: &[&str]) -> (i32, String, String) {
 }
 
 fn fixture(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
-        .display()
-        .to_string()
+    common::fixture(name).display().to_string()
 }
 
 /// The number after `key` in the G-code's header or footer.

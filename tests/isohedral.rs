@@ -15,9 +15,7 @@ use tessera::pattern::load::load;
 mod common;
 
 fn fixture(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(format!("{name}.toml"))
+    common::fixture(&format!("{name}.toml"))
 }
 
 fn pattern(text: &str) -> tessera::pattern::Pattern {

@@ -4,16 +4,12 @@
 
 mod common;
 
+use common::fixture;
+
 use std::path::{Path, PathBuf};
 
 fn tessera() -> assert_cmd::Command {
     common::tessera()
-}
-
-fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
 }
 
 /// A small pattern (one tile of the R1 fixture) copied into `dir`.

@@ -18,15 +18,11 @@
 
 mod common;
 
+use common::fixture;
+
 use std::path::{Path, PathBuf};
 
 use common::tessera;
-
-fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
-}
 
 /// `tessera info --json` of a pattern.
 fn info(pattern: &Path) -> serde_json::Value {

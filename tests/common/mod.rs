@@ -114,6 +114,13 @@ pub fn refused_with(dir: &std::path::Path, cases: &[(String, Vec<&str>)]) {
 }
 
 /// Every pattern in `fixtures/`, in name order.
+/// The file `name` in the project's `fixtures/` folder.
+pub fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name)
+}
+
 pub fn fixture_paths() -> Vec<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures");
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
