@@ -5,11 +5,13 @@
 //! - [`poly`]: polygons with holes in integer micrometres, the currency of
 //!   every stage after the grammar.
 //! - [`clip`]: the clipper2 boundary: union, intersection, strokes, nesting.
+//! - [`cover`]: the area discs swept along segments cover, row by row.
 //! - [`medial`]: the medial axis of a polygon, with inscribed radii, from
 //!   a segment Voronoi diagram.
 
 pub mod clip;
 pub mod collinear;
+pub mod cover;
 pub mod grid;
 pub mod hash;
 pub mod isohedral;

@@ -17,9 +17,8 @@
 
 use glam::DVec2;
 
-use crate::geom::clip::{self, Join};
-use crate::geom::poly::{Polygon, Ring};
-use crate::units::IPoint;
+use crate::geom::cover;
+use crate::geom::poly::Polygon;
 
 /// One bead to measure: its points and the spacing width at each, mm.
 #[derive(Clone, Debug, PartialEq)]
@@ -71,96 +70,40 @@ fn ratio(a: f64, b: f64) -> f64 {
     if b > 0.0 { a / b } else { 0.0 }
 }
 
-/// A disc-swept footprint of a segment whose half widths are `ra` and `rb`
-/// at its ends: the hull of the two end circles (a capsule when equal).
-fn capsule(a: DVec2, ra: f64, b: DVec2, rb: f64) -> Ring {
-    const N: usize = 24;
-    let mut pts = Vec::with_capacity(2 * N);
-    for (c, r) in [(a, ra), (b, rb)] {
-        for k in 0..N {
-            let t = k as f64 * std::f64::consts::TAU / N as f64;
-            // circumscribed, so the polygon holds the whole circle's width
-            let rr = r / (std::f64::consts::PI / N as f64).cos();
-            pts.push(c + DVec2::from_angle(t) * rr);
-        }
-    }
-    let hull = crate::geom::outline::convex_hull(pts);
-    hull.iter().map(|p| IPoint::from_mm(*p)).collect()
-}
-
-/// The footprint of one bead, as rings (union them for its area).
-pub fn footprint(b: &Bead) -> Vec<Ring> {
-    let n = b.pts.len();
-    if n < 2 {
-        return Vec::new();
-    }
-    if is_uniform(b) {
-        return clip::stroke(&b.pts, false, b.feet[0], Join::Round);
-    }
-    // each segment as the G-code prints it: at the mean of its ends'
-    // widths all along
-    (1..n)
-        .filter(|&k| b.pts[k] != b.pts[k - 1])
-        .map(|k| {
-            let r = (b.feet[k - 1] + b.feet[k]) * 0.25;
-            capsule(b.pts[k - 1], r, b.pts[k], r)
-        })
-        .collect()
-}
-
 /// Measure beads laid `h` mm high over `region`; `flow` scales the
 /// deposited volume (a fabric layer's extra flow).
+///
+/// Each segment's footprint is the disc of its spacing width swept along
+/// it ([`cover::Sweep`]), and a bead's is the union of its segments', so
+/// its round joins and ends are exact and its own overlaps count once.
 pub fn fit(region: &[Polygon], beads: &[Bead], h: f64, flow: f64) -> Fit {
-    use rayon::prelude::*;
     let region_area: f64 = region.iter().map(Polygon::area_mm2).sum();
-    // each bead's own footprint, its area and its plastic
-    let own: Vec<(Vec<Ring>, f64, f64)> = beads
-        .par_iter()
-        .map(|b| {
-            let rings = own_footprint(b);
-            let area = rings
-                .iter()
-                .map(|r| crate::geom::poly::ring_area_mm2(r))
-                .sum();
-            let mut deposited = 0.0;
-            for k in 1..b.pts.len() {
-                let f = (b.feet[k - 1] + b.feet[k]) * 0.5;
-                deposited += b.pts[k].distance(b.pts[k - 1]) * f * h * flow;
-            }
-            (rings, area, deposited)
-        })
-        .collect();
-    let sum: f64 = own.iter().map(|o| o.1).sum();
-    let deposited: f64 = own.iter().map(|o| o.2).sum();
-    let all: Vec<Ring> = own.into_iter().flat_map(|o| o.0).collect();
-    let (union_area, inside) = clip::covered_areas(&all, region);
+    let mut sweeps = Vec::new();
+    let mut deposited = 0.0;
+    for (g, b) in beads.iter().enumerate() {
+        let mut own = 0.0;
+        for k in 1..b.pts.len() {
+            let f = (b.feet[k - 1] + b.feet[k]) * 0.5;
+            own += b.pts[k].distance(b.pts[k - 1]) * f * h * flow;
+            sweeps.push(cover::Sweep {
+                a: b.pts[k - 1],
+                b: b.pts[k],
+                r: f * 0.5,
+                group: g as u32,
+            });
+        }
+        deposited += own;
+    }
+    let c = cover::cover(&sweeps, region);
     Fit {
         region: region_area,
-        beads: sum,
-        overfill: (sum - union_area).max(0.0),
-        voids: (region_area - inside).max(0.0),
-        outside: (union_area - inside).max(0.0),
+        beads: c.own,
+        overfill: (c.own - c.union).max(0.0),
+        voids: (c.region - c.inside).max(0.0),
+        outside: (c.union - c.inside).max(0.0),
         deposited,
         capacity: region_area * h,
     }
-}
-
-/// A bead's footprint as rings that do not overlap (outers
-/// counter-clockwise, holes clockwise): a stroke's as it comes, since
-/// clipper's offset unions its own result, else its segments' unioned.
-fn own_footprint(b: &Bead) -> Vec<Ring> {
-    let rings = footprint(b);
-    if rings.len() <= 2 && is_uniform(b) {
-        return rings;
-    }
-    clip::union_rings(&rings)
-        .into_iter()
-        .flat_map(|p| std::iter::once(p.outer).chain(p.holes))
-        .collect()
-}
-
-fn is_uniform(b: &Bead) -> bool {
-    b.feet.iter().all(|f| (f - b.feet[0]).abs() < 1e-9)
 }
 
 /// tessera's paths as beads, for a layer `h` mm high.
