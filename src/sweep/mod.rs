@@ -15,7 +15,7 @@
 //! varying slowest. Each is the pattern's TOML with the values put in and
 //! loaded (so validated) like a file.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Key, Result};
 use crate::pattern::load::{self, Loaded};
 
 pub mod gallery;
@@ -35,14 +35,8 @@ pub struct Setting {
     /// As the user wrote it.
     pub key: String,
     /// Where it goes in the TOML document.
-    pub path: Vec<PathStep>,
+    pub path: Vec<Key>,
     pub values: Vec<toml::Value>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum PathStep {
-    Key(String),
-    Index(usize),
 }
 
 fn bad(setting: &str, message: String, help: &str) -> Error {
@@ -64,9 +58,9 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
     let sections = ["primitive", "tiling", "relief", "print", "quality"];
     let rules = doc.get("rules").and_then(|r| r.as_array());
     let rule_name = |r: &toml::Value| r.get("rule").and_then(|n| n.as_str()).map(String::from);
-    let mut path: Vec<PathStep> = Vec::new();
+    let mut path: Vec<Key> = Vec::new();
     let rest: &[&str] = if parts.len() >= 2 && sections.contains(&parts[0]) {
-        path.push(PathStep::Key(parts[0].into()));
+        path.push(Key::Field(parts[0].into()));
         &parts[1..]
     } else if parts.len() >= 3 && parts[0] == "rules" {
         let n: usize = parts[1].parse().ok().filter(|n| *n >= 1).ok_or_else(|| {
@@ -84,8 +78,8 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
                 KEY_HELP,
             ));
         }
-        path.push(PathStep::Key("rules".into()));
-        path.push(PathStep::Index(n - 1));
+        path.push(Key::Field("rules".into()));
+        path.push(Key::Index(n - 1));
         &parts[2..]
     } else if parts.len() >= 2 {
         let found = rules.and_then(|r| {
@@ -94,8 +88,8 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
         });
         match found {
             Some(i) => {
-                path.push(PathStep::Key("rules".into()));
-                path.push(PathStep::Index(i));
+                path.push(Key::Field("rules".into()));
+                path.push(Key::Index(i));
             }
             None => {
                 let names: Vec<String> = rules
@@ -121,14 +115,14 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
     };
     for (k, p) in rest.iter().enumerate() {
         // `repeat.angle` means the repetition's turn, `rotate`
-        let is_repeat = matches!(path.as_slice(), [PathStep::Key(r), PathStep::Index(i)]
+        let is_repeat = matches!(path.as_slice(), [Key::Field(r), Key::Index(i)]
             if r == "rules" && rules.and_then(|x| x.get(*i)).and_then(rule_name).as_deref() == Some("repeat"));
         let name = if *p == "angle" && k == 0 && is_repeat {
             "rotate"
         } else {
             p
         };
-        path.push(PathStep::Key(name.into()));
+        path.push(Key::Field(name.into()));
     }
     let current = get(doc, &path);
     let values = parse_values(arg, vals, current, takes(doc, &path))?;
@@ -146,27 +140,27 @@ pub fn parse_setting(arg: &str, doc: &toml::Table) -> Result<Setting> {
     })
 }
 
-fn get<'a>(doc: &'a toml::Table, path: &[PathStep]) -> Option<&'a toml::Value> {
+fn get<'a>(doc: &'a toml::Table, path: &[Key]) -> Option<&'a toml::Value> {
     let mut cur: Option<&toml::Value> = None;
     for (i, s) in path.iter().enumerate() {
         cur = match (i, s, cur) {
-            (0, PathStep::Key(k), _) => doc.get(k),
-            (_, PathStep::Key(k), Some(v)) => v.get(k),
-            (_, PathStep::Index(n), Some(v)) => v.get(*n),
+            (0, Key::Field(k), _) => doc.get(k),
+            (_, Key::Field(k), Some(v)) => v.get(k),
+            (_, Key::Index(n), Some(v)) => v.get(*n),
             _ => None,
         };
     }
     cur
 }
 
-fn set(doc: &mut toml::Table, path: &[PathStep], value: toml::Value) -> bool {
-    fn walk(v: &mut toml::Value, path: &[PathStep], value: toml::Value) -> bool {
+fn set(doc: &mut toml::Table, path: &[Key], value: toml::Value) -> bool {
+    fn walk(v: &mut toml::Value, path: &[Key], value: toml::Value) -> bool {
         match path {
             [] => {
                 *v = value;
                 true
             }
-            [PathStep::Key(k), rest @ ..] => match v {
+            [Key::Field(k), rest @ ..] => match v {
                 toml::Value::Table(t) => {
                     if rest.is_empty() {
                         t.insert(k.clone(), value);
@@ -180,7 +174,7 @@ fn set(doc: &mut toml::Table, path: &[PathStep], value: toml::Value) -> bool {
                 }
                 _ => false,
             },
-            [PathStep::Index(n), rest @ ..] => match v {
+            [Key::Index(n), rest @ ..] => match v {
                 toml::Value::Array(a) => a.get_mut(*n).is_some_and(|e| walk(e, rest, value)),
                 _ => false,
             },
@@ -205,26 +199,24 @@ enum Takes {
 /// What the field a path names holds, by the field's spec
 /// ([`crate::pattern::spec`]): whole numbers, text (a choice or a name,
 /// such as `print.material`) or numbers; an array field's elements count.
-fn takes(doc: &toml::Table, path: &[PathStep]) -> Takes {
+fn takes(doc: &toml::Table, path: &[Key]) -> Takes {
     use crate::pattern::spec::{Entry, Kind, all_fields};
     let Ok(p) = toml::Value::Table(doc.clone()).try_into::<crate::Pattern>() else {
         return Takes::Number;
     };
-    let key = |rest: &[PathStep]| -> String {
+    let key = |rest: &[Key]| -> String {
         let keys: Vec<&str> = rest
             .iter()
             .filter_map(|s| match s {
-                PathStep::Key(k) => Some(k.as_str()),
-                PathStep::Index(_) => None,
+                Key::Field(k) => Some(k.as_str()),
+                Key::Index(_) => None,
             })
             .collect();
         keys.join(".")
     };
     let (entry, field) = match path {
-        [PathStep::Key(r), PathStep::Index(i), rest @ ..] if r == "rules" => {
-            (Entry::Rule(*i), key(rest))
-        }
-        [PathStep::Key(s), rest @ ..] => match s.as_str() {
+        [Key::Field(r), Key::Index(i), rest @ ..] if r == "rules" => (Entry::Rule(*i), key(rest)),
+        [Key::Field(s), rest @ ..] => match s.as_str() {
             "primitive" => (Entry::Primitive, key(rest)),
             "tiling" => (Entry::Tiling, key(rest)),
             "relief" => (Entry::Relief, key(rest)),
