@@ -43,8 +43,12 @@ pub fn run(mut app: App) -> Result<()> {
                 terminal.draw(|f| draw(f, &app, theme))?;
             }
             redraw = false;
-            let wait = if app.slice.running.is_some() { 100 } else { 50 };
-            if event::poll(Duration::from_millis(wait))? {
+            let wait = if app.slice.running.is_some() || app.slice.measuring.is_some() {
+                BUSY_WAIT
+            } else {
+                IDLE_WAIT
+            };
+            if event::poll(wait)? {
                 // take every waiting key before drawing again
                 loop {
                     match event::read()? {
@@ -70,6 +74,14 @@ pub fn run(mut app: App) -> Result<()> {
 /// How long the loop may take to end once the terminal has hung up, or a
 /// signal has asked it to, before the watchdog ends the process. A signal
 /// leaves a working terminal, which the loop restores, so it gets longer.
+/// How long the loop waits for a key before it looks at the background
+/// work again, while a slice or its fill measure is on the way: a finished
+/// slice is on screen within this, and the progress bar moves at this
+/// rate (40 a second, each redraw sending only the cells that changed).
+const BUSY_WAIT: Duration = Duration::from_millis(25);
+/// The same, otherwise: checks and metrics are shown within this.
+const IDLE_WAIT: Duration = Duration::from_millis(50);
+
 const HANGUP_GRACE: Duration = Duration::from_millis(500);
 const SIGNAL_GRACE: Duration = Duration::from_secs(3);
 
