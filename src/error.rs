@@ -75,6 +75,16 @@ impl Problem {
     }
 
     /// The same problem, about the value `flag` gave, where one did.
+    /// A problem with `section.key`, and what would be valid there.
+    pub fn field(
+        section: &str,
+        key: &str,
+        message: impl Into<String>,
+        help: impl Into<String>,
+    ) -> Problem {
+        Problem::new(vec![Key::from(section), Key::from(key)], message).help(help)
+    }
+
     pub fn from_flag(mut self, flag: Option<&str>) -> Problem {
         self.flag = flag.map(str::to_string);
         self

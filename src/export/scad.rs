@@ -47,14 +47,6 @@ pub const OFFSET_FN: u32 = 50;
 /// Segments of a perforation hole ([`crate::relief::perforations`]).
 const HOLE_FN: u32 = 24;
 
-fn problem(path: Vec<Key>, msg: impl Into<String>, help: &str) -> Problem {
-    Problem::new(path, msg).help(help)
-}
-
-fn relief_key(k: &str) -> Vec<Key> {
-    vec![Key::Field("relief".into()), Key::Field(k.into())]
-}
-
 /// A number for SCAD source: shortest round-trip form, no `-0`.
 fn n(x: f64) -> String {
     // a nanometre (or 1e-10 of a unit factor) is far below any tolerance,
@@ -266,14 +258,14 @@ fn shape(
     let closed = s.outline.closed;
     if !closed {
         if s.paint.join != crate::geom::clip::Join::Round {
-            return Err(problem(
+            return Err(Problem::new(
                 vec![Key::Field("rules".into())],
                 format!(
                     "shape {} is an open path with butt ends, which the SCAD export cannot stroke",
                     i + 1
                 ),
-                "use join = \"round\" for open curves",
-            ));
+            )
+            .help("use join = \"round\" for open curves"));
         }
         // the path's points, mapped by the steps' matrices
         let m: Vec<String> = s.trace.steps.iter().rev().map(|st| xf(&st.xf)).collect();
@@ -383,8 +375,9 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
             } else {
                 "roof"
             };
-            return Err(problem(
-                relief_key(k),
+            return Err(Problem::field(
+                "relief",
+                k,
                 format!(
                     "the SCAD export cannot build a loft with `{k}`: OpenSCAD 2021 has no offset extrusion"
                 ),
@@ -397,8 +390,9 @@ pub fn export(p: &Pattern, b: &Built, name: &str) -> Result<String, Problem> {
     if loft_scale.is_some()
         && (layout.is_merged() || layout.tiles.iter().any(|t| t.polygons.len() != 1))
     {
-        return Err(problem(
-            relief_key("top_scale"),
+        return Err(Problem::field(
+            "relief",
+            "top_scale",
             "the SCAD export lofts one piece per tile, but these tiles are made of several pieces or touch",
             "OpenSCAD scales a whole extrusion about one point; use a motif that paints one connected piece, or extrude",
         ));
@@ -464,8 +458,9 @@ fn mend_ops(p: &Pattern, steps: &[crate::paint::mend::Step]) -> Result<String, P
                 n(r)
             )),
             Step::Widen(_) | Step::Drop(..) => {
-                return Err(problem(
-                    vec![Key::Field("paint".into()), Key::Field("round".into())],
+                return Err(Problem::field(
+                    "paint",
+                    "round",
                     format!(
                         "the SCAD export cannot repeat how {} mended this motif ({})",
                         p.name.as_deref().unwrap_or("the pattern"),

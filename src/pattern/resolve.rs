@@ -3,7 +3,7 @@
 //! builder, the SCAD export and the checks read instead of the `Option`s.
 
 use super::sections::{BaseMode, Relief, ReliefKind};
-use crate::error::{Key, Problem};
+use crate::error::Problem;
 
 /// Default base plate thickness, mm.
 pub const DEFAULT_BASE: f64 = 1.0;
@@ -59,27 +59,21 @@ pub struct ReliefPlan {
     pub base: Option<Base>,
 }
 
-fn problem(key: &str, msg: impl Into<String>, help: &str) -> Problem {
-    Problem::new(
-        vec![Key::Field("relief".into()), Key::Field(key.into())],
-        msg,
-    )
-    .help(help)
-}
-
 impl Relief {
     /// The typed relief, or the first conflict between its keys.
     pub fn resolve(&self) -> Result<ReliefPlan, Problem> {
         let r = self;
         if r.perforation.is_some() && r.kind != ReliefKind::Hollow {
-            return Err(problem(
+            return Err(Problem::field(
+                "relief",
                 "perforation",
                 "perforations need kind = \"hollow\"",
                 "set kind = \"hollow\" and wall, or remove `perforation`",
             ));
         }
         if r.perforation.is_some() && r.open_top == Some(true) {
-            return Err(problem(
+            return Err(Problem::field(
+                "relief",
                 "perforation",
                 "a perforated shell has a closed top with holes in it; open_top = true conflicts",
                 "remove open_top, or remove perforation",
@@ -92,7 +86,8 @@ impl Relief {
                 (None, Some(c), None) => LoftTop::Chamfer(c),
                 (None, None, Some(h)) => LoftTop::Roof(h),
                 _ => {
-                    return Err(problem(
+                    return Err(Problem::field(
+                        "relief",
                         "kind",
                         "a loft takes one of top_scale, chamfer or roof",
                         "keep one of them",
@@ -101,7 +96,8 @@ impl Relief {
             }),
             ReliefKind::Hollow => {
                 let Some(wall) = r.wall else {
-                    return Err(problem(
+                    return Err(Problem::field(
+                        "relief",
                         "wall",
                         "a hollow relief needs `wall`",
                         "wall = <mm>, the shell thickness",

@@ -6,7 +6,7 @@
 use glam::DVec2;
 
 use super::faces::{at, band, cap, mm, rev, vertex_tags, walls};
-use super::{Piece, SLIVER, problem};
+use super::{Piece, SLIVER};
 use crate::error::Problem;
 use crate::geom::clip;
 use crate::geom::poly::{Polygon, Ring};
@@ -22,7 +22,8 @@ pub(super) fn fits(x: &Piece, t: f64, top: HollowTop) -> Result<(), Problem> {
         3.0 * t
     };
     if need >= h {
-        return Err(problem(
+        return Err(Problem::field(
+            "relief",
             "wall",
             format!("walls of {t} mm leave no cavity in a relief {h} mm high"),
             "wall thickness × 2 (× 3 with a closed top) must stay below the height",

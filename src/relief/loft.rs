@@ -4,8 +4,8 @@
 
 use glam::DVec2;
 
+use super::Piece;
 use super::faces::{at, band, inset_ring, mm, vertex_tags, walls};
-use super::{Piece, problem};
 use crate::error::Problem;
 use crate::geom::triangulate::centroid;
 use crate::mesh::Builder;
@@ -19,7 +19,8 @@ pub(super) fn fits(x: &Piece, top: LoftTop) -> Result<(), Problem> {
         LoftTop::Scale(_) => Ok(()),
         LoftTop::Roof(_) => {
             if !x.p.holes.is_empty() {
-                return Err(problem(
+                return Err(Problem::field(
+                    "relief",
                     "roof",
                     "a pyramid roof needs pieces without holes; this layout has pieces with holes",
                     "use top_scale or chamfer for stroked shapes, or paint = \"fill\"",
@@ -30,7 +31,8 @@ pub(super) fn fits(x: &Piece, top: LoftTop) -> Result<(), Problem> {
             if (0..ring.len())
                 .any(|i| (ring[i] - c).perp_dot(ring[(i + 1) % ring.len()] - c) <= 0.0)
             {
-                return Err(problem(
+                return Err(Problem::field(
+                    "relief",
                     "roof",
                     "a pyramid roof needs pieces that are star-shaped about their centroid",
                     "use top_scale or chamfer for this shape",
@@ -46,7 +48,8 @@ pub(super) fn fits(x: &Piece, top: LoftTop) -> Result<(), Problem> {
 fn chamfer_top(x: &Piece, ch: f64) -> Result<Vec<DVec2>, Problem> {
     let h = x.z1 - x.z0;
     if ch >= h {
-        return Err(problem(
+        return Err(Problem::field(
+            "relief",
             "chamfer",
             format!("a chamfer of {ch} mm does not fit a relief {h} mm high"),
             "chamfer < height",
@@ -55,7 +58,8 @@ fn chamfer_top(x: &Piece, ch: f64) -> Result<Vec<DVec2>, Problem> {
     let mut tops: Vec<DVec2> = Vec::with_capacity(x.pts.len());
     for ring in x.p.rings() {
         let inner = inset_ring(&mm(ring), ch).ok_or_else(|| {
-            problem(
+            Problem::field(
+                "relief",
                 "chamfer",
                 "a corner is too sharp to chamfer",
                 "lower the chamfer, or round the corners with a fillet",
@@ -65,7 +69,8 @@ fn chamfer_top(x: &Piece, ch: f64) -> Result<Vec<DVec2>, Problem> {
     }
     for t in x.tris.iter() {
         if (tops[t[1]] - tops[t[0]]).perp_dot(tops[t[2]] - tops[t[0]]) <= 0.0 {
-            return Err(problem(
+            return Err(Problem::field(
+                "relief",
                 "chamfer",
                 format!("a chamfer of {ch} mm is wider than the narrowest part of the pattern"),
                 "lower the chamfer (less than half the stroke width)",

@@ -48,14 +48,6 @@ const SLIVER: i64 = 2;
 /// How far a base plate runs past the fabric or the tile, mm.
 pub const BASE_MARGIN: f64 = 1.0;
 
-fn problem(key: &str, msg: impl Into<String>, help: &str) -> Problem {
-    Problem::new(
-        vec![Key::Field("relief".into()), Key::Field(key.into())],
-        msg,
-    )
-    .help(help)
-}
-
 /// One piece of texture from z0 to z1, with its triangulation. `bottom`
 /// says whether it needs its own bottom face (false when it stands on a
 /// base plate).
@@ -131,7 +123,8 @@ pub fn check_settings(layout: &Layout, r: &Relief) -> Result<ReliefPlan, Problem
     for t in &layout.tiles {
         let h = t.height.unwrap_or(r.height);
         if h <= 0.0 {
-            return Err(problem(
+            return Err(Problem::field(
+                "relief",
                 "height",
                 format!("a tile is {h} mm high"),
                 "heights must be above 0",

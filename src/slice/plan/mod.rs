@@ -213,14 +213,6 @@ pub(super) fn polyline_length(p: &[DVec2]) -> f64 {
     p.windows(2).map(|w| w[0].distance(w[1])).sum()
 }
 
-pub(super) fn problem(key: &str, msg: String, help: &str) -> Problem {
-    Problem::new(
-        vec![Key::Field("print".into()), Key::Field(key.into())],
-        msg,
-    )
-    .help(help)
-}
-
 /// Plan the print of `mesh`: check it fits the printer, cut the layers,
 /// place the pauses, lay and order the paths. `tick(done, total)` counts
 /// layers as their paths are made.
@@ -315,9 +307,10 @@ pub fn start<'a>(
     let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
     let (sliced, thumbnails) = rayon::join(|| layers(mesh, s), || thumbnails(mesh, p));
     if sliced.is_empty() {
-        return Err(problem(
+        return Err(Problem::field(
+            "print",
             "printer",
-            "the model has no layers".into(),
+            "the model has no layers",
             "slice a closed mesh with volume",
         ));
     }
@@ -614,7 +607,8 @@ fn within_printer(mesh: &Mesh, s: &Settings, p: &Printer) -> Result<(), Problem>
     let (lo, hi) = mesh.bbox();
     let size = hi - lo;
     if let Some(why) = p.bed_misfit(size.truncate()) {
-        return Err(problem(
+        return Err(Problem::field(
+            "print",
             "printer",
             why,
             "use a smaller fabric or design, or a printer with a larger bed",
@@ -624,7 +618,8 @@ fn within_printer(mesh: &Mesh, s: &Settings, p: &Printer) -> Result<(), Problem>
     let pause_count = 1 + s.pause_at.len();
     let on_fabric = size.z + s.fabric_thickness * pause_count as f64;
     if on_fabric > p.max_height {
-        return Err(problem(
+        return Err(Problem::field(
+            "print",
             "printer",
             format!(
                 "the model is {:.1} mm high, {:.1} mm on the fabric, more than the printer's {} mm",

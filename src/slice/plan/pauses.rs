@@ -1,7 +1,7 @@
 //! After which layers the print pauses for the fabric.
 
 use super::super::{Layer, Settings};
-use super::{Pause, problem};
+use super::Pause;
 use crate::error::Problem;
 
 /// After which layers the print pauses: the last at or below each pause
@@ -11,12 +11,12 @@ pub(super) fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>,
     let mut pauses = Vec::new();
     for (h, key, flag) in s.ordered_pauses() {
         if h >= top - 1e-9 {
-            return Err(problem(
+            return Err(Problem::field("print", 
                 key,
                 format!(
                     "a pause at {h} mm is at or above the top of the model ({top:.2} mm): nothing would print onto the fabric"
                 ),
-                &format!("pause below {top:.2} mm"),
+                format!("pause below {top:.2} mm"),
             )
             .from_flag(flag));
         }
@@ -27,7 +27,8 @@ pub(super) fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>,
                 fabric_offset: s.fabric_thickness,
             }),
             None => {
-                return Err(problem(
+                return Err(Problem::field(
+                    "print",
                     key,
                     format!(
                         "a pause at {h} mm is below the first layer ({} mm)",
