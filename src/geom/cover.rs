@@ -399,19 +399,7 @@ impl Rows {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::poly::ring_from_mm;
-
-    fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
-        Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(x0, y0),
-                DVec2::new(x1, y0),
-                DVec2::new(x1, y1),
-                DVec2::new(x0, y1),
-            ]),
-            holes: Vec::new(),
-        }
-    }
+    use crate::geom::poly::rect_mm;
 
     fn sweep(a: (f64, f64), b: (f64, f64), r: f64, group: u32) -> Sweep {
         Sweep {
@@ -454,7 +442,7 @@ mod tests {
     #[test]
     fn the_region_and_what_lies_within_it() {
         // a bar 0.4 wide along a 10 × 1 region's bottom edge: half in
-        let region = [square(0.0, 0.0, 10.0, 1.0)];
+        let region = [rect_mm(0.0, 0.0, 10.0, 1.0)];
         let s = sweep((2.0, 0.0), (8.0, 0.0), 0.2, 0);
         let c = cover(&[s], &region);
         assert!((c.region - 10.0).abs() < 1e-4, "{c:?}");
@@ -464,8 +452,8 @@ mod tests {
             "{c:?} against {inside}"
         );
         // a hole takes its area out of the region and what lies in it
-        let mut holed = square(0.0, 0.0, 10.0, 10.0);
-        let hole = square(4.0, 4.0, 6.0, 6.0);
+        let mut holed = rect_mm(0.0, 0.0, 10.0, 10.0);
+        let hole = rect_mm(4.0, 4.0, 2.0, 2.0);
         holed.holes.push(hole.outer.iter().rev().copied().collect());
         let over = sweep((5.0, 3.0), (5.0, 7.0), 0.1, 0);
         let c = cover(&[over], &[holed]);
@@ -532,10 +520,10 @@ mod tests {
         for i in 0..4 {
             for j in 0..3 {
                 let (x, y) = (i as f64 * 12.0, j as f64 * 12.0);
-                let mut p = square(x, y, x + 10.0, y + 10.0);
+                let mut p = rect_mm(x, y, 10.0, 10.0);
                 for k in 0..2 {
                     let x = x + 1.0 + k as f64 * 4.5;
-                    let h = square(x, y + 1.0, x + 3.5, y + 4.5);
+                    let h = rect_mm(x, y + 1.0, 3.5, 3.5);
                     p.holes.push(h.outer.into_iter().rev().collect());
                 }
                 region.push(p);

@@ -129,19 +129,7 @@ pub fn beads_of<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::poly::ring_from_mm;
-
-    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
-        Polygon {
-            outer: ring_from_mm(&[
-                DVec2::new(x0, y0),
-                DVec2::new(x1, y0),
-                DVec2::new(x1, y1),
-                DVec2::new(x0, y1),
-            ]),
-            holes: Vec::new(),
-        }
-    }
+    use crate::geom::poly::{rect_mm, ring_from_mm};
 
     #[test]
     fn two_beads_side_by_side_tile_a_strip() {
@@ -149,7 +137,7 @@ mod tests {
         // from x = 0.2 to 9.8: each of the 4 round ends leaves the corners
         // of its 0.2 × 0.4 end empty, 4 × (0.08 − π·0.2²/2) = 0.0687 mm²,
         // and nothing overlaps
-        let r = vec![rect(0.0, 0.0, 10.0, 0.8)];
+        let r = vec![rect_mm(0.0, 0.0, 10.0, 0.8)];
         let b = |y: f64| Bead {
             pts: vec![DVec2::new(0.2, y), DVec2::new(9.8, y)],
             feet: vec![0.4, 0.4],
