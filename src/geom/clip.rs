@@ -360,7 +360,10 @@ fn drop_slivers(r: &Ring, eps: i64) -> Ring {
         let mut changed = false;
         for i in 0..n {
             let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
-            if !keep[(i + n - 1) % n] {
+            // never two neighbours in one pass: each is judged by the line
+            // through the other, and together they can cut a corner off
+            // (the last vertex's next is the first, judged already)
+            if !keep[(i + n - 1) % n] || !keep[(i + 1) % n] {
                 continue;
             }
             let (ab, ap) = (
@@ -479,6 +482,35 @@ mod tests {
             DVec2::new(x + s, y + s),
             DVec2::new(x, y + s),
         ]
+    }
+
+    #[test]
+    fn slivers_go_but_a_corner_beside_one_stays() {
+        // a wall's inward offset (µm) whose corner at (300, 23394) has a
+        // 2 µm edge on its one side and an 11 mm edge on its other: each of
+        // the two ends of that short edge lies within 2 µm of the line
+        // through its neighbours, but dropping both cut the corner off,
+        // 0.61 mm² of a 18.50 mm² cavity
+        let ring: Ring = [
+            (302, 23394),
+            (408, 23416),
+            (473, 23464),
+            (531, 23563),
+            (3369, 32299),
+            (3381, 32410),
+            (3356, 32487),
+            (3282, 32569),
+            (300, 34736),
+            (300, 23394),
+        ]
+        .map(|(x, y)| IPoint::new(x, y))
+        .to_vec();
+        let before = super::super::poly::ring_area_mm2(&ring);
+        let after = drop_slivers(&ring, 2);
+        assert_eq!(after.len(), ring.len() - 1, "{after:?}");
+        let lost = before - super::super::poly::ring_area_mm2(&after);
+        // at most the sliver: half the long edge times the 2 µm
+        assert!(lost.abs() < 0.5 * 11.342 * 0.002, "{lost} mm² lost");
     }
 
     #[test]
