@@ -1,6 +1,8 @@
-//! Key press to redrawn frame in the editor, on the 20 × 20-tile default:
-//! the update function (validate, rebuild the stages the edit reaches) and
-//! a full draw on a ratatui TestBackend. Target: under 16 ms (one frame).
+//! Key press to redrawn frame in the editor, on the 20 × 20-tile default
+//! and on a garment panel (the 4 × 4 swirl grown to 32 × 32 tiles on a
+//! 960 mm fabric, as `bench/scale.sh` slices it): the update function
+//! (validate, rebuild the stages the edit reaches) and a full draw on a
+//! ratatui TestBackend. Target: under 16 ms (one frame).
 //!
 //! - `rule`: nudge the repetition's angle (every stage rebuilt);
 //! - `tiling`: nudge the gap (the motif reused);
@@ -21,9 +23,26 @@ use tessera::edit::App;
 use tessera::edit::app::Focus;
 use tessera::edit::view::{Theme, draw};
 
-fn app() -> App {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/default-20x20.toml");
-    let l = tessera::pattern::load::load(Some(&path)).unwrap();
+/// The two designs: a name and the pattern's text.
+fn designs() -> [(&'static str, String); 2] {
+    let fixture = |name: &str| {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("fixtures")
+            .join(name);
+        std::fs::read_to_string(path).unwrap()
+    };
+    let panel = fixture("swirl-4x4.toml")
+        .replace("count = [4, 4]", "count = [32, 32]")
+        .replace("size = [180.0, 180.0]", "size = [960.0, 960.0]");
+    assert!(panel.contains("[32, 32]") && panel.contains("[960.0, 960.0]"));
+    [
+        ("20x20", fixture("default-20x20.toml")),
+        ("swirl-32x32", panel),
+    ]
+}
+
+fn app(text: &str) -> App {
+    let l = tessera::pattern::load::parse("bench.toml", text).unwrap();
     App::new(l.pattern, None, None).unwrap()
 }
 
@@ -32,8 +51,11 @@ fn key(a: &mut App, c: char) {
 }
 
 fn bench(c: &mut Criterion) {
-    for (w, h) in [(80u16, 24u16), (160, 48)] {
-        let mut g = c.benchmark_group(format!("edit-20x20-{w}x{h}"));
+    for ((design, text), (w, h)) in designs()
+        .into_iter()
+        .flat_map(|d| [(d.clone(), (80u16, 24u16)), (d, (160, 48))])
+    {
+        let mut g = c.benchmark_group(format!("edit-{design}-{w}x{h}"));
         let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
         let theme = Theme { color: true };
         for (name, sel, path) in [
@@ -41,7 +63,7 @@ fn bench(c: &mut Criterion) {
             ("tiling", 2, "gap"),
             ("relief", 3, "height"),
         ] {
-            let mut a = app();
+            let mut a = app(&text);
             a.sel = sel;
             a.focus = Focus::Params;
             a.field = a.fields().iter().position(|f| f.path == path).unwrap();
@@ -61,7 +83,7 @@ fn bench(c: &mut Criterion) {
                     .is_none_or(|s| s.1 == tessera::edit::app::Level::Info)
             );
         }
-        let a = app();
+        let a = app(&text);
         let o = tessera::render::preview::Options {
             style: tessera::render::preview::Style::Braille,
             cols: (w - w / 3 - 2) as usize,
