@@ -74,7 +74,6 @@ impl Problem {
         }
     }
 
-    /// The same problem, about the value `flag` gave, where one did.
     /// A problem with `section.key`, and what would be valid there.
     pub fn field(
         section: &str,
@@ -85,6 +84,7 @@ impl Problem {
         Problem::new(vec![Key::from(section), Key::from(key)], message).help(help)
     }
 
+    /// The same problem, about the value `flag` gave, where one did.
     pub fn from_flag(mut self, flag: Option<&str>) -> Problem {
         self.flag = flag.map(str::to_string);
         self

@@ -71,9 +71,6 @@ pub fn run(mut app: App) -> Result<()> {
     result.map_err(|e| Error::Internal(format!("terminal: {e}")))
 }
 
-/// How long the loop may take to end once the terminal has hung up, or a
-/// signal has asked it to, before the watchdog ends the process. A signal
-/// leaves a working terminal, which the loop restores, so it gets longer.
 /// How long the loop waits for a key before it looks at the background
 /// work again, while a slice or its fill measure is on the way: a finished
 /// slice is on screen within this, and the progress bar moves at this
@@ -82,6 +79,9 @@ const BUSY_WAIT: Duration = Duration::from_millis(25);
 /// The same, otherwise: checks and metrics are shown within this.
 const IDLE_WAIT: Duration = Duration::from_millis(50);
 
+/// How long the loop may take to end once the terminal has hung up, or a
+/// signal has asked it to, before the watchdog ends the process. A signal
+/// leaves a working terminal, which the loop restores, so it gets longer.
 const HANGUP_GRACE: Duration = Duration::from_millis(500);
 const SIGNAL_GRACE: Duration = Duration::from_secs(3);
 

@@ -11,7 +11,8 @@ pub(super) fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>,
     let mut pauses = Vec::new();
     for (h, key, flag) in s.ordered_pauses() {
         if h >= top - 1e-9 {
-            return Err(Problem::field("print", 
+            return Err(Problem::field(
+                "print",
                 key,
                 format!(
                     "a pause at {h} mm is at or above the top of the model ({top:.2} mm): nothing would print onto the fabric"
