@@ -144,7 +144,7 @@ pub enum Inside {
 
 /// Point-in-ring by winding crossing, exact in integers.
 pub fn point_in_ring(p: IPoint, r: &[IPoint]) -> Inside {
-    point_in_edges(p, &[r], (0..r.len()).map(|i| (0, i)))
+    point_in_edges(p, |_| r, (0..r.len()).map(|i| (0, i)))
 }
 
 /// [`point_in_ring`] over the edges `edges`, each (ring, i) of the rings
@@ -152,14 +152,14 @@ pub fn point_in_ring(p: IPoint, r: &[IPoint]) -> Inside {
 /// all of them: inside the outer ring and no hole where they are every
 /// edge whose span of y holds `p.y` (as [`Located`] lists them) of a
 /// polygon's rings. A point on any edge is on the polygon.
-fn point_in_edges(
+fn point_in_edges<'r>(
     p: IPoint,
-    rings: &[&[IPoint]],
+    ring: impl Fn(usize) -> &'r [IPoint],
     edges: impl IntoIterator<Item = (usize, usize)>,
 ) -> Inside {
     let mut inside = false;
     for (k, i) in edges {
-        let r = rings[k];
+        let r = ring(k);
         let a = r[i];
         let b = r[(i + 1) % r.len()];
         // on-segment test
@@ -192,10 +192,11 @@ fn point_in_edges(
 /// with neither the rings nor the holes. For the many points placed
 /// against the same large parts (the paths of a layer of a garment
 /// panel against its parts, the adhesion layer one part with a hole for
-/// every opening of every tile).
+/// every opening of every tile). It holds no reference to the polygon,
+/// so that it can be kept beside it (the layers of a run share one), and
+/// is given the polygon again to place a point.
 #[derive(Clone, Debug)]
-pub struct Located<'a> {
-    rings: Vec<&'a [IPoint]>,
+pub struct Located {
     y0: i64,
     /// Band height, µm.
     h: i64,
@@ -203,11 +204,11 @@ pub struct Located<'a> {
     bands: Vec<Vec<(u32, u32)>>,
 }
 
-impl<'a> Located<'a> {
+impl Located {
     /// About this many edges to a band.
     const EDGES_PER_BAND: usize = 4;
 
-    pub fn new(poly: &'a Polygon) -> Located<'a> {
+    pub fn new(poly: &Polygon) -> Located {
         let rings: Vec<&[IPoint]> = poly.rings().map(|r| r.as_slice()).collect();
         let (lo, hi) = poly
             .outer
@@ -216,7 +217,6 @@ impl<'a> Located<'a> {
         let edges: usize = rings.iter().map(|r| r.len()).sum();
         if poly.outer.is_empty() {
             return Located {
-                rings,
                 y0: 0,
                 h: 1,
                 bands: Vec::new(),
@@ -237,17 +237,13 @@ impl<'a> Located<'a> {
                 }
             }
         }
-        Located {
-            rings,
-            y0: lo,
-            h,
-            bands,
-        }
+        Located { y0: lo, h, bands }
     }
 
-    /// [`Polygon::contains`], for a polygon whose holes lie apart inside
-    /// its outer ring (as clipper leaves them).
-    pub fn contains(&self, p: IPoint) -> bool {
+    /// [`Polygon::contains`] for `poly`, the polygon this was made of,
+    /// whose holes lie apart inside its outer ring (as clipper leaves
+    /// them).
+    pub fn contains(&self, poly: &Polygon, p: IPoint) -> bool {
         if p.y < self.y0 {
             return false;
         }
@@ -255,7 +251,10 @@ impl<'a> Located<'a> {
             Some(edges) => {
                 point_in_edges(
                     p,
-                    &self.rings,
+                    |k| match k {
+                        0 => &poly.outer,
+                        _ => &poly.holes[k - 1],
+                    },
                     edges.iter().map(|&(k, i)| (k as usize, i as usize)),
                 ) != Inside::Out
             }

@@ -26,6 +26,8 @@ mod pauses;
 mod seam;
 mod travel;
 
+use std::sync::Arc;
+
 use glam::DVec2;
 
 pub use objects::{Labelled, Object, objects};
@@ -336,6 +338,7 @@ pub fn start<'a>(
         sliced,
         first_of,
         shell: None,
+        regioned: None,
         pauses,
         objects,
         offset,
@@ -368,6 +371,9 @@ pub struct Planning<'a> {
     first_of: Vec<usize>,
     /// The shell of a run, by its first layer, kept while it goes on.
     shell: Option<(usize, super::toolpath::Shell)>,
+    /// The last batch's last region, made ready ([`Regioned`]): the
+    /// next batch's layers are likely to share it.
+    regioned: Option<Arc<Regioned>>,
     pauses: Vec<Pause>,
     objects: Vec<Object>,
     offset: DVec2,
@@ -450,22 +456,53 @@ impl Planning<'_> {
             .flat_map(|v| v.iter())
             .map(|q| q.pts.len())
             .sum::<usize>();
+        // each layer's region made ready, once for the layers that share
+        // it (every layer of a prism)
+        let kept = self.regioned.take();
+        let mut fresh: Vec<&Arc<Vec<Polygon>>> = Vec::new();
+        for l in &sliced[from..to] {
+            let known = kept
+                .as_ref()
+                .is_some_and(|k| Arc::ptr_eq(&k.region, &l.region))
+                || fresh.iter().any(|r| Arc::ptr_eq(r, &l.region));
+            if !known {
+                fresh.push(&l.region);
+            }
+        }
+        let objects = &self.objects;
+        let mut made: Vec<Arc<Regioned>> = fresh
+            .par_iter()
+            .map(|r| Arc::new(Regioned::new(r, objects)))
+            .collect();
+        made.extend(kept);
+        let regioned: Vec<Arc<Regioned>> = sliced[from..to]
+            .iter()
+            .map(|l| {
+                made.iter()
+                    .find(|k| Arc::ptr_eq(&k.region, &l.region))
+                    .expect("every region of the batch is made ready")
+                    .clone()
+            })
+            .collect();
+        drop(made);
         let ctx = Lay {
             sliced,
             offset: self.offset,
             s,
             m,
+            from,
+            regioned: &regioned,
         };
         let done: Vec<std::sync::OnceLock<PlannedLayer>> =
             (from..to).map(|_| std::sync::OnceLock::new()).collect();
-        let (cur, objects, pauses) = (&mut self.cur, &self.objects, &self.pauses);
+        let (cur, pauses) = (&mut self.cur, &self.pauses);
         // the paths put in their islands, every layer at once; only the
         // order, which starts where the layer before ended, goes a layer
         // at a time
         let grouped: Vec<order::Grouped> = paths
             .into_par_iter()
             .enumerate()
-            .map(|(k, lp)| group(lp, objects, &sliced[from + k].region))
+            .map(|(k, lp)| group(lp, &regioned[k]))
             .collect();
         rayon::scope(|sc| {
             for (k, (layer_paths, left)) in grouped.into_iter().zip(unprinted).enumerate() {
@@ -488,6 +525,7 @@ impl Planning<'_> {
                 cur.next_layer(pauses.iter().find(|x| x.after_layer == i), p);
             }
         });
+        self.regioned = regioned.last().cloned();
         // keep the shell of a run that goes on past the batch
         if to < n {
             let f = self.first_of[to];
@@ -537,7 +575,40 @@ struct Lay<'a> {
     offset: DVec2,
     s: &'a Settings,
     m: &'a Material,
+    /// The batch's first layer, and each of its layers' region made
+    /// ready.
+    from: usize,
+    regioned: &'a [Arc<Regioned>],
 }
+
+/// What planning a layer needs of its region besides the region itself,
+/// made once for the layers that share it: the object each part belongs
+/// to, the parts ready to place paths in, and the outlines its travels
+/// keep inside.
+pub(super) struct Regioned {
+    /// The region these were made of.
+    pub region: Arc<Vec<Polygon>>,
+    /// Each part's object ([`objects::part_objects`]), of `objects`.
+    pub owner: Vec<Option<u32>>,
+    pub objects: usize,
+    pub parts: objects::Parts,
+    outlines: travel::Outlines,
+}
+
+impl Regioned {
+    pub(super) fn new(region: &Arc<Vec<Polygon>>, objects: &[Object]) -> Regioned {
+        Regioned {
+            owner: objects::part_objects(objects, region),
+            objects: objects.len(),
+            parts: objects::Parts::new(region),
+            outlines: travel::Outlines::new(region, TRAVEL_CELL),
+            region: region.clone(),
+        }
+    }
+}
+
+/// The cell of the travels' grid of outlines, mm.
+const TRAVEL_CELL: f64 = 2.0;
 
 /// Layer `i`'s ordered paths as it prints from `start` (bed coordinates),
 /// at nozzle height `z`: each path's travel and speed.
@@ -582,7 +653,15 @@ fn lay(
         z,
         height: layer.height,
         region: layer.region.clone(),
-        steps: steps(ordered, start, ctx.offset, &layer.region, ctx.s, speed_of),
+        steps: steps(
+            ordered,
+            start,
+            ctx.offset,
+            &layer.region,
+            &ctx.regioned[i - ctx.from].outlines,
+            ctx.s,
+            speed_of,
+        ),
         flow,
         on_fabric,
         left_out: unprinted.left_out,
@@ -702,11 +781,11 @@ fn steps(
     mut cur: DVec2,
     offset: DVec2,
     region: &[Polygon],
+    outlines: &travel::Outlines,
     s: &Settings,
     speed_of: impl Fn(&Path) -> f64 + Sync,
 ) -> Vec<Step> {
     use rayon::prelude::*;
-    let outlines = travel::Outlines::new(region, 2.0);
     let Ordered {
         paths,
         objects: labels,

@@ -120,7 +120,8 @@ pub(super) fn hull_distance(hull: &[DVec2], q: DVec2) -> f64 {
 #[cfg(test)]
 pub(super) fn label(paths: &[Path], objects: &[Object], region: &[Polygon]) -> Vec<Option<u32>> {
     let owner = part_objects(objects, region);
-    islands(paths, region)
+    Parts::new(region)
+        .islands(paths, region)
         .into_iter()
         .map(|j| j.and_then(|j| owner[j]))
         .collect()
@@ -157,42 +158,69 @@ pub(super) fn part_objects(objects: &[Object], region: &[Polygon]) -> Vec<Option
         .collect()
 }
 
-/// The part of the layer's region (its island) each path lies in, by its
-/// first point: none for a path whose first point no part holds.
-pub(super) fn islands(paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> {
-    let part_boxes: Vec<crate::geom::poly::BBox> = region.iter().map(Polygon::bbox).collect();
-    let cell = part_boxes
-        .iter()
-        .map(|b| b.size().max_element())
-        .fold(1.0, f64::max);
-    let key = |v: f64| (v / cell).floor() as i64;
-    let mut entries = Vec::new();
-    for (j, b) in part_boxes.iter().enumerate() {
-        for x in key(b.min.x)..=key(b.max.x) {
-            for y in key(b.min.y)..=key(b.max.y) {
-                entries.push(((x, y), j));
+/// A layer's region made ready to place paths in its parts: each part's
+/// bounds on a grid, and its edges in bands ([`Located`]). It is made
+/// once for a run of layers that share their region, and given the
+/// region again to place paths ([`Parts::islands`]).
+///
+/// [`Located`]: crate::geom::poly::Located
+pub(crate) struct Parts {
+    boxes: Vec<crate::geom::poly::BBox>,
+    /// The grid's cell, mm: the largest part's size.
+    cell: f64,
+    grid: Cells<usize>,
+    located: Vec<crate::geom::poly::Located>,
+}
+
+impl Parts {
+    pub(crate) fn new(region: &[Polygon]) -> Parts {
+        let boxes: Vec<crate::geom::poly::BBox> = region.iter().map(Polygon::bbox).collect();
+        let cell = boxes
+            .iter()
+            .map(|b| b.size().max_element())
+            .fold(1.0, f64::max);
+        let key = |v: f64| (v / cell).floor() as i64;
+        let mut entries = Vec::new();
+        for (j, b) in boxes.iter().enumerate() {
+            for x in key(b.min.x)..=key(b.max.x) {
+                for y in key(b.min.y)..=key(b.max.y) {
+                    entries.push(((x, y), j));
+                }
             }
         }
+        // (a layer of a garment panel places 10⁵ paths against parts of
+        // 10⁴ edges each: each part's edges in bands, made once)
+        Parts {
+            grid: Cells::new(&entries),
+            located: region.iter().map(crate::geom::poly::Located::new).collect(),
+            boxes,
+            cell,
+        }
     }
-    let grid = Cells::new(&entries);
-    // (a layer of a garment panel places 10⁵ paths against parts of 10⁴
-    // edges each: each part's edges in bands, made once)
-    let located: Vec<crate::geom::poly::Located> =
-        region.iter().map(crate::geom::poly::Located::new).collect();
-    paths
-        .iter()
-        .map(|p| {
-            let first = *p.pts.first()?;
-            let q = crate::units::IPoint::from_mm(first);
-            grid.get(key(first.x), key(first.y))
-                .iter()
-                .copied()
-                .find(|&j| {
-                    let b = &part_boxes[j];
-                    first.cmpge(b.min).all() && first.cmple(b.max).all() && located[j].contains(q)
-                })
-        })
-        .collect()
+
+    /// The part of `region` (the one these were made of) each path lies
+    /// in, its island, by its first point: none for a path whose first
+    /// point no part holds.
+    pub(crate) fn islands(&self, paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> {
+        let key = |v: f64| (v / self.cell).floor() as i64;
+        paths
+            .iter()
+            .map(|p| {
+                let first = *p.pts.first()?;
+                let q = crate::units::IPoint::from_mm(first);
+                self.grid
+                    .get(key(first.x), key(first.y))
+                    .iter()
+                    .copied()
+                    .find(|&j| {
+                        let b = &self.boxes[j];
+                        first.cmpge(b.min).all()
+                            && first.cmple(b.max).all()
+                            && self.located[j].contains(&region[j], q)
+                    })
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]

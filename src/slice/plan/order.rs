@@ -15,9 +15,8 @@ use glam::DVec2;
 
 use super::super::Seam;
 use super::super::toolpath::{Path, Role};
-use super::objects::{islands, part_objects};
 use super::seam;
-use super::{Object, end_of};
+use super::{Object, Regioned, end_of};
 use crate::geom::grid::{Boxes, Cells, nearest};
 use crate::geom::poly::{BBox, Polygon};
 
@@ -30,17 +29,18 @@ pub(super) struct Grouped {
     by_object: Vec<Vec<usize>>,
 }
 
-/// Put a layer's paths in their islands and its islands in their objects.
-pub(super) fn group(paths: Vec<Path>, objects: &[Object], region: &[Polygon]) -> Grouped {
-    let owner = part_objects(objects, region);
+/// Put a layer's paths in their islands and its islands in their
+/// objects, by its region made ready.
+pub(super) fn group(paths: Vec<Path>, ready: &Regioned) -> Grouped {
+    let (owner, region) = (&ready.owner, &ready.region);
     let stray = region.len();
     let mut groups: Vec<Vec<Path>> = vec![Vec::new(); region.len() + 1];
-    let island = islands(&paths, region);
+    let island = ready.parts.islands(&paths, region);
     for (p, j) in paths.into_iter().zip(island) {
         groups[j.unwrap_or(stray)].push(p);
     }
     // each object's islands (0 for none, k + 1 for object k)
-    let mut by_object: Vec<Vec<usize>> = vec![Vec::new(); objects.len() + 1];
+    let mut by_object: Vec<Vec<usize>> = vec![Vec::new(); ready.objects + 1];
     for (j, g) in groups.iter().enumerate() {
         if !g.is_empty() {
             let o = owner.get(j).copied().flatten();
@@ -439,6 +439,11 @@ impl Lines {
 mod tests {
     use super::*;
 
+    /// A region made ready, with no objects.
+    fn ready(region: &[Polygon]) -> Regioned {
+        Regioned::new(&std::sync::Arc::new(region.to_vec()), &[])
+    }
+
     fn square(x: f64) -> Polygon {
         crate::geom::poly::rect_mm(x, 0.0, 5.0, 5.0)
     }
@@ -483,7 +488,7 @@ mod tests {
         };
         let mut seam = None;
         let ordered = order_grouped(
-            group(paths(), &[], &region),
+            group(paths(), &ready(&region)),
             &[],
             &region,
             DVec2::new(-1.0, 0.0),
@@ -515,7 +520,7 @@ mod tests {
         // rule that out
         let mut seam = None;
         let whole = order_grouped(
-            group(paths(), &[], &[]),
+            group(paths(), &ready(&[])),
             &[],
             &[],
             DVec2::new(-1.0, 0.0),

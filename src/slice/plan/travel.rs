@@ -24,32 +24,39 @@ pub struct Travel {
 
 /// A layer's outlines for its travels: each ring's edges on a grid
 /// ([`EdgeGrid`]), with the island (the part of the region) each ring
-/// bounds.
-pub(crate) struct Outlines<'a> {
-    region: &'a [Polygon],
+/// bounds. They hold nothing of the region, so that the layers of a run,
+/// which share their region, share them too.
+pub(crate) struct Outlines {
     edges: EdgeGrid,
     /// The part of each ring.
     part: Vec<usize>,
+    /// Whether each ring is its part's outer ring (one whose first point
+    /// is the outer ring's).
+    outer: Vec<bool>,
 }
 
 /// How far inside the outline a detour runs, as a fraction of the bead
 /// width: about on the outer wall's centre line.
 const INSET: f64 = 0.5;
 
-impl<'a> Outlines<'a> {
-    pub(crate) fn new(region: &'a [Polygon], cell: f64) -> Outlines<'a> {
+impl Outlines {
+    pub(crate) fn new(region: &[Polygon], cell: f64) -> Outlines {
         let mut rings = Vec::new();
         let mut part = Vec::new();
+        let mut outer = Vec::new();
         for (j, p) in region.iter().enumerate() {
+            let first = p.outer.first().map(|q| q.to_mm());
             for r in p.rings() {
-                rings.push(r.iter().map(|q| q.to_mm()).collect());
+                let ring: Vec<DVec2> = r.iter().map(|q| q.to_mm()).collect();
+                outer.push(first.is_some() && first == ring.first().copied());
+                rings.push(ring);
                 part.push(j);
             }
         }
         Outlines {
-            region,
             edges: EdgeGrid::new(rings, cell),
             part,
+            outer,
         }
     }
 
@@ -161,9 +168,9 @@ impl<'a> Outlines<'a> {
     /// The shorter way along a ring from crossing `p` to crossing `q`,
     /// each point moved `inset` into the island.
     fn around(&self, p: Crossing, q: Crossing, inset: f64) -> Vec<DVec2> {
-        let (part, r) = (self.part[p.ring], self.edges.ring(p.ring));
+        let r = self.edges.ring(p.ring);
         let n = r.len();
-        let inward = self.inward_sign(p.ring, part);
+        let inward = self.inward_sign(p.ring);
         let normal = |i: usize| {
             let e = r[(i + 1) % n] - r[i];
             e.perp().normalize_or_zero() * inward
@@ -213,16 +220,12 @@ impl<'a> Outlines<'a> {
     }
 
     /// +1 when the island lies left of the ring's direction, −1 when right.
-    fn inward_sign(&self, ring: usize, part: usize) -> f64 {
+    fn inward_sign(&self, ring: usize) -> f64 {
         let r = self.edges.ring(ring);
         let area2: f64 = (0..r.len())
             .map(|i| r[i].perp_dot(r[(i + 1) % r.len()]))
             .sum();
-        let is_outer = self.region[part]
-            .outer
-            .first()
-            .is_some_and(|q| q.to_mm() == r[0]);
-        match (is_outer, area2 > 0.0) {
+        match (self.outer[ring], area2 > 0.0) {
             (true, true) | (false, false) => 1.0,
             _ => -1.0,
         }
