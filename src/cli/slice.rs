@@ -194,12 +194,16 @@ impl Job {
                 &self.from,
                 sink,
             )?;
-            // each batch written (and handed to `each`) while the next
-            // is laid
+            // each batch written (and handed to `each`), and then let go,
+            // while the next is laid
             let mut next = planning.next_batch(&tick);
             while let Some(batch) = next {
                 let ((written, ()), laid) = rayon::join(
-                    || rayon::join(|| st.layers(&batch), || each(&batch)),
+                    || {
+                        let done = rayon::join(|| st.layers(&batch), || each(&batch));
+                        drop(batch);
+                        done
+                    },
                     || planning.next_batch(&tick),
                 );
                 written?;

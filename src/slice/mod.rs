@@ -341,7 +341,7 @@ pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
     const UPRIGHT: f64 = 1e-4;
     let zr: Vec<(f64, f64, bool)> = m
         .triangles
-        .iter()
+        .par_iter()
         .map(|t| {
             let p = m.triangle(t);
             let (u, v) = ((p[1] - p[0]).truncate(), (p[2] - p[0]).truncate());
@@ -354,7 +354,8 @@ pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
         })
         .collect();
     let mut order: Vec<usize> = (0..m.triangles.len()).collect();
-    order.sort_by(|a, b| zr[*a].0.total_cmp(&zr[*b].0));
+    // (stable, as one thread's sort is)
+    order.par_sort_by(|a, b| zr[*a].0.total_cmp(&zr[*b].0));
     let mut next = 0;
     let mut active: Vec<usize> = Vec::new();
     // each cut's faces, or None where the cut is the one below's: the
