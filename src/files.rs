@@ -95,6 +95,50 @@ pub fn write_with<T, E: From<std::io::Error>>(
     Ok(t)
 }
 
+/// A file of the temporary folder that is removed when this is dropped:
+/// a slice's G-code in the editor, written there as it is made (a
+/// garment panel's is hundreds of megabytes, more than the editor should
+/// hold), then copied where it is asked for.
+#[derive(Debug)]
+pub struct Scratch {
+    path: std::path::PathBuf,
+}
+
+impl Scratch {
+    /// A new name in the temporary folder, unique to this process and
+    /// this call; `ext` is its extension. The file is not made.
+    pub fn new(ext: &str) -> Scratch {
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        Scratch {
+            path: std::env::temp_dir().join(format!(".tessera-{}-{k}.{ext}", std::process::id())),
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Its bytes copied to `path` as [`write_atomic_with`] writes.
+    pub fn copy_to(&self, path: &Path) -> Result<()> {
+        write_atomic_with(path, |f| -> std::io::Result<()> {
+            let mut from = std::fs::File::open(&self.path)?;
+            std::io::copy(&mut from, f)?;
+            Ok(())
+        })
+        .map_err(|source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
 /// A file written from start to end whose pages are handed to the disk
 /// as it grows, every [`Writeback::EVERY`] bytes, without waiting: the
 /// sync that ends [`write_with`] then waits only for the last of them (a

@@ -194,21 +194,7 @@ impl Job {
                 &self.from,
                 sink,
             )?;
-            // each batch written (and handed to `each`), and then let go,
-            // while the next is laid
-            let mut next = planning.next_batch(&tick);
-            while let Some(batch) = next {
-                let ((written, ()), laid) = rayon::join(
-                    || {
-                        let done = rayon::join(|| st.layers(&batch), || each(&batch));
-                        drop(batch);
-                        done
-                    },
-                    || planning.next_batch(&tick),
-                );
-                written?;
-                next = laid;
-            }
+            st.planned(&mut planning, &tick, false, &mut each)?;
             let (o, sink) = st.finish()?;
             sink.into_inner().map_err(|e| Failure::Io(e.into_error()))?;
             Ok(o)
@@ -225,16 +211,16 @@ impl Job {
             ),
         };
         let result = if output == Path::new("-") {
-            let tmp = std::env::temp_dir().join(format!(".tessera-{}.gcode", std::process::id()));
-            let result = (|| {
-                let o = files::write_with(&tmp, stream).map_err(|e| failed(e, output))?;
-                let mut f = std::fs::File::open(&tmp).map_err(|e| failed(Failure::Io(e), &tmp))?;
+            // (the file is removed when `tmp` goes)
+            let tmp = files::Scratch::new("gcode");
+            (|| {
+                let o = files::write_with(tmp.path(), stream).map_err(|e| failed(e, output))?;
+                let mut f = std::fs::File::open(tmp.path())
+                    .map_err(|e| failed(Failure::Io(e), tmp.path()))?;
                 std::io::copy(&mut f, &mut std::io::stdout().lock())
                     .map_err(|e| failed(Failure::Io(e), output))?;
                 Ok(o)
-            })();
-            let _ = std::fs::remove_file(&tmp);
-            result
+            })()
         } else {
             files::write_atomic_with(output, stream).map_err(|e| failed(e, output))
         };

@@ -765,6 +765,40 @@ impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
         Ok(())
     }
 
+    /// Every layer `planning` lays, written as it comes: each batch is
+    /// written (and handed to `each`) while the next is laid, then let
+    /// go, unless `keep` asks for the layers, which are then returned in
+    /// order. Without `keep`, neither the plan nor its text is ever held
+    /// whole. `tick` counts the planning's shells and layers.
+    pub fn planned(
+        &mut self,
+        planning: &mut super::plan::Planning,
+        tick: &(dyn Fn(usize, usize) + Sync),
+        keep: bool,
+        mut each: impl FnMut(&[super::plan::PlannedLayer]) + Send,
+    ) -> Result<Vec<super::plan::PlannedLayer>, Failure>
+    where
+        W: Send,
+    {
+        let mut kept = Vec::new();
+        let mut next = planning.next_batch(tick);
+        while let Some(batch) = next {
+            let ((written, batch), laid) = rayon::join(
+                || {
+                    let (written, ()) = rayon::join(|| self.layers(&batch), || each(&batch));
+                    // (a batch not kept is let go here, beside the laying
+                    // of the next)
+                    (written, keep.then_some(batch))
+                },
+                || planning.next_batch(tick),
+            );
+            written?;
+            kept.extend(batch.into_iter().flatten());
+            next = laid;
+        }
+        Ok(kept)
+    }
+
     /// The end of the print and the footer; the totals written into the
     /// header's reserved region. Returns the numbers and the sink.
     pub fn finish(mut self) -> Result<(Output, W), Failure> {
