@@ -12,6 +12,7 @@ use crate::design::Built;
 use crate::error::Problem;
 use crate::pattern::Pattern;
 use crate::profile::Profiles;
+use crate::slice::gcode::{Failure, Stream};
 use crate::slice::read::Toolpaths;
 
 pub(super) struct CheckJob {
@@ -270,6 +271,7 @@ impl App {
                 Ok((
                     Slice {
                         output,
+                        gcode,
                         paths,
                         material,
                         printer,
@@ -282,6 +284,7 @@ impl App {
                         width,
                         fit: None,
                         output,
+                        gcode,
                         bounds: paths.frame(),
                         paths,
                         material,
@@ -324,7 +327,7 @@ impl App {
         };
         let inputs: Vec<&Path> = self.path.as_deref().into_iter().collect();
         let r = crate::output::guard(path, &inputs, crate::output::Kind::Gcode, false)
-            .and_then(|()| crate::files::write_atomic_parts(path, &s.output.bytes()));
+            .and_then(|()| s.gcode.copy_to(path));
         match r {
             Ok(()) => {
                 let hosts = if crate::host::discover().is_ok_and(|h| !h.is_empty()) {
@@ -399,6 +402,7 @@ impl App {
 /// What a slice in the editor gives.
 struct Slice {
     output: crate::slice::gcode::Output,
+    gcode: Arc<crate::files::Scratch>,
     /// The toolpaths drawn from the plan.
     paths: Toolpaths,
     material: String,
@@ -443,17 +447,42 @@ fn slice_design(
         total.store(n, Ordering::Relaxed);
     };
     let tiles = b.layout.tile_polygons();
-    let plan = crate::slice::plan::plan_labelled(
-        mesh,
-        &tiles,
-        &su.settings,
-        su.material,
-        su.printer,
-        &tick,
-    )?;
-    let o = crate::slice::gcode::write(&plan, &su.settings, su.material, su.printer, file)?;
+    let (head, mut planning) =
+        crate::slice::plan::start(mesh, &tiles, &su.settings, su.material, su.printer)?;
+    // the G-code goes to a file of its own as it is made, not into
+    // memory; the layers are kept, for the toolpaths and the fill measure
+    let gcode = crate::files::Scratch::new("gcode");
+    let mut write = || -> Result<_, Failure> {
+        let mut f = std::fs::File::create(gcode.path())?;
+        let sink = std::io::BufWriter::with_capacity(1 << 20, crate::files::Writeback::new(&mut f));
+        let mut st = Stream::start(
+            head.frame(),
+            &su.settings,
+            su.material,
+            su.printer,
+            file,
+            sink,
+        )?;
+        let layers = st.planned(&mut planning, &tick, true, |_| {})?;
+        let (o, sink) = st.finish()?;
+        sink.into_inner().map_err(|e| Failure::Io(e.into_error()))?;
+        Ok((o, layers))
+    };
+    let (o, layers) = write().map_err(|e| match e {
+        Failure::Problem(p) => p,
+        Failure::Io(e) => Problem::new(
+            vec![crate::error::Key::Field("print".into())],
+            format!(
+                "the G-code could not be written to {}: {e}",
+                gcode.path().display()
+            ),
+        )
+        .help("make room in the temporary folder (or set TMPDIR to a folder with room)"),
+    })?;
+    let plan = head.into_plan(layers);
     Ok(Slice {
         output: o,
+        gcode: Arc::new(gcode),
         paths: plan.toolpaths(),
         material: su.material.name.clone(),
         printer: su.printer.name.clone(),

@@ -138,7 +138,11 @@ pub struct Measured {
 /// A finished slice.
 #[derive(Clone, Debug)]
 pub struct Sliced {
+    /// The totals (its text is in `gcode`).
     pub output: crate::slice::gcode::Output,
+    /// The G-code, in the temporary folder until it is written where the
+    /// user asks (and removed with the slice).
+    pub gcode: Arc<crate::files::Scratch>,
     pub paths: Toolpaths,
     /// The bounds of every layer's toolpaths, mm: the layer view's frame,
     /// so layers line up as they are browsed.
@@ -156,6 +160,13 @@ pub struct Sliced {
     pub seconds: f64,
     /// Its relief mesh, for the next slice of the same layout and relief.
     pub(super) kept: Option<KeptMesh>,
+}
+
+impl Sliced {
+    /// Its G-code's text, read from its file.
+    pub fn gcode_text(&self) -> std::io::Result<String> {
+        std::fs::read_to_string(self.gcode.path())
+    }
 }
 
 /// A slice's relief mesh and what it was built from. An edit that leaves
