@@ -449,7 +449,7 @@ pub fn layers(a: LayersArgs) -> Result<Outcome, Error> {
     let view = t.frame();
     let o = raster.options(2);
     let drawn = match nominal {
-        Some(w) => preview::render_beads(&l.paths, &l.widths, w, view, o),
+        Some(w) => preview::render_beads(&l.paths, &l.widths, None, w, view, o),
         None => preview::render_paths(&l.paths, view, &[], o),
     };
     for line in drawn {

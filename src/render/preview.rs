@@ -107,6 +107,35 @@ impl Raster {
         }
     }
 
+    /// The segment a–b, both ways (as a two-point closed [`stroke`]):
+    /// where both ends lie in one sample of the raster, only that sample,
+    /// which is all the stroke would mark (every point between two points
+    /// of a sample's square lies in it), without walking it. A layer of a
+    /// garment panel seen whole is millions of such segments.
+    ///
+    /// [`stroke`]: Raster::stroke
+    fn segment(&mut self, a: DVec2, b: DVec2) {
+        let (fa, fb) = (a.floor(), b.floor());
+        // (clear of the square's edges by more than a rounding, so that
+        // no sample the stroke would take rounds into the next)
+        let clear = |v: DVec2, f: DVec2| {
+            let t = v - f;
+            t.cmpge(DVec2::splat(1e-9)).all() && t.cmple(DVec2::splat(1.0 - 1e-9)).all()
+        };
+        if fa == fb
+            && fa.x >= 0.0
+            && fa.y >= 0.0
+            && fa.x < self.w as f64
+            && fa.y < self.h as f64
+            && clear(a, fa)
+            && clear(b, fb)
+        {
+            self.bits[fa.y as usize * self.w + fa.x as usize] = true;
+        } else {
+            self.stroke(&[a, b]);
+        }
+    }
+
     /// The part of segment a–b inside the raster (with a sample's margin),
     /// so a zoomed-in view does not walk millions of samples off-screen.
     fn clip_segment(&self, a: DVec2, b: DVec2) -> Option<(DVec2, DVec2)> {
@@ -195,7 +224,7 @@ pub fn render_marked<'a>(
     marks: &[DVec2],
     o: Options,
 ) -> Vec<String> {
-    render_all(polys, view, frame, &[], marks, o)
+    render_all(polys, view, frame, |_| {}, marks, o)
 }
 
 /// The view that shows a built design whole: the motif with a margin, or
@@ -279,7 +308,7 @@ fn built(
             b.layout.polygons(),
             view,
             &b.layout.fabric_polygons,
-            &lines,
+            segments_of(&lines),
             marks,
             o,
         )
@@ -288,7 +317,7 @@ fn built(
 
 /// Open polylines (toolpaths, mm) drawn one dot wide, with `marks`.
 pub fn render_paths(paths: &[Vec<DVec2>], view: BBox, marks: &[DVec2], o: Options) -> Vec<String> {
-    render_all(std::iter::empty(), view, &[], paths, marks, o)
+    render_all(std::iter::empty(), view, &[], segments_of(paths), marks, o)
 }
 
 /// How a view fits the raster: dots per cell, the view's size (mm), the
@@ -326,57 +355,88 @@ impl Fit {
 /// Toolpaths with their bead widths (extrusion widths per point, mm):
 /// beads under 3/4 of `nominal` are drawn dashed, beads over 5/4 of it
 /// drawn three dots wide, so thin and thick beads look different at any
-/// zoom. Paths without widths are drawn plain.
+/// zoom. Paths without widths are drawn plain. With `boxes` (each path's
+/// bounds), the paths that lie off the view are passed over: a view
+/// zoomed into a garment panel's layer draws the few it shows, not the
+/// 10⁵ of the layer.
 pub fn render_beads(
     paths: &[Vec<DVec2>],
     widths: &[Vec<f64>],
+    boxes: Option<&[BBox]>,
     nominal: f64,
     view: BBox,
     o: Options,
 ) -> Vec<String> {
     let dot = 1.0 / Fit::of(view, o).k;
-    let mut drawn: Vec<Vec<DVec2>> = Vec::with_capacity(paths.len());
-    for (i, p) in paths.iter().enumerate() {
-        let w = widths.get(i).filter(|w| w.len() == p.len());
-        let mean = w.map_or(nominal, |w| w.iter().sum::<f64>() / w.len().max(1) as f64);
-        if mean > nominal * 1.25 {
-            // the path and a copy a dot to each side
-            for side in [-1.0, 0.0, 1.0] {
-                drawn.push(
-                    (0..p.len())
-                        .map(|k| {
-                            let a = p[k.saturating_sub(1)];
-                            let b = p[(k + 1).min(p.len() - 1)];
-                            p[k] + (b - a).normalize_or_zero().perp() * (side * dot)
-                        })
-                        .collect(),
-                );
+    // (the raster may reach a cell past the view, and a thick bead's
+    // side strokes a dot past its path)
+    let reach = BBox {
+        min: view.min - DVec2::splat(16.0 * dot),
+        max: view.max + DVec2::splat(16.0 * dot),
+    };
+    let segments = |emit: &mut dyn FnMut(DVec2, DVec2)| {
+        for (i, p) in paths.iter().enumerate() {
+            if boxes
+                .and_then(|b| b.get(i))
+                .is_some_and(|b| !b.overlaps(&reach))
+            {
+                continue;
             }
-        } else if mean < nominal * 0.75 {
-            // dashes two dots long, two apart
-            for seg in p.windows(2) {
-                let len = seg[0].distance(seg[1]);
-                let n = (len / (2.0 * dot)).floor() as usize;
-                for k in (0..=n).step_by(2) {
-                    let t0 = (k as f64 * 2.0 * dot / len).min(1.0);
-                    let t1 = ((k + 1) as f64 * 2.0 * dot / len).min(1.0);
-                    if t1 > t0 {
-                        drawn.push(vec![seg[0].lerp(seg[1], t0), seg[0].lerp(seg[1], t1)]);
+            let w = widths.get(i).filter(|w| w.len() == p.len());
+            let mean = w.map_or(nominal, |w| w.iter().sum::<f64>() / w.len().max(1) as f64);
+            if mean > nominal * 1.25 {
+                // the path and a copy a dot to each side
+                for side in [-1.0, 0.0, 1.0] {
+                    let at = |k: usize| {
+                        let a = p[k.saturating_sub(1)];
+                        let b = p[(k + 1).min(p.len() - 1)];
+                        p[k] + (b - a).normalize_or_zero().perp() * (side * dot)
+                    };
+                    for k in 1..p.len() {
+                        emit(at(k - 1), at(k));
                     }
                 }
+            } else if mean < nominal * 0.75 {
+                // dashes two dots long, two apart
+                for seg in p.windows(2) {
+                    let len = seg[0].distance(seg[1]);
+                    let n = (len / (2.0 * dot)).floor() as usize;
+                    for k in (0..=n).step_by(2) {
+                        let t0 = (k as f64 * 2.0 * dot / len).min(1.0);
+                        let t1 = ((k + 1) as f64 * 2.0 * dot / len).min(1.0);
+                        if t1 > t0 {
+                            emit(seg[0].lerp(seg[1], t0), seg[0].lerp(seg[1], t1));
+                        }
+                    }
+                }
+            } else {
+                for w in p.windows(2) {
+                    emit(w[0], w[1]);
+                }
             }
-        } else {
-            drawn.push(p.clone());
         }
-    }
-    render_all(std::iter::empty(), view, &[], &drawn, &[], o)
+    };
+    render_all(std::iter::empty(), view, &[], segments, &[], o)
 }
 
+/// Every segment of `paths`, to `emit`.
+fn segments_of(paths: &[Vec<DVec2>]) -> impl FnOnce(&mut dyn FnMut(DVec2, DVec2)) + '_ {
+    move |emit| {
+        for path in paths {
+            for w in path.windows(2) {
+                emit(w[0], w[1]);
+            }
+        }
+    }
+}
+
+/// The raster of `polys` filled, the `frame` outlines and the segments
+/// `segments` hands its argument (mm), with `marks`.
 fn render_all<'a>(
     polys: impl Iterator<Item = &'a Polygon>,
     view: BBox,
     frame: &[Polygon],
-    paths: &[Vec<DVec2>],
+    segments: impl FnOnce(&mut dyn FnMut(DVec2, DVec2)),
     marks: &[DVec2],
     o: Options,
 ) -> Vec<String> {
@@ -416,12 +476,7 @@ fn render_all<'a>(
             r.stroke(&pts);
         }
     }
-    for path in paths {
-        for w in path.windows(2) {
-            // a two-point closed stroke is the segment drawn twice
-            r.stroke(&[map(w[0]), map(w[1])]);
-        }
-    }
+    segments(&mut |a, b| r.segment(map(a), map(b)));
     let mut out = Vec::with_capacity(used_rows);
     for cy in 0..used_rows {
         let mut line = String::with_capacity(used_cols * 3);
@@ -475,6 +530,41 @@ fn render_all<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A segment marks what the two-point stroke it stands for marks,
+    /// whether it lies in one sample (the short way) or not, off the
+    /// raster or on it.
+    #[test]
+    fn a_segment_marks_what_its_stroke_marks() {
+        let (mut fast, mut slow) = (Raster::new(40, 30), Raster::new(40, 30));
+        // (a fixed sequence: the same segments every run)
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..20_000 {
+            let a = DVec2::new(next() * 46.0 - 3.0, next() * 36.0 - 3.0);
+            // most much shorter than a sample, some longer, some whole
+            let reach = [0.05, 0.4, 3.0][k % 3];
+            let b = a + DVec2::new(next() - 0.5, next() - 0.5) * reach;
+            fast.segment(a, b);
+            slow.stroke(&[a, b]);
+        }
+        // and ends on a sample's edges
+        for (a, b) in [
+            (DVec2::new(3.0, 4.0), DVec2::new(3.5, 4.5)),
+            (DVec2::new(3.2, 4.2), DVec2::new(4.0, 4.9)),
+            (DVec2::new(39.5, 29.5), DVec2::new(39.9, 29.99)),
+        ] {
+            fast.segment(a, b);
+            slow.stroke(&[a, b]);
+        }
+        assert!(slow.bits.iter().filter(|b| **b).count() > 600);
+        assert_eq!(fast.bits, slow.bits);
+    }
     use crate::geom::poly::ring_from_mm;
 
     fn square(x: f64, y: f64, s: f64) -> Polygon {
