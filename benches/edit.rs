@@ -10,6 +10,10 @@
 //! - `preview`: the braille preview alone;
 //! - `draw`: a redraw with no change.
 //!
+//! And the slicing screen's layers view (`layers-…`), once the design is
+//! sliced: a redraw with no change, the next layer, and a pan and a zoom
+//! step zoomed in 8×.
+//!
 //! The checks run on the editor's worker thread meanwhile, as they do in
 //! use, so they share the machine with the measured thread.
 
@@ -101,5 +105,55 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// The slicing screen's layers view, once each design is sliced in the
+/// editor (on the 1 m Klipper profile): a redraw with no change, the
+/// next layer, and (zoomed in 8×) a pan and a zoom step, each a key and
+/// a frame.
+fn layers(c: &mut Criterion) {
+    for ((design, text), (w, h)) in designs()
+        .into_iter()
+        .flat_map(|d| [(d.clone(), (80u16, 24u16)), (d, (160, 48))])
+    {
+        let mut g = c.benchmark_group(format!("layers-{design}-{w}x{h}"));
+        let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
+        let theme = Theme { color: true };
+        let mut a = app(&text);
+        // (the panel is larger than the default printer's bed)
+        a.pattern.print.printer = Some("large-format-klipper".into());
+        key(&mut a, 'p');
+        a.key(KeyEvent::new(KeyCode::Enter, KeyModifiers::NONE));
+        assert!(a.settle(std::time::Duration::from_secs(600)), "not sliced");
+        assert!(a.slice.result.is_some(), "{:?}", a.status);
+        g.bench_function("draw", |b| {
+            b.iter(|| {
+                term.draw(|f| draw(f, &a, theme)).unwrap();
+            })
+        });
+        let mut up = true;
+        g.bench_function("key+frame/layer", |b| {
+            b.iter(|| {
+                key(&mut a, if up { 'k' } else { 'j' });
+                up = !up;
+                term.draw(|f| draw(f, &a, theme)).unwrap();
+            })
+        });
+        for _ in 0..6 {
+            key(&mut a, '+');
+        }
+        assert!((a.slice.framing.zoom - 8.0).abs() < 1e-9);
+        for (name, there, back) in [("pan", 'L', 'H'), ("zoom", '+', '-')] {
+            let mut up = true;
+            g.bench_function(format!("key+frame/{name} (8x)"), |b| {
+                b.iter(|| {
+                    key(&mut a, if up { there } else { back });
+                    up = !up;
+                    term.draw(|f| draw(f, &a, theme)).unwrap();
+                })
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, bench, layers);
 criterion_main!(benches);

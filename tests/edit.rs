@@ -658,34 +658,37 @@ fn view_keys_motif_zoom_pan_marks() {
     assert!(!a.view.motif);
     press(&mut a, KeyCode::Char('+'));
     press(&mut a, KeyCode::Char('='));
-    assert!((a.view.zoom - 2.0).abs() < 1e-9);
+    assert!((a.view.framing.zoom - 2.0).abs() < 1e-9);
     for _ in 0..40 {
         press(&mut a, KeyCode::Char('+'));
     }
-    assert_eq!(a.view.zoom, 64.0, "zoom is capped");
+    assert_eq!(a.view.framing.zoom, 64.0, "zoom is capped");
     press(&mut a, KeyCode::Char('0'));
-    assert_eq!(a.view.zoom, 1.0);
+    assert_eq!(a.view.framing.zoom, 1.0);
     press(&mut a, KeyCode::Char('-'));
-    assert_eq!(a.view.zoom, 1.0, "cannot zoom out past the whole view");
+    assert_eq!(
+        a.view.framing.zoom, 1.0,
+        "cannot zoom out past the whole view"
+    );
     press(&mut a, KeyCode::Char('+'));
     a.focus = Focus::Preview;
     press(&mut a, KeyCode::Char('l'));
     press(&mut a, KeyCode::Up);
-    assert!(a.view.pan.x > 0.0 && a.view.pan.y > 0.0);
+    assert!(a.view.framing.pan.x > 0.0 && a.view.framing.pan.y > 0.0);
     press(&mut a, KeyCode::Char('h'));
     press(&mut a, KeyCode::Char('j'));
-    assert!(a.view.pan.length() < 1e-9);
+    assert!(a.view.framing.pan.length() < 1e-9);
     for _ in 0..100 {
         press(&mut a, KeyCode::Left);
     }
-    assert!(a.view.pan.x >= -0.5, "pan stays near the design");
+    assert!(a.view.framing.pan.x >= -0.5, "pan stays near the design");
     press(&mut a, KeyCode::Down);
-    assert!(a.view.pan.y < 0.0);
+    assert!(a.view.framing.pan.y < 0.0);
     let m = a.view.marks;
     press(&mut a, KeyCode::Char('m'));
     assert_eq!(a.view.marks, !m);
     press(&mut a, KeyCode::Char('0'));
-    assert_eq!(a.view.pan, glam::DVec2::ZERO);
+    assert_eq!(a.view.framing.pan, glam::DVec2::ZERO);
     // help opens and any key closes it
     press(&mut a, KeyCode::Char('?'));
     assert_eq!(a.mode, Mode::Help);
@@ -1697,6 +1700,73 @@ fn a_print_only_edit_reuses_the_last_slices_mesh() {
     press(&mut a, KeyCode::Char('p'));
     slice(&mut a);
     assert_eq!(a.slice.meshes_built.load(Relaxed), 2);
+}
+
+/// The layers view zooms with the preview's keys (+ - 0) and pans with
+/// the shifted ones (H J K L, Shift and an arrow), while the plain ones
+/// still browse the layers. A layer is drawn again only when the layer,
+/// the framing or the size changes, and a zoomed view, which draws only
+/// the paths in it, draws what drawing every path would.
+#[test]
+fn the_layers_view_zooms_pans_and_draws_a_layer_once() {
+    use tessera::render::preview::{Options, Style, render_beads};
+    let mut a = App::new(one_tile(), None, None).unwrap();
+    press(&mut a, KeyCode::Char('p'));
+    press(&mut a, KeyCode::Enter);
+    assert!(a.settle(WAIT), "slicing did not finish");
+    let rasters = |a: &App| a.slice.layer_rasters.get();
+    let whole = screen(&a, 80, 24);
+    let n = rasters(&a);
+    assert_eq!(screen(&a, 80, 24), whole);
+    assert_eq!(rasters(&a), n, "an unchanged frame drew the layer again");
+    for _ in 0..4 {
+        press(&mut a, KeyCode::Char('+'));
+    }
+    assert!((a.slice.framing.zoom - 4.0).abs() < 1e-9);
+    assert_eq!(a.view.framing.zoom, 1.0, "the preview zoomed too");
+    let zoomed = screen(&a, 80, 24);
+    // (the pause layer's title is cut at 80 columns before the zoom)
+    assert!(screen(&a, 160, 48).contains("zoom 4×"), "{zoomed}");
+    assert_ne!(zoomed, whole);
+    assert_eq!(rasters(&a), n + 2, "one for each size");
+    assert_eq!(screen(&a, 80, 24), zoomed);
+    assert_eq!(rasters(&a), n + 3, "the other size was drawn last");
+    press(&mut a, KeyCode::Char('L'));
+    press_mod(&mut a, KeyCode::Up, KeyModifiers::SHIFT);
+    let panned = screen(&a, 80, 24);
+    assert_ne!(panned, zoomed);
+    assert_eq!(rasters(&a), n + 4);
+    // the plain keys still browse: the next layer, framed the same
+    let layer = a.slice.layer;
+    press(&mut a, KeyCode::Char('k'));
+    assert_eq!(a.slice.layer, layer + 1);
+    assert!(screen(&a, 80, 24).contains("zoom 4×"));
+    // culled and whole, at every framing of a 3 x 3 walk at two zooms
+    let s = a.slice.result.as_ref().unwrap();
+    let i = a.slice.layer;
+    let l = &s.paths.layers[i];
+    let o = Options {
+        style: Style::Braille,
+        cols: 48,
+        rows: 20,
+    };
+    let mut framing = a.slice.framing;
+    for zoom in [4.0, 16.0] {
+        framing.zoom = zoom;
+        for x in [-0.4, 0.0, 0.4] {
+            for y in [-0.4, 0.0, 0.4] {
+                framing.pan = glam::DVec2::new(x, y);
+                let view = framing.view(s.bounds);
+                let culled = render_beads(&l.paths, &l.widths, Some(&s.boxes[i]), s.width, view, o);
+                let all = render_beads(&l.paths, &l.widths, None, s.width, view, o);
+                assert_eq!(culled, all, "zoom {zoom}, pan ({x}, {y})");
+            }
+        }
+    }
+    // 0 frames the whole bed again
+    press(&mut a, KeyCode::Char('0'));
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(screen(&a, 80, 24), whole);
 }
 
 /// The editor holds its slice's G-code in a file of the temporary folder,

@@ -429,7 +429,7 @@ pub const KEYMAP: &[Row] = &[
     row(
         Place::Preview,
         "hjkl  arrows",
-        "pan",
+        "pan (layers: H J K L)",
         &[
             (Any(C::Left), A::Pan(-1.0, 0.0)),
             (Any(C::Char('h')), A::Pan(-1.0, 0.0)),
@@ -497,6 +497,29 @@ pub const KEYMAP: &[Row] = &[
         "s",
         "send to a printer host",
         &[(Any(C::Char('s')), A::SendGcode)],
+    ),
+    // the layers view zooms with the keys that zoom the preview, and
+    // pans with the shifted ones that pan it (the plain ones browse the
+    // layers), as the help's "anywhere" and "preview" rows say
+    row(
+        Place::Slicing,
+        "",
+        "",
+        &[
+            (Any(C::Char('+')), A::ZoomIn),
+            (Any(C::Char('=')), A::ZoomIn),
+            (Any(C::Char('-')), A::ZoomOut),
+            (Any(C::Char('_')), A::ZoomOut),
+            (Any(C::Char('0')), A::ZoomReset),
+            (Shift(C::Left), A::Pan(-1.0, 0.0)),
+            (Any(C::Char('H')), A::Pan(-1.0, 0.0)),
+            (Shift(C::Right), A::Pan(1.0, 0.0)),
+            (Any(C::Char('L')), A::Pan(1.0, 0.0)),
+            (Shift(C::Up), A::Pan(0.0, 1.0)),
+            (Any(C::Char('K')), A::Pan(0.0, 1.0)),
+            (Shift(C::Down), A::Pan(0.0, -1.0)),
+            (Any(C::Char('J')), A::Pan(0.0, -1.0)),
+        ],
     ),
     // (drawn on the slicing screen under a failed slice's problem)
     row(Place::Slicing, "", "", &[(Any(C::Char('E')), A::GoToFault)]),

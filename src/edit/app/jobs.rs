@@ -10,6 +10,7 @@ use super::{App, CHECK_DELAY, Checked, KeptMesh, Running, SliceMsg, Sliced};
 use crate::check::{self, Report};
 use crate::design::Built;
 use crate::error::Problem;
+use crate::geom::poly::BBox;
 use crate::pattern::Pattern;
 use crate::profile::Profiles;
 use crate::slice::gcode::{Failure, Stream};
@@ -286,6 +287,11 @@ impl App {
                         output,
                         gcode,
                         bounds: paths.frame(),
+                        boxes: paths
+                            .layers
+                            .iter()
+                            .map(|l| l.paths.iter().map(BBox::from_points).collect())
+                            .collect(),
                         paths,
                         material,
                         printer,

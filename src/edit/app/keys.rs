@@ -5,9 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use glam::DVec2;
 
-use super::{App, Focus, Level, Mode, Purpose, ZOOM};
+use super::{App, Focus, Framing, Level, Mode, Purpose};
 use crate::edit::fields::{self, Change};
 use crate::edit::keymap::{self, Action, Place};
 
@@ -194,15 +193,11 @@ impl App {
             Action::ToggleCells => self.view.cells = !self.view.cells,
             Action::ToggleMotif => {
                 self.view.motif = !self.view.motif;
-                self.view.zoom = 1.0;
-                self.view.pan = DVec2::ZERO;
+                self.view.framing = Framing::default();
             }
-            Action::ZoomIn => self.zoom(2.0f64.sqrt()),
-            Action::ZoomOut => self.zoom(1.0 / 2.0f64.sqrt()),
-            Action::ZoomReset => {
-                self.view.zoom = 1.0;
-                self.view.pan = DVec2::ZERO;
-            }
+            Action::ZoomIn => self.framing().zoom_by(2.0f64.sqrt()),
+            Action::ZoomOut => self.framing().zoom_by(1.0 / 2.0f64.sqrt()),
+            Action::ZoomReset => *self.framing() = Framing::default(),
             Action::ToggleMarks => self.view.marks = !self.view.marks,
             Action::OpenSlicing => self.mode = Mode::Slice,
             Action::FixPrintability => self.fix_printability(),
@@ -220,11 +215,7 @@ impl App {
             Action::ToggleRule => self.toggle_rule(),
             Action::EditParams => self.focus = Focus::Params,
             Action::Back => self.focus = Focus::Stack,
-            Action::Pan(x, y) => {
-                let step = 0.1 / self.view.zoom;
-                self.view.pan = (self.view.pan + DVec2::new(x, y) * step)
-                    .clamp(DVec2::splat(-0.5), DVec2::splat(0.5));
-            }
+            Action::Pan(x, y) => self.framing().pan_by(x, y),
             Action::Slice => self.start_slice(),
             Action::NextMaterial => self.cycle_profile(false),
             Action::NextPrinter => self.cycle_profile(true),
@@ -293,10 +284,13 @@ impl App {
         }
     }
 
-    pub(super) fn zoom(&mut self, f: f64) {
-        self.view.zoom = (self.view.zoom * f).clamp(ZOOM.0, ZOOM.1);
-        if (self.view.zoom - 1.0).abs() < 1e-9 {
-            self.view.pan = DVec2::ZERO;
+    /// The framing the zoom and pan keys move: the layers view's on the
+    /// slicing screen, else the preview's.
+    fn framing(&mut self) -> &mut Framing {
+        if self.mode == Mode::Slice {
+            &mut self.slice.framing
+        } else {
+            &mut self.view.framing
         }
     }
 

@@ -85,32 +85,64 @@ pub enum Mode {
     Neighbours,
 }
 
-/// How the preview looks at the design.
+/// How close a view is, and where: the preview's and the layers'.
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Framing {
+    /// 1 = the whole; 2 = twice as close ([`ZOOM`] bounds it).
+    pub zoom: f64,
+    /// Centre offset, as a fraction of the whole view's size (within a
+    /// half either way).
+    pub pan: DVec2,
+}
+
+impl Default for Framing {
+    fn default() -> Self {
+        Framing {
+            zoom: 1.0,
+            pan: DVec2::ZERO,
+        }
+    }
+}
+
+impl Framing {
+    /// Closer by `f` (farther below 1); the whole again is centred.
+    pub fn zoom_by(&mut self, f: f64) {
+        self.zoom = (self.zoom * f).clamp(ZOOM.0, ZOOM.1);
+        if (self.zoom - 1.0).abs() < 1e-9 {
+            self.pan = DVec2::ZERO;
+        }
+    }
+
+    /// Moved by a tenth of what is shown, `x` and `y` of them.
+    pub fn pan_by(&mut self, x: f64, y: f64) {
+        let step = 0.1 / self.zoom;
+        self.pan =
+            (self.pan + DVec2::new(x, y) * step).clamp(DVec2::splat(-0.5), DVec2::splat(0.5));
+    }
+
+    /// The part of `home` shown.
+    pub fn view(&self, home: crate::geom::poly::BBox) -> crate::geom::poly::BBox {
+        let size = home.size();
+        let c = (home.min + home.max) * 0.5 + self.pan * size;
+        let half = size * 0.5 / self.zoom;
+        crate::geom::poly::BBox {
+            min: c - half,
+            max: c + half,
+        }
+    }
+}
+
+/// How the preview looks at the design.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct View {
     /// One motif instead of the tiled layout.
     pub motif: bool,
-    /// 1 = the whole design; 2 = twice as close.
-    pub zoom: f64,
-    /// Centre offset, as a fraction of the whole view's size.
-    pub pan: DVec2,
+    pub framing: Framing,
     /// Mark check violations.
     pub marks: bool,
     /// Draw the tiling's cells over the layout: the lattice's, or each
     /// rhomb or hat.
     pub cells: bool,
-}
-
-impl Default for View {
-    fn default() -> Self {
-        View {
-            motif: false,
-            zoom: 1.0,
-            pan: DVec2::ZERO,
-            marks: false,
-            cells: false,
-        }
-    }
 }
 
 /// How long the keys must pause before the check of the new design starts.
@@ -147,6 +179,9 @@ pub struct Sliced {
     /// The bounds of every layer's toolpaths, mm: the layer view's frame,
     /// so layers line up as they are browsed.
     pub bounds: crate::geom::poly::BBox,
+    /// Each layer's paths' bounds: a zoomed view draws only the paths it
+    /// shows.
+    pub boxes: Vec<Vec<crate::geom::poly::BBox>>,
     pub material: String,
     pub printer: String,
     /// The nominal extrusion width, mm (the layer view draws thinner and
@@ -215,8 +250,27 @@ pub struct SliceState {
     pub hosts: Vec<String>,
     /// The last slice's relief mesh, which the next may reuse.
     pub(super) mesh: Option<KeptMesh>,
+    /// How close the layers view is, and where.
+    pub framing: Framing,
+    /// The layer last drawn, with what it was drawn from: a frame that
+    /// changes none of that reuses it.
+    pub(crate) drawn: std::cell::RefCell<Option<LayerDrawn>>,
+    /// How many layers were rastered afresh (not taken from the last).
+    pub layer_rasters: std::cell::Cell<u64>,
     /// How many relief meshes the slices have built.
     pub meshes_built: Arc<AtomicUsize>,
+}
+
+/// A layer as the layers view drew it, and what from: the slice (the
+/// address of its G-code file, which is its own), the layer, the part of
+/// the bed shown and the size.
+pub(crate) struct LayerDrawn {
+    pub slice: usize,
+    pub layer: usize,
+    pub view: crate::geom::poly::BBox,
+    pub cols: usize,
+    pub rows: usize,
+    pub lines: Vec<String>,
 }
 
 /// A state to return to with undo.
@@ -362,6 +416,50 @@ impl App {
             cols: o.cols,
             rows: o.rows,
             style: o.style,
+            lines: lines.clone(),
+        });
+        lines
+    }
+
+    /// Layer `i` of the slice shown, through the layers view's framing,
+    /// `o` big: drawn again only when the slice, the layer, the framing
+    /// or the size changed (a frame that changes none of them, a status
+    /// line or a gauge, takes the last), and then only the paths in view.
+    pub fn layer_lines(&self, i: usize, o: crate::render::preview::Options) -> Vec<String> {
+        let Some(s) = &self.slice.result else {
+            return Vec::new();
+        };
+        let Some(l) = s.paths.layers.get(i) else {
+            return Vec::new();
+        };
+        let view = self.slice.framing.view(s.bounds);
+        let slice = Arc::as_ptr(&s.gcode) as usize;
+        let mut cache = self.slice.drawn.borrow_mut();
+        if let Some(c) = cache.as_ref()
+            && c.slice == slice
+            && c.layer == i
+            && c.view == view
+            && (c.cols, c.rows) == (o.cols, o.rows)
+        {
+            return c.lines.clone();
+        }
+        self.slice
+            .layer_rasters
+            .set(self.slice.layer_rasters.get() + 1);
+        let lines = crate::render::preview::render_beads(
+            &l.paths,
+            &l.widths,
+            s.boxes.get(i).map(Vec::as_slice),
+            s.width,
+            view,
+            o,
+        );
+        *cache = Some(LayerDrawn {
+            slice,
+            layer: i,
+            view,
+            cols: o.cols,
+            rows: o.rows,
             lines: lines.clone(),
         });
         lines

@@ -16,7 +16,6 @@ use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use super::app::{App, Focus, Level, Mode, Purpose};
 use super::fields::{self, Entry, Kind};
-use crate::geom::poly::BBox;
 use crate::pattern::spec;
 use crate::render::preview::{self, Options, Style as PStyle};
 
@@ -294,14 +293,15 @@ fn draw_params(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     f.render_widget(Paragraph::new(lines), inner);
 }
 
-/// The part of `home` that the view's zoom and pan show.
-pub fn view_box(home: BBox, zoom: f64, pan: DVec2) -> BBox {
-    let size = home.size();
-    let c = (home.min + home.max) * 0.5 + pan * size;
-    let half = size * 0.5 / zoom;
-    BBox {
-        min: c - half,
-        max: c + half,
+/// ` · zoom 2×` in a view's title when it is zoomed in, else nothing.
+pub(super) fn zoom_label(f: &crate::edit::app::Framing) -> String {
+    if f.zoom > 1.0 + 1e-9 {
+        format!(
+            " · zoom {}×",
+            fields::fmt_num((f.zoom * 10.0).round() / 10.0)
+        )
+    } else {
+        String::new()
     }
 }
 
@@ -314,14 +314,7 @@ fn draw_preview(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     } else {
         format!("tiled · {tiles} tiles")
     };
-    let zoom = if v.zoom > 1.0 + 1e-9 {
-        format!(
-            " · zoom {}×",
-            fields::fmt_num((v.zoom * 10.0).round() / 10.0)
-        )
-    } else {
-        String::new()
-    };
+    let zoom = zoom_label(&v.framing);
     let focused = app.focus == Focus::Preview && app.mode == Mode::Normal;
     let block = theme.block(format!("preview · {what}{zoom}"), focused);
     let inner = block.inner(r);
@@ -330,7 +323,7 @@ fn draw_preview(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         Some(Ok(rep)) if v.marks && !v.motif => rep.marks(),
         _ => Vec::new(),
     };
-    let view = view_box(preview::home_view(b, v.motif), v.zoom, v.pan);
+    let view = v.framing.view(preview::home_view(b, v.motif));
     let o = Options {
         style: PStyle::Braille,
         cols: inner.width as usize,

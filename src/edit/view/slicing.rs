@@ -9,7 +9,7 @@ use ratatui::widgets::{Block, Gauge, Paragraph, Wrap};
 use super::{Theme, draw_raster};
 use crate::edit::app::App;
 use crate::edit::fields;
-use crate::render::preview::{self, Options, Style as PStyle};
+use crate::render::preview::{Options, Style as PStyle};
 
 pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let block = theme.block("slice".into(), true);
@@ -130,7 +130,7 @@ pub(super) fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let pause = s.paths.pauses_after.contains(&i);
     // what matters most first: a narrow panel cuts the title's end
     let title = format!(
-        "layer {}/{}{} · z {} mm · ;LAYER:{i}",
+        "layer {}/{}{} · z {} mm{} · ;LAYER:{i}",
         i + 1,
         layers.len(),
         if pause {
@@ -139,6 +139,7 @@ pub(super) fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
             ""
         },
         fields::fmt_num(l.z),
+        super::zoom_label(&app.slice.framing),
     );
     let block = if pause {
         Block::bordered()
@@ -154,6 +155,6 @@ pub(super) fn draw_layers(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         cols: inner.width as usize,
         rows: inner.height as usize,
     };
-    let lines = preview::render_beads(&l.paths, &l.widths, s.width, s.bounds, o);
+    let lines = app.layer_lines(i, o);
     draw_raster(f, inner, lines, theme);
 }
