@@ -145,7 +145,7 @@ pub struct Sliced {
 /// The relief `m` of a built design sliced with the pattern's own print
 /// settings and profiles into `sink`, a layer batch at a time (as
 /// `tessera slice` writes it); with `report`, the beads measured too.
-pub fn slice_into<W: std::io::Write + std::io::Seek>(
+pub fn slice_into<W: std::io::Write + std::io::Seek + Send>(
     l: &Loaded,
     b: &Built,
     m: &crate::mesh::Mesh,
@@ -167,6 +167,7 @@ pub fn slice_into<W: std::io::Write + std::io::Seek>(
     let failed = |e: Failure| match e {
         Failure::Io(e) => Error::Internal(format!("writing the G-code: {e}")),
         Failure::Problem(e) => located(e),
+        Failure::Stopped => Error::Internal("the G-code's writing stopped".into()),
     };
     let mut st = Stream::start(
         head.frame(),
@@ -178,12 +179,13 @@ pub fn slice_into<W: std::io::Write + std::io::Seek>(
     )
     .map_err(|e| failed(Failure::Io(e)))?;
     let mut tally = crate::slice::report::Tally::default();
-    while let Some(batch) = planning.next_batch(&|_, _| {}) {
-        st.layers(&batch).map_err(|e| failed(Failure::Io(e)))?;
+    st.planned(&mut planning, &|_, _| {}, false, |batch| {
         if report {
-            tally.add(&batch);
+            tally.add(batch);
         }
-    }
+        true
+    })
+    .map_err(failed)?;
     let (o, sink) = st.finish().map_err(failed)?;
     let fit = report.then(|| {
         let mut all = crate::slice::report::Fit::default();

@@ -194,7 +194,10 @@ impl Job {
                 &self.from,
                 sink,
             )?;
-            st.planned(&mut planning, &tick, false, &mut each)?;
+            st.planned(&mut planning, &tick, false, |b: &[PlannedLayer]| {
+                each(b);
+                true
+            })?;
             let (o, sink) = st.finish()?;
             sink.into_inner().map_err(|e| Failure::Io(e.into_error()))?;
             Ok(o)
@@ -209,6 +212,11 @@ impl Job {
                 e.message.clone(),
                 e.help.as_deref().unwrap_or(""),
             ),
+            // (the command line never asks the writing to stop)
+            Failure::Stopped => Error::Write {
+                path: at.to_path_buf(),
+                source: std::io::Error::other("stopped"),
+            },
         };
         let result = if output == Path::new("-") {
             // (the file is removed when `tmp` goes)

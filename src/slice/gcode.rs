@@ -599,6 +599,8 @@ pub fn write(
     let (out, buf) = st.finish().map_err(|e| match e {
         Failure::Io(e) => io_problem(e),
         Failure::Problem(p) => p,
+        // (nothing asks a plan written whole to stop)
+        Failure::Stopped => io_problem(std::io::Error::other("stopped")),
     })?;
     // (the writer writes only text)
     let text = String::from_utf8(buf.into_inner()).unwrap_or_default();
@@ -624,6 +626,8 @@ pub enum Failure {
     /// The settings gave a number that is not one (the text written so
     /// far must not be kept).
     Problem(Problem),
+    /// Stopped when asked ([`Stream::planned`]): the text is not whole.
+    Stopped,
 }
 
 impl From<std::io::Error> for Failure {
@@ -769,13 +773,15 @@ impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
     /// written (and handed to `each`) while the next is laid, then let
     /// go, unless `keep` asks for the layers, which are then returned in
     /// order. Without `keep`, neither the plan nor its text is ever held
-    /// whole. `tick` counts the planning's shells and layers.
+    /// whole. `tick` counts the planning's shells and layers. Once `each`
+    /// says no more (false), the batch being laid is the last, and the
+    /// writing ends as [`Failure::Stopped`].
     pub fn planned(
         &mut self,
         planning: &mut super::plan::Planning,
         tick: &(dyn Fn(usize, usize) + Sync),
         keep: bool,
-        mut each: impl FnMut(&[super::plan::PlannedLayer]) + Send,
+        mut each: impl FnMut(&[super::plan::PlannedLayer]) -> bool + Send,
     ) -> Result<Vec<super::plan::PlannedLayer>, Failure>
     where
         W: Send,
@@ -783,16 +789,19 @@ impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
         let mut kept = Vec::new();
         let mut next = planning.next_batch(tick);
         while let Some(batch) = next {
-            let ((written, batch), laid) = rayon::join(
+            let ((written, go_on, batch), laid) = rayon::join(
                 || {
-                    let (written, ()) = rayon::join(|| self.layers(&batch), || each(&batch));
+                    let (written, go_on) = rayon::join(|| self.layers(&batch), || each(&batch));
                     // (a batch not kept is let go here, beside the laying
                     // of the next)
-                    (written, keep.then_some(batch))
+                    (written, go_on, keep.then_some(batch))
                 },
                 || planning.next_batch(tick),
             );
             written?;
+            if !go_on {
+                return Err(Failure::Stopped);
+            }
             kept.extend(batch.into_iter().flatten());
             next = laid;
         }
