@@ -407,7 +407,26 @@ pub fn config_search(name: &str, over: &str) -> Vec<std::path::PathBuf> {
 
 #[cfg(test)]
 mod tests {
-    use super::table_at;
+    use super::{Scratch, table_at};
+
+    /// A scratch file goes when its Scratch does (a slice stopped part
+    /// way drops its own), two never share a name, and a copy is whole.
+    #[test]
+    fn a_scratch_file_goes_with_its_scratch() {
+        let (a, b) = (Scratch::new("gcode"), Scratch::new("gcode"));
+        assert_ne!(a.path(), b.path());
+        std::fs::write(a.path(), b"G28\n").unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let to = dir.path().join("out.gcode");
+        a.copy_to(&to).unwrap();
+        assert_eq!(std::fs::read(&to).unwrap(), b"G28\n");
+        let kept = a.path().to_path_buf();
+        assert!(kept.exists());
+        drop(a);
+        assert!(!kept.exists(), "the file outlived its Scratch");
+        // one whose file was never made goes quietly
+        drop(b);
+    }
 
     #[test]
     fn an_unknown_key_is_named_with_its_table() {

@@ -1769,6 +1769,48 @@ fn the_layers_view_zooms_pans_and_draws_a_layer_once() {
     assert_eq!(screen(&a, 80, 24), whole);
 }
 
+/// Esc on the slicing screen stops a slice going on (a garment panel's
+/// takes seconds): it ends after the batch of layers it is laying, far
+/// short of the last, and its result never shows; a second Esc leaves
+/// the screen. (Its G-code file goes as every Scratch does, when it is
+/// dropped: see `files`' tests.)
+#[test]
+fn esc_stops_a_slice_going_on() {
+    use std::sync::atomic::Ordering::Relaxed;
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/swirl-20x20.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut pattern = parse("swirl-20x20.toml", &text).unwrap().pattern;
+    // (660 mm of fabric: a large-format printer)
+    pattern.print.printer = Some("large-format-klipper".into());
+    let mut a = App::new(pattern, None, None).unwrap();
+    press(&mut a, KeyCode::Char('p'));
+    press(&mut a, KeyCode::Enter);
+    let run = a.slice.running.as_ref().expect("slicing");
+    let (done, total) = (run.done.clone(), run.total.clone());
+    // once it is laying layers
+    let t0 = std::time::Instant::now();
+    while done.load(Relaxed) < 2 && t0.elapsed() < WAIT {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert!(done.load(Relaxed) >= 2, "the slice never started");
+    assert!(screen(&a, 80, 24).contains("Esc stops it"));
+    press(&mut a, KeyCode::Esc);
+    assert!(a.slice.running.is_none());
+    assert_eq!(a.mode, Mode::Slice, "the first Esc left the screen");
+    assert!(status(&a).contains("stopped"), "{}", status(&a));
+    let t0 = std::time::Instant::now();
+    while a.slice.slicing.load(Relaxed) > 0 && t0.elapsed() < WAIT {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert_eq!(a.slice.slicing.load(Relaxed), 0, "the slice went on");
+    let (done, total) = (done.load(Relaxed), total.load(Relaxed));
+    assert!(done < total, "it laid every layer ({done} of {total})");
+    a.poll();
+    assert!(a.slice.result.is_none());
+    press(&mut a, KeyCode::Esc);
+    assert_eq!(a.mode, Mode::Normal);
+}
+
 /// The editor holds its slice's G-code in a file of the temporary folder,
 /// not in memory (a garment panel's is hundreds of megabytes): the text
 /// the command line writes for the same design, and the file goes once

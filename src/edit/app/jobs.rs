@@ -2,7 +2,7 @@
 //! takes the newest design, and slicing on a thread of its own.
 
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
@@ -251,7 +251,18 @@ impl App {
             .filter(|k| Arc::ptr_eq(&k.built, &built) && k.relief == pattern.relief)
             .map(|k| k.mesh.clone());
         let builds = self.slice.meshes_built.clone();
+        let stop = Arc::new(AtomicBool::new(false));
+        let (stopped, slicing) = (stop.clone(), self.slice.slicing.clone());
+        slicing.fetch_add(1, Ordering::Relaxed);
         std::thread::spawn(move || {
+            // (counted down however the thread ends)
+            struct Ends(Arc<AtomicUsize>);
+            impl Drop for Ends {
+                fn drop(&mut self) {
+                    self.0.fetch_sub(1, Ordering::Relaxed);
+                }
+            }
+            let _ends = Ends(slicing);
             let started = Instant::now();
             let mesh = match reuse {
                 Some(m) => Ok(m),
@@ -266,8 +277,11 @@ impl App {
                     relief: pattern.relief.clone(),
                     mesh: m.clone(),
                 };
-                slice_design(&pattern, &built, &m, &file, &d, &t).map(|s| (s, kept))
+                slice_design(&pattern, &built, &m, &file, (&d, &t), &stopped).map(|s| (s, kept))
             });
+            if stopped.load(Ordering::Relaxed) {
+                return;
+            }
             let (r, plan) = match r {
                 Ok((
                     Slice {
@@ -320,9 +334,24 @@ impl App {
             total,
             started: Instant::now(),
             rx,
+            stop,
         });
         self.slice.error = None;
         self.say("slicing ...");
+    }
+
+    /// Stop the slice going on, if there is one (it ends after the batch
+    /// of layers it is laying; what it wrote goes). Returns whether there
+    /// was one.
+    pub(super) fn stop_slice(&mut self) -> bool {
+        match self.slice.running.take() {
+            Some(run) => {
+                run.stop.store(true, Ordering::Relaxed);
+                self.say("slicing stopped");
+                true
+            }
+            None => false,
+        }
     }
 
     /// Write the sliced G-code.
@@ -428,8 +457,8 @@ fn slice_design(
     b: &Built,
     mesh: &crate::mesh::Mesh,
     file: &str,
-    done: &Arc<AtomicUsize>,
-    total: &Arc<AtomicUsize>,
+    (done, total): (&Arc<AtomicUsize>, &Arc<AtomicUsize>),
+    stop: &AtomicBool,
 ) -> Result<Slice, Problem> {
     let in_print = |e: crate::error::Error| {
         Problem::new(
@@ -469,13 +498,20 @@ fn slice_design(
             file,
             sink,
         )?;
-        let layers = st.planned(&mut planning, &tick, true, |_| {})?;
+        let layers = st.planned(&mut planning, &tick, true, |_| {
+            !stop.load(Ordering::Relaxed)
+        })?;
         let (o, sink) = st.finish()?;
         sink.into_inner().map_err(|e| Failure::Io(e.into_error()))?;
         Ok((o, layers))
     };
     let (o, layers) = write().map_err(|e| match e {
         Failure::Problem(p) => p,
+        // (the thread lets it go unseen)
+        Failure::Stopped => Problem::new(
+            vec![crate::error::Key::Field("print".into())],
+            "the slice was stopped",
+        ),
         Failure::Io(e) => Problem::new(
             vec![crate::error::Key::Field("print".into())],
             format!(

@@ -239,8 +239,8 @@ impl App {
             }
             Action::SendGcode => self.ask_host(),
             Action::LeaveSlicing => {
-                // Esc stops an upload first
-                if !self.stop_upload() {
+                // Esc stops an upload first, then a slice going on
+                if !self.stop_upload() && !self.stop_slice() {
                     self.mode = Mode::Normal
                 }
             }

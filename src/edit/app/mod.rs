@@ -222,6 +222,9 @@ pub struct Running {
     pub total: Arc<AtomicUsize>,
     pub started: Instant,
     rx: mpsc::Receiver<SliceMsg>,
+    /// Set to stop the slice (Esc): it ends after the batch of layers
+    /// being laid, and its G-code file goes.
+    stop: Arc<AtomicBool>,
 }
 
 /// What a slice's thread sends: the slice as soon as its G-code is
@@ -259,6 +262,8 @@ pub struct SliceState {
     pub layer_rasters: std::cell::Cell<u64>,
     /// How many relief meshes the slices have built.
     pub meshes_built: Arc<AtomicUsize>,
+    /// How many slices' threads are at work (a stopped one winds down).
+    pub slicing: Arc<AtomicUsize>,
 }
 
 /// A layer as the layers view drew it, and what from: the slice (the

@@ -465,6 +465,7 @@ fn draw_hints(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         Mode::AddRule(_) => "j k choose · Enter or 1-9 add · Esc cancel".into(),
         Mode::Recover => "r recover the changes · d discard them".into(),
         Mode::ConfirmQuit => String::new(),
+        Mode::Slice if app.slice.running.is_some() => "slicing in the background · Esc stops it".into(),
         Mode::Slice => "Enter slice · m material · n printer · j k layer · P pause · w write · Esc back".into(),
         // on a parameter: what it is, then the keys
         Mode::Normal if app.focus == Focus::Params => match app.fields().get(app.field) {
