@@ -1767,6 +1767,18 @@ fn the_layers_view_zooms_pans_and_draws_a_layer_once() {
     press(&mut a, KeyCode::Char('0'));
     press(&mut a, KeyCode::Char('j'));
     assert_eq!(screen(&a, 80, 24), whole);
+    // a new slice is drawn afresh, at the same layer and framing
+    let n = rasters(&a);
+    press(&mut a, KeyCode::Char('m'));
+    press(&mut a, KeyCode::Enter);
+    assert!(a.settle(WAIT), "slicing did not finish");
+    a.slice.layer = layer;
+    screen(&a, 80, 24);
+    assert_eq!(
+        rasters(&a),
+        n + 1,
+        "the new slice was shown as the last one's drawing"
+    );
 }
 
 /// Esc on the slicing screen stops a slice going on (a garment panel's

@@ -266,11 +266,11 @@ pub struct SliceState {
     pub slicing: Arc<AtomicUsize>,
 }
 
-/// A layer as the layers view drew it, and what from: the slice (the
-/// address of its G-code file, which is its own), the layer, the part of
-/// the bed shown and the size.
+/// A layer as the layers view drew it, and what from: the slice (by its
+/// G-code file's name, which no other slice of the process has), the
+/// layer, the part of the bed shown and the size.
 pub(crate) struct LayerDrawn {
-    pub slice: usize,
+    pub slice: PathBuf,
     pub layer: usize,
     pub view: crate::geom::poly::BBox,
     pub cols: usize,
@@ -438,7 +438,7 @@ impl App {
             return Vec::new();
         };
         let view = self.slice.framing.view(s.bounds);
-        let slice = Arc::as_ptr(&s.gcode) as usize;
+        let slice = s.gcode.path();
         let mut cache = self.slice.drawn.borrow_mut();
         if let Some(c) = cache.as_ref()
             && c.slice == slice
@@ -460,7 +460,7 @@ impl App {
             o,
         );
         *cache = Some(LayerDrawn {
-            slice,
+            slice: slice.to_path_buf(),
             layer: i,
             view,
             cols: o.cols,
