@@ -456,35 +456,7 @@ impl Planning<'_> {
             .flat_map(|v| v.iter())
             .map(|q| q.pts.len())
             .sum::<usize>();
-        // each layer's region made ready, once for the layers that share
-        // it (every layer of a prism)
-        let kept = self.regioned.take();
-        let mut fresh: Vec<&Arc<Vec<Polygon>>> = Vec::new();
-        for l in &sliced[from..to] {
-            let known = kept
-                .as_ref()
-                .is_some_and(|k| Arc::ptr_eq(&k.region, &l.region))
-                || fresh.iter().any(|r| Arc::ptr_eq(r, &l.region));
-            if !known {
-                fresh.push(&l.region);
-            }
-        }
-        let objects = &self.objects;
-        let mut made: Vec<Arc<Regioned>> = fresh
-            .par_iter()
-            .map(|r| Arc::new(Regioned::new(r, objects)))
-            .collect();
-        made.extend(kept);
-        let regioned: Vec<Arc<Regioned>> = sliced[from..to]
-            .iter()
-            .map(|l| {
-                made.iter()
-                    .find(|k| Arc::ptr_eq(&k.region, &l.region))
-                    .expect("every region of the batch is made ready")
-                    .clone()
-            })
-            .collect();
-        drop(made);
+        let regioned = ready(&sliced[from..to], self.regioned.take(), &self.objects);
         let ctx = Lay {
             sliced,
             offset: self.offset,
@@ -495,7 +467,7 @@ impl Planning<'_> {
         };
         let done: Vec<std::sync::OnceLock<PlannedLayer>> =
             (from..to).map(|_| std::sync::OnceLock::new()).collect();
-        let (cur, pauses) = (&mut self.cur, &self.pauses);
+        let (cur, objects, pauses) = (&mut self.cur, &self.objects, &self.pauses);
         // the paths put in their islands, every layer at once; only the
         // order, which starts where the layer before ended, goes a layer
         // at a time
@@ -605,6 +577,36 @@ impl Regioned {
             region: region.clone(),
         }
     }
+}
+
+/// Each of `layers`' regions made ready, once for the layers that share
+/// one (every layer of a prism), in parallel; `kept`, the last batch's,
+/// serves the layers whose region it was made of.
+fn ready(layers: &[Layer], kept: Option<Arc<Regioned>>, objects: &[Object]) -> Vec<Arc<Regioned>> {
+    use rayon::prelude::*;
+    let mut made: Vec<Arc<Regioned>> = kept.into_iter().collect();
+    let mut fresh: Vec<&Arc<Vec<Polygon>>> = Vec::new();
+    for l in layers {
+        if !made.iter().any(|k| Arc::ptr_eq(&k.region, &l.region))
+            && !fresh.iter().any(|r| Arc::ptr_eq(r, &l.region))
+        {
+            fresh.push(&l.region);
+        }
+    }
+    made.par_extend(
+        fresh
+            .par_iter()
+            .map(|r| Arc::new(Regioned::new(r, objects))),
+    );
+    layers
+        .iter()
+        .map(|l| {
+            made.iter()
+                .find(|k| Arc::ptr_eq(&k.region, &l.region))
+                .expect("every region of the layers is made ready")
+                .clone()
+        })
+        .collect()
 }
 
 /// The cell of the travels' grid of outlines, mm.
