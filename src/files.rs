@@ -104,15 +104,28 @@ pub struct Scratch {
     path: std::path::PathBuf,
 }
 
+/// The scratch files of this process still held, for [`remove_scratch`].
+static LIVE: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// What a scratch file's name starts with.
+const SCRATCH_PREFIX: &str = ".tessera-";
+
 impl Scratch {
     /// A new name in the temporary folder, unique to this process and
-    /// this call; `ext` is its extension. The file is not made.
+    /// this call; `ext` is its extension. The file is not made. The first
+    /// one of a process clears away the scratch files of processes that
+    /// are gone ([`sweep_scratch`]).
     pub fn new(ext: &str) -> Scratch {
         static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        static SWEPT: std::sync::Once = std::sync::Once::new();
+        let dir = std::env::temp_dir();
+        SWEPT.call_once(|| sweep_scratch(&dir));
         let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        Scratch {
-            path: std::env::temp_dir().join(format!(".tessera-{}-{k}.{ext}", std::process::id())),
+        let path = dir.join(format!("{SCRATCH_PREFIX}{}-{k}.{ext}", std::process::id()));
+        if let Ok(mut live) = LIVE.lock() {
+            live.push(path.clone());
         }
+        Scratch { path }
     }
 
     pub fn path(&self) -> &Path {
@@ -136,6 +149,47 @@ impl Scratch {
 impl Drop for Scratch {
     fn drop(&mut self) {
         let _ = std::fs::remove_file(&self.path);
+        if let Ok(mut live) = LIVE.lock() {
+            live.retain(|p| *p != self.path);
+        }
+    }
+}
+
+/// Every scratch file this process still holds, removed: for a way out
+/// that runs no destructors (the editor's exit when its terminal is
+/// gone). A Scratch dropped after it finds its file gone.
+pub fn remove_scratch() {
+    if let Ok(mut live) = LIVE.lock() {
+        for p in live.drain(..) {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+}
+
+/// The scratch files in `dir` of processes that are no longer running,
+/// removed: what a process killed outright (`kill -9`, a crash) left.
+/// Only where a process can be looked up (`/proc`); a file whose process
+/// is running, or that is another user's, is left alone.
+pub fn sweep_scratch(dir: &Path) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(SCRATCH_PREFIX))
+            .and_then(|n| n.split_once('-'))
+            .and_then(|(pid, _)| pid.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = std::fs::remove_file(e.path());
+        }
     }
 }
 
@@ -426,6 +480,27 @@ mod tests {
         assert!(!kept.exists(), "the file outlived its Scratch");
         // one whose file was never made goes quietly
         drop(b);
+    }
+
+    /// What a process that is gone left is cleared away; what a running
+    /// one holds, and what is not a scratch file, stays.
+    #[test]
+    fn a_gone_process_s_scratch_files_are_swept() {
+        let dir = tempfile::tempdir().unwrap();
+        // (above the largest process id Linux gives)
+        let gone = dir.path().join(".tessera-4194305-0.gcode");
+        let running = dir
+            .path()
+            .join(format!(".tessera-{}-7.gcode", std::process::id()));
+        let other = dir.path().join(".tessera-notes.txt");
+        for f in [&gone, &running, &other] {
+            std::fs::write(f, b"x").unwrap();
+        }
+        super::sweep_scratch(dir.path());
+        if std::path::Path::new("/proc/self").exists() {
+            assert!(!gone.exists(), "a gone process's file stayed");
+        }
+        assert!(running.exists() && other.exists());
     }
 
     #[test]

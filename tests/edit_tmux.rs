@@ -435,6 +435,51 @@ fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
     recovered_count_of_9(&file);
 }
 
+/// A slice's G-code, in a file of the temporary folder while the editor
+/// holds it, goes when the editor does, even when its terminal vanishes
+/// under it (no destructor runs on that way out).
+#[test]
+fn the_terminal_going_away_takes_the_slice_s_gcode_file_too() {
+    if !have_tmux("the_terminal_going_away_takes_the_slice_s_gcode_file_too") {
+        return;
+    }
+    let t = Tmux::new("scratch");
+    let file = pattern_file(t.dir.path());
+    let tmp = t.dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    t.start_with(&file, &format!("TMPDIR='{}'", tmp.display()));
+    t.wait_for("the editor", |s| s.contains("rule stack"));
+    t.keys(&["p"]);
+    t.wait_for("the slicing screen", |s| s.contains("Enter slices"));
+    t.keys(&["Enter"]);
+    t.wait_for("the summary", |s| {
+        s.contains("layers    10") && s.contains("sliced in")
+    });
+    let scratch = || {
+        std::fs::read_dir(&tmp)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().starts_with(".tessera-"))
+            .count()
+    };
+    assert_eq!(
+        scratch(),
+        1,
+        "the slice's G-code is not in the temporary folder"
+    );
+    let pid = t.pane_pid();
+    assert!(t.cmd(&["kill-server"]).status.success());
+    let end = Instant::now() + Duration::from_secs(10);
+    while !ended(pid) {
+        if Instant::now() > end {
+            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+            panic!("the editor ({pid}) outlived its terminal by 10 s");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert_eq!(scratch(), 0, "the slice's G-code outlived the editor");
+}
+
 #[test]
 fn a_slice_shows_its_summary_before_its_fill_measure() {
     if !have_tmux("a_slice_shows_its_summary_before_its_fill_measure") {

@@ -115,8 +115,10 @@ fn watchdog(stop: Arc<AtomicBool>, done: Arc<AtomicBool>) {
                     && !done.load(Ordering::SeqCst)
                 {
                     // the loop is stuck reading a terminal that is gone;
-                    // restoring it is best effort, the edits are on disk
+                    // restoring it is best effort, the edits are on disk;
+                    // a slice's G-code goes (no destructor runs past here)
                     ratatui::try_restore().ok();
+                    crate::files::remove_scratch();
                     std::process::exit(129);
                 }
             }
