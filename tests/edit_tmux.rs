@@ -410,17 +410,10 @@ fn ended(pid: i32) -> bool {
     }
 }
 
-/// The terminal vanishing under the editor (the tmux server killed, as an
-/// SSH link dropping without a hangup signal does) ends the editor within
-/// seconds, and the edit stays in the recovery file.
-#[test]
-fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
-    if !have_tmux("the_terminal_going_away_ends_the_editor_and_keeps_the_edit") {
-        return;
-    }
-    let t = Tmux::new("vanish");
-    let file = pattern_file(t.dir.path());
-    start_and_count_to_9(&t, &file);
+/// The tmux server killed under the editor, as an SSH link dropping
+/// without a hangup signal does; returns once the editor has ended, and
+/// fails if it outlives its terminal by 10 s.
+fn vanish(t: &Tmux) {
     let pid = t.pane_pid();
     assert!(t.cmd(&["kill-server"]).status.success());
     let end = Instant::now() + Duration::from_secs(10);
@@ -432,6 +425,20 @@ fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
         }
         std::thread::sleep(Duration::from_millis(50));
     }
+}
+
+/// The terminal vanishing under the editor (the tmux server killed, as an
+/// SSH link dropping without a hangup signal does) ends the editor within
+/// seconds, and the edit stays in the recovery file.
+#[test]
+fn the_terminal_going_away_ends_the_editor_and_keeps_the_edit() {
+    if !have_tmux("the_terminal_going_away_ends_the_editor_and_keeps_the_edit") {
+        return;
+    }
+    let t = Tmux::new("vanish");
+    let file = pattern_file(t.dir.path());
+    start_and_count_to_9(&t, &file);
+    vanish(&t);
     recovered_count_of_9(&file);
 }
 
@@ -467,16 +474,7 @@ fn the_terminal_going_away_takes_the_slice_s_gcode_file_too() {
         1,
         "the slice's G-code is not in the temporary folder"
     );
-    let pid = t.pane_pid();
-    assert!(t.cmd(&["kill-server"]).status.success());
-    let end = Instant::now() + Duration::from_secs(10);
-    while !ended(pid) {
-        if Instant::now() > end {
-            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
-            panic!("the editor ({pid}) outlived its terminal by 10 s");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    vanish(&t);
     assert_eq!(scratch(), 0, "the slice's G-code outlived the editor");
 }
 
