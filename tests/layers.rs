@@ -117,6 +117,12 @@ fn expand(base: &str, rest: &str, out: &mut Vec<String>) {
         if c.is_whitespace() && word.is_empty() && path == base {
             continue;
         }
+        if c == '{' && word.is_empty() && path == base {
+            // a group straight after the root (`crate::{a, b::c}`)
+            let mut group = String::from("::");
+            group.push_str(&rest[i..]);
+            return expand(base, &group, out);
+        }
         break;
     }
     if !word.is_empty() {
@@ -260,6 +266,11 @@ fn the_cycle_finder_finds_a_cycle() {
         paths("slice::plan", false, "use super::paths::x;"),
         ["slice::paths::x"]
     );
+    // a group straight after the root
+    assert_eq!(
+        paths("sweep::run", false, "use crate::{design, pipeline::mesh};"),
+        ["design", "pipeline::mesh"]
+    );
 }
 
 /// The folders by floor, lowest first: a folder may import only folders
@@ -275,8 +286,9 @@ const FLOORS: &[&[&str]] = &[
     &["design", "relief"],
     &["measure"],
     &["export", "check", "render"],
-    &["slice", "sweep", "host"],
-    &["pipeline", "edit"],
+    &["slice", "host"],
+    &["pipeline"],
+    &["sweep", "edit"],
     &["cli"],
 ];
 
