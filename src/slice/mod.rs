@@ -316,6 +316,33 @@ pub fn layer_tops(top: f64, s: &Settings) -> Vec<f64> {
     z
 }
 
+/// A mesh's layers as [`layers`] cut them, with the two heights they were
+/// cut at: the same mesh sliced again with other settings reuses them
+/// when the heights are the same ([`Cut::fits`]).
+#[derive(Clone, Debug)]
+pub struct Cut {
+    pub layer_height: f64,
+    pub first_layer_height: f64,
+    pub layers: Vec<Layer>,
+}
+
+impl Cut {
+    /// The layers of `m` cut with `s`'s heights.
+    pub fn of(m: &Mesh, s: &Settings) -> Cut {
+        Cut {
+            layer_height: s.layer_height,
+            first_layer_height: s.first_layer_height,
+            layers: layers(m, s),
+        }
+    }
+
+    /// Whether these are the layers `s` would cut (of the same mesh):
+    /// [`layers`] reads nothing of the settings but the two heights.
+    pub fn fits(&self, s: &Settings) -> bool {
+        self.layer_height == s.layer_height && self.first_layer_height == s.first_layer_height
+    }
+}
+
 /// Slice a mesh into layers (the mesh's z starts at its lowest point).
 pub fn layers(m: &Mesh, s: &Settings) -> Vec<Layer> {
     if m.triangles.is_empty() {

@@ -298,6 +298,20 @@ pub fn start<'a>(
     m: &'a Material,
     p: &'a Printer,
 ) -> Result<(Head, Planning<'a>), Problem> {
+    start_cut(mesh, None, tiles, s, m, p)
+}
+
+/// [`start`] with the mesh's layers cut already, when `cut` is given and
+/// [fits](super::Cut::fits) `s` (it must have been cut from `mesh`); else
+/// they are cut here. [`Planning::cut`] gives them back, to keep.
+pub fn start_cut<'a>(
+    mesh: &Mesh,
+    cut: Option<&super::Cut>,
+    tiles: &[Labelled],
+    s: &'a Settings,
+    m: &'a Material,
+    p: &'a Printer,
+) -> Result<(Head, Planning<'a>), Problem> {
     let objects = if p.labels_objects() {
         objects(tiles)
     } else {
@@ -307,7 +321,10 @@ pub fn start<'a>(
     within_work(mesh, s)?;
     let (lo, hi) = mesh.bbox();
     let offset = DVec2::new(p.bed[0], p.bed[1]) * 0.5 - (lo.truncate() + hi.truncate()) * 0.5;
-    let (sliced, thumbnails) = rayon::join(|| layers(mesh, s), || thumbnails(mesh, p));
+    let (sliced, thumbnails) = match cut.filter(|c| c.fits(s)) {
+        Some(c) => (c.layers.clone(), thumbnails(mesh, p)),
+        None => rayon::join(|| layers(mesh, s), || thumbnails(mesh, p)),
+    };
     if sliced.is_empty() {
         return Err(Problem::field(
             "print",
@@ -391,6 +408,16 @@ pub struct Planning<'a> {
 }
 
 impl Planning<'_> {
+    /// The layers as cut from the mesh, before any is planned: to keep,
+    /// for a later slice of the same mesh at the same heights.
+    pub fn cut(&self) -> super::Cut {
+        super::Cut {
+            layer_height: self.s.layer_height,
+            first_layer_height: self.s.first_layer_height,
+            layers: self.sliced.clone(),
+        }
+    }
+
     /// The next layers, laid, or `None` once every layer is. `tick(done,
     /// total)` counts the shells and layers as they are made.
     ///
