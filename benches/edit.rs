@@ -94,7 +94,7 @@ fn bench(c: &mut Criterion) {
             rows: (h - 5) as usize,
         };
         g.bench_function("preview", |b| {
-            b.iter(|| tessera::render::preview::of_built(&a.built, false, None, &[], o))
+            b.iter(|| tessera::render::preview::of_built(a.built(), false, None, &[], o))
         });
         g.bench_function("draw", |b| {
             b.iter(|| {
@@ -117,9 +117,12 @@ fn layers(c: &mut Criterion) {
         let mut g = c.benchmark_group(format!("layers-{design}-{w}x{h}"));
         let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
         let theme = Theme { color: true };
-        let mut a = app(&text);
         // (the panel is larger than the default printer's bed)
-        a.pattern.print.printer = Some("large-format-klipper".into());
+        let mut p = tessera::pattern::load::parse("bench.toml", &text)
+            .unwrap()
+            .pattern;
+        p.print.printer = Some("large-format-klipper".into());
+        let mut a = App::new(p, None, None).unwrap();
         key(&mut a, 'p');
         a.key(KeyEvent::new(KeyCode::Enter, KeyModifiers::NONE));
         assert!(a.settle(std::time::Duration::from_secs(600)), "not sliced");

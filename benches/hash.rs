@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tessera::pattern::load;
-use tessera::{design, pipeline};
+use tessera::pipeline;
 
 /// The hasher tessera used before: multiply and rotate, the state itself
 /// as the hash (no final mix).
@@ -49,8 +49,9 @@ fn weld<K: std::hash::Hash + Eq + Copy, S: BuildHasher + Default>(keys: &[K]) ->
 fn bench(c: &mut Criterion) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/swirl-20x20.toml");
     let l = load::load(Some(&path)).unwrap();
-    let built = design::build(&l).unwrap();
-    let m = pipeline::mesh(&l, &built).unwrap();
+    let m = pipeline::Session::loaded(l)
+        .located(pipeline::Session::mesh)
+        .unwrap();
     let corners: Vec<glam::DVec3> = m
         .triangles
         .iter()

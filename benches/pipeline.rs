@@ -49,8 +49,9 @@ fn bench(c: &mut Criterion) {
             b.iter(|| tiling::tile(p, std::hint::black_box(&region)).unwrap())
         });
         // printability and metrics, as the editor's status line needs them
-        let built = design::build(&l).unwrap();
-        let mesh = pipeline::mesh(&l, &built).unwrap();
+        let mut s = pipeline::Session::loaded(l.clone());
+        let built = s.built().unwrap();
+        let mesh = s.mesh().unwrap();
         let limits = tessera::check::Limits::of(p).unwrap();
         g.bench_function("check", |b| {
             b.iter(|| tessera::check::check(p, std::hint::black_box(&built), Some(&mesh), &limits))
@@ -62,5 +63,50 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// The default pattern made ready to plan after one edit (its design,
+/// relief and layers), from nothing and through the session the editor
+/// keeps, which redoes only the stages the edit reaches. The plan and its
+/// G-code, which follow, cost the same either way.
+fn session(c: &mut Criterion) {
+    use pipeline::Session;
+    let prof = tessera::profile::Profiles::cached();
+    let base = pattern(None).pattern;
+    let start = |t: &mut Session| {
+        let su = tessera::slice::setup::setup(
+            prof,
+            Some(&t.pattern().print),
+            &Default::default(),
+            "bench",
+        )
+        .unwrap();
+        let (head, _) = t.start_plan(&su.settings, su.material, su.printer).unwrap();
+        head.layers
+    };
+    let mut s = Session::new(base.clone());
+    start(&mut s);
+    let edit = |f: &dyn Fn(&mut tessera::Pattern)| {
+        let mut p = base.clone();
+        f(&mut p);
+        p
+    };
+    let edits = [
+        ("rule", edit(&|p| p.quality.tolerance *= 0.5)),
+        ("tiling-gap", edit(&|p| p.tiling.gap += 0.5)),
+        ("relief-height", edit(&|p| p.relief.height += 0.5)),
+        ("material", edit(&|p| p.print.material = Some("abs".into()))),
+        ("pause", edit(&|p| p.print.pause_at = vec![1.0])),
+    ];
+    let mut g = c.benchmark_group("ready-to-plan-after-an-edit");
+    for (label, p) in edits {
+        g.bench_function(format!("{label}/from-scratch"), |b| {
+            b.iter(|| start(&mut Session::new(p.clone())))
+        });
+        g.bench_function(format!("{label}/session"), |b| {
+            b.iter(|| start(&mut s.edited(p.clone()).0))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, session);
 criterion_main!(benches);

@@ -19,8 +19,9 @@ fn bench(c: &mut Criterion) {
         }
         g.bench_function("render", |b| {
             b.iter(|| {
-                let built = design::build(std::hint::black_box(&l)).unwrap();
-                pipeline::mesh(&l, &built).unwrap()
+                pipeline::Session::loaded(std::hint::black_box(&l).clone())
+                    .mesh()
+                    .unwrap()
             })
         });
         let built = design::build(&l).unwrap();
@@ -29,7 +30,7 @@ fn bench(c: &mut Criterion) {
                 relief::build(std::hint::black_box(&built.layout), &l.pattern.relief).unwrap()
             })
         });
-        let m = pipeline::mesh(&l, &built).unwrap();
+        let m = relief::build(&built.layout, &l.pattern.relief).unwrap();
         g.bench_function("stl", |b| {
             b.iter(|| mesh::io::stl_binary(std::hint::black_box(&m)))
         });

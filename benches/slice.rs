@@ -11,8 +11,8 @@ fn mesh(name: &str) -> tessera::mesh::Mesh {
     let l =
         tessera::pattern::load::load(Some(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name)))
             .unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    tessera::pipeline::mesh(&l, &b).unwrap()
+    let m = tessera::pipeline::Session::loaded(l).mesh().unwrap();
+    std::sync::Arc::unwrap_or_clone(m)
 }
 
 fn bench(c: &mut Criterion) {

@@ -19,8 +19,8 @@ use tessera::slice::{Settings, Walls, layers, paths};
 
 fn pattern_mesh(file: &str) -> Mesh {
     let l = tessera::pattern::load::load(Some(std::path::Path::new(file))).unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    tessera::pipeline::mesh(&l, &b).unwrap()
+    let m = tessera::pipeline::Session::loaded(l).mesh().unwrap();
+    std::sync::Arc::unwrap_or_clone(m)
 }
 
 /// Measure G-code of `mesh` (layers from the second on).

@@ -1,7 +1,7 @@
 //! The design: the rule stack evaluated (grammar), painted (paint) and
 //! tiled (tiling) into one value, [`Built`], with every problem located in
-//! the pattern's source; and the staged rebuild an edit uses, which redoes
-//! only the stages the edit reached.
+//! the pattern's source. Each of the three steps is a function of its own,
+//! so that `pipeline::Session` redoes only those an edit reaches.
 
 use crate::error::Result;
 use crate::grammar::{self, Motif};
@@ -27,12 +27,7 @@ pub fn build_pattern(
     p: &crate::pattern::Pattern,
 ) -> std::result::Result<Built, crate::error::Problem> {
     let motif = grammar::evaluate(p)?;
-    let mut region =
-        paint::motif_region(&motif, p.quality.tolerance).map_err(|w| too_much(p, &w))?;
-    if let Some(l) = paint::mend::Limits::of(p) {
-        (region.polygons, region.mended) = paint::mend::mend(&region.polygons, &l);
-        region.bbox = crate::geom::poly::polygons_bbox(&region.polygons);
-    }
+    let region = painted(p, &motif)?;
     let layout = tiled(p, &region)?;
     Ok(Built {
         motif,
@@ -41,9 +36,24 @@ pub fn build_pattern(
     })
 }
 
+/// The motif painted into its region, and mended where `[paint] round`
+/// asks.
+pub fn painted(
+    p: &crate::pattern::Pattern,
+    motif: &Motif,
+) -> std::result::Result<MotifRegion, crate::error::Problem> {
+    let mut region =
+        paint::motif_region(motif, p.quality.tolerance).map_err(|w| too_much(p, &w))?;
+    if let Some(l) = paint::mend::Limits::of(p) {
+        (region.polygons, region.mended) = paint::mend::mend(&region.polygons, &l);
+        region.bbox = crate::geom::poly::polygons_bbox(&region.polygons);
+    }
+    Ok(region)
+}
+
 /// The motif tiled over the fabric; a layout with nothing in it is never
 /// a design to show, check or print.
-fn tiled(
+pub fn tiled(
     p: &crate::pattern::Pattern,
     region: &MotifRegion,
 ) -> std::result::Result<Layout, crate::error::Problem> {
@@ -84,53 +94,4 @@ fn too_much(p: &crate::pattern::Pattern, w: &paint::TooMuchWork) -> crate::error
         ),
     )
     .help("fewer or simpler shapes: a lower repeat count, fewer sides or segments, or a coarser quality tolerance")
-}
-
-/// The first stage an edit reaches, so the stages before it are reused.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Stage {
-    /// The rule stack, the primitive, labels or tolerance: everything.
-    Grammar,
-    /// Only the tiling: the motif is reused.
-    Tiling,
-    /// Nothing 2-D (relief or print settings): the layout is reused.
-    None,
-}
-
-/// Which stage an edit from `old` to `new` reaches.
-pub fn stage_of(old: &crate::pattern::Pattern, new: &crate::pattern::Pattern) -> Stage {
-    if old.primitive != new.primitive
-        || old.rules != new.rules
-        || old.labels != new.labels
-        || old.quality != new.quality
-        || old.paint != new.paint
-        || (paint::mend::Limits::of(old) != paint::mend::Limits::of(new))
-    {
-        Stage::Grammar
-    } else if old.tiling != new.tiling {
-        Stage::Tiling
-    } else {
-        Stage::None
-    }
-}
-
-/// Build `new` after an edit from `old`, whose build is `prev`, redoing
-/// only the stages the edit reached. Problems are unlocated (the editor
-/// has no file text for the edited pattern).
-pub fn rebuild(
-    old: &crate::pattern::Pattern,
-    new: &crate::pattern::Pattern,
-    prev: &std::sync::Arc<Built>,
-) -> std::result::Result<(std::sync::Arc<Built>, Stage), crate::error::Problem> {
-    let stage = stage_of(old, new);
-    let built = match stage {
-        Stage::None => return Ok((prev.clone(), stage)),
-        Stage::Tiling => Built {
-            motif: prev.motif.clone(),
-            region: prev.region.clone(),
-            layout: tiled(new, &prev.region)?,
-        },
-        Stage::Grammar => build_pattern(new)?,
-    };
-    Ok((std::sync::Arc::new(built), stage))
 }

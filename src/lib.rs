@@ -29,8 +29,8 @@
 //! MotifRegion               polygons with holes, µm
 //!    │  tiling/             lattice (bbox + g), alternation, variation, fabric trim
 //!    ▼
-//! Layout ─ design           Built = motif + region + layout; the staged rebuild
-//!    │                      (design::rebuild) redoes only the stages an edit reached
+//! Layout ─ design           Built = motif + region + layout (build_pattern is
+//!    │                      grammar::evaluate → painted → tiled)
 //!    │  relief/             pattern/resolve → extrude | loft | hollow, base plate
 //!    ▼
 //! Mesh                      mesh/: indexed triangles in mm; io (STL, OBJ), check,
@@ -44,7 +44,10 @@
 //!    ├─ export/             svg · scad (rebuilds the relief from the traces) ·
 //!    │                      openscad (runs it) · threemf (3MF with PrusaSlicer's pauses)
 //!    ├─ render/             preview (braille, ASCII) · thumbnail (PNG)
-//!    ├─ pipeline            build → mesh → check, every problem located in the file
+//!    ├─ pipeline/           Session: one pattern and each stage's output (design,
+//!    │                      relief, layers) kept until an edit reaches its Stage
+//!    │                      (Grammar < Paint < Tiling < Relief < Layers < Plan <
+//!    │                      Gcode); the exports, slice_into and check --fix's search
 //!    ├─ sweep               a parameter grid over the whole chain (rayon), CSV
 //!    │  slice/              layers (mesh/section) → paths (walls: loops + beads on the
 //!    │                      medial axis; skins, infill) → plan (order, travel, pauses,
@@ -63,8 +66,9 @@
 //! The slicer runs layers → paths (each point with its bead width;
 //! `slice::walls` fits them to the part) → [`slice::plan::Plan`] →
 //! `slice::gcode::write`, which only writes text. [`edit`] is the terminal
-//! editor on top of them all: plain state, actions from a keymap, and
-//! [`design::rebuild`] so an edit recomputes only the stages after it.
+//! editor on top of them all: plain state, actions from a keymap, and a
+//! [`pipeline::Session`] so an edit recomputes only the stages after it.
+//! The command line, sweeps and `check --fix` build through a session too.
 //!
 //! Units: millimetres at every interface, integer micrometres at the
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.

@@ -10,12 +10,14 @@ use common::fixture;
 use tessera::check::{Kind, Limits, Report, check};
 use tessera::design::build;
 use tessera::pattern::load::parse;
-use tessera::pipeline::mesh;
+use tessera::pipeline::Session;
 
 fn report(text: &str) -> Report {
     let l = parse("check.toml", text).unwrap_or_else(|e| panic!("{e}"));
     let b = build(&l).unwrap_or_else(|e| panic!("{e}"));
-    let m = mesh(&l, &b).unwrap_or_else(|e| panic!("{e}"));
+    let m = Session::loaded(l.clone())
+        .located(Session::mesh)
+        .unwrap_or_else(|e| panic!("{e}"));
     check(&l.pattern, &b, Some(&m), &Limits::of(&l.pattern).unwrap())
 }
 
@@ -205,7 +207,11 @@ fn metrics_of_squares_on_a_grid() {
     )
     .unwrap();
     let b = build(&l).unwrap();
-    let m = tessera::measure::metrics::metrics(&l.pattern, &b, &mesh(&l, &b).unwrap());
+    let m = tessera::measure::metrics::metrics(
+        &l.pattern,
+        &b,
+        &Session::loaded(l.clone()).located(Session::mesh).unwrap(),
+    );
     let c = 900.0 / 1296.0;
     let close = |a: f64, b: f64, tol: f64| assert!((a - b).abs() <= tol, "{a} vs {b}");
     close(m.coverage, c, 1e-6);

@@ -10,13 +10,13 @@ use std::time::Duration;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use tessera::design::Stage;
 use tessera::edit::app::{Focus, Level, Mode, Purpose};
 use tessera::edit::fields::Entry;
 use tessera::edit::view::{Theme, draw};
 use tessera::edit::{App, recovery};
 use tessera::pattern::load::{load, parse};
 use tessera::pattern::{Pattern, Rule};
+use tessera::pipeline::Stage;
 
 const WAIT: Duration = Duration::from_secs(120);
 
@@ -143,8 +143,8 @@ fn add_rule_menu_adds_below_the_selection() {
     press(&mut a, KeyCode::Down);
     press(&mut a, KeyCode::Enter);
     assert_eq!(a.mode, Mode::Normal);
-    assert_eq!(a.pattern.rules.len(), 2);
-    assert!(matches!(a.pattern.rules[1], Rule::Rotate(_)));
+    assert_eq!(a.pattern().rules.len(), 2);
+    assert!(matches!(a.pattern().rules[1], Rule::Rotate(_)));
     assert_eq!(a.entry(), Entry::Rule(1), "the new rule is selected");
     assert!(a.dirty());
     // the menu wraps, digits pick directly, Esc cancels
@@ -153,14 +153,14 @@ fn add_rule_menu_adds_below_the_selection() {
     assert_eq!(a.mode, Mode::AddRule(8));
     press(&mut a, KeyCode::Esc);
     assert_eq!(a.mode, Mode::Normal);
-    assert_eq!(a.pattern.rules.len(), 2);
+    assert_eq!(a.pattern().rules.len(), 2);
     press(&mut a, KeyCode::Insert);
     press(&mut a, KeyCode::Char('3'));
-    assert!(matches!(a.pattern.rules[2], Rule::Scale(_)));
+    assert!(matches!(a.pattern().rules[2], Rule::Scale(_)));
     // on the primitive, a new rule goes first
     press(&mut a, KeyCode::Char('g'));
     typ(&mut a, "a7");
-    assert!(matches!(a.pattern.rules[0], Rule::Skew(_)));
+    assert!(matches!(a.pattern().rules[0], Rule::Skew(_)));
 }
 
 #[test]
@@ -171,19 +171,19 @@ fn every_rule_of_table_1_can_be_added_and_builds() {
         press(&mut a, KeyCode::Char('a'));
         press(&mut a, KeyCode::Char(char::from(b'1' + i as u8)));
         assert_eq!(
-            a.pattern.rules.len(),
+            a.pattern().rules.len(),
             2,
             "rule {} was refused: {}",
             i + 1,
             status(&a)
         );
         assert_eq!(
-            a.pattern.rules[1].name(),
+            a.pattern().rules[1].name(),
             tessera::pattern::spec::RULES[i].name
         );
-        assert_eq!(a.last_stage, Stage::Grammar);
+        assert_eq!(a.last_stage, Some(Stage::Grammar));
         // what the editor holds is a valid file
-        let text = tessera::pattern::load::to_toml(&a.pattern).unwrap();
+        let text = tessera::pattern::load::to_toml(a.pattern()).unwrap();
         parse("x.toml", &text).unwrap();
     }
 }
@@ -194,41 +194,41 @@ fn delete_duplicate_move_and_switch_rules() {
     press(&mut a, KeyCode::Char('j'));
     typ(&mut a, "a6"); // rule 2: rotate
     press(&mut a, KeyCode::Char('c')); // duplicate it
-    assert_eq!(a.pattern.rules.len(), 3);
+    assert_eq!(a.pattern().rules.len(), 3);
     assert_eq!(a.entry(), Entry::Rule(2));
-    assert_eq!(a.pattern.rules[1], a.pattern.rules[2]);
+    assert_eq!(a.pattern().rules[1], a.pattern().rules[2]);
     press(&mut a, KeyCode::Char('x'));
-    assert_eq!(a.pattern.rules.len(), 2);
+    assert_eq!(a.pattern().rules.len(), 2);
     // move the rotation above the repetition, and back
     press(&mut a, KeyCode::Char('j'));
     assert_eq!(a.entry(), Entry::Tiling);
     press(&mut a, KeyCode::Char('k'));
     assert_eq!(a.entry(), Entry::Rule(1));
     press(&mut a, KeyCode::Char('K'));
-    assert!(matches!(a.pattern.rules[0], Rule::Rotate(_)));
+    assert!(matches!(a.pattern().rules[0], Rule::Rotate(_)));
     assert_eq!(a.entry(), Entry::Rule(0), "the selection follows the rule");
     press(&mut a, KeyCode::Char('K'));
     assert!(status(&a).contains("already"), "{}", status(&a));
     press_mod(&mut a, KeyCode::Down, KeyModifiers::SHIFT);
-    assert!(matches!(a.pattern.rules[1], Rule::Rotate(_)));
+    assert!(matches!(a.pattern().rules[1], Rule::Rotate(_)));
     press_mod(&mut a, KeyCode::Up, KeyModifiers::SHIFT);
     press(&mut a, KeyCode::Char('J'));
-    assert!(matches!(a.pattern.rules[1], Rule::Rotate(_)));
+    assert!(matches!(a.pattern().rules[1], Rule::Rotate(_)));
     // switch off: the rule stays, the motif loses it
-    let before = a.built.motif.shapes.len();
+    let before = a.built().motif.shapes.len();
     press(&mut a, KeyCode::Char('k')); // repeat
     press(&mut a, KeyCode::Char(' '));
-    assert!(!a.pattern.rules[0].enabled());
-    assert_eq!(a.pattern.rules.len(), 2);
-    assert!(a.built.motif.shapes.len() < before);
+    assert!(!a.pattern().rules[0].enabled());
+    assert_eq!(a.pattern().rules.len(), 2);
+    assert!(a.built().motif.shapes.len() < before);
     press(&mut a, KeyCode::Char(' '));
-    assert!(a.pattern.rules[0].enabled());
-    assert_eq!(a.built.motif.shapes.len(), before);
+    assert!(a.pattern().rules[0].enabled());
+    assert_eq!(a.built().motif.shapes.len(), before);
     // the primitive cannot be deleted
     press(&mut a, KeyCode::Char('g'));
     press(&mut a, KeyCode::Delete);
     assert_eq!(a.status.as_ref().unwrap().1, Level::Error);
-    assert_eq!(a.pattern.rules.len(), 2);
+    assert_eq!(a.pattern().rules.len(), 2);
 }
 
 fn select_field(a: &mut App, path: &str) {
@@ -249,13 +249,13 @@ fn nudges_coarse_and_fine_and_choices() {
     press(&mut a, KeyCode::Char('j'));
     assert_eq!(a.fields()[a.field].path, "count");
     press(&mut a, KeyCode::Char('l'));
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 9);
     press(&mut a, KeyCode::Left);
     press(&mut a, KeyCode::Char('h'));
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 7);
@@ -264,31 +264,31 @@ fn nudges_coarse_and_fine_and_choices() {
     press(&mut a, KeyCode::Char('L')); // +1
     press_mod(&mut a, KeyCode::Right, KeyModifiers::SHIFT); // +1
     press(&mut a, KeyCode::Char('H')); // -1
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.rotate, Some(24.0));
     press_mod(&mut a, KeyCode::Left, KeyModifiers::SHIFT);
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.rotate, Some(23.0));
     // a choice cycles; `x` goes back to the default
     select_field(&mut a, "pivot");
     press(&mut a, KeyCode::Char('l'));
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.pivot, tessera::pattern::rule::Pivot::Origin);
     press(&mut a, KeyCode::Char('x'));
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.pivot, tessera::pattern::rule::Pivot::Center);
     // a switch flips with Space
     select_field(&mut a, "enabled");
     press(&mut a, KeyCode::Char(' '));
-    assert!(!a.pattern.rules[0].enabled());
+    assert!(!a.pattern().rules[0].enabled());
     // the k key moves up; at the top it stays
     press(&mut a, KeyCode::Char('k'));
     assert_eq!(a.field, 0);
@@ -309,8 +309,8 @@ fn a_long_build_goes_on_in_the_background_and_esc_cancels_it() {
     // a zero wait sends every build to the background at once
     let mut a = app();
     a.build_wait = Some(Duration::ZERO);
-    let before = a.pattern.clone();
-    let built = a.built.clone();
+    let before = a.pattern().clone();
+    let built = a.built().clone();
     press(&mut a, KeyCode::Char('j'));
     press(&mut a, KeyCode::Enter);
     select_field(&mut a, "count");
@@ -318,19 +318,19 @@ fn a_long_build_goes_on_in_the_background_and_esc_cancels_it() {
     assert!(a.pending.is_some(), "{}", status(&a));
     assert!(status(&a).contains("building"), "{}", status(&a));
     // the last design stays, and other keys wait
-    assert_eq!(a.pattern, before);
-    assert!(Arc::ptr_eq(&a.built, &built));
+    assert_eq!(*a.pattern(), before);
+    assert!(Arc::ptr_eq(a.built(), &built));
     press(&mut a, KeyCode::Char('l'));
     assert!(status(&a).contains("still building"), "{}", status(&a));
     settle(&mut a);
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 9, "one nudge, taken when its build ended");
-    assert!(!Arc::ptr_eq(&a.built, &built));
+    assert!(!Arc::ptr_eq(a.built(), &built));
     // one undo step
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern, before);
+    assert_eq!(*a.pattern(), before);
     // Esc cancels: the design is as it was, and stays so
     press(&mut a, KeyCode::Char('l'));
     assert!(a.pending.is_some());
@@ -339,7 +339,7 @@ fn a_long_build_goes_on_in_the_background_and_esc_cancels_it() {
     assert!(status(&a).contains("cancelled"), "{}", status(&a));
     std::thread::sleep(Duration::from_millis(200));
     a.poll();
-    assert_eq!(a.pattern, before);
+    assert_eq!(*a.pattern(), before);
 }
 
 #[test]
@@ -362,7 +362,7 @@ fn a_typed_value_whose_background_build_fails_comes_back_with_the_reason() {
     let (buf, e) = refused(&a);
     assert_eq!(buf, "5");
     assert!(e.contains("no tile lies on the fabric"), "{e}");
-    assert_eq!(a.pattern, default_pattern());
+    assert_eq!(*a.pattern(), default_pattern());
     // the refusal's problem is kept: it names the tiling section, and E
     // goes to the section's first field
     let fault = a.fault.clone().expect("the refusal is kept");
@@ -399,7 +399,7 @@ fn typed_values_and_refusals_keep_what_was_typed() {
     typ(&mut a, "12");
     press(&mut a, KeyCode::Enter);
     assert_eq!(a.mode, Mode::Normal);
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 12);
@@ -412,7 +412,7 @@ fn typed_values_and_refusals_keep_what_was_typed() {
     let (buf, e) = refused(&a);
     assert_eq!(buf, "100000");
     assert!(e.contains("1 to 500"), "{e}");
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 12, "the pattern is unchanged");
@@ -437,7 +437,7 @@ fn typed_values_and_refusals_keep_what_was_typed() {
     let (buf, e) = refused(&a);
     assert_eq!(buf, "unitnolabel", "the line starts from the current value");
     assert!(e.starts_with("rule 1 (repeat):"), "{e}");
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.target.as_deref(), Some("unit"));
@@ -448,7 +448,7 @@ fn typed_values_and_refusals_keep_what_was_typed() {
     press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
     typ(&mut a, "[1, 2]");
     press(&mut a, KeyCode::Enter);
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.pivot, tessera::pattern::rule::Pivot::Point([1.0, 2.0]));
@@ -463,14 +463,14 @@ fn primitive_shape_switch_drops_and_adds_keys() {
     for _ in 0..3 {
         press(&mut a, KeyCode::Char('l'));
     }
-    assert_eq!(a.pattern.primitive.shape.name(), "ngon");
-    assert_eq!(a.pattern.primitive.sides, Some(7));
+    assert_eq!(a.pattern().primitive.shape.name(), "ngon");
+    assert_eq!(a.pattern().primitive.sides, Some(7));
     assert!(a.fields().iter().any(|f| f.path == "sides"));
     press(&mut a, KeyCode::Char('l'));
     press(&mut a, KeyCode::Char('l'));
-    assert_eq!(a.pattern.primitive.shape.name(), "star");
-    assert_eq!(a.pattern.primitive.sides, None);
-    assert_eq!(a.pattern.primitive.points, Some(5));
+    assert_eq!(a.pattern().primitive.shape.name(), "star");
+    assert_eq!(a.pattern().primitive.sides, None);
+    assert_eq!(a.pattern().primitive.points, Some(5));
     // tiling and relief are entries too
     press(&mut a, KeyCode::Esc);
     press(&mut a, KeyCode::Char('j'));
@@ -479,84 +479,84 @@ fn primitive_shape_switch_drops_and_adds_keys() {
     press(&mut a, KeyCode::Enter);
     select_field(&mut a, "gap");
     press(&mut a, KeyCode::Char('l'));
-    assert_eq!(a.pattern.tiling.gap, 2.5);
-    assert_eq!(a.last_stage, Stage::Tiling);
+    assert_eq!(a.pattern().tiling.gap, 2.5);
+    assert_eq!(a.last_stage, Some(Stage::Tiling));
     select_field(&mut a, "count.0");
     press(&mut a, KeyCode::Char('l'));
     assert_eq!(
-        a.pattern.tiling.count,
+        a.pattern().tiling.count,
         Some([4, 3]),
         "a missing pair is made from the defaults"
     );
     select_field(&mut a, "lattice");
     press(&mut a, KeyCode::Char('l'));
-    assert_eq!(format!("{:?}", a.pattern.tiling.lattice), "Brick");
+    assert_eq!(format!("{:?}", a.pattern().tiling.lattice), "Brick");
     press(&mut a, KeyCode::Esc);
     press(&mut a, KeyCode::Char('j'));
     press(&mut a, KeyCode::Enter);
     assert_eq!(a.entry(), Entry::Relief);
     select_field(&mut a, "kind");
     press(&mut a, KeyCode::Char('l'));
-    assert_eq!(format!("{:?}", a.pattern.relief.kind), "Loft");
+    assert_eq!(format!("{:?}", a.pattern().relief.kind), "Loft");
     assert!(a.fields().iter().any(|f| f.path == "top_scale"));
 }
 
 #[test]
 fn only_the_stages_after_an_edit_are_recomputed() {
     let mut a = app();
-    let b0 = a.built.clone();
+    let b0 = a.built().clone();
     // relief: the 2-D stages are all reused
     a.sel = 3;
     a.focus = Focus::Params;
     select_field(&mut a, "height");
     press(&mut a, KeyCode::Char('l'));
-    assert_eq!(a.pattern.relief.height, 2.5);
-    assert_eq!(a.last_stage, Stage::None);
-    assert!(Arc::ptr_eq(&a.built, &b0));
+    assert_eq!(a.pattern().relief.height, 2.5);
+    assert_eq!(a.last_stage, Some(Stage::Relief));
+    assert!(Arc::ptr_eq(a.built(), &b0));
     // tiling: the motif is reused, the layout is new
     a.sel = 2;
     select_field(&mut a, "gap");
     press(&mut a, KeyCode::Char('l'));
-    assert_eq!(a.last_stage, Stage::Tiling);
-    assert!(!Arc::ptr_eq(&a.built, &b0));
-    assert_eq!(a.built.motif.shapes.len(), b0.motif.shapes.len());
+    assert_eq!(a.last_stage, Some(Stage::Tiling));
+    assert!(!Arc::ptr_eq(a.built(), &b0));
+    assert_eq!(a.built().motif.shapes.len(), b0.motif.shapes.len());
     // a rule: everything
     a.sel = 1;
     a.field = 1;
     press(&mut a, KeyCode::Char('l'));
-    assert_eq!(a.last_stage, Stage::Grammar);
-    assert_eq!(a.built.motif.shapes.len(), 9);
+    assert_eq!(a.last_stage, Some(Stage::Grammar));
+    assert_eq!(a.built().motif.shapes.len(), 9);
     // the result equals a build from scratch
-    let fresh = tessera::design::build_pattern(&a.pattern).unwrap();
-    assert_eq!(a.built.layout.tiles.len(), fresh.layout.tiles.len());
+    let fresh = tessera::design::build_pattern(a.pattern()).unwrap();
+    assert_eq!(a.built().layout.tiles.len(), fresh.layout.tiles.len());
     let area = |b: &tessera::design::Built| b.layout.polygons().map(|p| p.area_mm2()).sum::<f64>();
-    assert!((area(&a.built) - area(&fresh)).abs() < 1e-6);
+    assert!((area(a.built()) - area(&fresh)).abs() < 1e-6);
 }
 
 #[test]
 fn undo_and_redo_every_change() {
     let mut a = app();
-    let p0 = a.pattern.clone();
+    let p0 = a.pattern().clone();
     press(&mut a, KeyCode::Char('j'));
     typ(&mut a, "a6");
-    let p1 = a.pattern.clone();
+    let p1 = a.pattern().clone();
     press(&mut a, KeyCode::Enter);
     select_field(&mut a, "angle");
     press(&mut a, KeyCode::Char('l'));
-    let p2 = a.pattern.clone();
+    let p2 = a.pattern().clone();
     assert!(a.can_undo() && !a.can_redo());
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern, p1);
+    assert_eq!(*a.pattern(), p1);
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern, p0);
+    assert_eq!(*a.pattern(), p0);
     assert!(!a.dirty(), "back to the file as opened");
     assert_eq!(a.entry(), Entry::Rule(0), "the selection comes back too");
     press(&mut a, KeyCode::Char('u'));
     assert_eq!(status(&a), "nothing to undo");
     press(&mut a, KeyCode::Char('U'));
-    assert_eq!(a.pattern, p1);
+    assert_eq!(*a.pattern(), p1);
     press_mod(&mut a, KeyCode::Char('r'), KeyModifiers::CONTROL);
-    assert_eq!(a.pattern, p2);
+    assert_eq!(*a.pattern(), p2);
     press(&mut a, KeyCode::Char('U'));
     assert_eq!(status(&a), "nothing to redo");
     // a new change after an undo drops the redo history
@@ -568,8 +568,8 @@ fn undo_and_redo_every_change() {
     press(&mut a, KeyCode::Char('u'));
     press(&mut a, KeyCode::Char('u'));
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern, p0);
-    assert_eq!(a.built.motif.shapes.len(), 8);
+    assert_eq!(*a.pattern(), p0);
+    assert_eq!(a.built().motif.shapes.len(), 8);
 }
 
 /// The preview panel's rows of a drawn screen (right of the stack).
@@ -619,7 +619,7 @@ fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     let before = a.preview_lines(false, home(&a), &[], opts(60, 20));
     assert_eq!(
         before,
-        tessera::render::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+        tessera::render::preview::of_built(a.built(), false, Some(home(&a)), &[], opts(60, 20))
     );
     // the first rule's count, one more
     press(&mut a, KeyCode::Enter);
@@ -632,12 +632,12 @@ fn the_preview_is_drawn_again_only_when_what_it_shows_changes() {
     assert_ne!(before, after, "the edit shows");
     assert_eq!(
         after,
-        tessera::render::preview::of_built(&a.built, false, Some(home(&a)), &[], opts(60, 20))
+        tessera::render::preview::of_built(a.built(), false, Some(home(&a)), &[], opts(60, 20))
     );
 }
 
 fn home(a: &App) -> tessera::geom::poly::BBox {
-    tessera::render::preview::home_view(&a.built, false)
+    tessera::render::preview::home_view(a.built(), false)
 }
 
 fn opts(cols: usize, rows: usize) -> tessera::render::preview::Options {
@@ -751,7 +751,7 @@ fn save_save_as_and_untitled() {
     assert!(!a.dirty());
     assert_eq!(a.path.as_deref(), Some(file.as_path()));
     let back = load(Some(&file)).unwrap().pattern;
-    assert_eq!(back, a.pattern);
+    assert_eq!(back, *a.pattern());
     // s saves to the same file
     press(&mut a, KeyCode::Char('c'));
     assert!(a.dirty());
@@ -836,7 +836,7 @@ fn saving_rewrites_only_the_edited_values_and_keeps_every_comment() {
             &"count = 9 # units in the swirl"
         )]
     );
-    assert_eq!(load(Some(&file)).unwrap().pattern, a.pattern);
+    assert_eq!(load(Some(&file)).unwrap().pattern, *a.pattern());
     // a rule added after it: only its lines are new, nothing is lost
     press(&mut a, KeyCode::Char('a'));
     press(&mut a, KeyCode::Char('3'));
@@ -845,7 +845,7 @@ fn saving_rewrites_only_the_edited_values_and_keeps_every_comment() {
     let (added, gone) = line_changes(&saved, &again);
     assert!(gone.is_empty(), "lost: {gone:?}\n{again}\n{}", status(&a));
     assert!(added.contains(&"rule = \"scale\"".to_string()), "{added:?}");
-    assert_eq!(load(Some(&file)).unwrap().pattern, a.pattern);
+    assert_eq!(load(Some(&file)).unwrap().pattern, *a.pattern());
     // undone and saved: the file is as it was after the first save
     press(&mut a, KeyCode::Char('u'));
     press(&mut a, KeyCode::Char('s'));
@@ -909,7 +909,7 @@ fn recovery_file_after_every_change_offered_on_next_start() {
     assert!(!rec.exists());
     press(&mut a, KeyCode::Char('j'));
     typ(&mut a, "a6");
-    let edited = a.pattern.clone();
+    let edited = a.pattern().clone();
     let kept = recovery::read(&rec).unwrap().unwrap();
     assert_eq!(kept, edited, "the recovery file holds the change at once");
     // undo back to the file: nothing left to recover
@@ -924,7 +924,7 @@ fn recovery_file_after_every_change_offered_on_next_start() {
     assert!(screen(&b, 80, 24).contains("recover"));
     press(&mut b, KeyCode::Char('r'));
     assert_eq!(b.mode, Mode::Normal);
-    assert_eq!(b.pattern, edited);
+    assert_eq!(*b.pattern(), edited);
     assert!(b.dirty(), "recovered changes are not saved yet");
     press(&mut b, KeyCode::Char('s'));
     assert!(!rec.exists(), "saving removes the recovery file");
@@ -945,7 +945,7 @@ fn recovery_file_after_every_change_offered_on_next_start() {
     assert_eq!(e.mode, Mode::Recover);
     press(&mut e, KeyCode::Char('d'));
     assert!(!rec.exists());
-    assert_eq!(e.pattern, load(Some(&file)).unwrap().pattern);
+    assert_eq!(*e.pattern(), load(Some(&file)).unwrap().pattern);
     // a recovery file that cannot be read is kept, and said so
     std::fs::write(&rec, "not = [valid").unwrap();
     let f = App::new(default_pattern(), Some(file.clone()), Some(rec.clone())).unwrap();
@@ -975,14 +975,14 @@ fn slice_browse_layers_and_write_gcode() {
         "nothing to write yet"
     );
     // material and printer cycle through the profiles
-    let m0 = a.pattern.print.material.clone();
+    let m0 = a.pattern().print.material.clone();
     press(&mut a, KeyCode::Char('m'));
-    assert_ne!(a.pattern.print.material, m0);
+    assert_ne!(a.pattern().print.material, m0);
     press(&mut a, KeyCode::Char('n'));
-    assert!(a.pattern.print.printer.is_some());
+    assert!(a.pattern().print.printer.is_some());
     press(&mut a, KeyCode::Char('u'));
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern.print.material, m0);
+    assert_eq!(a.pattern().print.material, m0);
     press(&mut a, KeyCode::Enter);
     assert!(a.slice.running.is_some());
     // the gauge, "done/total layers · seconds", until the result is taken
@@ -1254,7 +1254,7 @@ fn one_key_fixes_the_open_design_as_one_undoable_step() {
     let p = load(Some(&file)).unwrap().pattern;
     let mut a = App::new(p.clone(), None, None).unwrap();
     press(&mut a, KeyCode::Char('F'));
-    assert!(a.pattern.paint.round.is_some(), "{:?}", a.status);
+    assert!(a.pattern().paint.round.is_some(), "{:?}", a.status);
     let (status, _) = a.status.clone().unwrap();
     assert!(
         status.contains("paint.round = \"auto\"") && status.contains("1080 → 0 violations"),
@@ -1269,7 +1269,7 @@ fn one_key_fixes_the_open_design_as_one_undoable_step() {
     );
     // one undo takes it back
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern, p);
+    assert_eq!(*a.pattern(), p);
     assert!(!a.can_undo());
     // a design that passes says so and changes nothing
     let mut d = app();
@@ -1313,16 +1313,16 @@ fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
     let mut a = at_the_tiling(&file);
     select_field(&mut a, "fabric.piece");
     let size = |a: &App| {
-        let s = a.pattern.tiling.fabric.parts()[0].region.size();
+        let s = a.pattern().tiling.fabric.parts()[0].region.size();
         (s.x.round(), s.y.round())
     };
-    let tiles = |a: &App| tessera::measure::stats::stats(&a.built.layout, 1).tiles;
+    let tiles = |a: &App| tessera::measure::stats::stats(&a.built().layout, 1).tiles;
     assert_eq!(size(&a), (300.0, 500.0));
     assert_eq!(tiles(&a), 1500);
     // → the next piece, read from the file: the back, and its tiles
     press(&mut a, KeyCode::Char('l'));
     assert_eq!(
-        a.pattern.tiling.fabric.piece_name.as_deref(),
+        a.pattern().tiling.fabric.piece_name.as_deref(),
         Some("SKIRT-BACK")
     );
     assert_eq!(size(&a), (320.0, 520.0));
@@ -1330,12 +1330,12 @@ fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
     // round to the front again, and back
     press(&mut a, KeyCode::Char('l'));
     assert_eq!(
-        a.pattern.tiling.fabric.piece_name.as_deref(),
+        a.pattern().tiling.fabric.piece_name.as_deref(),
         Some("SKIRT-FRONT")
     );
     press(&mut a, KeyCode::Char('h'));
     assert_eq!(
-        a.pattern.tiling.fabric.piece_name.as_deref(),
+        a.pattern().tiling.fabric.piece_name.as_deref(),
         Some("SKIRT-BACK")
     );
     // a name typed that the file does not have: refused, the piece kept
@@ -1344,7 +1344,7 @@ fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
             .is_err()
     );
     assert_eq!(
-        a.pattern.tiling.fabric.piece_name.as_deref(),
+        a.pattern().tiling.fabric.piece_name.as_deref(),
         Some("SKIRT-BACK")
     );
     // and undo goes back to the front, its outline with it
@@ -1354,8 +1354,8 @@ fn the_fabric_panel_steps_through_a_garment_file_s_pieces() {
 
 #[test]
 fn the_fabric_panel_steps_each_of_several_pieces_on_its_own() {
-    let names = |a: &App| a.pattern.tiling.fabric.pieces.clone().unwrap();
-    let tiles = |a: &App| a.built.layout.tiles.len();
+    let names = |a: &App| a.pattern().tiling.fabric.pieces.clone().unwrap();
+    let tiles = |a: &App| a.built().layout.tiles.len();
     // one piece in the list: → steps it to the next of the file's, and
     // its tiles follow (the front, 90 × 150: 9 × 15; the back, 96 × 156,
     // less the four its dart takes: 9 × 15 − 4)
@@ -1417,11 +1417,11 @@ fn the_metrics_view_shows_the_stiffening_measured_in_the_background() {
     assert_eq!(a.entry(), Entry::Tiling);
     press(&mut a, KeyCode::Enter);
     select_field(&mut a, "gap");
-    let gap = a.pattern.tiling.gap;
+    let gap = a.pattern().tiling.gap;
     for _ in 0..4 {
         press(&mut a, KeyCode::Char('l'));
     }
-    assert!(a.pattern.tiling.gap > gap);
+    assert!(a.pattern().tiling.gap > gap);
     assert_eq!(a.mode, Mode::Metrics, "an edit keeps the metrics open");
     assert!(a.settle(std::time::Duration::from_secs(20)));
     let after = stiffest(&a);
@@ -1486,13 +1486,13 @@ fn the_neighbour_row_shows_a_step_down_and_up_and_enter_takes_one() {
     );
     press(&mut a, KeyCode::Enter);
     assert_eq!(a.mode, Mode::Normal);
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 9);
     // one step back to 8
     press(&mut a, KeyCode::Char('u'));
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 8);
@@ -1503,7 +1503,7 @@ fn the_neighbour_row_shows_a_step_down_and_up_and_enter_takes_one() {
     press(&mut a, KeyCode::Esc);
     assert_eq!(a.mode, Mode::Normal);
     assert!(a.neighbours.is_none());
-    let Rule::Repeat(r) = &a.pattern.rules[0] else {
+    let Rule::Repeat(r) = &a.pattern().rules[0] else {
         panic!()
     };
     assert_eq!(r.count, 8);
@@ -1530,10 +1530,10 @@ fn a_neighbour_past_the_limit_is_not_there() {
     let shown: Vec<&str> = row.cells.iter().map(|c| c.shown.as_str()).collect();
     assert_eq!(shown, ["—", "—", "1", "2", "3"]);
     assert_eq!(row.cells[1].verdict(), "at the limit");
-    let before = a.pattern.clone();
+    let before = a.pattern().clone();
     press(&mut a, KeyCode::Left);
     press(&mut a, KeyCode::Enter);
-    assert_eq!(a.pattern, before);
+    assert_eq!(*a.pattern(), before);
     assert!(status(&a).contains("at the limit"), "{}", status(&a));
 }
 
@@ -1547,24 +1547,24 @@ fn the_tiling_panel_offers_the_wallpaper_groups() {
     assert_eq!(a.entry(), Entry::Tiling);
     press(&mut a, KeyCode::Enter);
     select_field(&mut a, "symmetry");
-    let before = a.built.layout.tiles.len();
+    let before = a.built().layout.tiles.len();
     // none → p1 → p2 → … → p4g, the twelfth
     for _ in 0..12 {
         press(&mut a, KeyCode::Char('l'));
         settle(&mut a);
     }
-    assert_eq!(a.pattern.tiling.symmetry.name(), "p4g", "{}", status(&a));
+    assert_eq!(a.pattern().tiling.symmetry.name(), "p4g", "{}", status(&a));
     let s = screen(&a, 80, 24);
     assert!(
         s.contains("p4g: 90° turns, mirrors off the turn centres"),
         "{s}"
     );
     assert!(a.fields().iter().any(|f| f.path == "cell.0"));
-    assert!(a.built.layout.symmetry.is_some());
-    assert_ne!(a.built.layout.tiles.len(), before);
+    assert!(a.built().layout.symmetry.is_some());
+    assert_ne!(a.built().layout.tiles.len(), before);
     // one undo step per nudge
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern.tiling.symmetry.name(), "p4m");
+    assert_eq!(a.pattern().tiling.symmetry.name(), "p4m");
 }
 
 /// The tiling panel's first field is the kind: a lattice, Penrose's
@@ -1583,7 +1583,7 @@ fn the_tiling_panel_offers_the_aperiodic_tilings() {
     press(&mut a, KeyCode::Char('h'));
     settle(&mut a);
     assert_eq!(
-        a.pattern.tiling.trim,
+        a.pattern().tiling.trim,
         tessera::pattern::sections::Trim::Clip
     );
     select_field(&mut a, "kind");
@@ -1591,8 +1591,13 @@ fn the_tiling_panel_offers_the_aperiodic_tilings() {
     settle(&mut a);
     // an isohedral tiling starts from a type, whose parameters and bend
     // the panel then offers
-    assert_eq!(a.pattern.tiling.kind.name(), "isohedral", "{}", status(&a));
-    assert_eq!(a.pattern.tiling.ih_type, Some(41));
+    assert_eq!(
+        a.pattern().tiling.kind.name(),
+        "isohedral",
+        "{}",
+        status(&a)
+    );
+    assert_eq!(a.pattern().tiling.ih_type, Some(41));
     let s = screen(&a, 80, 24);
     assert!(s.contains("isohedral: copies of one tile"), "{s}");
     let fields: Vec<String> = a.fields().iter().map(|f| f.path.to_string()).collect();
@@ -1601,7 +1606,7 @@ fn the_tiling_panel_offers_the_aperiodic_tilings() {
     }
     assert!(!fields.iter().any(|f| f == "parameters.2"), "{fields:?}");
     let g = a
-        .built
+        .built()
         .layout
         .aperiodic
         .as_ref()
@@ -1610,25 +1615,30 @@ fn the_tiling_panel_offers_the_aperiodic_tilings() {
     select_field(&mut a, "curve");
     press(&mut a, KeyCode::Char('l'));
     settle(&mut a);
-    assert_eq!(a.pattern.tiling.curve, Some(0.05), "{}", status(&a));
+    assert_eq!(a.pattern().tiling.curve, Some(0.05), "{}", status(&a));
     select_field(&mut a, "kind");
     press(&mut a, KeyCode::Char('l'));
     settle(&mut a);
-    assert_eq!(a.pattern.tiling.kind.name(), "penrose", "{}", status(&a));
+    assert_eq!(a.pattern().tiling.kind.name(), "penrose", "{}", status(&a));
     // the isohedral keys went with the kind
-    assert_eq!(a.pattern.tiling.ih_type, None);
-    assert_eq!(a.pattern.tiling.curve, None);
+    assert_eq!(a.pattern().tiling.ih_type, None);
+    assert_eq!(a.pattern().tiling.curve, None);
     let s = screen(&a, 80, 24);
     assert!(s.contains("penrose: thick and thin rhombs"), "{s}");
     let fields: Vec<String> = a.fields().iter().map(|f| f.path.to_string()).collect();
     assert!(fields.iter().any(|f| f == "edge"), "{fields:?}");
     assert!(!fields.iter().any(|f| f == "symmetry"), "{fields:?}");
-    let g = a.built.layout.aperiodic.as_ref().expect("a penrose layout");
+    let g = a
+        .built()
+        .layout
+        .aperiodic
+        .as_ref()
+        .expect("a penrose layout");
     assert!(g.outlines.len() > 3);
     press(&mut a, KeyCode::Char('l'));
     settle(&mut a);
-    assert_eq!(a.pattern.tiling.kind.name(), "hat", "{}", status(&a));
-    assert!(a.built.layout.tiles.iter().all(|t| t.label.is_some()));
+    assert_eq!(a.pattern().tiling.kind.name(), "hat", "{}", status(&a));
+    assert!(a.built().layout.tiles.iter().all(|t| t.label.is_some()));
     // the rule stack names the kind
     assert!(screen(&a, 80, 24).contains("tiling  hat g 2"));
     // V draws each hat over the layout, and again hides them (the
@@ -1652,15 +1662,16 @@ fn the_tiling_panel_offers_the_aperiodic_tilings() {
     assert_eq!(shown(&a), bare);
     // one undo step per nudge
     press(&mut a, KeyCode::Char('u'));
-    assert_eq!(a.pattern.tiling.kind.name(), "penrose");
+    assert_eq!(a.pattern().tiling.kind.name(), "penrose");
 }
 
-/// A slice after an edit of the print section (here the material) slices
-/// the last slice's relief mesh again; one after a relief edit builds it
-/// anew. Both give what a fresh editor slices.
+/// A slice after an edit of the print section slices the last slice's
+/// relief mesh again: a pause edit its layers too, a material edit (whose
+/// profile may change the layer heights) cuts them again. One after a
+/// relief edit builds the mesh anew. Each gives what a fresh editor
+/// slices.
 #[test]
-fn a_print_only_edit_reuses_the_last_slices_mesh() {
-    use std::sync::atomic::Ordering::Relaxed;
+fn a_print_only_edit_reuses_the_last_slices_mesh_and_layers() {
     let mut a = App::new(one_tile(), None, None).unwrap();
     press(&mut a, KeyCode::Char('p'));
     let slice = |a: &mut App| {
@@ -1678,28 +1689,40 @@ fn a_print_only_edit_reuses_the_last_slices_mesh() {
             .collect::<Vec<_>>()
             .join("\n")
     };
+    let runs = |a: &App| {
+        let r = *a.slice.runs.lock().unwrap();
+        (r.relief, r.layers)
+    };
+    let same_as_fresh = |a: &App, text: String| {
+        let mut fresh = App::new(a.pattern().clone(), None, None).unwrap();
+        press(&mut fresh, KeyCode::Char('p'));
+        assert_eq!(strip(slice(&mut fresh)), text);
+    };
+    let field = |a: &mut App, entry: Entry, name: &str| {
+        press(a, KeyCode::Esc);
+        a.sel = a.entries().iter().position(|e| *e == entry).unwrap();
+        a.focus = Focus::Params;
+        select_field(a, name);
+        press(a, KeyCode::Char('l'));
+        press(a, KeyCode::Char('p'));
+    };
     slice(&mut a);
-    assert_eq!(a.slice.meshes_built.load(Relaxed), 1);
+    assert_eq!(runs(&a), (1, 1));
     press(&mut a, KeyCode::Char('m'));
     let other_material = strip(slice(&mut a));
-    assert_eq!(a.slice.meshes_built.load(Relaxed), 1, "the mesh was kept");
-    // the same as a fresh editor's slice of the same pattern
-    let mut fresh = App::new(a.pattern.clone(), None, None).unwrap();
-    press(&mut fresh, KeyCode::Char('p'));
-    assert_eq!(strip(slice(&mut fresh)), other_material);
+    assert_eq!(runs(&a), (1, 2), "the mesh was kept, the layers cut again");
+    same_as_fresh(&a, other_material);
+    // a pause edit keeps the layers too
+    let adhesion = a.pattern().print.adhesion_height;
+    field(&mut a, Entry::Print, "adhesion_height");
+    assert!(a.pattern().print.adhesion_height > adhesion);
+    let paused = strip(slice(&mut a));
+    assert_eq!(runs(&a), (1, 2), "the mesh and the layers were kept");
+    same_as_fresh(&a, paused);
     // a relief edit builds the mesh again
-    press(&mut a, KeyCode::Esc);
-    a.sel = a
-        .entries()
-        .iter()
-        .position(|e| *e == Entry::Relief)
-        .unwrap();
-    a.focus = Focus::Params;
-    select_field(&mut a, "height");
-    press(&mut a, KeyCode::Char('l'));
-    press(&mut a, KeyCode::Char('p'));
+    field(&mut a, Entry::Relief, "height");
     slice(&mut a);
-    assert_eq!(a.slice.meshes_built.load(Relaxed), 2);
+    assert_eq!(runs(&a), (2, 3));
 }
 
 /// The layers view zooms with the preview's keys (+ - 0) and pans with
@@ -1918,8 +1941,12 @@ fn a_failed_slice_keeps_its_problem_and_e_goes_to_the_field_at_fault() {
     assert_eq!(a.entry(), Entry::Print);
     assert_eq!(a.focus, Focus::Params);
     assert_eq!(a.fields()[a.field].path, "adhesion_height");
-    // mended there and sliced again: no problem left to go to
-    a.pattern.print.adhesion_height = 0.2;
+    // mended there (typed in) and sliced again: no problem left to go to
+    press(&mut a, KeyCode::Enter);
+    press_mod(&mut a, KeyCode::Char('u'), KeyModifiers::CONTROL);
+    typ(&mut a, "0.2");
+    press(&mut a, KeyCode::Enter);
+    assert_eq!(a.pattern().print.adhesion_height, 0.2, "{:?}", a.status);
     press(&mut a, KeyCode::Char('p'));
     press(&mut a, KeyCode::Enter);
     assert!(a.settle(WAIT), "slicing did not finish");

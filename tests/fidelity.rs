@@ -23,11 +23,9 @@ fn pattern_mesh(name: &str) -> (Mesh, tessera::pattern::Print) {
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
     ))
     .unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    (
-        tessera::pipeline::mesh(&l, &b).unwrap(),
-        l.pattern.print.clone(),
-    )
+    let print = l.pattern.print.clone();
+    let mut s = tessera::pipeline::Session::loaded(l);
+    (std::sync::Arc::unwrap_or_clone(s.mesh().unwrap()), print)
 }
 
 /// (over-fill, voids, volume) above the fabric, and the fabric layer's fit.

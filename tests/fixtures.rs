@@ -481,7 +481,7 @@ fn an_image_field_sets_the_heights_the_picture_says() {
         "/fixtures/variation-image.toml"
     ))))
     .unwrap();
-    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    let m = tessera::pipeline::Session::loaded(l).mesh().unwrap();
     near("volume", m.volume(), 100.0 * want.iter().sum::<f64>(), 1e-6);
 }
 

@@ -181,9 +181,10 @@ proptest! {
             Ok(l) => {
                 let back = parse("saved.toml", &to_toml(&l.pattern).unwrap()).unwrap();
                 prop_assert_eq!(&back.pattern, &l.pattern);
-                match tessera::design::build(&l) {
+                let mut s = tessera::pipeline::Session::loaded(l.clone());
+                match s.located(tessera::pipeline::Session::built) {
                     Err(e) => well_formed(&e, "fuzz.toml")?,
-                    Ok(b) => match tessera::pipeline::mesh(&l, &b) {
+                    Ok(b) => match s.located(tessera::pipeline::Session::mesh) {
                         Err(e) => well_formed(&e, "fuzz.toml")?,
                         Ok(m) => {
                             prop_assert!(m.vertices.iter().all(|v| v.is_finite()));

@@ -252,8 +252,9 @@ proptest! {
         let base_toml = ["", "\nbase = \"region\"\nbase_thickness = 0.6", "\nbase = \"tile\""][base];
         text += &format!("\n[relief]\nheight = 2.0\n{relief}{base_toml}\n");
         let l = parse("prop.toml", &text).unwrap();
-        let b = build(&l).unwrap();
-        let m = tessera::pipeline::mesh(&l, &b).unwrap();
+        let mut session = tessera::pipeline::Session::loaded(l);
+        let b = session.built().unwrap();
+        let m = session.mesh().unwrap();
         let r = tessera::mesh::check::check(&m);
         // a fabric 60 × 45 mm always holds tiles: an empty mesh is a failure
         prop_assert!(!m.triangles.is_empty(), "no mesh for\n{}", text);

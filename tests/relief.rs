@@ -8,7 +8,7 @@ mod common;
 use tessera::design::build;
 use tessera::mesh::{Mesh, check, io};
 use tessera::pattern::load::{self, Loaded, parse};
-use tessera::pipeline::mesh;
+use tessera::pipeline::Session;
 
 use common::fixture_paths as fixtures;
 
@@ -29,10 +29,17 @@ fn with_relief(file: &str, relief: &str) -> Loaded {
     parse(file, &format!("{text}\n[relief]\n{relief}\n")).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The relief of a loaded pattern, its problem located in the file.
+fn mesh(l: &Loaded) -> tessera::error::Result<Mesh> {
+    Session::loaded(l.clone())
+        .located(Session::mesh)
+        .map(std::sync::Arc::unwrap_or_clone)
+}
+
 fn solid(l: &Loaded) -> (Mesh, f64) {
     let b = build(l).unwrap();
     let area: f64 = b.layout.polygons().map(|p| p.area_mm2()).sum();
-    let m = mesh(l, &b).unwrap_or_else(|e| panic!("{e}"));
+    let m = mesh(l).unwrap_or_else(|e| panic!("{e}"));
     (m, area)
 }
 
@@ -88,7 +95,7 @@ fn per_tile_heights_from_the_variation_field() {
     ))
     .unwrap();
     let b = build(&l).unwrap();
-    let m = mesh(&l, &b).unwrap();
+    let m = mesh(&l).unwrap();
     closed(&m, "variation");
     let want: f64 = b
         .layout
@@ -163,8 +170,7 @@ fn chamfer_and_roof_volumes() {
     assert!((m.volume() - want).abs() < 1e-6 * want);
     // a roof over a band with holes is refused, with the place named
     let l = with_relief("default.toml", "kind = \"loft\"\nroof = 1.0");
-    let b = build(&l).unwrap();
-    let e = mesh(&l, &b).unwrap_err().to_string();
+    let e = mesh(&l).unwrap_err().to_string();
     assert!(e.contains("relief.roof") && e.contains("holes"), "{e}");
 }
 

@@ -15,11 +15,10 @@ mod common;
 
 use std::path::PathBuf;
 
-use tessera::design::build;
 use tessera::measure::compare::{Comparison, TOLERANCES, compare};
 use tessera::mesh::{Mesh, io};
 use tessera::pattern::load;
-use tessera::pipeline::{mesh, scad};
+use tessera::pipeline::Session;
 
 fn dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scad-reference")
@@ -104,8 +103,7 @@ fn the_manifest_covers_every_pattern_and_file() {
 fn the_committed_scad_is_what_tessera_exports() {
     each(|f| {
         let l = load::load(Some(&dir().join(&f.pattern))).map_err(|e| e.to_string())?;
-        let b = build(&l).map_err(|e| e.to_string())?;
-        let now = scad(&l, &b).map_err(|e| e.to_string())?;
+        let now = Session::loaded(l).scad().map_err(|e| e.to_string())?;
         let committed = std::fs::read_to_string(dir().join(&f.scad)).unwrap();
         if now == committed {
             Ok(())
@@ -130,10 +128,12 @@ fn the_committed_scad_is_what_tessera_exports() {
 fn tessera_meshes_agree_with_the_openscad_references() {
     each(|f| {
         let l = load::load(Some(&dir().join(&f.pattern))).map_err(|e| e.to_string())?;
-        let b = build(&l).map_err(|e| e.to_string())?;
-        let ours = mesh(&l, &b).map_err(|e| e.to_string())?;
+        let pattern = l.pattern.clone();
+        let mut s = Session::loaded(l);
+        let b = s.located(Session::built).map_err(|e| e.to_string())?;
+        let ours = s.located(Session::mesh).map_err(|e| e.to_string())?;
         let reference = io::read(&dir().join(&f.stl)).map_err(|e| e.to_string())?;
-        let chord = tessera::export::scad::chord_tolerance(&l.pattern, &b);
+        let chord = tessera::export::scad::chord_tolerance(&pattern, &b);
         agree(
             &f.name,
             "tessera against OpenSCAD",

@@ -28,9 +28,8 @@ fn a_relief_turned_by_90_degrees_has_the_same_area_on_every_layer() {
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scad-reference/swirl-2x2.toml"),
     ))
     .unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    let m = tessera::pipeline::mesh(&l, &b).unwrap();
-    let mut r = m.clone();
+    let m = tessera::pipeline::Session::loaded(l).mesh().unwrap();
+    let mut r = (*m).clone();
     for v in &mut r.vertices {
         *v = DVec3::new(-v.y, v.x, v.z);
     }
@@ -160,8 +159,7 @@ fn slice_pattern(name: &str, material: &str, printer: &str, s: &Settings) -> gco
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
     ))
     .unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    let m = tessera::pipeline::Session::loaded(l).mesh().unwrap();
     let p = Profiles::load(&[]).unwrap();
     gcode::slice(
         &m,
@@ -403,8 +401,8 @@ fn pattern_mesh(name: &str) -> Mesh {
         &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(name),
     ))
     .unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    tessera::pipeline::mesh(&l, &b).unwrap()
+    let m = tessera::pipeline::Session::loaded(l).mesh().unwrap();
+    std::sync::Arc::unwrap_or_clone(m)
 }
 
 #[test]

@@ -1189,8 +1189,9 @@ fn the_first_layer_has_its_own_temperatures() {
 fn a_loft_of_small_faces_is_cut_at_every_layer() {
     let text = "[primitive]\nshape = \"circle\"\nsize = 10.0\npaint = \"fill\"\n\n[tiling]\ncount = [1, 1]\n\n[relief]\nkind = \"loft\"\nheight = 2.0\ntop_scale = 0.8\n";
     let l = tessera::pattern::load::parse("loft.toml", text).unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    let m = tessera::pipeline::mesh(&l, &b).unwrap();
+    let mut session = tessera::pipeline::Session::loaded(l);
+    let b = session.built().unwrap();
+    let m = session.mesh().unwrap();
     let s = Settings::default();
     let layers = tessera::slice::layers(&m, &s);
     assert_eq!(layers.len(), 10);

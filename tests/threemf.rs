@@ -28,8 +28,8 @@ fn one_tile(dir: &Path) -> PathBuf {
 /// tessera's relief mesh of a pattern file.
 fn relief(pattern: &Path) -> tessera::mesh::Mesh {
     let l = tessera::pattern::load::load(Some(pattern)).unwrap();
-    let b = tessera::design::build(&l).unwrap();
-    tessera::pipeline::mesh(&l, &b).unwrap()
+    let m = tessera::pipeline::Session::loaded(l).mesh().unwrap();
+    std::sync::Arc::unwrap_or_clone(m)
 }
 
 fn export(pattern: &Path, out: &Path) {

@@ -1,12 +1,12 @@
-//! `tessera check --fix`: the smallest parameter changes that make a design
-//! pass, each tried in turn and kept only if the re-check finds fewer
-//! violations: rounding (`[paint] round`), the stroke width, the tiling
-//! gap, the relief height and a loft's taper. What no change mends is said
-//! with its limit and its place.
+//! `tessera check --fix`: the smallest parameter changes that might make a
+//! design pass (rounding, `[paint] round`; the stroke width, the tiling
+//! gap, the relief height and a loft's taper), and the table of those that
+//! helped. `pipeline::fix` tries them in turn through a session and keeps
+//! each only if the re-check finds fewer violations. What no change mends
+//! is said with its limit and its place.
 
-use super::{Kind, Limits, Report, check};
-use crate::design::{Built, build_pattern};
-use crate::error::Problem;
+use super::{Kind, Report};
+use crate::design::Built;
 use crate::pattern::Pattern;
 use crate::pattern::sections::{ReliefKind, Round, RoundWord};
 
@@ -35,11 +35,17 @@ fn show(v: f64) -> String {
 
 /// One change tried: the key it sets (as [`value_at`] reads it) and the
 /// edit.
-type Candidate = (&'static str, Box<dyn Fn(&mut Pattern)>);
+pub type Candidate = (&'static str, Box<dyn Fn(&mut Pattern)>);
 
 /// The changes that might mend what `r` reports, on `p`, in the order
-/// tried.
-fn candidates(p: &Pattern, b: &Built, r: &Report) -> Vec<Candidate> {
+/// tried. `stiff` is the stiffest direction's ratio to bare fabric of `p`
+/// with another relief height (None where that does not build).
+pub fn candidates(
+    p: &Pattern,
+    b: &Built,
+    r: &Report,
+    stiff: &mut dyn FnMut(f64) -> Option<f64>,
+) -> Vec<Candidate> {
     let has = |k: Kind| r.count(k) > 0;
     let mut out: Vec<Candidate> = Vec::new();
     if (has(Kind::Radius) || has(Kind::Gap) || has(Kind::Island)) && p.paint.round.is_none() {
@@ -91,7 +97,7 @@ fn candidates(p: &Pattern, b: &Built, r: &Report) -> Vec<Candidate> {
         // solid: the height that meets the limit, to a tenth of a mm,
         // found by halving between two layers and today's
         let max = r.limits.max_stiffness.unwrap_or(f64::INFINITY);
-        if let Some(lower) = flex_height(p, h, max) {
+        if let Some(lower) = flex_height(p, h, max, stiff) {
             out.push((
                 "relief.height",
                 Box::new(move |q: &mut Pattern| q.relief.height = lower),
@@ -130,16 +136,12 @@ fn candidates(p: &Pattern, b: &Built, r: &Report) -> Vec<Candidate> {
 /// The highest relief, from `lo` mm up to the pattern's own, a tenth of
 /// a mm at a time, whose stiffest direction stays within `max` times bare
 /// fabric; None when even `lo` does not.
-fn flex_height(p: &Pattern, lo: f64, max: f64) -> Option<f64> {
-    let stiff = |h: f64| {
-        let mut q = p.clone();
-        q.relief.height = h;
-        let b = build_pattern(&q).ok()?;
-        let m = crate::relief::build(&b.layout, &q.relief).ok()?;
-        crate::measure::metrics::flex_of_design(&q, &b, &m)
-            .ok()
-            .map(|f| f.stiffest[1])
-    };
+fn flex_height(
+    p: &Pattern,
+    lo: f64,
+    max: f64,
+    stiff: &mut dyn FnMut(f64) -> Option<f64>,
+) -> Option<f64> {
     let (mut ok, mut bad) = ((lo * 10.0).ceil() / 10.0, p.relief.height);
     if stiff(ok)? > max {
         return None;
@@ -158,7 +160,9 @@ fn flex_height(p: &Pattern, lo: f64, max: f64) -> Option<f64> {
 }
 
 /// The value a change left at `key`, as the file would say it.
-fn value_at(p: &Pattern, key: &str) -> String {
+/// The value `key` (as a candidate names it) has in `p`, as the table
+/// shows it.
+pub fn value_at(p: &Pattern, key: &str) -> String {
     match key {
         "paint.round" => match p.paint.round {
             Some(Round::Auto(_)) => "\"auto\"".into(),
@@ -172,47 +176,6 @@ fn value_at(p: &Pattern, key: &str) -> String {
         "relief.top_scale" => show(p.relief.top_scale.unwrap_or(1.0)),
         _ => String::new(),
     }
-}
-
-/// The checked design with every change that lowers its violations,
-/// tried in turn and re-checked after each (up to three passes, as one
-/// change can bring another's violations to light).
-pub fn fix(p: &Pattern, b: &Built, limits: &Limits) -> Result<Fixed, Problem> {
-    let before = check(p, b, None, limits);
-    let (mut pattern, mut built, mut now) = (p.clone(), b.clone(), before.clone());
-    let mut changes = Vec::new();
-    for _ in 0..3 {
-        let mut changed = false;
-        for (key, edit) in candidates(&pattern, &built, &now) {
-            let mut q = pattern.clone();
-            edit(&mut q);
-            if !crate::pattern::validate::validate(&q).is_empty() {
-                continue;
-            }
-            let Ok(qb) = build_pattern(&q) else { continue };
-            let r = check(&q, &qb, None, limits);
-            if r.violations.len() < now.violations.len() {
-                changes.push(Change {
-                    key,
-                    before: value_at(&pattern, key),
-                    after: value_at(&q, key),
-                    violations: r.violations.len(),
-                });
-                (pattern, built, now) = (q, qb, r);
-                changed = true;
-            }
-        }
-        if !changed || now.is_clean() {
-            break;
-        }
-    }
-    Ok(Fixed {
-        pattern,
-        built,
-        before,
-        after: now,
-        changes,
-    })
 }
 
 impl Fixed {

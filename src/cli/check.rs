@@ -5,12 +5,12 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use super::flags::{CheckArgs, CrosscheckArgs};
-use super::{Json, Outcome, inputs, limits, loaded, report, write_out};
-use crate::design::build;
+use super::{Json, Outcome, built, inputs, limits, loaded, report, session, write_out};
 use crate::error::Error;
 use crate::files::write_atomic;
+use crate::mesh;
 use crate::output::{Kind, guard};
-use crate::{mesh, pipeline};
+use crate::pipeline::Session;
 
 /// `tessera check`: exit code 1 with violations.
 pub fn check(a: CheckArgs) -> Result<Outcome, Error> {
@@ -25,19 +25,19 @@ pub fn check(a: CheckArgs) -> Result<Outcome, Error> {
         max_stiffness,
         ..
     } = a;
-    let l = stiffness_from(loaded(pattern.as_deref())?, max_stiffness)?;
-    let b = build(&l)?;
-    let r = report(&l, &b, layer_height)?;
+    let mut s = Session::loaded(stiffness_from(loaded(pattern.as_deref())?, max_stiffness)?);
+    built(&mut s)?;
+    let r = report(&mut s, layer_height)?;
     let out = if json {
         serde_json::json!({
-            "pattern": l.source.file,
+            "pattern": s.file(),
             "printable": r.is_clean(),
             "limits": r.limits,
             "violations": r.violations,
         })
         .json()?
     } else {
-        format!("{}\n{}", l.source.file, r.table(if all { 0 } else { 20 }))
+        format!("{}\n{}", s.file(), r.table(if all { 0 } else { 20 }))
     };
     let code = if r.is_clean() { 0 } else { 1 };
     Ok(Outcome { out, code })
@@ -77,19 +77,20 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
         guard(o, &inputs(&a.pattern), Kind::Pattern, a.force)?;
     }
     let l = stiffness_from(loaded(a.pattern.as_deref())?, a.max_stiffness)?;
-    let b = build(&l)?;
-    let limits = limits(&l, a.layer_height)?;
+    let text = l.source.text.clone();
+    let mut s = Session::loaded(l);
+    built(&mut s)?;
+    let limits = limits(&mut s, a.layer_height)?;
     // a relief that does not build is bad input here as in `check`
-    crate::pipeline::mesh(&l, &b)?;
-    let fixed = crate::check::fix::fix(&l.pattern, &b, &limits)
-        .map_err(|e| l.source.error(&[e], Some(&l.pattern)))?;
+    s.located(Session::mesh)?;
+    let fixed = s.located(|s| crate::pipeline::fix::fix(s, &limits))?;
     // the mended pattern is written only where a change helped: else the
     // input stands as it was, and a copy of it under another name would
     // only pass for a mended one
     let written = a.output.as_ref().filter(|_| !fixed.changes.is_empty());
     let mut out = if a.json {
         serde_json::json!({
-            "pattern": l.source.file,
+            "pattern": s.file(),
             "printable": fixed.after.is_clean(),
             "changes": fixed.changes.iter().map(|c| serde_json::json!({
                 "key": c.key, "before": c.before, "after": c.after, "violations": c.violations,
@@ -100,7 +101,7 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
         })
         .json()?
     } else {
-        format!("{}\n{}", l.source.file, fixed.table())
+        format!("{}\n{}", s.file(), fixed.table())
     };
     if let (Some(o), None) = (&a.output, written) {
         if !a.json {
@@ -110,14 +111,13 @@ fn fix(a: CheckArgs) -> Result<Outcome, Error> {
             ));
         }
     } else if let Some(o) = written {
-        let text =
-            match crate::pattern::keep::save_text(&l.source.text, &l.pattern, &fixed.pattern)? {
-                crate::pattern::keep::Saved::Kept(t) => t,
-                crate::pattern::keep::Saved::Canonical(t, why) => {
-                    eprintln!("note: {why}; {} is written as canonical TOML", o.display());
-                    t
-                }
-            };
+        let text = match crate::pattern::keep::save_text(&text, s.pattern(), &fixed.pattern)? {
+            crate::pattern::keep::Saved::Kept(t) => t,
+            crate::pattern::keep::Saved::Canonical(t, why) => {
+                eprintln!("note: {why}; {} is written as canonical TOML", o.display());
+                t
+            }
+        };
         write_out(o, text.as_bytes())?;
         if !a.json {
             out.push_str(&format!("wrote {}\n", o.display()));
@@ -135,10 +135,10 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
         keep,
         json,
     } = a;
-    let l = loaded(pattern.as_deref())?;
-    let b = build(&l)?;
-    let ours = pipeline::mesh(&l, &b)?;
-    let scad = pipeline::scad(&l, &b)?;
+    let mut s = session(pattern.as_deref())?;
+    let b = built(&mut s)?;
+    let ours = s.located(Session::mesh)?;
+    let scad = s.scad()?;
     let scratch = Scratch::new()?;
     let dir = keep.clone().unwrap_or_else(|| scratch.0.clone());
     let reference = match reference {
@@ -159,7 +159,7 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
         }
     };
     let theirs = mesh::io::read(&reference)?;
-    let chord = crate::export::scad::chord_tolerance(&l.pattern, &b);
+    let chord = crate::export::scad::chord_tolerance(s.pattern(), &b);
     let c = crate::measure::compare::compare(
         &ours,
         &theirs,
@@ -168,7 +168,7 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
     );
     let out = if json {
         serde_json::json!({
-            "pattern": l.source.file,
+            "pattern": s.file(),
             "reference": reference.display().to_string(),
             "chord_tolerance": chord,
             "agree": c.ok(),
@@ -178,7 +178,7 @@ pub fn crosscheck(a: CrosscheckArgs) -> Result<Outcome, Error> {
     } else {
         format!(
             "{} against {} (chord tolerance {chord:.4} mm)\n{c}\n",
-            l.source.file,
+            s.file(),
             reference.display()
         )
     };

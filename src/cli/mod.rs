@@ -10,6 +10,7 @@ use crate::design::Built;
 use crate::error::Error;
 use crate::measure::stats;
 use crate::pattern::load::{self, Loaded};
+use crate::pipeline::Session;
 use crate::render::preview::{self, Style};
 
 pub mod check;
@@ -73,13 +74,24 @@ pub fn loaded(p: Option<&Path>) -> Result<Loaded, Error> {
     load::load(p)
 }
 
-pub fn caption(l: &Loaded, b: &Built) -> String {
+/// The session on the pattern at `p` (the default's for None), its
+/// problems located in the file.
+pub fn session(p: Option<&Path>) -> Result<Session, Error> {
+    Ok(Session::loaded(loaded(p)?))
+}
+
+/// The design of a session, made (or taken as it is).
+pub fn built(s: &mut Session) -> Result<std::sync::Arc<Built>, Error> {
+    s.located(Session::built)
+}
+
+pub fn caption(session: &Session, b: &Built) -> String {
     let s = stats::stats(&b.layout, b.motif.shapes.len());
-    let name = l
-        .pattern
+    let name = session
+        .pattern()
         .name
         .clone()
-        .unwrap_or_else(|| l.source.file.clone());
+        .unwrap_or_else(|| session.file().to_string());
     let fs = b.layout.fabric.bbox().size();
     format!(
         "{name} · {} tiles · fabric {:.0}×{:.0} mm · coverage {:.1} %",
@@ -102,16 +114,18 @@ fn layer_height(layer: Option<f64>) -> Result<Option<f64>, Error> {
     }
 }
 
-/// The limits of a loaded pattern, with `layer` (from `--layer-height`)
-/// for the height check.
-pub fn limits(l: &Loaded, layer: Option<f64>) -> Result<crate::check::Limits, Error> {
-    crate::pipeline::limits(l, layer_height(layer)?)
+/// The limits of a session's pattern, with `layer` (from
+/// `--layer-height`) for the height check.
+pub fn limits(s: &mut Session, layer: Option<f64>) -> Result<crate::check::Limits, Error> {
+    let layer = layer_height(layer)?;
+    s.located(|s| s.limits(layer))
 }
 
-/// The printability report of a loaded, built pattern, with `layer` (from
+/// The printability report of a session's design, with `layer` (from
 /// `--layer-height`) for the height check.
-pub fn report(l: &Loaded, b: &Built, layer: Option<f64>) -> Result<crate::check::Report, Error> {
-    Ok(crate::pipeline::checked(l, b, layer_height(layer)?)?.1)
+pub fn report(s: &mut Session, layer: Option<f64>) -> Result<crate::check::Report, Error> {
+    let layer = layer_height(layer)?;
+    Ok(s.located(|s| s.checked(layer))?.1)
 }
 
 /// A progress bar on standard error, `what [####------] k/n`, drawn only
@@ -217,7 +231,7 @@ pub fn usage_error(e: clap::Error) -> u8 {
 
 /// The preview lines and the caption under them.
 pub fn preview_text(
-    l: &Loaded,
+    s: &Session,
     b: &Built,
     motif: bool,
     marks: &[glam::DVec2],
@@ -228,7 +242,7 @@ pub fn preview_text(
         out.push_str(&line);
         out.push('\n');
     }
-    out.push_str(&caption(l, b));
+    out.push_str(&caption(s, b));
     out.push('\n');
     out
 }

@@ -4,12 +4,12 @@
 use std::io::IsTerminal;
 
 use super::flags::{EditArgs, InfoArgs, PreviewArgs, ProfilesArgs};
-use super::{Json, Outcome, loaded, preview_text, report, terminal_size};
-use crate::design::build;
+use super::{Json, Outcome, built, preview_text, report, session, terminal_size};
 use crate::error::Error;
 use crate::measure::stats;
+use crate::mesh;
+use crate::pipeline::Session;
 use crate::render::preview::{Options, Style};
-use crate::{mesh, pipeline};
 
 /// No command in a terminal: the editor on the embedded default.
 pub fn editor_default() -> Result<Outcome, Error> {
@@ -19,8 +19,8 @@ pub fn editor_default() -> Result<Outcome, Error> {
 
 /// No command, piped: the default's preview and a hint.
 pub fn default_preview() -> Result<Outcome, Error> {
-    let l = loaded(None)?;
-    let b = build(&l)?;
+    let mut l = session(None)?;
+    let b = built(&mut l)?;
     let (w, h) = terminal_size();
     let o = Options {
         style: Style::Braille,
@@ -84,12 +84,12 @@ pub fn preview(a: PreviewArgs) -> Result<Outcome, Error> {
         violations,
         cells,
     } = a;
-    let l = loaded(pattern.as_deref())?;
-    let b = build(&l)?;
+    let mut l = session(pattern.as_deref())?;
+    let b = built(&mut l)?;
     // a row for the caption, and one for the violations' line
     let o = raster.options(if violations { 2 } else { 1 });
     let rep = if violations {
-        Some(report(&l, &b, None)?)
+        Some(report(&mut l, None)?)
     } else {
         None
     };
@@ -169,12 +169,12 @@ pub fn info(a: InfoArgs) -> Result<Outcome, Error> {
     {
         return pieces_info(p, format, json);
     }
-    let l = loaded(pattern.as_deref())?;
-    let b = build(&l)?;
+    let mut l = session(pattern.as_deref())?;
+    let b = built(&mut l)?;
     let s = stats::stats(&b.layout, b.motif.shapes.len());
-    let mesh = pipeline::mesh(&l, &b)?;
+    let mesh = l.located(Session::mesh)?;
     let m = mesh.stats();
-    let mt = metrics.then(|| crate::measure::metrics::metrics(&l.pattern, &b, &mesh));
+    let mt = metrics.then(|| crate::measure::metrics::metrics(l.pattern(), &b, &mesh));
     Ok(Outcome::text(if json {
         let mut v = serde_json::json!({ "layout": s, "mesh": m });
         if let Some(mt) = &mt {
@@ -182,9 +182,9 @@ pub fn info(a: InfoArgs) -> Result<Outcome, Error> {
         }
         v.json()?
     } else if let Some(mt) = mt {
-        format!("{}\n{mt}\n", l.source.file)
+        format!("{}\n{mt}\n", l.file())
     } else {
-        format!("{}\n{s}\nrelief mesh\n{m}\n", l.source.file)
+        format!("{}\n{s}\nrelief mesh\n{m}\n", l.file())
     }))
 }
 

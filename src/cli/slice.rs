@@ -4,13 +4,13 @@
 use std::path::Path;
 
 use super::flags::{InfillArg, LayersArgs, SeamArg, SliceArgs, SliceOpts, WallsArg};
-use super::{Outcome, Progress, inputs, loaded, usage};
-use crate::design::build;
+use super::{Outcome, Progress, built, inputs, session, usage};
 use crate::error::Error;
 use crate::files;
+use crate::mesh;
 use crate::output::{Kind, guard};
+use crate::pipeline::{Session, Stage};
 use crate::render::preview;
-use crate::{mesh, pipeline};
 
 use crate::slice::plan::{Head, PlannedLayer, Planning};
 
@@ -55,20 +55,25 @@ impl SliceOpts {
     }
 }
 
-/// A slice to make: the mesh (with its tiles, for a pattern) and the
-/// settings, material and printer it is made with.
+/// What is sliced: a mesh read from a file, or a pattern's session (its
+/// relief made there).
+enum What {
+    Mesh(mesh::Mesh),
+    Pattern(Box<Session>),
+}
+
+/// A slice to make: what is sliced, and the settings, material and
+/// printer it is made with.
 struct Job {
-    mesh: mesh::Mesh,
-    /// Each tile's polygons, an object the host may skip where the
-    /// printer labels objects.
-    tiles: Vec<(String, Vec<crate::geom::poly::Polygon>)>,
+    what: What,
     settings: crate::slice::Settings,
     material: crate::profile::Material,
     printer: crate::profile::Printer,
     /// The file sliced, as the G-code's title and errors name it.
     from: String,
-    /// The pattern sliced, where a setting's problem is located.
-    loaded: Option<crate::pattern::load::Loaded>,
+    /// The mesh's lowest z, mm: the slicer starts there, so a mesh off
+    /// the bed (below it or above it) is moved onto it.
+    lowest: f64,
 }
 
 /// The job of slicing a pattern or mesh with the command-line options.
@@ -77,78 +82,73 @@ fn job(input: Option<&Path>, opts: &SliceOpts) -> Result<Job, Error> {
     let setup = |print: Option<&crate::pattern::Print>, from: &str| {
         crate::slice::setup::setup(&profiles, print, &opts.overrides(), from)
     };
-    match input.filter(|p| mesh::io::kind_of(p).is_some()) {
+    let (what, su, from, lowest) = match input.filter(|p| mesh::io::kind_of(p).is_some()) {
         Some(p) => {
             let from = p.display().to_string();
             let read = mesh::io::read(p)?;
             let su = setup(None, &from)?;
             let mesh = sliceable(p, read, su.printer)?;
-            Ok(Job {
-                mesh,
-                tiles: Vec::new(),
-                settings: su.settings.clone(),
-                material: su.material.clone(),
-                printer: su.printer.clone(),
-                from,
-                loaded: None,
-            })
+            let lowest = mesh.bbox().0.z;
+            (What::Mesh(mesh), su, from, lowest)
         }
         None => {
-            let l = loaded(input)?;
-            let b = build(&l)?;
-            let su = setup(Some(&l.pattern.print), &l.source.file)?;
-            pipeline::pieces_fit(&l, &b, su.printer)?;
-            let mesh = pipeline::mesh(&l, &b)?;
-            let tiles = b
-                .layout
-                .tile_polygons()
-                .into_iter()
-                .map(|(g, t)| (g.to_string(), t.to_vec()))
-                .collect();
-            Ok(Job {
-                mesh,
-                tiles,
-                settings: su.settings.clone(),
-                material: su.material.clone(),
-                printer: su.printer.clone(),
-                from: l.source.file.clone(),
-                loaded: Some(l),
-            })
+            let mut s = session(input)?;
+            built(&mut s)?;
+            let from = s.file().to_string();
+            let su = setup(Some(&s.pattern().print), &from)?;
+            // the pieces against the bed before the relief is built
+            s.located(|s| s.fits(su.printer))?;
+            let lowest = s.located(Session::mesh)?.bbox().0.z;
+            (What::Pattern(Box::new(s)), su, from, lowest)
+        }
+    };
+    Ok(Job {
+        what,
+        settings: su.settings.clone(),
+        material: su.material.clone(),
+        printer: su.printer.clone(),
+        from,
+        lowest,
+    })
+}
+
+impl What {
+    /// The plan's first stages ([`crate::slice::plan::start`]); a
+    /// setting's problem is located in the pattern, or named with the
+    /// mesh file `from`. Only the plan's own copy of the layers is kept:
+    /// the mesh (a file's, taken out of the job) and the session's relief
+    /// go, their memory to the batches.
+    fn start<'a>(
+        &mut self,
+        s: &'a crate::slice::Settings,
+        m: &'a crate::profile::Material,
+        p: &'a crate::profile::Printer,
+        from: &str,
+    ) -> Result<(Head, Planning<'a>), Error> {
+        match self {
+            What::Pattern(session) => {
+                let started = session.located(|x| x.start_plan(s, m, p));
+                session.invalidate(Stage::Relief);
+                started
+            }
+            What::Mesh(mesh) => {
+                let mesh = std::mem::take(mesh);
+                crate::slice::plan::start(&mesh, &[], s, m, p).map_err(|e| {
+                    e.flag_error().unwrap_or_else(|| {
+                        usage(from, e.message.clone(), e.help.as_deref().unwrap_or(""))
+                    })
+                })
+            }
         }
     }
 }
 
 impl Job {
-    /// The plan's first stages ([`crate::slice::plan::start`]); a
-    /// setting's problem is located in the pattern, or named with the
-    /// mesh.
-    fn start(&self) -> Result<(Head, Planning<'_>), Error> {
-        self.start_on(&self.mesh)
-    }
-
-    /// [`Job::start`] on `mesh` (the job's, taken out of it).
-    fn start_on(&self, mesh: &mesh::Mesh) -> Result<(Head, Planning<'_>), Error> {
-        let tiles: Vec<crate::slice::plan::Labelled> = self
-            .tiles
-            .iter()
-            .map(|(g, t)| (g.as_str(), t.as_slice()))
-            .collect();
-        crate::slice::plan::start(mesh, &tiles, &self.settings, &self.material, &self.printer)
-            .map_err(|e| match &self.loaded {
-                Some(l) => l.source.error(&[e], Some(&l.pattern)),
-                None => e.flag_error().unwrap_or_else(|| {
-                    usage(
-                        &self.from,
-                        e.message.clone(),
-                        e.help.as_deref().unwrap_or(""),
-                    )
-                }),
-            })
-    }
-
     /// The whole plan, held.
-    fn plan(&self) -> Result<crate::slice::plan::Plan, Error> {
-        let (head, mut planning) = self.start()?;
+    fn plan(mut self) -> Result<crate::slice::plan::Plan, Error> {
+        let (head, mut planning) =
+            self.what
+                .start(&self.settings, &self.material, &self.printer, &self.from)?;
         let bar = Progress::new("slicing", 20);
         let tick = |k: usize, n: usize| bar.tick(k, n);
         let mut layers = Vec::with_capacity(head.layers);
@@ -157,12 +157,6 @@ impl Job {
         }
         bar.done();
         Ok(head.into_plan(layers))
-    }
-
-    /// The mesh's lowest z, mm: the slicer starts there, so a mesh off
-    /// the bed (below it or above it) is moved onto it.
-    fn lowest(&self) -> f64 {
-        self.mesh.bbox().0.z
     }
 
     /// The G-code written to `output` as the layers are planned, a batch
@@ -176,12 +170,9 @@ impl Job {
         mut each: impl FnMut(&[PlannedLayer]) + Send,
     ) -> Result<(Head, crate::slice::gcode::Output), Error> {
         use crate::slice::gcode::{Failure, Stream};
-        // the mesh is needed only until its layers are cut: its memory
-        // goes to the batches
-        let mesh = std::mem::take(&mut self.mesh);
-        let started = self.start_on(&mesh);
-        drop(mesh);
-        let (head, mut planning) = started?;
+        let (head, mut planning) =
+            self.what
+                .start(&self.settings, &self.material, &self.printer, &self.from)?;
         let bar = Progress::new("slicing", 20);
         let tick = |k: usize, n: usize| bar.tick(k, n);
         let stream = |f: &mut std::fs::File| -> Result<crate::slice::gcode::Output, Failure> {
@@ -315,7 +306,7 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
     };
     guard(&output, &inputs(&input), Kind::Gcode, force)?;
     let mut job = job(input.as_deref(), &opts)?;
-    let lowest = job.lowest();
+    let lowest = job.lowest;
     // each layer's area left out, and, for the report, the layers
     let mut left: Vec<f64> = Vec::new();
     let mut tally = crate::slice::report::Tally::default();
@@ -419,7 +410,8 @@ pub fn layers(a: LayersArgs) -> Result<Outcome, Error> {
         }
         None => {
             let job = job(input.as_deref(), &opts)?;
-            (job.plan()?.toolpaths(), Some(job.settings.width))
+            let width = job.settings.width;
+            (job.plan()?.toolpaths(), Some(width))
         }
     };
     if t.layers.is_empty() {

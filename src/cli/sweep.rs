@@ -9,10 +9,11 @@ use crate::design::build;
 use crate::error::Error;
 use crate::export::svg;
 use crate::files::write_atomic;
+use crate::mesh;
 use crate::output::{Kind, guard};
 use crate::pattern::load::{self, Loaded};
+use crate::pipeline::Session;
 use crate::sweep::{self, Shard, gallery};
-use crate::{mesh, pipeline};
 use rayon::prelude::*;
 
 /// `tessera sweep`.
@@ -266,10 +267,11 @@ fn write_each(
             load::to_toml(&l.pattern)?.as_bytes(),
         )?;
         if r.report.is_some() {
-            let b = build(l)?;
+            let mut s = Session::loaded(l.clone());
+            let b = super::built(&mut s)?;
             let doc = svg::to_svg(&b.layout, &format!("{stem} variant {}", r.index));
             write_atomic(&name.with_extension("svg"), doc.as_bytes())?;
-            let m = pipeline::mesh(l, &b)?;
+            let m = s.located(Session::mesh)?;
             mesh::io::write(&m, &name.with_extension("stl"), false, stem)?;
         }
     }

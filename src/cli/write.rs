@@ -4,14 +4,14 @@
 use std::path::Path;
 
 use super::flags::{ExportArgs, FmtArgs, Format, NewArgs, RenderArgs};
-use super::{Outcome, inputs, loaded, write_out};
-use crate::design::build;
+use super::{Outcome, built, inputs, loaded, session, write_out};
 use crate::error::Error;
 use crate::export::svg;
 use crate::files::write_atomic;
+use crate::mesh;
 use crate::output::{Kind, guard};
 use crate::pattern::load;
-use crate::{mesh, pipeline};
+use crate::pipeline::Session;
 
 /// `tessera export`: SVG, SCAD or 3MF.
 pub fn export(a: ExportArgs) -> Result<Outcome, Error> {
@@ -27,28 +27,23 @@ pub fn export(a: ExportArgs) -> Result<Outcome, Error> {
         Format::ThreeMf => Kind::Model3mf,
     };
     guard(&output, &inputs(&pattern), kind, force)?;
-    let l = loaded(pattern.as_deref())?;
-    let b = build(&l)?;
+    let mut l = session(pattern.as_deref())?;
+    let b = built(&mut l)?;
     let mut said = String::new();
     let doc = match format {
-        Format::Svg => svg::to_svg(
-            &b.layout,
-            l.pattern.name.as_deref().unwrap_or(&l.source.file),
-        )
-        .into_bytes(),
-        Format::Scad => {
-            // the relief settings are checked as `render` would
-            pipeline::mesh(&l, &b)?;
-            pipeline::scad(&l, &b)?.into_bytes()
+        Format::Svg => {
+            svg::to_svg(&b.layout, l.pattern().name.as_deref().unwrap_or(l.file())).into_bytes()
         }
+        // (the relief settings are checked as `render` would)
+        Format::Scad => l.scad()?.into_bytes(),
         Format::ThreeMf => {
-            let m = pipeline::mesh(&l, &b)?;
+            let m = l.located(Session::mesh)?;
             let s = m.stats();
             said = format!(
                 " ({} triangles, {:.3} mm³, {})",
                 s.triangles, s.volume, s.check
             );
-            pipeline::threemf(&l, &b, &m)?
+            l.threemf()?
         }
     };
     write_out(&output, &doc)?;
@@ -67,10 +62,9 @@ pub fn render(a: RenderArgs) -> Result<Outcome, Error> {
         force,
     } = a;
     guard(&output, &inputs(&pattern), Kind::Mesh, force)?;
-    let l = loaded(pattern.as_deref())?;
-    let b = build(&l)?;
-    let m = pipeline::mesh(&l, &b)?;
-    let name = l.pattern.name.clone().unwrap_or_else(|| "tessera".into());
+    let mut l = session(pattern.as_deref())?;
+    let m = l.located(Session::mesh)?;
+    let name = l.pattern().name.clone().unwrap_or_else(|| "tessera".into());
     mesh::io::write(&m, &output, ascii, &name)?;
     let s = m.stats();
     eprintln!(

@@ -9,7 +9,7 @@ use crate::check::{Kind, Report};
 use crate::error::{Error, Result};
 use crate::measure::metrics::{self, Metrics};
 use crate::pattern::load::Loaded;
-use crate::{design, pipeline};
+use crate::pipeline;
 
 /// The outcome of one variant.
 #[derive(Clone, Debug, Serialize)]
@@ -90,9 +90,10 @@ pub fn run_one(l: &Loaded, index: usize, values: &Values, o: &Options) -> Row {
         sliced: None,
         error: None,
     };
+    let mut session = pipeline::Session::loaded(l.clone());
     let built = (|| -> Result<_> {
-        let b = design::build(l)?;
-        let (m, report) = pipeline::checked(l, &b, None)?;
+        let b = session.located(pipeline::Session::built)?;
+        let (m, report) = session.located(|s| s.checked(None))?;
         Ok((b, m, report))
     })();
     let (b, m, report) = match built {
@@ -105,13 +106,16 @@ pub fn run_one(l: &Loaded, index: usize, values: &Values, o: &Options) -> Row {
     row.tiles = b.layout.tiles.len();
     row.metrics = Some(metrics::metrics(&l.pattern, &b, &m));
     row.report = Some(report);
+    // (the slice takes the relief from the session)
+    drop(m);
     if let Some(w) = o.slice {
         let sliced = match w.gcode {
             Some(path) => {
                 let at = path(index);
                 crate::files::write_atomic_with(&at, |f| {
                     let sink = std::io::BufWriter::with_capacity(1 << 20, f);
-                    let (s, sink) = pipeline::slice_into(l, &b, &m, w.profiles, sink, w.report)?;
+                    let (s, sink) =
+                        pipeline::slice::slice_into(&mut session, w.profiles, sink, w.report)?;
                     sink.into_inner().map_err(|e| e.into_error())?;
                     Ok::<_, Failed>(s)
                 })
@@ -120,10 +124,8 @@ pub fn run_one(l: &Loaded, index: usize, values: &Values, o: &Options) -> Row {
                     Failed::Other(e) => e,
                 })
             }
-            None => pipeline::slice_into(
-                l,
-                &b,
-                &m,
+            None => pipeline::slice::slice_into(
+                &mut session,
                 w.profiles,
                 pipeline::Discard::default(),
                 w.report,

@@ -26,8 +26,8 @@ impl App {
         let text =
             crate::output::guard(&path, &[], crate::output::Kind::Pattern, false).and_then(|()| {
                 match &self.saved_text {
-                    Some(t) => keep::save_text(t, &self.saved, &self.pattern),
-                    None => to_toml(&self.pattern).map(keep::Saved::Kept),
+                    Some(t) => keep::save_text(t, &self.saved, self.pattern()),
+                    None => to_toml(self.pattern()).map(keep::Saved::Kept),
                 }
             });
         let mut note = String::new();
@@ -70,7 +70,7 @@ impl App {
                         .map(|_| recovery::path_for(Some(&path)));
                     self.path = Some(path.clone());
                 }
-                self.saved = self.pattern.clone();
+                self.saved = self.pattern().clone();
                 self.saved_text = Some(text);
                 self.say(format!("saved {}{note}", path.display()));
                 true

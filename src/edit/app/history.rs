@@ -3,13 +3,15 @@
 //! step and written to the recovery file.
 
 use std::path::Path;
-use std::sync::{Arc, mpsc};
+use std::sync::mpsc;
 use std::time::Instant;
 
-use super::{App, Level, Mode, PendingBuild, Snapshot, describe, new_rule, recovery};
-use crate::design::{self, Built, Stage};
+use super::{
+    App, Level, Mode, PendingBuild, Rebuilt, Snapshot, describe, new_rule, rebuild, recovery,
+};
 use crate::edit::fields::{self, Change, Entry};
 use crate::pattern::Pattern;
+use crate::pipeline::Session;
 
 impl App {
     /// Install a new pattern: validate it, rebuild the stages it
@@ -19,7 +21,7 @@ impl App {
         if let Err(p) = self.validate_new(&new) {
             return Err(self.refuse(p, &new));
         }
-        let r = design::rebuild(&self.pattern, &new, &self.built);
+        let r = rebuild(&self.session, new.clone());
         self.install(new, sel, r)
     }
 
@@ -43,9 +45,9 @@ impl App {
         &mut self,
         new: Pattern,
         sel: usize,
-        r: Result<(Arc<Built>, Stage), crate::error::Problem>,
+        r: Rebuilt,
     ) -> Result<Pattern, String> {
-        let (built, stage) = match r {
+        let (session, built, stage) = match r {
             Ok(b) => b,
             Err(p) => return Err(self.refuse(p, &new)),
         };
@@ -55,7 +57,7 @@ impl App {
         }
         // (a design that builds has mended what was refused before)
         self.fault = None;
-        let old = std::mem::replace(&mut self.pattern, new);
+        let old = std::mem::replace(&mut self.session, session).into_pattern();
         self.built = built;
         self.last_stage = stage;
         self.generation += 1;
@@ -68,21 +70,14 @@ impl App {
 
     /// Build `new` on a thread, waiting for it up to [`App::build_wait`]:
     /// the build, or its receiver when it goes on in the background.
-    #[allow(clippy::type_complexity)]
-    pub(super) fn build_bounded(
-        &self,
-        new: &Pattern,
-    ) -> Result<
-        Result<(Arc<Built>, Stage), crate::error::Problem>,
-        mpsc::Receiver<Result<(Arc<Built>, Stage), crate::error::Problem>>,
-    > {
+    pub(super) fn build_bounded(&self, new: &Pattern) -> Result<Rebuilt, mpsc::Receiver<Rebuilt>> {
         let Some(wait) = self.build_wait else {
-            return Ok(design::rebuild(&self.pattern, new, &self.built));
+            return Ok(rebuild(&self.session, new.clone()));
         };
         let (tx, rx) = mpsc::channel();
-        let (old, new, prev) = (self.pattern.clone(), new.clone(), self.built.clone());
+        let (from, new): (Session, Pattern) = (self.session.clone(), new.clone());
         std::thread::spawn(move || {
-            let _ = tx.send(design::rebuild(&old, &new, &prev));
+            let _ = tx.send(rebuild(&from, new));
         });
         if wait.is_zero() {
             return Err(rx);
@@ -153,7 +148,7 @@ impl App {
         };
         if !self.dirty() {
             recovery::remove(&rp);
-        } else if let Err(e) = recovery::write(&rp, &self.pattern) {
+        } else if let Err(e) = recovery::write(&rp, self.pattern()) {
             self.say_error(format!("cannot write the recovery file: {e}"));
         }
     }
@@ -162,7 +157,7 @@ impl App {
     /// that outlasts [`App::build_wait`] goes on in the background (see
     /// [`App::pending`]); that counts as taken.
     pub(super) fn commit(&mut self, new: Pattern, what: &str, sel: usize) -> bool {
-        if new == self.pattern {
+        if new == *self.pattern() {
             return false;
         }
         let from = (self.sel, self.field);
@@ -250,16 +245,16 @@ impl App {
         match self.entry() {
             Entry::Primitive => 0,
             Entry::Rule(i) => i + 1,
-            _ => self.pattern.rules.len(),
+            _ => self.pattern().rules.len(),
         }
     }
 
     /// Add a rule of Table 1 (by its index in [`crate::pattern::spec::RULES`]) below the
     /// selected entry.
     pub fn add_rule(&mut self, which: usize) {
-        let rule = new_rule(which, &self.pattern);
+        let rule = new_rule(which, self.pattern());
         let at = self.insert_at();
-        let mut p = self.pattern.clone();
+        let mut p = self.pattern().clone();
         let name = rule.name();
         p.rules.insert(at, rule);
         self.field = 0;
@@ -273,7 +268,7 @@ impl App {
             );
             return;
         };
-        let mut p = self.pattern.clone();
+        let mut p = self.pattern().clone();
         let rule = p.rules.remove(i);
         // the next rule takes its place, or the one above when it was last
         let sel = self.sel.min(p.rules.len()).max(1.min(p.rules.len()));
@@ -285,7 +280,7 @@ impl App {
             self.say_error("select a rule to duplicate");
             return;
         };
-        let mut p = self.pattern.clone();
+        let mut p = self.pattern().clone();
         let rule = p.rules[i].clone();
         let name = rule.name();
         p.rules.insert(i + 1, rule);
@@ -303,12 +298,12 @@ impl App {
             return;
         };
         let j = i as i64 + d as i64;
-        if j < 0 || j >= self.pattern.rules.len() as i64 {
+        if j < 0 || j >= self.pattern().rules.len() as i64 {
             self.say("the rule is already at that end of the stack");
             return;
         }
         let j = j as usize;
-        let mut p = self.pattern.clone();
+        let mut p = self.pattern().clone();
         p.rules.swap(i, j);
         let name = p.rules[j].name();
         self.commit(p, &format!("moved rule {name} to {}", j + 1), j + 1);
@@ -319,7 +314,7 @@ impl App {
             self.say_error("only rules switch on and off");
             return;
         };
-        let mut p = self.pattern.clone();
+        let mut p = self.pattern().clone();
         let on = !p.rules[i].enabled();
         p.rules[i].set_enabled(on);
         let name = p.rules[i].name();
@@ -338,7 +333,7 @@ impl App {
     ) -> Result<String, String> {
         use crate::pattern::piece::{self, Format};
         use crate::pattern::rule::RegionShape;
-        let f = &self.pattern.tiling.fabric;
+        let f = &self.pattern().tiling.fabric;
         let Some(file) = f.file.as_deref() else {
             return Err("the fabric names no file".into());
         };
@@ -349,7 +344,7 @@ impl App {
             Format::Svg
         };
         let names: Vec<String> =
-            piece::list(&path, format, f.scale, self.pattern.quality.tolerance)
+            piece::list(&path, format, f.scale, self.pattern().quality.tolerance)
                 .map_err(|b| b.message)?
                 .into_iter()
                 .filter(|l| l.outline.is_ok())
@@ -406,12 +401,18 @@ impl App {
         // a garment file's pieces, stepped through by name
         let c = match c {
             Change::Nudge { steps, .. } if f.path == "fabric.piece" => {
-                let current = self.pattern.tiling.fabric.piece_name.as_deref();
+                let current = self.pattern().tiling.fabric.piece_name.as_deref();
                 Change::Typed(self.next_piece(current, &[], steps)?)
             }
             Change::Nudge { steps, .. } if f.path.starts_with("fabric.pieces.") => {
                 let k: usize = f.path["fabric.pieces.".len()..].parse().unwrap_or(0);
-                let all = self.pattern.tiling.fabric.pieces.as_deref().unwrap_or(&[]);
+                let all = self
+                    .pattern()
+                    .tiling
+                    .fabric
+                    .pieces
+                    .as_deref()
+                    .unwrap_or(&[]);
                 let taken: Vec<&str> = (all.iter().enumerate())
                     .filter(|(i, _)| *i != k)
                     .map(|(_, n)| n.as_str())
@@ -420,7 +421,7 @@ impl App {
             }
             c => c,
         };
-        let mut t = e.table(&self.pattern);
+        let mut t = e.table(self.pattern());
         fields::change(&mut t, &f, &all, &c)?;
         if f.path.ends_with("shape")
             && let Some(k) = fields::get(&t, f.path)
@@ -442,7 +443,7 @@ impl App {
         {
             fields::rekind(&mut t, &k);
         }
-        let mut p = self.pattern.clone();
+        let mut p = self.pattern().clone();
         e.store(&mut p, t)
             .map_err(|m| format!("{}: {m}", self.entry_title(e)))?;
         // a piece named anew is read from its file again
@@ -462,7 +463,7 @@ impl App {
             .map(|v| fields::show(&v))
             .unwrap_or("—".into());
         let what = format!("{}: {} = {shown}", self.entry_title(e), f.path);
-        if p == self.pattern {
+        if p == *self.pattern() {
             return Ok(None);
         }
         Ok(Some(Changed {
@@ -476,11 +477,11 @@ impl App {
     /// undoable step, and the violations before and after on the status
     /// line.
     pub fn fix_printability(&mut self) {
-        let limits = match crate::check::Limits::of(&self.pattern) {
+        let limits = match crate::check::Limits::of(self.pattern()) {
             Ok(l) => l,
             Err(e) => return self.say_problem(e),
         };
-        let fixed = match crate::check::fix::fix(&self.pattern, &self.built, &limits) {
+        let fixed = match crate::pipeline::fix::fix(&self.session, &limits) {
             Ok(f) => f,
             Err(e) => return self.say_problem(e),
         };

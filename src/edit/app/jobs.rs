@@ -6,30 +6,32 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
-use super::{App, CHECK_DELAY, Checked, KeptMesh, Running, SliceMsg, Sliced};
+use super::{App, CHECK_DELAY, Checked, Running, SliceMsg, Sliced};
 use crate::check::{self, Report};
 use crate::design::Built;
 use crate::error::Problem;
 use crate::geom::poly::BBox;
-use crate::pattern::Pattern;
+use crate::pipeline::Session;
 use crate::profile::Profiles;
 use crate::slice::gcode::{Failure, Stream};
 use crate::slice::read::Toolpaths;
 
 pub(super) struct CheckJob {
     generation: u64,
-    pattern: Pattern,
+    session: Session,
     built: Arc<Built>,
     /// Measure the design's metrics too (the relief is built for them).
     measure: bool,
 }
 
-/// What the worker found for a design generation: its check, and its
-/// metrics when they were asked for.
+/// What the worker found for a design generation: its check, its metrics
+/// when they were asked for, and the session they were made in (with the
+/// relief the metrics built).
 type Done = (
     u64,
     Result<Report, Problem>,
     Option<Result<crate::measure::metrics::Metrics, String>>,
+    Session,
 );
 
 /// The check worker: one thread, always the newest job.
@@ -49,13 +51,14 @@ impl Worker {
                 while let Ok(newer) = rx.try_recv() {
                     job = newer;
                 }
-                let run = || {
-                    let r = check::against_pattern(&job.pattern, &job.built, None, None);
+                let mut session = job.session;
+                let mut run = || {
+                    let p = session.pattern().clone();
+                    let r = check::against_pattern(&p, &job.built, None, None);
                     let m = job.measure.then(|| {
-                        crate::relief::build(&job.built.layout, &job.pattern.relief)
-                            .map(|mesh| {
-                                crate::measure::metrics::metrics(&job.pattern, &job.built, &mesh)
-                            })
+                        session
+                            .mesh()
+                            .map(|mesh| crate::measure::metrics::metrics(&p, &job.built, &mesh))
                             .map_err(|e| e.message)
                     });
                     (r, m)
@@ -64,7 +67,7 @@ impl Worker {
                     Some(p) => p.install(run),
                     None => run(),
                 };
-                if tx.send((job.generation, r, m)).is_err() {
+                if tx.send((job.generation, r, m, session)).is_err() {
                     break;
                 }
             }
@@ -82,8 +85,9 @@ impl App {
         if self.check_due.is_some_and(|t| Instant::now() >= t) {
             self.send_check();
         }
-        while let Ok((generation, r, m)) = self.worker.done.try_recv() {
+        while let Ok((generation, r, m, session)) = self.worker.done.try_recv() {
             if generation == self.generation {
+                self.session.adopt(&session);
                 self.checked = Checked {
                     generation,
                     report: Some(r),
@@ -129,7 +133,9 @@ impl App {
                                 s.seconds
                             ));
                             let mut s = *s;
-                            self.slice.mesh = s.kept.take();
+                            if let Some(k) = s.kept.take() {
+                                self.session.adopt(&k);
+                            }
                             self.slice.result = Some(s);
                             self.slice.written = None;
                             // the fill measure follows on the same channel
@@ -199,7 +205,7 @@ impl App {
         self.check_due = None;
         let _ = self.worker.jobs.send(CheckJob {
             generation: self.generation,
-            pattern: self.pattern.clone(),
+            session: self.session.clone(),
             built: self.built.clone(),
             measure: self.mode == super::Mode::Metrics,
         });
@@ -239,18 +245,12 @@ impl App {
         let done = Arc::new(AtomicUsize::new(0));
         let total = Arc::new(AtomicUsize::new(0));
         let (tx, rx) = mpsc::channel();
-        let (pattern, built, generation) =
-            (self.pattern.clone(), self.built.clone(), self.generation);
+        // the session, with the relief and layers the last slice or the
+        // metrics made where they are this design's
+        let (mut session, generation) = (self.session.clone(), self.generation);
         let (d, t) = (done.clone(), total.clone());
         let file = self.file_name();
-        // the last slice's mesh, where the layout and the relief are its
-        let reuse = self
-            .slice
-            .mesh
-            .as_ref()
-            .filter(|k| Arc::ptr_eq(&k.built, &built) && k.relief == pattern.relief)
-            .map(|k| k.mesh.clone());
-        let builds = self.slice.meshes_built.clone();
+        let runs = self.slice.runs.clone();
         let stop = Arc::new(AtomicBool::new(false));
         let (stopped, slicing) = (stop.clone(), self.slice.slicing.clone());
         slicing.fetch_add(1, Ordering::Relaxed);
@@ -264,37 +264,24 @@ impl App {
             }
             let _ends = Ends(slicing);
             let started = Instant::now();
-            let mesh = match reuse {
-                Some(m) => Ok(m),
-                None => {
-                    builds.fetch_add(1, Ordering::Relaxed);
-                    crate::relief::build(&built.layout, &pattern.relief).map(Arc::new)
-                }
-            };
-            let r = mesh.and_then(|m| {
-                let kept = KeptMesh {
-                    built: built.clone(),
-                    relief: pattern.relief.clone(),
-                    mesh: m.clone(),
-                };
-                slice_design(&pattern, &built, &m, &file, (&d, &t), &stopped).map(|s| (s, kept))
-            });
+            let before = session.runs();
+            let r = slice_design(&mut session, &file, (&d, &t), &stopped);
+            if let Ok(mut all) = runs.lock() {
+                all.add(session.runs().since(before));
+            }
             if stopped.load(Ordering::Relaxed) {
                 return;
             }
             let (r, plan) = match r {
-                Ok((
-                    Slice {
-                        output,
-                        gcode,
-                        paths,
-                        material,
-                        printer,
-                        width,
-                        plan,
-                    },
-                    kept,
-                )) => (
+                Ok(Slice {
+                    output,
+                    gcode,
+                    paths,
+                    material,
+                    printer,
+                    width,
+                    plan,
+                }) => (
                     Ok(Box::new(Sliced {
                         width,
                         fit: None,
@@ -311,7 +298,7 @@ impl App {
                         printer,
                         generation,
                         seconds: started.elapsed().as_secs_f64(),
-                        kept: Some(kept),
+                        kept: Some(session),
                     })),
                     Some(plan),
                 ),
@@ -407,7 +394,7 @@ impl App {
         if names.is_empty() {
             return;
         }
-        let mut p = self.pattern.clone();
+        let mut p = self.pattern().clone();
         let slot = if printer {
             &mut p.print.printer
         } else {
@@ -453,9 +440,7 @@ struct Slice {
 /// profile that cannot be read or used is a problem of the print
 /// section, which names the profiles.
 fn slice_design(
-    p: &Pattern,
-    b: &Built,
-    mesh: &crate::mesh::Mesh,
+    session: &mut Session,
     file: &str,
     (done, total): (&Arc<AtomicUsize>, &Arc<AtomicUsize>),
     stop: &AtomicBool,
@@ -469,21 +454,16 @@ fn slice_design(
     let profiles = Profiles::discover().map_err(in_print)?;
     let su = crate::slice::setup::setup(
         &profiles,
-        Some(&p.print),
+        Some(&session.pattern().print),
         &crate::slice::setup::Overrides::default(),
         file,
     )
     .map_err(in_print)?;
-    if let Some(e) = crate::slice::setup::pieces_misfit(b, su.printer) {
-        return Err(e);
-    }
     let tick = |k: usize, n: usize| {
         done.store(k, Ordering::Relaxed);
         total.store(n, Ordering::Relaxed);
     };
-    let tiles = b.layout.tile_polygons();
-    let (head, mut planning) =
-        crate::slice::plan::start(mesh, &tiles, &su.settings, su.material, su.printer)?;
+    let (head, mut planning) = session.start_plan(&su.settings, su.material, su.printer)?;
     // the G-code goes to a file of its own as it is made, not into
     // memory; the layers are kept, for the toolpaths and the fill measure
     let gcode = crate::files::Scratch::new("gcode");

@@ -257,7 +257,7 @@ impl App {
         let buf = self
             .fields()
             .get(self.field)
-            .and_then(|f| fields::current(&self.entry().table(&self.pattern), f))
+            .and_then(|f| fields::current(&self.entry().table(self.pattern()), f))
             .map(|v| match v {
                 toml::Value::Boolean(b) => if b { "on" } else { "off" }.to_string(),
                 v => fields::show(&v),

@@ -20,10 +20,11 @@ use glam::DVec2;
 use super::fields::{self, Entry, Field};
 use super::recovery;
 use crate::check::Report;
-use crate::design::{self, Built, Stage};
+use crate::design::Built;
 use crate::error::Problem;
 use crate::pattern::Pattern;
 use crate::pattern::load::Source;
+use crate::pipeline::{Session, Stage};
 use crate::slice::read::Toolpaths;
 
 pub use crate::pattern::spec::new_rule;
@@ -193,8 +194,10 @@ pub struct Sliced {
     /// The design it was sliced from (to tell when it is out of date).
     pub generation: u64,
     pub seconds: f64,
-    /// Its relief mesh, for the next slice of the same layout and relief.
-    pub(super) kept: Option<KeptMesh>,
+    /// The session it was sliced in, with the relief and layers it made:
+    /// the editor's own takes them ([`Session::adopt`]) for the next slice
+    /// of the same design.
+    pub(super) kept: Option<Session>,
 }
 
 impl Sliced {
@@ -202,18 +205,6 @@ impl Sliced {
     pub fn gcode_text(&self) -> std::io::Result<String> {
         std::fs::read_to_string(self.gcode.path())
     }
-}
-
-/// A slice's relief mesh and what it was built from. An edit that leaves
-/// the layout (the same build) and the relief as they were, one of the
-/// print section's (material, printer, layer height and the other slicer
-/// settings), slices it again without building it: only the layers, the
-/// plan and the G-code are made again.
-#[derive(Clone, Debug)]
-pub(super) struct KeptMesh {
-    pub built: Arc<Built>,
-    pub relief: crate::pattern::sections::Relief,
-    pub mesh: Arc<crate::mesh::Mesh>,
 }
 
 /// A slice in progress.
@@ -251,8 +242,6 @@ pub struct SliceState {
     pub upload: Option<send::Upload>,
     /// The printer hosts' names, as read when `s` asked for one.
     pub hosts: Vec<String>,
-    /// The last slice's relief mesh, which the next may reuse.
-    pub(super) mesh: Option<KeptMesh>,
     /// How close the layers view is, and where.
     pub framing: Framing,
     /// The layer last drawn, with what it was drawn from: a frame that
@@ -260,8 +249,9 @@ pub struct SliceState {
     pub(crate) drawn: std::cell::RefCell<Option<LayerDrawn>>,
     /// How many layers were rastered afresh (not taken from the last).
     pub layer_rasters: std::cell::Cell<u64>,
-    /// How many relief meshes the slices have built.
-    pub meshes_built: Arc<AtomicUsize>,
+    /// The stages the slices' threads ran (their sessions' runs): what
+    /// the editor's session saved them is what they did not.
+    pub runs: Arc<std::sync::Mutex<crate::pipeline::Runs>>,
     /// How many slices' threads are at work (a stopped one winds down).
     pub slicing: Arc<AtomicUsize>,
 }
@@ -296,12 +286,16 @@ pub enum Level {
 
 /// The whole editor.
 pub struct App {
-    pub pattern: Pattern,
-    pub built: Arc<Built>,
+    /// The pattern and what has been made of it: the design always, and
+    /// the relief and its layers once a slice or the metrics made them.
+    session: Session,
+    /// The session's design (made when the pattern was installed).
+    built: Arc<Built>,
     /// Bumped on every accepted change.
     pub generation: u64,
-    /// The stage the last change reached.
-    pub last_stage: Stage,
+    /// The first stage the last change reached (None: none, as for a
+    /// check limit or the name).
+    pub last_stage: Option<Stage>,
     /// The file, or `None` for the untitled default.
     pub path: Option<PathBuf>,
     /// The pattern as last saved (or opened).
@@ -354,7 +348,7 @@ pub struct App {
 
 /// The build of an edit, going on in the background.
 pub struct PendingBuild {
-    rx: mpsc::Receiver<Result<(Arc<Built>, Stage), crate::error::Problem>>,
+    rx: mpsc::Receiver<Rebuilt>,
     new: Pattern,
     sel: usize,
     /// The selection when the edit was made, for its undo step.
@@ -384,7 +378,29 @@ struct PreviewCache {
     lines: Vec<String>,
 }
 
+/// A design built after an edit: its session, its design, and the first
+/// stage the edit reached; or why it does not build.
+pub(super) type Rebuilt = Result<(Session, Arc<Built>, Option<Stage>), Problem>;
+
+/// The session on `new` after an edit from `from`'s pattern, its design
+/// made again from the first stage the edit reached.
+pub(super) fn rebuild(from: &Session, new: Pattern) -> Rebuilt {
+    let (mut s, stage) = from.edited(new);
+    let b = s.built()?;
+    Ok((s, b, stage))
+}
+
 impl App {
+    /// The pattern being edited.
+    pub fn pattern(&self) -> &Pattern {
+        self.session.pattern()
+    }
+
+    /// Its design.
+    pub fn built(&self) -> &Arc<Built> {
+        &self.built
+    }
+
     /// The braille preview of the current design through `view`, drawn
     /// again only when the design, the view, the marks or the size changed;
     /// with the tiling's cells where the view has them on.
@@ -478,14 +494,16 @@ impl App {
         path: Option<PathBuf>,
         recovery: Option<PathBuf>,
     ) -> Result<App, crate::error::Problem> {
-        let built = Arc::new(design::build_pattern(&pattern)?);
+        let saved = pattern.clone();
+        let mut session = Session::new(pattern);
+        let built = session.built()?;
         let mut app = App {
-            saved: pattern.clone(),
+            saved,
             saved_text: None,
-            pattern,
+            session,
             built,
             generation: 0,
-            last_stage: Stage::Grammar,
+            last_stage: Some(Stage::Grammar),
             path,
             undo: Vec::new(),
             redo: Vec::new(),
@@ -513,8 +531,8 @@ impl App {
         if let Some(rp) = app.recovery.clone() {
             // a recovery file is only removed when it holds nothing new
             match recovery::read(&rp) {
-                Some(Ok(p)) if p == app.pattern => recovery::remove(&rp),
-                Some(Ok(p)) => match design::build_pattern(&p) {
+                Some(Ok(p)) if p == *app.pattern() => recovery::remove(&rp),
+                Some(Ok(p)) => match Session::new(p.clone()).built() {
                     Ok(_) => {
                         app.recovered = Some(p);
                         app.mode = Mode::Recover;
@@ -551,11 +569,11 @@ impl App {
     }
 
     pub fn dirty(&self) -> bool {
-        self.pattern != self.saved
+        *self.pattern() != self.saved
     }
 
     pub fn entries(&self) -> Vec<Entry> {
-        Entry::all(&self.pattern)
+        Entry::all(self.pattern())
     }
 
     pub fn entry(&self) -> Entry {
@@ -564,7 +582,7 @@ impl App {
     }
 
     pub fn fields(&self) -> Vec<Field> {
-        fields::fields(self.entry(), &self.pattern)
+        fields::fields(self.entry(), self.pattern())
     }
 
     pub fn can_undo(&self) -> bool {
@@ -585,12 +603,12 @@ impl App {
 
     /// A problem on the status line, kept for [`App::go_to_fault`].
     pub(super) fn say_problem(&mut self, p: Problem) {
-        let hint = if fault_place(&p, &self.pattern).is_some() {
+        let hint = if fault_place(&p, self.pattern()).is_some() {
             " (E goes to it)"
         } else {
             ""
         };
-        self.say_error(format!("{}{hint}", describe(&p, &self.pattern)));
+        self.say_error(format!("{}{hint}", describe(&p, self.pattern())));
         self.fault = Some(p);
     }
 
@@ -607,7 +625,7 @@ impl App {
         let Some(p) = shown else {
             return self.say("no problem to go to");
         };
-        let Some((entry, field)) = fault_place(p, &self.pattern) else {
+        let Some((entry, field)) = fault_place(p, self.pattern()) else {
             return self.say("the problem names no place in the pattern");
         };
         let entries = self.entries();
@@ -617,7 +635,7 @@ impl App {
         if self.mode == Mode::Slice {
             self.mode = Mode::Normal;
         }
-        let what = describe(p, &self.pattern);
+        let what = describe(p, self.pattern());
         self.say_error(what);
     }
 
@@ -626,8 +644,8 @@ impl App {
     /// "rule 2 (repeat)", "primitive", "tiling" ...
     pub fn entry_title(&self, e: Entry) -> String {
         match e {
-            Entry::Primitive => format!("primitive ({})", self.pattern.primitive.shape.name()),
-            Entry::Rule(i) => format!("rule {} ({})", i + 1, self.pattern.rules[i].name()),
+            Entry::Primitive => format!("primitive ({})", self.pattern().primitive.shape.name()),
+            Entry::Rule(i) => format!("rule {} ({})", i + 1, self.pattern().rules[i].name()),
             Entry::Tiling => "tiling".into(),
             Entry::Relief => "relief".into(),
             Entry::Print => "print".into(),

@@ -118,7 +118,7 @@ impl App {
             ));
             return;
         }
-        let shown_now = crate::edit::fields::current(&self.entry().table(&self.pattern), &f)
+        let shown_now = crate::edit::fields::current(&self.entry().table(self.pattern()), &f)
             .map(|v| crate::edit::fields::show(&v))
             .unwrap_or("—".into());
         let mut cells: Vec<Neighbour> = Vec::new();
@@ -138,7 +138,8 @@ impl App {
                 cell.built = self.report().map(|r| {
                     Ok((
                         self.built.clone(),
-                        r.clone().map_err(|e| super::describe(&e, &self.pattern)),
+                        r.clone()
+                            .map_err(|e| super::describe(&e, self.session.pattern())),
                     ))
                 });
             } else {
@@ -170,14 +171,20 @@ impl App {
         // before the outer two
         jobs.sort_by_key(|(i, _)| (*i as i32 - REACH).abs());
         let (tx, rx) = mpsc::channel();
+        // each neighbour an edit of the current session: one that moves a
+        // tiling or relief field reuses the motif
+        let from = self.session.clone();
         std::thread::spawn(move || {
             for (i, p) in jobs {
-                let r = crate::design::build_pattern(&p)
+                let r = from
+                    .edited(p.clone())
+                    .0
+                    .built()
                     .map_err(|e| super::describe(&e, &p))
                     .map(|b| {
                         let report = crate::check::against_pattern(&p, &b, None, None)
                             .map_err(|e| super::describe(&e, &p));
-                        (Arc::new(b), report)
+                        (b, report)
                     });
                 // the row was closed: stop
                 if tx.send((i, r)).is_err() {
@@ -219,7 +226,8 @@ impl App {
             row.cells[mid].drawn.take();
             row.cells[mid].built = Some(Ok((
                 b,
-                r.clone().map_err(|e| super::describe(&e, &self.pattern)),
+                r.clone()
+                    .map_err(|e| super::describe(&e, self.session.pattern())),
             )));
             changed = true;
         }

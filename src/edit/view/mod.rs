@@ -125,7 +125,7 @@ pub fn draw(f: &mut Frame, app: &App, theme: Theme) {
 }
 
 fn draw_title(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
-    let name = app.pattern.name.clone().unwrap_or_default();
+    let name = app.pattern().name.clone().unwrap_or_default();
     let mut spans = vec![
         Span::styled(
             " tessera ",
@@ -143,7 +143,7 @@ fn draw_title(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
 }
 
 fn entry_line(app: &App, e: Entry) -> (String, bool) {
-    let p = &app.pattern;
+    let p = app.pattern();
     match e {
         Entry::Primitive => (
             format!(
@@ -197,7 +197,10 @@ fn entry_line(app: &App, e: Entry) -> (String, bool) {
 
 fn draw_stack(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let focused = app.focus == Focus::Stack && matches!(app.mode, Mode::Normal | Mode::Metrics);
-    let block = theme.block(format!("rule stack ({})", app.pattern.rules.len()), focused);
+    let block = theme.block(
+        format!("rule stack ({})", app.pattern().rules.len()),
+        focused,
+    );
     let inner = block.inner(r);
     f.render_widget(block, r);
     let entries = app.entries();
@@ -252,7 +255,7 @@ fn draw_params(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let block = theme.block(app.entry_title(e), focused);
     let inner = block.inner(r);
     f.render_widget(block, r);
-    let t = e.table(&app.pattern);
+    let t = e.table(app.pattern());
     let all = app.fields();
     let h = inner.height as usize;
     let first = app.field.saturating_sub(h.saturating_sub(1));
@@ -306,7 +309,7 @@ pub(super) fn zoom_label(f: &crate::edit::app::Framing) -> String {
 }
 
 fn draw_preview(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
-    let b = &app.built;
+    let b = app.built();
     let v = app.view;
     let tiles = b.layout.tiles.len();
     let what = if v.motif {
@@ -370,7 +373,7 @@ pub fn check_line(app: &App) -> (String, Option<Color>) {
     match app.report() {
         None => ("checking …".into(), None),
         Some(Err(e)) => (
-            format!("check: {}", super::app::describe(e, &app.pattern)),
+            format!("check: {}", super::app::describe(e, app.pattern())),
             Some(Color::Red),
         ),
         Some(Ok(rep)) if rep.is_clean() => ("printable: no violations".into(), Some(Color::Green)),

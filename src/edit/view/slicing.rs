@@ -15,7 +15,7 @@ pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let block = theme.block("slice".into(), true);
     let inner = block.inner(r);
     f.render_widget(block, r);
-    let p = &app.pattern.print;
+    let p = &app.pattern().print;
     let mut lines = vec![
         Line::raw(format!(
             "material  {}",
@@ -80,10 +80,10 @@ pub(super) fn draw_slice_info(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
         }
     } else if let Some(e) = &app.slice.error {
         lines.push(Line::styled(
-            crate::edit::app::describe(e, &app.pattern),
+            crate::edit::app::describe(e, app.pattern()),
             theme.fg(Color::Red),
         ));
-        if crate::edit::app::fault_place(e, &app.pattern).is_some() {
+        if crate::edit::app::fault_place(e, app.pattern()).is_some() {
             lines.push(Line::raw("E goes to the field at fault"));
         }
     } else if app.slice.running.is_none() {
