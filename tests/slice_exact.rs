@@ -1019,7 +1019,8 @@ fn infill_and_skins_end_the_worked_out_inset_inside_the_walls() {
     let sp = 0.45 - 0.2 * (1.0 - std::f64::consts::FRAC_PI_4);
     assert!((sp - 0.407_08).abs() < 1e-5);
     let want = [2.0 * sp, (2.0 + std::f64::consts::FRAC_PI_8) * sp];
-    for infill in [Infill::Rectilinear, Infill::Grid, Infill::Triangles] {
+    // every fill there is, so that a new one is held to it too
+    for &infill in <Infill as clap::ValueEnum>::value_variants() {
         for density in [0.2, 0.3, 1.0] {
             let s = Settings {
                 infill,

@@ -394,7 +394,7 @@ pub struct SliceOpts {
     pub layer_height: Option<f64>,
     /// Sparse infill: rectilinear, grid or triangles.
     #[arg(long, value_enum)]
-    pub infill: Option<InfillArg>,
+    pub infill: Option<crate::slice::Infill>,
     /// Sparse infill density, %.
     #[arg(long)]
     pub density: Option<f64>,
@@ -403,7 +403,7 @@ pub struct SliceOpts {
     pub perimeters: Option<u32>,
     /// Seam placement: aligned, nearest or rear.
     #[arg(long, value_enum)]
-    pub seam: Option<SeamArg>,
+    pub seam: Option<crate::slice::Seam>,
     /// Relative E (M83, the printer's `relative_e`, on by default).
     #[arg(long, overrides_with = "absolute_e")]
     pub relative_e: bool,
@@ -420,27 +420,7 @@ pub struct SliceOpts {
     /// Walls: variable (bead count and width follow the part's
     /// thickness, the default) or classic (fixed-width offsets).
     #[arg(long, value_enum)]
-    pub walls: Option<WallsArg>,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub enum WallsArg {
-    Variable,
-    Classic,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub enum InfillArg {
-    Rectilinear,
-    Grid,
-    Triangles,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub enum SeamArg {
-    Aligned,
-    Nearest,
-    Rear,
+    pub walls: Option<crate::slice::Walls>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

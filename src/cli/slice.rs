@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::flags::{InfillArg, LayersArgs, SeamArg, SliceArgs, SliceOpts, WallsArg};
+use super::flags::{LayersArgs, SliceArgs, SliceOpts};
 use super::{Outcome, Progress, built, inputs, session, usage};
 use crate::error::Error;
 use crate::files;
@@ -17,7 +17,6 @@ use crate::slice::plan::{Head, PlannedLayer, Planning};
 impl SliceOpts {
     /// The options as the library's overrides.
     fn overrides(&self) -> crate::slice::setup::Overrides {
-        use crate::slice;
         crate::slice::setup::Overrides {
             material: self.material.clone(),
             printer: self.printer.clone(),
@@ -25,22 +24,11 @@ impl SliceOpts {
             adhesion_height: self.adhesion_height,
             pause_at: self.pause_at.clone(),
             layer_height: self.layer_height,
-            infill: self.infill.map(|i| match i {
-                InfillArg::Rectilinear => slice::Infill::Rectilinear,
-                InfillArg::Grid => slice::Infill::Grid,
-                InfillArg::Triangles => slice::Infill::Triangles,
-            }),
+            infill: self.infill,
             density: self.density,
             perimeters: self.perimeters,
-            seam: self.seam.map(|x| match x {
-                SeamArg::Aligned => slice::Seam::Aligned,
-                SeamArg::Nearest => slice::Seam::Nearest,
-                SeamArg::Rear => slice::Seam::Rear,
-            }),
-            walls: self.walls.map(|w| match w {
-                WallsArg::Variable => slice::Walls::Variable,
-                WallsArg::Classic => slice::Walls::Classic,
-            }),
+            seam: self.seam,
+            walls: self.walls,
             relative_e: match (self.relative_e, self.absolute_e) {
                 (true, _) => Some(true),
                 (_, true) => Some(false),

@@ -47,7 +47,7 @@ use crate::mesh::Mesh;
 use crate::mesh::section::{chain, segments_of};
 
 /// Sparse infill patterns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Infill {
     /// Parallel lines, the angle alternating ±45° by layer.
@@ -60,7 +60,7 @@ pub enum Infill {
 }
 
 /// Where a wall loop starts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Seam {
     /// Nearest the previous layer's seam, so seams line up.
@@ -73,11 +73,11 @@ pub enum Seam {
 }
 
 /// How walls are laid.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Walls {
     /// Beads whose count and width follow the part's thickness, along
-    /// its medial axis where it is thin ([`walls`]).
+    /// its medial axis where it is thin (see `slice::walls`).
     #[default]
     Variable,
     /// Fixed-width inward offsets, and 45° gap fill in thin parts.
