@@ -67,7 +67,7 @@ pub fn candidates(
         .violations
         .iter()
         .filter(|v| v.kind == Kind::Gap && v.message.contains("tile seam"))
-        .map(|v| ((p.tiling.gap + g - v.measured) * 10.0 - 1e-6).ceil() / 10.0)
+        .map(|v| ((p.tiling.gap + g - v.measured) * 10.0 - crate::geom::tol::ON_STEP).ceil() / 10.0)
         .fold(f64::NAN, f64::max);
     // an aperiodic tiling whose edge is set: the edge that keeps the
     // motifs the gap apart, to a tenth of a mm
@@ -146,7 +146,7 @@ fn flex_height(
     if stiff(ok)? > max {
         return None;
     }
-    while bad - ok > 0.1 + 1e-9 {
+    while bad - ok > 0.1 + crate::geom::tol::SAME_MM {
         let mid = ((ok + bad) * 5.0).round() / 10.0;
         if mid <= ok || mid >= bad {
             break;

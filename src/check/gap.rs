@@ -78,7 +78,7 @@ pub fn islands(
                     if seam {
                         format!(
                             "raise gap to {} mm",
-                            ((tiling_gap + g - d) * 10.0 - 1e-6).ceil() / 10.0
+                            ((tiling_gap + g - d) * 10.0 - crate::geom::tol::ON_STEP).ceil() / 10.0
                         )
                     } else {
                         format!("move the shapes apart to {g} mm, or let them overlap")
@@ -187,7 +187,9 @@ fn inscribed_width(poly: &Polygon, limit: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, limit * 0.5);
     for _ in 0..12 {
         let mid = 0.5 * (lo + hi);
-        if area(&clip::offset_polygons(std::slice::from_ref(poly), -mid)) > 1e-6 {
+        if area(&clip::offset_polygons(std::slice::from_ref(poly), -mid))
+            > crate::geom::tol::NO_AREA_MM2
+        {
             lo = mid;
         } else {
             hi = mid;

@@ -312,7 +312,7 @@ pub(crate) fn seam_edge(p: &Pattern, b: &Built, min_gap: f64) -> Option<f64> {
     }
     let g = p.tiling.gap.max(min_gap);
     let fit = crate::tiling::fitted_edge(&p.tiling, &b.layout.motif, g).ok()?;
-    let fit = (fit * 10.0 - 1e-6).ceil() / 10.0;
+    let fit = (fit * 10.0 - crate::geom::tol::ON_STEP).ceil() / 10.0;
     (fit > e).then_some(fit)
 }
 

@@ -40,10 +40,10 @@ pub fn tile_at(b: &Built, p: DVec2) -> Option<usize> {
     let bb = |i: usize| &b.layout.tiles[i].bbox;
     (0..b.layout.tiles.len()).find(|i| {
         let t = bb(*i);
-        p.x >= t.min.x - 1e-6
-            && p.x <= t.max.x + 1e-6
-            && p.y >= t.min.y - 1e-6
-            && p.y <= t.max.y + 1e-6
+        p.x >= t.min.x - crate::geom::tol::NO_LENGTH_MM
+            && p.x <= t.max.x + crate::geom::tol::NO_LENGTH_MM
+            && p.y >= t.min.y - crate::geom::tol::NO_LENGTH_MM
+            && p.y <= t.max.y + crate::geom::tol::NO_LENGTH_MM
     })
 }
 

@@ -315,7 +315,7 @@ pub fn slice(a: SliceArgs) -> Result<Outcome, Error> {
         o.filament / 1000.0,
         o.mass
     );
-    if lowest.abs() > 1e-6 {
+    if lowest.abs() > crate::geom::tol::NO_LENGTH_MM {
         out.push_str(&format!(
             "note: the mesh's lowest point is at z = {:.3} mm; it is printed from the bed up, moved {} by {:.3} mm\n",
             lowest,

@@ -174,7 +174,7 @@ pub fn change(t: &mut Table, f: &Field, all: &[Field], c: &Change) -> Result<(),
             // snap to the step's grid so repeated nudges stay round
             let mut x = base + step * *steps as f64;
             let q = (x / fs).round() * fs;
-            if (q - x).abs() < fs * 1e-6 {
+            if (q - x).abs() < fs * crate::geom::tol::ON_STEP {
                 x = q;
             }
             x = (x * 1e6).round() / 1e6;

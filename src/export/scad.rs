@@ -172,7 +172,7 @@ fn is_convex(p: &[DVec2]) -> bool {
     let sign = signed_area(p).signum();
     (0..n).all(|i| {
         let (a, b, c) = (p[i], p[(i + 1) % n], p[(i + 2) % n]);
-        (b - a).perp_dot(c - b) * sign >= -1e-12
+        (b - a).perp_dot(c - b) * sign >= -crate::geom::tol::DEGENERATE
     })
 }
 

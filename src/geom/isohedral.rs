@@ -181,7 +181,7 @@ impl Prototile {
         let mut edges: Vec<EdgeKind> = t.shapes().map(|s| edge_kind(s.shape())).collect();
         let mut corners: Vec<DVec2> = starts.iter().map(|&i| raw[i]).collect();
         let area = super::outline::signed_area(&raw);
-        if !area.is_finite() || area.abs() < 1e-9 {
+        if !area.is_finite() || area.abs() < super::tol::SAME {
             return Err(format!("IH{ty}'s tile has no area at these parameters"));
         }
         let mut aspects: Vec<DAffine2> = (0..t.num_aspects())

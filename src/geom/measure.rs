@@ -75,7 +75,7 @@ pub fn narrow_parts(region: &[Polygon], limit: f64) -> Vec<(f64, DVec2)> {
         for _ in 0..8 {
             let mid = 0.5 * (lo + hi);
             let core = clip::intersect(&clip::offset_polygons(&local, -mid), &piece);
-            if area(&core) > 1e-6 {
+            if area(&core) > super::tol::NO_AREA_MM2 {
                 lo = mid;
                 at = centroid(&core);
             } else {
@@ -291,7 +291,7 @@ pub fn tight_bends(ring: &Ring, limit: f64) -> Vec<(f64, DVec2)> {
                     theta += turn[j];
                 }
             }
-            if theta.abs() < 1e-9 {
+            if theta.abs() < super::tol::SAME {
                 f64::INFINITY
             } else {
                 span / theta.abs()

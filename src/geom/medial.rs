@@ -360,7 +360,7 @@ fn parabola(q: DVec2, a: DVec2, b: DVec2, p0: DVec2, p1: DVec2, step: f64) -> Ve
     out.push((p0, p0.distance(q)));
     for j in 1..k {
         let u = u0 + (u1 - u0) * j as f64 / k as f64;
-        if qy <= 1e-12 {
+        if qy <= super::tol::DEGENERATE {
             break;
         }
         let h = ((u - qx).powi(2) + qy * qy) / (2.0 * qy);

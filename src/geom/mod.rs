@@ -8,6 +8,7 @@
 //! - [`cover`]: the area discs swept along segments cover, row by row.
 //! - [`medial`]: the medial axis of a polygon, with inscribed radii, from
 //!   a segment Voronoi diagram.
+//! - [`tol`]: the named tolerances every stage compares numbers with.
 
 pub mod clip;
 pub mod collinear;
@@ -19,6 +20,7 @@ pub mod measure;
 pub mod medial;
 pub mod outline;
 pub mod poly;
+pub mod tol;
 pub mod triangulate;
 
 pub use outline::{Outline, Seg};

@@ -140,8 +140,11 @@ impl Outline {
         } else if let Some(l) = pts.last_mut() {
             l.1 = false;
         }
-        pts.dedup_by(|a, b| a.0.distance_squared(b.0) < 1e-18);
-        if self.closed && pts.len() > 1 && pts[0].0.distance_squared(pts.last().unwrap().0) < 1e-18
+        pts.dedup_by(|a, b| a.0.distance_squared(b.0) < super::tol::SAME_MM * super::tol::SAME_MM);
+        if self.closed
+            && pts.len() > 1
+            && pts[0].0.distance_squared(pts.last().unwrap().0)
+                < super::tol::SAME_MM * super::tol::SAME_MM
         {
             pts.pop();
         }
@@ -173,7 +176,7 @@ pub fn centroid(pts: &[DVec2], closed: bool) -> DVec2 {
         a += cr;
         c += (p + q) * cr;
     }
-    if a.abs() < 1e-12 {
+    if a.abs() < super::tol::DEGENERATE {
         mean
     } else {
         mean + c / (3.0 * a)
@@ -205,14 +208,16 @@ fn fillet_corners(pts: &[(DVec2, bool)], closed: bool, r: f64, tol: f64) -> Vec<
         let a = pts[(i + n - 1) % n].0;
         let b = pts[(i + 1) % n].0;
         let (la, lb) = ((p - a).length(), (b - p).length());
-        if la < 1e-9 || lb < 1e-9 {
+        if la < super::tol::SAME_MM || lb < super::tol::SAME_MM {
             out.push(p);
             continue;
         }
         let u1 = (p - a) / la;
         let u2 = (b - p) / lb;
         let turn = u1.perp_dot(u2).atan2(u1.dot(u2)); // signed turning angle
-        if turn.abs() < 1e-6 || (std::f64::consts::PI - turn.abs()) < 1e-6 {
+        if turn.abs() < super::tol::STRAIGHT_RAD
+            || (std::f64::consts::PI - turn.abs()) < super::tol::STRAIGHT_RAD
+        {
             out.push(p);
             continue;
         }
@@ -292,7 +297,7 @@ pub fn on_ring(p: DVec2, v: &[DVec2]) -> bool {
 fn on_segment(p: DVec2, a: DVec2, b: DVec2) -> bool {
     let ab = b - a;
     let ap = p - a;
-    ab.perp_dot(ap).abs() <= 1e-9 * ab.length().max(1.0)
+    ab.perp_dot(ap).abs() <= super::tol::SAME * ab.length().max(1.0)
         && ap.dot(ab) >= 0.0
         && ap.dot(ab) <= ab.length_squared()
 }
@@ -337,7 +342,7 @@ pub fn deepest_point(ring: &[DVec2], steps: usize) -> DVec2 {
                 let p = lo + size * DVec2::new(i as f64, j as f64) / steps as f64;
                 let d = depth(p);
                 // ties go to the first in order, so the point is repeatable
-                if d > top + 1e-12 {
+                if d > top + super::tol::DEGENERATE {
                     top = d;
                     best = p;
                 }

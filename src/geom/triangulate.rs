@@ -119,7 +119,7 @@ pub fn centroid(p: &Polygon) -> DVec2 {
             c += crate::geom::outline::centroid(&r, true) * ar;
         }
     }
-    if a.abs() < 1e-12 {
+    if a.abs() < super::tol::DEGENERATE {
         mm(&p.outer)[0]
     } else {
         c / a

@@ -195,7 +195,10 @@ fn geometry(p: &Primitive, tol: f64, within: Option<DAffine2>) -> (Vec<DVec2>, D
                     * DAffine2::from_angle(p.rotation.unwrap_or(0.0).to_radians());
                 let placed: Vec<DVec2> = v.iter().map(|q| m.transform_point2(*q)).collect();
                 let c = centroid(&placed, true);
-                let s = signed_area(&placed).abs().sqrt().max(1e-9);
+                let s = signed_area(&placed)
+                    .abs()
+                    .sqrt()
+                    .max(crate::geom::tol::SAME_MM);
                 let f = DAffine2::from_scale_angle_translation(
                     DVec2::splat(s),
                     p.rotation.unwrap_or(0.0).to_radians(),

@@ -150,7 +150,7 @@ impl fmt::Display for Comparison {
 }
 
 fn relative(metric: &str, a: f64, b: f64, limit: f64) -> Row {
-    let d = (a - b).abs() / b.abs().max(1e-12);
+    let d = (a - b).abs() / b.abs().max(crate::geom::tol::DEGENERATE);
     Row {
         metric: metric.into(),
         tessera: a,
@@ -231,7 +231,7 @@ pub fn compare(ours: &Mesh, reference: &Mesh, chord: f64, tol: &Tolerances) -> C
             .map(|p| p.area_mm2())
             .sum();
         let xor = (aa + ab - 2.0 * both).max(0.0);
-        let d = xor / ab.max(1e-12);
+        let d = xor / ab.max(crate::geom::tol::DEGENERATE);
         rows.push(Row {
             metric: format!("section z={z:.3} (mm²)"),
             tessera: aa,
@@ -338,7 +338,7 @@ pub mod distance {
             let (lo, hi) = mesh.bbox();
             let size = hi - lo;
             // about 8 triangles a cell on a surface, never below 0.25 mm
-            let area = mesh.area().max(1e-9);
+            let area = mesh.area().max(crate::geom::tol::SAME_MM);
             let cell = (area / (mesh.triangles.len().max(1) as f64) * 8.0)
                 .sqrt()
                 .max(0.25)

@@ -83,7 +83,10 @@ pub fn flex(hm: &HeightMap, on: &[bool], fabric: f64, modulus: f64, hinges: Hing
         hm.z.iter()
             .map(|z| 1.0 / rigidity(fabric, modulus, *z))
             .collect();
-    let printed: Vec<bool> = hm.z.iter().map(|z| *z > 1e-9).collect();
+    let printed: Vec<bool> =
+        hm.z.iter()
+            .map(|z| *z > crate::geom::tol::SAME_MM)
+            .collect();
     let on = |c: usize| on.is_empty() || on[c];
     let n = (180.0 / DIRECTION_STEP).round() as usize;
     let by_direction: Vec<[f64; 2]> = (0..n)
@@ -113,7 +116,7 @@ pub fn flex(hm: &HeightMap, on: &[bool], fabric: f64, modulus: f64, hinges: Hing
     let ratio_at = |deg: f64| {
         by_direction
             .iter()
-            .find(|d| (d[0] - deg).abs() < 1e-9)
+            .find(|d| (d[0] - deg).abs() < crate::geom::tol::SAME)
             .map_or(1.0, |d| d[1])
     };
     let softest = by_direction

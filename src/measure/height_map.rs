@@ -24,7 +24,7 @@ impl HeightMap {
             let [a, b, c] = m.triangle(t);
             let (a2, b2, c2) = (a.truncate(), b.truncate(), c.truncate());
             let det = (b2 - a2).perp_dot(c2 - a2);
-            if det.abs() < 1e-12 {
+            if det.abs() < crate::geom::tol::DEGENERATE {
                 continue; // a wall, seen edge-on
             }
             let lo = a2.min(b2).min(c2);
@@ -41,7 +41,10 @@ impl HeightMap {
                     let p = min + (DVec2::new(i as f64, j as f64) + 0.5) * spacing;
                     let u = (p - a2).perp_dot(c2 - a2) / det;
                     let v = (b2 - a2).perp_dot(p - a2) / det;
-                    if u < -1e-12 || v < -1e-12 || u + v > 1.0 + 1e-12 {
+                    if u < -crate::geom::tol::DEGENERATE
+                        || v < -crate::geom::tol::DEGENERATE
+                        || u + v > 1.0 + crate::geom::tol::DEGENERATE
+                    {
                         continue;
                     }
                     let h = a.z + (b.z - a.z) * u + (c.z - a.z) * v;

@@ -84,7 +84,7 @@ pub fn segments_of<'a>(
         // vertex above, the cut runs from edge a–b to edge a–c, and back when
         // it is below; either way the solid lies to its left
         let seg = if above[lone] { (q1, q2) } else { (q2, q1) };
-        if seg.0.distance_squared(seg.1) > 1e-18 {
+        if seg.0.distance_squared(seg.1) > crate::geom::tol::SAME_MM * crate::geom::tol::SAME_MM {
             out.push(seg);
         }
     }

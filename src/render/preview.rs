@@ -120,7 +120,8 @@ impl Raster {
         // no sample the stroke would take rounds into the next)
         let clear = |v: DVec2, f: DVec2| {
             let t = v - f;
-            t.cmpge(DVec2::splat(1e-9)).all() && t.cmple(DVec2::splat(1.0 - 1e-9)).all()
+            t.cmpge(DVec2::splat(crate::geom::tol::SAME)).all()
+                && t.cmple(DVec2::splat(1.0 - crate::geom::tol::SAME)).all()
         };
         if fa == fb
             && fa.x >= 0.0
@@ -337,7 +338,9 @@ impl Fit {
             Style::Braille => (2, 4),
             Style::Ascii => (1, 2),
         };
-        let size = view.size().max(DVec2::splat(1e-6));
+        let size = view
+            .size()
+            .max(DVec2::splat(crate::geom::tol::NO_LENGTH_MM));
         // a cap on the raster, whatever size the terminal claims
         let (cols, rows) = (o.cols.clamp(1, MAX_COLS), o.rows.clamp(1, MAX_ROWS));
         let k = ((cols * dots_x) as f64 / size.x).min((rows * dots_y) as f64 / size.y);

@@ -25,7 +25,9 @@ pub fn render(mesh: &Mesh, w: u32, h: u32) -> image::RgbaImage {
     let (w, h) = (w.max(1), h.max(1));
     let mut img = image::RgbaImage::new(w, h);
     let (lo, hi) = mesh.bbox();
-    let span = (hi - lo).truncate().max(DVec2::splat(1e-6));
+    let span = (hi - lo)
+        .truncate()
+        .max(DVec2::splat(crate::geom::tol::NO_LENGTH_MM));
     let room = DVec2::new((w as f64 - 2.0).max(1.0), (h as f64 - 2.0).max(1.0));
     let scale = (room.x / span.x).min(room.y / span.y);
     let centre = (lo + hi).truncate() * 0.5;
@@ -47,7 +49,7 @@ pub fn render(mesh: &Mesh, w: u32, h: u32) -> image::RgbaImage {
         let lit = normal.normalize().dot(sun).max(0.0);
         let (pa, pb, pc) = (to_px(a), to_px(b), to_px(c));
         let area = (pb - pa).perp_dot(pc - pa);
-        if area.abs() < 1e-12 {
+        if area.abs() < crate::geom::tol::DEGENERATE {
             continue;
         }
         let x0 = pa.x.min(pb.x).min(pc.x).floor().max(0.0) as usize;
@@ -77,7 +79,7 @@ pub fn render(mesh: &Mesh, w: u32, h: u32) -> image::RgbaImage {
             }
         }
     }
-    let dz = (hi.z - lo.z).max(1e-6);
+    let dz = (hi.z - lo.z).max(crate::geom::tol::NO_LENGTH_MM);
     for y in 0..h as usize {
         for x in 0..wi {
             let k = y * wi + x;

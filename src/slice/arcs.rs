@@ -90,7 +90,8 @@ pub fn fit(pts: &[DVec2], widths: &[f64], deviation: f64, width_tol: f64) -> Vec
                     area += l * seg_w(k);
                 }
                 let width = if len > 0.0 { area / len } else { seg_w(i) };
-                let pieces = ((turned.abs() / MAX_PIECE - 1e-9).ceil() as usize).max(1);
+                let pieces =
+                    ((turned.abs() / MAX_PIECE - crate::geom::tol::SAME).ceil() as usize).max(1);
                 for k in 1..=pieces {
                     let to = if k == pieces {
                         pts[j]
@@ -163,7 +164,8 @@ fn arc_over(pts: &[DVec2], i: usize, j: usize, deviation: f64) -> Option<(DVec2,
         }
         turned += step;
     }
-    (turned.abs() <= std::f64::consts::TAU + 1e-9).then_some((centre, ccw, turned))
+    (turned.abs() <= std::f64::consts::TAU + crate::geom::tol::SAME)
+        .then_some((centre, ccw, turned))
 }
 
 /// The centre of the circle through three points; none when they are in
@@ -171,7 +173,7 @@ fn arc_over(pts: &[DVec2], i: usize, j: usize, deviation: f64) -> Option<(DVec2,
 fn circumcentre(a: DVec2, b: DVec2, c: DVec2) -> Option<DVec2> {
     let (ab, ac) = (b - a, c - a);
     let d = 2.0 * ab.perp_dot(ac);
-    if d.abs() < 1e-12 {
+    if d.abs() < crate::geom::tol::DEGENERATE {
         return None;
     }
     let (l1, l2) = (ab.length_squared(), ac.length_squared());

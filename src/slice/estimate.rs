@@ -165,7 +165,7 @@ impl Planner {
         let delta = b - a;
         let d = delta.length();
         // (NaN fails these too)
-        if d.is_nan() || d <= 1e-9 || speed.is_nan() || speed <= 0.0 {
+        if d.is_nan() || d <= crate::geom::tol::SAME_MM || speed.is_nan() || speed <= 0.0 {
             return;
         }
         let dir = delta / d;
@@ -181,7 +181,7 @@ impl Planner {
             max_start_v2: 0.0,
             max_smoothed_v2: 0.0,
         };
-        if delta.z.abs() > 1e-12 {
+        if delta.z.abs() > crate::geom::tol::DEGENERATE {
             // the Z axis's share of the move
             let ratio = d / delta.z.abs();
             let (zv, za) = (

@@ -403,7 +403,7 @@ impl<'a> Writer<'a> {
 
     fn z_to(&mut self, z: f64) {
         self.bad |= !z.is_finite();
-        if (z - self.pos.z).abs() > 1e-9 {
+        if (z - self.pos.z).abs() > crate::geom::tol::SAME_MM {
             if !self.dry {
                 self.out.push_str("G1 Z");
                 push_num(&mut self.out, z, 3);
@@ -421,7 +421,7 @@ impl<'a> Writer<'a> {
     fn xy_to(&mut self, q: DVec2, speed: f64) {
         let d = q.distance(self.pos.truncate());
         self.bad |= !(q.is_finite() && speed.is_finite());
-        if d > 1e-9 {
+        if d > crate::geom::tol::SAME_MM {
             if !self.dry {
                 let o = &mut self.out;
                 o.push_str("G0 X");
@@ -446,7 +446,7 @@ impl<'a> Writer<'a> {
     /// comes down only over the start.
     fn travel(&mut self, q: DVec2, z: f64, t: &super::plan::Travel, offset: DVec2) {
         let d = self.pos.truncate().distance(q);
-        if d < 1e-6 {
+        if d < crate::geom::tol::NO_LENGTH_MM {
             return;
         }
         if t.retract {
@@ -469,7 +469,7 @@ impl<'a> Writer<'a> {
     fn extrude(&mut self, q: DVec2, e_per_mm: f64, speed: f64) {
         let d = q.distance(self.pos.truncate());
         self.bad |= !(q.is_finite() && e_per_mm.is_finite() && speed.is_finite());
-        if d < 1e-6 {
+        if d < crate::geom::tol::NO_LENGTH_MM {
             return;
         }
         self.extrusion_line("G1", q, None, d * e_per_mm, speed);
@@ -518,7 +518,7 @@ impl<'a> Writer<'a> {
             width: 0.0,
         };
         let d = mv.length(from);
-        if d < 1e-6 {
+        if d < crate::geom::tol::NO_LENGTH_MM {
             return;
         }
         let g = if ccw { "G3" } else { "G2" };

@@ -183,7 +183,9 @@ impl Default for Settings {
 /// The layer the print pauses after for a pause at `h` mm: the last
 /// whose top is at or below it.
 pub fn pause_after(layers: &[Layer], h: f64) -> Option<usize> {
-    layers.iter().rposition(|l| l.z <= h + 1e-6)
+    layers
+        .iter()
+        .rposition(|l| l.z <= h + crate::geom::tol::NO_LENGTH_MM)
 }
 
 /// The pause at `adhesion` and those at `pause_at`, lowest first and each
@@ -194,7 +196,7 @@ pub fn ordered_pauses(adhesion: f64, pause_at: &[f64]) -> Vec<(f64, &'static str
         .chain(pause_at.iter().map(|&h| (h, "pause_at")))
         .collect();
     heights.sort_by(|a, b| a.0.total_cmp(&b.0));
-    heights.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9);
+    heights.dedup_by(|a, b| (a.0 - b.0).abs() < crate::geom::tol::SAME_MM);
     heights
 }
 
@@ -238,7 +240,7 @@ impl Settings {
                         .iter()
                         .enumerate()
                         .rev()
-                        .find(|(_, z)| (**z - h).abs() < 1e-9)
+                        .find(|(_, z)| (**z - h).abs() < crate::geom::tol::SAME_MM)
                         .and_then(|(i, _)| i.checked_sub(first_flagged))
                         .and_then(|k| self.flags.pause_at.get(k))
                         .map(String::as_str)
@@ -309,7 +311,8 @@ pub struct Layer {
 pub fn layer_tops(top: f64, s: &Settings) -> Vec<f64> {
     let mut z = vec![s.first_layer_height];
     // a last layer thinner than half a layer is dropped
-    while z.last().copied().unwrap_or(0.0) + s.layer_height * 0.5 < top - 1e-9 {
+    while z.last().copied().unwrap_or(0.0) + s.layer_height * 0.5 < top - crate::geom::tol::SAME_MM
+    {
         let next = z.last().copied().unwrap_or(0.0) + s.layer_height;
         z.push(next);
     }

@@ -211,7 +211,7 @@ fn arc_centre(a: DVec2, b: DVec2, r: f64, clockwise: bool) -> DVec2 {
 fn arc_chords(a: DVec3, b: DVec3, centre: DVec2, clockwise: bool) -> Vec<(DVec3, DVec3, f64)> {
     let (u, v) = (a.truncate() - centre, b.truncate() - centre);
     let r = u.length();
-    if r < 1e-9 {
+    if r < crate::geom::tol::SAME_MM {
         return vec![(a, b, 1.0)];
     }
     let mut sweep = u.angle_to(v);
@@ -222,7 +222,8 @@ fn arc_chords(a: DVec3, b: DVec3, centre: DVec2, clockwise: bool) -> Vec<(DVec3,
     }
     // a chord of angle θ strays r·(1 − cos θ/2) from its arc
     let step = 2.0 * (1.0 - (ARC_CHORD_MM / r).min(1.0)).acos();
-    let n = ((sweep.abs() / step.max(1e-6)).ceil() as usize).clamp(1, 100_000);
+    let n = ((sweep.abs() / step.max(crate::geom::tol::STRAIGHT_RAD)).ceil() as usize)
+        .clamp(1, 100_000);
     let point = |k: usize| {
         let t = k as f64 / n as f64;
         let p = centre + DVec2::from_angle(sweep * t).rotate(u);

@@ -165,7 +165,7 @@ fn fitted_widths(pts: &[DVec2], widths: &[f64], keep: &[usize], tol: f64) -> Vec
         for (k, t) in target.iter().enumerate() {
             // (a nanometre is no change: a bead of one width keeps it)
             let d = t - (w[k] + w[k + 1]) * 0.5;
-            if d.abs() > 1e-9 {
+            if d.abs() > crate::geom::tol::SAME_MM {
                 w[k] += d;
                 w[k + 1] += d;
             }

@@ -281,7 +281,7 @@ fn parse_values(
                 "START ≤ STOP and STEP > 0",
             ));
         }
-        let n = ((b - a) / s + 1e-9).floor() as usize + 1;
+        let n = ((b - a) / s + crate::geom::tol::SAME).floor() as usize + 1;
         if n > MAX_TOTAL {
             return Err(bad(
                 arg,
@@ -298,7 +298,7 @@ fn parse_values(
     nums.iter()
         .map(|x| {
             if integer {
-                if x.fract().abs() > 1e-9 {
+                if x.fract().abs() > crate::geom::tol::SAME {
                     return Err(bad(
                         arg,
                         format!("{x} is not a whole number"),

@@ -115,7 +115,8 @@ impl Layout {
         let m = placing(t.center, t.rotation, t.scale, t.mirrored);
         // the motif is placed centred on its bounding box, to the µm
         let c = IPoint::from_mm(self.motif.bbox.center()).to_mm();
-        (m.matrix2.determinant().abs() > 1e-12).then(|| m.inverse().transform_point2(at) + c)
+        (m.matrix2.determinant().abs() > crate::geom::tol::DEGENERATE)
+            .then(|| m.inverse().transform_point2(at) + c)
     }
 
     /// Each tile's own polygons (as placed, before any merging), in the

@@ -57,7 +57,7 @@ pub(super) fn sites(
     };
     // candidate sites
     let mut sites: Vec<Site> = Vec::new();
-    let eps = 1e-9;
+    let eps = crate::geom::tol::SAME_MM;
     let fits = |b: &BBox| {
         b.min.x >= fabric_box.min.x - eps
             && b.min.y >= fabric_box.min.y - eps
@@ -223,7 +223,8 @@ pub(super) fn trimmed(
         }
         match t.trim {
             Trim::Whole => {
-                if clip::area_outside(&tile.polygons, fabric_polys) > 1e-6 {
+                if clip::area_outside(&tile.polygons, fabric_polys) > crate::geom::tol::NO_AREA_MM2
+                {
                     return None;
                 }
             }
@@ -284,7 +285,7 @@ pub fn segment_enters_box(a: DVec2, b: DVec2, bx: &BBox) -> bool {
             }
         }
     }
-    t1 - t0 > 1e-12
+    t1 - t0 > crate::geom::tol::DEGENERATE
 }
 
 /// Do any two tiles touch or overlap (within 1 µm)? Tiles whose boxes

@@ -345,8 +345,16 @@ impl Laid {
                 let f = prim.fraction(t - (o - l * o));
                 let f = DVec2::new(f.x.rem_euclid(1.0), f.y.rem_euclid(1.0));
                 let f = DVec2::new(
-                    if f.x > 1.0 - 1e-9 { 0.0 } else { f.x },
-                    if f.y > 1.0 - 1e-9 { 0.0 } else { f.y },
+                    if f.x > 1.0 - crate::geom::tol::SAME {
+                        0.0
+                    } else {
+                        f.x
+                    },
+                    if f.y > 1.0 - crate::geom::tol::SAME {
+                        0.0
+                    } else {
+                        f.y
+                    },
                 );
                 DAffine2::from_mat2_translation(l, prim.point(f) + (o - l * o))
             })
@@ -405,7 +413,7 @@ pub fn orientations(g: Group) -> Vec<(f64, bool)> {
                 && (w.0 - v.0)
                     .rem_euclid(std::f64::consts::TAU)
                     .min((v.0 - w.0).rem_euclid(std::f64::consts::TAU))
-                    < 1e-9
+                    < crate::geom::tol::SAME
         }) {
             out.push(v);
         }
@@ -436,7 +444,8 @@ fn apart(p: &[DVec2], q: &[DVec2], gap: f64) -> bool {
     axes(p).into_iter().chain(axes(q)).chain(between).any(|n| {
         let (pmin, pmax) = span(p, n);
         let (qmin, qmax) = span(q, n);
-        qmin - pmax >= gap - 1e-6 || pmin - qmax >= gap - 1e-6
+        qmin - pmax >= gap - crate::geom::tol::NO_LENGTH_MM
+            || pmin - qmax >= gap - crate::geom::tol::NO_LENGTH_MM
     })
 }
 
@@ -508,7 +517,7 @@ pub fn default_cell(g: Group, env: DVec2, hull: &[DVec2], gap: f64, angle: f64) 
                     }
                 }
             }
-            let s0 = (2.0 * r + gap) / d.max(1e-9);
+            let s0 = (2.0 * r + gap) / d.max(crate::geom::tol::SAME_MM);
             Cell::new(s0, s0, 120.0)
         }
     };

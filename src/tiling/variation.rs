@@ -165,7 +165,10 @@ impl<'a> Sampler<'a> {
             ),
             (None, Field::Image) => match self.v.image.get() {
                 Some(g) => {
-                    let size = self.over.size().max(glam::DVec2::splat(1e-9));
+                    let size = self
+                        .over
+                        .size()
+                        .max(glam::DVec2::splat(crate::geom::tol::SAME_MM));
                     let at = (p - self.over.min) / size;
                     g.at(at.x, at.y)
                 }

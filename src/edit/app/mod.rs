@@ -109,7 +109,7 @@ impl Framing {
     /// Closer by `f` (farther below 1); the whole again is centred.
     pub fn zoom_by(&mut self, f: f64) {
         self.zoom = (self.zoom * f).clamp(ZOOM.0, ZOOM.1);
-        if (self.zoom - 1.0).abs() < 1e-9 {
+        if (self.zoom - 1.0).abs() < crate::geom::tol::SAME {
             self.pan = DVec2::ZERO;
         }
     }

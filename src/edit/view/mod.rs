@@ -298,7 +298,7 @@ fn draw_params(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
 
 /// ` · zoom 2×` in a view's title when it is zoomed in, else nothing.
 pub(super) fn zoom_label(f: &crate::edit::app::Framing) -> String {
-    if f.zoom > 1.0 + 1e-9 {
+    if f.zoom > 1.0 + crate::geom::tol::SAME {
         format!(
             " · zoom {}×",
             fields::fmt_num((f.zoom * 10.0).round() / 10.0)

@@ -62,7 +62,7 @@ pub fn apply(r: &Bezier, motif: &mut Motif, ctx: &Ctx) {
                 },
                 outline,
                 frame: DAffine2::from_scale_angle_translation(
-                    DVec2::splat(d.length().max(1e-9)),
+                    DVec2::splat(d.length().max(crate::geom::tol::SAME_MM)),
                     d.to_angle(),
                     (p0 + p3) * 0.5,
                 ),

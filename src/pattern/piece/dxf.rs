@@ -367,7 +367,7 @@ impl Reader<'_> {
                 while t1 <= t0 {
                     t1 += std::f64::consts::TAU;
                 }
-                let full = (t1 - t0 - std::f64::consts::TAU).abs() < 1e-9;
+                let full = (t1 - t0 - std::f64::consts::TAU).abs() < crate::geom::tol::SAME;
                 let n = arc_steps(major.length(), t1 - t0, tol).max(8);
                 let c = p2(&el.center);
                 let mut pts: Vec<DVec2> = (0..=n)
@@ -445,7 +445,7 @@ impl Reader<'_> {
 /// (the start) out.
 fn arc(c: DVec2, r: f64, a0: f64, a1: f64, tol: f64) -> Vec<DVec2> {
     let sweep = (a1 - a0).to_radians();
-    let full = (a1 - a0 - 360.0).abs() < 1e-9;
+    let full = (a1 - a0 - 360.0).abs() < crate::geom::tol::SAME;
     let n = arc_steps(r, sweep, tol).max(if full { 8 } else { 1 });
     let last = if full { n - 1 } else { n };
     (0..=last)
@@ -466,7 +466,9 @@ fn bulged(v: &[(DVec2, f64)], closed: bool, tol: f64) -> Vec<DVec2> {
     for i in 0..segs {
         let (a, bulge) = v[i];
         let b = v[(i + 1) % n].0;
-        if bulge.abs() > 1e-12 && a.distance(b) > 1e-12 {
+        if bulge.abs() > crate::geom::tol::DEGENERATE
+            && a.distance(b) > crate::geom::tol::DEGENERATE
+        {
             let sweep = 4.0 * bulge.atan();
             let chord = b - a;
             let half = chord.length() * 0.5;
@@ -517,7 +519,7 @@ fn spline(s: &dxf::entities::Spline, tol: f64) -> (Vec<DVec2>, bool) {
     let lo = knots[p];
     // every knot span, then halved where the curve strays from the chord
     let mut ts: Vec<f64> = knots[p..=ctrl.len()].to_vec();
-    ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    ts.dedup_by(|a, b| (*a - *b).abs() < crate::geom::tol::DEGENERATE);
     let mut out = vec![at(lo)];
     for w in ts.windows(2) {
         refine(&at, w[0], w[1], tol, 0, &mut out);
@@ -533,7 +535,7 @@ fn refine(at: &dyn Fn(f64) -> DVec2, t0: f64, t1: f64, tol: f64, depth: u32, out
         let q = at(t);
         let d = b - a;
         let len = d.length();
-        if len < 1e-12 {
+        if len < crate::geom::tol::DEGENERATE {
             q.distance(a)
         } else {
             d.perp_dot(q - a).abs() / len

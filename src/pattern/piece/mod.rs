@@ -195,13 +195,13 @@ fn classify(found: Found, what: &str, key: &'static str) -> Result<Outline, Bad>
     let mut loops: Vec<(f64, Vec<DVec2>)> = loops
         .into_iter()
         .map(|mut l| {
-            l.dedup_by(|a, b| a.distance(*b) < 1e-9);
-            while l.len() > 1 && l[0].distance(l[l.len() - 1]) < 1e-9 {
+            l.dedup_by(|a, b| a.distance(*b) < crate::geom::tol::SAME_MM);
+            while l.len() > 1 && l[0].distance(l[l.len() - 1]) < crate::geom::tol::SAME_MM {
                 l.pop();
             }
             (signed_area(&l).abs(), l)
         })
-        .filter(|(a, l)| l.len() >= 3 && *a > 1e-6)
+        .filter(|(a, l)| l.len() >= 3 && *a > crate::geom::tol::NO_AREA_MM2)
         .collect();
     if loops.is_empty() {
         let open = match open {
@@ -281,7 +281,7 @@ fn bezier(p: &[DVec2], tol: f64, out: &mut Vec<DVec2>) {
         let d = b - a;
         let len = d.length();
         p[1..p.len() - 1].iter().all(|q| {
-            let off = if len < 1e-12 {
+            let off = if len < crate::geom::tol::DEGENERATE {
                 q.distance(a)
             } else {
                 d.perp_dot(*q - a).abs() / len

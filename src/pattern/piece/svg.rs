@@ -120,7 +120,7 @@ impl Walk<'_> {
         let ts = p.abs_transform();
         let s = ((ts.sx * ts.sy - ts.kx * ts.ky).abs() as f64)
             .sqrt()
-            .max(1e-9);
+            .max(crate::geom::tol::SAME);
         let tol = self.tol_px / s;
         let place = |q: DVec2| {
             let mut t = usvg::tiny_skia_path::Point::from_xy(q.x as f32, q.y as f32);

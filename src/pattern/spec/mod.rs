@@ -21,6 +21,9 @@ pub const MAX_GAP: f64 = 100.0;
 pub const MAX_RELIEF_MM: f64 = 1000.0;
 /// Largest scale factor of R1 and R3, and stroke width in mm.
 pub const MAX_FACTOR: f64 = 1000.0;
+/// Smallest scale factor of R1 and R3, either way: a millionth, below
+/// which the shapes are gone at any printable size.
+pub const MIN_FACTOR: f64 = 1e-6;
 /// Largest scale from one R5 unit to the next.
 pub const MAX_REPEAT_SCALE: f64 = 10.0;
 /// Largest shear of R7, either way.

@@ -105,7 +105,8 @@ impl Checker<'_> {
         }
         let n = v.len();
         let pts: Vec<glam::DVec2> = v.iter().map(|p| glam::DVec2::from(*p)).collect();
-        if n >= 3 && crate::geom::outline::signed_area(&pts).abs() >= 1e-6 {
+        if n >= 3 && crate::geom::outline::signed_area(&pts).abs() >= crate::geom::tol::NO_AREA_MM2
+        {
             return;
         }
         let (msg, help) = match first_crossing(v) {

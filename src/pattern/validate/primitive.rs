@@ -203,7 +203,7 @@ impl Checker<'_> {
                 (Some(a), Some(b)) => {
                     self.point(p(base, "from"), &a);
                     self.point(p(base, "to"), &b);
-                    if (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-6 {
+                    if (a[0] - b[0]).hypot(a[1] - b[1]) < crate::geom::tol::NO_LENGTH_MM {
                         self.err(
                             p(base, "to"),
                             "`from` and `to` are the same point",

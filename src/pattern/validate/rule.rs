@@ -3,7 +3,7 @@
 use super::{Checker, MAX_REPEAT, Use, p};
 use crate::error::Key;
 use crate::pattern::rule::{self, BezierMode, Rule};
-use crate::pattern::spec::{MAX_FACTOR, MAX_REPEAT_SCALE, MAX_SKEW};
+use crate::pattern::spec::{MAX_FACTOR, MAX_REPEAT_SCALE, MAX_SKEW, MIN_FACTOR};
 
 impl Checker<'_> {
     pub(super) fn rule(&mut self, i: usize, r: &Rule) {
@@ -77,12 +77,12 @@ impl Checker<'_> {
         for (k, v) in [("factor", x.factor), ("sx", x.sx), ("sy", x.sy)] {
             if let Some(v) = v
                 && self.finite(p(base, k), v)
-                && (v.abs() < 1e-6 || v.abs() > MAX_FACTOR)
+                && (v.abs() < MIN_FACTOR || v.abs() > MAX_FACTOR)
             {
                 self.err(
                     p(base, k),
                     format!("{k} = {v} would collapse or explode the shapes"),
-                    format!("1e-6 < |{k}| ≤ {MAX_FACTOR} (negative values mirror)"),
+                    format!("{MIN_FACTOR:e} < |{k}| ≤ {MAX_FACTOR} (negative values mirror)"),
                 );
             }
         }
@@ -104,7 +104,7 @@ impl Checker<'_> {
             (None, Some([a, b])) => {
                 self.point(p(base, "line"), a);
                 self.point(p(base, "line"), b);
-                if (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-6 {
+                if (a[0] - b[0]).hypot(a[1] - b[1]) < crate::geom::tol::NO_LENGTH_MM {
                     self.err(
                         p(base, "line"),
                         "the two points of `line` are the same",
@@ -147,7 +147,7 @@ impl Checker<'_> {
                 );
             }
         }
-        if (1.0 - x.hx * x.hy).abs() < 1e-6 {
+        if (1.0 - x.hx * x.hy).abs() < crate::geom::tol::SINGULAR {
             self.err(
                 p(base, "hy"),
                 "hx · hy = 1 flattens every shape onto a line",

@@ -562,7 +562,7 @@ impl Checker<'_> {
                 q.push(Key::Index(i));
                 self.positive(q, "a cell side", v, MAX_MM);
             }
-            if equal && (a - b).abs() > 1e-9 {
+            if equal && (a - b).abs() > crate::geom::tol::SAME_MM {
                 self.err(
                     p(&tb, "cell"),
                     format!(
@@ -578,7 +578,7 @@ impl Checker<'_> {
             && self.finite(p(&tb, "cell_angle"), x)
         {
             match fixed {
-                Some(f) if (x - f).abs() > 1e-9 => self.err(
+                Some(f) if (x - f).abs() > crate::geom::tol::SAME => self.err(
                     p(&tb, "cell_angle"),
                     format!(
                         "{name} fixes the cell angle at {}°, and cell_angle = {}",

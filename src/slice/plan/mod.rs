@@ -790,7 +790,7 @@ fn within_work(mesh: &Mesh, s: &Settings) -> Result<(), Problem> {
 pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
     for q in paths.iter().flat_map(|p| p.pts.iter()) {
         let q = *q + offset;
-        if q.distance(cur) >= 1e-6 {
+        if q.distance(cur) >= crate::geom::tol::NO_LENGTH_MM {
             cur = q;
         }
     }
@@ -845,7 +845,7 @@ fn steps(
             let start = path.pts[0] + offset;
             let d = cur.distance(start);
             let entering = object.is_some() && object != last;
-            let travel = if d < 1e-6 {
+            let travel = if d < crate::geom::tol::NO_LENGTH_MM {
                 Travel::default()
             } else if entering {
                 Travel {

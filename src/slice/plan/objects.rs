@@ -93,7 +93,7 @@ pub(super) fn covering(hull: &[DVec2]) -> Vec<DVec2> {
             )
         })
         .collect();
-    out.dedup_by(|a, b| a.distance(*b) < 1e-9);
+    out.dedup_by(|a, b| a.distance(*b) < crate::geom::tol::SAME_MM);
     out
 }
 

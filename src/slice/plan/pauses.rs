@@ -10,7 +10,7 @@ pub(super) fn place_pauses(sliced: &[Layer], s: &Settings) -> Result<Vec<Pause>,
     let top = sliced[sliced.len() - 1].z;
     let mut pauses = Vec::new();
     for (h, key, flag) in s.ordered_pauses() {
-        if h >= top - 1e-9 {
+        if h >= top - crate::geom::tol::SAME_MM {
             return Err(Problem::field(
                 "print",
                 key,

@@ -151,7 +151,7 @@ pub fn fitting_edge(
                 outer: proto.iter().map(|p| IPoint::from_mm(*p * e)).collect(),
                 holes: Vec::new(),
             };
-            clip::area_outside(grown, std::slice::from_ref(&tile)) <= 1e-6
+            clip::area_outside(grown, std::slice::from_ref(&tile)) <= crate::geom::tol::NO_AREA_MM2
         })
     };
     let reach = each
