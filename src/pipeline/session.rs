@@ -225,9 +225,14 @@ impl Session {
     /// reached, if any, comes with it.
     pub fn edited(&self, new: Pattern) -> (Session, Option<Stage>) {
         let stage = stage_of(&self.pattern, &new);
+        // (field by field: cloning the whole would copy the old pattern)
         let mut s = Session {
             pattern: new,
-            ..self.clone()
+            source: self.source.clone(),
+            built: self.built.clone(),
+            mesh: self.mesh.clone(),
+            cut: self.cut.clone(),
+            runs: self.runs,
         };
         if let Some(at) = stage {
             s.invalidate(at);

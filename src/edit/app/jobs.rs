@@ -53,13 +53,14 @@ impl Worker {
                 }
                 let mut session = job.session;
                 let mut run = || {
-                    let p = session.pattern().clone();
-                    let r = check::against_pattern(&p, &job.built, None, None);
+                    let r = check::against_pattern(session.pattern(), &job.built, None, None);
                     let m = job.measure.then(|| {
-                        session
-                            .mesh()
-                            .map(|mesh| crate::measure::metrics::metrics(&p, &job.built, &mesh))
-                            .map_err(|e| e.message)
+                        let mesh = session.mesh().map_err(|e| e.message)?;
+                        Ok(crate::measure::metrics::metrics(
+                            session.pattern(),
+                            &job.built,
+                            &mesh,
+                        ))
                     });
                     (r, m)
                 };
