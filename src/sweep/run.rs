@@ -106,8 +106,6 @@ pub fn run_one(l: &Loaded, index: usize, values: &Values, o: &Options) -> Row {
     row.tiles = b.layout.tiles.len();
     row.metrics = Some(metrics::metrics(&l.pattern, &b, &m));
     row.report = Some(report);
-    // (the slice takes the relief from the session)
-    drop(m);
     if let Some(w) = o.slice {
         let sliced = match w.gcode {
             Some(path) => {
