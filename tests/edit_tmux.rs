@@ -69,6 +69,14 @@ impl Tmux {
             "-y",
             "24",
             &line,
+            // the server outlives the editor: a second start on the same
+            // socket would otherwise race the server's own exit ("server
+            // exited unexpectedly"); the drop kills it
+            ";",
+            "set-option",
+            "-g",
+            "exit-empty",
+            "off",
         ]);
         assert!(
             o.status.success(),
