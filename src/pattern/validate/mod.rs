@@ -5,6 +5,7 @@ use super::Pattern;
 use crate::error::{Key, Problem};
 
 mod primitive;
+mod region;
 mod rule;
 mod sections;
 

@@ -1,258 +1,15 @@
 //! The sections after the rule stack: the tiling (with its fabric and
-//! variations), the relief, the print limits and the quality, and the
-//! regions they and R8 use.
+//! variations), the relief, the print limits and the quality.
 
 use super::{Checker, MAX_COUNT_AXIS, MAX_DEGREES, MAX_MM, num, p};
 use crate::error::Key;
 use crate::pattern::Pattern;
-use crate::pattern::rule::{Region, RegionShape};
 use crate::pattern::sections::{MapperKind, Tiling, VaryParam};
 use crate::pattern::spec::{
     MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_PAUSE_MM, MAX_RELIEF_MM, MIN_EDGE,
 };
 
-/// The most pieces one fabric lays out.
-const MAX_PIECES: usize = 64;
-
-/// The most mm between two pieces laid side by side.
-const MAX_SPACING: f64 = 1000.0;
-
 impl Checker<'_> {
-    pub(super) fn region(&mut self, base: &[Key], r: &Region) {
-        let name = r.shape.name();
-        let rect = r.shape == RegionShape::Rect;
-        let circle = r.shape == RegionShape::Circle;
-        let poly = r.shape == RegionShape::Polygon;
-        self.not_for(
-            base,
-            "origin",
-            r.origin.is_some() && !rect,
-            name,
-            "shape = \"rect\"",
-        );
-        self.not_for(
-            base,
-            "size",
-            r.size.is_some() && !rect,
-            name,
-            "shape = \"rect\"",
-        );
-        self.not_for(
-            base,
-            "center",
-            r.center.is_some() && !circle,
-            name,
-            "shape = \"circle\"",
-        );
-        self.not_for(
-            base,
-            "radius",
-            r.radius.is_some() && !circle,
-            name,
-            "shape = \"circle\"",
-        );
-        self.not_for(
-            base,
-            "vertices",
-            r.vertices.is_some() && !poly,
-            name,
-            "shape = \"polygon\"",
-        );
-        let piece = r.shape.is_piece();
-        self.not_for(
-            base,
-            "file",
-            r.file.is_some() && !piece,
-            name,
-            "shape = \"dxf\" or \"svg\"",
-        );
-        self.not_for(
-            base,
-            "layer",
-            r.layer.is_some() && r.shape != RegionShape::Dxf,
-            name,
-            "shape = \"dxf\" (an SVG piece is chosen by `id`)",
-        );
-        self.not_for(
-            base,
-            "id",
-            r.id.is_some() && r.shape != RegionShape::Svg,
-            name,
-            "shape = \"svg\" (a DXF piece is chosen by `layer`)",
-        );
-        self.not_for(
-            base,
-            "piece",
-            r.piece_name.is_some() && !piece,
-            name,
-            "shape = \"dxf\" or \"svg\"",
-        );
-        self.not_for(
-            base,
-            "seam_allowance",
-            r.seam_allowance.is_some() && !piece,
-            name,
-            "shape = \"dxf\" or \"svg\"",
-        );
-        if let Some(sa) = r.seam_allowance {
-            self.positive(p(base, "seam_allowance"), "seam_allowance", sa, 1000.0);
-        }
-        let sew = r.outline == Some(crate::pattern::rule::PieceLine::Sew);
-        self.not_for(
-            base,
-            "outline",
-            sew && !(r.shape == RegionShape::Dxf && r.names_pieces()),
-            name,
-            "shape = \"dxf\" with a `piece` named (its sew line is on a layer of the piece's own)",
-        );
-        self.not_for(
-            base,
-            "align",
-            r.align == Some(crate::pattern::rule::PieceAlign::Grain)
-                && !(r.shape == RegionShape::Dxf && r.names_pieces()),
-            name,
-            "shape = \"dxf\" with a `piece` named (its grain line is on the piece's layer 7)",
-        );
-        if sew && r.seam_allowance.is_some() {
-            self.err(
-                p(base, "outline"),
-                "the sew line and a seam allowance each keep the allowance bare: give one",
-                "outline = \"sew\" takes the drawn sew line; seam_allowance = <mm> insets the cut line",
-            );
-        }
-        self.not_for(
-            base,
-            "pieces",
-            r.pieces.is_some() && !piece,
-            name,
-            "shape = \"dxf\" or \"svg\"",
-        );
-        self.not_for(
-            base,
-            "spacing",
-            r.spacing.is_some() && r.pieces.is_none(),
-            name,
-            "`pieces = [\"…\", \"…\"]`, which it lays apart",
-        );
-        if let Some(d) = r.spacing
-            && self.finite(p(base, "spacing"), d)
-            && !(0.0..=MAX_SPACING).contains(&d)
-        {
-            self.err(
-                p(base, "spacing"),
-                format!("spacing = {} mm is out of range", num(d)),
-                format!(
-                    "0 ≤ spacing ≤ {} mm between neighbouring pieces",
-                    num(MAX_SPACING)
-                ),
-            );
-        }
-        if let Some(all) = &r.pieces {
-            if r.piece_name.is_some() {
-                self.err(
-                    p(base, "pieces"),
-                    "`piece` names one piece and `pieces` several: give one of them",
-                    "pieces = [\"…\", \"…\"] to print several side by side, piece = \"…\" for one",
-                );
-            }
-            if all.is_empty() || all.len() > MAX_PIECES {
-                self.err(
-                    p(base, "pieces"),
-                    format!("`pieces` names {} pieces", all.len()),
-                    format!("from 1 to {MAX_PIECES} piece names"),
-                );
-            }
-            for (i, n) in all.iter().enumerate() {
-                let at = || {
-                    let mut k = p(base, "pieces");
-                    k.push(Key::Index(i));
-                    k
-                };
-                if n.trim().is_empty() {
-                    self.err(
-                        at(),
-                        "a piece's name is empty",
-                        "a DXF block's name, its \"Piece Name:\" text, or an SVG id",
-                    );
-                } else if all[..i].contains(n) {
-                    self.err(
-                        at(),
-                        format!("the piece {n:?} is named twice"),
-                        "name each piece once (its tiles are named after it in the G-code)",
-                    );
-                }
-            }
-        }
-        if r.names_pieces() && r.id.is_some() {
-            self.err(
-                p(base, "piece"),
-                "an SVG piece is named by `piece` or by `id`, not both",
-                "keep `piece = \"…\"` (the element's id)",
-            );
-        }
-        self.not_for(
-            base,
-            "scale",
-            r.scale.is_some() && !piece,
-            name,
-            "shape = \"dxf\" or \"svg\"",
-        );
-        if let Some(k) = r.scale {
-            self.positive(p(base, "scale"), "scale", k, 1e4);
-        }
-        if let Some(o) = &r.origin {
-            self.point(p(base, "origin"), o);
-        }
-        if let Some(c) = &r.center {
-            self.point(p(base, "center"), c);
-        }
-        match r.shape {
-            RegionShape::Rect => match r.size {
-                None => self.err(
-                    base.to_vec(),
-                    "a rect region needs `size`",
-                    "size = [width, height] in mm; origin = [x, y] (lower-left, default [0, 0])",
-                ),
-                Some([w, h]) => {
-                    self.positive(p(base, "size"), "width", w, MAX_MM);
-                    self.positive(p(base, "size"), "height", h, MAX_MM);
-                }
-            },
-            RegionShape::Circle => match r.radius {
-                None => self.err(
-                    base.to_vec(),
-                    "a circle region needs `radius`",
-                    "radius = <mm>; center = [x, y] (default [0, 0])",
-                ),
-                Some(v) => self.positive(p(base, "radius"), "radius", v, MAX_MM),
-            },
-            RegionShape::Dxf | RegionShape::Svg => {
-                if r.file.as_deref().is_none_or(str::is_empty) {
-                    self.err(
-                        base.to_vec(),
-                        format!("a {name} fabric needs `file`"),
-                        format!(
-                            "file = \"piece.{name}\" (relative to the pattern's folder); optional {}",
-                            if r.shape == RegionShape::Dxf {
-                                "layer = \"…\", scale = <mm per drawing unit>"
-                            } else {
-                                "id = \"…\" (of a path or group), scale = <mm per CSS pixel>"
-                            }
-                        ),
-                    );
-                }
-            }
-            RegionShape::Polygon => match &r.vertices {
-                Some(v) if v.len() >= 3 => self.outline(p(base, "vertices"), v, "the region"),
-                _ => self.err(
-                    p(base, "vertices"),
-                    "a polygon region needs at least 3 vertices",
-                    "vertices = [[x, y], ...]",
-                ),
-            },
-        }
-    }
-
     /// The lattice keys, the fabric and every variation.
     pub(super) fn tiling(&mut self, t: &Tiling) {
         let tb = [Key::Field("tiling".into())];
@@ -399,7 +156,7 @@ impl Checker<'_> {
     /// and each within range, its curve within range, and its tile, so
     /// bent, crossing itself nowhere.
     fn isohedral(&mut self, t: &Tiling) {
-        use crate::geom::isohedral::{MAX_CURVE, MAX_PARAMETER, Prototile, defaults, types};
+        use crate::geom::isohedral::{Prototile, defaults, types};
         let tb = [Key::Field("tiling".into())];
         let missing: Vec<String> = (1..=93)
             .filter(|n| !types().contains(n))
@@ -423,58 +180,12 @@ impl Checker<'_> {
             );
             return;
         };
-        let shown = |v: &[f64]| {
-            let v: Vec<String> = v.iter().map(|x| num(*x)).collect();
-            format!("[{}]", v.join(", "))
-        };
         let mut sound = true;
         if let Some(given) = &t.parameters {
-            if given.len() != own.len() {
-                self.err(
-                    p(&tb, "parameters"),
-                    format!(
-                        "IH{ty} has {} parameter{}, and {} {} given",
-                        own.len(),
-                        if own.len() == 1 { "" } else { "s" },
-                        given.len(),
-                        if given.len() == 1 { "was" } else { "were" }
-                    ),
-                    format!(
-                        "parameters = {} (IH{ty}'s own), or leave it out",
-                        shown(&own)
-                    ),
-                );
-                sound = false;
-            }
-            for (i, v) in given.iter().enumerate() {
-                let mut q = p(&tb, "parameters");
-                q.push(Key::Index(i));
-                if !self.finite(q.clone(), *v) {
-                    sound = false;
-                } else if v.abs() > MAX_PARAMETER {
-                    self.err(
-                        q,
-                        format!("parameter {} = {} is out of range", i + 1, num(*v)),
-                        format!("−{m} ≤ each parameter ≤ {m}", m = num(MAX_PARAMETER)),
-                    );
-                    sound = false;
-                }
-            }
+            sound &= self.ih_parameters(ty, &own, given);
         }
         if let Some(c) = t.curve {
-            if !self.finite(p(&tb, "curve"), c) {
-                sound = false;
-            } else if c.abs() > MAX_CURVE {
-                self.err(
-                    p(&tb, "curve"),
-                    format!("curve = {} is out of range", num(c)),
-                    format!(
-                        "−{m} ≤ curve ≤ {m} (a share of each edge's length; 0 keeps edges straight)",
-                        m = num(MAX_CURVE)
-                    ),
-                );
-                sound = false;
-            }
+            sound &= self.ih_curve(c);
         }
         if !sound {
             return;
@@ -503,6 +214,69 @@ impl Checker<'_> {
             };
             self.err(at, e, help);
         }
+    }
+
+    /// IH`ty`'s `given` parameters against its `own`: as many, each finite
+    /// and within [`MAX_PARAMETER`](crate::geom::isohedral::MAX_PARAMETER).
+    /// Whether they are.
+    fn ih_parameters(&mut self, ty: usize, own: &[f64], given: &[f64]) -> bool {
+        use crate::geom::isohedral::MAX_PARAMETER;
+        let tb = [Key::Field("tiling".into())];
+        let mut sound = true;
+        if given.len() != own.len() {
+            self.err(
+                p(&tb, "parameters"),
+                format!(
+                    "IH{ty} has {} parameter{}, and {} {} given",
+                    own.len(),
+                    if own.len() == 1 { "" } else { "s" },
+                    given.len(),
+                    if given.len() == 1 { "was" } else { "were" }
+                ),
+                format!(
+                    "parameters = {} (IH{ty}'s own), or leave it out",
+                    shown(own)
+                ),
+            );
+            sound = false;
+        }
+        for (i, v) in given.iter().enumerate() {
+            let mut q = p(&tb, "parameters");
+            q.push(Key::Index(i));
+            if !self.finite(q.clone(), *v) {
+                sound = false;
+            } else if v.abs() > MAX_PARAMETER {
+                self.err(
+                    q,
+                    format!("parameter {} = {} is out of range", i + 1, num(*v)),
+                    format!("−{m} ≤ each parameter ≤ {m}", m = num(MAX_PARAMETER)),
+                );
+                sound = false;
+            }
+        }
+        sound
+    }
+
+    /// An isohedral tiling's `curve`: finite and within
+    /// [`MAX_CURVE`](crate::geom::isohedral::MAX_CURVE). Whether it is.
+    fn ih_curve(&mut self, c: f64) -> bool {
+        use crate::geom::isohedral::MAX_CURVE;
+        let tb = [Key::Field("tiling".into())];
+        if !self.finite(p(&tb, "curve"), c) {
+            return false;
+        }
+        if c.abs() > MAX_CURVE {
+            self.err(
+                p(&tb, "curve"),
+                format!("curve = {} is out of range", num(c)),
+                format!(
+                    "−{m} ≤ curve ≤ {m} (a share of each edge's length; 0 keeps edges straight)",
+                    m = num(MAX_CURVE)
+                ),
+            );
+            return false;
+        }
+        true
     }
 
     /// A wallpaper group and the keys that go with it: `cell` and
@@ -804,4 +578,10 @@ impl Checker<'_> {
             );
         }
     }
+}
+
+/// Parameters as a TOML array: `[0.5, 1]`.
+fn shown(v: &[f64]) -> String {
+    let v: Vec<String> = v.iter().map(|x| num(*x)).collect();
+    format!("[{}]", v.join(", "))
 }
