@@ -72,11 +72,31 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
         p.tiling.kind.describe(),
     );
     if p.tiling.kind.is_grown() {
-        let mut v = vec![kind];
-        if p.tiling.kind == crate::pattern::sections::TilingKind::Isohedral {
-            v.extend(isohedral(p));
-        }
-        v.extend([
+        return grown(p, kind);
+    }
+    let mut v = lattice(kind);
+    v.push(choice(
+        "symmetry",
+        &crate::pattern::sections::Symmetry::NAMES,
+        "none",
+        p.tiling.symmetry.describe(),
+    ));
+    if !p.tiling.symmetry.is_none() {
+        v.extend(cell(p));
+    }
+    v.extend(fabric(p));
+    v
+}
+
+/// A grown tiling's fields (isohedral, Penrose, the hat): its `kind`
+/// field, an isohedral type's own, the edge, the gap, the trim and the
+/// fabric.
+fn grown(p: &Pattern, kind: Field) -> Vec<Field> {
+    let mut v = vec![kind];
+    if p.tiling.kind == crate::pattern::sections::TilingKind::Isohedral {
+        v.extend(isohedral(p));
+    }
+    v.extend([
             num(
                 "edge",
                 0.5,
@@ -89,10 +109,14 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
             gap("mm: the least gap between motifs, which the edge keeps when absent"),
             trim(),
         ]);
-        v.extend(fabric(p));
-        return v;
-    }
-    let mut v = vec![
+    v.extend(fabric(p));
+    v
+}
+
+/// A lattice's fields after its `kind` field: the lattice, the gap, the
+/// counts, the row offset, the alternation and the trim.
+fn lattice(kind: Field) -> Vec<Field> {
+    vec![
         kind,
         choice(
             "lattice",
@@ -148,47 +172,43 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
             "degrees for the rotating alternations",
         ),
         trim(),
-        choice(
-            "symmetry",
-            &crate::pattern::sections::Symmetry::NAMES,
-            "none",
-            p.tiling.symmetry.describe(),
+    ]
+}
+
+/// A wallpaper group's cell: its sides, and its angle where the group
+/// leaves it free.
+fn cell(p: &Pattern) -> Vec<Field> {
+    let mut v = vec![
+        num(
+            "cell.0",
+            1.0,
+            0.1,
+            0.1,
+            MM,
+            "auto",
+            "mm: cell side a (absent: as small as keeps the copies the gap apart)",
+        ),
+        num(
+            "cell.1",
+            1.0,
+            0.1,
+            0.1,
+            MM,
+            "auto",
+            "mm: cell side b (p4*, p3* and p6*: equal to a)",
         ),
     ];
-    if !p.tiling.symmetry.is_none() {
-        v.extend([
-            num(
-                "cell.0",
-                1.0,
-                0.1,
-                0.1,
-                MM,
-                "auto",
-                "mm: cell side a (absent: as small as keeps the copies the gap apart)",
-            ),
-            num(
-                "cell.1",
-                1.0,
-                0.1,
-                0.1,
-                MM,
-                "auto",
-                "mm: cell side b (p4*, p3* and p6*: equal to a)",
-            ),
-        ]);
-        if p.tiling.symmetry.fixed_angle().is_none() {
-            v.push(num(
-                "cell_angle",
-                5.0,
-                1.0,
-                20.0,
-                160.0,
-                "90",
-                "degrees between the cell's sides (p1, p2)",
-            ));
-        }
+    if p.tiling.symmetry.fixed_angle().is_none() {
+        v.push(num(
+            "cell_angle",
+            5.0,
+            1.0,
+            20.0,
+            160.0,
+            "90",
+            "degrees between the cell's sides (p1, p2)",
+        ));
     }
-    v.extend(fabric(p));
     v
 }
 
