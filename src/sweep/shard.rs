@@ -245,7 +245,21 @@ pub fn merge(files: &[(String, String)]) -> Result<(String, usize)> {
             "--merge part-*.csv -o all.csv",
         ));
     };
-    for p in &parts[1..] {
+    same_sweep(first, &parts[1..])?;
+    each_shard_once(first, &parts)?;
+    let rows = variants(first.total, &parts)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let _ = w.write_record(&first.header);
+    for r in rows.into_iter().flatten() {
+        let _ = w.write_record(r);
+    }
+    let bytes = w.into_inner().unwrap_or_default();
+    Ok((String::from_utf8(bytes).unwrap_or_default(), first.total))
+}
+
+/// The `rest` of the shards are of `first`'s sweep, with its header.
+fn same_sweep(first: &Part, rest: &[Part]) -> Result<()> {
+    for p in rest {
         if (p.sweep.as_str(), p.total, p.shard.n)
             != (first.sweep.as_str(), first.total, first.shard.n)
         {
@@ -268,10 +282,17 @@ pub fn merge(files: &[(String, String)]) -> Result<(String, usize)> {
             ));
         }
     }
+    Ok(())
+}
+
+/// Each of `first`'s sweep's shards that holds a variant is in `parts`,
+/// once.
+fn each_shard_once(first: &Part, parts: &[Part]) -> Result<()> {
+    let total = first.total;
     // each shard once
     let n = first.shard.n;
     let mut by_shard: Vec<Option<&Part>> = vec![None; n];
-    for p in &parts {
+    for p in parts {
         let slot = &mut by_shard[p.shard.k - 1];
         if let Some(other) = slot {
             return Err(at(
@@ -286,7 +307,6 @@ pub fn merge(files: &[(String, String)]) -> Result<(String, usize)> {
         }
         *slot = Some(p);
     }
-    let total = first.total;
     let missing: Vec<Shard> = (1..=n)
         .map(|k| Shard { k, n })
         .filter(|s| by_shard[s.k - 1].is_none() && s.count(total) > 0)
@@ -306,9 +326,15 @@ pub fn merge(files: &[(String, String)]) -> Result<(String, usize)> {
             format!("run `tessera sweep … --shard {s}` and merge its file with the others"),
         ));
     }
+    Ok(())
+}
+
+/// The `total` variants' rows, in order: each shard of `parts` holds
+/// exactly its own variants, once.
+fn variants<'a>(total: usize, parts: &'a [Part]) -> Result<Vec<Option<&'a csv::StringRecord>>> {
     // each shard holds exactly its own variants, once
     let mut rows: Vec<Option<&csv::StringRecord>> = vec![None; total];
-    for p in &parts {
+    for p in parts {
         for (i, rec, line) in &p.rows {
             if *i >= total || !p.shard.holds(*i) {
                 return Err(at(
@@ -347,13 +373,7 @@ pub fn merge(files: &[(String, String)]) -> Result<(String, usize)> {
             ));
         }
     }
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let _ = w.write_record(&first.header);
-    for r in rows.into_iter().flatten() {
-        let _ = w.write_record(r);
-    }
-    let bytes = w.into_inner().unwrap_or_default();
-    Ok((String::from_utf8(bytes).unwrap_or_default(), total))
+    Ok(rows)
 }
 
 /// The files of `--merge`, read.
