@@ -61,45 +61,57 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
         s,
         r##"  <path id="fabric" d="{fabric}" fill="none" stroke="#999" stroke-width="0.2"/>"##
     );
-    if !parts.is_empty() {
-        // each garment piece's cut line, to cut the printed sheet along,
-        // with its grain line and notches
+    cut_lines(&mut s, &parts, ymax);
+    cells(&mut s, layout, ymax);
+    tiles(&mut s, layout, &parts, ymax);
+    let _ = writeln!(s, "</svg>");
+    s
+}
+
+/// Each garment piece's cut line, to cut the printed sheet along, with
+/// its grain line and notches (none without pieces).
+fn cut_lines(s: &mut String, parts: &[crate::pattern::piece::Part], ymax: f64) {
+    if parts.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        r##"  <g id="cut-lines" fill="none" stroke="#000" stroke-width="0.3">"##
+    );
+    for (k, p) in parts.iter().enumerate() {
+        let id = part_id(p, k);
+        let cut = Polygon {
+            outer: ring_from_mm(&p.cut.outer),
+            holes: p.cut.holes.iter().map(|h| ring_from_mm(h)).collect(),
+        };
         let _ = writeln!(
             s,
-            r##"  <g id="cut-lines" fill="none" stroke="#000" stroke-width="0.3">"##
+            r#"    <path id="cut-{id}" d="{}"/>"#,
+            path(&[&cut], ymax)
         );
-        for (k, p) in parts.iter().enumerate() {
-            let id = part_id(p, k);
-            let cut = Polygon {
-                outer: ring_from_mm(&p.cut.outer),
-                holes: p.cut.holes.iter().map(|h| ring_from_mm(h)).collect(),
-            };
+        let mut marks = String::new();
+        for line in p
+            .grain
+            .iter()
+            .map(|g| g.as_slice())
+            .chain(p.notches.iter().map(Vec::as_slice))
+        {
+            line_d(&mut marks, line.iter().copied(), ymax);
+        }
+        if !marks.is_empty() {
             let _ = writeln!(
                 s,
-                r#"    <path id="cut-{id}" d="{}"/>"#,
-                path(&[&cut], ymax)
+                r#"    <path id="marks-{id}" d="{}" stroke-width="0.2"/>"#,
+                marks.trim_end()
             );
-            let mut marks = String::new();
-            for line in p
-                .grain
-                .iter()
-                .map(|g| g.as_slice())
-                .chain(p.notches.iter().map(Vec::as_slice))
-            {
-                line_d(&mut marks, line.iter().copied(), ymax);
-            }
-            if !marks.is_empty() {
-                let _ = writeln!(
-                    s,
-                    r#"    <path id="marks-{id}" d="{}" stroke-width="0.2"/>"#,
-                    marks.trim_end()
-                );
-            }
         }
-        let _ = writeln!(s, "  </g>");
     }
-    // the cells of the tiling underneath: the lattice's, the symmetry
-    // group's, or a grown tiling's tiles
+    let _ = writeln!(s, "  </g>");
+}
+
+/// The cells of the tiling underneath: the lattice's, the symmetry
+/// group's, or a grown tiling's tiles.
+fn cells(s: &mut String, layout: &Layout, ymax: f64) {
     let _ = writeln!(
         s,
         r##"  <g id="cells" fill="none" stroke="#bbb" stroke-width="0.1">"##
@@ -113,6 +125,11 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
         let _ = writeln!(s, r#"    <path data-kind="{}"{aspect} d="{d}Z"/>"#, c.kind);
     }
     let _ = writeln!(s, "  </g>");
+}
+
+/// The tiles: one path of their union when merged, else one each, named
+/// by piece, place and copy (an aperiodic tile by its place and label).
+fn tiles(s: &mut String, layout: &Layout, parts: &[crate::pattern::piece::Part], ymax: f64) {
     let _ = writeln!(
         s,
         r##"  <g id="tiles" fill="#222" fill-rule="evenodd" stroke="none">"##
@@ -155,8 +172,6 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
         }
     }
     let _ = writeln!(s, "  </g>");
-    let _ = writeln!(s, "</svg>");
-    s
 }
 
 /// A garment piece's id in the SVG: its name as G-code objects carry it
