@@ -360,35 +360,7 @@ impl Reader<'_> {
                     false,
                 )
             }
-            EntityType::Ellipse(el) => {
-                let major = DVec2::new(el.major_axis.x, el.major_axis.y);
-                let minor = major.perp() * el.minor_axis_ratio;
-                let (t0, mut t1) = (el.start_parameter, el.end_parameter);
-                while t1 <= t0 {
-                    t1 += std::f64::consts::TAU;
-                }
-                let full = (t1 - t0 - std::f64::consts::TAU).abs() < crate::geom::tol::SAME;
-                let n = arc_steps(major.length(), t1 - t0, tol).max(8);
-                let c = p2(&el.center);
-                let mut pts: Vec<DVec2> = (0..=n)
-                    .map(|k| {
-                        let t = t0 + (t1 - t0) * k as f64 / n as f64;
-                        c + major * t.cos() + minor * t.sin()
-                    })
-                    .collect();
-                if el.normal.z < 0.0 {
-                    // its parameter runs clockwise seen from above
-                    for q in &mut pts {
-                        let d = *q - c;
-                        let along = d.dot(major) / major.length_squared();
-                        *q = c + major * along - (d - major * along);
-                    }
-                }
-                if full {
-                    pts.pop();
-                }
-                (pts, full)
-            }
+            EntityType::Ellipse(el) => ellipse(el, tol),
             EntityType::Spline(s) => spline(s, tol),
             _ => return,
         };
@@ -491,6 +463,39 @@ fn bulged(v: &[(DVec2, f64)], closed: bool, tol: f64) -> Vec<DVec2> {
         out.pop();
     }
     out
+}
+
+/// An ellipse's points (and whether it is whole), in its own
+/// coordinates, its parameter's steps within `tol` of the curve.
+fn ellipse(el: &dxf::entities::Ellipse, tol: f64) -> (Vec<DVec2>, bool) {
+    let p2 = |p: &dxf::Point| DVec2::new(p.x, p.y);
+    let major = DVec2::new(el.major_axis.x, el.major_axis.y);
+    let minor = major.perp() * el.minor_axis_ratio;
+    let (t0, mut t1) = (el.start_parameter, el.end_parameter);
+    while t1 <= t0 {
+        t1 += std::f64::consts::TAU;
+    }
+    let full = (t1 - t0 - std::f64::consts::TAU).abs() < crate::geom::tol::SAME;
+    let n = arc_steps(major.length(), t1 - t0, tol).max(8);
+    let c = p2(&el.center);
+    let mut pts: Vec<DVec2> = (0..=n)
+        .map(|k| {
+            let t = t0 + (t1 - t0) * k as f64 / n as f64;
+            c + major * t.cos() + minor * t.sin()
+        })
+        .collect();
+    if el.normal.z < 0.0 {
+        // its parameter runs clockwise seen from above
+        for q in &mut pts {
+            let d = *q - c;
+            let along = d.dot(major) / major.length_squared();
+            *q = c + major * along - (d - major * along);
+        }
+    }
+    if full {
+        pts.pop();
+    }
+    (pts, full)
 }
 
 /// A spline's points: its (rational) B-spline through its control
