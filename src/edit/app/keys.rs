@@ -149,47 +149,18 @@ impl App {
 
     /// The actions that change no parameter.
     pub(super) fn act_view(&mut self, a: Action) {
-        let last_layer = || {
-            self.slice
-                .result
-                .as_ref()
-                .map_or(0, |s| s.paths.layers.len())
-                .saturating_sub(1)
-        };
         match a {
             Action::Help => self.mode = Mode::Help,
             Action::Metrics => self.open_metrics(),
             Action::GoToFault => self.go_to_fault(),
-            Action::FocusNext => {
-                self.focus = match self.focus {
-                    Focus::Stack => Focus::Params,
-                    Focus::Params => Focus::Preview,
-                    Focus::Preview => Focus::Stack,
-                }
-            }
-            Action::FocusBack => {
-                self.focus = match self.focus {
-                    Focus::Stack => Focus::Preview,
-                    Focus::Params => Focus::Stack,
-                    Focus::Preview => Focus::Params,
-                }
-            }
+            Action::FocusNext => self.cycle_focus(false),
+            Action::FocusBack => self.cycle_focus(true),
             Action::Undo => self.undo(),
             Action::Redo => self.redo(),
             Action::Save => {
                 self.save(None);
             }
-            Action::SaveAs => {
-                let buf = self
-                    .path
-                    .as_ref()
-                    .map_or("pattern.toml".into(), |p| p.display().to_string());
-                self.mode = Mode::Input {
-                    purpose: Purpose::SaveAs,
-                    buf,
-                    error: None,
-                };
-            }
+            Action::SaveAs => self.ask_save_as(),
             Action::ToggleCells => self.view.cells = !self.view.cells,
             Action::ToggleMotif => {
                 self.view.motif = !self.view.motif;
@@ -216,6 +187,35 @@ impl App {
             Action::EditParams => self.focus = Focus::Params,
             Action::Back => self.focus = Focus::Stack,
             Action::Pan(x, y) => self.framing().pan_by(x, y),
+            Action::Slice
+            | Action::NextMaterial
+            | Action::NextPrinter
+            | Action::Layer(_)
+            | Action::FirstLayer
+            | Action::LastLayer
+            | Action::NextPause
+            | Action::WriteGcode
+            | Action::SendGcode
+            | Action::LeaveSlicing => self.act_slicing(a),
+            Action::Field(_)
+            | Action::Nudge { .. }
+            | Action::ClearField
+            | Action::TypeValue
+            | Action::Neighbours => {}
+        }
+    }
+
+    /// The slicing screen's actions: slice, the profiles, the layer shown,
+    /// writing and sending the G-code, and leaving.
+    fn act_slicing(&mut self, a: Action) {
+        let last_layer = || {
+            self.slice
+                .result
+                .as_ref()
+                .map_or(0, |s| s.paths.layers.len())
+                .saturating_sub(1)
+        };
+        match a {
             Action::Slice => self.start_slice(),
             Action::NextMaterial => self.cycle_profile(false),
             Action::NextPrinter => self.cycle_profile(true),
@@ -244,12 +244,30 @@ impl App {
                     self.mode = Mode::Normal
                 }
             }
-            Action::Field(_)
-            | Action::Nudge { .. }
-            | Action::ClearField
-            | Action::TypeValue
-            | Action::Neighbours => {}
+            _ => {}
         }
+    }
+
+    /// The focus to the next pane (stack, parameters, preview), or back.
+    fn cycle_focus(&mut self, back: bool) {
+        self.focus = match (self.focus, back) {
+            (Focus::Stack, false) | (Focus::Preview, true) => Focus::Params,
+            (Focus::Params, false) | (Focus::Stack, true) => Focus::Preview,
+            (Focus::Preview, false) | (Focus::Params, true) => Focus::Stack,
+        }
+    }
+
+    /// The typed line for a file to save as, opened on the file's name.
+    fn ask_save_as(&mut self) {
+        let buf = self
+            .path
+            .as_ref()
+            .map_or("pattern.toml".into(), |p| p.display().to_string());
+        self.mode = Mode::Input {
+            purpose: Purpose::SaveAs,
+            buf,
+            error: None,
+        };
     }
 
     /// The typed line for the selected parameter, opened on its value.
