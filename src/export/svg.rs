@@ -61,9 +61,9 @@ pub fn to_svg(layout: &Layout, title: &str) -> String {
         s,
         r##"  <path id="fabric" d="{fabric}" fill="none" stroke="#999" stroke-width="0.2"/>"##
     );
-    cut_lines(&mut s, &parts, ymax);
+    cut_lines(&mut s, parts, ymax);
     cells(&mut s, layout, ymax);
-    tiles(&mut s, layout, &parts, ymax);
+    tiles(&mut s, layout, parts, ymax);
     let _ = writeln!(s, "</svg>");
     s
 }

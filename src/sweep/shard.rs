@@ -331,7 +331,7 @@ fn each_shard_once(first: &Part, parts: &[Part]) -> Result<()> {
 
 /// The `total` variants' rows, in order: each shard of `parts` holds
 /// exactly its own variants, once.
-fn variants<'a>(total: usize, parts: &'a [Part]) -> Result<Vec<Option<&'a csv::StringRecord>>> {
+fn variants(total: usize, parts: &[Part]) -> Result<Vec<Option<&csv::StringRecord>>> {
     // each shard holds exactly its own variants, once
     let mut rows: Vec<Option<&csv::StringRecord>> = vec![None; total];
     for p in parts {

@@ -8,9 +8,8 @@ use glam::DVec2;
 
 use super::aperiodic::{self, Piece};
 use super::lattice::Spec;
-use super::place::{Copy, placed, trimmed};
-use super::variation::Sampler;
-use super::{Layout, MAX_POLYGONS, MAX_TILES, groups, merged, piece_fabric, tiling_problem};
+use super::place::{Copy, placed};
+use super::{Layout, MAX_TILES, on_each_piece, tiling_problem};
 use crate::error::Problem;
 use crate::geom::isohedral::{Prototile, TILE_EDGE};
 use crate::geom::poly::{BBox, Polygon};
@@ -165,6 +164,32 @@ pub fn motif_offset(t: &crate::pattern::Tiling, motif: &MotifRegion) -> DVec2 {
     }
 }
 
+/// A patch over `size` (mm) of tiles of `tile_area` mm² at `edge` holds
+/// no more tiles than the limit allows, with room for those trimmed off.
+fn within_tiles(
+    t: &crate::pattern::Tiling,
+    size: DVec2,
+    tile_area: f64,
+    edge: f64,
+) -> Result<(), Problem> {
+    let about = size.x * size.y / tile_area;
+    if about > (MAX_TILES * 2) as f64 {
+        return Err(tiling_problem(
+            "edge",
+            format!(
+                "the fabric would hold about {:.0} tiles of edge {edge} mm, more than the limit of {MAX_TILES}",
+                about
+            ),
+            if t.edge.is_some() {
+                "make the edge longer, or leave it out to fit the tiles to the motif"
+            } else {
+                "use a smaller fabric or a larger motif or gap (the edge follows the motif), or set a longer edge"
+            },
+        ));
+    }
+    Ok(())
+}
+
 /// The layout of a grown tiling: `base` is the motif about its centre,
 /// `hull` its convex hull.
 pub(super) fn layout(
@@ -194,77 +219,63 @@ pub(super) fn layout(
         .fold(0.0, f64::max)
         * smax;
     let fabric_polygons = t.fabric.polygons(p.quality.tolerance);
-    let mut tiles = Vec::new();
     let mut outlines = Vec::new();
-    for (k, fabric_polygon) in fabric_polygons.iter().enumerate() {
-        let one = piece_fabric(t, k, fabric_polygons.len());
-        let fabric = one.as_ref().unwrap_or(&t.fabric);
-        let fb = fabric.bbox();
-        // a tile just off the fabric may still reach it with its motif
-        let cover = BBox {
-            min: fb.min - DVec2::splat(reach),
-            max: fb.max + DVec2::splat(reach),
-        };
-        let size = cover.size();
-        let about = size.x * size.y / (source.mean_area() * edge * edge);
-        if about > (MAX_TILES * 2) as f64 {
-            return Err(tiling_problem(
-                "edge",
-                format!(
-                    "the fabric would hold about {:.0} tiles of edge {edge} mm, more than the limit of {MAX_TILES}",
-                    about
-                ),
-                if t.edge.is_some() {
-                    "make the edge longer, or leave it out to fit the tiles to the motif"
-                } else {
-                    "use a smaller fabric or a larger motif or gap (the edge follows the motif), or set a longer edge"
-                },
-            ));
-        }
-        let pieces: Vec<Piece> = source.patch(edge, fb.center(), &cover);
-        let over = fabric_polygon.bbox();
-        let samplers: Vec<Sampler> = t.vary.iter().map(|v| Sampler::new(v, over)).collect();
-        for (i, piece) in pieces.iter().enumerate() {
-            let outline = piece.outline_of(source.prototype(piece.label), edge);
-            if BBox::from_points(outline.iter()).overlaps(&fb) {
-                outlines.push((piece.label, piece.aspect, outline));
-            }
-            let copy = Copy {
-                at: DVec2::ZERO,
-                turn: piece.turn,
-                mirrored: piece.mirrored,
+    let tiles = on_each_piece(
+        t,
+        &fabric_polygons,
+        base.len(),
+        |_, fabric, samplers, keep| {
+            let fb = fabric.bbox();
+            // a tile just off the fabric may still reach it with its motif
+            let cover = BBox {
+                min: fb.min - DVec2::splat(reach),
+                max: fb.max + DVec2::splat(reach),
             };
-            let at = piece.frame(1.0).transform_point2(offset);
-            let site = (i as i64, 0, at, copy);
-            let mut tile = placed(t, &PLAIN, &samplers, base, site, (0, 0), Some(piece.label));
-            tile.piece = k;
-            if let Some(tile) = trimmed(t, fabric, fabric_polygon, tile) {
-                tiles.push(tile);
+            within_tiles(t, cover.size(), source.mean_area() * edge * edge, edge)?;
+            let pieces: Vec<Piece> = source.patch(edge, fb.center(), &cover);
+            for (i, piece) in pieces.iter().enumerate() {
+                let outline = piece.outline_of(source.prototype(piece.label), edge);
+                if BBox::from_points(outline.iter()).overlaps(&fb) {
+                    outlines.push((piece.label, piece.aspect, outline));
+                }
+                let copy = Copy {
+                    at: DVec2::ZERO,
+                    turn: piece.turn,
+                    mirrored: piece.mirrored,
+                };
+                let at = piece.frame(1.0).transform_point2(offset);
+                let site = (i as i64, 0, at, copy);
+                keep(placed(
+                    t,
+                    &PLAIN,
+                    samplers,
+                    base,
+                    site,
+                    (0, 0),
+                    Some(piece.label),
+                ));
             }
-        }
-    }
-    if tiles.len() > MAX_TILES || tiles.len() * base.len() > MAX_POLYGONS {
-        return Err(super::place::too_many(tiles.len(), base.len()));
-    }
+            Ok(())
+        },
+    )?;
     // no lattice: the step is the mean tile's side, each way
     let pitch = source.mean_area().sqrt() * edge;
-    Ok(Layout {
-        merged: merged(&tiles),
+    let grown = Grown {
+        kind: t.kind,
+        edge,
+        prototile: match source {
+            Tiles::Isohedral(p) => Some(p),
+            Tiles::Aperiodic(_) => None,
+        },
+        outlines,
+    };
+    Ok(Layout::of(
+        t,
         tiles,
-        groups: groups(&t.fabric),
-        fabric: t.fabric.clone(),
         fabric_polygons,
-        step: (DVec2::X * pitch, DVec2::Y * pitch),
-        motif: motif.clone(),
-        symmetry: None,
-        aperiodic: Some(Grown {
-            kind: t.kind,
-            edge,
-            prototile: match source {
-                Tiles::Isohedral(p) => Some(p),
-                Tiles::Aperiodic(_) => None,
-            },
-            outlines,
-        }),
-    })
+        (DVec2::X * pitch, DVec2::Y * pitch),
+        motif,
+        None,
+        Some(grown),
+    ))
 }

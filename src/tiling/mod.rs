@@ -531,47 +531,94 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
     };
 
     let fabric_polygons = t.fabric.polygons(tol);
-    let mut tiles = Vec::new();
     let mut laid: Option<symmetry::Laid> = None;
+    let tiles = on_each_piece(
+        t,
+        &fabric_polygons,
+        base.len(),
+        |_, fabric, samplers, keep| {
+            let sites = sites(t, fabric, &spec, &copies, env, base.len())?;
+            if laid.is_none() {
+                laid = group_laid(t, &spec, &copies, sites.first());
+            }
+            let (imin, jmin) = sites
+                .iter()
+                .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
+            for (i, j, pos, c) in sites {
+                let site = (i, j, pos, copies[c]);
+                let mut tile = placed(t, &spec, samplers, &base, site, (imin, jmin), None);
+                tile.copy = c;
+                keep(tile);
+            }
+            Ok(())
+        },
+    )?;
+    Ok(Layout::of(
+        t,
+        tiles,
+        fabric_polygons,
+        (spec.a, spec.b),
+        motif,
+        laid,
+        None,
+    ))
+}
+
+/// Each of the fabric's polygons tiled by `lay`, each garment piece on
+/// its own: `lay(k, fabric, samplers, keep)` places piece `k`'s tiles on
+/// its `fabric`, the variations sampled over it, and hands each to
+/// `keep`, which marks it the piece's and trims it to the fabric. The
+/// tiles kept, within the limits on tiles and polygons (`base` polygons
+/// a tile).
+fn on_each_piece(
+    t: &crate::pattern::Tiling,
+    fabric_polygons: &[Polygon],
+    base: usize,
+    mut lay: impl FnMut(usize, &Region, &[Sampler], &mut dyn FnMut(Tile)) -> Result<(), Problem>,
+) -> Result<Vec<Tile>, Problem> {
+    let mut tiles = Vec::new();
     for (k, fabric_polygon) in fabric_polygons.iter().enumerate() {
         // each garment piece is tiled on its own, its lattice centred on it
         let one = piece_fabric(t, k, fabric_polygons.len());
         let fabric = one.as_ref().unwrap_or(&t.fabric);
-        let sites = sites(t, fabric, &spec, &copies, env, base.len())?;
-        if laid.is_none() {
-            laid = group_laid(t, &spec, &copies, sites.first());
-        }
-        let (imin, jmin) = sites
-            .iter()
-            .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
         let over = fabric_polygon.bbox();
         let samplers: Vec<Sampler> = t.vary.iter().map(|v| Sampler::new(v, over)).collect();
-        tiles.reserve(sites.len());
-        for (i, j, pos, c) in sites {
-            let site = (i, j, pos, copies[c]);
-            let mut tile = placed(t, &spec, &samplers, &base, site, (imin, jmin), None);
-            tile.copy = c;
+        lay(k, fabric, &samplers, &mut |mut tile: Tile| {
             tile.piece = k;
             if let Some(tile) = trimmed(t, fabric, fabric_polygon, tile) {
                 tiles.push(tile);
             }
+        })?;
+    }
+    if tiles.len() > MAX_TILES || tiles.len() * base > MAX_POLYGONS {
+        return Err(too_many(tiles.len(), base));
+    }
+    Ok(tiles)
+}
+
+impl Layout {
+    /// The layout of `tiles` on `t`'s fabric, at lattice steps `step`.
+    fn of(
+        t: &crate::pattern::Tiling,
+        tiles: Vec<Tile>,
+        fabric_polygons: Vec<Polygon>,
+        step: (DVec2, DVec2),
+        motif: &MotifRegion,
+        symmetry: Option<symmetry::Laid>,
+        aperiodic: Option<grown::Grown>,
+    ) -> Layout {
+        Layout {
+            merged: merged(&tiles),
+            tiles,
+            groups: groups(&t.fabric),
+            fabric: t.fabric.clone(),
+            fabric_polygons,
+            step,
+            motif: motif.clone(),
+            symmetry,
+            aperiodic,
         }
     }
-    if tiles.len() > MAX_TILES || tiles.len() * base.len() > MAX_POLYGONS {
-        return Err(too_many(tiles.len(), base.len()));
-    }
-    let merged = merged(&tiles);
-    Ok(Layout {
-        tiles,
-        merged,
-        groups: groups(&t.fabric),
-        fabric: t.fabric.clone(),
-        fabric_polygons,
-        step: (spec.a, spec.b),
-        motif: motif.clone(),
-        symmetry: laid,
-        aperiodic: None,
-    })
 }
 
 /// Garment piece `k` of `n` as a fabric of its own, where the fabric

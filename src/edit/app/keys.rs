@@ -238,11 +238,9 @@ impl App {
                 }
             }
             Action::SendGcode => self.ask_host(),
-            Action::LeaveSlicing => {
-                // Esc stops an upload first, then a slice going on
-                if !self.stop_upload() && !self.stop_slice() {
-                    self.mode = Mode::Normal
-                }
+            // Esc stops an upload first, then a slice going on
+            Action::LeaveSlicing if !self.stop_upload() && !self.stop_slice() => {
+                self.mode = Mode::Normal
             }
             _ => {}
         }
