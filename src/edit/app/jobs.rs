@@ -30,7 +30,7 @@ pub(super) struct CheckJob {
 type Done = (
     u64,
     Result<Report, Problem>,
-    Option<Result<crate::measure::metrics::Metrics, String>>,
+    Option<Result<crate::measure::metrics::Metrics, crate::error::Problem>>,
     Session,
 );
 
@@ -55,7 +55,7 @@ impl Worker {
                 let mut run = || {
                     let r = check::against_pattern(session.pattern(), &job.built, None, None);
                     let m = job.measure.then(|| {
-                        let mesh = session.mesh().map_err(|e| e.message)?;
+                        let mesh = session.mesh()?;
                         Ok(crate::measure::metrics::metrics(
                             session.pattern(),
                             &job.built,
@@ -224,7 +224,9 @@ impl App {
 
     /// The current design's metrics, when they are in (or why there are
     /// none).
-    pub fn metrics(&self) -> Option<&Result<crate::measure::metrics::Metrics, String>> {
+    pub fn metrics(
+        &self,
+    ) -> Option<&Result<crate::measure::metrics::Metrics, crate::error::Problem>> {
         (self.measured.generation == self.generation)
             .then_some(self.measured.metrics.as_ref())
             .flatten()

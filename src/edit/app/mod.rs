@@ -165,7 +165,7 @@ pub struct Checked {
 #[derive(Default)]
 pub struct Measured {
     pub generation: u64,
-    pub metrics: Option<Result<crate::measure::metrics::Metrics, String>>,
+    pub metrics: Option<Result<crate::measure::metrics::Metrics, crate::error::Problem>>,
 }
 
 /// A finished slice.

@@ -47,7 +47,10 @@ pub(super) fn draw_metrics(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let text = match app.metrics() {
         None => "measuring the relief in the background…".to_string(),
         Some(Ok(m)) => m.to_string(),
-        Some(Err(e)) => format!("no metrics: {e}"),
+        Some(Err(e)) => format!(
+            "no metrics: {}",
+            crate::edit::app::describe(e, app.pattern())
+        ),
     };
     let lines: Vec<Line<'static>> = text.lines().map(|l| Line::raw(l.to_string())).collect();
     let box_ = r;
