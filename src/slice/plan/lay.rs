@@ -7,7 +7,7 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use super::order::Ordered;
-use super::{Object, PlannedLayer, Step, Travel, objects, polyline_length, travel};
+use super::{Object, PlannedLayer, Step, Travel, end_of, objects, polyline_length, travel};
 use crate::geom::poly::Polygon;
 use crate::profile::Material;
 use crate::slice::flow::Flow;
@@ -150,18 +150,6 @@ pub(super) fn lay(
         left_out: unprinted.left_out,
         specks: unprinted.specks,
     }
-}
-/// Where the nozzle is after printing `paths` from `cur` (bed
-/// coordinates): moves shorter than a nanometre-scale threshold do not
-/// move it, as in [`steps`].
-pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
-    for q in paths.iter().flat_map(|p| p.pts.iter()) {
-        let q = *q + offset;
-        if q.distance(cur) >= crate::geom::tol::NO_LENGTH_MM {
-            cur = q;
-        }
-    }
-    cur
 }
 
 /// A layer's ordered paths as steps from `cur` (bed coordinates): each

@@ -220,6 +220,19 @@ pub(super) fn polyline_length(p: &[DVec2]) -> f64 {
     p.windows(2).map(|w| w[0].distance(w[1])).sum()
 }
 
+/// Where the nozzle is after printing `paths` from `cur` (bed
+/// coordinates): moves shorter than a nanometre-scale threshold do not
+/// move it, as in [`lay`]'s steps.
+pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
+    for q in paths.iter().flat_map(|p| p.pts.iter()) {
+        let q = *q + offset;
+        if q.distance(cur) >= crate::geom::tol::NO_LENGTH_MM {
+            cur = q;
+        }
+    }
+    cur
+}
+
 /// Plan the print of `mesh`: check it fits the printer, cut the layers,
 /// place the pauses, lay and order the paths. `tick(done, total)` counts
 /// layers as their paths are made.

@@ -15,9 +15,8 @@ use glam::DVec2;
 
 use super::super::Seam;
 use super::super::toolpath::{Path, Role};
-use super::lay::end_of;
 use super::seam;
-use super::{Object, Regioned};
+use super::{Object, Regioned, end_of};
 use crate::geom::grid::{Boxes, Cells, nearest};
 use crate::geom::poly::{BBox, Polygon};
 

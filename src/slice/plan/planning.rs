@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
-use super::lay::{Lay, Regioned, end_of, lay, ready};
+use super::end_of;
+use super::lay::{Lay, Regioned, lay, ready};
 use super::limits::{within_printer, within_work};
 use super::order::{self, group, order_grouped};
 use super::pauses::place_pauses;
