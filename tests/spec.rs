@@ -74,7 +74,7 @@ fn every_field_accepts_its_own_range() {
 /// showed 0.6 mm while the relief built 1.0 mm.
 #[test]
 fn every_spec_default_is_what_the_build_uses() {
-    use tessera::edit::fields::{get, parse_value};
+    use tessera::edit::fields::get;
     // the keys whose absence the build resolves (an Option in the file)
     let resolved = [("base_thickness", tessera::relief::DEFAULT_BASE)];
     let mut compared = 0;
@@ -91,9 +91,7 @@ fn every_spec_default_is_what_the_build_uses() {
             let t = e.table(&empty);
             for f in fields(e, &empty) {
                 let Kind::Num { .. } = f.kind else { continue };
-                let Some(want) = parse_value(f.default)
-                    .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
-                else {
+                let Some(want) = f.default.number() else {
                     continue;
                 };
                 let got = match get(&t, f.path) {

@@ -73,7 +73,7 @@ fn set_in(t: &mut Table, parts: &[&str], v: Option<Value>, fill: &[Value]) {
     }
 }
 
-/// Parse a default or typed value as TOML (`5`, `"x"`, `[1, 2]`, `true`).
+/// Parse a typed value as TOML (`5`, `"x"`, `[1, 2]`, `true`).
 /// A bare word that is not TOML (`center`) is a string; `""` is nothing.
 pub fn parse_value(s: &str) -> Option<Value> {
     if s.is_empty() {
@@ -108,7 +108,7 @@ fn as_f64(v: &Value) -> Option<f64> {
 /// The value shown for a field: the stored one, or its default, or `None`
 /// when it is unset and has no default.
 pub fn current(t: &Table, f: &Field) -> Option<Value> {
-    get(t, f.path).cloned().or_else(|| parse_value(f.default))
+    get(t, f.path).cloned().or_else(|| f.default.value())
 }
 
 /// The fill used to create a missing array around `f` (its siblings'
@@ -124,7 +124,7 @@ fn fill_for(f: &Field, all: &[Field], t: &Table) -> Vec<Value> {
         .map_while(|i| {
             let p = format!("{base}.{i}");
             all.iter().find(|g| g.path == p).map(|g| {
-                let v = parse_value(g.default).unwrap_or(Value::Float(0.0));
+                let v = g.default.value().unwrap_or(Value::Float(0.0));
                 to_kind(&v, &g.kind).unwrap_or(v)
             })
         })

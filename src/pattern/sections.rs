@@ -4,17 +4,26 @@ use serde::{Deserialize, Serialize};
 
 use super::rule::Region;
 
+/// The tiling's gap g, mm, where it is not given.
+pub const GAP: f64 = 2.0;
+/// A brick lattice's row shift, a fraction of Δx, where it is not given.
+pub const ROW_OFFSET: f64 = 0.5;
+/// The rotating alternations' angle, degrees, where it is not given.
+pub const ALTERNATE_ANGLE: f64 = 180.0;
+/// The side of the square fabric, mm, where none is given.
+pub const FABRIC_SIDE: f64 = 150.0;
+
 fn d_gap() -> f64 {
-    2.0
+    GAP
 }
 fn d_fabric() -> Region {
-    Region::rect([0.0, 0.0], [150.0, 150.0])
+    Region::rect([0.0, 0.0], [FABRIC_SIDE, FABRIC_SIDE])
 }
 fn d_half() -> f64 {
-    0.5
+    ROW_OFFSET
 }
 fn d_180() -> f64 {
-    180.0
+    ALTERNATE_ANGLE
 }
 
 /// Lattice translation (section 2.4): Δx, Δy are the motif's bounding box
@@ -463,8 +472,11 @@ pub enum BaseMode {
     Tile,
 }
 
+/// The relief height h, mm, where it is not given.
+pub const RELIEF_HEIGHT: f64 = 2.0;
+
 fn d_height() -> f64 {
-    2.0
+    RELIEF_HEIGHT
 }
 
 /// How the 2-D layout becomes a solid (section 2.3).
@@ -511,20 +523,28 @@ impl Default for Relief {
     }
 }
 
+/// The adhesion layer's height, mm, where it is not given.
+pub const ADHESION_HEIGHT: f64 = 1.0;
+
 fn d_adhesion() -> f64 {
-    1.0
+    ADHESION_HEIGHT
 }
 /// mm of fabric under the print when neither the pattern nor its fabric
 /// profile says.
 pub const DEFAULT_FABRIC_THICKNESS: f64 = 0.5;
+/// The printability limits t, g and r (mm) where they are not given.
+pub const MIN_THICKNESS: f64 = 2.0;
+pub const MIN_GAP: f64 = 1.0;
+pub const MIN_RADIUS: f64 = 1.0;
+
 fn d_t() -> f64 {
-    2.0
+    MIN_THICKNESS
 }
 fn d_g() -> f64 {
-    1.0
+    MIN_GAP
 }
 fn d_r() -> f64 {
-    1.0
+    MIN_RADIUS
 }
 
 /// Fabrication settings (section 2.5). The `min_*` limits default to the
@@ -583,8 +603,11 @@ impl Default for Print {
     }
 }
 
+/// The flattening tolerance, mm, where it is not given.
+pub const TOLERANCE: f64 = 0.02;
+
 fn d_tol() -> f64 {
-    0.02
+    TOLERANCE
 }
 
 /// Flattening accuracy.

@@ -117,6 +117,45 @@ pub enum Kind {
     Text,
 }
 
+/// What a field is when its key is absent: the value the build uses
+/// then, typed as the field stores it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Absent {
+    /// Not set, and absence means "none".
+    Unset,
+    /// Worked out by the build (shown as `auto`).
+    Auto,
+    Num(f64),
+    Int(i64),
+    /// A choice's word.
+    Word(&'static str),
+    Bool(bool),
+}
+
+impl Absent {
+    /// The default as the TOML value a table would hold (`auto` as the
+    /// word); none when unset.
+    pub fn value(self) -> Option<Value> {
+        Some(match self {
+            Absent::Unset => return None,
+            Absent::Auto => Value::String("auto".into()),
+            Absent::Num(v) => Value::Float(v),
+            Absent::Int(v) => Value::Integer(v),
+            Absent::Word(w) => Value::String(w.into()),
+            Absent::Bool(b) => Value::Boolean(b),
+        })
+    }
+
+    /// The number the build uses, where the default is one.
+    pub fn number(self) -> Option<f64> {
+        match self {
+            Absent::Num(v) => Some(v),
+            Absent::Int(v) => Some(v as f64),
+            _ => None,
+        }
+    }
+}
+
 /// One editable value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Field {
@@ -124,9 +163,8 @@ pub struct Field {
     /// (`offset.0`).
     pub path: &'static str,
     pub kind: Kind,
-    /// The value used when the key is absent, as TOML text (`""` when the
-    /// key has no default and absence means "not set").
-    pub default: &'static str,
+    /// What the field is when its key is absent.
+    pub default: Absent,
     /// A line of help for the status bar.
     pub help: &'static str,
 }
@@ -137,7 +175,7 @@ pub(crate) const fn num(
     fine: f64,
     min: f64,
     max: f64,
-    default: &'static str,
+    default: Absent,
     help: &'static str,
 ) -> Field {
     Field {
@@ -157,14 +195,14 @@ pub(crate) const fn num(
 /// An angle in degrees: steps of 5° (1° fine), one turn either way,
 /// default 0.
 pub(crate) const fn angle(path: &'static str, help: &'static str) -> Field {
-    num(path, 5.0, 1.0, -360.0, 360.0, "0", help)
+    num(path, 5.0, 1.0, -360.0, 360.0, Absent::Num(0.0), help)
 }
 
 pub(crate) const fn int(
     path: &'static str,
     min: f64,
     max: f64,
-    default: &'static str,
+    default: Absent,
     help: &'static str,
 ) -> Field {
     Field {
@@ -184,7 +222,7 @@ pub(crate) const fn int(
 pub(crate) const fn choice(
     path: &'static str,
     opts: &'static [&'static str],
-    default: &'static str,
+    default: Absent,
     help: &'static str,
 ) -> Field {
     Field {
@@ -195,7 +233,7 @@ pub(crate) const fn choice(
     }
 }
 
-pub(crate) const fn flag(path: &'static str, default: &'static str, help: &'static str) -> Field {
+pub(crate) const fn flag(path: &'static str, default: Absent, help: &'static str) -> Field {
     Field {
         path,
         kind: Kind::Bool,
@@ -208,7 +246,7 @@ pub(crate) const fn text(path: &'static str, help: &'static str) -> Field {
     Field {
         path,
         kind: Kind::Text,
-        default: "",
+        default: Absent::Unset,
         help,
     }
 }
@@ -233,14 +271,14 @@ pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
         choice(
             "shape",
             SHAPES,
-            "",
+            Absent::Unset,
             "the shape S (R1 builds it in each replaced shape's frame)",
         )
     } else {
         choice(
             "shape",
             PRIMITIVE_SHAPES,
-            "",
+            Absent::Unset,
             "the primitive shape S (tile: an isohedral tiling's own tile)",
         )
     }];
@@ -249,7 +287,7 @@ pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
             "sides",
             3.0,
             MAX_SIDES as f64,
-            "7",
+            Absent::Int(7),
             "side count of the n-gon",
         )),
         ShapeKind::Star => {
@@ -257,7 +295,7 @@ pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
                 "points",
                 3.0,
                 MAX_STAR_POINTS as f64,
-                "5",
+                Absent::Int(5),
                 "star points",
             ));
             v.push(num(
@@ -266,7 +304,7 @@ pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
                 0.01,
                 0.01,
                 0.99,
-                "0.5",
+                Absent::Num(0.5),
                 "inner radius / outer radius",
             ));
         }
@@ -274,7 +312,7 @@ pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
             "segments",
             3.0,
             MAX_SIDES as f64,
-            "64",
+            Absent::Int(64),
             "segments of the circle",
         )),
         _ => {}

@@ -4,8 +4,8 @@
 
 use super::fmt_num;
 use super::{
-    Field, KINDS, Kind, MAX_FACTOR, MAX_MM as MM, MAX_REPEAT, MAX_REPEAT_SCALE, MAX_SKEW, PIVOTS,
-    angle, choice, flag, int, num, prefixed, primitive_fields, text,
+    Absent, Field, KINDS, Kind, MAX_FACTOR, MAX_MM as MM, MAX_REPEAT, MAX_REPEAT_SCALE, MAX_SKEW,
+    PIVOTS, angle, choice, flag, int, num, prefixed, primitive_fields, text,
 };
 use crate::pattern::rule as r;
 use crate::pattern::rule::{Add, Replace, Screen};
@@ -116,13 +116,13 @@ pub fn summary(r: &Rule) -> String {
 pub fn fields(r: &Rule) -> Vec<Field> {
     let mut v = vec![flag(
         "enabled",
-        "true",
+        Absent::Bool(true),
         "a switched-off rule stays in the stack and is skipped",
     )];
     let pivot = choice(
         "pivot",
         PIVOTS,
-        "center",
+        Absent::Word("center"),
         "centre of the transformation (type [x, y] for a point)",
     );
     match r {
@@ -135,28 +135,48 @@ pub fn fields(r: &Rule) -> Vec<Field> {
                 0.01,
                 0.001,
                 MAX_FACTOR,
-                "1",
+                Absent::Num(1.0),
                 "uniform λ (sets both)",
             ),
-            num("sx", 0.1, 0.01, 0.001, MAX_FACTOR, "1", "λx"),
-            num("sy", 0.1, 0.01, 0.001, MAX_FACTOR, "1", "λy"),
+            num("sx", 0.1, 0.01, 0.001, MAX_FACTOR, Absent::Num(1.0), "λx"),
+            num("sy", 0.1, 0.01, 0.001, MAX_FACTOR, Absent::Num(1.0), "λy"),
             pivot,
         ]),
         Rule::Mirror(_) => v.extend([
             choice(
                 "axis",
                 &["x", "y", "both"],
-                "",
+                Absent::Unset,
                 "mirror over X, Y or through the pivot",
             ),
-            flag("keep", "true", "keep the original beside its image"),
+            flag(
+                "keep",
+                Absent::Bool(true),
+                "keep the original beside its image",
+            ),
             pivot,
         ]),
         Rule::Repeat(_) => repeat(&mut v, pivot),
         Rule::Rotate(_) => v.extend([angle("angle", "θ, degrees counter-clockwise"), pivot]),
         Rule::Skew(_) => v.extend([
-            num("hx", 0.1, 0.01, -MAX_SKEW, MAX_SKEW, "0", "x' = x + Hx·y"),
-            num("hy", 0.1, 0.01, -MAX_SKEW, MAX_SKEW, "0", "y' = y + Hy·x"),
+            num(
+                "hx",
+                0.1,
+                0.01,
+                -MAX_SKEW,
+                MAX_SKEW,
+                Absent::Num(0.0),
+                "x' = x + Hx·y",
+            ),
+            num(
+                "hy",
+                0.1,
+                0.01,
+                -MAX_SKEW,
+                MAX_SKEW,
+                Absent::Num(0.0),
+                "y' = y + Hy·x",
+            ),
             pivot,
         ]),
         Rule::Screen(x) => screen(&mut v, x),
@@ -167,7 +187,7 @@ pub fn fields(r: &Rule) -> Vec<Field> {
         Field {
             path: "of_kind",
             kind: Kind::Choice(KINDS),
-            default: "",
+            default: Absent::Unset,
             help: "only shapes of this kind (x clears)",
         },
     ]);
@@ -187,7 +207,7 @@ fn replace(v: &mut Vec<Field>, x: &Replace) {
             0.01,
             0.001,
             MAX_FACTOR,
-            "1",
+            Absent::Num(1.0),
             "extra scale of the replacement",
         ),
         angle("rotation", "extra rotation of the replacement, degrees"),
@@ -207,7 +227,7 @@ fn add(v: &mut Vec<Field>, x: &Add) {
             0.1,
             0.1,
             MM,
-            "10",
+            Absent::Num(10.0),
             "mm: size of the new element",
         ),
         num(
@@ -216,7 +236,7 @@ fn add(v: &mut Vec<Field>, x: &Add) {
             0.1,
             -MM,
             MM,
-            "0",
+            Absent::Num(0.0),
             "mm: offset x from the anchor",
         ),
         num(
@@ -225,17 +245,27 @@ fn add(v: &mut Vec<Field>, x: &Add) {
             0.1,
             -MM,
             MM,
-            "0",
+            Absent::Num(0.0),
             "mm: offset y from the anchor",
         ),
         choice(
             "at",
             &["center", "vertex", "edge"],
-            "center",
+            Absent::Word("center"),
             "anchor on each selected shape",
         ),
-        int("index", 0.0, 1000.0, "0", "vertex or edge number"),
-        flag("align", "false", "turn the new element with the anchor"),
+        int(
+            "index",
+            0.0,
+            1000.0,
+            Absent::Int(0),
+            "vertex or edge number",
+        ),
+        flag(
+            "align",
+            Absent::Bool(false),
+            "turn the new element with the anchor",
+        ),
     ]);
 }
 
@@ -244,10 +274,14 @@ fn screen(v: &mut Vec<Field>, x: &Screen) {
         choice(
             "test",
             &["centroid", "all"],
-            "centroid",
+            Absent::Word("centroid"),
             "inside by centroid, or wholly inside",
         ),
-        flag("invert", "false", "keep the shapes outside Ω instead"),
+        flag(
+            "invert",
+            Absent::Bool(false),
+            "keep the shapes outside Ω instead",
+        ),
     ]);
     match x.region.shape {
         crate::pattern::rule::RegionShape::Rect => v.extend([
@@ -257,7 +291,7 @@ fn screen(v: &mut Vec<Field>, x: &Screen) {
                 0.1,
                 -MM,
                 MM,
-                "0",
+                Absent::Num(0.0),
                 "mm: Ω lower-left x",
             ),
             num(
@@ -266,16 +300,56 @@ fn screen(v: &mut Vec<Field>, x: &Screen) {
                 0.1,
                 -MM,
                 MM,
-                "0",
+                Absent::Num(0.0),
                 "mm: Ω lower-left y",
             ),
-            num("region.size.0", 1.0, 0.1, 0.01, MM, "10", "mm: Ω width"),
-            num("region.size.1", 1.0, 0.1, 0.01, MM, "10", "mm: Ω height"),
+            num(
+                "region.size.0",
+                1.0,
+                0.1,
+                0.01,
+                MM,
+                Absent::Num(10.0),
+                "mm: Ω width",
+            ),
+            num(
+                "region.size.1",
+                1.0,
+                0.1,
+                0.01,
+                MM,
+                Absent::Num(10.0),
+                "mm: Ω height",
+            ),
         ]),
         crate::pattern::rule::RegionShape::Circle => v.extend([
-            num("region.center.0", 1.0, 0.1, -MM, MM, "0", "mm: Ω centre x"),
-            num("region.center.1", 1.0, 0.1, -MM, MM, "0", "mm: Ω centre y"),
-            num("region.radius", 1.0, 0.1, 0.01, MM, "10", "mm: Ω radius"),
+            num(
+                "region.center.0",
+                1.0,
+                0.1,
+                -MM,
+                MM,
+                Absent::Num(0.0),
+                "mm: Ω centre x",
+            ),
+            num(
+                "region.center.1",
+                1.0,
+                0.1,
+                -MM,
+                MM,
+                Absent::Num(0.0),
+                "mm: Ω centre y",
+            ),
+            num(
+                "region.radius",
+                1.0,
+                0.1,
+                0.01,
+                MM,
+                Absent::Num(10.0),
+                "mm: Ω radius",
+            ),
         ]),
         crate::pattern::rule::RegionShape::Polygon
         | crate::pattern::rule::RegionShape::Dxf
@@ -289,7 +363,7 @@ fn repeat(v: &mut Vec<Field>, pivot: Field) {
             "count",
             1.0,
             MAX_REPEAT as f64,
-            "2",
+            Absent::Int(2),
             "units in the result, the original included",
         ),
         num(
@@ -298,7 +372,7 @@ fn repeat(v: &mut Vec<Field>, pivot: Field) {
             0.1,
             -MM,
             MM,
-            "0",
+            Absent::Num(0.0),
             "mm: x step from unit to unit",
         ),
         num(
@@ -307,7 +381,7 @@ fn repeat(v: &mut Vec<Field>, pivot: Field) {
             0.1,
             -MM,
             MM,
-            "0",
+            Absent::Num(0.0),
             "mm: y step from unit to unit",
         ),
         angle("rotate", "degrees each unit turns from the last"),
@@ -317,7 +391,7 @@ fn repeat(v: &mut Vec<Field>, pivot: Field) {
             0.01,
             0.001,
             MAX_REPEAT_SCALE,
-            "1",
+            Absent::Num(1.0),
             "scale of each unit relative to the last",
         ),
         pivot,
@@ -328,7 +402,7 @@ fn bezier(v: &mut Vec<Field>) {
     v.push(choice(
         "mode",
         &["curve", "bend"],
-        "curve",
+        Absent::Word("curve"),
         "add a curve, or bend straight edges",
     ));
     for (p, h0, h1) in [
@@ -343,8 +417,8 @@ fn bezier(v: &mut Vec<Field>) {
             "p2" => ("p2.0", "p2.1"),
             _ => ("p3.0", "p3.1"),
         };
-        v.push(num(a, 1.0, 0.05, -MM, MM, "0", h0));
-        v.push(num(b, 1.0, 0.05, -MM, MM, "0", h1));
+        v.push(num(a, 1.0, 0.05, -MM, MM, Absent::Num(0.0), h0));
+        v.push(num(b, 1.0, 0.05, -MM, MM, Absent::Num(0.0), h1));
     }
     v.push(num(
         "stroke_width",
@@ -352,7 +426,7 @@ fn bezier(v: &mut Vec<Field>) {
         0.1,
         0.05,
         MAX_FACTOR,
-        "2",
+        Absent::Num(2.0),
         "curve: stroke width, mm",
     ));
 }

@@ -2,10 +2,14 @@
 //! relief and the print limits.
 
 use super::{
-    Field, MAX_COUNT_AXIS, MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_MM as MM, MAX_PAUSE_MM,
+    Absent, Field, MAX_COUNT_AXIS, MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_MM as MM, MAX_PAUSE_MM,
     MAX_RELIEF_MM, angle, choice, flag, int, num, primitive_fields, text,
 };
 use crate::pattern::Pattern;
+use crate::pattern::sections::{
+    ADHESION_HEIGHT, ALTERNATE_ANGLE, DEFAULT_FABRIC_THICKNESS, FABRIC_SIDE, GAP, MIN_GAP,
+    MIN_RADIUS, MIN_THICKNESS, RELIEF_HEIGHT, ROW_OFFSET,
+};
 
 /// The primitive S: its shape, size, placement and paint.
 pub fn primitive(p: &Pattern) -> Vec<Field> {
@@ -19,11 +23,27 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
                 0.1,
                 0.1,
                 MM,
-                "10",
+                Absent::Num(10.0),
                 "mm: edge length, or diameter of circles and stars",
             ),
-            num("center.0", 1.0, 0.1, -MM, MM, "0", "mm: centre x"),
-            num("center.1", 1.0, 0.1, -MM, MM, "0", "mm: centre y"),
+            num(
+                "center.0",
+                1.0,
+                0.1,
+                -MM,
+                MM,
+                Absent::Num(0.0),
+                "mm: centre x",
+            ),
+            num(
+                "center.1",
+                1.0,
+                0.1,
+                -MM,
+                MM,
+                Absent::Num(0.0),
+                "mm: centre y",
+            ),
             angle("rotation", "degrees counter-clockwise"),
         ]);
     }
@@ -34,13 +54,13 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
             0.1,
             0.0,
             MM,
-            "0",
+            Absent::Num(0.0),
             "mm: corner fillet radius (0 = sharp)",
         ),
         choice(
             "paint",
             &["stroke", "fill"],
-            "stroke",
+            Absent::Word("stroke"),
             "stroke the outline, or fill it",
         ),
         num(
@@ -49,13 +69,13 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
             0.1,
             0.05,
             MAX_FACTOR,
-            "2",
+            Absent::Num(2.0),
             "mm: stroke width w (the paper: t ≥ 2)",
         ),
         choice(
             "join",
             &["round", "miter"],
-            "round",
+            Absent::Word("round"),
             "stroke joins and ends",
         ),
         text("label", "a label from `labels`, for rule targets"),
@@ -68,7 +88,7 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
     let kind = choice(
         "kind",
         &crate::pattern::sections::TilingKind::NAMES,
-        "lattice",
+        Absent::Word("lattice"),
         p.tiling.kind.describe(),
     );
     if p.tiling.kind.is_grown() {
@@ -78,7 +98,7 @@ pub fn tiling(p: &Pattern) -> Vec<Field> {
     v.push(choice(
         "symmetry",
         &crate::pattern::sections::Symmetry::NAMES,
-        "none",
+        Absent::Word("none"),
         p.tiling.symmetry.describe(),
     ));
     if !p.tiling.symmetry.is_none() {
@@ -103,7 +123,7 @@ fn grown(p: &Pattern, kind: Field) -> Vec<Field> {
                 0.1,
                 crate::pattern::spec::MIN_EDGE,
                 MM,
-                "auto",
+                Absent::Auto,
                 "mm: the tiles' edge (hats: the short edges; isohedral: the mean side; absent: as short as keeps the motifs the gap apart)",
             ),
             gap("mm: the least gap between motifs, which the edge keeps when absent"),
@@ -121,7 +141,7 @@ fn lattice(kind: Field) -> Vec<Field> {
         choice(
             "lattice",
             &["square", "brick", "hexagonal", "triangular"],
-            "square",
+            Absent::Word("square"),
             "how tiles are placed",
         ),
         gap("mm: inter-unit gap g (the paper: 1 to 5)"),
@@ -129,14 +149,14 @@ fn lattice(kind: Field) -> Vec<Field> {
             "count.0",
             1.0,
             MAX_COUNT_AXIS as f64,
-            "3",
+            Absent::Int(3),
             "columns (absent: fill the fabric)",
         ),
         int(
             "count.1",
             1.0,
             MAX_COUNT_AXIS as f64,
-            "3",
+            Absent::Int(3),
             "rows (absent: fill the fabric)",
         ),
         num(
@@ -145,7 +165,7 @@ fn lattice(kind: Field) -> Vec<Field> {
             0.01,
             0.0,
             1.0,
-            "0.5",
+            Absent::Num(ROW_OFFSET),
             "brick: row shift as a fraction of Δx",
         ),
         choice(
@@ -159,7 +179,7 @@ fn lattice(kind: Field) -> Vec<Field> {
                 "rotate_columns",
                 "rotate_checker",
             ],
-            "none",
+            Absent::Word("none"),
             "mirror or rotate every other row, column or tile",
         ),
         num(
@@ -168,7 +188,7 @@ fn lattice(kind: Field) -> Vec<Field> {
             1.0,
             -360.0,
             360.0,
-            "180",
+            Absent::Num(ALTERNATE_ANGLE),
             "degrees for the rotating alternations",
         ),
         trim(),
@@ -185,7 +205,7 @@ fn cell(p: &Pattern) -> Vec<Field> {
             0.1,
             0.1,
             MM,
-            "auto",
+            Absent::Auto,
             "mm: cell side a (absent: as small as keeps the copies the gap apart)",
         ),
         num(
@@ -194,7 +214,7 @@ fn cell(p: &Pattern) -> Vec<Field> {
             0.1,
             0.1,
             MM,
-            "auto",
+            Absent::Auto,
             "mm: cell side b (p4*, p3* and p6*: equal to a)",
         ),
     ];
@@ -205,7 +225,7 @@ fn cell(p: &Pattern) -> Vec<Field> {
             1.0,
             20.0,
             160.0,
-            "90",
+            Absent::Num(90.0),
             "degrees between the cell's sides (p1, p2)",
         ));
     }
@@ -224,37 +244,23 @@ fn isohedral(p: &Pattern) -> Vec<Field> {
         "parameters.4",
         "parameters.5",
     ];
-    // every type's defaults as text, made once
-    static SHOWN: std::sync::OnceLock<Vec<Vec<String>>> = std::sync::OnceLock::new();
-    let shown = SHOWN.get_or_init(|| {
-        types()
-            .iter()
-            .map(|t| {
-                defaults(*t)
-                    .unwrap_or_default()
-                    .iter()
-                    .map(|v| super::fmt_num(*v))
-                    .collect()
-            })
-            .collect()
-    });
     let mut v = vec![int(
         "type",
         1.0,
         93.0,
-        "",
+        Absent::Unset,
         "Tactile's isohedral type IH1 to IH93 (81 of them; `tessera info` names its edges)",
     )];
     let ty = p.tiling.ih_type.unwrap_or(0) as usize;
-    if let Some(i) = types().iter().position(|t| *t == ty) {
-        for (k, d) in shown[i].iter().enumerate() {
+    if types().contains(&ty) {
+        for (k, d) in defaults(ty).unwrap_or_default().into_iter().enumerate() {
             v.push(num(
                 PATHS[k],
                 0.05,
                 0.01,
                 -MAX_PARAMETER,
                 MAX_PARAMETER,
-                d,
+                Absent::Num(d),
                 "a free parameter of the type, which moves its corners (Tactile's value shown until set)",
             ));
         }
@@ -265,7 +271,7 @@ fn isohedral(p: &Pattern) -> Vec<Field> {
         0.01,
         -MAX_CURVE,
         MAX_CURVE,
-        "0",
+        Absent::Num(0.0),
         "how far each edge bends, a share of its length: J leans, U arches twice, S waves, I stays straight",
     ));
     v
@@ -273,7 +279,7 @@ fn isohedral(p: &Pattern) -> Vec<Field> {
 
 /// The gap g, in every kind of tiling, with its help.
 fn gap(help: &'static str) -> Field {
-    num("gap", 0.5, 0.1, 0.0, MAX_GAP, "2", help)
+    num("gap", 0.5, 0.1, 0.0, MAX_GAP, Absent::Num(GAP), help)
 }
 
 /// The trim at the fabric's edge, which every kind of tiling takes.
@@ -281,7 +287,7 @@ fn trim() -> Field {
     choice(
         "trim",
         &["clip", "whole"],
-        "clip",
+        Absent::Word("clip"),
         "at the fabric edge: clip tiles or keep whole ones",
     )
 }
@@ -297,7 +303,7 @@ fn fabric(p: &Pattern) -> Vec<Field> {
             1.0,
             1.0,
             MM,
-            "75",
+            Absent::Num(75.0),
             "mm: fabric radius",
         )),
         crate::pattern::rule::RegionShape::Rect => v.extend([
@@ -307,7 +313,7 @@ fn fabric(p: &Pattern) -> Vec<Field> {
                 1.0,
                 1.0,
                 MM,
-                "150",
+                Absent::Num(FABRIC_SIDE),
                 "mm: fabric width",
             ),
             num(
@@ -316,7 +322,7 @@ fn fabric(p: &Pattern) -> Vec<Field> {
                 1.0,
                 1.0,
                 MM,
-                "150",
+                Absent::Num(FABRIC_SIDE),
                 "mm: fabric height",
             ),
         ]),
@@ -358,7 +364,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
         choice(
             "kind",
             &["extrude", "loft", "hollow"],
-            "extrude",
+            Absent::Word("extrude"),
             "straight, tapered or hollow relief",
         ),
         num(
@@ -367,7 +373,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
             0.1,
             0.1,
             MAX_RELIEF_MM,
-            "2",
+            Absent::Num(RELIEF_HEIGHT),
             "mm: relief height h",
         ),
     ];
@@ -379,7 +385,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
                 0.01,
                 0.01,
                 1.0,
-                "1",
+                Absent::Num(1.0),
                 "loft: top outline scale",
             ),
             num(
@@ -388,7 +394,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
                 0.05,
                 0.0,
                 100.0,
-                "",
+                Absent::Unset,
                 "loft: chamfer inset, mm",
             ),
             num(
@@ -397,7 +403,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
                 0.05,
                 0.0,
                 100.0,
-                "",
+                Absent::Unset,
                 "loft: pyramid roof height, mm",
             ),
         ]),
@@ -408,17 +414,21 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
                 0.05,
                 0.1,
                 100.0,
-                "1",
+                Absent::Num(1.0),
                 "hollow: wall thickness, mm",
             ),
-            flag("open_top", "false", "hollow: leave the top open"),
+            flag(
+                "open_top",
+                Absent::Bool(false),
+                "hollow: leave the top open",
+            ),
             num(
                 "perforation",
                 0.5,
                 0.1,
                 0.1,
                 100.0,
-                "",
+                Absent::Unset,
                 "hollow: perforation hole diameter, mm",
             ),
         ]),
@@ -428,7 +438,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
         choice(
             "base",
             &["none", "region", "tile"],
-            "none",
+            Absent::Word("none"),
             "a base plate under the fabric or each tile",
         ),
         num(
@@ -437,7 +447,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
             0.05,
             0.1,
             100.0,
-            "1.0",
+            Absent::Num(crate::pattern::resolve::DEFAULT_BASE),
             "mm: base plate thickness",
         ),
     ]);
@@ -450,7 +460,7 @@ pub fn print() -> Vec<Field> {
         choice(
             "material",
             &["pla", "abs", "tpu"],
-            "pla",
+            Absent::Word("pla"),
             "material profile for checks and slicing",
         ),
         text("printer", "printer profile name (see `tessera profiles`)"),
@@ -460,7 +470,7 @@ pub fn print() -> Vec<Field> {
             0.05,
             0.0,
             MAX_PAUSE_MM,
-            "1",
+            Absent::Num(ADHESION_HEIGHT),
             "mm printed before the pause for the fabric",
         ),
         num(
@@ -469,7 +479,7 @@ pub fn print() -> Vec<Field> {
             0.05,
             0.0,
             MAX_PAUSE_MM,
-            "0.5",
+            Absent::Num(DEFAULT_FABRIC_THICKNESS),
             "mm: every layer after the pause is raised by it (unset: the fabric profile's)",
         ),
         num(
@@ -478,7 +488,7 @@ pub fn print() -> Vec<Field> {
             0.1,
             0.1,
             MAX_LIMIT_MM,
-            "2",
+            Absent::Num(MIN_THICKNESS),
             "mm: thinnest printable part t",
         ),
         num(
@@ -487,7 +497,7 @@ pub fn print() -> Vec<Field> {
             0.1,
             0.1,
             MAX_LIMIT_MM,
-            "1",
+            Absent::Num(MIN_GAP),
             "mm: narrowest opening g",
         ),
         num(
@@ -496,7 +506,7 @@ pub fn print() -> Vec<Field> {
             0.1,
             0.1,
             MAX_LIMIT_MM,
-            "1",
+            Absent::Num(MIN_RADIUS),
             "mm: tightest bend r",
         ),
     ]
