@@ -73,6 +73,29 @@
 //! Units: millimetres at every interface, integer micrometres at the
 //! clipper boundary ([`units`]). Angles are degrees in files and on screen.
 
+/// The words a file spells an enum's values with, from one list: for
+/// `words!(E { A = "a", B = "b" })`, `E::ALL` (the values in order),
+/// `E::NAMES` (their words, which the field spec's choices and the
+/// editor list) and `E::name` (one value's word). `name`'s match covers
+/// every value, so a value left out of the list does not compile; the
+/// words are serde's (tests/spec.rs holds them to it).
+macro_rules! words {
+    ($E:ident { $($V:ident = $w:literal),+ $(,)? }) => {
+        impl $E {
+            /// Every value, in the order the words list them.
+            pub const ALL: &'static [$E] = &[$($E::$V),+];
+            /// Each value's word, as files spell it.
+            pub const NAMES: &'static [&'static str] = &[$($w),+];
+            /// The value's word, as files spell it.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $($E::$V => $w),+
+                }
+            }
+        }
+    };
+}
+
 pub mod check;
 pub mod cli;
 pub mod design;

@@ -115,3 +115,58 @@ fn every_spec_default_is_what_the_build_uses() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     assert!(compared > 20, "only {compared} defaults compared");
 }
+
+/// An enum's words (`words!`) are the ones serde reads and writes, each
+/// value's own: the spec's choices and the editor offer only words a file
+/// takes.
+fn words_are_serdes<T>(what: &str, all: &[T], names: &[&str], wrong: &mut Vec<String>)
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + Copy + std::fmt::Debug,
+{
+    #[derive(serde::Serialize, serde::Deserialize)]
+    struct One<T> {
+        v: T,
+    }
+    if all.len() != names.len() {
+        wrong.push(format!(
+            "{what}: {} values, {} words",
+            all.len(),
+            names.len()
+        ));
+    }
+    for (v, w) in all.iter().zip(names) {
+        let written = toml::to_string(&One { v: *v }).unwrap_or_default();
+        if written.trim() != format!("v = \"{w}\"") {
+            wrong.push(format!(
+                "{what}: {v:?} is written {written:?}, its word is {w:?}"
+            ));
+        }
+        match toml::from_str::<One<T>>(&format!("v = \"{w}\"")) {
+            Ok(o) if o.v == *v => {}
+            Ok(o) => wrong.push(format!("{what}: {w:?} reads as {:?}, not {v:?}", o.v)),
+            Err(e) => wrong.push(format!("{what}: {w:?} does not read: {e}")),
+        }
+    }
+}
+
+#[test]
+fn every_enums_words_are_the_ones_files_take() {
+    use tessera::geom::clip::Join;
+    use tessera::pattern::rule::{Anchor, BezierMode, MirrorAxis, ScreenTest};
+    use tessera::pattern::sections::{Alternate, BaseMode, Lattice, ReliefKind, Trim};
+    use tessera::pattern::{PaintMode, ShapeKind};
+    let mut wrong = Vec::new();
+    words_are_serdes("ShapeKind", ShapeKind::ALL, ShapeKind::NAMES, &mut wrong);
+    words_are_serdes("PaintMode", PaintMode::ALL, PaintMode::NAMES, &mut wrong);
+    words_are_serdes("Join", Join::ALL, Join::NAMES, &mut wrong);
+    words_are_serdes("Anchor", Anchor::ALL, Anchor::NAMES, &mut wrong);
+    words_are_serdes("MirrorAxis", MirrorAxis::ALL, MirrorAxis::NAMES, &mut wrong);
+    words_are_serdes("ScreenTest", ScreenTest::ALL, ScreenTest::NAMES, &mut wrong);
+    words_are_serdes("BezierMode", BezierMode::ALL, BezierMode::NAMES, &mut wrong);
+    words_are_serdes("Lattice", Lattice::ALL, Lattice::NAMES, &mut wrong);
+    words_are_serdes("Alternate", Alternate::ALL, Alternate::NAMES, &mut wrong);
+    words_are_serdes("Trim", Trim::ALL, Trim::NAMES, &mut wrong);
+    words_are_serdes("ReliefKind", ReliefKind::ALL, ReliefKind::NAMES, &mut wrong);
+    words_are_serdes("BaseMode", BaseMode::ALL, BaseMode::NAMES, &mut wrong);
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

@@ -18,6 +18,8 @@ pub enum Join {
     Miter,
 }
 
+words!(Join { Round = "round", Miter = "miter" });
+
 /// Clipper2's miter limit (a ratio of the offset) is scaled like a length by
 /// the crate, so it is handed over pre-divided. 2.0 is Clipper2's default.
 const MITER_LIMIT: f64 = 2.0 / crate::units::UM_PER_MM;

@@ -21,22 +21,20 @@ pub enum ShapeKind {
     Tile,
 }
 
-impl ShapeKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            ShapeKind::Triangle => "triangle",
-            ShapeKind::Square => "square",
-            ShapeKind::Pentagon => "pentagon",
-            ShapeKind::Hexagon => "hexagon",
-            ShapeKind::Ngon => "ngon",
-            ShapeKind::Circle => "circle",
-            ShapeKind::Star => "star",
-            ShapeKind::Polygon => "polygon",
-            ShapeKind::Curve => "curve",
-            ShapeKind::Tile => "tile",
-        }
-    }
+words!(ShapeKind {
+    Triangle = "triangle",
+    Square = "square",
+    Pentagon = "pentagon",
+    Hexagon = "hexagon",
+    Ngon = "ngon",
+    Circle = "circle",
+    Star = "star",
+    Polygon = "polygon",
+    Curve = "curve",
+    Tile = "tile",
+});
 
+impl ShapeKind {
     /// The side count of the named regular polygons.
     pub fn fixed_sides(self) -> Option<u32> {
         match self {
@@ -59,6 +57,8 @@ pub enum PaintMode {
     /// The whole inside of a closed outline.
     Fill,
 }
+
+words!(PaintMode { Stroke = "stroke", Fill = "fill" });
 
 /// A primitive: the shape S, where and how big it starts (I), and how it
 /// is painted. Keys that do not apply to the chosen `shape` are rejected.

@@ -367,6 +367,8 @@ pub enum Anchor {
     Edge,
 }
 
+words!(Anchor { Center = "center", Vertex = "vertex", Edge = "edge" });
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Add {
@@ -420,6 +422,8 @@ pub enum MirrorAxis {
     Y,
     Both,
 }
+
+words!(MirrorAxis { X = "x", Y = "y", Both = "both" });
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -512,6 +516,8 @@ pub enum ScreenTest {
     All,
 }
 
+words!(ScreenTest { Centroid = "centroid", All = "all" });
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Screen {
@@ -539,6 +545,8 @@ pub enum BezierMode {
     /// (u along the edge, v to its left, both times the edge length).
     Bend,
 }
+
+words!(BezierMode { Curve = "curve", Bend = "bend" });
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -327,16 +327,12 @@ pub enum Lattice {
     Triangular,
 }
 
-impl Lattice {
-    pub fn name(self) -> &'static str {
-        match self {
-            Lattice::Square => "square",
-            Lattice::Brick => "brick",
-            Lattice::Hexagonal => "hexagonal",
-            Lattice::Triangular => "triangular",
-        }
-    }
-}
+words!(Lattice {
+    Square = "square",
+    Brick = "brick",
+    Hexagonal = "hexagonal",
+    Triangular = "triangular",
+});
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -351,6 +347,16 @@ pub enum Alternate {
     RotateChecker,
 }
 
+words!(Alternate {
+    None = "none",
+    MirrorRows = "mirror_rows",
+    MirrorColumns = "mirror_columns",
+    MirrorChecker = "mirror_checker",
+    RotateRows = "rotate_rows",
+    RotateColumns = "rotate_columns",
+    RotateChecker = "rotate_checker",
+});
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Trim {
@@ -358,6 +364,8 @@ pub enum Trim {
     Clip,
     Whole,
 }
+
+words!(Trim { Clip = "clip", Whole = "whole" });
 
 /// What a variation field drives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -461,6 +469,8 @@ pub enum ReliefKind {
     Hollow,
 }
 
+words!(ReliefKind { Extrude = "extrude", Loft = "loft", Hollow = "hollow" });
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum BaseMode {
@@ -471,6 +481,8 @@ pub enum BaseMode {
     /// A plate under each tile.
     Tile,
 }
+
+words!(BaseMode { None = "none", Region = "region", Tile = "tile" });
 
 /// The relief height h, mm, where it is not given.
 pub const RELIEF_HEIGHT: f64 = 2.0;

@@ -252,17 +252,21 @@ pub(crate) const fn text(path: &'static str, help: &'static str) -> Field {
 }
 
 /// Primitive shapes a user can switch to (a polygon needs vertices typed
-/// into the file).
-pub const SHAPES: &[&str] = &[
-    "triangle", "square", "pentagon", "hexagon", "ngon", "circle", "star",
-];
+/// into the file): the named shapes, the first seven of [`ShapeKind`]'s.
+pub const SHAPES: &[&str] = ShapeKind::NAMES.split_at(7).0;
 /// The primitive's shapes: those and an isohedral tiling's own tile.
 pub const PRIMITIVE_SHAPES: &[&str] = &[
-    "triangle", "square", "pentagon", "hexagon", "ngon", "circle", "star", "tile",
+    ShapeKind::Triangle.name(),
+    ShapeKind::Square.name(),
+    ShapeKind::Pentagon.name(),
+    ShapeKind::Hexagon.name(),
+    ShapeKind::Ngon.name(),
+    ShapeKind::Circle.name(),
+    ShapeKind::Star.name(),
+    ShapeKind::Tile.name(),
 ];
-pub(crate) const KINDS: &[&str] = &[
-    "triangle", "square", "pentagon", "hexagon", "ngon", "circle", "star", "polygon", "curve",
-];
+/// The kinds a rule's target may name: every shape but the tile.
+pub(crate) const KINDS: &[&str] = ShapeKind::NAMES.split_at(9).0;
 pub(crate) const PIVOTS: &[&str] = &["center", "origin", "each"];
 
 pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {

@@ -145,7 +145,7 @@ pub fn fields(r: &Rule) -> Vec<Field> {
         Rule::Mirror(_) => v.extend([
             choice(
                 "axis",
-                &["x", "y", "both"],
+                crate::pattern::rule::MirrorAxis::NAMES,
                 Absent::Unset,
                 "mirror over X, Y or through the pivot",
             ),
@@ -250,7 +250,7 @@ fn add(v: &mut Vec<Field>, x: &Add) {
         ),
         choice(
             "at",
-            &["center", "vertex", "edge"],
+            crate::pattern::rule::Anchor::NAMES,
             Absent::Word("center"),
             "anchor on each selected shape",
         ),
@@ -273,7 +273,7 @@ fn screen(v: &mut Vec<Field>, x: &Screen) {
     v.extend([
         choice(
             "test",
-            &["centroid", "all"],
+            crate::pattern::rule::ScreenTest::NAMES,
             Absent::Word("centroid"),
             "inside by centroid, or wholly inside",
         ),
@@ -401,7 +401,7 @@ fn repeat(v: &mut Vec<Field>, pivot: Field) {
 fn bezier(v: &mut Vec<Field>) {
     v.push(choice(
         "mode",
-        &["curve", "bend"],
+        crate::pattern::rule::BezierMode::NAMES,
         Absent::Word("curve"),
         "add a curve, or bend straight edges",
     ));

@@ -7,8 +7,8 @@ use super::{
 };
 use crate::pattern::Pattern;
 use crate::pattern::sections::{
-    ADHESION_HEIGHT, ALTERNATE_ANGLE, DEFAULT_FABRIC_THICKNESS, FABRIC_SIDE, GAP, MIN_GAP,
-    MIN_RADIUS, MIN_THICKNESS, RELIEF_HEIGHT, ROW_OFFSET,
+    ADHESION_HEIGHT, ALTERNATE_ANGLE, Alternate, BaseMode, DEFAULT_FABRIC_THICKNESS, FABRIC_SIDE,
+    GAP, Lattice, MIN_GAP, MIN_RADIUS, MIN_THICKNESS, RELIEF_HEIGHT, ROW_OFFSET, ReliefKind, Trim,
 };
 
 /// The primitive S: its shape, size, placement and paint.
@@ -59,7 +59,7 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
         ),
         choice(
             "paint",
-            &["stroke", "fill"],
+            crate::pattern::PaintMode::NAMES,
             Absent::Word("stroke"),
             "stroke the outline, or fill it",
         ),
@@ -74,7 +74,7 @@ pub fn primitive(p: &Pattern) -> Vec<Field> {
         ),
         choice(
             "join",
-            &["round", "miter"],
+            crate::geom::clip::Join::NAMES,
             Absent::Word("round"),
             "stroke joins and ends",
         ),
@@ -140,7 +140,7 @@ fn lattice(kind: Field) -> Vec<Field> {
         kind,
         choice(
             "lattice",
-            &["square", "brick", "hexagonal", "triangular"],
+            Lattice::NAMES,
             Absent::Word("square"),
             "how tiles are placed",
         ),
@@ -170,15 +170,7 @@ fn lattice(kind: Field) -> Vec<Field> {
         ),
         choice(
             "alternate",
-            &[
-                "none",
-                "mirror_rows",
-                "mirror_columns",
-                "mirror_checker",
-                "rotate_rows",
-                "rotate_columns",
-                "rotate_checker",
-            ],
+            Alternate::NAMES,
             Absent::Word("none"),
             "mirror or rotate every other row, column or tile",
         ),
@@ -286,7 +278,7 @@ fn gap(help: &'static str) -> Field {
 fn trim() -> Field {
     choice(
         "trim",
-        &["clip", "whole"],
+        Trim::NAMES,
         Absent::Word("clip"),
         "at the fabric edge: clip tiles or keep whole ones",
     )
@@ -363,7 +355,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
     let mut v = vec![
         choice(
             "kind",
-            &["extrude", "loft", "hollow"],
+            ReliefKind::NAMES,
             Absent::Word("extrude"),
             "straight, tapered or hollow relief",
         ),
@@ -437,7 +429,7 @@ pub fn relief(p: &Pattern) -> Vec<Field> {
     v.extend([
         choice(
             "base",
-            &["none", "region", "tile"],
+            BaseMode::NAMES,
             Absent::Word("none"),
             "a base plate under the fabric or each tile",
         ),
