@@ -43,7 +43,7 @@ pub enum Mode {
     Normal,
     Help,
     /// The metrics of the design: its texture and how much it stiffens
-    /// the fabric ([`App::metrics`]).
+    /// the fabric ([`App::metrics`](super::App::metrics)).
     Metrics,
     /// The menu of the nine rules, with the highlighted one.
     AddRule(usize),
@@ -60,7 +60,7 @@ pub enum Mode {
     /// Slicing and the layer browser.
     Slice,
     /// The selected parameter's neighbours side by side
-    /// ([`App::neighbours`]).
+    /// ([`App::neighbours`](super::App::neighbours)).
     Neighbours,
 }
 
@@ -210,7 +210,7 @@ pub struct SliceState {
     pub result: Option<Sliced>,
     /// The fill measure of the slice shown, while it is worked out.
     pub(in crate::edit) measuring: Option<mpsc::Receiver<SliceMsg>>,
-    /// Why the last slice failed, drawn as [`describe`] words it.
+    /// Why the last slice failed, drawn as [`describe`](super::describe) words it.
     pub error: Option<Problem>,
     /// The layer shown.
     pub layer: usize,
