@@ -544,8 +544,8 @@ pub fn read_gcode_beads(src: &str, filament_diameter: f64) -> Vec<GcodeLayer> {
         Event::Move { from, to, de } => {
             let (a, b, nz) = (from.truncate(), to.truncate(), to.z);
             let l = a.distance(b);
-            if de > 0.0 && l > 1e-9 {
-                if (nz - layer_z).abs() > 1e-6 || layers.is_empty() {
+            if de > 0.0 && l > crate::geom::tol::SAME_MM {
+                if (nz - layer_z).abs() > crate::geom::tol::NO_LENGTH_MM || layers.is_empty() {
                     flush(&mut layers, &mut cur);
                     let below = layers.last().map_or(0.0, |l| l.z);
                     layer_z = nz;
@@ -567,7 +567,7 @@ pub fn read_gcode_beads(src: &str, filament_diameter: f64) -> Vec<GcodeLayer> {
                 bead.feet.push(foot);
                 bead.pts.push(b);
                 bead.feet.push(foot);
-            } else if l > 1e-9 || de < 0.0 {
+            } else if l > crate::geom::tol::SAME_MM || de < 0.0 {
                 flush(&mut layers, &mut cur);
             }
         }
