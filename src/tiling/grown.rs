@@ -220,44 +220,39 @@ pub(super) fn layout(
         * smax;
     let fabric_polygons = t.fabric.polygons(p.quality.tolerance);
     let mut outlines = Vec::new();
-    let tiles = on_each_piece(
-        t,
-        &fabric_polygons,
-        base.len(),
-        |_, fabric, samplers, keep| {
-            let fb = fabric.bbox();
-            // a tile just off the fabric may still reach it with its motif
-            let cover = BBox {
-                min: fb.min - DVec2::splat(reach),
-                max: fb.max + DVec2::splat(reach),
-            };
-            within_tiles(t, cover.size(), source.mean_area() * edge * edge, edge)?;
-            let pieces: Vec<Piece> = source.patch(edge, fb.center(), &cover);
-            for (i, piece) in pieces.iter().enumerate() {
-                let outline = piece.outline_of(source.prototype(piece.label), edge);
-                if BBox::from_points(outline.iter()).overlaps(&fb) {
-                    outlines.push((piece.label, piece.aspect, outline));
-                }
-                let copy = Copy {
-                    at: DVec2::ZERO,
-                    turn: piece.turn,
-                    mirrored: piece.mirrored,
-                };
-                let at = piece.frame(1.0).transform_point2(offset);
-                let site = (i as i64, 0, at, copy);
-                keep(placed(
-                    t,
-                    &PLAIN,
-                    samplers,
-                    base,
-                    site,
-                    (0, 0),
-                    Some(piece.label),
-                ));
+    let tiles = on_each_piece(t, &fabric_polygons, base.len(), |fabric, samplers, keep| {
+        let fb = fabric.bbox();
+        // a tile just off the fabric may still reach it with its motif
+        let cover = BBox {
+            min: fb.min - DVec2::splat(reach),
+            max: fb.max + DVec2::splat(reach),
+        };
+        within_tiles(t, cover.size(), source.mean_area() * edge * edge, edge)?;
+        let pieces: Vec<Piece> = source.patch(edge, fb.center(), &cover);
+        for (i, piece) in pieces.iter().enumerate() {
+            let outline = piece.outline_of(source.prototype(piece.label), edge);
+            if BBox::from_points(outline.iter()).overlaps(&fb) {
+                outlines.push((piece.label, piece.aspect, outline));
             }
-            Ok(())
-        },
-    )?;
+            let copy = Copy {
+                at: DVec2::ZERO,
+                turn: piece.turn,
+                mirrored: piece.mirrored,
+            };
+            let at = piece.frame(1.0).transform_point2(offset);
+            let site = (i as i64, 0, at, copy);
+            keep(placed(
+                t,
+                &PLAIN,
+                samplers,
+                base,
+                site,
+                (0, 0),
+                Some(piece.label),
+            ));
+        }
+        Ok(())
+    })?;
     // no lattice: the step is the mean tile's side, each way
     let pitch = source.mean_area().sqrt() * edge;
     let grown = Grown {

@@ -411,27 +411,22 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
 
     let fabric_polygons = t.fabric.polygons(tol);
     let mut laid: Option<symmetry::Laid> = None;
-    let tiles = on_each_piece(
-        t,
-        &fabric_polygons,
-        base.len(),
-        |_, fabric, samplers, keep| {
-            let sites = sites(t, fabric, &spec, &copies, env, base.len())?;
-            if laid.is_none() {
-                laid = group_laid(t, &spec, &copies, sites.first());
-            }
-            let (imin, jmin) = sites
-                .iter()
-                .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
-            for (i, j, pos, c) in sites {
-                let site = (i, j, pos, copies[c]);
-                let mut tile = placed(t, &spec, samplers, &base, site, (imin, jmin), None);
-                tile.copy = c;
-                keep(tile);
-            }
-            Ok(())
-        },
-    )?;
+    let tiles = on_each_piece(t, &fabric_polygons, base.len(), |fabric, samplers, keep| {
+        let sites = sites(t, fabric, &spec, &copies, env, base.len())?;
+        if laid.is_none() {
+            laid = group_laid(t, &spec, &copies, sites.first());
+        }
+        let (imin, jmin) = sites
+            .iter()
+            .fold((i64::MAX, i64::MAX), |(a, b), s| (a.min(s.0), b.min(s.1)));
+        for (i, j, pos, c) in sites {
+            let site = (i, j, pos, copies[c]);
+            let mut tile = placed(t, &spec, samplers, &base, site, (imin, jmin), None);
+            tile.copy = c;
+            keep(tile);
+        }
+        Ok(())
+    })?;
     Ok(Layout::of(
         t,
         tiles,
@@ -444,8 +439,8 @@ pub fn tile(p: &Pattern, motif: &MotifRegion) -> Result<Layout, Problem> {
 }
 
 /// Each of the fabric's polygons tiled by `lay`, each garment piece on
-/// its own: `lay(k, fabric, samplers, keep)` places piece `k`'s tiles on
-/// its `fabric`, the variations sampled over it, and hands each to
+/// its own: `lay(fabric, samplers, keep)` places a piece's tiles on its
+/// `fabric`, the variations sampled over it, and hands each to
 /// `keep`, which marks it the piece's and trims it to the fabric. The
 /// tiles kept, within the limits on tiles and polygons (`base` polygons
 /// a tile).
@@ -453,7 +448,7 @@ fn on_each_piece(
     t: &crate::pattern::Tiling,
     fabric_polygons: &[Polygon],
     base: usize,
-    mut lay: impl FnMut(usize, &Region, &[Sampler], &mut dyn FnMut(Tile)) -> Result<(), Problem>,
+    mut lay: impl FnMut(&Region, &[Sampler], &mut dyn FnMut(Tile)) -> Result<(), Problem>,
 ) -> Result<Vec<Tile>, Problem> {
     let mut tiles = Vec::new();
     for (k, fabric_polygon) in fabric_polygons.iter().enumerate() {
@@ -462,7 +457,7 @@ fn on_each_piece(
         let fabric = one.as_ref().unwrap_or(&t.fabric);
         let over = fabric_polygon.bbox();
         let samplers: Vec<Sampler> = t.vary.iter().map(|v| Sampler::new(v, over)).collect();
-        lay(k, fabric, &samplers, &mut |mut tile: Tile| {
+        lay(fabric, &samplers, &mut |mut tile: Tile| {
             tile.piece = k;
             if let Some(tile) = trimmed(t, fabric, fabric_polygon, tile) {
                 tiles.push(tile);
