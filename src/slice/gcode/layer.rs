@@ -100,7 +100,7 @@ impl Writer<'_> {
             self.travel(start, z, &step.travel, offset);
             self.z_to(z);
             self.unretract();
-            self.beads(&path.pts, &path.widths, offset, &e_per_mm, step.speed);
+            self.beads(&path.pts, &path.widths, offset, e_per_mm, step.speed);
         }
         if !last {
             return;
@@ -144,7 +144,7 @@ impl Writer<'_> {
         pts: &[DVec2],
         widths: &[f64],
         offset: DVec2,
-        e_per_mm: &dyn Fn(f64) -> f64,
+        e_per_mm: impl Fn(f64) -> f64,
         speed: f64,
     ) {
         if self.s.arcs {
