@@ -98,16 +98,7 @@ fn classic_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
         } else {
             Role::InnerWall
         };
-        for p in &loops {
-            for r in p.rings() {
-                out.push(Path::uniform(
-                    role,
-                    r.iter().map(|q| q.to_mm()).collect(),
-                    w,
-                    true,
-                ));
-            }
-        }
+        out.extend(Path::loops(role, &loops, w));
         if k == 0 {
             first_loops = loops.clone();
         }

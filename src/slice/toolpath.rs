@@ -59,6 +59,15 @@ impl Path {
         }
     }
 
+    /// Every ring (outer and holes) of `polygons` as a closed path of one
+    /// width, in order.
+    pub fn loops(role: Role, polygons: &[Polygon], width: f64) -> impl Iterator<Item = Path> + '_ {
+        polygons
+            .iter()
+            .flat_map(|p| p.rings())
+            .map(move |r| Path::uniform(role, r.iter().map(|q| q.to_mm()).collect(), width, true))
+    }
+
     pub fn length(&self) -> f64 {
         let mut l: f64 = self.pts.windows(2).map(|w| w[0].distance(w[1])).sum();
         if self.closed && self.pts.len() > 2 {

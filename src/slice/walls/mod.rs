@@ -290,16 +290,7 @@ fn loops(
         } else {
             Role::InnerWall
         };
-        for p in &centre {
-            for r in p.rings() {
-                paths.push(Path::uniform(
-                    role,
-                    r.iter().map(|q| q.to_mm()).collect(),
-                    width,
-                    true,
-                ));
-            }
-        }
+        paths.extend(Path::loops(role, &centre, width));
         inner = clip::offset_each_miter(&centre, -sp * 0.5);
         k += 1;
     }
