@@ -28,9 +28,13 @@ pub(super) fn start_at(p: &mut Path, target: DVec2) {
         .map(|(j, q)| (j, q.distance_squared(target)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(0, |x| x.0);
-    p.pts.rotate_left(j);
-    p.widths.rotate_left(j);
-    let first = p.pts[0];
-    p.pts.push(first);
-    p.widths.push(p.widths[0]);
+    p.pts = closed_from(&p.pts, j);
+    p.widths = closed_from(&p.widths, j);
+}
+
+/// `v` from its item `j` round to `j` again, in one copy: the loops come
+/// with no room to spare, and a rotation in place and a push grew each
+/// of them again.
+fn closed_from<T: Copy>(v: &[T], j: usize) -> Vec<T> {
+    v[j..].iter().chain(&v[..=j]).copied().collect()
 }
