@@ -457,9 +457,14 @@ pub fn nest(rings: Vec<Ring>) -> Vec<Polygon> {
             holes: Vec::new(),
         })
         .collect();
+    if outers.is_empty() {
+        return polys;
+    }
+    let cells = OuterCells::new(&outers);
     for h in holes {
         let hb = ring_bbox(&h);
-        let owner = outers.iter().position(|(r, _, b)| {
+        let owner = cells.around(hb.min).iter().map(|&i| i as usize).find(|&i| {
+            let (r, _, b) = &outers[i];
             b.contains_box(&hb)
                 && h.iter()
                     .map(|p| point_in_ring(*p, r))
@@ -473,6 +478,60 @@ pub fn nest(rings: Vec<Ring>) -> Vec<Polygon> {
     polys
 }
 
+/// The outers of [`nest`] by the cells of a grid their bounds cover, each
+/// cell's in the outers' order (smallest first): an outer that holds a
+/// hole covers the cell of the hole's lowest corner, so that cell's
+/// outers are the only ones to try, and the first of them that holds it
+/// is the one a search of them all would find. A section of a garment
+/// panel has a thousand tiles' outers and fifty thousand holes.
+struct OuterCells {
+    cells: super::grid::Cells<u32>,
+    lo: DVec2,
+    size: f64,
+}
+
+impl OuterCells {
+    fn new(outers: &[(Ring, i128, BBox)]) -> OuterCells {
+        let mut all = BBox::EMPTY;
+        for (_, _, b) in outers {
+            all.add(b.min);
+            all.add(b.max);
+        }
+        // about twice as many cells along each side as the outers' square
+        // root: four cells for each outer
+        let across = ((outers.len() as f64).sqrt() * 2.0).ceil().max(1.0);
+        let mut grid = OuterCells {
+            cells: super::grid::Cells::new(&[]),
+            lo: all.min,
+            size: (all.size().max_element() / across).max(1e-3),
+        };
+        let mut entries = Vec::new();
+        for (i, (_, _, b)) in outers.iter().enumerate() {
+            let (a, z) = (grid.key(b.min), grid.key(b.max));
+            for y in a.1..=z.1 {
+                for x in a.0..=z.0 {
+                    entries.push(((x, y), i as u32));
+                }
+            }
+        }
+        grid.cells = super::grid::Cells::new(&entries);
+        grid
+    }
+
+    fn key(&self, q: DVec2) -> (i64, i64) {
+        (
+            ((q.x - self.lo.x) / self.size).floor() as i64,
+            ((q.y - self.lo.y) / self.size).floor() as i64,
+        )
+    }
+
+    /// The outers whose bounds cover the cell of `q`, in order.
+    fn around(&self, q: DVec2) -> &[u32] {
+        let (x, y) = self.key(q);
+        self.cells.get(x, y)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -484,6 +543,42 @@ mod tests {
             DVec2::new(x + s, y + s),
             DVec2::new(x, y + s),
         ]
+    }
+
+    #[test]
+    fn each_hole_goes_to_the_smallest_outer_that_holds_it() {
+        use crate::geom::poly::ring_from_mm;
+        let ccw = |x: f64, y: f64, s: f64| ring_from_mm(&sq(x, y, s));
+        let cw = |x: f64, y: f64, s: f64| {
+            let mut r = ccw(x, y, s);
+            r.reverse();
+            r
+        };
+        // a 6 × 6 grid of 3 mm squares inside a 30 mm one, itself inside a
+        // 40 mm one: a hole in each small square, holes between them in the
+        // 30 mm square, one in the 40 mm square's margin, and one on a
+        // small square's corner cell that no outer holds
+        let mut rings = vec![ccw(-5.0, -5.0, 40.0), ccw(0.0, 0.0, 30.0)];
+        for i in 0..6 {
+            for j in 0..6 {
+                let (x, y) = (1.0 + 5.0 * i as f64, 1.0 + 5.0 * j as f64);
+                rings.push(ccw(x, y, 3.0));
+                rings.push(cw(x + 1.0, y + 1.0, 1.0));
+                rings.push(cw(x + 3.3, y + 3.3, 0.5));
+            }
+        }
+        rings.push(cw(-4.0, -4.0, 2.0));
+        rings.push(cw(50.0, 50.0, 1.0));
+        let polys = nest(rings);
+        assert_eq!(polys.len(), 38);
+        // smallest first: the small squares, then the 30 mm, then the 40 mm
+        for p in &polys[..36] {
+            assert_eq!(p.holes.len(), 1);
+            assert!(ring_bbox(&p.outer).contains_box(&ring_bbox(&p.holes[0])));
+        }
+        assert_eq!(polys[36].holes.len(), 36);
+        assert_eq!(polys[37].holes.len(), 1);
+        assert_eq!(ring_bbox(&polys[37].holes[0]).min, DVec2::new(-4.0, -4.0));
     }
 
     #[test]
