@@ -114,6 +114,14 @@ pub fn write(
     })
 }
 
+/// About as many bytes as the text of `steps` takes, a little more for
+/// most: an extrusion is about 29 bytes, a step's travel, marks and
+/// retractions about 100. (A part's text grown by doubling was copied
+/// as many times, and held twice at its last.)
+fn text_room(steps: &[super::plan::Step]) -> usize {
+    steps.iter().map(|st| st.path.pts.len() * 32 + 128).sum()
+}
+
 /// An I/O error where there is no file (a buffer cannot fail).
 fn io_problem(e: std::io::Error) -> Problem {
     Problem::new(
@@ -225,21 +233,25 @@ impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
     }
 
     /// The next layers, in order: their text, written.
+    ///
+    /// Each layer is cut into parts of up to [`PART_STEPS`] steps. A first
+    /// pass, which keeps the machine's state and writes nothing, finds
+    /// where each part starts; the parts are then written in parallel
+    /// from there, a few for each thread at a time, so that only their
+    /// text is held before it is written, while the first pass goes on
+    /// through the next few.
     pub fn layers(&mut self, batch: &[super::plan::PlannedLayer]) -> std::io::Result<()> {
         use super::estimate::{Limits, Planner};
         use rayon::prelude::*;
         let (f, first) = (self.frame, self.next);
-        // each layer cut into parts of up to PART_STEPS steps, and where
-        // each part starts
+        // each layer's parts, as (layer in the batch, its steps)
         let mut parts = Vec::new();
         for (k, l) in batch.iter().enumerate() {
             let n = l.steps.len();
-            let mut marks = Marks::default();
             let mut a = 0;
             loop {
                 let b = (a + PART_STEPS).min(n);
-                parts.push((k, a..b, self.w.state(), marks));
-                self.w.layer_part(&f, first + k, l, a..b, &mut marks);
+                parts.push((k, a..b));
                 if b == n {
                     break;
                 }
@@ -248,26 +260,50 @@ impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
         }
         let (s, m, p) = (self.w.s, self.w.m, self.w.p);
         let lim = Limits::of(p);
-        // a few parts for each thread at a time, so that only their text
-        // is held before it is written
         let group = rayon::current_num_threads().max(1) * 4;
-        for parts in parts.chunks(group) {
-            let chunks: Vec<(String, bool, super::estimate::Stretch)> = parts
-                .par_iter()
-                .map(|(k, range, at, marks)| {
-                    let mut lw = Writer::new(s, m, p, *at, Some(Planner::stretch(lim)));
-                    lw.out.reserve(1 << 16);
-                    let mut marks = *marks;
-                    lw.layer_part(&f, first + k, &batch[*k], range.clone(), &mut marks);
-                    let st = lw.planner.take().map(Planner::into_stretch);
-                    (lw.out, lw.bad, st.unwrap_or_default())
-                })
-                .collect();
+        // the first pass over some parts: where each starts
+        let mut marks = Marks::default();
+        let mut dry = |w: &mut Writer<'a>, parts: &[(usize, std::ops::Range<usize>)]| {
+            let mut at = Vec::with_capacity(parts.len());
+            for (k, range) in parts {
+                if range.start == 0 {
+                    marks = Marks::default();
+                }
+                at.push((w.state(), marks));
+                w.layer_part(&f, first + k, &batch[*k], range.clone(), &mut marks);
+            }
+            at
+        };
+        let windows: Vec<_> = parts.chunks(group).collect();
+        let mut at = windows
+            .first()
+            .map(|w| dry(&mut self.w, w))
+            .unwrap_or_default();
+        for (j, window) in windows.iter().enumerate() {
+            let w = &mut self.w;
+            let (chunks, next) = rayon::join(
+                || -> Vec<(String, bool, super::estimate::Stretch)> {
+                    window
+                        .par_iter()
+                        .zip(at.par_iter())
+                        .map(|((k, range), (from, marks))| {
+                            let mut lw = Writer::new(s, m, p, *from, Some(Planner::stretch(lim)));
+                            lw.out.reserve(text_room(&batch[*k].steps[range.clone()]));
+                            let mut marks = *marks;
+                            lw.layer_part(&f, first + k, &batch[*k], range.clone(), &mut marks);
+                            let st = lw.planner.take().map(Planner::into_stretch);
+                            (lw.out, lw.bad, st.unwrap_or_default())
+                        })
+                        .collect()
+                },
+                || windows.get(j + 1).map(|nw| dry(w, nw)).unwrap_or_default(),
+            );
             for (text, b, st) in chunks {
                 self.planner.join(st);
                 self.out.write_all(text.as_bytes())?;
                 self.bad |= b;
             }
+            at = next;
         }
         self.next += batch.len();
         Ok(())
