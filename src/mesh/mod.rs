@@ -42,10 +42,27 @@ pub const BOX_FACES: [[u32; 3]; 12] = [
 /// equal tags, so faces built separately meet edge to edge. Tags keep
 /// apart what only touches: two pieces meeting at a point stay two
 /// manifold pieces instead of one pinched, non-manifold one.
+///
+/// Builders may work apart, in parallel, and be joined in order
+/// ([`Builder::append`]): the mesh is the one a single builder would
+/// have made.
 #[derive(Default)]
 pub struct Builder {
     pub mesh: Mesh,
     index: crate::geom::hash::FastMap<[i64; 4], u32>,
+    /// Vertices appended without a look-up, not yet in `index`: their
+    /// tags were new, so none of them could be an earlier vertex.
+    unindexed: Vec<([i64; 4], u32)>,
+    /// Every tag of the vertices, once a builder has been appended.
+    tags: Option<crate::geom::hash::FastSet<u64>>,
+}
+
+/// A builder's faces and each vertex's key, ready to be appended.
+pub struct Built {
+    mesh: Mesh,
+    keys: Vec<[i64; 4]>,
+    /// The vertices' tags, each once.
+    tags: Vec<u64>,
 }
 
 impl Builder {
@@ -60,10 +77,77 @@ impl Builder {
             (p.z * 1e4).round() as i64,
             tag as i64,
         ];
+        self.keyed(key, p)
+    }
+
+    fn keyed(&mut self, key: [i64; 4], p: DVec3) -> u32 {
+        if !self.unindexed.is_empty() {
+            self.index.extend(self.unindexed.drain(..));
+        }
         *self.index.entry(key).or_insert_with(|| {
+            if let Some(t) = &mut self.tags {
+                t.insert(key[3] as u64);
+            }
             self.mesh.vertices.push(p);
             (self.mesh.vertices.len() - 1) as u32
         })
+    }
+
+    /// The faces built and each vertex's key, for [`Builder::append`].
+    pub fn built(self) -> Built {
+        let mut keys = vec![[0i64; 4]; self.mesh.vertices.len()];
+        for (key, &i) in &self.index {
+            keys[i as usize] = *key;
+        }
+        let mut tags: Vec<u64> = keys.iter().map(|k| k[3] as u64).collect();
+        tags.sort_unstable();
+        tags.dedup();
+        Built {
+            mesh: self.mesh,
+            keys,
+            tags,
+        }
+    }
+
+    /// The faces another builder built added after these, its vertices
+    /// shared with these where they are equal: the mesh this builder
+    /// would have made had it built those faces itself, in the same order.
+    /// A builder whose tags are all new shares no vertex, and is added
+    /// without a look-up for each.
+    pub fn append(&mut self, other: Built) {
+        let tags = self
+            .tags
+            .get_or_insert_with(|| self.index.keys().map(|k| k[3] as u64).collect());
+        let fresh = other.tags.iter().all(|t| !tags.contains(t));
+        tags.extend(other.tags.iter().copied());
+        let to: Vec<u32> = if fresh {
+            let at = self.mesh.vertices.len() as u32;
+            self.mesh.vertices.extend(&other.mesh.vertices);
+            self.unindexed.extend(
+                other
+                    .keys
+                    .iter()
+                    .enumerate()
+                    .map(|(i, k)| (*k, at + i as u32)),
+            );
+            (at..at + other.keys.len() as u32).collect()
+        } else {
+            // (its vertices are numbered as it first met them, the order
+            // this builder meets them in)
+            other
+                .keys
+                .iter()
+                .zip(&other.mesh.vertices)
+                .map(|(key, p)| self.keyed(*key, *p))
+                .collect()
+        };
+        self.mesh.triangles.extend(
+            other
+                .mesh
+                .triangles
+                .iter()
+                .map(|t| [to[t[0] as usize], to[t[1] as usize], to[t[2] as usize]]),
+        );
     }
 
     /// Add a triangle unless two of its corners are the same vertex.
@@ -214,4 +298,49 @@ pub fn prism(polys: &[crate::geom::Polygon], height: f64) -> Mesh {
         }
     }
     b.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit box standing at height `z0`, its corners tagged `tag`.
+    fn add_box(b: &mut Builder, z0: f64, tag: u64) {
+        let corners: Vec<u32> = (0..8)
+            .map(|c| {
+                let p = DVec3::new((c & 1) as f64, ((c >> 1) & 1) as f64, z0 + (c >> 2) as f64);
+                b.tagged(p, tag)
+            })
+            .collect();
+        for t in BOX_FACES {
+            b.triangle(
+                corners[t[0] as usize],
+                corners[t[1] as usize],
+                corners[t[2] as usize],
+            );
+        }
+    }
+
+    #[test]
+    fn builders_appended_in_order_make_the_mesh_one_builder_makes() {
+        // the second box on the first: with the first's tag it shares the
+        // four corners where they meet, with a tag of its own none
+        for (tag, vertices) in [(7, 12), (8, 16)] {
+            let mut one = Builder::default();
+            add_box(&mut one, 0.0, 7);
+            add_box(&mut one, 1.0, tag);
+            let mut joined = Builder::default();
+            for (z0, t) in [(0.0, 7), (1.0, tag)] {
+                let mut part = Builder::default();
+                add_box(&mut part, z0, t);
+                joined.append(part.built());
+            }
+            // a vertex added after the appends is found among theirs
+            let corner = DVec3::new(1.0, 1.0, 1.0);
+            assert_eq!(joined.tagged(corner, 7), one.tagged(corner, 7), "tag {tag}");
+            let (joined, one) = (joined.finish(), one.finish());
+            assert_eq!(one.vertices.len(), vertices, "tag {tag}");
+            assert_eq!(joined, one, "tag {tag}");
+        }
+    }
 }

@@ -26,7 +26,7 @@ pub(super) struct Triangulations {
     cache: std::collections::HashMap<Vec<(i64, i64)>, Shared>,
 }
 
-pub(super) type Shared = std::rc::Rc<Vec<[usize; 3]>>;
+pub(super) type Shared = std::sync::Arc<Vec<[usize; 3]>>;
 
 /// A ring's identity, the same whichever way round it runs or where it
 /// starts: its lowest vertex, its length and its area. Vertices are shared
@@ -123,7 +123,7 @@ impl Triangulations {
             return (pts, t.clone());
         }
         let (_, tris) = triangulate(p);
-        let tris = std::rc::Rc::new(tris);
+        let tris = std::sync::Arc::new(tris);
         self.cache.insert(key, tris.clone());
         (pts, tris)
     }

@@ -235,8 +235,19 @@ pub fn build(layout: &Layout, r: &Relief) -> Result<Mesh, Problem> {
     if let Some(base) = plan.base.filter(|_| base_t > 0.0) {
         base_plate(&mut b, layout, base.mode, base_t, &pieces);
     }
-    for x in &ready {
-        build_piece(&mut b, x, plan.shape);
+    // each piece's faces in parallel, joined in order as one builder
+    // would have made them (a piece shares vertices with the base plate)
+    use rayon::prelude::*;
+    let built: Vec<crate::mesh::Built> = ready
+        .par_iter()
+        .map(|x| {
+            let mut own = Builder::default();
+            build_piece(&mut own, x, plan.shape);
+            own.built()
+        })
+        .collect();
+    for own in built {
+        b.append(own);
     }
     Ok(b.finish())
 }
