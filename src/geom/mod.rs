@@ -5,6 +5,7 @@
 //! - [`poly`]: polygons with holes in integer micrometres, the currency of
 //!   every stage after the grammar.
 //! - [`clip`]: the clipper2 boundary: union, intersection, strokes, nesting.
+//! - [`congruent`]: polygons that are one another turned or mirrored.
 //! - [`cover`]: the area discs swept along segments cover, row by row.
 //! - [`medial`]: the medial axis of a polygon, with inscribed radii, from
 //!   a segment Voronoi diagram.
@@ -12,6 +13,7 @@
 
 pub mod clip;
 pub mod collinear;
+pub mod congruent;
 pub mod cover;
 pub mod grid;
 pub mod hash;

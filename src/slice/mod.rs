@@ -12,7 +12,9 @@
 //!   fixed-width offsets; [`paths`]: per layer, those walls, solid top and
 //!   bottom skins and sparse infill. Layers that agree share their walls,
 //!   and so do parts that are copies of one another (the tiles), moved
-//!   into place. [`toolpath`] holds what they hand on.
+//!   into place, or turned and mirrored as a symmetry of the tiling lays
+//!   them (walls; a skin's lines lie at one angle, so only moved copies
+//!   share it). [`toolpath`] holds what they hand on.
 //! - [`flow`]: the one flow model (a bead's spacing and cross-section,
 //!   the filament's); [`simplify`]: paths within the printer's
 //!   tolerances, and the gap-fill specks dropped.

@@ -33,6 +33,7 @@ use rayon::prelude::*;
 use super::Settings;
 use super::toolpath::{Path, Role, Shell};
 use crate::geom::clip;
+use crate::geom::congruent::{Motion, Shape, motion_onto};
 use crate::geom::poly::{BBox, Polygon, same_within};
 use crate::units::IPoint;
 use medial::{Bead, medial_beads};
@@ -60,12 +61,22 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     // the parts of a layer are apart, and every step stays inside its
     // part: one part at a time, in parallel, joined in order; the tiles
     // of a tessellation are one part's copies, and share its shell
+    // (and turned or mirrored copies, as a symmetry of the tiling makes
+    // them: walls follow the part whichever way it lies)
     let parts = per_shape(
         region,
+        true,
         |p| part_shell(std::slice::from_ref(p), height, s),
-        |sh, d| Shell {
-            paths: moved(&sh.paths, d),
-            infill: sh.infill.iter().map(|p| p.translated(d)).collect(),
+        |sh, at| Shell {
+            paths: moved(&sh.paths, at),
+            infill: sh
+                .infill
+                .iter()
+                .map(|p| match at {
+                    Place::Moved(d) => p.translated(*d),
+                    Place::Turned(m) => m.polygon(p),
+                })
+                .collect(),
             left_out: sh.left_out,
             specks: sh.specks,
         },
@@ -80,28 +91,40 @@ pub fn shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
     out
 }
 
+/// Where a part lies from the first part of its shape.
+#[derive(Clone, Copy, Debug)]
+enum Place {
+    /// Moved by an exact offset, µm.
+    Moved(IPoint),
+    /// Turned, or mirrored and turned.
+    Turned(Motion),
+}
+
 /// `f` of each part of `region`, in order, worked out once per shape:
-/// a part that is an earlier one moved (the tiles of a tessellation),
-/// within [`clip::SAME_UM`] as the layers that share a shell are, takes
-/// that one's result moved by `mv`. The shapes are worked out in
-/// parallel.
+/// a part that is an earlier one moved (the tiles of a tessellation), or
+/// where `turns` allows, turned or mirrored and turned (the copies a
+/// symmetry makes), within [`clip::SAME_UM`] as the layers that share a
+/// shell are, takes that one's result placed by `mv`. The shapes are
+/// worked out in parallel.
 fn per_shape<T: Send + Sync>(
     region: &[Polygon],
+    turns: bool,
     f: impl Fn(&Polygon) -> T + Sync,
-    mv: impl Fn(&T, IPoint) -> T,
+    mv: impl Fn(&T, &Place) -> T,
 ) -> Vec<T> {
     let tol = clip::SAME_UM as f64 / crate::units::UM_PER_MM;
     // the first part of each shape, with its bounds and where its
     // centroid lies in them (cheap tests before the vertex by vertex one:
-    // a mirrored or turned tile has other bounds or another centroid)
-    let mut shapes: Vec<(&Polygon, BBox, DVec2)> = Vec::new();
-    // each part as (its shape, how far it lies from the shape's first)
-    let of: Vec<(usize, IPoint)> = region
+    // a mirrored or turned tile has other bounds or another centroid),
+    // and what no motion changes, for the turned copies
+    let mut shapes: Vec<(&Polygon, BBox, DVec2, Option<Shape>)> = Vec::new();
+    // each part as (its shape, where it lies from the shape's first)
+    let of: Vec<(usize, Place)> = region
         .iter()
         .map(|p| {
             let b = p.bbox();
             let c = crate::geom::measure::centroid(std::slice::from_ref(p)) - b.min;
-            let alike = shapes.iter().enumerate().find_map(|(k, (q, qb, qc))| {
+            let moved = shapes.iter().enumerate().find_map(|(k, (q, qb, qc, _))| {
                 if q.holes.len() != p.holes.len()
                     || (b.size() - qb.size()).abs().max_element() > 2.0 * tol
                     || (c - *qc).abs().max_element() > 2.0 * tol
@@ -110,29 +133,58 @@ fn per_shape<T: Send + Sync>(
                 }
                 let d = IPoint::from_mm(b.min - qb.min);
                 same_within(&p.translated(IPoint::new(-d.x, -d.y)), q, clip::SAME_UM)
-                    .then_some((k, d))
+                    .then_some((k, Place::Moved(d)))
             });
-            alike.unwrap_or_else(|| {
-                shapes.push((p, b, c));
-                (shapes.len() - 1, IPoint::new(0, 0))
-            })
+            if let Some(found) = moved {
+                return found;
+            }
+            let shape = turns.then(|| Shape::of(p));
+            let turned = shape.as_ref().and_then(|ps| {
+                shapes.iter().enumerate().find_map(|(k, (q, _, _, qs))| {
+                    let m = motion_onto(q, qs.as_ref()?, p, ps, clip::SAME_UM)?;
+                    Some((k, Place::Turned(m)))
+                })
+            });
+            if let Some(found) = turned {
+                return found;
+            }
+            shapes.push((p, b, c, shape));
+            (shapes.len() - 1, Place::Moved(IPoint::new(0, 0)))
         })
         .collect();
     let done: Vec<T> = shapes.par_iter().map(|(p, ..)| f(p)).collect();
     if done.len() == region.len() {
         return done; // no two alike: each part's own, in order
     }
-    of.iter().map(|&(k, d)| mv(&done[k], d)).collect()
+    of.iter().map(|(k, at)| mv(&done[*k], at)).collect()
 }
 
-/// `paths` moved by `d`.
-fn moved(paths: &[Path], d: IPoint) -> Vec<Path> {
-    let d = d.to_mm();
+/// `paths` placed `at`: a mirrored loop runs the other way, as the loops
+/// of the part itself would.
+fn moved(paths: &[Path], at: &Place) -> Vec<Path> {
     paths
         .iter()
-        .map(|p| Path {
-            pts: p.pts.iter().map(|q| *q + d).collect(),
-            ..p.clone()
+        .map(|p| match at {
+            Place::Moved(d) => {
+                let d = d.to_mm();
+                Path {
+                    pts: p.pts.iter().map(|q| *q + d).collect(),
+                    ..p.clone()
+                }
+            }
+            Place::Turned(m) => {
+                let mut pts: Vec<DVec2> = p.pts.iter().map(|q| m.apply(*q)).collect();
+                let mut widths = p.widths.clone();
+                if m.mirror {
+                    pts.reverse();
+                    widths.reverse();
+                }
+                Path {
+                    pts,
+                    widths,
+                    ..p.clone()
+                }
+            }
         })
         .collect()
 }
@@ -181,10 +233,12 @@ fn part_shell(region: &[Polygon], height: f64, s: &Settings) -> Shell {
 /// inward to the middle instead, as the small parts inside the walls do.
 pub fn solid(region: &[Polygon], height: f64, angle: f64, s: &Settings) -> Vec<Path> {
     // a part at a time, as the walls are: the tiles share their skin
+    // (moved copies only: the lines lie at one angle on every part)
     per_shape(
         region,
+        false,
         |p| part_solid(std::slice::from_ref(p), height, angle, s),
-        |paths, d| moved(paths, d),
+        |paths, at| moved(paths, at),
     )
     .concat()
 }
@@ -372,11 +426,15 @@ mod tests {
         let calls = AtomicUsize::new(0);
         let got = per_shape(
             &[a.clone(), b.clone(), c.clone()],
+            true,
             |p| {
                 calls.fetch_add(1, Ordering::Relaxed);
                 p.bbox().min
             },
-            |m, d| *m + d.to_mm(),
+            |m, at| match at {
+                Place::Moved(d) => *m + d.to_mm(),
+                Place::Turned(t) => t.apply(*m),
+            },
         );
         // two shapes, so two calls; each part's result where the part is
         assert_eq!(calls.load(Ordering::Relaxed), 2);
@@ -411,6 +469,76 @@ mod tests {
     }
 
     #[test]
+    fn turned_and_mirrored_copies_share_the_walls_of_the_first() {
+        // the L, a quarter turn of it and a mirror image of it, as the
+        // copies of a p4 or a pm lie
+        let a = ell(DVec2::ZERO);
+        let ring = |f: &dyn Fn(DVec2) -> DVec2, flip: bool| {
+            let mut r: crate::geom::Ring = a
+                .outer
+                .iter()
+                .map(|q| IPoint::from_mm(f(q.to_mm())))
+                .collect();
+            if flip {
+                r.reverse();
+            }
+            Polygon {
+                outer: r,
+                holes: Vec::new(),
+            }
+        };
+        let turned = ring(&|q| DVec2::new(30.0 - q.y, q.x), false);
+        let mirrored = ring(&|q| DVec2::new(q.x, 40.0 - q.y), true);
+        let s = Settings::default();
+        let calls = AtomicUsize::new(0);
+        let placed = per_shape(
+            &[a.clone(), turned.clone(), mirrored.clone()],
+            true,
+            |_| calls.fetch_add(1, Ordering::Relaxed),
+            |k, _| *k,
+        );
+        assert_eq!(calls.load(Ordering::Relaxed), 1);
+        assert_eq!(placed, vec![0, 0, 0]);
+        // each copy's shared walls against its own, worked out afresh: as
+        // long, as many, on the copy, and as much infill
+        let both = shell(&[a.clone(), turned.clone(), mirrored.clone()], 0.2, &s);
+        let one = shell(std::slice::from_ref(&a), 0.2, &s);
+        assert_eq!(both.paths.len(), 3 * one.paths.len());
+        for (k, copy) in [(1, &turned), (2, &mirrored)] {
+            let n = one.paths.len();
+            let shared = &both.paths[k * n..(k + 1) * n];
+            let own = shell(std::slice::from_ref(copy), 0.2, &s);
+            assert!(
+                (length(shared) - length(&own.paths)).abs() < 0.01 * length(&own.paths),
+                "copy {k}: {} against {}",
+                length(shared),
+                length(&own.paths)
+            );
+            let bb = copy.bbox();
+            assert!(shared.iter().flat_map(|p| &p.pts).all(|q| {
+                q.cmpge(bb.min - DVec2::splat(1e-3)).all()
+                    && q.cmple(bb.max + DVec2::splat(1e-3)).all()
+            }));
+            // a mirrored loop still runs the way the part's own loops do
+            let turn = |ps: &[Path]| -> f64 {
+                ps.iter()
+                    .filter(|p| p.closed)
+                    .map(|p| {
+                        p.pts
+                            .iter()
+                            .zip(p.pts.iter().cycle().skip(1))
+                            .map(|(u, v)| u.perp_dot(*v))
+                            .sum::<f64>()
+                    })
+                    .sum()
+            };
+            assert_eq!(turn(shared) > 0.0, turn(&own.paths) > 0.0, "copy {k}");
+        }
+        let area = |ps: &[Polygon]| ps.iter().map(Polygon::area_mm2).sum::<f64>();
+        assert!((area(&both.infill) - 3.0 * area(&one.infill)).abs() < 0.01);
+    }
+
+    #[test]
     fn parts_that_only_look_alike_get_their_own_walls() {
         // the same outline with a 0.1 mm notch: as big a box, another shape
         let a = ell(DVec2::new(0.0, 0.0));
@@ -420,6 +548,7 @@ mod tests {
         let calls = AtomicUsize::new(0);
         let _ = per_shape(
             &[a.clone(), b.clone()],
+            true,
             |_| calls.fetch_add(1, Ordering::Relaxed),
             |k, _| *k,
         );
