@@ -234,7 +234,7 @@ impl<'a, W: std::io::Write + std::io::Seek> Stream<'a, W> {
 
     /// The next layers, in order: their text, written.
     ///
-    /// Each layer is cut into parts of up to [`PART_STEPS`] steps. A first
+    /// Each layer is cut into parts of up to `PART_STEPS` steps. A first
     /// pass, which keeps the machine's state and writes nothing, finds
     /// where each part starts; the parts are then written in parallel
     /// from there, a few for each thread at a time, so that only their
