@@ -667,3 +667,46 @@ fn fix_raises_a_seam_gap_to_what_the_seams_need() {
         .collect();
     assert_eq!(nums, [gaps, 0], "{row}");
 }
+
+#[test]
+fn turned_and_mirrored_tiles_each_get_their_copy_of_a_tiles_violations() {
+    // p6m lays its asymmetric F twelve ways (turned, and mirrored and
+    // turned); with limits its fillets break, every whole tile breaks them
+    // as often, and each violation lies on its own tile
+    let text = std::fs::read_to_string(fixture("wallpaper-p6m.toml")).unwrap()
+        + "\n[print]\nmin_radius = 2.0\n";
+    let l = parse("check.toml", &text).unwrap_or_else(|e| panic!("{e}"));
+    let b = build(&l).unwrap();
+    let r = report(&text);
+    let mut per_tile = std::collections::BTreeMap::new();
+    for v in r.violations.iter().filter(|v| v.kind == Kind::Radius) {
+        let t = v.tile.expect("each in a tile");
+        let bb = &b.layout.tiles[t].bbox;
+        assert!(
+            v.at[0] >= bb.min.x - 1e-3
+                && v.at[0] <= bb.max.x + 1e-3
+                && v.at[1] >= bb.min.y - 1e-3
+                && v.at[1] <= bb.max.y + 1e-3,
+            "{:?} off tile {t}",
+            v.at
+        );
+        *per_tile.entry(t).or_insert(0) += 1;
+    }
+    let whole: Vec<usize> = (0..b.layout.tiles.len())
+        .filter(|&t| !b.layout.tiles[t].clipped)
+        .collect();
+    let turns: std::collections::BTreeSet<(u64, bool)> = whole
+        .iter()
+        .map(|&t| {
+            let tile = &b.layout.tiles[t];
+            (tile.rotation.rem_euclid(360.0).to_bits(), tile.mirrored)
+        })
+        .collect();
+    assert!(turns.len() >= 6, "{} turns and mirrors", turns.len());
+    let counts: std::collections::BTreeSet<i32> = whole
+        .iter()
+        .map(|t| per_tile.get(t).copied().unwrap_or(0))
+        .collect();
+    assert_eq!(counts.len(), 1, "violations per whole tile: {counts:?}");
+    assert!(counts.iter().all(|&n| n > 0));
+}

@@ -88,41 +88,50 @@ impl Shape {
 
 /// The motion that takes `q` (of shape `qs`) onto `p` (of shape `ps`)
 /// within `eps` µm, turned or mirrored and turned, if there is one.
-/// The turns tried are those that take `q`'s farthest vertex onto one of
-/// `p`'s as far from its centroid.
 pub fn motion_onto(q: &Polygon, qs: &Shape, p: &Polygon, ps: &Shape, eps: i64) -> Option<Motion> {
+    motions_onto(q, qs, p, ps, eps).next()
+}
+
+/// Every motion that takes `q` onto `p` within `eps` µm, turns before
+/// mirrors (a symmetric shape has several: a square eight). The turns
+/// tried are those that take `q`'s farthest vertex onto one of `p`'s as
+/// far from its centroid.
+pub fn motions_onto<'a>(
+    q: &'a Polygon,
+    qs: &'a Shape,
+    p: &'a Polygon,
+    ps: &'a Shape,
+    eps: i64,
+) -> impl Iterator<Item = Motion> + 'a {
     let tol = eps as f64 / crate::units::UM_PER_MM;
-    if qs.holes != ps.holes
-        || (qs.radius - ps.radius).abs() > 2.0 * tol
-        || (qs.perimeter - ps.perimeter).abs() > 2.0 * tol * p.vertex_count() as f64
-        || (qs.area - ps.area).abs() > 2.0 * tol * ps.perimeter
-    {
-        return None;
-    }
+    let alike = qs.holes == ps.holes
+        && (qs.radius - ps.radius).abs() <= 2.0 * tol
+        && (qs.perimeter - ps.perimeter).abs() <= 2.0 * tol * p.vertex_count() as f64
+        && (qs.area - ps.area).abs() <= 2.0 * tol * ps.perimeter;
     let arm = qs.far - qs.centroid;
-    for mirror in [false, true] {
-        let arm = if mirror {
-            DVec2::new(arm.x, -arm.y)
-        } else {
-            arm
-        };
-        for v in &p.outer {
-            let to = v.to_mm() - ps.centroid;
-            if (to.length() - qs.radius).abs() > 2.0 * tol {
-                continue;
-            }
-            let m = Motion {
-                from: qs.centroid,
-                to: ps.centroid,
-                turn: DVec2::from_angle(to.to_angle() - arm.to_angle()),
-                mirror,
+    [false, true]
+        .into_iter()
+        .filter(move |_| alike)
+        .flat_map(move |mirror| {
+            let arm = if mirror {
+                DVec2::new(arm.x, -arm.y)
+            } else {
+                arm
             };
-            if same_within(&m.polygon(q), p, eps) {
-                return Some(m);
-            }
-        }
-    }
-    None
+            p.outer.iter().filter_map(move |v| {
+                let to = v.to_mm() - ps.centroid;
+                if (to.length() - qs.radius).abs() > 2.0 * tol {
+                    return None;
+                }
+                let m = Motion {
+                    from: qs.centroid,
+                    to: ps.centroid,
+                    turn: DVec2::from_angle(to.to_angle() - arm.to_angle()),
+                    mirror,
+                };
+                same_within(&m.polygon(q), p, eps).then_some(m)
+            })
+        })
 }
 
 #[cfg(test)]
