@@ -223,10 +223,24 @@ pub(super) fn polyline_length(p: &[DVec2]) -> f64 {
 /// Where the nozzle is after printing `paths` from `cur` (bed
 /// coordinates): moves shorter than a nanometre-scale threshold do not
 /// move it, as in [`lay`]'s steps.
+///
+/// That is the last point, unless it is that close to where the nozzle
+/// was before it; and where the nozzle was is within the threshold of
+/// the point before the last, so a last step of three thresholds or more
+/// ends at the last point (three, for the rounding of the distances),
+/// without a walk over every point before it.
 pub(super) fn end_of(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
+    use crate::geom::tol::NO_LENGTH_MM;
+    let mut back = paths.iter().rev().flat_map(|p| p.pts.iter().rev());
+    if let (Some(last), Some(before)) = (back.next(), back.next()) {
+        let (last, before) = (*last + offset, *before + offset);
+        if last.distance(before) >= 3.0 * NO_LENGTH_MM {
+            return last;
+        }
+    }
     for q in paths.iter().flat_map(|p| p.pts.iter()) {
         let q = *q + offset;
-        if q.distance(cur) >= crate::geom::tol::NO_LENGTH_MM {
+        if q.distance(cur) >= NO_LENGTH_MM {
             cur = q;
         }
     }
@@ -265,4 +279,61 @@ pub fn plan_labelled(
         layers.extend(batch);
     }
     Ok(head.into_plan(layers))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::tol::NO_LENGTH_MM;
+    use crate::slice::toolpath::Role;
+
+    /// Where the nozzle ends, point by point: the rule `end_of` keeps.
+    fn walked(paths: &[Path], mut cur: DVec2, offset: DVec2) -> DVec2 {
+        for q in paths.iter().flat_map(|p| p.pts.iter()) {
+            let q = *q + offset;
+            if q.distance(cur) >= NO_LENGTH_MM {
+                cur = q;
+            }
+        }
+        cur
+    }
+
+    #[test]
+    fn the_nozzle_ends_where_a_walk_over_every_point_ends() {
+        // steps of every size about the threshold, the last ones most of
+        // all: a path that ends in steps under a nanometre ends where the
+        // last longer step did, which the last point alone cannot tell
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let steps = [0.0, 0.3, 0.9, 1.0, 1.1, 2.0, 2.9, 3.0, 3.1, 5.0, 1e6];
+        for case in 0..2000 {
+            let n = 1 + (next() * 4.0) as usize;
+            let mut q = DVec2::new(100.0 * next(), 100.0 * next());
+            let mut pts = Vec::new();
+            for _ in 0..n {
+                let k = steps[(next() * steps.len() as f64) as usize];
+                let a = next() * std::f64::consts::TAU;
+                q += DVec2::from_angle(a) * k * NO_LENGTH_MM;
+                pts.push(q);
+            }
+            let cut = (next() * pts.len() as f64) as usize;
+            let paths = [
+                Path::uniform(Role::GapFill, pts[..cut].to_vec(), 0.3, false),
+                Path::uniform(Role::GapFill, pts[cut..].to_vec(), 0.3, false),
+            ];
+            let cur = pts[0] + DVec2::new(next(), 0.0) * 2.0 * NO_LENGTH_MM;
+            let offset = DVec2::new(250.0, 250.0);
+            assert_eq!(
+                end_of(&paths, cur, offset),
+                walked(&paths, cur, offset),
+                "case {case}"
+            );
+        }
+        assert_eq!(end_of(&[], DVec2::ONE, DVec2::ZERO), DVec2::ONE);
+    }
 }

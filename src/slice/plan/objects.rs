@@ -202,9 +202,13 @@ impl Parts {
     /// in, its island, by its first point: none for a path whose first
     /// point no part holds.
     pub(crate) fn islands(&self, paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> {
+        use rayon::prelude::*;
         let key = |v: f64| (v / self.cell).floor() as i64;
+        // (in parallel: a garment panel's batch is a layer, its 10⁵
+        // paths each looked up alone)
         paths
-            .iter()
+            .par_iter()
+            .with_min_len(256)
             .map(|p| {
                 let first = *p.pts.first()?;
                 let q = crate::units::IPoint::from_mm(first);
