@@ -16,6 +16,8 @@
 //!   each path belongs to;
 //! - `order`: the order paths print in, object by object and island by
 //!   island, nearest first;
+//! - `copies`: an island's walk kept and repeated on its moved copies
+//!   entered from the same place;
 //! - `seam`: where each loop starts;
 //! - `travel`: how the nozzle gets from one path to the next (straight,
 //!   around inside an island, retracted, hopped);
@@ -24,6 +26,7 @@
 //! The spatial grids the ordering and the travels look up are
 //! [`crate::geom::grid`]'s.
 
+mod copies;
 mod lay;
 mod limits;
 mod objects;

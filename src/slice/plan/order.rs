@@ -15,6 +15,7 @@ use glam::DVec2;
 
 use super::super::Seam;
 use super::super::toolpath::{Path, Role};
+use super::copies::{Walks, Went};
 use super::seam;
 use super::{Object, Regioned, end_of};
 use crate::geom::grid::{Boxes, Cells, nearest};
@@ -71,6 +72,7 @@ pub(super) fn order_grouped(
     } = grouped;
     let stray = region.len();
     let mut out = Ordered::default();
+    let mut walks = Walks::default();
     let mut cur = start;
     // the objects with islands on the layer, by their centres (nearest
     // first, the first of equals)
@@ -105,12 +107,16 @@ pub(super) fn order_grouped(
         while let Some(k) = boxes.take_nearest(cur) {
             let j = isles[k];
             let from = out.paths.len();
-            let mut at = cur;
-            Island::new(std::mem::take(&mut groups[j])).walk(
-                &mut at,
+            walks.walk(
+                std::mem::take(&mut groups[j]),
+                cur,
                 seam,
                 last_seam,
                 &mut out.paths,
+                |paths, last_seam, out, went| {
+                    let mut at = cur;
+                    Island::new(paths).walk(&mut at, seam, last_seam, out, went);
+                },
             );
             cur = end_of(&out.paths[from..], cur, DVec2::ZERO);
             let n = out.paths.len() - from;
@@ -138,9 +144,12 @@ pub(super) struct Ordered {
 fn order(paths: Vec<Path>, start: DVec2, seam: Seam, last_seam: &mut Option<DVec2>) -> Vec<Path> {
     let mut out = Vec::with_capacity(paths.len());
     let mut cur = start;
-    Island::new(paths).walk(&mut cur, seam, last_seam, &mut out);
+    Island::new(paths).walk(&mut cur, seam, last_seam, &mut out, &mut Vec::new());
     out
 }
+
+/// A path of an island, with its index among the island's paths.
+type Kept = (u32, Path);
 
 /// An island's paths made ready for the walk from the nozzle: its wall
 /// loops edge by edge (each outer wall with the inner walls nearest it),
@@ -158,20 +167,20 @@ struct Island {
 
 impl Island {
     fn new(paths: Vec<Path>) -> Island {
-        let (walls, mut paths): (Vec<Path>, Vec<Path>) = paths
-            .into_iter()
-            .partition(|p| p.closed && p.role.is_wall());
+        let (walls, mut paths): (Vec<Kept>, Vec<Kept>) = (0u32..)
+            .zip(paths)
+            .partition(|(_, p)| p.closed && p.role.is_wall());
         let edges = wall_edges(walls);
         let wall_boxes = Boxes::new(
             edges
                 .iter()
-                .map(|g| BBox::from_points(g.iter().flat_map(|p| p.pts.iter())))
+                .map(|g| BBox::from_points(g.iter().flat_map(|(_, p)| p.pts.iter())))
                 .collect(),
         );
         let walls = edges
             .into_iter()
             .map(|mut g| {
-                let outer = (g[g.len() - 1].role == Role::OuterWall)
+                let outer = (g[g.len() - 1].1.role == Role::OuterWall)
                     .then(|| g.pop())
                     .flatten();
                 Some((Loops::new(g), outer.map(|o| Loops::new(vec![o]))))
@@ -185,18 +194,20 @@ impl Island {
             Role::Sparse => 4,
         };
         // loops and open paths of a role are ordered apart (gap fill has both)
-        paths.sort_by_key(|p| (rank(p.role), !p.closed));
-        let mut runs: Vec<Vec<Path>> = Vec::new();
+        paths.sort_by_key(|(_, p)| (rank(p.role), !p.closed));
+        let mut runs: Vec<Vec<Kept>> = Vec::new();
         for p in paths {
             match runs.last_mut() {
-                Some(g) if rank(g[0].role) == rank(p.role) && g[0].closed == p.closed => g.push(p),
+                Some(g) if rank(g[0].1.role) == rank(p.1.role) && g[0].1.closed == p.1.closed => {
+                    g.push(p)
+                }
                 _ => runs.push(vec![p]),
             }
         }
         let rest = runs
             .into_iter()
             .map(|g| {
-                if g[0].closed {
+                if g[0].1.closed {
                     Run::Loops(Loops::new(g))
                 } else {
                     Run::Lines(Lines::new(g))
@@ -212,22 +223,24 @@ impl Island {
 
     /// The island's paths nearest-neighbour from `cur`, each loop started
     /// at its seam and each line run in the direction it is nearest,
-    /// appended to `out`: edge by edge, the inner walls and then the
-    /// outer wall, before the nearest edge left; then the rest.
+    /// appended to `out`, and how each went to `went`: edge by edge, the
+    /// inner walls and then the outer wall, before the nearest edge left;
+    /// then the rest.
     fn walk(
         mut self,
         cur: &mut DVec2,
         seam: Seam,
         last_seam: &mut Option<DVec2>,
         out: &mut Vec<Path>,
+        went: &mut Vec<Went>,
     ) {
         while let Some(k) = self.wall_boxes.take_nearest(*cur) {
             let Some((inner, outer)) = self.walls[k].take() else {
                 continue;
             };
-            inner.walk(cur, seam, last_seam, out);
+            inner.walk(cur, seam, last_seam, out, went);
             if let Some(o) = outer {
-                o.walk(cur, seam, last_seam, out);
+                o.walk(cur, seam, last_seam, out, went);
             }
         }
         for run in self.rest {
@@ -235,8 +248,8 @@ impl Island {
                 // the seams of loops inside the part (skins, gap fill) are
                 // not seen: each starts nearest the nozzle, and leaves the
                 // walls' seam rule alone
-                Run::Loops(g) => g.walk(cur, Seam::Nearest, &mut None, out),
-                Run::Lines(g) => g.walk(cur, out),
+                Run::Loops(g) => g.walk(cur, Seam::Nearest, &mut None, out, went),
+                Run::Lines(g) => g.walk(cur, out, went),
             }
         }
     }
@@ -247,20 +260,21 @@ impl Island {
 /// that edge, and the outer wall last; so the nozzle goes round a hole's
 /// walls once, not once for every depth. Inner walls no outer wall is
 /// near are an edge of their own, the last.
-fn wall_edges(walls: Vec<Path>) -> Vec<Vec<Path>> {
+fn wall_edges(walls: Vec<Kept>) -> Vec<Vec<Kept>> {
     /// Grid cell of the outer walls' points, mm, and how many rings of
     /// cells an inner wall's point looks out for its outer wall.
     const CELL: f64 = 1.0;
     const RINGS: i64 = 4;
     /// Points of an inner wall that vote for its outer wall.
     const VOTES: usize = 8;
-    let (outers, inners): (Vec<Path>, Vec<Path>) =
-        walls.into_iter().partition(|p| p.role == Role::OuterWall);
+    let (outers, inners): (Vec<Kept>, Vec<Kept>) = walls
+        .into_iter()
+        .partition(|(_, p)| p.role == Role::OuterWall);
     let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
     let entries: Vec<((i64, i64), (usize, usize))> = outers
         .iter()
         .enumerate()
-        .flat_map(|(k, p)| {
+        .flat_map(|(k, (_, p))| {
             p.pts
                 .iter()
                 .enumerate()
@@ -268,9 +282,9 @@ fn wall_edges(walls: Vec<Path>) -> Vec<Vec<Path>> {
         })
         .collect();
     let grid = Cells::new(&entries);
-    let mut groups: Vec<Vec<Path>> = vec![Vec::new(); outers.len() + 1];
+    let mut groups: Vec<Vec<Kept>> = vec![Vec::new(); outers.len() + 1];
     let strays = outers.len();
-    for p in inners {
+    for (id, p) in inners {
         let step = p.pts.len().div_ceil(VOTES).max(1);
         if outers.len() == 1 {
             // one outer wall has every vote that finds any: the first
@@ -285,7 +299,7 @@ fn wall_edges(walls: Vec<Path>) -> Vec<Vec<Path>> {
             } else {
                 strays
             };
-            groups[owner].push(p);
+            groups[owner].push((id, p));
             continue;
         }
         let mut votes: Vec<usize> = p
@@ -298,7 +312,7 @@ fn wall_edges(walls: Vec<Path>) -> Vec<Vec<Path>> {
                     CELL,
                     *q,
                     RINGS,
-                    |(k, i): (usize, usize)| Some(outers[k].pts[i].distance_squared(*q)),
+                    |(k, i): (usize, usize)| Some(outers[k].1.pts[i].distance_squared(*q)),
                     |_, _| false,
                 );
                 best.map(|(_, (k, _))| k)
@@ -311,7 +325,7 @@ fn wall_edges(walls: Vec<Path>) -> Vec<Vec<Path>> {
             .chunk_by(|a, b| a == b)
             .max_by(|a, b| a.len().cmp(&b.len()).then(b[0].cmp(&a[0])))
             .map_or(strays, |c| c[0]);
-        groups[owner].push(p);
+        groups[owner].push((id, p));
     }
     for (g, o) in groups.iter_mut().zip(outers) {
         g.push(o);
@@ -330,18 +344,21 @@ enum Run {
 /// seam.
 struct Loops {
     paths: Vec<Path>,
+    /// Each one's index among the island's paths.
+    ids: Vec<u32>,
     boxes: Boxes,
 }
 
 impl Loops {
-    fn new(paths: Vec<Path>) -> Loops {
+    fn new(kept: Vec<Kept>) -> Loops {
+        let (ids, paths): (Vec<u32>, Vec<Path>) = kept.into_iter().unzip();
         let boxes = Boxes::new(
             paths
                 .iter()
                 .map(|p| BBox::from_points(p.pts.iter()))
                 .collect(),
         );
-        Loops { paths, boxes }
+        Loops { paths, ids, boxes }
     }
 
     fn walk(
@@ -350,6 +367,7 @@ impl Loops {
         seam: Seam,
         last_seam: &mut Option<DVec2>,
         out: &mut Vec<Path>,
+        went: &mut Vec<Went>,
     ) {
         while let Some(k) = self.boxes.take_nearest(*cur) {
             let mut p = std::mem::replace(
@@ -357,7 +375,11 @@ impl Loops {
                 Path::uniform(Role::OuterWall, Vec::new(), 0.0, true),
             );
             let to = seam::target(seam, *cur, *last_seam, self.boxes.get(k));
-            seam::start_at(&mut p, to);
+            let j = seam::start_at(&mut p, to);
+            went.push(Went {
+                k: self.ids[k],
+                how: j as u32,
+            });
             let first = p.pts[0];
             *last_seam = Some(first);
             *cur = first;
@@ -370,6 +392,8 @@ impl Loops {
 /// ends.
 struct Lines {
     paths: Vec<Option<Path>>,
+    /// Each one's index among the island's paths.
+    ids: Vec<u32>,
     /// Each line's ends (true for the last point); a printed line leaves
     /// the grid, so every entry found is unprinted.
     grid: Cells<(usize, bool)>,
@@ -386,7 +410,8 @@ fn line_key(q: DVec2) -> (i64, i64) {
 }
 
 impl Lines {
-    fn new(paths: Vec<Path>) -> Lines {
+    fn new(kept: Vec<Kept>) -> Lines {
+        let (ids, paths): (Vec<u32>, Vec<Path>) = kept.into_iter().unzip();
         let mut entries = Vec::with_capacity(2 * paths.len());
         for (i, p) in paths.iter().enumerate() {
             entries.push((line_key(p.pts[0]), (i, false)));
@@ -395,10 +420,11 @@ impl Lines {
         Lines {
             grid: Cells::new(&entries),
             paths: paths.into_iter().map(Some).collect(),
+            ids,
         }
     }
 
-    fn walk(mut self, cur: &mut DVec2, out: &mut Vec<Path>) {
+    fn walk(mut self, cur: &mut DVec2, out: &mut Vec<Path>, went: &mut Vec<Went>) {
         let g = &mut self.paths;
         let mut remaining = g.len();
         while remaining > 0 {
@@ -429,6 +455,10 @@ impl Lines {
                 p.pts.reverse();
                 p.widths.reverse();
             }
+            went.push(Went {
+                k: self.ids[i],
+                how: u32::from(end),
+            });
             *cur = p.pts[p.pts.len() - 1];
             out.push(p);
         }
@@ -598,5 +628,107 @@ mod tests {
                 "{edge:?}"
             );
         }
+    }
+
+    /// An island at `x`: a 6 mm square's outer and inner wall loops and
+    /// three strands of gap fill inside, the last one bent.
+    fn copy_island(x: f64) -> Vec<Path> {
+        let ring = |k: f64, role: Role| {
+            let (a, b) = (x + k, x + 6.0 - k);
+            Path::uniform(
+                role,
+                vec![
+                    DVec2::new(a, k),
+                    DVec2::new(b, k),
+                    DVec2::new(b, 6.0 - k),
+                    DVec2::new(a, 6.0 - k),
+                ],
+                0.45,
+                true,
+            )
+        };
+        let line = |pts: &[(f64, f64)]| Path {
+            role: Role::GapFill,
+            pts: pts.iter().map(|&(u, v)| DVec2::new(x + u, v)).collect(),
+            widths: vec![0.3; pts.len()],
+            closed: false,
+        };
+        vec![
+            ring(0.2, Role::OuterWall),
+            ring(0.6, Role::InnerWall),
+            line(&[(1.5, 2.0), (4.5, 2.1)]),
+            line(&[(1.5, 4.0), (4.4, 3.9)]),
+            line(&[(1.4, 3.0), (3.0, 3.2), (4.6, 2.9)]),
+        ]
+    }
+
+    /// The island as walked on its own from `cur`.
+    fn fresh(paths: Vec<Path>, cur: DVec2, last_seam: &mut Option<DVec2>) -> Vec<Path> {
+        let mut out = Vec::new();
+        let mut at = cur;
+        Island::new(paths).walk(&mut at, Seam::Aligned, last_seam, &mut out, &mut Vec::new());
+        out
+    }
+
+    /// The island walked by `walks`, as `order_grouped` walks it.
+    fn walked(
+        walks: &mut Walks,
+        paths: Vec<Path>,
+        cur: DVec2,
+        last_seam: &mut Option<DVec2>,
+        out: &mut Vec<Path>,
+    ) {
+        walks.walk(
+            paths,
+            cur,
+            Seam::Aligned,
+            last_seam,
+            out,
+            |paths, s, out, went| {
+                let mut at = cur;
+                Island::new(paths).walk(&mut at, Seam::Aligned, s, out, went);
+            },
+        );
+    }
+
+    #[test]
+    fn a_moved_copy_entered_from_the_same_place_is_walked_as_the_first_was() {
+        // three copies in a row 10 mm apart, each entered from 1 mm left
+        // of its corner, with the last seam 2 mm left of it: the second
+        // and the third are entered from the same place in them, and the
+        // third takes the second's walk
+        let mut walks = Walks::default();
+        let (mut out, mut seam) = (Vec::new(), None);
+        for k in 0..3 {
+            let x = 10.0 * k as f64;
+            let cur = DVec2::new(x - 1.0, 0.0);
+            if k > 0 {
+                seam = Some(DVec2::new(x - 2.0, 0.5));
+            }
+            let mut fresh_seam = seam;
+            let from = out.len();
+            walked(&mut walks, copy_island(x), cur, &mut seam, &mut out);
+            let want = fresh(copy_island(x), cur, &mut fresh_seam);
+            assert_eq!(out[from..], want[..], "copy {k}");
+            assert_eq!(seam, fresh_seam, "the last seam after copy {k}");
+        }
+        // the first two were walked, the third replayed the second
+        assert_eq!(walks.walked(), 2);
+
+        // a copy entered from elsewhere is walked
+        let cur = DVec2::new(40.0 - 1.0, 3.0);
+        let mut s = Some(DVec2::new(38.0, 0.5));
+        walked(&mut walks, copy_island(40.0), cur, &mut s, &mut out);
+        assert_eq!(walks.walked(), 3);
+        // and one that is not a copy (a strand 10 µm off) is walked too,
+        // though it is entered as the second was
+        let mut odd = copy_island(50.0);
+        odd[3].pts[1].y += 0.01;
+        let from = out.len();
+        let mut s = Some(DVec2::new(48.0, 0.5));
+        let want = fresh(odd.clone(), DVec2::new(49.0, 0.0), &mut s.clone());
+        walked(&mut walks, odd, DVec2::new(49.0, 0.0), &mut s, &mut out);
+        assert_eq!(walks.walked(), 4);
+        assert_eq!(out[from..], want[..]);
     }
 }

@@ -19,8 +19,9 @@ pub(super) fn target(seam: Seam, cur: DVec2, last_seam: Option<DVec2>, b: &BBox)
 }
 
 /// Loop `p` started at its point nearest `target` and closed there (its
-/// first point repeated at the end).
-pub(super) fn start_at(p: &mut Path, target: DVec2) {
+/// first point repeated at the end). Returns that point's index in the
+/// loop as it was.
+pub(super) fn start_at(p: &mut Path, target: DVec2) -> usize {
     let j = p
         .pts
         .iter()
@@ -28,6 +29,12 @@ pub(super) fn start_at(p: &mut Path, target: DVec2) {
         .map(|(j, q)| (j, q.distance_squared(target)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(0, |x| x.0);
+    start_from(p, j);
+    j
+}
+
+/// Loop `p` started at its point `j` and closed there.
+pub(super) fn start_from(p: &mut Path, j: usize) {
     p.pts = closed_from(&p.pts, j);
     p.widths = closed_from(&p.widths, j);
 }
