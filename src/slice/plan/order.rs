@@ -630,23 +630,9 @@ mod tests {
         }
     }
 
-    /// An island at `x`: a 6 mm square's outer and inner wall loops and
+    /// An island at `x`: a 5 mm square's outer and inner wall loops and
     /// three strands of gap fill inside, the last one bent.
     fn copy_island(x: f64) -> Vec<Path> {
-        let ring = |k: f64, role: Role| {
-            let (a, b) = (x + k, x + 6.0 - k);
-            Path::uniform(
-                role,
-                vec![
-                    DVec2::new(a, k),
-                    DVec2::new(b, k),
-                    DVec2::new(b, 6.0 - k),
-                    DVec2::new(a, 6.0 - k),
-                ],
-                0.45,
-                true,
-            )
-        };
         let line = |pts: &[(f64, f64)]| Path {
             role: Role::GapFill,
             pts: pts.iter().map(|&(u, v)| DVec2::new(x + u, v)).collect(),
@@ -654,11 +640,11 @@ mod tests {
             closed: false,
         };
         vec![
-            ring(0.2, Role::OuterWall),
-            ring(0.6, Role::InnerWall),
-            line(&[(1.5, 2.0), (4.5, 2.1)]),
-            line(&[(1.5, 4.0), (4.4, 3.9)]),
-            line(&[(1.4, 3.0), (3.0, 3.2), (4.6, 2.9)]),
+            square_loop(x, 0.2, Role::OuterWall),
+            square_loop(x, 0.6, Role::InnerWall),
+            line(&[(1.3, 1.7), (3.7, 1.8)]),
+            line(&[(1.3, 3.3), (3.6, 3.2)]),
+            line(&[(1.2, 2.5), (2.5, 2.7), (3.8, 2.4)]),
         ]
     }
 
