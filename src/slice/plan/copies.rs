@@ -158,7 +158,13 @@ fn copy_of(paths: &[Path], anchor: DVec2, w: &Walked, out: &[Path]) -> bool {
             };
             let n = p.pts.len();
             let laid = if p.closed { n + 1 } else { n };
-            if p.role != q.role || p.closed != q.closed || q.pts.len() != laid || n == 0 {
+            if p.role != q.role
+                || p.closed != q.closed
+                || n == 0
+                || p.widths.len() != n
+                || q.pts.len() != laid
+                || q.widths.len() != laid
+            {
                 return false;
             }
             // where point m of the path as laid was in the path
