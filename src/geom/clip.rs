@@ -78,7 +78,13 @@ pub fn union_rings(rings: &[Ring]) -> Vec<Polygon> {
     if rings.is_empty() {
         return Vec::new();
     }
-    nest(boolean(rings, [], Op::Union, FillRule::NonZero))
+    nest(union_unnested(rings))
+}
+
+/// The rings of the union of `rings` under the non-zero rule, as clipper
+/// gives them (not yet [nested](nest)).
+pub(crate) fn union_unnested<'a>(rings: impl IntoIterator<Item = &'a Ring>) -> Vec<Ring> {
+    boolean(rings, [], Op::Union, FillRule::NonZero)
 }
 
 /// The work of one sweep over `rings` (a union, say), counted as the

@@ -5,12 +5,15 @@
 //! - [`poly`]: polygons with holes in integer micrometres, the currency of
 //!   every stage after the grammar.
 //! - [`clip`]: the clipper2 boundary: union, intersection, strokes, nesting.
+//! - [`apart`]: rings in the groups that lie apart, for booleans a group
+//!   at a time.
 //! - [`congruent`]: polygons that are one another turned or mirrored.
 //! - [`cover`]: the area discs swept along segments cover, row by row.
 //! - [`medial`]: the medial axis of a polygon, with inscribed radii, from
 //!   a segment Voronoi diagram.
 //! - [`tol`]: the named tolerances every stage compares numbers with.
 
+pub mod apart;
 pub mod clip;
 pub mod collinear;
 pub mod congruent;

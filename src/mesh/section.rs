@@ -16,7 +16,7 @@
 use glam::{DVec2, DVec3};
 
 use super::Mesh;
-use crate::geom::clip;
+use crate::geom::apart;
 use crate::geom::hash::FastMap;
 use crate::geom::poly::{Polygon, Ring};
 use crate::units::IPoint;
@@ -100,30 +100,47 @@ pub fn section(m: &Mesh, h: f64) -> Section {
     chain(&segments(m, h), 0)
 }
 
-/// Join cut segments into loops and union them (see the module notes).
-/// With `simplify_um` > 0 each loop is first thinned by Douglas–Peucker
-/// to that tolerance ([`crate::geom::poly::simplify_ring`]).
-pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
-    // the segments starting at each point, as the first of them and the
-    // next of each (in the segments' order): almost every point starts
-    // one segment, and a list of its own for each cost more than the
-    // chaining
-    const NONE: u32 = u32::MAX;
-    let mut starts: FastMap<IPoint, u32> = FastMap::default();
-    starts.reserve(segs.len());
-    let mut then = vec![NONE; segs.len()];
-    for (i, s) in segs.iter().enumerate().rev() {
-        if let Some(first) = starts.insert(key(s.0), i as u32) {
-            then[i] = first;
+/// No segment, in [`Starts`].
+const NONE: u32 = u32::MAX;
+
+/// The segments starting at each point, as the first of them and the
+/// next of each (in the segments' order): almost every point starts one
+/// segment, and a list of its own for each cost more than the chaining.
+struct Starts {
+    first: FastMap<IPoint, u32>,
+    then: Vec<u32>,
+}
+
+impl Starts {
+    fn new(ends: &[(IPoint, IPoint)]) -> Starts {
+        let mut first: FastMap<IPoint, u32> = FastMap::default();
+        first.reserve(ends.len());
+        let mut then = vec![NONE; ends.len()];
+        for (i, e) in ends.iter().enumerate().rev() {
+            if let Some(f) = first.insert(e.0, i as u32) {
+                then[i] = f;
+            }
+        }
+        Starts { first, then }
+    }
+
+    /// The one segment starting at `k`, or [`NONE`] where none or
+    /// several do.
+    fn only(&self, k: IPoint) -> u32 {
+        match self.first.get(&k) {
+            Some(&i) if self.then[i as usize] == NONE => i,
+            _ => NONE,
         }
     }
-    let mut used = vec![false; segs.len()];
-    // the unused chain starting nearest to `k`, within `reach` µm
-    let take = |k: IPoint, reach: i64, used: &mut Vec<bool>, starts: &FastMap<IPoint, u32>| {
+
+    /// The unused segment starting nearest to `k`, within `reach` µm (the
+    /// first of the nearest), taken.
+    fn take(&self, k: IPoint, reach: i64, used: &mut [bool]) -> Option<usize> {
         let mut best: Option<(i64, usize)> = None;
         for dx in -reach..=reach {
             for dy in -reach..=reach {
-                let mut at = starts
+                let mut at = self
+                    .first
                     .get(&IPoint::new(k.x + dx, k.y + dy))
                     .copied()
                     .unwrap_or(NONE);
@@ -133,7 +150,7 @@ pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
                     if !used[i] && best.is_none_or(|b| d < b.0) {
                         best = Some((d, i));
                     }
-                    at = then[i];
+                    at = self.then[i];
                 }
             }
         }
@@ -141,7 +158,30 @@ pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
             used[i] = true;
         }
         best.map(|b| b.1)
-    };
+    }
+}
+
+/// Join cut segments into loops and union them (see the module notes).
+/// With `simplify_um` > 0 each loop is first thinned by Douglas–Peucker
+/// to that tolerance ([`crate::geom::poly::simplify_ring`]). The
+/// segments' end points in µm, and the one segment that starts where
+/// each ends, are found beforehand and in parallel (a garment panel's
+/// section is 700,000 segments); the chaining then follows them.
+pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
+    use rayon::prelude::*;
+    const MIN_LEN: usize = 4096;
+    let ends: Vec<(IPoint, IPoint)> = segs
+        .par_iter()
+        .with_min_len(MIN_LEN)
+        .map(|s| (key(s.0), key(s.1)))
+        .collect();
+    let starts = Starts::new(&ends);
+    let only: Vec<u32> = ends
+        .par_iter()
+        .with_min_len(MIN_LEN)
+        .map(|e| starts.only(e.1))
+        .collect();
+    let mut used = vec![false; segs.len()];
     let mut out = Section::default();
     let mut rings: Vec<Ring> = Vec::new();
     for first in 0..segs.len() {
@@ -149,27 +189,36 @@ pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
             continue;
         }
         used[first] = true;
-        let start = key(segs[first].0);
+        let start = ends[first].0;
         let mut ring: Ring = vec![start];
         let mut cur = first;
         let closed = loop {
-            let end = key(segs[cur].1);
+            let end = ends[cur].1;
             if end == start {
                 break true;
             }
-            // an exact continuation first: rings pulled 1 µm apart where
+            // an exact continuation first (the one segment starting
+            // there, where it is known): rings pulled 1 µm apart where
             // they touched pass close by their own start
-            let next = take(end, 0, &mut used, &starts).or_else(|| {
+            let exact = match only[cur] {
+                NONE => starts.take(end, 0, &mut used),
+                n if used[n as usize] => None,
+                n => {
+                    used[n as usize] = true;
+                    Some(n as usize)
+                }
+            };
+            let next = exact.or_else(|| {
                 let d = (end.x - start.x).abs().max((end.y - start.y).abs());
                 if d <= JOIN_UM && ring.len() >= 3 {
                     None
                 } else {
-                    take(end, JOIN_UM, &mut used, &starts)
+                    starts.take(end, JOIN_UM, &mut used)
                 }
             });
             match next {
                 Some(n) => {
-                    ring.push(key(segs[n].0));
+                    ring.push(ends[n].0);
                     cur = n;
                 }
                 None => {
@@ -188,14 +237,16 @@ pub fn chain(segs: &[(DVec2, DVec2)], simplify_um: i64) -> Section {
             }
         }
         if ring.len() >= 3 {
-            rings.push(if simplify_um > 0 {
-                crate::geom::poly::simplify_ring(&ring, simplify_um)
-            } else {
-                ring
-            });
+            rings.push(ring);
         }
     }
-    out.polygons = clip::union_rings(&rings);
+    if simplify_um > 0 {
+        rings = rings
+            .par_iter()
+            .map(|r| crate::geom::poly::simplify_ring(r, simplify_um))
+            .collect();
+    }
+    out.polygons = apart::union(&rings);
     out
 }
 
