@@ -25,6 +25,29 @@ pub(super) struct Marks {
     pub(super) open: Option<u32>,
 }
 
+/// How many steps ahead [`prefetch`] asks for a path's points.
+const AHEAD: usize = 4;
+
+/// Ask for the points and widths of `path` to be brought into the cache:
+/// every path is two allocations of its own, and a layer's text reads
+/// a quarter of a million of them, each missing the cache at its first
+/// point (an eighth of the text's time on a garment panel).
+#[inline]
+fn prefetch(path: &crate::slice::toolpath::Path) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: a prefetch reads nothing and never faults, whatever the
+        // address; SSE is in every x86-64 processor
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(path.pts.as_ptr().cast());
+            _mm_prefetch::<_MM_HINT_T0>(path.widths.as_ptr().cast());
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = path;
+}
+
 impl Writer<'_> {
     /// A layer's start: its marks, the temperatures and fan where they
     /// change, and the move up to it.
@@ -89,7 +112,11 @@ impl Writer<'_> {
                 / fil_area
                 * flow
         };
-        for step in &layer.steps[part] {
+        let steps = &layer.steps[part];
+        for (k, step) in steps.iter().enumerate() {
+            if let Some(ahead) = steps.get(k + AHEAD) {
+                prefetch(&ahead.path);
+            }
             self.marks(f, step, marks);
             let path = &step.path;
             let start = path.pts[0] + offset;

@@ -46,6 +46,9 @@ pub(super) struct Writer<'a> {
     /// after the printer's own G-code): F is modal, so a move at the same
     /// feed leaves it out.
     pub(super) feed: f64,
+    /// The last speed (mm/s) given to [`Writer::push_feed`] and its feed:
+    /// the rounding is a library call, and most moves keep their speed.
+    speed_feed: (f64, f64),
 }
 
 /// The machine's state where a layer starts: where the head is, the E
@@ -89,6 +92,7 @@ impl<'a> Writer<'a> {
             bad: false,
             planner,
             feed: at.feed,
+            speed_feed: (f64::NAN, f64::NAN),
         }
     }
 
@@ -146,7 +150,10 @@ impl<'a> Writer<'a> {
 
     /// ` F…` for `speed` (mm/s) where the feed changes.
     pub(super) fn push_feed(&mut self, speed: f64) {
-        let f = (speed * 60.0).round();
+        if speed != self.speed_feed.0 {
+            self.speed_feed = (speed, (speed * 60.0).round());
+        }
+        let f = self.speed_feed.1;
         if f != self.feed {
             if !self.dry {
                 self.out.push_str(" F");
