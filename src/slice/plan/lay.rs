@@ -42,7 +42,13 @@ pub(super) struct Regioned {
     pub objects: usize,
     pub parts: objects::Parts,
     outlines: travel::Outlines,
+    /// The islands of each run's shell paths in this region, by the
+    /// run's first layer ([`Regioned::shell_islands`]).
+    shell_islands: std::sync::Mutex<Vec<(usize, ShellIslands)>>,
 }
+
+/// The islands of a shell's paths, worked out once.
+pub(super) type ShellIslands = Arc<std::sync::OnceLock<Vec<Option<usize>>>>;
 
 impl Regioned {
     pub(super) fn new(region: &Arc<Vec<Polygon>>, objects: &[Object]) -> Regioned {
@@ -52,7 +58,32 @@ impl Regioned {
             parts: objects::Parts::new(region),
             outlines: travel::Outlines::new(region, TRAVEL_CELL),
             region: region.clone(),
+            shell_islands: std::sync::Mutex::new(Vec::new()),
         }
+    }
+
+    /// The island of each of `shell`'s paths, the shell of the run that
+    /// starts at layer `run`: every layer of the run starts its paths
+    /// with the shell's, and a run of layers that share their region
+    /// ([`ready`]) looks them up once, not once a layer (a layer of a
+    /// garment panel has 10⁵ of them).
+    pub(super) fn shell_islands(&self, run: usize, shell: &[Path]) -> ShellIslands {
+        let once = {
+            let mut known = self
+                .shell_islands
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            match known.iter().find(|(r, _)| *r == run) {
+                Some((_, o)) => o.clone(),
+                None => {
+                    let o = ShellIslands::default();
+                    known.push((run, o.clone()));
+                    o
+                }
+            }
+        };
+        once.get_or_init(|| self.parts.islands(shell, &self.region));
+        once
     }
 }
 

@@ -31,12 +31,16 @@ pub(super) struct Grouped {
 }
 
 /// Put a layer's paths in their islands and its islands in their
-/// objects, by its region made ready.
-pub(super) fn group(paths: Vec<Path>, ready: &Regioned) -> Grouped {
+/// objects, by its region made ready; `known`, the islands of the first
+/// of them, as they were looked up before (those of its run's shell,
+/// [`Regioned::shell_islands`]).
+pub(super) fn group(paths: Vec<Path>, ready: &Regioned, known: &[Option<usize>]) -> Grouped {
     let (owner, region) = (&ready.owner, &ready.region);
     let stray = region.len();
     let mut groups: Vec<Vec<Path>> = vec![Vec::new(); region.len() + 1];
-    let island = ready.parts.islands(&paths, region);
+    let known = &known[..known.len().min(paths.len())];
+    let rest = ready.parts.islands(&paths[known.len()..], region);
+    let island = known.iter().copied().chain(rest);
     for (p, j) in paths.into_iter().zip(island) {
         groups[j.unwrap_or(stray)].push(p);
     }
@@ -494,6 +498,44 @@ mod tests {
     }
 
     #[test]
+    fn a_shell_s_islands_are_looked_up_once_a_run_and_group_as_a_lookup_does() {
+        let region = vec![square(0.0), square(8.0), square(30.0)];
+        let shell = vec![
+            square_loop(0.0, 0.2, Role::OuterWall),
+            square_loop(8.0, 0.2, Role::OuterWall),
+            // off every part: no island
+            square_loop(16.0, 0.2, Role::OuterWall),
+            square_loop(30.0, 0.6, Role::InnerWall),
+        ];
+        let ready = ready(&region);
+        let once = ready.shell_islands(3, &shell);
+        let looked_up = ready.parts.islands(&shell, &region);
+        assert_eq!(once.get(), Some(&looked_up));
+        assert_eq!(looked_up, [Some(0), Some(1), None, Some(2)]);
+        // the run's second layer takes the same lookup; another run its own
+        assert!(std::sync::Arc::ptr_eq(
+            &once,
+            &ready.shell_islands(3, &shell)
+        ));
+        assert!(!std::sync::Arc::ptr_eq(
+            &once,
+            &ready.shell_islands(4, &shell[..2])
+        ));
+        // a layer's paths: the shell's, then its own infill
+        let mut paths = shell.clone();
+        paths.push(square_loop(8.0, 1.0, Role::Sparse));
+        paths.push(square_loop(0.0, 1.0, Role::Sparse));
+        let (a, b) = (
+            group(paths.clone(), &ready, &looked_up),
+            group(paths, &ready, &[]),
+        );
+        assert_eq!(a.groups, b.groups);
+        assert_eq!(a.by_object, b.by_object);
+        assert_eq!(a.groups[1].len(), 2);
+        assert_eq!(a.groups[3].len(), 1);
+    }
+
+    #[test]
     fn two_islands_print_one_after_the_other_not_interleaved() {
         // two 5 mm squares 3 mm apart, each with an outer and an inner
         // wall loop and a line of gap fill, handed over role by role
@@ -518,7 +560,7 @@ mod tests {
         };
         let mut seam = None;
         let ordered = order_grouped(
-            group(paths(), &ready(&region)),
+            group(paths(), &ready(&region), &[]),
             &[],
             &region,
             DVec2::new(-1.0, 0.0),
@@ -550,7 +592,7 @@ mod tests {
         // rule that out
         let mut seam = None;
         let whole = order_grouped(
-            group(paths(), &ready(&[])),
+            group(paths(), &ready(&[]), &[]),
             &[],
             &[],
             DVec2::new(-1.0, 0.0),

@@ -223,7 +223,7 @@ impl Planning<'_> {
             .sum::<usize>();
         let regioned = ready(&self.sliced[from..to], self.regioned.take(), &self.objects);
         let mut cur = std::mem::take(&mut self.cur);
-        let done = self.order(from, paths, unprinted, &regioned, &mut cur);
+        let done = self.order(from, (paths, &shells), unprinted, &regioned, &mut cur);
         self.cur = cur;
         self.points += points;
         self.regioned = regioned.last().cloned();
@@ -289,13 +289,14 @@ impl Planning<'_> {
             .unzip()
     }
 
-    /// The batch's layers from `from`, their `paths` ordered one layer
+    /// The batch's layers from `from`, their `paths` (each layer's
+    /// starting with its run's shell's, of `shells`) ordered one layer
     /// after another from `cur`, each laid (its travels and speeds,
     /// [`lay`]) while the layers after it are ordered.
     fn order(
         &self,
         from: usize,
-        paths: Vec<Vec<Path>>,
+        (paths, shells): (Vec<Vec<Path>>, &[(usize, Shell)]),
         unprinted: Vec<paths::Unprinted>,
         regioned: &[Arc<Regioned>],
         cur: &mut Cursor,
@@ -319,7 +320,15 @@ impl Planning<'_> {
         let grouped: Vec<order::Grouped> = paths
             .into_par_iter()
             .enumerate()
-            .map(|(k, lp)| group(lp, &regioned[k]))
+            .map(|(k, lp)| {
+                let run = self.first_of[from + k];
+                let known = shells
+                    .iter()
+                    .find(|(f, _)| *f == run)
+                    .map(|(_, sh)| regioned[k].shell_islands(run, &sh.paths));
+                let known = known.as_ref().and_then(|o| o.get());
+                group(lp, &regioned[k], known.map_or(&[][..], Vec::as_slice))
+            })
             .collect();
         rayon::scope(|sc| {
             for (k, (layer_paths, left)) in grouped.into_iter().zip(unprinted).enumerate() {
