@@ -127,6 +127,27 @@ pub struct Primitive {
 pub const DEFAULT_STROKE_WIDTH: f64 = 2.0;
 
 impl Primitive {
+    /// Whether the key `key` of its placement (`size`, `center`,
+    /// `rotation`, `from`, `to`) or of its shape's own
+    /// ([`crate::pattern::spec::SHAPE_KEYS`]) is given; false for any
+    /// other key.
+    pub fn given(&self, key: &str) -> bool {
+        match key {
+            "size" => self.size.is_some(),
+            "center" => self.center.is_some(),
+            "rotation" => self.rotation.is_some(),
+            "from" => self.from.is_some(),
+            "to" => self.to.is_some(),
+            "sides" => self.sides.is_some(),
+            "segments" => self.segments.is_some(),
+            "tolerance" => self.tolerance.is_some(),
+            "points" => self.points.is_some(),
+            "inner_ratio" => self.inner_ratio.is_some(),
+            "vertices" => self.vertices.is_some(),
+            _ => false,
+        }
+    }
+
     /// A bare primitive of a kind, every option left to its default.
     pub fn of(shape: ShapeKind) -> Primitive {
         Primitive {

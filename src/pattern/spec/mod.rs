@@ -269,6 +269,78 @@ pub const PRIMITIVE_SHAPES: &[&str] = &[
 pub(crate) const KINDS: &[&str] = ShapeKind::NAMES.split_at(9).0;
 pub(crate) const PIVOTS: &[&str] = &["center", "origin", "each"];
 
+/// A key that belongs to some shapes only: the shapes it applies to, and
+/// those in words for a `help:` line. The validator refuses it on any
+/// other shape, and the parameter panel lists the panel's own (the
+/// fields of [`SHAPE_FIELDS`]) for the shapes it applies to, in this
+/// order.
+#[derive(Clone, Copy, Debug)]
+pub struct ShapeKey {
+    pub key: &'static str,
+    pub shapes: &'static [ShapeKind],
+    pub words: &'static str,
+}
+
+impl ShapeKey {
+    pub fn applies_to(&self, kind: ShapeKind) -> bool {
+        self.shapes.contains(&kind)
+    }
+}
+
+/// The keys of the primitive (and of the shapes inside R1 and R2) that
+/// only some shapes take.
+pub const SHAPE_KEYS: &[ShapeKey] = &[
+    shape_key("sides", &[ShapeKind::Ngon], "shape = \"ngon\""),
+    shape_key("segments", &[ShapeKind::Circle], "circles"),
+    shape_key("tolerance", &[ShapeKind::Circle], "circles"),
+    shape_key("points", &[ShapeKind::Star], "stars"),
+    shape_key("inner_ratio", &[ShapeKind::Star], "stars"),
+    shape_key("vertices", &[ShapeKind::Polygon], "shape = \"polygon\""),
+];
+
+const fn shape_key(
+    key: &'static str,
+    shapes: &'static [ShapeKind],
+    words: &'static str,
+) -> ShapeKey {
+    ShapeKey { key, shapes, words }
+}
+
+/// The parameter panel's fields of [`SHAPE_KEYS`] (a circle's tolerance
+/// and a polygon's vertices are typed into the file).
+const SHAPE_FIELDS: &[Field] = &[
+    int(
+        "sides",
+        3.0,
+        MAX_SIDES as f64,
+        Absent::Int(7),
+        "side count of the n-gon",
+    ),
+    int(
+        "segments",
+        3.0,
+        MAX_SIDES as f64,
+        Absent::Int(64),
+        "segments of the circle",
+    ),
+    int(
+        "points",
+        3.0,
+        MAX_STAR_POINTS as f64,
+        Absent::Int(5),
+        "star points",
+    ),
+    num(
+        "inner_ratio",
+        0.05,
+        0.01,
+        0.01,
+        0.99,
+        Absent::Num(0.5),
+        "inner radius / outer radius",
+    ),
+];
+
 pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
     // the same fields serve the primitive and the shapes inside R1 and R2
     let mut v = vec![if prefix {
@@ -286,40 +358,8 @@ pub(crate) fn primitive_fields(kind: ShapeKind, prefix: bool) -> Vec<Field> {
             "the primitive shape S (tile: an isohedral tiling's own tile)",
         )
     }];
-    match kind {
-        ShapeKind::Ngon => v.push(int(
-            "sides",
-            3.0,
-            MAX_SIDES as f64,
-            Absent::Int(7),
-            "side count of the n-gon",
-        )),
-        ShapeKind::Star => {
-            v.push(int(
-                "points",
-                3.0,
-                MAX_STAR_POINTS as f64,
-                Absent::Int(5),
-                "star points",
-            ));
-            v.push(num(
-                "inner_ratio",
-                0.05,
-                0.01,
-                0.01,
-                0.99,
-                Absent::Num(0.5),
-                "inner radius / outer radius",
-            ));
-        }
-        ShapeKind::Circle => v.push(int(
-            "segments",
-            3.0,
-            MAX_SIDES as f64,
-            Absent::Int(64),
-            "segments of the circle",
-        )),
-        _ => {}
+    for k in SHAPE_KEYS.iter().filter(|k| k.applies_to(kind)) {
+        v.extend(SHAPE_FIELDS.iter().filter(|f| f.path == k.key));
     }
     v
 }
@@ -343,22 +383,25 @@ pub fn fields(e: Entry, p: &Pattern) -> Vec<Field> {
     }
 }
 
+/// Every shape a primitive can be but the tile: the named ones and the
+/// polygon.
+const SHAPE_KINDS: [ShapeKind; 8] = [
+    ShapeKind::Triangle,
+    ShapeKind::Square,
+    ShapeKind::Pentagon,
+    ShapeKind::Hexagon,
+    ShapeKind::Ngon,
+    ShapeKind::Circle,
+    ShapeKind::Star,
+    ShapeKind::Polygon,
+];
+
 /// Every field an entry can show, whatever its current shape or kind (a
 /// sweep may set a loft's taper on an extruded pattern together with the
 /// kind).
 pub fn all_fields(e: Entry, p: &Pattern) -> Vec<Field> {
     use crate::pattern::rule::RegionShape;
     use crate::pattern::sections::ReliefKind;
-    const SHAPES: [ShapeKind; 8] = [
-        ShapeKind::Triangle,
-        ShapeKind::Square,
-        ShapeKind::Pentagon,
-        ShapeKind::Hexagon,
-        ShapeKind::Ngon,
-        ShapeKind::Circle,
-        ShapeKind::Star,
-        ShapeKind::Polygon,
-    ];
     const REGIONS: [RegionShape; 3] =
         [RegionShape::Rect, RegionShape::Circle, RegionShape::Polygon];
     let mut states = vec![p.clone()];
@@ -368,7 +411,7 @@ pub fn all_fields(e: Entry, p: &Pattern) -> Vec<Field> {
         states.push(q);
     };
     match e {
-        Entry::Primitive => SHAPES
+        Entry::Primitive => SHAPE_KINDS
             .iter()
             .for_each(|k| with(&|q| q.primitive.shape = *k)),
         Entry::Tiling => {
@@ -385,7 +428,7 @@ pub fn all_fields(e: Entry, p: &Pattern) -> Vec<Field> {
             .iter()
             .for_each(|k| with(&|q| q.relief.kind = *k)),
         Entry::Rule(i) => {
-            for k in SHAPES {
+            for k in SHAPE_KINDS {
                 with(&|q| match &mut q.rules[i] {
                     Rule::Replace(x) => x.with.shape = k,
                     Rule::Add(x) => x.shape.shape = k,
@@ -430,4 +473,76 @@ pub(crate) fn prefixed(f: Field, key: &str) -> Field {
         _ => f.path,
     };
     Field { path, ..f }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SHAPE_FIELDS, SHAPE_KEYS, SHAPE_KINDS, primitive_fields};
+    use crate::pattern::{Primitive, ShapeKind};
+
+    /// `s` with the shape key `key` given a valid value.
+    fn with(mut s: Primitive, key: &str) -> Primitive {
+        match key {
+            "sides" => s.sides = Some(6),
+            "segments" => s.segments = Some(32),
+            "tolerance" => s.tolerance = Some(0.01),
+            "points" => s.points = Some(5),
+            "inner_ratio" => s.inner_ratio = Some(0.4),
+            "vertices" => s.vertices = Some(vec![[0.0, 0.0], [10.0, 0.0], [0.0, 10.0]]),
+            _ => panic!("no value for {key}"),
+        }
+        s
+    }
+
+    #[test]
+    fn the_validator_refuses_a_shape_key_on_exactly_the_shapes_the_spec_leaves_out() {
+        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
+        let base = crate::pattern::load::parse("default.toml", &text)
+            .unwrap()
+            .pattern;
+        for kind in SHAPE_KINDS {
+            let mut bare = Primitive::of(kind);
+            if kind == ShapeKind::Polygon {
+                bare = with(bare, "vertices");
+            } else {
+                bare.size = Some(10.0);
+            }
+            if kind == ShapeKind::Ngon {
+                bare = with(bare, "sides");
+            }
+            for k in SHAPE_KEYS {
+                let mut pat = base.clone();
+                pat.primitive = with(bare.clone(), k.key);
+                assert!(pat.primitive.given(k.key));
+                let refused: Vec<_> = crate::pattern::validate::validate(&pat)
+                    .into_iter()
+                    .filter(|p| p.message.contains("does not apply"))
+                    .collect();
+                if k.applies_to(kind) {
+                    assert!(refused.is_empty(), "{} on {kind:?}: {refused:?}", k.key);
+                } else {
+                    assert_eq!(refused.len(), 1, "{} on {kind:?}", k.key);
+                    let help = refused[0].help.clone().unwrap_or_default();
+                    assert!(help.contains(k.words), "{help}");
+                }
+            }
+            // the panel lists the shape's own fields, each a key of the spec
+            let own: Vec<&str> = primitive_fields(kind, false)
+                .iter()
+                .skip(1)
+                .map(|f| f.path)
+                .collect();
+            let want: Vec<&str> = SHAPE_KEYS
+                .iter()
+                .filter(|k| k.applies_to(kind) && SHAPE_FIELDS.iter().any(|f| f.path == k.key))
+                .map(|k| k.key)
+                .collect();
+            assert_eq!(own, want, "{kind:?}");
+        }
+        assert!(
+            SHAPE_FIELDS
+                .iter()
+                .all(|f| SHAPE_KEYS.iter().any(|k| k.key == f.path))
+        );
+    }
 }

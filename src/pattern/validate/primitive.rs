@@ -3,7 +3,7 @@
 use super::{Checker, MAX_MM, MAX_SIDES, MAX_STAR_POINTS, Use, p};
 use crate::error::Key;
 use crate::pattern::primitive::{Primitive, ShapeKind};
-use crate::pattern::spec::MAX_FACTOR;
+use crate::pattern::spec::{MAX_FACTOR, SHAPE_KEYS};
 
 impl Checker<'_> {
     pub(super) fn primitive(&mut self, base: &[Key], s: &Primitive, use_: Use) {
@@ -45,23 +45,15 @@ impl Checker<'_> {
             );
             return;
         }
-        for (k, present) in [
-            ("size", s.size.is_some()),
-            ("center", s.center.is_some()),
-            ("rotation", s.rotation.is_some()),
-            ("from", s.from.is_some()),
-            ("to", s.to.is_some()),
-            ("sides", s.sides.is_some()),
-            ("segments", s.segments.is_some()),
-            ("tolerance", s.tolerance.is_some()),
-            ("points", s.points.is_some()),
-            ("inner_ratio", s.inner_ratio.is_some()),
-            ("vertices", s.vertices.is_some()),
-        ] {
+        let placement = ["size", "center", "rotation", "from", "to"];
+        for k in placement
+            .into_iter()
+            .chain(SHAPE_KEYS.iter().map(|k| k.key))
+        {
             self.not_for(
                 base,
                 k,
-                present,
+                s.given(k),
                 "tile",
                 "other shapes: a tile takes its place and size from the tiling (tiling.edge)",
             );
@@ -78,13 +70,8 @@ impl Checker<'_> {
             self.err(p(base, "shape"), "`curve` is not a primitive", "curves are added by the bezier rule; primitives: triangle, square, pentagon, hexagon, ngon, circle, star, polygon");
             return false;
         }
-        self.not_for(
-            base,
-            "sides",
-            s.sides.is_some() && kind != ShapeKind::Ngon,
-            name,
-            "shape = \"ngon\"",
-        );
+        // (the n-gon's own check first: a key that does not apply is
+        // never the n-gon's `sides`)
         if kind == ShapeKind::Ngon {
             match s.sides {
                 None => self.err(
@@ -100,38 +87,15 @@ impl Checker<'_> {
                 _ => {}
             }
         }
-        let circle = kind == ShapeKind::Circle;
-        let star = kind == ShapeKind::Star;
-        let poly = kind == ShapeKind::Polygon;
-        self.not_for(
-            base,
-            "segments",
-            s.segments.is_some() && !circle,
-            name,
-            "circles",
-        );
-        self.not_for(
-            base,
-            "tolerance",
-            s.tolerance.is_some() && !circle,
-            name,
-            "circles",
-        );
-        self.not_for(base, "points", s.points.is_some() && !star, name, "stars");
-        self.not_for(
-            base,
-            "inner_ratio",
-            s.inner_ratio.is_some() && !star,
-            name,
-            "stars",
-        );
-        self.not_for(
-            base,
-            "vertices",
-            s.vertices.is_some() && !poly,
-            name,
-            "shape = \"polygon\"",
-        );
+        for k in SHAPE_KEYS {
+            self.not_for(
+                base,
+                k.key,
+                s.given(k.key) && !k.applies_to(kind),
+                name,
+                k.words,
+            );
+        }
         if let Some(n) = s.segments
             && !(3..=MAX_SIDES).contains(&n)
         {
