@@ -149,9 +149,9 @@ fn join(up: &mut [u32], a: u32, b: u32) {
 
 /// [`clip::union_rings`] for many rings that mostly lie apart (the
 /// section of a panel of tiles). The [`groups`] that lie apart are
-/// unioned on their own, in parallel, in batches of [`APART_BATCH`]
+/// unioned on their own, in parallel, in batches of `APART_BATCH`
 /// points or more; the outers are then put in the order one sweep over
-/// all of them would give ([`swept_first`]). So the polygons are those of
+/// all of them would give (`swept_first`). So the polygons are those of
 /// `union_rings`, in its order (a test and every fixture's section hold
 /// it to that), in a third of its time on one core: one sweep holds every
 /// tile of a row in its active list at every scan line.

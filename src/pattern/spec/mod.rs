@@ -272,7 +272,7 @@ pub(crate) const PIVOTS: &[&str] = &["center", "origin", "each"];
 /// A key that belongs to some shapes only: the shapes it applies to, and
 /// those in words for a `help:` line. The validator refuses it on any
 /// other shape, and the parameter panel lists the panel's own (the
-/// fields of [`SHAPE_FIELDS`]) for the shapes it applies to, in this
+/// fields of `SHAPE_FIELDS`) for the shapes it applies to, in this
 /// order.
 #[derive(Clone, Copy, Debug)]
 pub struct ShapeKey {
