@@ -90,7 +90,7 @@ pub fn groups(boxes: &[IBox]) -> Vec<Vec<u32>> {
         }
     }
     let cells = super::grid::Cells::new(&entries);
-    let mut up: Vec<u32> = (0..n as u32).collect();
+    let mut sets = super::sets::Sets::new(n);
     let (w, h) = span(cell);
     let mut here: Vec<u32> = Vec::new();
     let mut open: Vec<u32> = Vec::new();
@@ -108,7 +108,7 @@ pub fn groups(boxes: &[IBox]) -> Vec<Vec<u32>> {
                 open.retain(|&j| boxes[j as usize].max.x >= b.min.x);
                 for &j in &open {
                     if boxes[j as usize].meets(b) {
-                        join(&mut up, j, k);
+                        sets.join(j, k);
                     }
                 }
                 open.push(k);
@@ -118,7 +118,7 @@ pub fn groups(boxes: &[IBox]) -> Vec<Vec<u32>> {
     let mut group_of: Vec<u32> = vec![u32::MAX; n];
     let mut out: Vec<Vec<u32>> = Vec::new();
     for k in 0..n as u32 {
-        let r = root(&mut up, k) as usize;
+        let r = sets.root(k) as usize;
         if group_of[r] == u32::MAX {
             group_of[r] = out.len() as u32;
             out.push(Vec::new());
@@ -126,25 +126,6 @@ pub fn groups(boxes: &[IBox]) -> Vec<Vec<u32>> {
         out[group_of[r] as usize].push(k);
     }
     out
-}
-
-/// The root of `k`'s set, the path to it halved on the way.
-fn root(up: &mut [u32], mut k: u32) -> u32 {
-    while up[k as usize] != k {
-        let next = up[up[k as usize] as usize];
-        up[k as usize] = next;
-        k = next;
-    }
-    k
-}
-
-/// One set of `a`'s and `b`'s (rooted at the smaller root).
-fn join(up: &mut [u32], a: u32, b: u32) {
-    let (ra, rb) = (root(up, a), root(up, b));
-    if ra != rb {
-        let (lo, hi) = (ra.min(rb), ra.max(rb));
-        up[hi as usize] = lo;
-    }
 }
 
 /// [`clip::union_rings`] for many rings that mostly lie apart (the

@@ -11,6 +11,7 @@
 //! - [`cover`]: the area discs swept along segments cover, row by row.
 //! - [`medial`]: the medial axis of a polygon, with inscribed radii, from
 //!   a segment Voronoi diagram.
+//! - [`sets`]: disjoint sets (union–find).
 //! - [`tol`]: the named tolerances every stage compares numbers with.
 
 pub mod apart;
@@ -25,6 +26,7 @@ pub mod measure;
 pub mod medial;
 pub mod outline;
 pub mod poly;
+pub mod sets;
 pub mod tol;
 pub mod triangulate;
 

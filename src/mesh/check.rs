@@ -164,21 +164,10 @@ pub fn check(m: &Mesh) -> Report {
 
 /// Connected components through shared vertices.
 pub fn components(m: &Mesh) -> usize {
-    let mut parent: Vec<u32> = (0..m.vertices.len() as u32).collect();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
+    let mut sets = crate::geom::sets::Sets::new(m.vertices.len());
     for t in &m.triangles {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2])] {
-            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-            if ra != rb {
-                parent[ra as usize] = rb;
-            }
-        }
+        sets.join(t[0], t[1]);
+        sets.join(t[1], t[2]);
     }
     let mut used = vec![false; m.vertices.len()];
     for t in &m.triangles {
@@ -189,7 +178,7 @@ pub fn components(m: &Mesh) -> usize {
     let mut roots = crate::geom::hash::FastSet::default();
     for v in 0..m.vertices.len() as u32 {
         if used[v as usize] {
-            roots.insert(find(&mut parent, v));
+            roots.insert(sets.root(v));
         }
     }
     roots.len()
