@@ -78,7 +78,7 @@ pub(super) fn medial_beads(part: &Polygon, min_w: f64, max_w: f64) -> (Vec<Bead>
 /// each; a width a little over a whole number of beads (by up to
 /// [`SPLIT_SLACK`]) keeps the smaller count, each bead a little wider, so
 /// the count does not flicker with the axis's radius.
-fn bead_count(f: f64, max_w: f64) -> usize {
+pub(super) fn bead_count(f: f64, max_w: f64) -> usize {
     ((f / (max_w * (1.0 + SPLIT_SLACK))).ceil() as usize).max(1)
 }
 

@@ -18,7 +18,11 @@
 //!    width bounds, two side by side where it is wider. Where it is
 //!    thinner than the minimum, the bead stops; the area left out is
 //!    counted. Side by side beads go on past a free end of the axis
-//!    until their round ends reach the part's edge there.
+//!    until their round ends reach the part's edge there. A part of
+//!    even thickness that holds two beads (what a pair of loops leaves
+//!    in a stroke a little under four footprints wide) takes one loop of
+//!    half its thickness instead, mitred at the corners as the loops are,
+//!    where the two beads would round them.
 //! 3. **Junctions.** At a fork of the axis the widest branch goes through;
 //!    the others start where they leave the through bead's footprint, so
 //!    crossings of strokes get one bead's material, not three.
@@ -293,7 +297,10 @@ fn fill_rest(
     let parts: Vec<(Vec<Bead>, f64)> = rest
         .par_iter()
         .filter(|p| p.area_mm2() > 1e-4)
-        .map(|part| medial_beads(part, min_w, max_w))
+        .map(|part| match even_band(part, max_w) {
+            Some((centre, foot)) => band_beads(part, &centre, foot, min_w, max_w),
+            None => medial_beads(part, min_w, max_w),
+        })
         .collect();
     let mut left_out = 0.0;
     for (beads, out) in parts {
@@ -312,6 +319,85 @@ fn fill_rest(
     }
     left_out
 }
+
+/// The loop of an [`even_band`] (`centre`, `foot` wide), and beads
+/// along the medial axis of what it leaves of `part`; and the area too
+/// thin for `min_w` (mm²).
+fn band_beads(
+    part: &Polygon,
+    centre: &[Polygon],
+    foot: f64,
+    min_w: f64,
+    max_w: f64,
+) -> (Vec<Bead>, f64) {
+    let mut beads: Vec<Bead> = centre
+        .iter()
+        .flat_map(Polygon::rings)
+        .map(|r| {
+            (
+                r.iter().map(|q| q.to_mm()).collect(),
+                vec![foot; r.len()],
+                true,
+            )
+        })
+        .collect();
+    let band = clip::offset_each_miter(centre, foot * 0.5 + MARGIN);
+    let mut left_out = 0.0;
+    for rest in clip::difference_each(std::slice::from_ref(part), &band) {
+        if rest.area_mm2() > 1e-4 {
+            let (more, out) = medial_beads(&rest, min_w, max_w);
+            beads.extend(more);
+            left_out += out;
+        }
+    }
+    (beads, left_out)
+}
+
+/// Where a part of `rest` is a band of even thickness that holds two
+/// beads side by side (what a pair of loops leaves in a stroke a little
+/// under four footprints wide), the centre of one loop along its middle
+/// and the loop's footprint, half the band: its corners are mitred, as
+/// the loops' are. Two beads along the medial axis would round each
+/// corner and leave its tip empty (1.1 % voids on a 1.6 mm zigzag, 0.5 %
+/// with the loop). `None` where the part is thicker than [`EVEN`] times
+/// its mean thickness anywhere, or where the loop's footprint would
+/// overlap itself or leave more than `EVEN − 1` of the part uncovered.
+fn even_band(part: &Polygon, max_w: f64) -> Option<(Vec<Polygon>, f64)> {
+    let area = part.area_mm2();
+    let one = std::slice::from_ref(part);
+    // the mean thickness of a band is twice its area over its outline, to
+    // within its ends; exactly, twice its area over the length of the
+    // loop a quarter of it inside (that loop's two sides are as much
+    // longer and shorter than the middle at each corner, and round an
+    // end it is as long as the band's outline there)
+    let first = 2.0 * area / part.perimeter_mm();
+    if medial::bead_count(first, max_w) != 2 {
+        return None;
+    }
+    let quarter = clip::offset_each_miter(one, -first * 0.25);
+    let length: f64 = quarter.iter().map(Polygon::perimeter_mm).sum();
+    let foot = area / length;
+    if length <= 0.0
+        || medial::bead_count(2.0 * foot, max_w) != 2
+        || !clip::offset_each_miter(one, -foot * EVEN).is_empty()
+    {
+        return None;
+    }
+    let centre = clip::offset_each_miter(one, -foot * 0.5);
+    let covered: f64 = clip::offset_each_miter(&centre, foot * 0.5 + MARGIN)
+        .iter()
+        .map(Polygon::area_mm2)
+        .sum();
+    let laid: f64 = foot * centre.iter().map(Polygon::perimeter_mm).sum::<f64>();
+    let slack = (EVEN - 1.0) * area;
+    (laid - covered < slack && area - covered.min(area) < slack).then_some((centre, foot))
+}
+
+/// How far from even a band may be and still take one loop
+/// ([`even_band`]): its thickest place at most this many times its mean,
+/// and the loop's footprint within `EVEN − 1` of its area, both over it
+/// and short of it.
+const EVEN: f64 = 1.02;
 
 /// Up to `count` loops of nominal footprint `sp` into `region`, each where
 /// what the loops before it left holds a pair of whole beads; the thin
@@ -377,6 +463,86 @@ mod tests {
 
     fn length(paths: &[Path]) -> f64 {
         paths.iter().map(Path::length).sum()
+    }
+
+    /// Over-fill and voids of `beads` (footprints) on `region`, as
+    /// fractions of its area.
+    fn fill_of(region: &[Polygon], beads: &[Bead]) -> (f64, f64) {
+        let beads: Vec<_> = beads
+            .iter()
+            .map(|(pts, feet, closed)| {
+                let (mut pts, mut feet) = (pts.clone(), feet.clone());
+                if *closed {
+                    pts.push(pts[0]);
+                    feet.push(feet[0]);
+                }
+                crate::slice::report::Bead { pts, feet }
+            })
+            .collect();
+        let f = crate::slice::report::fit(region, &beads, 0.2, 1.0);
+        (f.overfill_ratio(), f.void_ratio())
+    }
+
+    #[test]
+    fn an_even_band_of_two_beads_is_one_mitred_loop_that_fills_its_corners() {
+        // a zigzag band 0.8 mm wide, its legs at 45°, 4 teeth: two beads
+        // of 0.4 side by side. One loop a quarter of the band inside
+        // (0.2 mm), 0.4 wide, mitred: at a tip, 0.2·√2 inside the band's
+        // corner on the outer side, as the mitred loops are
+        let band = crate::mesh::shapes::zigzag(0.8, 8.0, 4.0, 4);
+        let (centre, foot) = even_band(&band[0], 0.6).expect("an even band");
+        assert!((foot - 0.4).abs() < 1e-3, "footprint {foot}");
+        assert_eq!(centre.len(), 1);
+        assert!(centre[0].holes.is_empty());
+        let loop_pts: Vec<DVec2> = centre[0].outer.iter().map(|q| q.to_mm()).collect();
+        // the band's top corner at the tip (4, 4): 4 + 0.4·√2
+        let tip = DVec2::new(4.0, 4.0 + 0.4 * 2f64.sqrt() - 0.2 * 2f64.sqrt());
+        let near = loop_pts
+            .iter()
+            .map(|p| p.distance(tip))
+            .fold(f64::MAX, f64::min);
+        assert!(
+            near < 0.002,
+            "no loop point at the mitred tip {tip}: {near}"
+        );
+
+        // it fills the band better than two beads along the axis, which
+        // round each tip
+        let mut paths = Vec::new();
+        let s = Settings::default();
+        fill_rest(band.clone(), 0.2, &s, Role::GapFill, &mut paths);
+        assert_eq!(paths.len(), 1, "{paths:?}");
+        assert!(paths[0].closed);
+        let as_loop: Vec<Bead> = paths
+            .iter()
+            .map(|p| {
+                let feet = p
+                    .widths
+                    .iter()
+                    .map(|w| w - crate::slice::flow::rounding(0.2));
+                (p.pts.clone(), feet.collect(), true)
+            })
+            .collect();
+        let (over, voids) = fill_of(&band, &as_loop);
+        let (axis_over, axis_voids) = fill_of(&band, &medial_beads(&band[0], 0.1, 0.6).0);
+        assert!(over < 0.001, "over-fill {over}");
+        assert!(
+            voids < 0.5 * axis_voids && over + voids < axis_over + axis_voids,
+            "loop {over} / {voids}, axis {axis_over} / {axis_voids}"
+        );
+    }
+
+    #[test]
+    fn a_band_that_is_not_even_takes_beads_along_its_axis() {
+        // a wedge from 0.7 to 1.0 mm: two beads wide all along, but its
+        // thick end is 1.2 times its mean
+        let wedge = crate::mesh::shapes::wedge(20.0, 0.7, 1.0);
+        assert!(even_band(&wedge[0], 0.6).is_none());
+        // nor a band of one bead, nor one of three
+        for w in [0.5, 1.5] {
+            let band = crate::mesh::shapes::zigzag(w, 8.0, 4.0, 2);
+            assert!(even_band(&band[0], 0.6).is_none(), "{w} mm");
+        }
     }
 
     #[test]
