@@ -15,6 +15,7 @@ pub mod keep;
 pub mod load;
 pub mod picture;
 pub mod piece;
+pub mod pivot;
 pub mod primitive;
 pub mod region;
 pub mod resolve;

@@ -4,9 +4,10 @@
 //! stack and is skipped), `target` (a label: only shapes carrying it are
 //! affected) and `of_kind` (only shapes of that kind are affected).
 
-use serde::de::{self, Visitor};
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
+pub use super::pivot::Pivot;
+use super::pivot::is_default_pivot;
 use super::primitive::{Primitive, ShapeKind};
 use crate::geom::clip::Join;
 
@@ -105,70 +106,6 @@ impl Rule {
     pub fn select(&self) -> Select<'_> {
         each_rule!(self, r => r.select())
     }
-}
-
-/// Where a transformation is centred.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub enum Pivot {
-    /// The world origin: the matrices of Table 1 exactly.
-    Origin,
-    /// The centre of the bounding box of the selected shapes (default).
-    #[default]
-    Center,
-    /// Each shape about its own centroid.
-    Each,
-    /// A point in mm.
-    Point([f64; 2]),
-}
-
-impl Serialize for Pivot {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self {
-            Pivot::Origin => s.serialize_str("origin"),
-            Pivot::Center => s.serialize_str("center"),
-            Pivot::Each => s.serialize_str("each"),
-            Pivot::Point(p) => p.serialize(s),
-        }
-    }
-}
-
-impl<'de> Deserialize<'de> for Pivot {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = Pivot;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str(r#""origin", "center", "each" or a point [x, y] in mm"#)
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<Pivot, E> {
-                match v {
-                    "origin" => Ok(Pivot::Origin),
-                    "center" | "centre" => Ok(Pivot::Center),
-                    "each" => Ok(Pivot::Each),
-                    _ => Err(E::custom(format!(
-                        r#"unknown pivot `{v}`, expected "origin", "center", "each" or a point [x, y]"#
-                    ))),
-                }
-            }
-            fn visit_seq<A: de::SeqAccess<'de>>(self, mut a: A) -> Result<Pivot, A::Error> {
-                let x: f64 = a
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(0, &self))?;
-                let y: f64 = a
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(1, &self))?;
-                if a.next_element::<f64>()?.is_some() {
-                    return Err(de::Error::invalid_length(3, &self));
-                }
-                Ok(Pivot::Point([x, y]))
-            }
-        }
-        d.deserialize_any(V)
-    }
-}
-
-fn is_default_pivot(p: &Pivot) -> bool {
-    *p == Pivot::Center
 }
 
 /// A region Ω in mm: a rectangle (`origin` = lower-left corner, `size`), a

@@ -376,3 +376,20 @@ fn unknown<'a>(kind: &str, name: &str, from: &str, names: impl Iterator<Item = &
         ),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_editor_s_materials_are_the_embedded_profiles_in_order() {
+        // the pattern's choices for `print.material` (the default first)
+        // are what tessera carries, by the profiles' own names
+        let names: Vec<String> = EMBEDDED_MATERIALS
+            .iter()
+            .map(|(f, text)| material(f, text).unwrap().name)
+            .collect();
+        assert_eq!(names, crate::pattern::sections::MATERIALS);
+        assert_eq!(names[0], crate::pattern::sections::DEFAULT_MATERIAL);
+    }
+}

@@ -188,7 +188,10 @@ fn entry_line(app: &App, e: Entry) -> (String, bool) {
         Entry::Print => (
             format!(
                 "·  print   {}",
-                p.print.material.as_deref().unwrap_or("pla")
+                p.print
+                    .material
+                    .as_deref()
+                    .unwrap_or(crate::profile::DEFAULT_MATERIAL)
             ),
             true,
         ),

@@ -243,7 +243,10 @@ impl Paint {
 /// The printer a pattern is sliced for when it names none (`print.printer`).
 pub const DEFAULT_PRINTER: &str = "generic-marlin";
 /// The material a pattern is printed in when it names none.
-pub const DEFAULT_MATERIAL: &str = "pla";
+pub const DEFAULT_MATERIAL: &str = MATERIALS[0];
+/// The materials tessera carries a profile of (`profiles/materials/`),
+/// the default first: the editor's choices for `print.material`.
+pub const MATERIALS: &[&str] = &["pla", "abs", "tpu"];
 
 /// Smallest island that anchors in fabric when the pattern does not say,
 /// mm² (a 2 × 2 mm footprint).

@@ -267,7 +267,7 @@ pub const PRIMITIVE_SHAPES: &[&str] = &[
 ];
 /// The kinds a rule's target may name: every shape but the tile.
 pub(crate) const KINDS: &[&str] = ShapeKind::NAMES.split_at(9).0;
-pub(crate) const PIVOTS: &[&str] = &["center", "origin", "each"];
+pub(crate) const PIVOTS: &[&str] = &crate::pattern::rule::Pivot::NAMES;
 
 /// A key that belongs to some shapes only: the shapes it applies to, and
 /// those in words for a `help:` line. The validator refuses it on any

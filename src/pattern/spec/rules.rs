@@ -122,7 +122,7 @@ pub fn fields(r: &Rule) -> Vec<Field> {
     let pivot = choice(
         "pivot",
         PIVOTS,
-        Absent::Word("center"),
+        Absent::Word(PIVOTS[0]),
         "centre of the transformation (type [x, y] for a point)",
     );
     match r {

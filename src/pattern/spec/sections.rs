@@ -451,8 +451,8 @@ pub fn print() -> Vec<Field> {
     vec![
         choice(
             "material",
-            &["pla", "abs", "tpu"],
-            Absent::Word("pla"),
+            crate::pattern::sections::MATERIALS,
+            Absent::Word(crate::pattern::sections::DEFAULT_MATERIAL),
             "material profile for checks and slicing",
         ),
         text("printer", "printer profile name (see `tessera profiles`)"),
