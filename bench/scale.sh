@@ -9,7 +9,14 @@
 #
 #   bench/scale.sh              # 8 × 8, 16 × 16 and 32 × 32
 #   SCALE_SIZES="8 16" bench/scale.sh
-#   SCALE_PRUSA=0 bench/scale.sh  # without PrusaSlicer (three minutes)
+#   SCALE_PRUSA=0 bench/scale.sh  # without PrusaSlicer (a minute)
+#   SCALE_RUNS=5 bench/scale.sh   # each of tessera's slices five times
+#
+# Each of tessera's slices runs SCALE_RUNS times (3 unless told), turn
+# about with the other sizes, and the table gives the median wall time
+# and the largest peak memory, so that one slow moment of a shared
+# machine does not decide a ratio; every run's wall time is listed
+# under the table.
 #
 # Targets: 32 × 32 in at most 5 s and 500 MB; each 4× of tiles at most
 # 4.5× the time; --report at most half the slice's time on the default.
@@ -27,24 +34,42 @@ measure() {
   awk '{printf "%.2f %.0f\n", $1, $2 / 1024}' "$work/time"
 }
 
-echo "| layout | fabric | tiles | slice (wall) | peak memory | G-code | time × | memory × |"
+# median of the numbers on stdin
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+
+sizes=(${SCALE_SIZES:-8 16 32})
+for n in "${sizes[@]}"; do
+  sed "s/count = \[4, 4\]/count = [$n, $n]/; s/size = \[180.0, 180.0\]/size = [$((n * 30)).0, $((n * 30)).0]/" \
+    fixtures/swirl-4x4.toml >"$work/swirl-$n.toml"
+  : >"$work/runs-$n"
+done
+# the sizes turn about, run by run
+for ((r = 0; r < ${SCALE_RUNS:-3}; r++)); do
+  for n in "${sizes[@]}"; do
+    measure "$tessera" slice "$work/swirl-$n.toml" --printer large-format-klipper -o "$work/swirl-$n.gcode" >>"$work/runs-$n"
+    stat -c %s "$work/swirl-$n.gcode" >"$work/size-$n"
+    rm -f "$work/swirl-$n.gcode"
+  done
+done
+
+echo "| layout | fabric | tiles | slice (wall, median) | peak memory (most) | G-code | time × | memory × |"
 echo "|---|---|---|---|---|---|---|---|"
 prev_t=""; prev_m=""
-for n in ${SCALE_SIZES:-8 16 32}; do
-  f="$work/swirl-$n.toml"
-  sed "s/count = \[4, 4\]/count = [$n, $n]/; s/size = \[180.0, 180.0\]/size = [$((n * 30)).0, $((n * 30)).0]/" \
-    fixtures/swirl-4x4.toml >"$f"
-  read -r t m < <(measure "$tessera" slice "$f" --printer large-format-klipper -o "$work/swirl-$n.gcode")
-  size=$(stat -c %s "$work/swirl-$n.gcode")
+for n in "${sizes[@]}"; do
+  t=$(awk '{ print $1 }' "$work/runs-$n" | median)
+  m=$(awk '{ print $2 }' "$work/runs-$n" | sort -g | tail -1)
+  size=$(cat "$work/size-$n")
   gt="" ; gm=""
   if [ -n "$prev_t" ]; then
     gt=$(awk -v a="$t" -v b="$prev_t" 'BEGIN { printf "%.1f", a / b }')
     gm=$(awk -v a="$m" -v b="$prev_m" 'BEGIN { printf "%.1f", a / b }')
   fi
-  printf "| %d × %d | %d mm | %d | %s s | %s MB | %.0f MB | %s | %s |\n" \
+  printf "| %d × %d | %d mm | %d | %.2f s | %s MB | %.0f MB | %s | %s |\n" \
     "$n" "$n" $((n * 30)) $((n * n)) "$t" "$m" "$(awk -v s="$size" 'BEGIN { print s / 1e6 }')" "$gt" "$gm"
   prev_t=$t; prev_m=$m
-  rm -f "$work/swirl-$n.gcode"
+done
+for n in "${sizes[@]}"; do
+  echo "$n × $n, each run: $(awk '{ printf "%s s  ", $1 }' "$work/runs-$n")"
 done
 
 echo
