@@ -7,6 +7,9 @@
 
 use toml::{Table, Value};
 
+use crate::pattern::primitive::ShapeKind;
+use crate::pattern::spec::{SHAPE_KEYS, ShapeKey};
+
 pub use crate::pattern::spec::{Entry, Field, Kind, SHAPES, fields, fmt_num};
 
 /// The value at a dotted path.
@@ -274,32 +277,17 @@ pub fn reshape(t: &mut Table, prefix: &str, kind: &str) {
             _ => return,
         }
     };
-    let keep: &[&str] = match kind {
-        "ngon" => &["sides"],
-        "star" => &["points", "inner_ratio"],
-        "circle" => &["segments", "tolerance"],
-        _ => &[],
-    };
-    for k in [
-        "sides",
-        "points",
-        "inner_ratio",
-        "segments",
-        "tolerance",
-        "vertices",
-    ] {
-        if !keep.contains(&k) {
-            sub.remove(k);
-        }
+    // the keys of the spec's table that the new shape does not take go;
+    // those it is built from come with the panel's defaults
+    let shape = ShapeKind::ALL.iter().copied().find(|s| s.name() == kind);
+    let takes = |k: &ShapeKey| shape.is_some_and(|s| k.applies_to(s));
+    for k in SHAPE_KEYS.iter().filter(|k| !takes(k)) {
+        sub.remove(k.key);
     }
-    match kind {
-        "ngon" => {
-            sub.entry("sides").or_insert(Value::Integer(7));
+    for k in SHAPE_KEYS.iter().filter(|k| takes(k)) {
+        if let Some(v) = k.start() {
+            sub.entry(k.key).or_insert(v);
         }
-        "star" => {
-            sub.entry("points").or_insert(Value::Integer(5));
-        }
-        _ => {}
     }
     if kind == "tile" {
         // the tile takes its place and size from its tiling
@@ -333,5 +321,45 @@ pub fn rekind(t: &mut Table, kind: &str) {
     }
     if kind == "lattice" {
         t.remove("edge");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pattern::spec::PRIMITIVE_SHAPES;
+
+    #[test]
+    fn switching_the_shape_keeps_the_keys_the_spec_gives_it_and_starts_its_counts() {
+        for &kind in PRIMITIVE_SHAPES {
+            let shape = ShapeKind::ALL.iter().copied().find(|s| s.name() == kind);
+            let shape = shape.unwrap();
+            // every shape key set: those the shape takes stay as they were
+            let mut t = Table::new();
+            for k in SHAPE_KEYS {
+                t.insert(k.key.into(), Value::Integer(9));
+            }
+            t.insert("size".into(), Value::Float(12.0));
+            reshape(&mut t, "", kind);
+            for k in SHAPE_KEYS {
+                let kept = t.get(k.key) == Some(&Value::Integer(9));
+                assert_eq!(kept, k.applies_to(shape), "{kind}: {}", k.key);
+            }
+            // none set: the counts it is built from come with the panel's
+            // defaults, an n-gon's 7 sides and a star's 5 points
+            let mut t = Table::new();
+            t.insert("size".into(), Value::Float(12.0));
+            reshape(&mut t, "", kind);
+            let started: Vec<(&str, i64)> = SHAPE_KEYS
+                .iter()
+                .filter_map(|k| Some((k.key, t.get(k.key)?.as_integer()?)))
+                .collect();
+            let want: &[(&str, i64)] = match kind {
+                "ngon" => &[("sides", 7)],
+                "star" => &[("points", 5)],
+                _ => &[],
+            };
+            assert_eq!(started, want, "{kind}");
+        }
     }
 }

@@ -279,31 +279,57 @@ pub struct ShapeKey {
     pub key: &'static str,
     pub shapes: &'static [ShapeKind],
     pub words: &'static str,
+    /// Written, as the panel's default, when the editor switches to a
+    /// shape that takes it: the count an n-gon or a star is built from.
+    pub written: bool,
 }
 
 impl ShapeKey {
     pub fn applies_to(&self, kind: ShapeKind) -> bool {
         self.shapes.contains(&kind)
     }
+
+    /// What the editor writes for the key on switching to a shape that
+    /// takes it ([`ShapeKey::written`]): the panel field's default.
+    pub fn start(&self) -> Option<Value> {
+        if !self.written {
+            return None;
+        }
+        SHAPE_FIELDS
+            .iter()
+            .find(|f| f.path == self.key)
+            .and_then(|f| f.default.value())
+    }
 }
 
 /// The keys of the primitive (and of the shapes inside R1 and R2) that
 /// only some shapes take.
 pub const SHAPE_KEYS: &[ShapeKey] = &[
-    shape_key("sides", &[ShapeKind::Ngon], "shape = \"ngon\""),
-    shape_key("segments", &[ShapeKind::Circle], "circles"),
-    shape_key("tolerance", &[ShapeKind::Circle], "circles"),
-    shape_key("points", &[ShapeKind::Star], "stars"),
-    shape_key("inner_ratio", &[ShapeKind::Star], "stars"),
-    shape_key("vertices", &[ShapeKind::Polygon], "shape = \"polygon\""),
+    shape_key("sides", &[ShapeKind::Ngon], "shape = \"ngon\"", true),
+    shape_key("segments", &[ShapeKind::Circle], "circles", false),
+    shape_key("tolerance", &[ShapeKind::Circle], "circles", false),
+    shape_key("points", &[ShapeKind::Star], "stars", true),
+    shape_key("inner_ratio", &[ShapeKind::Star], "stars", false),
+    shape_key(
+        "vertices",
+        &[ShapeKind::Polygon],
+        "shape = \"polygon\"",
+        false,
+    ),
 ];
 
 const fn shape_key(
     key: &'static str,
     shapes: &'static [ShapeKind],
     words: &'static str,
+    written: bool,
 ) -> ShapeKey {
-    ShapeKey { key, shapes, words }
+    ShapeKey {
+        key,
+        shapes,
+        words,
+        written,
+    }
 }
 
 /// The parameter panel's fields of [`SHAPE_KEYS`] (a circle's tolerance
