@@ -9,6 +9,28 @@ use crate::geom::outline::{arc_steps, on_ring, point_in_ring};
 use crate::geom::poly::{BBox, Polygon, ring_from_mm};
 
 impl Region {
+    /// Whether the file gives the key (`piece` is the piece's name).
+    pub fn given(&self, key: &str) -> bool {
+        match key {
+            "origin" => self.origin.is_some(),
+            "size" => self.size.is_some(),
+            "center" => self.center.is_some(),
+            "radius" => self.radius.is_some(),
+            "vertices" => self.vertices.is_some(),
+            "file" => self.file.is_some(),
+            "layer" => self.layer.is_some(),
+            "id" => self.id.is_some(),
+            "piece" => self.piece_name.is_some(),
+            "pieces" => self.pieces.is_some(),
+            "spacing" => self.spacing.is_some(),
+            "seam_allowance" => self.seam_allowance.is_some(),
+            "outline" => self.outline.is_some(),
+            "align" => self.align.is_some(),
+            "scale" => self.scale.is_some(),
+            _ => false,
+        }
+    }
+
     pub fn rect_corners(&self) -> (DVec2, DVec2) {
         let o = DVec2::from(self.origin.unwrap_or([0.0, 0.0]));
         let s = DVec2::from(self.size.unwrap_or([0.0, 0.0]));

@@ -7,6 +7,7 @@
 
 use toml::{Table, Value};
 
+use crate::pattern::rule::RegionShape;
 use crate::pattern::{Pattern, Rule, ShapeKind};
 
 mod rules;
@@ -332,6 +333,62 @@ const fn shape_key(
     }
 }
 
+/// A key that belongs to some region shapes only (the fabric's, and
+/// R8's region): the shapes it applies to, and those in words for a
+/// `help:` line. The validator refuses it on any other shape.
+#[derive(Clone, Copy, Debug)]
+pub struct RegionKey {
+    pub key: &'static str,
+    pub shapes: &'static [RegionShape],
+    pub words: &'static str,
+}
+
+impl RegionKey {
+    pub fn applies_to(&self, shape: RegionShape) -> bool {
+        self.shapes.contains(&shape)
+    }
+}
+
+/// The garment pieces' shapes, read from a file.
+const PIECES: &[RegionShape] = &[RegionShape::Dxf, RegionShape::Svg];
+/// [`PIECES`] in words.
+const PIECE_WORDS: &str = "shape = \"dxf\" or \"svg\"";
+
+/// The region keys that only some shapes take, in the order the
+/// validator checks them. (A named piece's `outline = "sew"` and
+/// `align = "grain"`, and `spacing`, depend on more than the shape, and
+/// are checked where they are.)
+pub const REGION_KEYS: &[RegionKey] = &[
+    region_key("origin", &[RegionShape::Rect], "shape = \"rect\""),
+    region_key("size", &[RegionShape::Rect], "shape = \"rect\""),
+    region_key("center", &[RegionShape::Circle], "shape = \"circle\""),
+    region_key("radius", &[RegionShape::Circle], "shape = \"circle\""),
+    region_key("vertices", &[RegionShape::Polygon], "shape = \"polygon\""),
+    region_key("file", PIECES, PIECE_WORDS),
+    region_key(
+        "layer",
+        &[RegionShape::Dxf],
+        "shape = \"dxf\" (an SVG piece is chosen by `id`)",
+    ),
+    region_key(
+        "id",
+        &[RegionShape::Svg],
+        "shape = \"svg\" (a DXF piece is chosen by `layer`)",
+    ),
+    region_key("piece", PIECES, PIECE_WORDS),
+    region_key("seam_allowance", PIECES, PIECE_WORDS),
+    region_key("pieces", PIECES, PIECE_WORDS),
+    region_key("scale", PIECES, PIECE_WORDS),
+];
+
+const fn region_key(
+    key: &'static str,
+    shapes: &'static [RegionShape],
+    words: &'static str,
+) -> RegionKey {
+    RegionKey { key, shapes, words }
+}
+
 /// The parameter panel's fields of [`SHAPE_KEYS`] (a circle's tolerance
 /// and a polygon's vertices are typed into the file).
 const SHAPE_FIELDS: &[Field] = &[
@@ -503,7 +560,8 @@ pub(crate) fn prefixed(f: Field, key: &str) -> Field {
 
 #[cfg(test)]
 mod tests {
-    use super::{SHAPE_FIELDS, SHAPE_KEYS, SHAPE_KINDS, primitive_fields};
+    use super::{REGION_KEYS, SHAPE_FIELDS, SHAPE_KEYS, SHAPE_KINDS, primitive_fields};
+    use crate::pattern::rule::RegionShape;
     use crate::pattern::{Primitive, ShapeKind};
 
     /// `s` with the shape key `key` given a valid value.
@@ -570,5 +628,57 @@ mod tests {
                 .iter()
                 .all(|f| SHAPE_KEYS.iter().any(|k| k.key == f.path))
         );
+    }
+
+    #[test]
+    fn the_validator_refuses_a_region_key_on_exactly_the_shapes_the_spec_leaves_out() {
+        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
+        let base = crate::pattern::load::parse("default.toml", &text)
+            .unwrap()
+            .pattern;
+        // each key of the table given a value of its type (what else the
+        // shape lacks is refused in other words, not these)
+        let given = |key: &str| -> toml::Value {
+            match key {
+                "origin" | "center" => toml::Value::try_from([0.0, 0.0]).unwrap(),
+                "size" => toml::Value::try_from([10.0, 10.0]).unwrap(),
+                "vertices" => toml::Value::try_from([[0.0, 0.0], [9.0, 0.0], [0.0, 9.0]]).unwrap(),
+                "radius" | "seam_allowance" | "scale" => toml::Value::Float(2.0),
+                "pieces" => toml::Value::try_from(["a"]).unwrap(),
+                _ => toml::Value::String("a".into()),
+            }
+        };
+        let shapes = [
+            RegionShape::Rect,
+            RegionShape::Circle,
+            RegionShape::Polygon,
+            RegionShape::Dxf,
+            RegionShape::Svg,
+        ];
+        for shape in shapes {
+            for k in REGION_KEYS {
+                let mut t = toml::Table::new();
+                t.insert("shape".into(), toml::Value::String(shape.name().into()));
+                t.insert(k.key.into(), given(k.key));
+                let r: crate::pattern::rule::Region = toml::Value::Table(t).try_into().unwrap();
+                assert!(r.given(k.key), "{}", k.key);
+                let mut pat = base.clone();
+                pat.tiling.fabric = r;
+                let refused: Vec<_> = crate::pattern::validate::validate(&pat)
+                    .into_iter()
+                    .filter(|p| {
+                        p.message
+                            .starts_with(&format!("`{}` does not apply", k.key))
+                    })
+                    .collect();
+                if k.applies_to(shape) {
+                    assert!(refused.is_empty(), "{} on {shape:?}: {refused:?}", k.key);
+                } else {
+                    assert_eq!(refused.len(), 1, "{} on {shape:?}", k.key);
+                    let help = refused[0].help.clone().unwrap_or_default();
+                    assert!(help.contains(k.words), "{help}");
+                }
+            }
+        }
     }
 }

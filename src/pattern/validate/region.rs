@@ -5,9 +5,7 @@
 use super::{Checker, MAX_MM, num, p};
 use crate::error::Key;
 use crate::pattern::rule::{PieceAlign, PieceLine, Region, RegionShape};
-
-/// The shapes that take a piece's keys.
-const PIECE: &str = "shape = \"dxf\" or \"svg\"";
+use crate::pattern::spec::REGION_KEYS;
 
 /// The most pieces one fabric lays out.
 const MAX_PIECES: usize = 64;
@@ -20,47 +18,20 @@ impl Checker<'_> {
     /// names, and what its shape needs.
     pub(super) fn region(&mut self, base: &[Key], r: &Region) {
         let name = r.shape.name();
-        let (rect, circle) = (r.shape == RegionShape::Rect, r.shape == RegionShape::Circle);
-        let (dxf, svg) = (r.shape == RegionShape::Dxf, r.shape == RegionShape::Svg);
-        let piece = r.shape.is_piece();
-        // each key, whether it is given, whether the shape takes it, and
-        // the shapes that do
-        let keys = [
-            ("origin", r.origin.is_some(), rect, "shape = \"rect\""),
-            ("size", r.size.is_some(), rect, "shape = \"rect\""),
-            ("center", r.center.is_some(), circle, "shape = \"circle\""),
-            ("radius", r.radius.is_some(), circle, "shape = \"circle\""),
-            (
-                "vertices",
-                r.vertices.is_some(),
-                r.shape == RegionShape::Polygon,
-                "shape = \"polygon\"",
-            ),
-            ("file", r.file.is_some(), piece, PIECE),
-            (
-                "layer",
-                r.layer.is_some(),
-                dxf,
-                "shape = \"dxf\" (an SVG piece is chosen by `id`)",
-            ),
-            (
-                "id",
-                r.id.is_some(),
-                svg,
-                "shape = \"svg\" (a DXF piece is chosen by `layer`)",
-            ),
-            ("piece", r.piece_name.is_some(), piece, PIECE),
-            ("seam_allowance", r.seam_allowance.is_some(), piece, PIECE),
-        ];
-        for (key, given, takes, shapes) in keys {
-            self.not_for(base, key, given && !takes, name, shapes);
+        for k in REGION_KEYS {
+            self.not_for(
+                base,
+                k.key,
+                r.given(k.key) && !k.applies_to(r.shape),
+                name,
+                k.words,
+            );
         }
         if let Some(sa) = r.seam_allowance {
             self.positive(p(base, "seam_allowance"), "seam_allowance", sa, 1000.0);
         }
         self.piece_lines(base, r);
         self.pieces(base, r);
-        self.not_for(base, "scale", r.scale.is_some() && !piece, name, PIECE);
         if let Some(k) = r.scale {
             self.positive(p(base, "scale"), "scale", k, 1e4);
         }
@@ -105,8 +76,6 @@ impl Checker<'_> {
     /// Several pieces side by side (`pieces`, `spacing`): each named once.
     fn pieces(&mut self, base: &[Key], r: &Region) {
         let name = r.shape.name();
-        let piece = r.shape.is_piece();
-        self.not_for(base, "pieces", r.pieces.is_some() && !piece, name, PIECE);
         self.not_for(
             base,
             "spacing",
