@@ -578,6 +578,29 @@ mod tests {
         s
     }
 
+    /// `pat`, which gives `key`, has it refused as not applying to its
+    /// shape `what` exactly when the table says `applies` is false, with
+    /// the table's `words` in the help.
+    fn refused_as_the_table_says(
+        pat: &crate::pattern::Pattern,
+        key: &str,
+        applies: bool,
+        words: &str,
+        what: &dyn std::fmt::Debug,
+    ) {
+        let refused: Vec<_> = crate::pattern::validate::validate(pat)
+            .into_iter()
+            .filter(|p| p.message.starts_with(&format!("`{key}` does not apply")))
+            .collect();
+        if applies {
+            assert!(refused.is_empty(), "{key} on {what:?}: {refused:?}");
+        } else {
+            assert_eq!(refused.len(), 1, "{key} on {what:?}");
+            let help = refused[0].help.clone().unwrap_or_default();
+            assert!(help.contains(words), "{help}");
+        }
+    }
+
     #[test]
     fn the_validator_refuses_a_shape_key_on_exactly_the_shapes_the_spec_leaves_out() {
         let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
@@ -598,17 +621,7 @@ mod tests {
                 let mut pat = base.clone();
                 pat.primitive = with(bare.clone(), k.key);
                 assert!(pat.primitive.given(k.key));
-                let refused: Vec<_> = crate::pattern::validate::validate(&pat)
-                    .into_iter()
-                    .filter(|p| p.message.contains("does not apply"))
-                    .collect();
-                if k.applies_to(kind) {
-                    assert!(refused.is_empty(), "{} on {kind:?}: {refused:?}", k.key);
-                } else {
-                    assert_eq!(refused.len(), 1, "{} on {kind:?}", k.key);
-                    let help = refused[0].help.clone().unwrap_or_default();
-                    assert!(help.contains(k.words), "{help}");
-                }
+                refused_as_the_table_says(&pat, k.key, k.applies_to(kind), k.words, &kind);
             }
             // the panel lists the shape's own fields, each a key of the spec
             let own: Vec<&str> = primitive_fields(kind, false)
@@ -664,20 +677,7 @@ mod tests {
                 assert!(r.given(k.key), "{}", k.key);
                 let mut pat = base.clone();
                 pat.tiling.fabric = r;
-                let refused: Vec<_> = crate::pattern::validate::validate(&pat)
-                    .into_iter()
-                    .filter(|p| {
-                        p.message
-                            .starts_with(&format!("`{}` does not apply", k.key))
-                    })
-                    .collect();
-                if k.applies_to(shape) {
-                    assert!(refused.is_empty(), "{} on {shape:?}: {refused:?}", k.key);
-                } else {
-                    assert_eq!(refused.len(), 1, "{} on {shape:?}", k.key);
-                    let help = refused[0].help.clone().unwrap_or_default();
-                    assert!(help.contains(k.words), "{help}");
-                }
+                refused_as_the_table_says(&pat, k.key, k.applies_to(shape), k.words, &shape);
             }
         }
     }
