@@ -52,6 +52,11 @@ mod medial;
 /// whose skins are broader.
 const BAND_FOOTPRINTS: f64 = 5.0;
 
+/// A part of what the loops leave smaller than this (mm², a tenth of a
+/// millimetre square) is passed over, neither beaded nor counted as left
+/// out: it is the sliver a difference of regions leaves.
+const TINY_REST: f64 = 1e-4;
+
 /// Regions grown back by this much more than they were shrunk, so that
 /// the differences find only the truly thin parts (as in the classic
 /// walls' gap fill).
@@ -296,7 +301,7 @@ fn fill_rest(
     let rest = clip::tidy(rest);
     let parts: Vec<(Vec<Bead>, f64)> = rest
         .par_iter()
-        .filter(|p| p.area_mm2() > 1e-4)
+        .filter(|p| p.area_mm2() > TINY_REST)
         .map(|part| match even_band(part, max_w) {
             Some((centre, foot)) => band_beads(part, &centre, foot, min_w, max_w),
             None => medial_beads(part, min_w, max_w),
@@ -344,7 +349,7 @@ fn band_beads(
     let band = clip::offset_each_miter(centre, foot * 0.5 + MARGIN);
     let mut left_out = 0.0;
     for rest in clip::difference_each(std::slice::from_ref(part), &band) {
-        if rest.area_mm2() > 1e-4 {
+        if rest.area_mm2() > TINY_REST {
             let (more, out) = medial_beads(&rest, min_w, max_w);
             beads.extend(more);
             left_out += out;
