@@ -578,6 +578,14 @@ mod tests {
         s
     }
 
+    /// The default fixture's pattern, to set keys on.
+    fn default_pattern() -> crate::pattern::Pattern {
+        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
+        crate::pattern::load::parse("default.toml", &text)
+            .unwrap()
+            .pattern
+    }
+
     /// `pat`, which gives `key`, has it refused as not applying to its
     /// shape `what` exactly when the table says `applies` is false, with
     /// the table's `words` in the help.
@@ -603,10 +611,7 @@ mod tests {
 
     #[test]
     fn the_validator_refuses_a_shape_key_on_exactly_the_shapes_the_spec_leaves_out() {
-        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
-        let base = crate::pattern::load::parse("default.toml", &text)
-            .unwrap()
-            .pattern;
+        let base = default_pattern();
         for kind in SHAPE_KINDS {
             let mut bare = Primitive::of(kind);
             if kind == ShapeKind::Polygon {
@@ -645,10 +650,7 @@ mod tests {
 
     #[test]
     fn the_validator_refuses_a_region_key_on_exactly_the_shapes_the_spec_leaves_out() {
-        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
-        let base = crate::pattern::load::parse("default.toml", &text)
-            .unwrap()
-            .pattern;
+        let base = default_pattern();
         // each key of the table given a value of its type (what else the
         // shape lacks is refused in other words, not these)
         let given = |key: &str| -> toml::Value {
