@@ -76,7 +76,8 @@
 /// The words a file spells an enum's values with, from one list: for
 /// `words!(E { A = "a", B = "b" })`, `E::ALL` (the values in order),
 /// `E::NAMES` (their words, which the field spec's choices and the
-/// editor list) and `E::name` (one value's word). `name`'s match covers
+/// editor list), `E::name` (one value's word) and `E::named` (the value
+/// of a word). `name`'s match covers
 /// every value, so a value left out of the list does not compile; the
 /// words are serde's (tests/spec.rs holds them to it).
 macro_rules! words {
@@ -91,6 +92,10 @@ macro_rules! words {
                 match self {
                     $($E::$V => $w),+
                 }
+            }
+            /// The value a file's word spells.
+            pub fn named(word: &str) -> Option<$E> {
+                $E::ALL.iter().copied().find(|v| v.name() == word)
             }
         }
     };

@@ -279,7 +279,7 @@ pub fn reshape(t: &mut Table, prefix: &str, kind: &str) {
     };
     // the keys of the spec's table that the new shape does not take go;
     // those it is built from come with the panel's defaults
-    let shape = ShapeKind::ALL.iter().copied().find(|s| s.name() == kind);
+    let shape = ShapeKind::named(kind);
     let takes = |k: &ShapeKey| shape.is_some_and(|s| k.applies_to(s));
     for k in SHAPE_KEYS.iter().filter(|k| !takes(k)) {
         sub.remove(k.key);
@@ -332,7 +332,7 @@ mod tests {
     #[test]
     fn switching_the_shape_keeps_the_keys_the_spec_gives_it_and_starts_its_counts() {
         for &kind in PRIMITIVE_SHAPES {
-            let shape = ShapeKind::ALL.iter().copied().find(|s| s.name() == kind);
+            let shape = ShapeKind::named(kind);
             let shape = shape.unwrap();
             // every shape key set: those the shape takes stay as they were
             let mut t = Table::new();
