@@ -48,6 +48,30 @@ pub fn cubic_steps(p0: DVec2, p1: DVec2, p2: DVec2, p3: DVec2, tol: f64) -> usiz
     ((0.75 * m / tol).sqrt().ceil() as usize).clamp(1, 1000)
 }
 
+/// The points of a cubic from `p0` (left out) to `p3`, at the
+/// [`cubic_steps`] that keep every chord within `tol` of the curve.
+pub fn cubic_points(
+    p0: DVec2,
+    p1: DVec2,
+    p2: DVec2,
+    p3: DVec2,
+    tol: f64,
+) -> impl Iterator<Item = DVec2> {
+    let n = cubic_steps(p0, p1, p2, p3, tol);
+    (1..=n).map(move |k| cubic_point(p0, p1, p2, p3, k as f64 / n as f64))
+}
+
+/// The quadratic Bézier (p0, p1, p2) as the cubic that traces it: its
+/// degree raised, the inner control points two thirds of the way to p1.
+pub fn quadratic_as_cubic(p0: DVec2, p1: DVec2, p2: DVec2) -> [DVec2; 4] {
+    [
+        p0,
+        p0 + (p1 - p0) * (2.0 / 3.0),
+        p2 + (p1 - p2) * (2.0 / 3.0),
+        p2,
+    ]
+}
+
 /// Number of chords for an arc of `angle` radians and radius `r` within `tol`.
 pub fn arc_steps(r: f64, angle: f64, tol: f64) -> usize {
     if r <= tol {
@@ -124,10 +148,7 @@ impl Outline {
                 Seg::Line(p) => pts.push((p, true)),
                 Seg::Cubic(a, b, c) => {
                     pts.last_mut().unwrap().1 = false;
-                    let n = cubic_steps(cur, a, b, c, tol);
-                    pts.extend(
-                        (1..=n).map(|k| (cubic_point(cur, a, b, c, k as f64 / n as f64), false)),
-                    );
+                    pts.extend(cubic_points(cur, a, b, c, tol).map(|q| (q, false)));
                 }
             }
             cur = s.end();
@@ -386,6 +407,48 @@ mod tests {
         );
         // every point stays inside the square
         assert!(p.iter().all(|q| q.x >= -1e-9 && q.x <= 10.0 + 1e-9));
+    }
+
+    /// A cubic's flattened points lie on it, and each chord's middle
+    /// stands off it by no more than the tolerance: the quarter circle
+    /// of radius 10 (control points 0.5523 r along the tangents) is
+    /// within 0.0027 of the circle itself.
+    #[test]
+    fn a_bezier_is_flattened_within_the_tolerance() {
+        let k = 0.552_284_75 * 10.0;
+        let p = [
+            DVec2::new(10.0, 0.0),
+            DVec2::new(10.0, k),
+            DVec2::new(k, 10.0),
+            DVec2::new(0.0, 10.0),
+        ];
+        for tol in [0.1, 0.01] {
+            let out: Vec<DVec2> = std::iter::once(p[0])
+                .chain(cubic_points(p[0], p[1], p[2], p[3], tol))
+                .collect();
+            assert_eq!(out[out.len() - 1], p[3]);
+            for w in out.windows(2) {
+                let mid = (w[0] + w[1]) * 0.5;
+                assert!(10.0 - mid.length() <= tol + 0.003, "{tol}: {mid}");
+            }
+            // fewer chords would stand off by more
+            let n = out.len() - 1;
+            let sag = 10.0 * (1.0 - (std::f64::consts::FRAC_PI_4 / (n as f64 / 2.0)).cos());
+            assert!(sag > tol * 0.25, "{tol}: {n} chords are too many");
+        }
+    }
+
+    /// A quadratic raised to a cubic traces the same curve: the points of
+    /// (0,0) (5,10) (10,0) at t are (10t, 20t(1 - t)).
+    #[test]
+    fn a_quadratic_as_a_cubic_is_the_same_curve() {
+        let [a, b, c, d] =
+            quadratic_as_cubic(DVec2::ZERO, DVec2::new(5.0, 10.0), DVec2::new(10.0, 0.0));
+        for k in 0..=10 {
+            let t = k as f64 / 10.0;
+            let want = DVec2::new(10.0 * t, 20.0 * t * (1.0 - t));
+            assert!((cubic_point(a, b, c, d, t) - want).length() < 1e-12, "{t}");
+        }
     }
 
     #[test]

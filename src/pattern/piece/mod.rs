@@ -272,47 +272,6 @@ fn names(n: &[String]) -> String {
     format!("; in the file: {}{more}", shown.join(", "))
 }
 
-/// Points along a quadratic or cubic Bézier from `p[0]` (left out) to its
-/// last point, within `tol` of the curve: halved until its control points
-/// lie within `tol` of the chord.
-fn bezier(p: &[DVec2], tol: f64, out: &mut Vec<DVec2>) {
-    fn flat(p: &[DVec2], tol: f64) -> bool {
-        let (a, b) = (p[0], p[p.len() - 1]);
-        let d = b - a;
-        let len = d.length();
-        p[1..p.len() - 1].iter().all(|q| {
-            let off = if len < crate::geom::tol::DEGENERATE {
-                q.distance(a)
-            } else {
-                d.perp_dot(*q - a).abs() / len
-            };
-            off <= tol
-        })
-    }
-    fn split(p: &[DVec2]) -> (Vec<DVec2>, Vec<DVec2>) {
-        // de Casteljau at t = 1/2
-        let mut rows = vec![p.to_vec()];
-        while rows[rows.len() - 1].len() > 1 {
-            let r = &rows[rows.len() - 1];
-            let next: Vec<DVec2> = r.windows(2).map(|w| (w[0] + w[1]) * 0.5).collect();
-            rows.push(next);
-        }
-        let left = rows.iter().map(|r| r[0]).collect();
-        let right = rows.iter().rev().map(|r| r[r.len() - 1]).collect();
-        (left, right)
-    }
-    fn go(p: &[DVec2], tol: f64, depth: u32, out: &mut Vec<DVec2>) {
-        if depth >= 16 || flat(p, tol) {
-            out.push(p[p.len() - 1]);
-        } else {
-            let (l, r) = split(p);
-            go(&l, tol, depth + 1, out);
-            go(&r, tol, depth + 1, out);
-        }
-    }
-    go(p, tol, 0, out);
-}
-
 /// Join open polylines whose ends meet into loops: the loops, and how
 /// many pieces were left open.
 fn chain(mut open: Vec<Vec<DVec2>>) -> (Vec<Vec<DVec2>>, usize) {
@@ -387,34 +346,6 @@ mod tests {
         let l = &loops[0];
         assert_eq!(l.len(), 4, "{l:?}");
         assert!((signed_area(&l[..3]).abs() - 3.0).abs() < 1e-3);
-    }
-
-    /// A cubic's flattened points lie on it, and each chord's middle
-    /// stands off it by no more than the tolerance: the quarter circle
-    /// of radius 10 (control points 0.5523 r along the tangents) is
-    /// within 0.0027 of the circle itself.
-    #[test]
-    fn a_bezier_is_flattened_within_the_tolerance() {
-        let k = 0.552_284_75 * 10.0;
-        let p = [
-            DVec2::new(10.0, 0.0),
-            DVec2::new(10.0, k),
-            DVec2::new(k, 10.0),
-            DVec2::new(0.0, 10.0),
-        ];
-        for tol in [0.1, 0.01] {
-            let mut out = vec![p[0]];
-            bezier(&p, tol, &mut out);
-            assert_eq!(out[out.len() - 1], p[3]);
-            for w in out.windows(2) {
-                let mid = (w[0] + w[1]) * 0.5;
-                assert!(10.0 - mid.length() <= tol + 0.003, "{tol}: {mid}");
-            }
-            // fewer chords would stand off by more
-            let n = out.len() - 1;
-            let sag = 10.0 * (1.0 - (std::f64::consts::FRAC_PI_4 / (n as f64 / 2.0)).cos());
-            assert!(sag > tol * 0.25, "{tol}: {n} chords are too many");
-        }
     }
 
     /// The largest loop is the outline, counter-clockwise; the loops in

@@ -5,7 +5,8 @@ use std::path::Path;
 use glam::DVec2;
 use usvg::tiny_skia_path::PathSegment;
 
-use super::{Bad, Found, JOIN_MM, MAX_LOOPS, bezier};
+use super::{Bad, Found, JOIN_MM, MAX_LOOPS};
+use crate::geom::outline::{cubic_points, quadratic_as_cubic};
 
 /// mm per CSS pixel.
 const PX_MM: f64 = 25.4 / 96.0;
@@ -140,11 +141,12 @@ impl Walk<'_> {
                 PathSegment::LineTo(q) => cur.push(v(q)),
                 PathSegment::QuadTo(a, b) => {
                     let from = cur.last().copied().unwrap_or(v(a));
-                    bezier(&[from, v(a), v(b)], tol, &mut cur);
+                    let [_, a, b, c] = quadratic_as_cubic(from, v(a), v(b));
+                    cur.extend(cubic_points(from, a, b, c, tol));
                 }
                 PathSegment::CubicTo(a, b, c) => {
                     let from = cur.last().copied().unwrap_or(v(a));
-                    bezier(&[from, v(a), v(b), v(c)], tol, &mut cur);
+                    cur.extend(cubic_points(from, v(a), v(b), v(c), tol));
                 }
                 PathSegment::Close => {
                     let start = cur.first().copied();
