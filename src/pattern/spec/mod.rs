@@ -683,4 +683,40 @@ mod tests {
             }
         }
     }
+
+    /// The tiling panel shows the fabric keys its shape takes and no
+    /// other: a rectangle's two sides, a circle's radius, a piece's name,
+    /// and one field for each of several pieces in place of the name.
+    #[test]
+    fn the_fabric_panel_shows_the_keys_its_shape_takes() {
+        let base = default_pattern();
+        let shown = |shape: RegionShape, pieces: Option<Vec<String>>| {
+            let mut pat = base.clone();
+            pat.tiling.fabric.shape = shape;
+            pat.tiling.fabric.pieces = pieces;
+            super::sections::tiling(&pat)
+                .into_iter()
+                .filter_map(|f| f.path.strip_prefix("fabric."))
+                .collect::<Vec<_>>()
+        };
+        for shape in [
+            RegionShape::Rect,
+            RegionShape::Circle,
+            RegionShape::Polygon,
+            RegionShape::Dxf,
+            RegionShape::Svg,
+        ] {
+            for path in shown(shape, None) {
+                let key = path.split('.').next().unwrap();
+                let k = REGION_KEYS.iter().find(|k| k.key == key).unwrap();
+                assert!(k.applies_to(shape), "{shape:?} shows {path}");
+            }
+        }
+        assert_eq!(shown(RegionShape::Rect, None), ["size.0", "size.1"]);
+        assert_eq!(shown(RegionShape::Circle, None), ["radius"]);
+        assert!(shown(RegionShape::Polygon, None).is_empty());
+        assert_eq!(shown(RegionShape::Svg, None), ["piece"]);
+        let two = Some(vec!["a".to_string(), "b".to_string()]);
+        assert_eq!(shown(RegionShape::Dxf, two), ["pieces.0", "pieces.1"]);
+    }
 }

@@ -3,7 +3,7 @@
 
 use super::{
     Absent, Field, MAX_COUNT_AXIS, MAX_FACTOR, MAX_GAP, MAX_LIMIT_MM, MAX_MM as MM, MAX_PAUSE_MM,
-    MAX_RELIEF_MM, angle, choice, flag, int, num, primitive_fields, text,
+    MAX_RELIEF_MM, REGION_KEYS, angle, choice, flag, int, num, primitive_fields, text,
 };
 use crate::pattern::Pattern;
 use crate::pattern::sections::{
@@ -284,56 +284,64 @@ fn trim() -> Field {
     )
 }
 
-/// The fabric's own keys: its size for a rectangle or a circle, the
-/// piece's name for a garment file.
+/// The parameter panel's fields of the fabric's [`REGION_KEYS`]: a
+/// rectangle's size, a circle's radius, a garment piece's name (its
+/// origin, centre, file and layer are typed into the file).
+const FABRIC_FIELDS: &[Field] = &[
+    num(
+        "fabric.size.0",
+        5.0,
+        1.0,
+        1.0,
+        MM,
+        Absent::Num(FABRIC_SIDE),
+        "mm: fabric width",
+    ),
+    num(
+        "fabric.size.1",
+        5.0,
+        1.0,
+        1.0,
+        MM,
+        Absent::Num(FABRIC_SIDE),
+        "mm: fabric height",
+    ),
+    num(
+        "fabric.radius",
+        5.0,
+        1.0,
+        1.0,
+        MM,
+        Absent::Num(FABRIC_SIDE / 2.0),
+        "mm: fabric radius",
+    ),
+    text(
+        "fabric.piece",
+        "a garment piece by name: ←/→ go through the file's (tessera info FILE lists them)",
+    ),
+];
+
+/// The fabric's own keys, those of [`REGION_KEYS`] its shape takes that
+/// the panel shows; several pieces are each stepped through on their own.
 fn fabric(p: &Pattern) -> Vec<Field> {
+    let f = &p.tiling.fabric;
     let mut v = Vec::new();
-    match p.tiling.fabric.shape {
-        crate::pattern::rule::RegionShape::Circle => v.push(num(
-            "fabric.radius",
-            5.0,
-            1.0,
-            1.0,
-            MM,
-            Absent::Num(75.0),
-            "mm: fabric radius",
-        )),
-        crate::pattern::rule::RegionShape::Rect => v.extend([
-            num(
-                "fabric.size.0",
-                5.0,
-                1.0,
-                1.0,
-                MM,
-                Absent::Num(FABRIC_SIDE),
-                "mm: fabric width",
-            ),
-            num(
-                "fabric.size.1",
-                5.0,
-                1.0,
-                1.0,
-                MM,
-                Absent::Num(FABRIC_SIDE),
-                "mm: fabric height",
-            ),
-        ]),
-        crate::pattern::rule::RegionShape::Dxf | crate::pattern::rule::RegionShape::Svg => {
-            match &p.tiling.fabric.pieces {
-                // each of several pieces, stepped through on its own
-                Some(all) => v.extend(PIECES_AT.iter().take(all.len()).map(|path| {
-                    text(
-                        path,
-                        "one of the pieces printed side by side: ←/→ go through the file's",
-                    )
-                })),
-                None => v.push(text(
-                    "fabric.piece",
-                    "a garment piece by name: ←/→ go through the file's (tessera info FILE lists them)",
-                )),
-            }
+    for k in REGION_KEYS.iter().filter(|k| k.applies_to(f.shape)) {
+        match (k.key, &f.pieces) {
+            ("pieces", Some(all)) => v.extend(PIECES_AT.iter().take(all.len()).map(|path| {
+                text(
+                    path,
+                    "one of the pieces printed side by side: ←/→ go through the file's",
+                )
+            })),
+            // (several pieces take the place of one)
+            ("piece", Some(_)) => {}
+            (key, _) => v.extend(FABRIC_FIELDS.iter().filter(|fd| {
+                fd.path
+                    .strip_prefix("fabric.")
+                    .is_some_and(|t| t.split('.').next() == Some(key))
+            })),
         }
-        crate::pattern::rule::RegionShape::Polygon => {}
     }
     v
 }
