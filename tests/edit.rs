@@ -1451,7 +1451,11 @@ fn the_neighbour_row_shows_a_step_down_and_up_and_enter_takes_one() {
     let shown: Vec<&str> = row.cells.iter().map(|c| c.shown.as_str()).collect();
     assert_eq!(shown, ["6", "7", "8", "9", "10"]);
     for c in &row.cells {
-        assert!(matches!(&c.built, Some(Ok(_))), "{}", c.verdict());
+        assert!(
+            matches!(&c.built, Some(Ok(_))),
+            "{}",
+            c.verdict(a.pattern())
+        );
     }
     // each one's own design: 9 copies of the unit for count = 9
     let motif = |c: &tessera::edit::app::neighbours::Neighbour| match &c.built {
@@ -1529,7 +1533,7 @@ fn a_neighbour_past_the_limit_is_not_there() {
     let row = a.neighbours.as_ref().unwrap();
     let shown: Vec<&str> = row.cells.iter().map(|c| c.shown.as_str()).collect();
     assert_eq!(shown, ["—", "—", "1", "2", "3"]);
-    assert_eq!(row.cells[1].verdict(), "at the limit");
+    assert_eq!(row.cells[1].verdict(a.pattern()), "at the limit");
     let before = a.pattern().clone();
     press(&mut a, KeyCode::Left);
     press(&mut a, KeyCode::Enter);

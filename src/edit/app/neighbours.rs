@@ -10,13 +10,15 @@ use super::{App, Mode};
 use crate::check::Report;
 use crate::design::Built;
 use crate::edit::fields::{Change, Kind};
+use crate::error::Problem;
 use crate::pattern::Pattern;
 
 /// Most steps either side.
 pub const REACH: i32 = 2;
 
-/// A neighbour's design and its check (or why it has none), once in.
-pub type Outcome = Result<(Arc<Built>, Result<Report, String>), String>;
+/// A neighbour's design and its check (or why it has none), once in:
+/// problems kept as such, worded only when the verdict is drawn.
+pub type Outcome = Result<(Arc<Built>, Result<Report, Problem>), Problem>;
 
 /// A preview as last drawn: (motif, columns, rows) and its lines.
 type Drawn = Option<((bool, usize, usize), Vec<String>)>;
@@ -63,16 +65,23 @@ impl Neighbour {
         Some(lines)
     }
 
-    /// The verdict under its preview: "✓" or the violations, or why not.
-    pub fn verdict(&self) -> String {
+    /// The verdict under its preview: "✓" or the violations, or why not;
+    /// a problem worded in its own pattern (the current one, `now`, for
+    /// the middle design).
+    pub fn verdict(&self, now: &Pattern) -> String {
         if let Some(why) = &self.refused {
             return why.clone();
         }
+        let words = |e: &Problem| {
+            format!(
+                "✗ {}",
+                super::describe(e, self.pattern.as_ref().unwrap_or(now))
+            )
+        };
         match &self.built {
             None if self.steps == 0 => "checking…".into(),
             None => "building…".into(),
-            Some(Err(e)) => format!("✗ {e}"),
-            Some(Ok((_, Err(e)))) => format!("✗ {e}"),
+            Some(Err(e)) | Some(Ok((_, Err(e)))) => words(e),
             Some(Ok((_, Ok(r)))) if r.is_clean() => "✓ printable".into(),
             Some(Ok((_, Ok(r)))) => format!("{} violations", r.violations.len()),
         }
@@ -135,13 +144,7 @@ impl App {
             };
             if steps == 0 {
                 // the current design, its check once the worker has it
-                cell.built = self.report().map(|r| {
-                    Ok((
-                        self.built.clone(),
-                        r.clone()
-                            .map_err(|e| super::describe(&e, self.session.pattern())),
-                    ))
-                });
+                cell.built = self.report().map(|r| Ok((self.built.clone(), r.clone())));
             } else {
                 match self.changed(Change::Nudge { steps, fine: false }) {
                     Ok(Some(ch)) => {
@@ -176,16 +179,10 @@ impl App {
         let from = self.session.clone();
         std::thread::spawn(move || {
             for (i, p) in jobs {
-                let r = from
-                    .edited(p.clone())
-                    .0
-                    .built()
-                    .map_err(|e| super::describe(&e, &p))
-                    .map(|b| {
-                        let report = crate::check::against_pattern(&p, &b, None, None)
-                            .map_err(|e| super::describe(&e, &p));
-                        (b, report)
-                    });
+                let r = from.edited(p.clone()).0.built().map(|b| {
+                    let report = crate::check::against_pattern(&p, &b, None, None);
+                    (b, report)
+                });
                 // the row was closed: stop
                 if tx.send((i, r)).is_err() {
                     break;
@@ -224,11 +221,7 @@ impl App {
         {
             let b = self.built.clone();
             row.cells[mid].drawn.take();
-            row.cells[mid].built = Some(Ok((
-                b,
-                r.clone()
-                    .map_err(|e| super::describe(&e, self.session.pattern())),
-            )));
+            row.cells[mid].built = Some(Ok((b, r.clone())));
             changed = true;
         }
         changed
@@ -271,5 +264,41 @@ impl App {
     pub fn close_neighbours(&mut self) {
         self.neighbours = None;
         self.mode = Mode::Normal;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Neighbour;
+    use crate::error::{Key, Problem};
+
+    /// A neighbour whose design failed keeps its problem, worded in its
+    /// own pattern when drawn: the rule it names, and the help.
+    #[test]
+    fn a_failed_neighbour_names_the_rule_in_its_verdict() {
+        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
+        let pat = crate::pattern::load::parse("default.toml", &text)
+            .unwrap()
+            .pattern;
+        let at = vec![
+            Key::Field("rules".into()),
+            Key::Index(0),
+            Key::Field("count".into()),
+        ];
+        let p = Problem::new(at, "too many copies").help("fewer");
+        let cell = |pattern| Neighbour {
+            steps: 1,
+            shown: "9".into(),
+            what: String::new(),
+            pattern,
+            refused: None,
+            built: Some(Err(p.clone())),
+            drawn: Default::default(),
+        };
+        let name = pat.rules[0].name();
+        let want = format!("✗ rule 1 ({name}): too many copies — fewer");
+        assert_eq!(cell(Some(pat.clone())).verdict(&pat), want);
+        // the middle design's is worded in the current pattern
+        assert_eq!(cell(None).verdict(&pat), want);
     }
 }

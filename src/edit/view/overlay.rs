@@ -223,7 +223,7 @@ pub(super) fn draw_neighbours(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
             )),
             value,
         );
-        let v = cell.verdict();
+        let v = cell.verdict(app.pattern());
         let ink = if v.starts_with('✓') {
             theme.fg(ratatui::style::Color::Green)
         } else if v.starts_with('✗') || v.ends_with("violations") {
