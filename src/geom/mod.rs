@@ -5,6 +5,15 @@
 //! - [`poly`]: polygons with holes in integer micrometres, the currency of
 //!   every stage after the grammar.
 //! - [`clip`]: the clipper2 boundary: union, intersection, strokes, nesting.
+//! - [`triangulate`]: polygons with holes as triangles that share their
+//!   vertices; [`collinear`]: which points of a set lie on a segment (the
+//!   T-junctions it splits).
+//! - [`grid`]: square-cell grids of items and of outline edges, for the
+//!   nearest searches and travel checks of the slicer's ordering;
+//!   [`hash`]: fast hashing for integer-keyed maps.
+//! - [`measure`]: how tightly an outline bends, and the parts narrower
+//!   than a width.
+//! - [`isohedral`]: the isohedral tiling types and their prototiles.
 //! - [`apart`]: rings in the groups that lie apart, for booleans a group
 //!   at a time.
 //! - [`congruent`]: polygons that are one another turned or mirrored.

@@ -3,7 +3,9 @@
 //!
 //! - [`matrix`]: the Table 1 matrices;
 //! - [`build`]: primitives as shapes;
-//! - [`rules`]: R1..R9, one file each.
+//! - [`rules`]: R1..R9, one file each;
+//! - [`trace`]: how each shape came to be, rule by rule: the steps the
+//!   matrices are computed from, and the SCAD export writes again.
 
 pub mod build;
 pub mod matrix;

@@ -2,7 +2,9 @@
 //!
 //! - [`check`]: watertightness, manifold edges, orientation, degenerate faces;
 //! - [`repair`]: what is safe to fix in an imported mesh;
-//! - [`io`]: STL (binary and ASCII) and OBJ, out and in.
+//! - [`io`]: STL (binary and ASCII) and OBJ, out and in;
+//! - [`section`]: the region a plane z = h cuts out of a closed mesh;
+//! - [`shapes`]: the test regions of the slicer's fidelity measures.
 
 pub mod check;
 pub mod io;

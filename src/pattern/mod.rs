@@ -3,8 +3,14 @@
 //!
 //! - [`primitive`]: S and its initial configuration I;
 //! - [`rule`]: the rule stack R (Table 1, R1..R9);
-//! - [`sections`]: tiling, relief, print, quality;
-//! - [`load`]: reading with located errors, writing back;
+//! - [`sections`]: tiling, relief, print, quality; [`resolve`]: their
+//!   optional relief keys as typed values with the defaults applied;
+//! - [`pivot`]: where R3 to R7 are centred; [`region`]: what a region Ω or
+//!   a fabric means in mm;
+//! - [`spec`]: every field as data (kind, range, typed default, help), for
+//!   the editor, the validator and the help;
+//! - [`load`]: reading with located errors; [`keep`]: writing back only
+//!   what changed, comments and order kept;
 //! - [`validate`]: the checks serde cannot express;
 //! - [`picture`]: the pictures image fields read;
 //! - [`attached`]: how those and the pieces are kept with the pattern;

@@ -4,6 +4,11 @@
 //! the fabric region. The result is plain 2-D geometry in integer µm.
 //!
 //! - [`lattice`]: lattice kinds and the box that holds every tile variant;
+//! - `place`: each lattice site's tile, turned, mirrored, varied and
+//!   trimmed; `layout`: the region, cells and piece groups around them;
+//! - [`symmetry`]: the 17 wallpaper groups' copies in each cell;
+//! - `grown`: a patch of tiles grown about each fabric's centre, for the
+//!   isohedral tilings and the [`aperiodic`] ones (Penrose, the hat);
 //! - [`variation`]: random and Perlin fields, graph mappers.
 
 pub mod aperiodic;
