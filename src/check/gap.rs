@@ -7,7 +7,7 @@ use glam::DVec2;
 use super::thickness::narrow_parts;
 use super::{Kind, Violation};
 use crate::geom::clip;
-use crate::geom::measure::area;
+use crate::geom::measure::{area, under_half};
 use crate::geom::poly::{BBox, Polygon};
 
 /// The openings of one tile's holes narrower than `g`.
@@ -178,7 +178,7 @@ fn segment_closest(p0: DVec2, p1: DVec2, q0: DVec2, q1: DVec2) -> (DVec2, DVec2)
 fn narrow_whole(poly: &Polygon, limit: f64) -> bool {
     let b = poly.bbox();
     b.size().length() < limit
-        && clip::offset_polygons(std::slice::from_ref(poly), -limit * 0.5 * (1.0 - 1e-3)).is_empty()
+        && clip::offset_polygons(std::slice::from_ref(poly), -under_half(limit)).is_empty()
 }
 
 /// Twice the largest inscribed radius of a polygon, by bisection up to

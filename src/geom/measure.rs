@@ -32,17 +32,26 @@ pub fn centroid(polys: &[Polygon]) -> DVec2 {
 /// Residue thinner than this (mm) is offset rounding, not geometry.
 const SLIVER: f64 = 0.002;
 
+/// Half of `limit`, a hair under (a thousandth of it): the erosion that
+/// a part exactly `limit` wide survives, where rounding would decide.
+pub fn under_half(limit: f64) -> f64 {
+    limit * 0.5 * (1.0 - 1e-3)
+}
+
+/// A residue piece under this (mm², a tenth of a millimetre squared) is
+/// the tip of an ordinary corner, not a narrow part.
+const CORNER_TIP_MM2: f64 = 1e-4;
+
 /// The parts of `region` narrower than `limit`, each with its measured
 /// width and a point in it.
 pub fn narrow_parts(region: &[Polygon], limit: f64) -> Vec<(f64, DVec2)> {
-    // a hair under half the limit, so a feature exactly `limit` wide passes
-    let r = limit * 0.5 * (1.0 - 1e-3);
+    let r = under_half(limit);
     let residue = unopened(region, r);
     let mut out = Vec::new();
     // the tips of ordinary corners are not narrow parts
     let pieces: Vec<Polygon> = residue
         .into_iter()
-        .filter(|piece| piece.bbox().size().length() >= limit && piece.area_mm2() >= 1e-4)
+        .filter(|piece| piece.bbox().size().length() >= limit && piece.area_mm2() >= CORNER_TIP_MM2)
         .collect();
     // the region around each piece, for cheap erosions
     let windows: Vec<BBox> = pieces

@@ -169,7 +169,7 @@ pub fn scanlines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<Vec<(DVec2
         xs.sort_by(|a, b| a.total_cmp(b));
         let row: Vec<(DVec2, DVec2)> = xs
             .chunks_exact(2)
-            .filter(|pair| pair[1] - pair[0] > 1e-3)
+            .filter(|pair| pair[1] - pair[0] > NO_ROW_MM)
             .map(|pair| {
                 (
                     back.rotate(DVec2::new(pair[0], y)),
@@ -183,6 +183,10 @@ pub fn scanlines(region: &[Polygon], angle: f64, spacing: f64) -> Vec<Vec<(DVec2
     }
     out
 }
+
+/// A fill row shorter than this (mm, a micrometre: the polygons' grid)
+/// between two crossings is none.
+const NO_ROW_MM: f64 = 1e-3;
 
 /// How far inside its part a solid line ends, in bead footprints: what
 /// a round end lays past a square one fills what that leaves (and a join

@@ -39,6 +39,9 @@ use variation::Sampler;
 pub const MAX_TILES: usize = 20_000;
 /// Most polygons (tiles × motif polygons) a layout may hold.
 pub const MAX_POLYGONS: usize = 200_000;
+/// The triangular row's step is bisected until it is known to a tenth of
+/// a micrometre, below the polygons' 1 µm grid.
+const OFFSET_BRACKET_MM: f64 = 1e-4;
 
 /// One placed tile.
 #[derive(Clone, Debug, PartialEq)]
@@ -257,7 +260,7 @@ fn triangular_step(base: &[Polygon], width: f64, t: &crate::pattern::Tiling) -> 
         } else {
             lo = mid;
         }
-        if hi - lo < 1e-4 {
+        if hi - lo < OFFSET_BRACKET_MM {
             break;
         }
     }
