@@ -1,5 +1,5 @@
 //! Mesh files: binary STL (through stl_io), ASCII STL and OBJ written here;
-//! STL (either kind, through stl_io) and OBJ (through tobj) read back.
+//! STL (either kind, read here) and OBJ (through tobj) read back.
 
 use std::io::Write;
 use std::path::Path;
@@ -154,21 +154,7 @@ fn read_stl(path: &Path, bytes: &[u8]) -> Result<Mesh> {
         binary_stl(&mut &bytes[84..], (bytes.len() - 84) / 50)
             .map_err(|e| bad(path, format!("cannot read STL: {e}"), help))?
     } else if ascii {
-        let mut cur = std::io::Cursor::new(body);
-        let im = stl_io::read_stl(&mut cur)
-            .map_err(|e| bad(path, format!("cannot read STL: {e}"), help))?;
-        Mesh {
-            vertices: im
-                .vertices
-                .iter()
-                .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
-                .collect(),
-            triangles: im
-                .faces
-                .iter()
-                .map(|f| f.vertices.map(|k| k as u32))
-                .collect(),
-        }
+        ascii_stl(body).map_err(|e| bad(path, format!("cannot read STL: {e}"), help))?
     } else if let Some(n) = count {
         return Err(bad(
             path,
@@ -263,29 +249,141 @@ fn usable_corners(path: &Path, m: &Mesh) -> Result<()> {
     Ok(())
 }
 
+/// A mesh read corner by corner, corners that are the same bits shared
+/// (as STL stores every triangle's corners again).
+#[derive(Default)]
+struct Welded {
+    mesh: Mesh,
+    index: crate::geom::hash::FastMap<[u32; 3], u32>,
+}
+
+impl Welded {
+    fn corner(&mut self, v: [f32; 3]) -> u32 {
+        let m = &mut self.mesh;
+        *self.index.entry(v.map(f32::to_bits)).or_insert_with(|| {
+            m.vertices
+                .push(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64));
+            (m.vertices.len() - 1) as u32
+        })
+    }
+}
+
 /// The `n` triangles of a binary STL after its header (its size already
-/// checked), corners that are the same bits shared.
+/// checked).
 fn binary_stl(r: &mut impl std::io::Read, n: usize) -> std::io::Result<Mesh> {
-    let mut m = Mesh::default();
-    m.triangles.reserve(n);
-    let mut index: crate::geom::hash::FastMap<[u32; 3], u32> = Default::default();
+    let mut w = Welded::default();
+    w.mesh.triangles.reserve(n);
     let mut rec = [0u8; 50];
     for _ in 0..n {
         r.read_exact(&mut rec)?;
         let f = |o: usize| f32::from_le_bytes([rec[o], rec[o + 1], rec[o + 2], rec[o + 3]]);
-        let mut tri = [0u32; 3];
-        for (c, slot) in tri.iter_mut().enumerate() {
-            let o = 12 + 12 * c;
-            let v = [f(o), f(o + 4), f(o + 8)];
-            *slot = *index.entry(v.map(f32::to_bits)).or_insert_with(|| {
-                m.vertices
-                    .push(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64));
-                (m.vertices.len() - 1) as u32
-            });
-        }
-        m.triangles.push(tri);
+        let tri = [12, 24, 36].map(|o| w.corner([f(o), f(o + 4), f(o + 8)]));
+        w.mesh.triangles.push(tri);
     }
-    Ok(m)
+    Ok(w.mesh)
+}
+
+/// An ASCII STL's triangles: `solid [name]`, then facets (`facet normal
+/// …`, `outer loop`, three `vertex x y z`, `endloop`, `endfacet`) up to
+/// `endsolid`, and maybe more solids after it. Words may be spaced and
+/// cased as exporters do; a normal is not read (it is worked out from
+/// the corners). A line that breaks the form is named by its number.
+fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Want {
+        Solid,
+        Facet,
+        Loop,
+        Vertex(usize),
+        EndLoop,
+        EndFacet,
+    }
+    let shown = |line: &[u8]| String::from_utf8_lossy(line.trim_ascii()).into_owned();
+    let mut w = Welded::default();
+    let mut want = Want::Solid;
+    let mut tri = [0u32; 3];
+    let mut open = false;
+    for (n, line) in text.split(|&b| b == b'\n').enumerate() {
+        let mut words = line
+            .split(u8::is_ascii_whitespace)
+            .filter(|t| !t.is_empty());
+        let Some(first) = words.next() else {
+            continue;
+        };
+        let is = |k: &str| first.eq_ignore_ascii_case(k.as_bytes());
+        let expected = match want {
+            Want::Solid if is("solid") => {
+                open = true;
+                want = Want::Facet;
+                continue;
+            }
+            Want::Solid => "`solid`",
+            Want::Facet if is("facet") => {
+                want = Want::Loop;
+                continue;
+            }
+            Want::Facet if is("endsolid") => {
+                open = false;
+                want = Want::Solid;
+                continue;
+            }
+            Want::Facet => "`facet normal nx ny nz` or `endsolid`",
+            Want::Loop if is("outer") => {
+                want = Want::Vertex(0);
+                continue;
+            }
+            Want::Loop => "`outer loop`",
+            Want::Vertex(k) if is("vertex") => {
+                let mut xyz = [0f32; 3];
+                let mut got = 0;
+                for (slot, t) in xyz.iter_mut().zip(words.by_ref()) {
+                    match std::str::from_utf8(t).ok().and_then(|t| t.parse().ok()) {
+                        Some(v) => *slot = v,
+                        None => break,
+                    }
+                    got += 1;
+                }
+                if got < 3 || words.next().is_some() {
+                    return Err(format!(
+                        "line {}: a vertex is three numbers, found `{}`",
+                        n + 1,
+                        shown(line)
+                    ));
+                }
+                tri[k] = w.corner(xyz);
+                want = if k == 2 {
+                    Want::EndLoop
+                } else {
+                    Want::Vertex(k + 1)
+                };
+                continue;
+            }
+            Want::Vertex(_) => "`vertex x y z` (a facet has three)",
+            Want::EndLoop if is("endloop") => {
+                want = Want::EndFacet;
+                continue;
+            }
+            Want::EndLoop => "`endloop` (a facet has three vertices)",
+            Want::EndFacet if is("endfacet") => {
+                w.mesh.triangles.push(tri);
+                want = Want::Facet;
+                continue;
+            }
+            Want::EndFacet => "`endfacet`",
+        };
+        return Err(format!(
+            "line {}: expected {expected}, found `{}`",
+            n + 1,
+            shown(line)
+        ));
+    }
+    if open {
+        return Err(format!(
+            "the file ends before `endsolid`, after {} whole facets: it may be cut short",
+            w.mesh.triangles.len()
+        ));
+    }
+    Ok(w.mesh)
 }
 
 fn read_obj(path: &Path) -> Result<Mesh> {
@@ -371,4 +469,49 @@ pub fn import_read(m: Mesh) -> (Mesh, Import) {
             repaired,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ascii_stl;
+
+    const FACET: &str = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+
+    /// Two facets that share an edge share its corners; spacing, case,
+    /// carriage returns and a second solid are read as exporters write them.
+    #[test]
+    fn an_ascii_stl_is_read_with_its_corners_shared() {
+        let second = FACET.replace("vertex 0 0 0", "vertex 1 1 0");
+        let text =
+            format!("solid a\n{FACET}  \r\n{second}endsolid a\r\nSOLID b\n{FACET}ENDSOLID\n");
+        let m = ascii_stl(text.as_bytes()).unwrap();
+        assert_eq!(m.triangles.len(), 3);
+        assert_eq!(m.vertices.len(), 4);
+        assert_eq!(m.triangles[0], m.triangles[2]);
+    }
+
+    /// A broken file is refused with the line that breaks it, and one cut
+    /// short is not taken for a whole one.
+    #[test]
+    fn a_broken_ascii_stl_names_its_line() {
+        let err = |t: String| ascii_stl(t.as_bytes()).unwrap_err();
+        let e = err(format!(
+            "solid a\n{}",
+            FACET.replace("vertex 1 0 0", "vertex 1 zero 0")
+        ));
+        assert!(
+            e.starts_with("line 5: a vertex is three numbers, found `vertex 1 zero 0`"),
+            "{e}"
+        );
+        let e = err(format!("solid a\n{}", FACET.replace("vertex 0 1 0\n", "")));
+        assert!(e.starts_with("line 6: expected `vertex x y z`"), "{e}");
+        let cut: String = FACET.lines().take(4).map(|l| format!("{l}\n")).collect();
+        let e = err(format!("solid a\n{FACET}{cut}"));
+        assert!(
+            e.contains("ends before `endsolid`, after 1 whole facets"),
+            "{e}"
+        );
+        let e = err(format!("solid a\n{FACET}endsolid\nnot a solid\n"));
+        assert!(e.starts_with("line 10: expected `solid`"), "{e}");
+    }
 }
