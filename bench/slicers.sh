@@ -2,7 +2,10 @@
 # tessera's slicer against PrusaSlicer (classic perimeters) and CuraEngine
 # on the same STL in the same run: the 4 x 4 swirl speed fixture at 0.2 mm.
 # Prints each time and the ratios, and the time of the swirl on an 8 x 8
-# layout against the 4 x 4 (the growth with the tile count). Peers that
+# layout against the 4 x 4 (the growth with the tile count). With
+# openscad installed, the same two slicers also take the swirl as
+# OpenSCAD writes it (bench/swirl.scad: an ASCII STL of CGAL's union,
+# about two minutes to render), where PrusaSlicer is relatively faster. Peers that
 # are not installed are skipped with a hint (Debian: apt-get install prusa-slicer cura-engine;
 # CuraEngine also needs Cura's printer definitions, fdmprinter.def.json:
 # from CURA_DEFINITIONS, an installed cura package, or the cura package
@@ -45,6 +48,23 @@ if command -v prusa-slicer >/dev/null; then
   done
   p=$(printf '%s\n' "${pruns[@]}" | sort -n | sed -n 2p)
   echo "PrusaSlicer (classic)   ${p} ms   (median of ${pruns[*]} ms)   tessera is $(( p / (t > 0 ? t : 1) ))x faster (target: 100x)"
+  if command -v openscad >/dev/null && openscad -o "$work/swirl-openscad.stl" bench/swirl.scad >/dev/null 2>&1; then
+    # the two taking turns, so that both see the same machine
+    oruns=(); opruns=()
+    "$tessera" slice "$work/swirl-openscad.stl" --material pla -o "$work/tessera-o.gcode" >/dev/null
+    for _ in 1 2 3; do
+      for _ in 1 2 3; do
+        oruns+=("$(ms "$tessera" slice "$work/swirl-openscad.stl" --material pla -o "$work/tessera-o.gcode")")
+      done
+      opruns+=("$(ms prusa-slicer --export-gcode --layer-height 0.2 --first-layer-height 0.2 \
+          --perimeter-generator classic -o "$work/prusa-o.gcode" "$work/swirl-openscad.stl")")
+    done
+    ot=$(printf '%s\n' "${oruns[@]}" | sort -n | sed -n 5p)
+    op=$(printf '%s\n' "${opruns[@]}" | sort -n | sed -n 2p)
+    echo "OpenSCAD's swirl STL:   tessera ${ot} ms (median of ${oruns[*]}), PrusaSlicer ${op} ms (median of ${opruns[*]})   tessera is $(( op / (ot > 0 ? ot : 1) ))x faster (target: 100x)"
+  else
+    echo "OpenSCAD's swirl STL: skipped (apt-get install openscad)"
+  fi
 else
   echo "PrusaSlicer: not installed (apt-get install prusa-slicer)"
 fi
