@@ -283,6 +283,13 @@ fn binary_stl(r: &mut impl std::io::Read, n: usize) -> std::io::Result<Mesh> {
     Ok(w.mesh)
 }
 
+/// The most of a line an error about an ASCII STL shows.
+const SHOWN_CHARS: usize = 60;
+
+/// What an error about an ASCII STL shows for a line that is no text.
+const NOT_TEXT: &str =
+    "bytes that are not text (a binary STL whose size is not its triangle count's?)";
+
 /// An ASCII STL's triangles: `solid [name]`, then facets (`facet normal
 /// …`, `outer loop`, three `vertex x y z`, `endloop`, `endfacet`) up to
 /// `endsolid`, and maybe more solids after it. Words may be spaced and
@@ -298,7 +305,18 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
         EndLoop,
         EndFacet,
     }
-    let shown = |line: &[u8]| String::from_utf8_lossy(line.trim_ascii()).into_owned();
+    // (a binary file that starts with "solid" is not shown: its bytes
+    // are no text; a line of text is shown as far as fits a line)
+    let shown = |line: &[u8]| match std::str::from_utf8(line.trim_ascii()) {
+        Ok(text) if !text.chars().any(char::is_control) => {
+            let mut s: String = text.chars().take(SHOWN_CHARS).collect();
+            if text.chars().count() > SHOWN_CHARS {
+                s.push('…');
+            }
+            format!("`{s}`")
+        }
+        _ => NOT_TEXT.into(),
+    };
     let mut w = Welded::default();
     let mut want = Want::Solid;
     let mut tri = [0u32; 3];
@@ -345,7 +363,7 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
                 }
                 if got < 3 || words.next().is_some() {
                     return Err(format!(
-                        "line {}: a vertex is three numbers, found `{}`",
+                        "line {}: a vertex is three numbers, found {}",
                         n + 1,
                         shown(line)
                     ));
@@ -372,7 +390,7 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
             Want::EndFacet => "`endfacet`",
         };
         return Err(format!(
-            "line {}: expected {expected}, found `{}`",
+            "line {}: expected {expected}, found {}",
             n + 1,
             shown(line)
         ));
@@ -473,7 +491,7 @@ pub fn import_read(m: Mesh) -> (Mesh, Import) {
 
 #[cfg(test)]
 mod tests {
-    use super::ascii_stl;
+    use super::{NOT_TEXT, ascii_stl};
 
     const FACET: &str = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
 
@@ -511,6 +529,15 @@ mod tests {
             e.contains("ends before `endsolid`, after 1 whole facets"),
             "{e}"
         );
+        let e = err(format!("solid a\n{}\n", "x".repeat(100)));
+        assert!(e.starts_with("line 2: expected `facet normal"), "{e}");
+        assert!(e.ends_with(&format!("`{}…`", "x".repeat(60))), "{e}");
+        let e = err("solid a\n\x1b[2J\u{7}\n".into());
+        assert!(e.ends_with(&format!("found {NOT_TEXT}")), "{e}");
+        let mut bytes = b"solid a\n".to_vec();
+        bytes.extend([0xff, 0xfe, 0x80]);
+        let e = ascii_stl(&bytes).unwrap_err();
+        assert!(e.ends_with(&format!("found {NOT_TEXT}")), "{e}");
         let e = err(format!("solid a\n{FACET}endsolid\nnot a solid\n"));
         assert!(e.starts_with("line 10: expected `solid`"), "{e}");
     }
