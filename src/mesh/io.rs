@@ -305,22 +305,9 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
         EndLoop,
         EndFacet,
     }
-    // (a binary file that starts with "solid" is not shown: its bytes
-    // are no text; a line of text is shown as far as fits a line)
-    let shown = |line: &[u8]| match std::str::from_utf8(line.trim_ascii()) {
-        Ok(text) if !text.chars().any(char::is_control) => {
-            let mut s: String = text.chars().take(SHOWN_CHARS).collect();
-            if text.chars().count() > SHOWN_CHARS {
-                s.push('…');
-            }
-            format!("`{s}`")
-        }
-        _ => NOT_TEXT.into(),
-    };
     let mut w = Welded::default();
     let mut want = Want::Solid;
     let mut tri = [0u32; 3];
-    let mut open = false;
     for (n, line) in text.split(|&b| b == b'\n').enumerate() {
         let mut words = line
             .split(u8::is_ascii_whitespace)
@@ -331,7 +318,6 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
         let is = |k: &str| first.eq_ignore_ascii_case(k.as_bytes());
         let expected = match want {
             Want::Solid if is("solid") => {
-                open = true;
                 want = Want::Facet;
                 continue;
             }
@@ -341,7 +327,6 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
                 continue;
             }
             Want::Facet if is("endsolid") => {
-                open = false;
                 want = Want::Solid;
                 continue;
             }
@@ -352,22 +337,13 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
             }
             Want::Loop => "`outer loop`",
             Want::Vertex(k) if is("vertex") => {
-                let mut xyz = [0f32; 3];
-                let mut got = 0;
-                for (slot, t) in xyz.iter_mut().zip(words.by_ref()) {
-                    match std::str::from_utf8(t).ok().and_then(|t| t.parse().ok()) {
-                        Some(v) => *slot = v,
-                        None => break,
-                    }
-                    got += 1;
-                }
-                if got < 3 || words.next().is_some() {
+                let Some(xyz) = three_numbers(words) else {
                     return Err(format!(
                         "line {}: a vertex is three numbers, found {}",
                         n + 1,
                         shown(line)
                     ));
-                }
+                };
                 tri[k] = w.corner(xyz);
                 want = if k == 2 {
                     Want::EndLoop
@@ -395,13 +371,38 @@ fn ascii_stl(text: &[u8]) -> std::result::Result<Mesh, String> {
             shown(line)
         ));
     }
-    if open {
+    if want != Want::Solid {
         return Err(format!(
             "the file ends before `endsolid`, after {} whole facets: it may be cut short",
             w.mesh.triangles.len()
         ));
     }
     Ok(w.mesh)
+}
+
+/// Exactly three numbers, the rest of a `vertex` line.
+fn three_numbers<'a>(mut words: impl Iterator<Item = &'a [u8]>) -> Option<[f32; 3]> {
+    let mut xyz = [0f32; 3];
+    for slot in &mut xyz {
+        *slot = std::str::from_utf8(words.next()?).ok()?.parse().ok()?;
+    }
+    words.next().is_none().then_some(xyz)
+}
+
+/// An ASCII STL's line as its errors show it: as far as fits a line; a
+/// line that is no text (a binary file that starts with "solid") not
+/// at all.
+fn shown(line: &[u8]) -> String {
+    match std::str::from_utf8(line.trim_ascii()) {
+        Ok(text) if !text.chars().any(char::is_control) => {
+            let mut s: String = text.chars().take(SHOWN_CHARS).collect();
+            if text.chars().count() > SHOWN_CHARS {
+                s.push('…');
+            }
+            format!("`{s}`")
+        }
+        _ => NOT_TEXT.into(),
+    }
 }
 
 fn read_obj(path: &Path) -> Result<Mesh> {
