@@ -332,8 +332,7 @@ mod tests {
     #[test]
     fn switching_the_shape_keeps_the_keys_the_spec_gives_it_and_starts_its_counts() {
         for &kind in PRIMITIVE_SHAPES {
-            let shape = ShapeKind::named(kind);
-            let shape = shape.unwrap();
+            let shape = ShapeKind::named(kind).unwrap();
             // every shape key set: those the shape takes stay as they were
             let mut t = Table::new();
             for k in SHAPE_KEYS {
