@@ -367,7 +367,7 @@ fn a_typed_value_whose_background_build_fails_comes_back_with_the_reason() {
     // goes to the section's first field
     let fault = a.fault.clone().expect("the refusal is kept");
     assert_eq!(
-        fault.path,
+        fault.problem.path,
         [tessera::error::Key::Field("tiling".into())],
         "{fault:?}"
     );

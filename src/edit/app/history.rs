@@ -7,7 +7,7 @@ use std::sync::mpsc;
 use std::time::Instant;
 
 use super::{
-    App, Level, Mode, PendingBuild, Rebuilt, Snapshot, describe, new_rule, rebuild, recovery,
+    App, Fault, Level, Mode, PendingBuild, Rebuilt, Snapshot, new_rule, rebuild, recovery,
 };
 use crate::edit::fields::{self, Change, Entry};
 use crate::pattern::Pattern;
@@ -16,10 +16,10 @@ use crate::pipeline::Session;
 impl App {
     /// Install a new pattern: validate it, rebuild the stages it
     /// reaches, write the recovery file and start its check. Returns the
-    /// pattern it replaced.
-    pub(super) fn accept(&mut self, new: Pattern, sel: usize) -> Result<Pattern, String> {
+    /// pattern it replaced, or why `new` is refused.
+    pub(super) fn accept(&mut self, new: Pattern, sel: usize) -> Result<Pattern, Fault> {
         if let Err(p) = self.validate_new(&new) {
-            return Err(self.refuse(p, &new));
+            return Err(Fault::refused(p, new));
         }
         let r = rebuild(&self.session, new.clone());
         self.install(new, sel, r)
@@ -32,28 +32,20 @@ impl App {
         }
     }
 
-    /// A refused pattern's problem kept for [`App::go_to_fault`], and its
-    /// words (located in the refused pattern, whose rules it names).
-    pub(super) fn refuse(&mut self, p: crate::error::Problem, new: &Pattern) -> String {
-        let words = describe(&p, new);
-        self.fault = Some(p);
-        words
-    }
-
-    /// Install `new` with its build (or say why its build failed).
+    /// Install `new` with its build, or why its build failed.
     pub(super) fn install(
         &mut self,
         new: Pattern,
         sel: usize,
         r: Rebuilt,
-    ) -> Result<Pattern, String> {
+    ) -> Result<Pattern, Fault> {
         let (session, built, stage) = match r {
             Ok(b) => b,
-            Err(p) => return Err(self.refuse(p, &new)),
+            Err(p) => return Err(Fault::refused(p, new)),
         };
         // the relief's own checks, without building the mesh
         if let Err(p) = crate::relief::check_settings(&built.layout, &new.relief) {
-            return Err(self.refuse(p, &new));
+            return Err(Fault::refused(p, new));
         }
         // (a design that builds has mended what was refused before)
         self.fault = None;
@@ -111,8 +103,8 @@ impl App {
                 self.push_undo(old, pb.from, &pb.what);
                 self.say(format!("{} (built in {seconds:.1} s)", pb.what));
             }
-            Err(e) => {
-                self.say_error(e.clone());
+            Err(f) => {
+                let e = self.say_fault(f);
                 if let Some(Mode::Input { purpose, buf, .. }) = pb.retry {
                     self.mode = Mode::Input {
                         purpose,
@@ -171,8 +163,8 @@ impl App {
                     }
                     true
                 }
-                Err(e) => {
-                    self.say_error(e);
+                Err(f) => {
+                    self.say_fault(f);
                     false
                 }
             },
@@ -192,8 +184,7 @@ impl App {
                 true
             }
             Err(p) => {
-                let e = self.refuse(p, &new);
-                self.say_error(e);
+                self.say_fault(Fault::refused(p, new));
                 false
             }
         }
@@ -236,7 +227,23 @@ impl App {
                     self.say(format!("redid: {what}"));
                 }
             }
-            Err(e) => self.say_error(e),
+            Err(fault) => {
+                // (the step stays, for when what refused it is mended:
+                // a garment or picture file the design reads, say)
+                if let Some(pattern) = fault.refused.as_deref().cloned() {
+                    let from = if back { &mut self.undo } else { &mut self.redo };
+                    from.push(Snapshot {
+                        pattern,
+                        sel: snap.sel,
+                        field: snap.field,
+                        what,
+                    });
+                }
+                self.say_fault(fault);
+                if let Some((said, _)) = &mut self.status {
+                    said.insert_str(0, if back { "not undone: " } else { "not redone: " });
+                }
+            }
         }
     }
 
@@ -516,4 +523,32 @@ pub(super) struct Changed {
     pub what: String,
     /// The value as the parameters panel shows it.
     pub shown: String,
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::edit::app::App;
+
+    /// An undo that the design refuses now (a file it reads changed, say)
+    /// keeps its step, to be taken once what refused it is mended.
+    #[test]
+    fn a_refused_undo_keeps_its_step() {
+        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
+        let pat = crate::pattern::load::parse("default.toml", &text)
+            .unwrap()
+            .pattern;
+        let mut a = App::new(pat.clone(), None, None).unwrap();
+        let mut bad = pat.clone();
+        bad.relief.height = -1.0;
+        a.push_undo(bad.clone(), (0, 0), "a step");
+        for _ in 0..2 {
+            a.undo();
+            assert_eq!(*a.pattern(), pat);
+            assert_eq!(a.undo.len(), 1, "{:?}", a.status);
+            assert_eq!(a.undo[0].pattern, bad);
+            assert!(a.fault.is_some());
+            let said = &a.status.as_ref().unwrap().0;
+            assert!(said.starts_with("not undone: relief: height"), "{said}");
+        }
+    }
 }

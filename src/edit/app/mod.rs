@@ -35,7 +35,7 @@ pub mod neighbours;
 pub mod send;
 mod state;
 
-pub use fault::{describe, fault_place};
+pub use fault::{Fault, describe, fault_place};
 use jobs::Worker;
 pub use state::*;
 
@@ -72,7 +72,7 @@ pub struct App {
     /// edit's, a failed slice's or fix's) until a design builds, which
     /// [`App::go_to_fault`] selects; kept as a problem, and worded only
     /// where it is drawn.
-    pub fault: Option<Problem>,
+    pub fault: Option<Fault>,
     pub checked: Checked,
     pub slice: SliceState,
     pub quit: bool,
@@ -356,15 +356,25 @@ impl App {
         self.status = Some((s.into(), Level::Error));
     }
 
-    /// A problem on the status line, kept for [`App::go_to_fault`].
+    /// A problem of the design on screen on the status line, kept for
+    /// [`App::go_to_fault`].
     pub(super) fn say_problem(&mut self, p: Problem) {
-        let hint = if fault_place(&p, self.pattern()).is_some() {
-            " (E goes to it)"
-        } else {
-            ""
-        };
-        self.say_error(format!("{}{hint}", describe(&p, self.pattern())));
-        self.fault = Some(p);
+        self.say_fault(Fault::here(p));
+    }
+
+    /// A problem on the status line, with a hint when [`App::go_to_fault`]
+    /// has a place to go to, and kept for it; its words, for a typed line
+    /// to show too.
+    pub(super) fn say_fault(&mut self, f: Fault) -> String {
+        let now = self.pattern();
+        let placed = f
+            .on_screen(now)
+            .is_some_and(|p| fault_place(&p, now).is_some());
+        let hint = if placed { " (E goes to it)" } else { "" };
+        let words = f.words(now);
+        self.say_error(format!("{words}{hint}"));
+        self.fault = Some(f);
+        words
     }
 
     /// Select the entry and field of the last problem reported
@@ -373,14 +383,18 @@ impl App {
     pub fn go_to_fault(&mut self) {
         // (on the slicing screen, the problem it shows)
         let shown = if self.mode == Mode::Slice {
-            self.slice.error.as_ref()
+            self.slice.error.clone().map(Fault::here)
         } else {
-            self.fault.as_ref()
+            self.fault.clone()
         };
-        let Some(p) = shown else {
+        let Some(f) = shown else {
             return self.say("no problem to go to");
         };
-        let Some((entry, field)) = fault_place(p, self.pattern()) else {
+        let Some(p) = f.on_screen(self.pattern()) else {
+            let words = f.words(self.pattern());
+            return self.say_error(format!("{words} (in the refused edit only)"));
+        };
+        let Some((entry, field)) = fault_place(&p, self.pattern()) else {
             return self.say("the problem names no place in the pattern");
         };
         let entries = self.entries();
@@ -390,7 +404,7 @@ impl App {
         if self.mode == Mode::Slice {
             self.mode = Mode::Normal;
         }
-        let what = describe(p, self.pattern());
+        let what = describe(&p, self.pattern());
         self.say_error(what);
     }
 
