@@ -137,6 +137,22 @@ pub struct Diagnostic {
     pub help: Option<String>,
 }
 
+/// A rule as users see it named: `rule 2 (repeat)`, numbered from 1.
+pub fn rule_title(number: usize, name: &str) -> String {
+    format!("rule {number} ({name})")
+}
+
+impl Diagnostic {
+    /// The message after the rule it is in, as the command line and the
+    /// editor's status line both say it: `rule 2 (repeat): count must be…`.
+    pub fn in_rule(&self) -> String {
+        match &self.rule {
+            Some((n, name)) => format!("{}: {}", rule_title(*n, name), self.message),
+            None => self.message.clone(),
+        }
+    }
+}
+
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         // a diagnostic about an option, or a file without lines (a binary
@@ -146,10 +162,7 @@ impl fmt::Display for Diagnostic {
         } else {
             write!(f, "{}:{}:{}: ", self.file, self.line, self.column)?;
         }
-        if let Some((n, name)) = &self.rule {
-            write!(f, "rule {n} ({name}): ")?;
-        }
-        write!(f, "{}", self.message)?;
+        write!(f, "{}", self.in_rule())?;
         if let Some(k) = &self.key {
             write!(f, " [at {k}]")?;
         }

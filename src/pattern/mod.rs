@@ -65,6 +65,13 @@ pub struct Pattern {
     pub quality: Quality,
 }
 
+impl Pattern {
+    /// Rule `i` (from 0) as users see it named: `rule 2 (repeat)`.
+    pub fn rule_title(&self, i: usize) -> String {
+        crate::error::rule_title(i + 1, self.rules[i].name())
+    }
+}
+
 /// The embedded default pattern's source: the paper's exemplar.
 pub const DEFAULT_SOURCE: &str = include_str!("../../fixtures/default.toml");
 

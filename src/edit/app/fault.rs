@@ -108,12 +108,11 @@ pub fn fault_place(p: &Problem, pat: &Pattern) -> Option<(Entry, usize)> {
 pub fn describe(p: &crate::error::Problem, pat: &Pattern) -> String {
     let d = Source::new("", "").locate(p, Some(pat));
     let mut s = String::new();
-    if let Some((n, name)) = &d.rule {
-        s.push_str(&format!("rule {n} ({name}): "));
-    } else if let Some(crate::error::Key::Field(f)) = p.path.first() {
+    // (outside the rules, the section it is in)
+    if let (None, Some(crate::error::Key::Field(f))) = (&d.rule, p.path.first()) {
         s.push_str(&format!("{f}: "));
     }
-    s.push_str(&d.message);
+    s.push_str(&d.in_rule());
     if let Some(h) = &d.help {
         s.push_str(&format!(" — {h}"));
     }

@@ -262,10 +262,10 @@ impl App {
         let rule = new_rule(which, self.pattern());
         let at = self.insert_at();
         let mut p = self.pattern().clone();
-        let name = rule.name();
         p.rules.insert(at, rule);
+        let what = format!("added {}", p.rule_title(at));
         self.field = 0;
-        self.commit(p, &format!("added rule {} ({name})", at + 1), at + 1);
+        self.commit(p, &what, at + 1);
     }
 
     pub fn delete_rule(&mut self) {
@@ -275,11 +275,12 @@ impl App {
             );
             return;
         };
+        let what = format!("deleted {}", self.pattern().rule_title(i));
         let mut p = self.pattern().clone();
-        let rule = p.rules.remove(i);
+        p.rules.remove(i);
         // the next rule takes its place, or the one above when it was last
         let sel = self.sel.min(p.rules.len()).max(1.min(p.rules.len()));
-        self.commit(p, &format!("deleted rule {} ({})", i + 1, rule.name()), sel);
+        self.commit(p, &what, sel);
     }
 
     pub fn duplicate_rule(&mut self) {
@@ -287,15 +288,10 @@ impl App {
             self.say_error("select a rule to duplicate");
             return;
         };
+        let what = format!("duplicated {}", self.pattern().rule_title(i));
         let mut p = self.pattern().clone();
-        let rule = p.rules[i].clone();
-        let name = rule.name();
-        p.rules.insert(i + 1, rule);
-        self.commit(
-            p,
-            &format!("duplicated rule {} ({name})", i + 1),
-            self.sel + 1,
-        );
+        p.rules.insert(i + 1, p.rules[i].clone());
+        self.commit(p, &what, self.sel + 1);
     }
 
     /// Move the selected rule up (`-1`) or down (`1`).
@@ -324,9 +320,9 @@ impl App {
         let mut p = self.pattern().clone();
         let on = !p.rules[i].enabled();
         p.rules[i].set_enabled(on);
-        let name = p.rules[i].name();
         let state = if on { "on" } else { "off" };
-        self.commit(p, &format!("rule {} ({name}) {state}", i + 1), self.sel);
+        let what = format!("{} {state}", p.rule_title(i));
+        self.commit(p, &what, self.sel);
     }
 
     /// The garment piece `steps` on from `current` (by name, in the

@@ -414,7 +414,7 @@ impl App {
     pub fn entry_title(&self, e: Entry) -> String {
         match e {
             Entry::Primitive => format!("primitive ({})", self.pattern().primitive.shape.name()),
-            Entry::Rule(i) => format!("rule {} ({})", i + 1, self.pattern().rules[i].name()),
+            Entry::Rule(i) => self.pattern().rule_title(i),
             Entry::Tiling => "tiling".into(),
             Entry::Relief => "relief".into(),
             Entry::Print => "print".into(),

@@ -207,10 +207,6 @@ fn unit(prim: &Primitive, shape: &Shape) -> String {
     }
 }
 
-fn rule_name(p: &Pattern, i: usize) -> String {
-    format!("rule {} ({})", i + 1, p.rules[i].name())
-}
-
 /// One painted shape of the motif.
 fn shape(
     out: &mut String,
@@ -227,12 +223,12 @@ fn shape(
             let prim = source_primitive(p, main, *source);
             history.push(match source {
                 Source::Main => format!("primitive {}", prim.shape.name()),
-                Source::Rule(r) => format!("{} {}", rule_name(p, *r), prim.shape.name()),
+                Source::Rule(r) => format!("{} {}", p.rule_title(*r), prim.shape.name()),
             });
             geom.push_str(&format!("multmatrix({}) {}", m3(place), unit(prim, s)));
         }
         Base::Outline { rule, outline } => {
-            history.push(format!("{} outline", rule_name(p, *rule)));
+            history.push(format!("{} outline", p.rule_title(*rule)));
             if outline.closed {
                 geom.push_str(&format!(
                     "polygon({})",
@@ -249,8 +245,8 @@ fn shape(
     }
     for st in &s.trace.steps {
         let what = match st.xf {
-            Xf::Repeat { k, .. } => format!("{} copy {k}", rule_name(p, st.rule)),
-            _ => rule_name(p, st.rule),
+            Xf::Repeat { k, .. } => format!("{} copy {k}", p.rule_title(st.rule)),
+            _ => p.rule_title(st.rule),
         };
         history.push(what);
     }
