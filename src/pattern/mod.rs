@@ -75,5 +75,14 @@ impl Pattern {
 /// The embedded default pattern's source: the paper's exemplar.
 pub const DEFAULT_SOURCE: &str = include_str!("../../fixtures/default.toml");
 
+/// The embedded default's pattern, for tests to start from.
+#[cfg(test)]
+pub(crate) fn default_pattern() -> Pattern {
+    match load::parse(DEFAULT_NAME, DEFAULT_SOURCE) {
+        Ok(l) => l.pattern,
+        Err(e) => panic!("the embedded default does not load: {e}"),
+    }
+}
+
 /// The name under which the embedded default is reported.
 pub const DEFAULT_NAME: &str = "<default pattern>";

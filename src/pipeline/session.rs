@@ -384,11 +384,7 @@ mod tests {
     use super::*;
 
     fn default() -> Session {
-        Session::new(
-            crate::pattern::load::parse("d.toml", crate::pattern::DEFAULT_SOURCE)
-                .unwrap()
-                .pattern,
-        )
+        Session::new(crate::pattern::default_pattern())
     }
 
     fn slice_runs(s: &mut Session) -> Runs {

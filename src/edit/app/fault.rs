@@ -129,8 +129,7 @@ mod tests {
     /// The default, its repetition at `count` copies, with a rotation
     /// after it.
     fn two_rules(count: u32) -> crate::pattern::Pattern {
-        let text = std::fs::read_to_string("fixtures/default.toml")
-            .unwrap()
+        let text = crate::pattern::DEFAULT_SOURCE
             .replace("count = 8", &format!("count = {count}"))
             .replace(
                 "\n[paint]\n",

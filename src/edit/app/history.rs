@@ -529,10 +529,7 @@ mod tests {
     /// keeps its step, to be taken once what refused it is mended.
     #[test]
     fn a_refused_undo_keeps_its_step() {
-        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
-        let pat = crate::pattern::load::parse("default.toml", &text)
-            .unwrap()
-            .pattern;
+        let pat = crate::pattern::default_pattern();
         let mut a = App::new(pat.clone(), None, None).unwrap();
         let mut bad = pat.clone();
         bad.relief.height = -1.0;

@@ -276,10 +276,7 @@ mod tests {
     /// own pattern when drawn: the rule it names, and the help.
     #[test]
     fn a_failed_neighbour_names_the_rule_in_its_verdict() {
-        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
-        let pat = crate::pattern::load::parse("default.toml", &text)
-            .unwrap()
-            .pattern;
+        let pat = crate::pattern::default_pattern();
         let at = vec![
             Key::Field("rules".into()),
             Key::Index(0),

@@ -578,13 +578,8 @@ mod tests {
         s
     }
 
-    /// The default fixture's pattern, to set keys on.
-    fn default_pattern() -> crate::pattern::Pattern {
-        let text = std::fs::read_to_string("fixtures/default.toml").unwrap();
-        crate::pattern::load::parse("default.toml", &text)
-            .unwrap()
-            .pattern
-    }
+    // (the default fixture's pattern, to set keys on)
+    use crate::pattern::default_pattern;
 
     /// `pat`, which gives `key`, has it refused as not applying to its
     /// shape `what` exactly when the table says `applies` is false, with
