@@ -2001,3 +2001,47 @@ fn a_problems_key_names_its_entry_and_field() {
     assert_eq!(at(vec![Key::Field("rules".into()), Key::Index(99)]), None);
     assert_eq!(at(vec![Key::Field("profiles".into())]), None);
 }
+
+/// An error too long for one row reads whole on an 80 × 24 terminal: the
+/// status line takes the rows it needs (up to three), broken between
+/// words, and the panels above give them up; past three rows it ends in
+/// "…". A refused typed line's reason, under the line, does the same.
+#[test]
+fn a_long_error_reads_whole_at_80_columns() {
+    let rows_of = |a: &App, from: usize, to: usize| -> Vec<String> {
+        let s = screen(a, 80, 24);
+        s.lines().collect::<Vec<_>>()[from..to]
+            .iter()
+            .map(|r| r.trim_matches('"').trim_end().to_string())
+            .collect()
+    };
+    let mut a = app();
+    let long = "rule 2 (repeat): this rule would make 22500 shapes (150 before it), more than \
+                the limit of 20000 — lower the repetition counts, or keep fewer copies with \
+                mirror keep = false (E goes to it)";
+    a.status = Some((long.into(), Level::Error));
+    let shown = rows_of(&a, 20, 23);
+    assert!(shown.iter().all(|r| r.chars().count() <= 80), "{shown:#?}");
+    assert_eq!(shown.join(" "), long, "{shown:#?}");
+    // the hints keep the last row, and the panels close just above
+    assert!(rows_of(&a, 23, 24)[0].starts_with("? help"));
+    assert!(rows_of(&a, 19, 20)[0].starts_with('└'));
+    // longer than three rows: the third ends in "…"
+    a.status = Some((format!("{long} {long}"), Level::Error));
+    let shown = rows_of(&a, 20, 23);
+    assert!(shown[2].ends_with('…'), "{shown:#?}");
+    assert!(long.starts_with(&shown[0]));
+    // a short one keeps its row
+    a.status = Some(("short".into(), Level::Error));
+    assert_eq!(rows_of(&a, 22, 23), ["short"]);
+    // a typed line's reason, under it
+    a.status = None;
+    a.mode = Mode::Input {
+        purpose: Purpose::SaveAs,
+        buf: "x".into(),
+        error: Some(long.into()),
+    };
+    let shown = rows_of(&a, 21, 24);
+    assert_eq!(shown.join(" "), long, "{shown:#?}");
+    assert!(rows_of(&a, 20, 21)[0].starts_with("save as: x"));
+}

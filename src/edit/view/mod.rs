@@ -83,11 +83,13 @@ pub fn draw(f: &mut Frame, app: &App, theme: Theme) {
         f.render_widget(p, area);
         return;
     }
+    // an error takes the rows it needs to read whole, up to ERROR_ROWS
+    let needs = |e: Option<&str>| e.map_or(1, |e| rows(e, area.width, ERROR_ROWS).len() as u16);
     let [title, main, status, hints] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(8),
-        Constraint::Length(1),
-        Constraint::Length(1),
+        Constraint::Length(needs(status_error(app))),
+        Constraint::Length(needs(input_error(app))),
     ])
     .areas(area);
     draw_title(f, title, app, theme);
@@ -401,7 +403,70 @@ pub fn check_line(app: &App) -> (String, Option<Color>) {
     }
 }
 
+/// The most rows an error on the status line, or under a typed line,
+/// takes: enough for a refusal's reason and its help on 80 columns.
+const ERROR_ROWS: usize = 3;
+
+/// `s` broken between words into rows of at most `width` cells, at most
+/// `most` of them, the last ending in "…" when the rest does not fit (a
+/// word wider than a row has one of its own, cut at its edge).
+fn rows(s: &str, width: u16, most: usize) -> Vec<String> {
+    let (width, cells) = (width as usize, |t: &str| Span::raw(t).width());
+    let mut out = vec![String::new()];
+    for word in s.split(' ') {
+        if let Some(row) = out.last()
+            && !row.is_empty()
+            && cells(row) + 1 + cells(word) > width
+        {
+            out.push(String::new());
+        }
+        let row = out.last_mut().expect("a row");
+        if !row.is_empty() {
+            row.push(' ');
+        }
+        row.push_str(word);
+    }
+    if out.len() > most {
+        out.truncate(most.max(1));
+        let last = out.last_mut().expect("a row");
+        while !last.is_empty() && cells(last) + 1 > width {
+            last.pop();
+        }
+        last.push('…');
+    }
+    out
+}
+
+/// The error the status line shows, if it shows one.
+fn status_error(app: &App) -> Option<&str> {
+    match (&app.mode, &app.status) {
+        (Mode::Input { .. } | Mode::ConfirmQuit, _) => None,
+        (_, Some((s, Level::Error))) => Some(s),
+        _ => None,
+    }
+}
+
+/// Why a typed line was refused, shown under it.
+fn input_error(app: &App) -> Option<&str> {
+    match &app.mode {
+        Mode::Input { error: Some(e), .. } => Some(e),
+        _ => None,
+    }
+}
+
+/// An error in red and bold, over as many rows as `r` has for it.
+fn draw_error(f: &mut Frame, r: Rect, e: &str, theme: Theme) {
+    let style = theme.fg(Color::Red).add_modifier(Modifier::BOLD);
+    let lines: Vec<Line> = (rows(e, r.width, r.height.max(1) as usize).into_iter())
+        .map(|row| Line::styled(row, style))
+        .collect();
+    f.render_widget(Paragraph::new(lines), r);
+}
+
 fn draw_status(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
+    if let Some(e) = status_error(app) {
+        return draw_error(f, r, e, theme);
+    }
     let line = match &app.mode {
         Mode::Input { purpose, buf, .. } => {
             let what = match purpose {
@@ -442,10 +507,7 @@ fn draw_status(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
             theme.fg(Color::Yellow).add_modifier(Modifier::BOLD),
         ),
         _ => match &app.status {
-            Some((s, Level::Error)) => {
-                Line::styled(s.clone(), theme.fg(Color::Red).add_modifier(Modifier::BOLD))
-            }
-            Some((s, Level::Info)) => Line::raw(s.clone()),
+            Some((s, _)) => Line::raw(s.clone()),
             None => {
                 let (s, c) = check_line(app);
                 Line::styled(s, c.map_or(Style::default(), |c| theme.fg(c)))
@@ -457,13 +519,7 @@ fn draw_status(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
 
 fn draw_hints(f: &mut Frame, r: Rect, app: &App, theme: Theme) {
     let text: String = match &app.mode {
-        Mode::Input { error: Some(e), .. } => {
-            f.render_widget(
-                Paragraph::new(Line::styled(e.clone(), theme.fg(Color::Red).add_modifier(Modifier::BOLD))),
-                r,
-            );
-            return;
-        }
+        Mode::Input { error: Some(e), .. } => return draw_error(f, r, e, theme),
         Mode::Input { .. } => "Enter accept · Esc cancel · Backspace delete · Ctrl-u clear".into(),
         Mode::Help => "any key closes the help".into(),
         Mode::Metrics => "i or Esc closes the metrics · the keys edit as ever, and the figures follow".into(),
