@@ -2045,3 +2045,96 @@ fn a_long_error_reads_whole_at_80_columns() {
     assert_eq!(shown.join(" "), long, "{shown:#?}");
     assert!(rows_of(&a, 20, 21)[0].starts_with("save as: x"));
 }
+
+/// The keys a designer may press at random, with nothing written to disk
+/// (no save, no G-code) and no slice begun: moving, editing, typing,
+/// undoing, the overlays.
+const KEYS: &[(KeyCode, KeyModifiers)] = {
+    use KeyCode::*;
+    const N: KeyModifiers = KeyModifiers::NONE;
+    const S: KeyModifiers = KeyModifiers::SHIFT;
+    const C: KeyModifiers = KeyModifiers::CONTROL;
+    &[
+        (Char('j'), N),
+        (Char('k'), N),
+        (Char('h'), N),
+        (Char('l'), N),
+        (Char('H'), S),
+        (Char('L'), S),
+        (Char('g'), N),
+        (Char('G'), S),
+        (Enter, N),
+        (Esc, N),
+        (Tab, N),
+        (BackTab, S),
+        (Char('a'), N),
+        (Char('x'), N),
+        (Char('c'), N),
+        (Char('J'), S),
+        (Char('K'), S),
+        (Char(' '), N),
+        (Char('u'), N),
+        (Char('U'), S),
+        (Char('r'), C),
+        (Char('e'), N),
+        (Char('E'), S),
+        (Char('F'), S),
+        (Char('v'), N),
+        (Char('V'), S),
+        (Char('+'), N),
+        (Char('-'), N),
+        (Char('0'), N),
+        (Char('m'), N),
+        (Char('i'), N),
+        (Char('n'), N),
+        (Char('?'), N),
+        (Char('1'), N),
+        (Char('9'), N),
+        (Char('.'), N),
+        (Backspace, N),
+        (Delete, N),
+        (Char('u'), C),
+        (Left, N),
+        (Right, S),
+        (Up, S),
+        (Down, N),
+    ]
+};
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48),
+        ..Default::default()
+    })]
+
+    /// Any run of keys leaves a design on screen that validates, draws at
+    /// 80 × 24 and 40 × 12 without a panic after every key, and undoes
+    /// back to the design it started from.
+    #[test]
+    fn any_keys_keep_a_valid_design_that_undoes_to_the_start(
+        keys in proptest::collection::vec(0..KEYS.len(), 1..40)
+    ) {
+        let start = one_tile();
+        let mut a = App::new(start.clone(), None, None).unwrap();
+        for &k in &keys {
+            let (code, m) = KEYS[k];
+            a.key(KeyEvent::new(code, m));
+            a.poll();
+            let problems = tessera::pattern::validate::validate(a.pattern());
+            proptest::prop_assert!(problems.is_empty(), "after {keys:?}: {problems:?}");
+            let _ = screen(&a, 80, 24);
+            let _ = screen(&a, 40, 12);
+            proptest::prop_assert!(!a.quit);
+        }
+        // out of any overlay or typed line, then every step undone
+        for _ in 0..4 {
+            press(&mut a, KeyCode::Esc);
+        }
+        a.mode = Mode::Normal;
+        for _ in 0..=keys.len() {
+            press(&mut a, KeyCode::Char('u'));
+        }
+        proptest::prop_assert!(!a.can_undo(), "{:?}", a.status);
+        proptest::prop_assert_eq!(a.pattern(), &start, "after {:?}", keys);
+    }
+}
