@@ -2138,3 +2138,66 @@ proptest::proptest! {
         proptest::prop_assert_eq!(a.pattern(), &start, "after {:?}", keys);
     }
 }
+
+/// The slicing screen's keys, with nothing written or sent: browsing,
+/// zooming and panning the layers, the pause, material and printer,
+/// slicing again, and back.
+const SLICING_KEYS: &[(KeyCode, KeyModifiers)] = {
+    use KeyCode::*;
+    const N: KeyModifiers = KeyModifiers::NONE;
+    const S: KeyModifiers = KeyModifiers::SHIFT;
+    &[
+        (Char('j'), N),
+        (Char('k'), N),
+        (Char('h'), N),
+        (Char('l'), N),
+        (Up, N),
+        (Down, N),
+        (Left, N),
+        (Right, N),
+        (Char('+'), N),
+        (Char('-'), N),
+        (Char('0'), N),
+        (Char('H'), S),
+        (Char('J'), S),
+        (Char('K'), S),
+        (Char('L'), S),
+        (Left, S),
+        (Up, S),
+        (Char('P'), S),
+        (Char('m'), N),
+        (Char('n'), N),
+        (Char('E'), S),
+        (Enter, N),
+        (Esc, N),
+        (Char('p'), N),
+        (Char('?'), N),
+    ]
+};
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(12),
+        ..Default::default()
+    })]
+
+    /// Any run of the slicing screen's keys, with a slice done or under
+    /// way, draws at 80 × 24 and 40 × 12 without a panic after every key.
+    #[test]
+    fn any_slicing_keys_draw(keys in proptest::collection::vec(0..SLICING_KEYS.len(), 1..30)) {
+        let mut a = App::new(one_tile(), None, None).unwrap();
+        press(&mut a, KeyCode::Char('p'));
+        press(&mut a, KeyCode::Enter);
+        proptest::prop_assert!(a.settle(WAIT));
+        proptest::prop_assert!(a.slice.result.is_some(), "{:?}", a.status);
+        for &k in &keys {
+            let (code, m) = SLICING_KEYS[k];
+            a.key(KeyEvent::new(code, m));
+            a.poll();
+            let _ = screen(&a, 80, 24);
+            let _ = screen(&a, 40, 12);
+            proptest::prop_assert!(!a.quit);
+        }
+        proptest::prop_assert!(a.settle(WAIT));
+    }
+}
