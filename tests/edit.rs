@@ -2101,21 +2101,41 @@ const KEYS: &[(KeyCode, KeyModifiers)] = {
     ]
 };
 
+/// The designs besides the one-tile default that random keys start from.
+const KEY_FIXTURES: &[&str] = &[
+    "piece-yoke.toml",
+    "isohedral-u.toml",
+    "wallpaper-p31m.toml",
+    "hat.toml",
+    "rule-r8-screen.toml",
+    "variation-image.toml",
+];
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig {
         cases: std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48),
         ..Default::default()
     })]
 
-    /// Any run of keys leaves a design on screen that validates, draws at
-    /// 80 × 24 and 40 × 12 without a panic after every key, and undoes
-    /// back to the design it started from.
+    /// Any run of keys, on the default or a design whose panels differ
+    /// (a garment piece, an isohedral tiling, a wallpaper group, the hat,
+    /// a screen of rules, a picture's variation), leaves a design on
+    /// screen that validates, draws at 80 × 24 and 40 × 12 without a
+    /// panic after every key, and undoes back to the design it started
+    /// from.
     #[test]
     fn any_keys_keep_a_valid_design_that_undoes_to_the_start(
+        from in 0..KEY_FIXTURES.len() + 1,
         keys in proptest::collection::vec(0..KEYS.len(), 1..40)
     ) {
-        let start = one_tile();
-        let mut a = App::new(start.clone(), None, None).unwrap();
+        let (start, path) = match KEY_FIXTURES.get(from) {
+            None => (one_tile(), None),
+            Some(f) => {
+                let path = PathBuf::from("fixtures").join(f);
+                (load(Some(&path)).unwrap().pattern, Some(path))
+            }
+        };
+        let mut a = App::new(start.clone(), path, None).unwrap();
         for &k in &keys {
             let (code, m) = KEYS[k];
             a.key(KeyEvent::new(code, m));
