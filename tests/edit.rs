@@ -2046,6 +2046,25 @@ fn a_long_error_reads_whole_at_80_columns() {
     assert!(rows_of(&a, 20, 21)[0].starts_with("save as: x"));
 }
 
+/// How many random cases a property runs: `FUZZ_CASES`, else `default`.
+fn fuzz_cases(default: u32) -> u32 {
+    std::env::var("FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// One key pressed and what it started polled, then the screen drawn at
+/// 80 × 24 and at the least size, 40 × 12 (a panic fails the test); none
+/// of the random keys quits.
+fn pressed_and_drawn(a: &mut App, (code, m): (KeyCode, KeyModifiers)) {
+    a.key(KeyEvent::new(code, m));
+    a.poll();
+    let _ = screen(a, 80, 24);
+    let _ = screen(a, 40, 12);
+    assert!(!a.quit, "{code:?} quit");
+}
+
 /// The keys a designer may press at random, with nothing written to disk
 /// (no save, no G-code) and no slice begun: moving, editing, typing,
 /// undoing, the overlays.
@@ -2113,7 +2132,7 @@ const KEY_FIXTURES: &[&str] = &[
 
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig {
-        cases: std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48),
+        cases: fuzz_cases(48),
         ..Default::default()
     })]
 
@@ -2137,14 +2156,9 @@ proptest::proptest! {
         };
         let mut a = App::new(start.clone(), path, None).unwrap();
         for &k in &keys {
-            let (code, m) = KEYS[k];
-            a.key(KeyEvent::new(code, m));
-            a.poll();
+            pressed_and_drawn(&mut a, KEYS[k]);
             let problems = tessera::pattern::validate::validate(a.pattern());
             proptest::prop_assert!(problems.is_empty(), "after {keys:?}: {problems:?}");
-            let _ = screen(&a, 80, 24);
-            let _ = screen(&a, 40, 12);
-            proptest::prop_assert!(!a.quit);
         }
         // out of any overlay or typed line, then every step undone
         for _ in 0..4 {
@@ -2197,7 +2211,7 @@ const SLICING_KEYS: &[(KeyCode, KeyModifiers)] = {
 
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig {
-        cases: std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(12),
+        cases: fuzz_cases(12),
         ..Default::default()
     })]
 
@@ -2211,12 +2225,7 @@ proptest::proptest! {
         proptest::prop_assert!(a.settle(WAIT));
         proptest::prop_assert!(a.slice.result.is_some(), "{:?}", a.status);
         for &k in &keys {
-            let (code, m) = SLICING_KEYS[k];
-            a.key(KeyEvent::new(code, m));
-            a.poll();
-            let _ = screen(&a, 80, 24);
-            let _ = screen(&a, 40, 12);
-            proptest::prop_assert!(!a.quit);
+            pressed_and_drawn(&mut a, SLICING_KEYS[k]);
         }
         proptest::prop_assert!(a.settle(WAIT));
     }
