@@ -2230,3 +2230,65 @@ proptest::proptest! {
         proptest::prop_assert!(a.settle(WAIT));
     }
 }
+
+/// The designs without files of their own that the saving property edits.
+const SAVED_FIXTURES: &[&str] = &[
+    "default.toml",
+    "isohedral-u.toml",
+    "wallpaper-p31m.toml",
+    "hat.toml",
+    "rule-r8-screen.toml",
+];
+
+/// The comment lines a file opens with, before its first key or table.
+fn opening_comments(text: &str) -> Vec<&str> {
+    text.lines()
+        .take_while(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
+        .filter(|l| !l.trim().is_empty())
+        .collect()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: fuzz_cases(24),
+        ..Default::default()
+    })]
+
+    /// Any run of keys, then `s`, on a commented file: the file reads
+    /// back as the design on screen, the comments it opens with stay (or,
+    /// where it had to be written afresh, the file as it was is kept
+    /// beside it byte for byte), nothing is left unsaved, and saving again
+    /// writes the same bytes.
+    #[test]
+    fn any_keys_then_save_lose_nothing(
+        from in 0..SAVED_FIXTURES.len(),
+        keys in proptest::collection::vec(0..KEYS.len(), 1..30)
+    ) {
+        let d = tmp();
+        let file = d.path().join(SAVED_FIXTURES[from]);
+        let original = std::fs::read_to_string(PathBuf::from("fixtures").join(SAVED_FIXTURES[from])).unwrap();
+        proptest::prop_assert!(!opening_comments(&original).is_empty());
+        std::fs::write(&file, &original).unwrap();
+        let mut a = tessera::edit::term::open(Some(file.clone())).unwrap();
+        a.build_wait = None;
+        for &k in &keys {
+            pressed_and_drawn(&mut a, KEYS[k]);
+        }
+        for _ in 0..4 {
+            press(&mut a, KeyCode::Esc);
+        }
+        a.mode = Mode::Normal;
+        press(&mut a, KeyCode::Char('s'));
+        proptest::prop_assert!(!a.dirty(), "{}", status(&a));
+        let saved = std::fs::read_to_string(&file).unwrap();
+        proptest::prop_assert_eq!(&load(Some(&file)).unwrap().pattern, a.pattern(), "{}", saved);
+        let old = d.path().join(format!("{}.old", SAVED_FIXTURES[from]));
+        if old.exists() {
+            proptest::prop_assert_eq!(std::fs::read_to_string(&old).unwrap(), original);
+        } else {
+            proptest::prop_assert_eq!(opening_comments(&saved), opening_comments(&original), "{}", saved);
+        }
+        press(&mut a, KeyCode::Char('s'));
+        proptest::prop_assert_eq!(std::fs::read_to_string(&file).unwrap(), saved);
+    }
+}
