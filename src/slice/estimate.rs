@@ -91,6 +91,11 @@ pub struct Planner {
     /// Planning a stretch of the moves alone ([`Planner::stretch`]): what
     /// came before it is not known yet.
     part: Option<Stretch>,
+    /// The look-ahead's room, kept from one flush to the next: each
+    /// move's (start, cruise, end) speeds squared, and the moves whose
+    /// speeds wait for a peak before them.
+    plan: Vec<(f64, f64, f64)>,
+    delayed: Vec<(usize, f64, f64)>,
 }
 
 /// A head move as given to [`Planner::line`]: from, to, mm/s, E per mm.
@@ -109,8 +114,10 @@ pub struct Stretch {
     stops: bool,
     /// Seconds from the first stop to the end of the last.
     between: f64,
-    /// The moves after the last stop.
-    tail: Vec<Line>,
+    /// The moves after the last stop, as planned from it: the queue
+    /// they leave is the one they would leave after any stop, so it is
+    /// taken as it is.
+    tail: Vec<Move>,
 }
 
 impl Planner {
@@ -122,6 +129,8 @@ impl Planner {
             queue: Vec::new(),
             time: 0.0,
             part: None,
+            plan: Vec::new(),
+            delayed: Vec::new(),
         }
     }
 
@@ -139,6 +148,9 @@ impl Planner {
     pub fn into_stretch(mut self) -> Stretch {
         let mut st = self.part.take().unwrap_or_default();
         st.between = self.time;
+        if st.stops {
+            st.tail = std::mem::take(&mut self.queue);
+        }
         st
     }
 
@@ -150,17 +162,15 @@ impl Planner {
         if st.stops {
             self.flush();
             self.time += st.between;
-            for &(a, b, v, e) in &st.tail {
-                self.line(a, b, v, e);
-            }
+            self.queue = st.tail;
         }
     }
 
     /// A move of the head from `a` to `b` at `speed` mm/s, feeding
     /// `e_ratio` mm of filament per mm.
     pub fn line(&mut self, a: DVec3, b: DVec3, speed: f64, e_ratio: f64) {
-        if let Some(st) = &mut self.part {
-            if st.stops { &mut st.tail } else { &mut st.head }.push((a, b, speed, e_ratio));
+        if let Some(st) = self.part.as_mut().filter(|st| !st.stops) {
+            st.head.push((a, b, speed, e_ratio));
         }
         let delta = b - a;
         let d = delta.length();
@@ -253,11 +263,7 @@ impl Planner {
                 st.stops = true;
                 self.queue.clear();
             }
-            Some(st) => {
-                st.tail.clear();
-                self.flush();
-            }
-            None => self.flush(),
+            Some(_) | None => self.flush(),
         }
         self.time += seconds.max(0.0);
     }
@@ -271,14 +277,18 @@ impl Planner {
     /// Plan the queue to a stop at its end and count its time (Klipper's
     /// look-ahead, flushing every move).
     fn flush(&mut self) {
-        let q = std::mem::take(&mut self.queue);
-        let n = q.len();
+        let n = self.queue.len();
         if n == 0 {
             return;
         }
-        // (start, cruise, end) speeds squared of each move
-        let mut plan = vec![(0.0, 0.0, 0.0); n];
-        let mut delayed: Vec<(usize, f64, f64)> = Vec::new();
+        let (q, mut plan, mut delayed) = (
+            std::mem::take(&mut self.queue),
+            std::mem::take(&mut self.plan),
+            std::mem::take(&mut self.delayed),
+        );
+        plan.clear();
+        plan.resize(n, (0.0, 0.0, 0.0));
+        delayed.clear();
         let (mut next_end_v2, mut next_smoothed_v2, mut peak_cruise_v2) = (0.0f64, 0.0f64, 0.0f64);
         for i in (0..n).rev() {
             let m = &q[i];
@@ -317,6 +327,9 @@ impl Planner {
         for (m, &(s2, c2, e2)) in q.iter().zip(&plan) {
             self.time += trapezoid(m.d, m.accel, s2, c2, e2);
         }
+        self.queue = q;
+        self.queue.clear();
+        (self.plan, self.delayed) = (plan, delayed);
     }
 }
 
