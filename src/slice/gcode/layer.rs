@@ -192,9 +192,14 @@ impl Writer<'_> {
                 }
             }
         } else {
+            // (most of a path's segments are of one width)
+            let mut last = (f64::NAN, f64::NAN);
             for (k, q) in pts.iter().enumerate().skip(1) {
                 let width = (widths[k - 1] + widths[k]) * 0.5;
-                self.extrude(*q + offset, e_per_mm(width), speed);
+                if width != last.0 {
+                    last = (width, e_per_mm(width));
+                }
+                self.extrude(*q + offset, last.1, speed);
             }
         }
     }

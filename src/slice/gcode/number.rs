@@ -46,6 +46,24 @@ pub(super) fn push_fixed(out: &mut String, v: f64, places: usize) {
     }
 }
 
+/// `x.round()`, halves away from zero, without the library call: the
+/// writer rounds each move's E total. Adding a half and truncating is
+/// exact from a half up to 2⁵², where every number is whole.
+pub(super) fn round(x: f64) -> f64 {
+    let a = x.abs();
+    // (NaN, the infinities and the numbers too large to add a half to)
+    if a.is_nan() || a >= 4.5e15 {
+        return x.round();
+    }
+    // (below a half, adding one could round up to 1)
+    let r = if a < 0.5 {
+        0.0
+    } else {
+        (a + 0.5) as u64 as f64
+    };
+    r.copysign(x)
+}
+
 /// A number rounded to a few decimal places as a whole number of them:
 /// what [`push_num`] and [`push_fixed`] write.
 pub(super) struct Digits {
@@ -76,60 +94,130 @@ impl Digits {
         })
     }
 
-    /// With `decimals` of the places kept (the fraction `frac` of them),
-    /// and the whole part, unless it is a 0 before decimals and not
-    /// `lead`.
-    pub(super) fn push(&self, out: &mut String, decimals: usize, mut frac: u64, lead: bool) {
-        let mut buf = [b'0'; 32];
-        let mut k = buf.len();
-        for _ in 0..decimals {
-            k -= 1;
-            buf[k] = b'0' + (frac % 10) as u8;
-            frac /= 10;
-        }
-        if decimals > 0 {
+    /// Every place: `0.020`.
+    pub(super) fn push_fixed(&self, out: &mut String) {
+        self.write(out, false);
+    }
+
+    /// Without the zeros that end the decimals or lead them: `.02`.
+    pub(super) fn push_trimmed(&self, out: &mut String) {
+        self.write(out, true);
+    }
+
+    /// The number, every place or `trim`med of the zeros that end its
+    /// decimals (and of a point that would end it) and of a zero before
+    /// its point. It is written backwards from the end of a buffer, two
+    /// digits at a time: the places come off the units first, so that
+    /// every division is by 100 or 10, which is a multiplication, and
+    /// the zeros are trimmed off the text.
+    fn write(&self, out: &mut String, trim: bool) {
+        const END: usize = 32;
+        let mut buf = [b'0'; 64];
+        let (mut k, mut v) = (END, self.units);
+        put_digits(&mut buf, &mut k, &mut v, self.places);
+        let point = k.wrapping_sub(1);
+        if self.places > 0 {
             k -= 1;
             buf[k] = b'.';
         }
-        let mut whole = self.units / Self::POW[self.places];
-        if whole > 0 || decimals == 0 || lead {
-            loop {
-                k -= 1;
-                buf[k] = b'0' + (whole % 10) as u8;
-                whole /= 10;
-                if whole == 0 {
-                    break;
-                }
+        let whole_zero = v == 0;
+        while v >= 100 {
+            put_digits(&mut buf, &mut k, &mut v, 2);
+        }
+        let last = if v >= 10 { 2 } else { 1 };
+        put_digits(&mut buf, &mut k, &mut v, last);
+        let mut end = END;
+        if trim && self.places > 0 {
+            while end > point + 1 && buf[end - 1] == b'0' {
+                end -= 1;
+            }
+            if end == point + 1 {
+                end = point;
+            } else if whole_zero {
+                k += 1;
             }
         }
         if self.negative {
             k -= 1;
             buf[k] = b'-';
         }
-        // (ASCII digits, a point and a sign)
-        out.push_str(std::str::from_utf8(&buf[k..]).unwrap_or_default());
+        // (at most a sign, 16 digits, a point and 6 decimals: 24 bytes)
+        // 32 bytes from the number's start, then cut to the number: a
+        // copy of a length known here is a few instructions, where one of
+        // the number's length is a call
+        let at = out.len();
+        // SAFETY: `buf` holds only ASCII (digits, a point and a sign), so
+        // it is UTF-8; checking it again cost a sixth of the number's time
+        out.push_str(unsafe { std::str::from_utf8_unchecked(&buf[k..k + 32]) });
+        out.truncate(at + (end - k));
     }
+}
 
-    /// Every place: `0.020`.
-    pub(super) fn push_fixed(&self, out: &mut String) {
-        self.push(out, self.places, self.units % Self::POW[self.places], true);
+/// "00" to "99": two digits at a time halve the divisions.
+const PAIRS: &[u8; 200] = b"\
+    0001020304050607080910111213141516171819\
+    2021222324252627282930313233343536373839\
+    4041424344454647484950515253545556575859\
+    6061626364656667686970717273747576777879\
+    8081828384858687888990919293949596979899";
+
+/// The last `n` digits of `*v` (zeros ahead of them, where it has fewer)
+/// into `buf` before `*k`, which moves back past them, and taken off
+/// `*v`.
+fn put_digits(buf: &mut [u8; 64], k: &mut usize, v: &mut u64, mut n: usize) {
+    while n >= 2 {
+        let d = (*v % 100) as usize * 2;
+        *v /= 100;
+        *k -= 2;
+        buf[*k] = PAIRS[d];
+        buf[*k + 1] = PAIRS[d + 1];
+        n -= 2;
     }
-
-    /// Without the zeros that end the decimals or lead them: `.02`.
-    pub(super) fn push_trimmed(&self, out: &mut String) {
-        let mut frac = self.units % Self::POW[self.places];
-        let mut decimals = self.places;
-        while decimals > 0 && frac.is_multiple_of(10) {
-            frac /= 10;
-            decimals -= 1;
-        }
-        self.push(out, decimals, frac, false);
+    if n == 1 {
+        *k -= 1;
+        buf[*k] = b'0' + (*v % 10) as u8;
+        *v /= 10;
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{push_fixed, push_num, trim_number};
+    use super::{push_fixed, push_num, round, trim_number};
+
+    #[test]
+    fn round_is_the_librarys() {
+        let mut rng = 0x853c_49e6_748f_ea9bu64;
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            2.5,
+            -2.5,
+            0.499_999_999_999_999_94,
+            -0.499_999_999_999_999_94,
+            4_503_599_627_370_495.5,
+            4.5e15,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+        ];
+        for k in 0..200_000 {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            let v = ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k % 19 - 3);
+            // and the halves and their neighbours
+            let h = (v * 2.0).trunc() * 0.5;
+            xs.extend([v, h, h.next_up(), h.next_down()]);
+        }
+        for x in xs {
+            assert_eq!(round(x).to_bits(), x.round().to_bits(), "{x:e}");
+        }
+        assert!(round(f64::NAN).is_nan());
+    }
 
     #[test]
     fn numbers_are_written_without_the_zeros_that_end_or_lead_them() {

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use glam::{DVec2, DVec3};
 
-use super::number::{push_fixed, push_num};
+use super::number::{push_fixed, push_num, round};
 use crate::profile::{Material, Printer};
 use crate::slice::Settings;
 use crate::slice::plan::Frame;
@@ -22,7 +22,7 @@ pub(super) const E_PLACES: usize = 4;
 /// `e` rounded to [`E_PLACES`] decimals.
 pub(super) fn round_e(e: f64) -> f64 {
     let k = 10f64.powi(E_PLACES as i32);
-    (e * k).round() / k
+    round(e * k) / k
 }
 /// Writes moves as G-code text from a machine state, keeping the state
 /// (position, E, retraction, feed) and, when given one, the time planned.
@@ -49,6 +49,9 @@ pub(super) struct Writer<'a> {
     /// The last speed (mm/s) given to [`Writer::push_feed`] and its feed:
     /// the rounding is a library call, and most moves keep their speed.
     speed_feed: (f64, f64),
+    /// The last E total rounded by [`Writer::push_e`], and its rounding:
+    /// each move's total before is the last one's after.
+    e_rounded: (f64, f64),
 }
 
 /// The machine's state where a layer starts: where the head is, the E
@@ -93,6 +96,7 @@ impl<'a> Writer<'a> {
             planner,
             feed: at.feed,
             speed_feed: (f64::NAN, f64::NAN),
+            e_rounded: (f64::NAN, f64::NAN),
         }
     }
 
@@ -151,7 +155,7 @@ impl<'a> Writer<'a> {
     /// ` F…` for `speed` (mm/s) where the feed changes.
     pub(super) fn push_feed(&mut self, speed: f64) {
         if speed != self.speed_feed.0 {
-            self.speed_feed = (speed, (speed * 60.0).round());
+            self.speed_feed = (speed, round(speed * 60.0));
         }
         let f = self.speed_feed.1;
         if f != self.feed {
@@ -175,7 +179,13 @@ impl<'a> Writer<'a> {
         if !self.dry {
             out.push('E');
             let v = if self.s.relative_e {
-                round_e(self.e) - round_e(before)
+                let from = match self.e_rounded {
+                    (e, r) if e == before => r,
+                    _ => round_e(before),
+                };
+                let to = round_e(self.e);
+                self.e_rounded = (self.e, to);
+                to - from
             } else {
                 self.e
             };
