@@ -109,10 +109,10 @@ impl EdgeGrid {
         let mut entries = Vec::new();
         for (k, r) in rings.iter().enumerate() {
             for i in 0..r.len() {
-                let (a, b) = (r[i], r[(i + 1) % r.len()]);
+                let (a, b) = (r[i], r[next(i, r.len())]);
                 let (lo, hi) = (a.min(b), a.max(b));
-                for x in (lo.x / cell).floor() as i64..=(hi.x / cell).floor() as i64 {
-                    for y in (lo.y / cell).floor() as i64..=(hi.y / cell).floor() as i64 {
+                for x in cell_of(lo.x, cell)..=cell_of(hi.x, cell) {
+                    for y in cell_of(lo.y, cell)..=cell_of(hi.y, cell) {
                         entries.push(((x, y), (k as u32, i as u32)));
                     }
                 }
@@ -135,12 +135,12 @@ impl EdgeGrid {
         let (lo, hi) = (a.min(b), a.max(b));
         let mut out: Vec<Crossing> = Vec::new();
         let c = self.cell;
-        for x in (lo.x / c).floor() as i64..=(hi.x / c).floor() as i64 {
-            for y in (lo.y / c).floor() as i64..=(hi.y / c).floor() as i64 {
+        for x in cell_of(lo.x, c)..=cell_of(hi.x, c) {
+            for y in cell_of(lo.y, c)..=cell_of(hi.y, c) {
                 for &(k, i) in self.cells.get(x, y) {
                     let (k, i) = (k as usize, i as usize);
                     let r = &self.rings[k];
-                    let (p, q) = (r[i], r[(i + 1) % r.len()]);
+                    let (p, q) = (r[i], r[next(i, r.len())]);
                     // (an edge in several cells is found once)
                     if !segment_cross(a, b, p, q) || out.iter().any(|o| o.ring == k && o.edge == i)
                     {
@@ -170,18 +170,39 @@ impl EdgeGrid {
     pub(crate) fn crosses(&self, a: DVec2, b: DVec2) -> bool {
         let (lo, hi) = (a.min(b), a.max(b));
         let c = self.cell;
-        for x in (lo.x / c).floor() as i64..=(hi.x / c).floor() as i64 {
-            for y in (lo.y / c).floor() as i64..=(hi.y / c).floor() as i64 {
+        for x in cell_of(lo.x, c)..=cell_of(hi.x, c) {
+            for y in cell_of(lo.y, c)..=cell_of(hi.y, c) {
                 for &(k, i) in self.cells.get(x, y) {
                     let r = &self.rings[k as usize];
                     let i = i as usize;
-                    if segment_cross(a, b, r[i], r[(i + 1) % r.len()]) {
+                    if segment_cross(a, b, r[i], r[next(i, r.len())]) {
                         return true;
                     }
                 }
             }
         }
         false
+    }
+}
+
+/// The point after `i` of a ring of `n` (a division is dearer than a
+/// travel check's other work on an edge).
+fn next(i: usize, n: usize) -> usize {
+    if i + 1 == n { 0 } else { i + 1 }
+}
+
+/// The cell `v` falls in along an axis of `cell`-sized cells: `(v /
+/// cell).floor() as i64`, without the library call (a travel check
+/// takes four).
+pub(crate) fn cell_of(v: f64, cell: f64) -> i64 {
+    let x = v / cell;
+    // toward zero (saturating, and 0 for NaN), then down a cell below
+    // zero unless whole; exact, as every number from 2⁵³ up is whole
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
     }
 }
 
@@ -215,7 +236,7 @@ pub(crate) fn nearest<T: Copy>(
     dist: impl Fn(T) -> Option<f64>,
     better: impl Fn(T, T) -> bool,
 ) -> (Option<(f64, T)>, bool) {
-    let (cx, cy) = ((at.x / cell).floor() as i64, (at.y / cell).floor() as i64);
+    let (cx, cy) = (cell_of(at.x, cell), cell_of(at.y, cell));
     let mut best: Option<(f64, T)> = None;
     for r in 0..=rings {
         for (x, y) in ring_cells(cx, cy, r) {
@@ -320,19 +341,56 @@ impl Boxes {
 
 /// The cells of [`Boxes`] a box covers.
 fn box_cells(b: &BBox) -> impl Iterator<Item = (i64, i64)> {
-    let cell_of = |v: f64| (v / BOX_CELL).floor() as i64;
     let (x0, x1, y0, y1) = (
-        cell_of(b.min.x),
-        cell_of(b.max.x),
-        cell_of(b.min.y),
-        cell_of(b.max.y),
+        cell_of(b.min.x, BOX_CELL),
+        cell_of(b.max.x, BOX_CELL),
+        cell_of(b.min.y, BOX_CELL),
+        cell_of(b.max.y, BOX_CELL),
     );
     (x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y)))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::ring_cells;
+    use super::{cell_of, ring_cells};
+
+    #[test]
+    fn a_cell_is_the_floor_of_the_quotient() {
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut vs = vec![
+            0.0,
+            -0.0,
+            -1.0,
+            -1e-300,
+            2.5,
+            -2.5,
+            9.3e18,
+            -9.3e18,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for k in 0..100_000 {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            let v = ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k % 9);
+            // and the cells' edges and their neighbours
+            let e = v.round();
+            vs.extend([v, e, e.next_up(), e.next_down()]);
+        }
+        for v in vs {
+            for cell in [1.0, 0.5, 2.0, 0.3, 7.0] {
+                assert_eq!(
+                    cell_of(v, cell),
+                    (v / cell).floor() as i64,
+                    "{v:e} / {cell}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn a_ring_is_its_border_column_by_column() {

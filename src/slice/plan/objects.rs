@@ -5,7 +5,7 @@
 use glam::DVec2;
 
 use super::super::toolpath::Path;
-use crate::geom::grid::Cells;
+use crate::geom::grid::{Cells, cell_of};
 use crate::geom::poly::Polygon;
 
 /// A tile to label: the group it is named in (its garment piece's
@@ -179,7 +179,7 @@ impl Parts {
             .iter()
             .map(|b| b.size().max_element())
             .fold(1.0, f64::max);
-        let key = |v: f64| (v / cell).floor() as i64;
+        let key = |v: f64| cell_of(v, cell);
         let mut entries = Vec::new();
         for (j, b) in boxes.iter().enumerate() {
             for x in key(b.min.x)..=key(b.max.x) {
@@ -203,7 +203,7 @@ impl Parts {
     /// point no part holds.
     pub(crate) fn islands(&self, paths: &[Path], region: &[Polygon]) -> Vec<Option<usize>> {
         use rayon::prelude::*;
-        let key = |v: f64| (v / self.cell).floor() as i64;
+        let key = |v: f64| cell_of(v, self.cell);
         // (in parallel: a garment panel's batch is a layer, its 10⁵
         // paths each looked up alone)
         paths

@@ -18,7 +18,7 @@ use super::super::toolpath::{Path, Role};
 use super::copies::{Walks, Went};
 use super::seam;
 use super::{Object, Regioned, end_of};
-use crate::geom::grid::{Boxes, Cells, nearest};
+use crate::geom::grid::{Boxes, Cells, cell_of, nearest};
 use crate::geom::poly::{BBox, Polygon};
 
 /// A layer's paths put in their islands, and its islands in their
@@ -274,7 +274,7 @@ fn wall_edges(walls: Vec<Kept>) -> Vec<Vec<Kept>> {
     let (outers, inners): (Vec<Kept>, Vec<Kept>) = walls
         .into_iter()
         .partition(|(_, p)| p.role == Role::OuterWall);
-    let key = |q: DVec2| ((q.x / CELL).floor() as i64, (q.y / CELL).floor() as i64);
+    let key = |q: DVec2| (cell_of(q.x, CELL), cell_of(q.y, CELL));
     let entries: Vec<((i64, i64), (usize, usize))> = outers
         .iter()
         .enumerate()
@@ -407,10 +407,7 @@ struct Lines {
 const LINE_CELL: f64 = 2.0;
 
 fn line_key(q: DVec2) -> (i64, i64) {
-    (
-        (q.x / LINE_CELL).floor() as i64,
-        (q.y / LINE_CELL).floor() as i64,
-    )
+    (cell_of(q.x, LINE_CELL), cell_of(q.y, LINE_CELL))
 }
 
 impl Lines {
