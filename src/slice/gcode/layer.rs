@@ -31,7 +31,10 @@ const AHEAD: usize = 4;
 /// Ask for the points and widths of `path` to be brought into the cache:
 /// every path is two allocations of its own, and a layer's text reads
 /// a quarter of a million of them, each missing the cache at its first
-/// point (an eighth of the text's time on a garment panel).
+/// point (an eighth of the text's time on a garment panel). A path is
+/// mostly a few points: the first two lines of its points (eight of
+/// them) and the first of its widths. (The pointer past the first line
+/// may point past the points: a prefetch of it reads nothing.)
 #[inline]
 fn prefetch(path: &crate::slice::toolpath::Path) {
     #[cfg(target_arch = "x86_64")]
@@ -41,6 +44,7 @@ fn prefetch(path: &crate::slice::toolpath::Path) {
         // address; SSE is in every x86-64 processor
         unsafe {
             _mm_prefetch::<_MM_HINT_T0>(path.pts.as_ptr().cast());
+            _mm_prefetch::<_MM_HINT_T0>(path.pts.as_ptr().wrapping_add(4).cast());
             _mm_prefetch::<_MM_HINT_T0>(path.widths.as_ptr().cast());
         }
     }
