@@ -85,6 +85,19 @@ else
   echo "PrusaSlicer: left out (not installed, or SCALE_PRUSA=0)"
 fi
 
-read -r st sm < <(measure "$tessera" slice fixtures/default.toml -o "$work/d.gcode")
-read -r rt rm < <(measure "$tessera" slice fixtures/default.toml --report -o "$work/r.gcode")
-echo "default pattern: slice $st s, with --report $rt s (the report adds $(awk -v a="$rt" -v b="$st" 'BEGIN { printf "%.0f", (a - b) / b * 100 }') % of the slice)"
+# the default's slice takes a tenth of a second, where one run of each
+# is mostly noise: seven of each, turn about, timed to the millisecond,
+# and their medians
+ms() {
+  local s; s=$(date +%s%N)
+  "$@" >/dev/null 2>"$work/err" || { cat "$work/err" >&2; return 1; }
+  echo $((($(date +%s%N) - s) / 1000000))
+}
+: >"$work/plain"; : >"$work/report"
+for _ in 1 2 3 4 5 6 7; do
+  ms "$tessera" slice fixtures/default.toml -o "$work/d.gcode" >>"$work/plain"
+  ms "$tessera" slice fixtures/default.toml --report -o "$work/r.gcode" >>"$work/report"
+done
+st=$(median <"$work/plain"); rt=$(median <"$work/report")
+echo "default pattern: slice $st ms, with --report $rt ms (medians of 7, turn about; the report adds $(awk -v a="$rt" -v b="$st" 'BEGIN { printf "%.0f", (a - b) / b * 100 }') % of the slice)"
+echo "  each run: slice $(tr '\n' ' ' <"$work/plain")ms; with --report $(tr '\n' ' ' <"$work/report")ms"
