@@ -47,8 +47,9 @@ pub(super) fn push_fixed(out: &mut String, v: f64, places: usize) {
 }
 
 /// `x.round()`, halves away from zero, without the library call: the
-/// writer rounds each move's E total. Adding a half and truncating is
-/// exact from a half up to 2⁵², where every number is whole.
+/// writer rounds each move's E total. Adding a half and truncating
+/// gives the library's answer from a half up to 2⁵² (where every number
+/// is whole): the sum may round, but never across a whole number.
 pub(super) fn round(x: f64) -> f64 {
     let a = x.abs();
     // (NaN, the infinities and the numbers too large to add a half to)

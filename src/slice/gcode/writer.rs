@@ -47,7 +47,7 @@ pub(super) struct Writer<'a> {
     /// feed leaves it out.
     pub(super) feed: f64,
     /// The last speed (mm/s) given to [`Writer::push_feed`] and its feed:
-    /// the rounding is a library call, and most moves keep their speed.
+    /// most moves keep their speed.
     speed_feed: (f64, f64),
     /// The last E total rounded by [`Writer::push_e`], and its rounding:
     /// each move's total before is the last one's after.
