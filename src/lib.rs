@@ -122,6 +122,8 @@ pub mod relief;
 pub mod render;
 pub mod slice;
 pub mod sweep;
+#[cfg(test)]
+pub(crate) mod testing;
 pub mod tiling;
 pub mod units;
 

@@ -277,7 +277,7 @@ fn the_cycle_finder_finds_a_cycle() {
 /// on floors below its own, never one on its own floor (a sideways arrow)
 /// or above. A new folder takes its floor here.
 const FLOORS: &[&[&str]] = &[
-    &["units", "error"],
+    &["units", "error", "testing"],
     &["geom", "files", "output"],
     &["pattern", "mesh"],
     &["grammar", "profile"],

@@ -195,6 +195,7 @@ const APART_BATCH: usize = 4096;
 #[cfg(test)]
 mod tests {
     use super::{APART_BATCH, IBox, groups, union};
+    use crate::testing::Xorshift;
     use crate::units::IPoint;
 
     fn square(x: i64, y: i64, s: i64) -> IBox {
@@ -257,13 +258,8 @@ mod tests {
 
     #[test]
     fn random_boxes_group_as_a_test_of_every_pair_does() {
-        let mut rng = 0x2545_f491_4f6c_dd1du64;
-        let mut next = |m: i64| {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            (rng % m as u64) as i64
-        };
+        let mut rng = Xorshift(0x2545_f491_4f6c_dd1d);
+        let mut next = |m: i64| (rng.next() % m as u64) as i64;
         for round in 0..40 {
             let n = 1 + next(120) as usize;
             let spread = 200 + 50 * round;

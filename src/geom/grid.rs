@@ -353,10 +353,11 @@ fn box_cells(b: &BBox) -> impl Iterator<Item = (i64, i64)> {
 #[cfg(test)]
 mod tests {
     use super::{cell_of, ring_cells};
+    use crate::testing::Xorshift;
 
     #[test]
     fn a_cell_is_the_floor_of_the_quotient() {
-        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rng = Xorshift(0x9e37_79b9_7f4a_7c15);
         let mut vs = vec![
             0.0,
             -0.0,
@@ -373,10 +374,7 @@ mod tests {
             f64::NAN,
         ];
         for k in 0..100_000 {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            let v = ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k % 9);
+            let v = rng.centred() * 10f64.powi(k % 9);
             // and the cells' edges and their neighbours
             let e = v.round();
             vs.extend([v, e, e.next_up(), e.next_down()]);

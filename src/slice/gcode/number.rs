@@ -184,10 +184,11 @@ fn put_digits(buf: &mut [u8; 64], k: &mut usize, v: &mut u64, mut n: usize) {
 #[cfg(test)]
 mod tests {
     use super::{push_fixed, push_num, round, trim_number};
+    use crate::testing::Xorshift;
 
     #[test]
     fn round_is_the_librarys() {
-        let mut rng = 0x853c_49e6_748f_ea9bu64;
+        let mut rng = Xorshift(0x853c_49e6_748f_ea9b);
         let mut xs = vec![
             0.0,
             -0.0,
@@ -206,10 +207,7 @@ mod tests {
             f64::MIN_POSITIVE,
         ];
         for k in 0..200_000 {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            let v = ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k % 19 - 3);
+            let v = rng.centred() * 10f64.powi(k % 19 - 3);
             // and the halves and their neighbours
             let h = (v * 2.0).trunc() * 0.5;
             xs.extend([v, h, h.next_up(), h.next_down()]);
@@ -242,12 +240,9 @@ mod tests {
 
     #[test]
     fn a_trimmed_number_is_the_fixed_one_with_its_end_and_lead_zeros_taken_off() {
-        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rng = Xorshift(0x9e37_79b9_7f4a_7c15);
         for k in 0..20_000 {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            let v = ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k % 9 - 2);
+            let v = rng.centred() * 10f64.powi(k % 9 - 2);
             for places in [0, 1, 3, 5, 6] {
                 let (mut fixed, mut trimmed) = (String::from("G1 X"), String::from("G1 X"));
                 push_fixed(&mut fixed, v, places);
@@ -260,12 +255,9 @@ mod tests {
 
     #[test]
     fn fixed_point_numbers_read_as_the_float_formatter_writes_them() {
-        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut rng = Xorshift(0x2545_f491_4f6c_dd1d);
         for k in 0..20_000 {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            let v = ((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k % 7);
+            let v = rng.centred() * 10f64.powi(k % 7);
             for places in [0, 3, 5] {
                 let mut mine = String::new();
                 push_fixed(&mut mine, v, places);
