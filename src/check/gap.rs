@@ -7,6 +7,7 @@ use glam::DVec2;
 use super::thickness::narrow_parts;
 use super::{Kind, Violation};
 use crate::geom::clip;
+use crate::geom::grid::cell_of;
 use crate::geom::measure::{area, under_half};
 use crate::geom::poly::{BBox, Polygon};
 
@@ -116,8 +117,8 @@ fn closest(a: &Polygon, b: &Polygon, limit: f64) -> Option<(f64, DVec2, DVec2)> 
     // nearly whole, and every pair would be quadratic)
     let cell = limit.max(0.01);
     let span = |lo: DVec2, hi: DVec2| {
-        let (i0, j0) = ((lo.x / cell).floor() as i64, (lo.y / cell).floor() as i64);
-        let (i1, j1) = ((hi.x / cell).floor() as i64, (hi.y / cell).floor() as i64);
+        let (i0, j0) = (cell_of(lo.x, cell), cell_of(lo.y, cell));
+        let (i1, j1) = (cell_of(hi.x, cell), cell_of(hi.y, cell));
         (i0..=i1).flat_map(move |i| (j0..=j1).map(move |j| (i, j)))
     };
     let mut grid: crate::geom::hash::FastMap<(i64, i64), Vec<usize>> = Default::default();

@@ -7,6 +7,7 @@
 
 use std::collections::VecDeque;
 
+use crate::geom::grid::cell_of;
 use crate::geom::hash::{FastMap as HashMap, FastSet};
 
 use serde::Serialize;
@@ -77,9 +78,9 @@ pub fn repair(m: &mut Mesh) -> Repairs {
     // merge on a grid of MERGE_DISTANCE, looking at neighbouring cells too
     let cell = |p: glam::DVec3| -> [i64; 3] {
         [
-            (p.x / MERGE_DISTANCE).floor() as i64,
-            (p.y / MERGE_DISTANCE).floor() as i64,
-            (p.z / MERGE_DISTANCE).floor() as i64,
+            cell_of(p.x, MERGE_DISTANCE),
+            cell_of(p.y, MERGE_DISTANCE),
+            cell_of(p.z, MERGE_DISTANCE),
         ]
     };
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::default();
